@@ -1,0 +1,6 @@
+//! One module per subcommand: its clap arguments, their validation, and `run`.
+
+pub mod cohort;
+pub mod import_c3d;
+pub mod params;
+pub mod simulate;

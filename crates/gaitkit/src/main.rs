@@ -1,0 +1,55 @@
+//! `gaitkit`: the command-line front end of gaitkit.
+//!
+//! A thin binary over the `gaitstats`, `triceps-sim` and `gait-c3d` libraries: it
+//! parses arguments into validated configurations, calls the libraries, and renders
+//! their reports as tables, JSON, CSV or Markdown.
+//!
+//! Exit codes: 0 success; 1 an error (bad input, unreadable file, invalid option
+//! value); 2 a usage error reported by the argument parser.
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+mod cmd;
+mod render;
+
+#[derive(Parser, Debug)]
+#[command(name = "gaitkit", version, about = "Clinical gait analysis beside a forward-dynamics model of the triceps surae", long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Apply the study's inclusion and exclusion criteria and print the cohort flow.
+    Cohort(cmd::cohort::CohortArgs),
+    /// Write the per-leg parameter table of the included legs.
+    Params(cmd::params::ParamsArgs),
+    /// Run the forward-dynamics model of the triceps surae (Brunner et al. 2008).
+    Simulate(cmd::simulate::SimulateArgs),
+    /// Import Plug-in Gait C3D files into gaitkit's kinematics table.
+    #[command(name = "import-c3d")]
+    ImportC3d(cmd::import_c3d::ImportC3dArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match &cli.command {
+        Command::Cohort(args) => cmd::cohort::run(args),
+        Command::Params(args) => cmd::params::run(args),
+        Command::Simulate(args) => cmd::simulate::run(args),
+        Command::ImportC3d(args) => cmd::import_c3d::run(args),
+    };
+    match result {
+        Ok(code) => code,
+        Err(err) => {
+            eprintln!("error: {err}");
+            for cause in err.chain().skip(1) {
+                eprintln!("  caused by: {cause}");
+            }
+            ExitCode::from(1)
+        }
+    }
+}

@@ -1,0 +1,7 @@
+//! Workspace-level end-to-end tests of the `gaitkit` binary, one module per subcommand.
+//! They run the release binary built by `cargo test --release --workspace`.
+
+mod common;
+mod cohort;
+mod import_c3d;
+mod simulate;

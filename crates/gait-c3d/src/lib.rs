@@ -1,1 +1,43 @@
-//! gait-c3d
+//! gait-c3d: from a gait lab's C3D files (Vicon Nexus, Plug-in Gait) to gaitkit's
+//! kinematics table, and from their EMG to the legs table's `mg_terminal_swing`.
+//!
+//! - [`Capture`] opens a file: the header and parameter section are read and validated
+//!   by this crate ([`binary`]), the point and analog data by the `c3dio` crate.
+//! - [`import_file`] finds each side's gait cycles from the `EVENT` group
+//!   ([`cycles`]), the Plug-in Gait outputs by label ([`labels`]), normalises every
+//!   cycle to 0..100 % ([`kinematics`]) and, for named EMG channels, computes the linear
+//!   envelope and the terminal-swing activity flag ([`emg`], [`filter`]).
+//! - [`write_table`] writes the long kinematics table, [`write_emg_fragment`] the
+//!   legs-table fragment.
+//!
+//! ```no_run
+//! use gait_c3d::{import_file, write_table, ImportOptions};
+//! use std::path::Path;
+//! let opts = ImportOptions { visit_date: Some("2024-05-01".into()), ..Default::default() };
+//! let file = import_file(Path::new("PiG_Motion3_FF.c3d"), &opts)?;
+//! for side in &file.sides {
+//!     println!("{:?}: {} cycles, {} skipped", side.side, side.cycles.len(), side.skipped.len());
+//! }
+//! write_table(std::io::stdout(), &file.trials(), Path::new("-"))?;
+//! # Ok::<(), gait_c3d::C3dError>(())
+//! ```
+
+pub mod binary;
+pub mod capture;
+pub mod cycles;
+pub mod emg;
+mod error;
+pub mod filter;
+pub mod import;
+pub mod kinematics;
+pub mod labels;
+
+pub use capture::{Capture, EventKind, GaitEvent, Side};
+pub use cycles::{Cycle, SkipReason, Skipped};
+pub use emg::{Activity, EnvelopeSettings, TerminalSwing};
+pub use error::C3dError;
+pub use import::{
+    import_capture, import_file, legs_emg, write_emg_fragment, FileImport, ImportOptions, LegEmg,
+    SideEmg,
+};
+pub use kinematics::{write_table, NormalisedCycle, SideCycles, HEADER};

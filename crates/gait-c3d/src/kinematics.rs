@@ -1,0 +1,319 @@
+//! Plug-in Gait outputs of one capture, cut into normalised gait cycles, and the long
+//! kinematics table of `data-and-stats.md`.
+
+use std::io::Write;
+use std::path::Path;
+
+use crate::capture::{Capture, Sample, Side};
+use crate::cycles::{find_cycles, Cycle, SkipReason, Skipped};
+use crate::error::C3dError;
+use crate::labels::{find, Match};
+
+/// Samples per normalised cycle: 0, 1, …, 100 % of the cycle.
+pub const CYCLE_SAMPLES: usize = 101;
+
+/// The angle columns of the kinematics table, in order (degrees, Plug-in Gait signs).
+pub const ANGLE_COLUMNS: [&str; 9] = [
+    "pelvis_tilt",
+    "pelvis_obliquity",
+    "pelvis_rotation",
+    "hip_flexion",
+    "hip_adduction",
+    "hip_rotation",
+    "knee_flexion",
+    "ankle_dorsiflexion",
+    "foot_progression",
+];
+
+/// The full header of the kinematics table, in order.
+pub const HEADER: [&str; 17] = [
+    "patient_id",
+    "side",
+    "visit_date",
+    "trial",
+    "cycle_pct",
+    "foot_off_pct",
+    "pelvis_tilt",
+    "pelvis_obliquity",
+    "pelvis_rotation",
+    "hip_flexion",
+    "hip_adduction",
+    "hip_rotation",
+    "knee_flexion",
+    "ankle_dorsiflexion",
+    "foot_progression",
+    "ankle_moment",
+    "ankle_power",
+];
+
+/// Where each angle column comes from: (Plug-in Gait output without the side letter,
+/// component 0/1/2 = X/Y/Z).
+pub const ANGLE_SOURCES: [(&str, usize); 9] = [
+    ("PelvisAngles", 0),
+    ("PelvisAngles", 1),
+    ("PelvisAngles", 2),
+    ("HipAngles", 0),
+    ("HipAngles", 1),
+    ("HipAngles", 2),
+    ("KneeAngles", 0),
+    ("AnkleAngles", 0),
+    ("FootProgressAngles", 2),
+];
+
+/// `AnkleMoment` X (plantarflexor +), converted to N·m/kg.
+pub const MOMENT_SOURCE: (&str, usize) = ("AnkleMoment", 0);
+/// `AnklePower` Z (generation +), W/kg.
+pub const POWER_SOURCE: (&str, usize) = ("AnklePower", 2);
+
+/// One side's raw series, one value per stored frame (`None`: missing).
+#[derive(Debug, Clone)]
+struct SideSeries {
+    angles: Vec<Vec<Option<f64>>>,
+    moment: Option<Vec<Option<f64>>>,
+    power: Option<Vec<Option<f64>>>,
+}
+
+/// A normalised gait cycle: 101 samples of each column.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct NormalisedCycle {
+    pub cycle: Cycle,
+    /// `foot_off_pct`: the foot off's position in the cycle (%).
+    pub foot_off_pct: f64,
+    /// `angles[c][p]`: column `ANGLE_COLUMNS[c]` at `p` % of the cycle (deg).
+    pub angles: Vec<Vec<f64>>,
+    /// Ankle moment (N·m/kg) at 0..100 %; `None` when absent or with a gap in the cycle.
+    pub ankle_moment: Option<Vec<f64>>,
+    /// Ankle power (W/kg) at 0..100 %; `None` when absent or with a gap in the cycle.
+    pub ankle_power: Option<Vec<f64>>,
+}
+
+/// The cycles of one side of one capture.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct SideCycles {
+    pub side: Side,
+    pub cycles: Vec<NormalisedCycle>,
+    pub skipped: Vec<Skipped>,
+    /// The point labels used for each output (angle sources first, then moment, power).
+    pub labels: Vec<String>,
+}
+
+fn column_of(capture: &Capture, index: usize, component: usize, scale: f64) -> Vec<Option<f64>> {
+    capture
+        .point_samples(index)
+        .into_iter()
+        .map(|s: Sample| s.map(|v| v[component] * scale))
+        .collect()
+}
+
+fn lookup(capture: &Capture, core: &str) -> Result<Option<usize>, C3dError> {
+    match find(capture.point_labels(), core) {
+        Match::Found(i) => Ok(Some(i)),
+        Match::Missing => Ok(None),
+        Match::Ambiguous(candidates) => Err(C3dError::AmbiguousLabel {
+            path: capture.path().to_owned(),
+            core: core.to_owned(),
+            candidates,
+        }),
+    }
+}
+
+/// Factor from the file's moment unit to N·m/kg: `Nmm` (Nexus, per kg) → 1/1000.
+fn moment_scale(capture: &Capture) -> Result<f64, C3dError> {
+    let unit = capture.moment_units().unwrap_or_else(|| "Nmm".to_owned());
+    let u = unit
+        .trim()
+        .to_ascii_lowercase()
+        .replace(['.', '·', ' '], "");
+    let u = u.trim_end_matches("/kg");
+    match u {
+        "nmm" | "" => Ok(1e-3),
+        "nm" => Ok(1.0),
+        _ => Err(C3dError::BadParameter {
+            path: capture.path().to_owned(),
+            group: "POINT".into(),
+            name: "MOMENT_UNITS".into(),
+            value: unit.clone(),
+            reason: "expected Nmm or Nm (per kg body mass)".into(),
+        }),
+    }
+}
+
+fn side_series(capture: &Capture, side: Side) -> Result<(SideSeries, Vec<String>), C3dError> {
+    let l = side.letter();
+    let mut angles = Vec::new();
+    let mut labels = Vec::new();
+    for (output, comp) in ANGLE_SOURCES {
+        let core = format!("{l}{output}");
+        let i = lookup(capture, &core)?.ok_or_else(|| C3dError::MissingLabel {
+            path: capture.path().to_owned(),
+            core: core.clone(),
+        })?;
+        if !labels.contains(&capture.point_labels()[i]) {
+            labels.push(capture.point_labels()[i].clone());
+        }
+        angles.push(column_of(capture, i, comp, 1.0));
+    }
+    let mscale = moment_scale(capture)?;
+    let moment = match lookup(capture, &format!("{l}{}", MOMENT_SOURCE.0))? {
+        Some(i) => {
+            labels.push(capture.point_labels()[i].clone());
+            Some(column_of(capture, i, MOMENT_SOURCE.1, mscale))
+        }
+        None => None,
+    };
+    let power = match lookup(capture, &format!("{l}{}", POWER_SOURCE.0))? {
+        Some(i) => {
+            labels.push(capture.point_labels()[i].clone());
+            Some(column_of(capture, i, POWER_SOURCE.1, 1.0))
+        }
+        None => None,
+    };
+    Ok((
+        SideSeries {
+            angles,
+            moment,
+            power,
+        },
+        labels,
+    ))
+}
+
+/// Linear interpolation of `v[start..=end]` at 0, 1, …, 100 % of the cycle, the event
+/// positions being whole frames (`numpy.interp` on the frame grid).
+pub fn normalise(v: &[f64], start: usize, end: usize) -> Vec<f64> {
+    let span = (end - start) as f64;
+    (0..CYCLE_SAMPLES)
+        .map(|p| {
+            let x = start as f64 + span * p as f64 / 100.0;
+            let i = (x.floor() as usize).min(end);
+            if i >= end {
+                v[end]
+            } else {
+                let t = x - i as f64;
+                v[i] + t * (v[i + 1] - v[i])
+            }
+        })
+        .collect()
+}
+
+fn complete(series: &[Option<f64>], start: usize, end: usize) -> Option<Vec<f64>> {
+    series[start..=end].iter().copied().collect()
+}
+
+/// The cycles of one side: found from the events, checked for gaps, normalised.
+pub fn side_cycles(capture: &Capture, side: Side) -> Result<SideCycles, C3dError> {
+    let (series, labels) = side_series(capture, side)?;
+    let (found, mut skipped) = find_cycles(capture.events(), side, capture.frames());
+    let first = capture.first_frame();
+    let mut cycles = Vec::new();
+    'cycle: for c in found {
+        let mut angles = Vec::with_capacity(ANGLE_COLUMNS.len());
+        for (col, s) in ANGLE_COLUMNS.iter().zip(&series.angles) {
+            match complete(s, c.start, c.end) {
+                Some(v) => angles.push(normalise(&v, 0, c.end - c.start)),
+                None => {
+                    let missing_at: Vec<usize> =
+                        (c.start..=c.end).filter(|&i| s[i].is_none()).collect();
+                    skipped.push(Skipped {
+                        side,
+                        start_frame: c.start_frame,
+                        end_frame: c.end_frame,
+                        reason: SkipReason::Gap {
+                            column: col,
+                            frame: missing_at[0] as i64 + first,
+                            missing: missing_at.len(),
+                        },
+                    });
+                    continue 'cycle;
+                }
+            }
+        }
+        let kin = |s: &Option<Vec<Option<f64>>>| {
+            s.as_ref()
+                .and_then(|s| complete(s, c.start, c.end))
+                .map(|v| normalise(&v, 0, c.end - c.start))
+        };
+        cycles.push(NormalisedCycle {
+            cycle: c,
+            foot_off_pct: c.foot_off_pct(),
+            angles,
+            ankle_moment: kin(&series.moment),
+            ankle_power: kin(&series.power),
+        });
+    }
+    skipped.sort_by_key(|s| s.start_frame);
+    Ok(SideCycles {
+        side,
+        cycles,
+        skipped,
+        labels,
+    })
+}
+
+/// One trial's identity in the kinematics table.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct TrialKey {
+    pub patient_id: String,
+    pub side: Side,
+    /// ISO date of the gait analysis.
+    pub visit_date: String,
+    /// Unique per leg: `<file stem>_<side><n>`, n counting the side's cycles from 1.
+    pub trial: String,
+}
+
+/// Writes the kinematics table (header of [`HEADER`], one row per sample) to `out`.
+/// Numbers are written in Rust's shortest round-trip form; empty kinetics stay empty.
+pub fn write_table<W: Write>(
+    out: W,
+    rows: &[(TrialKey, &NormalisedCycle)],
+    path: &Path,
+) -> Result<(), C3dError> {
+    let err = |source| C3dError::Write {
+        path: path.to_owned(),
+        source,
+    };
+    let mut w = csv::Writer::from_writer(out);
+    w.write_record(HEADER).map_err(err)?;
+    let mut rec: Vec<String> = Vec::with_capacity(HEADER.len());
+    for (key, c) in rows {
+        for p in 0..CYCLE_SAMPLES {
+            rec.clear();
+            rec.push(key.patient_id.clone());
+            rec.push(key.side.letter().to_owned());
+            rec.push(key.visit_date.clone());
+            rec.push(key.trial.clone());
+            rec.push(p.to_string());
+            rec.push(c.foot_off_pct.to_string());
+            for a in &c.angles {
+                rec.push(a[p].to_string());
+            }
+            for k in [&c.ankle_moment, &c.ankle_power] {
+                rec.push(k.as_ref().map(|v| v[p].to_string()).unwrap_or_default());
+            }
+            w.write_record(&rec).map_err(err)?;
+        }
+    }
+    w.flush().map_err(|e| err(e.into()))?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// On a straight line interpolation is exact: v = 2·frame + 1 sampled at frames
+    /// 10..=60 gives 2·(10 + 0.5·p) + 1 at p %.
+    #[test]
+    fn normalise_is_exact_on_a_line() {
+        let v: Vec<f64> = (0..80).map(|f| 2.0 * f as f64 + 1.0).collect();
+        let n = normalise(&v, 10, 60);
+        assert_eq!(n.len(), CYCLE_SAMPLES);
+        for (p, x) in n.iter().enumerate() {
+            approx::assert_relative_eq!(
+                *x,
+                2.0 * (10.0 + 0.5 * p as f64) + 1.0,
+                max_relative = 1e-14
+            );
+        }
+    }
+}

@@ -1,0 +1,316 @@
+//! The Kutta–Merson integrator (stepper) and its adaptive driver.
+//!
+//! Stepper and driver are apart: [`KuttaMerson::step`] advances one step and returns
+//! an error estimate; [`integrate`] owns step-size control, the step limits and the
+//! stop condition, and returns why it stopped as data ([`StopReason`]).
+//!
+//! Kutta–Merson (Merson 1957; Hairer, Nørsett & Wanner, *Solving ODEs I*, §II.4):
+//!
+//! ```text
+//! k1 = f(t, y)
+//! k2 = f(t + h/3, y + h/3·k1)
+//! k3 = f(t + h/3, y + h/6·(k1 + k2))
+//! k4 = f(t + h/2, y + h/8·(k1 + 3k3))
+//! k5 = f(t + h,   y + h/2·(k1 − 3k3 + 4k4))
+//! y₁ = y + h/6·(k1 + 4k4 + k5)                   (4th order)
+//! err = h/30·(2k1 − 9k3 + 8k4 − k5)
+//! ```
+//!
+//! A step is accepted when `max_i |err_i| / (tol·(1 + max(|y_i|, |y₁_i|))) ≤ 1`; the
+//! next step is `h·clamp(0.9·ratio^(−1/5), 0.2, 5)`.
+
+use serde::Serialize;
+
+use crate::error::SimError;
+
+/// A first-order system y′ = f(t, y).
+pub trait OdeSystem {
+    /// Evaluate f(t, y) into `dy`.
+    fn derivative(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), SimError>;
+    /// Project an accepted state back onto its manifold (unit quaternions).
+    fn project(&mut self, _y: &mut [f64]) {}
+}
+
+/// A scalar event function g(t, y); the driver stops where it first falls to ≤ 0,
+/// the crossing located within the step.
+pub trait Event {
+    /// The event function's value.
+    fn value(&mut self, t: f64, y: &[f64]) -> f64;
+    /// Called with every accepted state (to latch sub-events).
+    fn accept(&mut self, _t: f64, _y: &[f64]) {}
+}
+
+/// Sees the start state, every accepted step and the final state.
+pub trait Observer {
+    fn observe(&mut self, t: f64, y: &[f64]);
+}
+
+/// An observer that does nothing.
+pub struct NoObserver;
+impl Observer for NoObserver {
+    fn observe(&mut self, _t: f64, _y: &[f64]) {}
+}
+
+/// An event that never fires.
+pub struct NoEvent;
+impl Event for NoEvent {
+    fn value(&mut self, _t: f64, _y: &[f64]) -> f64 {
+        1.0
+    }
+}
+
+/// Step-size control and limits of the driver.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct StepControl {
+    /// Error tolerance per step (absolute and relative).
+    pub tolerance: f64,
+    /// First trial step (s).
+    pub initial_step: f64,
+    /// Largest step (s).
+    pub max_step: f64,
+    /// Smallest step before giving up (s).
+    pub min_step: f64,
+    /// End time (s).
+    pub t_max: f64,
+    /// Accepted-step limit.
+    pub max_steps: u64,
+}
+
+/// Why the driver stopped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StopReason {
+    /// The event function crossed zero (the muscle recoiled).
+    Recoiled,
+    /// `t_max` was reached first.
+    TimeLimit,
+    /// The step fell below `min_step`.
+    StepTooSmall,
+    /// `max_steps` accepted steps were taken.
+    StepLimit,
+}
+
+/// Work done by the driver.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct IntegrationStats {
+    /// Accepted steps.
+    pub steps: u64,
+    /// Rejected steps.
+    pub rejected_steps: u64,
+    /// Evaluations of f (including those of the event location).
+    pub function_evaluations: u64,
+    /// Smallest accepted step (s).
+    pub min_step_s: f64,
+    /// Largest accepted step (s).
+    pub max_step_s: f64,
+}
+
+/// The driver's result.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Integration {
+    pub reason: StopReason,
+    /// Final time (s).
+    pub t: f64,
+    /// Final state.
+    pub y: Vec<f64>,
+    pub stats: IntegrationStats,
+}
+
+/// The Kutta–Merson stepper with its stage buffers.
+#[derive(Debug, Clone)]
+pub struct KuttaMerson {
+    k: [Vec<f64>; 5],
+    tmp: Vec<f64>,
+    /// Evaluations of f so far.
+    pub evaluations: u64,
+}
+
+impl KuttaMerson {
+    /// A stepper for systems of dimension `n`.
+    pub fn new(n: usize) -> Self {
+        Self {
+            k: std::array::from_fn(|_| vec![0.0; n]),
+            tmp: vec![0.0; n],
+            evaluations: 0,
+        }
+    }
+
+    /// One step of size `h` from (t, y): the new state into `y1`, the error estimate
+    /// into `err`.
+    pub fn step<S: OdeSystem + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        t: f64,
+        y: &[f64],
+        h: f64,
+        y1: &mut [f64],
+        err: &mut [f64],
+    ) -> Result<(), SimError> {
+        let n = y.len();
+        let [k1, k2, k3, k4, k5] = &mut self.k;
+        let tmp = &mut self.tmp;
+        sys.derivative(t, y, k1)?;
+        for i in 0..n {
+            tmp[i] = y[i] + h / 3.0 * k1[i];
+        }
+        sys.derivative(t + h / 3.0, tmp, k2)?;
+        for i in 0..n {
+            tmp[i] = y[i] + h / 6.0 * (k1[i] + k2[i]);
+        }
+        sys.derivative(t + h / 3.0, tmp, k3)?;
+        for i in 0..n {
+            tmp[i] = y[i] + h / 8.0 * (k1[i] + 3.0 * k3[i]);
+        }
+        sys.derivative(t + h / 2.0, tmp, k4)?;
+        for i in 0..n {
+            tmp[i] = y[i] + h / 2.0 * (k1[i] - 3.0 * k3[i] + 4.0 * k4[i]);
+        }
+        sys.derivative(t + h, tmp, k5)?;
+        for i in 0..n {
+            y1[i] = y[i] + h / 6.0 * (k1[i] + 4.0 * k4[i] + k5[i]);
+            err[i] = h / 30.0 * (2.0 * k1[i] - 9.0 * k3[i] + 8.0 * k4[i] - k5[i]);
+        }
+        self.evaluations += 5;
+        Ok(())
+    }
+}
+
+fn error_ratio(tol: f64, y: &[f64], y1: &[f64], err: &[f64]) -> f64 {
+    let mut r: f64 = 0.0;
+    for i in 0..y.len() {
+        let scale = tol * (1.0 + y[i].abs().max(y1[i].abs()));
+        r = r.max(err[i].abs() / scale);
+    }
+    r
+}
+
+/// Integrate from (t0, y0) under `control` until `event` crosses zero or a limit
+/// is met. The event crossing is located by re-stepping from the last accepted state
+/// (Illinois false position on the step length) to 1e-12 s.
+pub fn integrate<S: OdeSystem + ?Sized>(
+    sys: &mut S,
+    t0: f64,
+    y0: &[f64],
+    control: &StepControl,
+    event: &mut dyn Event,
+    observer: &mut dyn Observer,
+) -> Result<Integration, SimError> {
+    /// Time resolution of the event location (s).
+    const EVENT_TIME_TOLERANCE_S: f64 = 1e-12;
+    /// Iteration cap of the event location.
+    const EVENT_MAX_ITERATIONS: usize = 60;
+
+    let n = y0.len();
+    let mut stepper = KuttaMerson::new(n);
+    let mut y = y0.to_vec();
+    sys.project(&mut y);
+    let mut y1 = vec![0.0; n];
+    let mut err = vec![0.0; n];
+    let mut t = t0;
+    let mut h = control.initial_step.min(control.max_step);
+    let mut stats = IntegrationStats {
+        min_step_s: f64::INFINITY,
+        ..Default::default()
+    };
+    observer.observe(t, &y);
+    let mut g0 = event.value(t, &y);
+    let finish = |reason, t, y: Vec<f64>, stepper: &KuttaMerson, mut stats: IntegrationStats| {
+        stats.function_evaluations = stepper.evaluations;
+        if !stats.min_step_s.is_finite() {
+            stats.min_step_s = 0.0;
+        }
+        Ok(Integration {
+            reason,
+            t,
+            y,
+            stats,
+        })
+    };
+    loop {
+        if t >= control.t_max {
+            return finish(StopReason::TimeLimit, t, y, &stepper, stats);
+        }
+        if stats.steps >= control.max_steps {
+            return finish(StopReason::StepLimit, t, y, &stepper, stats);
+        }
+        let last = t + h >= control.t_max;
+        if last {
+            h = control.t_max - t;
+        }
+        stepper.step(sys, t, &y, h, &mut y1, &mut err)?;
+        let ratio = error_ratio(control.tolerance, &y, &y1, &err);
+        if !ratio.is_finite() {
+            h *= 0.1;
+            stats.rejected_steps += 1;
+            if h < control.min_step {
+                return finish(StopReason::StepTooSmall, t, y, &stepper, stats);
+            }
+            continue;
+        }
+        if ratio > 1.0 {
+            stats.rejected_steps += 1;
+            h *= (0.9 * ratio.powf(-0.2)).max(0.1);
+            if h < control.min_step {
+                return finish(StopReason::StepTooSmall, t, y, &stepper, stats);
+            }
+            continue;
+        }
+        sys.project(&mut y1);
+        let t1 = if last { control.t_max } else { t + h };
+        let g1 = event.value(t1, &y1);
+        stats.steps += 1;
+        stats.min_step_s = stats.min_step_s.min(h);
+        stats.max_step_s = stats.max_step_s.max(h);
+        if g0 > 0.0 && g1 <= 0.0 {
+            // Locate the crossing: find hs in (0, h] with g(step(y, hs)) = 0.
+            let (mut a, mut ga) = (0.0_f64, g0);
+            let (mut b, mut gb) = (h, g1);
+            let mut side = 0i8;
+            let mut ys = y1.clone();
+            let mut es = vec![0.0; n];
+            let mut hs = b;
+            for _ in 0..EVENT_MAX_ITERATIONS {
+                if b - a <= EVENT_TIME_TOLERANCE_S {
+                    break;
+                }
+                hs = (a * gb - b * ga) / (gb - ga);
+                if !(hs > a && hs < b) {
+                    hs = 0.5 * (a + b);
+                }
+                stepper.step(sys, t, &y, hs, &mut ys, &mut es)?;
+                sys.project(&mut ys);
+                let gs = event.value(t + hs, &ys);
+                if gs <= 0.0 {
+                    b = hs;
+                    gb = gs;
+                    if side == -1 {
+                        ga *= 0.5;
+                    }
+                    side = -1;
+                } else {
+                    a = hs;
+                    ga = gs;
+                    if side == 1 {
+                        gb *= 0.5;
+                    }
+                    side = 1;
+                }
+            }
+            // Report the bracketing state at or just past the crossing (g ≤ 0).
+            if hs != b {
+                stepper.step(sys, t, &y, b, &mut ys, &mut es)?;
+                sys.project(&mut ys);
+            }
+            let te = t + b;
+            observer.observe(te, &ys);
+            return finish(StopReason::Recoiled, te, ys, &stepper, stats);
+        }
+        event.accept(t1, &y1);
+        std::mem::swap(&mut y, &mut y1);
+        t = t1;
+        g0 = g1;
+        observer.observe(t, &y);
+        h *= (0.9 * ratio.max(1e-10).powf(-0.2)).clamp(0.2, 5.0);
+        h = h.min(control.max_step);
+    }
+}

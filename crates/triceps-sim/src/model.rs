@@ -1,0 +1,1087 @@
+//! The 13-segment body of Brunner et al. (2008), its start configurations, and the
+//! runs: activate a muscle, integrate to recoil, read the angles.
+
+use nalgebra::{Cholesky, DMatrix, DVector, Matrix3, Rotation3, Vector3};
+use serde::Serialize;
+
+use crate::angles::{self, Angles, Changes, LegFrames};
+use crate::body::{Body, Shape};
+use crate::contact::{ContactLaw, ContactPoint};
+use crate::error::{ModelError, SimError};
+use crate::integrate::{
+    self, Event, IntegrationStats, Observer, OdeSystem, StepControl, StopReason,
+};
+use crate::joint::{Joint, JointKind};
+use crate::multibody::{Kinematics, Multibody};
+use crate::muscle::{Muscle, Side};
+use crate::params::{JointStop, Parameters};
+use crate::posture::{AnkleSetting, LegAngles, Posture, PostureSet};
+use crate::spring::{JointLimit, LimitSide, SpringDamper, SpringLaw, TwistSpring};
+
+/// One row of the paper's Table 1.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SegmentSpec {
+    pub name: &'static str,
+    /// kg.
+    pub mass: f64,
+    pub shape: Shape,
+}
+
+/// Brunner et al. (2008), Table 1: 45 kg, 1.60 m, uniform density.
+pub const TABLE1: [SegmentSpec; 8] = [
+    SegmentSpec {
+        name: "head",
+        mass: 3.28,
+        shape: Shape::Sphere { radius: 0.10 },
+    },
+    SegmentSpec {
+        name: "trunk",
+        mass: 15.70,
+        shape: Shape::Box {
+            ap: 0.18,
+            ml: 0.30,
+            height: 0.30,
+        },
+    },
+    SegmentSpec {
+        name: "pelvis",
+        mass: 7.11,
+        shape: Shape::Box {
+            ap: 0.12,
+            ml: 0.24,
+            height: 0.16,
+        },
+    },
+    SegmentSpec {
+        name: "upper_arm",
+        mass: 1.17,
+        shape: Shape::Cylinder {
+            radius: 0.04,
+            length: 0.28,
+        },
+    },
+    SegmentSpec {
+        name: "forearm",
+        mass: 1.03,
+        shape: Shape::Cylinder {
+            radius: 0.035,
+            length: 0.30,
+        },
+    },
+    SegmentSpec {
+        name: "thigh",
+        mass: 4.63,
+        shape: Shape::Cylinder {
+            radius: 0.06,
+            length: 0.35,
+        },
+    },
+    SegmentSpec {
+        name: "shank",
+        mass: 1.98,
+        shape: Shape::Cylinder {
+            radius: 0.045,
+            length: 0.36,
+        },
+    },
+    SegmentSpec {
+        name: "foot",
+        mass: 0.67,
+        shape: Shape::Box {
+            ap: 0.24,
+            ml: 0.08,
+            height: 0.06,
+        },
+    },
+];
+
+fn spec(name: &str) -> SegmentSpec {
+    *TABLE1.iter().find(|s| s.name == name).expect("Table 1 row")
+}
+
+/// Body indices of the 13-segment model.
+pub mod index {
+    pub const PELVIS: usize = 0;
+    pub const TRUNK: usize = 1;
+    pub const HEAD: usize = 2;
+    pub const UPPER_ARM_R: usize = 3;
+    pub const FOREARM_R: usize = 4;
+    pub const UPPER_ARM_L: usize = 5;
+    pub const FOREARM_L: usize = 6;
+    pub const THIGH_R: usize = 7;
+    pub const SHANK_R: usize = 8;
+    pub const FOOT_R: usize = 9;
+    pub const THIGH_L: usize = 10;
+    pub const SHANK_L: usize = 11;
+    pub const FOOT_L: usize = 12;
+}
+
+/// (thigh, shank, foot) body indices of a side.
+pub fn leg_bodies(side: Side) -> (usize, usize, usize) {
+    match side {
+        Side::Right => (index::THIGH_R, index::SHANK_R, index::FOOT_R),
+        Side::Left => (index::THIGH_L, index::SHANK_L, index::FOOT_L),
+    }
+}
+
+fn length_of(shape: Shape) -> f64 {
+    match shape {
+        Shape::Cylinder { length, .. } => length,
+        Shape::Box { height, .. } => height,
+        Shape::Sphere { radius } => 2.0 * radius,
+    }
+}
+
+/// Where a muscle attaches on one side (body, body-frame point).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Attachments {
+    soleus_origin: (usize, Vector3<f64>),
+    gastrocnemius_origin: (usize, Vector3<f64>),
+    insertion: (usize, Vector3<f64>),
+}
+
+/// The pose of one body in a configuration.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BodyPose {
+    pub name: String,
+    /// Body-frame origin (its proximal joint centre; the pelvis's centre) in the lab (m).
+    pub origin_m: [f64; 3],
+    /// Centre of mass in the lab (m).
+    pub com_m: [f64; 3],
+    /// Body-to-lab rotation as a unit quaternion (w, x, y, z).
+    pub orientation_wxyz: [f64; 4],
+}
+
+/// A snapshot of the model: time, generalised coordinates and every body's pose.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Configuration {
+    pub time_s: f64,
+    /// Generalised coordinates q (see [`crate::joint`]).
+    pub coordinates: Vec<f64>,
+    pub bodies: Vec<BodyPose>,
+}
+
+/// A body drawn as a line from its proximal to its distal landmark (lab, m).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Segment {
+    pub body: String,
+    pub proximal_m: [f64; 3],
+    pub distal_m: [f64; 3],
+}
+
+/// Counters and extremes of one run.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct RunStats {
+    /// Accepted integration steps.
+    pub steps: u64,
+    pub rejected_steps: u64,
+    /// Evaluations of the equations of motion.
+    pub function_evaluations: u64,
+    /// Deepest floor penetration over all accepted states (m).
+    pub max_penetration_m: f64,
+    /// Least knee flexion of either leg over all accepted states (deg).
+    pub min_knee_flexion_deg: f64,
+    /// Knee flexion of either leg at the end, the lesser (deg).
+    pub end_min_knee_flexion_deg: f64,
+    pub min_step_s: f64,
+    pub max_step_s: f64,
+}
+
+/// The result of one run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunResult {
+    pub posture_set: String,
+    pub posture: String,
+    pub muscle: Muscle,
+    pub side: Side,
+    /// Whether the muscle length reached its new natural length before `t_max_s`.
+    pub recoiled: bool,
+    pub stop_reason: StopReason,
+    /// Time of the reading: the recoil, or `t_max_s` if none (s).
+    pub recoil_time_s: f64,
+    /// End minus start of the nine angles (deg, the paper's signs).
+    pub changes_deg: Changes,
+    /// Angles at the start (deg).
+    pub start_deg: Angles,
+    /// Angles at the reading (deg).
+    pub end_deg: Angles,
+    pub start: Configuration,
+    pub end: Configuration,
+    pub stats: RunStats,
+}
+
+/// One recorded instant of a run, for drawing.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Frame {
+    pub configuration: Configuration,
+    pub angles_deg: Angles,
+}
+
+/// The body model for one parameter set.
+#[derive(Debug, Clone)]
+pub struct Model {
+    params: Parameters,
+    mb: Multibody,
+    springs: Vec<SpringDamper>,
+    twists: Vec<TwistSpring>,
+    limits: Vec<JointLimit>,
+    contacts: Vec<ContactPoint>,
+    contact_law: ContactLaw,
+    attachments: [Attachments; 2],
+    /// Proximal and distal landmark of every body (body frame), for drawing.
+    landmarks: Vec<(Vector3<f64>, Vector3<f64>)>,
+    contact: ContactMode,
+}
+
+/// Whether the floor acts (off only for conservation tests).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum ContactMode {
+    On,
+    Off,
+}
+
+/// How the muscles are activated in a run: (muscle, side) pairs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Activation {
+    pub muscles: Vec<(Muscle, Side)>,
+}
+
+fn side_index(side: Side) -> usize {
+    match side {
+        Side::Right => 0,
+        Side::Left => 1,
+    }
+}
+
+fn quat_wxyz(r: &Matrix3<f64>) -> [f64; 4] {
+    let q = nalgebra::UnitQuaternion::from_matrix(r);
+    let q = q.quaternion();
+    [q.w, q.i, q.j, q.k]
+}
+
+impl Model {
+    /// Build the 13-segment model for `params` (validated).
+    pub fn new(params: Parameters) -> Result<Self, ModelError> {
+        params.validate()?;
+        let p = &params;
+        let deg = |x: f64| x.to_radians();
+        let mut bodies = Vec::new();
+        let mut joints = Vec::new();
+        let mut landmarks = Vec::new();
+        let ident = Rotation3::identity();
+        let z = Vector3::z();
+        let y = Vector3::y();
+
+        // Pelvis: floating base, origin at its centre.
+        let pel = spec("pelvis");
+        let pel_h = length_of(pel.shape);
+        bodies.push(Body::from_shape(
+            "pelvis",
+            pel.mass,
+            pel.shape,
+            Vector3::zeros(),
+            ident,
+        ));
+        joints.push(Joint {
+            kind: JointKind::Free,
+            parent: None,
+            parent_point: Vector3::zeros(),
+            rest: ident,
+        });
+        landmarks.push((
+            Vector3::new(0.0, -p.hip_half_width_m, -pel_h / 2.0),
+            Vector3::new(0.0, p.hip_half_width_m, -pel_h / 2.0),
+        ));
+
+        // Trunk: spherical + slide on the pelvis's upper face; origin at its lower face.
+        let tr = spec("trunk");
+        let tr_h = length_of(tr.shape);
+        bodies.push(Body::from_shape(
+            "trunk",
+            tr.mass,
+            tr.shape,
+            Vector3::new(0.0, 0.0, tr_h / 2.0),
+            ident,
+        ));
+        joints.push(Joint {
+            kind: JointKind::SphericalSlide { axis: z },
+            parent: Some(index::PELVIS),
+            parent_point: Vector3::new(0.0, 0.0, pel_h / 2.0),
+            rest: ident,
+        });
+        landmarks.push((Vector3::zeros(), Vector3::new(0.0, 0.0, tr_h)));
+
+        // Head: spherical + slide on the trunk's upper face; origin at the sphere's
+        // lowest point.
+        let hd = spec("head");
+        let r_head = match hd.shape {
+            Shape::Sphere { radius } => radius,
+            _ => unreachable!("Table 1 head is a sphere"),
+        };
+        bodies.push(Body::from_shape(
+            "head",
+            hd.mass,
+            hd.shape,
+            Vector3::new(0.0, 0.0, r_head),
+            ident,
+        ));
+        joints.push(Joint {
+            kind: JointKind::SphericalSlide { axis: z },
+            parent: Some(index::TRUNK),
+            parent_point: Vector3::new(0.0, 0.0, tr_h),
+            rest: ident,
+        });
+        landmarks.push((Vector3::zeros(), Vector3::new(0.0, 0.0, 2.0 * r_head)));
+
+        // Arms, right then left.
+        let ua = spec("upper_arm");
+        let fa = spec("forearm");
+        for side in [Side::Right, Side::Left] {
+            let s = side.y_sign();
+            let l_ua = length_of(ua.shape);
+            let l_fa = length_of(fa.shape);
+            bodies.push(Body::from_shape(
+                &format!("upper_arm_{}", side.letter().to_lowercase()),
+                ua.mass,
+                ua.shape,
+                Vector3::new(0.0, 0.0, -l_ua / 2.0),
+                ident,
+            ));
+            joints.push(Joint {
+                kind: JointKind::Spherical,
+                parent: Some(index::TRUNK),
+                parent_point: Vector3::new(0.0, s * p.shoulder_half_width_m, tr_h),
+                rest: ident,
+            });
+            landmarks.push((Vector3::zeros(), Vector3::new(0.0, 0.0, -l_ua)));
+            bodies.push(Body::from_shape(
+                &format!("forearm_{}", side.letter().to_lowercase()),
+                fa.mass,
+                fa.shape,
+                Vector3::new(0.0, 0.0, -l_fa / 2.0),
+                ident,
+            ));
+            joints.push(Joint {
+                kind: JointKind::Revolute { axis: y },
+                parent: Some(bodies.len() - 2),
+                parent_point: Vector3::new(0.0, 0.0, -l_ua),
+                rest: ident,
+            });
+            landmarks.push((Vector3::zeros(), Vector3::new(0.0, 0.0, -l_fa)));
+        }
+
+        // Legs, right then left.
+        let th = spec("thigh");
+        let sh = spec("shank");
+        let ft = spec("foot");
+        let (foot_ap, foot_h) = match ft.shape {
+            Shape::Box { ap, height, .. } => (ap, height),
+            _ => unreachable!("Table 1 foot is a box"),
+        };
+        let foot_ml = match ft.shape {
+            Shape::Box { ml, .. } => ml,
+            _ => unreachable!(),
+        };
+        let valgus = deg(p.knee_valgus_deg);
+        let mut attachments = Vec::new();
+        let mut contacts = Vec::new();
+        for side in [Side::Right, Side::Left] {
+            let s = side.y_sign();
+            let l_th = length_of(th.shape);
+            let l_sh = length_of(sh.shape);
+            // Knee centre from the hip: leans `valgus` medially (towards −s·Y... i.e.
+            // towards the midline) from hip to knee.
+            let knee = Vector3::new(0.0, -s * valgus.sin(), -valgus.cos()) * l_th;
+            let thigh_i = bodies.len();
+            bodies.push(Body::from_shape(
+                &format!("thigh_{}", side.letter().to_lowercase()),
+                th.mass,
+                th.shape,
+                knee / 2.0,
+                Rotation3::from_axis_angle(&Vector3::x_axis(), -s * valgus),
+            ));
+            joints.push(Joint {
+                kind: JointKind::Spherical,
+                parent: Some(index::PELVIS),
+                parent_point: Vector3::new(0.0, s * p.hip_half_width_m, -pel_h / 2.0),
+                rest: ident,
+            });
+            landmarks.push((Vector3::zeros(), knee));
+            let shank_i = bodies.len();
+            bodies.push(Body::from_shape(
+                &format!("shank_{}", side.letter().to_lowercase()),
+                sh.mass,
+                sh.shape,
+                Vector3::new(0.0, 0.0, -l_sh / 2.0),
+                ident,
+            ));
+            joints.push(Joint {
+                kind: JointKind::Revolute { axis: y },
+                parent: Some(thigh_i),
+                parent_point: knee,
+                rest: ident,
+            });
+            landmarks.push((Vector3::zeros(), Vector3::new(0.0, 0.0, -l_sh)));
+            let foot_i = bodies.len();
+            let heel_x = -p.ankle_to_heel_m;
+            let toe_x = heel_x + foot_ap;
+            let sole_z = -p.ankle_height_m;
+            bodies.push(Body::from_shape(
+                &format!("foot_{}", side.letter().to_lowercase()),
+                ft.mass,
+                ft.shape,
+                Vector3::new(heel_x + foot_ap / 2.0, 0.0, sole_z + foot_h / 2.0),
+                ident,
+            ));
+            // Toe-out: the foot's long axis turned externally (towards the side) by
+            // `toe_out_deg` about the vertical.
+            joints.push(Joint {
+                kind: JointKind::Revolute { axis: y },
+                parent: Some(shank_i),
+                parent_point: Vector3::new(0.0, 0.0, -l_sh),
+                rest: Rotation3::from_axis_angle(&Vector3::z_axis(), s * deg(p.toe_out_deg)),
+            });
+            landmarks.push((
+                Vector3::new(heel_x, 0.0, sole_z),
+                Vector3::new(toe_x, 0.0, sole_z),
+            ));
+            for (cx, cy) in [(heel_x, -1.0), (heel_x, 1.0), (toe_x, -1.0), (toe_x, 1.0)] {
+                contacts.push(ContactPoint {
+                    body: foot_i,
+                    local: Vector3::new(cx, cy * foot_ml / 2.0, sole_z),
+                });
+            }
+            let up = -knee / l_th; // unit, knee towards hip
+            attachments.push(Attachments {
+                soleus_origin: (
+                    shank_i,
+                    Vector3::new(-p.soleus_origin_posterior_m, 0.0, -p.soleus_origin_distal_m),
+                ),
+                gastrocnemius_origin: (
+                    thigh_i,
+                    knee + up * p.gastrocnemius_origin_proximal_m
+                        + Vector3::new(-p.gastrocnemius_origin_posterior_m, 0.0, 0.0),
+                ),
+                insertion: (
+                    foot_i,
+                    Vector3::new(-p.insertion_posterior_m, 0.0, -p.insertion_distal_m),
+                ),
+            });
+        }
+        let mb = Multibody::new(bodies, joints)?;
+
+        // Spine and neck springs, natural length = length in the (upright) start.
+        let mut springs = Vec::new();
+        for (sx, sy) in [(-1.0, -1.0), (-1.0, 1.0), (1.0, -1.0), (1.0, 1.0)] {
+            let (x, yy) = (sx * p.spine_spring_ap_m, sy * p.spine_spring_ml_m);
+            springs.push(SpringDamper {
+                body_a: index::PELVIS,
+                point_a: Vector3::new(x, yy, pel_h / 2.0),
+                body_b: index::TRUNK,
+                point_b: Vector3::new(x, yy, 0.0),
+                stiffness: p.spine_spring_stiffness_n_per_m,
+                damping: p.spring_damping_n_s_per_m,
+                natural_length: p.pelvis_trunk_gap_m,
+                law: SpringLaw::Linear,
+            });
+        }
+        for (sx, sy) in [(-1.0, -1.0), (-1.0, 1.0), (1.0, -1.0), (1.0, 1.0)] {
+            let (x, yy) = (sx * p.neck_spring_ap_m, sy * p.neck_spring_ml_m);
+            let rho2 = x * x + yy * yy;
+            if rho2 >= r_head * r_head {
+                return Err(ModelError::ParameterValue {
+                    name: "neck_spring_ap_m".into(),
+                    value: format!(
+                        "{} (with neck_spring_ml_m {})",
+                        p.neck_spring_ap_m, p.neck_spring_ml_m
+                    ),
+                    reason: format!(
+                        "neck spring points must lie under the head sphere (radius {r_head} m)"
+                    ),
+                });
+            }
+            let zh = r_head - (r_head * r_head - rho2).sqrt();
+            springs.push(SpringDamper {
+                body_a: index::TRUNK,
+                point_a: Vector3::new(x, yy, tr_h),
+                body_b: index::HEAD,
+                point_b: Vector3::new(x, yy, zh),
+                stiffness: p.neck_spring_stiffness_n_per_m,
+                damping: p.spring_damping_n_s_per_m,
+                natural_length: p.trunk_head_gap_m + zh,
+                law: SpringLaw::Linear,
+            });
+        }
+        let twists = vec![
+            TwistSpring {
+                body: index::TRUNK,
+                axis: z,
+                stiffness: p.spine_twist_stiffness_n_m_per_rad,
+                damping: p.spine_twist_damping_n_m_s_per_rad,
+            },
+            TwistSpring {
+                body: index::HEAD,
+                axis: z,
+                stiffness: p.neck_twist_stiffness_n_m_per_rad,
+                damping: p.neck_twist_damping_n_m_s_per_rad,
+            },
+        ];
+        let mut limits = Vec::new();
+        if p.knee_stop == JointStop::On {
+            for b in [index::SHANK_R, index::SHANK_L] {
+                limits.push(JointLimit {
+                    body: b,
+                    limit: 0.0,
+                    side: LimitSide::Lower,
+                    stiffness: p.joint_stop_stiffness_n_m_per_rad,
+                    damping: p.joint_stop_damping_n_m_s_per_rad,
+                });
+            }
+        }
+        if p.elbow_stop == JointStop::On {
+            for b in [index::FOREARM_R, index::FOREARM_L] {
+                limits.push(JointLimit {
+                    body: b,
+                    limit: 0.0,
+                    side: LimitSide::Upper,
+                    stiffness: p.joint_stop_stiffness_n_m_per_rad,
+                    damping: p.joint_stop_damping_n_m_s_per_rad,
+                });
+            }
+        }
+        let contact_law = ContactLaw {
+            stiffness: p.contact_stiffness_n_per_m,
+            damping: 2.0
+                * p.contact_damping_ratio
+                * (p.contact_stiffness_n_per_m * p.contact_reference_mass_kg).sqrt(),
+            friction: p.friction_coefficient,
+            slip_velocity: p.friction_slip_velocity_m_s,
+        };
+        Ok(Self {
+            params,
+            mb,
+            springs,
+            twists,
+            limits,
+            contacts,
+            contact_law,
+            attachments: [attachments[0], attachments[1]],
+            landmarks,
+            contact: ContactMode::On,
+        })
+    }
+
+    /// The parameters in force.
+    pub fn parameters(&self) -> &Parameters {
+        &self.params
+    }
+    /// The multibody tree.
+    pub fn multibody(&self) -> &Multibody {
+        &self.mb
+    }
+    /// The floor's contact points.
+    pub fn contact_points(&self) -> &[ContactPoint] {
+        &self.contacts
+    }
+    /// Switch the floor on or off (off: conservation checks in free flight).
+    pub fn with_contact(mut self, mode: ContactMode) -> Self {
+        self.contact = mode;
+        self
+    }
+
+    /// The ankle angle (θ, rad, + plantarflexion) that levels the sole of the foot
+    /// below `shank` whose lab orientation is `r_shank`.
+    fn sole_level_angle(&self, foot: usize, r_shank: &Matrix3<f64>) -> f64 {
+        let a = r_shank * self.mb.joints()[foot].rest.matrix();
+        // f = A (cos θ, 0, −sin θ): f_z = A20 cos θ − A22 sin θ = 0.
+        let mut th = a[(2, 0)].atan2(a[(2, 2)]);
+        let fx = a[(0, 0)] * th.cos() - a[(0, 2)] * th.sin();
+        if fx < 0.0 {
+            th += std::f64::consts::PI;
+        }
+        th
+    }
+
+    fn set_leg(&self, q: &mut DVector<f64>, side: Side, leg: &LegAngles) {
+        let (thigh, shank, foot) = leg_bodies(side);
+        let hip = Rotation3::from_axis_angle(&Vector3::y_axis(), -leg.hip_flexion_deg.to_radians());
+        let uq = nalgebra::UnitQuaternion::from_rotation_matrix(&hip);
+        let o = self.mb.q_offset(thigh);
+        q[o] = uq.w;
+        q[o + 1] = uq.i;
+        q[o + 2] = uq.j;
+        q[o + 3] = uq.k;
+        q[self.mb.q_offset(shank)] = leg.knee_flexion_deg.to_radians();
+        q[self.mb.q_offset(foot)] = match leg.ankle {
+            AnkleSetting::DorsiflexionDeg(d) => -d.to_radians(),
+            AnkleSetting::SoleLevel => {
+                // Pelvis level and upright: the shank's lab orientation is the
+                // product of the hip and knee rotations.
+                let r_sh = hip.matrix()
+                    * Rotation3::from_axis_angle(
+                        &Vector3::y_axis(),
+                        leg.knee_flexion_deg.to_radians(),
+                    )
+                    .matrix();
+                self.sole_level_angle(foot, &r_sh)
+            }
+        };
+    }
+
+    /// The start coordinates of `posture` with the simulated leg on `side`: placed so
+    /// the simulated foot's lowest contact point is at Z = 0; errors if any contact
+    /// point starts below the floor.
+    pub fn start_coordinates(
+        &self,
+        posture: &Posture,
+        side: Side,
+    ) -> Result<DVector<f64>, SimError> {
+        /// Numerical slack for "touches the floor" (m).
+        const START_CONTACT_SLACK_M: f64 = 1e-12;
+        let p = &self.params;
+        let mut q = self.mb.neutral_q();
+        q[self.mb.q_offset(index::TRUNK) + 4] = p.pelvis_trunk_gap_m;
+        q[self.mb.q_offset(index::HEAD) + 4] = p.trunk_head_gap_m;
+        self.set_leg(&mut q, side, &posture.simulated);
+        self.set_leg(&mut q, side.other(), &posture.other);
+        let v = vec![0.0; self.mb.nv()];
+        let mut k = self.mb.kinematics_buffer();
+        self.mb.kinematics(q.as_slice(), &v, &mut k);
+        let (_, _, foot) = leg_bodies(side);
+        let lowest = self
+            .contacts
+            .iter()
+            .filter(|c| c.body == foot)
+            .map(|c| self.mb.point(&k, c.body, &c.local).z)
+            .fold(f64::INFINITY, f64::min);
+        q[2] = -lowest;
+        self.mb.kinematics(q.as_slice(), &v, &mut k);
+        for (i, c) in self.contacts.iter().enumerate() {
+            let zc = self.mb.point(&k, c.body, &c.local).z;
+            if zc < -START_CONTACT_SLACK_M {
+                return Err(SimError::StartPenetrates {
+                    posture: posture.name.clone(),
+                    body: self.mb.bodies()[c.body].name.clone(),
+                    point: i % 4,
+                    depth_m: -zc,
+                });
+            }
+        }
+        Ok(q)
+    }
+
+    fn muscle_springs(&self, activation: &Activation, k: &Kinematics) -> Vec<SpringDamper> {
+        let p = &self.params;
+        let mut out = Vec::new();
+        for &(muscle, side) in &activation.muscles {
+            let att = &self.attachments[side_index(side)];
+            let stiffness = if muscle == Muscle::Both {
+                p.muscle_stiffness_both_n_per_m
+            } else {
+                p.muscle_stiffness_n_per_m
+            };
+            for part in muscle.parts() {
+                let origin = match part {
+                    Muscle::Soleus => att.soleus_origin,
+                    _ => att.gastrocnemius_origin,
+                };
+                let mut s = SpringDamper {
+                    body_a: origin.0,
+                    point_a: origin.1,
+                    body_b: att.insertion.0,
+                    point_b: att.insertion.1,
+                    stiffness,
+                    damping: p.muscle_damping_n_s_per_m,
+                    natural_length: 0.0,
+                    law: SpringLaw::TensionOnly,
+                };
+                s.natural_length = s.length(&self.mb, k) - p.muscle_shortening_m;
+                out.push(s);
+            }
+        }
+        out
+    }
+
+    /// Configuration snapshot of the state `q` at `time_s`.
+    pub fn configuration(&self, time_s: f64, q: &[f64]) -> Configuration {
+        let v = vec![0.0; self.mb.nv()];
+        let mut k = self.mb.kinematics_buffer();
+        self.mb.kinematics(q, &v, &mut k);
+        self.configuration_from(time_s, q, &k)
+    }
+
+    fn configuration_from(&self, time_s: f64, q: &[f64], k: &Kinematics) -> Configuration {
+        Configuration {
+            time_s,
+            coordinates: q.to_vec(),
+            bodies: self
+                .mb
+                .bodies()
+                .iter()
+                .enumerate()
+                .map(|(i, b)| BodyPose {
+                    name: b.name.clone(),
+                    origin_m: k.origin[i].into(),
+                    com_m: k.com[i].into(),
+                    orientation_wxyz: quat_wxyz(&k.rot[i]),
+                })
+                .collect(),
+        }
+    }
+
+    /// Every body as a line between its landmarks (lab, m), for stick figures:
+    /// pelvis right hip → left hip; trunk and head bottom → top; arms and legs
+    /// proximal joint → distal joint (forearm to the hand's end); feet heel → toe.
+    pub fn segments(&self, config: &Configuration) -> Vec<Segment> {
+        config
+            .bodies
+            .iter()
+            .zip(self.landmarks.iter())
+            .map(|(b, (a, d))| {
+                let [w, x, y, z] = b.orientation_wxyz;
+                let r = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
+                    w, x, y, z,
+                ));
+                let o = Vector3::from(b.origin_m);
+                Segment {
+                    body: b.name.clone(),
+                    proximal_m: (o + r * a).into(),
+                    distal_m: (o + r * d).into(),
+                }
+            })
+            .collect()
+    }
+
+    fn frames(&self, k: &Kinematics, side: Side) -> LegFrames {
+        let (thigh, shank, foot) = leg_bodies(side);
+        LegFrames {
+            pelvis: k.rot[index::PELVIS],
+            thigh: k.rot[thigh],
+            shank: k.rot[shank],
+            foot: k.rot[foot],
+            ankle_rest: *self.mb.joints()[foot].rest.matrix(),
+        }
+    }
+
+    /// Run `muscle` on `side` from `posture`.
+    pub fn run(
+        &self,
+        posture: &Posture,
+        muscle: Muscle,
+        side: Side,
+    ) -> Result<RunResult, SimError> {
+        self.run_activation(
+            posture,
+            side,
+            &Activation {
+                muscles: vec![(muscle, side)],
+            },
+            muscle,
+            None,
+        )
+    }
+
+    /// Run and record every accepted step as a [`Frame`].
+    pub fn run_recorded(
+        &self,
+        posture: &Posture,
+        muscle: Muscle,
+        side: Side,
+    ) -> Result<(RunResult, Vec<Frame>), SimError> {
+        let mut frames = Vec::new();
+        let r = self.run_activation(
+            posture,
+            side,
+            &Activation {
+                muscles: vec![(muscle, side)],
+            },
+            muscle,
+            Some(&mut |f| frames.push(f)),
+        )?;
+        Ok((r, frames))
+    }
+
+    /// Run every posture of `set` with each of `muscles` on `side`.
+    pub fn sweep(
+        &self,
+        set: &PostureSet,
+        muscles: &[Muscle],
+        side: Side,
+    ) -> Result<Vec<RunResult>, SimError> {
+        let mut out = Vec::new();
+        for m in muscles {
+            for p in &set.postures {
+                out.push(self.run(p, *m, side)?);
+            }
+        }
+        Ok(out)
+    }
+
+    /// The general run: activate `activation`'s muscles, report angles of `side`,
+    /// label the result with `label`, and give each accepted state to `record`.
+    pub fn run_activation(
+        &self,
+        posture: &Posture,
+        side: Side,
+        activation: &Activation,
+        label: Muscle,
+        record: Option<&mut dyn FnMut(Frame)>,
+    ) -> Result<RunResult, SimError> {
+        let p = &self.params;
+        let q0 = self.start_coordinates(posture, side)?;
+        let nq = self.mb.nq();
+        let nv = self.mb.nv();
+        let v0 = vec![0.0; nv];
+        let mut k = self.mb.kinematics_buffer();
+        self.mb.kinematics(q0.as_slice(), &v0, &mut k);
+        let muscles = self.muscle_springs(activation, &k);
+        let start_frames = self.frames(&k, side);
+        let heading = angles::heading(&start_frames.foot);
+        let start_deg = angles::reported(&start_frames, side, &heading);
+        let start = self.configuration_from(0.0, q0.as_slice(), &k);
+
+        let mut y0 = vec![0.0; nq + nv];
+        y0[..nq].copy_from_slice(q0.as_slice());
+        let mut sys = Dynamics::new(self, muscles.clone());
+        let mut event = RecoilEvent {
+            model: self,
+            muscles: muscles.clone(),
+            latched: vec![false; muscles.len()],
+            k: self.mb.kinematics_buffer(),
+        };
+        let mut obs = RunObserver {
+            model: self,
+            side,
+            heading,
+            k: self.mb.kinematics_buffer(),
+            max_penetration: 0.0,
+            min_knee: f64::INFINITY,
+            last_min_knee: f64::INFINITY,
+            record,
+        };
+        let control = StepControl {
+            tolerance: p.tolerance,
+            initial_step: p.initial_step_s,
+            max_step: p.max_step_s,
+            min_step: p.min_step_s,
+            t_max: p.t_max_s,
+            max_steps: p.max_steps,
+        };
+        let res = integrate::integrate(&mut sys, 0.0, &y0, &control, &mut event, &mut obs)?;
+        let (qe, ve) = res.y.split_at(nq);
+        self.mb.kinematics(qe, ve, &mut k);
+        let end_deg = angles::reported(&self.frames(&k, side), side, &heading);
+        let end = self.configuration_from(res.t, qe, &k);
+        let IntegrationStats {
+            steps,
+            rejected_steps,
+            function_evaluations,
+            min_step_s,
+            max_step_s,
+        } = res.stats;
+        Ok(RunResult {
+            posture_set: posture.set.clone(),
+            posture: posture.name.clone(),
+            muscle: label,
+            side,
+            recoiled: res.reason == StopReason::Recoiled,
+            stop_reason: res.reason,
+            recoil_time_s: res.t,
+            changes_deg: end_deg.minus(&start_deg),
+            start_deg,
+            end_deg,
+            start,
+            end,
+            stats: RunStats {
+                steps,
+                rejected_steps,
+                function_evaluations,
+                max_penetration_m: obs.max_penetration,
+                min_knee_flexion_deg: obs.min_knee.to_degrees(),
+                end_min_knee_flexion_deg: obs.last_min_knee.to_degrees(),
+                min_step_s,
+                max_step_s,
+            },
+        })
+    }
+
+    /// Total mechanical energy (J) of state (q, v) with the given muscle springs:
+    /// kinetic + spring + twist + joint-stop + gravitational potential.
+    pub fn energy(&self, q: &[f64], v: &[f64], muscles: &[SpringDamper]) -> f64 {
+        let mut k = self.mb.kinematics_buffer();
+        self.mb.kinematics(q, v, &mut k);
+        let mut e = self.mb.kinetic_energy(&k);
+        for s in self.springs.iter().chain(muscles.iter()) {
+            e += s.potential_energy(&self.mb, &k);
+        }
+        for t in &self.twists {
+            e += t.potential_energy(&self.mb, q);
+        }
+        for l in &self.limits {
+            e += l.potential_energy(&self.mb, q);
+        }
+        for (i, b) in self.mb.bodies().iter().enumerate() {
+            e += b.mass * self.params.gravity_m_s2 * k.com[i].z;
+        }
+        e
+    }
+
+    /// The activated muscle springs for `activation` at the start coordinates `q`.
+    pub fn muscles_at(&self, activation: &Activation, q: &[f64]) -> Vec<SpringDamper> {
+        let v = vec![0.0; self.mb.nv()];
+        let mut k = self.mb.kinematics_buffer();
+        self.mb.kinematics(q, &v, &mut k);
+        self.muscle_springs(activation, &k)
+    }
+
+    /// The equations of motion with the given muscles, as an [`OdeSystem`].
+    pub fn dynamics(&self, muscles: Vec<SpringDamper>) -> Dynamics<'_> {
+        Dynamics::new(self, muscles)
+    }
+}
+
+/// The model's equations of motion y′ = f(t, y), y = (q, v).
+pub struct Dynamics<'a> {
+    model: &'a Model,
+    muscles: Vec<SpringDamper>,
+    k: Kinematics,
+    m: DMatrix<f64>,
+    h: DVector<f64>,
+    qf: DVector<f64>,
+}
+
+impl<'a> Dynamics<'a> {
+    fn new(model: &'a Model, muscles: Vec<SpringDamper>) -> Self {
+        let nv = model.mb.nv();
+        Self {
+            model,
+            muscles,
+            k: model.mb.kinematics_buffer(),
+            m: DMatrix::zeros(nv, nv),
+            h: DVector::zeros(nv),
+            qf: DVector::zeros(nv),
+        }
+    }
+}
+
+impl OdeSystem for Dynamics<'_> {
+    fn derivative(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), SimError> {
+        let md = self.model;
+        let mb = &md.mb;
+        let nq = mb.nq();
+        let (q, v) = y.split_at(nq);
+        mb.kinematics(q, v, &mut self.k);
+        let k = &self.k;
+        self.qf.fill(0.0);
+        let g = md.params.gravity_m_s2;
+        if g != 0.0 {
+            for (i, b) in mb.bodies().iter().enumerate() {
+                mb.add_point_force(
+                    k,
+                    i,
+                    &k.com[i],
+                    &Vector3::new(0.0, 0.0, -b.mass * g),
+                    &mut self.qf,
+                );
+            }
+        }
+        for s in md.springs.iter().chain(self.muscles.iter()) {
+            s.apply(mb, k, &mut self.qf);
+        }
+        for tw in &md.twists {
+            tw.apply(mb, q, v, &mut self.qf);
+        }
+        for l in &md.limits {
+            l.apply(mb, q, v, &mut self.qf);
+        }
+        if md.contact == ContactMode::On {
+            md.contact_law.apply(mb, k, &md.contacts, &mut self.qf);
+        }
+        mb.mass_matrix(k, &mut self.m);
+        mb.bias(k, &mut self.h);
+        let rhs = &self.qf - &self.h;
+        let chol =
+            Cholesky::new(self.m.clone()).ok_or(SimError::SingularMassMatrix { time_s: t })?;
+        let vd = chol.solve(&rhs);
+        let (dq, dv) = dy.split_at_mut(nq);
+        mb.qdot(q, v, dq);
+        dv.copy_from_slice(vd.as_slice());
+        if !dv.iter().all(|x| x.is_finite()) {
+            return Err(SimError::NonFinite { time_s: t });
+        }
+        Ok(())
+    }
+
+    fn project(&mut self, y: &mut [f64]) {
+        self.model.mb.normalize(&mut y[..self.model.mb.nq()]);
+    }
+}
+
+/// g = max over not-yet-recoiled muscles of (L − L₀): crosses zero at the later of
+/// the muscles' first recoils.
+struct RecoilEvent<'a> {
+    model: &'a Model,
+    muscles: Vec<SpringDamper>,
+    latched: Vec<bool>,
+    k: Kinematics,
+}
+
+impl Event for RecoilEvent<'_> {
+    fn value(&mut self, _t: f64, y: &[f64]) -> f64 {
+        let mb = &self.model.mb;
+        let (q, v) = y.split_at(mb.nq());
+        mb.kinematics(q, v, &mut self.k);
+        let mut g = f64::NEG_INFINITY;
+        for (s, l) in self.muscles.iter().zip(&self.latched) {
+            if !l {
+                g = g.max(s.length(mb, &self.k) - s.natural_length);
+            }
+        }
+        g
+    }
+    fn accept(&mut self, _t: f64, y: &[f64]) {
+        let mb = &self.model.mb;
+        let (q, v) = y.split_at(mb.nq());
+        mb.kinematics(q, v, &mut self.k);
+        for (s, l) in self.muscles.iter().zip(self.latched.iter_mut()) {
+            if s.length(mb, &self.k) <= s.natural_length {
+                *l = true;
+            }
+        }
+    }
+}
+
+struct RunObserver<'a, 'r> {
+    model: &'a Model,
+    side: Side,
+    heading: Vector3<f64>,
+    k: Kinematics,
+    max_penetration: f64,
+    min_knee: f64,
+    last_min_knee: f64,
+    record: Option<&'r mut dyn FnMut(Frame)>,
+}
+
+impl Observer for RunObserver<'_, '_> {
+    fn observe(&mut self, t: f64, y: &[f64]) {
+        let md = self.model;
+        let mb = &md.mb;
+        let (q, v) = y.split_at(mb.nq());
+        mb.kinematics(q, v, &mut self.k);
+        for c in &md.contacts {
+            let z = mb.point(&self.k, c.body, &c.local).z;
+            self.max_penetration = self.max_penetration.max(-z);
+        }
+        let knee = q[mb.q_offset(index::SHANK_R)].min(q[mb.q_offset(index::SHANK_L)]);
+        self.min_knee = self.min_knee.min(knee);
+        self.last_min_knee = knee;
+        if let Some(record) = self.record.as_mut() {
+            let angles_deg =
+                angles::reported(&md.frames(&self.k, self.side), self.side, &self.heading);
+            record(Frame {
+                configuration: md.configuration_from(t, q, &self.k),
+                angles_deg,
+            });
+        }
+    }
+}

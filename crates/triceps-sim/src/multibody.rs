@@ -1,0 +1,475 @@
+//! The kinematic tree in reduced coordinates: forward kinematics, the joint-space mass
+//! matrix, the velocity-product (bias) forces, and the mapping of lab-frame point
+//! forces and torques to generalised forces.
+//!
+//! Equations of motion (Kane's form of Newton–Euler, equivalent to Featherstone's
+//! CRBA + RNEA): with `J_i` the 6×n Jacobian of body i at its centre of mass
+//! (linear velocity of the centre of mass; angular velocity),
+//!
+//! ```text
+//! M(q) = Σ_i  m_i J_v,iᵀ J_v,i + J_ω,iᵀ I_i J_ω,i
+//! h(q,v) = Σ_i  J_v,iᵀ m_i a_i⁰ + J_ω,iᵀ (I_i α_i⁰ + ω_i × I_i ω_i)
+//! M v̇ = Q(q, v, t) − h(q, v)
+//! ```
+//!
+//! where `a_i⁰`, `α_i⁰` are the accelerations of body i when v̇ = 0 (computed by a
+//! forward recursion over the tree) and `Q = Σ J(x)ᵀ f` sums the external point forces
+//! and torques. Each Jacobian column is non-zero only for degrees of freedom on the
+//! body's path to the root, which the sums exploit.
+
+use nalgebra::{DMatrix, DVector, Matrix3, Quaternion, UnitQuaternion, Vector3};
+
+use crate::body::Body;
+use crate::error::ModelError;
+use crate::joint::{DofMotion, Joint, JointKind};
+
+/// A tree of rigid bodies joined by joints; bodies are listed parents first.
+#[derive(Debug, Clone)]
+pub struct Multibody {
+    bodies: Vec<Body>,
+    joints: Vec<Joint>,
+    q_offset: Vec<usize>,
+    v_offset: Vec<usize>,
+    /// Velocity indices of each body's own joint and all its ancestors' joints.
+    chain: Vec<Vec<usize>>,
+    nq: usize,
+    nv: usize,
+}
+
+/// Lab-frame kinematic quantities of every body for one (q, v), reused between
+/// evaluations.
+#[derive(Debug, Clone)]
+pub struct Kinematics {
+    /// Body-to-lab rotation matrices.
+    pub rot: Vec<Matrix3<f64>>,
+    /// Body-frame origins in the lab (m).
+    pub origin: Vec<Vector3<f64>>,
+    /// Angular velocities (rad/s, lab axes).
+    pub omega: Vec<Vector3<f64>>,
+    /// Velocities of the body origins (m/s).
+    pub vel: Vec<Vector3<f64>>,
+    /// Centres of mass in the lab (m).
+    pub com: Vec<Vector3<f64>>,
+    /// Each degree of freedom's motion.
+    pub dofs: Vec<DofMotion>,
+    /// Angular acceleration with v̇ = 0 (rad/s²).
+    pub alpha0: Vec<Vector3<f64>>,
+    /// Origin acceleration with v̇ = 0 (m/s²).
+    pub acc0: Vec<Vector3<f64>>,
+}
+
+fn quat(q: &[f64]) -> UnitQuaternion<f64> {
+    UnitQuaternion::from_quaternion(Quaternion::new(q[0], q[1], q[2], q[3]))
+}
+
+impl Multibody {
+    /// Build a tree; every joint's parent must come before its child.
+    pub fn new(bodies: Vec<Body>, joints: Vec<Joint>) -> Result<Self, ModelError> {
+        if bodies.len() != joints.len() {
+            return Err(ModelError::Structure {
+                reason: format!("{} bodies but {} joints", bodies.len(), joints.len()),
+            });
+        }
+        let mut q_offset = Vec::with_capacity(bodies.len());
+        let mut v_offset = Vec::with_capacity(bodies.len());
+        let mut chain: Vec<Vec<usize>> = Vec::with_capacity(bodies.len());
+        let (mut nq, mut nv) = (0, 0);
+        for (i, j) in joints.iter().enumerate() {
+            if let Some(p) = j.parent {
+                if p >= i {
+                    return Err(ModelError::Structure {
+                        reason: format!(
+                            "body {} ({}) lists parent {p}, which does not come before it",
+                            i, bodies[i].name
+                        ),
+                    });
+                }
+            }
+            if bodies[i].mass.is_nan() || bodies[i].mass <= 0.0 {
+                return Err(ModelError::Structure {
+                    reason: format!("body {} has mass {} kg", bodies[i].name, bodies[i].mass),
+                });
+            }
+            q_offset.push(nq);
+            v_offset.push(nv);
+            let mut c: Vec<usize> = match j.parent {
+                Some(p) => chain[p].clone(),
+                None => Vec::new(),
+            };
+            c.extend(nv..nv + j.kind.nv());
+            chain.push(c);
+            nq += j.kind.nq();
+            nv += j.kind.nv();
+        }
+        Ok(Self {
+            bodies,
+            joints,
+            q_offset,
+            v_offset,
+            chain,
+            nq,
+            nv,
+        })
+    }
+
+    pub fn bodies(&self) -> &[Body] {
+        &self.bodies
+    }
+    pub fn joints(&self) -> &[Joint] {
+        &self.joints
+    }
+    /// Number of position coordinates.
+    pub fn nq(&self) -> usize {
+        self.nq
+    }
+    /// Number of degrees of freedom.
+    pub fn nv(&self) -> usize {
+        self.nv
+    }
+    /// Offset of body `i`'s joint coordinates in q.
+    pub fn q_offset(&self, i: usize) -> usize {
+        self.q_offset[i]
+    }
+    /// Offset of body `i`'s joint velocities in v.
+    pub fn v_offset(&self, i: usize) -> usize {
+        self.v_offset[i]
+    }
+    /// Index of the body called `name`.
+    pub fn body_index(&self, name: &str) -> Option<usize> {
+        self.bodies.iter().position(|b| b.name == name)
+    }
+
+    /// The neutral coordinates: identity quaternions, zero angles, slides and positions.
+    pub fn neutral_q(&self) -> DVector<f64> {
+        let mut q = DVector::zeros(self.nq);
+        for (i, j) in self.joints.iter().enumerate() {
+            let o = self.q_offset[i];
+            match j.kind {
+                JointKind::Free => q[o + 3] = 1.0,
+                JointKind::Spherical | JointKind::SphericalSlide { .. } => q[o] = 1.0,
+                JointKind::Revolute { .. } => {}
+            }
+        }
+        q
+    }
+
+    /// Scale every quaternion in `q` back to unit length.
+    pub fn normalize(&self, q: &mut [f64]) {
+        for (i, j) in self.joints.iter().enumerate() {
+            let o = match j.kind {
+                JointKind::Free => self.q_offset[i] + 3,
+                JointKind::Spherical | JointKind::SphericalSlide { .. } => self.q_offset[i],
+                JointKind::Revolute { .. } => continue,
+            };
+            let n = (q[o] * q[o] + q[o + 1] * q[o + 1] + q[o + 2] * q[o + 2] + q[o + 3] * q[o + 3])
+                .sqrt();
+            if n > 0.0 {
+                for x in &mut q[o..o + 4] {
+                    *x /= n;
+                }
+            }
+        }
+    }
+
+    /// Largest deviation of any quaternion's norm from 1.
+    pub fn quaternion_norm_error(&self, q: &[f64]) -> f64 {
+        let mut worst: f64 = 0.0;
+        for (i, j) in self.joints.iter().enumerate() {
+            let o = match j.kind {
+                JointKind::Free => self.q_offset[i] + 3,
+                JointKind::Spherical | JointKind::SphericalSlide { .. } => self.q_offset[i],
+                JointKind::Revolute { .. } => continue,
+            };
+            let n = (q[o] * q[o] + q[o + 1] * q[o + 1] + q[o + 2] * q[o + 2] + q[o + 3] * q[o + 3])
+                .sqrt();
+            worst = worst.max((n - 1.0).abs());
+        }
+        worst
+    }
+
+    /// The joint's own rotation `R_joint(q)` (joint frame to child frame).
+    pub fn joint_rotation(&self, i: usize, q: &[f64]) -> Matrix3<f64> {
+        let o = self.q_offset[i];
+        match self.joints[i].kind {
+            JointKind::Free => quat(&q[o + 3..o + 7]).to_rotation_matrix().into_inner(),
+            JointKind::Spherical | JointKind::SphericalSlide { .. } => {
+                quat(&q[o..o + 4]).to_rotation_matrix().into_inner()
+            }
+            JointKind::Revolute { axis } => {
+                nalgebra::Rotation3::from_axis_angle(&nalgebra::Unit::new_unchecked(axis), q[o])
+                    .into_inner()
+            }
+        }
+    }
+
+    /// An empty kinematics buffer sized for this tree.
+    pub fn kinematics_buffer(&self) -> Kinematics {
+        let n = self.bodies.len();
+        Kinematics {
+            rot: vec![Matrix3::identity(); n],
+            origin: vec![Vector3::zeros(); n],
+            omega: vec![Vector3::zeros(); n],
+            vel: vec![Vector3::zeros(); n],
+            com: vec![Vector3::zeros(); n],
+            dofs: vec![
+                DofMotion::Translation {
+                    axis: Vector3::zeros()
+                };
+                self.nv
+            ],
+            alpha0: vec![Vector3::zeros(); n],
+            acc0: vec![Vector3::zeros(); n],
+        }
+    }
+
+    /// Forward kinematics: positions, velocities, degree-of-freedom motions and the
+    /// v̇ = 0 accelerations of every body, for coordinates `q` and velocities `v`.
+    pub fn kinematics(&self, q: &[f64], v: &[f64], k: &mut Kinematics) {
+        for (i, j) in self.joints.iter().enumerate() {
+            let qo = self.q_offset[i];
+            let vo = self.v_offset[i];
+            let (rp, op, wp, vp, ap, alp) = match j.parent {
+                Some(p) => (
+                    k.rot[p],
+                    k.origin[p],
+                    k.omega[p],
+                    k.vel[p],
+                    k.acc0[p],
+                    k.alpha0[p],
+                ),
+                None => (
+                    Matrix3::identity(),
+                    Vector3::zeros(),
+                    Vector3::zeros(),
+                    Vector3::zeros(),
+                    Vector3::zeros(),
+                    Vector3::zeros(),
+                ),
+            };
+            match j.kind {
+                JointKind::Free => {
+                    let r = rp * j.rest.matrix() * self.joint_rotation(i, q);
+                    let o = Vector3::new(q[qo], q[qo + 1], q[qo + 2]);
+                    let wb = Vector3::new(v[vo + 3], v[vo + 4], v[vo + 5]);
+                    k.rot[i] = r;
+                    k.origin[i] = o;
+                    k.vel[i] = Vector3::new(v[vo], v[vo + 1], v[vo + 2]);
+                    k.omega[i] = r * wb;
+                    k.alpha0[i] = Vector3::zeros();
+                    k.acc0[i] = Vector3::zeros();
+                    for a in 0..3 {
+                        k.dofs[vo + a] = DofMotion::Translation {
+                            axis: Vector3::ith(a, 1.0),
+                        };
+                        k.dofs[vo + 3 + a] = DofMotion::Rotation {
+                            axis: r.column(a).into_owned(),
+                            pivot: o,
+                        };
+                    }
+                }
+                _ => {
+                    let r = rp * j.rest.matrix() * self.joint_rotation(i, q);
+                    let jc = op + rp * j.parent_point;
+                    let vj = vp + wp.cross(&(jc - op));
+                    let aj = ap + alp.cross(&(jc - op)) + wp.cross(&wp.cross(&(jc - op)));
+                    let (rel, slide_u, slide_s, slide_sd) = match j.kind {
+                        JointKind::Spherical => {
+                            let w = Vector3::new(v[vo], v[vo + 1], v[vo + 2]);
+                            for a in 0..3 {
+                                k.dofs[vo + a] = DofMotion::Rotation {
+                                    axis: r.column(a).into_owned(),
+                                    pivot: jc,
+                                };
+                            }
+                            (r * w, Vector3::zeros(), 0.0, 0.0)
+                        }
+                        JointKind::SphericalSlide { axis } => {
+                            let w = Vector3::new(v[vo], v[vo + 1], v[vo + 2]);
+                            for a in 0..3 {
+                                k.dofs[vo + a] = DofMotion::Rotation {
+                                    axis: r.column(a).into_owned(),
+                                    pivot: jc,
+                                };
+                            }
+                            let u = r * axis;
+                            k.dofs[vo + 3] = DofMotion::Translation { axis: u };
+                            (r * w, u, q[qo + 4], v[vo + 3])
+                        }
+                        JointKind::Revolute { axis } => {
+                            let aw = r * axis;
+                            k.dofs[vo] = DofMotion::Rotation {
+                                axis: aw,
+                                pivot: jc,
+                            };
+                            (aw * v[vo], Vector3::zeros(), 0.0, 0.0)
+                        }
+                        JointKind::Free => unreachable!("handled above"),
+                    };
+                    let w = wp + rel;
+                    let alpha = alp + wp.cross(&rel);
+                    let d = slide_u * slide_s;
+                    let o = jc + d;
+                    k.rot[i] = r;
+                    k.origin[i] = o;
+                    k.omega[i] = w;
+                    k.vel[i] = vj + w.cross(&d) + slide_u * slide_sd;
+                    k.alpha0[i] = alpha;
+                    k.acc0[i] = aj
+                        + alpha.cross(&d)
+                        + w.cross(&w.cross(&d))
+                        + 2.0 * w.cross(&(slide_u * slide_sd));
+                }
+            }
+            k.com[i] = k.origin[i] + k.rot[i] * self.bodies[i].com;
+        }
+    }
+
+    /// Lab position of the point `local` (body frame) of body `i`.
+    #[inline]
+    pub fn point(&self, k: &Kinematics, i: usize, local: &Vector3<f64>) -> Vector3<f64> {
+        k.origin[i] + k.rot[i] * local
+    }
+
+    /// Lab velocity of the lab point `x` moving with body `i`.
+    #[inline]
+    pub fn point_velocity(&self, k: &Kinematics, i: usize, x: &Vector3<f64>) -> Vector3<f64> {
+        k.vel[i] + k.omega[i].cross(&(x - k.origin[i]))
+    }
+
+    /// Joint-space mass matrix M(q) into `m` (nv×nv).
+    pub fn mass_matrix(&self, k: &Kinematics, m: &mut DMatrix<f64>) {
+        m.fill(0.0);
+        let mut jv: Vec<Vector3<f64>> = Vec::with_capacity(self.nv);
+        let mut jw: Vec<Vector3<f64>> = Vec::with_capacity(self.nv);
+        let mut ijw: Vec<Vector3<f64>> = Vec::with_capacity(self.nv);
+        for (i, b) in self.bodies.iter().enumerate() {
+            let c = &k.com[i];
+            let iw = k.rot[i] * b.inertia * k.rot[i].transpose();
+            jv.clear();
+            jw.clear();
+            ijw.clear();
+            for &d in &self.chain[i] {
+                jv.push(k.dofs[d].linear_at(c));
+                let w = k.dofs[d].angular();
+                ijw.push(iw * w);
+                jw.push(w);
+            }
+            let ch = &self.chain[i];
+            for a in 0..ch.len() {
+                for bb in a..ch.len() {
+                    let val = b.mass * jv[a].dot(&jv[bb]) + jw[a].dot(&ijw[bb]);
+                    m[(ch[a], ch[bb])] += val;
+                }
+            }
+        }
+        for a in 0..self.nv {
+            for bb in 0..a {
+                m[(a, bb)] = m[(bb, a)];
+            }
+        }
+    }
+
+    /// Velocity-product generalised forces h(q, v) (Coriolis, centripetal, gyroscopic)
+    /// into `h`.
+    pub fn bias(&self, k: &Kinematics, h: &mut DVector<f64>) {
+        h.fill(0.0);
+        for (i, b) in self.bodies.iter().enumerate() {
+            let c = k.com[i];
+            let r = c - k.origin[i];
+            let w = k.omega[i];
+            let ac = k.acc0[i] + k.alpha0[i].cross(&r) + w.cross(&w.cross(&r));
+            let iw = k.rot[i] * b.inertia * k.rot[i].transpose();
+            let f = ac * b.mass;
+            let tau = iw * k.alpha0[i] + w.cross(&(iw * w));
+            for &d in &self.chain[i] {
+                h[d] += k.dofs[d].linear_at(&c).dot(&f) + k.dofs[d].angular().dot(&tau);
+            }
+        }
+    }
+
+    /// Add the generalised force of the lab-frame force `f` (N) acting at lab point `x`
+    /// of body `i` to `qf`.
+    #[inline]
+    pub fn add_point_force(
+        &self,
+        k: &Kinematics,
+        i: usize,
+        x: &Vector3<f64>,
+        f: &Vector3<f64>,
+        qf: &mut DVector<f64>,
+    ) {
+        for &d in &self.chain[i] {
+            qf[d] += k.dofs[d].linear_at(x).dot(f);
+        }
+    }
+
+    /// Add the generalised force of the lab-frame torque `tau` (N·m) on body `i`.
+    #[inline]
+    pub fn add_torque(&self, k: &Kinematics, i: usize, tau: &Vector3<f64>, qf: &mut DVector<f64>) {
+        for &d in &self.chain[i] {
+            qf[d] += k.dofs[d].angular().dot(tau);
+        }
+    }
+
+    /// Time derivative of the coordinates, q̇(q, v), into `qd`.
+    pub fn qdot(&self, q: &[f64], v: &[f64], qd: &mut [f64]) {
+        for (i, j) in self.joints.iter().enumerate() {
+            let qo = self.q_offset[i];
+            let vo = self.v_offset[i];
+            let quat_dot = |qd: &mut [f64], qo: usize, w: [f64; 3]| {
+                // q̇ = ½ q ⊗ (0, ω_body)
+                let (qw, qx, qy, qz) = (q[qo], q[qo + 1], q[qo + 2], q[qo + 3]);
+                qd[qo] = 0.5 * (-qx * w[0] - qy * w[1] - qz * w[2]);
+                qd[qo + 1] = 0.5 * (qw * w[0] + qy * w[2] - qz * w[1]);
+                qd[qo + 2] = 0.5 * (qw * w[1] + qz * w[0] - qx * w[2]);
+                qd[qo + 3] = 0.5 * (qw * w[2] + qx * w[1] - qy * w[0]);
+            };
+            match j.kind {
+                JointKind::Free => {
+                    // Position rate: linear velocity of the origin, lab axes.
+                    qd[qo..qo + 3].copy_from_slice(&v[vo..vo + 3]);
+                    quat_dot(&mut qd[..], qo + 3, [v[vo + 3], v[vo + 4], v[vo + 5]]);
+                }
+                JointKind::Spherical => {
+                    quat_dot(&mut qd[..], qo, [v[vo], v[vo + 1], v[vo + 2]]);
+                }
+                JointKind::SphericalSlide { .. } => {
+                    quat_dot(&mut qd[..], qo, [v[vo], v[vo + 1], v[vo + 2]]);
+                    qd[qo + 4] = v[vo + 3];
+                }
+                JointKind::Revolute { .. } => qd[qo] = v[vo],
+            }
+        }
+    }
+
+    /// Kinetic energy Σ ½ m |v_c|² + ½ ωᵀ I ω (J).
+    pub fn kinetic_energy(&self, k: &Kinematics) -> f64 {
+        self.bodies
+            .iter()
+            .enumerate()
+            .map(|(i, b)| {
+                let vc = self.point_velocity(k, i, &k.com[i]);
+                let iw = k.rot[i] * b.inertia * k.rot[i].transpose();
+                0.5 * b.mass * vc.norm_squared() + 0.5 * k.omega[i].dot(&(iw * k.omega[i]))
+            })
+            .sum()
+    }
+
+    /// Linear momentum (kg·m/s) and angular momentum about the lab origin (kg·m²/s).
+    pub fn momentum(&self, k: &Kinematics) -> (Vector3<f64>, Vector3<f64>) {
+        let mut p = Vector3::zeros();
+        let mut l = Vector3::zeros();
+        for (i, b) in self.bodies.iter().enumerate() {
+            let vc = self.point_velocity(k, i, &k.com[i]);
+            let iw = k.rot[i] * b.inertia * k.rot[i].transpose();
+            p += vc * b.mass;
+            l += k.com[i].cross(&(vc * b.mass)) + iw * k.omega[i];
+        }
+        (p, l)
+    }
+
+    /// Total mass (kg).
+    pub fn total_mass(&self) -> f64 {
+        self.bodies.iter().map(|b| b.mass).sum()
+    }
+}

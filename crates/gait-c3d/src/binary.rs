@@ -140,23 +140,11 @@ impl Parameter {
             Value::Ints(v) => format!("{v:?}"),
             Value::Floats(v) => format!("{v:?}"),
         };
-        if s.len() > 120 {
-            format!("{}…", &s[..s.floor_char_boundary_compat(120)])
+        if s.chars().count() > 120 {
+            format!("{}…", s.chars().take(120).collect::<String>())
         } else {
             s
         }
-    }
-}
-
-trait FloorBoundary {
-    fn floor_char_boundary_compat(&self, i: usize) -> usize;
-}
-impl FloorBoundary for str {
-    fn floor_char_boundary_compat(&self, mut i: usize) -> usize {
-        while !self.is_char_boundary(i) {
-            i -= 1;
-        }
-        i
     }
 }
 

@@ -105,6 +105,7 @@ impl Capture {
             });
         }
         check_point_scale(path, &layout)?;
+        check_scalars(path, &layout)?;
         check_data_length(path, &layout, bytes.len())?;
         let c3d = c3dio::C3d::from_bytes(bytes).map_err(|e| C3dError::Reader {
             path: path.to_owned(),
@@ -144,9 +145,10 @@ impl Capture {
         self.c3d.points.rows()
     }
 
-    /// The point labels as stored.
+    /// The point labels as stored (only those with data: `POINT:USED` of them).
     pub fn point_labels(&self) -> &[String] {
-        &self.c3d.points.labels
+        let l = &self.c3d.points.labels;
+        &l[..l.len().min(self.c3d.points.cols())]
     }
 
     /// The samples of point `index` (a position in [`Self::point_labels`]), one per frame.
@@ -184,9 +186,10 @@ impl Capture {
         self.c3d.analog.samples_per_channel_per_frame as usize
     }
 
-    /// The analog channel labels.
+    /// The analog channel labels (only those with data: `ANALOG:USED` of them).
     pub fn analog_labels(&self) -> &[String] {
-        &self.c3d.analog.labels
+        let l = &self.c3d.analog.labels;
+        &l[..l.len().min(self.c3d.analog.cols())]
     }
 
     /// The unit of analog channel `index` (`ANALOG:UNITS`), empty when not given.
@@ -316,6 +319,35 @@ fn check_point_scale(path: &Path, layout: &Layout) -> Result<(), C3dError> {
                     value: p.describe(),
                     reason: format!("disagrees with the header's point scale {h}"),
                 })
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Parameters that c3dio reads as scalars (`value[0]`) must hold a value when present.
+fn check_scalars(path: &Path, layout: &Layout) -> Result<(), C3dError> {
+    const SCALARS: [(&str, &str); 9] = [
+        ("POINT", "USED"),
+        ("POINT", "FRAMES"),
+        ("POINT", "LONG_FRAMES"),
+        ("POINT", "RATE"),
+        ("POINT", "SCALE"),
+        ("ANALOG", "USED"),
+        ("ANALOG", "RATE"),
+        ("ANALOG", "BITS"),
+        ("ANALOG", "GEN_SCALE"),
+    ];
+    for (group, name) in SCALARS {
+        if let Some(p) = layout.parameters.get(group, name) {
+            if p.numbers().is_none_or(|n| n.is_empty()) {
+                return Err(C3dError::BadParameter {
+                    path: path.to_owned(),
+                    group: group.into(),
+                    name: name.into(),
+                    value: p.describe(),
+                    reason: "expected a number".into(),
+                });
             }
         }
     }

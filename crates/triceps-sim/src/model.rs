@@ -752,6 +752,22 @@ impl Model {
             .collect()
     }
 
+    /// The nine angles (deg) of `config` read for `side`, the foot-inclination sign
+    /// taken against the foot's heading in `start`.
+    pub fn reported_angles(
+        &self,
+        config: &Configuration,
+        start: &Configuration,
+        side: Side,
+    ) -> Angles {
+        let v = vec![0.0; self.mb.nv()];
+        let mut k = self.mb.kinematics_buffer();
+        self.mb.kinematics(&start.coordinates, &v, &mut k);
+        let heading = angles::heading(&self.frames(&k, side).foot);
+        self.mb.kinematics(&config.coordinates, &v, &mut k);
+        angles::reported(&self.frames(&k, side), side, &heading)
+    }
+
     fn frames(&self, k: &Kinematics, side: Side) -> LegFrames {
         let (thigh, shank, foot) = leg_bodies(side);
         LegFrames {

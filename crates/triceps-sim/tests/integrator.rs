@@ -36,19 +36,12 @@ fn global_error<S: OdeSystem>(sys: &mut S, exact: impl Fn(f64) -> f64, n: usize)
 #[test]
 fn global_error_shrinks_at_fourth_order() {
     // Halving h divides the global error by 2⁴ = 16 (within 10 %).
-    let cases: Vec<(Box<dyn Fn() -> Box<dyn FnMut(usize) -> f64>>, &str)> = vec![
-        (
-            Box::new(|| Box::new(|n| global_error(&mut Linear(-2.0), |t| (-2.0 * t).exp(), n))),
-            "linear",
-        ),
-        (
-            Box::new(|| Box::new(|n| global_error(&mut Forced, f64::sin, n))),
-            "forced",
-        ),
-    ];
-    for (make, name) in cases {
-        let mut f = make();
-        let (e1, e2) = (f(20), f(40));
+    let linear = |n| global_error(&mut Linear(-2.0), |t| (-2.0 * t).exp(), n);
+    let forced = |n| global_error(&mut Forced, f64::sin, n);
+    for (name, e1, e2) in [
+        ("linear", linear(20), linear(40)),
+        ("forced", forced(20), forced(40)),
+    ] {
         let order = (e1 / e2).log2();
         assert!((order - 4.0).abs() < 0.4, "{name}: observed order {order}");
     }

@@ -39,6 +39,7 @@
 
 pub mod angles;
 pub mod body;
+pub mod claims;
 pub mod contact;
 pub mod error;
 pub mod integrate;

@@ -1,7 +1,7 @@
 //! The 13-segment body of Brunner et al. (2008), its start configurations, and the
 //! runs: activate a muscle, integrate to recoil, read the angles.
 
-use nalgebra::{Cholesky, DMatrix, DVector, Matrix3, Rotation3, Vector3};
+use nalgebra::{DMatrix, DVector, Matrix3, Rotation3, Vector3};
 use serde::Serialize;
 
 use crate::angles::{self, Angles, Changes, LegFrames};
@@ -1015,13 +1015,13 @@ impl OdeSystem for Dynamics<'_> {
         }
         mb.mass_matrix(k, &mut self.m);
         mb.bias(k, &mut self.h);
-        let rhs = &self.qf - &self.h;
-        let chol =
-            Cholesky::new(self.m.clone()).ok_or(SimError::SingularMassMatrix { time_s: t })?;
-        let vd = chol.solve(&rhs);
+        self.qf -= &self.h;
+        if !mb.solve_mass(&mut self.m, &mut self.qf) {
+            return Err(SimError::SingularMassMatrix { time_s: t });
+        }
         let (dq, dv) = dy.split_at_mut(nq);
         mb.qdot(q, v, dq);
-        dv.copy_from_slice(vd.as_slice());
+        dv.copy_from_slice(self.qf.as_slice());
         if !dv.iter().all(|x| x.is_finite()) {
             return Err(SimError::NonFinite { time_s: t });
         }

@@ -32,6 +32,10 @@ pub struct Multibody {
     v_offset: Vec<usize>,
     /// Velocity indices of each body's own joint and all its ancestors' joints.
     chain: Vec<Vec<usize>>,
+    /// Each degree of freedom's proper ancestors, nearest first.
+    dof_ancestors: Vec<Vec<usize>>,
+    /// Each degree of freedom's body.
+    dof_body: Vec<usize>,
     nq: usize,
     nv: usize,
 }
@@ -74,6 +78,8 @@ impl Multibody {
         let mut v_offset = Vec::with_capacity(bodies.len());
         let mut chain: Vec<Vec<usize>> = Vec::with_capacity(bodies.len());
         let (mut nq, mut nv) = (0, 0);
+        let mut dof_parent = Vec::new();
+        let mut dof_body = Vec::new();
         for (i, j) in joints.iter().enumerate() {
             if let Some(p) = j.parent {
                 if p >= i {
@@ -92,6 +98,14 @@ impl Multibody {
             }
             q_offset.push(nq);
             v_offset.push(nv);
+            for d in 0..j.kind.nv() {
+                dof_body.push(i);
+                dof_parent.push(if d > 0 {
+                    Some(nv + d - 1)
+                } else {
+                    j.parent.map(|p| v_offset[p] + joints[p].kind.nv() - 1)
+                });
+            }
             let mut c: Vec<usize> = match j.parent {
                 Some(p) => chain[p].clone(),
                 None => Vec::new(),
@@ -101,12 +115,25 @@ impl Multibody {
             nq += j.kind.nq();
             nv += j.kind.nv();
         }
+        let dof_ancestors = (0..nv)
+            .map(|d| {
+                let mut out = Vec::new();
+                let mut p = dof_parent[d];
+                while let Some(pp) = p {
+                    out.push(pp);
+                    p = dof_parent[pp];
+                }
+                out
+            })
+            .collect();
         Ok(Self {
+            dof_ancestors,
             bodies,
             joints,
             q_offset,
             v_offset,
             chain,
+            dof_body,
             nq,
             nv,
         })
@@ -336,8 +363,9 @@ impl Multibody {
         k.vel[i] + k.omega[i].cross(&(x - k.origin[i]))
     }
 
-    /// Joint-space mass matrix M(q) into `m` (nv×nv).
-    pub fn mass_matrix(&self, k: &Kinematics, m: &mut DMatrix<f64>) {
+    /// Joint-space mass matrix by the body Jacobians, Σ mJ_vᵀJ_v + J_ωᵀIJ_ω (slower
+    /// than [`Multibody::mass_matrix`]; kept as its independent cross-check).
+    pub fn mass_matrix_jacobian(&self, k: &Kinematics, m: &mut DMatrix<f64>) {
         m.fill(0.0);
         let mut jv: Vec<Vector3<f64>> = Vec::with_capacity(self.nv);
         let mut jw: Vec<Vector3<f64>> = Vec::with_capacity(self.nv);
@@ -367,6 +395,107 @@ impl Multibody {
                 m[(a, bb)] = m[(bb, a)];
             }
         }
+    }
+
+    /// Joint-space mass matrix M(q) into `m` (nv×nv), by composite rigid bodies:
+    /// for degrees of freedom a (deeper) and b on a's path to the root, with each
+    /// degree of freedom's motion written as (ω, t) — angular velocity and the
+    /// velocity of the lab point at the reference r₀ —
+    /// `M_ab = ω_a·I_c ω_b + (ω_a × s_c)·t_b + t_a·(ω_b × s_c) + m_c t_a·t_b`, where
+    /// m_c, s_c = Σ m(c − r₀) and I_c (about r₀) are the composite mass, first moment
+    /// and inertia of the subtree that a moves (Featherstone 2008, §6.2).
+    pub fn mass_matrix(&self, k: &Kinematics, m: &mut DMatrix<f64>) {
+        let n = self.bodies.len();
+        let r0 = k.origin[0];
+        let mut cm = vec![0.0; n];
+        let mut cs = vec![Vector3::zeros(); n];
+        let mut ci = vec![Matrix3::zeros(); n];
+        for (i, b) in self.bodies.iter().enumerate() {
+            let c = k.com[i] - r0;
+            cm[i] = b.mass;
+            cs[i] = c * b.mass;
+            ci[i] = k.rot[i] * b.inertia * k.rot[i].transpose()
+                + (Matrix3::identity() * c.norm_squared() - c * c.transpose()) * b.mass;
+        }
+        for i in (0..n).rev() {
+            if let Some(p) = self.joints[i].parent {
+                cm[p] += cm[i];
+                let (s, inertia) = (cs[i], ci[i]);
+                cs[p] += s;
+                ci[p] += inertia;
+            }
+        }
+        let motion = |d: usize| -> (Vector3<f64>, Vector3<f64>) {
+            match k.dofs[d] {
+                DofMotion::Rotation { axis, pivot } => (axis, (pivot - r0).cross(&axis)),
+                DofMotion::Translation { axis } => (Vector3::zeros(), axis),
+            }
+        };
+        m.fill(0.0);
+        let nv = self.nv;
+        let motions: Vec<(Vector3<f64>, Vector3<f64>)> = (0..nv).map(motion).collect();
+        let ms = m.as_mut_slice();
+        for a in 0..nv {
+            let body = self.dof_body[a];
+            let (wa, ta) = motions[a];
+            let (mc, sc, ic) = (cm[body], cs[body], ci[body]);
+            let iwa = ic * wa;
+            let was = wa.cross(&sc);
+            let tas = sc.cross(&ta); // t_a·(ω_b × s) = ω_b·(s × t_a)
+            let mta = ta * mc;
+            for &bb in std::iter::once(&a).chain(self.dof_ancestors[a].iter()) {
+                let (wb, tb) = motions[bb];
+                let val = iwa.dot(&wb) + was.dot(&tb) + tas.dot(&wb) + mta.dot(&tb);
+                ms[bb * nv + a] = val;
+                ms[a * nv + bb] = val;
+            }
+        }
+    }
+
+    /// Solve M x = rhs in place (rhs becomes x), factorising `m` in place as LᵀL
+    /// along the tree (Featherstone 2005: no fill-in when parents precede children).
+    /// Returns `false` if M is not positive definite.
+    pub fn solve_mass(&self, m: &mut DMatrix<f64>, rhs: &mut DVector<f64>) -> bool {
+        let n = self.nv;
+        // Column-major storage: entry (r, c) at c·n + r. Only entries (k, i) with i an
+        // ancestor of k (or k itself) are read or written.
+        let a = m.as_mut_slice();
+        let x = rhs.as_mut_slice();
+        let anc = &self.dof_ancestors;
+        for kk in (0..n).rev() {
+            let dkk = a[kk * n + kk];
+            if dkk.is_nan() || dkk <= 0.0 {
+                return false;
+            }
+            let d = dkk.sqrt();
+            a[kk * n + kk] = d;
+            for &ii in &anc[kk] {
+                a[ii * n + kk] /= d;
+            }
+            for (pos, &ii) in anc[kk].iter().enumerate() {
+                let lki = a[ii * n + kk];
+                a[ii * n + ii] -= lki * lki;
+                for &jj in &anc[kk][pos + 1..] {
+                    a[jj * n + ii] -= lki * a[jj * n + kk];
+                }
+            }
+        }
+        // Lᵀ y = rhs, then L x = y.
+        for i in (0..n).rev() {
+            x[i] /= a[i * n + i];
+            let xi = x[i];
+            for &jj in &anc[i] {
+                x[jj] -= a[jj * n + i] * xi;
+            }
+        }
+        for i in 0..n {
+            let mut s = x[i];
+            for &jj in &anc[i] {
+                s -= a[jj * n + i] * x[jj];
+            }
+            x[i] = s / a[i * n + i];
+        }
+        true
     }
 
     /// Velocity-product generalised forces h(q, v) (Coriolis, centripetal, gyroscopic)

@@ -275,3 +275,36 @@ fn two_body_spring_oscillator() {
     let vrel = (kin.vel[1] - kin.vel[0]).norm();
     approx::assert_relative_eq!(vrel, a * (k / mu).sqrt(), max_relative = 1e-8);
 }
+
+#[test]
+fn composite_mass_matrix_and_tree_factorisation_match_the_dense_forms() {
+    // The composite-rigid-body mass matrix against Σ mJᵀJ + JᵀIJ from the body
+    // Jacobians, and the no-fill LᵀL solve against nalgebra's dense Cholesky, on the
+    // full 13-body model in a tumbling state.
+    use triceps_sim::{Model, Parameters, PostureLibrary, Side};
+    let model = Model::new(Parameters::default()).unwrap();
+    let lib = PostureLibrary::builtin().unwrap();
+    let p = lib.set("equinus").unwrap().posture("preswing").unwrap();
+    let mut q = model.start_coordinates(p, Side::Left).unwrap();
+    let mb = model.multibody();
+    // Tilt the pelvis so no axis is aligned with the lab.
+    let o = mb.q_offset(0) + 3;
+    let r = nalgebra::UnitQuaternion::from_euler_angles(0.3, -0.2, 0.7);
+    q[o] = r.w;
+    q[o + 1] = r.i;
+    q[o + 2] = r.j;
+    q[o + 3] = r.k;
+    let v: Vec<f64> = (0..mb.nv()).map(|i| (i as f64 * 0.37).cos()).collect();
+    let mut k = mb.kinematics_buffer();
+    mb.kinematics(q.as_slice(), &v, &mut k);
+    let mut m1 = DMatrix::zeros(mb.nv(), mb.nv());
+    let mut m2 = DMatrix::zeros(mb.nv(), mb.nv());
+    mb.mass_matrix(&k, &mut m1);
+    mb.mass_matrix_jacobian(&k, &mut m2);
+    assert!((&m1 - &m2).abs().max() < 1e-12 * m2.abs().max());
+    let rhs = DVector::from_fn(mb.nv(), |i, _| (i as f64).sin());
+    let dense = m2.clone().cholesky().unwrap().solve(&rhs);
+    let mut x = rhs.clone();
+    assert!(mb.solve_mass(&mut m1, &mut x));
+    assert!((&x - &dense).abs().max() < 1e-9 * dense.abs().max());
+}

@@ -102,11 +102,11 @@ pub struct Parameters {
     pub insertion_posterior_m: f64,
     /// Achilles insertion below the ankle centre (m). Default 0.06 **(paper)**.
     pub insertion_distal_m: f64,
-    /// Normal penalty stiffness at each contact point (N/m). Default 4e5
-    /// **(default)**: penetration stays near 0.02 mm, and the reported angles have
-    /// converged in stiffness (hip internal rotation, the most sensitive angle, moves
-    /// 0.4° from 5e4 to 1e5 N/m but < 0.1° from 2e5 to 8e5 N/m); halving and doubling
-    /// it is tested.
+    /// Normal penalty stiffness at each contact point (N/m). Default 8e5
+    /// **(default)**: the reported angles have converged in stiffness (hip internal
+    /// rotation, the most sensitive angle, moves 0.4° from 5e4 to 1e5 N/m, 0.28° from
+    /// 2e5 to 4e5, ≈ 0.1° from 4e5 to 8e5), so halving or doubling it stays well
+    /// inside model.md's 0.3° (tested); penetration ≈ 0.01 mm.
     pub contact_stiffness_n_per_m: f64,
     /// Damping ratio of the normal penalty, relative to critical damping of
     /// `contact_reference_mass_kg` on one point's spring. Default 1 **(default)**:
@@ -181,7 +181,7 @@ impl Default for Parameters {
             gastrocnemius_origin_proximal_m: 0.023,
             insertion_posterior_m: 0.08,
             insertion_distal_m: 0.06,
-            contact_stiffness_n_per_m: 4e5,
+            contact_stiffness_n_per_m: 8e5,
             contact_damping_ratio: 1.0,
             contact_reference_mass_kg: 0.67,
             friction_coefficient: 1.0,

@@ -3,7 +3,7 @@
 
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use triceps_sim::integrate::{integrate, NoEvent, Observer, StepControl};
-use triceps_sim::model::index;
+
 use triceps_sim::{Activation, ContactMode, Model, Muscle, Parameters, PostureLibrary, Side};
 
 /// The conservation checks of model.md: relative drift over 2 s.
@@ -69,7 +69,10 @@ impl Observer for Record<'_> {
         }
         self.p_scale = self.p_scale.max(ps).max(ls);
         if t > 0.0 {
-            self.max_p = self.max_p.max((p - self.p0).norm() / self.p_scale);
+            // Under gravity the momentum changes by the weight's impulse, −M·g·t·ẑ.
+            let g = self.model.parameters().gravity_m_s2;
+            let expected = self.p0 - Vector3::z() * (mb.total_mass() * g * t);
+            self.max_p = self.max_p.max((p - expected).norm() / self.p_scale);
             self.max_l = self.max_l.max((l - self.l0).norm() / self.p_scale);
         } else {
             self.p0 = p;
@@ -112,10 +115,17 @@ impl Observer for Record<'_> {
 }
 
 fn free_flight(posture: &str, activation: &[(Muscle, Side)], spin: bool) -> Record<'static> {
+    free_flight_with(undamped(), posture, activation, spin)
+}
+
+fn free_flight_with(
+    params: Parameters,
+    posture: &str,
+    activation: &[(Muscle, Side)],
+    spin: bool,
+) -> Record<'static> {
     let model: &'static Model = Box::leak(Box::new(
-        Model::new(undamped())
-            .unwrap()
-            .with_contact(ContactMode::Off),
+        Model::new(params).unwrap().with_contact(ContactMode::Off),
     ));
     let lib = PostureLibrary::builtin().unwrap();
     let post = lib
@@ -218,5 +228,30 @@ fn tumbling_free_flight_conserves_energy_and_momentum() {
     // the quaternion kinematics, the joint stops and the spine's twist springs.
     let rec = free_flight("crouch", &[(Muscle::Gastrocnemius, Side::Right)], true);
     check(&rec);
-    let _ = index::PELVIS;
+}
+
+#[test]
+fn falling_body_conserves_energy_with_gravity_on() {
+    // Gravity as a parameter: kinetic + elastic + m·g·z is conserved, and the total
+    // linear momentum grows as −M·g·t along Z (a free fall of the centre of mass).
+    let mut p = undamped();
+    p.set("gravity_m_s2", "9.81").unwrap();
+    let rec = free_flight_with(
+        p,
+        "loading_response",
+        &[(Muscle::Soleus, Side::Right)],
+        false,
+    );
+    eprintln!("gravity: energy drift {:e}", rec.max_e);
+    assert!(
+        rec.max_e < CONSERVATION_REL_TOL,
+        "energy drift {:e}",
+        rec.max_e
+    );
+    assert!(
+        rec.max_p < CONSERVATION_REL_TOL,
+        "momentum vs −M·g·t: {:e}",
+        rec.max_p
+    );
+    assert!(rec.max_joint < JOINT_DRIFT_TOL_M);
 }

@@ -3,7 +3,7 @@
 
 use std::sync::OnceLock;
 
-use triceps_sim::model::{index, leg_bodies};
+use triceps_sim::model::leg_bodies;
 use triceps_sim::{
     Activation, Model, Muscle, Parameters, PostureLibrary, PostureSet, RunResult, Side,
 };
@@ -379,5 +379,4 @@ fn hip_angles_are_zero_in_neutral_standing() {
     ] {
         approx::assert_abs_diff_eq!(x, 0.0, epsilon = 1e-9);
     }
-    let _ = index::PELVIS;
 }

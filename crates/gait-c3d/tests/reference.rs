@@ -333,3 +333,55 @@ fn emg_envelopes_of_flatfoot_equal_scipy() {
     assert!(worst_cycle <= SCIPY_REL, "cycle envelopes: {worst_cycle:e}");
     eprintln!("max relative error of the FlatFoot EMG envelopes vs scipy: {worst:e} (whole channels), {worst_cycle:e} (cycle-normalised)");
 }
+
+/// The same file with every `L…Angles` label given a subject prefix (`M:`, as Nexus's
+/// `Matt:`) in place (the labels are blank-padded to 21 characters, so the record keeps
+/// its size): the import finds the
+/// same outputs and the same curves as ezc3d found under the plain labels.
+#[test]
+fn subject_prefixed_labels_give_the_same_cycles() {
+    let path = data("PiG_Motion-FlatFoot-Full.c3d");
+    let mut bytes = std::fs::read(&path).unwrap();
+    let mut renamed = 0;
+    for core in [
+        "LPelvisAngles",
+        "LHipAngles",
+        "LKneeAngles",
+        "LAnkleAngles",
+        "LFootProgressAngles",
+    ] {
+        let needle = format!("{core}  ");
+        let at = bytes
+            .windows(needle.len())
+            .position(|w| w == needle.as_bytes())
+            .expect("label in the parameter section");
+        let new = format!("M:{core}");
+        bytes[at..at + new.len()].copy_from_slice(new.as_bytes());
+        renamed += 1;
+    }
+    let cap = Capture::from_bytes(&path, &bytes).unwrap();
+    assert_eq!(
+        cap.point_labels()
+            .iter()
+            .filter(|l| l.starts_with("M:"))
+            .count(),
+        renamed
+    );
+    let imp = import_capture(&cap, &opts()).unwrap();
+    let left = &imp.sides[0];
+    assert!(
+        left.labels.iter().any(|l| l == "M:LHipAngles"),
+        "{:?}",
+        left.labels
+    );
+    let r = reference("c3d/PiG_Motion-FlatFoot-Full.json");
+    let rc = r["sides"]["L"]["cycles"].as_array().unwrap();
+    assert_eq!(left.cycles.len(), rc.len());
+    for (c, x) in left.cycles.iter().zip(rc) {
+        for (col, got) in ANGLE_COLUMNS.iter().zip(&c.angles) {
+            for (g, w) in got.iter().zip(floats(&x["angles"][col])) {
+                assert!((g - w).abs() <= ANGLE_TOL_DEG, "{col}: {g} vs {w}");
+            }
+        }
+    }
+}

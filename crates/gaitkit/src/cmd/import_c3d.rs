@@ -1,12 +1,440 @@
-//! `gaitkit import_c3d` (being built).
+//! `gaitkit import-c3d`: Plug-in Gait C3D files → the kinematics table (and, with EMG
+//! channels named, a legs-table fragment with `mg_terminal_swing`).
+//!
+//! Prints, per file, the cycles found per side and those skipped with the reason, and
+//! the files that could not be read. Exit codes: 0 when at least one file was imported
+//! (unreadable files are listed, not fatal, unless `--strict`); 1 when no file could be
+//! imported, with `--strict` on the first unreadable file, or on a bad option.
 
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+use anyhow::{bail, Context};
 use clap::Args;
+use gait_c3d::import::is_iso_date;
+use gait_c3d::{
+    import_file, legs_emg, write_emg_fragment, write_table, FileImport, ImportOptions, Side,
+};
+
+use crate::render::{num, print_json, print_tables, Format, Table};
 
 #[derive(Args, Debug)]
-pub struct ImportC3dArgs {}
+pub struct ImportC3dArgs {
+    /// C3D files, or directories searched (recursively) for `*.c3d`.
+    #[arg(required = true, value_name = "FILES_OR_DIRS")]
+    pub inputs: Vec<PathBuf>,
+    /// The kinematics table to write (CSV, long format, one row per sample).
+    #[arg(long, value_name = "FILE.csv")]
+    pub out: PathBuf,
+    /// Patient id for every file [default: SUBJECTS:NAMES, else the file name].
+    #[arg(long, value_name = "ID")]
+    pub patient: Option<String>,
+    /// Visit date for every file, YYYY-MM-DD [default: the file's capture date
+    /// (TRIAL:DATE); Vicon Nexus writes none, so such files need this].
+    #[arg(long, value_name = "YYYY-MM-DD")]
+    pub visit_date: Option<String>,
+    /// Gastrocnemius EMG channel per side, e.g. `R=R_GL,L=L_GL` (ANALOG:LABELS names).
+    #[arg(long, value_name = "SIDE=CHANNEL,...", requires = "emg_out")]
+    pub emg_gastrocnemius: Option<String>,
+    /// Where to write the EMG legs-table fragment (patient_id, side, visit_date,
+    /// mg_terminal_swing and the figures behind it).
+    #[arg(long, value_name = "FILE.csv", requires = "emg_gastrocnemius")]
+    pub emg_out: Option<PathBuf>,
+    /// Stop at the first file that cannot be read instead of listing it and going on.
+    #[arg(long)]
+    pub strict: bool,
+    /// Output format of the report.
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    pub format: Format,
+    /// With --format csv: write one CSV per report section into this directory.
+    #[arg(long, value_name = "DIR")]
+    pub csv_dir: Option<PathBuf>,
+}
 
-pub fn run(_args: &ImportC3dArgs) -> anyhow::Result<ExitCode> {
-    anyhow::bail!("`import_c3d` is not built yet")
+/// `R=R_GL,L=L_GL` → [(Right, "R_GL"), (Left, "L_GL")].
+fn parse_channels(spec: &str) -> anyhow::Result<Vec<(Side, String)>> {
+    let mut out: Vec<(Side, String)> = Vec::new();
+    for part in spec.split(',').map(str::trim).filter(|p| !p.is_empty()) {
+        let Some((side, channel)) = part.split_once('=') else {
+            bail!("--emg-gastrocnemius: {part:?} is not SIDE=CHANNEL (e.g. R=R_GL)");
+        };
+        let side = match side.trim().to_ascii_uppercase().as_str() {
+            "L" | "LEFT" => Side::Left,
+            "R" | "RIGHT" => Side::Right,
+            other => bail!("--emg-gastrocnemius: side {other:?} in {part:?} is not L or R"),
+        };
+        if channel.trim().is_empty() {
+            bail!("--emg-gastrocnemius: no channel name in {part:?}");
+        }
+        if out.iter().any(|(s, _)| *s == side) {
+            bail!("--emg-gastrocnemius: side {} given twice", side.letter());
+        }
+        out.push((side, channel.trim().to_owned()));
+    }
+    if out.is_empty() {
+        bail!("--emg-gastrocnemius: no SIDE=CHANNEL given");
+    }
+    Ok(out)
+}
+
+fn collect_c3d(dir: &Path, out: &mut Vec<PathBuf>) -> anyhow::Result<()> {
+    let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)
+        .with_context(|| format!("reading directory {}", dir.display()))?
+        .map(|e| e.map(|e| e.path()))
+        .collect::<Result<_, _>>()
+        .with_context(|| format!("reading directory {}", dir.display()))?;
+    entries.sort();
+    for p in entries {
+        if p.is_dir() {
+            collect_c3d(&p, out)?;
+        } else if p.extension().is_some_and(|e| e.eq_ignore_ascii_case("c3d")) {
+            out.push(p);
+        }
+    }
+    Ok(())
+}
+
+/// The report printed after an import.
+#[derive(serde::Serialize)]
+struct Report<'a> {
+    kinematics: &'a Path,
+    emg: Option<&'a Path>,
+    files: Vec<FileSummary<'a>>,
+    rejected: Vec<Rejected>,
+}
+
+#[derive(serde::Serialize)]
+struct FileSummary<'a> {
+    file: &'a Path,
+    patient_id: &'a str,
+    visit_date: &'a str,
+    point_rate_hz: f64,
+    sides: Vec<SideSummary<'a>>,
+}
+
+#[derive(serde::Serialize)]
+struct SideSummary<'a> {
+    side: &'static str,
+    cycles: Vec<CycleSummary>,
+    skipped: Vec<SkipSummary>,
+    labels: &'a [String],
+}
+
+#[derive(serde::Serialize)]
+struct CycleSummary {
+    trial: String,
+    start_frame: i64,
+    end_frame: i64,
+    foot_off_pct: f64,
+    kinetics: bool,
+}
+
+#[derive(serde::Serialize)]
+struct SkipSummary {
+    start_frame: i64,
+    end_frame: i64,
+    reason: String,
+}
+
+#[derive(serde::Serialize)]
+struct Rejected {
+    file: PathBuf,
+    error: String,
+}
+
+fn error_chain(e: &dyn std::error::Error) -> String {
+    let mut s = e.to_string();
+    let mut src = e.source();
+    while let Some(x) = src {
+        s.push_str(": ");
+        s.push_str(&x.to_string());
+        src = x.source();
+    }
+    s
+}
+
+pub fn run(args: &ImportC3dArgs) -> anyhow::Result<ExitCode> {
+    if let Some(d) = &args.visit_date {
+        if !is_iso_date(d) {
+            bail!("--visit-date {d:?}: expected a date YYYY-MM-DD");
+        }
+    }
+    if let Some(p) = &args.patient {
+        if p.trim().is_empty() {
+            bail!("--patient: empty id");
+        }
+    }
+    let emg_channels = match &args.emg_gastrocnemius {
+        Some(spec) => parse_channels(spec)?,
+        None => Vec::new(),
+    };
+    let options = ImportOptions {
+        patient_id: args.patient.clone(),
+        visit_date: args.visit_date.clone(),
+        emg_channels,
+        ..Default::default()
+    };
+    let mut paths = Vec::new();
+    for input in &args.inputs {
+        if input.is_dir() {
+            collect_c3d(input, &mut paths)?;
+        } else {
+            paths.push(input.clone());
+        }
+    }
+    if paths.is_empty() {
+        bail!("no .c3d files in {:?}", args.inputs);
+    }
+    let mut files: Vec<FileImport> = Vec::new();
+    let mut rejected = Vec::new();
+    for p in &paths {
+        match import_file(p, &options) {
+            Ok(f) => files.push(f),
+            Err(e) if args.strict => return Err(e).context("importing C3D files (--strict)"),
+            Err(e) => rejected.push(Rejected {
+                file: p.clone(),
+                error: error_chain(&e),
+            }),
+        }
+    }
+    if files.is_empty() {
+        let why: Vec<String> = rejected.iter().map(|r| r.error.clone()).collect();
+        bail!("no C3D file could be imported:\n  {}", why.join("\n  "));
+    }
+    // Trials must be unique per leg: two files with the same stem for one leg would clash.
+    let rows: Vec<_> = files.iter().flat_map(FileImport::trials).collect();
+    for (i, (k, _)) in rows.iter().enumerate() {
+        if rows[..i].iter().any(|(o, _)| {
+            o.patient_id == k.patient_id
+                && o.side == k.side
+                && o.visit_date == k.visit_date
+                && o.trial == k.trial
+        }) {
+            bail!(
+                "trial {} of patient {} side {} appears twice (two files with the same name for one leg)",
+                k.trial,
+                k.patient_id,
+                k.side.letter()
+            );
+        }
+    }
+    let out = std::fs::File::create(&args.out)
+        .with_context(|| format!("creating {}", args.out.display()))?;
+    write_table(std::io::BufWriter::new(out), &rows, &args.out)
+        .with_context(|| format!("writing {}", args.out.display()))?;
+    if let Some(path) = &args.emg_out {
+        let legs = legs_emg(&files);
+        let f =
+            std::fs::File::create(path).with_context(|| format!("creating {}", path.display()))?;
+        write_emg_fragment(std::io::BufWriter::new(f), &legs, path)
+            .with_context(|| format!("writing {}", path.display()))?;
+    }
+    let report = build_report(args, &files, rejected);
+    match args.format {
+        Format::Json => print_json(&report)?,
+        f => {
+            let mut tables = report_tables(&report);
+            if args.emg_out.is_some() {
+                tables.push(emg_table(&files));
+            }
+            print_tables(&tables, f, args.csv_dir.as_deref())?
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn build_report<'a>(
+    args: &'a ImportC3dArgs,
+    files: &'a [FileImport],
+    rejected: Vec<Rejected>,
+) -> Report<'a> {
+    let files = files
+        .iter()
+        .map(|f| {
+            let trials = f.trials();
+            FileSummary {
+                file: &f.path,
+                patient_id: &f.patient_id,
+                visit_date: &f.visit_date,
+                point_rate_hz: f.point_rate_hz,
+                sides: f
+                    .sides
+                    .iter()
+                    .map(|s| SideSummary {
+                        side: s.side.letter(),
+                        cycles: s
+                            .cycles
+                            .iter()
+                            .map(|c| CycleSummary {
+                                trial: trials
+                                    .iter()
+                                    .find(|(_, t)| std::ptr::eq(*t, c))
+                                    .map(|(k, _)| k.trial.clone())
+                                    .unwrap_or_default(),
+                                start_frame: c.cycle.start_frame,
+                                end_frame: c.cycle.end_frame,
+                                foot_off_pct: c.foot_off_pct,
+                                kinetics: c.ankle_moment.is_some() && c.ankle_power.is_some(),
+                            })
+                            .collect(),
+                        skipped: s
+                            .skipped
+                            .iter()
+                            .map(|k| SkipSummary {
+                                start_frame: k.start_frame,
+                                end_frame: k.end_frame,
+                                reason: k.reason.to_string(),
+                            })
+                            .collect(),
+                        labels: &s.labels,
+                    })
+                    .collect(),
+            }
+        })
+        .collect();
+    Report {
+        kinematics: &args.out,
+        emg: args.emg_out.as_deref(),
+        files,
+        rejected,
+    }
+}
+
+fn report_tables(r: &Report) -> Vec<Table> {
+    let mut per_side = Table::new(
+        "import_sides",
+        &format!(
+            "Cycles per file and side (written to {})",
+            r.kinematics.display()
+        ),
+        &[
+            "file",
+            "patient_id",
+            "visit_date",
+            "rate (Hz)",
+            "side",
+            "cycles",
+            "skipped",
+            "skipped: reasons",
+        ],
+    );
+    let mut cycles = Table::new(
+        "import_cycles",
+        "Cycles (frames counted from the capture's frame 1)",
+        &[
+            "file",
+            "side",
+            "trial",
+            "start frame",
+            "end frame",
+            "foot_off_pct (% of cycle)",
+            "kinetics",
+        ],
+    );
+    for f in &r.files {
+        let name = f
+            .file
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        for s in &f.sides {
+            let reasons: Vec<String> = s
+                .skipped
+                .iter()
+                .map(|k| format!("{}–{}: {}", k.start_frame, k.end_frame, k.reason))
+                .collect();
+            per_side.push(vec![
+                name.clone(),
+                f.patient_id.to_owned(),
+                f.visit_date.to_owned(),
+                num(Some(f.point_rate_hz), 0),
+                s.side.to_owned(),
+                s.cycles.len().to_string(),
+                s.skipped.len().to_string(),
+                reasons.join("; "),
+            ]);
+            for c in &s.cycles {
+                cycles.push(vec![
+                    name.clone(),
+                    s.side.to_owned(),
+                    c.trial.clone(),
+                    c.start_frame.to_string(),
+                    c.end_frame.to_string(),
+                    num(Some(c.foot_off_pct), 2),
+                    if c.kinetics { "yes" } else { "empty (gap)" }.to_owned(),
+                ]);
+            }
+        }
+    }
+    let mut tables = vec![per_side, cycles];
+    if !r.rejected.is_empty() {
+        let mut rej = Table::new("import_rejected", "Files not imported", &["file", "error"]);
+        for x in &r.rejected {
+            rej.push(vec![x.file.display().to_string(), x.error.clone()]);
+        }
+        tables.push(rej);
+    }
+    tables
+}
+
+fn emg_table(files: &[FileImport]) -> Table {
+    let mut t = Table::new(
+        "import_emg",
+        "EMG terminal swing (87–100 % of the cycle) per cycle: envelope mean vs quietest-window mean + 3 SD",
+        &["file", "side", "channel", "cycle", "ts mean", "threshold", "unit", "terminal swing"],
+    );
+    for f in files {
+        let name = f
+            .path
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        for e in &f.emg {
+            if let Some(p) = &e.problem {
+                t.push(vec![
+                    name.clone(),
+                    e.side.letter().into(),
+                    e.channel.clone(),
+                    String::new(),
+                    String::new(),
+                    String::new(),
+                    String::new(),
+                    format!("not available: {p}"),
+                ]);
+            }
+            for (i, c) in e.cycles.iter().enumerate() {
+                t.push(vec![
+                    name.clone(),
+                    e.side.letter().into(),
+                    e.channel.clone(),
+                    (i + 1).to_string(),
+                    format!("{:.4e}", c.terminal_swing_mean),
+                    format!("{:.4e}", c.threshold),
+                    e.unit.clone(),
+                    format!("{:?}", c.activity).to_lowercase(),
+                ]);
+            }
+        }
+    }
+    t
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn channel_spec() {
+        let c = parse_channels("R=R_GL, l=L_GL").unwrap();
+        assert_eq!(
+            c,
+            vec![
+                (Side::Right, "R_GL".to_owned()),
+                (Side::Left, "L_GL".to_owned())
+            ]
+        );
+        assert!(parse_channels("X=R_GL").is_err());
+        assert!(parse_channels("R_GL").is_err());
+        assert!(parse_channels("R=A,R=B").is_err());
+    }
 }

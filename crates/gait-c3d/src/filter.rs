@@ -7,10 +7,13 @@
 //! `3·max(len(a), len(b))` samples at each end, initial state `lfilter_zi(b, a)` scaled by
 //! the first sample, forward pass, backward pass from the last output, extension cut.
 //!
-//! Written here rather than taken from a crate: the filter crates on crates.io either
-//! offer biquad cascades only (`biquad`), or design the filters in a different form or
-//! pad differently from `filtfilt`'s defaults, and the study's envelope must equal
-//! scipy's to 1e-9 relative (see `tests/reference/emg_reference.py`).
+//! Written here rather than taken from a crate: the study's envelope must equal scipy's
+//! `butter` + `filtfilt` to 1e-9 relative (`tests/reference/emg_reference.py`). `biquad`
+//! offers single biquads without design or zero-phase filtering; `sci-rs` designs `ba`
+//! and `sos` filters but filters only in SOS form (`sosfiltfilt`, whose default padding,
+//! 3·(2·sections + 1) minus trailing zeros, is not `filtfilt`'s 3·max(len(a), len(b)),
+//! so the first and last samples differ) and brings ndarray, nalgebra, rustfft and
+//! gnuplot into a crate meant to stay light.
 //!
 //! ```
 //! use gait_c3d::filter::{Band, Butterworth};

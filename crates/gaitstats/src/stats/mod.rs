@@ -1,0 +1,63 @@
+//! Statistics of the study, equal to scipy: descriptives, Spearman rank correlation,
+//! unpaired t-tests, adjusted p-values and the pointwise comparison of curves.
+//!
+//! | what | function / type | scipy / statsmodels equivalent |
+//! |---|---|---|
+//! | n, mean, SD, SEM | [`Descriptives::new`] | `numpy.mean`, `numpy.std(ddof=1)`, `scipy.stats.sem` |
+//! | Spearman rho, p, 95 % CI | [`spearman()`] with [`PValue`] | `scipy.stats.spearmanr`; Fisher z as `pearsonr(...).confidence_interval()` on the ranks |
+//! | Student / Welch t-test | [`ttest_ind`] with [`Variance`] | `scipy.stats.ttest_ind(equal_var=True/False)` |
+//! | Holm / BH adjustment | [`adjust()`] with [`Adjust`] | `statsmodels multipletests('holm' / 'fdr_bh')` |
+//! | curves over the cycle | [`pointwise()`] on [`Curves`] | `ttest_ind(axis=0)` per sample |
+//!
+//! Agreement with scipy is validated to [`prec::REFERENCE_RELATIVE`] (p-values below
+//! [`prec::P_SMALL`] to [`prec::P_ABSOLUTE`]); see `docs/statistics.md` and
+//! `tests/reference/stats_reference.py`.
+//!
+//! # Not computable
+//! Every statistic returns `Result<_, `[`NotComputable`]`>`: too few observations, a
+//! constant variable, a missing group, a NaN. Never NaN, never a panic. The
+//! `*Record` types ([`DescriptivesRecord`], [`SpearmanRecord`], [`TTestRecord`],
+//! [`SampleRecord`]) flatten a result into `Option<f64>` fields plus a `reason`
+//! string, so a report serialises a non-computable statistic as JSON nulls with the
+//! reason beside them.
+//!
+//! # Example
+//! ```
+//! use gaitstats::stats::{spearman, ttest_ind, PValue, SpearmanRecord, Variance};
+//!
+//! let plantarflexion = [8.0, 12.5, 6.0, 15.0, 10.0, 9.5];
+//! let retraction = [2.0, 6.0, 1.0, 7.5, 4.0, 5.0];
+//! let r = spearman(&plantarflexion, &retraction, PValue::TApprox).unwrap();
+//! assert!(r.rho() > 0.9 && r.p() < 0.05);
+//!
+//! let hemi = [12.0, 14.0, 11.0, 15.0];
+//! let di = [9.0, 10.0, 8.5];
+//! let t = ttest_ind(&hemi, &di, Variance::Welch).unwrap();
+//! assert!(t.mean_diff() > 0.0 && t.ci().low() < t.mean_diff());
+//!
+//! // Two pairs: rho is undefined; the record says why.
+//! let rec = SpearmanRecord::compute(&[1.0, 2.0], &[2.0, 1.0], PValue::TApprox);
+//! assert_eq!(rec.rho, None);
+//! assert_eq!(rec.reason.as_deref(), Some("too few pairs: n = 2, at least 3 needed"));
+//! let json = serde_json::to_string(&rec).unwrap();
+//! assert!(json.contains(r#""rho":null"#));
+//! ```
+
+pub mod adjust;
+pub mod descriptives;
+mod dist;
+mod outcome;
+pub mod pointwise;
+pub mod prec;
+pub mod spearman;
+pub mod ttest;
+
+pub use adjust::{adjust, adjust_available, Adjust, ParseAdjustError};
+pub use descriptives::{Descriptives, DescriptivesRecord};
+pub use outcome::{ConfidenceInterval, Input, NotComputable, StatsError};
+pub use pointwise::{pointwise, Alpha, Curves, Pointwise, SamplePoint, SampleRecord, Stretch};
+pub use spearman::{spearman, ExactP, PMethod, PValue, Permutation, Spearman, SpearmanRecord};
+pub use ttest::{ttest_ind, TTest, TTestRecord, Variance};
+
+/// Coverage of every confidence interval reported: 95 %.
+pub const CONFIDENCE_LEVEL: f64 = 0.95;

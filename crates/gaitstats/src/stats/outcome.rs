@@ -1,0 +1,206 @@
+//! Why a statistic could not be computed, and the errors of invalid options.
+
+use std::fmt;
+
+use serde::Serialize;
+
+/// Which input a [`NotComputable`] reason is about.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+#[non_exhaustive]
+pub enum Input {
+    /// The single sample of [`Descriptives`](super::Descriptives).
+    Values,
+    /// The first variable of a correlation.
+    X,
+    /// The second variable of a correlation.
+    Y,
+    /// Both variables of a correlation.
+    XAndY,
+    /// The (x, y) pairs of a correlation.
+    Pairs,
+    /// The first group of a comparison (differences are a − b).
+    GroupA,
+    /// The second group of a comparison.
+    GroupB,
+    /// Both groups of a comparison.
+    BothGroups,
+}
+
+impl Input {
+    /// Short name: `x`, `group a`, ...
+    pub fn name(self) -> &'static str {
+        match self {
+            Input::Values => "values",
+            Input::X => "x",
+            Input::Y => "y",
+            Input::XAndY => "x and y",
+            Input::Pairs => "pairs",
+            Input::GroupA => "group a",
+            Input::GroupB => "group b",
+            Input::BothGroups => "both groups",
+        }
+    }
+
+    /// What is counted, as a plural noun phrase: `pairs`, `observations in group a`.
+    fn counted(self) -> &'static str {
+        match self {
+            Input::Values => "values",
+            Input::X => "values in x",
+            Input::Y => "values in y",
+            Input::XAndY => "values in x and y",
+            Input::Pairs => "pairs",
+            Input::GroupA => "observations in group a",
+            Input::GroupB => "observations in group b",
+            Input::BothGroups => "observations in both groups",
+        }
+    }
+}
+
+impl fmt::Display for Input {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// Why a statistic cannot be computed on the data given.
+///
+/// Returned as the `Err` of every statistic in [`stats`](super); never NaN, never a
+/// panic. `Display` gives the reason as a sentence fragment for reports
+/// (`too few pairs: n = 2, at least 3 needed`); the `*Record` types carry it as
+/// their `reason` string.
+#[derive(Debug, Clone, PartialEq, Serialize, thiserror::Error)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+#[non_exhaustive]
+pub enum NotComputable {
+    /// Fewer observations than the statistic needs.
+    #[error("too few {}: n = {n}, at least {min} needed", what.counted())]
+    TooFew {
+        /// The input that is too small.
+        what: Input,
+        /// Observations present.
+        n: usize,
+        /// Observations needed.
+        min: usize,
+    },
+    /// All values equal, so the statistic is undefined (a constant variable has no
+    /// ranks to correlate; two constant groups have no standard error).
+    #[error("zero variance in {what}: all values are equal")]
+    ZeroVariance {
+        /// The constant input.
+        what: Input,
+    },
+    /// The two variables of a correlation have different lengths.
+    #[error("x has {x} values but y has {y}")]
+    LengthMismatch {
+        /// Length of x.
+        x: usize,
+        /// Length of y.
+        y: usize,
+    },
+    /// A NaN or infinite value in the input.
+    #[error("non-finite value {value} at position {index} of {what}")]
+    NonFinite {
+        /// The input holding it.
+        what: Input,
+        /// Zero-based position.
+        index: usize,
+        /// The value (NaN or ±inf; serialised as null in JSON).
+        value: f64,
+    },
+    /// A group named in the analysis has no observations at all.
+    #[error("group `{group}` has no observations")]
+    MissingGroup {
+        /// The group's name.
+        group: String,
+    },
+    /// A numerical routine failed on valid input (defensive; not expected).
+    #[error("numerical failure: {detail}")]
+    Numerical {
+        /// What failed.
+        detail: &'static str,
+    },
+}
+
+/// Invalid options or malformed input to a statistics routine (programming or
+/// input errors, as opposed to data on which a statistic is simply undefined).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum StatsError {
+    /// An option outside its valid range.
+    #[error("invalid {name} = {value}: {reason}")]
+    InvalidOption {
+        /// The option.
+        name: &'static str,
+        /// The value given.
+        value: f64,
+        /// The valid range.
+        reason: &'static str,
+    },
+    /// A curve with the wrong number of samples.
+    #[error("curve {row} has {len} samples, expected {expected}")]
+    RaggedCurves {
+        /// Zero-based curve (leg) index.
+        row: usize,
+        /// Its number of samples.
+        len: usize,
+        /// The number expected.
+        expected: usize,
+    },
+    /// A NaN or infinite value in a curve.
+    #[error("curve {row}, sample {sample}: non-finite value {value}")]
+    NonFiniteCurve {
+        /// Zero-based curve (leg) index.
+        row: usize,
+        /// Zero-based sample index.
+        sample: usize,
+        /// The value.
+        value: f64,
+    },
+    /// Two groups of curves sampled on different grids.
+    #[error("group a has {a} samples per curve but group b has {b}")]
+    SampleCountMismatch {
+        /// Samples per curve in group a.
+        a: usize,
+        /// Samples per curve in group b.
+        b: usize,
+    },
+}
+
+/// The first non-finite value of `values`, as a [`NotComputable::NonFinite`].
+pub(crate) fn check_finite(values: &[f64], what: Input) -> Result<(), NotComputable> {
+    match values.iter().position(|v| !v.is_finite()) {
+        Some(index) => Err(NotComputable::NonFinite {
+            what,
+            index,
+            value: values[index],
+        }),
+        None => Ok(()),
+    }
+}
+
+/// A two-sided confidence interval.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ConfidenceInterval {
+    low: f64,
+    high: f64,
+    level: f64,
+}
+
+impl ConfidenceInterval {
+    pub(crate) fn new(low: f64, high: f64, level: f64) -> Self {
+        Self { low, high, level }
+    }
+    /// Lower bound (same unit as the estimate).
+    pub fn low(&self) -> f64 {
+        self.low
+    }
+    /// Upper bound (same unit as the estimate).
+    pub fn high(&self) -> f64 {
+        self.high
+    }
+    /// Coverage, e.g. 0.95.
+    pub fn level(&self) -> f64 {
+        self.level
+    }
+}

@@ -5,3 +5,4 @@ mod common;
 mod cohort;
 mod import_c3d;
 mod simulate;
+mod synth;

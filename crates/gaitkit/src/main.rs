@@ -32,6 +32,8 @@ enum Command {
     /// Import Plug-in Gait C3D files into gaitkit's kinematics table.
     #[command(name = "import-c3d")]
     ImportC3d(cmd::import_c3d::ImportC3dArgs),
+    /// Write a synthetic cohort (SYNTHETIC — NOT PATIENT DATA) in the input formats.
+    Synth(cmd::synth::SynthArgs),
 }
 
 fn main() -> ExitCode {
@@ -41,6 +43,7 @@ fn main() -> ExitCode {
         Command::Params(args) => cmd::params::run(args),
         Command::Simulate(args) => cmd::simulate::run(args),
         Command::ImportC3d(args) => cmd::import_c3d::run(args),
+        Command::Synth(args) => cmd::synth::run(args),
     };
     match result {
         Ok(code) => code,

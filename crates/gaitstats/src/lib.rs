@@ -1,1 +1,3 @@
 //! gaitstats
+
+pub mod synth;

@@ -4,3 +4,4 @@ pub mod cohort;
 pub mod import_c3d;
 pub mod params;
 pub mod simulate;
+pub mod synth;

@@ -1,12 +1,91 @@
-//! `gaitkit params` (being built).
+//! `gaitkit params`: the per-leg parameter table of the included legs, one row per leg
+//! (patient, side, visit, group, then every parameter over every window), as CSV.
 
+use std::path::PathBuf;
 use std::process::ExitCode;
 
+use anyhow::Context;
 use clap::Args;
+use gaitstats::ParamTable;
+
+use super::input::{CohortInput, WindowArgs};
 
 #[derive(Args, Debug)]
-pub struct ParamsArgs {}
+pub struct ParamsArgs {
+    #[command(flatten)]
+    pub input: CohortInput,
+    #[command(flatten)]
+    pub windows: WindowArgs,
+    /// The CSV file to write ('-' for standard output).
+    #[arg(long, value_name = "FILE.csv")]
+    pub out: PathBuf,
+}
 
-pub fn run(_args: &ParamsArgs) -> anyhow::Result<ExitCode> {
-    anyhow::bail!("`params` is not built yet")
+pub fn run(args: &ParamsArgs) -> anyhow::Result<ExitCode> {
+    let windows = args.windows.resolve()?;
+    let loaded = args.input.load()?;
+    let table = ParamTable::compute(&loaded.cohort, &loaded.kinematics, &windows);
+    if args.out.as_os_str() == "-" {
+        write_params(&table, std::io::stdout().lock())?;
+    } else {
+        let file = std::fs::File::create(&args.out)
+            .with_context(|| format!("creating {}", args.out.display()))?;
+        write_params(&table, std::io::BufWriter::new(file))
+            .with_context(|| format!("writing {}", args.out.display()))?;
+        let r = loaded.cohort.report();
+        eprintln!(
+            "wrote {} legs × {} parameters to {} ({} of {} legs included)",
+            table.legs().len(),
+            table.value_columns().len(),
+            args.out.display(),
+            table.legs().len(),
+            r.legs_in
+        );
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Header: `patient_id, side, visit_date, group, trials, foot_off_pct`, then one
+/// column `<parameter>_<window>_<unit>` per parameter and window; empty = missing.
+pub fn write_params<W: std::io::Write>(table: &ParamTable, out: W) -> anyhow::Result<()> {
+    let mut w = csv::Writer::from_writer(out);
+    let mut header: Vec<String> = [
+        "patient_id",
+        "side",
+        "visit_date",
+        "group",
+        "trials",
+        "foot_off_pct",
+    ]
+    .into_iter()
+    .map(String::from)
+    .collect();
+    for (p, win) in table.value_columns() {
+        let unit = match p.unit() {
+            "N·m/kg" => "Nm_per_kg",
+            "W/kg" => "W_per_kg",
+            u => u,
+        };
+        header.push(format!("{}_{}_{}", p.name(), win.name(), unit));
+    }
+    w.write_record(&header)?;
+    for leg in table.legs() {
+        let mut row = vec![
+            leg.key.patient_id.clone(),
+            leg.key.side.to_string(),
+            leg.key.visit_date.to_string(),
+            leg.group.clone(),
+            leg.trials.to_string(),
+            format!("{}", leg.foot_off_pct),
+        ];
+        row.extend(
+            table
+                .row_values(leg)
+                .iter()
+                .map(|v| v.map(|x| format!("{x}")).unwrap_or_default()),
+        );
+        w.write_record(&row)?;
+    }
+    w.flush()?;
+    Ok(())
 }

@@ -1,0 +1,133 @@
+//! `gaitkit synth`: write a synthetic cohort (SYNTHETIC — NOT PATIENT DATA) in the two
+//! input formats, from the model documented in `docs/sample-cohort.md`.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Instant;
+
+use anyhow::Context;
+use clap::{Args, ValueEnum};
+use gaitstats::synth::{self, SynthConfig, TrialLayout};
+
+use crate::render::{print_tables, Format, Table};
+
+/// Trial layout on the command line.
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LayoutArg {
+    /// 3–5 trials per leg, some on a 2 % grid, some without kinetics (default at scale 1).
+    Varied,
+    /// 5 trials × 101 samples per leg, kinetics everywhere (default at scale > 1).
+    Uniform,
+}
+
+#[derive(Args, Debug)]
+pub struct SynthArgs {
+    /// Directory to write legs.csv, kinematics.csv and README.txt into (created if needed).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Random seed; the shipped sample (data/sample/) is seed 2008.
+    #[arg(long, default_value_t = synth::SAMPLE_SEED)]
+    pub seed: u64,
+    /// Copies of the study's design (1 = 111 children, 224 legs; counts scale with K).
+    #[arg(long, value_name = "K", default_value_t = 1)]
+    pub scale: u32,
+    /// Trial layout (default: varied at scale 1, uniform above).
+    #[arg(long)]
+    pub layout: Option<LayoutArg>,
+    /// How to print the summary of what was written.
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    pub format: Format,
+}
+
+pub fn run(args: &SynthArgs) -> anyhow::Result<ExitCode> {
+    let mut config = SynthConfig::new(args.seed, args.scale).context("invalid --scale")?;
+    if let Some(layout) = args.layout {
+        config = config.with_layout(match layout {
+            LayoutArg::Varied => TrialLayout::Varied,
+            LayoutArg::Uniform => TrialLayout::Uniform,
+        });
+    }
+    let start = Instant::now();
+    let cohort = synth::generate(&config).context("generating the synthetic cohort")?;
+    let written = cohort
+        .write_to(&args.out)
+        .with_context(|| format!("writing the synthetic cohort to {}", args.out.display()))?;
+    let seconds = start.elapsed().as_secs_f64();
+
+    let size = |p: &std::path::Path| std::fs::metadata(p).map(|m| m.len()).unwrap_or(0);
+    let mut files = Table::new(
+        "files",
+        &format!(
+            "SYNTHETIC — NOT PATIENT DATA: seed {}, scale {}, written in {seconds:.2} s",
+            config.seed(),
+            config.scale()
+        ),
+        &["file", "rows", "size (bytes)"],
+    );
+    for (path, rows) in [
+        (&written.legs, Some(written.legs_rows)),
+        (&written.kinematics, Some(written.kinematics_rows)),
+        (&written.readme, None),
+    ] {
+        files.push(vec![
+            path.display().to_string(),
+            rows.map(|r| r.to_string()).unwrap_or_default(),
+            size(path).to_string(),
+        ]);
+    }
+    let flow = cohort.designed_flow();
+    let mut steps = Table::new(
+        "designed_flow",
+        &format!(
+            "Designed cohort flow (study criteria in order): {} legs, {} patients in",
+            flow.legs_in, flow.patients_in
+        ),
+        &["step", "criterion", "removed (legs)", "left (legs)"],
+    );
+    for (i, (criterion, removed, left)) in flow.steps.iter().enumerate() {
+        steps.push(vec![
+            (i + 1).to_string(),
+            criterion.name().to_owned(),
+            removed.to_string(),
+            left.to_string(),
+        ]);
+    }
+    let mut groups = Table::new(
+        "designed_groups",
+        "Designed groups left",
+        &["group", "patients", "legs"],
+    );
+    for (name, (patients, legs)) in [("hemiplegia", flow.hemiplegia), ("diplegia", flow.diplegia)] {
+        groups.push(vec![
+            name.to_owned(),
+            patients.to_string(),
+            legs.to_string(),
+        ]);
+    }
+    match args.format {
+        Format::Json => crate::render::print_json(&serde_json::json!({
+            "synthetic": true,
+            "seed": config.seed(),
+            "scale": config.scale(),
+            "seconds": seconds,
+            "files": {
+                "legs": { "path": written.legs, "rows": written.legs_rows, "bytes": size(&written.legs) },
+                "kinematics": { "path": written.kinematics, "rows": written.kinematics_rows, "bytes": size(&written.kinematics) },
+                "readme": { "path": written.readme, "bytes": size(&written.readme) },
+            },
+            "designed_flow": {
+                "legs_in": flow.legs_in,
+                "patients_in": flow.patients_in,
+                "steps": flow.steps.iter().map(|(c, removed, left)| serde_json::json!({
+                    "criterion": c.name(), "removed_legs": removed, "legs_left": left,
+                })).collect::<Vec<_>>(),
+                "groups": {
+                    "hemiplegia": { "patients": flow.hemiplegia.0, "legs": flow.hemiplegia.1 },
+                    "diplegia": { "patients": flow.diplegia.0, "legs": flow.diplegia.1 },
+                },
+            },
+        }))?,
+        format => print_tables(&[files, steps, groups], format, None)?,
+    }
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,99 @@
+//! Legs: which side, and the key that identifies one leg at one gait analysis.
+
+use std::fmt;
+
+use chrono::NaiveDate;
+use serde::Serialize;
+
+/// A leg.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
+pub enum Side {
+    #[serde(rename = "L")]
+    Left,
+    #[serde(rename = "R")]
+    Right,
+}
+
+impl Side {
+    /// Parses `L` or `R` (either case, surrounding blanks ignored).
+    pub fn parse(s: &str) -> Option<Side> {
+        match s.trim() {
+            "L" | "l" => Some(Side::Left),
+            "R" | "r" => Some(Side::Right),
+            _ => None,
+        }
+    }
+
+    /// `L` or `R`.
+    pub fn code(self) -> &'static str {
+        match self {
+            Side::Left => "L",
+            Side::Right => "R",
+        }
+    }
+}
+
+impl fmt::Display for Side {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.code())
+    }
+}
+
+/// One leg at one gait analysis: (patient, side, visit date).
+#[derive(Debug, Clone, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
+pub struct LegKey {
+    pub patient_id: String,
+    pub side: Side,
+    pub visit_date: NaiveDate,
+}
+
+impl fmt::Display for LegKey {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{} {} {}", self.patient_id, self.side, self.visit_date)
+    }
+}
+
+/// Parses an ISO date (`YYYY-MM-DD`).
+pub fn parse_date(s: &str) -> Option<NaiveDate> {
+    NaiveDate::parse_from_str(s.trim(), "%Y-%m-%d").ok()
+}
+
+/// Parses a boolean as the spec allows: `true/false`, `1/0`, `yes/no`, any case.
+pub fn parse_bool(s: &str) -> Option<bool> {
+    let t = s.trim();
+    if t.eq_ignore_ascii_case("true") || t == "1" || t.eq_ignore_ascii_case("yes") {
+        Some(true)
+    } else if t.eq_ignore_ascii_case("false") || t == "0" || t.eq_ignore_ascii_case("no") {
+        Some(false)
+    } else {
+        None
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn booleans_in_every_spelling() {
+        for t in ["true", "TRUE", "True", "1", "yes", "YES", " Yes "] {
+            assert_eq!(parse_bool(t), Some(true), "{t}");
+        }
+        for f in ["false", "FALSE", "0", "no", "No"] {
+            assert_eq!(parse_bool(f), Some(false), "{f}");
+        }
+        for bad in ["", "y", "2", "truee", "nein"] {
+            assert_eq!(parse_bool(bad), None, "{bad}");
+        }
+    }
+
+    #[test]
+    fn iso_dates_only() {
+        assert_eq!(
+            parse_date("2005-08-31"),
+            NaiveDate::from_ymd_opt(2005, 8, 31)
+        );
+        assert_eq!(parse_date("2005-02-30"), None);
+        assert_eq!(parse_date("31.08.2005"), None);
+    }
+}

@@ -1,0 +1,112 @@
+//! Per-leg parameters: the mean of each variable (paper signs) over each window, on the
+//! leg's trial-averaged curve.
+
+use serde::Serialize;
+
+use crate::cohort::Cohort;
+use crate::ingest::kinematics::{Kinematics, LegCurves, GRID_LEN};
+use crate::leg::LegKey;
+use crate::variable::Parameter;
+use crate::window::Window;
+
+/// A variable's trial-averaged curve in the paper's signs, NaN where missing.
+pub fn curve(curves: &LegCurves, parameter: Parameter) -> [f64; GRID_LEN] {
+    let (column, sign) = parameter.source();
+    let mut out = *curves.column(column);
+    for v in &mut out {
+        *v *= sign;
+    }
+    out
+}
+
+/// One included leg's parameters.
+#[derive(Debug, Clone, Serialize)]
+pub struct LegParams {
+    pub key: LegKey,
+    pub group: String,
+    /// Trials averaged.
+    pub trials: usize,
+    /// Mean toe-off, % of cycle.
+    pub foot_off_pct: f64,
+    /// `values[p * windows + w]`: parameter `p`, window `w`; `None` when the window
+    /// holds a missing sample (empty kinetics) or the column is absent.
+    values: Vec<Option<f64>>,
+}
+
+/// The parameter table of the included legs.
+#[derive(Debug, Clone, Serialize)]
+pub struct ParamTable {
+    parameters: Vec<Parameter>,
+    windows: Vec<Window>,
+    legs: Vec<LegParams>,
+}
+
+impl ParamTable {
+    /// Every parameter over every window for each included leg (cohort order).
+    pub fn compute(cohort: &Cohort, kinematics: &Kinematics, windows: &[Window]) -> ParamTable {
+        let parameters: Vec<Parameter> = Parameter::ALL
+            .into_iter()
+            .filter(|p| kinematics.columns().contains(&p.source().0))
+            .collect();
+        let legs = cohort
+            .included()
+            .iter()
+            .filter_map(|inc| {
+                let c = kinematics.get(&inc.key)?;
+                let mut values = Vec::with_capacity(parameters.len() * windows.len());
+                for p in &parameters {
+                    let y = curve(c, *p);
+                    for w in windows {
+                        values.push(w.mean(&y, c.foot_off_pct()));
+                    }
+                }
+                Some(LegParams {
+                    key: inc.key.clone(),
+                    group: inc.group.clone(),
+                    trials: c.trials(),
+                    foot_off_pct: c.foot_off_pct(),
+                    values,
+                })
+            })
+            .collect();
+        ParamTable {
+            parameters,
+            windows: windows.to_vec(),
+            legs,
+        }
+    }
+
+    /// The parameters computed (those whose input column exists), in order.
+    pub fn parameters(&self) -> &[Parameter] {
+        &self.parameters
+    }
+
+    pub fn windows(&self) -> &[Window] {
+        &self.windows
+    }
+
+    pub fn legs(&self) -> &[LegParams] {
+        &self.legs
+    }
+
+    /// Column names `<parameter>_<window>_<unit>` of the value columns, in the order of
+    /// [`ParamTable::row_values`].
+    pub fn value_columns(&self) -> Vec<(Parameter, &Window)> {
+        self.parameters
+            .iter()
+            .flat_map(|p| self.windows.iter().map(move |w| (*p, w)))
+            .collect()
+    }
+
+    /// One leg's values in the order of [`ParamTable::value_columns`].
+    pub fn row_values<'a>(&self, leg: &'a LegParams) -> &'a [Option<f64>] {
+        &leg.values
+    }
+
+    /// A leg's value of `parameter` over the window named `window`.
+    pub fn value(&self, leg: &LegParams, parameter: Parameter, window: &str) -> Option<f64> {
+        let p = self.parameters.iter().position(|x| *x == parameter)?;
+        let w = self.windows.iter().position(|x| x.name() == window)?;
+        leg.values[p * self.windows.len() + w]
+    }
+}

@@ -539,11 +539,14 @@ fn pointwise_input_errors_and_empty_groups() {
     assert!(Curves::new(vec![vec![0.0; 101], vec![0.0; 100]], 101).is_err());
     assert!(Curves::new(vec![vec![f64::NAN; 3]], 3).is_err());
     assert!(Alpha::new(0.0).is_err() && Alpha::new(1.0).is_err() && Alpha::new(f64::NAN).is_err());
-    let a = Curves::new(vec![vec![1.0, 2.0, 3.0], vec![2.0, 3.0, 5.0]], 3).unwrap();
-    let b3 = Curves::new(vec![], 4).unwrap();
+    // Rows may be arrays (as the ingest's [f64; GRID_LEN] curves) or vectors.
+    let legs = [[1.0, 2.0, 3.0], [2.0, 3.0, 5.0]];
+    let a = Curves::new(legs.iter(), 3).unwrap();
+    assert_eq!((a.legs(), a.samples()), (2, 3));
+    let b3 = Curves::new(Vec::<Vec<f64>>::new(), 4).unwrap();
     assert!(pointwise(&a, &b3, Variance::Pooled, Alpha::default()).is_err());
     // An empty group: every sample not computable, with a reason, no stretches.
-    let empty = Curves::new(vec![], 3).unwrap();
+    let empty = Curves::new(Vec::<[f64; 3]>::new(), 3).unwrap();
     let pw = pointwise(&a, &empty, Variance::Pooled, Alpha::default()).unwrap();
     assert!(pw.stretches().is_empty());
     for s in pw.samples() {

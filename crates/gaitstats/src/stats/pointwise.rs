@@ -76,8 +76,12 @@ pub struct Curves {
 
 impl Curves {
     /// One row per leg, each with `samples` values (≥ 2) from 0 to 100 % of the
-    /// cycle. No rows is allowed (an empty group: its statistics are not computable).
-    pub fn new(rows: Vec<Vec<f64>>, samples: usize) -> Result<Self, StatsError> {
+    /// cycle: `Vec<Vec<f64>>`, `Vec<[f64; 101]>`, an iterator of `&[f64; 101]`, ...
+    /// No rows is allowed (an empty group: its statistics are not computable).
+    pub fn new<R: AsRef<[f64]>>(
+        rows: impl IntoIterator<Item = R>,
+        samples: usize,
+    ) -> Result<Self, StatsError> {
         if samples < 2 {
             return Err(StatsError::InvalidOption {
                 name: "samples per curve",
@@ -85,8 +89,9 @@ impl Curves {
                 reason: "at least 2 (0 and 100 % of the cycle)",
             });
         }
-        let mut data = Vec::with_capacity(rows.len() * samples);
-        for (row, curve) in rows.iter().enumerate() {
+        let mut data = Vec::new();
+        for (row, curve) in rows.into_iter().enumerate() {
+            let curve = curve.as_ref();
             if curve.len() != samples {
                 return Err(StatsError::RaggedCurves {
                     row,

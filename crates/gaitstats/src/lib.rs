@@ -1,3 +1,4 @@
 //! gaitstats
 
+pub mod stats;
 pub mod synth;

@@ -2,6 +2,7 @@
 
 pub mod cohort;
 pub mod import_c3d;
+pub mod input;
 pub mod params;
 pub mod simulate;
 pub mod synth;

@@ -132,8 +132,10 @@ pub struct Parameters {
     /// **(default)**: about critical for the shank and foot (0.1 kg·m² about the knee).
     pub joint_stop_damping_n_m_s_per_rad: f64,
     /// Kutta–Merson error tolerance per step, absolute and relative, on every state
-    /// component (m, rad, m/s, rad/s). Default 1e-8 **(default)**: tightening it 10×
-    /// changes no reported angle by more than 0.01° (tested).
+    /// component (m, rad, m/s, rad/s). Default 1e-6 **(default)**: converged —
+    /// tightening it 10× changes no reported angle by more than 3e-5° (model.md asks
+    /// < 0.01°; tested) — and near the stability floor of the step size, so a tighter
+    /// default would only cost time (1e-8 takes 1.8× the evaluations).
     pub tolerance: f64,
     /// First trial step (s). Default 1e-5 **(default)**.
     pub initial_step_s: f64,
@@ -190,7 +192,7 @@ impl Default for Parameters {
             elbow_stop: JointStop::On,
             joint_stop_stiffness_n_m_per_rad: 1000.0,
             joint_stop_damping_n_m_s_per_rad: 20.0,
-            tolerance: 1e-8,
+            tolerance: 1e-6,
             initial_step_s: 1e-5,
             max_step_s: 0.005,
             min_step_s: 1e-12,

@@ -36,7 +36,9 @@ fn ingest_and_params(legs: &Path, kin: &Path) -> usize {
     let legs = LegsTable::read(legs).expect("legs");
     let kin = Kinematics::read(&[kin.to_path_buf()]).expect("kinematics");
     let cohort = Cohort::apply(&legs, &kin, &Criteria::default()).expect("cohort");
-    ParamTable::compute(&cohort, &kin, &Window::defaults()).legs().len()
+    ParamTable::compute(&cohort, &kin, &Window::defaults())
+        .legs()
+        .len()
 }
 
 fn bench(c: &mut Criterion) {
@@ -46,8 +48,12 @@ fn bench(c: &mut Criterion) {
     g.sample_size(10)
         .measurement_time(Duration::from_secs(40))
         .throughput(Throughput::Elements(rows));
-    g.bench_function("polars_csv_read", |b| b.iter(|| bare_polars_read(&kin).height()));
-    g.bench_function("ingest_cohort_params", |b| b.iter(|| ingest_and_params(&legs, &kin)));
+    g.bench_function("polars_csv_read", |b| {
+        b.iter(|| bare_polars_read(&kin).height())
+    });
+    g.bench_function("ingest_cohort_params", |b| {
+        b.iter(|| ingest_and_params(&legs, &kin))
+    });
     g.finish();
 }
 

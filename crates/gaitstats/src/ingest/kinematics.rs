@@ -376,10 +376,11 @@ fn read_file(path: &Path, acc: &mut HashMap<LegKey, LegAcc>) -> Result<Vec<Colum
         leg.foot_off_sum += foot_off_pct;
         for (col, curve) in values.iter().zip(&resampled) {
             let c = col.column.expect("value columns are known columns").index();
-            for k in 0..GRID_LEN {
-                if curve[k].is_finite() {
-                    leg.sum[c][k] += curve[k];
-                    leg.count[c][k] += 1;
+            let (sum, count) = (&mut leg.sum[c], &mut leg.count[c]);
+            for ((s, n), &v) in sum.iter_mut().zip(count.iter_mut()).zip(curve) {
+                if v.is_finite() {
+                    *s += v;
+                    *n += 1;
                 }
             }
         }

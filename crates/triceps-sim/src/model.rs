@@ -1,7 +1,7 @@
 //! The 13-segment body of Brunner et al. (2008), its start configurations, and the
 //! runs: activate a muscle, integrate to recoil, read the angles.
 
-use nalgebra::{DMatrix, DVector, Matrix3, Rotation3, Vector3};
+use nalgebra::{DVector, Matrix3, Rotation3, Vector3};
 use serde::Serialize;
 
 use crate::angles::{self, Angles, Changes, LegFrames};
@@ -961,7 +961,8 @@ pub struct Dynamics<'a> {
     model: &'a Model,
     muscles: Vec<SpringDamper>,
     k: Kinematics,
-    m: DMatrix<f64>,
+    /// The mass matrix in compact tree rows, factorised in place.
+    m: Vec<f64>,
     h: DVector<f64>,
     qf: DVector<f64>,
 }
@@ -973,7 +974,7 @@ impl<'a> Dynamics<'a> {
             model,
             muscles,
             k: model.mb.kinematics_buffer(),
-            m: DMatrix::zeros(nv, nv),
+            m: model.mb.mass_rows_buffer(),
             h: DVector::zeros(nv),
             qf: DVector::zeros(nv),
         }
@@ -1013,10 +1014,10 @@ impl OdeSystem for Dynamics<'_> {
         if md.contact == ContactMode::On {
             md.contact_law.apply(mb, k, &md.contacts, &mut self.qf);
         }
-        mb.mass_matrix(k, &mut self.m);
+        mb.mass_matrix_rows(k, &mut self.m);
         mb.bias(k, &mut self.h);
         self.qf -= &self.h;
-        if !mb.solve_mass(&mut self.m, &mut self.qf) {
+        if !mb.solve_mass_rows(&mut self.m, self.qf.as_mut_slice()) {
             return Err(SimError::SingularMassMatrix { time_s: t });
         }
         let (dq, dv) = dy.split_at_mut(nq);

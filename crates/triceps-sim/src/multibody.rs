@@ -34,6 +34,9 @@ pub struct Multibody {
     chain: Vec<Vec<usize>>,
     /// Each degree of freedom's proper ancestors, nearest first.
     dof_ancestors: Vec<Vec<usize>>,
+    /// Start of each degree of freedom's row in the compact mass-matrix storage
+    /// (length nv + 1).
+    row_offset: Vec<usize>,
     /// Each degree of freedom's body.
     dof_body: Vec<usize>,
     nq: usize,
@@ -115,7 +118,7 @@ impl Multibody {
             nq += j.kind.nq();
             nv += j.kind.nv();
         }
-        let dof_ancestors = (0..nv)
+        let dof_ancestors: Vec<Vec<usize>> = (0..nv)
             .map(|d| {
                 let mut out = Vec::new();
                 let mut p = dof_parent[d];
@@ -126,8 +129,13 @@ impl Multibody {
                 out
             })
             .collect();
+        let mut row_offset = vec![0usize; nv + 1];
+        for d in 0..nv {
+            row_offset[d + 1] = row_offset[d] + 1 + dof_ancestors[d].len();
+        }
         Ok(Self {
             dof_ancestors,
+            row_offset,
             bodies,
             joints,
             q_offset,
@@ -405,6 +413,28 @@ impl Multibody {
     /// m_c, s_c = Σ m(c − r₀) and I_c (about r₀) are the composite mass, first moment
     /// and inertia of the subtree that a moves (Featherstone 2008, §6.2).
     pub fn mass_matrix(&self, k: &Kinematics, m: &mut DMatrix<f64>) {
+        let mut rows = self.mass_rows_buffer();
+        self.mass_matrix_rows(k, &mut rows);
+        m.fill(0.0);
+        for a in 0..self.nv {
+            let o = self.row_offset[a];
+            m[(a, a)] = rows[o];
+            for (p, &b) in self.dof_ancestors[a].iter().enumerate() {
+                m[(a, b)] = rows[o + 1 + p];
+                m[(b, a)] = rows[o + 1 + p];
+            }
+        }
+    }
+
+    /// A buffer for [`Multibody::mass_matrix_rows`].
+    pub fn mass_rows_buffer(&self) -> Vec<f64> {
+        vec![0.0; self.row_offset[self.nv]]
+    }
+
+    /// The mass matrix in the tree's compact row storage: for each degree of freedom
+    /// a, `[M_aa, M_a,λ(a), M_a,λ(λ(a)), …]` along its path to the root (every other
+    /// entry of M is zero).
+    pub fn mass_matrix_rows(&self, k: &Kinematics, rows: &mut [f64]) {
         let n = self.bodies.len();
         let r0 = k.origin[0];
         let mut cm = vec![0.0; n];
@@ -425,17 +455,15 @@ impl Multibody {
                 ci[p] += inertia;
             }
         }
-        let motion = |d: usize| -> (Vector3<f64>, Vector3<f64>) {
-            match k.dofs[d] {
+        let motions: Vec<(Vector3<f64>, Vector3<f64>)> = k
+            .dofs
+            .iter()
+            .map(|d| match *d {
                 DofMotion::Rotation { axis, pivot } => (axis, (pivot - r0).cross(&axis)),
                 DofMotion::Translation { axis } => (Vector3::zeros(), axis),
-            }
-        };
-        m.fill(0.0);
-        let nv = self.nv;
-        let motions: Vec<(Vector3<f64>, Vector3<f64>)> = (0..nv).map(motion).collect();
-        let ms = m.as_mut_slice();
-        for a in 0..nv {
+            })
+            .collect();
+        for a in 0..self.nv {
             let body = self.dof_body[a];
             let (wa, ta) = motions[a];
             let (mc, sc, ic) = (cm[body], cs[body], ci[body]);
@@ -443,11 +471,14 @@ impl Multibody {
             let was = wa.cross(&sc);
             let tas = sc.cross(&ta); // t_a·(ω_b × s) = ω_b·(s × t_a)
             let mta = ta * mc;
-            for &bb in std::iter::once(&a).chain(self.dof_ancestors[a].iter()) {
+            let o = self.row_offset[a];
+            let row = &mut rows[o..self.row_offset[a + 1]];
+            for (slot, &bb) in row
+                .iter_mut()
+                .zip(std::iter::once(&a).chain(self.dof_ancestors[a].iter()))
+            {
                 let (wb, tb) = motions[bb];
-                let val = iwa.dot(&wb) + was.dot(&tb) + tas.dot(&wb) + mta.dot(&tb);
-                ms[bb * nv + a] = val;
-                ms[a * nv + bb] = val;
+                *slot = iwa.dot(&wb) + was.dot(&tb) + tas.dot(&wb) + mta.dot(&tb);
             }
         }
     }
@@ -456,44 +487,66 @@ impl Multibody {
     /// along the tree (Featherstone 2005: no fill-in when parents precede children).
     /// Returns `false` if M is not positive definite.
     pub fn solve_mass(&self, m: &mut DMatrix<f64>, rhs: &mut DVector<f64>) -> bool {
+        let mut rows = self.mass_rows_buffer();
+        for a in 0..self.nv {
+            let o = self.row_offset[a];
+            rows[o] = m[(a, a)];
+            for (p, &b) in self.dof_ancestors[a].iter().enumerate() {
+                rows[o + 1 + p] = m[(a, b)];
+            }
+        }
+        self.solve_mass_rows(&mut rows, rhs.as_mut_slice())
+    }
+
+    /// [`Multibody::solve_mass`] on the compact rows of
+    /// [`Multibody::mass_matrix_rows`], which it overwrites with L.
+    pub fn solve_mass_rows(&self, rows: &mut [f64], x: &mut [f64]) -> bool {
         let n = self.nv;
-        // Column-major storage: entry (r, c) at c·n + r. Only entries (k, i) with i an
-        // ancestor of k (or k itself) are read or written.
-        let a = m.as_mut_slice();
-        let x = rhs.as_mut_slice();
+        let off = &self.row_offset;
         let anc = &self.dof_ancestors;
         for kk in (0..n).rev() {
-            let dkk = a[kk * n + kk];
+            let ok = off[kk];
+            let dkk = rows[ok];
             if dkk.is_nan() || dkk <= 0.0 {
                 return false;
             }
             let d = dkk.sqrt();
-            a[kk * n + kk] = d;
-            for &ii in &anc[kk] {
-                a[ii * n + kk] /= d;
+            let inv = 1.0 / d;
+            rows[ok] = d;
+            let len = anc[kk].len();
+            for v in &mut rows[ok + 1..ok + 1 + len] {
+                *v *= inv;
             }
+            // Row kk's entries for its ancestors, and each ancestor ii's row: the
+            // ancestors of ii are the ancestors of kk after ii.
+            let (before, after) = rows.split_at_mut(ok);
+            let lk = &after[1..1 + len];
             for (pos, &ii) in anc[kk].iter().enumerate() {
-                let lki = a[ii * n + kk];
-                a[ii * n + ii] -= lki * lki;
-                for &jj in &anc[kk][pos + 1..] {
-                    a[jj * n + ii] -= lki * a[jj * n + kk];
+                let lki = lk[pos];
+                let oi = off[ii];
+                let ri = &mut before[oi..oi + 1 + (len - pos - 1)];
+                ri[0] -= lki * lki;
+                for (r, l) in ri[1..].iter_mut().zip(&lk[pos + 1..]) {
+                    *r -= lki * l;
                 }
             }
         }
         // Lᵀ y = rhs, then L x = y.
         for i in (0..n).rev() {
-            x[i] /= a[i * n + i];
+            let oi = off[i];
+            x[i] /= rows[oi];
             let xi = x[i];
-            for &jj in &anc[i] {
-                x[jj] -= a[jj * n + i] * xi;
+            for (p, &jj) in anc[i].iter().enumerate() {
+                x[jj] -= rows[oi + 1 + p] * xi;
             }
         }
         for i in 0..n {
+            let oi = off[i];
             let mut s = x[i];
-            for &jj in &anc[i] {
-                s -= a[jj * n + i] * x[jj];
+            for (p, &jj) in anc[i].iter().enumerate() {
+                s -= rows[oi + 1 + p] * x[jj];
             }
-            x[i] = s / a[i * n + i];
+            x[i] = s / rows[oi];
         }
         true
     }

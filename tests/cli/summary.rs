@@ -1,0 +1,208 @@
+//! End-to-end test of `gaitkit summary` on the shipped sample: every number in the
+//! summary equals the one `gaitkit analyze` or `gaitkit simulate`, run separately on the
+//! same inputs, prints (the summary computes nothing a second way; the stance-posture
+//! means and sums below are recomputed here from simulate's own output).
+
+use serde_json::Value;
+
+use crate::common::gaitkit;
+
+const LEGS: &str = "data/sample/legs.csv";
+const KIN: &str = "data/sample/kinematics.csv";
+const STANCE: [&str; 5] = [
+    "initial_contact",
+    "loading_response",
+    "mid_stance",
+    "late_stance",
+    "preswing",
+];
+const PROXIMAL: [&str; 6] = [
+    "pelvic_retraction",
+    "hip_internal_rotation",
+    "hip_adduction",
+    "hip_extension",
+    "pelvic_obliquity",
+    "pelvic_anterior_tilt",
+];
+
+fn json(args: &[&str]) -> Value {
+    let out = gaitkit().args(args).output().unwrap();
+    assert!(
+        out.status.success(),
+        "gaitkit {args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+/// The clinical parameter behind a model variable, and the sign between them.
+fn clinic_of(variable: &str) -> (&'static str, f64) {
+    match variable {
+        "pelvic_retraction" => ("pelvic_retraction", 1.0),
+        "hip_internal_rotation" => ("hip_internal_rotation", 1.0),
+        "hip_adduction" => ("hip_adduction", 1.0),
+        "hip_extension" => ("hip_flexion", -1.0),
+        "pelvic_obliquity" => ("pelvis_obliquity", 1.0),
+        "pelvic_anterior_tilt" => ("pelvis_tilt", 1.0),
+        other => panic!("unexpected variable {other}"),
+    }
+}
+
+fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-12 * (1.0 + a.abs().max(b.abs()))
+}
+
+#[test]
+fn summary_numbers_equal_analyze_and_simulate() {
+    let summary = json(&["summary", "--format", "json"]);
+    let analyze = json(&[
+        "analyze",
+        "--legs",
+        LEGS,
+        "--kinematics",
+        KIN,
+        "--x",
+        "ankle_plantarflexion",
+        "--y",
+        "pelvic_retraction,hip_internal_rotation,hip_adduction,hip_flexion,pelvis_obliquity,pelvis_tilt",
+        "--compare",
+        "hip_flexion@stance,knee_flexion@stance",
+        "--format",
+        "json",
+    ]);
+    let simulate = json(&["simulate", "--format", "json"]);
+
+    assert_eq!(summary["data"]["synthetic_sample"], true);
+    assert_eq!(summary["cohort"], analyze["cohort"]);
+
+    let runs = simulate["runs"].as_array().unwrap();
+    let change = |posture: &str, muscle: &str, var: &str| -> f64 {
+        runs.iter()
+            .find(|r| r["posture"] == posture && r["muscle"] == muscle && r["side"] == "R")
+            .unwrap_or_else(|| panic!("no run {posture} {muscle}"))["changes_deg"][var]
+            .as_f64()
+            .unwrap()
+    };
+
+    let rows = summary["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 6);
+    for row in rows {
+        let var = row["variable"].as_str().unwrap();
+        for m in row["model"].as_array().unwrap() {
+            let muscle = m["muscle"].as_str().unwrap();
+            let values: Vec<f64> = STANCE.iter().map(|p| change(p, muscle, var)).collect();
+            let mean = values.iter().sum::<f64>() / values.len() as f64;
+            assert!(
+                close(m["stance_mean_deg"].as_f64().unwrap(), mean),
+                "{var} {muscle}"
+            );
+            assert!(close(
+                m["crouch_deg"].as_f64().unwrap(),
+                change("crouch", muscle, var)
+            ));
+            assert!(close(
+                m["standing_deg"].as_f64().unwrap(),
+                change("standing", muscle, var)
+            ));
+        }
+        let (y, sign) = clinic_of(var);
+        for c in row["clinic"].as_array().unwrap() {
+            let a = analyze["correlations"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .find(|a| {
+                    a["group"] == c["group"]
+                        && a["window"] == c["window"]
+                        && a["x"] == "ankle_plantarflexion"
+                        && a["y"] == y
+                })
+                .unwrap_or_else(|| panic!("analyze has no {y} for {c}"));
+            assert_eq!(c["n"], a["n"]);
+            assert!(
+                close(
+                    c["rho"].as_f64().unwrap(),
+                    sign * a["rho"].as_f64().unwrap()
+                ),
+                "{var} {c}"
+            );
+            assert!(close(c["p"].as_f64().unwrap(), a["p"].as_f64().unwrap()));
+        }
+        // The verdict quotes the stance numbers it is based on.
+        let verdict = row["verdict"].as_str().unwrap();
+        let stance_h = row["clinic"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|c| c["group"] == "hemiplegia" && c["window"] == "stance")
+            .unwrap();
+        let quoted = format!("rho {:.2}", stance_h["rho"].as_f64().unwrap());
+        assert!(verdict.contains(&quoted), "{verdict} lacks {quoted}");
+    }
+
+    for a in summary["attenuation"].as_array().unwrap() {
+        let muscle = a["muscle"].as_str().unwrap();
+        let sum = |posture: &str| {
+            PROXIMAL
+                .iter()
+                .map(|v| change(posture, muscle, v).abs())
+                .sum::<f64>()
+        };
+        assert!(close(
+            a["standing_sum_abs_deg"].as_f64().unwrap(),
+            sum("standing")
+        ));
+        assert!(close(
+            a["crouch_sum_abs_deg"].as_f64().unwrap(),
+            sum("crouch")
+        ));
+        assert!(close(
+            a["crouch_over_standing"].as_f64().unwrap(),
+            sum("crouch") / sum("standing")
+        ));
+    }
+
+    let flexion = summary["flexion"].as_array().unwrap();
+    assert_eq!(flexion.len(), 2);
+    for f in flexion {
+        let a = analyze["comparisons"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|a| a["parameter"] == f["parameter"] && a["window"] == f["window"])
+            .unwrap();
+        for key in ["mean_a", "mean_b", "mean_diff", "p"] {
+            assert!(
+                close(f[key].as_f64().unwrap(), a[key].as_f64().unwrap()),
+                "{key}"
+            );
+        }
+        assert_eq!(f["n_a"], a["n_a"]);
+        assert_eq!(f["n_b"], a["n_b"]);
+    }
+}
+
+#[test]
+fn summary_prints_tables_and_markdown() {
+    let out = gaitkit().args(["summary"]).output().unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(
+        text.contains("SYNTHETIC sample, not patient data"),
+        "{text}"
+    );
+    assert!(text.contains("hemiplegia stance rho (p, n)"));
+    assert!(text.contains("model: plantarflexor overactivity"));
+    let out = gaitkit()
+        .args(["summary", "--format", "markdown"])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    assert!(String::from_utf8(out.stdout)
+        .unwrap()
+        .contains("| variable"));
+}

@@ -1,8 +1,10 @@
 //! Workspace-level end-to-end tests of the `gaitkit` binary, one module per subcommand.
 //! They run the release binary built by `cargo test --release --workspace`.
 
-mod common;
+mod analyze;
 mod cohort;
+mod common;
+mod curves;
 mod import_c3d;
 mod simulate;
 mod synth;

@@ -34,6 +34,10 @@ enum Command {
     ImportC3d(cmd::import_c3d::ImportC3dArgs),
     /// Write a synthetic cohort (SYNTHETIC — NOT PATIENT DATA) in the input formats.
     Synth(cmd::synth::SynthArgs),
+    /// Descriptives, the study's Spearman correlations and the group comparisons.
+    Analyze(cmd::analyze::AnalyzeArgs),
+    /// Pointwise comparison of two groups over the gait cycle (the paper's Fig. 3).
+    Curves(cmd::curves::CurvesArgs),
 }
 
 fn main() -> ExitCode {
@@ -44,6 +48,8 @@ fn main() -> ExitCode {
         Command::Simulate(args) => cmd::simulate::run(args),
         Command::ImportC3d(args) => cmd::import_c3d::run(args),
         Command::Synth(args) => cmd::synth::run(args),
+        Command::Analyze(args) => cmd::analyze::run(args),
+        Command::Curves(args) => cmd::curves::run(args),
     };
     match result {
         Ok(code) => code,

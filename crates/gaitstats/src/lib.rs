@@ -19,6 +19,7 @@
 //!
 //! The library never prints: results and exclusions are returned as data.
 
+pub mod analysis;
 pub mod cohort;
 pub mod error;
 pub mod ingest;

@@ -1,6 +1,8 @@
 //! One module per subcommand: its clap arguments, their validation, and `run`.
 
+pub mod analyze;
 pub mod cohort;
+pub mod curves;
 pub mod import_c3d;
 pub mod input;
 pub mod params;

@@ -1,0 +1,1050 @@
+//! The study's analysis: descriptives per group, the Spearman correlations, the
+//! group comparisons ([`Analysis::run`]) and the pointwise comparison of curves over
+//! the gait cycle ([`curves`]), on the included legs of a [`Cohort`].
+//!
+//! Every number comes from [`crate::stats`]; this module decides *what* is tested on
+//! *which* observations:
+//!
+//! * **Observations.** A parameter is the mean of a variable (paper signs) over a
+//!   window of the leg's trial-averaged curve ([`crate::params`]). With
+//!   [`Unit::Leg`] (the default, as in the paper) each leg is one observation; when a
+//!   patient contributes more than one leg to a test, the record counts such
+//!   patients (`patients_with_two_legs`), since their legs are not independent. With
+//!   [`Unit::Patient`] the legs of one patient in a group are averaged into one
+//!   observation (field by field, after the missing-data rule).
+//! * **Missing data.** A leg without a value that a test needs (empty kinetics
+//!   somewhere in the window, an empty `age_years`) is left out of that test only;
+//!   n is reduced and the record lists the leg with the reason (`left_out`).
+//! * **Not computable.** A statistic that cannot be computed (n too small, zero
+//!   variance, a group with no legs at all) is `null` in JSON with a `reason`;
+//!   never NaN.
+//! * **Multiplicity.** With [`Adjust::Holm`] or [`Adjust::BenjaminiHochberg`] the
+//!   p-values of every computable correlation and comparison of the report form one
+//!   family (`p_adjusted`); [`Adjust::None`] (the default, as in the paper) leaves
+//!   `p_adjusted` equal to `p`.
+//!
+//! ```no_run
+//! use std::path::{Path, PathBuf};
+//! use gaitstats::analysis::{Analysis, AnalysisConfig};
+//! use gaitstats::{Cohort, Criteria, Kinematics, LegsTable};
+//!
+//! let legs = LegsTable::read(Path::new("legs.csv"))?;
+//! let kin = Kinematics::read(&[PathBuf::from("kinematics.csv")])?;
+//! let cohort = Cohort::apply(&legs, &kin, &Criteria::default())?;
+//! let report = Analysis::run(&cohort, &kin, &legs, &AnalysisConfig::study()).unwrap();
+//! for c in &report.correlations {
+//!     println!("{} {} {} vs {}: rho = {:?}", c.group, c.window, c.x, c.y, c.stats.rho);
+//! }
+//! # Ok::<(), gaitstats::Error>(())
+//! ```
+
+use std::collections::{BTreeSet, HashMap};
+use std::fmt;
+use std::str::FromStr;
+
+use chrono::NaiveDate;
+use serde::Serialize;
+
+use crate::cohort::{Cohort, CohortReport};
+use crate::ingest::kinematics::{Kinematics, GRID_LEN};
+use crate::ingest::legs::LegsTable;
+use crate::leg::{LegKey, Side};
+use crate::params::{self, ParamTable};
+use crate::stats::{
+    adjust_available, pointwise, Adjust, Alpha, Curves, DescriptivesRecord, NotComputable, PValue,
+    SampleRecord, SpearmanRecord, StatsError, Stretch, TTestRecord, Variance, CONFIDENCE_LEVEL,
+};
+use crate::variable::Parameter;
+use crate::window::Window;
+
+/// The first group of the study's comparisons (differences are a − b).
+pub const GROUP_A: &str = "hemiplegia";
+/// The second group of the study's comparisons.
+pub const GROUP_B: &str = "diplegia";
+/// The window of the anterior pelvic tilt comparison: 0–25 % of the cycle.
+pub const CYCLE_0_25: &str = "cycle_0_25";
+
+/// The unit of analysis.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+#[serde(rename_all = "snake_case")]
+#[non_exhaustive]
+pub enum Unit {
+    /// Each leg is one observation (the default, as in the paper); patients with two
+    /// legs in a test are counted in the record.
+    #[default]
+    Leg,
+    /// The legs of one patient in a group are averaged into one observation.
+    Patient,
+}
+
+impl Unit {
+    /// `leg` or `patient`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Unit::Leg => "leg",
+            Unit::Patient => "patient",
+        }
+    }
+}
+
+impl fmt::Display for Unit {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Unit {
+    type Err = AnalysisError;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s.trim().to_ascii_lowercase().as_str() {
+            "leg" => Ok(Unit::Leg),
+            "patient" => Ok(Unit::Patient),
+            _ => Err(AnalysisError::UnknownUnit(s.to_owned())),
+        }
+    }
+}
+
+/// One correlation to compute: Spearman of `x` against `y` over `window` in `group`.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+pub struct CorrelationSpec {
+    pub group: String,
+    /// A window name of [`AnalysisConfig::windows`].
+    pub window: String,
+    pub x: Parameter,
+    pub y: Parameter,
+}
+
+/// One comparison to compute: `parameter` over `window`, `group_a` against `group_b`.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+pub struct ComparisonSpec {
+    pub parameter: Parameter,
+    /// A window name of [`AnalysisConfig::windows`].
+    pub window: String,
+    pub group_a: String,
+    pub group_b: String,
+}
+
+/// What [`Analysis::run`] computes, and how.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AnalysisConfig {
+    /// Leg (default) or patient.
+    pub unit: Unit,
+    /// Student (pooled, default) or Welch t-tests.
+    pub variance: Variance,
+    /// Spearman p by t-approximation (default) or permutation.
+    pub p_value: PValue,
+    /// Adjustment of the report's p-values (default none).
+    pub adjust: Adjust,
+    /// Every window a correlation or comparison may name.
+    pub windows: Vec<Window>,
+    /// The correlations, in output order.
+    pub correlations: Vec<CorrelationSpec>,
+    /// The comparisons, in output order.
+    pub comparisons: Vec<ComparisonSpec>,
+}
+
+impl Default for AnalysisConfig {
+    fn default() -> Self {
+        Self::study()
+    }
+}
+
+impl AnalysisConfig {
+    /// The study's analysis (Brunner et al. 2008): the eight correlations and the
+    /// hemiplegia-vs-diplegia comparisons, leg as the unit, Student's t-test,
+    /// t-approximation p, no adjustment.
+    pub fn study() -> Self {
+        let groups = [GROUP_A, GROUP_B];
+        let windows = ["stance", "midstance"];
+        AnalysisConfig {
+            unit: Unit::Leg,
+            variance: Variance::Pooled,
+            p_value: PValue::TApprox,
+            adjust: Adjust::None,
+            windows: Self::study_windows(),
+            correlations: Self::correlation_set(
+                &groups,
+                &windows,
+                &[Parameter::AnklePlantarflexion],
+                &[Parameter::PelvicRetraction, Parameter::HipInternalRotation],
+            ),
+            comparisons: Self::study_comparisons(GROUP_A, GROUP_B, &windows),
+        }
+    }
+
+    /// The standard windows ([`Window::defaults`]) and `cycle_0_25` = [0, 25] % of the
+    /// cycle (the anterior pelvic tilt comparison).
+    pub fn study_windows() -> Vec<Window> {
+        let mut w = Window::defaults();
+        w.push(cycle_0_25());
+        w
+    }
+
+    /// Every combination, ordered group, window, x, y.
+    pub fn correlation_set(
+        groups: &[&str],
+        windows: &[&str],
+        xs: &[Parameter],
+        ys: &[Parameter],
+    ) -> Vec<CorrelationSpec> {
+        let mut out = Vec::new();
+        for g in groups {
+            for w in windows {
+                for x in xs {
+                    for y in ys {
+                        out.push(CorrelationSpec {
+                            group: (*g).to_owned(),
+                            window: (*w).to_owned(),
+                            x: *x,
+                            y: *y,
+                        });
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    /// The same parameters over the same windows, `group_a` against `group_b`
+    /// (ordered parameter, window).
+    pub fn comparison_set(
+        group_a: &str,
+        group_b: &str,
+        parameters: &[Parameter],
+        windows: &[&str],
+    ) -> Vec<ComparisonSpec> {
+        parameters
+            .iter()
+            .flat_map(|p| {
+                windows.iter().map(move |w| ComparisonSpec {
+                    parameter: *p,
+                    window: (*w).to_owned(),
+                    group_a: group_a.to_owned(),
+                    group_b: group_b.to_owned(),
+                })
+            })
+            .collect()
+    }
+
+    /// The study's comparisons: plantarflexion, pelvic retraction and hip internal
+    /// rotation over each of `study_windows` (the paper's: stance and midstance);
+    /// knee flexion at initial contact and over loading response; hip flexion over
+    /// stance; anterior pelvic tilt over 0–25 % (`cycle_0_25`); foot progression over
+    /// stance; ankle moment and power over stance (left out by [`Analysis::run`], and
+    /// listed under `skipped`, when the kinematics have no such column).
+    pub fn study_comparisons(
+        group_a: &str,
+        group_b: &str,
+        study_windows: &[&str],
+    ) -> Vec<ComparisonSpec> {
+        let mut out = Self::comparison_set(
+            group_a,
+            group_b,
+            &[
+                Parameter::AnklePlantarflexion,
+                Parameter::PelvicRetraction,
+                Parameter::HipInternalRotation,
+            ],
+            study_windows,
+        );
+        let fixed = [
+            (Parameter::KneeFlexion, "initial_contact"),
+            (Parameter::KneeFlexion, "loading_response"),
+            (Parameter::HipFlexion, "stance"),
+            (Parameter::PelvisTilt, CYCLE_0_25),
+            (Parameter::FootProgression, "stance"),
+            (Parameter::AnkleMoment, "stance"),
+            (Parameter::AnklePower, "stance"),
+        ];
+        for (p, w) in fixed {
+            out.extend(Self::comparison_set(group_a, group_b, &[p], &[w]));
+        }
+        out
+    }
+
+    /// The groups named by the correlations and comparisons, in order of first use.
+    pub fn groups(&self) -> Vec<String> {
+        let mut out: Vec<String> = Vec::new();
+        let names = self.correlations.iter().map(|c| c.group.as_str()).chain(
+            self.comparisons
+                .iter()
+                .flat_map(|c| [c.group_a.as_str(), c.group_b.as_str()]),
+        );
+        for g in names {
+            if !out.iter().any(|x| x == g) {
+                out.push(g.to_owned());
+            }
+        }
+        out
+    }
+
+    fn window_index(&self, name: &str) -> Result<usize, AnalysisError> {
+        self.windows
+            .iter()
+            .position(|w| w.name() == name)
+            .ok_or_else(|| AnalysisError::UnknownWindow {
+                window: name.to_owned(),
+                known: self.windows.iter().map(|w| w.name().to_owned()).collect(),
+            })
+    }
+}
+
+/// `cycle_0_25` = [0, 25] % of the cycle.
+fn cycle_0_25() -> Window {
+    Window::fixed(CYCLE_0_25, 0.0, 25.0).expect("0–25 % is a valid window")
+}
+
+/// Errors of an analysis set-up (the data themselves never make an analysis fail:
+/// what cannot be computed is reported as such).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum AnalysisError {
+    /// A correlation or comparison names a window that is not defined.
+    #[error("unknown window `{window}` (defined: {})", known.join(", "))]
+    UnknownWindow { window: String, known: Vec<String> },
+    /// A unit of analysis other than `leg` or `patient`.
+    #[error("unknown unit of analysis `{0}`: expected leg or patient")]
+    UnknownUnit(String),
+    /// A parameter name that does not exist.
+    #[error("unknown parameter `{name}` (known: {})", Parameter::ALL.map(|p| p.name()).join(", "))]
+    UnknownParameter { name: String },
+    /// An invalid statistics option (alpha, permutations).
+    #[error("{context}: {source}")]
+    Stats {
+        context: &'static str,
+        #[source]
+        source: StatsError,
+    },
+}
+
+/// Looks up a parameter by its output name (`ankle_plantarflexion`, ...).
+pub fn parameter(name: &str) -> Result<Parameter, AnalysisError> {
+    Parameter::from_name(name.trim()).ok_or_else(|| AnalysisError::UnknownParameter {
+        name: name.to_owned(),
+    })
+}
+
+/// A leg left out of one test, and why.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LeftOut {
+    pub patient_id: String,
+    pub side: Side,
+    pub visit_date: NaiveDate,
+    /// e.g. `no ankle_moment value over stance (an empty sample in the window)`.
+    pub reason: String,
+}
+
+/// A requested statistic that was not run because its input column is absent.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Skipped {
+    /// `correlation`, `comparison` or `curve`.
+    pub kind: &'static str,
+    /// The parameters, e.g. `ankle_moment` or `ankle_plantarflexion vs ankle_power`.
+    pub what: String,
+    /// The window (`null` for curves).
+    pub window: Option<String>,
+    pub reason: String,
+}
+
+/// The settings an analysis ran with (the `settings` object of the JSON).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Settings {
+    /// `leg` or `patient`.
+    pub unit: Unit,
+    /// `student` or `welch`.
+    pub test: Variance,
+    /// `t_approx` or `permutation` (the record's `p_method` says enumeration or
+    /// Monte-Carlo).
+    pub spearman_p: &'static str,
+    /// Monte-Carlo permutations above the enumeration limit (permutation p only).
+    pub permutations: Option<u64>,
+    /// Monte-Carlo seed (permutation p only).
+    pub seed: Option<u64>,
+    /// `none`, `holm` or `bh`.
+    pub adjust: Adjust,
+    /// Coverage of every confidence interval (0.95).
+    pub confidence_level: f64,
+}
+
+/// One row of `descriptives`: a group's n, mean, SD, SEM of one parameter over one
+/// window (or of `age_years` / `body_mass_kg`, whose `window` is null).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DescriptiveRow {
+    pub group: String,
+    pub parameter: String,
+    pub window: Option<String>,
+    /// `deg`, `N·m/kg`, `W/kg`, `years`, `kg`.
+    pub unit: &'static str,
+    /// n, mean, sd, sem, reason (flattened).
+    #[serde(flatten)]
+    pub stats: DescriptivesRecord,
+    /// Legs behind the n observations.
+    pub legs: usize,
+    /// Distinct patients behind them.
+    pub patients: usize,
+    /// Patients with more than one leg among the observations (0 with unit patient).
+    pub patients_with_two_legs: usize,
+    pub left_out: Vec<LeftOut>,
+}
+
+/// One row of `correlations`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CorrelationRow {
+    pub group: String,
+    pub window: String,
+    pub x: Parameter,
+    pub y: Parameter,
+    /// n, rho, p, p_method, permutations, ci_low, ci_high, reason, ci_reason
+    /// (flattened).
+    #[serde(flatten)]
+    pub stats: SpearmanRecord,
+    /// p after the report's adjustment (`= p` with `adjust: none`).
+    pub p_adjusted: Option<f64>,
+    pub legs: usize,
+    pub patients: usize,
+    /// Patients with two legs entered as independent pairs (0 with unit patient).
+    pub patients_with_two_legs: usize,
+    pub left_out: Vec<LeftOut>,
+}
+
+/// One row of `comparisons`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ComparisonRow {
+    pub parameter: Parameter,
+    pub window: String,
+    /// `deg`, `N·m/kg` or `W/kg`.
+    pub unit: &'static str,
+    pub group_a: String,
+    pub group_b: String,
+    /// test, n_a, n_b, mean_a, mean_b, mean_diff, ci_low, ci_high, t, df, p,
+    /// hedges_g, reason (flattened).
+    #[serde(flatten)]
+    pub stats: TTestRecord,
+    /// p after the report's adjustment (`= p` with `adjust: none`).
+    pub p_adjusted: Option<f64>,
+    pub legs_a: usize,
+    pub legs_b: usize,
+    pub patients_a: usize,
+    pub patients_b: usize,
+    /// Patients with two legs entered as independent observations, both groups
+    /// together (0 with unit patient).
+    pub patients_with_two_legs: usize,
+    pub left_out: Vec<LeftOut>,
+}
+
+/// Everything `gaitkit analyze` prints; the output contract's `cohort`,
+/// `descriptives`, `correlations`, `comparisons` plus `settings`, `windows`, `skipped`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct AnalysisReport {
+    pub cohort: CohortReport,
+    pub settings: Settings,
+    pub windows: Vec<Window>,
+    pub descriptives: Vec<DescriptiveRow>,
+    pub correlations: Vec<CorrelationRow>,
+    pub comparisons: Vec<ComparisonRow>,
+    pub skipped: Vec<Skipped>,
+}
+
+/// The analysis of [`AnalysisConfig`] on a cohort.
+#[derive(Debug)]
+pub enum Analysis {}
+
+/// A value an observation may carry.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Field {
+    /// A parameter over the window of this index.
+    Param(Parameter, usize),
+    Age,
+    Mass,
+}
+
+/// An included leg with what the analysis reads of it.
+struct LegView<'a> {
+    key: &'a LegKey,
+    group: &'a str,
+    params: &'a params::LegParams,
+    age_years: Option<f64>,
+    body_mass_kg: Option<f64>,
+}
+
+/// The observations of one group for some fields.
+struct Gathered {
+    /// One vector per field, all the same length (the n of the test).
+    values: Vec<Vec<f64>>,
+    legs: usize,
+    patients: usize,
+    patients_with_two_legs: usize,
+    left_out: Vec<LeftOut>,
+}
+
+struct Context<'a> {
+    table: &'a ParamTable,
+    legs: Vec<LegView<'a>>,
+    groups_present: BTreeSet<&'a str>,
+    windows: &'a [Window],
+    unit: Unit,
+}
+
+impl<'a> Context<'a> {
+    fn new(
+        cohort: &'a Cohort,
+        legs: &'a LegsTable,
+        table: &'a ParamTable,
+        windows: &'a [Window],
+        unit: Unit,
+    ) -> Self {
+        let record: HashMap<&LegKey, usize> = cohort
+            .included()
+            .iter()
+            .map(|i| (&i.key, i.record))
+            .collect();
+        let views = table
+            .legs()
+            .iter()
+            .map(|l| {
+                let rec = record.get(&l.key).and_then(|&r| legs.legs().get(r));
+                LegView {
+                    key: &l.key,
+                    group: &l.group,
+                    params: l,
+                    age_years: rec.and_then(|r| r.age_years),
+                    body_mass_kg: rec.and_then(|r| r.body_mass_kg),
+                }
+            })
+            .collect();
+        Context {
+            table,
+            legs: views,
+            groups_present: cohort.included().iter().map(|i| i.group.as_str()).collect(),
+            windows,
+            unit,
+        }
+    }
+
+    fn value(&self, leg: &LegView<'_>, field: Field) -> Option<f64> {
+        match field {
+            Field::Param(p, w) => self.table.value(leg.params, p, self.windows[w].name()),
+            Field::Age => leg.age_years,
+            Field::Mass => leg.body_mass_kg,
+        }
+    }
+
+    fn missing_reason(&self, field: Field) -> String {
+        match field {
+            Field::Param(p, w) => format!(
+                "no {} value over {} (an empty sample in the window)",
+                p.name(),
+                self.windows[w].name()
+            ),
+            Field::Age => "age_years is empty".into(),
+            Field::Mass => "body_mass_kg is empty".into(),
+        }
+    }
+
+    /// The group's observations with every field present, per the unit of analysis.
+    fn gather(&self, group: &str, fields: &[Field]) -> Gathered {
+        let mut left_out = Vec::new();
+        let mut rows: Vec<(&str, Vec<f64>)> = Vec::new();
+        for leg in self.legs.iter().filter(|l| l.group == group) {
+            let mut vals = Vec::with_capacity(fields.len());
+            let mut missing = None;
+            for f in fields {
+                match self.value(leg, *f) {
+                    Some(v) => vals.push(v),
+                    None => {
+                        missing = Some(*f);
+                        break;
+                    }
+                }
+            }
+            match missing {
+                Some(f) => left_out.push(LeftOut {
+                    patient_id: leg.key.patient_id.clone(),
+                    side: leg.key.side,
+                    visit_date: leg.key.visit_date,
+                    reason: self.missing_reason(f),
+                }),
+                None => rows.push((leg.key.patient_id.as_str(), vals)),
+            }
+        }
+        let (values, patients, two) = by_unit(&rows, fields.len(), self.unit);
+        Gathered {
+            values,
+            legs: rows.len(),
+            patients,
+            patients_with_two_legs: two,
+            left_out,
+        }
+    }
+
+    fn missing_group(&self, group: &str) -> Option<String> {
+        missing_group(&self.groups_present, group)
+    }
+}
+
+fn missing_group(present: &BTreeSet<&str>, group: &str) -> Option<String> {
+    (!present.contains(group)).then(|| {
+        NotComputable::MissingGroup {
+            group: group.to_owned(),
+        }
+        .to_string()
+    })
+}
+
+/// Observations per the unit of analysis from `(patient_id, values)` rows of one
+/// group: the value vectors (one per field), the number of patients, and the
+/// patients with more than one leg entered as independent observations.
+fn by_unit<V: AsRef<[f64]>>(
+    rows: &[(&str, V)],
+    fields: usize,
+    unit: Unit,
+) -> (Vec<Vec<f64>>, usize, usize) {
+    let mut order: Vec<&str> = Vec::new();
+    let mut by_patient: HashMap<&str, Vec<usize>> = HashMap::new();
+    for (i, (p, _)) in rows.iter().enumerate() {
+        by_patient
+            .entry(p)
+            .or_insert_with(|| {
+                order.push(p);
+                Vec::new()
+            })
+            .push(i);
+    }
+    let mut values = vec![Vec::with_capacity(order.len()); fields];
+    match unit {
+        Unit::Leg => {
+            for (_, vals) in rows {
+                for (k, v) in vals.as_ref().iter().enumerate() {
+                    values[k].push(*v);
+                }
+            }
+            let two = order.iter().filter(|p| by_patient[*p].len() > 1).count();
+            (values, order.len(), two)
+        }
+        Unit::Patient => {
+            for p in &order {
+                let idx = &by_patient[p];
+                for (k, out) in values.iter_mut().enumerate() {
+                    let sum: f64 = idx.iter().map(|&i| rows[i].1.as_ref()[k]).sum();
+                    out.push(sum / idx.len() as f64);
+                }
+            }
+            (values, order.len(), 0)
+        }
+    }
+}
+
+fn present(kinematics: &Kinematics, p: Parameter) -> bool {
+    kinematics.columns().contains(&p.source().0)
+}
+
+fn absent_reason(p: Parameter) -> String {
+    format!(
+        "the kinematics have no `{}` column (needed for {})",
+        p.source().0.name(),
+        p.name()
+    )
+}
+
+fn p_value_settings(p: PValue) -> (&'static str, Option<u64>, Option<u64>) {
+    match p {
+        PValue::Exact(perm) => ("permutation", Some(perm.permutations()), Some(perm.seed())),
+        _ => ("t_approx", None, None),
+    }
+}
+
+impl Analysis {
+    /// Runs `config` on the included legs of `cohort` (`legs` supplies age and body
+    /// mass, `kinematics` the curves).
+    ///
+    /// Errors only on a set-up problem (a window name not in `config.windows`); data
+    /// on which a statistic is undefined give records with nulls and reasons.
+    pub fn run(
+        cohort: &Cohort,
+        kinematics: &Kinematics,
+        legs: &LegsTable,
+        config: &AnalysisConfig,
+    ) -> Result<AnalysisReport, AnalysisError> {
+        let mut skipped = Vec::new();
+        let mut corr_specs = Vec::new();
+        for c in &config.correlations {
+            let w = config.window_index(&c.window)?;
+            match [c.x, c.y].into_iter().find(|p| !present(kinematics, *p)) {
+                Some(p) => skipped.push(Skipped {
+                    kind: "correlation",
+                    what: format!("{} vs {}", c.x, c.y),
+                    window: Some(c.window.clone()),
+                    reason: absent_reason(p),
+                }),
+                None => corr_specs.push((c, w)),
+            }
+        }
+        let mut comp_specs = Vec::new();
+        for c in &config.comparisons {
+            let w = config.window_index(&c.window)?;
+            if present(kinematics, c.parameter) {
+                comp_specs.push((c, w));
+            } else {
+                skipped.push(Skipped {
+                    kind: "comparison",
+                    what: c.parameter.name().to_owned(),
+                    window: Some(c.window.clone()),
+                    reason: absent_reason(c.parameter),
+                });
+            }
+        }
+
+        let table = ParamTable::compute(cohort, kinematics, &config.windows);
+        let ctx = Context::new(cohort, legs, &table, &config.windows, config.unit);
+
+        // Descriptives: every parameter × window used, then age and body mass.
+        let mut fields: Vec<Field> = Vec::new();
+        let mut use_field = |f: Field| {
+            if !fields.contains(&f) {
+                fields.push(f);
+            }
+        };
+        for (c, w) in &corr_specs {
+            use_field(Field::Param(c.x, *w));
+            use_field(Field::Param(c.y, *w));
+        }
+        for (c, w) in &comp_specs {
+            use_field(Field::Param(c.parameter, *w));
+        }
+        fields.push(Field::Age);
+        fields.push(Field::Mass);
+        let mut descriptives = Vec::new();
+        for group in config.groups() {
+            for f in &fields {
+                let g = ctx.gather(&group, &[*f]);
+                let mut stats = DescriptivesRecord::compute(&g.values[0]);
+                if let Some(r) = ctx.missing_group(&group) {
+                    stats.reason = Some(r);
+                }
+                let (parameter, window, unit) = match f {
+                    Field::Param(p, w) => (
+                        p.name().to_owned(),
+                        Some(config.windows[*w].name().to_owned()),
+                        p.unit(),
+                    ),
+                    Field::Age => ("age_years".to_owned(), None, "years"),
+                    Field::Mass => ("body_mass_kg".to_owned(), None, "kg"),
+                };
+                descriptives.push(DescriptiveRow {
+                    group: group.clone(),
+                    parameter,
+                    window,
+                    unit,
+                    stats,
+                    legs: g.legs,
+                    patients: g.patients,
+                    patients_with_two_legs: g.patients_with_two_legs,
+                    left_out: g.left_out,
+                });
+            }
+        }
+
+        let mut correlations: Vec<CorrelationRow> = corr_specs
+            .iter()
+            .map(|(c, w)| {
+                let g = ctx.gather(&c.group, &[Field::Param(c.x, *w), Field::Param(c.y, *w)]);
+                let mut stats = SpearmanRecord::compute(&g.values[0], &g.values[1], config.p_value);
+                if let Some(r) = ctx.missing_group(&c.group) {
+                    stats.reason = Some(r);
+                }
+                CorrelationRow {
+                    group: c.group.clone(),
+                    window: c.window.clone(),
+                    x: c.x,
+                    y: c.y,
+                    stats,
+                    p_adjusted: None,
+                    legs: g.legs,
+                    patients: g.patients,
+                    patients_with_two_legs: g.patients_with_two_legs,
+                    left_out: g.left_out,
+                }
+            })
+            .collect();
+
+        let mut comparisons: Vec<ComparisonRow> = comp_specs
+            .iter()
+            .map(|(c, w)| {
+                let f = [Field::Param(c.parameter, *w)];
+                let a = ctx.gather(&c.group_a, &f);
+                let b = ctx.gather(&c.group_b, &f);
+                let mut stats = TTestRecord::compute(&a.values[0], &b.values[0], config.variance);
+                if let Some(r) = ctx
+                    .missing_group(&c.group_a)
+                    .or_else(|| ctx.missing_group(&c.group_b))
+                {
+                    stats.reason = Some(r);
+                }
+                let mut left_out = a.left_out;
+                left_out.extend(b.left_out);
+                ComparisonRow {
+                    parameter: c.parameter,
+                    window: c.window.clone(),
+                    unit: c.parameter.unit(),
+                    group_a: c.group_a.clone(),
+                    group_b: c.group_b.clone(),
+                    stats,
+                    p_adjusted: None,
+                    legs_a: a.legs,
+                    legs_b: b.legs,
+                    patients_a: a.patients,
+                    patients_b: b.patients,
+                    patients_with_two_legs: a.patients_with_two_legs + b.patients_with_two_legs,
+                    left_out,
+                }
+            })
+            .collect();
+
+        // One family: every computable p of the report.
+        let ps: Vec<Option<f64>> = correlations
+            .iter()
+            .map(|c| c.stats.p)
+            .chain(comparisons.iter().map(|c| c.stats.p))
+            .collect();
+        let adjusted =
+            adjust_available(&ps, config.adjust).map_err(|source| AnalysisError::Stats {
+                context: "adjusting p-values",
+                source,
+            })?;
+        let slots = correlations
+            .iter_mut()
+            .map(|c| &mut c.p_adjusted)
+            .chain(comparisons.iter_mut().map(|c| &mut c.p_adjusted));
+        for (slot, q) in slots.zip(adjusted) {
+            *slot = q;
+        }
+
+        let (spearman_p, permutations, seed) = p_value_settings(config.p_value);
+        Ok(AnalysisReport {
+            cohort: cohort.report().clone(),
+            settings: Settings {
+                unit: config.unit,
+                test: config.variance,
+                spearman_p,
+                permutations,
+                seed,
+                adjust: config.adjust,
+                confidence_level: CONFIDENCE_LEVEL,
+            },
+            windows: config.windows.clone(),
+            descriptives,
+            correlations,
+            comparisons,
+            skipped,
+        })
+    }
+}
+
+/// The variables of [`curves`] by default (the paper's Fig. 3 and the study's
+/// variables): hip flexion, knee flexion, ankle plantarflexion, hip internal
+/// rotation, pelvic retraction, foot progression — all in the paper's signs.
+pub const DEFAULT_CURVE_VARIABLES: [Parameter; 6] = [
+    Parameter::HipFlexion,
+    Parameter::KneeFlexion,
+    Parameter::AnklePlantarflexion,
+    Parameter::HipInternalRotation,
+    Parameter::PelvicRetraction,
+    Parameter::FootProgression,
+];
+
+/// What [`curves`] compares.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CurvesConfig {
+    /// Variables, in output order (default [`DEFAULT_CURVE_VARIABLES`]).
+    pub variables: Vec<Parameter>,
+    /// Default `hemiplegia`.
+    pub group_a: String,
+    /// Default `diplegia`.
+    pub group_b: String,
+    /// Leg (default) or patient (a patient's curves averaged sample by sample).
+    pub unit: Unit,
+    /// Student (default) or Welch at each sample.
+    pub variance: Variance,
+    /// Significance level of the stretches (default 0.05), unadjusted as in the paper.
+    pub alpha: Alpha,
+}
+
+impl Default for CurvesConfig {
+    fn default() -> Self {
+        CurvesConfig {
+            variables: DEFAULT_CURVE_VARIABLES.to_vec(),
+            group_a: GROUP_A.into(),
+            group_b: GROUP_B.into(),
+            unit: Unit::Leg,
+            variance: Variance::Pooled,
+            alpha: Alpha::default(),
+        }
+    }
+}
+
+/// A group's mean toe-off (% of cycle) over its legs (or patients).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ToeOff {
+    pub group: String,
+    /// n, mean, sd, sem, reason (flattened), % of cycle.
+    #[serde(flatten)]
+    pub stats: DescriptivesRecord,
+}
+
+/// One variable's pointwise comparison.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct VariableCurves {
+    pub variable: Parameter,
+    /// `deg`, `N·m/kg` or `W/kg`.
+    pub unit: &'static str,
+    /// Observations (legs or patients) in group a and b.
+    pub n_a: usize,
+    pub n_b: usize,
+    /// Patients with two legs entered as independent curves (0 with unit patient).
+    pub patients_with_two_legs: usize,
+    /// Why every sample is null (a missing group), else null.
+    pub reason: Option<String>,
+    /// Every sample (0, 1, …, 100 % of the cycle): each group's mean and SEM, t, df, p.
+    pub samples: Vec<SampleRecord>,
+    /// Stretches where p < alpha, both ends included (% of cycle).
+    pub stretches: Vec<Stretch>,
+    pub left_out: Vec<LeftOut>,
+}
+
+/// Everything `gaitkit curves` prints.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CurvesReport {
+    pub cohort: CohortReport,
+    pub group_a: String,
+    pub group_b: String,
+    pub unit: Unit,
+    pub test: Variance,
+    pub alpha: f64,
+    /// Each group's mean toe-off, % of cycle.
+    pub toe_off: Vec<ToeOff>,
+    pub variables: Vec<VariableCurves>,
+    pub skipped: Vec<Skipped>,
+}
+
+/// The pointwise comparison (the paper's Fig. 3) of `config.group_a` against
+/// `config.group_b`: per variable, each group's mean and SEM at every % of the cycle,
+/// the t-test at each sample, and the stretches where p < α; and each group's mean
+/// toe-off. A leg whose curve has an empty sample (kinetics) is left out of that
+/// variable with the reason.
+pub fn curves(
+    cohort: &Cohort,
+    kinematics: &Kinematics,
+    config: &CurvesConfig,
+) -> Result<CurvesReport, AnalysisError> {
+    let present_groups: BTreeSet<&str> =
+        cohort.included().iter().map(|i| i.group.as_str()).collect();
+    let legs: Vec<(
+        &crate::cohort::Included,
+        &crate::ingest::kinematics::LegCurves,
+    )> = cohort
+        .included()
+        .iter()
+        .filter_map(|inc| kinematics.get(&inc.key).map(|c| (inc, c)))
+        .collect();
+    let group_reason = missing_group(&present_groups, &config.group_a)
+        .or_else(|| missing_group(&present_groups, &config.group_b));
+
+    let toe_off = [&config.group_a, &config.group_b]
+        .into_iter()
+        .map(|g| {
+            let rows: Vec<(&str, [f64; 1])> = legs
+                .iter()
+                .filter(|(inc, _)| &inc.group == g)
+                .map(|(inc, c)| (inc.key.patient_id.as_str(), [c.foot_off_pct()]))
+                .collect();
+            let (v, _, _) = by_unit(&rows, 1, config.unit);
+            let mut stats = DescriptivesRecord::compute(&v[0]);
+            if let Some(r) = missing_group(&present_groups, g) {
+                stats.reason = Some(r);
+            }
+            ToeOff {
+                group: g.clone(),
+                stats,
+            }
+        })
+        .collect();
+
+    let mut variables = Vec::new();
+    let mut skipped = Vec::new();
+    for &var in &config.variables {
+        if !present(kinematics, var) {
+            skipped.push(Skipped {
+                kind: "curve",
+                what: var.name().to_owned(),
+                window: None,
+                reason: absent_reason(var),
+            });
+            continue;
+        }
+        let mut left_out = Vec::new();
+        let mut group_curves = Vec::with_capacity(2);
+        let mut two_total = 0;
+        for g in [&config.group_a, &config.group_b] {
+            let mut rows: Vec<(&str, [f64; GRID_LEN])> = Vec::new();
+            for (inc, c) in legs.iter().filter(|(inc, _)| &inc.group == g) {
+                let y = params::curve(c, var);
+                match y.iter().position(|v| !v.is_finite()) {
+                    Some(k) => left_out.push(LeftOut {
+                        patient_id: inc.key.patient_id.clone(),
+                        side: inc.key.side,
+                        visit_date: inc.key.visit_date,
+                        reason: format!(
+                            "no {} value at {k} % of the cycle (empty sample)",
+                            var.name()
+                        ),
+                    }),
+                    None => rows.push((inc.key.patient_id.as_str(), y)),
+                }
+            }
+            let (columns, _, two) = by_unit(&rows, GRID_LEN, config.unit);
+            two_total += two;
+            // by_unit returns one vector per sample; Curves wants one row per leg.
+            let n = columns.first().map_or(0, Vec::len);
+            let rows: Vec<Vec<f64>> = (0..n)
+                .map(|i| columns.iter().map(|c| c[i]).collect())
+                .collect();
+            let curves = Curves::new(rows, GRID_LEN).map_err(|source| AnalysisError::Stats {
+                context: "building the curves",
+                source,
+            })?;
+            group_curves.push(curves);
+        }
+        let pw = pointwise(
+            &group_curves[0],
+            &group_curves[1],
+            config.variance,
+            config.alpha,
+        )
+        .map_err(|source| AnalysisError::Stats {
+            context: "pointwise comparison",
+            source,
+        })?;
+        variables.push(VariableCurves {
+            variable: var,
+            unit: var.unit(),
+            n_a: group_curves[0].legs(),
+            n_b: group_curves[1].legs(),
+            patients_with_two_legs: two_total,
+            reason: group_reason.clone(),
+            samples: pw.records(),
+            stretches: pw.stretches().to_vec(),
+            left_out,
+        });
+    }
+    Ok(CurvesReport {
+        cohort: cohort.report().clone(),
+        group_a: config.group_a.clone(),
+        group_b: config.group_b.clone(),
+        unit: config.unit,
+        test: config.variance,
+        alpha: config.alpha.value(),
+        toe_off,
+        variables,
+        skipped,
+    })
+}

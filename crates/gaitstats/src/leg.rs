@@ -24,6 +24,14 @@ impl Side {
         }
     }
 
+    /// The other leg.
+    pub fn opposite(self) -> Side {
+        match self {
+            Side::Left => Side::Right,
+            Side::Right => Side::Left,
+        }
+    }
+
     /// `L` or `R`.
     pub fn code(self) -> &'static str {
         match self {

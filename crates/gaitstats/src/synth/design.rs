@@ -754,7 +754,7 @@ fn hemi_child(
     let mut uninv = leg_for(
         d,
         LegKind::HemiUninvolved,
-        side.other(),
+        side.opposite(),
         &shared,
         visit,
         Some(Criterion::Involved),
@@ -876,7 +876,7 @@ fn draw_copy(d: &mut Draw, layout: TrialLayout, norm: &Normative, trig: &Trig) -
             let e_uninv = leg_for(
                 d,
                 LegKind::HemiUninvolved,
-                side.other(),
+                side.opposite(),
                 &shared,
                 earlier,
                 Some(C::Involved),

@@ -27,7 +27,6 @@ mod format;
 mod model;
 mod normative;
 
-use std::fmt;
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
 
@@ -143,35 +142,7 @@ impl SynthConfig {
     }
 }
 
-/// Leg side.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
-pub enum Side {
-    Left,
-    Right,
-}
-
-impl Side {
-    /// `L` or `R`, as in the legs table.
-    pub fn code(self) -> &'static str {
-        match self {
-            Side::Left => "L",
-            Side::Right => "R",
-        }
-    }
-
-    fn other(self) -> Side {
-        match self {
-            Side::Left => Side::Right,
-            Side::Right => Side::Left,
-        }
-    }
-}
-
-impl fmt::Display for Side {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.code())
-    }
-}
+pub use crate::leg::Side;
 
 /// One row of the synthetic legs table, with what the design intends for it.
 #[derive(Debug, Clone)]
@@ -322,62 +293,8 @@ pub const LEGS_COLUMNS: [&str; 14] = [
     "synth_expected",
 ];
 
-/// The synthesised variables, in the order of the kinematics table's value columns.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) enum Var {
-    PelvisTilt,
-    PelvisObliquity,
-    PelvisRotation,
-    HipFlexion,
-    HipAdduction,
-    HipRotation,
-    KneeFlexion,
-    AnkleDorsiflexion,
-    FootProgression,
-    AnkleMoment,
-    AnklePower,
-}
-
-impl Var {
-    pub(crate) const ALL: [Var; 11] = [
-        Var::PelvisTilt,
-        Var::PelvisObliquity,
-        Var::PelvisRotation,
-        Var::HipFlexion,
-        Var::HipAdduction,
-        Var::HipRotation,
-        Var::KneeFlexion,
-        Var::AnkleDorsiflexion,
-        Var::FootProgression,
-        Var::AnkleMoment,
-        Var::AnklePower,
-    ];
-
-    /// The kinematics table's column name.
-    pub(crate) fn column(self) -> &'static str {
-        match self {
-            Var::PelvisTilt => "pelvis_tilt",
-            Var::PelvisObliquity => "pelvis_obliquity",
-            Var::PelvisRotation => "pelvis_rotation",
-            Var::HipFlexion => "hip_flexion",
-            Var::HipAdduction => "hip_adduction",
-            Var::HipRotation => "hip_rotation",
-            Var::KneeFlexion => "knee_flexion",
-            Var::AnkleDorsiflexion => "ankle_dorsiflexion",
-            Var::FootProgression => "foot_progression",
-            Var::AnkleMoment => "ankle_moment",
-            Var::AnklePower => "ankle_power",
-        }
-    }
-
-    pub(crate) fn is_moment(self) -> bool {
-        matches!(self, Var::AnkleMoment)
-    }
-
-    pub(crate) fn is_kinetic(self) -> bool {
-        matches!(self, Var::AnkleMoment | Var::AnklePower)
-    }
-}
+/// The synthesised variables: the kinematics table's value columns, in its order.
+pub(crate) use crate::variable::Column as Var;
 
 impl SynthCohort {
     pub fn config(&self) -> &SynthConfig {
@@ -419,7 +336,7 @@ impl SynthCohort {
         let mut header = String::from("patient_id,side,visit_date,trial,cycle_pct,foot_off_pct");
         for var in Var::ALL {
             header.push(',');
-            header.push_str(var.column());
+            header.push_str(var.name());
         }
         writeln!(w, "{header}")?;
         let mut buf = Vec::with_capacity(1 << 16);

@@ -329,7 +329,7 @@ impl LegModel {
                 out.extend_from_slice(&fo);
                 for var in Var::ALL {
                     out.push(b',');
-                    if var.is_kinetic() && !tr.kinetics {
+                    if var.may_be_empty() && !tr.kinetics {
                         continue;
                     }
                     push_fixed(out, self.eval(i, var, t, norm, trig), VALUE_DECIMALS);

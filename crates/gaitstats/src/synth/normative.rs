@@ -99,7 +99,7 @@ pub(crate) fn parse(text: &str) -> Result<Normative, SynthError> {
         if fields[0] != SPEED {
             continue;
         }
-        let Some(var) = Var::ALL.iter().copied().find(|v| v.column() == fields[1]) else {
+        let Some(var) = Var::ALL.iter().copied().find(|v| v.name() == fields[1]) else {
             continue;
         };
         let pct: u32 = fields[2]
@@ -117,7 +117,7 @@ pub(crate) fn parse(text: &str) -> Result<Normative, SynthError> {
         if slot.is_some() {
             return Err(bad(row, "cycle_pct", fields[2], "duplicate sample"));
         }
-        *slot = Some(if var.is_moment() {
+        *slot = Some(if var == Var::AnkleMoment {
             mean / N_MM_PER_N_M
         } else {
             mean
@@ -131,7 +131,7 @@ pub(crate) fn parse(text: &str) -> Result<Normative, SynthError> {
             let Some(v) = knot else {
                 return Err(bad(
                     0,
-                    var.column(),
+                    var.name(),
                     &format!("{SPEED} {} %", 2 * j),
                     "sample missing from the normative table",
                 ));

@@ -12,6 +12,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod cmd;
+mod figures;
 mod render;
 
 #[derive(Parser, Debug)]
@@ -34,10 +35,16 @@ enum Command {
     ImportC3d(cmd::import_c3d::ImportC3dArgs),
     /// Write a synthetic cohort (SYNTHETIC — NOT PATIENT DATA) in the input formats.
     Synth(cmd::synth::SynthArgs),
+    /// Draw the study's figures (SVG; PNG with --png).
+    Plot(cmd::plot::PlotArgs),
+    /// Write one self-contained HTML report (figures inline); default: the shipped sample.
+    Report(cmd::report::ReportArgs),
     /// Descriptives, the study's Spearman correlations and the group comparisons.
     Analyze(cmd::analyze::AnalyzeArgs),
     /// Pointwise comparison of two groups over the gait cycle (the paper's Fig. 3).
     Curves(cmd::curves::CurvesArgs),
+    /// The model beside the clinic: predicted proximal effects next to the cohort's correlations.
+    Summary(cmd::summary::SummaryArgs),
 }
 
 fn main() -> ExitCode {
@@ -48,8 +55,11 @@ fn main() -> ExitCode {
         Command::Simulate(args) => cmd::simulate::run(args),
         Command::ImportC3d(args) => cmd::import_c3d::run(args),
         Command::Synth(args) => cmd::synth::run(args),
+        Command::Plot(args) => cmd::plot::run(args),
+        Command::Report(args) => cmd::report::run(args),
         Command::Analyze(args) => cmd::analyze::run(args),
         Command::Curves(args) => cmd::curves::run(args),
+        Command::Summary(args) => cmd::summary::run(args),
     };
     match result {
         Ok(code) => code,

@@ -6,5 +6,8 @@ pub mod curves;
 pub mod import_c3d;
 pub mod input;
 pub mod params;
+pub mod plot;
+pub mod report;
 pub mod simulate;
+pub mod summary;
 pub mod synth;

@@ -1,0 +1,372 @@
+//! `gaitkit plot curves|scatter|flow|sticks|all --out DIR [--png]`: the study's
+//! figures as SVG files (and PNG with `--png`), drawn from the library results.
+//!
+//! Without `--legs`/`--kinematics` the figures are drawn from the shipped synthetic
+//! sample (`data/sample/`). Exit codes: 0 success; 1 bad input or an unwritable
+//! directory; 2 usage.
+
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use anyhow::{bail, Context};
+use clap::{Args, Subcommand, ValueEnum};
+use gaitstats::analysis::{
+    self, Analysis, AnalysisConfig, AnalysisReport, CurvesConfig, CurvesReport,
+};
+use gaitstats::stats::Alpha;
+use gaitstats::ParamTable;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use triceps_sim::{Model, Muscle, Parameters, PostureLibrary, RunResult, Side};
+
+use super::input::{CohortInput, CriteriaArgs, Loaded};
+use crate::figures::curves::{CurvePanel, CurvesFigure, NormalBand};
+use crate::figures::flow::FlowFigure;
+use crate::figures::scatter::{ScatterFigure, ScatterPanel};
+use crate::figures::sticks::{StickRun, SticksFigure};
+use crate::figures::{self, ImageFormat};
+
+/// The cohort inputs, defaulting to the shipped sample.
+#[derive(Args, Debug, Clone)]
+pub struct StudyInput {
+    /// The legs table (CSV); default: the shipped sample data/sample/legs.csv.
+    #[arg(long, value_name = "FILE", requires = "kinematics")]
+    pub legs: Option<PathBuf>,
+    /// Kinematics: CSV files or glob patterns; default: data/sample/kinematics.csv.
+    #[arg(long, value_name = "FILE|GLOB", num_args = 1.., requires = "legs")]
+    pub kinematics: Vec<String>,
+    #[command(flatten)]
+    pub criteria: CriteriaArgs,
+}
+
+/// The shipped sample, relative to the workspace root.
+pub const SAMPLE_LEGS: &str = "data/sample/legs.csv";
+pub const SAMPLE_KINEMATICS: &str = "data/sample/kinematics.csv";
+
+impl StudyInput {
+    /// The inputs: the user's, or the shipped sample found from the current directory
+    /// or the workspace root (where the binary was built).
+    pub fn resolve(&self) -> anyhow::Result<CohortInput> {
+        if let Some(legs) = &self.legs {
+            return Ok(CohortInput {
+                legs: legs.clone(),
+                kinematics: self.kinematics.clone(),
+                criteria: self.criteria.clone(),
+            });
+        }
+        let roots = [
+            PathBuf::from("."),
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("../.."),
+        ];
+        for root in &roots {
+            let legs = root.join(SAMPLE_LEGS);
+            let kin = root.join(SAMPLE_KINEMATICS);
+            if legs.is_file() && kin.is_file() {
+                let legs = legs.canonicalize().unwrap_or(legs);
+                let kin = kin.canonicalize().unwrap_or(kin);
+                return Ok(CohortInput {
+                    legs,
+                    kinematics: vec![kin.to_string_lossy().into_owned()],
+                    criteria: self.criteria.clone(),
+                });
+            }
+        }
+        bail!(
+            "no --legs/--kinematics given and the shipped sample ({SAMPLE_LEGS}, \
+             {SAMPLE_KINEMATICS}) is not under the current directory nor under {}; \
+             pass --legs FILE --kinematics FILE",
+            roots[1].display()
+        )
+    }
+}
+
+#[derive(Args, Debug)]
+pub struct PlotArgs {
+    #[command(subcommand)]
+    pub figure: PlotFigure,
+}
+
+/// Output options of every figure.
+#[derive(Args, Debug, Clone)]
+pub struct OutArgs {
+    /// Directory for the figure files (created if missing).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Also write a PNG beside each SVG.
+    #[arg(long)]
+    pub png: bool,
+}
+
+/// Model options of the stick figures.
+#[derive(Args, Debug, Clone)]
+pub struct ModelArgs {
+    /// Posture set of the model runs (`equinus`, the paper's, or `perry`).
+    #[arg(long, value_name = "NAME", default_value = "equinus")]
+    pub posture_set: String,
+    /// Simulated leg.
+    #[arg(long, value_enum, default_value_t = SideArg::R)]
+    pub side: SideArg,
+}
+
+/// The simulated leg.
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SideArg {
+    #[value(name = "R")]
+    R,
+    #[value(name = "L")]
+    L,
+}
+
+impl SideArg {
+    pub fn side(self) -> Side {
+        match self {
+            SideArg::R => Side::Right,
+            SideArg::L => Side::Left,
+        }
+    }
+}
+
+/// Options of the statistics drawn.
+#[derive(Args, Debug, Clone)]
+pub struct StatsArgs {
+    /// Significance level of the pointwise curve comparison.
+    #[arg(long, value_name = "ALPHA", default_value_t = 0.05)]
+    pub alpha: f64,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum PlotFigure {
+    /// Gait-cycle curves per variable, group means ± SEM (the paper's Fig. 3).
+    Curves {
+        #[command(flatten)]
+        input: StudyInput,
+        #[command(flatten)]
+        stats: StatsArgs,
+        #[command(flatten)]
+        out: OutArgs,
+    },
+    /// Scatter plots of the study's correlations with ρ, p and n.
+    Scatter {
+        #[command(flatten)]
+        input: StudyInput,
+        #[command(flatten)]
+        out: OutArgs,
+    },
+    /// The cohort flow as a diagram.
+    Flow {
+        #[command(flatten)]
+        input: StudyInput,
+        #[command(flatten)]
+        out: OutArgs,
+    },
+    /// Stick figures of the model before and after contraction (Figs. 1 and 2).
+    Sticks {
+        #[command(flatten)]
+        model: ModelArgs,
+        #[command(flatten)]
+        out: OutArgs,
+    },
+}
+
+/// A progress bar on the terminal's stderr, hidden when stderr is not a terminal.
+pub fn progress(len: u64) -> ProgressBar {
+    let bar = if std::io::stderr().is_terminal() {
+        ProgressBar::with_draw_target(Some(len), ProgressDrawTarget::stderr())
+    } else {
+        ProgressBar::hidden()
+    };
+    if let Ok(style) = ProgressStyle::with_template("{bar:30} {pos}/{len} {msg}") {
+        bar.set_style(style);
+    }
+    bar
+}
+
+pub fn run(args: &PlotArgs) -> anyhow::Result<ExitCode> {
+    let (out, written) = match &args.figure {
+        PlotFigure::Curves { input, stats, out } => {
+            let loaded = input.resolve()?.load()?;
+            let fig = curves_figure(&curves_report(&loaded, alpha(stats.alpha)?)?)?;
+            (out, write_all(&[fig], out)?)
+        }
+        PlotFigure::Scatter { input, out } => {
+            let loaded = input.resolve()?.load()?;
+            let fig = scatter_figure(&loaded, &analysis(&loaded)?);
+            (out, write_all(&[fig], out)?)
+        }
+        PlotFigure::Flow { input, out } => {
+            let loaded = input.resolve()?.load()?;
+            (out, write_all(&[flow_figure(&loaded)], out)?)
+        }
+        PlotFigure::Sticks { model, out } => {
+            let bar = progress(0);
+            let (sim, runs) = model_runs(model, &bar)?;
+            bar.finish_and_clear();
+            (out, write_all(&sticks_figures(&sim, &runs), out)?)
+        }
+    };
+    for p in written {
+        println!("{}", p.display());
+    }
+    debug_assert!(out.out.is_dir());
+    Ok(ExitCode::SUCCESS)
+}
+
+/// α from the flag.
+pub fn alpha(value: f64) -> anyhow::Result<Alpha> {
+    Alpha::new(value).with_context(|| format!("--alpha {value}"))
+}
+
+/// Writes each figure as SVG (and PNG on request) into `out.out`.
+pub fn write_all<F: figures::Figure>(figs: &[F], out: &OutArgs) -> anyhow::Result<Vec<PathBuf>> {
+    std::fs::create_dir_all(&out.out)
+        .with_context(|| format!("--out: creating {}", out.out.display()))?;
+    let mut written = Vec::new();
+    for f in figs {
+        written.push(figures::write(f, &out.out, ImageFormat::Svg)?);
+        if out.png {
+            written.push(figures::write(f, &out.out, ImageFormat::Png)?);
+        }
+    }
+    Ok(written)
+}
+
+/// The library's analysis of the loaded cohort: the study's configuration
+/// (Brunner et al. 2008: leg as the unit, Student's t, t-approximation p).
+pub fn analysis(loaded: &Loaded) -> anyhow::Result<AnalysisReport> {
+    Analysis::run(
+        &loaded.cohort,
+        &loaded.kinematics,
+        &loaded.legs,
+        &AnalysisConfig::study(),
+    )
+    .context("running the analysis")
+}
+
+/// The library's pointwise curve comparison of the loaded cohort (hemiplegia against
+/// diplegia, leg as the unit, Student's t at each sample) at level `alpha`.
+pub fn curves_report(loaded: &Loaded, alpha: Alpha) -> anyhow::Result<CurvesReport> {
+    let config = CurvesConfig {
+        alpha,
+        ..CurvesConfig::default()
+    };
+    analysis::curves(&loaded.cohort, &loaded.kinematics, &config).context("comparing the curves")
+}
+
+pub fn flow_figure(loaded: &Loaded) -> FlowFigure {
+    FlowFigure {
+        report: loaded.cohort.report().clone(),
+        group_order: vec![analysis::GROUP_A.to_owned(), analysis::GROUP_B.to_owned()],
+    }
+}
+
+/// One panel per correlation of the analysis: ρ, p and n are the analysis' own; the
+/// points are the per-leg parameters the correlation was computed on (the legs of
+/// the group with both values; the unit is the leg).
+pub fn scatter_figure(loaded: &Loaded, report: &AnalysisReport) -> ScatterFigure {
+    let params = ParamTable::compute(&loaded.cohort, &loaded.kinematics, &report.windows);
+    let groups: Vec<&str> = {
+        let mut g: Vec<&str> = Vec::new();
+        for c in &report.correlations {
+            if !g.contains(&c.group.as_str()) {
+                g.push(&c.group);
+            }
+        }
+        g
+    };
+    let panels: Vec<ScatterPanel> = report
+        .correlations
+        .iter()
+        .map(|c| {
+            let points: Vec<(f64, f64)> = params
+                .legs()
+                .iter()
+                .filter(|l| l.group == c.group)
+                .filter_map(|l| {
+                    Some((
+                        params.value(l, c.x, &c.window)?,
+                        params.value(l, c.y, &c.window)?,
+                    ))
+                })
+                .collect();
+            ScatterPanel {
+                group: c.group.clone(),
+                group_index: groups.iter().position(|g| *g == c.group).unwrap_or(0),
+                window: c.window.clone(),
+                x: c.x,
+                y: c.y,
+                points,
+                rho: c.stats.rho,
+                p: c.stats.p,
+                n: c.stats.n,
+                reason: c.stats.reason.clone(),
+            }
+        })
+        .collect();
+    let per_group = panels.len() / groups.len().max(1);
+    ScatterFigure {
+        panels,
+        columns: per_group.clamp(1, 4),
+    }
+}
+
+/// The curves figure of the library's curves report, with the normal band.
+pub fn curves_figure(report: &CurvesReport) -> anyhow::Result<CurvesFigure> {
+    let mut panels = Vec::new();
+    for v in &report.variables {
+        panels.push(CurvePanel::from_report(
+            v,
+            report,
+            NormalBand::schwartz2008(v.variable)?,
+        ));
+    }
+    Ok(CurvesFigure { panels })
+}
+
+/// Every posture of the set × the three muscle conditions, on one side.
+pub fn model_runs(model: &ModelArgs, bar: &ProgressBar) -> anyhow::Result<(Model, Vec<RunResult>)> {
+    let library = PostureLibrary::builtin().context("the built-in data/postures.toml")?;
+    let set = library
+        .set(&model.posture_set)
+        .with_context(|| format!("--posture-set {}", model.posture_set))?;
+    let sim = Model::new(Parameters::default()).context("building the model")?;
+    bar.set_length(bar.length().unwrap_or(0) + (set.postures.len() * Muscle::ALL.len()) as u64);
+    let mut runs = Vec::new();
+    for m in Muscle::ALL {
+        for p in &set.postures {
+            bar.set_message(format!("model: {} × {}", p.name, m.name()));
+            runs.push(
+                sim.run(p, m, model.side.side())
+                    .with_context(|| format!("posture `{}` × {}", p.name, m.name()))?,
+            );
+            bar.inc(1);
+        }
+    }
+    Ok((sim, runs))
+}
+
+/// One stick figure per muscle condition, rows in posture order.
+pub fn sticks_figures(sim: &Model, runs: &[RunResult]) -> Vec<SticksFigure> {
+    Muscle::ALL
+        .iter()
+        .filter_map(|m| {
+            let rs: Vec<&RunResult> = runs.iter().filter(|r| r.muscle == *m).collect();
+            let first = rs.first()?;
+            Some(SticksFigure {
+                muscle: m.name().to_owned(),
+                posture_set: first.posture_set.clone(),
+                side: first.side.letter().to_owned(),
+                stem: format!("sticks-{}", m.name()),
+                runs: rs
+                    .iter()
+                    .map(|r| StickRun {
+                        posture: r.posture.clone(),
+                        recoiled: r.recoiled,
+                        recoil_time_s: r.recoil_time_s,
+                        start: sim.segments(&r.start),
+                        end: sim.segments(&r.end),
+                    })
+                    .collect(),
+            })
+        })
+        .collect()
+}

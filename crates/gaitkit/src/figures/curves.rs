@@ -1,0 +1,434 @@
+//! Gait-cycle curves (the paper's Fig. 3): one panel per variable, each group's mean
+//! with a ±SEM band over 0–100 % of the cycle, a dashed vertical line at each group's
+//! mean toe-off, a bar under the curves where the groups differ (p < α, unadjusted
+//! pointwise t-tests), and the normal band (mean ± 1 SD of Schwartz et al. 2008, free
+//! speed) behind them.
+
+use anyhow::{bail, Context};
+use gaitstats::analysis::{CurvesReport, VariableCurves};
+use gaitstats::stats::Variance;
+use gaitstats::Parameter;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use super::{font, group_colour, DrawResult, Figure, NORMAL_COLOUR, SIGNIFICANCE_COLOUR};
+
+/// Schwartz MH, Rozumalski A, Trost JP. The effect of walking speed on the gait of
+/// typically developing children. J Biomech 41 (2008) 1639–1650: mean and SD every
+/// 2 % of the cycle, Plug-in Gait signs (the shipped `data/normative/schwartz2008.csv`).
+const SCHWARTZ_2008_CSV: &str = include_str!("../../../../data/normative/schwartz2008.csv");
+
+/// The speed band drawn: `Free` (self-selected walking speed).
+pub const NORMAL_SPEED: &str = "Free";
+
+/// What the normal band's legend says.
+pub const NORMAL_LABEL: &str = "normal ±1 SD (Schwartz 2008, free speed)";
+
+/// Panel title and the direction that is positive.
+pub fn title(parameter: Parameter) -> (&'static str, &'static str) {
+    match parameter {
+        Parameter::HipFlexion => ("Hip flexion", "flexion +"),
+        Parameter::KneeFlexion => ("Knee flexion", "flexion +"),
+        Parameter::AnklePlantarflexion => ("Ankle dorsi-/plantarflexion", "plantarflexion +"),
+        Parameter::HipInternalRotation => ("Hip rotation", "internal +"),
+        Parameter::PelvicRetraction => ("Pelvic rotation", "retraction +"),
+        Parameter::FootProgression => ("Foot progression", "internal +"),
+        Parameter::PelvisTilt => ("Pelvic tilt", "anterior +"),
+        Parameter::PelvisObliquity => ("Pelvic obliquity", "up +"),
+        Parameter::HipAdduction => ("Hip adduction", "adduction +"),
+        Parameter::AnkleMoment => ("Ankle moment", "plantarflexor +"),
+        Parameter::AnklePower => ("Ankle power", "generation +"),
+    }
+}
+
+/// One group's curve.
+#[derive(Debug, Clone)]
+pub struct GroupSeries {
+    pub group: String,
+    /// Legs in the group.
+    pub n: usize,
+    /// Mean per sample (unit of the variable); `None` where not computable.
+    pub mean: Vec<Option<f64>>,
+    /// SEM per sample; `None` where not computable (one leg).
+    pub sem: Vec<Option<f64>>,
+    /// The group's mean toe-off, % of cycle.
+    pub toe_off_pct: Option<f64>,
+}
+
+/// The normal band: mean ± SD on its own grid.
+#[derive(Debug, Clone)]
+pub struct NormalBand {
+    pub pct: Vec<f64>,
+    pub mean: Vec<f64>,
+    pub sd: Vec<f64>,
+}
+
+impl NormalBand {
+    /// The Schwartz 2008 band of `parameter` at [`NORMAL_SPEED`], in the paper's signs
+    /// (the table's Plug-in Gait curve times the parameter's sign; the SD unchanged).
+    /// `None` for a variable the table does not have.
+    pub fn schwartz2008(parameter: Parameter) -> anyhow::Result<Option<NormalBand>> {
+        let (column, sign) = parameter.source();
+        let mut rdr = csv::Reader::from_reader(SCHWARTZ_2008_CSV.as_bytes());
+        let mut band = NormalBand {
+            pct: Vec::new(),
+            mean: Vec::new(),
+            sd: Vec::new(),
+        };
+        for (i, rec) in rdr.records().enumerate() {
+            let rec = rec.context("reading the embedded data/normative/schwartz2008.csv")?;
+            if rec.get(0) != Some(NORMAL_SPEED) || rec.get(1) != Some(column.name()) {
+                continue;
+            }
+            let field = |j: usize| -> anyhow::Result<f64> {
+                let v = rec.get(j).unwrap_or("");
+                v.parse::<f64>()
+                    .ok()
+                    .filter(|x| x.is_finite())
+                    .with_context(|| {
+                        format!(
+                            "data/normative/schwartz2008.csv row {}: `{v}` is not a number",
+                            i + 2
+                        )
+                    })
+            };
+            band.pct.push(field(2)?);
+            band.mean.push(sign * field(3)?);
+            band.sd.push(field(4)?);
+        }
+        if band.pct.is_empty() {
+            return Ok(None);
+        }
+        if band.pct.windows(2).any(|w| w[1] <= w[0]) {
+            bail!(
+                "data/normative/schwartz2008.csv: {} samples out of order",
+                column.name()
+            );
+        }
+        Ok(Some(band))
+    }
+}
+
+/// One variable's panel.
+#[derive(Debug, Clone)]
+pub struct CurvePanel {
+    pub parameter: Parameter,
+    /// Sample positions, % of cycle.
+    pub pct: Vec<f64>,
+    pub groups: Vec<GroupSeries>,
+    /// Stretches where p < α: (start, end) % of cycle, both ends included.
+    pub stretches: Vec<(f64, f64)>,
+    pub alpha: f64,
+    /// The test behind the bar (`Student` or `Welch`).
+    pub test: String,
+    pub normal: Option<NormalBand>,
+}
+
+impl CurvePanel {
+    /// The panel of one variable of the library's curves report.
+    pub fn from_report(
+        variable: &VariableCurves,
+        report: &CurvesReport,
+        normal: Option<NormalBand>,
+    ) -> CurvePanel {
+        let rec = &variable.samples;
+        let toe = |g: &str| {
+            report
+                .toe_off
+                .iter()
+                .find(|t| t.group == g)
+                .and_then(|t| t.stats.mean)
+        };
+        CurvePanel {
+            parameter: variable.variable,
+            pct: rec.iter().map(|r| r.pct).collect(),
+            groups: vec![
+                GroupSeries {
+                    group: report.group_a.clone(),
+                    n: variable.n_a,
+                    mean: rec.iter().map(|r| r.mean_a).collect(),
+                    sem: rec.iter().map(|r| r.sem_a).collect(),
+                    toe_off_pct: toe(&report.group_a),
+                },
+                GroupSeries {
+                    group: report.group_b.clone(),
+                    n: variable.n_b,
+                    mean: rec.iter().map(|r| r.mean_b).collect(),
+                    sem: rec.iter().map(|r| r.sem_b).collect(),
+                    toe_off_pct: toe(&report.group_b),
+                },
+            ],
+            stretches: variable
+                .stretches
+                .iter()
+                .map(|s| (s.start_pct(), s.end_pct()))
+                .collect(),
+            alpha: report.alpha,
+            test: match report.test {
+                Variance::Welch => "Welch".to_owned(),
+                _ => "Student".to_owned(),
+            },
+            normal,
+        }
+    }
+
+    /// The text printed under the panel's bar: where the groups differ.
+    pub fn stretch_text(&self) -> String {
+        let a = format!("p < {} ({}'s t)", self.alpha, self.test);
+        if self.stretches.is_empty() {
+            return format!("{a}: nowhere");
+        }
+        let parts: Vec<String> = self
+            .stretches
+            .iter()
+            .map(|(s, e)| {
+                if s == e {
+                    format!("{s:.0} %")
+                } else {
+                    format!("{s:.0}–{e:.0} %")
+                }
+            })
+            .collect();
+        format!("{a}: {}", parts.join(", "))
+    }
+
+    /// (min, max) of everything drawn, with a margin.
+    fn y_range(&self) -> (f64, f64) {
+        let mut lo = f64::INFINITY;
+        let mut hi = f64::NEG_INFINITY;
+        for g in &self.groups {
+            for (m, s) in g.mean.iter().zip(&g.sem) {
+                if let Some(m) = m {
+                    let s = s.unwrap_or(0.0);
+                    lo = lo.min(m - s);
+                    hi = hi.max(m + s);
+                }
+            }
+        }
+        if let Some(n) = &self.normal {
+            for (m, s) in n.mean.iter().zip(&n.sd) {
+                lo = lo.min(m - s);
+                hi = hi.max(m + s);
+            }
+        }
+        if !lo.is_finite() {
+            return (-1.0, 1.0);
+        }
+        if hi - lo < 1.0 {
+            lo -= 0.5;
+            hi += 0.5;
+        }
+        let pad = 0.06 * (hi - lo);
+        // Room under the curves for the significance bar.
+        (lo - pad - 0.10 * (hi - lo), hi + pad)
+    }
+
+    /// Draws the panel on `area`.
+    pub fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
+        let (name, positive) = title(self.parameter);
+        let (y0, y1) = self.y_range();
+        let mut chart = ChartBuilder::on(area)
+            .caption(name, font(19.0))
+            .margin(8)
+            .margin_right(18)
+            .x_label_area_size(44)
+            .y_label_area_size(56)
+            .build_cartesian_2d(0f64..100f64, y0..y1)?;
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_desc("% of gait cycle")
+            .y_desc(format!("{} ({positive})", self.parameter.unit()))
+            .label_style(font(13.0))
+            .axis_desc_style(font(14.0))
+            .x_labels(6)
+            .y_labels(6)
+            .x_label_formatter(&|v| format!("{v:.0}"))
+            .y_label_formatter(&|v| format!("{v:.0}"))
+            .draw()?;
+        if let Some(n) = &self.normal {
+            let mut pts: Vec<(f64, f64)> = n
+                .pct
+                .iter()
+                .zip(n.mean.iter().zip(&n.sd))
+                .map(|(x, (m, s))| (*x, m + s))
+                .collect();
+            pts.extend(
+                n.pct
+                    .iter()
+                    .zip(n.mean.iter().zip(&n.sd))
+                    .rev()
+                    .map(|(x, (m, s))| (*x, m - s)),
+            );
+            chart
+                .draw_series(std::iter::once(Polygon::new(
+                    pts,
+                    NORMAL_COLOUR.mix(0.6).filled(),
+                )))?
+                .label(NORMAL_LABEL)
+                .legend(|(x, y)| {
+                    Rectangle::new(
+                        [(x, y - 5), (x + 18, y + 5)],
+                        NORMAL_COLOUR.mix(0.6).filled(),
+                    )
+                });
+        }
+        // Zero line.
+        chart.draw_series(std::iter::once(PathElement::new(
+            vec![(0.0, 0.0), (100.0, 0.0)],
+            BLACK.mix(0.3),
+        )))?;
+        for (i, g) in self.groups.iter().enumerate() {
+            let colour = group_colour(i);
+            // ±SEM band over each run of samples where both are defined.
+            for run in runs(&self.pct, &g.mean, &g.sem) {
+                let mut pts: Vec<(f64, f64)> = run.iter().map(|(x, m, s)| (*x, m + s)).collect();
+                pts.extend(run.iter().rev().map(|(x, m, s)| (*x, m - s)));
+                chart.draw_series(std::iter::once(Polygon::new(
+                    pts,
+                    colour.mix(0.25).filled(),
+                )))?;
+            }
+            for run in mean_runs(&self.pct, &g.mean) {
+                chart.draw_series(LineSeries::new(run, colour.stroke_width(2)))?;
+            }
+            if let Some(t) = g.toe_off_pct {
+                chart.draw_series(DashedLineSeries::new(
+                    vec![(t, y0), (t, y1)],
+                    6,
+                    4,
+                    colour.stroke_width(1),
+                ))?;
+            }
+        }
+        // The significance bar under the curves; a one-sample stretch is 1 % wide.
+        let bar_top = y0 + 0.05 * (y1 - y0);
+        let bar_bottom = y0 + 0.015 * (y1 - y0);
+        for (s, e) in &self.stretches {
+            let (x0, x1) = ((s - 0.5).max(0.0), (e + 0.5).min(100.0));
+            chart.draw_series(std::iter::once(Rectangle::new(
+                [(x0, bar_top), (x1, bar_bottom)],
+                SIGNIFICANCE_COLOUR.filled(),
+            )))?;
+        }
+        chart.draw_series(std::iter::once(Text::new(
+            self.stretch_text(),
+            (1.5, y0 + 0.12 * (y1 - y0)),
+            font(12.0),
+        )))?;
+        Ok(())
+    }
+}
+
+/// Runs of consecutive samples with mean and SEM both defined.
+fn runs(pct: &[f64], mean: &[Option<f64>], sem: &[Option<f64>]) -> Vec<Vec<(f64, f64, f64)>> {
+    let mut out: Vec<Vec<(f64, f64, f64)>> = vec![Vec::new()];
+    for ((x, m), s) in pct.iter().zip(mean).zip(sem) {
+        match (m, s) {
+            (Some(m), Some(s)) => out.last_mut().expect("one run").push((*x, *m, *s)),
+            _ => out.push(Vec::new()),
+        }
+    }
+    out.retain(|r| r.len() >= 2);
+    out
+}
+
+/// Runs of consecutive samples with a defined mean.
+fn mean_runs(pct: &[f64], mean: &[Option<f64>]) -> Vec<Vec<(f64, f64)>> {
+    let mut out: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
+    for (x, m) in pct.iter().zip(mean) {
+        match m {
+            Some(m) => out.last_mut().expect("one run").push((*x, *m)),
+            None => out.push(Vec::new()),
+        }
+    }
+    out.retain(|r| !r.is_empty());
+    out
+}
+
+/// The figure: panels in a grid (two columns, as the paper's Fig. 3).
+#[derive(Debug, Clone)]
+pub struct CurvesFigure {
+    pub panels: Vec<CurvePanel>,
+}
+
+/// Panel size, px.
+const PANEL: (u32, u32) = (560, 360);
+const COLUMNS: usize = 2;
+/// Title and legend height, px.
+const HEAD: u32 = 64;
+
+impl Figure for CurvesFigure {
+    fn name(&self) -> &str {
+        "curves"
+    }
+
+    fn size(&self) -> (u32, u32) {
+        let rows = self.panels.len().div_ceil(COLUMNS).max(1);
+        (PANEL.0 * COLUMNS as u32, PANEL.1 * rows as u32 + HEAD)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
+        let (head, body) = root.split_vertically(HEAD);
+        let groups: Vec<(String, usize)> = self
+            .panels
+            .first()
+            .map(|p| p.groups.iter().map(|g| (g.group.clone(), g.n)).collect())
+            .unwrap_or_default();
+        let names: Vec<&str> = groups.iter().map(|g| g.0.as_str()).collect();
+        head.draw(&Text::new(
+            format!(
+                "Gait-cycle curves, {} (the paper's signs)",
+                names.join(" vs ")
+            ),
+            (10, 8),
+            font(17.0),
+        ))?;
+        // The legend, once for every panel.
+        let y = 44;
+        let mut x = 12;
+        let entry = |text: String, x: &mut i32| -> DrawResult<DB> {
+            head.draw(&Text::new(text.clone(), (*x + 26, y - 8), font(13.0)))?;
+            let w = head
+                .estimate_text_size(&text, &font(13.0))
+                .map(|(w, _)| w as i32)
+                .unwrap_or(8 * text.len() as i32);
+            *x += 26 + w + 22;
+            Ok(())
+        };
+        head.draw(&Rectangle::new(
+            [(x, y - 6), (x + 20, y + 6)],
+            NORMAL_COLOUR.mix(0.6).filled(),
+        ))?;
+        entry(NORMAL_LABEL.to_owned(), &mut x)?;
+        for (i, (g, n)) in groups.iter().enumerate() {
+            let c = group_colour(i);
+            head.draw(&Rectangle::new(
+                [(x, y - 5), (x + 20, y + 5)],
+                c.mix(0.25).filled(),
+            ))?;
+            head.draw(&PathElement::new(
+                vec![(x, y), (x + 20, y)],
+                c.stroke_width(2),
+            ))?;
+            entry(format!("{g} (n = {n}) mean ± SEM"), &mut x)?;
+        }
+        head.draw(&PathElement::new(
+            vec![(x + 10, y - 8), (x + 10, y + 8)],
+            BLACK.stroke_width(1),
+        ))?;
+        entry("mean toe-off (dashed)".to_owned(), &mut x)?;
+        head.draw(&Rectangle::new(
+            [(x, y - 3), (x + 20, y + 3)],
+            SIGNIFICANCE_COLOUR.filled(),
+        ))?;
+        let alpha = self.panels.first().map(|p| p.alpha).unwrap_or(0.05);
+        entry(format!("groups differ, p < {alpha}"), &mut x)?;
+        let rows = self.panels.len().div_ceil(COLUMNS).max(1);
+        let cells = body.split_evenly((rows, COLUMNS));
+        for (p, cell) in self.panels.iter().zip(cells.iter()) {
+            p.draw(cell)?;
+        }
+        Ok(())
+    }
+}

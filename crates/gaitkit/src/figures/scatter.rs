@@ -1,0 +1,131 @@
+//! Scatter plots of the study's correlations: plantarflexion against pelvic
+//! retraction and against hip internal rotation, per group and window, one leg per
+//! point, with Spearman's ρ, its p and n printed in the panel.
+
+use gaitstats::Parameter;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use super::{font, format_p, group_colour, DrawResult, Figure};
+
+/// One correlation's panel.
+#[derive(Debug, Clone)]
+pub struct ScatterPanel {
+    pub group: String,
+    /// Index of the group (its colour).
+    pub group_index: usize,
+    pub window: String,
+    pub x: Parameter,
+    pub y: Parameter,
+    /// One point per leg (x, y), units of the parameters.
+    pub points: Vec<(f64, f64)>,
+    /// ρ, p, n of the library's result; `None` with the reason when not computable.
+    pub rho: Option<f64>,
+    pub p: Option<f64>,
+    pub n: usize,
+    pub reason: Option<String>,
+}
+
+impl ScatterPanel {
+    /// The statistics line printed in the panel.
+    pub fn stats_text(&self) -> String {
+        match (self.rho, self.p) {
+            (Some(r), Some(p)) => format!("ρ = {r:.3}, p = {}, n = {}", format_p(p), self.n),
+            _ => format!(
+                "ρ not computable ({}), n = {}",
+                self.reason.as_deref().unwrap_or("no result"),
+                self.n
+            ),
+        }
+    }
+
+    pub fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
+        let range = |v: &mut dyn Iterator<Item = f64>| {
+            let (lo, hi) = v.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+                (a.min(x), b.max(x))
+            });
+            if !lo.is_finite() {
+                return (-1.0, 1.0);
+            }
+            let span = (hi - lo).max(1.0);
+            (lo - 0.08 * span, hi + 0.08 * span)
+        };
+        let (x0, x1) = range(&mut self.points.iter().map(|p| p.0));
+        let (y0, y1) = range(&mut self.points.iter().map(|p| p.1));
+        // Room above the points for the statistics.
+        let y1 = y1 + 0.18 * (y1 - y0);
+        let mut chart = ChartBuilder::on(area)
+            .caption(format!("{} — {}", self.group, self.window), font(16.0))
+            .margin(8)
+            .x_label_area_size(42)
+            .y_label_area_size(56)
+            .build_cartesian_2d(x0..x1, y0..y1)?;
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_desc(format!("{} ({})", label(self.x), self.x.unit()))
+            .y_desc(format!("{} ({})", label(self.y), self.y.unit()))
+            .label_style(font(12.0))
+            .axis_desc_style(font(13.0))
+            .x_labels(5)
+            .y_labels(5)
+            .x_label_formatter(&|v| format!("{v:.0}"))
+            .y_label_formatter(&|v| format!("{v:.0}"))
+            .draw()?;
+        let colour = group_colour(self.group_index);
+        chart.draw_series(
+            self.points
+                .iter()
+                .map(|p| Circle::new(*p, 3, colour.mix(0.75).filled())),
+        )?;
+        chart.draw_series(std::iter::once(Text::new(
+            self.stats_text(),
+            (x0 + 0.03 * (x1 - x0), y1 - 0.04 * (y1 - y0)),
+            font(13.0),
+        )))?;
+        Ok(())
+    }
+}
+
+/// The parameter as an axis label (words, not the snake-case name).
+pub fn label(p: Parameter) -> String {
+    p.name().replace('_', " ")
+}
+
+/// The figure: a grid of panels, one row per group.
+#[derive(Debug, Clone)]
+pub struct ScatterFigure {
+    pub panels: Vec<ScatterPanel>,
+    /// Panels per row.
+    pub columns: usize,
+}
+
+const PANEL: (u32, u32) = (380, 330);
+
+impl Figure for ScatterFigure {
+    fn name(&self) -> &str {
+        "scatter"
+    }
+
+    fn size(&self) -> (u32, u32) {
+        let cols = self.columns.max(1);
+        let rows = self.panels.len().div_ceil(cols).max(1);
+        (PANEL.0 * cols as u32, PANEL.1 * rows as u32 + 36)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
+        let (head, body) = root.split_vertically(36);
+        head.draw(&Text::new(
+            "Spearman correlations, one point per leg (the paper's signs)",
+            (10, 8),
+            font(17.0),
+        ))?;
+        let cols = self.columns.max(1);
+        let rows = self.panels.len().div_ceil(cols).max(1);
+        let cells = body.split_evenly((rows, cols));
+        for (p, cell) in self.panels.iter().zip(cells.iter()) {
+            p.draw(cell)?;
+        }
+        Ok(())
+    }
+}

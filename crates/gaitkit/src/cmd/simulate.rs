@@ -80,9 +80,14 @@ struct Config {
     side: Side,
 }
 
-fn configure(args: &SimulateArgs) -> anyhow::Result<Config> {
+/// The model parameters after `--set NAME=VALUE` overrides, and the posture library
+/// (`--postures FILE`, else the built-in data/postures.toml); shared with `summary`.
+pub fn model_inputs(
+    set: &[String],
+    postures: Option<&std::path::Path>,
+) -> anyhow::Result<(Parameters, PostureLibrary)> {
     let mut params = Parameters::default();
-    for s in &args.set {
+    for s in set {
         let Some((name, value)) = s.split_once('=') else {
             bail!("--set `{s}`: expected NAME=VALUE");
         };
@@ -90,11 +95,16 @@ fn configure(args: &SimulateArgs) -> anyhow::Result<Config> {
             .set(name.trim(), value.trim())
             .with_context(|| format!("--set {s}"))?;
     }
-    let library = match &args.postures {
+    let library = match postures {
         Some(path) => PostureLibrary::from_file(path)
             .with_context(|| format!("--postures {}", path.display()))?,
         None => PostureLibrary::builtin().context("the built-in data/postures.toml")?,
     };
+    Ok((params, library))
+}
+
+fn configure(args: &SimulateArgs) -> anyhow::Result<Config> {
+    let (params, library) = model_inputs(&args.set, args.postures.as_deref())?;
     let set = library
         .set(&args.posture_set)
         .with_context(|| format!("--posture-set {}", args.posture_set))?;

@@ -18,7 +18,7 @@ use clap::Args;
 use gaitstats::analysis::{Analysis, AnalysisConfig, AnalysisReport, GROUP_A, GROUP_B};
 use gaitstats::Parameter;
 use serde::Serialize;
-use triceps_sim::{Angles, Model, Muscle, Parameters, PostureLibrary, RunResult, Side};
+use triceps_sim::{Angles, Model, Muscle, Parameters, RunResult, Side};
 
 use super::input::{CohortInput, CriteriaArgs};
 use crate::render::{num, print_json, print_tables, Format, Table};
@@ -309,20 +309,7 @@ pub fn build(args: &SummaryArgs) -> anyhow::Result<SummaryReport> {
     )
     .context("running the analysis")?;
 
-    let mut params = Parameters::default();
-    for s in &args.set {
-        let Some((name, value)) = s.split_once('=') else {
-            bail!("--set `{s}`: expected NAME=VALUE");
-        };
-        params
-            .set(name.trim(), value.trim())
-            .with_context(|| format!("--set {s}"))?;
-    }
-    let library = match &args.postures {
-        Some(path) => PostureLibrary::from_file(path)
-            .with_context(|| format!("--postures {}", path.display()))?,
-        None => PostureLibrary::builtin().context("the built-in data/postures.toml")?,
-    };
+    let (params, library) = super::simulate::model_inputs(&args.set, args.postures.as_deref())?;
     let set = library
         .set(&args.posture_set)
         .with_context(|| format!("--posture-set {}", args.posture_set))?;

@@ -382,7 +382,7 @@ fn bad_leg_in_kinematics_not_in_legs_table_and_the_reverse() {
     // Kinematics of a leg the legs table does not have (row 2 onward: patient H1 → Z9).
     let text = kin_with(0, |l| l.to_owned()).replace("H1,R,", "Z9,R,");
     let p = write(dir.path(), "k.csv", &text);
-    let kin = Kinematics::read(&[p.clone()]).unwrap();
+    let kin = Kinematics::read(std::slice::from_ref(&p)).unwrap();
     let msg = assert_names(
         Cohort::apply(&legs, &kin, &Criteria::default()).unwrap_err(),
         &p,

@@ -6,5 +6,8 @@ mod cohort;
 mod common;
 mod curves;
 mod import_c3d;
+mod plot;
+mod report;
 mod simulate;
+mod summary;
 mod synth;

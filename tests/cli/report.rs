@@ -1,0 +1,265 @@
+//! End-to-end tests of `gaitkit report`: one self-contained HTML file. The numbers in
+//! its tables are checked against the pandas/scipy reference of
+//! `tests/reference/analyze_reference.py` (stored in `analyze_expected.json`) on
+//! `tests/data/analyze_fixture`; the page is opened in headless Chromium (Debian's
+//! `chromium`, installed by `.ci/run`), which must render it with no console error
+//! and every figure visible.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use crate::analyze::{expected, KIN, LEGS};
+use crate::common::gaitkit;
+
+/// Every figure the report must show.
+const FIGURES: [&str; 6] = [
+    "fig-flow",
+    "fig-scatter",
+    "fig-curves",
+    "fig-sticks-soleus",
+    "fig-sticks-gastrocnemius",
+    "fig-sticks-both",
+];
+
+/// Writes the report on the fixture into `dir/report.html`; returns its text.
+fn report_on_fixture(dir: &Path) -> String {
+    let out = dir.join("report.html");
+    gaitkit()
+        .args(["report", "--legs", LEGS, "--kinematics", KIN, "--out"])
+        .arg(&out)
+        .assert()
+        .success()
+        // Not a terminal: no progress bar, nothing on stderr.
+        .stderr("");
+    std::fs::read_to_string(out).unwrap()
+}
+
+/// The cells of the rows of the table with id `id` (simple: the report writes one
+/// `<td>` per cell, text escaped, no nesting).
+fn table_rows(html: &str, id: &str) -> Vec<Vec<String>> {
+    let start = html
+        .find(&format!("<table id=\"{id}\">"))
+        .unwrap_or_else(|| panic!("table {id}"));
+    let end = start + html[start..].find("</table>").unwrap();
+    let body = &html[start..end];
+    body.split("<tr>")
+        .skip(2) // before the header row, the header row
+        .map(|row| {
+            row.split("<td")
+                .skip(1)
+                .map(|c| {
+                    let c = &c[c.find('>').unwrap() + 1..];
+                    c[..c.find("</td>").unwrap()].to_owned()
+                })
+                .collect()
+        })
+        .collect()
+}
+
+#[test]
+fn report_is_self_contained_with_every_section_and_figure() {
+    let dir = tempfile::tempdir().unwrap();
+    let html = report_on_fixture(dir.path());
+    for id in [
+        "cohort",
+        "descriptives",
+        "correlations",
+        "comparisons",
+        "curves",
+        "model",
+        "summary",
+    ] {
+        assert!(html.contains(&format!("<h2 id=\"{id}\">")), "section {id}");
+    }
+    for f in FIGURES {
+        let at = html
+            .find(&format!("<figure class=\"figure\" id=\"{f}\"><svg "))
+            .unwrap_or_else(|| panic!("figure {f} with inline SVG"));
+        let rest = &html[at..];
+        let (svg_end, caption) = (rest.find("</svg>"), rest.find("<figcaption>"));
+        assert!(
+            svg_end.is_some() && svg_end < caption,
+            "{f}: SVG, then its caption"
+        );
+    }
+    // Nothing to fetch: no script, stylesheet link, image or frame source.
+    for bad in ["<script", "<link", "<img", "<iframe", " src=", " href="] {
+        assert!(!html.contains(bad), "the report contains `{bad}`");
+    }
+    for t in [
+        "table-flow",
+        "table-descriptives",
+        "table-correlations",
+        "table-comparisons",
+        "table-curves",
+        "table-model",
+        "table-summary",
+    ] {
+        assert!(html.contains(&format!("<table id=\"{t}\">")), "{t}");
+    }
+}
+
+#[test]
+fn report_tables_carry_the_scipy_values() {
+    let dir = tempfile::tempdir().unwrap();
+    let html = report_on_fixture(dir.path());
+    let e = expected();
+    // Correlations: group, window, x, y, n, rho (3 decimals) as scipy.stats.spearmanr.
+    let rows = table_rows(&html, "table-correlations");
+    let ec = e["unit_leg"]["correlations"].as_array().unwrap();
+    assert_eq!(rows.len(), ec.len());
+    for (r, c) in rows.iter().zip(ec) {
+        assert_eq!(r[0], c["group"].as_str().unwrap());
+        assert_eq!(r[1], c["window"].as_str().unwrap());
+        assert_eq!(r[4], c["n"].to_string());
+        let rho: f64 = r[5].parse().unwrap();
+        assert!(
+            (rho - c["rho"].as_f64().unwrap()).abs() <= 0.0005 + 1e-12,
+            "{r:?}"
+        );
+    }
+    // Comparisons: Student's t (3 decimals), as scipy.stats.ttest_ind(equal_var=True).
+    let rows = table_rows(&html, "table-comparisons");
+    for c in e["unit_leg"]["comparisons"].as_array().unwrap() {
+        let Some(r) = rows.iter().find(|r| {
+            r[0] == c["parameter"].as_str().unwrap() && r[1] == c["window"].as_str().unwrap()
+        }) else {
+            continue; // a comparison the report's analysis skips (absent column)
+        };
+        if let Some(t) = c["t"].as_f64() {
+            let shown: f64 = r[11].parse().unwrap();
+            assert!((shown - t).abs() <= 0.0005 + 1e-12, "{r:?} vs t {t}");
+        }
+    }
+    // The flow: removed and left per criterion, as pandas counted them.
+    let rows = table_rows(&html, "table-flow");
+    for (r, s) in rows.iter().zip(e["cohort"]["steps"].as_array().unwrap()) {
+        assert_eq!(r[0], s["criterion"].as_str().unwrap());
+        assert_eq!(r[1], s["removed_legs"].to_string());
+        assert_eq!(r[2], s["legs_left"].to_string());
+    }
+}
+
+#[test]
+fn report_without_arguments_runs_on_the_shipped_sample() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("r.html");
+    gaitkit()
+        .args(["report", "--out"])
+        .arg(&out)
+        .assert()
+        .success();
+    let html = std::fs::read_to_string(out).unwrap();
+    assert!(html.contains("data/sample/legs.csv"));
+    assert!(html.contains("SYNTHETIC — NOT PATIENT DATA"));
+}
+
+/// Debian's Chromium: `chromium` on PATH (or the `CHROMIUM` variable).
+fn chromium() -> PathBuf {
+    if let Some(p) = std::env::var_os("CHROMIUM") {
+        return PathBuf::from(p);
+    }
+    for name in ["chromium", "chromium-browser"] {
+        for dir in std::env::split_paths(&std::env::var_os("PATH").unwrap_or_default()) {
+            let p = dir.join(name);
+            if p.is_file() {
+                return p;
+            }
+        }
+    }
+    panic!(
+        "headless Chromium is needed for this test and was not found: install Debian's \
+         `chromium` package (`apt-get install -y chromium`; .ci/run does) or set CHROMIUM"
+    );
+}
+
+/// Opened in headless Chromium, the report renders every figure (an SVG with a
+/// non-empty bounding box) and logs no console error. The check runs in a copy of
+/// the report with a probe script added, dumped with --dump-dom; the report itself
+/// has no script.
+#[test]
+fn report_renders_in_headless_chromium_with_every_figure_visible() {
+    let chromium = chromium();
+    let dir = tempfile::tempdir().unwrap();
+    let html = report_on_fixture(dir.path());
+    let probe = r#"<script>
+window.__errors = [];
+window.addEventListener('error', function (e) { window.__errors.push('error: ' + e.message); });
+(function () {
+  var ce = console.error;
+  console.error = function () { window.__errors.push('console.error: ' + Array.prototype.join.call(arguments, ' ')); ce.apply(console, arguments); };
+})();
+window.addEventListener('load', function () {
+  var figs = document.querySelectorAll('figure.figure');
+  var visible = [], hidden = [];
+  figs.forEach(function (f) {
+    var s = f.querySelector('svg');
+    var r = s ? s.getBoundingClientRect() : null;
+    var texts = s ? s.querySelectorAll('text').length : 0;
+    if (r && r.width > 100 && r.height > 100 && texts > 0) { visible.push(f.id); } else { hidden.push(f.id); }
+  });
+  var out = document.createElement('pre');
+  out.id = 'gaitkit-probe';
+  out.textContent = 'PROBE figures=' + figs.length + ' visible=' + visible.join(',') +
+    ' hidden=' + hidden.join(',') + ' errors=' + window.__errors.length + ' ' + window.__errors.join(' | ') + ' END';
+  document.body.appendChild(out);
+});
+</script>"#;
+    let probed = html.replacen("<head>", &format!("<head>{probe}"), 1);
+    assert_ne!(probed, html, "the report has a <head>");
+    let page = dir.path().join("probed.html");
+    std::fs::write(&page, probed).unwrap();
+    let profile = dir.path().join("chromium-profile");
+    let out = Command::new(&chromium)
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-quic",
+            "--no-first-run",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            "--disable-extensions",
+            // Any network request fails (and would log a console error).
+            "--host-resolver-rules=MAP * ~NOTFOUND",
+            "--enable-logging=stderr",
+            "--v=0",
+            "--virtual-time-budget=10000",
+            "--window-size=1280,1024",
+            "--dump-dom",
+        ])
+        .arg(format!("--user-data-dir={}", profile.display()))
+        .arg(format!("file://{}", page.display()))
+        .output()
+        .unwrap_or_else(|e| panic!("running {}: {e}", chromium.display()));
+    let dom = String::from_utf8_lossy(&out.stdout);
+    let log = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "chromium failed: {log}");
+    let at = dom
+        .find("<pre id=\"gaitkit-probe\">PROBE ")
+        .unwrap_or_else(|| panic!("the probe did not run; chromium stderr:\n{log}"));
+    let probe = &dom[at..at + dom[at..].find(" END").unwrap()];
+    assert!(
+        probe.contains(&format!("figures={}", FIGURES.len())),
+        "{probe}"
+    );
+    for f in FIGURES {
+        let visible = probe
+            .split(" visible=")
+            .nth(1)
+            .and_then(|v| v.split(' ').next())
+            .unwrap_or("");
+        assert!(
+            visible.split(',').any(|x| x == f),
+            "{f} not visible: {probe}"
+        );
+    }
+    assert!(probe.contains(" hidden= "), "{probe}");
+    assert!(probe.contains(" errors=0 "), "{probe}");
+    // Chromium's own log of the page's console (it logs uncaught errors and
+    // console.* calls as `:CONSOLE` lines): the report has no script and the probe
+    // logs nothing, so any such line is a problem.
+    let console: Vec<&str> = log.lines().filter(|l| l.contains(":CONSOLE")).collect();
+    assert!(console.is_empty(), "console messages: {console:?}");
+}

@@ -198,7 +198,7 @@ pub fn run(args: &PlotArgs) -> anyhow::Result<ExitCode> {
             (out, write_all(&[flow_figure(&loaded)], out)?)
         }
         PlotFigure::Sticks { model, out } => {
-            let bar = progress(0);
+            let bar = progress(model_run_count(model)?);
             let (sim, runs) = model_runs(model, &bar)?;
             bar.finish_and_clear();
             (out, write_all(&sticks_figures(&sim, &runs), out)?)
@@ -322,14 +322,23 @@ pub fn curves_figure(report: &CurvesReport) -> anyhow::Result<CurvesFigure> {
     Ok(CurvesFigure { panels })
 }
 
-/// Every posture of the set × the three muscle conditions, on one side.
+/// How many runs [`model_runs`] makes (progress steps).
+pub fn model_run_count(model: &ModelArgs) -> anyhow::Result<u64> {
+    let library = PostureLibrary::builtin().context("the built-in data/postures.toml")?;
+    let set = library
+        .set(&model.posture_set)
+        .with_context(|| format!("--posture-set {}", model.posture_set))?;
+    Ok((set.postures.len() * Muscle::ALL.len()) as u64)
+}
+
+/// Every posture of the set × the three muscle conditions, on one side; one step of
+/// `bar` per run.
 pub fn model_runs(model: &ModelArgs, bar: &ProgressBar) -> anyhow::Result<(Model, Vec<RunResult>)> {
     let library = PostureLibrary::builtin().context("the built-in data/postures.toml")?;
     let set = library
         .set(&model.posture_set)
         .with_context(|| format!("--posture-set {}", model.posture_set))?;
     let sim = Model::new(Parameters::default()).context("building the model")?;
-    bar.set_length(bar.length().unwrap_or(0) + (set.postures.len() * Muscle::ALL.len()) as u64);
     let mut runs = Vec::new();
     for m in Muscle::ALL {
         for p in &set.postures {

@@ -41,7 +41,7 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<ExitCode> {
     let input = args.input.resolve()?;
     let alpha = plot::alpha(args.stats.alpha)?;
     // Load, analysis, curves, summary, figures, writing; the model runs add theirs.
-    let bar = plot::progress(6);
+    let bar = plot::progress(6 + plot::model_run_count(&args.model)?);
     bar.set_message("reading the cohort");
     let loaded = input.load()?;
     bar.inc(1);

@@ -1,0 +1,79 @@
+//! `analyze` end to end on a generated cohort of about 10,000 legs × 5 trials × 101
+//! samples (5.05 M kinematics rows): read both CSVs, apply the paper's criteria,
+//! trial-average, compute the windows, then the study's descriptives, eight Spearman
+//! correlations and thirteen t-tests ([`Analysis::run`]). The same computation in
+//! pandas + scipy is `benches/analyze_pandas.py` (run it on the same cohort:
+//! `gaitkit synth --out DIR --seed 11 --scale 45`); the target is ≥ 10× faster.
+//!
+//! `cargo bench -p gaitstats --bench analyze`
+
+use std::path::Path;
+use std::time::Duration;
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use gaitstats::analysis::{curves, Analysis, AnalysisConfig, CurvesConfig};
+use gaitstats::synth::{generate, SynthConfig};
+use gaitstats::{Cohort, Criteria, Kinematics, LegsTable};
+
+/// 45 copies of the study's design: 10,080 legs, 5 trials × 101 samples each.
+const SCALE: u32 = 45;
+/// The seed of the benchmark cohort (the pandas script's cohort uses the same).
+const SEED: u64 = 11;
+
+/// Read, criteria, parameters and statistics; returns the number of correlations
+/// computed (so nothing is optimised away).
+fn analyze(legs: &Path, kin: &Path) -> usize {
+    let legs = LegsTable::read(legs).expect("legs");
+    let kin = Kinematics::read(&[kin.to_path_buf()]).expect("kinematics");
+    let cohort = Cohort::apply(&legs, &kin, &Criteria::default()).expect("cohort");
+    let report = Analysis::run(&cohort, &kin, &legs, &AnalysisConfig::study()).expect("analysis");
+    report
+        .correlations
+        .iter()
+        .filter(|c| c.stats.rho.is_some())
+        .count()
+}
+
+fn bench(c: &mut Criterion) {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let cohort = generate(&SynthConfig::new(SEED, SCALE).expect("config")).expect("synth");
+    cohort.write_to(dir.path()).expect("write cohort");
+    let legs_path = dir.path().join("legs.csv");
+    let kin_path = dir.path().join("kinematics.csv");
+    assert_eq!(
+        analyze(&legs_path, &kin_path),
+        8,
+        "all eight correlations computable"
+    );
+
+    let mut g = c.benchmark_group("analyze_10k_legs");
+    g.sample_size(10).measurement_time(Duration::from_secs(40));
+    g.bench_function("read_cohort_params_statistics", |b| {
+        b.iter(|| analyze(&legs_path, &kin_path))
+    });
+
+    // The statistics alone, on the loaded cohort (for the breakdown).
+    let legs = LegsTable::read(&legs_path).expect("legs");
+    let kin = Kinematics::read(std::slice::from_ref(&kin_path)).expect("kinematics");
+    let cohort = Cohort::apply(&legs, &kin, &Criteria::default()).expect("cohort");
+    g.bench_function("params_statistics_only", |b| {
+        b.iter(|| {
+            Analysis::run(&cohort, &kin, &legs, &AnalysisConfig::study())
+                .expect("analysis")
+                .comparisons
+                .len()
+        })
+    });
+    g.bench_function("curves_only", |b| {
+        b.iter(|| {
+            curves(&cohort, &kin, &CurvesConfig::default())
+                .expect("curves")
+                .variables
+                .len()
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

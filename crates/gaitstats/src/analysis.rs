@@ -1048,3 +1048,60 @@ pub fn curves(
         skipped,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn study_config_is_the_papers() {
+        let c = AnalysisConfig::study();
+        assert_eq!(c.correlations.len(), 8);
+        assert_eq!(c.comparisons.len(), 13);
+        assert_eq!(c.groups(), ["hemiplegia", "diplegia"]);
+        for name in c
+            .correlations
+            .iter()
+            .map(|x| &x.window)
+            .chain(c.comparisons.iter().map(|x| &x.window))
+        {
+            assert!(c.window_index(name).is_ok(), "{name}");
+        }
+        // 0–25 % holds the samples 0..=25.
+        assert_eq!(cycle_0_25().samples(60.0), 0..=25);
+        assert!(c.window_index("swing").is_err());
+    }
+
+    #[test]
+    fn unit_leg_counts_two_leg_patients_and_unit_patient_averages() {
+        let rows = [
+            ("P1", [1.0, 10.0]),
+            ("P2", [2.0, 20.0]),
+            ("P1", [3.0, 30.0]),
+        ];
+        let (v, patients, two) = by_unit(&rows, 2, Unit::Leg);
+        assert_eq!(v, [vec![1.0, 2.0, 3.0], vec![10.0, 20.0, 30.0]]);
+        assert_eq!((patients, two), (2, 1));
+        let (v, patients, two) = by_unit(&rows, 2, Unit::Patient);
+        // P1: (1 + 3)/2 = 2, (10 + 30)/2 = 20; P2 as is; patients in order of first leg.
+        assert_eq!(v, [vec![2.0, 2.0], vec![20.0, 20.0]]);
+        assert_eq!((patients, two), (2, 0));
+    }
+
+    #[test]
+    fn names_parse() {
+        assert_eq!("Patient".parse::<Unit>().unwrap(), Unit::Patient);
+        assert!("legs".parse::<Unit>().is_err());
+        assert_eq!(parameter("knee_flexion").unwrap(), Parameter::KneeFlexion);
+        assert!(parameter("knee")
+            .unwrap_err()
+            .to_string()
+            .contains("unknown parameter `knee`"));
+        let present: BTreeSet<&str> = ["hemiplegia"].into_iter().collect();
+        assert_eq!(missing_group(&present, "hemiplegia"), None);
+        assert_eq!(
+            missing_group(&present, "diplegia").as_deref(),
+            Some("group `diplegia` has no observations")
+        );
+    }
+}

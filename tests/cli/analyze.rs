@@ -552,3 +552,52 @@ fn exact_p_is_reported_as_monte_carlo() {
         assert!((b - b.round()).abs() < 1e-6, "p = (b + 1)/(m + 1): {p}");
     }
 }
+
+#[test]
+fn kinetics_comparisons_are_skipped_without_the_columns() {
+    // The fixture's kinematics without its last two columns (ankle_moment, ankle_power).
+    let text = std::fs::read_to_string(root().join(KIN)).unwrap();
+    let mut header = text.lines().next().unwrap().split(',');
+    assert_eq!(header.nth(15), Some("ankle_moment"));
+    let stripped: String = text
+        .lines()
+        .map(|l| l.split(',').take(15).collect::<Vec<_>>().join(",") + "\n")
+        .collect();
+    let dir = tempfile::tempdir().unwrap();
+    let kin = dir.path().join("kinematics.csv");
+    std::fs::write(&kin, stripped).unwrap();
+    let out = gaitkit()
+        .args([
+            "analyze",
+            "--legs",
+            LEGS,
+            "--format",
+            "json",
+            "--kinematics",
+        ])
+        .arg(&kin)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let j: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(j["comparisons"].as_array().unwrap().len(), 11);
+    let skipped = j["skipped"].as_array().unwrap();
+    let what: Vec<&str> = skipped
+        .iter()
+        .map(|s| s["what"].as_str().unwrap())
+        .collect();
+    assert_eq!(what, ["ankle_moment", "ankle_power"]);
+    assert!(skipped[0]["reason"]
+        .as_str()
+        .unwrap()
+        .contains("no `ankle_moment` column"));
+    // The angle comparisons are unchanged (same scipy values).
+    check_comparisons(
+        &Value::Array(j["comparisons"].as_array().unwrap().clone()),
+        &Value::Array(expected()["unit_leg"]["comparisons"].as_array().unwrap()[..11].to_vec()),
+    );
+}

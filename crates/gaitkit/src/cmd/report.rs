@@ -15,6 +15,7 @@ use std::process::ExitCode;
 use anyhow::Context;
 use clap::Args;
 use gaitstats::analysis::{AnalysisReport, CurvesReport};
+use gaitstats::stats::Variance;
 use triceps_sim::claims::{self, ClaimVerdict};
 use triceps_sim::{Angles, RunResult};
 
@@ -350,14 +351,31 @@ fn comparisons_table(a: &AnalysisReport) -> Table {
     t
 }
 
+/// The t-test's name as a clinician reads it.
+fn test_name(v: Variance) -> &'static str {
+    match v {
+        Variance::Welch => "Welch's",
+        _ => "Student's",
+    }
+}
+
 fn curves_table(c: &CurvesReport) -> Table {
     let mut t = Table::new(
         "curves",
         &format!(
-            "Where {} and {} differ over the gait cycle (pointwise {:?} t-tests, p < {}, unadjusted)",
-            c.group_a, c.group_b, c.test, c.alpha
+            "Where {} and {} differ over the gait cycle (pointwise {} t-tests, p < {}, unadjusted)",
+            c.group_a,
+            c.group_b,
+            test_name(c.test),
+            c.alpha
         ),
-        &["variable", "unit", "n a", "n b", "stretches (% of gait cycle)"],
+        &[
+            "variable",
+            "unit",
+            "n a",
+            "n b",
+            "stretches (% of gait cycle)",
+        ],
     );
     for v in &c.variables {
         let stretches: Vec<String> = v
@@ -484,7 +502,7 @@ table{border-collapse:collapse;margin:1em 0;font-size:.85em}caption{text-align:l
 th,td{border:1px solid #ddd;padding:.2em .5em}th{background:#f3f3f3}td.num{text-align:right;font-variant-numeric:tabular-nums}\
 figure{margin:1em 0}figure svg{max-width:100%;height:auto;display:block}figcaption{font-size:.9em;color:#444}\
 .note{background:#fff8e0;border:1px solid #e8d890;padding:.5em 1em}.sticks{display:flex;flex-wrap:wrap;gap:1em}\
-.sticks figure{flex:1 1 30%}";
+.sticks figure{flex:0 1 auto}";
 
 fn html(h: &HtmlInput) -> String {
     let a = h.analysis;
@@ -494,13 +512,13 @@ fn html(h: &HtmlInput) -> String {
         "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\
          <title>gaitkit report</title><style>{STYLE}</style></head><body>\n\
          <h1>gaitkit report</h1>\n<p>gaitkit {}. Legs table <code>{}</code>; kinematics <code>{}</code>. \
-         Unit of analysis: {}; t-test: {:?}; Spearman p: {}; adjustment: {:?}. Angles in deg, \
+         Unit of analysis: {}; t-test: {}; Spearman p: {}; adjustment: {:?}. Angles in deg, \
          the paper's signs (plantarflexion +, pelvic retraction +, hip internal rotation +).</p>\n",
         env!("CARGO_PKG_VERSION"),
         esc(&h.input.legs.display().to_string()),
         esc(&h.input.kinematics.join(", ")),
         a.settings.unit.name(),
-        a.settings.test,
+        test_name(a.settings.test),
         a.settings.spearman_p,
         a.settings.adjust,
     );

@@ -99,7 +99,11 @@ fn looks_numeric(s: &str) -> bool {
 
 /// Print `tables` in `format` (not JSON: the caller serialises its own report), to
 /// stdout, or for CSV with a directory, one file per table.
-pub fn print_tables(tables: &[Table], format: Format, csv_dir: Option<&Path>) -> anyhow::Result<()> {
+pub fn print_tables(
+    tables: &[Table],
+    format: Format,
+    csv_dir: Option<&Path>,
+) -> anyhow::Result<()> {
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
     match format {

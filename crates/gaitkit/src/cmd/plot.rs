@@ -6,10 +6,10 @@
 //! directory; 2 usage.
 
 use std::io::IsTerminal;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
 
-use anyhow::{bail, Context};
+use anyhow::Context;
 use clap::{Args, Subcommand, ValueEnum};
 use gaitstats::analysis::{
     self, Analysis, AnalysisConfig, AnalysisReport, CurvesConfig, CurvesReport,
@@ -19,66 +19,12 @@ use gaitstats::ParamTable;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use triceps_sim::{Model, Muscle, Parameters, PostureLibrary, RunResult, Side};
 
-use super::input::{CohortInput, CriteriaArgs, Loaded};
+use super::input::{Loaded, StudyInput};
 use crate::figures::curves::{CurvePanel, CurvesFigure, NormalBand};
 use crate::figures::flow::FlowFigure;
 use crate::figures::scatter::{ScatterFigure, ScatterPanel};
 use crate::figures::sticks::{StickRun, SticksFigure};
 use crate::figures::{self, ImageFormat};
-
-/// The cohort inputs, defaulting to the shipped sample.
-#[derive(Args, Debug, Clone)]
-pub struct StudyInput {
-    /// The legs table (CSV); default: the shipped sample data/sample/legs.csv.
-    #[arg(long, value_name = "FILE", requires = "kinematics")]
-    pub legs: Option<PathBuf>,
-    /// Kinematics: CSV files or glob patterns; default: data/sample/kinematics.csv.
-    #[arg(long, value_name = "FILE|GLOB", num_args = 1.., requires = "legs")]
-    pub kinematics: Vec<String>,
-    #[command(flatten)]
-    pub criteria: CriteriaArgs,
-}
-
-/// The shipped sample, relative to the workspace root.
-pub const SAMPLE_LEGS: &str = "data/sample/legs.csv";
-pub const SAMPLE_KINEMATICS: &str = "data/sample/kinematics.csv";
-
-impl StudyInput {
-    /// The inputs: the user's, or the shipped sample found from the current directory
-    /// or the workspace root (where the binary was built).
-    pub fn resolve(&self) -> anyhow::Result<CohortInput> {
-        if let Some(legs) = &self.legs {
-            return Ok(CohortInput {
-                legs: legs.clone(),
-                kinematics: self.kinematics.clone(),
-                criteria: self.criteria.clone(),
-            });
-        }
-        let roots = [
-            PathBuf::from("."),
-            Path::new(env!("CARGO_MANIFEST_DIR")).join("../.."),
-        ];
-        for root in &roots {
-            let legs = root.join(SAMPLE_LEGS);
-            let kin = root.join(SAMPLE_KINEMATICS);
-            if legs.is_file() && kin.is_file() {
-                let legs = legs.canonicalize().unwrap_or(legs);
-                let kin = kin.canonicalize().unwrap_or(kin);
-                return Ok(CohortInput {
-                    legs,
-                    kinematics: vec![kin.to_string_lossy().into_owned()],
-                    criteria: self.criteria.clone(),
-                });
-            }
-        }
-        bail!(
-            "no --legs/--kinematics given and the shipped sample ({SAMPLE_LEGS}, \
-             {SAMPLE_KINEMATICS}) is not under the current directory nor under {}; \
-             pass --legs FILE --kinematics FILE",
-            roots[1].display()
-        )
-    }
-}
 
 #[derive(Args, Debug)]
 pub struct PlotArgs {

@@ -17,13 +17,12 @@ use clap::Args;
 use gaitstats::analysis::{AnalysisReport, CurvesReport};
 use gaitstats::stats::Variance;
 use triceps_sim::claims::{self, ClaimVerdict};
-use triceps_sim::{Angles, RunResult};
+use triceps_sim::{Angles, Muscle, Parameters, PostureLibrary, RunResult, Side};
 
-use super::input::CohortInput;
-use super::plot::{self, ModelArgs, StatsArgs, StudyInput};
-use super::summary::SummaryArgs;
+use super::input::{CohortInput, StudyInput, SAMPLE_LEGS};
+use super::plot::{self, ModelArgs, StatsArgs};
 use crate::figures::{self, format_p, Figure};
-use crate::render::{num, Format, Table};
+use crate::render::{num, Table};
 
 #[derive(Args, Debug)]
 pub struct ReportArgs {
@@ -54,19 +53,21 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<ExitCode> {
     bar.inc(1);
     let (model, runs) = plot::model_runs(&args.model, &bar)?;
     bar.set_message("summary");
-    // `summary::build` makes the same library calls as above (one analysis with the
-    // summary's correlation set, one model sweep on the right leg) and sets them side
-    // by side; its tables are shown as it prints them.
-    let summary = super::summary::build(&SummaryArgs {
-        legs: args.input.legs.clone(),
-        kinematics: args.input.kinematics.clone(),
-        criteria: args.input.criteria.clone(),
-        postures: None,
-        posture_set: args.model.posture_set.clone(),
-        set: Vec::new(),
-        format: Format::Table,
-        csv_dir: None,
-    })
+    // The summary reads its own correlation set from the same cohort and, on the
+    // right leg, the model runs above (no second sweep).
+    let summary = super::summary::assemble(
+        &input,
+        args.input.legs.is_none(),
+        &loaded,
+        &args.model.posture_set,
+        Parameters::default(),
+        &runs,
+        || {
+            let library = PostureLibrary::builtin()?;
+            let set = library.set(&args.model.posture_set)?;
+            Ok(model.sweep(set, &Muscle::ALL, Side::Right)?)
+        },
+    )
     .context("building the summary")?;
     let summary_tables = super::summary::tables(&summary);
     bar.inc(1);
@@ -522,7 +523,7 @@ fn html(h: &HtmlInput) -> String {
         a.settings.spearman_p,
         a.settings.adjust,
     );
-    if h.input.legs.ends_with(plot::SAMPLE_LEGS) {
+    if h.input.legs.ends_with(SAMPLE_LEGS) {
         s.push_str(
             "<p class=\"note\">These inputs are the shipped sample: SYNTHETIC — NOT PATIENT DATA \
              (see data/sample/README.txt).</p>\n",

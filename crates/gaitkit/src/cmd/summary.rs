@@ -10,7 +10,7 @@
 //! simulate` make; nothing is computed a second way (the one transformation, hip
 //! extension = −hip flexion, flips the sign of rho and is stated).
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::{bail, Context};
@@ -20,7 +20,7 @@ use gaitstats::Parameter;
 use serde::Serialize;
 use triceps_sim::{Angles, Model, Muscle, Parameters, RunResult, Side};
 
-use super::input::{CohortInput, CriteriaArgs};
+use super::input::{CohortInput, Loaded, StudyInput};
 use crate::render::{num, print_json, print_tables, Format, Table};
 
 /// The stance-phase start postures the model's "stance" effect averages over (the
@@ -40,20 +40,10 @@ pub const NO_EFFECT_DEG: f64 = 0.05;
 /// A correlation "agrees" or "contradicts" when its p is below this.
 pub const ALPHA: f64 = 0.05;
 
-/// The shipped synthetic sample, relative to the workspace root.
-const SAMPLE_LEGS: &str = "data/sample/legs.csv";
-const SAMPLE_KINEMATICS: &str = "data/sample/kinematics.csv";
-
 #[derive(Args, Debug)]
 pub struct SummaryArgs {
-    /// The legs table (default: the shipped synthetic sample, data/sample/legs.csv).
-    #[arg(long, value_name = "FILE", requires = "kinematics")]
-    pub legs: Option<PathBuf>,
-    /// Kinematics files or globs (default: data/sample/kinematics.csv).
-    #[arg(long, value_name = "FILE|GLOB", num_args = 1.., requires = "legs")]
-    pub kinematics: Vec<String>,
     #[command(flatten)]
-    pub criteria: CriteriaArgs,
+    pub input: StudyInput,
     /// Posture file (TOML, the form of data/postures.toml); default: the built-in one.
     #[arg(long, value_name = "FILE")]
     pub postures: Option<PathBuf>,
@@ -257,18 +247,6 @@ pub fn summary_config() -> AnalysisConfig {
     config
 }
 
-/// The shipped sample's path: relative to the current directory, else to the
-/// workspace this binary was built from.
-fn sample_path(rel: &str) -> PathBuf {
-    let here = PathBuf::from(rel);
-    if here.exists() {
-        return here;
-    }
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .join(rel)
-}
-
 pub fn run(args: &SummaryArgs) -> anyhow::Result<ExitCode> {
     let report = build(args)?;
     match args.format {
@@ -280,27 +258,40 @@ pub fn run(args: &SummaryArgs) -> anyhow::Result<ExitCode> {
 
 /// Runs the analysis and the model sweep and puts them side by side.
 pub fn build(args: &SummaryArgs) -> anyhow::Result<SummaryReport> {
-    let synthetic_sample = args.legs.is_none();
-    let (legs, kinematics) = match &args.legs {
-        Some(l) => (l.clone(), args.kinematics.clone()),
-        None => {
-            let legs = sample_path(SAMPLE_LEGS);
-            let kin = sample_path(SAMPLE_KINEMATICS);
-            if !legs.exists() || !kin.exists() {
-                bail!(
-                    "no --legs/--kinematics given and the shipped sample is not at {} (run from the gaitkit checkout, or pass --legs and --kinematics)",
-                    legs.display()
-                );
-            }
-            (legs, vec![kin.display().to_string()])
-        }
-    };
-    let input = CohortInput {
-        legs: legs.clone(),
-        kinematics: kinematics.clone(),
-        criteria: args.criteria.clone(),
-    };
+    let input = args.input.resolve()?;
     let loaded = input.load()?;
+    let (params, library) = super::simulate::model_inputs(&args.set, args.postures.as_deref())?;
+    let set = library
+        .set(&args.posture_set)
+        .with_context(|| format!("--posture-set {}", args.posture_set))?;
+    let model = Model::new(params.clone()).context("building the model")?;
+    let runs = model
+        .sweep(set, &Muscle::ALL, Side::Right)
+        .context("running the model sweep")?;
+    assemble(
+        &input,
+        args.input.legs.is_none(),
+        &loaded,
+        &set.name,
+        params,
+        &runs,
+        || unreachable!("a full right-leg sweep was just run"),
+    )
+}
+
+/// Puts the analysis of `loaded` (with [`summary_config`]) beside the model `runs`.
+/// `runs` must hold every posture the summary reads × the three muscle conditions on
+/// the right leg; if they do not (a left-leg sweep, another set), `sweep` is called
+/// for a right-leg sweep of `posture_set`.
+pub fn assemble(
+    input: &CohortInput,
+    synthetic_sample: bool,
+    loaded: &Loaded,
+    posture_set: &str,
+    params: Parameters,
+    runs: &[RunResult],
+    sweep: impl FnOnce() -> anyhow::Result<Vec<RunResult>>,
+) -> anyhow::Result<SummaryReport> {
     let analysis = Analysis::run(
         &loaded.cohort,
         &loaded.kinematics,
@@ -308,30 +299,38 @@ pub fn build(args: &SummaryArgs) -> anyhow::Result<SummaryReport> {
         &summary_config(),
     )
     .context("running the analysis")?;
-
-    let (params, library) = super::simulate::model_inputs(&args.set, args.postures.as_deref())?;
-    let set = library
-        .set(&args.posture_set)
-        .with_context(|| format!("--posture-set {}", args.posture_set))?;
-    for needed in STANCE_POSTURES.iter().chain(&["standing", "crouch"]) {
-        if set.posture(needed).is_none() {
+    let needed = STANCE_POSTURES.iter().chain(&["standing", "crouch"]);
+    let covered = |runs: &[RunResult]| {
+        needed.clone().all(|p| {
+            Muscle::ALL.iter().all(|m| {
+                runs.iter().any(|r| {
+                    r.posture == *p
+                        && r.muscle == *m
+                        && r.side == Side::Right
+                        && r.posture_set == posture_set
+                })
+            })
+        })
+    };
+    let own;
+    let runs = if covered(runs) {
+        runs
+    } else {
+        own = sweep()?;
+        if !covered(&own) {
             bail!(
-                "posture set `{}` has no posture `{needed}`, which the summary needs",
-                set.name
+                "posture set `{posture_set}` lacks a posture the summary needs ({})",
+                needed.copied().collect::<Vec<_>>().join(", ")
             );
         }
-    }
-    let model = Model::new(params.clone()).context("building the model")?;
-    let runs = model
-        .sweep(set, &Muscle::ALL, Side::Right)
-        .context("running the model sweep")?;
+        &own
+    };
 
     let rows = PROXIMAL
         .iter()
-        .map(|p| summary_row(p, &runs, &analysis))
+        .map(|p| summary_row(p, runs, &analysis))
         .collect();
-    let attenuation: Vec<Attenuation> =
-        Muscle::ALL.iter().map(|m| attenuation(*m, &runs)).collect();
+    let attenuation: Vec<Attenuation> = Muscle::ALL.iter().map(|m| attenuation(*m, runs)).collect();
     let flexion: Vec<FlexionDifference> = analysis
         .comparisons
         .iter()
@@ -352,11 +351,11 @@ pub fn build(args: &SummaryArgs) -> anyhow::Result<SummaryReport> {
     let explanation = explanation(&attenuation, &flexion);
     Ok(SummaryReport {
         data: DataNote {
-            legs: legs.display().to_string(),
-            kinematics,
+            legs: input.legs.display().to_string(),
+            kinematics: input.kinematics.clone(),
             synthetic_sample,
         },
-        posture_set: set.name.clone(),
+        posture_set: posture_set.to_owned(),
         stance_postures: STANCE_POSTURES.to_vec(),
         rows,
         attenuation,

@@ -436,3 +436,35 @@ fn bad_duplicate_leg_in_legs_table() {
     );
     assert!(msg.contains("row 2"), "{msg}");
 }
+
+#[test]
+fn several_files_and_a_glob_give_the_same_legs_as_one_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(fixture("kinematics.csv")).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap();
+    // Hemiplegic children in one file, the others in another (rows need not be together).
+    let (h, d): (Vec<&str>, Vec<&str>) = lines.partition(|l| l.starts_with('H'));
+    for (name, rows) in [("part_h.csv", &h), ("part_d.csv", &d)] {
+        let body: String = rows.iter().map(|l| format!("{l}\n")).collect();
+        write(dir.path(), name, &format!("{header}\n{body}"));
+    }
+    let pattern = dir.path().join("part_*.csv").display().to_string();
+    let files = Kinematics::expand(&[pattern]).unwrap();
+    assert_eq!(files.len(), 2);
+    let split = Kinematics::read(&files).unwrap();
+    let whole = Kinematics::read(&[fixture("kinematics.csv")]).unwrap();
+    assert_eq!(split.len(), whole.len());
+    for leg in whole.legs() {
+        let other = split.get(leg.key()).unwrap();
+        assert_eq!(other.trials(), leg.trials());
+        assert_eq!(other.foot_off_pct(), leg.foot_off_pct());
+        for c in Column::ALL {
+            for (a, b) in leg.column(c).iter().zip(other.column(c)) {
+                assert!(a == b || (a.is_nan() && b.is_nan()), "{} {c:?}", leg.key());
+            }
+        }
+    }
+    let none = dir.path().join("nothing_*.csv").display().to_string();
+    assert!(Kinematics::expand(&[none]).is_err());
+}

@@ -824,13 +824,52 @@ impl Model {
         muscles: &[Muscle],
         side: Side,
     ) -> Result<Vec<RunResult>, SimError> {
-        let mut out = Vec::new();
-        for m in muscles {
-            for p in &set.postures {
-                out.push(self.run(p, *m, side)?);
-            }
+        self.sweep_on(set, muscles, side, 1)
+    }
+
+    /// [`Model::sweep`] with the independent runs spread over `threads` worker threads
+    /// (at least one); the results are the same, in the same order (muscle, then
+    /// posture), whatever the number of threads.
+    pub fn sweep_on(
+        &self,
+        set: &PostureSet,
+        muscles: &[Muscle],
+        side: Side,
+        threads: usize,
+    ) -> Result<Vec<RunResult>, SimError> {
+        let jobs: Vec<(&Posture, Muscle)> = muscles
+            .iter()
+            .flat_map(|m| set.postures.iter().map(move |p| (p, *m)))
+            .collect();
+        let threads = threads.clamp(1, jobs.len().max(1));
+        if threads == 1 {
+            return jobs.iter().map(|(p, m)| self.run(p, *m, side)).collect();
         }
-        Ok(out)
+        // Job i goes to worker i % threads; results are put back in job order.
+        let mut slots: Vec<Option<Result<RunResult, SimError>>> =
+            (0..jobs.len()).map(|_| None).collect();
+        std::thread::scope(|scope| {
+            let workers: Vec<_> = (0..threads)
+                .map(|w| {
+                    let jobs = &jobs;
+                    scope.spawn(move || {
+                        (w..jobs.len())
+                            .step_by(threads)
+                            .map(|i| (i, self.run(jobs[i].0, jobs[i].1, side)))
+                            .collect::<Vec<_>>()
+                    })
+                })
+                .collect();
+            for worker in workers {
+                for (i, r) in worker.join().expect("a sweep worker panicked") {
+                    slots[i] = Some(r);
+                }
+            }
+        });
+        slots
+            .into_iter()
+            .map(|r| r.expect("every job ran"))
+            .collect()
     }
 
     /// The general run: activate `activation`'s muscles, report angles of `side`,

@@ -380,3 +380,18 @@ fn hip_angles_are_zero_in_neutral_standing() {
         approx::assert_abs_diff_eq!(x, 0.0, epsilon = 1e-9);
     }
 }
+
+#[test]
+fn a_sweep_on_two_threads_equals_the_sequential_sweep_bit_for_bit() {
+    let model = Model::new(Parameters::default()).unwrap();
+    let set = library().set("equinus").unwrap();
+    let parallel = model.sweep_on(set, &Muscle::ALL, Side::Right, 2).unwrap();
+    let sequential = base("equinus");
+    assert_eq!(parallel.len(), sequential.len());
+    for (p, s) in parallel.iter().zip(sequential) {
+        assert_eq!((&p.posture, p.muscle), (&s.posture, s.muscle));
+        // Each run is independent and deterministic: identical, not merely close.
+        assert_eq!(p.changes_deg.values(), s.changes_deg.values());
+        assert_eq!(p.stats, s.stats);
+    }
+}

@@ -265,8 +265,10 @@ pub fn build(args: &SummaryArgs) -> anyhow::Result<SummaryReport> {
         .set(&args.posture_set)
         .with_context(|| format!("--posture-set {}", args.posture_set))?;
     let model = Model::new(params.clone()).context("building the model")?;
+    // The runs are independent: spread them over the machine's cores.
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
     let runs = model
-        .sweep(set, &Muscle::ALL, Side::Right)
+        .sweep_on(set, &Muscle::ALL, Side::Right, threads)
         .context("running the model sweep")?;
     assemble(
         &input,

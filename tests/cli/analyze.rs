@@ -9,7 +9,7 @@
 use gaitstats::stats::prec::{p_matches, relative_matches};
 use serde_json::Value;
 
-use crate::common::{gaitkit, root};
+use crate::common::{gaitkit, json_of, root};
 
 pub const LEGS: &str = "tests/data/analyze_fixture/legs.csv";
 pub const KIN: &str = "tests/data/analyze_fixture/kinematics.csv";
@@ -23,30 +23,23 @@ pub fn expected() -> Value {
 /// Runs `gaitkit <command> --legs .. --kinematics .. --format json <extra>`; checks
 /// exit 0 and that the output has no NaN / inf.
 pub fn run_json(command: &str, extra: &[&str]) -> Value {
-    let out = gaitkit()
-        .args([
-            command,
-            "--legs",
-            LEGS,
-            "--kinematics",
-            KIN,
-            "--format",
-            "json",
-        ])
-        .args(extra)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let text = String::from_utf8(out.stdout).unwrap();
+    let mut args = vec![
+        command,
+        "--legs",
+        LEGS,
+        "--kinematics",
+        KIN,
+        "--format",
+        "json",
+    ];
+    args.extend_from_slice(extra);
+    let j = json_of(&args);
+    let text = j.to_string();
     assert!(
         !text.contains("NaN") && !text.contains("inf"),
         "no NaN or inf in the JSON"
     );
-    serde_json::from_str(&text).unwrap()
+    j
 }
 
 /// Compares a number under the reference tolerance (p-values by `p_matches`).

@@ -2,31 +2,23 @@
 //! fixture `tests/data/cohort_small` (its make_fixture.py says which leg sits at
 //! which criterion's boundary; the expected flow is counted from that list).
 
-use crate::common::gaitkit;
+use crate::common::{gaitkit, json_of};
 
 const LEGS: &str = "tests/data/cohort_small/legs.csv";
 const KIN: &str = "tests/data/cohort_small/kinematics.csv";
 
 fn cohort_json(extra: &[&str]) -> serde_json::Value {
-    let out = gaitkit()
-        .args([
-            "cohort",
-            "--legs",
-            LEGS,
-            "--kinematics",
-            KIN,
-            "--format",
-            "json",
-        ])
-        .args(extra)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap()
+    let mut args = vec![
+        "cohort",
+        "--legs",
+        LEGS,
+        "--kinematics",
+        KIN,
+        "--format",
+        "json",
+    ];
+    args.extend_from_slice(extra);
+    json_of(&args)
 }
 
 #[test]

@@ -20,3 +20,15 @@ pub fn gaitkit() -> assert_cmd::Command {
 pub fn shared_data() -> PathBuf {
     root().join("../shared/data")
 }
+
+/// Runs `gaitkit ARGS`, asserts it succeeded (showing its stderr otherwise), and
+/// parses its standard output as JSON.
+pub fn json_of(args: &[&str]) -> serde_json::Value {
+    let out = gaitkit().args(args).output().expect("run gaitkit");
+    assert!(
+        out.status.success(),
+        "gaitkit {args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("gaitkit prints JSON")
+}

@@ -4,19 +4,13 @@ use predicates::prelude::*;
 use serde_json::Value;
 use triceps_sim::{Model, Muscle, Parameters, PostureLibrary, Side};
 
-use crate::common::gaitkit;
+use crate::common::{gaitkit, json_of};
 
 fn json(args: &[&str]) -> Value {
-    let out = gaitkit()
-        .arg("simulate")
-        .args(args)
-        .args(["--format", "json"])
-        .assert()
-        .success()
-        .get_output()
-        .stdout
-        .clone();
-    serde_json::from_slice(&out).expect("simulate prints JSON")
+    let mut all = vec!["simulate"];
+    all.extend_from_slice(args);
+    all.extend_from_slice(&["--format", "json"]);
+    json_of(&all)
 }
 
 #[test]

@@ -3,9 +3,7 @@
 //! same inputs, prints (the summary computes nothing a second way; the stance-posture
 //! means and sums below are recomputed here from simulate's own output).
 
-use serde_json::Value;
-
-use crate::common::gaitkit;
+use crate::common::{gaitkit, json_of as json};
 
 const LEGS: &str = "data/sample/legs.csv";
 const KIN: &str = "data/sample/kinematics.csv";
@@ -24,16 +22,6 @@ const PROXIMAL: [&str; 6] = [
     "pelvic_obliquity",
     "pelvic_anterior_tilt",
 ];
-
-fn json(args: &[&str]) -> Value {
-    let out = gaitkit().args(args).output().unwrap();
-    assert!(
-        out.status.success(),
-        "gaitkit {args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap()
-}
 
 /// The clinical parameter behind a model variable, and the sign between them.
 fn clinic_of(variable: &str) -> (&'static str, f64) {

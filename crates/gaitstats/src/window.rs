@@ -146,17 +146,26 @@ impl Window {
     }
 
     /// Mean of `curve` over the window; `None` if a sample inside it is missing (NaN).
+    ///
+    /// The sum is compensated (Neumaier), so that legs whose window means are equal
+    /// in exact arithmetic (common with values recorded to a few decimals) get the same
+    /// mean — and Spearman's ranks see the tie — whatever the order of the samples.
     pub fn mean(&self, curve: &[f64; GRID_LEN], foot_off_pct: f64) -> Option<f64> {
-        let range = self.samples(foot_off_pct);
-        let n = range.clone().count();
-        let mut sum = 0.0;
-        for k in range {
-            if !curve[k].is_finite() {
-                return None;
-            }
-            sum += curve[k];
+        let window = &curve[self.samples(foot_off_pct)];
+        if window.iter().any(|v| !v.is_finite()) {
+            return None;
         }
-        Some(sum / n as f64)
+        let (mut sum, mut compensation) = (0.0_f64, 0.0_f64);
+        for &v in window {
+            let t = sum + v;
+            compensation += if sum.abs() >= v.abs() {
+                (sum - t) + v
+            } else {
+                (v - t) + sum
+            };
+            sum = t;
+        }
+        Some((sum + compensation) / window.len() as f64)
     }
 
     /// A human description, e.g. `0–30 %` or `0 % to toe-off`.
@@ -193,6 +202,23 @@ mod tests {
         assert_eq!(Window::midstance().mean(&c, 60.0), Some(20.0));
         c[15] = f64::NAN;
         assert_eq!(Window::midstance().mean(&c, 60.0), None);
+    }
+
+    #[test]
+    fn compensated_mean_is_exact_where_plain_summation_is_not() {
+        // Plain summation depends on the order: 0.1 + 0.2 + 0.3 is 0.6000000000000001,
+        // 0.3 + 0.2 + 0.1 is 0.6 (Python floats). The compensated sum is the double
+        // nearest the exact sum, 0.6, in either order.
+        let mut c = [0.0; GRID_LEN];
+        c[10] = 0.1;
+        c[11] = 0.2;
+        c[12] = 0.3;
+        let w = Window::fixed("w", 10.0, 12.0).unwrap();
+        assert_eq!(w.mean(&c, 60.0), Some(0.6 / 3.0));
+        // The same values in another order give the same mean.
+        c[10] = 0.3;
+        c[12] = 0.1;
+        assert_eq!(w.mean(&c, 60.0), Some(0.6 / 3.0));
     }
 
     #[test]

@@ -16,7 +16,7 @@ use anyhow::Context;
 use clap::Args;
 use gaitstats::analysis::{AnalysisReport, CurvesReport};
 use gaitstats::stats::Variance;
-use triceps_sim::claims::{self, ClaimVerdict};
+use triceps_sim::claims;
 use triceps_sim::{Angles, Muscle, Parameters, PostureLibrary, RunResult, Side};
 
 use super::input::{CohortInput, StudyInput, SAMPLE_LEGS};
@@ -473,30 +473,6 @@ fn model_table(runs: &[RunResult]) -> Table {
     t
 }
 
-fn claims_table(claims: &[ClaimVerdict]) -> Table {
-    let mut t = Table::new(
-        "claims",
-        "The paper's claims against this model's physics",
-        &[
-            "claim",
-            "reproduced",
-            "criteria held",
-            "statement",
-            "failures",
-        ],
-    );
-    for c in claims {
-        t.push(vec![
-            c.claim.to_string(),
-            if c.reproduced { "yes" } else { "no" }.to_owned(),
-            format!("{}/{}", c.held, c.checked),
-            c.statement.to_owned(),
-            c.failures.join("; "),
-        ]);
-    }
-    t
-}
-
 const STYLE: &str = "body{font-family:sans-serif;margin:2em auto;max-width:1200px;padding:0 1em;color:#111}\
 h1{font-size:1.6em}h2{border-bottom:1px solid #ccc;padding-bottom:.2em;margin-top:2em}\
 table{border-collapse:collapse;margin:1em 0;font-size:.85em}caption{text-align:left;font-weight:bold;padding:.3em 0}\
@@ -588,7 +564,7 @@ fn html(h: &HtmlInput) -> String {
         }
     }
     if let Ok(c) = claims::evaluate(h.runs, &postures) {
-        s.push_str(&html_table(&claims_table(&c)));
+        s.push_str(&html_table(&super::simulate::claims_table(&c)));
     }
     s.push_str("<div class=\"sticks\">\n");
     for (stem, svg, muscle) in h.sticks {

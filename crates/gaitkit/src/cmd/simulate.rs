@@ -289,26 +289,7 @@ fn tables(cfg: &Config, runs: &[RunResult], claims: Option<&[ClaimVerdict]>) -> 
     }
     let mut out = vec![changes, stats];
     if let Some(claims) = claims {
-        let mut t = Table::new(
-            "claims",
-            "The paper's claims (model.md) against this model's physics",
-            &[
-                "claim",
-                "reproduced",
-                "criteria held",
-                "statement",
-                "failures",
-            ],
-        );
-        for c in claims {
-            t.push(vec![
-                c.claim.to_string(),
-                if c.reproduced { "yes" } else { "no" }.to_owned(),
-                format!("{}/{}", c.held, c.checked),
-                c.statement.to_owned(),
-                c.failures.join("; "),
-            ]);
-        }
+        let t = claims_table(claims);
         out.push(t);
     }
     out
@@ -372,4 +353,29 @@ impl TrajectoryWriter {
             .flush()
             .with_context(|| format!("writing {}", self.path.display()))
     }
+}
+
+/// The paper's four claims against this model's runs (simulate and report).
+pub fn claims_table(claims: &[ClaimVerdict]) -> Table {
+    let mut t = Table::new(
+        "claims",
+        "The paper's claims (model.md) against this model's physics",
+        &[
+            "claim",
+            "reproduced",
+            "criteria held",
+            "statement",
+            "failures",
+        ],
+    );
+    for c in claims {
+        t.push(vec![
+            c.claim.to_string(),
+            if c.reproduced { "yes" } else { "no" }.to_owned(),
+            format!("{}/{}", c.held, c.checked),
+            c.statement.to_owned(),
+            c.failures.join("; "),
+        ]);
+    }
+    t
 }

@@ -120,18 +120,13 @@ const PROXIMAL: [Proximal; 6] = [
     },
 ];
 
+/// The change of the model angle named `name` (one of [`Angles::NAMES`]).
 fn angle(a: &Angles, name: &str) -> f64 {
-    match name {
-        "pelvic_obliquity" => a.pelvic_obliquity,
-        "pelvic_anterior_tilt" => a.pelvic_anterior_tilt,
-        "pelvic_retraction" => a.pelvic_retraction,
-        "hip_adduction" => a.hip_adduction,
-        "hip_extension" => a.hip_extension,
-        "hip_internal_rotation" => a.hip_internal_rotation,
-        "knee_extension" => a.knee_extension,
-        "ankle_plantarflexion" => a.ankle_plantarflexion,
-        _ => a.foot_inclination,
-    }
+    let i = Angles::NAMES
+        .iter()
+        .position(|n| *n == name)
+        .expect("PROXIMAL names model angles");
+    a.values()[i]
 }
 
 /// The model's change of one variable for one muscle condition.

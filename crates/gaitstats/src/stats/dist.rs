@@ -11,6 +11,7 @@
 
 use statrs::distribution::{Continuous, ContinuousCDF, Normal, StudentsT};
 use statrs::function::beta::checked_beta_reg;
+use statrs::function::gamma::checked_gamma_ur;
 
 use super::outcome::NotComputable;
 
@@ -86,6 +87,30 @@ pub(crate) fn t_upper_quantile(tail: f64, df: f64) -> Result<f64, NotComputable>
     Ok(q)
 }
 
+/// Two-sided p-value `P(|Z| ≥ |z|) = 2·Φ(−|z|)` of a standard normal statistic.
+///
+/// Evaluated as the regularised upper incomplete gamma `Q(1/2, z²/2)` (equal to
+/// `erfc(|z|/√2)`): statrs' `gamma_ur` agrees with scipy's `2·ndtr(−|z|)` to 3e-15
+/// relative up to |z| = 5 and 2e-14 at |z| = 20 (the rounding of z² there), where
+/// statrs' `erfc` is only good to ~9e-11. `z = ±inf` gives 0.
+pub(crate) fn normal_two_sided_p(z: f64) -> Result<f64, NotComputable> {
+    if z.is_nan() {
+        return Err(NotComputable::Numerical {
+            detail: "normal statistic is NaN",
+        });
+    }
+    if z == 0.0 {
+        return Ok(1.0);
+    }
+    let half_z2 = 0.5 * z * z;
+    if half_z2.is_infinite() {
+        return Ok(0.0);
+    }
+    checked_gamma_ur(0.5, half_z2).map_err(|_| NotComputable::Numerical {
+        detail: "incomplete gamma function",
+    })
+}
+
 /// Upper quantile of the standard normal: `P(Z > z) = tail`, `0 < tail < 0.5`.
 ///
 /// statrs' `inverse_cdf` (via `erf_inv`) is accurate to an ulp here; it is not
@@ -115,6 +140,24 @@ mod tests {
         // scipy.special.ndtri(0.975) = 1.959963984540054 (scipy 1.17.1)
         let z = normal_upper_quantile(0.025).unwrap();
         assert_relative_eq!(z, 1.959963984540054, max_relative = 1e-15);
+    }
+
+    #[test]
+    fn normal_p_values() {
+        // 2 * scipy.special.ndtr(-z), scipy 1.17.1
+        for (z, p) in [
+            (0.01, 0.9920212873707368),
+            (1.0, 0.31731050786291415),
+            (1.959963984540054, 0.05),
+            (4.0, 6.334248366623973e-05),
+            (9.0, 2.2571768119076647e-19),
+            (20.0, 5.507248237212311e-89),
+        ] {
+            assert_relative_eq!(normal_two_sided_p(z).unwrap(), p, max_relative = 1e-13);
+            assert_relative_eq!(normal_two_sided_p(-z).unwrap(), p, max_relative = 1e-13);
+        }
+        assert_eq!(normal_two_sided_p(0.0).unwrap(), 1.0);
+        assert_eq!(normal_two_sided_p(f64::NEG_INFINITY).unwrap(), 0.0);
     }
 
     #[test]

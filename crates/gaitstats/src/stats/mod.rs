@@ -1,11 +1,16 @@
-//! Statistics of the study, equal to scipy: descriptives, Spearman rank correlation,
-//! unpaired t-tests, adjusted p-values and the pointwise comparison of curves.
+//! Statistics of the study, equal to scipy: descriptives, Spearman and Pearson
+//! correlation, unpaired and paired t-tests, the Mann–Whitney U and Wilcoxon
+//! signed-rank tests, adjusted p-values and the pointwise comparison of curves.
 //!
 //! | what | function / type | scipy / statsmodels equivalent |
 //! |---|---|---|
 //! | n, mean, SD, SEM | [`Descriptives::new`] | `numpy.mean`, `numpy.std(ddof=1)`, `scipy.stats.sem` |
 //! | Spearman rho, p, 95 % CI | [`spearman()`] with [`PValue`] | `scipy.stats.spearmanr`; Fisher z as `pearsonr(...).confidence_interval()` on the ranks |
+//! | Pearson r, p, 95 % CI | [`pearson()`] | `scipy.stats.pearsonr`, `.confidence_interval()` |
 //! | Student / Welch t-test | [`ttest_ind`] with [`Variance`] | `scipy.stats.ttest_ind(equal_var=True/False)` |
+//! | paired t-test | [`ttest_rel`] | `scipy.stats.ttest_rel`, `.confidence_interval()` |
+//! | Mann–Whitney U | [`mann_whitney_u`] | `scipy.stats.mannwhitneyu` (defaults: continuity, `method='auto'`) |
+//! | Wilcoxon signed-rank | [`wilcoxon()`] | `scipy.stats.wilcoxon(a, b)` (defaults: `'wilcox'` zeros, `method='auto'`) |
 //! | Holm / BH adjustment | [`adjust()`] with [`Adjust`] | `statsmodels multipletests('holm' / 'fdr_bh')` |
 //! | curves over the cycle | [`pointwise()`] on [`Curves`] | `ttest_ind(axis=0)` per sample |
 //!
@@ -16,10 +21,12 @@
 //! # Not computable
 //! Every statistic returns `Result<_, `[`NotComputable`]`>`: too few observations, a
 //! constant variable, a missing group, a NaN. Never NaN, never a panic. The
-//! `*Record` types ([`DescriptivesRecord`], [`SpearmanRecord`], [`TTestRecord`],
+//! `*Record` types ([`DescriptivesRecord`], [`SpearmanRecord`], [`PearsonRecord`],
+//! [`TTestRecord`], [`PairedTTestRecord`], [`MannWhitneyRecord`], [`WilcoxonRecord`],
 //! [`SampleRecord`]) flatten a result into `Option<f64>` fields plus a `reason`
 //! string, so a report serialises a non-computable statistic as JSON nulls with the
-//! reason beside them.
+//! reason beside them. The records of tests and correlations also carry a `note`
+//! when a group or the pairs number fewer than [`SMALL_N`] (`"n < 5: 4 pairs; ..."`).
 //!
 //! # Example
 //! ```
@@ -46,18 +53,30 @@
 pub mod adjust;
 pub mod descriptives;
 mod dist;
+pub mod mannwhitney;
 mod outcome;
+pub mod paired;
+pub mod pearson;
 pub mod pointwise;
 pub mod prec;
+mod ranks;
 pub mod spearman;
 pub mod ttest;
+pub mod wilcoxon;
 
 pub use adjust::{adjust, adjust_available, Adjust, ParseAdjustError};
 pub use descriptives::{Descriptives, DescriptivesRecord};
-pub use outcome::{ConfidenceInterval, Input, NotComputable, StatsError};
+pub use mannwhitney::{mann_whitney_u, MannWhitney, MannWhitneyRecord};
+pub use outcome::{
+    small_sample_note, ConfidenceInterval, Input, NotComputable, StatsError, SMALL_N,
+};
+pub use paired::{ttest_rel, PairedTTest, PairedTTestRecord};
+pub use pearson::{pearson, Pearson, PearsonRecord};
 pub use pointwise::{pointwise, Alpha, Curves, Pointwise, SamplePoint, SampleRecord, Stretch};
+pub use ranks::RankPMethod;
 pub use spearman::{spearman, ExactP, PMethod, PValue, Permutation, Spearman, SpearmanRecord};
 pub use ttest::{ttest_ind, TTest, TTestRecord, Variance};
+pub use wilcoxon::{wilcoxon, Wilcoxon, WilcoxonRecord};
 
 /// Coverage of every confidence interval reported: 95 %.
 pub const CONFIDENCE_LEVEL: f64 = 0.95;

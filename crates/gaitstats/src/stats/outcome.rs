@@ -25,6 +25,12 @@ pub enum Input {
     GroupB,
     /// Both groups of a comparison.
     BothGroups,
+    /// The first member of each pair of a paired test (differences are a − b).
+    A,
+    /// The second member of each pair of a paired test.
+    B,
+    /// The pairwise differences a − b of a paired test.
+    Differences,
 }
 
 impl Input {
@@ -39,6 +45,9 @@ impl Input {
             Input::GroupA => "group a",
             Input::GroupB => "group b",
             Input::BothGroups => "both groups",
+            Input::A => "a",
+            Input::B => "b",
+            Input::Differences => "differences",
         }
     }
 
@@ -53,6 +62,9 @@ impl Input {
             Input::GroupA => "observations in group a",
             Input::GroupB => "observations in group b",
             Input::BothGroups => "observations in both groups",
+            Input::A => "values in a",
+            Input::B => "values in b",
+            Input::Differences => "differences",
         }
     }
 }
@@ -97,6 +109,20 @@ pub enum NotComputable {
         x: usize,
         /// Length of y.
         y: usize,
+    },
+    /// The two members of a paired test have different lengths.
+    #[error("a has {a} values but b has {b}: a paired test needs one b per a")]
+    PairLengthMismatch {
+        /// Length of a.
+        a: usize,
+        /// Length of b.
+        b: usize,
+    },
+    /// Every pair of a signed-rank test has a = b: no difference has a sign.
+    #[error("all {n} differences are zero: no signed ranks")]
+    AllDifferencesZero {
+        /// Number of pairs.
+        n: usize,
     },
     /// A NaN or infinite value in the input.
     #[error("non-finite value {value} at position {index} of {what}")]
@@ -165,6 +191,43 @@ pub enum StatsError {
         /// Samples per curve in group b.
         b: usize,
     },
+}
+
+/// Below this many observations in a group (or pairs) a result carries a note:
+/// a test on 4 legs per group has little power and a p-value resting on so few
+/// observations is fragile. (With 4 pairs the exact signed-rank test cannot reach
+/// p < 0.125.)
+pub const SMALL_N: usize = 5;
+
+/// The `note` of a result whose counts include one below [`SMALL_N`]: `None` when
+/// every count is at least 5, else `n < 5: ` followed by the small counts, e.g.
+/// `n < 5: 4 pairs` or `n < 5: 3 in group a, 2 in group b`, and `extra` if given.
+pub fn small_sample_note(counts: &[(Input, usize)], extra: Option<&str>) -> Option<String> {
+    let small: Vec<String> = counts
+        .iter()
+        .filter(|(_, n)| *n < SMALL_N)
+        .map(|(what, n)| match what {
+            Input::Pairs => format!("{n} pair{}", if *n == 1 { "" } else { "s" }),
+            Input::Values => format!("{n} value{}", if *n == 1 { "" } else { "s" }),
+            other => format!("{n} in {}", other.name()),
+        })
+        .collect();
+    if small.is_empty() {
+        return None;
+    }
+    let mut note = format!("n < {SMALL_N}: {}", small.join(", "));
+    if let Some(extra) = extra {
+        note.push_str("; ");
+        note.push_str(extra);
+    }
+    Some(note)
+}
+
+/// `v` to 3 significant digits for a sentence: 0.125, 0.0159, 1.
+pub(crate) fn three_digits(v: f64) -> String {
+    format!("{v:.2e}")
+        .parse::<f64>()
+        .map_or_else(|_| v.to_string(), |r| r.to_string())
 }
 
 /// The first non-finite value of `values`, as a [`NotComputable::NonFinite`].

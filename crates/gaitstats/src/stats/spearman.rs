@@ -14,6 +14,11 @@
 //!   distribution is the conditional one given the observed tie pattern.
 //!   Comparisons are made on doubled centred ranks (integers), so "at least as
 //!   extreme" is decided exactly.
+//! * **p, auto** ([`PValue::Auto`]): the exact enumeration for n ≤ 10 without ties
+//!   in x or y, the t-approximation otherwise. R's `cor.test(method = "spearman")`
+//!   likewise does not use the t-approximation for small samples without ties; the
+//!   t-approximation is what scipy reports at every n. Which one was used, and why,
+//!   is named on every result ([`Spearman::p_detail`]).
 //! * **95 % CI** by Fisher's z: `z = atanh(rho)`, `SE = 1/sqrt(n − 3)`,
 //!   `[tanh(z − 1.959964·SE), tanh(z + 1.959964·SE)]`; needs n ≥ 4; rho = ±1 gives
 //!   the degenerate interval [rho, rho].
@@ -42,7 +47,9 @@ use serde::Serialize;
 use statrs::statistics::{Data, OrderStatistics, RankTieBreaker};
 
 use super::dist::{normal_upper_quantile, t_two_sided_p_xy};
-use super::outcome::{check_finite, ConfidenceInterval, Input, NotComputable, StatsError};
+use super::outcome::{
+    check_finite, small_sample_note, ConfidenceInterval, Input, NotComputable, StatsError,
+};
 use super::CONFIDENCE_LEVEL;
 
 /// How the p-value of a correlation is obtained.
@@ -54,6 +61,20 @@ pub enum PValue {
     TApprox,
     /// A permutation p-value: exact enumeration for n ≤ 10, Monte-Carlo above.
     Exact(Permutation),
+    /// Exact enumeration for n ≤ [`Permutation::MAX_ENUMERATION_N`] when neither x
+    /// nor y has ties; the t-approximation otherwise (larger samples, or ties).
+    Auto,
+}
+
+impl PValue {
+    /// Short name: `t_approx`, `exact` or `auto`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            PValue::TApprox => "t_approx",
+            PValue::Exact(_) => "exact",
+            PValue::Auto => "auto",
+        }
+    }
 }
 
 /// Settings of the exact permutation test.
@@ -126,6 +147,7 @@ pub struct ExactP {
     as_extreme: u64,
     permutations: u64,
     seed: Option<u64>,
+    conditional_on_ties: bool,
 }
 
 impl ExactP {
@@ -149,6 +171,11 @@ impl ExactP {
     pub fn seed(&self) -> Option<u64> {
         self.seed
     }
+    /// True when x or y has ties: the tied ranks were permuted as they are, so p is
+    /// exact conditional on the observed tie pattern.
+    pub fn conditional_on_ties(&self) -> bool {
+        self.conditional_on_ties
+    }
 }
 
 /// A Spearman rank correlation.
@@ -160,6 +187,9 @@ pub struct Spearman {
     p_t_approx: f64,
     exact: Option<ExactP>,
     ci: Result<ConfidenceInterval, NotComputable>,
+    asked: PValue,
+    ties_x: bool,
+    ties_y: bool,
 }
 
 impl Spearman {
@@ -199,6 +229,60 @@ impl Spearman {
     pub fn ci(&self) -> Result<&ConfidenceInterval, &NotComputable> {
         self.ci.as_ref()
     }
+    /// The p-value setting asked for.
+    pub fn asked(&self) -> PValue {
+        self.asked
+    }
+    /// Whether x (first) and y (second) have tied values.
+    pub fn ties(&self) -> (bool, bool) {
+        (self.ties_x, self.ties_y)
+    }
+    /// How [`p`](Self::p) was obtained, as a phrase for a report row, e.g.
+    /// `exact: all 720 orderings of y enumerated (auto: n = 6 ≤ 10, no ties)`,
+    /// `t-approximation, 10 df (auto: n = 12 > 10)`,
+    /// `exact: all 40320 orderings of y enumerated, conditional on the ties in x`.
+    pub fn p_detail(&self) -> String {
+        let ties = match (self.ties_x, self.ties_y) {
+            (true, true) => Some("x and y"),
+            (true, false) => Some("x"),
+            (false, true) => Some("y"),
+            (false, false) => None,
+        };
+        let mut detail = match &self.exact {
+            None => format!("t-approximation, {} df", self.df()),
+            Some(e) => {
+                let mut d = match e.method {
+                    PMethod::MonteCarlo => format!(
+                        "Monte-Carlo: {} random orderings of y (seed {})",
+                        e.permutations,
+                        e.seed.unwrap_or_default()
+                    ),
+                    _ => format!("exact: all {} orderings of y enumerated", e.permutations),
+                };
+                if let Some(t) = ties {
+                    d.push_str(&format!(", conditional on the ties in {t}"));
+                }
+                d
+            }
+        };
+        if self.asked == PValue::Auto {
+            let max = Permutation::MAX_ENUMERATION_N;
+            let why = match ties {
+                _ if self.n > max => format!("n = {} > {max}", self.n),
+                Some(t) => format!("ties in {t}"),
+                None => format!("n = {} ≤ {max}, no ties", self.n),
+            };
+            detail.push_str(&format!(" (auto: {why})"));
+        }
+        detail
+    }
+}
+
+/// True when `values` holds two equal values.
+fn has_ties(values: &[f64]) -> bool {
+    let mut sorted = values.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    sorted.windows(2).any(|w| w[0] == w[1])
 }
 
 /// Doubled, centred average ranks: `2·rank − (n + 1)`, integers summing to 0.
@@ -270,9 +354,15 @@ pub fn spearman(x: &[f64], y: &[f64], p_value: PValue) -> Result<Spearman, NotCo
         let t = rho * (df / ((rho + 1.0) * (1.0 - rho))).sqrt();
         (t, t_two_sided_p_xy(one_minus_rho2, rho2, df)?)
     };
+    let (ties_x, ties_y) = (has_ties(x), has_ties(y));
+    let ties = ties_x || ties_y;
     let exact = match p_value {
         PValue::TApprox => None,
-        PValue::Exact(settings) => Some(permutation_p(&cx, &cy, sxy, settings)),
+        PValue::Exact(settings) => Some(permutation_p(&cx, &cy, sxy, settings, ties)),
+        PValue::Auto if n <= Permutation::MAX_ENUMERATION_N && !ties => {
+            Some(permutation_p(&cx, &cy, sxy, Permutation::default(), false))
+        }
+        PValue::Auto => None,
     };
     Ok(Spearman {
         n,
@@ -281,11 +371,14 @@ pub fn spearman(x: &[f64], y: &[f64], p_value: PValue) -> Result<Spearman, NotCo
         p_t_approx,
         exact,
         ci: fisher_ci(rho, n),
+        asked: p_value,
+        ties_x,
+        ties_y,
     })
 }
 
 /// Fisher-z interval at [`CONFIDENCE_LEVEL`].
-fn fisher_ci(rho: f64, n: usize) -> Result<ConfidenceInterval, NotComputable> {
+pub(crate) fn fisher_ci(rho: f64, n: usize) -> Result<ConfidenceInterval, NotComputable> {
     if n < 4 {
         return Err(NotComputable::TooFew {
             what: Input::Pairs,
@@ -307,7 +400,13 @@ fn fisher_ci(rho: f64, n: usize) -> Result<ConfidenceInterval, NotComputable> {
 }
 
 /// Two-sided permutation p for the observed `sxy = Σ cx·cy`.
-fn permutation_p(cx: &[i64], cy: &[i64], sxy: i128, settings: Permutation) -> ExactP {
+fn permutation_p(
+    cx: &[i64],
+    cy: &[i64],
+    sxy: i128,
+    settings: Permutation,
+    conditional_on_ties: bool,
+) -> ExactP {
     let observed = sxy.abs();
     let n = cx.len();
     if n <= Permutation::MAX_ENUMERATION_N {
@@ -343,6 +442,7 @@ fn permutation_p(cx: &[i64], cy: &[i64], sxy: i128, settings: Permutation) -> Ex
             as_extreme: count,
             permutations: total,
             seed: None,
+            conditional_on_ties,
         }
     } else {
         let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
@@ -360,13 +460,15 @@ fn permutation_p(cx: &[i64], cy: &[i64], sxy: i128, settings: Permutation) -> Ex
             as_extreme: count,
             permutations: settings.permutations,
             seed: Some(settings.seed),
+            conditional_on_ties,
         }
     }
 }
 
 /// A [`Spearman`] result flattened for a report row: numbers or null, plus the reason.
 ///
-/// JSON keys: `n, rho, p, p_method, permutations, ci_low, ci_high, reason, ci_reason`.
+/// JSON keys: `n, rho, p, p_method, p_detail, permutations, ci_low, ci_high, reason,
+/// ci_reason, note`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SpearmanRecord {
     /// Number of pairs given.
@@ -377,6 +479,9 @@ pub struct SpearmanRecord {
     pub p: Option<f64>,
     /// `t_approx`, `enumeration` or `monte_carlo`.
     pub p_method: Option<PMethod>,
+    /// How p was obtained and why, e.g. `t-approximation, 10 df (auto: n = 12 > 10)`
+    /// ([`Spearman::p_detail`]); says when an exact p is conditional on ties.
+    pub p_detail: Option<String>,
     /// Permutations behind an exact p (n! or the Monte-Carlo count).
     pub permutations: Option<u64>,
     /// Lower bound of the 95 % Fisher-z CI for rho.
@@ -387,6 +492,8 @@ pub struct SpearmanRecord {
     pub reason: Option<String>,
     /// Why only the CI is null (n = 3).
     pub ci_reason: Option<String>,
+    /// `n < 5: 4 pairs` when fewer than 5 pairs were given.
+    pub note: Option<String>,
 }
 
 impl SpearmanRecord {
@@ -397,28 +504,33 @@ impl SpearmanRecord {
 
     /// Record of a computed result; `n` is the number of pairs given.
     pub fn from_result(n: usize, result: &Result<Spearman, NotComputable>) -> Self {
+        let note = small_sample_note(&[(Input::Pairs, n)], None);
         match result {
             Ok(s) => Self {
                 n: s.n(),
                 rho: Some(s.rho()),
                 p: Some(s.p()),
                 p_method: Some(s.p_method()),
+                p_detail: Some(s.p_detail()),
                 permutations: s.exact().map(|e| e.permutations()),
                 ci_low: s.ci().ok().map(|c| c.low()),
                 ci_high: s.ci().ok().map(|c| c.high()),
                 reason: None,
                 ci_reason: s.ci().err().map(|e| e.to_string()),
+                note,
             },
             Err(e) => Self {
                 n,
                 rho: None,
                 p: None,
                 p_method: None,
+                p_detail: None,
                 permutations: None,
                 ci_low: None,
                 ci_high: None,
                 reason: Some(e.to_string()),
                 ci_reason: None,
+                note,
             },
         }
     }

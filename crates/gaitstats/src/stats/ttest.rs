@@ -36,7 +36,7 @@ use serde::Serialize;
 
 use super::descriptives::Descriptives;
 use super::dist::{t_two_sided_p, t_upper_quantile};
-use super::outcome::{ConfidenceInterval, Input, NotComputable};
+use super::outcome::{small_sample_note, ConfidenceInterval, Input, NotComputable};
 use super::CONFIDENCE_LEVEL;
 
 /// Which variance the t-test assumes.
@@ -238,6 +238,8 @@ pub struct TTestRecord {
     pub hedges_g: Option<f64>,
     /// Why the test is null.
     pub reason: Option<String>,
+    /// `n < 5: 3 in group a` when a group has fewer than 5 observations.
+    pub note: Option<String>,
 }
 
 impl TTestRecord {
@@ -251,6 +253,8 @@ impl TTestRecord {
         record.n_b = b.len();
         record.mean_a = mean(a);
         record.mean_b = mean(b);
+        record.note =
+            small_sample_note(&[(Input::GroupA, a.len()), (Input::GroupB, b.len())], None);
         record
     }
 
@@ -272,6 +276,10 @@ impl TTestRecord {
                 p: Some(t.p()),
                 hedges_g: Some(t.hedges_g()),
                 reason: None,
+                note: small_sample_note(
+                    &[(Input::GroupA, t.n_a()), (Input::GroupB, t.n_b())],
+                    None,
+                ),
             },
             Err(e) => Self {
                 test: variance,
@@ -287,6 +295,7 @@ impl TTestRecord {
                 p: None,
                 hedges_g: None,
                 reason: Some(e.to_string()),
+                note: None,
             },
         }
     }

@@ -13,9 +13,9 @@
 mod common;
 
 use gaitstats::stats::{
-    mann_whitney_u, pearson, spearman, ttest_rel, wilcoxon, Input, MannWhitneyRecord,
-    NotComputable, PMethod, PValue, PairedTTestRecord, PearsonRecord, RankPMethod, SpearmanRecord,
-    WilcoxonRecord,
+    compare, mann_whitney_u, pearson, spearman, ttest_rel, wilcoxon, ComparisonTest, Input,
+    MannWhitneyRecord, NotComputable, PMethod, PValue, PairedTTestRecord, PearsonRecord,
+    RankPMethod, SpearmanRecord, TTestRecord, Variance, WilcoxonRecord,
 };
 use proptest::prelude::*;
 use serde_json::Value;
@@ -406,6 +406,84 @@ fn spearman_default_stays_t_approximation() {
     .unwrap();
     assert_eq!(s.p_method(), PMethod::TApprox);
     assert_eq!(s.p_detail(), "t-approximation, 2 df");
+}
+
+// ------------------------------------------------------------------ compare()
+
+#[test]
+fn compare_reports_each_test_as_scipy() {
+    let exp = expected();
+    // Paired designs: the same scipy values through the one entry point.
+    for (key, test) in [
+        ("ttest_rel", ComparisonTest::PairedT),
+        ("wilcoxon", ComparisonTest::Wilcoxon),
+    ] {
+        for case in cases(&exp, key) {
+            let (a, b) = (floats(&case["a"]), floats(&case["b"]));
+            let r = compare(test, &a, &b);
+            let name = name(case);
+            assert_eq!(r.test, test);
+            assert_eq!(r.n_pairs, Some(a.len()));
+            assert_eq!(r.n_a, None);
+            let expected = if key == "ttest_rel" {
+                &case["t"]
+            } else {
+                &case["statistic"]
+            };
+            match num(expected) {
+                Some(s) if s.is_finite() => {
+                    assert!(r.reason.is_none(), "{name}: {:?}", r.reason);
+                    let st = r.statistic.unwrap();
+                    assert!((st - s).abs() <= 1e-10 * s.abs(), "{name}: {st} vs {s}");
+                    let p = r.p.unwrap();
+                    let ps = num(&case["p"]).unwrap();
+                    assert!(
+                        (p - ps).abs() <= 1e-10 * ps + 1e-12,
+                        "{name}: p {p} vs {ps}"
+                    );
+                }
+                _ => assert!(r.p.is_none() && r.reason.is_some(), "{name}"),
+            }
+            if !a.is_empty() {
+                // numpy mean of a − b (scipy's ttest_rel mean difference)
+                let d: Vec<f64> = a.iter().zip(&b).map(|(x, y)| x - y).collect();
+                let m = d.iter().sum::<f64>() / d.len() as f64;
+                assert!((r.mean_difference.unwrap() - m).abs() <= 1e-12 * m.abs().max(1.0));
+            }
+            assert_eq!(r.note.is_some(), a.len() < 5, "{name}");
+        }
+    }
+    for case in cases(&exp, "mannwhitneyu") {
+        let (a, b) = (floats(&case["a"]), floats(&case["b"]));
+        let r = compare(ComparisonTest::MannWhitney, &a, &b);
+        assert_eq!(
+            (r.n_a, r.n_b, r.n_pairs),
+            (Some(a.len()), Some(b.len()), None)
+        );
+        assert_eq!(r.statistic, num(&case["statistic"]), "{}", name(case));
+        assert_eq!(r.p_method.as_deref(), case["method"].as_str());
+    }
+    // Student and Welch as the existing TTestRecord.
+    let (a, b) = ([12.0, 14.0, 11.0, 15.0, 13.0], [9.0, 10.0, 8.5, 11.0]);
+    for (test, v) in [
+        (ComparisonTest::Student, Variance::Pooled),
+        (ComparisonTest::Welch, Variance::Welch),
+    ] {
+        let r = compare(test, &a, &b);
+        let t = TTestRecord::compute(&a, &b, v);
+        assert_eq!((r.statistic, r.df, r.p), (t.t, t.df, t.p));
+        assert_eq!(
+            (r.ci_low, r.ci_high, r.mean_difference),
+            (t.ci_low, t.ci_high, t.mean_diff)
+        );
+        assert_eq!(r.note.as_deref(), Some("n < 5: 4 in group b"));
+        assert_eq!(r.note, t.note);
+    }
+    for test in ComparisonTest::ALL {
+        assert_eq!(test.name().parse::<ComparisonTest>(), Ok(test));
+        assert_eq!(serde_json::to_value(test).unwrap(), test.name());
+    }
+    assert!("t_test".parse::<ComparisonTest>().is_err());
 }
 
 // ------------------------------------------------------------------ not computable

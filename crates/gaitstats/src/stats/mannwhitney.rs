@@ -99,47 +99,55 @@ impl MannWhitney {
     }
 }
 
-/// Number of the `C(small + big, small)` splits with `U ≤ u` for each `u ≤ k`,
-/// summed: `Σ_{u ≤ k} c_u` where `c_u` are the coefficients of the Gaussian binomial
-/// `[small + big choose small]_q`, built as
-/// `Π_{i = 1..small} (1 − q^{big + i})/(1 − q^i)` truncated at degree k (both
-/// steps only look down the polynomial, so truncation is exact). Integers while
-/// they fit in i128; else the same recursion in f64 (as scipy switches to floats).
-fn u_lower_tail(small: usize, big: usize, k: usize) -> (f64, f64) {
-    fn run<T: Copy + Default>(
-        small: usize,
-        big: usize,
-        k: usize,
-        one: T,
-        sub: impl Fn(T, T) -> Option<T>,
-        add: impl Fn(T, T) -> Option<T>,
-    ) -> Option<Vec<T>> {
-        let mut c = vec![T::default(); k + 1];
-        c[0] = one;
-        for i in 1..=small {
-            let up = big + i;
-            for u in (up..=k).rev() {
-                c[u] = sub(c[u], c[u - up])?;
-            }
-            for u in i..=k {
-                c[u] = add(c[u], c[u - i])?;
-            }
+/// The coefficients `c_0..=c_k` of the Gaussian binomial `[small + big choose small]_q`
+/// (`c_u` = number of the `C(small + big, small)` splits with `U = u`), built as
+/// `Π_{i = 1..small} (1 − q^{big + i})/(1 − q^i)` truncated at degree k: both steps
+/// only look down the polynomial, so truncation is exact. `None` when an operation
+/// fails (integer overflow).
+fn gaussian_binomial<T: Copy + Default>(
+    small: usize,
+    big: usize,
+    k: usize,
+    one: T,
+    sub: impl Fn(T, T) -> Option<T>,
+    add: impl Fn(T, T) -> Option<T>,
+) -> Option<Vec<T>> {
+    let mut c = vec![T::default(); k + 1];
+    c[0] = one;
+    for i in 1..=small {
+        let up = big + i;
+        for u in (up..=k).rev() {
+            c[u] = sub(c[u], c[u - up])?;
         }
-        Some(c)
+        for u in i..=k {
+            c[u] = add(c[u], c[u - i])?;
+        }
     }
-    let exact = run(small, big, k, 1i128, i128::checked_sub, i128::checked_add);
-    let total_exact = (1..=small).try_fold(1i128, |acc, i| {
-        // C(big + i, i) = C(big + i − 1, i − 1)·(big + i)/i, exact at every step.
+    Some(c)
+}
+
+/// `(Σ_{u ≤ k} c_u, C(small + big, small))` in exact integers, `None` if they do not
+/// fit in i128 (8 against about 200,000).
+fn u_lower_tail_exact(small: usize, big: usize, k: usize) -> Option<(f64, f64)> {
+    let c = gaussian_binomial(small, big, k, 1i128, i128::checked_sub, i128::checked_add)?;
+    // C(big + i, i) = C(big + i − 1, i − 1)·(big + i)/i, exact at every step.
+    let total = (1..=small).try_fold(1i128, |acc, i| {
         acc.checked_mul((big + i) as i128).map(|v| v / i as i128)
-    });
-    if let (Some(c), Some(total)) = (exact, total_exact) {
-        let tail: i128 = c.iter().sum();
-        return (tail as f64, total as f64);
-    }
-    let c = run(small, big, k, 1f64, |a, b| Some(a - b), |a, b| Some(a + b))
-        .expect("f64 arithmetic does not fail");
+    })?;
+    Some((c.iter().sum::<i128>() as f64, total as f64))
+}
+
+/// The same in f64 (as scipy switches to floats beyond u64).
+fn u_lower_tail_float(small: usize, big: usize, k: usize) -> (f64, f64) {
+    let c = gaussian_binomial(small, big, k, 1f64, |a, b| Some(a - b), |a, b| Some(a + b))
+        .unwrap_or_default();
     let total = (1..=small).fold(1f64, |acc, i| acc * (big + i) as f64 / i as f64);
     (c.iter().sum(), total)
+}
+
+/// Number of splits with `U ≤ k` and the number of all splits.
+fn u_lower_tail(small: usize, big: usize, k: usize) -> (f64, f64) {
+    u_lower_tail_exact(small, big, k).unwrap_or_else(|| u_lower_tail_float(small, big, k))
 }
 
 /// Mann–Whitney U test of `a` against `b` (the statistic is U of a), as
@@ -278,7 +286,9 @@ impl MannWhitneyRecord {
     }
 }
 
-fn note(na: usize, nb: usize) -> Option<String> {
+/// The note of a test on groups of `na` and `nb`: with a group below 5 it also gives
+/// the smallest two-sided p the test can reach, `2/C(na + nb, na)`.
+pub(crate) fn note(na: usize, nb: usize) -> Option<String> {
     let extra = (na >= 1 && nb >= 1).then(|| {
         let (small, big) = (na.min(nb), na.max(nb));
         let splits = (1..=small).fold(1f64, |acc, i| acc * (big + i) as f64 / i as f64);
@@ -291,4 +301,36 @@ fn note(na: usize, nb: usize) -> Option<String> {
         &[(Input::GroupA, na), (Input::GroupB, nb)],
         extra.as_deref(),
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn gaussian_binomial_counts_splits() {
+        // C(7, 3) = 35 splits; U counts 0, 1, 2, 3 (by hand: partitions of u into at
+        // most 3 parts of at most 4) are 1, 1, 2, 3.
+        let c = gaussian_binomial(3, 4, 12, 1i128, i128::checked_sub, i128::checked_add).unwrap();
+        assert_eq!(&c[..4], &[1, 1, 2, 3]);
+        assert_eq!(c.iter().sum::<i128>(), 35);
+        assert_eq!(c, c.iter().rev().copied().collect::<Vec<_>>()); // symmetric
+    }
+
+    #[test]
+    fn float_fallback_agrees_with_integers() {
+        for (small, big, k) in [(8, 50, 180), (3, 1000, 1400), (8, 8, 31)] {
+            let (ti, ni) = u_lower_tail_exact(small, big, k).unwrap();
+            let (tf, nf) = u_lower_tail_float(small, big, k);
+            assert!(
+                (ti - tf).abs() <= 1e-12 * ti,
+                "{small} {big} {k}: {ti} {tf}"
+            );
+            assert_eq!(ni, nf);
+        }
+        // 8 against 300,000 overflows i128 and falls back to floats.
+        assert!(u_lower_tail_exact(8, 300_000, 10).is_none());
+        let (t, n) = u_lower_tail(8, 300_000, 10);
+        assert!(t > 0.0 && n > 1e38 && t / n < 1e-30);
+    }
 }

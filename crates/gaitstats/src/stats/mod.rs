@@ -11,6 +11,7 @@
 //! | paired t-test | [`ttest_rel`] | `scipy.stats.ttest_rel`, `.confidence_interval()` |
 //! | Mann–Whitney U | [`mann_whitney_u`] | `scipy.stats.mannwhitneyu` (defaults: continuity, `method='auto'`) |
 //! | Wilcoxon signed-rank | [`wilcoxon()`] | `scipy.stats.wilcoxon(a, b)` (defaults: `'wilcox'` zeros, `method='auto'`) |
+//! | any of the five tests by name | [`compare()`] with [`ComparisonTest`] → [`ComparisonRecord`] | the rows above |
 //! | Holm / BH adjustment | [`adjust()`] with [`Adjust`] | `statsmodels multipletests('holm' / 'fdr_bh')` |
 //! | curves over the cycle | [`pointwise()`] on [`Curves`] | `ttest_ind(axis=0)` per sample |
 //!
@@ -51,6 +52,7 @@
 //! ```
 
 pub mod adjust;
+pub mod compare;
 pub mod descriptives;
 mod dist;
 pub mod mannwhitney;
@@ -65,6 +67,7 @@ pub mod ttest;
 pub mod wilcoxon;
 
 pub use adjust::{adjust, adjust_available, Adjust, ParseAdjustError};
+pub use compare::{compare, ComparisonRecord, ComparisonTest, ParseTestError};
 pub use descriptives::{Descriptives, DescriptivesRecord};
 pub use mannwhitney::{mann_whitney_u, MannWhitney, MannWhitneyRecord};
 pub use outcome::{

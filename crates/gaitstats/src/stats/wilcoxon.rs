@@ -242,26 +242,19 @@ impl WilcoxonRecord {
     /// Record of a computed result; `n_pairs` is the number of pairs given.
     pub fn from_result(n_pairs: usize, result: &Result<Wilcoxon, NotComputable>) -> Self {
         match result {
-            Ok(w) => {
-                let floor = smallest_p(w.n_ranked());
-                let extra = format!(
-                    "the smallest possible two-sided p is {}",
-                    three_digits(floor)
-                );
-                Self {
-                    test: Self::TEST,
-                    n_pairs: w.n_pairs(),
-                    n_zero: Some(w.n_zero()),
-                    statistic: Some(w.statistic()),
-                    w_plus: Some(w.w_plus()),
-                    w_minus: Some(w.w_minus()),
-                    p: Some(w.p()),
-                    method: Some(w.method()),
-                    z: w.z(),
-                    reason: None,
-                    note: small_sample_note(&[(Input::Pairs, w.n_pairs())], Some(&extra)),
-                }
-            }
+            Ok(w) => Self {
+                test: Self::TEST,
+                n_pairs: w.n_pairs(),
+                n_zero: Some(w.n_zero()),
+                statistic: Some(w.statistic()),
+                w_plus: Some(w.w_plus()),
+                w_minus: Some(w.w_minus()),
+                p: Some(w.p()),
+                method: Some(w.method()),
+                z: w.z(),
+                reason: None,
+                note: note(w.n_pairs(), Some(w.n_ranked())),
+            },
             Err(e) => Self {
                 test: Self::TEST,
                 n_pairs,
@@ -273,14 +266,22 @@ impl WilcoxonRecord {
                 method: None,
                 z: None,
                 reason: Some(e.to_string()),
-                note: small_sample_note(&[(Input::Pairs, n_pairs)], None),
+                note: note(n_pairs, None),
             },
         }
     }
 }
 
-/// The smallest two-sided p of a signed-rank test on m ranked pairs: `2/2^m`
-/// (at most 1).
-fn smallest_p(m: usize) -> f64 {
-    (2.0 / 2f64.powi(m as i32)).min(1.0)
+/// The note of a test on `n_pairs` pairs of which `n_ranked` have a non-zero
+/// difference: with fewer than 5 pairs it also gives the smallest two-sided p the
+/// test can reach, `2/2^m` (at most 1).
+pub(crate) fn note(n_pairs: usize, n_ranked: Option<usize>) -> Option<String> {
+    let extra = n_ranked.map(|m| {
+        let floor = (2.0 / 2f64.powi(m as i32)).min(1.0);
+        format!(
+            "the smallest possible two-sided p is {}",
+            three_digits(floor)
+        )
+    });
+    small_sample_note(&[(Input::Pairs, n_pairs)], extra.as_deref())
 }

@@ -16,8 +16,9 @@
 //! | curves over the cycle | [`pointwise()`] on [`Curves`] | `ttest_ind(axis=0)` per sample |
 //!
 //! Agreement with scipy is validated to [`prec::REFERENCE_RELATIVE`] (p-values below
-//! [`prec::P_SMALL`] to [`prec::P_ABSOLUTE`]); see `docs/statistics.md` and
-//! `tests/reference/stats_reference.py`.
+//! [`prec::P_SMALL`] to [`prec::P_ABSOLUTE`]); see `docs/statistics.md`,
+//! `tests/reference/stats_reference.py` and, for the tests of the paired and
+//! rank-based designs and Pearson, `tests/reference/design_tests_reference.py`.
 //!
 //! # Not computable
 //! Every statistic returns `Result<_, `[`NotComputable`]`>`: too few observations, a

@@ -72,7 +72,7 @@ impl ComparisonTest {
         }
     }
 
-    /// True for the tests of paired designs (a[i] and b[i] are one pair).
+    /// True for the tests of paired designs (`a[i]` and `b[i]` are one pair).
     pub fn is_paired(self) -> bool {
         matches!(self, ComparisonTest::PairedT | ComparisonTest::Wilcoxon)
     }

@@ -8,8 +8,8 @@ use std::fmt;
 
 use serde::Serialize;
 
-/// How the p-value of a rank test ([`wilcoxon`](super::wilcoxon),
-/// [`mann_whitney_u`](super::mann_whitney_u)) was obtained — scipy's `method='auto'`
+/// How the p-value of a rank test ([`wilcoxon`](super::wilcoxon()),
+/// [`mann_whitney_u`](super::mann_whitney_u())) was obtained — scipy's `method='auto'`
 /// choice, named on every result.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]

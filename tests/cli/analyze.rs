@@ -432,8 +432,9 @@ fn user_window_and_pairs() {
 
 #[test]
 fn tables_have_units_and_csv_writes_sections() {
+    // Full width (--wide): headers are not wrapped.
     let out = gaitkit()
-        .args(["analyze", "--legs", LEGS, "--kinematics", KIN])
+        .args(["analyze", "--wide", "--legs", LEGS, "--kinematics", KIN])
         .output()
         .unwrap();
     assert!(out.status.success());

@@ -2,8 +2,6 @@
 //! pointwise scipy.stats.ttest_ind of `tests/reference/analyze_reference.py`
 //! (stored in `tests/reference/analyze_expected.json`, key `curves`).
 
-use serde_json::Value;
-
 use crate::analyze::{check_num, expected, run_json, KIN, LEGS};
 use crate::common::gaitkit;
 
@@ -100,25 +98,27 @@ fn kinetics_curve_leaves_out_the_leg_without_kinetics() {
 
 #[test]
 fn missing_group_and_bad_alpha() {
-    let j = run_json(
-        "curves",
-        &[
+    // A group with no legs is an error naming the group (not empty panels).
+    let out = gaitkit()
+        .args([
+            "curves",
+            "--legs",
+            LEGS,
+            "--kinematics",
+            KIN,
             "--groups",
             "hemiplegia,quadriplegia",
             "--variables",
             "knee_flexion",
-        ],
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("group `quadriplegia` has no included legs"),
+        "{err}"
     );
-    let v = &j["variables"][0];
-    assert_eq!(v["reason"], "group `quadriplegia` has no observations");
-    assert_eq!(v["n_b"], 0);
-    for s in v["samples"].as_array().unwrap() {
-        assert_eq!(s["t"], Value::Null);
-        assert_eq!(s["p"], Value::Null);
-        assert!(s["mean_a"].is_number());
-        assert!(s["reason"].is_string());
-    }
-    assert!(v["stretches"].as_array().unwrap().is_empty());
     let out = gaitkit()
         .args([
             "curves",
@@ -140,6 +140,7 @@ fn curves_table_has_units() {
     let out = gaitkit()
         .args([
             "curves",
+            "--wide",
             "--legs",
             LEGS,
             "--kinematics",

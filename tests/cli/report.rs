@@ -34,6 +34,27 @@ fn report_on_fixture(dir: &Path) -> String {
     std::fs::read_to_string(out).unwrap()
 }
 
+/// The header cells of the table with id `id`.
+fn table_header(html: &str, id: &str) -> Vec<String> {
+    let start = html
+        .find(&format!("<table id=\"{id}\">"))
+        .unwrap_or_else(|| panic!("table {id}"));
+    let end = start + html[start..].find("</thead>").unwrap();
+    html[start..end]
+        .split("<th>")
+        .skip(1)
+        .map(|c| c[..c.find("</th>").unwrap()].to_owned())
+        .collect()
+}
+
+/// The column named `name` of table `id`.
+fn column(html: &str, id: &str, name: &str) -> usize {
+    table_header(html, id)
+        .iter()
+        .position(|h| h == name)
+        .unwrap_or_else(|| panic!("table {id} has no column `{name}`"))
+}
+
 /// The cells of the rows of the table with id `id` (simple: the report writes one
 /// `<td>` per cell, text escaped, no nesting).
 fn table_rows(html: &str, id: &str) -> Vec<Vec<String>> {
@@ -87,13 +108,15 @@ fn report_is_self_contained_with_every_section_and_figure() {
         assert!(!html.contains(bad), "the report contains `{bad}`");
     }
     for t in [
-        "table-flow",
-        "table-descriptives",
+        "table-cohort_flow",
+        "table-descriptives_deg",
         "table-correlations",
-        "table-comparisons",
+        "table-comparisons_deg",
         "table-curves",
-        "table-model",
+        "table-changes",
+        "table-claims",
         "table-summary",
+        "table-summary_clinic",
     ] {
         assert!(html.contains(&format!("<table id=\"{t}\">")), "{t}");
     }
@@ -106,20 +129,22 @@ fn report_tables_carry_the_scipy_values() {
     let e = expected();
     // Correlations: group, window, x, y, n, rho (3 decimals) as scipy.stats.spearmanr.
     let rows = table_rows(&html, "table-correlations");
+    let col = |name: &str| column(&html, "table-correlations", name);
     let ec = e["unit_leg"]["correlations"].as_array().unwrap();
     assert_eq!(rows.len(), ec.len());
     for (r, c) in rows.iter().zip(ec) {
-        assert_eq!(r[0], c["group"].as_str().unwrap());
-        assert_eq!(r[1], c["window"].as_str().unwrap());
-        assert_eq!(r[4], c["n"].to_string());
-        let rho: f64 = r[5].parse().unwrap();
+        assert_eq!(r[col("group")], c["group"].as_str().unwrap());
+        assert_eq!(r[col("window")], c["window"].as_str().unwrap());
+        assert_eq!(r[col("n")], c["n"].to_string());
+        let rho: f64 = r[col("rho")].parse().unwrap();
         assert!(
             (rho - c["rho"].as_f64().unwrap()).abs() <= 0.0005 + 1e-12,
             "{r:?}"
         );
     }
     // Comparisons: Student's t (3 decimals), as scipy.stats.ttest_ind(equal_var=True).
-    let rows = table_rows(&html, "table-comparisons");
+    let rows = table_rows(&html, "table-comparisons_deg");
+    let t_col = column(&html, "table-comparisons_deg", "t");
     for c in e["unit_leg"]["comparisons"].as_array().unwrap() {
         let Some(r) = rows.iter().find(|r| {
             r[0] == c["parameter"].as_str().unwrap() && r[1] == c["window"].as_str().unwrap()
@@ -127,16 +152,21 @@ fn report_tables_carry_the_scipy_values() {
             continue; // a comparison the report's analysis skips (absent column)
         };
         if let Some(t) = c["t"].as_f64() {
-            let shown: f64 = r[11].parse().unwrap();
+            let shown: f64 = r[t_col].parse().unwrap();
             assert!((shown - t).abs() <= 0.0005 + 1e-12, "{r:?} vs t {t}");
         }
     }
     // The flow: removed and left per criterion, as pandas counted them.
-    let rows = table_rows(&html, "table-flow");
-    for (r, s) in rows.iter().zip(e["cohort"]["steps"].as_array().unwrap()) {
-        assert_eq!(r[0], s["criterion"].as_str().unwrap());
-        assert_eq!(r[1], s["removed_legs"].to_string());
-        assert_eq!(r[2], s["legs_left"].to_string());
+    // (Row 0 is "(legs in)"; then one row per step: step, criterion, removed, left.)
+    let rows = table_rows(&html, "table-cohort_flow");
+    for (r, s) in rows
+        .iter()
+        .skip(1)
+        .zip(e["cohort"]["steps"].as_array().unwrap())
+    {
+        assert_eq!(r[1], s["criterion"].as_str().unwrap());
+        assert_eq!(r[2], s["removed_legs"].to_string());
+        assert_eq!(r[3], s["legs_left"].to_string());
     }
 }
 

@@ -73,7 +73,14 @@ fn json_numbers_are_the_library_run() {
 #[test]
 fn table_is_the_papers_table_2_layout() {
     gaitkit()
-        .args(["simulate", "--muscle", "soleus", "--posture-set", "perry"])
+        .args([
+            "simulate",
+            "--wide",
+            "--muscle",
+            "soleus",
+            "--posture-set",
+            "perry",
+        ])
         .assert()
         .success()
         .stdout(predicate::str::contains("posture set perry, side R"))

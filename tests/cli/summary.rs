@@ -172,7 +172,7 @@ fn summary_numbers_equal_analyze_and_simulate() {
 
 #[test]
 fn summary_prints_tables_and_markdown() {
-    let out = gaitkit().args(["summary"]).output().unwrap();
+    let out = gaitkit().args(["summary", "--wide"]).output().unwrap();
     assert!(
         out.status.success(),
         "{}",
@@ -183,7 +183,8 @@ fn summary_prints_tables_and_markdown() {
         text.contains("SYNTHETIC sample, not patient data"),
         "{text}"
     );
-    assert!(text.contains("hemiplegia stance rho (p, n)"));
+    assert!(text.contains("stance rho"));
+    assert!(text.contains("hemiplegia"));
     assert!(text.contains("model: plantarflexor overactivity"));
     let out = gaitkit()
         .args(["summary", "--format", "markdown"])

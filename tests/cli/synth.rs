@@ -150,10 +150,10 @@ fn shipped_sample_has_the_designed_cohort_flow() {
         "diagnosis",
         "involved",
         "full_gait_analysis",
-        "plantarflexion_at_initial_contact",
+        "pf_at_initial_contact",
         "mg_terminal_swing",
-        "botox_within_6_months",
-        "casting_within_12_months",
+        "botox_6_months",
+        "casting_12_months",
         "previous_surgery",
     ];
     let mut removed: BTreeMap<&str, usize> = BTreeMap::new();
@@ -179,13 +179,13 @@ fn shipped_sample_has_the_designed_cohort_flow() {
             "full_gait_analysis"
         } else if p < 5.0 {
             max_pf_failing = max_pf_failing.max(p);
-            "plantarflexion_at_initial_contact"
+            "pf_at_initial_contact"
         } else if !t("mg_terminal_swing") {
             "mg_terminal_swing"
         } else if within(&f("last_botox_date"), &f("visit_date"), 6) {
-            "botox_within_6_months"
+            "botox_6_months"
         } else if within(&f("last_casting_date"), &f("visit_date"), 12) {
-            "casting_within_12_months"
+            "casting_12_months"
         } else if t("previous_surgery") {
             "previous_surgery"
         } else {

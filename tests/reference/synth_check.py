@@ -66,13 +66,13 @@ def first_failure(r):
     if not truthy(r.full_gait_analysis):
         return "full_gait_analysis"
     if not p["pf_ic"] >= 5.0:
-        return "plantarflexion_at_initial_contact"
+        return "pf_at_initial_contact"
     if not truthy(r.mg_terminal_swing):
         return "mg_terminal_swing"
     if within(r.last_botox_date, r.visit_date, 6):
-        return "botox_within_6_months"
+        return "botox_6_months"
     if within(r.last_casting_date, r.visit_date, 12):
-        return "casting_within_12_months"
+        return "casting_12_months"
     if truthy(r.previous_surgery):
         return "previous_surgery"
     return "included"
@@ -81,8 +81,8 @@ legs["outcome"] = [first_failure(r) for r in legs.itertuples()]
 agree = (legs["outcome"] == legs["synth_expected"]).all()
 print(f"legs {len(legs)}, patients {legs.patient_id.nunique()}; outcome == synth_expected for every leg: {agree}")
 left = len(legs)
-for c in ["diagnosis", "involved", "full_gait_analysis", "plantarflexion_at_initial_contact",
-          "mg_terminal_swing", "botox_within_6_months", "casting_within_12_months", "previous_surgery"]:
+for c in ["diagnosis", "involved", "full_gait_analysis", "pf_at_initial_contact",
+          "mg_terminal_swing", "botox_6_months", "casting_12_months", "previous_surgery"]:
     n = int((legs.outcome == c).sum())
     left -= n
     print(f"  {c:<34} removed {n:>5}  left {left:>6}")
@@ -92,7 +92,7 @@ for c in ["pf_ic", "fo", "pf_stance", "retr_stance", "hir_stance", "pf_mid", "re
           "hip_flex_stance", "knee_flex_stance"]:
     inc[c] = [params[(r.patient_id, r.side, r.visit_date)][c] for r in inc.itertuples()]
 print(f"min plantarflexion at initial contact of included legs: {inc.pf_ic.min():.3f} deg")
-fail_pf = legs[legs.outcome == "plantarflexion_at_initial_contact"]
+fail_pf = legs[legs.outcome == "pf_at_initial_contact"]
 print(f"max plantarflexion at initial contact of legs failing it: "
       f"{max(params[(r.patient_id, r.side, r.visit_date)]['pf_ic'] for r in fail_pf.itertuples()):.3f} deg")
 for g in ["hemiplegia", "diplegia"]:

@@ -1,6 +1,7 @@
 //! `gaitkit`: the command-line front end of gaitkit.
 //!
-//! A thin binary over the `gaitstats`, `triceps-sim` and `gait-c3d` libraries: it
+//! A thin binary over the `gait-study`, `gaitstats`, `triceps-sim` and `gait-c3d`
+//! libraries: it
 //! parses arguments into validated configurations, calls the libraries, and renders
 //! their reports as tables, JSON, CSV or Markdown.
 //!
@@ -20,6 +21,10 @@ mod render;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// Print text tables at full width (by default they wrap to the terminal's width,
+    /// or to $COLUMNS / 120 columns on a pipe).
+    #[arg(long, global = true)]
+    wide: bool,
 }
 
 #[derive(Subcommand, Debug)]
@@ -49,6 +54,11 @@ enum Command {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    render::set_width(if cli.wide {
+        render::Width::Full
+    } else {
+        render::Width::Fit
+    });
     let result = match &cli.command {
         Command::Cohort(args) => cmd::cohort::run(args),
         Command::Params(args) => cmd::params::run(args),

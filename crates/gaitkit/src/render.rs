@@ -25,76 +25,107 @@ pub enum Format {
     Markdown,
 }
 
-/// A titled table of text cells; the header names carry their units.
-#[derive(Debug, Clone)]
-pub struct Table {
-    /// Section name, used as the CSV file stem (`<name>.csv`) and as the title.
-    pub name: String,
-    pub title: String,
-    pub header: Vec<String>,
-    pub rows: Vec<Vec<String>>,
+pub use gait_study::table::Table;
+
+/// How wide text tables may be: the terminal's width on a terminal, else `COLUMNS`,
+/// else 120 columns; [`Width::Full`] (`--wide`) never wraps.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Width {
+    Fit,
+    Full,
 }
 
-impl Table {
-    pub fn new(name: &str, title: &str, header: &[&str]) -> Self {
-        Self {
-            name: name.to_owned(),
-            title: title.to_owned(),
-            header: header.iter().map(|h| (*h).to_owned()).collect(),
-            rows: Vec::new(),
+static WIDTH: std::sync::OnceLock<Width> = std::sync::OnceLock::new();
+
+/// Sets the width policy once, from the global `--wide` flag.
+pub fn set_width(width: Width) {
+    let _ = WIDTH.set(width);
+}
+
+/// The columns text tables are fitted to, or `None` for full width.
+fn columns() -> Option<u16> {
+    use std::io::IsTerminal;
+    if WIDTH.get() == Some(&Width::Full) {
+        return None;
+    }
+    if std::io::stdout().is_terminal() {
+        if let Some((terminal_size::Width(w), _)) = terminal_size::terminal_size() {
+            return Some(w);
         }
     }
+    Some(
+        std::env::var("COLUMNS")
+            .ok()
+            .and_then(|c| c.trim().parse().ok())
+            .filter(|&c: &u16| c >= 40)
+            .unwrap_or(120),
+    )
+}
 
-    pub fn push(&mut self, row: Vec<String>) {
-        debug_assert_eq!(row.len(), self.header.len());
-        self.rows.push(row);
-    }
-
-    /// Aligned text: numbers right-aligned, text left-aligned.
-    pub fn to_text(&self) -> String {
-        let mut t = comfy_table::Table::new();
-        t.load_preset(presets::ASCII_BORDERS_ONLY_CONDENSED)
-            .set_content_arrangement(ContentArrangement::Disabled)
-            .set_header(self.header.clone());
-        for row in &self.rows {
-            t.add_row(row.clone());
+fn comfy(t: &Table, preset: &str, fit: Option<u16>) -> comfy_table::Table {
+    let mut c = comfy_table::Table::new();
+    c.load_preset(preset).set_header(t.header.clone());
+    match fit {
+        Some(w) => {
+            c.set_content_arrangement(ContentArrangement::Dynamic)
+                .set_width(w);
         }
-        for (i, col) in t.column_iter_mut().enumerate() {
-            let numeric = self
-                .rows
+        None => {
+            c.set_content_arrangement(ContentArrangement::Disabled);
+        }
+    }
+    for row in t.display_rows() {
+        c.add_row(row);
+    }
+    for (i, col) in c.column_iter_mut().enumerate() {
+        if t.numeric_column(i) {
+            col.set_cell_alignment(CellAlignment::Right);
+        }
+    }
+    // Short labels (a variable, group or window name) are never broken mid-word.
+    if fit.is_some() {
+        for i in 0..t.header.len() {
+            let short = t
+                .display_rows()
                 .iter()
-                .all(|r| r.get(i).is_some_and(|c| looks_numeric(c)));
-            if numeric && !self.rows.is_empty() {
-                col.set_cell_alignment(CellAlignment::Right);
+                .all(|r| r.get(i).is_some_and(|c| c.chars().count() <= 24));
+            if short && !t.numeric_column(i) {
+                if let Some(col) = c.column_mut(i) {
+                    col.set_constraint(comfy_table::ColumnConstraint::ContentWidth);
+                }
             }
         }
-        format!("{}\n{}\n", self.title, t)
     }
-
-    pub fn to_markdown(&self) -> String {
-        let mut t = comfy_table::Table::new();
-        t.load_preset(presets::ASCII_MARKDOWN)
-            .set_content_arrangement(ContentArrangement::Disabled)
-            .set_header(self.header.clone());
-        for row in &self.rows {
-            t.add_row(row.clone());
-        }
-        format!("### {}\n\n{}\n", self.title, t)
-    }
-
-    pub fn write_csv<W: Write>(&self, out: W) -> anyhow::Result<()> {
-        let mut w = csv::Writer::from_writer(out);
-        w.write_record(&self.header)?;
-        for row in &self.rows {
-            w.write_record(row)?;
-        }
-        w.flush()?;
-        Ok(())
-    }
+    c
 }
 
-fn looks_numeric(s: &str) -> bool {
-    s.is_empty() || s == "—" || s.parse::<f64>().is_ok()
+/// Aligned text (numbers right-aligned), wrapped to the width in force.
+pub fn to_text(t: &Table) -> String {
+    format!(
+        "{}\n{}\n",
+        t.title,
+        comfy(t, presets::ASCII_BORDERS_ONLY_CONDENSED, columns())
+    )
+}
+
+/// A Markdown table (never wrapped: Markdown rows are one line each).
+pub fn to_markdown(t: &Table) -> String {
+    format!(
+        "### {}\n\n{}\n",
+        t.title,
+        comfy(t, presets::ASCII_MARKDOWN, None)
+    )
+}
+
+/// CSV: full precision, empty cells for missing numbers.
+pub fn write_csv<W: Write>(t: &Table, out: W) -> anyhow::Result<()> {
+    let mut w = csv::Writer::from_writer(out);
+    w.write_record(&t.header)?;
+    for row in t.csv_rows() {
+        w.write_record(&row)?;
+    }
+    w.flush()?;
+    Ok(())
 }
 
 /// Print `tables` in `format` (not JSON: the caller serialises its own report), to
@@ -109,12 +140,12 @@ pub fn print_tables(
     match format {
         Format::Table => {
             for t in tables {
-                writeln!(out, "{}", t.to_text())?;
+                writeln!(out, "{}", to_text(t))?;
             }
         }
         Format::Markdown => {
             for t in tables {
-                writeln!(out, "{}", t.to_markdown())?;
+                writeln!(out, "{}", to_markdown(t))?;
             }
         }
         Format::Csv => match csv_dir {
@@ -125,8 +156,7 @@ pub fn print_tables(
                     let path = dir.join(format!("{}.csv", t.name));
                     let f = std::fs::File::create(&path)
                         .with_context(|| format!("creating {}", path.display()))?;
-                    t.write_csv(f)
-                        .with_context(|| format!("writing {}", path.display()))?;
+                    write_csv(t, f).with_context(|| format!("writing {}", path.display()))?;
                 }
             }
             None => {
@@ -135,7 +165,7 @@ pub fn print_tables(
                         writeln!(out)?;
                     }
                     writeln!(out, "# {}", t.name)?;
-                    t.write_csv(&mut out)?;
+                    write_csv(t, &mut out)?;
                 }
             }
         },

@@ -11,8 +11,8 @@ use std::path::Path;
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use gait_synth::{generate, SynthConfig};
 use gaitstats::analysis::{curves, Analysis, AnalysisConfig, CurvesConfig};
-use gaitstats::synth::{generate, SynthConfig};
 use gaitstats::{Cohort, Criteria, Kinematics, LegsTable};
 
 /// 45 copies of the study's design: 10,080 legs, 5 trials × 101 samples each.

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use gaitstats::synth::{generate, SynthConfig};
+use gait_synth::{generate, SynthConfig};
 use gaitstats::{Cohort, Criteria, Kinematics, LegsTable, ParamTable, Window};
 use polars::prelude::*;
 

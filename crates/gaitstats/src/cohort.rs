@@ -162,24 +162,106 @@ impl Criterion {
     }
 }
 
+/// A named set of criteria a study starts from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+#[non_exhaustive]
+pub enum Preset {
+    /// The paper's eight criteria, in order (Brunner et al. 2008): the default.
+    #[default]
+    Brunner2008,
+    /// No criterion: every leg with kinematics is in (groups still apply).
+    None,
+}
+
+impl Preset {
+    /// `brunner2008` or `none`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Preset::Brunner2008 => "brunner2008",
+            Preset::None => "none",
+        }
+    }
+
+    /// The criteria of the preset.
+    pub fn criteria(self) -> Criteria {
+        let mut c = Criteria::default();
+        if self == Preset::None {
+            c.diagnosis.enabled = false;
+            c.involved.enabled = false;
+            c.full_gait_analysis.enabled = false;
+            c.pf_at_initial_contact.enabled = false;
+            c.mg_terminal_swing.enabled = false;
+            c.botox.enabled = false;
+            c.casting.enabled = false;
+            c.previous_surgery.enabled = false;
+        }
+        c
+    }
+}
+
 impl Criteria {
-    /// Reads a TOML criteria file; omitted criteria keep their defaults.
+    /// Reads a TOML criteria file: an optional `preset = "brunner2008" | "none"`
+    /// (default brunner2008), then sections that override it — a section may list only
+    /// what changes (`[botox] enabled = false`).
     pub fn from_toml(path: &Path) -> Result<Criteria> {
         let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
             path: path.to_path_buf(),
             source,
         })?;
-        let criteria: Criteria = toml::from_str(&text).map_err(|e| Error::Criteria {
+        let table: toml::Table = toml::from_str(&text).map_err(|e| Error::Criteria {
             path: Some(path.to_path_buf()),
             reason: e.to_string(),
         })?;
-        criteria.validated().map_err(|e| match e {
+        Criteria::from_table(table).map_err(|e| match e {
             Error::Criteria { reason, .. } => Error::Criteria {
                 path: Some(path.to_path_buf()),
                 reason,
             },
             other => other,
         })
+    }
+
+    /// Criteria from a parsed TOML table (a criteria file, or a study file's
+    /// `[criteria]` section): the preset, overridden key by key, then validated.
+    pub fn from_table(mut table: toml::Table) -> Result<Criteria> {
+        let bad = |reason: String| Error::Criteria { path: None, reason };
+        let preset = match table.remove("preset") {
+            None => Preset::default(),
+            Some(v) => v
+                .try_into::<Preset>()
+                .map_err(|_| bad("preset must be \"brunner2008\" or \"none\"".into()))?,
+        };
+        let mut base =
+            toml::Table::try_from(preset.criteria()).map_err(|e| bad(format!("internal: {e}")))?;
+        for (section, value) in table {
+            match (base.get_mut(&section), value) {
+                (Some(toml::Value::Table(into)), toml::Value::Table(over)) => {
+                    for (k, v) in over {
+                        if !into.contains_key(&k) {
+                            return Err(bad(format!(
+                                "[{section}] has no key `{k}` (it has: {})",
+                                into.keys().cloned().collect::<Vec<_>>().join(", ")
+                            )));
+                        }
+                        into.insert(k, v);
+                    }
+                }
+                (Some(_), _) => {
+                    return Err(bad(format!("`{section}` must be a section ([{section}])")))
+                }
+                (None, _) => {
+                    return Err(bad(format!(
+                        "unknown criterion `{section}` (known: preset, {})",
+                        base.keys().cloned().collect::<Vec<_>>().join(", ")
+                    )))
+                }
+            }
+        }
+        let criteria: Criteria = base
+            .try_into()
+            .map_err(|e: toml::de::Error| bad(e.to_string()))?;
+        criteria.validated()
     }
 
     /// Checks the settings make sense (a threshold is a number, an include list is not
@@ -191,6 +273,21 @@ impl Criteria {
         };
         if !self.pf_at_initial_contact.min_deg.is_finite() {
             return Err(bad("pf_at_initial_contact.min_deg must be a number (deg)"));
+        }
+        if !(-90.0..=90.0).contains(&self.pf_at_initial_contact.min_deg) {
+            return Err(bad(
+                "pf_at_initial_contact.min_deg must lie within -90..90 deg",
+            ));
+        }
+        for (name, m) in [
+            ("botox", self.botox.months),
+            ("casting", self.casting.months),
+        ] {
+            if m > 1200 {
+                return Err(bad(&format!(
+                    "{name}.months must be at most 1200 (100 years)"
+                )));
+            }
         }
         if self.diagnosis.enabled && self.diagnosis.include.iter().all(|d| d.trim().is_empty()) {
             return Err(bad("diagnosis.include must name at least one diagnosis"));
@@ -336,6 +433,50 @@ fn no_kinematics(legs_path: &Path, leg: &LegRecord, why: &str) -> Error {
     }
 }
 
+/// The group of an included leg, or why it is in none.
+fn group_of(groups: &Groups, leg: &LegRecord) -> std::result::Result<String, String> {
+    match groups {
+        Groups::ByDiagnosis => Ok(leg
+            .diagnosis
+            .clone()
+            .unwrap_or_else(|| "unspecified".into())),
+        Groups::Defined(defs) => {
+            let matches = |g: &GroupDef| {
+                leg.cell(&g.column).is_some_and(|v| {
+                    g.values
+                        .iter()
+                        .any(|w| w.trim().eq_ignore_ascii_case(v.trim()))
+                })
+            };
+            let Some(g) = defs.iter().find(|g| matches(g)) else {
+                let described: Vec<String> = defs
+                    .iter()
+                    .map(|g| format!("{} ({} = {})", g.name, g.column, g.values.join("/")))
+                    .collect();
+                let column = &defs[0].column;
+                return Err(format!(
+                    "{column} `{}` puts the leg in no group of the study ({})",
+                    leg.cell(column).unwrap_or(""),
+                    described.join(", ")
+                ));
+            };
+            if g.involved_only && leg.involved != Some(true) {
+                return Err(match leg.involved {
+                    None => format!(
+                        "involved is empty for this leg (group `{}` counts involved legs only)",
+                        g.name
+                    ),
+                    _ => format!(
+                        "leg not involved (group `{}` counts involved legs only)",
+                        g.name
+                    ),
+                });
+            }
+            Ok(g.name.clone())
+        }
+    }
+}
+
 /// One step of the flow.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Step {
@@ -357,6 +498,9 @@ pub struct Removed {
     pub patient_id: String,
     pub side: crate::leg::Side,
     pub visit_date: NaiveDate,
+    /// The leg's condition (only when the tables have a `condition` column).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub condition: Option<String>,
     /// `criterion_name: detail`.
     pub reason: String,
     /// The criterion's name alone.
@@ -386,6 +530,79 @@ pub struct Included {
     pub record: usize,
 }
 
+/// One group of a study: the legs whose legs-table `column` holds one of `values`
+/// (case-insensitive, trimmed).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GroupDef {
+    /// The group's name in every table, legend and verdict.
+    pub name: String,
+    /// A legs-table column (default `diagnosis`).
+    #[serde(default = "diagnosis_column")]
+    pub column: String,
+    /// The values of `column` that put a leg in this group.
+    pub values: Vec<String>,
+    /// Count only involved legs (`involved = true`) in this group.
+    #[serde(default)]
+    pub involved_only: bool,
+}
+
+fn diagnosis_column() -> String {
+    "diagnosis".into()
+}
+
+/// How included legs are put into groups.
+#[derive(Debug, Clone, PartialEq, Default)]
+#[non_exhaustive]
+pub enum Groups {
+    /// Each diagnosis (lower case) is its own group — the paper's hemiplegia and
+    /// diplegia once the diagnosis criterion has run (the default).
+    #[default]
+    ByDiagnosis,
+    /// The study's groups, in order; a leg goes to the first group it matches, and a
+    /// leg in no group is removed at the flow's `group` step with the reason.
+    Defined(Vec<GroupDef>),
+}
+
+impl Groups {
+    /// Checks names are unique and non-empty and every group lists a value.
+    pub fn validated(self) -> Result<Groups> {
+        let bad = |reason: String| Error::Criteria { path: None, reason };
+        if let Groups::Defined(defs) = &self {
+            if defs.is_empty() {
+                return Err(bad("a study needs at least one group".into()));
+            }
+            for (i, g) in defs.iter().enumerate() {
+                if g.name.trim().is_empty() {
+                    return Err(bad(format!("group #{} has an empty name", i + 1)));
+                }
+                if defs[..i].iter().any(|h| h.name == g.name) {
+                    return Err(bad(format!("group `{}` is defined twice", g.name)));
+                }
+                if g.values.iter().all(|v| v.trim().is_empty()) {
+                    return Err(bad(format!(
+                        "group `{}` lists no value of `{}`",
+                        g.name, g.column
+                    )));
+                }
+            }
+        }
+        Ok(self)
+    }
+
+    /// The group names a study declares (empty for [`Groups::ByDiagnosis`]).
+    pub fn names(&self) -> Vec<String> {
+        match self {
+            Groups::ByDiagnosis => Vec::new(),
+            Groups::Defined(defs) => defs.iter().map(|g| g.name.clone()).collect(),
+        }
+    }
+}
+
+/// The flow step of [`Groups::Defined`]: legs in no group, or not involved in an
+/// involved-only group.
+pub const GROUP_STEP: &str = "group";
+
 /// The cohort: which legs are in, and the audit trail.
 #[derive(Debug, Clone)]
 pub struct Cohort {
@@ -398,6 +615,63 @@ impl Cohort {
     /// table; a leg that reaches a criterion needing kinematics (or is included) must
     /// have them. Either failure is an [`Error::Input`] naming file and row.
     pub fn apply(legs: &LegsTable, kinematics: &Kinematics, criteria: &Criteria) -> Result<Cohort> {
+        Cohort::apply_with(legs, kinematics, criteria, &Groups::ByDiagnosis)
+    }
+
+    /// [`Cohort::apply`] with the study's `groups`. The criteria are validated first
+    /// (a NaN threshold is an error); a `condition` column in one table and not the
+    /// other is an error naming the file without it.
+    pub fn apply_with(
+        legs: &LegsTable,
+        kinematics: &Kinematics,
+        criteria: &Criteria,
+        groups: &Groups,
+    ) -> Result<Cohort> {
+        let criteria = &criteria.clone().validated()?;
+        let groups = &groups.clone().validated()?;
+        let legs_condition = legs.has_column(crate::leg::CONDITION_COLUMN);
+        if legs_condition != kinematics.has_condition() && !kinematics.is_empty() {
+            let (path, other) = if legs_condition {
+                (
+                    kinematics.files().first().cloned().unwrap_or_default(),
+                    legs.path().display().to_string(),
+                )
+            } else {
+                (
+                    legs.path().to_path_buf(),
+                    kinematics
+                        .files()
+                        .first()
+                        .map(|p| p.display().to_string())
+                        .unwrap_or_default(),
+                )
+            };
+            return Err(Error::Input {
+                path,
+                row: Some(1),
+                column: Some(crate::leg::CONDITION_COLUMN.into()),
+                value: None,
+                reason: format!(
+                    "this file has no `condition` column but {other} has one: a condition joins the leg key (patient_id, side, visit_date, condition), so both tables need it, or neither"
+                ),
+            });
+        }
+        if let Groups::Defined(defs) = groups {
+            for g in defs {
+                if !legs.has_column(&g.column) {
+                    return Err(Error::Input {
+                        path: legs.path().to_path_buf(),
+                        row: Some(1),
+                        column: Some(g.column.clone()),
+                        value: None,
+                        reason: format!(
+                            "group `{}` is defined on this column, which the legs table lacks",
+                            g.name
+                        ),
+                    });
+                }
+            }
+        }
         let by_key: HashMap<&LegKey, &LegRecord> =
             legs.legs().iter().map(|l| (&l.key, l)).collect();
         if let Some(orphan) = kinematics.legs().find(|c| !by_key.contains_key(c.key())) {
@@ -432,6 +706,7 @@ impl Cohort {
         }
 
         let mut removed_by: Vec<usize> = vec![0; active.len()];
+        let mut removed_by_group = 0usize;
         let mut removed = Vec::new();
         let mut included = Vec::new();
         for (index, leg) in legs.legs().iter().enumerate() {
@@ -450,12 +725,29 @@ impl Cohort {
                         patient_id: leg.key.patient_id.clone(),
                         side: leg.key.side,
                         visit_date: leg.key.visit_date,
+                        condition: leg.key.condition.clone(),
                         reason: format!("{name}: {detail}"),
                         criterion: name,
                         row: leg.row,
                     });
                 }
                 None => {
+                    let group = match group_of(groups, leg) {
+                        Ok(g) => g,
+                        Err(detail) => {
+                            removed_by_group += 1;
+                            removed.push(Removed {
+                                patient_id: leg.key.patient_id.clone(),
+                                side: leg.key.side,
+                                visit_date: leg.key.visit_date,
+                                condition: leg.key.condition.clone(),
+                                reason: format!("{GROUP_STEP}: {detail}"),
+                                criterion: GROUP_STEP.into(),
+                                row: leg.row,
+                            });
+                            continue;
+                        }
+                    };
                     if kinematics.get(&leg.key).is_none() {
                         return Err(no_kinematics(
                             legs.path(),
@@ -465,10 +757,7 @@ impl Cohort {
                     }
                     included.push(Included {
                         key: leg.key.clone(),
-                        group: leg
-                            .diagnosis
-                            .clone()
-                            .unwrap_or_else(|| "unspecified".into()),
+                        group,
                         record: index,
                     });
                 }
@@ -483,7 +772,7 @@ impl Cohort {
             .collect::<BTreeSet<_>>()
             .len();
         let mut left = legs_in;
-        let steps = active
+        let mut steps: Vec<Step> = active
             .iter()
             .zip(&removed_by)
             .map(|(c, &n)| {
@@ -495,10 +784,24 @@ impl Cohort {
                 }
             })
             .collect();
+        if removed_by_group > 0 {
+            steps.push(Step {
+                criterion: GROUP_STEP.into(),
+                removed_legs: removed_by_group,
+                legs_left: left - removed_by_group,
+            });
+        }
+        let group_names = groups.names();
         let mut groups: BTreeMap<String, GroupCount> = BTreeMap::new();
-        if criteria.diagnosis.enabled {
-            for d in &criteria.diagnosis.include {
-                groups.entry(d.trim().to_lowercase()).or_default();
+        if group_names.is_empty() {
+            if criteria.diagnosis.enabled {
+                for d in &criteria.diagnosis.include {
+                    groups.entry(d.trim().to_lowercase()).or_default();
+                }
+            }
+        } else {
+            for g in &group_names {
+                groups.entry(g.clone()).or_default();
             }
         }
         let mut patients: BTreeMap<&str, BTreeSet<&str>> = BTreeMap::new();

@@ -47,19 +47,49 @@ impl fmt::Display for Side {
     }
 }
 
-/// One leg at one gait analysis: (patient, side, visit date).
+/// One leg at one gait analysis in one condition: (patient, side, visit date,
+/// condition). `condition` is `None` when the tables have no `condition` column
+/// (then a leg is identified by the first three, as the paper's study did); trials of
+/// different conditions are different legs and are never averaged together.
 #[derive(Debug, Clone, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
 pub struct LegKey {
     pub patient_id: String,
     pub side: Side,
     pub visit_date: NaiveDate,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub condition: Option<String>,
+}
+
+impl LegKey {
+    /// A key without a condition.
+    pub fn new(patient_id: impl Into<String>, side: Side, visit_date: NaiveDate) -> Self {
+        LegKey {
+            patient_id: patient_id.into(),
+            side,
+            visit_date,
+            condition: None,
+        }
+    }
+
+    /// The same key in `condition`.
+    pub fn with_condition(mut self, condition: Option<String>) -> Self {
+        self.condition = condition;
+        self
+    }
 }
 
 impl fmt::Display for LegKey {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{} {} {}", self.patient_id, self.side, self.visit_date)
+        write!(f, "{} {} {}", self.patient_id, self.side, self.visit_date)?;
+        if let Some(c) = &self.condition {
+            write!(f, " {c}")?;
+        }
+        Ok(())
     }
 }
+
+/// The name of the optional condition column of both tables.
+pub const CONDITION_COLUMN: &str = "condition";
 
 /// Parses an ISO date (`YYYY-MM-DD`).
 pub fn parse_date(s: &str) -> Option<NaiveDate> {

@@ -26,15 +26,14 @@ pub mod ingest;
 pub mod leg;
 pub mod params;
 pub mod stats;
-pub mod synth;
 pub mod variable;
 pub mod window;
 
-pub use cohort::{Cohort, Criteria};
+pub use cohort::{Cohort, Criteria, GroupDef, Groups, Preset};
 pub use error::{Error, Result};
 pub use ingest::kinematics::{Kinematics, LegCurves, GRID_LEN};
 pub use ingest::legs::{LegRecord, LegsTable};
-pub use leg::{LegKey, Side};
+pub use leg::{LegKey, Side, CONDITION_COLUMN};
 pub use params::ParamTable;
 pub use variable::{Column, Parameter};
 pub use window::Window;

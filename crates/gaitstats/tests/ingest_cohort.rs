@@ -162,6 +162,7 @@ fn trials_are_averaged_and_resampled() {
         patient_id: "D1".into(),
         side: gaitstats::Side::Left,
         visit_date: chrono::NaiveDate::from_ymd_opt(2005, 6, 15).unwrap(),
+        condition: None,
     };
     let leg = kin.get(&key).unwrap();
     assert_eq!(leg.trials(), 2);

@@ -6,25 +6,26 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::Context;
-use clap::Args;
-use gaitstats::analysis::{
-    self, Analysis, AnalysisConfig, AnalysisReport, ComparisonSpec, LeftOut, Skipped, Unit,
-};
+use clap::{Args, ValueEnum};
+use gait_study::tables;
+use gaitstats::analysis::{self, AnalysisConfig, ComparisonSpec, CorrelationSpec, Unit};
 use gaitstats::stats::{Adjust, PValue, Permutation, Variance};
 use gaitstats::{Parameter, Window};
 
-use super::input::{CohortInput, WindowArgs};
-use crate::render::{num, print_json, print_tables, Format, Table};
+use super::input::{StudyInput, WindowArgs};
+use crate::render::{print_json, print_tables, Format};
 
 #[derive(Args, Debug)]
 pub struct AnalyzeArgs {
     #[command(flatten)]
-    pub input: CohortInput,
+    pub input: StudyInput,
     #[command(flatten)]
     pub windows: WindowArgs,
     #[command(flatten)]
     pub stats: StatsArgs,
-    /// x parameters of the correlations, comma-separated (default ankle_plantarflexion).
+    /// x parameters of the correlations, comma-separated (default: the study's;
+    /// ankle_plantarflexion in the paper's). With --y, --windows, --groups or
+    /// --compare the flags replace the study's correlations.
     #[arg(long = "x", value_name = "PARAM", value_delimiter = ',')]
     pub x: Vec<String>,
     /// y parameters of the correlations, comma-separated (default
@@ -37,7 +38,7 @@ pub struct AnalyzeArgs {
     #[arg(long = "windows", value_name = "LIST", value_delimiter = ',')]
     pub over: Vec<String>,
     /// The groups: one (correlations only) or two (group a, group b; differences are
-    /// a − b). Default hemiplegia,diplegia.
+    /// a − b). Default: the study's first two (hemiplegia,diplegia).
     #[arg(long, value_name = "A,B", value_delimiter = ',')]
     pub groups: Vec<String>,
     /// Replace the comparisons by these, PARAM@WINDOW, comma-separated (e.g.
@@ -52,27 +53,44 @@ pub struct AnalyzeArgs {
     pub csv_dir: Option<PathBuf>,
 }
 
-/// The statistics options shared with `gaitkit curves`.
+/// How Spearman's p is obtained (`--spearman-p`).
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SpearmanPArg {
+    /// Exact enumeration for n ≤ 10 without ties, t-approximation above (default).
+    Auto,
+    /// The t-approximation everywhere, as scipy.stats.spearmanr.
+    T,
+    /// Permutation p everywhere (enumeration n ≤ 10, seeded Monte-Carlo above).
+    Exact,
+}
+
+/// The statistics options shared with `gaitkit curves`; each, when given, overrides
+/// the study file.
 #[derive(Args, Debug, Clone)]
 pub struct StatsArgs {
     /// Welch's t-test (unequal variances) instead of Student's (pooled, the default).
     #[arg(long)]
     pub welch: bool,
-    /// Spearman p by permutation (full enumeration for n ≤ 10, else seeded Monte-Carlo).
-    #[arg(long)]
+    /// Spearman p by permutation everywhere (= --spearman-p exact).
+    #[arg(long, conflicts_with = "spearman_p")]
     pub exact: bool,
-    /// Monte-Carlo permutations with --exact (n > 10), at least 1000.
-    #[arg(long, value_name = "N", default_value_t = Permutation::DEFAULT_PERMUTATIONS, requires = "exact")]
+    /// Spearman p: auto (default: exact for n ≤ 10 without ties, else t), t (scipy's
+    /// t-approximation everywhere) or exact.
+    #[arg(long, value_enum, value_name = "METHOD")]
+    pub spearman_p: Option<SpearmanPArg>,
+    /// Monte-Carlo permutations of an exact p above n = 10, at least 1000.
+    #[arg(long, value_name = "N", default_value_t = Permutation::DEFAULT_PERMUTATIONS)]
     pub permutations: u64,
-    /// Seed of the Monte-Carlo permutations with --exact.
-    #[arg(long, value_name = "S", default_value_t = Permutation::DEFAULT_SEED, requires = "exact")]
+    /// Seed of the Monte-Carlo permutations.
+    #[arg(long, value_name = "S", default_value_t = Permutation::DEFAULT_SEED)]
     pub seed: u64,
-    /// Adjust the report's p-values: none (default, as the paper), holm, bh.
-    #[arg(long, value_name = "METHOD", default_value = "none", value_parser = parse_adjust)]
-    pub adjust: Adjust,
-    /// Unit of analysis: leg (default, as the paper) or patient (a patient's legs averaged).
-    #[arg(long, value_name = "UNIT", default_value = "leg", value_parser = parse_unit)]
-    pub unit: Unit,
+    /// Adjust the report's p-values: none (the paper's), holm, bh. Default: the study's.
+    #[arg(long, value_name = "METHOD", value_parser = parse_adjust)]
+    pub adjust: Option<Adjust>,
+    /// Unit of analysis: leg (the paper's) or patient (a patient's legs averaged).
+    /// Default: the study's.
+    #[arg(long, value_name = "UNIT", value_parser = parse_unit)]
+    pub unit: Option<Unit>,
 }
 
 fn parse_adjust(s: &str) -> Result<Adjust, String> {
@@ -86,20 +104,25 @@ fn parse_unit(s: &str) -> Result<Unit, String> {
 }
 
 impl StatsArgs {
-    pub fn variance(&self) -> Variance {
+    /// Applies the flags given to `config`.
+    pub fn apply(&self, config: &mut AnalysisConfig) -> anyhow::Result<()> {
         if self.welch {
-            Variance::Welch
-        } else {
-            Variance::Pooled
+            config.variance = Variance::Welch;
         }
-    }
-
-    fn p_value(&self) -> anyhow::Result<PValue> {
-        if !self.exact {
-            return Ok(PValue::TApprox);
+        let perm = || Permutation::new(self.permutations, self.seed).context("--permutations");
+        match (self.exact, self.spearman_p) {
+            (true, _) | (_, Some(SpearmanPArg::Exact)) => config.p_value = PValue::Exact(perm()?),
+            (_, Some(SpearmanPArg::T)) => config.p_value = PValue::TApprox,
+            (_, Some(SpearmanPArg::Auto)) => config.p_value = PValue::Auto,
+            (false, None) => {}
         }
-        let perm = Permutation::new(self.permutations, self.seed).context("--permutations")?;
-        Ok(PValue::Exact(perm))
+        if let Some(a) = self.adjust {
+            config.adjust = a;
+        }
+        if let Some(u) = self.unit {
+            config.unit = u;
+        }
+        Ok(())
     }
 }
 
@@ -110,12 +133,12 @@ fn parameters(names: &[String], flag: &str) -> anyhow::Result<Vec<Parameter>> {
         .collect()
 }
 
-/// The groups of `--groups` (default hemiplegia, diplegia), lower case.
-pub fn groups(list: &[String], max: usize) -> anyhow::Result<Vec<String>> {
+/// The groups of `--groups` (default: `default`), lower case.
+pub fn groups(list: &[String], max: usize, default: &[String]) -> anyhow::Result<Vec<String>> {
     if list.is_empty() {
-        return Ok(vec![analysis::GROUP_A.into(), analysis::GROUP_B.into()]);
+        return Ok(default.iter().take(max).cloned().collect());
     }
-    let g: Vec<String> = list.iter().map(|s| s.trim().to_lowercase()).collect();
+    let g: Vec<String> = list.iter().map(|s| s.trim().to_owned()).collect();
     if g.iter().any(String::is_empty) || g.len() > max {
         anyhow::bail!(
             "--groups {}: give {} group name(s), comma-separated",
@@ -130,9 +153,24 @@ pub fn groups(list: &[String], max: usize) -> anyhow::Result<Vec<String>> {
 }
 
 impl AnalyzeArgs {
-    /// The analysis the flags describe (the study's when none is given).
-    pub fn config(&self) -> anyhow::Result<AnalysisConfig> {
-        let mut windows = AnalysisConfig::study_windows();
+    /// Whether a flag replaces the study's correlations and comparisons.
+    fn replaces_specs(&self) -> bool {
+        !(self.x.is_empty()
+            && self.y.is_empty()
+            && self.over.is_empty()
+            && self.groups.is_empty()
+            && self.compare.is_empty()
+            && self.windows.windows.is_empty())
+    }
+
+    /// The analysis: the study's, with the flags given on top.
+    pub fn config(&self, study: &gait_study::Study) -> anyhow::Result<AnalysisConfig> {
+        let mut config = study.analysis_config().clone();
+        self.stats.apply(&mut config)?;
+        if !self.replaces_specs() {
+            return Ok(config);
+        }
+        let windows = &mut config.windows;
         let mut user_windows = Vec::new();
         for spec in &self.windows.windows {
             let w = Window::parse(spec).with_context(|| format!("--window {spec}"))?;
@@ -173,11 +211,24 @@ impl AnalyzeArgs {
         } else {
             parameters(&self.y, "y")?
         };
-        let groups = groups(&self.groups, 2)?;
+        let groups = groups(&self.groups, 2, &study.group_names())?;
         let group_ref: Vec<&str> = groups.iter().map(String::as_str).collect();
-        let correlations = AnalysisConfig::correlation_set(&group_ref, &over_ref, &xs, &ys);
+        // In a study with conditions, each correlation is asked in each condition.
+        let conditions: Vec<Option<String>> = if study.conditions().is_empty() {
+            vec![None]
+        } else {
+            study.conditions().iter().cloned().map(Some).collect()
+        };
+        let mut correlations = Vec::new();
+        for c in AnalysisConfig::correlation_set(&group_ref, &over_ref, &xs, &ys) {
+            for cond in &conditions {
+                correlations.push(CorrelationSpec {
+                    condition: cond.clone(),
+                    ..c.clone()
+                });
+            }
+        }
         let comparisons = match (groups.as_slice(), self.compare.is_empty()) {
-            ([_], _) => Vec::new(),
             ([a, b], true) => AnalysisConfig::study_comparisons(a, b, &over_ref),
             ([a, b], false) => self
                 .compare
@@ -199,308 +250,36 @@ impl AnalyzeArgs {
                         window: w.to_owned(),
                         group_a: a.clone(),
                         group_b: b.clone(),
+                        condition: None,
+                        test: None,
                     })
                 })
                 .collect::<anyhow::Result<Vec<_>>>()?,
-            _ => unreachable!("groups() returns one or two groups"),
+            _ => Vec::new(),
         };
-        Ok(AnalysisConfig {
-            unit: self.stats.unit,
-            variance: self.stats.variance(),
-            p_value: self.stats.p_value()?,
-            adjust: self.stats.adjust,
-            windows,
-            correlations,
-            comparisons,
-        })
+        config.correlations = correlations;
+        config.comparisons = comparisons;
+        Ok(config)
     }
 }
 
 pub fn run(args: &AnalyzeArgs) -> anyhow::Result<ExitCode> {
-    let config = args.config()?;
-    let loaded = args.input.load()?;
-    let report = Analysis::run(&loaded.cohort, &loaded.kinematics, &loaded.legs, &config)
+    let mut study = args.input.study()?;
+    let config = args.config(&study)?;
+    *study.analysis_config_mut() = config;
+    let loaded = args.input.load_with(study)?;
+    let report = loaded
+        .clinic
+        .analyze(&loaded.study)
         .context("running the analysis")?;
     match args.format {
         Format::Json => print_json(&report)?,
         f => {
-            let mut tables = super::cohort::cohort_tables(&report.cohort);
-            tables.extend(report_tables(&report, f == Format::Csv));
-            print_tables(&tables, f, args.csv_dir.as_deref())?;
+            let mut t = tables::cohort_tables(&report.cohort);
+            t.extend(tables::analysis_tables(&report));
+            loaded.mark(&mut t);
+            print_tables(&t, f, args.csv_dir.as_deref())?;
         }
     }
     Ok(ExitCode::SUCCESS)
-}
-
-/// A number cell: full precision for CSV, `decimals` places for reading.
-pub fn cell(v: Option<f64>, decimals: usize, full: bool) -> String {
-    match v {
-        Some(x) if full && x.is_finite() => format!("{x}"),
-        _ => num(v, decimals),
-    }
-}
-
-/// A p-value cell: 4 decimals, or 2 significant digits below 0.0001.
-pub fn p_cell(p: Option<f64>, full: bool) -> String {
-    match p {
-        Some(x) if full && x.is_finite() => format!("{x}"),
-        Some(x) if x.is_finite() && x < 1e-4 => format!("{x:.1e}"),
-        _ => num(p, 4),
-    }
-}
-
-/// The reason a statistic is null, or which legs were left out.
-pub fn note(reason: Option<&str>, left_out: &[LeftOut]) -> String {
-    let mut parts = Vec::new();
-    if let Some(r) = reason {
-        parts.push(r.to_owned());
-    }
-    if !left_out.is_empty() {
-        let legs: Vec<String> = left_out
-            .iter()
-            .map(|l| format!("{} {} {}", l.patient_id, l.side, l.visit_date))
-            .collect();
-        parts.push(format!(
-            "left out ({}): {}",
-            left_out[0].reason,
-            legs.join(", ")
-        ));
-    }
-    parts.join("; ")
-}
-
-/// Decimals for reading: 2 for angles (deg), 3 for kinetics (N·m/kg, W/kg).
-fn decimals(unit: &str) -> usize {
-    if unit == "deg" {
-        2
-    } else {
-        3
-    }
-}
-
-fn unit_slug(unit: &str) -> &'static str {
-    match unit {
-        "deg" => "deg",
-        "N·m/kg" => "n_m_per_kg",
-        "W/kg" => "w_per_kg",
-        _ => "other",
-    }
-}
-
-/// Settings, descriptives, correlations and comparisons as tables (units in headers).
-pub fn report_tables(r: &AnalysisReport, full: bool) -> Vec<Table> {
-    let s = &r.settings;
-    let mut settings = Table::new("settings", "Settings", &["setting", "value"]);
-    settings.push(vec!["unit of analysis".into(), s.unit.to_string()]);
-    settings.push(vec!["t-test".into(), s.test.to_string()]);
-    let sp = match (s.permutations, s.seed) {
-        (Some(m), Some(seed)) => format!(
-            "{} (Monte-Carlo above n = 10: {m} permutations, seed {seed})",
-            s.spearman_p
-        ),
-        _ => s.spearman_p.to_owned(),
-    };
-    settings.push(vec!["Spearman p".into(), sp]);
-    settings.push(vec!["p adjustment".into(), s.adjust.to_string()]);
-    settings.push(vec![
-        "confidence level".into(),
-        format!("{}", s.confidence_level),
-    ]);
-    let mut windows = Table::new(
-        "windows",
-        "Windows (both ends included)",
-        &["window", "span (% of cycle)"],
-    );
-    for w in &r.windows {
-        windows.push(vec![w.name().to_owned(), w.describe()]);
-    }
-    let mut out = vec![settings, windows];
-
-    // Descriptives: one table per unit.
-    let mut units: Vec<&str> = Vec::new();
-    for d in &r.descriptives {
-        if d.window.is_some() && !units.contains(&d.unit) {
-            units.push(d.unit);
-        }
-    }
-    for u in units {
-        let h = |name: &str| format!("{name} ({u})");
-        let (m, sd, sem) = (h("mean"), h("SD"), h("SEM"));
-        let mut t = Table::new(
-            &format!("descriptives_{}", unit_slug(u)),
-            &format!("Descriptives per group, {u}"),
-            &["group", "parameter", "window", "n", &m, &sd, &sem, "note"],
-        );
-        let dec = decimals(u);
-        for d in r
-            .descriptives
-            .iter()
-            .filter(|d| d.window.is_some() && d.unit == u)
-        {
-            t.push(vec![
-                d.group.clone(),
-                d.parameter.clone(),
-                d.window.clone().unwrap_or_default(),
-                d.stats.n.to_string(),
-                cell(d.stats.mean, dec, full),
-                cell(d.stats.sd, dec, full),
-                cell(d.stats.sem, dec, full),
-                note(d.stats.reason.as_deref(), &d.left_out),
-            ]);
-        }
-        out.push(t);
-    }
-    let mut demo = Table::new(
-        "descriptives_demographics",
-        "Age and body mass per group",
-        &[
-            "group", "quantity", "n", "mean", "SD", "SEM", "unit", "note",
-        ],
-    );
-    for d in r.descriptives.iter().filter(|d| d.window.is_none()) {
-        demo.push(vec![
-            d.group.clone(),
-            d.parameter.clone(),
-            d.stats.n.to_string(),
-            cell(d.stats.mean, 1, full),
-            cell(d.stats.sd, 1, full),
-            cell(d.stats.sem, 1, full),
-            d.unit.to_owned(),
-            note(d.stats.reason.as_deref(), &d.left_out),
-        ]);
-    }
-    out.push(demo);
-
-    let mut corr = Table::new(
-        "correlations",
-        &format!("Spearman correlations (unit: {})", s.unit),
-        &[
-            "group",
-            "window",
-            "x",
-            "y",
-            "n",
-            "rho",
-            "rho 95 % CI low",
-            "rho 95 % CI high",
-            "p",
-            "p adjusted",
-            "p method",
-            "patients with two legs",
-            "note",
-        ],
-    );
-    for c in &r.correlations {
-        corr.push(vec![
-            c.group.clone(),
-            c.window.clone(),
-            c.x.to_string(),
-            c.y.to_string(),
-            c.stats.n.to_string(),
-            cell(c.stats.rho, 3, full),
-            cell(c.stats.ci_low, 3, full),
-            cell(c.stats.ci_high, 3, full),
-            p_cell(c.stats.p, full),
-            p_cell(c.p_adjusted, full),
-            c.stats
-                .p_method
-                .map(|m| {
-                    serde_json::to_value(m)
-                        .ok()
-                        .and_then(|v| v.as_str().map(String::from))
-                        .unwrap_or_default()
-                })
-                .unwrap_or_else(|| "—".into()),
-            c.patients_with_two_legs.to_string(),
-            note(
-                c.stats.reason.as_deref().or(c.stats.ci_reason.as_deref()),
-                &c.left_out,
-            ),
-        ]);
-    }
-    out.push(corr);
-
-    let mut units: Vec<&str> = Vec::new();
-    for c in &r.comparisons {
-        if !units.contains(&c.unit) {
-            units.push(c.unit);
-        }
-    }
-    for u in units {
-        let h = |name: &str| format!("{name} ({u})");
-        let headers = [
-            "parameter".to_owned(),
-            "window".to_owned(),
-            "group a".to_owned(),
-            "group b".to_owned(),
-            "n a".to_owned(),
-            "n b".to_owned(),
-            h("mean a"),
-            h("mean b"),
-            h("difference a − b"),
-            h("95 % CI low"),
-            h("95 % CI high"),
-            "t".to_owned(),
-            "df".to_owned(),
-            "p".to_owned(),
-            "p adjusted".to_owned(),
-            "Hedges' g".to_owned(),
-            "patients with two legs".to_owned(),
-            "note".to_owned(),
-        ];
-        let header_refs: Vec<&str> = headers.iter().map(String::as_str).collect();
-        let mut t = Table::new(
-            &format!("comparisons_{}", unit_slug(u)),
-            &format!(
-                "Group comparisons ({} t-test, unit: {}), {u}",
-                s.test, s.unit
-            ),
-            &header_refs,
-        );
-        let dec = decimals(u);
-        for c in r.comparisons.iter().filter(|c| c.unit == u) {
-            t.push(vec![
-                c.parameter.to_string(),
-                c.window.clone(),
-                c.group_a.clone(),
-                c.group_b.clone(),
-                c.stats.n_a.to_string(),
-                c.stats.n_b.to_string(),
-                cell(c.stats.mean_a, dec, full),
-                cell(c.stats.mean_b, dec, full),
-                cell(c.stats.mean_diff, dec, full),
-                cell(c.stats.ci_low, dec, full),
-                cell(c.stats.ci_high, dec, full),
-                cell(c.stats.t, 3, full),
-                cell(c.stats.df, 1, full),
-                p_cell(c.stats.p, full),
-                p_cell(c.p_adjusted, full),
-                cell(c.stats.hedges_g, 3, full),
-                c.patients_with_two_legs.to_string(),
-                note(c.stats.reason.as_deref(), &c.left_out),
-            ]);
-        }
-        out.push(t);
-    }
-    if let Some(t) = skipped_table(&r.skipped) {
-        out.push(t);
-    }
-    out
-}
-
-/// The statistics not run for lack of an input column.
-pub fn skipped_table(skipped: &[Skipped]) -> Option<Table> {
-    if skipped.is_empty() {
-        return None;
-    }
-    let mut t = Table::new("skipped", "Not run", &["kind", "what", "window", "reason"]);
-    for s in skipped {
-        t.push(vec![
-            s.kind.to_owned(),
-            s.what.clone(),
-            s.window.clone().unwrap_or_default(),
-            s.reason.clone(),
-        ]);
-    }
-    Some(t)
 }

@@ -343,7 +343,7 @@ fn report_tables(r: &Report) -> Vec<Table> {
                 .iter()
                 .map(|k| format!("{}–{}: {}", k.start_frame, k.end_frame, k.reason))
                 .collect();
-            per_side.push(vec![
+            per_side.push_text(vec![
                 name.clone(),
                 f.patient_id.to_owned(),
                 f.visit_date.to_owned(),
@@ -354,7 +354,7 @@ fn report_tables(r: &Report) -> Vec<Table> {
                 reasons.join("; "),
             ]);
             for c in &s.cycles {
-                cycles.push(vec![
+                cycles.push_text(vec![
                     name.clone(),
                     s.side.to_owned(),
                     c.trial.clone(),
@@ -370,7 +370,7 @@ fn report_tables(r: &Report) -> Vec<Table> {
     if !r.rejected.is_empty() {
         let mut rej = Table::new("import_rejected", "Files not imported", &["file", "error"]);
         for x in &r.rejected {
-            rej.push(vec![x.file.display().to_string(), x.error.clone()]);
+            rej.push_text(vec![x.file.display().to_string(), x.error.clone()]);
         }
         tables.push(rej);
     }
@@ -391,7 +391,7 @@ fn emg_table(files: &[FileImport]) -> Table {
             .unwrap_or_default();
         for e in &f.emg {
             if let Some(p) = &e.problem {
-                t.push(vec![
+                t.push_text(vec![
                     name.clone(),
                     e.side.letter().into(),
                     e.channel.clone(),
@@ -403,7 +403,7 @@ fn emg_table(files: &[FileImport]) -> Table {
                 ]);
             }
             for (i, c) in e.cycles.iter().enumerate() {
-                t.push(vec![
+                t.push_text(vec![
                     name.clone(),
                     e.side.letter().into(),
                     e.channel.clone(),

@@ -1,24 +1,17 @@
-//! The arguments every cohort-based subcommand shares (legs, kinematics, criteria,
-//! windows), and their conversion into validated library inputs.
+//! The arguments every analysing subcommand shares (study, legs, kinematics,
+//! criteria, windows), and their conversion into validated library inputs.
+//!
+//! Precedence: the built-in defaults, then the study file (`--study`, default the
+//! paper's study), then the flags. Without `--legs`/`--kinematics` (and without a
+//! `[data]` section in the study) the shipped synthetic sample is used, and stderr and
+//! every title say so.
 
 use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context};
 use clap::Args;
-use gaitstats::{Cohort, Criteria, Kinematics, LegsTable, Window};
-
-/// Inputs and criteria.
-#[derive(Args, Debug, Clone)]
-pub struct CohortInput {
-    /// The legs table (CSV, one row per leg per gait analysis).
-    #[arg(long, value_name = "FILE")]
-    pub legs: PathBuf,
-    /// Kinematics: one or more CSV files or glob patterns (e.g. 'trials/*.csv').
-    #[arg(long, value_name = "FILE|GLOB", num_args = 1.., required = true)]
-    pub kinematics: Vec<String>,
-    #[command(flatten)]
-    pub criteria: CriteriaArgs,
-}
+use gait_study::{Clinic, DataNote, Study};
+use gaitstats::{Criteria, Window};
 
 /// Criteria: a TOML file, then flags on top of it.
 #[derive(Args, Debug, Clone, Default)]
@@ -65,12 +58,13 @@ pub struct CriteriaArgs {
 }
 
 impl CriteriaArgs {
-    /// The criteria in force: defaults, then the file, then the flags.
-    pub fn resolve(&self) -> anyhow::Result<Criteria> {
+    /// The criteria in force: `base` (the study's), or the `--criteria` file, then the
+    /// flags.
+    pub fn resolve_over(&self, base: &Criteria) -> anyhow::Result<Criteria> {
         let mut c = match &self.criteria {
             Some(path) => Criteria::from_toml(path)
                 .with_context(|| format!("reading the criteria file {}", path.display()))?,
-            None => Criteria::default(),
+            None => base.clone(),
         };
         if self.no_diagnosis_criterion {
             c.diagnosis.enabled = false;
@@ -122,9 +116,9 @@ pub struct WindowArgs {
 }
 
 impl WindowArgs {
-    /// The standard windows followed by the user's.
-    pub fn resolve(&self) -> anyhow::Result<Vec<Window>> {
-        let mut all = Window::defaults();
+    /// `base` (e.g. the study's windows) followed by the user's.
+    pub fn resolve_over(&self, base: &[Window]) -> anyhow::Result<Vec<Window>> {
+        let mut all = base.to_vec();
         for spec in &self.windows {
             let w = Window::parse(spec).with_context(|| format!("--window {spec}"))?;
             if all.iter().any(|x| x.name() == w.name()) {
@@ -139,39 +133,18 @@ impl WindowArgs {
     }
 }
 
-/// Everything loaded: the legs, the kinematics, the cohort.
-pub struct Loaded {
-    pub legs: LegsTable,
-    pub kinematics: Kinematics,
-    pub criteria: Criteria,
-    pub cohort: Cohort,
-}
-
-impl CohortInput {
-    /// Reads both inputs and applies the criteria.
-    pub fn load(&self) -> anyhow::Result<Loaded> {
-        let criteria = self.criteria.resolve()?;
-        let legs = LegsTable::read(&self.legs).context("reading the legs table")?;
-        let files = Kinematics::expand(&self.kinematics).context("finding the kinematics files")?;
-        let kinematics = Kinematics::read(&files).context("reading the kinematics")?;
-        let cohort =
-            Cohort::apply(&legs, &kinematics, &criteria).context("applying the criteria")?;
-        Ok(Loaded {
-            legs,
-            kinematics,
-            criteria,
-            cohort,
-        })
-    }
-}
-
-/// The cohort inputs, defaulting to the shipped sample.
-#[derive(Args, Debug, Clone)]
+/// The study, its inputs and its cohort.
+#[derive(Args, Debug, Clone, Default)]
 pub struct StudyInput {
-    /// The legs table (CSV); default: the shipped sample data/sample/legs.csv.
+    /// A study file (TOML; docs/study.md): groups, criteria, conditions, designs.
+    /// Default: the paper's study (data/studies/brunner2008.toml). Flags override it.
+    #[arg(long, value_name = "FILE")]
+    pub study: Option<PathBuf>,
+    /// The legs table (CSV); default: the study's [data], else the shipped sample
+    /// data/sample/legs.csv.
     #[arg(long, value_name = "FILE", requires = "kinematics")]
     pub legs: Option<PathBuf>,
-    /// Kinematics: CSV files or glob patterns; default: data/sample/kinematics.csv.
+    /// Kinematics: CSV files or glob patterns (e.g. 'trials/*.csv'); default as --legs.
     #[arg(long, value_name = "FILE|GLOB", num_args = 1.., requires = "legs")]
     pub kinematics: Vec<String>,
     #[command(flatten)]
@@ -182,39 +155,130 @@ pub struct StudyInput {
 pub const SAMPLE_LEGS: &str = "data/sample/legs.csv";
 pub const SAMPLE_KINEMATICS: &str = "data/sample/kinematics.csv";
 
-impl StudyInput {
-    /// The inputs: the user's, or the shipped sample found from the current directory
-    /// or the workspace root (where the binary was built).
-    pub fn resolve(&self) -> anyhow::Result<CohortInput> {
-        if let Some(legs) = &self.legs {
-            return Ok(CohortInput {
-                legs: legs.clone(),
-                kinematics: self.kinematics.clone(),
-                criteria: self.criteria.clone(),
-            });
+/// A study with its data loaded.
+pub struct Loaded {
+    pub study: Study,
+    pub clinic: Clinic,
+    pub data: DataNote,
+    /// Set when the shipped sample (or the built-in study) stands in for inputs not
+    /// given: what every title says.
+    pub default_note: Option<String>,
+}
+
+impl Loaded {
+    /// ` — <note>` for a title, or nothing.
+    pub fn title_suffix(&self) -> String {
+        self.default_note
+            .as_deref()
+            .map(|n| format!(" — {n}"))
+            .unwrap_or_default()
+    }
+
+    /// Marks every table's title with [`Loaded::title_suffix`].
+    pub fn mark(&self, tables: &mut [gait_study::Table]) {
+        let suffix = self.title_suffix();
+        if suffix.is_empty() {
+            return;
         }
-        let roots = [
-            PathBuf::from("."),
-            Path::new(env!("CARGO_MANIFEST_DIR")).join("../.."),
-        ];
-        for root in &roots {
-            let legs = root.join(SAMPLE_LEGS);
-            let kin = root.join(SAMPLE_KINEMATICS);
-            if legs.is_file() && kin.is_file() {
-                let legs = legs.canonicalize().unwrap_or(legs);
-                let kin = kin.canonicalize().unwrap_or(kin);
-                return Ok(CohortInput {
-                    legs,
-                    kinematics: vec![kin.to_string_lossy().into_owned()],
-                    criteria: self.criteria.clone(),
-                });
+        for t in tables {
+            if !t.title.contains(&suffix) && !t.title.contains("SYNTHETIC") {
+                t.title.push_str(&suffix);
             }
         }
-        bail!(
-            "no --legs/--kinematics given and the shipped sample ({SAMPLE_LEGS}, \
-             {SAMPLE_KINEMATICS}) is not under the current directory nor under {}; \
-             pass --legs FILE --kinematics FILE",
-            roots[1].display()
-        )
+    }
+}
+
+/// The workspace roots the shipped files are looked for under: the current directory,
+/// then where the binary was built.
+fn roots() -> [PathBuf; 2] {
+    [
+        PathBuf::from("."),
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../.."),
+    ]
+}
+
+/// The shipped sample's two files.
+fn shipped_sample() -> anyhow::Result<(PathBuf, String)> {
+    for root in roots() {
+        let legs = root.join(SAMPLE_LEGS);
+        let kin = root.join(SAMPLE_KINEMATICS);
+        if legs.is_file() && kin.is_file() {
+            let legs = legs.canonicalize().unwrap_or(legs);
+            let kin = kin.canonicalize().unwrap_or(kin);
+            return Ok((legs, kin.to_string_lossy().into_owned()));
+        }
+    }
+    bail!(
+        "no --legs/--kinematics given and the shipped sample ({SAMPLE_LEGS}, \
+         {SAMPLE_KINEMATICS}) is not under the current directory nor under {}; \
+         pass --legs FILE --kinematics FILE",
+        roots()[1].display()
+    )
+}
+
+impl StudyInput {
+    /// The study: `--study`, else the paper's; the criteria flags applied on top.
+    pub fn study(&self) -> anyhow::Result<Study> {
+        let mut study = match &self.study {
+            Some(path) => {
+                Study::from_toml(path).with_context(|| format!("--study {}", path.display()))?
+            }
+            None => Study::brunner2008(),
+        };
+        let criteria = self.criteria.resolve_over(study.criteria())?;
+        study.set_criteria(criteria);
+        Ok(study)
+    }
+
+    /// The study and its data: the flags' files, the study's [data], or the shipped
+    /// sample (said on stderr).
+    pub fn load(&self) -> anyhow::Result<Loaded> {
+        let study = self.study()?;
+        self.load_with(study)
+    }
+
+    /// [`StudyInput::load`] with a study already resolved (and adjusted by the caller).
+    pub fn load_with(&self, study: Study) -> anyhow::Result<Loaded> {
+        let (legs, kinematics, sample) = match (&self.legs, study.data()) {
+            (Some(legs), _) => (legs.clone(), self.kinematics.clone(), false),
+            (None, Some(d)) => (d.legs.clone(), d.kinematics.clone(), false),
+            (None, None) => {
+                let (l, k) = shipped_sample()?;
+                (l, vec![k], true)
+            }
+        };
+        let default_note = if sample {
+            let note = format!(
+                "shipped SYNTHETIC sample (data/sample, not patient data), study {}",
+                study.name()
+            );
+            eprintln!(
+                "note: no --legs/--kinematics given: using the {note}; pass --legs FILE --kinematics FILE for your own data"
+            );
+            Some(note)
+        } else {
+            None
+        };
+        let clinic = Clinic::load(&study, &legs, &kinematics).with_context(|| {
+            format!(
+                "loading the study `{}` on {} and {}",
+                study.name(),
+                legs.display(),
+                kinematics.join(", ")
+            )
+        })?;
+        let data = DataNote {
+            legs: legs.display().to_string(),
+            kinematics: kinematics.clone(),
+            synthetic_sample: sample,
+            study: study.name().to_owned(),
+            study_file: study.path().map(|p| p.display().to_string()),
+        };
+        Ok(Loaded {
+            study,
+            clinic,
+            data,
+            default_note,
+        })
     }
 }

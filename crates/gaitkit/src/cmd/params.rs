@@ -8,12 +8,12 @@ use anyhow::Context;
 use clap::Args;
 use gaitstats::ParamTable;
 
-use super::input::{CohortInput, WindowArgs};
+use super::input::{StudyInput, WindowArgs};
 
 #[derive(Args, Debug)]
 pub struct ParamsArgs {
     #[command(flatten)]
-    pub input: CohortInput,
+    pub input: StudyInput,
     #[command(flatten)]
     pub windows: WindowArgs,
     /// The CSV file to write ('-' for standard output).
@@ -22,9 +22,22 @@ pub struct ParamsArgs {
 }
 
 pub fn run(args: &ParamsArgs) -> anyhow::Result<ExitCode> {
-    let windows = args.windows.resolve()?;
     let loaded = args.input.load()?;
-    let table = ParamTable::compute(&loaded.cohort, &loaded.kinematics, &windows);
+    // The standard windows, the study's own, then the flags'.
+    let builtin = gaitstats::analysis::AnalysisConfig::study_windows();
+    let mut base = gaitstats::Window::defaults();
+    base.extend(
+        loaded
+            .study
+            .analysis_config()
+            .windows
+            .iter()
+            .filter(|w| !builtin.iter().any(|b| b.name() == w.name()))
+            .cloned(),
+    );
+    let windows = args.windows.resolve_over(&base)?;
+    let clinic = &loaded.clinic;
+    let table = ParamTable::compute(&clinic.cohort, &clinic.kinematics, &windows);
     if args.out.as_os_str() == "-" {
         write_params(&table, std::io::stdout().lock())?;
     } else {
@@ -32,7 +45,7 @@ pub fn run(args: &ParamsArgs) -> anyhow::Result<ExitCode> {
             .with_context(|| format!("creating {}", args.out.display()))?;
         write_params(&table, std::io::BufWriter::new(file))
             .with_context(|| format!("writing {}", args.out.display()))?;
-        let r = loaded.cohort.report();
+        let r = clinic.cohort.report();
         eprintln!(
             "wrote {} legs × {} parameters to {} ({} of {} legs included)",
             table.legs().len(),
@@ -60,6 +73,10 @@ pub fn write_params<W: std::io::Write>(table: &ParamTable, out: W) -> anyhow::Re
     .into_iter()
     .map(String::from)
     .collect();
+    let with_condition = table.legs().iter().any(|l| l.key.condition.is_some());
+    if with_condition {
+        header.insert(3, "condition".to_owned());
+    }
     for (p, win) in table.value_columns() {
         let unit = match p.unit() {
             "N·m/kg" => "Nm_per_kg",
@@ -74,10 +91,15 @@ pub fn write_params<W: std::io::Write>(table: &ParamTable, out: W) -> anyhow::Re
             leg.key.patient_id.clone(),
             leg.key.side.to_string(),
             leg.key.visit_date.to_string(),
+        ];
+        if with_condition {
+            row.push(leg.key.condition.clone().unwrap_or_default());
+        }
+        row.extend([
             leg.group.clone(),
             leg.trials.to_string(),
             format!("{}", leg.foot_off_pct),
-        ];
+        ]);
         row.extend(
             table
                 .row_values(leg)

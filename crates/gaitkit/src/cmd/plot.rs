@@ -11,9 +11,7 @@ use std::process::ExitCode;
 
 use anyhow::Context;
 use clap::{Args, Subcommand, ValueEnum};
-use gaitstats::analysis::{
-    self, Analysis, AnalysisConfig, AnalysisReport, CurvesConfig, CurvesReport,
-};
+use gaitstats::analysis::{AnalysisReport, CurvesConfig, CurvesReport};
 use gaitstats::stats::Alpha;
 use gaitstats::ParamTable;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -130,17 +128,17 @@ pub fn progress(len: u64) -> ProgressBar {
 pub fn run(args: &PlotArgs) -> anyhow::Result<ExitCode> {
     let (out, written) = match &args.figure {
         PlotFigure::Curves { input, stats, out } => {
-            let loaded = input.resolve()?.load()?;
+            let loaded = input.load()?;
             let fig = curves_figure(&curves_report(&loaded, alpha(stats.alpha)?)?)?;
             (out, write_all(&[fig], out)?)
         }
         PlotFigure::Scatter { input, out } => {
-            let loaded = input.resolve()?.load()?;
+            let loaded = input.load()?;
             let fig = scatter_figure(&loaded, &analysis(&loaded)?);
             (out, write_all(&[fig], out)?)
         }
         PlotFigure::Flow { input, out } => {
-            let loaded = input.resolve()?.load()?;
+            let loaded = input.load()?;
             (out, write_all(&[flow_figure(&loaded)], out)?)
         }
         PlotFigure::Sticks { model, out } => {
@@ -176,32 +174,46 @@ pub fn write_all<F: figures::Figure>(figs: &[F], out: &OutArgs) -> anyhow::Resul
     Ok(written)
 }
 
-/// The library's analysis of the loaded cohort: the study's configuration
-/// (Brunner et al. 2008: leg as the unit, Student's t, t-approximation p).
+/// The library's analysis of the loaded cohort: the study's configuration.
 pub fn analysis(loaded: &Loaded) -> anyhow::Result<AnalysisReport> {
-    Analysis::run(
-        &loaded.cohort,
-        &loaded.kinematics,
-        &loaded.legs,
-        &AnalysisConfig::study(),
-    )
-    .context("running the analysis")
+    loaded
+        .clinic
+        .analyze(&loaded.study)
+        .context("running the analysis")
 }
 
-/// The library's pointwise curve comparison of the loaded cohort (hemiplegia against
-/// diplegia, leg as the unit, Student's t at each sample) at level `alpha`.
-pub fn curves_report(loaded: &Loaded, alpha: Alpha) -> anyhow::Result<CurvesReport> {
-    let config = CurvesConfig {
-        alpha,
-        ..CurvesConfig::default()
+/// The curve comparison of the study's first two groups (in its first condition,
+/// if it has conditions) at level `alpha`; both groups must have legs.
+pub fn curves_config(loaded: &Loaded, alpha: Alpha) -> anyhow::Result<CurvesConfig> {
+    let Some((a, b)) = loaded.study.curve_groups() else {
+        anyhow::bail!(
+            "study `{}` has fewer than two groups: the curves compare two",
+            loaded.study.name()
+        );
     };
-    analysis::curves(&loaded.cohort, &loaded.kinematics, &config).context("comparing the curves")
+    Ok(CurvesConfig {
+        alpha,
+        group_a: a,
+        group_b: b,
+        condition: loaded.study.conditions().first().cloned(),
+        unit: loaded.study.analysis_config().unit,
+        ..CurvesConfig::default()
+    })
+}
+
+/// The library's pointwise curve comparison of the loaded cohort at level `alpha`.
+pub fn curves_report(loaded: &Loaded, alpha: Alpha) -> anyhow::Result<CurvesReport> {
+    let config = curves_config(loaded, alpha)?;
+    loaded
+        .clinic
+        .curves(&config)
+        .context("comparing the curves")
 }
 
 pub fn flow_figure(loaded: &Loaded) -> FlowFigure {
     FlowFigure {
-        report: loaded.cohort.report().clone(),
-        group_order: vec![analysis::GROUP_A.to_owned(), analysis::GROUP_B.to_owned()],
+        report: loaded.clinic.cohort.report().clone(),
+        group_order: loaded.study.group_names(),
     }
 }
 
@@ -209,7 +221,11 @@ pub fn flow_figure(loaded: &Loaded) -> FlowFigure {
 /// points are the per-leg parameters the correlation was computed on (the legs of
 /// the group with both values; the unit is the leg).
 pub fn scatter_figure(loaded: &Loaded, report: &AnalysisReport) -> ScatterFigure {
-    let params = ParamTable::compute(&loaded.cohort, &loaded.kinematics, &report.windows);
+    let params = ParamTable::compute(
+        &loaded.clinic.cohort,
+        &loaded.clinic.kinematics,
+        &report.windows,
+    );
     let groups: Vec<&str> = {
         let mut g: Vec<&str> = Vec::new();
         for c in &report.correlations {
@@ -227,6 +243,7 @@ pub fn scatter_figure(loaded: &Loaded, report: &AnalysisReport) -> ScatterFigure
                 .legs()
                 .iter()
                 .filter(|l| l.group == c.group)
+                .filter(|l| c.condition.is_none() || l.key.condition == c.condition)
                 .filter_map(|l| {
                     Some((
                         params.value(l, c.x, &c.window)?,
@@ -235,7 +252,10 @@ pub fn scatter_figure(loaded: &Loaded, report: &AnalysisReport) -> ScatterFigure
                 })
                 .collect();
             ScatterPanel {
-                group: c.group.clone(),
+                group: match &c.condition {
+                    Some(cond) => format!("{} ({cond})", c.group),
+                    None => c.group.clone(),
+                },
                 group_index: groups.iter().position(|g| *g == c.group).unwrap_or(0),
                 window: c.window.clone(),
                 x: c.x,

@@ -16,7 +16,9 @@ use serde::Serialize;
 use triceps_sim::claims::{self, ClaimVerdict};
 use triceps_sim::{Angles, Model, Muscle, Parameters, Posture, PostureLibrary, RunResult, Side};
 
-use crate::render::{num, print_json, print_tables, Format, Table};
+use gait_study::tables;
+
+use crate::render::{print_json, print_tables, Format, Table};
 
 /// Which muscle condition(s) to run.
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -74,7 +76,6 @@ pub struct SimulateArgs {
 struct Config {
     params: Parameters,
     library: PostureLibrary,
-    set_name: String,
     postures: Vec<Posture>,
     muscles: Vec<Muscle>,
     side: Side,
@@ -138,7 +139,6 @@ fn configure(args: &SimulateArgs) -> anyhow::Result<Config> {
     };
     Ok(Config {
         params,
-        set_name: set.name.clone(),
         library,
         postures,
         muscles,
@@ -202,95 +202,15 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<ExitCode> {
             postures_file: cfg.library.source.display().to_string(),
             parameters: &cfg.params,
         })?,
-        f => print_tables(&tables(&cfg, &runs, claims.as_deref()), f, None)?,
+        f => print_tables(&tables(&runs, claims.as_deref()), f, None)?,
     }
     Ok(ExitCode::SUCCESS)
 }
 
-/// Row labels of the nine changes, with units.
-const ANGLE_LABELS: [&str; 9] = [
-    "pelvic obliquity (deg)",
-    "pelvic anterior tilt (deg)",
-    "pelvic retraction (deg)",
-    "hip adduction (deg)",
-    "hip extension (deg)",
-    "hip internal rotation (deg)",
-    "knee extension (deg)",
-    "ankle plantarflexion (deg)",
-    "foot inclination (deg)",
-];
-
-fn tables(cfg: &Config, runs: &[RunResult], claims: Option<&[ClaimVerdict]>) -> Vec<Table> {
-    let mut header: Vec<&str> = vec!["muscle", "change at recoil"];
-    header.extend(cfg.postures.iter().map(|p| p.name.as_str()));
-    let mut changes = Table::new(
-        "changes",
-        &format!(
-            "Change from start at muscle recoil (deg; paper's signs), posture set {}, side {}",
-            cfg.set_name,
-            cfg.side.letter()
-        ),
-        &header,
-    );
-    for &m in &cfg.muscles {
-        let row_runs: Vec<&RunResult> = cfg
-            .postures
-            .iter()
-            .map(|p| {
-                runs.iter()
-                    .find(|r| r.posture == p.name && r.muscle == m)
-                    .expect("every posture × muscle was run")
-            })
-            .collect();
-        for (i, label) in ANGLE_LABELS.iter().enumerate() {
-            let mut row = vec![m.name().to_owned(), (*label).to_owned()];
-            row.extend(
-                row_runs
-                    .iter()
-                    .map(|r| num(Some(r.changes_deg.values()[i]), 1)),
-            );
-            changes.push(row);
-        }
-        let mut row = vec![m.name().to_owned(), "recoil time (s)".to_owned()];
-        row.extend(row_runs.iter().map(|r| {
-            if r.recoiled {
-                num(Some(r.recoil_time_s), 3)
-            } else {
-                format!("none by {}", num(Some(r.recoil_time_s), 3))
-            }
-        }));
-        changes.push(row);
-    }
-    let mut stats = Table::new(
-        "runs",
-        "Runs: integration work and contact",
-        &[
-            "posture",
-            "muscle",
-            "recoiled",
-            "time (s)",
-            "steps",
-            "rejected steps",
-            "function evaluations",
-            "max penetration (mm)",
-        ],
-    );
-    for r in runs {
-        stats.push(vec![
-            r.posture.clone(),
-            r.muscle.name().to_owned(),
-            if r.recoiled { "yes" } else { "no" }.to_owned(),
-            num(Some(r.recoil_time_s), 4),
-            r.stats.steps.to_string(),
-            r.stats.rejected_steps.to_string(),
-            r.stats.function_evaluations.to_string(),
-            num(Some(r.stats.max_penetration_m * 1e3), 4),
-        ]);
-    }
-    let mut out = vec![changes, stats];
+fn tables(runs: &[RunResult], claims: Option<&[ClaimVerdict]>) -> Vec<Table> {
+    let mut out = vec![tables::model_table(runs), tables::runs_table(runs)];
     if let Some(claims) = claims {
-        let t = claims_table(claims);
-        out.push(t);
+        out.push(tables::claims_table(claims));
     }
     out
 }
@@ -353,29 +273,4 @@ impl TrajectoryWriter {
             .flush()
             .with_context(|| format!("writing {}", self.path.display()))
     }
-}
-
-/// The paper's four claims against this model's runs (simulate and report).
-pub fn claims_table(claims: &[ClaimVerdict]) -> Table {
-    let mut t = Table::new(
-        "claims",
-        "The paper's claims (model.md) against this model's physics",
-        &[
-            "claim",
-            "reproduced",
-            "criteria held",
-            "statement",
-            "failures",
-        ],
-    );
-    for c in claims {
-        t.push(vec![
-            c.claim.to_string(),
-            if c.reproduced { "yes" } else { "no" }.to_owned(),
-            format!("{}/{}", c.held, c.checked),
-            c.statement.to_owned(),
-            c.failures.join("; "),
-        ]);
-    }
-    t
 }

@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use anyhow::Context;
 use clap::{Args, ValueEnum};
-use gaitstats::synth::{self, SynthConfig, TrialLayout};
+use gait_synth::{self as synth, SynthConfig, TrialLayout};
 
 use crate::render::{print_tables, Format, Table};
 
@@ -34,6 +34,14 @@ pub struct SynthArgs {
     /// Trial layout (default: varied at scale 1, uniform above).
     #[arg(long)]
     pub layout: Option<LayoutArg>,
+    /// A small paired cohort instead: each leg in each of these conditions,
+    /// comma-separated (e.g. barefoot,afo; the later ones carry an orthosis effect,
+    /// docs/sample-cohort.md). Both tables get a `condition` column.
+    #[arg(long, value_name = "LIST", value_delimiter = ',')]
+    pub conditions: Vec<String>,
+    /// With --conditions: keep every K-th child of the design (default 4: 28 children).
+    #[arg(long, value_name = "K", default_value_t = 4, requires = "conditions")]
+    pub every: usize,
     /// How to print the summary of what was written.
     #[arg(long, value_enum, default_value_t = Format::Table)]
     pub format: Format,
@@ -49,9 +57,17 @@ pub fn run(args: &SynthArgs) -> anyhow::Result<ExitCode> {
     }
     let start = Instant::now();
     let cohort = synth::generate(&config).context("generating the synthetic cohort")?;
-    let written = cohort
-        .write_to(&args.out)
-        .with_context(|| format!("writing the synthetic cohort to {}", args.out.display()))?;
+    let written = if args.conditions.is_empty() {
+        cohort.write_to(&args.out)
+    } else {
+        let conditions: Vec<String> = args
+            .conditions
+            .iter()
+            .map(|c| c.trim().to_owned())
+            .collect();
+        cohort.write_conditions_to(&args.out, &conditions, args.every)
+    }
+    .with_context(|| format!("writing the synthetic cohort to {}", args.out.display()))?;
     let seconds = start.elapsed().as_secs_f64();
 
     let size = |p: &std::path::Path| std::fs::metadata(p).map(|m| m.len()).unwrap_or(0);
@@ -69,7 +85,7 @@ pub fn run(args: &SynthArgs) -> anyhow::Result<ExitCode> {
         (&written.kinematics, Some(written.kinematics_rows)),
         (&written.readme, None),
     ] {
-        files.push(vec![
+        files.push_text(vec![
             path.display().to_string(),
             rows.map(|r| r.to_string()).unwrap_or_default(),
             size(path).to_string(),
@@ -85,9 +101,9 @@ pub fn run(args: &SynthArgs) -> anyhow::Result<ExitCode> {
         &["step", "criterion", "removed (legs)", "left (legs)"],
     );
     for (i, (criterion, removed, left)) in flow.steps.iter().enumerate() {
-        steps.push(vec![
+        steps.push_text(vec![
             (i + 1).to_string(),
-            criterion.name().to_owned(),
+            gaitstats::Criteria::default().name(*criterion),
             removed.to_string(),
             left.to_string(),
         ]);
@@ -98,7 +114,7 @@ pub fn run(args: &SynthArgs) -> anyhow::Result<ExitCode> {
         &["group", "patients", "legs"],
     );
     for (name, (patients, legs)) in [("hemiplegia", flow.hemiplegia), ("diplegia", flow.diplegia)] {
-        groups.push(vec![
+        groups.push_text(vec![
             name.to_owned(),
             patients.to_string(),
             legs.to_string(),
@@ -119,7 +135,7 @@ pub fn run(args: &SynthArgs) -> anyhow::Result<ExitCode> {
                 "legs_in": flow.legs_in,
                 "patients_in": flow.patients_in,
                 "steps": flow.steps.iter().map(|(c, removed, left)| serde_json::json!({
-                    "criterion": c.name(), "removed_legs": removed, "legs_left": left,
+                    "criterion": gaitstats::Criteria::default().name(*c), "removed_legs": removed, "legs_left": left,
                 })).collect::<Vec<_>>(),
                 "groups": {
                     "hemiplegia": { "patients": flow.hemiplegia.0, "legs": flow.hemiplegia.1 },

@@ -9,7 +9,7 @@ use polars::prelude::*;
 
 use super::{read_as_text, read_header, read_with_schema, require_column, sheet_row, text_column};
 use crate::error::{Error, Result};
-use crate::leg::{parse_date, LegKey, Side};
+use crate::leg::{parse_date, LegKey, Side, CONDITION_COLUMN};
 use crate::variable::Column;
 
 /// Number of samples of the normalised cycle: 0, 1, …, 100 %.
@@ -80,16 +80,58 @@ pub struct Kinematics {
     files: Vec<PathBuf>,
     legs: BTreeMap<LegKey, LegCurves>,
     columns: Vec<Column>,
+    has_condition: bool,
 }
 
 impl Kinematics {
     /// Reads one or more kinematics files. A trial is identified by its file and its
     /// (patient_id, side, visit_date, trial); trials of one leg may be spread over files.
+    ///
+    /// The same trial (leg and trial id) in two files, or the same file given twice, is
+    /// an error naming both places; so is a `condition` column in some files and not
+    /// in others.
     pub fn read(paths: &[PathBuf]) -> Result<Kinematics> {
         let mut acc: HashMap<LegKey, LegAcc> = HashMap::new();
         let mut columns = Vec::new();
-        for path in paths {
-            for c in read_file(path, &mut acc)? {
+        let mut seen: HashMap<(LegKey, String), SourceRow> = HashMap::new();
+        let mut condition: Option<(bool, &Path)> = None;
+        for (i, path) in paths.iter().enumerate() {
+            let same = |a: &Path, b: &Path| match (a.canonicalize(), b.canonicalize()) {
+                (Ok(x), Ok(y)) => x == y,
+                _ => a == b,
+            };
+            if let Some(first) = paths[..i].iter().find(|p| same(p, path)) {
+                return Err(Error::file(
+                    path,
+                    format!(
+                        "this kinematics file is given twice (also as {})",
+                        first.display()
+                    ),
+                ));
+            }
+            let (present, has_condition) = read_file(path, &mut acc, &mut seen)?;
+            match condition {
+                None => condition = Some((has_condition, path)),
+                Some((had, first)) if had != has_condition => {
+                    let (with, without) = if had {
+                        (first, path.as_path())
+                    } else {
+                        (path.as_path(), first)
+                    };
+                    return Err(Error::Input {
+                        path: without.to_path_buf(),
+                        row: Some(1),
+                        column: Some(CONDITION_COLUMN.into()),
+                        value: None,
+                        reason: format!(
+                            "this file has no `condition` column but {} has one: give every kinematics file the column, or none",
+                            with.display()
+                        ),
+                    });
+                }
+                Some(_) => {}
+            }
+            for c in present {
                 if !columns.contains(&c) {
                     columns.push(c);
                 }
@@ -107,7 +149,13 @@ impl Kinematics {
             files: paths.to_vec(),
             legs,
             columns,
+            has_condition: condition.is_some_and(|(c, _)| c),
         })
+    }
+
+    /// Whether the files have a `condition` column (then every leg key carries one).
+    pub fn has_condition(&self) -> bool {
+        self.has_condition
     }
 
     /// Expands file names and glob patterns (`trials/*.csv`) into a sorted list of
@@ -236,8 +284,15 @@ impl NumColumn<'_> {
     }
 }
 
-fn read_file(path: &Path, acc: &mut HashMap<LegKey, LegAcc>) -> Result<Vec<Column>> {
+/// Reads one file into `acc`; returns the value columns present and whether the file
+/// has a `condition` column. `seen` holds every trial read so far, with where it starts.
+fn read_file(
+    path: &Path,
+    acc: &mut HashMap<LegKey, LegAcc>,
+    seen: &mut HashMap<(LegKey, String), SourceRow>,
+) -> Result<(Vec<Column>, bool)> {
     let header = read_header(path)?;
+    let has_condition = header.iter().any(|h| h == CONDITION_COLUMN);
     for c in KEY_COLUMNS {
         require_column(path, &header, c)?;
     }
@@ -305,9 +360,14 @@ fn read_file(path: &Path, acc: &mut HashMap<LegKey, LegAcc>) -> Result<Vec<Colum
     let side = text_column(&df, path, "side")?;
     let visit = text_column(&df, path, "visit_date")?;
     let trial = text_column(&df, path, "trial")?;
+    let condition = if has_condition {
+        Some(text_column(&df, path, CONDITION_COLUMN)?)
+    } else {
+        None
+    };
     let mut trial_index: HashMap<(LegKey, String), usize> = HashMap::new();
     let mut trials: Vec<(LegKey, Vec<u32>)> = Vec::new();
-    let mut prev: Option<(&str, &str, &str, &str)> = None;
+    let mut prev: Option<(&str, &str, &str, &str, &str)> = None;
     let mut current = 0usize;
     for (i, (((p, s), v), t)) in patient
         .iter()
@@ -317,20 +377,27 @@ fn read_file(path: &Path, acc: &mut HashMap<LegKey, LegAcc>) -> Result<Vec<Colum
         .enumerate()
     {
         let row = sheet_row(i);
+        let c = condition
+            .as_ref()
+            .map_or("", |col| col.get(i).unwrap_or(""));
         let here = (
             p.unwrap_or(""),
             s.unwrap_or(""),
             v.unwrap_or(""),
             t.unwrap_or(""),
+            c,
         );
         if prev != Some(here) {
-            let (p, s, v, t) = here;
-            for (name, value) in [
+            let (p, s, v, t, c) = here;
+            let key_cells = [
                 ("patient_id", p),
                 ("side", s),
                 ("visit_date", v),
                 ("trial", t),
-            ] {
+                (CONDITION_COLUMN, c),
+            ];
+            for (name, value) in &key_cells[..if has_condition { 5 } else { 4 }] {
+                let (name, value) = (*name, *value);
                 if value.trim().is_empty() {
                     return Err(Error::cell(path, row, name, value, "a value is required"));
                 }
@@ -350,12 +417,33 @@ fn read_file(path: &Path, acc: &mut HashMap<LegKey, LegAcc>) -> Result<Vec<Colum
                 patient_id: p.trim().to_owned(),
                 side,
                 visit_date,
+                condition: has_condition.then(|| c.trim().to_owned()),
             };
             let next = trials.len();
-            current = *trial_index
-                .entry((key.clone(), t.trim().to_owned()))
-                .or_insert(next);
+            let id = (key.clone(), t.trim().to_owned());
+            current = *trial_index.entry(id.clone()).or_insert(next);
             if current == next {
+                if let Some(first) = seen.get(&id) {
+                    return Err(Error::cell(
+                        path,
+                        row,
+                        "trial",
+                        t,
+                        format!(
+                            "trial `{}` of leg {key} is also in {} (row {}): a trial may be in one file only",
+                            t.trim(),
+                            first.path.display(),
+                            first.row
+                        ),
+                    ));
+                }
+                seen.insert(
+                    id,
+                    SourceRow {
+                        path: path.to_path_buf(),
+                        row,
+                    },
+                );
                 trials.push((key, Vec::with_capacity(GRID_LEN)));
             }
             prev = Some(here);
@@ -385,7 +473,7 @@ fn read_file(path: &Path, acc: &mut HashMap<LegKey, LegAcc>) -> Result<Vec<Colum
             }
         }
     }
-    Ok(present)
+    Ok((present, has_condition))
 }
 
 /// Nulls where values are required, and NaN or infinite values anywhere.

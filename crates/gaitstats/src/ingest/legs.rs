@@ -1,6 +1,6 @@
 //! The legs table (`legs.csv`): one row per leg per gait analysis.
 
-use std::collections::{BTreeSet, HashMap};
+use std::collections::{BTreeMap, BTreeSet, HashMap};
 use std::path::{Path, PathBuf};
 
 use chrono::NaiveDate;
@@ -8,7 +8,7 @@ use serde::Serialize;
 
 use super::{read_as_text, read_header, require_column, sheet_row, text_column};
 use crate::error::{Error, Result};
-use crate::leg::{parse_bool, parse_date, LegKey, Side};
+use crate::leg::{parse_bool, parse_date, LegKey, Side, CONDITION_COLUMN};
 
 /// Columns every legs table must have. The criterion columns are required only while
 /// their criterion is on (checked by the cohort), the descriptive ones never.
@@ -33,6 +33,17 @@ pub struct LegRecord {
     pub last_botox_date: Option<NaiveDate>,
     pub last_casting_date: Option<NaiveDate>,
     pub previous_surgery: Option<bool>,
+    /// Every non-empty cell of the row as written (trimmed), by column name — what a
+    /// study's groups may be defined on.
+    #[serde(skip)]
+    pub cells: BTreeMap<String, String>,
+}
+
+impl LegRecord {
+    /// The trimmed text of `column` in this row (`None`: empty or no such column).
+    pub fn cell(&self, column: &str) -> Option<&str> {
+        self.cells.get(column).map(String::as_str)
+    }
 }
 
 /// The legs table as read.
@@ -82,6 +93,16 @@ impl LegsTable {
         let botox = cell("last_botox_date")?;
         let casting = cell("last_casting_date")?;
         let surgery = cell("previous_surgery")?;
+        let condition = header
+            .iter()
+            .any(|h| h == CONDITION_COLUMN)
+            .then(|| cell(CONDITION_COLUMN))
+            .transpose()?;
+        // Every column's text, for groups defined on any column.
+        let mut all_cells: Vec<(String, Vec<Option<String>>)> = Vec::with_capacity(header.len());
+        for name in &header {
+            all_cells.push((name.clone(), cell(name)?));
+        }
 
         let mut legs = Vec::with_capacity(df.height());
         let mut seen: HashMap<LegKey, usize> = HashMap::new();
@@ -106,10 +127,15 @@ impl LegsTable {
                     "expected an ISO date YYYY-MM-DD",
                 )
             })?;
+            let condition = match &condition {
+                Some(col) => Some(required(col, CONDITION_COLUMN)?),
+                None => None,
+            };
             let key = LegKey {
                 patient_id,
                 side,
                 visit_date,
+                condition,
             };
             if let Some(first) = seen.insert(key.clone(), row) {
                 return Err(Error::cell(
@@ -117,7 +143,14 @@ impl LegsTable {
                     row,
                     "patient_id",
                     &key.to_string(),
-                    format!("the same leg (patient_id, side, visit_date) is also on row {first}"),
+                    format!(
+                        "the same leg ({}) is also on row {first}",
+                        if key.condition.is_some() {
+                            "patient_id, side, visit_date, condition"
+                        } else {
+                            "patient_id, side, visit_date"
+                        }
+                    ),
                 ));
             }
             let boolean = |col: &[Option<String>], name: &str| -> Result<Option<bool>> {
@@ -173,6 +206,10 @@ impl LegsTable {
                 last_botox_date: date(&botox, "last_botox_date")?,
                 last_casting_date: date(&casting, "last_casting_date")?,
                 previous_surgery: boolean(&surgery, "previous_surgery")?,
+                cells: all_cells
+                    .iter()
+                    .filter_map(|(name, col)| col[i].clone().map(|v| (name.clone(), v)))
+                    .collect(),
                 key,
             });
         }

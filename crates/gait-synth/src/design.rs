@@ -12,10 +12,10 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Gamma, StandardNormal};
 
-use super::format::{push_fixed, rounded};
-use super::model::{push_date, Deviation, LegModel, TrialModel, Trig, VarModel, Wave};
-use super::normative::Normative;
-use super::{
+use crate::format::{push_fixed, rounded};
+use crate::model::{push_date, Deviation, LegModel, TrialModel, Trig, VarModel, Wave};
+use crate::normative::Normative;
+use crate::{
     DesignedFlow, Side, SynthCohort, SynthConfig, SynthLeg, TrialLayout, Var, VALUE_DECIMALS,
 };
 
@@ -28,54 +28,8 @@ pub enum Group {
     Other,
 }
 
-/// The study's criteria, in the order they run (`data-and-stats.md`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum Criterion {
-    /// Diagnosis hemiplegia or diplegia.
-    Diagnosis,
-    /// The leg is involved.
-    Involved,
-    /// A full instrumented gait analysis exists.
-    FullGaitAnalysis,
-    /// Plantarflexion at initial contact ≥ 5°.
-    PlantarflexionAtInitialContact,
-    /// Abnormal medial gastrocnemius activity in terminal swing.
-    MgTerminalSwing,
-    /// Botulinum toxin within 6 months before the visit (exclusion).
-    BotoxWithin6Months,
-    /// Casting within 12 months before the visit (exclusion).
-    CastingWithin12Months,
-    /// Any previous surgery (exclusion).
-    PreviousSurgery,
-}
-
-impl Criterion {
-    /// Every criterion in the study's order.
-    pub const ALL: [Criterion; 8] = [
-        Criterion::Diagnosis,
-        Criterion::Involved,
-        Criterion::FullGaitAnalysis,
-        Criterion::PlantarflexionAtInitialContact,
-        Criterion::MgTerminalSwing,
-        Criterion::BotoxWithin6Months,
-        Criterion::CastingWithin12Months,
-        Criterion::PreviousSurgery,
-    ];
-
-    /// snake_case name, as written in `synth_expected`.
-    pub fn name(self) -> &'static str {
-        match self {
-            Criterion::Diagnosis => "diagnosis",
-            Criterion::Involved => "involved",
-            Criterion::FullGaitAnalysis => "full_gait_analysis",
-            Criterion::PlantarflexionAtInitialContact => "plantarflexion_at_initial_contact",
-            Criterion::MgTerminalSwing => "mg_terminal_swing",
-            Criterion::BotoxWithin6Months => "botox_within_6_months",
-            Criterion::CastingWithin12Months => "casting_within_12_months",
-            Criterion::PreviousSurgery => "previous_surgery",
-        }
-    }
-}
+/// The study's criteria are gaitstats' own: the design names the one each leg fails.
+pub use gaitstats::cohort::Criterion;
 
 /// What the study's default criteria should do with a leg.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -87,11 +41,12 @@ pub enum Expected {
 }
 
 impl Expected {
-    /// `included` or the criterion's name.
-    pub fn label(self) -> &'static str {
+    /// `included` or the criterion's name, as the cohort names it with the study's
+    /// default criteria (`botox_6_months`, `pf_at_initial_contact`, …).
+    pub fn label(self) -> String {
         match self {
-            Expected::Included => "included",
-            Expected::RemovedBy(c) => c.name(),
+            Expected::Included => "included".to_owned(),
+            Expected::RemovedBy(c) => gaitstats::Criteria::default().name(c),
         }
     }
 }
@@ -108,35 +63,35 @@ pub(crate) const DIPL_BILATERAL: usize = 33;
 pub(crate) const DIPL_UNILATERAL_OTHER_LEG: [Criterion; 14] = [
     Criterion::Involved,
     Criterion::Involved,
-    Criterion::PlantarflexionAtInitialContact,
-    Criterion::PlantarflexionAtInitialContact,
-    Criterion::PlantarflexionAtInitialContact,
-    Criterion::PlantarflexionAtInitialContact,
+    Criterion::PfAtInitialContact,
+    Criterion::PfAtInitialContact,
+    Criterion::PfAtInitialContact,
+    Criterion::PfAtInitialContact,
     Criterion::MgTerminalSwing,
     Criterion::MgTerminalSwing,
     Criterion::MgTerminalSwing,
     Criterion::MgTerminalSwing,
-    Criterion::BotoxWithin6Months, // injected on the visit day itself
-    Criterion::BotoxWithin6Months,
-    Criterion::CastingWithin12Months,
+    Criterion::Botox, // injected on the visit day itself
+    Criterion::Botox,
+    Criterion::Casting,
     Criterion::PreviousSurgery,
 ];
 /// Extra hemiplegic children whose involved leg fails this criterion.
 pub(crate) const HEMI_EXTRA: [Criterion; 9] = [
     Criterion::FullGaitAnalysis,
-    Criterion::PlantarflexionAtInitialContact,
-    Criterion::PlantarflexionAtInitialContact,
+    Criterion::PfAtInitialContact,
+    Criterion::PfAtInitialContact,
     Criterion::MgTerminalSwing,
     Criterion::MgTerminalSwing,
-    Criterion::BotoxWithin6Months,
-    Criterion::BotoxWithin6Months, // one day inside the window, month-end visit
-    Criterion::CastingWithin12Months,
+    Criterion::Botox,
+    Criterion::Botox, // one day inside the window, month-end visit
+    Criterion::Casting,
     Criterion::PreviousSurgery,
 ];
 /// Extra diplegic children whose two legs both fail this criterion.
 pub(crate) const DIPL_EXTRA: [Criterion; 3] = [
     Criterion::FullGaitAnalysis,
-    Criterion::CastingWithin12Months,
+    Criterion::Casting,
     Criterion::PreviousSurgery,
 ];
 /// Children with another diagnosis (both legs removed by the diagnosis criterion).
@@ -472,7 +427,7 @@ fn draw_trials(d: &mut Draw, layout: TrialLayout, leg_foot_off: f64) -> Vec<Tria
             };
             let fo = rounded(
                 d.normal(leg_foot_off, TRIAL_FOOT_OFF_SD).clamp(50.0, 72.0),
-                super::FOOT_OFF_DECIMALS,
+                crate::FOOT_OFF_DECIMALS,
             );
             let mut noise = [Wave::default(); 11];
             for var in Var::ALL {
@@ -498,7 +453,7 @@ fn draw_trials(d: &mut Draw, layout: TrialLayout, leg_foot_off: f64) -> Vec<Tria
         if (mean - mean.round()).abs() >= 0.01 {
             break;
         }
-        trials[0].foot_off_pct = rounded(trials[0].foot_off_pct + 0.05, super::FOOT_OFF_DECIMALS);
+        trials[0].foot_off_pct = rounded(trials[0].foot_off_pct + 0.05, crate::FOOT_OFF_DECIMALS);
     }
     trials
 }
@@ -668,9 +623,9 @@ fn leg_for(
     let fails_at = |c: C| fails == Some(c);
     let involved = !fails_at(C::Involved) && kind != LegKind::HemiUninvolved;
     let fga = !fails_at(C::FullGaitAnalysis);
-    let rule = if fails_at(C::PlantarflexionAtInitialContact) {
+    let rule = if fails_at(C::PfAtInitialContact) {
         PfRule::Fail
-    } else if fails.is_none_or(|f| f > C::PlantarflexionAtInitialContact) {
+    } else if fails.is_none_or(|f| f > C::PfAtInitialContact) {
         PfRule::Pass
     } else {
         PfRule::Any
@@ -688,10 +643,10 @@ fn leg_for(
     } else {
         (None, None)
     };
-    if fails_at(C::BotoxWithin6Months) {
+    if fails_at(C::Botox) {
         botox = Some(days_before(visit, d.int(20, 150)));
     }
-    if fails_at(C::CastingWithin12Months) {
+    if fails_at(C::Casting) {
         casting = Some(days_before(visit, d.int(30, 330)));
     }
     let surgery = fails_at(C::PreviousSurgery);
@@ -866,7 +821,7 @@ fn draw_copy(d: &mut Draw, layout: TrialLayout, norm: &Normative, trig: &Trig) -
                 side,
                 &shared,
                 earlier,
-                Some(C::BotoxWithin6Months),
+                Some(C::Botox),
                 layout,
                 norm,
                 trig,
@@ -908,7 +863,7 @@ fn draw_copy(d: &mut Draw, layout: TrialLayout, norm: &Normative, trig: &Trig) -
 
     // Diplegia, one leg included, the other failing one criterion. The first botox
     // failure is an injection on the visit day ("not after the visit date": within).
-    let visit_day_botox = nth_index(&DIPL_UNILATERAL_OTHER_LEG, C::BotoxWithin6Months, 0);
+    let visit_day_botox = nth_index(&DIPL_UNILATERAL_OTHER_LEG, C::Botox, 0);
     for (i, fail) in DIPL_UNILATERAL_OTHER_LEG.iter().copied().enumerate() {
         let visit = d.visit();
         let failing_side = d.side();
@@ -931,7 +886,7 @@ fn draw_copy(d: &mut Draw, layout: TrialLayout, norm: &Normative, trig: &Trig) -
 
     // Hemiplegia, designed exclusions. The second botox failure is the month-end case:
     // 2005-03-01 is one day after 2005-08-31 − 6 months (= 2005-02-28): within.
-    let month_end = nth_index(&HEMI_EXTRA, C::BotoxWithin6Months, 1);
+    let month_end = nth_index(&HEMI_EXTRA, C::Botox, 1);
     for (i, fail) in HEMI_EXTRA.iter().copied().enumerate() {
         let visit = if Some(i) == month_end {
             date(2005, 8, 31)
@@ -1421,7 +1376,7 @@ fn push_opt_date(out: &mut Vec<u8>, d: Option<NaiveDate>) {
     }
 }
 
-/// One `legs.csv` row, in [`super::LEGS_COLUMNS`] order.
+/// One `legs.csv` row, in [`crate::LEGS_COLUMNS`] order.
 pub(crate) fn push_leg_row(out: &mut Vec<u8>, leg: &SynthLeg) {
     out.extend_from_slice(leg.patient_id.as_bytes());
     out.push(b',');
@@ -1520,7 +1475,7 @@ pub(crate) fn readme(cohort: &SynthCohort) -> String {
         let _ = writeln!(
             s,
             "  {:<34} removed {:>5}  left {:>6}",
-            c.name(),
+            gaitstats::Criteria::default().name(*c),
             removed,
             left
         );

@@ -38,6 +38,8 @@
 //! # Ok::<(), gaitstats::Error>(())
 //! ```
 
+mod paired;
+
 use std::collections::{BTreeSet, HashMap};
 use std::fmt;
 use std::str::FromStr;
@@ -104,7 +106,30 @@ impl FromStr for Unit {
     }
 }
 
-/// One correlation to compute: Spearman of `x` against `y` over `window` in `group`.
+/// How a correlation is measured.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+#[non_exhaustive]
+pub enum CorrMethod {
+    /// Spearman's rank correlation (the default, as in the paper).
+    #[default]
+    Spearman,
+    /// Pearson's product-moment correlation.
+    Pearson,
+}
+
+impl CorrMethod {
+    /// `spearman` or `pearson`.
+    pub fn name(self) -> &'static str {
+        match self {
+            CorrMethod::Spearman => "spearman",
+            CorrMethod::Pearson => "pearson",
+        }
+    }
+}
+
+/// One correlation to compute: `x` against `y` over `window` in `group` (and, when the
+/// study has conditions, in one `condition`).
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
 pub struct CorrelationSpec {
     pub group: String,
@@ -112,6 +137,69 @@ pub struct CorrelationSpec {
     pub window: String,
     pub x: Parameter,
     pub y: Parameter,
+    /// Only legs in this condition (`None`: every leg of the group).
+    pub condition: Option<String>,
+    pub method: CorrMethod,
+}
+
+/// The design of a comparison.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+#[non_exhaustive]
+pub enum Design {
+    /// Group a against group b (independent samples).
+    Unpaired,
+    /// Condition a against condition b, or the first against the last visit, within
+    /// the same leg.
+    Paired,
+    /// The involved leg against the other leg of the same patient (paired).
+    LeftRight,
+}
+
+/// The test of a comparison.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+#[non_exhaustive]
+pub enum Test {
+    /// Student's t-test (pooled variance): `scipy.stats.ttest_ind`.
+    Student,
+    /// Welch's t-test: `ttest_ind(equal_var=False)`.
+    Welch,
+    /// Mann–Whitney U: `scipy.stats.mannwhitneyu`.
+    MannWhitney,
+    /// Paired t-test: `scipy.stats.ttest_rel`.
+    PairedT,
+    /// Wilcoxon signed-rank test: `scipy.stats.wilcoxon`.
+    Wilcoxon,
+}
+
+impl Test {
+    /// The JSON name (`student`, `welch`, `mann_whitney`, `paired_t`, `wilcoxon`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Test::Student => "student",
+            Test::Welch => "welch",
+            Test::MannWhitney => "mann_whitney",
+            Test::PairedT => "paired_t",
+            Test::Wilcoxon => "wilcoxon",
+        }
+    }
+
+    /// The test's name in a table title.
+    pub fn title(self) -> &'static str {
+        match self {
+            Test::Student => "Student's t-test",
+            Test::Welch => "Welch's t-test",
+            Test::MannWhitney => "Mann–Whitney U",
+            Test::PairedT => "paired t-test",
+            Test::Wilcoxon => "Wilcoxon signed-rank",
+        }
+    }
+
+    /// Whether the test compares paired observations.
+    pub fn is_paired(self) -> bool {
+        matches!(self, Test::PairedT | Test::Wilcoxon)
+    }
 }
 
 /// One comparison to compute: `parameter` over `window`, `group_a` against `group_b`.
@@ -122,6 +210,33 @@ pub struct ComparisonSpec {
     pub window: String,
     pub group_a: String,
     pub group_b: String,
+    /// Only legs in this condition (`None`: every leg of the groups).
+    pub condition: Option<String>,
+    /// `None`: Student or Welch as [`AnalysisConfig::variance`] says.
+    pub test: Option<Test>,
+}
+
+/// How the two observations of a pair are found.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+#[non_exhaustive]
+pub enum Pairing {
+    /// The same leg and visit in condition `a` and in condition `b`.
+    Conditions { a: String, b: String },
+    /// The same leg (and condition) at its first and at its last visit (a = first).
+    Visits,
+    /// The involved leg (a) and the other leg (b) of one patient at one visit.
+    LeftRight,
+}
+
+/// One paired comparison: `parameter` over `window` within `group`, paired as
+/// `pairing` says, by `test` ([`Test::PairedT`] or [`Test::Wilcoxon`]).
+#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+pub struct PairedSpec {
+    pub parameter: Parameter,
+    pub window: String,
+    pub group: String,
+    pub pairing: Pairing,
+    pub test: Test,
 }
 
 /// What [`Analysis::run`] computes, and how.
@@ -141,6 +256,8 @@ pub struct AnalysisConfig {
     pub correlations: Vec<CorrelationSpec>,
     /// The comparisons, in output order.
     pub comparisons: Vec<ComparisonSpec>,
+    /// The paired comparisons (after `comparisons` in the output).
+    pub paired: Vec<PairedSpec>,
 }
 
 impl Default for AnalysisConfig {
@@ -169,6 +286,7 @@ impl AnalysisConfig {
                 &[Parameter::PelvicRetraction, Parameter::HipInternalRotation],
             ),
             comparisons: Self::study_comparisons(GROUP_A, GROUP_B, &windows),
+            paired: Vec::new(),
         }
     }
 
@@ -197,6 +315,8 @@ impl AnalysisConfig {
                             window: (*w).to_owned(),
                             x: *x,
                             y: *y,
+                            condition: None,
+                            method: CorrMethod::Spearman,
                         });
                     }
                 }
@@ -221,6 +341,8 @@ impl AnalysisConfig {
                     window: (*w).to_owned(),
                     group_a: group_a.to_owned(),
                     group_b: group_b.to_owned(),
+                    condition: None,
+                    test: None,
                 })
             })
             .collect()
@@ -265,11 +387,16 @@ impl AnalysisConfig {
     /// The groups named by the correlations and comparisons, in order of first use.
     pub fn groups(&self) -> Vec<String> {
         let mut out: Vec<String> = Vec::new();
-        let names = self.correlations.iter().map(|c| c.group.as_str()).chain(
-            self.comparisons
-                .iter()
-                .flat_map(|c| [c.group_a.as_str(), c.group_b.as_str()]),
-        );
+        let names = self
+            .correlations
+            .iter()
+            .map(|c| c.group.as_str())
+            .chain(
+                self.comparisons
+                    .iter()
+                    .flat_map(|c| [c.group_a.as_str(), c.group_b.as_str()]),
+            )
+            .chain(self.paired.iter().map(|p| p.group.as_str()));
         for g in names {
             if !out.iter().any(|x| x == g) {
                 out.push(g.to_owned());
@@ -308,6 +435,9 @@ pub enum AnalysisError {
     /// A parameter name that does not exist.
     #[error("unknown parameter `{name}` (known: {})", Parameter::ALL.map(|p| p.name()).join(", "))]
     UnknownParameter { name: String },
+    /// A design that cannot be run (an unpaired test in a paired design, …).
+    #[error("{0}")]
+    Design(String),
     /// An invalid statistics option (alpha, permutations).
     #[error("{context}: {source}")]
     Stats {
@@ -315,6 +445,21 @@ pub enum AnalysisError {
         #[source]
         source: StatsError,
     },
+}
+
+/// The unpaired test `test` of `a` against `b`.
+fn unpaired_stats(test: Test, a: &[f64], b: &[f64]) -> ComparisonStats {
+    let mut stats = match test {
+        Test::Welch => {
+            ComparisonStats::from_ttest(test, TTestRecord::compute(a, b, Variance::Welch))
+        }
+        Test::MannWhitney => paired::mann_whitney_stats(a, b),
+        _ => {
+            ComparisonStats::from_ttest(Test::Student, TTestRecord::compute(a, b, Variance::Pooled))
+        }
+    };
+    stats.note = small_note(a.len(), b.len(), false);
+    stats
 }
 
 /// Looks up a parameter by its output name (`ankle_plantarflexion`, ...).
@@ -330,8 +475,24 @@ pub struct LeftOut {
     pub patient_id: String,
     pub side: Side,
     pub visit_date: NaiveDate,
+    /// The leg's condition (only when the tables have a `condition` column).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub condition: Option<String>,
     /// e.g. `no ankle_moment value over stance (an empty sample in the window)`.
     pub reason: String,
+}
+
+impl LeftOut {
+    /// The leg of `key`, left out for `reason`.
+    pub fn of(key: &LegKey, reason: impl Into<String>) -> Self {
+        LeftOut {
+            patient_id: key.patient_id.clone(),
+            side: key.side,
+            visit_date: key.visit_date,
+            condition: key.condition.clone(),
+            reason: reason.into(),
+        }
+    }
 }
 
 /// A requested statistic that was not run because its input column is absent.
@@ -394,8 +555,12 @@ pub struct CorrelationRow {
     pub window: String,
     pub x: Parameter,
     pub y: Parameter,
-    /// n, rho, p, p_method, permutations, ci_low, ci_high, reason, ci_reason
-    /// (flattened).
+    /// The condition of the legs correlated (null when the study has none).
+    pub condition: Option<String>,
+    /// `spearman` or `pearson`.
+    pub method: CorrMethod,
+    /// n, rho (Pearson's r under `pearson`), p, p_method, permutations, ci_low,
+    /// ci_high, reason, ci_reason, note (flattened).
     #[serde(flatten)]
     pub stats: SpearmanRecord,
     /// p after the report's adjustment (`= p` with `adjust: none`).
@@ -407,6 +572,106 @@ pub struct CorrelationRow {
     pub left_out: Vec<LeftOut>,
 }
 
+/// A pair that could not be formed, and why (a paired design never drops a leg
+/// silently).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Unmatched {
+    pub patient_id: String,
+    pub side: Side,
+    pub visit_date: NaiveDate,
+    pub condition: Option<String>,
+    pub reason: String,
+}
+
+impl Unmatched {
+    fn of(key: &LegKey, reason: impl Into<String>) -> Self {
+        Unmatched {
+            patient_id: key.patient_id.clone(),
+            side: key.side,
+            visit_date: key.visit_date,
+            condition: key.condition.clone(),
+            reason: reason.into(),
+        }
+    }
+}
+
+/// The statistics of one comparison, whatever its test: the t-test keys of the output
+/// contract (null where a test has no such quantity) and the keys every design shares.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ComparisonStats {
+    /// `student`, `welch`, `mann_whitney`, `paired_t` or `wilcoxon`.
+    pub test: Test,
+    /// Observations of a and of b (the number of pairs in a paired design).
+    pub n_a: usize,
+    pub n_b: usize,
+    pub mean_a: Option<f64>,
+    pub mean_b: Option<f64>,
+    /// Mean difference a − b (paired: the mean of the pairs' differences).
+    pub mean_diff: Option<f64>,
+    /// 95 % CI of the mean difference (t-tests).
+    pub ci_low: Option<f64>,
+    pub ci_high: Option<f64>,
+    /// t and its df (t-tests).
+    pub t: Option<f64>,
+    pub df: Option<f64>,
+    /// Two-sided p-value (scipy's defaults).
+    pub p: Option<f64>,
+    /// Hedges' g (unpaired t-tests).
+    pub hedges_g: Option<f64>,
+    /// Why the test is null.
+    pub reason: Option<String>,
+    /// The test statistic as scipy reports it: t; U of group a; Wilcoxon's
+    /// W = min(W+, W−).
+    pub statistic: Option<f64>,
+    /// = `mean_diff` (the name every design shares).
+    pub mean_difference: Option<f64>,
+    /// Pairs (paired designs; null for unpaired).
+    pub n_pairs: Option<usize>,
+    /// How p was obtained (`t`, `exact`, `normal_approximation`, …).
+    pub p_method: Option<String>,
+    /// A caution, e.g. fewer than 5 observations in a group.
+    pub note: Option<String>,
+}
+
+impl ComparisonStats {
+    fn from_ttest(test: Test, r: TTestRecord) -> Self {
+        ComparisonStats {
+            test,
+            n_a: r.n_a,
+            n_b: r.n_b,
+            mean_a: r.mean_a,
+            mean_b: r.mean_b,
+            mean_diff: r.mean_diff,
+            ci_low: r.ci_low,
+            ci_high: r.ci_high,
+            t: r.t,
+            df: r.df,
+            p: r.p,
+            hedges_g: r.hedges_g,
+            reason: r.reason,
+            statistic: r.t,
+            mean_difference: r.mean_diff,
+            n_pairs: None,
+            p_method: r.p.map(|_| "t".to_owned()),
+            note: None,
+        }
+    }
+}
+
+/// Below this many observations in a group (or pairs), a test carries a note and no
+/// summary verdict rests on it.
+pub const SMALL_N: usize = 5;
+
+fn small_note(n_a: usize, n_b: usize, paired: bool) -> Option<String> {
+    if paired {
+        (n_a < SMALL_N).then(|| format!("n < {SMALL_N}: only {n_a} pairs; read with caution"))
+    } else {
+        (n_a.min(n_b) < SMALL_N).then(|| {
+            format!("n < {SMALL_N} in a group (n_a = {n_a}, n_b = {n_b}); read with caution")
+        })
+    }
+}
+
 /// One row of `comparisons`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ComparisonRow {
@@ -414,12 +679,23 @@ pub struct ComparisonRow {
     pub window: String,
     /// `deg`, `N·m/kg` or `W/kg`.
     pub unit: &'static str,
+    /// `unpaired`, `paired` or `left_right`.
+    pub design: Design,
+    /// Unpaired: the two groups. Paired: both the group; left–right: `involved` and
+    /// `other` within the group.
     pub group_a: String,
     pub group_b: String,
+    /// The group of a paired design (null for unpaired).
+    pub group: Option<String>,
+    /// The conditions compared (paired by condition), or the one condition an
+    /// unpaired comparison is restricted to (both the same); null otherwise.
+    pub condition_a: Option<String>,
+    pub condition_b: Option<String>,
     /// test, n_a, n_b, mean_a, mean_b, mean_diff, ci_low, ci_high, t, df, p,
-    /// hedges_g, reason (flattened).
+    /// hedges_g, reason, statistic, mean_difference, n_pairs, p_method, note
+    /// (flattened).
     #[serde(flatten)]
-    pub stats: TTestRecord,
+    pub stats: ComparisonStats,
     /// p after the report's adjustment (`= p` with `adjust: none`).
     pub p_adjusted: Option<f64>,
     pub legs_a: usize,
@@ -430,6 +706,9 @@ pub struct ComparisonRow {
     /// together (0 with unit patient).
     pub patients_with_two_legs: usize,
     pub left_out: Vec<LeftOut>,
+    /// Legs of a paired design without their pair, with the reason (empty for
+    /// unpaired).
+    pub unmatched: Vec<Unmatched>,
 }
 
 /// Everything `gaitkit analyze` prints; the output contract's `cohort`,
@@ -465,6 +744,7 @@ struct LegView<'a> {
     params: &'a params::LegParams,
     age_years: Option<f64>,
     body_mass_kg: Option<f64>,
+    involved: Option<bool>,
 }
 
 /// The observations of one group for some fields.
@@ -509,6 +789,7 @@ impl<'a> Context<'a> {
                     params: l,
                     age_years: rec.and_then(|r| r.age_years),
                     body_mass_kg: rec.and_then(|r| r.body_mass_kg),
+                    involved: rec.and_then(|r| r.involved),
                 }
             })
             .collect();
@@ -542,10 +823,16 @@ impl<'a> Context<'a> {
     }
 
     /// The group's observations with every field present, per the unit of analysis.
-    fn gather(&self, group: &str, fields: &[Field]) -> Gathered {
+    fn gather(&self, group: &str, condition: Option<&str>, fields: &[Field]) -> Gathered {
         let mut left_out = Vec::new();
         let mut rows: Vec<(&str, Vec<f64>)> = Vec::new();
-        for leg in self.legs.iter().filter(|l| l.group == group) {
+        let in_condition =
+            |l: &LegView<'_>| condition.is_none() || l.key.condition.as_deref() == condition;
+        for leg in self
+            .legs
+            .iter()
+            .filter(|l| l.group == group && in_condition(l))
+        {
             let mut vals = Vec::with_capacity(fields.len());
             let mut missing = None;
             for f in fields {
@@ -558,12 +845,7 @@ impl<'a> Context<'a> {
                 }
             }
             match missing {
-                Some(f) => left_out.push(LeftOut {
-                    patient_id: leg.key.patient_id.clone(),
-                    side: leg.key.side,
-                    visit_date: leg.key.visit_date,
-                    reason: self.missing_reason(f),
-                }),
+                Some(f) => left_out.push(LeftOut::of(leg.key, self.missing_reason(f))),
                 None => rows.push((leg.key.patient_id.as_str(), vals)),
             }
         }
@@ -649,6 +931,7 @@ fn absent_reason(p: Parameter) -> String {
 fn p_value_settings(p: PValue) -> (&'static str, Option<u64>, Option<u64>) {
     match p {
         PValue::Exact(perm) => ("permutation", Some(perm.permutations()), Some(perm.seed())),
+        PValue::Auto => ("auto", None, None),
         _ => ("t_approx", None, None),
     }
 }
@@ -694,6 +977,35 @@ impl Analysis {
             }
         }
 
+        let mut paired_specs = Vec::new();
+        for c in &config.paired {
+            let w = config.window_index(&c.window)?;
+            if !c.test.is_paired() {
+                return Err(AnalysisError::Design(format!(
+                    "{} is not a paired test (paired designs use paired_t or wilcoxon)",
+                    c.test.name()
+                )));
+            }
+            if present(kinematics, c.parameter) {
+                paired_specs.push((c, w));
+            } else {
+                skipped.push(Skipped {
+                    kind: "comparison",
+                    what: c.parameter.name().to_owned(),
+                    window: Some(c.window.clone()),
+                    reason: absent_reason(c.parameter),
+                });
+            }
+        }
+        for c in &config.comparisons {
+            if c.test.is_some_and(Test::is_paired) {
+                return Err(AnalysisError::Design(format!(
+                    "{} is a paired test: an unpaired comparison uses student, welch or mann_whitney",
+                    c.test.map_or("", Test::name)
+                )));
+            }
+        }
+
         let table = ParamTable::compute(cohort, kinematics, &config.windows);
         let ctx = Context::new(cohort, legs, &table, &config.windows, config.unit);
 
@@ -711,12 +1023,15 @@ impl Analysis {
         for (c, w) in &comp_specs {
             use_field(Field::Param(c.parameter, *w));
         }
+        for (c, w) in &paired_specs {
+            use_field(Field::Param(c.parameter, *w));
+        }
         fields.push(Field::Age);
         fields.push(Field::Mass);
         let mut descriptives = Vec::new();
         for group in config.groups() {
             for f in &fields {
-                let g = ctx.gather(&group, &[*f]);
+                let g = ctx.gather(&group, None, &[*f]);
                 let mut stats = DescriptivesRecord::compute(&g.values[0]);
                 if let Some(r) = ctx.missing_group(&group) {
                     stats.reason = Some(r);
@@ -747,8 +1062,17 @@ impl Analysis {
         let mut correlations: Vec<CorrelationRow> = corr_specs
             .iter()
             .map(|(c, w)| {
-                let g = ctx.gather(&c.group, &[Field::Param(c.x, *w), Field::Param(c.y, *w)]);
-                let mut stats = SpearmanRecord::compute(&g.values[0], &g.values[1], config.p_value);
+                let g = ctx.gather(
+                    &c.group,
+                    c.condition.as_deref(),
+                    &[Field::Param(c.x, *w), Field::Param(c.y, *w)],
+                );
+                let mut stats = match c.method {
+                    CorrMethod::Spearman => {
+                        SpearmanRecord::compute(&g.values[0], &g.values[1], config.p_value)
+                    }
+                    CorrMethod::Pearson => paired::pearson_record(&g.values[0], &g.values[1]),
+                };
                 if let Some(r) = ctx.missing_group(&c.group) {
                     stats.reason = Some(r);
                 }
@@ -757,6 +1081,8 @@ impl Analysis {
                     window: c.window.clone(),
                     x: c.x,
                     y: c.y,
+                    condition: c.condition.clone(),
+                    method: c.method,
                     stats,
                     p_adjusted: None,
                     legs: g.legs,
@@ -771,9 +1097,13 @@ impl Analysis {
             .iter()
             .map(|(c, w)| {
                 let f = [Field::Param(c.parameter, *w)];
-                let a = ctx.gather(&c.group_a, &f);
-                let b = ctx.gather(&c.group_b, &f);
-                let mut stats = TTestRecord::compute(&a.values[0], &b.values[0], config.variance);
+                let a = ctx.gather(&c.group_a, c.condition.as_deref(), &f);
+                let b = ctx.gather(&c.group_b, c.condition.as_deref(), &f);
+                let test = c.test.unwrap_or(match config.variance {
+                    Variance::Welch => Test::Welch,
+                    _ => Test::Student,
+                });
+                let mut stats = unpaired_stats(test, &a.values[0], &b.values[0]);
                 if let Some(r) = ctx
                     .missing_group(&c.group_a)
                     .or_else(|| ctx.missing_group(&c.group_b))
@@ -786,8 +1116,12 @@ impl Analysis {
                     parameter: c.parameter,
                     window: c.window.clone(),
                     unit: c.parameter.unit(),
+                    design: Design::Unpaired,
                     group_a: c.group_a.clone(),
                     group_b: c.group_b.clone(),
+                    group: None,
+                    condition_a: c.condition.clone(),
+                    condition_b: c.condition.clone(),
                     stats,
                     p_adjusted: None,
                     legs_a: a.legs,
@@ -796,9 +1130,13 @@ impl Analysis {
                     patients_b: b.patients,
                     patients_with_two_legs: a.patients_with_two_legs + b.patients_with_two_legs,
                     left_out,
+                    unmatched: Vec::new(),
                 }
             })
             .collect();
+        for (spec, w) in &paired_specs {
+            comparisons.push(paired::compare(&ctx, spec, *w));
+        }
 
         // One family: every computable p of the report.
         let ps: Vec<Option<f64>> = correlations
@@ -867,6 +1205,9 @@ pub struct CurvesConfig {
     pub variance: Variance,
     /// Significance level of the stretches (default 0.05), unadjusted as in the paper.
     pub alpha: Alpha,
+    /// Only legs in this condition (`None`: every leg; a study with conditions
+    /// compares one condition at a time).
+    pub condition: Option<String>,
 }
 
 impl Default for CurvesConfig {
@@ -878,6 +1219,7 @@ impl Default for CurvesConfig {
             unit: Unit::Leg,
             variance: Variance::Pooled,
             alpha: Alpha::default(),
+            condition: None,
         }
     }
 }
@@ -917,6 +1259,8 @@ pub struct CurvesReport {
     pub cohort: CohortReport,
     pub group_a: String,
     pub group_b: String,
+    /// The condition compared (null: every leg).
+    pub condition: Option<String>,
     pub unit: Unit,
     pub test: Variance,
     pub alpha: f64,
@@ -944,6 +1288,7 @@ pub fn curves(
     )> = cohort
         .included()
         .iter()
+        .filter(|inc| config.condition.is_none() || inc.key.condition == config.condition)
         .filter_map(|inc| kinematics.get(&inc.key).map(|c| (inc, c)))
         .collect();
     let group_reason = missing_group(&present_groups, &config.group_a)
@@ -989,15 +1334,13 @@ pub fn curves(
             for (inc, c) in legs.iter().filter(|(inc, _)| &inc.group == g) {
                 let y = params::curve(c, var);
                 match y.iter().position(|v| !v.is_finite()) {
-                    Some(k) => left_out.push(LeftOut {
-                        patient_id: inc.key.patient_id.clone(),
-                        side: inc.key.side,
-                        visit_date: inc.key.visit_date,
-                        reason: format!(
+                    Some(k) => left_out.push(LeftOut::of(
+                        &inc.key,
+                        format!(
                             "no {} value at {k} % of the cycle (empty sample)",
                             var.name()
                         ),
-                    }),
+                    )),
                     None => rows.push((inc.key.patient_id.as_str(), y)),
                 }
             }
@@ -1040,6 +1383,7 @@ pub fn curves(
         cohort: cohort.report().clone(),
         group_a: config.group_a.clone(),
         group_b: config.group_b.clone(),
+        condition: config.condition.clone(),
         unit: config.unit,
         test: config.variance,
         alpha: config.alpha.value(),

@@ -13,15 +13,16 @@
 //! the same [`SynthConfig`] always gives the same bytes (ChaCha8 random streams).
 //!
 //! ```no_run
-//! use gaitstats::synth::{generate, SynthConfig};
+//! use gait_synth::{generate, SynthConfig};
 //!
 //! let config = SynthConfig::new(2008, 1)?;
 //! let cohort = generate(&config)?;
 //! println!("{} legs, {} kinematics rows", cohort.legs().len(), cohort.kinematics_rows());
 //! cohort.write_to(std::path::Path::new("sample-out"))?;
-//! # Ok::<(), gaitstats::synth::SynthError>(())
+//! # Ok::<(), gait_synth::SynthError>(())
 //! ```
 
+mod conditions;
 mod design;
 mod format;
 mod model;
@@ -142,7 +143,7 @@ impl SynthConfig {
     }
 }
 
-pub use crate::leg::Side;
+pub use gaitstats::Side;
 
 /// One row of the synthetic legs table, with what the design intends for it.
 #[derive(Debug, Clone)]
@@ -294,7 +295,7 @@ pub const LEGS_COLUMNS: [&str; 14] = [
 ];
 
 /// The synthesised variables: the kinematics table's value columns, in its order.
-pub(crate) use crate::variable::Column as Var;
+pub(crate) use gaitstats::Column as Var;
 
 impl SynthCohort {
     pub fn config(&self) -> &SynthConfig {
@@ -428,7 +429,7 @@ mod tests {
         for leg in c.legs() {
             match leg.expected() {
                 Expected::Included => assert!(leg.pf_at_initial_contact_deg() >= 7.0),
-                Expected::RemovedBy(Criterion::PlantarflexionAtInitialContact) => {
+                Expected::RemovedBy(Criterion::PfAtInitialContact) => {
                     assert!(leg.pf_at_initial_contact_deg() <= 3.0)
                 }
                 _ => {}

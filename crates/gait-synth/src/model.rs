@@ -20,9 +20,9 @@ use std::f64::consts::PI;
 
 use chrono::NaiveDate;
 
-use super::format::{push_fixed, push_uint, rounded};
-use super::normative::Normative;
-use super::{SynthLeg, Var, FOOT_OFF_DECIMALS, VALUE_DECIMALS};
+use crate::format::{push_fixed, push_uint, rounded};
+use crate::normative::Normative;
+use crate::{SynthLeg, Var, FOOT_OFF_DECIMALS, VALUE_DECIMALS};
 
 /// Foot off of the normal curves, % of cycle: stance is 60 % of the cycle at
 /// self-selected speed (Perry & Burnfield, Gait Analysis, 2nd ed. 2010, ch. 1).

@@ -1,0 +1,747 @@
+//! A study's design: groups, criteria, conditions, windows, correlations and
+//! comparisons (unpaired, paired, left–right), read from a TOML study file
+//! ([`Study::from_toml`]) or built in code ([`Study::brunner2008`]), validated once.
+//!
+//! Every key is documented with examples in `docs/study.md`.
+
+use std::path::{Path, PathBuf};
+
+use gaitstats::analysis::{
+    self, AnalysisConfig, ComparisonSpec, CorrMethod, CorrelationSpec, Design, PairedSpec, Pairing,
+    Test, Unit, CYCLE_0_25,
+};
+use gaitstats::cohort::{GroupDef, Groups, Preset};
+use gaitstats::stats::{Adjust, PValue, Permutation, Variance};
+use gaitstats::{Criteria, Parameter, Window};
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Result, StudyError};
+
+/// Where the study's data are (paths as given, relative ones resolved against the
+/// study file's folder).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StudyData {
+    pub legs: PathBuf,
+    pub kinematics: Vec<String>,
+}
+
+/// How the p of a Spearman correlation is obtained.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum SpearmanP {
+    /// Exact (full enumeration) for n ≤ 10 without ties, the t-approximation above,
+    /// as R's `cor.test` (the default).
+    #[default]
+    Auto,
+    /// The t-approximation everywhere, as `scipy.stats.spearmanr`.
+    T,
+    /// A permutation p everywhere (enumeration for n ≤ 10, seeded Monte-Carlo above).
+    Exact,
+}
+
+/// A validated study.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Study {
+    name: String,
+    description: Option<String>,
+    path: Option<PathBuf>,
+    data: Option<StudyData>,
+    /// `None`: each diagnosis the diagnosis criterion admits is its own group (the
+    /// paper's study built in code, whose groups follow `--diagnoses`).
+    groups: Option<Vec<GroupDef>>,
+    preset: Preset,
+    criteria: Criteria,
+    conditions: Vec<String>,
+    config: AnalysisConfig,
+    spearman_p: SpearmanP,
+}
+
+// ---------------------------------------------------------------------------------
+// The file's shape (serde), turned into a `Study` by `build`.
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct StudyFile {
+    name: String,
+    description: Option<String>,
+    data: Option<DataFile>,
+    #[serde(default)]
+    groups: Vec<GroupDef>,
+    criteria: Option<toml::Table>,
+    #[serde(default)]
+    conditions: Vec<String>,
+    #[serde(default)]
+    analysis: AnalysisFile,
+    #[serde(default)]
+    windows: Vec<WindowFile>,
+    #[serde(default)]
+    correlations: Vec<CorrelationFile>,
+    #[serde(default)]
+    comparisons: Vec<ComparisonFile>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct DataFile {
+    legs: PathBuf,
+    kinematics: OneOrMany,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct AnalysisFile {
+    unit: Option<String>,
+    /// `student` (default) or `welch` for comparisons that name no test.
+    t_test: Option<String>,
+    spearman_p: Option<SpearmanP>,
+    permutations: Option<u64>,
+    seed: Option<u64>,
+    adjust: Option<String>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct WindowFile {
+    name: String,
+    start: f64,
+    end: f64,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(untagged)]
+enum OneOrMany {
+    One(String),
+    Many(Vec<String>),
+}
+
+impl OneOrMany {
+    fn list(&self) -> Vec<String> {
+        match self {
+            OneOrMany::One(s) => vec![s.clone()],
+            OneOrMany::Many(v) => v.clone(),
+        }
+    }
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CorrelationFile {
+    x: OneOrMany,
+    y: OneOrMany,
+    windows: OneOrMany,
+    groups: Option<Vec<String>>,
+    conditions: Option<Vec<String>>,
+    method: Option<CorrMethod>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ComparisonFile {
+    design: Design,
+    /// `condition` or `visit` (paired designs).
+    by: Option<String>,
+    a: Option<String>,
+    b: Option<String>,
+    groups: Option<Vec<String>>,
+    tests: Option<Vec<Test>>,
+    parameters: Vec<String>,
+    /// Unpaired comparisons within each of these conditions.
+    conditions: Option<Vec<String>>,
+}
+
+impl Study {
+    /// The paper's study (Brunner et al. 2008), as `data/studies/brunner2008.toml`
+    /// writes it: groups by `diagnosis` (hemiplegia and diplegia, those the diagnosis
+    /// criterion admits — so `--diagnoses` changes the groups too), the eight criteria,
+    /// Spearman of ankle plantarflexion with pelvic retraction and hip internal
+    /// rotation over stance and mid-stance per group, and the hemiplegia-vs-diplegia
+    /// comparisons of [`AnalysisConfig::study_comparisons`].
+    pub fn brunner2008() -> Study {
+        let mut config = AnalysisConfig::study();
+        config.p_value = PValue::Auto;
+        Study {
+            name: "brunner2008".into(),
+            description: Some(
+                "Brunner et al., Gait & Posture 28 (2008) 150-156: hemiplegia and diplegia, the paper's eight criteria, Spearman of plantarflexion with pelvic retraction and hip internal rotation, Student's t-tests between the groups".into(),
+            ),
+            path: None,
+            data: None,
+            groups: None,
+            preset: Preset::Brunner2008,
+            criteria: Criteria::default(),
+            conditions: Vec::new(),
+            config,
+            spearman_p: SpearmanP::Auto,
+        }
+    }
+
+    /// Reads and validates a study file.
+    pub fn from_toml(path: &Path) -> Result<Study> {
+        let text = std::fs::read_to_string(path).map_err(|source| StudyError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Study::from_toml_str(&text, Some(path)).map_err(|e| match e {
+            StudyError::Study { reason, .. } => StudyError::Study {
+                path: Some(path.to_path_buf()),
+                reason,
+            },
+            other => other,
+        })
+    }
+
+    /// Parses a study from TOML text; `path` (the file it came from) resolves the
+    /// `[data]` paths.
+    pub fn from_toml_str(text: &str, path: Option<&Path>) -> Result<Study> {
+        let file: StudyFile =
+            toml::from_str(text).map_err(|e| StudyError::study(e.to_string().trim().to_owned()))?;
+        build(file, path)
+    }
+
+    /// The study's name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// What the study is, in one line.
+    pub fn description(&self) -> Option<&str> {
+        self.description.as_deref()
+    }
+
+    /// The file it was read from (`None`: built in code).
+    pub fn path(&self) -> Option<&Path> {
+        self.path.as_deref()
+    }
+
+    /// The study's own data (`[data]`), if it names any.
+    pub fn data(&self) -> Option<&StudyData> {
+        self.data.as_ref()
+    }
+
+    /// The groups the study defines (`None`: one group per admitted diagnosis).
+    pub fn groups(&self) -> Option<&[GroupDef]> {
+        self.groups.as_deref()
+    }
+
+    /// The group names, in order: the defined groups, or the diagnoses the diagnosis
+    /// criterion admits (empty when it is off: then every diagnosis in the data).
+    pub fn group_names(&self) -> Vec<String> {
+        match &self.groups {
+            Some(defs) => defs.iter().map(|g| g.name.clone()).collect(),
+            None if self.criteria.diagnosis.enabled => self
+                .criteria
+                .diagnosis
+                .include
+                .iter()
+                .map(|d| d.trim().to_lowercase())
+                .collect(),
+            None => vec![analysis::GROUP_A.into(), analysis::GROUP_B.into()],
+        }
+    }
+
+    /// Whether `name` is one of the study's groups (always, for diagnosis groups
+    /// once the diagnosis criterion is off).
+    pub fn has_group(&self, name: &str) -> bool {
+        match &self.groups {
+            Some(defs) => defs.iter().any(|g| g.name == name),
+            None if self.criteria.diagnosis.enabled => self.group_names().iter().any(|g| g == name),
+            None => true,
+        }
+    }
+
+    /// The groups as the cohort applies them.
+    pub fn cohort_groups(&self) -> Groups {
+        match &self.groups {
+            Some(defs) => Groups::Defined(defs.clone()),
+            None => Groups::ByDiagnosis,
+        }
+    }
+
+    /// The criteria preset the file started from.
+    pub fn preset(&self) -> Preset {
+        self.preset
+    }
+
+    /// The criteria in force.
+    pub fn criteria(&self) -> &Criteria {
+        &self.criteria
+    }
+
+    /// Replaces the criteria (the CLI's flags override the file's).
+    pub fn set_criteria(&mut self, criteria: Criteria) {
+        self.criteria = criteria;
+    }
+
+    /// The conditions the study declares (empty: the tables have no `condition`
+    /// column).
+    pub fn conditions(&self) -> &[String] {
+        &self.conditions
+    }
+
+    /// How Spearman's p is obtained.
+    pub fn spearman_p(&self) -> SpearmanP {
+        self.spearman_p
+    }
+
+    /// The analysis the study describes.
+    pub fn analysis_config(&self) -> &AnalysisConfig {
+        &self.config
+    }
+
+    /// The analysis, to adjust (the CLI's flags override the file's).
+    pub fn analysis_config_mut(&mut self) -> &mut AnalysisConfig {
+        &mut self.config
+    }
+
+    /// The two groups a curve comparison or figure sets side by side: the first two.
+    pub fn curve_groups(&self) -> Option<(String, String)> {
+        match self.group_names().as_slice() {
+            [a, b, ..] => Some((a.clone(), b.clone())),
+            _ => None,
+        }
+    }
+}
+
+fn parse_unit(s: &str) -> Result<Unit> {
+    s.parse()
+        .map_err(|_| StudyError::study(format!("analysis.unit `{s}`: expected leg or patient")))
+}
+
+fn p_value(kind: SpearmanP, permutations: Option<u64>, seed: Option<u64>) -> Result<PValue> {
+    let perm = || {
+        Permutation::new(
+            permutations.unwrap_or(Permutation::DEFAULT_PERMUTATIONS),
+            seed.unwrap_or(Permutation::DEFAULT_SEED),
+        )
+        .map_err(|e| StudyError::study(format!("analysis.permutations: {e}")))
+    };
+    Ok(match kind {
+        SpearmanP::T => PValue::TApprox,
+        SpearmanP::Auto => PValue::Auto,
+        SpearmanP::Exact => PValue::Exact(perm()?),
+    })
+}
+
+/// `PARAM@WINDOW` with both known.
+fn param_at(spec: &str, windows: &[Window], key: &str) -> Result<(Parameter, String)> {
+    let (p, w) = spec.split_once('@').ok_or_else(|| {
+        StudyError::study(format!(
+            "{key}: `{spec}` is not PARAMETER@WINDOW (e.g. ankle_plantarflexion@stance)"
+        ))
+    })?;
+    let parameter = analysis::parameter(p.trim())
+        .map_err(|e| StudyError::study(format!("{key}: `{spec}`: {e}")))?;
+    let window = window_name(w.trim(), windows, key)?;
+    Ok((parameter, window))
+}
+
+fn window_name(w: &str, windows: &[Window], key: &str) -> Result<String> {
+    if windows.iter().any(|x| x.name() == w) {
+        Ok(w.to_owned())
+    } else {
+        Err(StudyError::study(format!(
+            "{key}: no window named `{w}` (defined: {}; add one under [[windows]])",
+            windows
+                .iter()
+                .map(|x| x.name())
+                .collect::<Vec<_>>()
+                .join(", ")
+        )))
+    }
+}
+
+fn build(file: StudyFile, path: Option<&Path>) -> Result<Study> {
+    let base = path.and_then(Path::parent).unwrap_or(Path::new(""));
+    let data = file.data.map(|d| StudyData {
+        legs: base.join(&d.legs),
+        kinematics: d
+            .kinematics
+            .list()
+            .iter()
+            .map(|k| base.join(k).to_string_lossy().into_owned())
+            .collect(),
+    });
+    if file.groups.is_empty() {
+        return Err(StudyError::study(
+            "a study file defines its groups ([[groups]] name, column, values)",
+        ));
+    }
+    Groups::Defined(file.groups.clone())
+        .validated()
+        .map_err(|e| StudyError::study(e.to_string()))?;
+    let groups = file.groups;
+    let group_names: Vec<String> = groups.iter().map(|g| g.name.clone()).collect();
+    let (preset, criteria) = match file.criteria {
+        None => (Preset::Brunner2008, Criteria::default()),
+        Some(table) => {
+            let preset = match table.get("preset") {
+                Some(v) => v.clone().try_into::<Preset>().map_err(|_| {
+                    StudyError::study("criteria.preset must be \"brunner2008\" or \"none\"")
+                })?,
+                None => Preset::Brunner2008,
+            };
+            let criteria = Criteria::from_table(table)
+                .map_err(|e| StudyError::study(format!("[criteria] {e}")))?;
+            (preset, criteria)
+        }
+    };
+    for (i, c) in file.conditions.iter().enumerate() {
+        if c.trim().is_empty() || file.conditions[..i].contains(c) {
+            return Err(StudyError::study(format!(
+                "conditions: `{c}` is empty or listed twice"
+            )));
+        }
+    }
+    let conditions = file.conditions;
+
+    let a = &file.analysis;
+    let unit = a
+        .unit
+        .as_deref()
+        .map(parse_unit)
+        .transpose()?
+        .unwrap_or(Unit::Leg);
+    let variance = match a.t_test.as_deref() {
+        None | Some("student") => Variance::Pooled,
+        Some("welch") => Variance::Welch,
+        Some(other) => {
+            return Err(StudyError::study(format!(
+                "analysis.t_test `{other}`: expected student or welch"
+            )))
+        }
+    };
+    let spearman_p = a.spearman_p.unwrap_or_default();
+    let p_value = p_value(spearman_p, a.permutations, a.seed)?;
+    let adjust: Adjust = match &a.adjust {
+        None => Adjust::None,
+        Some(s) => s.parse().map_err(|e: gaitstats::stats::ParseAdjustError| {
+            StudyError::study(format!("analysis.adjust: {e}"))
+        })?,
+    };
+
+    let mut windows = AnalysisConfig::study_windows();
+    for w in &file.windows {
+        let win = Window::fixed(&w.name, w.start, w.end)
+            .map_err(|e| StudyError::study(format!("[[windows]] {e}")))?;
+        if windows.iter().any(|x| x.name() == win.name()) {
+            return Err(StudyError::study(format!(
+                "[[windows]] `{}` exists already (built in: stance, midstance, initial_contact, loading_response, {CYCLE_0_25})",
+                w.name
+            )));
+        }
+        windows.push(win);
+    }
+
+    let known_group = |g: &str, key: &str| -> Result<String> {
+        if group_names.iter().any(|n| n == g) {
+            Ok(g.to_owned())
+        } else {
+            Err(StudyError::study(format!(
+                "{key}: no group named `{g}` (groups: {})",
+                group_names.join(", ")
+            )))
+        }
+    };
+    let known_condition = |c: &str, key: &str| -> Result<String> {
+        if conditions.iter().any(|n| n == c) {
+            Ok(c.to_owned())
+        } else if conditions.is_empty() {
+            Err(StudyError::study(format!(
+                "{key}: condition `{c}`, but the study declares no conditions (add conditions = [..])"
+            )))
+        } else {
+            Err(StudyError::study(format!(
+                "{key}: no condition named `{c}` (conditions: {})",
+                conditions.join(", ")
+            )))
+        }
+    };
+
+    let mut correlations = Vec::new();
+    for (i, c) in file.correlations.iter().enumerate() {
+        let key = format!("correlations[{}]", i + 1);
+        let groups = match &c.groups {
+            Some(g) => g
+                .iter()
+                .map(|g| known_group(g, &key))
+                .collect::<Result<Vec<_>>>()?,
+            None => group_names.clone(),
+        };
+        let conds: Vec<Option<String>> = match &c.conditions {
+            Some(list) => list
+                .iter()
+                .map(|x| known_condition(x, &key).map(Some))
+                .collect::<Result<_>>()?,
+            None if conditions.is_empty() => vec![None],
+            None => conditions.iter().cloned().map(Some).collect(),
+        };
+        let params = |list: &OneOrMany| -> Result<Vec<Parameter>> {
+            list.list()
+                .iter()
+                .map(|p| {
+                    analysis::parameter(p.trim())
+                        .map_err(|e| StudyError::study(format!("{key}: {e}")))
+                })
+                .collect()
+        };
+        let (xs, ys) = (params(&c.x)?, params(&c.y)?);
+        let wins: Vec<String> = c
+            .windows
+            .list()
+            .iter()
+            .map(|w| window_name(w.trim(), &windows, &key))
+            .collect::<Result<_>>()?;
+        for g in &groups {
+            for cond in &conds {
+                for w in &wins {
+                    for x in &xs {
+                        for y in &ys {
+                            correlations.push(CorrelationSpec {
+                                group: g.clone(),
+                                window: w.clone(),
+                                x: *x,
+                                y: *y,
+                                condition: cond.clone(),
+                                method: c.method.unwrap_or_default(),
+                            });
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    let mut comparisons = Vec::new();
+    let mut paired = Vec::new();
+    for (i, c) in file.comparisons.iter().enumerate() {
+        let key = format!("comparisons[{}]", i + 1);
+        let params: Vec<(Parameter, String)> = c
+            .parameters
+            .iter()
+            .map(|s| param_at(s, &windows, &key))
+            .collect::<Result<_>>()?;
+        let groups = match &c.groups {
+            Some(g) => g
+                .iter()
+                .map(|g| known_group(g, &key))
+                .collect::<Result<Vec<_>>>()?,
+            None => group_names.clone(),
+        };
+        match c.design {
+            Design::Unpaired => {
+                if c.by.is_some() || c.a.is_some() || c.b.is_some() {
+                    return Err(StudyError::study(format!(
+                        "{key}: `by`, `a` and `b` belong to paired designs; an unpaired comparison names its two groups in `groups`"
+                    )));
+                }
+                let [ga, gb] = groups.as_slice() else {
+                    return Err(StudyError::study(format!(
+                        "{key}: an unpaired comparison needs exactly two groups (a, b; differences a − b), got {}",
+                        groups.len()
+                    )));
+                };
+                let tests: Vec<Option<Test>> = match &c.tests {
+                    None => vec![None],
+                    Some(t) if t.is_empty() => {
+                        return Err(StudyError::study(format!("{key}: tests is empty")))
+                    }
+                    Some(t) => {
+                        if let Some(bad) = t.iter().find(|t| t.is_paired()) {
+                            return Err(StudyError::study(format!(
+                                "{key}: {} is a paired test; unpaired comparisons use student, welch or mann_whitney",
+                                bad.name()
+                            )));
+                        }
+                        t.iter().copied().map(Some).collect()
+                    }
+                };
+                let conds: Vec<Option<String>> = match &c.conditions {
+                    Some(list) => list
+                        .iter()
+                        .map(|x| known_condition(x, &key).map(Some))
+                        .collect::<Result<_>>()?,
+                    None => vec![None],
+                };
+                for cond in &conds {
+                    for (p, w) in &params {
+                        for t in &tests {
+                            comparisons.push(ComparisonSpec {
+                                parameter: *p,
+                                window: w.clone(),
+                                group_a: ga.clone(),
+                                group_b: gb.clone(),
+                                condition: cond.clone(),
+                                test: *t,
+                            });
+                        }
+                    }
+                }
+            }
+            Design::Paired | Design::LeftRight => {
+                let pairing = match (c.design, c.by.as_deref()) {
+                    (Design::LeftRight, None) => Pairing::LeftRight,
+                    (Design::LeftRight, Some(_)) => return Err(StudyError::study(format!(
+                        "{key}: left_right pairs the involved and the other leg; it takes no `by`"
+                    ))),
+                    (_, Some("condition")) => {
+                        let (Some(a), Some(b)) = (&c.a, &c.b) else {
+                            return Err(StudyError::study(format!(
+                                "{key}: paired by condition needs `a` and `b` (the two conditions; differences a − b)"
+                            )));
+                        };
+                        if a == b {
+                            return Err(StudyError::study(format!(
+                                "{key}: a and b are the same condition `{a}`"
+                            )));
+                        }
+                        Pairing::Conditions {
+                            a: known_condition(a, &key)?,
+                            b: known_condition(b, &key)?,
+                        }
+                    }
+                    (_, Some("visit")) => Pairing::Visits,
+                    (_, other) => {
+                        return Err(StudyError::study(format!(
+                            "{key}: a paired design needs by = \"condition\" or \"visit\" (got {})",
+                            other.map_or("nothing".to_owned(), |o| format!("`{o}`"))
+                        )))
+                    }
+                };
+                if c.conditions.is_some() {
+                    return Err(StudyError::study(format!(
+                        "{key}: `conditions` restricts unpaired comparisons; a paired design names its conditions in `a` and `b`"
+                    )));
+                }
+                let tests = c.tests.clone().unwrap_or_else(|| vec![Test::PairedT]);
+                if tests.is_empty() {
+                    return Err(StudyError::study(format!("{key}: tests is empty")));
+                }
+                if let Some(bad) = tests.iter().find(|t| !t.is_paired()) {
+                    return Err(StudyError::study(format!(
+                        "{key}: {} is an unpaired test; paired designs use paired_t or wilcoxon",
+                        bad.name()
+                    )));
+                }
+                for g in &groups {
+                    for (p, w) in &params {
+                        for t in &tests {
+                            paired.push(PairedSpec {
+                                parameter: *p,
+                                window: w.clone(),
+                                group: g.clone(),
+                                pairing: pairing.clone(),
+                                test: *t,
+                            });
+                        }
+                    }
+                }
+            }
+            _ => return Err(StudyError::study(format!("{key}: unknown design"))),
+        }
+    }
+
+    let config = AnalysisConfig {
+        unit,
+        variance,
+        p_value,
+        adjust,
+        windows,
+        correlations,
+        comparisons,
+        paired,
+    };
+    Ok(Study {
+        name: file.name,
+        description: file.description,
+        path: path.map(Path::to_path_buf),
+        data,
+        groups: Some(groups),
+        preset,
+        criteria,
+        conditions,
+        config,
+        spearman_p,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_criteria_section_may_list_only_what_changes() {
+        let s = Study::from_toml_str(
+            "name = \"x\"\n[[groups]]\nname = \"g\"\nvalues = [\"hemiplegia\"]\n[criteria]\n[criteria.botox]\nenabled = false\n",
+            None,
+        )
+        .unwrap();
+        assert!(!s.criteria().botox.enabled);
+        assert_eq!(s.criteria().botox.months, 6);
+        assert!(s.criteria().casting.enabled);
+    }
+
+    #[test]
+    fn preset_none_switches_every_criterion_off() {
+        let s = Study::from_toml_str("name = \"x\"\n[[groups]]\nname = \"hemiplegia\"\nvalues = [\"hemiplegia\"]\n[[groups]]\nname = \"diplegia\"\nvalues = [\"diplegia\"]\n[criteria]\npreset = \"none\"\n", None).unwrap();
+        assert!(s.criteria().active().is_empty());
+        assert_eq!(s.preset(), Preset::None);
+        let s = Study::from_toml_str(
+            "name = \"x\"\n[[groups]]\nname = \"hemiplegia\"\nvalues = [\"hemiplegia\"]\n[[groups]]\nname = \"diplegia\"\nvalues = [\"diplegia\"]\n[criteria]\npreset = \"none\"\n[criteria.involved]\nenabled = true\n",
+            None,
+        )
+        .unwrap();
+        assert_eq!(s.criteria().active().len(), 1);
+    }
+
+    #[test]
+    fn a_study_file_defines_its_groups() {
+        let e = Study::from_toml_str("name = \"x\"\n", None)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("[[groups]]"), "{e}");
+    }
+
+    #[test]
+    fn unknown_keys_groups_and_windows_are_named() {
+        let err = |t: &str| Study::from_toml_str(t, None).unwrap_err().to_string();
+        assert!(err("name = \"x\"\n[[groups]]\nname = \"hemiplegia\"\nvalues = [\"hemiplegia\"]\n[[groups]]\nname = \"diplegia\"\nvalues = [\"diplegia\"]\nfoo = 1\n").contains("foo"));
+        let e = err("name = \"x\"\n[[groups]]\nname = \"hemiplegia\"\nvalues = [\"hemiplegia\"]\n[[groups]]\nname = \"diplegia\"\nvalues = [\"diplegia\"]\n[[comparisons]]\ndesign = \"unpaired\"\ngroups = [\"hemiplegia\", \"quadriplegia\"]\nparameters = [\"knee_flexion@stance\"]\n");
+        assert!(e.contains("no group named `quadriplegia`"), "{e}");
+        let e = err("name = \"x\"\n[[groups]]\nname = \"hemiplegia\"\nvalues = [\"hemiplegia\"]\n[[groups]]\nname = \"diplegia\"\nvalues = [\"diplegia\"]\n[[comparisons]]\ndesign = \"unpaired\"\nparameters = [\"knee_flexion@swing\"]\n");
+        assert!(e.contains("no window named `swing`"), "{e}");
+        let e = err("name = \"x\"\n[[groups]]\nname = \"hemiplegia\"\nvalues = [\"hemiplegia\"]\n[[groups]]\nname = \"diplegia\"\nvalues = [\"diplegia\"]\n[[comparisons]]\ndesign = \"paired\"\nby = \"condition\"\na = \"barefoot\"\nb = \"afo\"\nparameters = [\"knee_flexion@stance\"]\n");
+        assert!(e.contains("declares no conditions"), "{e}");
+        let e = err("name = \"x\"\n[[groups]]\nname = \"hemiplegia\"\nvalues = [\"hemiplegia\"]\n[[groups]]\nname = \"diplegia\"\nvalues = [\"diplegia\"]\n[[comparisons]]\ndesign = \"unpaired\"\ntests = [\"wilcoxon\"]\nparameters = [\"knee_flexion@stance\"]\n");
+        assert!(e.contains("paired test"), "{e}");
+    }
+
+    #[test]
+    fn paired_comparisons_expand_per_group_parameter_and_test() {
+        let s = Study::from_toml_str(
+            r#"name = "p"
+groups = [
+  { name = "hemiplegia", values = ["hemiplegia"] },
+  { name = "diplegia", values = ["diplegia"] },
+]
+conditions = ["barefoot", "afo"]
+[criteria]
+preset = "none"
+[[comparisons]]
+design = "paired"
+by = "condition"
+a = "barefoot"
+b = "afo"
+tests = ["paired_t", "wilcoxon"]
+parameters = ["ankle_plantarflexion@stance", "knee_flexion@initial_contact"]
+"#,
+            None,
+        )
+        .unwrap();
+        let c = s.analysis_config();
+        assert_eq!(c.paired.len(), 2 * 2 * 2);
+        assert_eq!(c.paired[0].group, "hemiplegia");
+        assert_eq!(c.paired[0].test, Test::PairedT);
+        assert_eq!(c.paired[1].test, Test::Wilcoxon);
+        assert!(c.comparisons.is_empty());
+    }
+}

@@ -1,0 +1,306 @@
+//! Paired designs: the two observations of each pair (condition a and b of one leg,
+//! its first and last visit, or the involved and the other leg of one patient), the
+//! pairs that cannot be formed (listed, never dropped), and the paired tests.
+
+use std::collections::BTreeMap;
+
+use serde::Serialize;
+
+use super::{
+    by_unit, small_note, ComparisonRow, ComparisonStats, Context, Design, Field, LeftOut, LegView,
+    PairedSpec, Pairing, Test, Unmatched,
+};
+use crate::leg::Side;
+use crate::stats::{
+    Descriptives, MannWhitneyRecord, PairedTTestRecord, SpearmanRecord, WilcoxonRecord,
+};
+
+/// A pair's two legs.
+struct Pair<'c, 'a> {
+    a: &'c LegView<'a>,
+    b: &'c LegView<'a>,
+}
+
+/// The pairs of `spec` in its group, and the legs without a pair.
+fn pairs<'c, 'a>(ctx: &'c Context<'a>, spec: &PairedSpec) -> (Vec<Pair<'c, 'a>>, Vec<Unmatched>) {
+    let group: Vec<&'c LegView<'a>> = ctx.legs.iter().filter(|l| l.group == spec.group).collect();
+    let mut out = Vec::new();
+    let mut unmatched = Vec::new();
+    match &spec.pairing {
+        Pairing::Conditions { a, b } => {
+            // Legs by (patient, side, visit); each needs its a and its b.
+            let mut by_leg: BTreeMap<_, Vec<&LegView<'a>>> = BTreeMap::new();
+            for l in &group {
+                by_leg
+                    .entry((&l.key.patient_id, l.key.side, l.key.visit_date))
+                    .or_default()
+                    .push(*l);
+            }
+            for legs in by_leg.values() {
+                let find = |c: &str| legs.iter().find(|l| l.key.condition.as_deref() == Some(c));
+                match (find(a), find(b)) {
+                    (Some(x), Some(y)) => out.push(Pair { a: x, b: y }),
+                    (Some(x), None) => unmatched.push(Unmatched::of(
+                        x.key,
+                        format!("no `{b}` trial of this leg at this visit (included)"),
+                    )),
+                    (None, Some(y)) => unmatched.push(Unmatched::of(
+                        y.key,
+                        format!("no `{a}` trial of this leg at this visit (included)"),
+                    )),
+                    (None, None) => {}
+                }
+            }
+        }
+        Pairing::Visits => {
+            let mut by_leg: BTreeMap<_, Vec<&LegView<'a>>> = BTreeMap::new();
+            for l in &group {
+                by_leg
+                    .entry((&l.key.patient_id, l.key.side, &l.key.condition))
+                    .or_default()
+                    .push(*l);
+            }
+            for legs in by_leg.values_mut() {
+                legs.sort_by_key(|l| l.key.visit_date);
+                match legs.as_slice() {
+                    [only] => unmatched.push(Unmatched::of(
+                        only.key,
+                        "only one visit of this leg is included",
+                    )),
+                    [first, middle @ .., last] => {
+                        out.push(Pair { a: first, b: last });
+                        for m in middle {
+                            unmatched.push(Unmatched::of(
+                                m.key,
+                                "neither the first nor the last visit of this leg",
+                            ));
+                        }
+                    }
+                    [] => {}
+                }
+            }
+        }
+        Pairing::LeftRight => {
+            let mut by_visit: BTreeMap<_, Vec<&LegView<'a>>> = BTreeMap::new();
+            for l in &group {
+                by_visit
+                    .entry((&l.key.patient_id, l.key.visit_date, &l.key.condition))
+                    .or_default()
+                    .push(*l);
+            }
+            for legs in by_visit.values() {
+                let side = |s: Side| legs.iter().find(|l| l.key.side == s);
+                match (side(Side::Left), side(Side::Right)) {
+                    (Some(l), Some(r)) => match (l.involved, r.involved) {
+                        (Some(true), Some(false)) => out.push(Pair { a: l, b: r }),
+                        (Some(false), Some(true)) => out.push(Pair { a: r, b: l }),
+                        (Some(true), Some(true)) => {
+                            for x in [l, r] {
+                                unmatched.push(Unmatched::of(
+                                    x.key,
+                                    "both legs are involved: no uninvolved leg to pair with",
+                                ));
+                            }
+                        }
+                        (Some(false), Some(false)) => {
+                            for x in [l, r] {
+                                unmatched.push(Unmatched::of(x.key, "neither leg is involved"));
+                            }
+                        }
+                        _ => {
+                            for x in [l, r] {
+                                unmatched.push(Unmatched::of(
+                                    x.key,
+                                    "`involved` is empty for a leg of this patient",
+                                ));
+                            }
+                        }
+                    },
+                    (Some(x), None) | (None, Some(x)) => unmatched.push(Unmatched::of(
+                        x.key,
+                        "the other leg of this patient at this visit is not included",
+                    )),
+                    (None, None) => {}
+                }
+            }
+        }
+    }
+    (out, unmatched)
+}
+
+/// Runs one paired comparison.
+pub(super) fn compare(ctx: &Context<'_>, spec: &PairedSpec, window: usize) -> ComparisonRow {
+    let field = Field::Param(spec.parameter, window);
+    let (pairs, unmatched) = pairs(ctx, spec);
+    let mut left_out = Vec::new();
+    let mut rows: Vec<(&str, [f64; 2])> = Vec::new();
+    for p in &pairs {
+        match (ctx.value(p.a, field), ctx.value(p.b, field)) {
+            (Some(x), Some(y)) => rows.push((p.a.key.patient_id.as_str(), [x, y])),
+            (None, _) => left_out.push(LeftOut::of(p.a.key, ctx.missing_reason(field))),
+            (_, None) => left_out.push(LeftOut::of(p.b.key, ctx.missing_reason(field))),
+        }
+    }
+    let (values, patients, two) = by_unit(&rows, 2, ctx.unit);
+    let (a, b) = (&values[0], &values[1]);
+    let mut stats = paired_stats(spec.test, a, b);
+    if let Some(r) = ctx.missing_group(&spec.group) {
+        stats.reason = Some(r);
+    }
+    let (group_a, group_b, condition_a, condition_b, design) = match &spec.pairing {
+        Pairing::Conditions { a, b } => (
+            spec.group.clone(),
+            spec.group.clone(),
+            Some(a.clone()),
+            Some(b.clone()),
+            Design::Paired,
+        ),
+        Pairing::Visits => (
+            format!("{} first visit", spec.group),
+            format!("{} last visit", spec.group),
+            None,
+            None,
+            Design::Paired,
+        ),
+        Pairing::LeftRight => (
+            "involved".to_owned(),
+            "other".to_owned(),
+            None,
+            None,
+            Design::LeftRight,
+        ),
+    };
+    ComparisonRow {
+        parameter: spec.parameter,
+        window: ctx.windows[window].name().to_owned(),
+        unit: spec.parameter.unit(),
+        design,
+        group_a,
+        group_b,
+        group: Some(spec.group.clone()),
+        condition_a,
+        condition_b,
+        stats,
+        p_adjusted: None,
+        legs_a: rows.len(),
+        legs_b: rows.len(),
+        patients_a: patients,
+        patients_b: patients,
+        patients_with_two_legs: two,
+        left_out,
+        unmatched,
+    }
+}
+
+fn method_name<T: Serialize>(m: &Option<T>) -> Option<String> {
+    m.as_ref()
+        .and_then(|m| serde_json::to_value(m).ok())
+        .and_then(|v| v.as_str().map(str::to_owned))
+}
+
+/// The paired test of `a` against `b` (pair by pair).
+fn paired_stats(test: Test, a: &[f64], b: &[f64]) -> ComparisonStats {
+    let mean = |v: &[f64]| Descriptives::new(v).ok().map(|d| d.mean());
+    let n = a.len();
+    let mut stats = match test {
+        Test::Wilcoxon => {
+            let r = WilcoxonRecord::compute(a, b);
+            let diff: Vec<f64> = a.iter().zip(b).map(|(x, y)| x - y).collect();
+            ComparisonStats {
+                test,
+                n_a: n,
+                n_b: n,
+                mean_a: mean(a),
+                mean_b: mean(b),
+                mean_diff: mean(&diff),
+                ci_low: None,
+                ci_high: None,
+                t: None,
+                df: None,
+                p: r.p,
+                hedges_g: None,
+                reason: r.reason,
+                statistic: r.statistic,
+                mean_difference: mean(&diff),
+                n_pairs: Some(n),
+                p_method: method_name(&r.method),
+                note: r.note,
+            }
+        }
+        _ => {
+            let r = PairedTTestRecord::compute(a, b);
+            ComparisonStats {
+                test: Test::PairedT,
+                n_a: n,
+                n_b: n,
+                mean_a: mean(a),
+                mean_b: mean(b),
+                mean_diff: r.mean_diff,
+                ci_low: r.ci_low,
+                ci_high: r.ci_high,
+                t: r.t,
+                df: r.df,
+                p: r.p,
+                hedges_g: None,
+                reason: r.reason,
+                statistic: r.t,
+                mean_difference: r.mean_diff,
+                n_pairs: Some(n),
+                p_method: r.p.map(|_| "t".to_owned()),
+                note: r.note,
+            }
+        }
+    };
+    if stats.note.is_none() {
+        stats.note = small_note(n, n, true);
+    }
+    stats
+}
+
+/// Mann–Whitney U of `a` against `b`.
+pub(super) fn mann_whitney_stats(a: &[f64], b: &[f64]) -> ComparisonStats {
+    let mean = |v: &[f64]| Descriptives::new(v).ok().map(|d| d.mean());
+    let r = MannWhitneyRecord::compute(a, b);
+    let diff = mean(a).zip(mean(b)).map(|(x, y)| x - y);
+    ComparisonStats {
+        test: Test::MannWhitney,
+        n_a: a.len(),
+        n_b: b.len(),
+        mean_a: mean(a),
+        mean_b: mean(b),
+        mean_diff: diff,
+        ci_low: None,
+        ci_high: None,
+        t: None,
+        df: None,
+        p: r.p,
+        hedges_g: None,
+        reason: r.reason,
+        statistic: r.statistic,
+        mean_difference: diff,
+        n_pairs: None,
+        p_method: method_name(&r.method),
+        note: r.note,
+    }
+}
+
+/// Pearson's r of `x` and `y`, in the shape of a correlation row's record.
+/// `rho` holds r; p is from Student's t with n − 2 df, as `scipy.stats.pearsonr`.
+pub(super) fn pearson_record(x: &[f64], y: &[f64]) -> SpearmanRecord {
+    let r = crate::stats::PearsonRecord::compute(x, y);
+    SpearmanRecord {
+        n: r.n,
+        rho: r.r,
+        p: r.p,
+        p_method: r.p.map(|_| crate::stats::PMethod::TApprox),
+        permutations: None,
+        ci_low: r.ci_low,
+        ci_high: r.ci_high,
+        reason: r.reason,
+        ci_reason: r.ci_reason,
+        p_detail: r
+            .p
+            .map(|_| "Student's t with n − 2 df (scipy.stats.pearsonr)".to_owned()),
+        note: r.note,
+    }
+}

@@ -15,7 +15,7 @@ fn json(args: &[&str]) -> Value {
 
 #[test]
 fn default_sweep_follows_the_output_contract() {
-    // model.md "Output contract": all 8 postures × 3 conditions, equinus, side R.
+    // docs/specification/model.md "Output contract": all 8 postures × 3 conditions, equinus, side R.
     let v = json(&[]);
     let runs = v["runs"].as_array().unwrap();
     assert_eq!(runs.len(), 24);

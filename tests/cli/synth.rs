@@ -64,7 +64,7 @@ fn shipped_sample_is_synth_of_the_documented_seed() {
 }
 
 /// `YYYY-MM-DD` minus `months` calendar months, day clamped to the month's end
-/// (data-and-stats.md), computed by hand, independently of the generator's chrono.
+/// (docs/specification/data-and-stats.md), computed by hand, independently of the generator's chrono.
 fn minus_months((y, m, d): (i32, u32, u32), months: u32) -> (i32, u32, u32) {
     let total = y * 12 + (m as i32 - 1) - months as i32;
     let (y2, m2) = (total.div_euclid(12), total.rem_euclid(12) as u32 + 1);
@@ -170,7 +170,7 @@ fn shipped_sample_has_the_designed_cohort_flow() {
         patients.insert(f("patient_id"));
         let diag = f("diagnosis").to_lowercase();
         let p = pf[&(f("patient_id"), f("side"), f("visit_date"))];
-        // The study's criteria in order (data-and-stats.md); the first failure counts.
+        // The study's criteria in order (docs/specification/data-and-stats.md); the first failure counts.
         let outcome = if diag != "hemiplegia" && diag != "diplegia" {
             "diagnosis"
         } else if !t("involved") {

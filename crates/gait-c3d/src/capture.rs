@@ -6,25 +6,8 @@ use std::path::{Path, PathBuf};
 use crate::binary::{read_layout, Layout, ParameterSection};
 use crate::error::C3dError;
 
-/// A leg.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize)]
-pub enum Side {
-    Left,
-    Right,
-}
-
-impl Side {
-    /// `L` or `R`, as the tables write it.
-    pub fn letter(self) -> &'static str {
-        match self {
-            Side::Left => "L",
-            Side::Right => "R",
-        }
-    }
-
-    /// Both sides, left first.
-    pub const BOTH: [Side; 2] = [Side::Left, Side::Right];
-}
+/// A leg (the one side type of every gaitkit crate).
+pub use gait_core::Side;
 
 /// What happened at an event.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]

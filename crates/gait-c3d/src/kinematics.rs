@@ -1,5 +1,5 @@
 //! Plug-in Gait outputs of one capture, cut into normalised gait cycles, and the long
-//! kinematics table of `data-and-stats.md`.
+//! kinematics table of `docs/specification/data-and-stats.md`.
 
 use std::io::Write;
 use std::path::Path;

@@ -168,7 +168,7 @@ pub struct Attenuation {
     pub standing_sum_abs_deg: f64,
     pub stance_mean_sum_abs_deg: f64,
     pub crouch_sum_abs_deg: f64,
-    /// crouch / standing (model.md's claim 4 holds below 0.5).
+    /// crouch / standing (docs/specification/model.md's claim 4 holds below 0.5).
     pub crouch_over_standing: Option<f64>,
 }
 

@@ -88,7 +88,7 @@ pub fn cohort_tables(report: &CohortReport) -> Vec<Table> {
     flow.push(vec![
         Cell::Count(0),
         "(legs in)".into(),
-        Cell::num(None, 0),
+        "".into(),
         Cell::Count(report.legs_in),
     ]);
     for (i, s) in report.steps.iter().enumerate() {
@@ -353,33 +353,40 @@ pub fn comparisons_tables(r: &AnalysisReport) -> Vec<Table> {
         let with_condition = rows.iter().any(|c| c.condition_a.is_some());
         let paired = design != Design::Unpaired;
         let h = |name: &str| format!("{name} ({u})");
-        let mut header = vec!["parameter".to_owned(), "window".to_owned()];
+        let mut header: Vec<String> = vec!["parameter".into(), "window".into()];
         if paired {
-            header.push("group".to_owned());
-        }
-        header.extend(["group a".to_owned(), "group b".to_owned()]);
-        if with_condition {
-            header.extend(["condition a".to_owned(), "condition b".to_owned()]);
+            // a and b: the conditions, the visits, or the involved and the other leg.
+            header.extend([
+                "group".into(),
+                "a".into(),
+                "b".into(),
+                "test".into(),
+                "pairs".into(),
+            ]);
+        } else {
+            header.extend(["group a".into(), "group b".into()]);
+            if with_condition {
+                header.push("condition".into());
+            }
+            header.extend(["test".into(), "n a".into(), "n b".into()]);
         }
         header.extend([
-            "test".to_owned(),
-            if paired { "pairs" } else { "n a" }.to_owned(),
-            if paired { "n b (pairs)" } else { "n b" }.to_owned(),
             h("mean a"),
             h("mean b"),
             h("difference a − b"),
             h("95 % CI low"),
             h("95 % CI high"),
-            "t".to_owned(),
-            "df".to_owned(),
-            "statistic".to_owned(),
-            "p".to_owned(),
-            "p adjusted".to_owned(),
-            "p method".to_owned(),
-            "Hedges' g".to_owned(),
-            "patients with two legs".to_owned(),
-            "note".to_owned(),
+            "t".into(),
+            "df".into(),
+            "statistic".into(),
+            "p".into(),
+            "p adjusted".into(),
+            "p method".into(),
         ]);
+        if !paired {
+            header.push("Hedges' g".into());
+        }
+        header.extend(["patients with two legs".into(), "note".into()]);
         let name = format!("{}_{}", design_slug(design), unit_slug(u));
         let mut t = Table::with_header(
             &name,
@@ -391,12 +398,21 @@ pub fn comparisons_tables(r: &AnalysisReport) -> Vec<Table> {
             let s = &c.stats;
             let mut row: Vec<Cell> = vec![c.parameter.to_string().into(), c.window.clone().into()];
             if paired {
-                row.push(c.group.clone().unwrap_or_default().into());
-            }
-            row.extend([c.group_a.clone().into(), c.group_b.clone().into()]);
-            if with_condition {
-                row.push(c.condition_a.clone().unwrap_or_default().into());
-                row.push(c.condition_b.clone().unwrap_or_default().into());
+                let a = c.condition_a.clone().unwrap_or_else(|| c.group_a.clone());
+                let b = c.condition_b.clone().unwrap_or_else(|| c.group_b.clone());
+                row.extend([
+                    c.group.clone().unwrap_or_default().into(),
+                    a.into(),
+                    b.into(),
+                    s.test.title().into(),
+                    s.n_a.into(),
+                ]);
+            } else {
+                row.extend([c.group_a.clone().into(), c.group_b.clone().into()]);
+                if with_condition {
+                    row.push(c.condition_a.clone().unwrap_or_default().into());
+                }
+                row.extend([s.test.title().into(), s.n_a.into(), s.n_b.into()]);
             }
             let mut n = note(s.reason.as_deref(), &c.left_out);
             for extra in [
@@ -412,9 +428,6 @@ pub fn comparisons_tables(r: &AnalysisReport) -> Vec<Table> {
                 }
             }
             row.extend([
-                s.test.title().into(),
-                s.n_a.into(),
-                s.n_b.into(),
                 Cell::num(s.mean_a, dec),
                 Cell::num(s.mean_b, dec),
                 Cell::num(s.mean_diff, dec),
@@ -426,10 +439,11 @@ pub fn comparisons_tables(r: &AnalysisReport) -> Vec<Table> {
                 Cell::p(s.p),
                 Cell::p(c.p_adjusted),
                 s.p_method.clone().unwrap_or_default().into(),
-                Cell::num(s.hedges_g, 3),
-                c.patients_with_two_legs.into(),
-                n.into(),
             ]);
+            if !paired {
+                row.push(Cell::num(s.hedges_g, 3));
+            }
+            row.extend([c.patients_with_two_legs.into(), n.into()]);
             t.push(row);
         }
         out.push(t);

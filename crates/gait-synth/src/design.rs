@@ -1380,7 +1380,7 @@ fn push_opt_date(out: &mut Vec<u8>, d: Option<NaiveDate>) {
 pub(crate) fn push_leg_row(out: &mut Vec<u8>, leg: &SynthLeg) {
     out.extend_from_slice(leg.patient_id.as_bytes());
     out.push(b',');
-    out.extend_from_slice(leg.side.code().as_bytes());
+    out.extend_from_slice(leg.side.letter().as_bytes());
     out.push(b',');
     out.extend_from_slice(leg.diagnosis.as_bytes());
     out.push(b',');

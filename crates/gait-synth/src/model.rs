@@ -311,7 +311,7 @@ impl LegModel {
         let mut prefix = Vec::with_capacity(48);
         prefix.extend_from_slice(leg.patient_id.as_bytes());
         prefix.push(b',');
-        prefix.extend_from_slice(leg.side.code().as_bytes());
+        prefix.extend_from_slice(leg.side.letter().as_bytes());
         prefix.push(b',');
         push_date(&mut prefix, leg.visit_date);
         prefix.push(b',');

@@ -5,47 +5,8 @@ use std::fmt;
 use chrono::NaiveDate;
 use serde::Serialize;
 
-/// A leg.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
-pub enum Side {
-    #[serde(rename = "L")]
-    Left,
-    #[serde(rename = "R")]
-    Right,
-}
-
-impl Side {
-    /// Parses `L` or `R` (either case, surrounding blanks ignored).
-    pub fn parse(s: &str) -> Option<Side> {
-        match s.trim() {
-            "L" | "l" => Some(Side::Left),
-            "R" | "r" => Some(Side::Right),
-            _ => None,
-        }
-    }
-
-    /// The other leg.
-    pub fn opposite(self) -> Side {
-        match self {
-            Side::Left => Side::Right,
-            Side::Right => Side::Left,
-        }
-    }
-
-    /// `L` or `R`.
-    pub fn code(self) -> &'static str {
-        match self {
-            Side::Left => "L",
-            Side::Right => "R",
-        }
-    }
-}
-
-impl fmt::Display for Side {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.code())
-    }
-}
+/// A leg: the one side type of every gaitkit crate.
+pub use gait_core::Side;
 
 /// One leg at one gait analysis in one condition: (patient, side, visit date,
 /// condition). `condition` is `None` when the tables have no `condition` column

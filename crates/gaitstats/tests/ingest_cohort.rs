@@ -1,5 +1,5 @@
 //! Ingest and cohort: every criterion at its boundary, and every bad-input case of
-//! data-and-stats.md with the file, row and column its error must name.
+//! docs/specification/data-and-stats.md with the file, row and column its error must name.
 //!
 //! The fixture `tests/data/cohort_small` (written by its `make_fixture.py`) puts each
 //! leg at one boundary; its comments say which.
@@ -27,7 +27,7 @@ fn reason_of(cohort: &Cohort, patient: &str, side: &str) -> Option<String> {
         .report()
         .removed
         .iter()
-        .find(|r| r.patient_id == patient && r.side.code() == side)
+        .find(|r| r.patient_id == patient && r.side.letter() == side)
         .map(|r| r.reason.clone())
 }
 
@@ -35,7 +35,7 @@ fn is_in(cohort: &Cohort, patient: &str, side: &str) -> bool {
     cohort
         .included()
         .iter()
-        .any(|i| i.key.patient_id == patient && i.key.side.code() == side)
+        .any(|i| i.key.patient_id == patient && i.key.side.letter() == side)
 }
 
 #[test]
@@ -90,7 +90,7 @@ fn a_leg_failing_two_criteria_is_counted_once_under_the_first() {
         c.report()
             .removed
             .iter()
-            .filter(|r| r.patient_id == "D3" && r.side.code() == "R")
+            .filter(|r| r.patient_id == "D3" && r.side.letter() == "R")
             .count(),
         1
     );
@@ -189,7 +189,7 @@ fn kinetics_may_be_empty_and_leave_a_window_missing_only_where_all_trials_are_em
     let d3l = t
         .legs()
         .iter()
-        .find(|l| l.key.patient_id == "D3" && l.key.side.code() == "L")
+        .find(|l| l.key.patient_id == "D3" && l.key.side.letter() == "L")
         .unwrap();
     // Trial 2 of D3 L has empty kinetics: the leg's kinetics are trial 1's.
     let moment = t.value(d3l, Parameter::AnkleMoment, "stance").unwrap();

@@ -1,4 +1,4 @@
-//! The paper's four claims (model.md, "What the model answers") as explicit,
+//! The paper's four claims (docs/specification/model.md, "What the model answers") as explicit,
 //! testable criteria on a sweep's results. The tool reports which hold; the model is
 //! never tuned to them.
 //!
@@ -31,7 +31,7 @@ pub const KNEE_AT_STOP_TOL_DEG: f64 = 0.1;
 /// One claim's verdict.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ClaimVerdict {
-    /// 1–4, as numbered in model.md.
+    /// 1–4, as numbered in docs/specification/model.md.
     pub claim: u8,
     pub statement: &'static str,
     /// Whether every criterion held.

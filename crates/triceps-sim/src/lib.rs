@@ -6,7 +6,7 @@
 //! segments (Table 1), a floating pelvis, spherical hips and shoulders, revolute
 //! knees, elbows and ankles, spherical-plus-slide spine and neck held by springs,
 //! tension-only spring/damper muscles, unilateral ground contact with friction, and
-//! the Kutta–Merson adaptive integrator. The specification is `model.md`; the user
+//! the Kutta–Merson adaptive integrator. The specification is `docs/specification/model.md`; the user
 //! documentation, with the equations and every default, is `docs/model.md`.
 //!
 //! Main types:
@@ -59,4 +59,4 @@ pub use model::{
 };
 pub use muscle::{Muscle, Side};
 pub use params::{JointStop, Parameters};
-pub use posture::{OtherLeg, Posture, PostureLibrary, PostureSet};
+pub use posture::{OtherLeg, Posture, PostureLibrary, PostureSet, BUILTIN_POSTURES};

@@ -643,7 +643,7 @@ impl Model {
         q[self.mb.q_offset(index::TRUNK) + 4] = p.pelvis_trunk_gap_m;
         q[self.mb.q_offset(index::HEAD) + 4] = p.trunk_head_gap_m;
         self.set_leg(&mut q, side, &posture.simulated);
-        self.set_leg(&mut q, side.other(), &posture.other);
+        self.set_leg(&mut q, side.opposite(), &posture.other);
         let v = vec![0.0; self.mb.nv()];
         let mut k = self.mb.kinematics_buffer();
         self.mb.kinematics(q.as_slice(), &v, &mut k);

@@ -51,35 +51,6 @@ impl std::str::FromStr for Muscle {
     }
 }
 
-/// Body side. Lab Y points left, so the right side is at −Y.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-pub enum Side {
-    #[serde(rename = "R")]
-    Right,
-    #[serde(rename = "L")]
-    Left,
-}
-
-impl Side {
-    /// −1 for the right side, +1 for the left (the sign of its lab Y).
-    pub fn y_sign(&self) -> f64 {
-        match self {
-            Side::Right => -1.0,
-            Side::Left => 1.0,
-        }
-    }
-    /// The other side.
-    pub fn other(&self) -> Side {
-        match self {
-            Side::Right => Side::Left,
-            Side::Left => Side::Right,
-        }
-    }
-    /// `R` or `L`.
-    pub fn letter(&self) -> &'static str {
-        match self {
-            Side::Right => "R",
-            Side::Left => "L",
-        }
-    }
-}
+/// Body side (the one side type of every gaitkit crate). Lab Y points left, so the
+/// right side is at −Y ([`Side::y_sign`]).
+pub use gait_core::Side;

@@ -106,7 +106,7 @@ pub struct Parameters {
     /// **(default)**: the reported angles have converged in stiffness (hip internal
     /// rotation, the most sensitive angle, moves 0.4° from 5e4 to 1e5 N/m, 0.28° from
     /// 2e5 to 4e5, ≈ 0.1° from 4e5 to 8e5), so halving or doubling it stays well
-    /// inside model.md's 0.3° (tested); penetration ≈ 0.01 mm.
+    /// inside docs/specification/model.md's 0.3° (tested); penetration ≈ 0.01 mm.
     pub contact_stiffness_n_per_m: f64,
     /// Damping ratio of the normal penalty, relative to critical damping of
     /// `contact_reference_mass_kg` on one point's spring. Default 1 **(default)**:
@@ -118,7 +118,7 @@ pub struct Parameters {
     /// Coulomb friction coefficient. Default 1.0 **(default, model.md)**.
     pub friction_coefficient: f64,
     /// Slip speed below which friction grows linearly from zero to μ·N (m/s). Default
-    /// 0.001 **(default)**: model.md requires the transition below 1 mm/s.
+    /// 0.001 **(default)**: docs/specification/model.md requires the transition below 1 mm/s.
     pub friction_slip_velocity_m_s: f64,
     /// Knee extension stop at 0° flexion. Default `on` **(default; the paper's knee
     /// extension of exactly 0 in standing implies one)**.
@@ -133,7 +133,7 @@ pub struct Parameters {
     pub joint_stop_damping_n_m_s_per_rad: f64,
     /// Kutta–Merson error tolerance per step, absolute and relative, on every state
     /// component (m, rad, m/s, rad/s). Default 1e-6 **(default)**: converged —
-    /// tightening it 10× changes no reported angle by more than 3e-5° (model.md asks
+    /// tightening it 10× changes no reported angle by more than 3e-5° (docs/specification/model.md asks
     /// < 0.01°; tested) — and near the stability floor of the step size, so a tighter
     /// default would only cost time (1e-8 takes 1.8× the evaluations).
     pub tolerance: f64,

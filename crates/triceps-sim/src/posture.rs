@@ -31,7 +31,7 @@ use serde::{Deserialize, Serialize};
 use crate::error::PostureError;
 
 /// The shipped posture file, embedded at build time.
-pub const BUILTIN_POSTURES: &str = include_str!("../../../data/postures.toml");
+pub const BUILTIN_POSTURES: &str = include_str!("../data/postures.toml");
 
 /// How a leg's ankle is set.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]

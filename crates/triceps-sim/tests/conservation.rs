@@ -6,7 +6,7 @@ use triceps_sim::integrate::{integrate, NoEvent, Observer, StepControl};
 
 use triceps_sim::{Activation, ContactMode, Model, Muscle, Parameters, PostureLibrary, Side};
 
-/// The conservation checks of model.md: relative drift over 2 s.
+/// The conservation checks of docs/specification/model.md: relative drift over 2 s.
 const CONSERVATION_REL_TOL: f64 = 1e-8;
 /// Joint constraint drift (m).
 const JOINT_DRIFT_TOL_M: f64 = 1e-9;

@@ -4,7 +4,7 @@ use std::path::Path;
 
 use triceps_sim::{Model, Muscle, OtherLeg, Parameters, PostureError, PostureLibrary, Side};
 
-/// model.md's table: (posture, hip flexion, knee flexion, perry ankle dorsiflexion).
+/// docs/specification/model.md's table: (posture, hip flexion, knee flexion, perry ankle dorsiflexion).
 const TABLE: [(&str, f64, f64, f64); 8] = [
     ("standing", 0.0, 0.0, 0.0),
     ("initial_contact", 30.0, 5.0, 0.0),
@@ -185,4 +185,18 @@ fn more_muscle_work_means_more_plantarflexion_for_soleus() {
         .run(p, Muscle::Soleus, Side::Right)
         .unwrap();
     assert!(b.changes_deg.ankle_plantarflexion > a.changes_deg.ankle_plantarflexion + 1.0);
+}
+
+/// The built-in postures are embedded from the crate's own copy (so that the crate
+/// packages on its own); the workspace's shipped `data/postures.toml` must be the same
+/// bytes.
+#[test]
+fn shipped_postures_file_is_the_embedded_one() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let shipped = std::fs::read_to_string(root.join("../../data/postures.toml")).unwrap();
+    assert_eq!(
+        shipped,
+        triceps_sim::BUILTIN_POSTURES,
+        "data/postures.toml and crates/triceps-sim/data/postures.toml differ: copy one onto the other"
+    );
 }

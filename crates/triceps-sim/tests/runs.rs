@@ -8,15 +8,15 @@ use triceps_sim::{
     Activation, Model, Muscle, Parameters, PostureLibrary, PostureSet, RunResult, Side,
 };
 
-/// model.md: halving/doubling contact stiffness changes no reported angle by more.
+/// docs/specification/model.md: halving/doubling contact stiffness changes no reported angle by more.
 const CONTACT_STIFFNESS_ANGLE_TOL_DEG: f64 = 0.3;
-/// model.md: penetration stays under this (m).
+/// docs/specification/model.md: penetration stays under this (m).
 const PENETRATION_TOL_M: f64 = 1e-3;
-/// model.md: tightening the tolerance 10× changes no reported angle by more.
+/// docs/specification/model.md: tightening the tolerance 10× changes no reported angle by more.
 const TOLERANCE_ANGLE_TOL_DEG: f64 = 0.01;
-/// model.md: left equals mirrored right, and symmetric runs are symmetric, to this.
+/// docs/specification/model.md: left equals mirrored right, and symmetric runs are symmetric, to this.
 const MIRROR_TOL: f64 = 1e-9;
-/// model.md: with the stop on, no run ends with knee flexion below this (deg).
+/// docs/specification/model.md: with the stop on, no run ends with knee flexion below this (deg).
 const KNEE_STOP_TOL_DEG: f64 = -0.1;
 
 fn library() -> &'static PostureLibrary {

@@ -77,7 +77,10 @@ fn conditions_are_never_averaged_together() {
     // The same trials again as `afo`, ankle dorsiflexion 10 deg higher everywhere.
     let afo_rows = with_condition(&text("kinematics.csv"), "afo");
     let header: Vec<&str> = afo_rows.lines().next().unwrap().split(',').collect();
-    let ad = header.iter().position(|c| *c == "ankle_dorsiflexion").unwrap();
+    let ad = header
+        .iter()
+        .position(|c| *c == "ankle_dorsiflexion")
+        .unwrap();
     let mut afo = String::new();
     for (i, line) in afo_rows.lines().enumerate() {
         let mut cells: Vec<String> = line.split(',').map(str::to_owned).collect();
@@ -135,7 +138,10 @@ fn a_condition_column_in_one_table_only_names_the_file_without_it() {
         &with_condition(&text("kinematics.csv"), "afo"),
     );
     let err = Kinematics::read(&[with, plain]).unwrap_err().to_string();
-    assert!(err.contains("plain.csv") && err.contains("with.csv"), "{err}");
+    assert!(
+        err.contains("plain.csv") && err.contains("with.csv"),
+        "{err}"
+    );
 }
 
 #[test]

@@ -156,51 +156,10 @@ pub enum Design {
     LeftRight,
 }
 
-/// The test of a comparison.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
-#[serde(rename_all = "snake_case")]
-#[non_exhaustive]
-pub enum Test {
-    /// Student's t-test (pooled variance): `scipy.stats.ttest_ind`.
-    Student,
-    /// Welch's t-test: `ttest_ind(equal_var=False)`.
-    Welch,
-    /// Mann–Whitney U: `scipy.stats.mannwhitneyu`.
-    MannWhitney,
-    /// Paired t-test: `scipy.stats.ttest_rel`.
-    PairedT,
-    /// Wilcoxon signed-rank test: `scipy.stats.wilcoxon`.
-    Wilcoxon,
-}
-
-impl Test {
-    /// The JSON name (`student`, `welch`, `mann_whitney`, `paired_t`, `wilcoxon`).
-    pub fn name(self) -> &'static str {
-        match self {
-            Test::Student => "student",
-            Test::Welch => "welch",
-            Test::MannWhitney => "mann_whitney",
-            Test::PairedT => "paired_t",
-            Test::Wilcoxon => "wilcoxon",
-        }
-    }
-
-    /// The test's name in a table title.
-    pub fn title(self) -> &'static str {
-        match self {
-            Test::Student => "Student's t-test",
-            Test::Welch => "Welch's t-test",
-            Test::MannWhitney => "Mann–Whitney U",
-            Test::PairedT => "paired t-test",
-            Test::Wilcoxon => "Wilcoxon signed-rank",
-        }
-    }
-
-    /// Whether the test compares paired observations.
-    pub fn is_paired(self) -> bool {
-        matches!(self, Test::PairedT | Test::Wilcoxon)
-    }
-}
+/// The test of a comparison: `student`, `welch`, `mann_whitney`, `paired_t`,
+/// `wilcoxon` (scipy's `ttest_ind`, `ttest_ind(equal_var=False)`, `mannwhitneyu`,
+/// `ttest_rel`, `wilcoxon`).
+pub use crate::stats::ComparisonTest as Test;
 
 /// One comparison to compute: `parameter` over `window`, `group_a` against `group_b`.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
@@ -453,7 +412,7 @@ fn unpaired_stats(test: Test, a: &[f64], b: &[f64]) -> ComparisonStats {
         Test::Welch => {
             ComparisonStats::from_ttest(test, TTestRecord::compute(a, b, Variance::Welch))
         }
-        Test::MannWhitney => paired::mann_whitney_stats(a, b),
+        Test::MannWhitney => paired::test_stats(test, a, b),
         _ => {
             ComparisonStats::from_ttest(Test::Student, TTestRecord::compute(a, b, Variance::Pooled))
         }

@@ -4,16 +4,12 @@
 
 use std::collections::BTreeMap;
 
-use serde::Serialize;
-
 use super::{
     by_unit, small_note, ComparisonRow, ComparisonStats, Context, Design, Field, LeftOut, LegView,
     PairedSpec, Pairing, Test, Unmatched,
 };
 use crate::leg::Side;
-use crate::stats::{
-    Descriptives, MannWhitneyRecord, PairedTTestRecord, SpearmanRecord, WilcoxonRecord,
-};
+use crate::stats::{self, Descriptives, SpearmanRecord};
 
 /// A pair's two legs.
 struct Pair<'c, 'a> {
@@ -143,7 +139,7 @@ pub(super) fn compare(ctx: &Context<'_>, spec: &PairedSpec, window: usize) -> Co
     }
     let (values, patients, two) = by_unit(&rows, 2, ctx.unit);
     let (a, b) = (&values[0], &values[1]);
-    let mut stats = paired_stats(spec.test, a, b);
+    let mut stats = test_stats(spec.test, a, b);
     if let Some(r) = ctx.missing_group(&spec.group) {
         stats.reason = Some(r);
     }
@@ -192,96 +188,38 @@ pub(super) fn compare(ctx: &Context<'_>, spec: &PairedSpec, window: usize) -> Co
     }
 }
 
-fn method_name<T: Serialize>(m: &Option<T>) -> Option<String> {
-    m.as_ref()
-        .and_then(|m| serde_json::to_value(m).ok())
-        .and_then(|v| v.as_str().map(str::to_owned))
-}
-
-/// The paired test of `a` against `b` (pair by pair).
-fn paired_stats(test: Test, a: &[f64], b: &[f64]) -> ComparisonStats {
+/// A comparison's statistics from [`stats::compare`], with the means of a and b.
+pub(super) fn test_stats(test: Test, a: &[f64], b: &[f64]) -> ComparisonStats {
     let mean = |v: &[f64]| Descriptives::new(v).ok().map(|d| d.mean());
-    let n = a.len();
-    let mut stats = match test {
-        Test::Wilcoxon => {
-            let r = WilcoxonRecord::compute(a, b);
-            let diff: Vec<f64> = a.iter().zip(b).map(|(x, y)| x - y).collect();
-            ComparisonStats {
-                test,
-                n_a: n,
-                n_b: n,
-                mean_a: mean(a),
-                mean_b: mean(b),
-                mean_diff: mean(&diff),
-                ci_low: None,
-                ci_high: None,
-                t: None,
-                df: None,
-                p: r.p,
-                hedges_g: None,
-                reason: r.reason,
-                statistic: r.statistic,
-                mean_difference: mean(&diff),
-                n_pairs: Some(n),
-                p_method: method_name(&r.method),
-                note: r.note,
-            }
-        }
-        _ => {
-            let r = PairedTTestRecord::compute(a, b);
-            ComparisonStats {
-                test: Test::PairedT,
-                n_a: n,
-                n_b: n,
-                mean_a: mean(a),
-                mean_b: mean(b),
-                mean_diff: r.mean_diff,
-                ci_low: r.ci_low,
-                ci_high: r.ci_high,
-                t: r.t,
-                df: r.df,
-                p: r.p,
-                hedges_g: None,
-                reason: r.reason,
-                statistic: r.t,
-                mean_difference: r.mean_diff,
-                n_pairs: Some(n),
-                p_method: r.p.map(|_| "t".to_owned()),
-                note: r.note,
-            }
-        }
+    let r = stats::compare(test, a, b);
+    let t = match test {
+        Test::Student | Test::Welch | Test::PairedT => r.statistic,
+        _ => None,
     };
-    if stats.note.is_none() {
-        stats.note = small_note(n, n, true);
-    }
-    stats
-}
-
-/// Mann–Whitney U of `a` against `b`.
-pub(super) fn mann_whitney_stats(a: &[f64], b: &[f64]) -> ComparisonStats {
-    let mean = |v: &[f64]| Descriptives::new(v).ok().map(|d| d.mean());
-    let r = MannWhitneyRecord::compute(a, b);
-    let diff = mean(a).zip(mean(b)).map(|(x, y)| x - y);
-    ComparisonStats {
-        test: Test::MannWhitney,
-        n_a: a.len(),
-        n_b: b.len(),
+    let mut stats = ComparisonStats {
+        test,
+        n_a: r.n_a.or(r.n_pairs).unwrap_or(a.len()),
+        n_b: r.n_b.or(r.n_pairs).unwrap_or(b.len()),
         mean_a: mean(a),
         mean_b: mean(b),
-        mean_diff: diff,
-        ci_low: None,
-        ci_high: None,
-        t: None,
-        df: None,
+        mean_diff: r.mean_difference,
+        ci_low: r.ci_low,
+        ci_high: r.ci_high,
+        t,
+        df: r.df,
         p: r.p,
         hedges_g: None,
         reason: r.reason,
         statistic: r.statistic,
-        mean_difference: diff,
-        n_pairs: None,
-        p_method: method_name(&r.method),
+        mean_difference: r.mean_difference,
+        n_pairs: r.n_pairs,
+        p_method: r.p_method,
         note: r.note,
+    };
+    if stats.note.is_none() {
+        stats.note = small_note(a.len(), b.len(), test.is_paired());
     }
+    stats
 }
 
 /// Pearson's r of `x` and `y`, in the shape of a correlation row's record.

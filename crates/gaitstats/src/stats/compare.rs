@@ -34,7 +34,7 @@ use super::ttest::{ttest_ind, Variance};
 use super::wilcoxon::{self, wilcoxon};
 
 /// A two-sample test, by the name the reports use.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 #[non_exhaustive]
 pub enum ComparisonTest {
@@ -69,6 +69,17 @@ impl ComparisonTest {
             ComparisonTest::MannWhitney => "mann_whitney",
             ComparisonTest::PairedT => "paired_t",
             ComparisonTest::Wilcoxon => "wilcoxon",
+        }
+    }
+
+    /// The test's name in a table, as a clinician reads it.
+    pub fn title(self) -> &'static str {
+        match self {
+            ComparisonTest::Student => "Student's t-test",
+            ComparisonTest::Welch => "Welch's t-test",
+            ComparisonTest::MannWhitney => "Mann–Whitney U",
+            ComparisonTest::PairedT => "paired t-test",
+            ComparisonTest::Wilcoxon => "Wilcoxon signed-rank",
         }
     }
 

@@ -350,6 +350,28 @@ fn window_name(w: &str, windows: &[Window], key: &str) -> Result<String> {
     }
 }
 
+/// The conditions a comparison is asked in: its `conditions`, else every condition of
+/// the study (none: one comparison over every leg). Legs of different conditions never
+/// enter one test.
+fn comparison_conditions(
+    c: &ComparisonFile,
+    conditions: &[String],
+    known_condition: &dyn Fn(&str, &str) -> Result<String>,
+    key: &str,
+) -> Result<Vec<Option<String>>> {
+    match &c.conditions {
+        Some(list) if list.is_empty() => {
+            Err(StudyError::study(format!("{key}: conditions is empty")))
+        }
+        Some(list) => list
+            .iter()
+            .map(|x| known_condition(x, key).map(Some))
+            .collect(),
+        None if conditions.is_empty() => Ok(vec![None]),
+        None => Ok(conditions.iter().cloned().map(Some).collect()),
+    }
+}
+
 fn build(file: StudyFile, path: Option<&Path>) -> Result<Study> {
     let base = path.and_then(Path::parent).unwrap_or(Path::new(""));
     let data = file.data.map(|d| StudyData {
@@ -555,13 +577,7 @@ fn build(file: StudyFile, path: Option<&Path>) -> Result<Study> {
                         t.iter().copied().map(Some).collect()
                     }
                 };
-                let conds: Vec<Option<String>> = match &c.conditions {
-                    Some(list) => list
-                        .iter()
-                        .map(|x| known_condition(x, &key).map(Some))
-                        .collect::<Result<_>>()?,
-                    None => vec![None],
-                };
+                let conds = comparison_conditions(c, &conditions, &known_condition, &key)?;
                 for cond in &conds {
                     for (p, w) in &params {
                         for t in &tests {
@@ -580,9 +596,11 @@ fn build(file: StudyFile, path: Option<&Path>) -> Result<Study> {
             Design::Paired | Design::LeftRight => {
                 let pairing = match (c.design, c.by.as_deref()) {
                     (Design::LeftRight, None) => Pairing::LeftRight,
-                    (Design::LeftRight, Some(_)) => return Err(StudyError::study(format!(
+                    (Design::LeftRight, Some(_)) => {
+                        return Err(StudyError::study(format!(
                         "{key}: left_right pairs the involved and the other leg; it takes no `by`"
-                    ))),
+                    )))
+                    }
                     (_, Some("condition")) => {
                         let (Some(a), Some(b)) = (&c.a, &c.b) else {
                             return Err(StudyError::study(format!(
@@ -607,11 +625,17 @@ fn build(file: StudyFile, path: Option<&Path>) -> Result<Study> {
                         )))
                     }
                 };
-                if c.conditions.is_some() {
+                if c.conditions.is_some() && matches!(pairing, Pairing::Conditions { .. }) {
                     return Err(StudyError::study(format!(
-                        "{key}: `conditions` restricts unpaired comparisons; a paired design names its conditions in `a` and `b`"
+                        "{key}: a design paired by condition names its conditions in `a` and `b`, not in `conditions`"
                     )));
                 }
+                // Pairs by visit or left–right are formed within one condition at a
+                // time (each condition of the study unless `conditions` says).
+                let conds = match pairing {
+                    Pairing::Conditions { .. } => vec![None],
+                    _ => comparison_conditions(c, &conditions, &known_condition, &key)?,
+                };
                 let tests = c.tests.clone().unwrap_or_else(|| vec![Test::PairedT]);
                 if tests.is_empty() {
                     return Err(StudyError::study(format!("{key}: tests is empty")));
@@ -622,16 +646,19 @@ fn build(file: StudyFile, path: Option<&Path>) -> Result<Study> {
                         bad.name()
                     )));
                 }
-                for g in &groups {
-                    for (p, w) in &params {
-                        for t in &tests {
-                            paired.push(PairedSpec {
-                                parameter: *p,
-                                window: w.clone(),
-                                group: g.clone(),
-                                pairing: pairing.clone(),
-                                test: *t,
-                            });
+                for cond in &conds {
+                    for g in &groups {
+                        for (p, w) in &params {
+                            for t in &tests {
+                                paired.push(PairedSpec {
+                                    parameter: *p,
+                                    window: w.clone(),
+                                    group: g.clone(),
+                                    pairing: pairing.clone(),
+                                    test: *t,
+                                    condition: cond.clone(),
+                                });
+                            }
                         }
                     }
                 }

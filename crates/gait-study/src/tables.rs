@@ -167,6 +167,14 @@ pub fn settings_tables(r: &AnalysisReport) -> Vec<Table> {
     vec![settings, windows]
 }
 
+/// A descriptive's group, with its condition when the study has conditions.
+fn group_in_condition(d: &gaitstats::analysis::DescriptiveRow) -> String {
+    match &d.condition {
+        Some(c) => format!("{} ({c})", d.group),
+        None => d.group.clone(),
+    }
+}
+
 /// Descriptives: one table per unit, then age and body mass.
 pub fn descriptives_tables(r: &AnalysisReport) -> Vec<Table> {
     let mut out = Vec::new();
@@ -200,7 +208,7 @@ pub fn descriptives_tables(r: &AnalysisReport) -> Vec<Table> {
             .filter(|d| d.window.is_some() && d.unit == u)
         {
             t.push(vec![
-                d.group.clone().into(),
+                group_in_condition(d).into(),
                 d.parameter.clone().into(),
                 d.window.clone().unwrap_or_default().into(),
                 d.stats.n.into(),
@@ -221,7 +229,7 @@ pub fn descriptives_tables(r: &AnalysisReport) -> Vec<Table> {
     );
     for d in r.descriptives.iter().filter(|d| d.window.is_none()) {
         demo.push(vec![
-            d.group.clone().into(),
+            group_in_condition(d).into(),
             d.parameter.clone().into(),
             d.unit.into(),
             d.stats.n.into(),

@@ -237,6 +237,10 @@ pub struct PairedSpec {
     pub group: String,
     pub pairing: Pairing,
     pub test: Test,
+    /// Pairs by visit or left–right: only legs in this condition (`None`: every leg;
+    /// a study with conditions asks one condition at a time, so that the pairs of
+    /// different conditions never enter one test). Ignored when pairing by condition.
+    pub condition: Option<String>,
 }
 
 /// What [`Analysis::run`] computes, and how.
@@ -532,6 +536,10 @@ pub struct Settings {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct DescriptiveRow {
     pub group: String,
+    /// The condition of the legs described (only when the tables have a `condition`
+    /// column: then a group is described in each condition, never pooled).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub condition: Option<String>,
     pub parameter: String,
     pub window: Option<String>,
     /// `deg`, `N·m/kg`, `W/kg`, `years`, `kg`.
@@ -1028,10 +1036,26 @@ impl Analysis {
         }
         fields.push(Field::Age);
         fields.push(Field::Mass);
+        // With conditions, each group is described in each condition (in order of
+        // first appearance among the included legs): the legs of different
+        // conditions are the same legs measured twice, never pooled.
+        let mut conditions: Vec<Option<String>> = Vec::new();
+        for inc in cohort.included() {
+            if !conditions.contains(&inc.key.condition) {
+                conditions.push(inc.key.condition.clone());
+            }
+        }
+        if conditions.is_empty() {
+            conditions.push(None);
+        }
         let mut descriptives = Vec::new();
-        for group in config.groups() {
+        for (group, condition) in config
+            .groups()
+            .into_iter()
+            .flat_map(|g| conditions.iter().map(move |c| (g.clone(), c.clone())))
+        {
             for f in &fields {
-                let g = ctx.gather(&group, None, &[*f]);
+                let g = ctx.gather(&group, condition.as_deref(), &[*f]);
                 let mut stats = DescriptivesRecord::compute(&g.values[0]);
                 if let Some(r) = ctx.missing_group(&group) {
                     stats.reason = Some(r);
@@ -1047,6 +1071,7 @@ impl Analysis {
                 };
                 descriptives.push(DescriptiveRow {
                     group: group.clone(),
+                    condition: condition.clone(),
                     parameter,
                     window,
                     unit,

@@ -23,7 +23,15 @@ struct Pair<'c, 'a> {
 
 /// The pairs of `spec` in its group, and the legs without a pair.
 fn pairs<'c, 'a>(ctx: &'c Context<'a>, spec: &PairedSpec) -> (Vec<Pair<'c, 'a>>, Vec<Unmatched>) {
-    let group: Vec<&'c LegView<'a>> = ctx.legs.iter().filter(|l| l.group == spec.group).collect();
+    let in_condition = |l: &LegView<'_>| match (&spec.pairing, &spec.condition) {
+        (Pairing::Conditions { .. }, _) | (_, None) => true,
+        (_, Some(c)) => l.key.condition.as_ref() == Some(c),
+    };
+    let group: Vec<&'c LegView<'a>> = ctx
+        .legs
+        .iter()
+        .filter(|l| l.group == spec.group && in_condition(l))
+        .collect();
     let mut out = Vec::new();
     let mut unmatched = Vec::new();
     match &spec.pairing {
@@ -158,15 +166,15 @@ pub(super) fn compare(ctx: &Context<'_>, spec: &PairedSpec, window: usize) -> Co
         Pairing::Visits => (
             format!("{} first visit", spec.group),
             format!("{} last visit", spec.group),
-            None,
-            None,
+            spec.condition.clone(),
+            spec.condition.clone(),
             Design::Paired,
         ),
         Pairing::LeftRight => (
             "involved".to_owned(),
             "other".to_owned(),
-            None,
-            None,
+            spec.condition.clone(),
+            spec.condition.clone(),
             Design::LeftRight,
         ),
     };

@@ -9,5 +9,6 @@ mod import_c3d;
 mod plot;
 mod report;
 mod simulate;
+mod study;
 mod summary;
 mod synth;

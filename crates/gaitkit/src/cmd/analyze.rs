@@ -133,8 +133,14 @@ fn parameters(names: &[String], flag: &str) -> anyhow::Result<Vec<Parameter>> {
         .collect()
 }
 
-/// The groups of `--groups` (default: `default`), lower case.
-pub fn groups(list: &[String], max: usize, default: &[String]) -> anyhow::Result<Vec<String>> {
+/// The groups of `--groups` (default: the study's first `max`). A study that defines
+/// its groups (a study file) knows them all: another name is an error naming them.
+pub fn groups(
+    list: &[String],
+    max: usize,
+    study: &gait_study::Study,
+) -> anyhow::Result<Vec<String>> {
+    let default = study.group_names();
     if list.is_empty() {
         return Ok(default.iter().take(max).cloned().collect());
     }
@@ -148,6 +154,16 @@ pub fn groups(list: &[String], max: usize, default: &[String]) -> anyhow::Result
     }
     if g.len() == 2 && g[0] == g[1] {
         anyhow::bail!("--groups {}: the two groups are the same", list.join(","));
+    }
+    if study.groups().is_some() {
+        if let Some(bad) = g.iter().find(|x| !study.has_group(x)) {
+            anyhow::bail!(
+                "--groups {}: the study `{}` has no group `{bad}` (its groups: {})",
+                list.join(","),
+                study.name(),
+                default.join(", ")
+            );
+        }
     }
     Ok(g)
 }
@@ -211,7 +227,7 @@ impl AnalyzeArgs {
         } else {
             parameters(&self.y, "y")?
         };
-        let groups = groups(&self.groups, 2, &study.group_names())?;
+        let groups = groups(&self.groups, 2, study)?;
         let group_ref: Vec<&str> = groups.iter().map(String::as_str).collect();
         // In a study with conditions, each correlation is asked in each condition.
         let conditions: Vec<Option<String>> = if study.conditions().is_empty() {

@@ -65,7 +65,7 @@ impl CurvesArgs {
                 .map(|v| analysis::parameter(v).with_context(|| format!("--variables {v}")))
                 .collect::<anyhow::Result<_>>()?;
         }
-        let g = groups(&self.groups, 2, &study.group_names())?;
+        let g = groups(&self.groups, 2, study)?;
         if g.len() != 2 {
             anyhow::bail!("--groups {}: give two groups, a,b", self.groups.join(","));
         }

@@ -13,7 +13,8 @@
 //! | Wilcoxon signed-rank | [`wilcoxon()`] | `scipy.stats.wilcoxon(a, b)` (defaults: `'wilcox'` zeros, `method='auto'`) |
 //! | any of the five tests by name | [`compare()`] with [`ComparisonTest`] → [`ComparisonRecord`] | the rows above |
 //! | Holm / BH adjustment | [`adjust()`] with [`Adjust`] | `statsmodels multipletests('holm' / 'fdr_bh')` |
-//! | curves over the cycle | [`pointwise()`] on [`Curves`] | `ttest_ind(axis=0)` per sample |
+//! | curves over the cycle, uncorrected | [`pointwise()`] on [`Curves`] | `ttest_ind(axis=0)` per sample |
+//! | curves over the cycle, SPM{t} | [`spm::SpmT`] (RFT, permutations) | `spm1d.stats.ttest2` etc., spm1d 0.4.55 |
 //!
 //! Agreement with scipy is validated to [`prec::REFERENCE_RELATIVE`] (p-values below
 //! [`prec::P_SMALL`] to [`prec::P_ABSOLUTE`]); see `docs/statistics.md`,
@@ -64,6 +65,7 @@ pub mod pointwise;
 pub mod prec;
 mod ranks;
 pub mod spearman;
+pub mod spm;
 pub mod ttest;
 pub mod wilcoxon;
 

@@ -102,6 +102,35 @@ pub enum NotComputable {
         /// The constant input.
         what: Input,
     },
+    /// Every curve of an input has the same value at one sample of the cycle, so its
+    /// SPM{t} is undefined there (spm1d refuses such data too).
+    #[error("zero variance in {what} at sample {sample}: every curve has the same value there")]
+    ZeroVarianceAt {
+        /// The constant input.
+        what: Input,
+        /// Zero-based sample index (sample i of 101 lies at i % of the cycle).
+        sample: usize,
+    },
+    /// Two inputs that must match in size do not (paired curves, a regressor per
+    /// curve, a reference curve per sample).
+    #[error("{what}: {a} against {b}")]
+    SizeMismatch {
+        /// What is compared, e.g. `curves per group (paired)`.
+        what: &'static str,
+        /// Size of the first input.
+        a: usize,
+        /// Size of the second input.
+        b: usize,
+    },
+    /// Too few distinct permutations for the significance level: α must be at least
+    /// 1/N.
+    #[error("only {permutations} permutations: alpha = {alpha} needs at least {}", (1.0 / alpha).ceil())]
+    TooFewPermutations {
+        /// Permutations available.
+        permutations: u64,
+        /// The level asked for.
+        alpha: f64,
+    },
     /// The two variables of a correlation have different lengths.
     #[error("x has {x} values but y has {y}")]
     LengthMismatch {

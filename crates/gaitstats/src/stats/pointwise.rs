@@ -121,6 +121,11 @@ impl Curves {
         self.samples
     }
 
+    /// Row-major `legs × samples` values.
+    pub(crate) fn data(&self) -> &[f64] {
+        &self.data
+    }
+
     /// The values of all legs at sample `i`.
     fn column(&self, i: usize) -> Vec<f64> {
         self.data

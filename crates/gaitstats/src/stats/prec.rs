@@ -31,3 +31,21 @@ pub fn relative_matches(actual: f64, expected: f64) -> bool {
     }
     (actual - expected).abs() <= REFERENCE_RELATIVE * expected.abs()
 }
+
+/// SPM{t} against spm1d (`tests/reference/spm_reference.py`): t and the
+/// degrees of freedom to 1e-10 relative (the same GLM, summed in another order).
+pub const SPM_T_RELATIVE: f64 = 1e-10;
+
+/// SPM smoothness (FWHM) and resel counts against spm1d: 1e-8 relative (a mean of
+/// square roots of gradient ratios).
+pub const SPM_FWHM_RELATIVE: f64 = 1e-8;
+
+/// RFT threshold t* and cluster heights against spm1d: 1e-6 relative. spm1d finds
+/// t* with Nelder–Mead to `xtol = 1e-9`; gaitstats bisects to the last bit.
+pub const SPM_THRESHOLD_RELATIVE: f64 = 1e-6;
+
+/// RFT cluster p against spm1d: 1e-6 relative (below [`P_SMALL`]: [`P_ABSOLUTE`]).
+pub const SPM_P_RELATIVE: f64 = 1e-6;
+
+/// Cluster ends against spm1d: 1e-6 % of the cycle.
+pub const SPM_ENDPOINT_PCT: f64 = 1e-6;

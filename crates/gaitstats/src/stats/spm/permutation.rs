@@ -1,0 +1,633 @@
+//! Non-parametric (permutation) inference for an SPM{t}, as `spm1d.stats.nonparam`
+//! 0.4 does it.
+//!
+//! * **Permutations.** Two-sample: relabellings of the curves into groups of the
+//!   observed sizes (`C(n, n_a)`); one-sample and paired: sign flips of the curves
+//!   (`2ⁿ`); regression: orderings of the curves against the scalar (`n!`).
+//! * **Every permutation** when there are at most [`EXHAUSTIVE_LIMIT`], in spm1d's
+//!   order (lexicographic positions of group a; sign patterns from all `+`; the
+//!   lexicographic orderings), and for a two-tailed test only the first half of
+//!   that list, as spm1d does (`combinations_half`; a sign flip and its mirror give
+//!   the same |t|). Above the limit a Monte-Carlo sample of
+//!   [`SpmPermutations::iterations`] random permutations from a ChaCha8 generator
+//!   seeded with [`SpmPermutations::seed`] (spm1d draws from numpy's global
+//!   generator, so its Monte-Carlo numbers cannot be reproduced draw for draw).
+//! * **Threshold.** The max-statistic distribution: per permutation the maximum of
+//!   t (one-tailed) or |t| (two-tailed) over the field; t* is its `100(1 − α)`
+//!   percentile (numpy's linear interpolation).
+//! * **Cluster p.** Per permutation the largest cluster integral above t*
+//!   (`MaxClusterIntegral`: the trapezoid sum of `t − t*` over a run of nodes with
+//!   `t > t*`, unit spacing; a single node counts `t − t*`; 0 without a run). A
+//!   cluster of the observed field (interpolated ends, as in RFT inference) has the
+//!   integral of `±t ∓ t*` over its points, and `p` = the share of permutations
+//!   whose largest integral is at least that, kept within `[1/N, α]` (N = every
+//!   permutation counted, or the Monte-Carlo count) and for a two-tailed test
+//!   doubled and capped at α.
+
+use rand::seq::SliceRandom;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use super::super::outcome::NotComputable;
+use super::super::pointwise::Alpha;
+use super::super::spearman::Permutation;
+use super::super::StatsError;
+use super::clusters::{clusters, RawCluster};
+use super::model::Data;
+use super::Tails;
+
+/// Designs with at most this many distinct permutations are enumerated in full
+/// (spm1d refuses more without `force_iterations`): 10,000.
+pub const EXHAUSTIVE_LIMIT: u64 = 10_000;
+
+/// The Monte-Carlo plan used above [`EXHAUSTIVE_LIMIT`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SpmPermutations {
+    iterations: u64,
+    seed: u64,
+}
+
+impl SpmPermutations {
+    /// Default Monte-Carlo permutations: 10,000 (spm1d's ceiling without forcing).
+    pub const DEFAULT_ITERATIONS: u64 = 10_000;
+
+    /// `iterations` random permutations (at least 100) from a generator seeded with
+    /// `seed`.
+    pub fn new(iterations: u64, seed: u64) -> Result<Self, StatsError> {
+        if iterations < 100 {
+            return Err(StatsError::InvalidOption {
+                name: "permutations",
+                value: iterations as f64,
+                reason: "at least 100 Monte-Carlo permutations",
+            });
+        }
+        Ok(Self { iterations, seed })
+    }
+    /// Monte-Carlo permutations above the enumeration limit.
+    pub fn iterations(&self) -> u64 {
+        self.iterations
+    }
+    /// Seed of the ChaCha8 generator (`seed_from_u64`).
+    pub fn seed(&self) -> u64 {
+        self.seed
+    }
+}
+
+impl Default for SpmPermutations {
+    /// 10,000 permutations, seed 20080301 (the seed of the Spearman permutations).
+    fn default() -> Self {
+        Self {
+            iterations: Self::DEFAULT_ITERATIONS,
+            seed: Permutation::DEFAULT_SEED,
+        }
+    }
+}
+
+/// What a permutation inference ran: the count of permutations behind p and the
+/// threshold, and whether they were all of them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Ran {
+    pub permutations: u64,
+    pub exhaustive: bool,
+    pub seed: Option<u64>,
+}
+
+/// A cluster of the observed field with its permutation p.
+pub(crate) struct PermCluster {
+    pub raw: RawCluster,
+    pub metric: f64,
+    pub p: f64,
+}
+
+/// The distinct permutations of a design (saturating at u64::MAX).
+pub(crate) fn distinct(data: &Data) -> u64 {
+    match data {
+        Data::TwoSample { n_a, n_b, .. } => binomial(n_a + n_b, (*n_a).min(*n_b)),
+        Data::OneSample { n, .. } => {
+            if *n >= 64 {
+                u64::MAX
+            } else {
+                1u64 << n
+            }
+        }
+        Data::Regression { x, .. } => (1..=x.len() as u64)
+            .try_fold(1u64, |a, k| a.checked_mul(k))
+            .unwrap_or(u64::MAX),
+    }
+}
+
+fn binomial(n: usize, k: usize) -> u64 {
+    let mut r: u128 = 1;
+    for i in 0..k {
+        r = r * (n - i) as u128 / (i + 1) as u128;
+        if r > u64::MAX as u128 {
+            return u64::MAX;
+        }
+    }
+    r as u64
+}
+
+/// Fast t fields of permuted data: invariants precomputed once.
+enum Engine<'a> {
+    TwoSample {
+        /// Data centred by the grand mean per node.
+        yc: Vec<f64>,
+        total: Vec<f64>,
+        total_sq: Vec<f64>,
+        n_a: usize,
+        n_b: usize,
+        q: usize,
+    },
+    OneSample {
+        y: &'a [f64],
+        total: Vec<f64>,
+        total_sq: Vec<f64>,
+        n: usize,
+        q: usize,
+    },
+    Regression {
+        yc: Vec<f64>,
+        xc: Vec<f64>,
+        sxx: f64,
+        syy: Vec<f64>,
+        q: usize,
+    },
+}
+
+impl<'a> Engine<'a> {
+    fn new(data: &'a Data, q: usize) -> Self {
+        match data {
+            Data::TwoSample { y, n_a, n_b } => {
+                let n = n_a + n_b;
+                let mean = col_sum(y, q)
+                    .iter()
+                    .map(|s| s / n as f64)
+                    .collect::<Vec<_>>();
+                let yc: Vec<f64> = y
+                    .chunks_exact(q)
+                    .flat_map(|r| r.iter().zip(&mean).map(|(v, m)| v - m))
+                    .collect();
+                let total = col_sum(&yc, q);
+                let total_sq = col_sq(&yc, q);
+                Engine::TwoSample {
+                    yc,
+                    total,
+                    total_sq,
+                    n_a: *n_a,
+                    n_b: *n_b,
+                    q,
+                }
+            }
+            Data::OneSample { y, n } => Engine::OneSample {
+                y,
+                total: col_sum(y, q),
+                total_sq: col_sq(y, q),
+                n: *n,
+                q,
+            },
+            Data::Regression { y, x } => {
+                let n = x.len();
+                let mean = col_sum(y, q)
+                    .iter()
+                    .map(|s| s / n as f64)
+                    .collect::<Vec<_>>();
+                let yc: Vec<f64> = y
+                    .chunks_exact(q)
+                    .flat_map(|r| r.iter().zip(&mean).map(|(v, m)| v - m))
+                    .collect();
+                let xm = x.iter().sum::<f64>() / n as f64;
+                let xc: Vec<f64> = x.iter().map(|v| v - xm).collect();
+                let sxx = xc.iter().map(|v| v * v).sum();
+                let syy = col_sq(&yc, q);
+                Engine::Regression {
+                    yc,
+                    xc,
+                    sxx,
+                    syy,
+                    q,
+                }
+            }
+        }
+    }
+
+    /// t of the two-sample design with `members` (sorted or not) forming group a
+    /// when `members_are_a`, else group b.
+    fn two_sample(&self, members: &[usize], members_are_a: bool, acc: &mut [f64], t: &mut [f64]) {
+        let Engine::TwoSample {
+            yc,
+            total,
+            total_sq,
+            n_a,
+            n_b,
+            q,
+            ..
+        } = self
+        else {
+            unreachable!("two-sample engine")
+        };
+        let q = *q;
+        sum_rows(yc, members, q, acc);
+        let (na, nb) = (*n_a as f64, *n_b as f64);
+        let df = na + nb - 2.0;
+        let c = (1.0 / na + 1.0 / nb).sqrt();
+        for i in 0..q {
+            let (sa, sb) = if members_are_a {
+                (acc[i], total[i] - acc[i])
+            } else {
+                (total[i] - acc[i], acc[i])
+            };
+            let (ma, mb) = (sa / na, sb / nb);
+            let ss = (total_sq[i] - sa * ma - sb * mb).max(0.0);
+            t[i] = (ma - mb) / (ss / df).sqrt() / c;
+        }
+    }
+
+    /// t of the one-sample design with the curves `negative` sign-flipped.
+    fn one_sample(&self, negative: &[usize], acc: &mut [f64], t: &mut [f64]) {
+        let Engine::OneSample {
+            y,
+            total,
+            total_sq,
+            n,
+            q,
+        } = self
+        else {
+            unreachable!("one-sample engine")
+        };
+        let q = *q;
+        sum_rows(y, negative, q, acc);
+        let nf = *n as f64;
+        for i in 0..q {
+            let s = total[i] - 2.0 * acc[i];
+            let m = s / nf;
+            let var = ((total_sq[i] - s * m) / (nf - 1.0)).max(0.0);
+            t[i] = m / (var / nf).sqrt();
+        }
+    }
+
+    /// t of the regression with curve `order[j]` paired with scalar j.
+    fn regression(&self, order: &[usize], acc: &mut [f64], t: &mut [f64]) {
+        let Engine::Regression {
+            yc,
+            xc,
+            sxx,
+            syy,
+            q,
+        } = self
+        else {
+            unreachable!("regression engine")
+        };
+        let q = *q;
+        acc.iter_mut().for_each(|a| *a = 0.0);
+        for (j, &row) in order.iter().enumerate() {
+            let w = xc[j];
+            let r = &yc[row * q..(row + 1) * q];
+            for (a, v) in acc.iter_mut().zip(r) {
+                *a += w * v;
+            }
+        }
+        let df = (xc.len() - 2) as f64;
+        for i in 0..q {
+            let b = acc[i] / sxx;
+            let s2 = ((syy[i] - acc[i] * b) / df).max(0.0);
+            t[i] = b / ((s2 / sxx).sqrt() + f64::EPSILON);
+        }
+    }
+}
+
+fn col_sum(y: &[f64], q: usize) -> Vec<f64> {
+    let mut s = vec![0.0; q];
+    for r in y.chunks_exact(q) {
+        for (a, v) in s.iter_mut().zip(r) {
+            *a += v;
+        }
+    }
+    s
+}
+
+fn col_sq(y: &[f64], q: usize) -> Vec<f64> {
+    let mut s = vec![0.0; q];
+    for r in y.chunks_exact(q) {
+        for (a, v) in s.iter_mut().zip(r) {
+            *a += v * v;
+        }
+    }
+    s
+}
+
+/// `acc` = Σ of the rows `members` of `y`.
+fn sum_rows(y: &[f64], members: &[usize], q: usize, acc: &mut [f64]) {
+    acc.iter_mut().for_each(|a| *a = 0.0);
+    let mut pairs = members.chunks_exact(2);
+    for p in &mut pairs {
+        let r0 = &y[p[0] * q..(p[0] + 1) * q];
+        let r1 = &y[p[1] * q..(p[1] + 1) * q];
+        for ((a, u), v) in acc.iter_mut().zip(r0).zip(r1) {
+            *a += u + v;
+        }
+    }
+    for &m in pairs.remainder() {
+        let r = &y[m * q..(m + 1) * q];
+        for (a, v) in acc.iter_mut().zip(r) {
+            *a += v;
+        }
+    }
+}
+
+/// Every permuted t field (row-major, `count × q`) in spm1d's order, or a seeded
+/// Monte-Carlo sample.
+fn permuted_fields(data: &Data, q: usize, tails: Tails, plan: SpmPermutations) -> (Vec<f64>, Ran) {
+    let total = distinct(data);
+    let engine = Engine::new(data, q);
+    let exhaustive = total <= EXHAUSTIVE_LIMIT;
+    let count = if exhaustive {
+        match tails {
+            // spm1d: `i < ncomb/2`, i.e. the first ceil(ncomb/2).
+            Tails::Two => total.div_ceil(2),
+            Tails::One => total,
+        }
+    } else {
+        plan.iterations
+    } as usize;
+    let mut fields = vec![0.0; count * q];
+    let mut acc = vec![0.0; q];
+    let mut rng = ChaCha8Rng::seed_from_u64(plan.seed);
+    match data {
+        Data::TwoSample { n_a, n_b, .. } => {
+            let n = n_a + n_b;
+            if exhaustive {
+                // Lexicographic positions of group a (spm1d's
+                // permutations_without_repetition over labels 0…0 1…1).
+                let mut comb: Vec<usize> = (0..*n_a).collect();
+                let mut complement = Vec::with_capacity(*n_b);
+                for f in fields.chunks_exact_mut(q) {
+                    if n_a <= n_b {
+                        engine.two_sample(&comb, true, &mut acc, f);
+                    } else {
+                        complement.clear();
+                        let mut k = 0;
+                        for j in 0..n {
+                            if k < comb.len() && comb[k] == j {
+                                k += 1;
+                            } else {
+                                complement.push(j);
+                            }
+                        }
+                        engine.two_sample(&complement, false, &mut acc, f);
+                    }
+                    next_combination(&mut comb, n);
+                }
+            } else {
+                let small = (*n_a).min(*n_b);
+                let mut idx: Vec<usize> = (0..n).collect();
+                for f in fields.chunks_exact_mut(q) {
+                    let (chosen, _) = idx.partial_shuffle(&mut rng, small);
+                    engine.two_sample(chosen, n_a <= n_b, &mut acc, f);
+                }
+            }
+        }
+        Data::OneSample { n, .. } => {
+            let mut negative = Vec::with_capacity(*n);
+            for (i, f) in fields.chunks_exact_mut(q).enumerate() {
+                negative.clear();
+                if exhaustive {
+                    // itertools.product((1, -1), repeat=n): bit n−1−j of i set → curve j flipped.
+                    for j in 0..*n {
+                        if (i >> (n - 1 - j)) & 1 == 1 {
+                            negative.push(j);
+                        }
+                    }
+                } else {
+                    for j in 0..*n {
+                        if rng.gen::<bool>() {
+                            negative.push(j);
+                        }
+                    }
+                }
+                engine.one_sample(&negative, &mut acc, f);
+            }
+        }
+        Data::Regression { x, .. } => {
+            let n = x.len();
+            let mut order: Vec<usize> = (0..n).collect();
+            for f in fields.chunks_exact_mut(q) {
+                if !exhaustive {
+                    order.shuffle(&mut rng);
+                }
+                engine.regression(&order, &mut acc, f);
+                if exhaustive {
+                    next_permutation(&mut order);
+                }
+            }
+        }
+    }
+    let ran = Ran {
+        permutations: if exhaustive { total } else { plan.iterations },
+        exhaustive,
+        seed: (!exhaustive).then_some(plan.seed),
+    };
+    (fields, ran)
+}
+
+/// Next k-combination of 0..n in lexicographic order (no-op after the last).
+fn next_combination(c: &mut [usize], n: usize) {
+    let k = c.len();
+    let mut i = k;
+    while i > 0 {
+        i -= 1;
+        if c[i] < n - k + i {
+            c[i] += 1;
+            for j in i + 1..k {
+                c[j] = c[j - 1] + 1;
+            }
+            return;
+        }
+    }
+}
+
+/// Next permutation in lexicographic order (no-op after the last).
+fn next_permutation(p: &mut [usize]) {
+    let n = p.len();
+    if n < 2 {
+        return;
+    }
+    let mut i = n - 1;
+    while i > 0 && p[i - 1] >= p[i] {
+        i -= 1;
+    }
+    if i == 0 {
+        return;
+    }
+    let mut j = n - 1;
+    while p[j] <= p[i - 1] {
+        j -= 1;
+    }
+    p.swap(i - 1, j);
+    p[i..].reverse();
+}
+
+/// numpy's `percentile(x, 100·(1 − α), method='linear')`.
+fn percentile(values: &mut [f64], alpha: f64) -> f64 {
+    values.sort_by(f64::total_cmp);
+    let n = values.len();
+    let q = (100.0 * (1.0 - alpha)) / 100.0;
+    let virtual_index = n as f64 * q + (1.0 - q) - 1.0;
+    let lo = virtual_index.floor().clamp(0.0, (n - 1) as f64);
+    let gamma = virtual_index - lo;
+    let i = lo as usize;
+    let a = values[i];
+    let b = values[(i + 1).min(n - 1)];
+    let diff = b - a;
+    if gamma >= 0.5 {
+        b - diff * (1.0 - gamma)
+    } else {
+        a + diff * gamma
+    }
+}
+
+/// Largest cluster integral of `t` above `u` (runs of `t > u`, unit spacing).
+fn max_cluster_integral(t: &[f64], u: f64) -> f64 {
+    let mut best = 0.0_f64;
+    let mut i = 0;
+    let q = t.len();
+    while i < q {
+        if t[i] <= u {
+            i += 1;
+            continue;
+        }
+        let first = i;
+        while i < q && t[i] > u {
+            i += 1;
+        }
+        let run = &t[first..i];
+        let m = if run.len() == 1 {
+            run[0] - u
+        } else {
+            trapezoid(run.iter().map(|v| v - u))
+        };
+        best = best.max(m);
+    }
+    best
+}
+
+fn trapezoid(values: impl Iterator<Item = f64>) -> f64 {
+    let mut sum = 0.0;
+    let mut prev: Option<f64> = None;
+    for v in values {
+        if let Some(p) = prev {
+            sum += 0.5 * (p + v);
+        }
+        prev = Some(v);
+    }
+    sum
+}
+
+/// Permutation inference of the observed field `t` of `data`.
+pub(crate) fn infer(
+    data: &Data,
+    t: &[f64],
+    alpha: Alpha,
+    tails: Tails,
+    plan: SpmPermutations,
+) -> Result<(f64, Vec<PermCluster>, Ran), NotComputable> {
+    let q = t.len();
+    let total = distinct(data);
+    let a = alpha.value();
+    let available = if total <= EXHAUSTIVE_LIMIT {
+        total
+    } else {
+        plan.iterations
+    };
+    if a < 1.0 / available as f64 {
+        return Err(NotComputable::TooFewPermutations {
+            permutations: available,
+            alpha: a,
+        });
+    }
+    let (fields, ran) = permuted_fields(data, q, tails, plan);
+    let mut maxima: Vec<f64> = fields
+        .chunks_exact(q)
+        .map(|f| match tails {
+            Tails::Two => f.iter().fold(f64::NEG_INFINITY, |m, v| m.max(v.abs())),
+            Tails::One => f.iter().fold(f64::NEG_INFINITY, |m, v| m.max(*v)),
+        })
+        .collect();
+    if maxima.iter().any(|m| !m.is_finite()) {
+        return Err(NotComputable::Numerical {
+            detail: "a permuted t field is not finite",
+        });
+    }
+    let threshold = percentile(&mut maxima, a);
+    let secondary: Vec<f64> = fields
+        .chunks_exact(q)
+        .map(|f| max_cluster_integral(f, threshold))
+        .collect();
+    let n_perm = ran.permutations as f64;
+    let out = clusters(t, threshold, tails == Tails::Two)
+        .into_iter()
+        .map(|raw| {
+            let s = f64::from(raw.sign);
+            let m = if raw.x.len() == 1 {
+                raw.z[0] - s * threshold
+            } else {
+                trapezoid(raw.z.iter().map(|z| z - s * threshold))
+            };
+            let m = if tails == Tails::Two && m < 0.0 {
+                -m
+            } else {
+                m
+            };
+            let share =
+                secondary.iter().filter(|v| **v >= m).count() as f64 / secondary.len() as f64;
+            let mut p = share.max(1.0 / n_perm).min(a);
+            if tails == Tails::Two {
+                p = (2.0 * p).min(a);
+            }
+            PermCluster { raw, metric: m, p }
+        })
+        .collect();
+    Ok((threshold, out, ran))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn combinations_and_permutations_in_lexicographic_order() {
+        let mut c = vec![0, 1];
+        let mut all = vec![c.clone()];
+        for _ in 0..5 {
+            next_combination(&mut c, 4);
+            all.push(c.clone());
+        }
+        assert_eq!(
+            all,
+            [[0, 1], [0, 2], [0, 3], [1, 2], [1, 3], [2, 3]].map(|a| a.to_vec())
+        );
+        let mut p = vec![0, 1, 2];
+        let mut all = vec![p.clone()];
+        for _ in 0..5 {
+            next_permutation(&mut p);
+            all.push(p.clone());
+        }
+        assert_eq!(all[3], [1, 2, 0]);
+        assert_eq!(all[5], [2, 1, 0]);
+        assert_eq!(binomial(16, 8), 12_870);
+    }
+
+    #[test]
+    fn percentile_is_numpys_linear() {
+        // numpy.percentile([1, 2, 3, 4, 10], 95) = 8.8 (numpy 2.4.6)
+        let mut v = [10.0, 1.0, 3.0, 2.0, 4.0];
+        assert!((percentile(&mut v, 0.05) - 8.8).abs() < 1e-12);
+    }
+
+    #[test]
+    fn cluster_integral_is_the_trapezoid_of_the_excess() {
+        // runs: [3, 4] over 2 → trapz([1, 2]) = 1.5; single 5 → 3.
+        assert_eq!(max_cluster_integral(&[3.0, 4.0, 0.0, 5.0, 1.0], 2.0), 3.0);
+        assert_eq!(max_cluster_integral(&[3.0, 4.0, 0.0], 2.0), 1.5);
+        assert_eq!(max_cluster_integral(&[0.0, 1.0], 2.0), 0.0);
+    }
+}

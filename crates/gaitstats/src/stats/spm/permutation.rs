@@ -24,6 +24,7 @@
 //!   permutation counted, or the Monte-Carlo count) and for a two-tailed test
 //!   doubled and capped at α.
 
+use nalgebra::{DMatrixView, DMatrixViewMut};
 use rand::seq::SliceRandom;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -127,170 +128,127 @@ fn binomial(n: usize, k: usize) -> u64 {
     r as u64
 }
 
-/// Fast t fields of permuted data: invariants precomputed once.
-enum Engine<'a> {
+/// Permuted t fields by batches: each permutation is a weight per curve (group-a
+/// membership 0/1, a sign ±1, or the regressor value a curve is paired with), so a
+/// batch of permutations is one matrix product `W · Y` (weights × curves), then t
+/// follows per sample from invariants computed once (totals and sums of squares).
+struct Engine {
+    /// Curves (row-major, n × q), centred per sample where the design allows.
+    y: Vec<f64>,
+    n: usize,
+    q: usize,
+    kind: Kind,
+}
+
+enum Kind {
     TwoSample {
-        /// Data centred by the grand mean per node.
-        yc: Vec<f64>,
         total: Vec<f64>,
         total_sq: Vec<f64>,
         n_a: usize,
         n_b: usize,
-        q: usize,
     },
     OneSample {
-        y: &'a [f64],
-        total: Vec<f64>,
         total_sq: Vec<f64>,
-        n: usize,
-        q: usize,
     },
     Regression {
-        yc: Vec<f64>,
         xc: Vec<f64>,
         sxx: f64,
         syy: Vec<f64>,
-        q: usize,
     },
 }
 
-impl<'a> Engine<'a> {
-    fn new(data: &'a Data, q: usize) -> Self {
+/// Permutations per matrix product.
+const BATCH: usize = 128;
+
+impl Engine {
+    fn new(data: &Data, q: usize) -> Self {
+        let centred = |y: &[f64], n: usize| -> Vec<f64> {
+            let mean: Vec<f64> = col_sum(y, q).iter().map(|s| s / n as f64).collect();
+            y.chunks_exact(q)
+                .flat_map(|r| r.iter().zip(&mean).map(|(v, m)| v - m))
+                .collect()
+        };
         match data {
             Data::TwoSample { y, n_a, n_b } => {
                 let n = n_a + n_b;
-                let mean = col_sum(y, q)
-                    .iter()
-                    .map(|s| s / n as f64)
-                    .collect::<Vec<_>>();
-                let yc: Vec<f64> = y
-                    .chunks_exact(q)
-                    .flat_map(|r| r.iter().zip(&mean).map(|(v, m)| v - m))
-                    .collect();
-                let total = col_sum(&yc, q);
-                let total_sq = col_sq(&yc, q);
-                Engine::TwoSample {
-                    yc,
-                    total,
-                    total_sq,
+                let yc = centred(y, n);
+                let kind = Kind::TwoSample {
+                    total: col_sum(&yc, q),
+                    total_sq: col_sq(&yc, q),
                     n_a: *n_a,
                     n_b: *n_b,
-                    q,
-                }
+                };
+                Engine { y: yc, n, q, kind }
             }
-            Data::OneSample { y, n } => Engine::OneSample {
-                y,
-                total: col_sum(y, q),
-                total_sq: col_sq(y, q),
+            Data::OneSample { y, n } => Engine {
+                kind: Kind::OneSample {
+                    total_sq: col_sq(y, q),
+                },
+                y: y.clone(),
                 n: *n,
                 q,
             },
             Data::Regression { y, x } => {
                 let n = x.len();
-                let mean = col_sum(y, q)
-                    .iter()
-                    .map(|s| s / n as f64)
-                    .collect::<Vec<_>>();
-                let yc: Vec<f64> = y
-                    .chunks_exact(q)
-                    .flat_map(|r| r.iter().zip(&mean).map(|(v, m)| v - m))
-                    .collect();
+                let yc = centred(y, n);
                 let xm = x.iter().sum::<f64>() / n as f64;
                 let xc: Vec<f64> = x.iter().map(|v| v - xm).collect();
                 let sxx = xc.iter().map(|v| v * v).sum();
-                let syy = col_sq(&yc, q);
-                Engine::Regression {
-                    yc,
+                let kind = Kind::Regression {
+                    syy: col_sq(&yc, q),
                     xc,
                     sxx,
-                    syy,
-                    q,
+                };
+                Engine { y: yc, n, q, kind }
+            }
+        }
+    }
+
+    /// t fields of `rows` permutations whose weights are `w` (rows × n), into
+    /// `out` (rows × q).
+    fn fields(&self, w: &[f64], rows: usize, out: &mut [f64]) {
+        let (n, q) = (self.n, self.q);
+        // Column-major views: Yᵀ is q × n, Wᵀ is n × rows, so (W·Y)ᵀ = Yᵀ·Wᵀ is
+        // q × rows column-major, i.e. W·Y row-major.
+        let yt = DMatrixView::from_slice(&self.y, q, n);
+        let wt = DMatrixView::from_slice(&w[..rows * n], n, rows);
+        let mut s = DMatrixViewMut::from_slice(&mut out[..rows * q], q, rows);
+        s.gemm(1.0, &yt, &wt, 0.0);
+        for f in out[..rows * q].chunks_exact_mut(q) {
+            match &self.kind {
+                Kind::TwoSample {
+                    total,
+                    total_sq,
+                    n_a,
+                    n_b,
+                } => {
+                    let (na, nb) = (*n_a as f64, *n_b as f64);
+                    let df = na + nb - 2.0;
+                    let c = (1.0 / na + 1.0 / nb).sqrt();
+                    for i in 0..q {
+                        let (sa, sb) = (f[i], total[i] - f[i]);
+                        let (ma, mb) = (sa / na, sb / nb);
+                        let ss = (total_sq[i] - sa * ma - sb * mb).max(0.0);
+                        f[i] = (ma - mb) / (ss / df).sqrt() / c;
+                    }
+                }
+                Kind::OneSample { total_sq } => {
+                    let nf = n as f64;
+                    for i in 0..q {
+                        let m = f[i] / nf;
+                        let var = ((total_sq[i] - f[i] * m) / (nf - 1.0)).max(0.0);
+                        f[i] = m / (var / nf).sqrt();
+                    }
+                }
+                Kind::Regression { sxx, syy, xc } => {
+                    let df = (xc.len() - 2) as f64;
+                    for i in 0..q {
+                        let b = f[i] / sxx;
+                        let s2 = ((syy[i] - f[i] * b) / df).max(0.0);
+                        f[i] = b / ((s2 / sxx).sqrt() + f64::EPSILON);
+                    }
                 }
             }
-        }
-    }
-
-    /// t of the two-sample design with `members` (sorted or not) forming group a
-    /// when `members_are_a`, else group b.
-    fn two_sample(&self, members: &[usize], members_are_a: bool, acc: &mut [f64], t: &mut [f64]) {
-        let Engine::TwoSample {
-            yc,
-            total,
-            total_sq,
-            n_a,
-            n_b,
-            q,
-            ..
-        } = self
-        else {
-            unreachable!("two-sample engine")
-        };
-        let q = *q;
-        sum_rows(yc, members, q, acc);
-        let (na, nb) = (*n_a as f64, *n_b as f64);
-        let df = na + nb - 2.0;
-        let c = (1.0 / na + 1.0 / nb).sqrt();
-        for i in 0..q {
-            let (sa, sb) = if members_are_a {
-                (acc[i], total[i] - acc[i])
-            } else {
-                (total[i] - acc[i], acc[i])
-            };
-            let (ma, mb) = (sa / na, sb / nb);
-            let ss = (total_sq[i] - sa * ma - sb * mb).max(0.0);
-            t[i] = (ma - mb) / (ss / df).sqrt() / c;
-        }
-    }
-
-    /// t of the one-sample design with the curves `negative` sign-flipped.
-    fn one_sample(&self, negative: &[usize], acc: &mut [f64], t: &mut [f64]) {
-        let Engine::OneSample {
-            y,
-            total,
-            total_sq,
-            n,
-            q,
-        } = self
-        else {
-            unreachable!("one-sample engine")
-        };
-        let q = *q;
-        sum_rows(y, negative, q, acc);
-        let nf = *n as f64;
-        for i in 0..q {
-            let s = total[i] - 2.0 * acc[i];
-            let m = s / nf;
-            let var = ((total_sq[i] - s * m) / (nf - 1.0)).max(0.0);
-            t[i] = m / (var / nf).sqrt();
-        }
-    }
-
-    /// t of the regression with curve `order[j]` paired with scalar j.
-    fn regression(&self, order: &[usize], acc: &mut [f64], t: &mut [f64]) {
-        let Engine::Regression {
-            yc,
-            xc,
-            sxx,
-            syy,
-            q,
-        } = self
-        else {
-            unreachable!("regression engine")
-        };
-        let q = *q;
-        acc.iter_mut().for_each(|a| *a = 0.0);
-        for (j, &row) in order.iter().enumerate() {
-            let w = xc[j];
-            let r = &yc[row * q..(row + 1) * q];
-            for (a, v) in acc.iter_mut().zip(r) {
-                *a += w * v;
-            }
-        }
-        let df = (xc.len() - 2) as f64;
-        for i in 0..q {
-            let b = acc[i] / sxx;
-            let s2 = ((syy[i] - acc[i] * b) / df).max(0.0);
-            t[i] = b / ((s2 / sxx).sqrt() + f64::EPSILON);
         }
     }
 }
@@ -315,22 +273,73 @@ fn col_sq(y: &[f64], q: usize) -> Vec<f64> {
     s
 }
 
-/// `acc` = Σ of the rows `members` of `y`.
-fn sum_rows(y: &[f64], members: &[usize], q: usize, acc: &mut [f64]) {
-    acc.iter_mut().for_each(|a| *a = 0.0);
-    let mut pairs = members.chunks_exact(2);
-    for p in &mut pairs {
-        let r0 = &y[p[0] * q..(p[0] + 1) * q];
-        let r1 = &y[p[1] * q..(p[1] + 1) * q];
-        for ((a, u), v) in acc.iter_mut().zip(r0).zip(r1) {
-            *a += u + v;
+/// The weights of the permutations in spm1d's order, or of a seeded Monte-Carlo
+/// sample, one row of n per permutation, produced a row at a time.
+enum Weights {
+    /// Lexicographic positions of group a.
+    Combinations(Vec<usize>),
+    /// Sign patterns, `itertools.product((1, −1), repeat=n)` order: row i flips
+    /// curve j when bit n − 1 − j of i is set.
+    Signs(u64),
+    /// Lexicographic orderings of the curves.
+    Orderings(Vec<usize>),
+    /// Random group-a memberships (partial Fisher–Yates on the indices).
+    RandomGroups(Vec<usize>, usize, ChaCha8Rng),
+    /// Random signs.
+    RandomSigns(ChaCha8Rng),
+    /// Random orderings.
+    RandomOrderings(Vec<usize>, ChaCha8Rng),
+}
+
+impl Weights {
+    fn fill(&mut self, row: &mut [f64], xc: Option<&[f64]>) {
+        let n = row.len();
+        match self {
+            Weights::Combinations(comb) => {
+                row.iter_mut().for_each(|w| *w = 0.0);
+                for &j in comb.iter() {
+                    row[j] = 1.0;
+                }
+                next_combination(comb, n);
+            }
+            Weights::Signs(i) => {
+                for (j, w) in row.iter_mut().enumerate() {
+                    *w = if (*i >> (n - 1 - j)) & 1 == 1 {
+                        -1.0
+                    } else {
+                        1.0
+                    };
+                }
+                *i += 1;
+            }
+            Weights::Orderings(order) => {
+                regression_weights(order, xc.unwrap_or_default(), row);
+                next_permutation(order);
+            }
+            Weights::RandomGroups(idx, n_a, rng) => {
+                row.iter_mut().for_each(|w| *w = 0.0);
+                let (chosen, _) = idx.partial_shuffle(rng, *n_a);
+                for &j in chosen.iter() {
+                    row[j] = 1.0;
+                }
+            }
+            Weights::RandomSigns(rng) => {
+                for w in row.iter_mut() {
+                    *w = if rng.gen::<bool>() { -1.0 } else { 1.0 };
+                }
+            }
+            Weights::RandomOrderings(order, rng) => {
+                order.shuffle(rng);
+                regression_weights(order, xc.unwrap_or_default(), row);
+            }
         }
     }
-    for &m in pairs.remainder() {
-        let r = &y[m * q..(m + 1) * q];
-        for (a, v) in acc.iter_mut().zip(r) {
-            *a += v;
-        }
+}
+
+/// Curve `order[j]` paired with scalar j: its weight is `xc[j]`.
+fn regression_weights(order: &[usize], xc: &[f64], row: &mut [f64]) {
+    for (j, &r) in order.iter().enumerate() {
+        row[r] = xc[j];
     }
 }
 
@@ -339,6 +348,7 @@ fn sum_rows(y: &[f64], members: &[usize], q: usize, acc: &mut [f64]) {
 fn permuted_fields(data: &Data, q: usize, tails: Tails, plan: SpmPermutations) -> (Vec<f64>, Ran) {
     let total = distinct(data);
     let engine = Engine::new(data, q);
+    let n = engine.n;
     let exhaustive = total <= EXHAUSTIVE_LIMIT;
     let count = if exhaustive {
         match tails {
@@ -349,77 +359,27 @@ fn permuted_fields(data: &Data, q: usize, tails: Tails, plan: SpmPermutations) -
     } else {
         plan.iterations
     } as usize;
+    let rng = ChaCha8Rng::seed_from_u64(plan.seed);
+    let mut weights = match (data, exhaustive) {
+        (Data::TwoSample { n_a, .. }, true) => Weights::Combinations((0..*n_a).collect()),
+        (Data::TwoSample { n_a, .. }, false) => Weights::RandomGroups((0..n).collect(), *n_a, rng),
+        (Data::OneSample { .. }, true) => Weights::Signs(0),
+        (Data::OneSample { .. }, false) => Weights::RandomSigns(rng),
+        (Data::Regression { .. }, true) => Weights::Orderings((0..n).collect()),
+        (Data::Regression { .. }, false) => Weights::RandomOrderings((0..n).collect(), rng),
+    };
+    let xc = match &engine.kind {
+        Kind::Regression { xc, .. } => Some(xc.as_slice()),
+        _ => None,
+    };
     let mut fields = vec![0.0; count * q];
-    let mut acc = vec![0.0; q];
-    let mut rng = ChaCha8Rng::seed_from_u64(plan.seed);
-    match data {
-        Data::TwoSample { n_a, n_b, .. } => {
-            let n = n_a + n_b;
-            if exhaustive {
-                // Lexicographic positions of group a (spm1d's
-                // permutations_without_repetition over labels 0…0 1…1).
-                let mut comb: Vec<usize> = (0..*n_a).collect();
-                let mut complement = Vec::with_capacity(*n_b);
-                for f in fields.chunks_exact_mut(q) {
-                    if n_a <= n_b {
-                        engine.two_sample(&comb, true, &mut acc, f);
-                    } else {
-                        complement.clear();
-                        let mut k = 0;
-                        for j in 0..n {
-                            if k < comb.len() && comb[k] == j {
-                                k += 1;
-                            } else {
-                                complement.push(j);
-                            }
-                        }
-                        engine.two_sample(&complement, false, &mut acc, f);
-                    }
-                    next_combination(&mut comb, n);
-                }
-            } else {
-                let small = (*n_a).min(*n_b);
-                let mut idx: Vec<usize> = (0..n).collect();
-                for f in fields.chunks_exact_mut(q) {
-                    let (chosen, _) = idx.partial_shuffle(&mut rng, small);
-                    engine.two_sample(chosen, n_a <= n_b, &mut acc, f);
-                }
-            }
+    let mut w = vec![0.0; BATCH * n];
+    for batch in fields.chunks_mut(BATCH * q) {
+        let rows = batch.len() / q;
+        for row in w.chunks_exact_mut(n).take(rows) {
+            weights.fill(row, xc);
         }
-        Data::OneSample { n, .. } => {
-            let mut negative = Vec::with_capacity(*n);
-            for (i, f) in fields.chunks_exact_mut(q).enumerate() {
-                negative.clear();
-                if exhaustive {
-                    // itertools.product((1, -1), repeat=n): bit n−1−j of i set → curve j flipped.
-                    for j in 0..*n {
-                        if (i >> (n - 1 - j)) & 1 == 1 {
-                            negative.push(j);
-                        }
-                    }
-                } else {
-                    for j in 0..*n {
-                        if rng.gen::<bool>() {
-                            negative.push(j);
-                        }
-                    }
-                }
-                engine.one_sample(&negative, &mut acc, f);
-            }
-        }
-        Data::Regression { x, .. } => {
-            let n = x.len();
-            let mut order: Vec<usize> = (0..n).collect();
-            for f in fields.chunks_exact_mut(q) {
-                if !exhaustive {
-                    order.shuffle(&mut rng);
-                }
-                engine.regression(&order, &mut acc, f);
-                if exhaustive {
-                    next_permutation(&mut order);
-                }
-            }
-        }
+        engine.fields(&w, rows, batch);
     }
     let ran = Ran {
         permutations: if exhaustive { total } else { plan.iterations },

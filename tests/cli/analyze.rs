@@ -34,12 +34,22 @@ pub fn run_json(command: &str, extra: &[&str]) -> Value {
     ];
     args.extend_from_slice(extra);
     let j = json_of(&args);
-    let text = j.to_string();
-    assert!(
-        !text.contains("NaN") && !text.contains("inf"),
-        "no NaN or inf in the JSON"
-    );
+    assert!(!has_non_finite(&j), "no NaN or inf in the JSON");
     j
+}
+
+/// A NaN or infinity written as a string value (serde_json writes non-finite
+/// numbers as null, so that is how one would leak out). Keys such as `inference`
+/// are not values.
+fn has_non_finite(v: &Value) -> bool {
+    match v {
+        Value::String(s) => {
+            ["nan", "inf", "-inf", "infinity"].contains(&s.to_ascii_lowercase().as_str())
+        }
+        Value::Array(a) => a.iter().any(has_non_finite),
+        Value::Object(o) => o.values().any(has_non_finite),
+        _ => false,
+    }
 }
 
 /// Compares a number under the reference tolerance (p-values by `p_matches`).

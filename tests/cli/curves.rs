@@ -162,3 +162,372 @@ fn curves_table_has_units() {
         assert!(text.contains(h), "missing {h}");
     }
 }
+
+// ---------------------------------------------------------------------------- SPM
+//
+// Expected values: `tests/reference/spm_expected.json`, key `end_to_end`, written by
+// `tests/reference/spm_reference.py`: the per-leg curves rebuilt from the same CSVs
+// by `analyze_reference.py`'s pipeline, then spm1d 0.4.55 `ttest2(equal_var=True /
+// False)` and `regress`, each with `inference(0.05, two_tailed=True, interp=True)`.
+// Tolerances as `gaitstats::stats::prec`: t 1e-10 relative, FWHM 1e-8, t* and
+// cluster p 1e-6 relative (1e-12 absolute below 1e-10), cluster ends 1e-6 %.
+
+use gaitstats::stats::prec::{
+    P_ABSOLUTE, P_SMALL, SPM_ENDPOINT_PCT, SPM_FWHM_RELATIVE, SPM_P_RELATIVE,
+    SPM_THRESHOLD_RELATIVE, SPM_T_RELATIVE,
+};
+
+const SAMPLE_LEGS: &str = "data/sample/legs.csv";
+const SAMPLE_KIN: &str = "data/sample/kinematics.csv";
+
+fn spm_expected() -> Value {
+    let path = crate::common::root().join("tests/reference/spm_expected.json");
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+fn rel(actual: &Value, expected: &Value, tol: f64, what: &str) {
+    let (a, e) = (actual.as_f64().unwrap(), expected.as_f64().unwrap());
+    let err = if a == e { 0.0 } else { (a - e).abs() / e.abs() };
+    assert!(err <= tol, "{what}: {a} vs spm1d {e} (relative {err:e})");
+}
+
+/// An `spm` block against spm1d's numbers for the same curves.
+fn check_spm(spm: &Value, want: &Value, what: &str) {
+    let t = spm["t"].as_array().unwrap();
+    let wt = want["t"].as_array().unwrap();
+    assert_eq!(t.len(), 101, "{what}");
+    for (i, (a, e)) in t.iter().zip(wt).enumerate() {
+        rel(a, e, SPM_T_RELATIVE, &format!("{what}: t at {i} %"));
+    }
+    assert_eq!(spm["df"][0], 1.0);
+    rel(
+        &spm["df"][1],
+        &want["df"],
+        SPM_T_RELATIVE,
+        &format!("{what}: df"),
+    );
+    rel(
+        &spm["fwhm"],
+        &want["fwhm"],
+        SPM_FWHM_RELATIVE,
+        &format!("{what}: FWHM"),
+    );
+    rel(
+        &spm["threshold"],
+        &want["threshold"],
+        SPM_THRESHOLD_RELATIVE,
+        &format!("{what}: t*"),
+    );
+    let got = spm["clusters"].as_array().unwrap();
+    let exp = want["clusters"].as_array().unwrap();
+    assert_eq!(
+        got.len(),
+        exp.len(),
+        "{what}: clusters {got:?} vs spm1d {exp:?}"
+    );
+    for (c, w) in got.iter().zip(exp) {
+        for (k, wk) in [
+            ("start_pct", "start"),
+            ("end_pct", "end"),
+            ("extent_pct", "extent"),
+        ] {
+            let err = (c[k].as_f64().unwrap() - w[wk].as_f64().unwrap()).abs();
+            assert!(err <= SPM_ENDPOINT_PCT, "{what}: {k} {} vs {}", c[k], w[wk]);
+        }
+        assert_eq!(c["sign"], w["sign"], "{what}: sign");
+        let (p, wp) = (c["p"].as_f64().unwrap(), w["p"].as_f64().unwrap());
+        if wp < P_SMALL {
+            assert!((p - wp).abs() <= P_ABSOLUTE, "{what}: p {p} vs {wp}");
+        } else {
+            rel(
+                &c["p"],
+                &w["p"],
+                SPM_P_RELATIVE,
+                &format!("{what}: cluster p"),
+            );
+        }
+    }
+}
+
+fn check_end_to_end(legs: &str, kin: &str, key: &str) {
+    let e = &spm_expected()["end_to_end"][key];
+    for (flag, label) in [(None, "pooled"), (Some("--welch"), "welch")] {
+        let mut args = vec![
+            "curves",
+            "--legs",
+            legs,
+            "--kinematics",
+            kin,
+            "--format",
+            "json",
+        ];
+        args.extend(flag);
+        let j = crate::common::json_of(&args);
+        assert_eq!(j["method"], "spm");
+        assert_eq!(j["pointwise"], "uncorrected");
+        for v in j["variables"].as_array().unwrap() {
+            let name = v["variable"].as_str().unwrap();
+            let spm = &v["spm"];
+            assert_eq!(spm["design"], "two_sample");
+            assert_eq!(spm["inference"], "rft");
+            assert_eq!(spm["permutations"], Value::Null);
+            assert_eq!(spm["alpha"], 0.05);
+            assert_eq!(spm["two_tailed"], true);
+            check_spm(
+                spm,
+                &e["variables"][name][label],
+                &format!("{key} {label} {name}"),
+            );
+        }
+    }
+    let j = crate::common::json_of(&[
+        "curves",
+        "--legs",
+        legs,
+        "--kinematics",
+        kin,
+        "--format",
+        "json",
+        "--variables",
+        "pelvic_retraction,hip_internal_rotation",
+        "--regress-on",
+        "ankle_plantarflexion@stance",
+    ]);
+    let regs = j["regressions"].as_array().unwrap();
+    let want = e["regressions"].as_array().unwrap();
+    assert_eq!(regs.len(), want.len());
+    for w in want {
+        let r = regs
+            .iter()
+            .find(|r| r["group"] == w["group"] && r["variable"] == w["variable"])
+            .unwrap_or_else(|| panic!("no regression {} {}", w["group"], w["variable"]));
+        assert_eq!(r["x"], "ankle_plantarflexion@stance");
+        assert_eq!(r["n"], w["n"]);
+        assert_eq!(r["spm"]["design"], "regression");
+        check_spm(
+            &r["spm"],
+            w,
+            &format!("{key} regression {} {}", w["group"], w["variable"]),
+        );
+    }
+}
+
+#[test]
+fn spm_equals_spm1d_on_the_fixture() {
+    check_end_to_end(LEGS, KIN, "fixture");
+}
+
+#[test]
+fn spm_equals_spm1d_on_the_shipped_sample() {
+    check_end_to_end(SAMPLE_LEGS, SAMPLE_KIN, "sample");
+    // The example: the uncorrected test marks two hip-internal-rotation
+    // stretches that random field theory does not support.
+    let j = crate::common::json_of(&[
+        "curves",
+        "--legs",
+        SAMPLE_LEGS,
+        "--kinematics",
+        SAMPLE_KIN,
+        "--format",
+        "json",
+        "--variables",
+        "hip_internal_rotation",
+    ]);
+    let v = &j["variables"][0];
+    let stretches: Vec<(f64, f64)> = v["stretches"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| {
+            (
+                s["start_pct"].as_f64().unwrap(),
+                s["end_pct"].as_f64().unwrap(),
+            )
+        })
+        .collect();
+    assert_eq!(stretches, [(21.0, 29.0), (46.0, 57.0)]);
+    assert!(v["spm"]["clusters"].as_array().unwrap().is_empty());
+}
+
+#[test]
+fn spm_clusters_lie_inside_the_uncorrected_stretches() {
+    // t* of RFT is above the pointwise critical t, so every sample inside an SPM
+    // cluster is also significant uncorrected (Student: the same t).
+    let j = run_json("curves", &[]);
+    for v in j["variables"].as_array().unwrap() {
+        let t_star = v["spm"]["threshold"].as_f64().unwrap();
+        for s in v["samples"].as_array().unwrap() {
+            let t = s["t"].as_f64().unwrap();
+            if t.abs() >= t_star {
+                assert_eq!(
+                    s["significant"], true,
+                    "{} at {} %",
+                    v["variable"], s["pct"]
+                );
+            }
+        }
+        for c in v["spm"]["clusters"].as_array().unwrap() {
+            let (a, b) = (
+                c["start_pct"].as_f64().unwrap(),
+                c["end_pct"].as_f64().unwrap(),
+            );
+            assert!((0.0..=100.0).contains(&a) && a <= b && b <= 100.0);
+        }
+    }
+}
+
+#[test]
+fn permutation_inference_is_seeded_and_stated() {
+    let args = [
+        "--method",
+        "spm-perm",
+        "--variables",
+        "knee_flexion",
+        "--permutations",
+        "2000",
+    ];
+    let a = run_json("curves", &args);
+    let b = run_json("curves", &args);
+    let spm = &a["variables"][0]["spm"];
+    assert_eq!(a["method"], "spm-perm");
+    assert_eq!(spm["inference"], "permutation");
+    // C(35, 18) relabellings: far above 10,000, so a seeded Monte-Carlo sample.
+    assert_eq!(spm["permutations"], 2000);
+    assert_eq!(spm["exhaustive"], false);
+    assert_eq!(spm["seed"], 20_080_301);
+    assert_eq!(a, b, "same seed, same output");
+    let mut other = args.to_vec();
+    other.extend(["--seed", "7"]);
+    let c = run_json("curves", &other);
+    assert_eq!(c["variables"][0]["spm"]["seed"], 7);
+    assert_ne!(c["variables"][0]["spm"]["threshold"], spm["threshold"]);
+    // The t field is the same SPM{t} whatever the inference.
+    let rft = run_json("curves", &["--variables", "knee_flexion"]);
+    assert_eq!(rft["variables"][0]["spm"]["t"], spm["t"]);
+}
+
+#[test]
+fn one_tailed_and_pointwise() {
+    let j = run_json(
+        "curves",
+        &[
+            "--one-tailed",
+            "--variables",
+            "knee_flexion,ankle_plantarflexion",
+        ],
+    );
+    assert_eq!(j["two_tailed"], false);
+    let two = run_json(
+        "curves",
+        &["--variables", "knee_flexion,ankle_plantarflexion"],
+    );
+    for (v, w) in j["variables"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(two["variables"].as_array().unwrap())
+    {
+        assert_eq!(v["spm"]["two_tailed"], false);
+        // One tail at α is below two tails at α/2 each.
+        assert!(v["spm"]["threshold"].as_f64().unwrap() < w["spm"]["threshold"].as_f64().unwrap());
+        for c in v["spm"]["clusters"].as_array().unwrap() {
+            assert_eq!(c["sign"], 1, "one-tailed: a above b only");
+        }
+    }
+    let p = run_json(
+        "curves",
+        &["--method", "pointwise", "--variables", "knee_flexion"],
+    );
+    assert_eq!(p["method"], "pointwise");
+    assert_eq!(p["pointwise"], "uncorrected");
+    assert_eq!(p["variables"][0]["spm"], Value::Null);
+    assert!(!p["variables"][0]["stretches"]
+        .as_array()
+        .unwrap()
+        .is_empty());
+}
+
+#[test]
+fn spm_option_errors_name_the_flag() {
+    for (args, code, needle) in [
+        (
+            vec!["--method", "bonferroni"],
+            2,
+            "unknown method `bonferroni`",
+        ),
+        (
+            vec!["--regress-on", "ankle_plantarflexion"],
+            1,
+            "--regress-on ankle_plantarflexion: expected PARAMETER@WINDOW",
+        ),
+        (
+            vec!["--regress-on", "ankle@stance"],
+            1,
+            "unknown parameter `ankle`",
+        ),
+        (
+            vec!["--regress-on", "ankle_plantarflexion@swing"],
+            1,
+            "unknown window `swing`",
+        ),
+        (
+            vec!["--method", "spm-perm", "--welch"],
+            1,
+            "--welch with --method spm-perm",
+        ),
+        (
+            vec![
+                "--method",
+                "pointwise",
+                "--regress-on",
+                "ankle_plantarflexion@stance",
+            ],
+            1,
+            "--regress-on needs --method spm",
+        ),
+        (
+            vec!["--method", "spm-perm", "--permutations", "5"],
+            1,
+            "--permutations",
+        ),
+    ] {
+        let out = gaitkit()
+            .args(["curves", "--legs", LEGS, "--kinematics", KIN])
+            .args(&args)
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(code), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(needle), "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn spm_tables_label_the_methods() {
+    let out = gaitkit()
+        .args([
+            "curves",
+            "--legs",
+            LEGS,
+            "--kinematics",
+            KIN,
+            "--variables",
+            "knee_flexion",
+            "--regress-on",
+            "ankle_plantarflexion@stance",
+        ])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    for h in [
+        "SPM{t} clusters (hemiplegia − diplegia, random field theory, alpha 0.05, two-tailed",
+        "SPM{t} of each curve regressed on ankle_plantarflexion@stance",
+        "Uncorrected stretches where p < 0.05",
+        "p (uncorrected)",
+        "cluster start (% of cycle)",
+        "t*",
+    ] {
+        assert!(text.contains(h), "missing {h}:\n{text}");
+    }
+}

@@ -280,11 +280,60 @@ add_perm("perm_reg_7", "regression", regression(7, 10, -2.0 * bump(85, 10)), PB,
 monte_carlo = two(8, 8, 10, 8 * bump(50, 8))
 add_perm("mc_ts_8_8", "two_sample", monte_carlo, [(0.05, True, True)], "12,870 relabellings: spm1d enumerates (force_iterations), gaitkit samples")
 
+# --------------------------------------------------------------- end to end
+# The per-leg curves `gaitkit curves` compares, rebuilt from the CSVs by
+# analyze_reference.py's pipeline (trial averaging, the paper's criteria, signs),
+# then spm1d on them: the fixture of the CLI tests and the shipped sample.
+sys.path.insert(0, str(HERE))
+import pandas as pd  # noqa: E402
+
+import analyze_reference as ar  # noqa: E402
+
+
+def end_to_end(folder):
+    legs = pd.read_csv(folder / "legs.csv", dtype=str, keep_default_na=False)
+    kin = pd.read_csv(folder / "kinematics.csv", dtype={"patient_id": str, "side": str, "visit_date": str})
+    curves = ar.leg_curves(kin)
+    _, included = ar.apply_criteria(legs, curves)
+    rows = ar.parameter_table(included, curves)
+    out = dict(variables={}, regressions=[])
+    for var in ar.CURVE_VARIABLES:
+        A = np.array([r["curves"][var] for r in rows if r["group"] == "hemiplegia"])
+        B = np.array([r["curves"][var] for r in rows if r["group"] == "diplegia"])
+        entry = {}
+        for label, eq in (("pooled", True), ("welch", False)):
+            spm = spm1d.stats.ttest2(A, B, equal_var=eq)
+            ti = spm.inference(0.05, two_tailed=True, interp=True)
+            entry[label] = dict(
+                t=vec(spm.z), df=float(spm.df[1]), fwhm=float(spm.fwhm), threshold=float(ti.zstar),
+                clusters=clusters_rft(ti),
+            )
+        entry["n"] = [len(A), len(B)]
+        out["variables"][var] = entry
+    for group in ("hemiplegia", "diplegia"):
+        for var in ("pelvic_retraction", "hip_internal_rotation"):
+            sel = [r for r in rows if r["group"] == group and r[("ankle_plantarflexion", "stance")] is not None]
+            Y = np.array([r["curves"][var] for r in sel])
+            x = np.array([r[("ankle_plantarflexion", "stance")] for r in sel])
+            spm = spm1d.stats.regress(Y, x)
+            ti = spm.inference(0.05, two_tailed=True, interp=True)
+            out["regressions"].append(
+                dict(group=group, variable=var, x="ankle_plantarflexion@stance", n=len(x),
+                     t=vec(spm.z), df=float(spm.df[1]), fwhm=float(spm.fwhm),
+                     threshold=float(ti.zstar), clusters=clusters_rft(ti)))
+    return out
+
+
+ROOT = HERE.parent.parent
+end = dict(fixture=end_to_end(ROOT / "tests/data/analyze_fixture"), sample=end_to_end(ROOT / "data/sample"))
+
 out = dict(
+    end_to_end=end,
     versions=dict(
         spm1d=spm1d.__version__,
         numpy=np.__version__,
         scipy=scipy.__version__,
+        pandas=pd.__version__,
         python=platform.python_version(),
     ),
     seed=SEED,
@@ -302,3 +351,9 @@ for c in perm_cases:
     inf = c["inference"][0]
     print(f"{c['name']:22s} n={inf['permutations']} t*={inf['threshold']:.4f} "
           f"clusters={[(round(k['start'],2), round(k['end'],2), k['p']) for k in inf['clusters']]}", file=sys.stderr)
+for k, e in end.items():
+    for var, v in e["variables"].items():
+        print(f"{k:8s} {var:24s} n={v['n']} t*={v['pooled']['threshold']:.3f} "
+              f"clusters={[(round(c['start'],1), round(c['end'],1), round(c['p'],4)) for c in v['pooled']['clusters']]}", file=sys.stderr)
+    for r in e["regressions"]:
+        print(f"{k:8s} {r['group']} {r['variable']} n={r['n']} clusters={[(round(c['start'],1), round(c['end'],1), round(c['p'],4)) for c in r['clusters']]}", file=sys.stderr)

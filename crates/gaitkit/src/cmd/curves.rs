@@ -1,6 +1,11 @@
-//! `gaitkit curves`: the pointwise comparison over the gait cycle (the paper's
+//! `gaitkit curves`: the groups' curves compared over the gait cycle (the paper's
 //! Fig. 3): per variable, each group's mean and SEM at every % of the cycle, the
-//! t-test at each sample, the stretches where p < α, and each group's mean toe-off.
+//! SPM{t} of a − b with its clusters (random field theory by default, or
+//! permutations), the uncorrected t-test at each sample with its stretches
+//! where p < α, and each group's mean toe-off; with `--regress-on`, each curve
+//! regressed per group on a per-leg scalar.
+//!
+//! Exit codes: 0 success; 1 bad input or an invalid option combination; 2 usage.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -8,7 +13,10 @@ use std::process::ExitCode;
 use anyhow::Context;
 use clap::Args;
 use gaitstats::analysis::{self, CurvesConfig, Unit};
+use gaitstats::analysis::CurveMethod;
+use gaitstats::stats::spm::{SpmPermutations, Tails};
 use gaitstats::stats::{Alpha, Variance};
+use gaitstats::{Parameter, Window};
 
 use gait_study::tables::curves_tables;
 
@@ -20,9 +28,28 @@ use crate::render::{print_json, print_tables, Format};
 pub struct CurvesArgs {
     #[command(flatten)]
     pub input: StudyInput,
-    /// Significance level of the stretches (unadjusted, as in the paper).
+    /// Significance level of the SPM inference and of the uncorrected stretches.
     #[arg(long, value_name = "ALPHA", default_value_t = 0.05)]
     pub alpha: f64,
+    /// spm: SPM{t} with random field theory (default); spm-perm: SPM{t} with
+    /// permutation inference; pointwise: only the uncorrected t-test at each sample.
+    #[arg(long, value_name = "METHOD", default_value = "spm", value_parser = parse_method)]
+    pub method: CurveMethod,
+    /// One-tailed SPM inference: group a above group b (or a positive slope) only.
+    #[arg(long)]
+    pub one_tailed: bool,
+    /// Regress each variable's curve, per group, on a per-leg scalar
+    /// PARAMETER@WINDOW, e.g. ankle_plantarflexion@stance (windows: stance,
+    /// midstance, initial_contact, loading_response, cycle_0_25, or NAME=START:END).
+    #[arg(long, value_name = "PARAMETER@WINDOW")]
+    pub regress_on: Option<String>,
+    /// spm-perm: Monte-Carlo permutations when there are more than 10,000 distinct
+    /// ones (at most 10,000 are all enumerated).
+    #[arg(long, value_name = "N", default_value_t = SpmPermutations::DEFAULT_ITERATIONS)]
+    pub permutations: u64,
+    /// spm-perm: seed of the Monte-Carlo permutations.
+    #[arg(long, value_name = "SEED", default_value_t = SpmPermutations::default().seed())]
+    pub seed: u64,
     /// Variables, comma-separated, in the paper's signs (default hip_flexion,
     /// knee_flexion, ankle_plantarflexion, hip_internal_rotation, pelvic_retraction,
     /// foot_progression).
@@ -36,7 +63,8 @@ pub struct CurvesArgs {
     /// it has conditions).
     #[arg(long, value_name = "NAME")]
     pub condition: Option<String>,
-    /// Welch's t-test at each sample instead of Student's.
+    /// Unequal variances: Welch's t-test at each sample, and spm1d's
+    /// `equal_var=False` SPM{t} (ReML degrees of freedom).
     #[arg(long)]
     pub welch: bool,
     /// Unit of analysis: leg (default) or patient (a patient's curves averaged).
@@ -48,6 +76,34 @@ pub struct CurvesArgs {
     /// With --format csv: write one CSV per section into this directory.
     #[arg(long, value_name = "DIR")]
     pub csv_dir: Option<PathBuf>,
+}
+
+fn parse_method(s: &str) -> Result<CurveMethod, String> {
+    s.parse()
+}
+
+/// `PARAMETER@WINDOW`: a parameter name and a study window or `NAME=START:END`.
+pub fn parse_regress_on(spec: &str) -> anyhow::Result<(Parameter, Window)> {
+    let (p, w) = spec.split_once('@').with_context(|| {
+        format!("--regress-on {spec}: expected PARAMETER@WINDOW, e.g. ankle_plantarflexion@stance")
+    })?;
+    let parameter = analysis::parameter(p).with_context(|| format!("--regress-on {spec}"))?;
+    let known = analysis::AnalysisConfig::study_windows();
+    let window = match known.iter().find(|k| k.name() == w.trim()) {
+        Some(k) => k.clone(),
+        None if w.contains('=') => {
+            Window::parse(w).with_context(|| format!("--regress-on {spec}"))?
+        }
+        None => anyhow::bail!(
+            "--regress-on {spec}: unknown window `{w}` (known: {}; or NAME=START:END)",
+            known
+                .iter()
+                .map(|k| k.name())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    };
+    Ok((parameter, window))
 }
 
 fn parse_unit(s: &str) -> Result<Unit, String> {
@@ -90,6 +146,29 @@ impl CurvesArgs {
             ),
             None => study.conditions().first().cloned(),
         };
+        c.method = self.method;
+        c.tails = if self.one_tailed {
+            Tails::One
+        } else {
+            Tails::Two
+        };
+        c.permutations =
+            SpmPermutations::new(self.permutations, self.seed).context("--permutations")?;
+        if self.welch && self.method == CurveMethod::SpmPermutation {
+            anyhow::bail!(
+                "--welch with --method spm-perm: permutation inference uses t only, so it \
+                 does not assume equal variances; drop --welch (or use --method spm)"
+            );
+        }
+        if let Some(spec) = &self.regress_on {
+            if self.method == CurveMethod::Pointwise {
+                anyhow::bail!(
+                    "--regress-on needs --method spm or spm-perm (a regression has no \
+                     uncorrected pointwise variant here)"
+                );
+            }
+            c.regress_on = Some(parse_regress_on(spec)?);
+        }
         Ok(c)
     }
 }

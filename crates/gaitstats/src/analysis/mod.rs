@@ -52,6 +52,7 @@ use crate::ingest::kinematics::{Kinematics, GRID_LEN};
 use crate::ingest::legs::LegsTable;
 use crate::leg::{LegKey, Side};
 use crate::params::{self, ParamTable};
+use crate::stats::spm::{Design, Method, SpmPermutations, SpmRecord, SpmT, Tails};
 use crate::stats::{
     adjust_available, pointwise, Adjust, Alpha, Curves, DescriptivesRecord, NotComputable, PValue,
     SampleRecord, SpearmanRecord, StatsError, Stretch, TTestRecord, Variance, CONFIDENCE_LEVEL,
@@ -1203,11 +1204,77 @@ pub struct CurvesConfig {
     pub unit: Unit,
     /// Student (default) or Welch at each sample.
     pub variance: Variance,
-    /// Significance level of the stretches (default 0.05), unadjusted as in the paper.
+    /// Significance level of the SPM inference and of the uncorrected stretches
+    /// (default 0.05).
     pub alpha: Alpha,
     /// Only legs in this condition (`None`: every leg; a study with conditions
     /// compares one condition at a time).
     pub condition: Option<String>,
+    /// How the curves are compared (default [`CurveMethod::Spm`]).
+    pub method: CurveMethod,
+    /// Two-tailed (default) or one-tailed (a above b, positive slope) SPM inference.
+    pub tails: Tails,
+    /// Monte-Carlo plan of [`CurveMethod::SpmPermutation`] above 10,000 permutations.
+    pub permutations: SpmPermutations,
+    /// Regress each variable's curve, per group, on this per-leg scalar (a parameter
+    /// averaged over a window), e.g. ankle plantarflexion over stance; inferred by
+    /// `method` (RFT when the method is pointwise).
+    pub regress_on: Option<(Parameter, Window)>,
+}
+
+/// How [`curves`] compares the groups' curves.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+#[non_exhaustive]
+pub enum CurveMethod {
+    /// SPM{t} with random field theory inference (default).
+    #[default]
+    #[serde(rename = "spm")]
+    Spm,
+    /// SPM{t} with permutation inference.
+    #[serde(rename = "spm-perm")]
+    SpmPermutation,
+    /// Only the t-test at each sample, uncorrected for the ~100 tests.
+    #[serde(rename = "pointwise")]
+    Pointwise,
+}
+
+impl CurveMethod {
+    /// `spm`, `spm-perm`, `pointwise`.
+    pub fn name(self) -> &'static str {
+        match self {
+            CurveMethod::Spm => "spm",
+            CurveMethod::SpmPermutation => "spm-perm",
+            CurveMethod::Pointwise => "pointwise",
+        }
+    }
+    /// The SPM inference this method runs, if any.
+    pub fn spm_inference(self) -> Option<Method> {
+        match self {
+            CurveMethod::Spm => Some(Method::Rft),
+            CurveMethod::SpmPermutation => Some(Method::Permutation),
+            CurveMethod::Pointwise => None,
+        }
+    }
+}
+
+impl fmt::Display for CurveMethod {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for CurveMethod {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s.trim().to_ascii_lowercase().as_str() {
+            "spm" => Ok(CurveMethod::Spm),
+            "spm-perm" => Ok(CurveMethod::SpmPermutation),
+            "pointwise" => Ok(CurveMethod::Pointwise),
+            other => Err(format!(
+                "unknown method `{other}`: expected spm, spm-perm or pointwise"
+            )),
+        }
+    }
 }
 
 impl Default for CurvesConfig {
@@ -1220,6 +1287,10 @@ impl Default for CurvesConfig {
             variance: Variance::Pooled,
             alpha: Alpha::default(),
             condition: None,
+            method: CurveMethod::default(),
+            tails: Tails::Two,
+            permutations: SpmPermutations::default(),
+            regress_on: None,
         }
     }
 }
@@ -1246,10 +1317,31 @@ pub struct VariableCurves {
     pub patients_with_two_legs: usize,
     /// Why every sample is null (a missing group), else null.
     pub reason: Option<String>,
-    /// Every sample (0, 1, …, 100 % of the cycle): each group's mean and SEM, t, df, p.
+    /// Every sample (0, 1, …, 100 % of the cycle): each group's mean and SEM, and the
+    /// uncorrected t-test at that sample (t, df, p).
     pub samples: Vec<SampleRecord>,
-    /// Stretches where p < alpha, both ends included (% of cycle).
+    /// Stretches where the uncorrected pointwise p < alpha, both ends included
+    /// (% of cycle).
     pub stretches: Vec<Stretch>,
+    /// The SPM{t} of a − b with its inference and clusters (`null` with method
+    /// `pointwise`).
+    pub spm: Option<SpmRecord>,
+    pub left_out: Vec<LeftOut>,
+}
+
+/// One group's regression of a variable's curve on the per-leg scalar.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RegressionCurves {
+    pub group: String,
+    pub variable: Parameter,
+    /// The scalar: `PARAMETER@WINDOW`, e.g. `ankle_plantarflexion@stance`.
+    pub x: String,
+    /// Observations (legs or patients) with both the curve and the scalar.
+    pub n: usize,
+    /// Patients with two legs entered as independent observations (0 with unit patient).
+    pub patients_with_two_legs: usize,
+    /// The SPM{t} of the slope (design `regression`).
+    pub spm: SpmRecord,
     pub left_out: Vec<LeftOut>,
 }
 
@@ -1264,10 +1356,45 @@ pub struct CurvesReport {
     pub unit: Unit,
     pub test: Variance,
     pub alpha: f64,
+    /// `spm` (RFT), `spm-perm` or `pointwise`.
+    pub method: CurveMethod,
+    /// Two-tailed SPM inference.
+    pub two_tailed: bool,
+    /// The per-sample tests and `stretches` are not corrected for multiplicity:
+    /// always `"uncorrected"`.
+    pub pointwise: &'static str,
     /// Each group's mean toe-off, % of cycle.
     pub toe_off: Vec<ToeOff>,
     pub variables: Vec<VariableCurves>,
+    /// With `regress_on`: per group and variable, the curve regressed on the scalar.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub regressions: Option<Vec<RegressionCurves>>,
     pub skipped: Vec<Skipped>,
+}
+
+/// The SPM record of a design inferred by `method` under `config` (its reason is
+/// `reason` when a group is missing).
+fn spm_record(
+    config: &CurvesConfig,
+    method: Method,
+    design: Design,
+    reason: Option<&str>,
+    spm: impl FnOnce() -> Result<SpmT, NotComputable>,
+) -> SpmRecord {
+    let result = match reason {
+        Some(_) => Err(NotComputable::Numerical {
+            detail: "a group is missing",
+        }),
+        None => spm().and_then(|s| match method {
+            Method::Rft => s.rft(config.alpha, config.tails),
+            Method::Permutation => s.permutation(config.alpha, config.tails, config.permutations),
+        }),
+    };
+    let mut record = SpmRecord::of(design, config.alpha, config.tails, method, &result);
+    if let Some(r) = reason {
+        record.reason = Some(r.to_owned());
+    }
+    record
 }
 
 /// The pointwise comparison (the paper's Fig. 3) of `config.group_a` against
@@ -1367,6 +1494,15 @@ pub fn curves(
             context: "pointwise comparison",
             source,
         })?;
+        let spm = config.method.spm_inference().map(|method| {
+            spm_record(
+                config,
+                method,
+                Design::TwoSample,
+                group_reason.as_deref(),
+                || SpmT::two_sample(&group_curves[0], &group_curves[1], config.variance),
+            )
+        });
         variables.push(VariableCurves {
             variable: var,
             unit: var.unit(),
@@ -1376,9 +1512,36 @@ pub fn curves(
             reason: group_reason.clone(),
             samples: pw.records(),
             stretches: pw.stretches().to_vec(),
+            spm,
             left_out,
         });
     }
+    let regressions = config.regress_on.as_ref().map(|(xp, window)| {
+        let mut out = Vec::new();
+        if !present(kinematics, *xp) {
+            skipped.push(Skipped {
+                kind: "regression",
+                what: format!("{}@{}", xp.name(), window.name()),
+                window: Some(window.name().to_owned()),
+                reason: absent_reason(*xp),
+            });
+            return out;
+        }
+        for g in [&config.group_a, &config.group_b] {
+            for v in variables.iter().map(|v| v.variable) {
+                out.push(regression(
+                    &legs,
+                    g,
+                    v,
+                    *xp,
+                    window,
+                    config,
+                    &present_groups,
+                ));
+            }
+        }
+        out
+    });
     Ok(CurvesReport {
         cohort: cohort.report().clone(),
         group_a: config.group_a.clone(),
@@ -1387,10 +1550,91 @@ pub fn curves(
         unit: config.unit,
         test: config.variance,
         alpha: config.alpha.value(),
+        method: config.method,
+        two_tailed: config.tails == Tails::Two,
+        pointwise: "uncorrected",
         toe_off,
         variables,
+        regressions,
         skipped,
     })
+}
+
+/// One group's regression of `var`'s curve on `xp` over `window`, per leg (or
+/// patient: the curve and the scalar averaged over the patient's legs).
+fn regression(
+    legs: &[(
+        &crate::cohort::Included,
+        &crate::ingest::kinematics::LegCurves,
+    )],
+    group: &str,
+    var: Parameter,
+    xp: Parameter,
+    window: &Window,
+    config: &CurvesConfig,
+    present_groups: &BTreeSet<&str>,
+) -> RegressionCurves {
+    let mut left_out = Vec::new();
+    let mut rows: Vec<(&str, Vec<f64>)> = Vec::new();
+    for (inc, c) in legs.iter().filter(|(inc, _)| inc.group == group) {
+        let y = params::curve(c, var);
+        let x = window.mean(&params::curve(c, xp), c.foot_off_pct());
+        let reason = match (y.iter().position(|v| !v.is_finite()), x) {
+            (Some(k), _) => Some(format!(
+                "no {} value at {k} % of the cycle (empty sample)",
+                var.name()
+            )),
+            (None, None) => Some(format!(
+                "no {} value over {} (an empty sample in the window)",
+                xp.name(),
+                window.name()
+            )),
+            (None, Some(x)) => {
+                let mut row = y.to_vec();
+                row.push(x);
+                rows.push((inc.key.patient_id.as_str(), row));
+                None
+            }
+        };
+        if let Some(reason) = reason {
+            left_out.push(LeftOut {
+                patient_id: inc.key.patient_id.clone(),
+                side: inc.key.side,
+                visit_date: inc.key.visit_date,
+                reason,
+            });
+        }
+    }
+    let (columns, _, two) = by_unit(&rows, GRID_LEN + 1, config.unit);
+    let n = columns.first().map_or(0, Vec::len);
+    let curves: Vec<Vec<f64>> = (0..n)
+        .map(|i| columns[..GRID_LEN].iter().map(|c| c[i]).collect())
+        .collect();
+    let x = columns[GRID_LEN].clone();
+    let reason = missing_group(present_groups, group);
+    // The regression has no uncorrected variant: with method pointwise it uses RFT.
+    let method = config.method.spm_inference().unwrap_or(Method::Rft);
+    let spm = spm_record(
+        config,
+        method,
+        Design::Regression,
+        reason.as_deref(),
+        || {
+            let y = Curves::new(curves, GRID_LEN).map_err(|_| NotComputable::Numerical {
+                detail: "regression curves",
+            })?;
+            SpmT::regression(&y, &x)
+        },
+    );
+    RegressionCurves {
+        group: group.to_owned(),
+        variable: var,
+        x: format!("{}@{}", xp.name(), window.name()),
+        n,
+        patients_with_two_legs: two,
+        spm,
+        left_out,
+    }
 }
 
 #[cfg(test)]

@@ -20,6 +20,8 @@ pub const HEMI: &str = "#0072B2";
 pub const DI: &str = "#D55E00";
 /// The significance bar's fill (used for nothing else but the legend swatch).
 pub const BAR: &str = "#282828";
+/// The SPM{t} curve (figures::curves::SPM_COLOUR, RGB 110, 60, 150).
+pub const SPM: &str = "#6E3C96";
 
 /// Runs `gaitkit plot <figure> --out DIR <extra>` and returns the directory.
 pub fn plot(figure: &str, extra: &[&str]) -> tempfile::TempDir {
@@ -196,7 +198,7 @@ fn curves_have_both_groups_the_scipy_stretches_and_toe_off() {
         };
         assert_eq!(
             line.as_str(),
-            format!("p < 0.05 (Student's t): {want}"),
+            format!("p < 0.05 (Student's t, uncorrected): {want}"),
             "{var}"
         );
     }
@@ -370,4 +372,64 @@ fn bad_input_names_the_file() {
         .args(["plot", "flow", "--out", "/tmp", "--legs", LEGS])
         .assert()
         .code(2);
+}
+
+#[test]
+fn curves_draw_the_spm_strip_with_threshold_and_clusters() {
+    // Each panel's strip states t* and the clusters of `gaitkit curves` (spm1d's,
+    // checked in tests/cli/curves.rs) and draws the 101-sample SPM{t} curve.
+    let dir = plot("curves", &fixture());
+    let svg = read(dir.path(), "curves.svg");
+    let doc = roxmltree::Document::parse(&svg).expect("curves.svg is XML");
+    let t = texts(&doc);
+    let strips: Vec<&String> = t
+        .iter()
+        .filter(|x| x.starts_with("SPM{t} ±t* = "))
+        .collect();
+    assert_eq!(strips.len(), 6, "{t:?}");
+    let j = crate::common::json_of(&[
+        "curves",
+        "--legs",
+        LEGS,
+        "--kinematics",
+        KIN,
+        "--format",
+        "json",
+    ]);
+    for (v, line) in j["variables"].as_array().unwrap().iter().zip(&strips) {
+        let spm = &v["spm"];
+        let head = format!(
+            "SPM{{t}} ±t* = {:.2} (RFT)",
+            spm["threshold"].as_f64().unwrap()
+        );
+        assert!(line.starts_with(&head), "{line} vs {head}");
+        let clusters = spm["clusters"].as_array().unwrap();
+        if clusters.is_empty() {
+            assert!(line.ends_with("no cluster"), "{line}");
+        }
+        for c in clusters {
+            let span = format!(
+                "{:.0}–{:.0} %",
+                c["start_pct"].as_f64().unwrap(),
+                c["end_pct"].as_f64().unwrap()
+            );
+            assert!(line.contains(&span), "{line} lacks {span}");
+        }
+    }
+    let spm_lines = doc
+        .descendants()
+        .filter(|n| {
+            n.has_tag_name("polyline")
+                && n.attribute("stroke") == Some(SPM)
+                && n.attribute("stroke-width") == Some("2")
+        })
+        .filter(|n| points(n).len() == 101)
+        .count();
+    assert_eq!(spm_lines, 6);
+    // Without SPM: no strip.
+    let mut args = fixture().to_vec();
+    args.extend(["--method", "pointwise"]);
+    let dir = plot("curves", &args);
+    let svg = read(dir.path(), "curves.svg");
+    assert!(!svg.contains("SPM{t} ±t*"));
 }

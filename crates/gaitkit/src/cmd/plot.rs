@@ -11,7 +11,7 @@ use std::process::ExitCode;
 
 use anyhow::Context;
 use clap::{Args, Subcommand, ValueEnum};
-use gaitstats::analysis::{AnalysisReport, CurvesConfig, CurvesReport};
+use gaitstats::analysis::{AnalysisReport, CurveMethod, CurvesConfig, CurvesReport};
 use gaitstats::stats::Alpha;
 use gaitstats::ParamTable;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -73,9 +73,17 @@ impl SideArg {
 /// Options of the statistics drawn.
 #[derive(Args, Debug, Clone)]
 pub struct StatsArgs {
-    /// Significance level of the pointwise curve comparison.
+    /// Significance level of the SPM inference and of the uncorrected pointwise bar.
     #[arg(long, value_name = "ALPHA", default_value_t = 0.05)]
     pub alpha: f64,
+    /// The SPM{t} strip beneath each panel: spm (random field theory, default),
+    /// spm-perm (permutations) or pointwise (no strip, only the uncorrected bar).
+    #[arg(long, value_name = "METHOD", default_value = "spm", value_parser = parse_method)]
+    pub method: CurveMethod,
+}
+
+fn parse_method(s: &str) -> Result<CurveMethod, String> {
+    s.parse()
 }
 
 #[derive(Subcommand, Debug)]
@@ -129,7 +137,8 @@ pub fn run(args: &PlotArgs) -> anyhow::Result<ExitCode> {
     let (out, written) = match &args.figure {
         PlotFigure::Curves { input, stats, out } => {
             let loaded = input.load()?;
-            let fig = curves_figure(&curves_report(&loaded, alpha(stats.alpha)?)?)?;
+            let report = curves_report(&loaded, alpha(stats.alpha)?, stats.method)?;
+            let fig = curves_figure(&report)?;
             (out, write_all(&[fig], out)?)
         }
         PlotFigure::Scatter { input, out } => {
@@ -184,7 +193,11 @@ pub fn analysis(loaded: &Loaded) -> anyhow::Result<AnalysisReport> {
 
 /// The curve comparison of the study's first two groups (in its first condition,
 /// if it has conditions) at level `alpha`; both groups must have legs.
-pub fn curves_config(loaded: &Loaded, alpha: Alpha) -> anyhow::Result<CurvesConfig> {
+pub fn curves_config(
+    loaded: &Loaded,
+    alpha: Alpha,
+    method: CurveMethod,
+) -> anyhow::Result<CurvesConfig> {
     let Some((a, b)) = loaded.study.curve_groups() else {
         anyhow::bail!(
             "study `{}` has fewer than two groups: the curves compare two",
@@ -197,13 +210,19 @@ pub fn curves_config(loaded: &Loaded, alpha: Alpha) -> anyhow::Result<CurvesConf
         group_b: b,
         condition: loaded.study.conditions().first().cloned(),
         unit: loaded.study.analysis_config().unit,
+        method,
         ..CurvesConfig::default()
     })
 }
 
-/// The library's pointwise curve comparison of the loaded cohort at level `alpha`.
-pub fn curves_report(loaded: &Loaded, alpha: Alpha) -> anyhow::Result<CurvesReport> {
-    let config = curves_config(loaded, alpha)?;
+/// The library's curve comparison of the loaded cohort at level `alpha`: the
+/// uncorrected t-test at each sample and the SPM{t} inferred by `method`.
+pub fn curves_report(
+    loaded: &Loaded,
+    alpha: Alpha,
+    method: CurveMethod,
+) -> anyhow::Result<CurvesReport> {
+    let config = curves_config(loaded, alpha, method)?;
     loaded
         .clinic
         .curves(&config)

@@ -44,7 +44,7 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<ExitCode> {
     bar.set_message("reading the cohort");
     let loaded = args.input.load()?;
     bar.inc(1);
-    let curves_config = plot::curves_config(&loaded, alpha)?;
+    let curves_config = plot::curves_config(&loaded, alpha, args.stats.method)?;
     let (model, runs) = plot::model_runs(&args.model, &bar)?;
     bar.set_message("analysis, curves, summary");
     // The summary reads the right-leg runs above; on a left-leg report it runs its own

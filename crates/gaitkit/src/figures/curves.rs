@@ -1,17 +1,82 @@
 //! Gait-cycle curves (the paper's Fig. 3): one panel per variable, each group's mean
 //! with a ±SEM band over 0–100 % of the cycle, a dashed vertical line at each group's
-//! mean toe-off, a bar under the curves where the groups differ (p < α, unadjusted
-//! pointwise t-tests), and the normal band (mean ± 1 SD of Schwartz et al. 2008, free
-//! speed) behind them.
+//! mean toe-off, a bar under the curves where the uncorrected pointwise t-tests give
+//! p < α, and the normal band (mean ± 1 SD of Schwartz et al. 2008, free speed)
+//! behind them; beneath each panel the SPM{t} of a − b with ±t* (dashed) and its
+//! supra-threshold clusters shaded, each with its cluster p.
 
 use anyhow::{bail, Context};
 use gaitstats::analysis::{CurvesReport, VariableCurves};
+use gaitstats::stats::spm::SpmRecord;
 use gaitstats::stats::Variance;
 use gaitstats::Parameter;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{font, group_colour, DrawResult, Figure, NORMAL_COLOUR, SIGNIFICANCE_COLOUR};
+use super::{font, format_p, group_colour, DrawResult, Figure, NORMAL_COLOUR, SIGNIFICANCE_COLOUR};
+
+/// The SPM{t} curve, its thresholds and clusters (a colour no group uses).
+pub const SPM_COLOUR: RGBColor = RGBColor(110, 60, 150);
+
+/// The SPM{t} strip beneath a panel's curves.
+#[derive(Debug, Clone)]
+pub struct SpmStrip {
+    /// t at every sample.
+    pub t: Vec<f64>,
+    /// Critical threshold t*.
+    pub threshold: f64,
+    pub two_tailed: bool,
+    /// `RFT` or `N permutations`.
+    pub inference: String,
+    /// (start, end, p, sign) per cluster, % of cycle.
+    pub clusters: Vec<(f64, f64, f64, i8)>,
+}
+
+impl SpmStrip {
+    /// The strip of a computable SPM record (`None` when it is not computable).
+    pub fn from_record(rec: &SpmRecord) -> Option<SpmStrip> {
+        Some(SpmStrip {
+            t: rec.t.clone()?,
+            threshold: rec.threshold?,
+            two_tailed: rec.two_tailed,
+            inference: match (rec.permutations, rec.exhaustive) {
+                (Some(n), Some(true)) => format!("all {n} permutations"),
+                (Some(n), _) => format!("{n} permutations"),
+                _ => "RFT".to_owned(),
+            },
+            clusters: rec
+                .clusters
+                .iter()
+                .map(|c| (c.start_pct, c.end_pct, c.p, c.sign))
+                .collect(),
+        })
+    }
+
+    /// The text printed in the strip: t*, the inference and each cluster with p.
+    pub fn text(&self) -> String {
+        let head = format!(
+            "SPM{{t}} {}t* = {:.2} ({})",
+            if self.two_tailed { "±" } else { "" },
+            self.threshold,
+            self.inference
+        );
+        if self.clusters.is_empty() {
+            return format!("{head}: no cluster");
+        }
+        let parts: Vec<String> = self
+            .clusters
+            .iter()
+            .map(|(s, e, p, _)| {
+                if *p < 1e-15 {
+                    format!("{s:.0}–{e:.0} % p < 1e-15")
+                } else {
+                    format!("{s:.0}–{e:.0} % p = {}", format_p(*p))
+                }
+            })
+            .collect();
+        format!("{head}: {}", parts.join(", "))
+    }
+}
 
 /// Schwartz MH, Rozumalski A, Trost JP. The effect of walking speed on the gait of
 /// typically developing children. J Biomech 41 (2008) 1639–1650: mean and SD every
@@ -122,6 +187,8 @@ pub struct CurvePanel {
     /// The test behind the bar (`Student` or `Welch`).
     pub test: String,
     pub normal: Option<NormalBand>,
+    /// The SPM{t} drawn beneath the curves (none with method pointwise).
+    pub spm: Option<SpmStrip>,
 }
 
 impl CurvePanel {
@@ -169,12 +236,13 @@ impl CurvePanel {
                 _ => "Student".to_owned(),
             },
             normal,
+            spm: variable.spm.as_ref().and_then(SpmStrip::from_record),
         }
     }
 
     /// The text printed under the panel's bar: where the groups differ.
     pub fn stretch_text(&self) -> String {
-        let a = format!("p < {} ({}'s t)", self.alpha, self.test);
+        let a = format!("p < {} ({}'s t, uncorrected)", self.alpha, self.test);
         if self.stretches.is_empty() {
             return format!("{a}: nowhere");
         }
@@ -223,8 +291,20 @@ impl CurvePanel {
         (lo - pad - 0.10 * (hi - lo), hi + pad)
     }
 
-    /// Draws the panel on `area`.
+    /// Draws the panel on `area`: the curves, and the SPM{t} strip beneath them.
     pub fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
+        match &self.spm {
+            Some(spm) => {
+                let h = area.dim_in_pixel().1;
+                let (top, bottom) = area.split_vertically(h * 64 / 100);
+                self.draw_curves(&top)?;
+                draw_spm(spm, &bottom)
+            }
+            None => self.draw_curves(area),
+        }
+    }
+
+    fn draw_curves<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
         let (name, positive) = title(self.parameter);
         let (y0, y1) = self.y_range();
         let mut chart = ChartBuilder::on(area)
@@ -320,6 +400,75 @@ impl CurvePanel {
     }
 }
 
+/// The SPM{t} strip: t over the cycle, ±t* dashed, clusters shaded between t and t*.
+fn draw_spm<DB: DrawingBackend>(spm: &SpmStrip, area: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
+    let n = spm.t.len();
+    let pct = |i: usize| 100.0 * i as f64 / (n - 1).max(1) as f64;
+    let lo = spm.t.iter().copied().fold(-spm.threshold, f64::min);
+    let hi = spm.t.iter().copied().fold(spm.threshold, f64::max);
+    let pad = 0.08 * (hi - lo).max(1.0);
+    // Room above for the strip's text.
+    let (y0, y1) = (lo - pad, hi + pad + 0.22 * (hi - lo).max(1.0));
+    let mut chart = ChartBuilder::on(area)
+        .margin(8)
+        .margin_top(0)
+        .margin_right(18)
+        .x_label_area_size(30)
+        .y_label_area_size(56)
+        .build_cartesian_2d(0f64..100f64, y0..y1)?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .y_desc("SPM{t}")
+        .label_style(font(12.0))
+        .axis_desc_style(font(13.0))
+        .x_labels(6)
+        .y_labels(4)
+        .x_label_formatter(&|v| format!("{v:.0}"))
+        .y_label_formatter(&|v| format!("{v:.0}"))
+        .draw()?;
+    chart.draw_series(std::iter::once(PathElement::new(
+        vec![(0.0, 0.0), (100.0, 0.0)],
+        BLACK.mix(0.3),
+    )))?;
+    for (s, e, _, sign) in &spm.clusters {
+        let u = f64::from(*sign) * spm.threshold;
+        let mut pts = vec![(*s, u)];
+        pts.extend(
+            (0..n)
+                .map(|i| (pct(i), spm.t[i]))
+                .filter(|(x, _)| x > s && x < e),
+        );
+        pts.push((*e, u));
+        chart.draw_series(std::iter::once(Polygon::new(
+            pts,
+            SPM_COLOUR.mix(0.45).filled(),
+        )))?;
+    }
+    let mut levels = vec![spm.threshold];
+    if spm.two_tailed {
+        levels.push(-spm.threshold);
+    }
+    for u in levels {
+        chart.draw_series(DashedLineSeries::new(
+            vec![(0.0, u), (100.0, u)],
+            5,
+            4,
+            RGBColor(200, 30, 30).stroke_width(1),
+        ))?;
+    }
+    chart.draw_series(LineSeries::new(
+        (0..n).map(|i| (pct(i), spm.t[i])),
+        SPM_COLOUR.stroke_width(2),
+    ))?;
+    chart.draw_series(std::iter::once(Text::new(
+        spm.text(),
+        (1.5, y1 - 0.04 * (y1 - y0)),
+        font(12.0),
+    )))?;
+    Ok(())
+}
+
 /// Runs of consecutive samples with mean and SEM both defined.
 fn runs(pct: &[f64], mean: &[Option<f64>], sem: &[Option<f64>]) -> Vec<Vec<(f64, f64, f64)>> {
     let mut out: Vec<Vec<(f64, f64, f64)>> = vec![Vec::new()];
@@ -354,6 +503,8 @@ pub struct CurvesFigure {
 
 /// Panel size, px.
 const PANEL: (u32, u32) = (560, 360);
+/// Panel height with the SPM{t} strip beneath, px.
+const PANEL_WITH_SPM: u32 = 560;
 const COLUMNS: usize = 2;
 /// Title and legend height, px.
 const HEAD: u32 = 64;
@@ -365,7 +516,12 @@ impl Figure for CurvesFigure {
 
     fn size(&self) -> (u32, u32) {
         let rows = self.panels.len().div_ceil(COLUMNS).max(1);
-        (PANEL.0 * COLUMNS as u32, PANEL.1 * rows as u32 + HEAD)
+        let h = if self.panels.iter().any(|p| p.spm.is_some()) {
+            PANEL_WITH_SPM
+        } else {
+            PANEL.1
+        };
+        (PANEL.0 * COLUMNS as u32, h * rows as u32 + HEAD)
     }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
@@ -423,7 +579,36 @@ impl Figure for CurvesFigure {
             SIGNIFICANCE_COLOUR.filled(),
         ))?;
         let alpha = self.panels.first().map(|p| p.alpha).unwrap_or(0.05);
-        entry(format!("groups differ, p < {alpha}"), &mut x)?;
+        entry(format!("uncorrected p < {alpha}"), &mut x)?;
+        if self.panels.iter().any(|p| p.spm.is_some()) {
+            // On the title's line (the legend's line is full).
+            let (mut x, y) = (560, 16);
+            head.draw(&PathElement::new(
+                vec![(x, y), (x + 20, y)],
+                SPM_COLOUR.stroke_width(2),
+            ))?;
+            head.draw(&Text::new(
+                "SPM{t} of a − b (below each panel),".to_owned(),
+                (x + 26, y - 8),
+                font(13.0),
+            ))?;
+            x += 26 + 230;
+            head.draw(&PathElement::new(
+                vec![(x, y), (x + 20, y)],
+                RGBColor(200, 30, 30).stroke_width(1),
+            ))?;
+            head.draw(&Text::new("±t*,".to_owned(), (x + 26, y - 8), font(13.0)))?;
+            x += 26 + 34;
+            head.draw(&Rectangle::new(
+                [(x, y - 5), (x + 20, y + 5)],
+                SPM_COLOUR.mix(0.45).filled(),
+            ))?;
+            head.draw(&Text::new(
+                "cluster".to_owned(),
+                (x + 26, y - 8),
+                font(13.0),
+            ))?;
+        }
         let rows = self.panels.len().div_ceil(COLUMNS).max(1);
         let cells = body.split_evenly((rows, COLUMNS));
         for (p, cell) in self.panels.iter().zip(cells.iter()) {

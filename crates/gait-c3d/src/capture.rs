@@ -1,10 +1,10 @@
-//! One C3D file opened: point and analog data (through c3dio), events and metadata
-//! (through this crate's own parameter reader, see [`crate::binary`]).
+//! One C3D file opened for gait analysis: the file as [`crate::reader`] reads it, its
+//! capture frame numbering and its gait events.
 
 use std::path::{Path, PathBuf};
 
-use crate::binary::{read_layout, Layout, ParameterSection};
 use crate::error::C3dError;
+use crate::reader::{self, C3dFile, ParameterSection, Warning};
 
 /// A leg (the one side type of every gaitkit crate).
 pub use gait_core::Side;
@@ -39,8 +39,7 @@ pub type Sample = Option<[f64; 3]>;
 /// An opened C3D file.
 pub struct Capture {
     path: PathBuf,
-    layout: Layout,
-    c3d: c3dio::C3d,
+    file: C3dFile,
     first_frame: i64,
     events: Vec<GaitEvent>,
     other_events: usize,
@@ -59,7 +58,7 @@ impl std::fmt::Debug for Capture {
 }
 
 impl Capture {
-    /// Opens and validates a C3D file.
+    /// Opens and reads a C3D file.
     pub fn open(path: &Path) -> Result<Self, C3dError> {
         let bytes = std::fs::read(path).map_err(|source| C3dError::Io {
             path: path.to_owned(),
@@ -70,37 +69,30 @@ impl Capture {
 
     /// Reads a C3D file held in memory; `path` names it in errors.
     pub fn from_bytes(path: &Path, bytes: &[u8]) -> Result<Self, C3dError> {
-        let layout = read_layout(path, bytes)?;
-        let h = &layout.header;
-        if h.last_frame < h.first_frame {
-            return Err(C3dError::Header {
+        let file = reader::read(path, bytes)?;
+        Self::from_file(path, file)
+    }
+
+    /// A capture of a file already read.
+    ///
+    /// Stricter than [`reader::read`] for gait analysis: a data section shorter than the
+    /// frames the file declares (which the reader reads as far as it goes) is an error.
+    pub fn from_file(path: &Path, file: C3dFile) -> Result<Self, C3dError> {
+        let p = &file.points;
+        if p.frames < p.frames_declared {
+            return Err(C3dError::Truncated {
                 path: path.to_owned(),
-                reason: format!(
-                    "last frame {} before first frame {}",
-                    h.last_frame, h.first_frame
-                ),
+                section: "data section",
+                needed: p.data_start + (p.frames_declared as u64 * p.frame_bytes) as usize,
+                len: file.len,
             });
         }
-        if !(h.frame_rate.is_finite() && h.frame_rate > 0.0) {
-            return Err(C3dError::Header {
-                path: path.to_owned(),
-                reason: format!("point frame rate {} Hz", h.frame_rate),
-            });
-        }
-        check_point_scale(path, &layout)?;
-        check_scalars(path, &layout)?;
-        check_data_length(path, &layout, bytes.len())?;
-        let c3d = c3dio::C3d::from_bytes(bytes).map_err(|e| C3dError::Reader {
-            path: path.to_owned(),
-            message: format!("{e:?}"),
-        })?;
-        let first_frame = first_frame(path, &layout)?;
-        let rate = f64::from(h.frame_rate);
-        let (events, other_events) = read_events(path, &layout.parameters, rate, first_frame)?;
+        let first_frame = first_frame(path, &file)?;
+        let (events, other_events) =
+            read_events(path, &file.parameters, file.points.rate, first_frame)?;
         Ok(Self {
             path: path.to_owned(),
-            layout,
-            c3d,
+            file,
             first_frame,
             events,
             other_events,
@@ -112,9 +104,19 @@ impl Capture {
         &self.path
     }
 
+    /// The whole file as read.
+    pub fn file(&self) -> &C3dFile {
+        &self.file
+    }
+
+    /// What the reader tolerated.
+    pub fn warnings(&self) -> &[Warning] {
+        &self.file.warnings
+    }
+
     /// Point frame rate (Hz).
     pub fn point_rate(&self) -> f64 {
-        f64::from(self.layout.header.frame_rate)
+        self.file.points.rate
     }
 
     /// Capture frame number of the first stored frame (1-based: `TRIAL:ACTUAL_START_FIELD`
@@ -125,70 +127,55 @@ impl Capture {
 
     /// Number of stored point frames.
     pub fn frames(&self) -> usize {
-        self.c3d.points.rows()
+        self.file.points.frames
     }
 
-    /// The point labels as stored (only those with data: `POINT:USED` of them).
+    /// The point labels as stored (`POINT:USED` of them).
     pub fn point_labels(&self) -> &[String] {
-        let l = &self.c3d.points.labels;
-        &l[..l.len().min(self.c3d.points.cols())]
+        &self.file.points.labels
     }
 
-    /// The samples of point `index` (a position in [`Self::point_labels`]), one per frame.
+    /// The samples of point `index` (a position in [`Self::point_labels`]), one per frame:
+    /// `None` when the residual is negative, all three coordinates are exactly 0, or a
+    /// coordinate is not finite.
     pub fn point_samples(&self, index: usize) -> Vec<Sample> {
-        let pts = &self.c3d.points;
-        // Integer data: c3dio multiplies the 16-bit value by the scale in f32, which
-        // loses ~1e-7 relative; recover the integer (exact: |raw| ≤ 32767) and scale in f64.
-        let scale = f64::from(self.layout.header.scale);
-        let decode = |x: f32| {
-            if scale > 0.0 {
-                (f64::from(x) / scale).round() * scale
-            } else {
-                f64::from(x)
-            }
-        };
-        (0..pts.rows())
+        let pts = &self.file.points;
+        (0..pts.frames)
             .map(|f| {
-                let m = &pts[f][index];
-                let v = [decode(m.point[0]), decode(m.point[1]), decode(m.point[2])];
-                let missing = m.residual < 0.0
-                    || v.iter().all(|&c| c == 0.0)
-                    || v.iter().any(|c| !c.is_finite());
-                (!missing).then_some(v)
+                pts.get(f, index)
+                    .filter(|v| !(v.iter().all(|&c| c == 0.0) || v.iter().any(|c| !c.is_finite())))
             })
             .collect()
     }
 
-    /// Analog rate (Hz): `ANALOG:RATE`.
+    /// Analog rate (Hz) of the stored samples.
     pub fn analog_rate(&self) -> f64 {
-        f64::from(self.c3d.analog.rate)
+        self.file.analogs.rate
     }
 
     /// Analog samples per channel per point frame.
     pub fn analog_per_frame(&self) -> usize {
-        self.c3d.analog.samples_per_channel_per_frame as usize
+        self.file.analogs.per_frame
     }
 
-    /// The analog channel labels (only those with data: `ANALOG:USED` of them).
+    /// The analog channel labels (`ANALOG:USED` of them).
     pub fn analog_labels(&self) -> &[String] {
-        let l = &self.c3d.analog.labels;
-        &l[..l.len().min(self.c3d.analog.cols())]
+        &self.file.analogs.labels
     }
 
     /// The unit of analog channel `index` (`ANALOG:UNITS`), empty when not given.
     pub fn analog_unit(&self, index: usize) -> &str {
-        self.c3d
-            .analog
+        self.file
+            .analogs
             .units
             .get(index)
             .map(String::as_str)
             .unwrap_or("")
     }
 
-    /// Analog channel `index`, scaled: `(raw − OFFSET)·SCALE·GEN_SCALE`.
+    /// Analog channel `index`, scaled: `(raw − |OFFSET|)·SCALE·GEN_SCALE`.
     pub fn analog_channel(&self, index: usize) -> Vec<f64> {
-        let a = &self.c3d.analog;
-        (0..a.rows()).map(|r| a[r][index]).collect()
+        self.file.analogs.channel(index)
     }
 
     /// The foot strikes and foot offs of both sides, in file order.
@@ -201,9 +188,9 @@ impl Capture {
         self.other_events
     }
 
-    /// The parameters as read by this crate.
+    /// The parameters as read.
     pub fn parameters(&self) -> &ParameterSection {
-        &self.layout.parameters
+        &self.file.parameters
     }
 
     /// `SUBJECTS:NAMES`, blanks dropped.
@@ -253,9 +240,9 @@ impl Capture {
     }
 }
 
-fn first_frame(path: &Path, layout: &Layout) -> Result<i64, C3dError> {
-    let header = i64::from(layout.header.first_frame);
-    match layout.parameters.get("TRIAL", "ACTUAL_START_FIELD") {
+fn first_frame(path: &Path, file: &C3dFile) -> Result<i64, C3dError> {
+    let header = i64::from(file.header.first_frame);
+    match file.parameters.get("TRIAL", "ACTUAL_START_FIELD") {
         None => Ok(header),
         Some(p) => {
             let n = p.numbers().unwrap_or_default();
@@ -286,74 +273,6 @@ fn first_frame(path: &Path, layout: &Layout) -> Result<i64, C3dError> {
             Ok(v)
         }
     }
-}
-
-fn check_point_scale(path: &Path, layout: &Layout) -> Result<(), C3dError> {
-    if let Some(p) = layout.parameters.get("POINT", "SCALE") {
-        let v = p.numbers().and_then(|n| n.first().copied());
-        let h = f64::from(layout.header.scale);
-        match v {
-            Some(s) if (s.abs() - h.abs()).abs() <= 1e-6 * h.abs().max(1e-12) => {}
-            _ => {
-                return Err(C3dError::BadParameter {
-                    path: path.to_owned(),
-                    group: "POINT".into(),
-                    name: "SCALE".into(),
-                    value: p.describe(),
-                    reason: format!("disagrees with the header's point scale {h}"),
-                })
-            }
-        }
-    }
-    Ok(())
-}
-
-/// Parameters that c3dio reads as scalars (`value[0]`) must hold a value when present.
-fn check_scalars(path: &Path, layout: &Layout) -> Result<(), C3dError> {
-    const SCALARS: [(&str, &str); 9] = [
-        ("POINT", "USED"),
-        ("POINT", "FRAMES"),
-        ("POINT", "LONG_FRAMES"),
-        ("POINT", "RATE"),
-        ("POINT", "SCALE"),
-        ("ANALOG", "USED"),
-        ("ANALOG", "RATE"),
-        ("ANALOG", "BITS"),
-        ("ANALOG", "GEN_SCALE"),
-    ];
-    for (group, name) in SCALARS {
-        if let Some(p) = layout.parameters.get(group, name) {
-            if p.numbers().is_none_or(|n| n.is_empty()) {
-                return Err(C3dError::BadParameter {
-                    path: path.to_owned(),
-                    group: group.into(),
-                    name: name.into(),
-                    value: p.describe(),
-                    reason: "expected a number".into(),
-                });
-            }
-        }
-    }
-    Ok(())
-}
-
-fn check_data_length(path: &Path, layout: &Layout, len: usize) -> Result<(), C3dError> {
-    let h = &layout.header;
-    let frames = usize::from(h.last_frame - h.first_frame) + 1;
-    let float = h.scale < 0.0;
-    let word = if float { 4 } else { 2 };
-    let per_frame = usize::from(h.points) * 4 * word + usize::from(h.analog_per_frame) * word;
-    let start = (h.data_block - 1) * crate::binary::BLOCK;
-    let needed = start + frames * per_frame;
-    if len < needed {
-        return Err(C3dError::Truncated {
-            path: path.to_owned(),
-            section: "data section",
-            needed,
-            len,
-        });
-    }
-    Ok(())
 }
 
 fn read_events(

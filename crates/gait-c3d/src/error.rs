@@ -28,8 +28,12 @@ pub enum C3dError {
     #[error("{path}: bad C3D header: {reason}")]
     Header { path: PathBuf, reason: String },
     /// The processor byte of the parameter section is not Intel (84), DEC (85) or MIPS (86).
-    #[error("{path}: unsupported processor type {value} in the parameter section (84 Intel, 85 DEC, 86 MIPS are supported)")]
-    UnsupportedProcessor { path: PathBuf, value: u8 },
+    #[error("{path}: unsupported processor type {value} at byte {offset} (84 Intel, 85 DEC, 86 MIPS are supported)")]
+    UnsupportedProcessor {
+        path: PathBuf,
+        offset: usize,
+        value: u8,
+    },
     /// The parameter section is malformed at a byte offset (counted from the start of the file).
     #[error("{path}: malformed parameter section at byte {offset}: {reason}")]
     Parameters {
@@ -53,9 +57,6 @@ pub enum C3dError {
         value: String,
         reason: String,
     },
-    /// The c3dio reader rejected the data section.
-    #[error("{path}: the C3D reader (c3dio) rejected the file: {message}")]
-    Reader { path: PathBuf, message: String },
     /// A Plug-in Gait output that the kinematics table needs is not among the point labels.
     #[error("{path}: no point label for {core} (looked for it with any subject prefix `Name:` and any model suffix)")]
     MissingLabel { path: PathBuf, core: String },

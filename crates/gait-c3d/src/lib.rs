@@ -1,8 +1,10 @@
 //! gait-c3d: from a gait lab's C3D files (Vicon Nexus, Plug-in Gait) to gaitkit's
 //! kinematics table, and from their EMG to the legs table's `mg_terminal_swing`.
 //!
-//! - [`Capture`] opens a file: the header and parameter section are read and validated
-//!   by this crate ([`binary`]), the point and analog data by the `c3dio` crate.
+//! - [`reader`] reads a whole C3D file — header, every parameter, every point and analog
+//!   sample — in the Intel, DEC and MIPS formats, tolerating what real writers do (with
+//!   [`Warning`]s) and refusing what it cannot read with the byte offset.
+//! - [`Capture`] opens a file for gait analysis: capture frame numbers and gait events.
 //! - [`import_file`] finds each side's gait cycles from the `EVENT` group
 //!   ([`cycles`]), the Plug-in Gait outputs by label ([`labels`]), normalises every
 //!   cycle to 0..100 % ([`kinematics`]) and, for named EMG channels, computes the linear
@@ -22,15 +24,16 @@
 //! # Ok::<(), gait_c3d::C3dError>(())
 //! ```
 
-pub mod binary;
 pub mod capture;
 pub mod cycles;
 pub mod emg;
 mod error;
 pub mod filter;
 pub mod import;
+pub mod info;
 pub mod kinematics;
 pub mod labels;
+pub mod reader;
 
 pub use capture::{Capture, EventKind, GaitEvent, Side};
 pub use cycles::{Cycle, SkipReason, Skipped};
@@ -41,3 +44,4 @@ pub use import::{
     SideEmg,
 };
 pub use kinematics::{write_table, NormalisedCycle, SideCycles, HEADER};
+pub use reader::{C3dFile, Processor, Warning};

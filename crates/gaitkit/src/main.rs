@@ -38,6 +38,12 @@ enum Command {
     /// Import Plug-in Gait C3D files into gaitkit's kinematics table.
     #[command(name = "import-c3d")]
     ImportC3d(cmd::import_c3d::ImportC3dArgs),
+    /// What a C3D file holds: processor, rates, frames, labels, events, every parameter.
+    #[command(name = "c3d-info")]
+    C3dInfo(cmd::c3d_info::C3dInfoArgs),
+    /// A C3D file's points (and analog channels) as wide CSV tables.
+    #[command(name = "c3d-export")]
+    C3dExport(cmd::c3d_export::C3dExportArgs),
     /// Write a synthetic cohort (SYNTHETIC — NOT PATIENT DATA) in the input formats.
     Synth(cmd::synth::SynthArgs),
     /// Draw the study's figures (SVG; PNG with --png).
@@ -64,6 +70,8 @@ fn main() -> ExitCode {
         Command::Params(args) => cmd::params::run(args),
         Command::Simulate(args) => cmd::simulate::run(args),
         Command::ImportC3d(args) => cmd::import_c3d::run(args),
+        Command::C3dInfo(args) => cmd::c3d_info::run(args),
+        Command::C3dExport(args) => cmd::c3d_export::run(args),
         Command::Synth(args) => cmd::synth::run(args),
         Command::Plot(args) => cmd::plot::run(args),
         Command::Report(args) => cmd::report::run(args),

@@ -1,6 +1,8 @@
 //! One module per subcommand: its clap arguments, their validation, and `run`.
 
 pub mod analyze;
+pub mod c3d_export;
+pub mod c3d_info;
 pub mod cohort;
 pub mod curves;
 pub mod import_c3d;

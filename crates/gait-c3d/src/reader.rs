@@ -686,6 +686,14 @@ fn read_parameters(
             ),
         }
     }
+    if groups.is_empty() {
+        warnings.push(Warning {
+            offset: Some(pstart),
+            message: format!(
+                "the parameter section ({nblocks} block(s)) holds no group: counts, scale and rate taken from the header"
+            ),
+        });
+    }
     Ok(ParameterSection { groups })
 }
 

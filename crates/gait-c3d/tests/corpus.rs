@@ -469,3 +469,81 @@ fn mips_float_files_equal_their_intel_twins() {
     same_capture("sgi_real.c3d", "pc_real.c3d");
     same_capture("Eb015sr.c3d", "Eb015pr.c3d");
 }
+
+/// Malformed input never panics: every file of the corpus cut at 32 lengths, and the
+/// header and parameter section of six files with 400 bytes each overwritten (a fixed
+/// pseudo-random sequence of positions and values, 0x00/0x7F/0x80/0xFF or any byte).
+/// Each read returns a value or an error; allocation is bounded by the file length.
+#[test]
+fn malformed_input_gives_errors_not_panics() {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(corpus())
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e.eq_ignore_ascii_case("c3d")))
+        .collect();
+    files.sort();
+    let mut state: u64 = 0x2545_F491_4F6C_DD1D;
+    let mut next = move || {
+        // xorshift64*
+        state ^= state >> 12;
+        state ^= state << 25;
+        state ^= state >> 27;
+        state.wrapping_mul(0x2545_F491_4F6C_DD1D)
+    };
+    let mut reads = 0;
+    for path in &files {
+        let bytes = std::fs::read(path).unwrap();
+        for k in 0..32 {
+            let cut = bytes.len() * k / 32;
+            let _ = reader::read(path, &bytes[..cut]);
+            let _ = gait_c3d::Capture::from_bytes(path, &bytes[..cut]);
+            reads += 1;
+        }
+    }
+    for name in [
+        "pc_int.c3d",
+        "sgi_real.c3d",
+        "Dec_real.c3d",
+        "TYPE-2.C3D",
+        "phasespace_sample.c3d",
+        "PiG_Calibration3_FF.c3d",
+    ] {
+        let path = corpus().join(name);
+        let bytes = std::fs::read(&path).unwrap();
+        let data_start = (usize::from(u16::from_le_bytes([bytes[16], bytes[17]])).max(2) - 1) * 512;
+        let span = data_start.min(bytes.len()).max(512);
+        for _ in 0..400 {
+            let mut b = bytes.clone();
+            for _ in 0..(1 + next() % 4) {
+                let at = (next() as usize) % span;
+                b[at] = match next() % 5 {
+                    0 => 0x00,
+                    1 => 0x7F,
+                    2 => 0x80,
+                    3 => 0xFF,
+                    _ => next() as u8,
+                };
+            }
+            if let Ok(f) = reader::read(&path, &b) {
+                let _ = gait_c3d::info::file_info(&path, &f);
+                let _ = gait_c3d::info::write_points_csv(&f, std::io::sink(), &path);
+                let _ = gait_c3d::info::write_analogs_csv(&f, std::io::sink(), &path);
+            }
+            let _ = gait_c3d::Capture::from_bytes(&path, &b);
+            reads += 1;
+        }
+    }
+    assert_eq!(reads, files.len() * 32 + 6 * 400);
+}
+
+#[test]
+fn unreadable_files_name_the_byte() {
+    let bad = root().join("tests/data/c3d/badParameterOffset.c3d");
+    let e = read_file(&bad).unwrap_err();
+    assert!(
+        matches!(e, gait_c3d::C3dError::Parameters { offset: 753, .. }),
+        "{e:?}"
+    );
+    let e = read_file(&root().join("tests/data/c3d/Empty.c3d")).unwrap_err();
+    assert!(matches!(e, gait_c3d::C3dError::Empty { .. }), "{e:?}");
+}

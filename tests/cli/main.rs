@@ -2,6 +2,7 @@
 //! They run the release binary built by `cargo test --release --workspace`.
 
 mod analyze;
+mod c3d_info;
 mod cohort;
 mod common;
 mod curves;

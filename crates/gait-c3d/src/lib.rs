@@ -34,6 +34,7 @@ pub mod info;
 pub mod kinematics;
 pub mod labels;
 pub mod reader;
+pub mod spatiotemporal;
 
 pub use capture::{Capture, EventKind, GaitEvent, Side};
 pub use cycles::{Cycle, SkipReason, Skipped};

@@ -1,0 +1,224 @@
+//! Spatiotemporal parameters per gait cycle, from the events and the heel and toe
+//! markers, by the definitions Vicon Nexus uses for its `ANALYSIS` group (checked against
+//! the values Nexus stored in `PiG_Motion-FlatFoot-Full.c3d`, see `docs/c3d.md`).
+//!
+//! For a cycle of side S from foot strike `a` to foot strike `b` (stored frames, rate r),
+//! with S's foot off `fo`, the opposite side's first foot off `ofo` and first foot strike
+//! `ofs` inside the cycle:
+//! - stride time `(b − a)/r` (s); cadence `120 / stride time` (steps/min: two steps a stride);
+//! - step time `(b − ofs)/r`; foot off, opposite foot off and opposite foot contact in % of
+//!   the cycle; single support `(ofs − ofo)/r`; double support `((ofo − a) + (fo − ofs))/r`;
+//! - stride length: the distance of S's toe marker from `a` to `b` (m); walking speed
+//!   stride length / stride time (m/s);
+//! - step length: S's toe at `b` minus the opposite toe at `ofs`, along the stride
+//!   direction (S's toe from `a` to `b`);
+//! - step width: the distance of the opposite heel at `ofs` from the line of S's heel
+//!   from `a` to `b` (not in Nexus's group; heels, as step width is usually measured).
+
+use crate::capture::{Capture, EventKind, Side};
+use crate::cycles::{find_cycles, Cycle};
+use crate::error::C3dError;
+use crate::labels::{find, Match};
+
+/// The spatiotemporal parameters of one cycle; `None` where an event or marker sample
+/// the definition needs is missing.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct CycleSpatiotemporal {
+    pub side: Side,
+    /// Capture frames of the opening and closing foot strikes.
+    pub start_frame: i64,
+    pub end_frame: i64,
+    pub stride_time_s: f64,
+    pub cadence_steps_per_min: f64,
+    pub foot_off_pct: f64,
+    pub opposite_foot_off_pct: Option<f64>,
+    pub opposite_foot_contact_pct: Option<f64>,
+    pub step_time_s: Option<f64>,
+    pub single_support_s: Option<f64>,
+    pub double_support_s: Option<f64>,
+    pub stride_length_m: Option<f64>,
+    pub step_length_m: Option<f64>,
+    pub walking_speed_m_s: Option<f64>,
+    pub step_width_m: Option<f64>,
+}
+
+impl CycleSpatiotemporal {
+    /// Complete: every event and marker the parameters need was there.
+    pub fn complete(&self) -> bool {
+        self.opposite_foot_off_pct.is_some()
+            && self.opposite_foot_contact_pct.is_some()
+            && self.stride_length_m.is_some()
+            && self.step_length_m.is_some()
+    }
+}
+
+/// The metres per unit of `POINT:UNITS` (mm when absent).
+fn metres_per_unit(capture: &Capture) -> Result<f64, C3dError> {
+    let unit = capture
+        .parameters()
+        .get("POINT", "UNITS")
+        .and_then(|p| p.strings())
+        .and_then(|v| v.first().cloned())
+        .unwrap_or_else(|| "mm".to_owned());
+    match unit.trim().to_ascii_lowercase().as_str() {
+        "mm" | "" => Ok(1e-3),
+        "cm" => Ok(1e-2),
+        "m" => Ok(1.0),
+        _ => Err(C3dError::BadParameter {
+            path: capture.path().to_owned(),
+            group: "POINT".into(),
+            name: "UNITS".into(),
+            value: unit,
+            reason: "expected mm, cm or m".into(),
+        }),
+    }
+}
+
+fn marker(capture: &Capture, core: &str) -> Result<Option<Vec<Option<[f64; 3]>>>, C3dError> {
+    match find(capture.point_labels(), core) {
+        Match::Found(i) => Ok(Some(capture.point_samples(i))),
+        Match::Missing => Ok(None),
+        Match::Ambiguous(candidates) => Err(C3dError::AmbiguousLabel {
+            path: capture.path().to_owned(),
+            core: core.to_owned(),
+            candidates,
+        }),
+    }
+}
+
+fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+fn norm(a: [f64; 3]) -> f64 {
+    dot(a, a).sqrt()
+}
+
+/// The spatiotemporal parameters of every cycle of `side` (all cycles the events give,
+/// whatever gaps the angle outputs have).
+pub fn side_spatiotemporal(
+    capture: &Capture,
+    side: Side,
+) -> Result<Vec<CycleSpatiotemporal>, C3dError> {
+    let (cycles, _) = find_cycles(capture.events(), side, capture.frames());
+    let other = match side {
+        Side::Left => Side::Right,
+        Side::Right => Side::Left,
+    };
+    let unit = metres_per_unit(capture)?;
+    let l = side.letter();
+    let o = other.letter();
+    let toe = marker(capture, &format!("{l}TOE"))?;
+    let heel = marker(capture, &format!("{l}HEE"))?;
+    let otoe = marker(capture, &format!("{o}TOE"))?;
+    let oheel = marker(capture, &format!("{o}HEE"))?;
+    let rate = capture.point_rate();
+    let first_index = |kind: EventKind, c: &Cycle| -> Option<usize> {
+        capture
+            .events()
+            .iter()
+            .filter(|e| e.side == other && e.kind == kind)
+            .filter(|e| e.index > c.start as i64 && e.index < c.end as i64)
+            .map(|e| e.index as usize)
+            .min()
+    };
+    let at = |m: &Option<Vec<Option<[f64; 3]>>>, i: usize| {
+        m.as_ref().and_then(|v| v.get(i).copied().flatten())
+    };
+    let mut out = Vec::with_capacity(cycles.len());
+    for c in &cycles {
+        let span = (c.end - c.start) as f64;
+        let pct = |i: usize| 100.0 * (i - c.start) as f64 / span;
+        let stride_time = span / rate;
+        let ofo = first_index(EventKind::FootOff, c);
+        let ofs = first_index(EventKind::FootStrike, c);
+        let stride = match (at(&toe, c.start), at(&toe, c.end)) {
+            (Some(a), Some(b)) => Some(sub(b, a)),
+            _ => None,
+        };
+        let stride_length = stride.map(|s| norm(s) * unit);
+        let step_length = match (stride, at(&toe, c.end), ofs.and_then(|i| at(&otoe, i))) {
+            (Some(s), Some(b), Some(ot)) if norm(s) > 0.0 => {
+                Some(dot(sub(b, ot), s) / norm(s) * unit)
+            }
+            _ => None,
+        };
+        let step_width = match (
+            at(&heel, c.start),
+            at(&heel, c.end),
+            ofs.and_then(|i| at(&oheel, i)),
+        ) {
+            (Some(a), Some(b), Some(oh)) => {
+                let line = sub(b, a);
+                let n = norm(line);
+                (n > 0.0).then(|| {
+                    let w = sub(oh, a);
+                    let along = dot(w, line) / n;
+                    (dot(w, w) - along * along).max(0.0).sqrt() * unit
+                })
+            }
+            _ => None,
+        };
+        out.push(CycleSpatiotemporal {
+            side,
+            start_frame: c.start_frame,
+            end_frame: c.end_frame,
+            stride_time_s: stride_time,
+            cadence_steps_per_min: 120.0 / stride_time,
+            foot_off_pct: c.foot_off_pct(),
+            opposite_foot_off_pct: ofo.map(pct),
+            opposite_foot_contact_pct: ofs.map(pct),
+            step_time_s: ofs.map(|i| (c.end - i) as f64 / rate),
+            single_support_s: match (ofo, ofs) {
+                (Some(a), Some(b)) if b > a => Some((b - a) as f64 / rate),
+                _ => None,
+            },
+            double_support_s: match (ofo, ofs) {
+                (Some(a), Some(b)) if c.foot_off > b => {
+                    Some(((a - c.start) + (c.foot_off - b)) as f64 / rate)
+                }
+                _ => None,
+            },
+            stride_length_m: stride_length,
+            step_length_m: step_length,
+            walking_speed_m_s: stride_length.map(|s| s / stride_time),
+            step_width_m: step_width,
+        });
+    }
+    Ok(out)
+}
+
+/// One value of Nexus's `ANALYSIS` group.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct AnalysisValue {
+    pub context: String,
+    pub name: String,
+    pub unit: String,
+    pub value: f64,
+}
+
+/// The `ANALYSIS` group's first `ANALYSIS:USED` values (empty without the group).
+pub fn analysis_values(capture: &Capture) -> Vec<AnalysisValue> {
+    let p = capture.parameters();
+    let n = p
+        .get("ANALYSIS", "USED")
+        .and_then(|u| u.first_number())
+        .unwrap_or(0.0)
+        .max(0.0) as usize;
+    let names = p.joined_strings("ANALYSIS", "NAMES");
+    let contexts = p.joined_strings("ANALYSIS", "CONTEXTS");
+    let units = p.joined_strings("ANALYSIS", "UNITS");
+    let values = p.joined_numbers("ANALYSIS", "VALUES");
+    (0..n.min(names.len()).min(values.len()))
+        .map(|i| AnalysisValue {
+            context: contexts.get(i).cloned().unwrap_or_default(),
+            name: names[i].clone(),
+            unit: units.get(i).cloned().unwrap_or_default(),
+            value: values[i],
+        })
+        .collect()
+}

@@ -67,9 +67,17 @@ fn imports_the_directory_and_matches_ezc3d() {
     );
 
     let text = std::fs::read_to_string(&out).unwrap();
-    assert_eq!(text.lines().next().unwrap(), HEADER);
+    // The required columns first, then the optional ones these files hold.
+    let header_line = text.lines().next().unwrap();
+    assert!(
+        header_line.starts_with(&format!("{HEADER},")),
+        "{header_line}"
+    );
+    let header: Vec<&str> = header_line.split(',').collect();
+    let optional: Vec<&str> = header[HEADER.split(',').count()..].to_vec();
+    assert!(optional.contains(&"knee_adduction") && optional.contains(&"hip_power"));
     let (_, rows) = read_csv(&out);
-    let col = |name: &str| HEADER.split(',').position(|h| h == name).unwrap();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
     let mut expected_rows = 0;
     for stem in WALKING {
         let r = reference(&format!("c3d/{stem}.json"));
@@ -111,6 +119,21 @@ fn imports_the_directory_and_matches_ezc3d() {
                     }
                     for k in ["ankle_moment", "ankle_power"] {
                         assert_eq!(row[col(k)].is_empty(), c[k].is_null(), "{trial} {k}");
+                    }
+                    // Optional columns: ezc3d's curve, or empty where it has none.
+                    for k in &optional {
+                        let want = &c["optional"][*k];
+                        let cell = &row[col(k)];
+                        if want.is_null() {
+                            assert!(cell.is_empty(), "{trial} {k}: {cell}");
+                        } else {
+                            let got: f64 = cell.parse().unwrap();
+                            let w = want[p].as_f64().unwrap();
+                            assert!(
+                                (got - w).abs() <= ANGLE_TOL_DEG,
+                                "{trial} {k} {p}%: {got} vs {w}"
+                            );
+                        }
                     }
                 }
             }

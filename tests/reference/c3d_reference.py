@@ -15,6 +15,10 @@ docs/c3d.md, and stores them in tests/reference/c3d/<file stem>.json:
   ankle_moment = AnkleMoment X / 1000 (N.mm/kg -> N.m/kg), ankle_power = AnklePower Z,
   null for a cycle with a missing kinetics sample.
 
+Also, per cycle, the optional columns of the kinematics table ("optional": null where
+the file lacks the output or it has a missing sample in the cycle), and the corpus's
+PiG_Motion3_noFF.c3d (the one corpus file with Plug-in Gait outputs and gait events).
+
 It also records that ezc3d rejects Empty.c3d and badParameterOffset.c3d.
 
 Run from the workspace root:  python3 tests/reference/c3d_reference.py
@@ -41,6 +45,28 @@ ANGLES = [
     ("knee_flexion", "KneeAngles", 0),
     ("ankle_dorsiflexion", "AnkleAngles", 0),
     ("foot_progression", "FootProgressAngles", 2),
+]
+
+
+# The optional columns (crates/gait-c3d/src/kinematics.rs OPTIONAL_COLUMNS): column,
+# Plug-in Gait output, component, factor (moments N.mm/kg -> N.m/kg).
+OPTIONAL = [
+    ("knee_adduction", "KneeAngles", 1, 1.0), ("knee_rotation", "KneeAngles", 2, 1.0),
+    ("ankle_inversion", "AnkleAngles", 1, 1.0), ("ankle_rotation", "AnkleAngles", 2, 1.0),
+    ("foot_progression_tilt", "FootProgressAngles", 0, 1.0),
+    ("foot_progression_obliquity", "FootProgressAngles", 1, 1.0),
+    ("thorax_tilt", "ThoraxAngles", 0, 1.0), ("thorax_obliquity", "ThoraxAngles", 1, 1.0),
+    ("thorax_rotation", "ThoraxAngles", 2, 1.0),
+    ("spine_flexion", "SpineAngles", 0, 1.0), ("spine_lateral_flexion", "SpineAngles", 1, 1.0),
+    ("spine_rotation", "SpineAngles", 2, 1.0),
+    ("shoulder_flexion", "ShoulderAngles", 0, 1.0), ("shoulder_abduction", "ShoulderAngles", 1, 1.0),
+    ("shoulder_rotation", "ShoulderAngles", 2, 1.0), ("elbow_flexion", "ElbowAngles", 0, 1.0),
+    ("hip_moment_sagittal", "HipMoment", 0, 1e-3), ("hip_moment_frontal", "HipMoment", 1, 1e-3),
+    ("hip_moment_transverse", "HipMoment", 2, 1e-3),
+    ("knee_moment_sagittal", "KneeMoment", 0, 1e-3), ("knee_moment_frontal", "KneeMoment", 1, 1e-3),
+    ("knee_moment_transverse", "KneeMoment", 2, 1e-3),
+    ("ankle_moment_frontal", "AnkleMoment", 1, 1e-3), ("ankle_moment_transverse", "AnkleMoment", 2, 1e-3),
+    ("hip_power", "HipPower", 2, 1.0), ("knee_power", "KneePower", 2, 1.0),
 ]
 
 
@@ -124,6 +150,10 @@ def one_file(path):
         pi = find_label(labels, side + "AnklePower")
         moment = series(c3d, mi, 0, 1e-3) if mi is not None else None
         power = series(c3d, pi, 2) if pi is not None else None
+        opt = {}
+        for col, name, comp, factor in OPTIONAL:
+            k = find_label(labels, side + name)
+            opt[col] = series(c3d, k, comp, factor) if k is not None else None
         fs = sorted(e["index"] for e in events if e["side"] == side and e["kind"] == "FootStrike")
         fo = sorted(e["index"] for e in events if e["side"] == side and e["kind"] == "FootOff")
         cycles, skipped = [], []
@@ -151,6 +181,9 @@ def one_file(path):
                 "foot_off_pct": 100.0 * (inside[0] - a) / (b - a),
                 "angles": {col: normalise(cols[col][0], a, b).tolist() for col, _, _ in ANGLES},
                 **kin,
+                "optional": {col: (None if sr is None or sr[1][a:b + 1].any()
+                                   else normalise(sr[0], a, b).tolist())
+                             for col, sr in opt.items()},
             })
         out["sides"][side] = {"cycles": cycles, "skipped": skipped}
     return out
@@ -166,8 +199,10 @@ def main():
         except Exception as e:  # ezc3d raises RuntimeError / IOError
             rejected[name] = f"{type(e).__name__}: {e}"
     (OUT / "rejected.json").write_text(json.dumps(rejected, indent=1) + "\n")
-    for name in ("PiG_Motion-FlatFoot-Full.c3d", "PiG_Motion3_FF.c3d", "PlugInC3D.c3d"):
-        ref = one_file(DATA / name)
+    corpus = (ROOT / ".." / "shared" / "data" / "c3d" / "corpus").resolve()
+    for name in ("PiG_Motion-FlatFoot-Full.c3d", "PiG_Motion3_FF.c3d", "PlugInC3D.c3d",
+                 "PiG_Motion3_noFF.c3d"):
+        ref = one_file((corpus if name == "PiG_Motion3_noFF.c3d" else DATA) / name)
         (OUT / (pathlib.Path(name).stem + ".json")).write_text(json.dumps(ref, indent=1) + "\n")
         for side, s in ref["sides"].items():
             print(name, side, len(s["cycles"]), "cycles,", len(s["skipped"]), "skipped", file=sys.stderr)

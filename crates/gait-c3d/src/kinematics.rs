@@ -60,6 +60,64 @@ pub const ANGLE_SOURCES: [(&str, usize); 9] = [
     ("FootProgressAngles", 2),
 ];
 
+/// What an optional column holds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Quantity {
+    /// An angle (deg).
+    Angle,
+    /// A moment per kg (N·m/kg; `POINT:MOMENT_UNITS` converted).
+    Moment,
+    /// A power per kg (W/kg).
+    Power,
+}
+
+/// The optional columns, after [`HEADER`], in order: (column, Plug-in Gait output without
+/// the side letter, component X/Y/Z = 0/1/2, quantity). Written when a file of the import
+/// holds the output; Plug-in Gait signs, as for the required columns (docs/formats.md).
+pub const OPTIONAL_COLUMNS: [(&str, &str, usize, Quantity); 26] = [
+    ("knee_adduction", "KneeAngles", 1, Quantity::Angle),
+    ("knee_rotation", "KneeAngles", 2, Quantity::Angle),
+    ("ankle_inversion", "AnkleAngles", 1, Quantity::Angle),
+    ("ankle_rotation", "AnkleAngles", 2, Quantity::Angle),
+    (
+        "foot_progression_tilt",
+        "FootProgressAngles",
+        0,
+        Quantity::Angle,
+    ),
+    (
+        "foot_progression_obliquity",
+        "FootProgressAngles",
+        1,
+        Quantity::Angle,
+    ),
+    ("thorax_tilt", "ThoraxAngles", 0, Quantity::Angle),
+    ("thorax_obliquity", "ThoraxAngles", 1, Quantity::Angle),
+    ("thorax_rotation", "ThoraxAngles", 2, Quantity::Angle),
+    ("spine_flexion", "SpineAngles", 0, Quantity::Angle),
+    ("spine_lateral_flexion", "SpineAngles", 1, Quantity::Angle),
+    ("spine_rotation", "SpineAngles", 2, Quantity::Angle),
+    ("shoulder_flexion", "ShoulderAngles", 0, Quantity::Angle),
+    ("shoulder_abduction", "ShoulderAngles", 1, Quantity::Angle),
+    ("shoulder_rotation", "ShoulderAngles", 2, Quantity::Angle),
+    ("elbow_flexion", "ElbowAngles", 0, Quantity::Angle),
+    ("hip_moment_sagittal", "HipMoment", 0, Quantity::Moment),
+    ("hip_moment_frontal", "HipMoment", 1, Quantity::Moment),
+    ("hip_moment_transverse", "HipMoment", 2, Quantity::Moment),
+    ("knee_moment_sagittal", "KneeMoment", 0, Quantity::Moment),
+    ("knee_moment_frontal", "KneeMoment", 1, Quantity::Moment),
+    ("knee_moment_transverse", "KneeMoment", 2, Quantity::Moment),
+    ("ankle_moment_frontal", "AnkleMoment", 1, Quantity::Moment),
+    (
+        "ankle_moment_transverse",
+        "AnkleMoment",
+        2,
+        Quantity::Moment,
+    ),
+    ("hip_power", "HipPower", 2, Quantity::Power),
+    ("knee_power", "KneePower", 2, Quantity::Power),
+];
+
 /// `AnkleMoment` X (plantarflexor +), converted to N·m/kg.
 pub const MOMENT_SOURCE: (&str, usize) = ("AnkleMoment", 0);
 /// `AnklePower` Z (generation +), W/kg.
@@ -71,6 +129,8 @@ struct SideSeries {
     angles: Vec<Vec<Option<f64>>>,
     moment: Option<Vec<Option<f64>>>,
     power: Option<Vec<Option<f64>>>,
+    /// One per [`OPTIONAL_COLUMNS`]: `None` when the file lacks the output.
+    optional: Vec<Option<Vec<Option<f64>>>>,
 }
 
 /// A normalised gait cycle: 101 samples of each column.
@@ -85,6 +145,9 @@ pub struct NormalisedCycle {
     pub ankle_moment: Option<Vec<f64>>,
     /// Ankle power (W/kg) at 0..100 %; `None` when absent or with a gap in the cycle.
     pub ankle_power: Option<Vec<f64>>,
+    /// One per [`OPTIONAL_COLUMNS`] at 0..100 %: `None` when the file lacks the output
+    /// or it has a gap in the cycle.
+    pub optional: Vec<Option<Vec<f64>>>,
 }
 
 /// The cycles of one side of one capture.
@@ -168,11 +231,29 @@ fn side_series(capture: &Capture, side: Side) -> Result<(SideSeries, Vec<String>
         }
         None => None,
     };
+    let mut optional = Vec::with_capacity(OPTIONAL_COLUMNS.len());
+    for (_, output, comp, quantity) in OPTIONAL_COLUMNS {
+        let scale = if quantity == Quantity::Moment {
+            mscale
+        } else {
+            1.0
+        };
+        optional.push(match lookup(capture, &format!("{l}{output}"))? {
+            Some(i) => {
+                if !labels.contains(&capture.point_labels()[i]) {
+                    labels.push(capture.point_labels()[i].clone());
+                }
+                Some(column_of(capture, i, comp, scale))
+            }
+            None => None,
+        });
+    }
     Ok((
         SideSeries {
             angles,
             moment,
             power,
+            optional,
         },
         labels,
     ))
@@ -239,6 +320,7 @@ pub fn side_cycles(capture: &Capture, side: Side) -> Result<SideCycles, C3dError
             angles,
             ankle_moment: kin(&series.moment),
             ankle_power: kin(&series.power),
+            optional: series.optional.iter().map(kin).collect(),
         });
     }
     skipped.sort_by_key(|s| s.start_frame);
@@ -261,8 +343,9 @@ pub struct TrialKey {
     pub trial: String,
 }
 
-/// Writes the kinematics table (header of [`HEADER`], one row per sample) to `out`.
-/// Numbers are written in Rust's shortest round-trip form; empty kinetics stay empty.
+/// Writes the kinematics table (header of [`HEADER`], then the [`OPTIONAL_COLUMNS`] that
+/// at least one cycle holds, one row per sample) to `out`. Numbers are written in Rust's
+/// shortest round-trip form; empty kinetics and optional values stay empty.
 pub fn write_table<W: Write>(
     out: W,
     rows: &[(TrialKey, &NormalisedCycle)],
@@ -273,8 +356,19 @@ pub fn write_table<W: Write>(
         source,
     };
     let mut w = csv::Writer::from_writer(out);
-    w.write_record(HEADER).map_err(err)?;
-    let mut rec: Vec<String> = Vec::with_capacity(HEADER.len());
+    let present: Vec<usize> = (0..OPTIONAL_COLUMNS.len())
+        .filter(|&k| {
+            rows.iter()
+                .any(|(_, c)| c.optional.get(k).is_some_and(Option::is_some))
+        })
+        .collect();
+    let header: Vec<&str> = HEADER
+        .iter()
+        .copied()
+        .chain(present.iter().map(|&k| OPTIONAL_COLUMNS[k].0))
+        .collect();
+    w.write_record(&header).map_err(err)?;
+    let mut rec: Vec<String> = Vec::with_capacity(header.len());
     for (key, c) in rows {
         for p in 0..CYCLE_SAMPLES {
             rec.clear();
@@ -289,6 +383,15 @@ pub fn write_table<W: Write>(
             }
             for k in [&c.ankle_moment, &c.ankle_power] {
                 rec.push(k.as_ref().map(|v| v[p].to_string()).unwrap_or_default());
+            }
+            for &k in &present {
+                rec.push(
+                    c.optional
+                        .get(k)
+                        .and_then(Option::as_ref)
+                        .map(|v| v[p].to_string())
+                        .unwrap_or_default(),
+                );
             }
             w.write_record(&rec).map_err(err)?;
         }

@@ -44,5 +44,5 @@ pub use import::{
     import_capture, import_file, legs_emg, write_emg_fragment, FileImport, ImportOptions, LegEmg,
     SideEmg,
 };
-pub use kinematics::{write_table, NormalisedCycle, SideCycles, HEADER};
+pub use kinematics::{write_table, NormalisedCycle, SideCycles, HEADER, OPTIONAL_COLUMNS};
 pub use reader::{C3dFile, Processor, Warning};

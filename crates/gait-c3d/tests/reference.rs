@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 
 use gait_c3d::filter::{Band, Butterworth};
 use gait_c3d::import::{channel_envelope, import_capture};
-use gait_c3d::kinematics::ANGLE_COLUMNS;
+use gait_c3d::kinematics::{Quantity, ANGLE_COLUMNS, OPTIONAL_COLUMNS};
 use gait_c3d::{
     Activity, C3dError, Capture, EnvelopeSettings, EventKind, ImportOptions, Side, SkipReason,
 };
@@ -64,9 +64,17 @@ fn opts() -> ImportOptions {
 fn events_cycles_and_curves_equal_ezc3d() {
     let mut max_angle: f64 = 0.0;
     let mut max_kin: f64 = 0.0;
-    for stem in WALKING {
+    let mut optional_compared = 0;
+    // The walking trials of tests/data/c3d and the corpus's one Plug-in Gait trial with
+    // gait events.
+    for stem in WALKING.iter().copied().chain(["PiG_Motion3_noFF"]) {
         let r = reference(&format!("c3d/{stem}.json"));
-        let cap = Capture::open(&data(&format!("{stem}.c3d"))).unwrap();
+        let path = if stem == "PiG_Motion3_noFF" {
+            root().join("../shared/data/c3d/corpus/PiG_Motion3_noFF.c3d")
+        } else {
+            data(&format!("{stem}.c3d"))
+        };
+        let cap = Capture::open(&path).unwrap();
         assert_eq!(
             cap.first_frame(),
             r["first_frame"].as_i64().unwrap(),
@@ -143,10 +151,36 @@ fn events_cycles_and_curves_equal_ezc3d() {
                         ),
                     }
                 }
+                // The optional columns: present exactly where ezc3d has the output without
+                // a gap in the cycle; angles to ANGLE_TOL_DEG, kinetics to KINETICS_TOL.
+                for ((col, _, _, q), got) in OPTIONAL_COLUMNS.iter().zip(&c.optional) {
+                    let want = &x["optional"][col];
+                    let tol = if *q == Quantity::Angle {
+                        ANGLE_TOL_DEG
+                    } else {
+                        KINETICS_TOL
+                    };
+                    match (got, want.is_null()) {
+                        (None, true) => {}
+                        (Some(g), false) => {
+                            for (a, b) in g.iter().zip(floats(want)) {
+                                assert!((a - b).abs() <= tol, "{stem} {col}: {a} vs ezc3d {b}");
+                            }
+                            optional_compared += 1;
+                        }
+                        (g, _) => panic!(
+                            "{stem} {col}: gait-c3d {:?} present, ezc3d {want}",
+                            g.is_some()
+                        ),
+                    }
+                }
             }
         }
     }
-    eprintln!("max |angle − ezc3d| = {max_angle:e} deg; max |kinetics − ezc3d| = {max_kin:e}");
+    eprintln!("max |angle − ezc3d| = {max_angle:e} deg; max |kinetics − ezc3d| = {max_kin:e}; {optional_compared} optional cycle curves");
+    // Cycle curves of optional columns compared (FlatFoot: 16 angles + 10 kinetics per cycle
+    // where the force plates cover it; the others: angles).
+    assert!(optional_compared > 100, "{optional_compared}");
 }
 
 fn message(e: &C3dError) -> String {

@@ -350,3 +350,55 @@ fn import_then_params_runs_clean() {
     // Every leg passes the criteria (plantarflexion threshold lowered to −90°).
     assert_eq!(rows.len(), 6, "{rows:?}");
 }
+
+/// `--spatiotemporal-out`: one row per cycle, against the numpy reference
+/// (tests/reference/spatiotemporal_reference.py, 1e-9 relative); the first complete cycle
+/// of each side of FlatFoot against Nexus's ANALYSIS group is in gait-c3d's tests.
+#[test]
+fn spatiotemporal_table_per_cycle() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("k.csv");
+    let st = tmp.path().join("st.csv");
+    gaitkit()
+        .args([
+            "import-c3d",
+            "tests/data/c3d",
+            "--visit-date",
+            "2020-01-01",
+            "--out",
+        ])
+        .arg(&out)
+        .arg("--spatiotemporal-out")
+        .arg(&st)
+        .assert()
+        .success();
+    let mut rd = csv::Reader::from_path(&st).unwrap();
+    let header: Vec<String> = rd.headers().unwrap().iter().map(str::to_owned).collect();
+    let rows: Vec<csv::StringRecord> = rd.records().map(Result::unwrap).collect();
+    let mut n = 0;
+    for stem in WALKING {
+        let r = reference(&format!("spatiotemporal/{stem}.json"));
+        let mine: Vec<&csv::StringRecord> = rows
+            .iter()
+            .filter(|row| row[4].ends_with(&format!("{stem}.c3d")))
+            .collect();
+        let want = r["cycles"].as_array().unwrap();
+        assert_eq!(mine.len(), want.len(), "{stem}");
+        for (row, w) in mine.iter().zip(want) {
+            for (i, h) in header.iter().enumerate().skip(5) {
+                match w[h.as_str()].as_f64() {
+                    None => assert_eq!(&row[i], "", "{stem} {h}"),
+                    Some(b) => {
+                        let a: f64 = row[i].parse().unwrap();
+                        assert!(
+                            (a - b).abs() <= 1e-9 * b.abs().max(1e-12),
+                            "{stem} {h}: {a} vs {b}"
+                        );
+                    }
+                }
+            }
+            n += 1;
+        }
+    }
+    assert_eq!(n, 11);
+}

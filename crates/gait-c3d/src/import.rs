@@ -9,6 +9,7 @@ use crate::emg::{
 };
 use crate::error::C3dError;
 use crate::kinematics::{side_cycles, NormalisedCycle, SideCycles, TrialKey};
+use crate::spatiotemporal::{side_spatiotemporal, CycleSpatiotemporal};
 
 /// What the caller decides about an import.
 #[derive(Debug, Clone, Default)]
@@ -61,6 +62,8 @@ pub struct FileImport {
     /// Left then right.
     pub sides: Vec<SideCycles>,
     pub emg: Vec<SideEmg>,
+    /// Spatiotemporal parameters of every cycle the events give, left then right.
+    pub spatiotemporal: Vec<CycleSpatiotemporal>,
 }
 
 impl FileImport {
@@ -193,6 +196,8 @@ pub fn import_capture(capture: &Capture, options: &ImportOptions) -> Result<File
             Err(e) => return Err(e),
         }
     }
+    let mut spatiotemporal = side_spatiotemporal(capture, Side::Left)?;
+    spatiotemporal.extend(side_spatiotemporal(capture, Side::Right)?);
     Ok(FileImport {
         path: path.to_owned(),
         patient_id,
@@ -203,6 +208,7 @@ pub fn import_capture(capture: &Capture, options: &ImportOptions) -> Result<File
         frames: capture.frames(),
         sides,
         emg,
+        spatiotemporal,
     })
 }
 

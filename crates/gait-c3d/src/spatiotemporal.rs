@@ -222,3 +222,78 @@ pub fn analysis_values(capture: &Capture) -> Vec<AnalysisValue> {
         })
         .collect()
 }
+
+/// The header of the per-cycle spatiotemporal table (`import-c3d --spatiotemporal-out`).
+pub const SPATIOTEMPORAL_HEADER: [&str; 19] = [
+    "patient_id",
+    "side",
+    "visit_date",
+    "trial",
+    "file",
+    "start_frame",
+    "end_frame",
+    "stride_time_s",
+    "cadence_steps_per_min",
+    "foot_off_pct",
+    "opposite_foot_off_pct",
+    "opposite_foot_contact_pct",
+    "step_time_s",
+    "single_support_s",
+    "double_support_s",
+    "stride_length_m",
+    "step_length_m",
+    "walking_speed_m_s",
+    "step_width_m",
+];
+
+/// Writes one row per cycle of every file: the leg, the kinematics trial id of the cycle
+/// (empty when the cycle was skipped for the kinematics table, e.g. for a gap in an
+/// angle), the file, the cycle's capture frames and its parameters (empty where an event
+/// or marker is missing).
+pub fn write_spatiotemporal<W: std::io::Write>(
+    out: W,
+    files: &[crate::import::FileImport],
+    path: &std::path::Path,
+) -> Result<(), C3dError> {
+    let err = |source| C3dError::Write {
+        path: path.to_owned(),
+        source,
+    };
+    let mut w = csv::Writer::from_writer(out);
+    w.write_record(SPATIOTEMPORAL_HEADER).map_err(err)?;
+    let opt = |v: Option<f64>| v.map(|x| x.to_string()).unwrap_or_default();
+    for f in files {
+        let trials = f.trials();
+        for c in &f.spatiotemporal {
+            let trial = trials
+                .iter()
+                .find(|(k, n)| k.side == c.side && n.cycle.start_frame == c.start_frame)
+                .map(|(k, _)| k.trial.clone())
+                .unwrap_or_default();
+            w.write_record([
+                f.patient_id.clone(),
+                c.side.letter().to_owned(),
+                f.visit_date.clone(),
+                trial,
+                f.path.display().to_string(),
+                c.start_frame.to_string(),
+                c.end_frame.to_string(),
+                c.stride_time_s.to_string(),
+                c.cadence_steps_per_min.to_string(),
+                c.foot_off_pct.to_string(),
+                opt(c.opposite_foot_off_pct),
+                opt(c.opposite_foot_contact_pct),
+                opt(c.step_time_s),
+                opt(c.single_support_s),
+                opt(c.double_support_s),
+                opt(c.stride_length_m),
+                opt(c.step_length_m),
+                opt(c.walking_speed_m_s),
+                opt(c.step_width_m),
+            ])
+            .map_err(err)?;
+        }
+    }
+    w.flush().map_err(|e| err(e.into()))?;
+    Ok(())
+}

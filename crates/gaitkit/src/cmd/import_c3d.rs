@@ -40,6 +40,11 @@ pub struct ImportC3dArgs {
     /// mg_terminal_swing and the figures behind it).
     #[arg(long, value_name = "FILE.csv", requires = "emg_gastrocnemius")]
     pub emg_out: Option<PathBuf>,
+    /// Where to write the spatiotemporal parameters of every cycle (cadence, walking
+    /// speed, stride and step length and time, step width, single and double support,
+    /// foot off %; docs/c3d.md).
+    #[arg(long, value_name = "FILE.csv")]
+    pub spatiotemporal_out: Option<PathBuf>,
     /// Stop at the first file that cannot be read instead of listing it and going on.
     #[arg(long)]
     pub strict: bool,
@@ -227,6 +232,12 @@ pub fn run(args: &ImportC3dArgs) -> anyhow::Result<ExitCode> {
         let f =
             std::fs::File::create(path).with_context(|| format!("creating {}", path.display()))?;
         write_emg_fragment(std::io::BufWriter::new(f), &legs, path)
+            .with_context(|| format!("writing {}", path.display()))?;
+    }
+    if let Some(path) = &args.spatiotemporal_out {
+        let f =
+            std::fs::File::create(path).with_context(|| format!("creating {}", path.display()))?;
+        gait_c3d::spatiotemporal::write_spatiotemporal(std::io::BufWriter::new(f), &files, path)
             .with_context(|| format!("writing {}", path.display()))?;
     }
     let report = build_report(args, &files, rejected);

@@ -67,9 +67,17 @@ fn imports_the_directory_and_matches_ezc3d() {
     );
 
     let text = std::fs::read_to_string(&out).unwrap();
-    assert_eq!(text.lines().next().unwrap(), HEADER);
+    // The required columns first, then the optional ones these files hold.
+    let header_line = text.lines().next().unwrap();
+    assert!(
+        header_line.starts_with(&format!("{HEADER},")),
+        "{header_line}"
+    );
+    let header: Vec<&str> = header_line.split(',').collect();
+    let optional: Vec<&str> = header[HEADER.split(',').count()..].to_vec();
+    assert!(optional.contains(&"knee_adduction") && optional.contains(&"hip_power"));
     let (_, rows) = read_csv(&out);
-    let col = |name: &str| HEADER.split(',').position(|h| h == name).unwrap();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
     let mut expected_rows = 0;
     for stem in WALKING {
         let r = reference(&format!("c3d/{stem}.json"));
@@ -111,6 +119,21 @@ fn imports_the_directory_and_matches_ezc3d() {
                     }
                     for k in ["ankle_moment", "ankle_power"] {
                         assert_eq!(row[col(k)].is_empty(), c[k].is_null(), "{trial} {k}");
+                    }
+                    // Optional columns: ezc3d's curve, or empty where it has none.
+                    for k in &optional {
+                        let want = &c["optional"][*k];
+                        let cell = &row[col(k)];
+                        if want.is_null() {
+                            assert!(cell.is_empty(), "{trial} {k}: {cell}");
+                        } else {
+                            let got: f64 = cell.parse().unwrap();
+                            let w = want[p].as_f64().unwrap();
+                            assert!(
+                                (got - w).abs() <= ANGLE_TOL_DEG,
+                                "{trial} {k} {p}%: {got} vs {w}"
+                            );
+                        }
                     }
                 }
             }
@@ -326,4 +349,56 @@ fn import_then_params_runs_clean() {
     assert_eq!(&header[..3], ["patient_id", "side", "visit_date"]);
     // Every leg passes the criteria (plantarflexion threshold lowered to −90°).
     assert_eq!(rows.len(), 6, "{rows:?}");
+}
+
+/// `--spatiotemporal-out`: one row per cycle, against the numpy reference
+/// (tests/reference/spatiotemporal_reference.py, 1e-9 relative); the first complete cycle
+/// of each side of FlatFoot against Nexus's ANALYSIS group is in gait-c3d's tests.
+#[test]
+fn spatiotemporal_table_per_cycle() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("k.csv");
+    let st = tmp.path().join("st.csv");
+    gaitkit()
+        .args([
+            "import-c3d",
+            "tests/data/c3d",
+            "--visit-date",
+            "2020-01-01",
+            "--out",
+        ])
+        .arg(&out)
+        .arg("--spatiotemporal-out")
+        .arg(&st)
+        .assert()
+        .success();
+    let mut rd = csv::Reader::from_path(&st).unwrap();
+    let header: Vec<String> = rd.headers().unwrap().iter().map(str::to_owned).collect();
+    let rows: Vec<csv::StringRecord> = rd.records().map(Result::unwrap).collect();
+    let mut n = 0;
+    for stem in WALKING {
+        let r = reference(&format!("spatiotemporal/{stem}.json"));
+        let mine: Vec<&csv::StringRecord> = rows
+            .iter()
+            .filter(|row| row[4].ends_with(&format!("{stem}.c3d")))
+            .collect();
+        let want = r["cycles"].as_array().unwrap();
+        assert_eq!(mine.len(), want.len(), "{stem}");
+        for (row, w) in mine.iter().zip(want) {
+            for (i, h) in header.iter().enumerate().skip(5) {
+                match w[h.as_str()].as_f64() {
+                    None => assert_eq!(&row[i], "", "{stem} {h}"),
+                    Some(b) => {
+                        let a: f64 = row[i].parse().unwrap();
+                        assert!(
+                            (a - b).abs() <= 1e-9 * b.abs().max(1e-12),
+                            "{stem} {h}: {a} vs {b}"
+                        );
+                    }
+                }
+            }
+            n += 1;
+        }
+    }
+    assert_eq!(n, 11);
 }

@@ -163,7 +163,7 @@ fn curves_have_both_groups_the_scipy_stretches_and_toe_off() {
     }
     assert!(t
         .iter()
-        .any(|x| x.starts_with("normal ±1 SD (Schwartz 2008")));
+        .any(|x| x == "normal ±1 SD (Schwartz et al. 2008, Free speed)"));
     // The stretches printed under each panel equal scipy's (p < 0.05 per sample).
     let order = [
         "hip_flexion",

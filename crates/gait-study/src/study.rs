@@ -580,9 +580,11 @@ fn build(file: StudyFile, path: Option<&Path>) -> Result<Study> {
             Design::Paired | Design::LeftRight => {
                 let pairing = match (c.design, c.by.as_deref()) {
                     (Design::LeftRight, None) => Pairing::LeftRight,
-                    (Design::LeftRight, Some(_)) => return Err(StudyError::study(format!(
+                    (Design::LeftRight, Some(_)) => {
+                        return Err(StudyError::study(format!(
                         "{key}: left_right pairs the involved and the other leg; it takes no `by`"
-                    ))),
+                    )))
+                    }
                     (_, Some("condition")) => {
                         let (Some(a), Some(b)) = (&c.a, &c.b) else {
                             return Err(StudyError::study(format!(

@@ -59,15 +59,9 @@ pub enum SynthError {
         value: String,
         reason: String,
     },
-    /// The normative table could not be used (row 0: the table as a whole).
-    #[error("{source_name}: row {row}, column `{column}`, value `{value}`: {reason}")]
-    Normative {
-        source_name: &'static str,
-        row: usize,
-        column: String,
-        value: String,
-        reason: String,
-    },
+    /// The normative table could not be used.
+    #[error("the normative table: {0}")]
+    Normative(#[source] gaitstats::Error),
     /// A file or directory could not be written.
     #[error("{}: {source}", path.display())]
     Io {

@@ -24,6 +24,7 @@ pub mod cohort;
 pub mod error;
 pub mod ingest;
 pub mod leg;
+pub mod normative;
 pub mod params;
 pub mod stats;
 pub mod variable;

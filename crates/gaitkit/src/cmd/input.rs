@@ -11,7 +11,36 @@ use std::path::{Path, PathBuf};
 use anyhow::{bail, Context};
 use clap::Args;
 use gait_study::{Clinic, DataNote, Study};
+use gaitstats::normative::{NormativeSet, NormativeTable, DEFAULT_SPEED};
 use gaitstats::{Criteria, Window};
+
+/// The normal reference: the shipped Schwartz et al. (2008) table or a lab's own, at
+/// one walking speed.
+#[derive(Args, Debug, Clone)]
+pub struct NormativeArgs {
+    /// Normative table, CSV with columns speed, variable, cycle_pct, mean, sd (see
+    /// docs/patient.md); default: the shipped Schwartz et al. 2008 table.
+    #[arg(long, value_name = "FILE")]
+    pub normative: Option<PathBuf>,
+    /// Walking speed of the normative set: VerySlow, Slow, Free, Fast, VeryFast (or a
+    /// speed of the lab's own file).
+    #[arg(long, value_name = "SPEED", default_value = DEFAULT_SPEED)]
+    pub speed: String,
+}
+
+impl NormativeArgs {
+    /// The set in use.
+    pub fn resolve(&self) -> anyhow::Result<NormativeSet> {
+        let table = match &self.normative {
+            Some(path) => NormativeTable::read(path)
+                .with_context(|| format!("--normative {}", path.display()))?,
+            None => NormativeTable::schwartz2008().context("the shipped normative table")?,
+        };
+        table
+            .at_speed(&self.speed)
+            .with_context(|| format!("--speed {}", self.speed))
+    }
+}
 
 /// Criteria: a TOML file, then flags on top of it.
 #[derive(Args, Debug, Clone, Default)]

@@ -12,13 +12,14 @@ use std::process::ExitCode;
 use anyhow::Context;
 use clap::{Args, Subcommand, ValueEnum};
 use gaitstats::analysis::{AnalysisReport, CurvesConfig, CurvesReport};
+use gaitstats::normative::NormativeSet;
 use gaitstats::stats::Alpha;
 use gaitstats::ParamTable;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use triceps_sim::{Model, Muscle, Parameters, PostureLibrary, RunResult, Side};
 
-use super::input::{Loaded, StudyInput};
-use crate::figures::curves::{CurvePanel, CurvesFigure, NormalBand};
+use super::input::{Loaded, NormativeArgs, StudyInput};
+use crate::figures::curves::{normal_label, CurvePanel, CurvesFigure, NormalBand};
 use crate::figures::flow::FlowFigure;
 use crate::figures::scatter::{ScatterFigure, ScatterPanel};
 use crate::figures::sticks::{StickRun, SticksFigure};
@@ -87,6 +88,8 @@ pub enum PlotFigure {
         #[command(flatten)]
         stats: StatsArgs,
         #[command(flatten)]
+        normative: NormativeArgs,
+        #[command(flatten)]
         out: OutArgs,
     },
     /// Scatter plots of the study's correlations with ρ, p and n.
@@ -127,9 +130,15 @@ pub fn progress(len: u64) -> ProgressBar {
 
 pub fn run(args: &PlotArgs) -> anyhow::Result<ExitCode> {
     let (out, written) = match &args.figure {
-        PlotFigure::Curves { input, stats, out } => {
+        PlotFigure::Curves {
+            input,
+            stats,
+            normative,
+            out,
+        } => {
+            let set = normative.resolve()?;
             let loaded = input.load()?;
-            let fig = curves_figure(&curves_report(&loaded, alpha(stats.alpha)?)?)?;
+            let fig = curves_figure(&curves_report(&loaded, alpha(stats.alpha)?)?, &set);
             (out, write_all(&[fig], out)?)
         }
         PlotFigure::Scatter { input, out } => {
@@ -275,17 +284,17 @@ pub fn scatter_figure(loaded: &Loaded, report: &AnalysisReport) -> ScatterFigure
     }
 }
 
-/// The curves figure of the library's curves report, with the normal band.
-pub fn curves_figure(report: &CurvesReport) -> anyhow::Result<CurvesFigure> {
-    let mut panels = Vec::new();
-    for v in &report.variables {
-        panels.push(CurvePanel::from_report(
-            v,
-            report,
-            NormalBand::schwartz2008(v.variable)?,
-        ));
+/// The curves figure of the library's curves report, with the normal band of `set`.
+pub fn curves_figure(report: &CurvesReport, set: &NormativeSet) -> CurvesFigure {
+    let panels = report
+        .variables
+        .iter()
+        .map(|v| CurvePanel::from_report(v, report, NormalBand::of(set, v.variable)))
+        .collect();
+    CurvesFigure {
+        panels,
+        normal_label: normal_label(set),
     }
-    Ok(CurvesFigure { panels })
 }
 
 /// How many runs [`model_runs`] makes (progress steps).

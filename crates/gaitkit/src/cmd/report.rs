@@ -19,7 +19,7 @@ use clap::Args;
 use gait_study::{tables, ModelSection, StudyReport};
 use triceps_sim::Parameters;
 
-use super::input::{Loaded, StudyInput};
+use super::input::{Loaded, NormativeArgs, StudyInput};
 use super::plot::{self, ModelArgs, StatsArgs};
 use crate::figures::{self, Figure};
 use crate::render::Table;
@@ -32,12 +32,15 @@ pub struct ReportArgs {
     pub stats: StatsArgs,
     #[command(flatten)]
     pub model: ModelArgs,
+    #[command(flatten)]
+    pub normative: NormativeArgs,
     /// The HTML file to write.
     #[arg(long, value_name = "FILE.html", default_value = "report.html")]
     pub out: PathBuf,
 }
 
 pub fn run(args: &ReportArgs) -> anyhow::Result<ExitCode> {
+    let normal = args.normative.resolve()?;
     let alpha = plot::alpha(args.stats.alpha)?;
     // Load, analysis and curves, summary, figures, writing; the model runs add theirs.
     let bar = plot::progress(5 + plot::model_run_count(&args.model)?);
@@ -90,8 +93,8 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<ExitCode> {
     ));
     figs.push((
         "fig-curves".into(),
-        "Gait-cycle curves (the paper's Fig. 3): group means ± SEM, mean toe-off (dashed), the stretches where the groups differ (bar; pointwise t-tests, uncorrected), the normal band behind.".into(),
-        figures::to_svg(&plot::curves_figure(curves)?)?,
+        format!("Gait-cycle curves (the paper's Fig. 3): group means ± SEM, mean toe-off (dashed), the stretches where the groups differ (bar; pointwise t-tests, uncorrected), the normal band behind ({}).", normal.label()),
+        figures::to_svg(&plot::curves_figure(curves, &normal))?,
     ));
     let sticks = plot::sticks_figures(&model, &runs);
     let mut stick_svgs = Vec::new();

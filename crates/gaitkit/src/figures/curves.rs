@@ -1,11 +1,11 @@
 //! Gait-cycle curves (the paper's Fig. 3): one panel per variable, each group's mean
 //! with a ±SEM band over 0–100 % of the cycle, a dashed vertical line at each group's
 //! mean toe-off, a bar under the curves where the groups differ (p < α, unadjusted
-//! pointwise t-tests), and the normal band (mean ± 1 SD of Schwartz et al. 2008, free
-//! speed) behind them.
+//! pointwise t-tests), and the normal band (mean ± 1 SD of the normative set in use,
+//! by default Schwartz et al. 2008 at free speed, named in the legend) behind them.
 
-use anyhow::{bail, Context};
 use gaitstats::analysis::{CurvesReport, VariableCurves};
+use gaitstats::normative::NormativeSet;
 use gaitstats::stats::Variance;
 use gaitstats::Parameter;
 use plotters::coord::Shift;
@@ -13,16 +13,10 @@ use plotters::prelude::*;
 
 use super::{font, group_colour, DrawResult, Figure, NORMAL_COLOUR, SIGNIFICANCE_COLOUR};
 
-/// Schwartz MH, Rozumalski A, Trost JP. The effect of walking speed on the gait of
-/// typically developing children. J Biomech 41 (2008) 1639–1650: mean and SD every
-/// 2 % of the cycle, Plug-in Gait signs (the shipped `data/normative/schwartz2008.csv`).
-const SCHWARTZ_2008_CSV: &str = include_str!("../../../../data/normative/schwartz2008.csv");
-
-/// The speed band drawn: `Free` (self-selected walking speed).
-pub const NORMAL_SPEED: &str = "Free";
-
-/// What the normal band's legend says.
-pub const NORMAL_LABEL: &str = "normal ±1 SD (Schwartz 2008, free speed)";
+/// What the normal band's legend says: `normal ±1 SD (Schwartz et al. 2008, Free speed)`.
+pub fn normal_label(set: &NormativeSet) -> String {
+    format!("normal ±1 SD ({})", set.label())
+}
 
 /// Panel title and the direction that is positive.
 pub fn title(parameter: Parameter) -> (&'static str, &'static str) {
@@ -55,57 +49,29 @@ pub struct GroupSeries {
     pub toe_off_pct: Option<f64>,
 }
 
-/// The normal band: mean ± SD on its own grid.
+/// The normal band: mean ± SD on its own grid, and the set it comes from.
 #[derive(Debug, Clone)]
 pub struct NormalBand {
     pub pct: Vec<f64>,
     pub mean: Vec<f64>,
     pub sd: Vec<f64>,
+    /// The legend: [`normal_label`] of the set.
+    pub label: String,
 }
 
 impl NormalBand {
-    /// The Schwartz 2008 band of `parameter` at [`NORMAL_SPEED`], in the paper's signs
-    /// (the table's Plug-in Gait curve times the parameter's sign; the SD unchanged).
-    /// `None` for a variable the table does not have.
-    pub fn schwartz2008(parameter: Parameter) -> anyhow::Result<Option<NormalBand>> {
+    /// The band of `parameter` in the normative set, in the paper's signs (the table's
+    /// Plug-in Gait curve times the parameter's sign; the SD unchanged). `None` for a
+    /// variable the set does not have.
+    pub fn of(set: &NormativeSet, parameter: Parameter) -> Option<NormalBand> {
         let (column, sign) = parameter.source();
-        let mut rdr = csv::Reader::from_reader(SCHWARTZ_2008_CSV.as_bytes());
-        let mut band = NormalBand {
-            pct: Vec::new(),
-            mean: Vec::new(),
-            sd: Vec::new(),
-        };
-        for (i, rec) in rdr.records().enumerate() {
-            let rec = rec.context("reading the embedded data/normative/schwartz2008.csv")?;
-            if rec.get(0) != Some(NORMAL_SPEED) || rec.get(1) != Some(column.name()) {
-                continue;
-            }
-            let field = |j: usize| -> anyhow::Result<f64> {
-                let v = rec.get(j).unwrap_or("");
-                v.parse::<f64>()
-                    .ok()
-                    .filter(|x| x.is_finite())
-                    .with_context(|| {
-                        format!(
-                            "data/normative/schwartz2008.csv row {}: `{v}` is not a number",
-                            i + 2
-                        )
-                    })
-            };
-            band.pct.push(field(2)?);
-            band.mean.push(sign * field(3)?);
-            band.sd.push(field(4)?);
-        }
-        if band.pct.is_empty() {
-            return Ok(None);
-        }
-        if band.pct.windows(2).any(|w| w[1] <= w[0]) {
-            bail!(
-                "data/normative/schwartz2008.csv: {} samples out of order",
-                column.name()
-            );
-        }
-        Ok(Some(band))
+        let curve = set.column(column)?;
+        Some(NormalBand {
+            pct: curve.pct().to_vec(),
+            mean: curve.mean().iter().map(|m| sign * m).collect(),
+            sd: curve.sd().to_vec(),
+            label: normal_label(set),
+        })
     }
 }
 
@@ -265,7 +231,7 @@ impl CurvePanel {
                     pts,
                     NORMAL_COLOUR.mix(0.6).filled(),
                 )))?
-                .label(NORMAL_LABEL)
+                .label(n.label.clone())
                 .legend(|(x, y)| {
                     Rectangle::new(
                         [(x, y - 5), (x + 18, y + 5)],
@@ -350,6 +316,8 @@ fn mean_runs(pct: &[f64], mean: &[Option<f64>]) -> Vec<Vec<(f64, f64)>> {
 #[derive(Debug, Clone)]
 pub struct CurvesFigure {
     pub panels: Vec<CurvePanel>,
+    /// The normal band's legend (names the normative set in use).
+    pub normal_label: String,
 }
 
 /// Panel size, px.
@@ -400,7 +368,7 @@ impl Figure for CurvesFigure {
             [(x, y - 6), (x + 20, y + 6)],
             NORMAL_COLOUR.mix(0.6).filled(),
         ))?;
-        entry(NORMAL_LABEL.to_owned(), &mut x)?;
+        entry(self.normal_label.clone(), &mut x)?;
         for (i, (g, n)) in groups.iter().enumerate() {
             let c = group_colour(i);
             head.draw(&Rectangle::new(

@@ -22,6 +22,7 @@
 pub mod analysis;
 pub mod cohort;
 pub mod error;
+pub mod indices;
 pub mod ingest;
 pub mod leg;
 pub mod normative;

@@ -4,8 +4,11 @@
 use serde::Serialize;
 
 use crate::cohort::Cohort;
+use crate::error::Result;
+use crate::indices::LegScores;
 use crate::ingest::kinematics::{Kinematics, LegCurves, GRID_LEN};
 use crate::leg::LegKey;
+use crate::normative::NormativeSet;
 use crate::variable::Parameter;
 use crate::window::Window;
 
@@ -31,6 +34,9 @@ pub struct LegParams {
     /// `values[p * windows + w]`: parameter `p`, window `w`; `None` when the window
     /// holds a missing sample (empty kinetics) or the column is absent.
     values: Vec<Option<f64>>,
+    /// GVS and GPS against the normative set, once [`ParamTable::with_gait_indices`]
+    /// has computed them.
+    pub scores: Option<LegScores>,
 }
 
 /// The parameter table of the included legs.
@@ -39,6 +45,8 @@ pub struct ParamTable {
     parameters: Vec<Parameter>,
     windows: Vec<Window>,
     legs: Vec<LegParams>,
+    /// The normative set of the scores ([`NormativeSet::label`]).
+    normative: Option<String>,
 }
 
 impl ParamTable {
@@ -66,6 +74,7 @@ impl ParamTable {
                     trials: c.trials(),
                     foot_off_pct: c.foot_off_pct(),
                     values,
+                    scores: None,
                 })
             })
             .collect();
@@ -73,7 +82,29 @@ impl ParamTable {
             parameters,
             windows: windows.to_vec(),
             legs,
+            normative: None,
         }
+    }
+
+    /// Adds each leg's Gait Variable Scores and Gait Profile Score against `set`
+    /// ([`crate::indices`]). A variable the set lacks is an error naming it.
+    pub fn with_gait_indices(
+        mut self,
+        kinematics: &Kinematics,
+        set: &NormativeSet,
+    ) -> Result<ParamTable> {
+        for leg in &mut self.legs {
+            if let Some(c) = kinematics.get(&leg.key) {
+                leg.scores = Some(LegScores::compute(c, set)?);
+            }
+        }
+        self.normative = Some(set.label());
+        Ok(self)
+    }
+
+    /// The normative set of the scores, when they were computed.
+    pub fn normative(&self) -> Option<&str> {
+        self.normative.as_deref()
     }
 
     /// The parameters computed (those whose input column exists), in order.

@@ -1,14 +1,17 @@
 //! `gaitkit params`: the per-leg parameter table of the included legs, one row per leg
-//! (patient, side, visit, group, then every parameter over every window), as CSV.
+//! (patient, side, visit, group, then every parameter over every window, then the
+//! leg's Gait Profile Score and nine Gait Variable Scores against the normative set
+//! named in the `normative` column), as CSV.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::Context;
 use clap::Args;
+use gaitstats::indices::GPS_VARIABLES;
 use gaitstats::ParamTable;
 
-use super::input::{StudyInput, WindowArgs};
+use super::input::{NormativeArgs, StudyInput, WindowArgs};
 
 #[derive(Args, Debug)]
 pub struct ParamsArgs {
@@ -16,6 +19,8 @@ pub struct ParamsArgs {
     pub input: StudyInput,
     #[command(flatten)]
     pub windows: WindowArgs,
+    #[command(flatten)]
+    pub normative: NormativeArgs,
     /// The CSV file to write ('-' for standard output).
     #[arg(long, value_name = "FILE.csv")]
     pub out: PathBuf,
@@ -36,8 +41,11 @@ pub fn run(args: &ParamsArgs) -> anyhow::Result<ExitCode> {
             .cloned(),
     );
     let windows = args.windows.resolve_over(&base)?;
+    let set = args.normative.resolve()?;
     let clinic = &loaded.clinic;
-    let table = ParamTable::compute(&clinic.cohort, &clinic.kinematics, &windows);
+    let table = ParamTable::compute(&clinic.cohort, &clinic.kinematics, &windows)
+        .with_gait_indices(&clinic.kinematics, &set)
+        .context("the gait indices")?;
     if args.out.as_os_str() == "-" {
         write_params(&table, std::io::stdout().lock())?;
     } else {
@@ -59,7 +67,9 @@ pub fn run(args: &ParamsArgs) -> anyhow::Result<ExitCode> {
 }
 
 /// Header: `patient_id, side, visit_date, group, trials, foot_off_pct`, then one
-/// column `<parameter>_<window>_<unit>` per parameter and window; empty = missing.
+/// column `<parameter>_<window>_<unit>` per parameter and window; when the table has
+/// gait indices, then `normative` (the set), `gps_deg` and `gvs_<variable>_deg` for the
+/// nine GPS variables; empty = missing.
 pub fn write_params<W: std::io::Write>(table: &ParamTable, out: W) -> anyhow::Result<()> {
     let mut w = csv::Writer::from_writer(out);
     let mut header: Vec<String> = [
@@ -85,6 +95,14 @@ pub fn write_params<W: std::io::Write>(table: &ParamTable, out: W) -> anyhow::Re
         };
         header.push(format!("{}_{}_{}", p.name(), win.name(), unit));
     }
+    let normative = table.normative();
+    if normative.is_some() {
+        header.push("normative".to_owned());
+        header.push("gps_deg".to_owned());
+        for c in GPS_VARIABLES {
+            header.push(format!("gvs_{}_deg", c.name()));
+        }
+    }
     w.write_record(&header)?;
     for leg in table.legs() {
         let mut row = vec![
@@ -106,6 +124,15 @@ pub fn write_params<W: std::io::Write>(table: &ParamTable, out: W) -> anyhow::Re
                 .iter()
                 .map(|v| v.map(|x| format!("{x}")).unwrap_or_default()),
         );
+        if let Some(n) = normative {
+            let f = |v: Option<f64>| v.map(|x| format!("{x}")).unwrap_or_default();
+            row.push(n.to_owned());
+            let scores = leg.scores.as_ref();
+            row.push(f(scores.and_then(|s| s.gps())));
+            for c in GPS_VARIABLES {
+                row.push(f(scores.and_then(|s| s.gvs(c))));
+            }
+        }
         w.write_record(&row)?;
     }
     w.flush()?;

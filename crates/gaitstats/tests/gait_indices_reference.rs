@@ -1,0 +1,119 @@
+//! The gait indices of Baker et al. (2009) — GVS per variable, GPS per leg, overall GPS
+//! (the MAP's numbers) — on the shipped sample `data/sample/` against an independent
+//! numpy implementation.
+//!
+//! Expected values: `tests/reference/gait_indices_expected.json`, written once by
+//! `tests/reference/gait_indices_reference.py` (numpy only; its version is recorded in
+//! the JSON) from `data/sample/kinematics.csv` and the Free-speed rows of the shipped
+//! Schwartz et al. (2008) table. Tolerance: 1e-10 deg absolute on every score (both
+//! sides round differently only in the last bits of sums of ≤ 51 squares).
+
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+
+use gaitstats::indices::{LegScores, MovementAnalysisProfile, GPS_VARIABLES};
+use gaitstats::normative::NormativeTable;
+use gaitstats::{Kinematics, LegKey, Side};
+use serde_json::Value;
+
+/// Absolute tolerance on every score, deg.
+const TOL_DEG: f64 = 1e-10;
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn expected() -> Value {
+    let path = root().join("tests/reference/gait_indices_expected.json");
+    let text = std::fs::read_to_string(&path)
+        .unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
+    serde_json::from_str(&text).unwrap()
+}
+
+fn key(patient: &str, side: &str, visit: &str) -> LegKey {
+    LegKey::new(patient, Side::parse(side).unwrap(), visit.parse().unwrap())
+}
+
+#[test]
+fn gvs_gps_and_overall_gps_equal_the_numpy_reference_on_the_shipped_sample() {
+    let kin = Kinematics::read(&[root().join("data/sample/kinematics.csv")]).unwrap();
+    let set = NormativeTable::schwartz2008()
+        .unwrap()
+        .at_speed("Free")
+        .unwrap();
+    let exp = expected();
+    let legs = exp["legs"].as_array().unwrap();
+    assert_eq!(
+        legs.len(),
+        kin.len(),
+        "every leg of the sample is in the reference"
+    );
+    let mut scores: BTreeMap<LegKey, LegScores> = BTreeMap::new();
+    let mut worst = 0.0f64;
+    let mut check = |what: String, got: Option<f64>, want: f64| {
+        let got = got.unwrap_or_else(|| panic!("{what}: not computed"));
+        let err = (got - want).abs();
+        worst = worst.max(err);
+        assert!(
+            err <= TOL_DEG,
+            "{what}: {got} vs numpy {want} (|Δ| = {err:e})"
+        );
+    };
+    for leg in legs {
+        let k = key(
+            leg["patient_id"].as_str().unwrap(),
+            leg["side"].as_str().unwrap(),
+            leg["visit_date"].as_str().unwrap(),
+        );
+        let s = LegScores::compute(kin.get(&k).unwrap(), &set).unwrap();
+        for c in GPS_VARIABLES {
+            let want = leg["gvs_deg"][c.name()].as_f64().unwrap();
+            check(format!("{k} GVS {}", c.name()), s.gvs(c), want);
+        }
+        check(
+            format!("{k} GPS"),
+            s.gps(),
+            leg["gps_deg"].as_f64().unwrap(),
+        );
+        scores.insert(k, s);
+    }
+    let visits = exp["visits"].as_array().unwrap();
+    assert_eq!(visits.len(), 112);
+    for v in visits {
+        let (p, d) = (
+            v["patient_id"].as_str().unwrap(),
+            v["visit_date"].as_str().unwrap(),
+        );
+        assert_eq!(v["n_gvs"].as_u64(), Some(15));
+        let map = MovementAnalysisProfile {
+            left: scores[&key(p, "L", d)].clone(),
+            right: scores[&key(p, "R", d)].clone(),
+        };
+        check(
+            format!("{p} {d} overall GPS"),
+            map.overall_gps(),
+            v["overall_gps_deg"].as_f64().unwrap(),
+        );
+    }
+    println!("largest |Δ| against numpy: {worst:e} deg");
+}
+
+#[test]
+fn a_normative_file_without_a_gps_variable_is_an_error_naming_it() {
+    let kin = Kinematics::read(&[root().join("data/sample/kinematics.csv")]).unwrap();
+    let text: String = gaitstats::normative::SCHWARTZ_2008_CSV
+        .lines()
+        .filter(|l| !l.contains(",hip_adduction,"))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let set = NormativeTable::parse(&text, std::path::Path::new("lab.csv"), "lab.csv")
+        .unwrap()
+        .at_speed("Free")
+        .unwrap();
+    let leg = kin.legs().next().unwrap();
+    let err = LegScores::compute(leg, &set).unwrap_err().to_string();
+    assert!(
+        err.contains("lab.csv") && err.contains("hip_adduction"),
+        "{err}"
+    );
+}

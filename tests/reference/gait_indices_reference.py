@@ -1,0 +1,138 @@
+"""Reference values of the gait indices of Baker et al. (2009) — Gait Variable Score,
+Gait Profile Score per leg, overall GPS, Movement Analysis Profile — on the shipped
+sample data/sample/ (SYNTHETIC — NOT PATIENT DATA), computed independently of gaitkit
+with numpy only (the csv module of the standard library reads the files).
+
+Baker R, McGinley JL, Schwartz MH, Beynon S, Rozumalski A, Graham HK, Tirosh O.
+The Gait Profile Score and Movement Analysis Profile. Gait Posture 30 (2009) 265-269:
+
+  GVS_i = sqrt( mean_t (x_i,t - xref_i,t)^2 )    over the normative samples t
+  GPS   = sqrt( mean_i GVS_i^2 )                  over the nine variables of a leg
+  overall GPS = sqrt( mean of the 15 GVS^2 )      left pelvis (3) + both legs' hip,
+                                                  knee, ankle and foot progression (6+6)
+
+Here: every trial of data/sample/kinematics.csv resampled linearly onto 0, 1, ..., 100 %
+of the cycle (numpy.interp), a leg's curve the sample-by-sample mean of its trials, the
+normal mean the Free-speed rows of the shipped Schwartz et al. (2008) table
+(crates/gaitstats/data/normative/schwartz2008.csv), whose samples are 0, 2, ..., 100 %:
+the leg's curve is taken at those samples (numpy.interp, exact there) - T = 51.
+
+Run from the workspace root: python3 tests/reference/gait_indices_reference.py
+Writes tests/reference/gait_indices_expected.json (full precision; versions recorded).
+"""
+import csv
+import json
+import pathlib
+import platform
+from collections import defaultdict
+
+import numpy as np
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+KINEMATICS = ROOT / "data/sample/kinematics.csv"
+NORMATIVE = ROOT / "crates/gaitstats/data/normative/schwartz2008.csv"
+OUT = ROOT / "tests/reference/gait_indices_expected.json"
+SPEED = "Free"
+
+VARIABLES = [
+    "pelvis_tilt",
+    "pelvis_obliquity",
+    "pelvis_rotation",
+    "hip_flexion",
+    "hip_adduction",
+    "hip_rotation",
+    "knee_flexion",
+    "ankle_dorsiflexion",
+    "foot_progression",
+]
+PELVIC = VARIABLES[:3]
+
+
+def normal_means():
+    knots = defaultdict(list)
+    with open(NORMATIVE, newline="") as f:
+        for row in csv.DictReader(f):
+            if row["speed"] == SPEED and row["variable"] in VARIABLES:
+                knots[row["variable"]].append(
+                    (float(row["cycle_pct"]), float(row["mean_deg_or_unit"]))
+                )
+    out = {}
+    for v in VARIABLES:
+        k = np.array(sorted(knots[v]))
+        out[v] = (k[:, 0], k[:, 1])
+    return out
+
+
+def leg_curves():
+    """(patient, side, visit) -> {variable: curve on 0..100 %}."""
+    trials = defaultdict(list)
+    with open(KINEMATICS, newline="") as f:
+        for row in csv.DictReader(f):
+            key = (row["patient_id"], row["side"], row["visit_date"], row["trial"])
+            trials[key].append([float(row["cycle_pct"])] + [float(row[v]) for v in VARIABLES])
+    grid = np.arange(101, dtype=float)
+    legs = defaultdict(list)
+    for (p, s, d, _t), rows in trials.items():
+        a = np.array(sorted(rows))
+        legs[(p, s, d)].append(
+            np.array([np.interp(grid, a[:, 0], a[:, 1 + i]) for i in range(len(VARIABLES))])
+        )
+    return {k: np.mean(np.array(v), axis=0) for k, v in legs.items()}
+
+
+def main():
+    normal = normal_means()
+    legs = []
+    gvs_by_leg = {}
+    for (p, s, d), curves in sorted(leg_curves().items()):
+        gvs = []
+        for i, v in enumerate(VARIABLES):
+            pct, mean = normal[v]
+            x = np.interp(pct, np.arange(101, dtype=float), curves[i])
+            gvs.append(float(np.sqrt(np.mean((x - mean) ** 2))))
+        gps = float(np.sqrt(np.mean(np.array(gvs) ** 2)))
+        gvs_by_leg[(p, s, d)] = gvs
+        legs.append(
+            {
+                "patient_id": p,
+                "side": s,
+                "visit_date": d,
+                "gvs_deg": dict(zip(VARIABLES, gvs)),
+                "gps_deg": gps,
+            }
+        )
+    visits = []
+    for (p, s, d), left in sorted(gvs_by_leg.items()):
+        if s != "L" or (p, "R", d) not in gvs_by_leg:
+            continue
+        right = gvs_by_leg[(p, "R", d)]
+        fifteen = np.array(left + right[len(PELVIC):])
+        visits.append(
+            {
+                "patient_id": p,
+                "visit_date": d,
+                "overall_gps_deg": float(np.sqrt(np.mean(fifteen**2))),
+                "n_gvs": int(fifteen.size),
+            }
+        )
+    OUT.write_text(
+        json.dumps(
+            {
+                "source": "tests/reference/gait_indices_reference.py",
+                "python": platform.python_version(),
+                "numpy": np.__version__,
+                "normative": f"{NORMATIVE.relative_to(ROOT)} speed {SPEED}",
+                "kinematics": str(KINEMATICS.relative_to(ROOT)),
+                "variables": VARIABLES,
+                "legs": legs,
+                "visits": visits,
+            },
+            indent=1,
+        )
+        + "\n"
+    )
+    print(f"wrote {OUT.relative_to(ROOT)}: {len(legs)} legs, {len(visits)} visits")
+
+
+if __name__ == "__main__":
+    main()

@@ -17,6 +17,9 @@ normal mean the Free-speed rows of the shipped Schwartz et al. (2008) table
 (crates/gaitstats/data/normative/schwartz2008.csv), whose samples are 0, 2, ..., 100 %:
 the leg's curve is taken at those samples (numpy.interp, exact there) - T = 51.
 
+Also the SD over a leg's trials (ddof 1) at 50 % of the cycle and of its toe-off,
+which the patient page draws as the mean +/- SD band.
+
 Run from the workspace root: python3 tests/reference/gait_indices_reference.py
 Writes tests/reference/gait_indices_expected.json (full precision; versions recorded).
 """
@@ -66,25 +69,35 @@ def normal_means():
 def leg_curves():
     """(patient, side, visit) -> {variable: curve on 0..100 %}."""
     trials = defaultdict(list)
+    foot_off = {}
     with open(KINEMATICS, newline="") as f:
         for row in csv.DictReader(f):
             key = (row["patient_id"], row["side"], row["visit_date"], row["trial"])
             trials[key].append([float(row["cycle_pct"])] + [float(row[v]) for v in VARIABLES])
+            foot_off[key] = float(row["foot_off_pct"])
     grid = np.arange(101, dtype=float)
     legs = defaultdict(list)
-    for (p, s, d, _t), rows in trials.items():
+    toe = defaultdict(list)
+    for (p, s, d, t), rows in trials.items():
         a = np.array(sorted(rows))
         legs[(p, s, d)].append(
             np.array([np.interp(grid, a[:, 0], a[:, 1 + i]) for i in range(len(VARIABLES))])
         )
-    return {k: np.mean(np.array(v), axis=0) for k, v in legs.items()}
+        toe[(p, s, d)].append(foot_off[(p, s, d, t)])
+    out = {}
+    for k, v in legs.items():
+        v = np.array(v)
+        sd = np.std(v, axis=0, ddof=1) if len(v) > 1 else None
+        toe_sd = float(np.std(toe[k], ddof=1)) if len(v) > 1 else None
+        out[k] = (np.mean(v, axis=0), sd, toe_sd)
+    return out
 
 
 def main():
     normal = normal_means()
     legs = []
     gvs_by_leg = {}
-    for (p, s, d), curves in sorted(leg_curves().items()):
+    for (p, s, d), (curves, sd, toe_sd) in sorted(leg_curves().items()):
         gvs = []
         for i, v in enumerate(VARIABLES):
             pct, mean = normal[v]
@@ -99,6 +112,10 @@ def main():
                 "visit_date": d,
                 "gvs_deg": dict(zip(VARIABLES, gvs)),
                 "gps_deg": gps,
+                # SD over trials (ddof 1) at 50 % of the cycle, and of the toe-off:
+                # what the patient page draws as the ± SD band.
+                "sd_at_50pct_deg": None if sd is None else dict(zip(VARIABLES, map(float, sd[:, 50]))),
+                "foot_off_sd_pct": toe_sd,
             }
         )
     visits = []

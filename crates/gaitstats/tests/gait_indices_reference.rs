@@ -5,7 +5,8 @@
 //! Expected values: `tests/reference/gait_indices_expected.json`, written once by
 //! `tests/reference/gait_indices_reference.py` (numpy only; its version is recorded in
 //! the JSON) from `data/sample/kinematics.csv` and the Free-speed rows of the shipped
-//! Schwartz et al. (2008) table. Tolerance: 1e-10 deg absolute on every score (both
+//! Schwartz et al. (2008) table; also the SD over a leg's trials at 50 % of the cycle
+//! and of its toe-off (the patient page's ± SD band). Tolerance: 1e-10 deg absolute on every score (both
 //! sides round differently only in the last bits of sums of ≤ 51 squares).
 
 use std::collections::BTreeMap;
@@ -65,7 +66,19 @@ fn gvs_gps_and_overall_gps_equal_the_numpy_reference_on_the_shipped_sample() {
             leg["side"].as_str().unwrap(),
             leg["visit_date"].as_str().unwrap(),
         );
-        let s = LegScores::compute(kin.get(&k).unwrap(), &set).unwrap();
+        let curves = kin.get(&k).unwrap();
+        let s = LegScores::compute(curves, &set).unwrap();
+        // The SD over trials the patient page draws (numpy std, ddof 1).
+        for c in GPS_VARIABLES {
+            let want = leg["sd_at_50pct_deg"][c.name()].as_f64().unwrap();
+            check(
+                format!("{k} SD {} at 50 %", c.name()),
+                Some(curves.column_sd(c)[50]),
+                want,
+            );
+        }
+        let want = leg["foot_off_sd_pct"].as_f64().unwrap();
+        check(format!("{k} toe-off SD"), Some(curves.foot_off_sd()), want);
         for c in GPS_VARIABLES {
             let want = leg["gvs_deg"][c.name()].as_f64().unwrap();
             check(format!("{k} GVS {}", c.name()), s.gvs(c), want);

@@ -45,6 +45,11 @@ pub struct LegCurves {
     /// Per [`Column`] (index), [`GRID_LEN`] samples; NaN where a value is missing
     /// (empty kinetics in every trial, or a column the file does not have).
     values: Vec<[f64; GRID_LEN]>,
+    /// Per [`Column`], the sample SD over the trials (n − 1); NaN where fewer than two
+    /// trials have a value.
+    sd: Vec<[f64; GRID_LEN]>,
+    /// SD of the trials' `foot_off_pct` (n − 1); NaN with one trial.
+    foot_off_sd: f64,
     source: SourceRow,
 }
 
@@ -66,6 +71,17 @@ impl LegCurves {
     /// The trial-averaged curve of an input column (input signs), NaN where missing.
     pub fn column(&self, column: Column) -> &[f64; GRID_LEN] {
         &self.values[column.index()]
+    }
+
+    /// The sample SD over the trials of an input column at each sample (n − 1
+    /// denominator), NaN where fewer than two trials have a value.
+    pub fn column_sd(&self, column: Column) -> &[f64; GRID_LEN] {
+        &self.sd[column.index()]
+    }
+
+    /// SD of the trials' toe-off, % of cycle (n − 1); NaN with one trial.
+    pub fn foot_off_sd(&self) -> f64 {
+        self.foot_off_sd
     }
 
     /// File and row of the leg's first sample.
@@ -225,8 +241,12 @@ impl Kinematics {
 struct LegAcc {
     sum: Vec<[f64; GRID_LEN]>,
     count: Vec<[u32; GRID_LEN]>,
+    /// Welford's running mean and sum of squared deviations, for the SD over trials.
+    run_mean: Vec<[f64; GRID_LEN]>,
+    m2: Vec<[f64; GRID_LEN]>,
     trials: usize,
     foot_off_sum: f64,
+    foot_off: Vec<f64>,
     source: SourceRow,
 }
 
@@ -235,8 +255,11 @@ impl LegAcc {
         LegAcc {
             sum: vec![[0.0; GRID_LEN]; Column::ALL.len()],
             count: vec![[0; GRID_LEN]; Column::ALL.len()],
+            run_mean: vec![[0.0; GRID_LEN]; Column::ALL.len()],
+            m2: vec![[0.0; GRID_LEN]; Column::ALL.len()],
             trials: 0,
             foot_off_sum: 0.0,
+            foot_off: Vec::new(),
             source,
         }
     }
@@ -256,11 +279,38 @@ impl LegAcc {
                 v
             })
             .collect();
+        let sd = self
+            .m2
+            .iter()
+            .zip(&self.count)
+            .map(|(m2, n)| {
+                let mut v = [f64::NAN; GRID_LEN];
+                for k in 0..GRID_LEN {
+                    if n[k] > 1 {
+                        v[k] = (m2[k] / f64::from(n[k] - 1)).sqrt();
+                    }
+                }
+                v
+            })
+            .collect();
+        let foot_off_pct = self.foot_off_sum / self.trials as f64;
+        let foot_off_sd = if self.trials > 1 {
+            let ss: f64 = self
+                .foot_off
+                .iter()
+                .map(|f| (f - foot_off_pct) * (f - foot_off_pct))
+                .sum();
+            (ss / (self.trials - 1) as f64).sqrt()
+        } else {
+            f64::NAN
+        };
         LegCurves {
             key,
             trials: self.trials,
-            foot_off_pct: self.foot_off_sum / self.trials as f64,
+            foot_off_pct,
             values,
+            sd,
+            foot_off_sd,
             source: self.source,
         }
     }
@@ -462,13 +512,19 @@ fn read_file(
         });
         leg.trials += 1;
         leg.foot_off_sum += foot_off_pct;
+        leg.foot_off.push(foot_off_pct);
         for (col, curve) in values.iter().zip(&resampled) {
             let c = col.column.expect("value columns are known columns").index();
             let (sum, count) = (&mut leg.sum[c], &mut leg.count[c]);
-            for ((s, n), &v) in sum.iter_mut().zip(count.iter_mut()).zip(curve) {
+            let (mean, m2) = (&mut leg.run_mean[c], &mut leg.m2[c]);
+            for k in 0..GRID_LEN {
+                let v = curve[k];
                 if v.is_finite() {
-                    *s += v;
-                    *n += 1;
+                    sum[k] += v;
+                    count[k] += 1;
+                    let d = v - mean[k];
+                    mean[k] += d / f64::from(count[k]);
+                    m2[k] += d * (v - mean[k]);
                 }
             }
         }

@@ -6,6 +6,7 @@ mod cohort;
 mod common;
 mod curves;
 mod import_c3d;
+mod patient;
 mod plot;
 mod report;
 mod simulate;

@@ -185,7 +185,7 @@ fn report_without_arguments_runs_on_the_shipped_sample() {
 }
 
 /// Debian's Chromium: `chromium` on PATH (or the `CHROMIUM` variable).
-fn chromium() -> PathBuf {
+pub fn chromium() -> PathBuf {
     if let Some(p) = std::env::var_os("CHROMIUM") {
         return PathBuf::from(p);
     }

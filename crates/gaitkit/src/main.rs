@@ -48,6 +48,8 @@ enum Command {
     Analyze(cmd::analyze::AnalyzeArgs),
     /// Pointwise comparison of two groups over the gait cycle (the paper's Fig. 3).
     Curves(cmd::curves::CurvesArgs),
+    /// One patient against the norm: a print-ready HTML page with GPS, GVS and the MAP.
+    Patient(cmd::patient::PatientArgs),
     /// The model beside the clinic: predicted proximal effects next to the cohort's correlations.
     Summary(cmd::summary::SummaryArgs),
 }
@@ -70,6 +72,7 @@ fn main() -> ExitCode {
         Command::Analyze(args) => cmd::analyze::run(args),
         Command::Curves(args) => cmd::curves::run(args),
         Command::Summary(args) => cmd::summary::run(args),
+        Command::Patient(args) => cmd::patient::run(args),
     };
     match result {
         Ok(code) => code,

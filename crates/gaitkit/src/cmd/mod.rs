@@ -6,6 +6,7 @@ pub mod curves;
 pub mod import_c3d;
 pub mod input;
 pub mod params;
+pub mod patient;
 pub mod plot;
 pub mod report;
 pub mod simulate;

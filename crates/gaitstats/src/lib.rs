@@ -22,8 +22,10 @@
 pub mod analysis;
 pub mod cohort;
 pub mod error;
+pub mod indices;
 pub mod ingest;
 pub mod leg;
+pub mod normative;
 pub mod params;
 pub mod stats;
 pub mod variable;

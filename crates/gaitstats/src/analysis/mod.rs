@@ -52,7 +52,7 @@ use crate::ingest::kinematics::{Kinematics, GRID_LEN};
 use crate::ingest::legs::LegsTable;
 use crate::leg::{LegKey, Side};
 use crate::params::{self, ParamTable};
-use crate::stats::spm::{Design, Method, SpmPermutations, SpmRecord, SpmT, Tails};
+use crate::stats::spm::{Design as SpmDesign, Method, SpmPermutations, SpmRecord, SpmT, Tails};
 use crate::stats::{
     adjust_available, pointwise, Adjust, Alpha, Curves, DescriptivesRecord, NotComputable, PValue,
     SampleRecord, SpearmanRecord, StatsError, Stretch, TTestRecord, Variance, CONFIDENCE_LEVEL,
@@ -1361,7 +1361,7 @@ pub struct CurvesReport {
 fn spm_record(
     config: &CurvesConfig,
     method: Method,
-    design: Design,
+    design: SpmDesign,
     reason: Option<&str>,
     spm: impl FnOnce() -> Result<SpmT, NotComputable>,
 ) -> SpmRecord {
@@ -1482,7 +1482,7 @@ pub fn curves(
             spm_record(
                 config,
                 method,
-                Design::TwoSample,
+                SpmDesign::TwoSample,
                 group_reason.as_deref(),
                 || SpmT::two_sample(&group_curves[0], &group_curves[1], config.variance),
             )
@@ -1581,12 +1581,7 @@ fn regression(
             }
         };
         if let Some(reason) = reason {
-            left_out.push(LeftOut {
-                patient_id: inc.key.patient_id.clone(),
-                side: inc.key.side,
-                visit_date: inc.key.visit_date,
-                reason,
-            });
+            left_out.push(LeftOut::of(&inc.key, reason));
         }
     }
     let (columns, _, two) = by_unit(&rows, GRID_LEN + 1, config.unit);
@@ -1601,7 +1596,7 @@ fn regression(
     let spm = spm_record(
         config,
         method,
-        Design::Regression,
+        SpmDesign::Regression,
         reason.as_deref(),
         || {
             let y = Curves::new(curves, GRID_LEN).map_err(|_| NotComputable::Numerical {

@@ -67,4 +67,28 @@ impl ContactLaw {
         }
         deepest
     }
+
+    /// [`ContactLaw::apply`] accumulating the floor's forces into the feet's wrenches
+    /// (for [`Multibody::generalized_forces`]); returns the deepest penetration (m).
+    pub fn add_wrenches(&self, mb: &Multibody, k: &mut Kinematics, points: &[ContactPoint]) -> f64 {
+        let mut deepest: f64 = 0.0;
+        for p in points {
+            let x = mb.point(k, p.body, &p.local);
+            if x.z >= 0.0 {
+                continue;
+            }
+            let depth = -x.z;
+            deepest = deepest.max(depth);
+            let u = mb.point_velocity(k, p.body, &x);
+            let normal = (self.stiffness * depth - self.damping * u.z).max(0.0);
+            if normal <= 0.0 {
+                continue;
+            }
+            let speed = (u.x * u.x + u.y * u.y).sqrt();
+            let s = -(self.friction * normal / speed.max(self.slip_velocity));
+            let f = Vector3::new(u.x * s, u.y * s, normal);
+            mb.add_body_force(k, p.body, &x, &f);
+        }
+        deepest
+    }
 }

@@ -19,7 +19,7 @@
 //! A step is accepted when `max_i |err_i| / (tol·(1 + max(|y_i|, |y₁_i|))) ≤ 1`; the
 //! next step is `h·clamp(0.9·ratio^(−1/5), 0.2, 5)`.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::error::SimError;
 
@@ -77,7 +77,7 @@ pub struct StepControl {
 }
 
 /// Why the driver stopped.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum StopReason {
     /// The event function crossed zero (the muscle recoiled).
@@ -146,10 +146,30 @@ impl KuttaMerson {
         y1: &mut [f64],
         err: &mut [f64],
     ) -> Result<(), SimError> {
+        self.step_from(sys, t, y, h, y1, err, false)
+    }
+
+    /// [`KuttaMerson::step`]; with `reuse_k1` the first stage is taken from the
+    /// previous call, which must have started from the same (t, y) (a retried or
+    /// shortened step: same result, one evaluation fewer).
+    #[allow(clippy::too_many_arguments)]
+    pub fn step_from<S: OdeSystem + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        t: f64,
+        y: &[f64],
+        h: f64,
+        y1: &mut [f64],
+        err: &mut [f64],
+        reuse_k1: bool,
+    ) -> Result<(), SimError> {
         let n = y.len();
         let [k1, k2, k3, k4, k5] = &mut self.k;
         let tmp = &mut self.tmp;
-        sys.derivative(t, y, k1)?;
+        if !reuse_k1 {
+            sys.derivative(t, y, k1)?;
+            self.evaluations += 1;
+        }
         for i in 0..n {
             tmp[i] = y[i] + h / 3.0 * k1[i];
         }
@@ -170,10 +190,15 @@ impl KuttaMerson {
             y1[i] = y[i] + h / 6.0 * (k1[i] + 4.0 * k4[i] + k5[i]);
             err[i] = h / 30.0 * (2.0 * k1[i] - 9.0 * k3[i] + 8.0 * k4[i] - k5[i]);
         }
-        self.evaluations += 5;
+        self.evaluations += 4;
         Ok(())
     }
 }
+
+/// Safety factor of the step-size choice.
+const SAFETY: f64 = 0.9;
+/// Exponent base of the error ratio: the estimate is treated as O(h⁵).
+const ERROR_ORDER: f64 = 5.0;
 
 fn error_ratio(tol: f64, y: &[f64], y1: &[f64], err: &[f64]) -> f64 {
     let mut r: f64 = 0.0;
@@ -214,6 +239,8 @@ pub fn integrate<S: OdeSystem + ?Sized>(
     };
     observer.observe(t, &y);
     let mut g0 = event.value(t, &y);
+    // k1 = f(t, y) is still in the stepper after a rejected or re-located step.
+    let mut k1_current = false;
     let finish = |reason, t, y: Vec<f64>, stepper: &KuttaMerson, mut stats: IntegrationStats| {
         stats.function_evaluations = stepper.evaluations;
         if !stats.min_step_s.is_finite() {
@@ -237,7 +264,8 @@ pub fn integrate<S: OdeSystem + ?Sized>(
         if last {
             h = control.t_max - t;
         }
-        stepper.step(sys, t, &y, h, &mut y1, &mut err)?;
+        stepper.step_from(sys, t, &y, h, &mut y1, &mut err, k1_current)?;
+        k1_current = true;
         let ratio = error_ratio(control.tolerance, &y, &y1, &err);
         if !ratio.is_finite() {
             h *= 0.1;
@@ -249,7 +277,7 @@ pub fn integrate<S: OdeSystem + ?Sized>(
         }
         if ratio > 1.0 {
             stats.rejected_steps += 1;
-            h *= (0.9 * ratio.powf(-0.2)).max(0.1);
+            h *= (SAFETY * ratio.powf(-1.0 / ERROR_ORDER)).max(0.1);
             if h < control.min_step {
                 return finish(StopReason::StepTooSmall, t, y, &stepper, stats);
             }
@@ -277,7 +305,7 @@ pub fn integrate<S: OdeSystem + ?Sized>(
                 if !(hs > a && hs < b) {
                     hs = 0.5 * (a + b);
                 }
-                stepper.step(sys, t, &y, hs, &mut ys, &mut es)?;
+                stepper.step_from(sys, t, &y, hs, &mut ys, &mut es, true)?;
                 sys.project(&mut ys);
                 let gs = event.value(t + hs, &ys);
                 if gs <= 0.0 {
@@ -298,7 +326,7 @@ pub fn integrate<S: OdeSystem + ?Sized>(
             }
             // Report the bracketing state at or just past the crossing (g ≤ 0).
             if hs != b {
-                stepper.step(sys, t, &y, b, &mut ys, &mut es)?;
+                stepper.step_from(sys, t, &y, b, &mut ys, &mut es, true)?;
                 sys.project(&mut ys);
             }
             let te = t + b;
@@ -310,7 +338,8 @@ pub fn integrate<S: OdeSystem + ?Sized>(
         t = t1;
         g0 = g1;
         observer.observe(t, &y);
-        h *= (0.9 * ratio.max(1e-10).powf(-0.2)).clamp(0.2, 5.0);
+        k1_current = false;
+        h *= (SAFETY * ratio.max(1e-10).powf(-1.0 / ERROR_ORDER)).clamp(0.2, 5.0);
         h = h.min(control.max_step);
     }
 }

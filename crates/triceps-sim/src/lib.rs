@@ -49,6 +49,7 @@ pub mod multibody;
 pub mod muscle;
 pub mod params;
 pub mod posture;
+pub mod sensitivity;
 pub mod spring;
 
 pub use angles::{Angles, Changes};

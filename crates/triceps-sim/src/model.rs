@@ -1002,7 +1002,6 @@ pub struct Dynamics<'a> {
     k: Kinematics,
     /// The mass matrix in compact tree rows, factorised in place.
     m: Vec<f64>,
-    h: DVector<f64>,
     qf: DVector<f64>,
 }
 
@@ -1014,7 +1013,6 @@ impl<'a> Dynamics<'a> {
             muscles,
             k: model.mb.kinematics_buffer(),
             m: model.mb.mass_rows_buffer(),
-            h: DVector::zeros(nv),
             qf: DVector::zeros(nv),
         }
     }
@@ -1027,35 +1025,30 @@ impl OdeSystem for Dynamics<'_> {
         let nq = mb.nq();
         let (q, v) = y.split_at(nq);
         mb.kinematics(q, v, &mut self.k);
-        let k = &self.k;
-        self.qf.fill(0.0);
+        let k = &mut self.k;
+        mb.clear_wrenches(k);
         let g = md.params.gravity_m_s2;
         if g != 0.0 {
             for (i, b) in mb.bodies().iter().enumerate() {
-                mb.add_point_force(
-                    k,
-                    i,
-                    &k.com[i],
-                    &Vector3::new(0.0, 0.0, -b.mass * g),
-                    &mut self.qf,
-                );
+                let c = k.com[i];
+                mb.add_body_force(k, i, &c, &Vector3::new(0.0, 0.0, -b.mass * g));
             }
         }
         for s in md.springs.iter().chain(self.muscles.iter()) {
-            s.apply(mb, k, &mut self.qf);
+            s.add_wrenches(mb, k);
         }
+        if md.contact == ContactMode::On {
+            md.contact_law.add_wrenches(mb, k, &md.contacts);
+        }
+        self.qf.fill(0.0);
         for tw in &md.twists {
             tw.apply(mb, q, v, &mut self.qf);
         }
         for l in &md.limits {
             l.apply(mb, q, v, &mut self.qf);
         }
-        if md.contact == ContactMode::On {
-            md.contact_law.apply(mb, k, &md.contacts, &mut self.qf);
-        }
+        mb.generalized_forces(k, self.qf.as_mut_slice());
         mb.mass_matrix_rows(k, &mut self.m);
-        mb.bias(k, &mut self.h);
-        self.qf -= &self.h;
         if !mb.solve_mass_rows(&mut self.m, self.qf.as_mut_slice()) {
             return Err(SimError::SingularMassMatrix { time_s: t });
         }
@@ -1085,8 +1078,7 @@ struct RecoilEvent<'a> {
 impl Event for RecoilEvent<'_> {
     fn value(&mut self, _t: f64, y: &[f64]) -> f64 {
         let mb = &self.model.mb;
-        let (q, v) = y.split_at(mb.nq());
-        mb.kinematics(q, v, &mut self.k);
+        mb.positions(&y[..mb.nq()], &mut self.k);
         let mut g = f64::NEG_INFINITY;
         for (s, l) in self.muscles.iter().zip(&self.latched) {
             if !l {
@@ -1097,8 +1089,7 @@ impl Event for RecoilEvent<'_> {
     }
     fn accept(&mut self, _t: f64, y: &[f64]) {
         let mb = &self.model.mb;
-        let (q, v) = y.split_at(mb.nq());
-        mb.kinematics(q, v, &mut self.k);
+        mb.positions(&y[..mb.nq()], &mut self.k);
         for (s, l) in self.muscles.iter().zip(self.latched.iter_mut()) {
             if s.length(mb, &self.k) <= s.natural_length {
                 *l = true;
@@ -1123,7 +1114,11 @@ impl Observer for RunObserver<'_, '_> {
         let md = self.model;
         let mb = &md.mb;
         let (q, v) = y.split_at(mb.nq());
-        mb.kinematics(q, v, &mut self.k);
+        if self.record.is_some() {
+            mb.kinematics(q, v, &mut self.k);
+        } else {
+            mb.positions(q, &mut self.k);
+        }
         for c in &md.contacts {
             let z = mb.point(&self.k, c.body, &c.local).z;
             self.max_penetration = self.max_penetration.max(-z);

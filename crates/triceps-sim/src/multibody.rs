@@ -39,6 +39,13 @@ pub struct Multibody {
     row_offset: Vec<usize>,
     /// Each degree of freedom's body.
     dof_body: Vec<usize>,
+    /// The ancestors of every degree of freedom, flattened (nearest first), with
+    /// each ancestor's row offset beside it: `anc_flat[anc_start[d]..anc_start[d + 1]]`.
+    anc_flat: Vec<usize>,
+    anc_row: Vec<usize>,
+    anc_start: Vec<usize>,
+    /// Whether each joint's rest orientation is the identity (skips a product).
+    rest_identity: Vec<bool>,
     nq: usize,
     nv: usize,
 }
@@ -63,8 +70,44 @@ pub struct Kinematics {
     pub alpha0: Vec<Vector3<f64>>,
     /// Origin acceleration with v̇ = 0 (m/s²).
     pub acc0: Vec<Vector3<f64>>,
+    /// Inertia tensors about the centres of mass, lab axes (kg·m²).
+    pub inertia: Vec<Matrix3<f64>>,
+    /// Net force on each body (N, lab), accumulated by [`Multibody::add_body_force`];
+    /// with its subtree's after [`Multibody::generalized_forces`].
+    pub force: Vec<Vector3<f64>>,
+    /// Net moment about the lab origin on each body (N·m), as `force`.
+    pub moment: Vec<Vector3<f64>>,
+    /// Composite-rigid-body buffers of [`Multibody::mass_matrix_rows`]: subtree mass,
+    /// first moment about the pelvis origin, inertia about it.
+    composite: Vec<(f64, Vector3<f64>, Matrix3<f64>)>,
+    /// Each degree of freedom's motion (ω, t) at the pelvis origin.
+    motions: Vec<(Vector3<f64>, Vector3<f64>)>,
 }
 
+/// The rotation matrix of the (not necessarily unit) quaternion (w, x, y, z),
+/// normalised: R = I + 2/|q|²·(w[v]ₓ + [v]ₓ²).
+#[inline]
+fn quat_matrix(q: &[f64]) -> Matrix3<f64> {
+    let (w, x, y, z) = (q[0], q[1], q[2], q[3]);
+    let s = 2.0 / (w * w + x * x + y * y + z * z);
+    let (xs, ys, zs) = (x * s, y * s, z * s);
+    let (wx, wy, wz) = (w * xs, w * ys, w * zs);
+    let (xx, xy, xz) = (x * xs, x * ys, x * zs);
+    let (yy, yz, zz) = (y * ys, y * zs, z * zs);
+    Matrix3::new(
+        1.0 - (yy + zz),
+        xy - wz,
+        xz + wy,
+        xy + wz,
+        1.0 - (xx + zz),
+        yz - wx,
+        xz - wy,
+        yz + wx,
+        1.0 - (xx + yy),
+    )
+}
+
+#[allow(dead_code)]
 fn quat(q: &[f64]) -> UnitQuaternion<f64> {
     UnitQuaternion::from_quaternion(Quaternion::new(q[0], q[1], q[2], q[3]))
 }
@@ -133,7 +176,23 @@ impl Multibody {
         for d in 0..nv {
             row_offset[d + 1] = row_offset[d] + 1 + dof_ancestors[d].len();
         }
+        let mut anc_start = vec![0usize; nv + 1];
+        let mut anc_flat = Vec::new();
+        let mut anc_row = Vec::new();
+        for d in 0..nv {
+            anc_flat.extend(&dof_ancestors[d]);
+            anc_row.extend(dof_ancestors[d].iter().map(|&a| row_offset[a]));
+            anc_start[d + 1] = anc_flat.len();
+        }
+        let rest_identity = joints
+            .iter()
+            .map(|j| *j.rest.matrix() == Matrix3::identity())
+            .collect();
         Ok(Self {
+            rest_identity,
+            anc_flat,
+            anc_row,
+            anc_start,
             dof_ancestors,
             row_offset,
             bodies,
@@ -226,14 +285,50 @@ impl Multibody {
     pub fn joint_rotation(&self, i: usize, q: &[f64]) -> Matrix3<f64> {
         let o = self.q_offset[i];
         match self.joints[i].kind {
-            JointKind::Free => quat(&q[o + 3..o + 7]).to_rotation_matrix().into_inner(),
-            JointKind::Spherical | JointKind::SphericalSlide { .. } => {
-                quat(&q[o..o + 4]).to_rotation_matrix().into_inner()
+            JointKind::Free => quat_matrix(&q[o + 3..o + 7]),
+            JointKind::Spherical | JointKind::SphericalSlide { .. } => quat_matrix(&q[o..o + 4]),
+            JointKind::Revolute { axis } if axis == Vector3::y() => {
+                let (sn, c) = q[o].sin_cos();
+                Matrix3::new(c, 0.0, sn, 0.0, 1.0, 0.0, -sn, 0.0, c)
             }
             JointKind::Revolute { axis } => {
                 nalgebra::Rotation3::from_axis_angle(&nalgebra::Unit::new_unchecked(axis), q[o])
                     .into_inner()
             }
+        }
+    }
+
+    /// `R_parent · R_rest · R_joint(q)`.
+    #[inline]
+    fn child_rotation(&self, i: usize, rp: &Matrix3<f64>, q: &[f64]) -> Matrix3<f64> {
+        let rj = self.joint_rotation(i, q);
+        if self.rest_identity[i] {
+            rp * rj
+        } else {
+            rp * (self.joints[i].rest.matrix() * rj)
+        }
+    }
+
+    /// Positions only: every body's rotation, origin and centre of mass for `q`
+    /// (what the recoil event and the observer need; no velocities).
+    pub fn positions(&self, q: &[f64], k: &mut Kinematics) {
+        for (i, j) in self.joints.iter().enumerate() {
+            let qo = self.q_offset[i];
+            let (rp, op) = match j.parent {
+                Some(p) => (k.rot[p], k.origin[p]),
+                None => (Matrix3::identity(), Vector3::zeros()),
+            };
+            let r = self.child_rotation(i, &rp, q);
+            let o = match j.kind {
+                JointKind::Free => Vector3::new(q[qo], q[qo + 1], q[qo + 2]),
+                JointKind::SphericalSlide { axis } => {
+                    op + rp * j.parent_point + r * axis * q[qo + 4]
+                }
+                _ => op + rp * j.parent_point,
+            };
+            k.rot[i] = r;
+            k.origin[i] = o;
+            k.com[i] = o + r * self.bodies[i].com;
         }
     }
 
@@ -254,6 +349,11 @@ impl Multibody {
             ],
             alpha0: vec![Vector3::zeros(); n],
             acc0: vec![Vector3::zeros(); n],
+            inertia: vec![Matrix3::zeros(); n],
+            force: vec![Vector3::zeros(); n],
+            moment: vec![Vector3::zeros(); n],
+            composite: vec![(0.0, Vector3::zeros(), Matrix3::zeros()); n],
+            motions: vec![(Vector3::zeros(), Vector3::zeros()); self.nv],
         }
     }
 
@@ -283,7 +383,7 @@ impl Multibody {
             };
             match j.kind {
                 JointKind::Free => {
-                    let r = rp * j.rest.matrix() * self.joint_rotation(i, q);
+                    let r = self.child_rotation(i, &rp, q);
                     let o = Vector3::new(q[qo], q[qo + 1], q[qo + 2]);
                     let wb = Vector3::new(v[vo + 3], v[vo + 4], v[vo + 5]);
                     k.rot[i] = r;
@@ -303,7 +403,7 @@ impl Multibody {
                     }
                 }
                 _ => {
-                    let r = rp * j.rest.matrix() * self.joint_rotation(i, q);
+                    let r = self.child_rotation(i, &rp, q);
                     let jc = op + rp * j.parent_point;
                     let vj = vp + wp.cross(&(jc - op));
                     let aj = ap + alp.cross(&(jc - op)) + wp.cross(&wp.cross(&(jc - op)));
@@ -356,6 +456,7 @@ impl Multibody {
                 }
             }
             k.com[i] = k.origin[i] + k.rot[i] * self.bodies[i].com;
+            k.inertia[i] = k.rot[i] * self.bodies[i].inertia * k.rot[i].transpose();
         }
     }
 
@@ -414,7 +515,8 @@ impl Multibody {
     /// and inertia of the subtree that a moves (Featherstone 2008, §6.2).
     pub fn mass_matrix(&self, k: &Kinematics, m: &mut DMatrix<f64>) {
         let mut rows = self.mass_rows_buffer();
-        self.mass_matrix_rows(k, &mut rows);
+        let mut kk = k.clone();
+        self.mass_matrix_rows(&mut kk, &mut rows);
         m.fill(0.0);
         for a in 0..self.nv {
             let o = self.row_offset[a];
@@ -434,51 +536,51 @@ impl Multibody {
     /// The mass matrix in the tree's compact row storage: for each degree of freedom
     /// a, `[M_aa, M_a,λ(a), M_a,λ(λ(a)), …]` along its path to the root (every other
     /// entry of M is zero).
-    pub fn mass_matrix_rows(&self, k: &Kinematics, rows: &mut [f64]) {
+    pub fn mass_matrix_rows(&self, k: &mut Kinematics, rows: &mut [f64]) {
         let n = self.bodies.len();
         let r0 = k.origin[0];
-        let mut cm = vec![0.0; n];
-        let mut cs = vec![Vector3::zeros(); n];
-        let mut ci = vec![Matrix3::zeros(); n];
         for (i, b) in self.bodies.iter().enumerate() {
             let c = k.com[i] - r0;
-            cm[i] = b.mass;
-            cs[i] = c * b.mass;
-            ci[i] = k.rot[i] * b.inertia * k.rot[i].transpose()
-                + (Matrix3::identity() * c.norm_squared() - c * c.transpose()) * b.mass;
+            k.composite[i] = (
+                b.mass,
+                c * b.mass,
+                k.inertia[i]
+                    + (Matrix3::identity() * c.norm_squared() - c * c.transpose()) * b.mass,
+            );
         }
-        for i in (0..n).rev() {
+        for i in (1..n).rev() {
             if let Some(p) = self.joints[i].parent {
-                cm[p] += cm[i];
-                let (s, inertia) = (cs[i], ci[i]);
-                cs[p] += s;
-                ci[p] += inertia;
+                let (m, s, inertia) = k.composite[i];
+                let cp = &mut k.composite[p];
+                cp.0 += m;
+                cp.1 += s;
+                cp.2 += inertia;
             }
         }
-        let motions: Vec<(Vector3<f64>, Vector3<f64>)> = k
-            .dofs
-            .iter()
-            .map(|d| match *d {
+        for (slot, d) in k.motions.iter_mut().zip(&k.dofs) {
+            *slot = match *d {
                 DofMotion::Rotation { axis, pivot } => (axis, (pivot - r0).cross(&axis)),
                 DofMotion::Translation { axis } => (Vector3::zeros(), axis),
-            })
-            .collect();
+            };
+        }
+        let motions = &k.motions;
         for a in 0..self.nv {
             let body = self.dof_body[a];
             let (wa, ta) = motions[a];
-            let (mc, sc, ic) = (cm[body], cs[body], ci[body]);
+            let (mc, sc, ic) = k.composite[body];
             let iwa = ic * wa;
             let was = wa.cross(&sc);
             let tas = sc.cross(&ta); // t_a·(ω_b × s) = ω_b·(s × t_a)
             let mta = ta * mc;
+            // ω-part and t-part of row a against any motion (ω_b, t_b).
+            let wpart = iwa + tas;
+            let tpart = was + mta;
             let o = self.row_offset[a];
             let row = &mut rows[o..self.row_offset[a + 1]];
-            for (slot, &bb) in row
-                .iter_mut()
-                .zip(std::iter::once(&a).chain(self.dof_ancestors[a].iter()))
-            {
+            row[0] = wpart.dot(&wa) + tpart.dot(&ta);
+            for (slot, &bb) in row[1..].iter_mut().zip(self.dof_ancestors[a].iter()) {
                 let (wb, tb) = motions[bb];
-                *slot = iwa.dot(&wb) + was.dot(&tb) + tas.dot(&wb) + mta.dot(&tb);
+                *slot = wpart.dot(&wb) + tpart.dot(&tb);
             }
         }
     }
@@ -503,48 +605,62 @@ impl Multibody {
     pub fn solve_mass_rows(&self, rows: &mut [f64], x: &mut [f64]) -> bool {
         let n = self.nv;
         let off = &self.row_offset;
-        let anc = &self.dof_ancestors;
+        let start = &self.anc_start;
+        let anc_row = &self.anc_row;
+        let anc = &self.anc_flat;
+        let x = &mut x[..n];
         for kk in (0..n).rev() {
             let ok = off[kk];
-            let dkk = rows[ok];
+            let (a0, a1) = (start[kk], start[kk + 1]);
+            let len = a1 - a0;
+            let (before, after) = rows.split_at_mut(ok);
+            let (diag, lk) = after[..1 + len]
+                .split_first_mut()
+                .expect("a row has its diagonal");
+            let dkk = *diag;
             if dkk.is_nan() || dkk <= 0.0 {
                 return false;
             }
             let d = dkk.sqrt();
+            *diag = d;
             let inv = 1.0 / d;
-            rows[ok] = d;
-            let len = anc[kk].len();
-            for v in &mut rows[ok + 1..ok + 1 + len] {
+            for v in lk.iter_mut() {
                 *v *= inv;
             }
-            // Row kk's entries for its ancestors, and each ancestor ii's row: the
+            // Row kk's entries for its ancestors update each ancestor ii's row: the
             // ancestors of ii are the ancestors of kk after ii.
-            let (before, after) = rows.split_at_mut(ok);
-            let lk = &after[1..1 + len];
-            for (pos, &ii) in anc[kk].iter().enumerate() {
+            for (pos, &oi) in anc_row[a0..a1].iter().enumerate() {
                 let lki = lk[pos];
-                let oi = off[ii];
-                let ri = &mut before[oi..oi + 1 + (len - pos - 1)];
+                let m = len - pos - 1;
+                let tail = &lk[pos + 1..pos + 1 + m];
+                let ri = &mut before[oi..oi + 1 + m];
                 ri[0] -= lki * lki;
-                for (r, l) in ri[1..].iter_mut().zip(&lk[pos + 1..]) {
-                    *r -= lki * l;
+                let ri = &mut ri[1..1 + m];
+                for t in 0..m {
+                    ri[t] -= lki * tail[t];
                 }
             }
         }
         // Lᵀ y = rhs, then L x = y.
         for i in (0..n).rev() {
             let oi = off[i];
-            x[i] /= rows[oi];
-            let xi = x[i];
-            for (p, &jj) in anc[i].iter().enumerate() {
-                x[jj] -= rows[oi + 1 + p] * xi;
+            let xi = x[i] / rows[oi];
+            x[i] = xi;
+            let m = start[i + 1] - start[i];
+            let li = &rows[oi + 1..oi + 1 + m];
+            let ai = &anc[start[i]..start[i] + m];
+            for t in 0..m {
+                x[ai[t]] -= li[t] * xi;
             }
         }
         for i in 0..n {
             let oi = off[i];
+            let m = start[i + 1] - start[i];
+            let li = &rows[oi + 1..oi + 1 + m];
+            let ai = &anc[start[i]..start[i] + m];
             let mut s = x[i];
-            for (p, &jj) in anc[i].iter().enumerate() {
-                s -= rows[oi + 1 + p] * x[jj];
+            for t in 0..m {
+                s -= li[t] * x[ai[t]];
             }
             x[i] = s / rows[oi];
         }
@@ -590,6 +706,64 @@ impl Multibody {
     pub fn add_torque(&self, k: &Kinematics, i: usize, tau: &Vector3<f64>, qf: &mut DVector<f64>) {
         for &d in &self.chain[i] {
             qf[d] += k.dofs[d].angular().dot(tau);
+        }
+    }
+
+    /// Zero every body's accumulated force and moment (start of an evaluation).
+    pub fn clear_wrenches(&self, k: &mut Kinematics) {
+        k.force.fill(Vector3::zeros());
+        k.moment.fill(Vector3::zeros());
+    }
+
+    /// Accumulate the lab-frame force `f` (N) acting at lab point `x` on body `i`
+    /// (O(1); mapped to generalised forces by [`Multibody::generalized_forces`]).
+    #[inline]
+    pub fn add_body_force(&self, k: &mut Kinematics, i: usize, x: &Vector3<f64>, f: &Vector3<f64>) {
+        k.force[i] += f;
+        k.moment[i] += x.cross(f);
+    }
+
+    /// Accumulate the lab-frame torque `tau` (N·m) on body `i`.
+    #[inline]
+    pub fn add_body_torque(&self, k: &mut Kinematics, i: usize, tau: &Vector3<f64>) {
+        k.moment[i] += tau;
+    }
+
+    /// Add `Q − h` to `qf`: the generalised forces of the accumulated body wrenches
+    /// minus the velocity-product (bias) forces, by one backward pass over the tree
+    /// (recursive Newton–Euler): each body's wrench about the lab origin, less its
+    /// inertial wrench at v̇ = 0 (`m a_c⁰`, `I α⁰ + ω × Iω`), is summed over its
+    /// subtree; a rotation k about axis a through o receives `a·(N − o × F)`, a
+    /// translation along a `a·F`. Equal to [`Multibody::bias`] and
+    /// [`Multibody::add_point_force`] (tested) in O(n) instead of O(n·depth).
+    /// Leaves the subtree sums in `k.force` / `k.moment`.
+    pub fn generalized_forces(&self, k: &mut Kinematics, qf: &mut [f64]) {
+        let n = self.bodies.len();
+        for (i, b) in self.bodies.iter().enumerate() {
+            let c = k.com[i];
+            let r = c - k.origin[i];
+            let w = k.omega[i];
+            let ac = k.acc0[i] + k.alpha0[i].cross(&r) + w.cross(&w.cross(&r));
+            let iw = &k.inertia[i];
+            let f = ac * b.mass;
+            let tau = iw * k.alpha0[i] + w.cross(&(iw * w));
+            k.force[i] -= f;
+            k.moment[i] -= c.cross(&f) + tau;
+        }
+        for i in (1..n).rev() {
+            if let Some(p) = self.joints[i].parent {
+                let (f, m) = (k.force[i], k.moment[i]);
+                k.force[p] += f;
+                k.moment[p] += m;
+            }
+        }
+        for (d, motion) in k.dofs.iter().enumerate() {
+            let body = self.dof_body[d];
+            let (f, m) = (&k.force[body], &k.moment[body]);
+            qf[d] += match motion {
+                DofMotion::Rotation { axis, pivot } => axis.dot(&(m - pivot.cross(f))),
+                DofMotion::Translation { axis } => axis.dot(f),
+            };
         }
     }
 

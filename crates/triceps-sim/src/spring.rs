@@ -60,6 +60,30 @@ impl SpringDamper {
         tension
     }
 
+    /// [`SpringDamper::apply`] accumulating the two point forces into the bodies'
+    /// wrenches (for [`Multibody::generalized_forces`]); returns the tension (N).
+    pub fn add_wrenches(&self, mb: &Multibody, k: &mut Kinematics) -> f64 {
+        let xa = mb.point(k, self.body_a, &self.point_a);
+        let xb = mb.point(k, self.body_b, &self.point_b);
+        let d = xb - xa;
+        let len = d.norm();
+        if len <= 0.0 {
+            return 0.0;
+        }
+        let u = d / len;
+        let rate = u.dot(
+            &(mb.point_velocity(k, self.body_b, &xb) - mb.point_velocity(k, self.body_a, &xa)),
+        );
+        let mut tension = self.stiffness * (len - self.natural_length) + self.damping * rate;
+        if self.law == SpringLaw::TensionOnly {
+            tension = tension.max(0.0);
+        }
+        let f = u * tension;
+        mb.add_body_force(k, self.body_a, &xa, &f);
+        mb.add_body_force(k, self.body_b, &xb, &(-f));
+        tension
+    }
+
     /// Stored elastic energy (J); exact for the undamped element.
     pub fn potential_energy(&self, mb: &Multibody, k: &Kinematics) -> f64 {
         let s = self.length(mb, k) - self.natural_length;

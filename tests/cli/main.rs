@@ -8,6 +8,7 @@ mod curves;
 mod import_c3d;
 mod plot;
 mod report;
+mod sensitivity;
 mod simulate;
 mod summary;
 mod synth;

@@ -50,6 +50,8 @@ enum Command {
     Curves(cmd::curves::CurvesArgs),
     /// The model beside the clinic: predicted proximal effects next to the cohort's correlations.
     Summary(cmd::summary::SummaryArgs),
+    /// How sure is the model? Bands, claims' shares and drivers under the undocumented choices.
+    Sensitivity(cmd::sensitivity::SensitivityArgs),
 }
 
 fn main() -> ExitCode {
@@ -70,6 +72,7 @@ fn main() -> ExitCode {
         Command::Analyze(args) => cmd::analyze::run(args),
         Command::Curves(args) => cmd::curves::run(args),
         Command::Summary(args) => cmd::summary::run(args),
+        Command::Sensitivity(args) => cmd::sensitivity::run(args),
     };
     match result {
         Ok(code) => code,

@@ -8,6 +8,7 @@ pub mod input;
 pub mod params;
 pub mod plot;
 pub mod report;
+pub mod sensitivity;
 pub mod simulate;
 pub mod summary;
 pub mod synth;

@@ -35,6 +35,10 @@ pub struct ReportArgs {
     /// The HTML file to write.
     #[arg(long, value_name = "FILE.html", default_value = "report.html")]
     pub out: PathBuf,
+    /// A `gaitkit sensitivity --format json` report: adds its bands and shares beside
+    /// the summary's model values and verdicts, and a figure of the indices.
+    #[arg(long, value_name = "FILE")]
+    pub sensitivity: Option<PathBuf>,
 }
 
 pub fn run(args: &ReportArgs) -> anyhow::Result<ExitCode> {
@@ -93,6 +97,20 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<ExitCode> {
         "Gait-cycle curves (the paper's Fig. 3): group means ± SEM, mean toe-off (dashed), the stretches where the groups differ (bar; pointwise t-tests, uncorrected), the normal band behind.".into(),
         figures::to_svg(&plot::curves_figure(curves)?)?,
     ));
+    let sensitivity = match (&args.sensitivity, &report.summary) {
+        (Some(path), Some(sum)) => {
+            let beside = super::sensitivity::Beside::read(path, sum)?;
+            let json = super::sensitivity::read_report(path)?;
+            let fig = figures::indices::IndicesFigure::from_report(&json)
+                .map(|f| figures::to_svg(&f))
+                .transpose()?;
+            Some((beside, json, fig))
+        }
+        (Some(_), None) => {
+            anyhow::bail!("--sensitivity: this report has no summary to put it beside")
+        }
+        _ => None,
+    };
     let sticks = plot::sticks_figures(&model, &runs);
     let mut stick_svgs = Vec::new();
     for s in &sticks {
@@ -108,6 +126,7 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<ExitCode> {
         report: &report,
         figures: &figs,
         sticks: &stick_svgs,
+        sensitivity: sensitivity.as_ref(),
     });
     std::fs::write(&args.out, html)
         .with_context(|| format!("--out: writing {}", args.out.display()))?;
@@ -126,6 +145,13 @@ struct HtmlInput<'a> {
     figures: &'a [(String, String, String)],
     /// (stem, svg, muscle)
     sticks: &'a [(String, String, String)],
+    /// The sensitivity study beside the summary: its tables' data, its JSON, the
+    /// indices figure (SVG).
+    sensitivity: Option<&'a (
+        super::sensitivity::Beside,
+        serde_json::Value,
+        Option<String>,
+    )>,
 }
 
 /// Escapes text for HTML.
@@ -305,6 +331,29 @@ fn html(h: &HtmlInput) -> String {
     if let Some(sum) = &r.summary {
         for t in tables::summary_tables(sum) {
             s.push_str(&mark(t));
+        }
+    }
+    if let Some((beside, json, fig)) = h.sensitivity {
+        s.push_str("<h2 id=\"sensitivity\">8. How sure is the model?</h2>\n");
+        let _ = writeln!(
+            s,
+            "<p>The model's values and verdicts above under the choices the paper leaves open \
+             (<code>{}</code>: {} samples, design {}; factors, ranges and reasons in its JSON and \
+             in docs/sensitivity.md).</p>",
+            esc(&beside.file),
+            beside.samples,
+            esc(&beside.design)
+        );
+        for t in beside.tables() {
+            s.push_str(&mark(t));
+        }
+        s.push_str(&mark(super::sensitivity::claims_table_json(json)));
+        if let Some(svg) = fig {
+            s.push_str(&figure(
+                "fig-indices",
+                "Which choices drive the model's stance-mean changes: partial rank correlation (LHS) or Sobol total-order index (Saltelli) of each parameter with each output; the strongest parameters.",
+                svg,
+            ));
         }
     }
     s.push_str("</body></html>\n");

@@ -24,7 +24,7 @@ use triceps_sim::sensitivity::{
 };
 use triceps_sim::{Parameters, PostureLibrary, Side};
 
-use crate::render::{num, Format, Table};
+use crate::render::{num, to_markdown, to_text, write_csv, Format, Table};
 
 /// The sampling design.
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -418,7 +418,7 @@ pub fn tables(r: &Report) -> Vec<Table> {
         "Sensitivity study",
         &["samples (N)", "seed", "design", "factors", "failed runs"],
     );
-    t.push(vec![
+    t.push_text(vec![
         r.samples.to_string(),
         r.seed.to_string(),
         r.design.name().to_owned(),
@@ -446,7 +446,7 @@ pub fn tables(r: &Report) -> Vec<Table> {
             .iter()
             .find(|d| d.variable == b.variable && d.muscle == b.muscle)
             .and_then(|d| d.share_agreeing);
-        t.push(vec![
+        t.push_text(vec![
             b.variable.to_owned(),
             b.muscle.name().to_owned(),
             num(b.default, 2),
@@ -464,7 +464,7 @@ pub fn tables(r: &Report) -> Vec<Table> {
         &["claim", "holding (%)"],
     );
     for c in &r.claims {
-        t.push(vec![c.claim.to_string(), pct(c.share_holding)]);
+        t.push_text(vec![c.claim.to_string(), pct(c.share_holding)]);
     }
     out.push(t);
 
@@ -474,7 +474,7 @@ pub fn tables(r: &Report) -> Vec<Table> {
         &["variable", "muscle", "agreeing (%)"],
     );
     for d in &r.directions {
-        t.push(vec![
+        t.push_text(vec![
             d.variable.to_owned(),
             d.muscle.name().to_owned(),
             pct(d.share_agreeing),
@@ -511,7 +511,7 @@ pub fn tables(r: &Report) -> Vec<Table> {
                     .iter()
                     .find(|i| i.output == output && i.parameter == row.parameter && i.kind == *kind)
                 {
-                    t.push(vec![
+                    t.push_text(vec![
                         output.clone(),
                         i.parameter.clone(),
                         serde_json::to_value(i.kind)
@@ -543,7 +543,7 @@ pub fn tables(r: &Report) -> Vec<Table> {
         ],
     );
     for c in &r.cells {
-        t.push(vec![
+        t.push_text(vec![
             c.posture_set.clone(),
             c.posture.clone(),
             c.muscle.name().to_owned(),
@@ -562,7 +562,7 @@ pub fn tables(r: &Report) -> Vec<Table> {
         &["name", "distribution", "low", "high", "default", "reason"],
     );
     for p in &r.parameters {
-        t.push(vec![
+        t.push_text(vec![
             p.name.clone(),
             p.distribution.to_owned(),
             scalar(&p.low),
@@ -579,7 +579,7 @@ pub fn tables(r: &Report) -> Vec<Table> {
         &["sample", "posture", "muscle", "reason"],
     );
     for f in &r.failed_runs {
-        t.push(vec![
+        t.push_text(vec![
             f.sample.to_string(),
             f.posture.clone(),
             f.muscle.name().to_owned(),
@@ -600,12 +600,12 @@ pub fn render(r: &Report, format: Format) -> anyhow::Result<Vec<u8>> {
         }
         Format::Table => {
             for t in tables(r) {
-                writeln!(out, "{}", t.to_text())?;
+                writeln!(out, "{}", to_text(&t))?;
             }
         }
         Format::Markdown => {
             for t in tables(r) {
-                writeln!(out, "{}", t.to_markdown())?;
+                writeln!(out, "{}", to_markdown(&t))?;
             }
         }
         Format::Csv => {
@@ -614,7 +614,7 @@ pub fn render(r: &Report, format: Format) -> anyhow::Result<Vec<u8>> {
                     writeln!(out)?;
                 }
                 writeln!(out, "# {}", t.name)?;
-                t.write_csv(&mut out)?;
+                write_csv(t, &mut out)?;
             }
         }
     }
@@ -648,4 +648,215 @@ pub fn read_report(path: &Path) -> anyhow::Result<serde_json::Value> {
         }
     }
     Ok(v)
+}
+
+/// A sensitivity report read beside a summary: for every model value of the
+/// summary (each variable's stance mean, standing and crouch change per muscle) its
+/// 5–95 % band, and for every verdict the share of samples whose direction agrees.
+#[derive(Debug, Clone, Serialize)]
+pub struct Beside {
+    pub file: String,
+    pub samples: u64,
+    pub design: String,
+    /// Whether the file's defaults are this summary's model values (same parameters
+    /// and posture set), to 1e-9 deg.
+    pub defaults_match: bool,
+    pub values: Vec<BesideValue>,
+    pub verdicts: Vec<BesideVerdict>,
+}
+
+/// One model value of the summary with its band.
+#[derive(Debug, Clone, Serialize)]
+pub struct BesideValue {
+    pub variable: String,
+    pub muscle: String,
+    /// `stance_mean`, `standing` or `crouch`.
+    pub value: &'static str,
+    /// The summary's value (deg).
+    pub default: f64,
+    pub median: Option<f64>,
+    pub p05: Option<f64>,
+    pub p95: Option<f64>,
+    /// Share of samples whose stance mean has the default's direction (stance mean only).
+    pub share_agreeing: Option<f64>,
+}
+
+/// One verdict with the share of samples that keep its model direction (both
+/// muscles' stance mean, which the verdict reads).
+#[derive(Debug, Clone, Serialize)]
+pub struct BesideVerdict {
+    pub variable: String,
+    pub verdict: String,
+    pub share_agreeing: Option<f64>,
+}
+
+/// A summary with its sensitivity beside it (JSON).
+#[derive(Serialize)]
+pub struct WithSensitivity<'a> {
+    #[serde(flatten)]
+    pub report: &'a gait_study::summary::SummaryReport,
+    pub sensitivity: &'a Beside,
+}
+
+impl Beside {
+    pub fn read(path: &Path, summary: &gait_study::summary::SummaryReport) -> anyhow::Result<Self> {
+        let v = read_report(path)?;
+        let f = |x: &serde_json::Value| x.as_f64();
+        let mut values = Vec::new();
+        let mut matches = true;
+        let cell = |posture: &str, muscle: &str, angle: &str| {
+            v["cells"].as_array().and_then(|cs| {
+                cs.iter().find(|c| {
+                    c["posture_set"] == summary.posture_set.as_str()
+                        && c["posture"] == posture
+                        && c["muscle"] == muscle
+                        && c["angle"] == angle
+                })
+            })
+        };
+        let share = |variable: &str, muscle: &str| {
+            v["directions"].as_array().and_then(|ds| {
+                ds.iter()
+                    .find(|d| d["variable"] == variable && d["muscle"] == muscle)
+                    .and_then(|d| f(&d["share_agreeing"]))
+            })
+        };
+        for row in &summary.rows {
+            for m in &row.model {
+                let muscle = m.muscle.name();
+                let band = v["summary_variables"].as_array().and_then(|bs| {
+                    bs.iter()
+                        .find(|b| b["variable"] == row.variable && b["muscle"] == muscle)
+                });
+                let Some(band) = band else {
+                    bail!(
+                        "{}: no summary variable {}/{muscle}",
+                        path.display(),
+                        row.variable
+                    );
+                };
+                if f(&band["default"]).is_none_or(|d| (d - m.stance_mean_deg).abs() > 1e-9) {
+                    matches = false;
+                }
+                values.push(BesideValue {
+                    variable: row.variable.to_owned(),
+                    muscle: muscle.to_owned(),
+                    value: "stance_mean",
+                    default: m.stance_mean_deg,
+                    median: f(&band["median"]),
+                    p05: f(&band["p05"]),
+                    p95: f(&band["p95"]),
+                    share_agreeing: share(row.variable, muscle),
+                });
+                for (posture, default) in [("standing", m.standing_deg), ("crouch", m.crouch_deg)] {
+                    let c = cell(posture, muscle, row.variable);
+                    let Some(c) = c else {
+                        bail!(
+                            "{}: no cell {}/{posture}/{muscle}/{} (was it run on posture set {}?)",
+                            path.display(),
+                            summary.posture_set,
+                            row.variable,
+                            summary.posture_set
+                        );
+                    };
+                    if f(&c["default"]).is_none_or(|d| (d - default).abs() > 1e-9) {
+                        matches = false;
+                    }
+                    values.push(BesideValue {
+                        variable: row.variable.to_owned(),
+                        muscle: muscle.to_owned(),
+                        value: posture_value(posture),
+                        default,
+                        median: f(&c["median"]),
+                        p05: f(&c["p05"]),
+                        p95: f(&c["p95"]),
+                        share_agreeing: None,
+                    });
+                }
+            }
+        }
+        let verdicts = summary
+            .rows
+            .iter()
+            .map(|row| BesideVerdict {
+                variable: row.variable.to_owned(),
+                verdict: row.verdict.clone(),
+                share_agreeing: share(row.variable, "both"),
+            })
+            .collect();
+        Ok(Self {
+            file: path.display().to_string(),
+            samples: v["samples"].as_u64().unwrap_or(0),
+            design: v["design"].as_str().unwrap_or("").to_owned(),
+            defaults_match: matches,
+            values,
+            verdicts,
+        })
+    }
+
+    /// The two tables the summary and the report add.
+    pub fn tables(&self) -> Vec<Table> {
+        let note = if self.defaults_match {
+            String::new()
+        } else {
+            " — NOTE: the file's defaults are not this summary's model values (other parameters or postures)".to_owned()
+        };
+        let mut t = Table::new(
+            "model_bands",
+            &format!(
+                "Model values beside the sensitivity study ({}: {} samples, {}): 5–95 % band over the samples{note}",
+                self.file, self.samples, self.design
+            ),
+            &["variable", "muscle", "value", "model (deg)", "median (deg)", "p05 (deg)", "p95 (deg)", "direction as model (%)"],
+        );
+        for b in &self.values {
+            t.push_text(vec![
+                b.variable.clone(),
+                b.muscle.clone(),
+                b.value.to_owned(),
+                num(Some(b.default), 2),
+                num(b.median, 2),
+                num(b.p05, 2),
+                num(b.p95, 2),
+                pct(b.share_agreeing),
+            ]);
+        }
+        let mut v = Table::new(
+            "verdict_shares",
+            "Verdicts beside the sensitivity study: share of samples whose model direction (both muscles, stance mean) is the one the verdict reads",
+            &["variable", "verdict", "direction holds (%)"],
+        );
+        for r in &self.verdicts {
+            v.push_text(vec![
+                r.variable.clone(),
+                r.verdict.clone(),
+                pct(r.share_agreeing),
+            ]);
+        }
+        vec![t, v]
+    }
+}
+
+fn posture_value(p: &str) -> &'static str {
+    if p == "standing" {
+        "standing"
+    } else {
+        "crouch"
+    }
+}
+
+/// The claims' shares of a sensitivity report (JSON) as a table.
+pub fn claims_table_json(v: &serde_json::Value) -> Table {
+    let mut t = Table::new(
+        "sensitivity_claims",
+        "The paper's claims under the sensitivity study: share of samples in which each holds",
+        &["claim", "holding (%)"],
+    );
+    for c in v["claims"].as_array().into_iter().flatten() {
+        t.push_text(vec![
+            c["claim"].to_string(),
+            pct(c["share_holding"].as_f64()),
+        ]);
+    }
+    t
 }

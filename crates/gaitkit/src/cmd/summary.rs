@@ -32,14 +32,31 @@ pub struct SummaryArgs {
     /// With --format csv: write one CSV per section into this directory.
     #[arg(long, value_name = "DIR")]
     pub csv_dir: Option<PathBuf>,
+    /// A `gaitkit sensitivity --format json` report: put its band and agreeing share
+    /// beside every model value and verdict.
+    #[arg(long, value_name = "FILE")]
+    pub sensitivity: Option<PathBuf>,
 }
 
 pub fn run(args: &SummaryArgs) -> anyhow::Result<ExitCode> {
     let (loaded, report) = build(args)?;
+    let beside = match &args.sensitivity {
+        Some(path) => Some(super::sensitivity::Beside::read(path, &report)?),
+        None => None,
+    };
     match args.format {
-        Format::Json => print_json(&report)?,
+        Format::Json => match &beside {
+            Some(b) => print_json(&super::sensitivity::WithSensitivity {
+                report: &report,
+                sensitivity: b,
+            })?,
+            None => print_json(&report)?,
+        },
         f => {
             let mut t = summary_tables(&report);
+            if let Some(b) = &beside {
+                t.extend(b.tables());
+            }
             loaded.mark(&mut t);
             print_tables(&t, f, args.csv_dir.as_deref())?
         }

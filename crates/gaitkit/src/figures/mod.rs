@@ -15,6 +15,7 @@
 
 pub mod curves;
 pub mod flow;
+pub mod indices;
 pub mod png;
 pub mod scatter;
 pub mod sticks;

@@ -52,8 +52,7 @@ pub struct Estimate {
 /// regression on the ranks of every other column, computed from the inverse P of
 /// the rank correlation matrix as −P_jy / √(P_jj·P_yy). 95 % CI by Fisher's z with
 /// standard error 1/√(n − 3 − (k − 1)). Columns that are constant get `None`.
-/// `None` overall when there are too few rows (n ≤ k + 2) or the ranks are
-/// collinear.
+/// `None` overall when there are too few rows (n ≤ k + 3) or y is constant.
 pub fn prcc(x: &[Vec<f64>], y: &[f64]) -> Option<Vec<Option<Estimate>>> {
     let n = y.len();
     let k = x.first().map_or(0, |r| r.len());
@@ -81,7 +80,16 @@ pub fn prcc(x: &[Vec<f64>], y: &[f64]) -> Option<Vec<Option<Estimate>>> {
         z[(i, p)] = v;
     }
     let corr = z.transpose() * &z;
-    let inv = corr.try_inverse()?;
+    // The inverse by Cholesky; where the ranks are collinear (an output whose ranks
+    // equal a factor's, common with few samples) a ridge of 1e-10 on the diagonal
+    // makes it definite and the coefficient tends to ±1, its limit.
+    let inv = match corr.clone().cholesky() {
+        Some(c) => c.inverse(),
+        None => {
+            let ridge = corr + DMatrix::<f64>::identity(p + 1, p + 1) * 1e-10;
+            ridge.cholesky()?.inverse()
+        }
+    };
     let df = n as f64 - 3.0 - (p as f64 - 1.0);
     let se = 1.0 / df.sqrt();
     let zq = super::ranges::standard_normal_quantile(0.975);

@@ -137,7 +137,7 @@ impl Figure for IndicesFigure {
                 .join(" ");
             let x = LEFT + CELL_W * c as i32 + CELL_W / 2;
             let centred = |s: f64| font(s).pos(Pos::new(HPos::Center, VPos::Center));
-            root.draw(&Text::new(short, (x, TOP - 50), centred(10.0)))?;
+            root.draw(&Text::new(short, (x, TOP - 50), centred(11.0)))?;
             let m = match muscle {
                 "soleus" => "sol",
                 "gastrocnemius" => "gas",
@@ -180,9 +180,9 @@ impl Figure for IndicesFigure {
         }
         let y = TOP + CELL_H * self.parameters.len() as i32 + 20;
         let legend = if self.kind == "prcc" {
-            "blue: the output falls as the parameter rises; red: it rises; white: no partial rank correlation"
+            "blue: the output falls as the parameter rises; red: it rises; white: no partial rank correlation (ankle_set: equinus 0, perry 1)"
         } else {
-            "red: the share of the output's variance the parameter is involved in (total order)"
+            "red: the share of the output's variance the parameter is involved in (total order; ankle_set: equinus 0, perry 1)"
         };
         root.draw(&Text::new(legend.to_owned(), (10, y), font(12.0)))
     }

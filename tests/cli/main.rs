@@ -10,6 +10,7 @@ mod import_c3d;
 mod patient;
 mod plot;
 mod report;
+mod sensitivity;
 mod simulate;
 mod study;
 mod summary;

@@ -58,6 +58,8 @@ enum Command {
     Patient(cmd::patient::PatientArgs),
     /// The model beside the clinic: predicted proximal effects next to the cohort's correlations.
     Summary(cmd::summary::SummaryArgs),
+    /// How sure is the model? Bands, claims' shares and drivers under the undocumented choices.
+    Sensitivity(cmd::sensitivity::SensitivityArgs),
 }
 
 fn main() -> ExitCode {
@@ -81,6 +83,7 @@ fn main() -> ExitCode {
         Command::Curves(args) => cmd::curves::run(args),
         Command::Summary(args) => cmd::summary::run(args),
         Command::Patient(args) => cmd::patient::run(args),
+        Command::Sensitivity(args) => cmd::sensitivity::run(args),
     };
     match result {
         Ok(code) => code,

@@ -11,6 +11,7 @@ pub mod params;
 pub mod patient;
 pub mod plot;
 pub mod report;
+pub mod sensitivity;
 pub mod simulate;
 pub mod summary;
 pub mod synth;

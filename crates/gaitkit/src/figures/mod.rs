@@ -16,6 +16,7 @@
 pub mod curves;
 pub mod flow;
 pub mod patient;
+pub mod indices;
 pub mod png;
 pub mod scatter;
 pub mod sticks;

@@ -28,6 +28,7 @@
 //! The library never prints: results are returned as data.
 
 pub mod error;
+pub mod params;
 pub mod report;
 pub mod study;
 pub mod summary;

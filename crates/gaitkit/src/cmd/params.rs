@@ -24,18 +24,9 @@ pub struct ParamsArgs {
 pub fn run(args: &ParamsArgs) -> anyhow::Result<ExitCode> {
     let loaded = args.input.load()?;
     // The standard windows, the study's own, then the flags'.
-    let builtin = gaitstats::analysis::AnalysisConfig::study_windows();
-    let mut base = gaitstats::Window::defaults();
-    base.extend(
-        loaded
-            .study
-            .analysis_config()
-            .windows
-            .iter()
-            .filter(|w| !builtin.iter().any(|b| b.name() == w.name()))
-            .cloned(),
-    );
-    let windows = args.windows.resolve_over(&base)?;
+    let windows = args
+        .windows
+        .resolve_over(&gait_study::params::windows(&loaded.study))?;
     let clinic = &loaded.clinic;
     let table = ParamTable::compute(&clinic.cohort, &clinic.kinematics, &windows);
     if args.out.as_os_str() == "-" {
@@ -58,56 +49,9 @@ pub fn run(args: &ParamsArgs) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// Header: `patient_id, side, visit_date, group, trials, foot_off_pct`, then one
-/// column `<parameter>_<window>_<unit>` per parameter and window; empty = missing.
+/// The CSV of `gait_study::params` (header: `patient_id, side, visit_date, group,
+/// trials, foot_off_pct`, then `<parameter>_<window>_<unit>`; empty = missing).
 pub fn write_params<W: std::io::Write>(table: &ParamTable, out: W) -> anyhow::Result<()> {
-    let mut w = csv::Writer::from_writer(out);
-    let mut header: Vec<String> = [
-        "patient_id",
-        "side",
-        "visit_date",
-        "group",
-        "trials",
-        "foot_off_pct",
-    ]
-    .into_iter()
-    .map(String::from)
-    .collect();
-    let with_condition = table.legs().iter().any(|l| l.key.condition.is_some());
-    if with_condition {
-        header.insert(3, "condition".to_owned());
-    }
-    for (p, win) in table.value_columns() {
-        let unit = match p.unit() {
-            "N·m/kg" => "Nm_per_kg",
-            "W/kg" => "W_per_kg",
-            u => u,
-        };
-        header.push(format!("{}_{}_{}", p.name(), win.name(), unit));
-    }
-    w.write_record(&header)?;
-    for leg in table.legs() {
-        let mut row = vec![
-            leg.key.patient_id.clone(),
-            leg.key.side.to_string(),
-            leg.key.visit_date.to_string(),
-        ];
-        if with_condition {
-            row.push(leg.key.condition.clone().unwrap_or_default());
-        }
-        row.extend([
-            leg.group.clone(),
-            leg.trials.to_string(),
-            format!("{}", leg.foot_off_pct),
-        ]);
-        row.extend(
-            table
-                .row_values(leg)
-                .iter()
-                .map(|v| v.map(|x| format!("{x}")).unwrap_or_default()),
-        );
-        w.write_record(&row)?;
-    }
-    w.flush()?;
+    gait_study::params::write_csv(table, out)?;
     Ok(())
 }

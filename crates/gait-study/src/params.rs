@@ -1,0 +1,97 @@
+//! The per-leg parameter table as the CLI's `params` writes it and the Python package
+//! returns it: the windows it covers and its CSV (one row per included leg).
+
+use gaitstats::analysis::AnalysisConfig;
+use gaitstats::{ParamTable, Window};
+
+use crate::study::Study;
+
+/// The windows of the parameter table: the standard ones, then the study's own.
+pub fn windows(study: &Study) -> Vec<Window> {
+    let builtin = AnalysisConfig::study_windows();
+    let mut base = Window::defaults();
+    base.extend(
+        study
+            .analysis_config()
+            .windows
+            .iter()
+            .filter(|w| !builtin.iter().any(|b| b.name() == w.name()))
+            .cloned(),
+    );
+    base
+}
+
+/// The header: `patient_id, side, visit_date, [condition,] group, trials,
+/// foot_off_pct`, then one column `<parameter>_<window>_<unit>` per parameter and
+/// window.
+pub fn header(table: &ParamTable) -> Vec<String> {
+    let mut header: Vec<String> = [
+        "patient_id",
+        "side",
+        "visit_date",
+        "group",
+        "trials",
+        "foot_off_pct",
+    ]
+    .into_iter()
+    .map(String::from)
+    .collect();
+    if has_condition(table) {
+        header.insert(3, "condition".to_owned());
+    }
+    for (p, win) in table.value_columns() {
+        let unit = match p.unit() {
+            "N·m/kg" => "Nm_per_kg",
+            "W/kg" => "W_per_kg",
+            u => u,
+        };
+        header.push(format!("{}_{}_{}", p.name(), win.name(), unit));
+    }
+    header
+}
+
+fn has_condition(table: &ParamTable) -> bool {
+    table.legs().iter().any(|l| l.key.condition.is_some())
+}
+
+/// The rows as CSV text, in [`header`]'s order; empty = missing.
+pub fn rows(table: &ParamTable) -> Vec<Vec<String>> {
+    let with_condition = has_condition(table);
+    table
+        .legs()
+        .iter()
+        .map(|leg| {
+            let mut row = vec![
+                leg.key.patient_id.clone(),
+                leg.key.side.to_string(),
+                leg.key.visit_date.to_string(),
+            ];
+            if with_condition {
+                row.push(leg.key.condition.clone().unwrap_or_default());
+            }
+            row.extend([
+                leg.group.clone(),
+                leg.trials.to_string(),
+                format!("{}", leg.foot_off_pct),
+            ]);
+            row.extend(
+                table
+                    .row_values(leg)
+                    .iter()
+                    .map(|v| v.map(|x| format!("{x}")).unwrap_or_default()),
+            );
+            row
+        })
+        .collect()
+}
+
+/// Writes the table as CSV.
+pub fn write_csv<W: std::io::Write>(table: &ParamTable, out: W) -> csv::Result<()> {
+    let mut w = csv::Writer::from_writer(out);
+    w.write_record(header(table))?;
+    for row in rows(table) {
+        w.write_record(&row)?;
+    }
+    w.flush()?;
+    Ok(())
+}

@@ -1,0 +1,830 @@
+//! `gaitkit._native`: the gaitkit libraries for the Python package `gaitkit`.
+//!
+//! Thin on purpose: every function resolves its inputs the way the CLI does, calls
+//! `gait-study`, `gaitstats`, `triceps-sim` or `gait-c3d`, and hands back the report
+//! as the CLI's JSON (the same serde types) together with the report's tables (the
+//! `gait_study::Table` model every output renders), as one JSON text. The Python half
+//! (`python/gaitkit`) turns those into dicts and polars DataFrames, and DataFrames
+//! given as input into CSV files the libraries read.
+//!
+//! Long work runs with the GIL released; the model runs one at a time between checks
+//! for Ctrl-C (`KeyboardInterrupt`).
+
+use std::path::{Path, PathBuf};
+
+use gait_c3d::{import_file, write_table, C3dError, Capture, FileImport, ImportOptions};
+use gait_study::{tables, Clinic, DataNote, Study, Table};
+use gaitstats::analysis::{self, CurvesConfig};
+use gaitstats::stats::{Alpha, Variance};
+use gaitstats::{Criteria, ParamTable, Window};
+use pyo3::create_exception;
+use pyo3::exceptions::PyException;
+use pyo3::prelude::*;
+use pyo3::types::{PyBytes, PyDict, PyList};
+use serde::Serialize;
+use triceps_sim::claims::{self, ClaimVerdict};
+use triceps_sim::{Model, Muscle, Parameters, PostureLibrary, RunResult, Side};
+
+create_exception!(
+    _native,
+    GaitkitError,
+    PyException,
+    "Base class of every gaitkit error."
+);
+create_exception!(
+    _native,
+    InputError,
+    GaitkitError,
+    "An input file (or DataFrame) that cannot be used: `.file`, `.row` (as a spreadsheet numbers it: header = 1), `.column`, `.value` say where (None when not known)."
+);
+create_exception!(
+    _native,
+    StudyError,
+    GaitkitError,
+    "A study, criteria, window or analysis setting that is not valid."
+);
+create_exception!(
+    _native,
+    ModelError,
+    GaitkitError,
+    "A model parameter, posture or simulation that fails."
+);
+
+/// An error before it becomes a Python exception.
+enum Fail {
+    Input {
+        message: String,
+        file: Option<String>,
+        row: Option<usize>,
+        column: Option<String>,
+        value: Option<String>,
+    },
+    Study(String),
+    Model(String),
+}
+
+/// The message and its causes, as the CLI prints them (`a: b: c`).
+fn chain(e: &dyn std::error::Error) -> String {
+    let mut s = e.to_string();
+    let mut src = e.source();
+    while let Some(x) = src {
+        let m = x.to_string();
+        if !s.contains(&m) {
+            s.push_str(": ");
+            s.push_str(&m);
+        }
+        src = x.source();
+    }
+    s
+}
+
+fn file_only(message: String, file: &Path) -> Fail {
+    Fail::Input {
+        message,
+        file: Some(file.display().to_string()),
+        row: None,
+        column: None,
+        value: None,
+    }
+}
+
+impl From<gaitstats::Error> for Fail {
+    fn from(e: gaitstats::Error) -> Self {
+        let message = chain(&e);
+        match e {
+            gaitstats::Error::Input {
+                path,
+                row,
+                column,
+                value,
+                ..
+            } => Fail::Input {
+                message,
+                file: Some(path.display().to_string()),
+                row,
+                column,
+                value,
+            },
+            gaitstats::Error::Io { path, .. } | gaitstats::Error::Csv { path, .. } => {
+                file_only(message, &path)
+            }
+            _ => Fail::Study(message),
+        }
+    }
+}
+
+impl From<gait_study::StudyError> for Fail {
+    fn from(e: gait_study::StudyError) -> Self {
+        match e {
+            gait_study::StudyError::Input(inner) => inner.into(),
+            gait_study::StudyError::Io { ref path, .. } => file_only(chain(&e), path),
+            other => Fail::Study(chain(&other)),
+        }
+    }
+}
+
+impl From<analysis::AnalysisError> for Fail {
+    fn from(e: analysis::AnalysisError) -> Self {
+        Fail::Study(chain(&e))
+    }
+}
+
+fn model_fail(e: &dyn std::error::Error) -> Fail {
+    Fail::Model(chain(e))
+}
+
+fn c3d_fail(e: &C3dError, file: &Path) -> Fail {
+    file_only(chain(e), file)
+}
+
+impl Fail {
+    fn into_py(self, py: Python<'_>) -> PyErr {
+        match self {
+            Fail::Input {
+                message,
+                file,
+                row,
+                column,
+                value,
+            } => {
+                let err = InputError::new_err(message);
+                let v = err.value(py);
+                // Setting attributes on a fresh exception instance cannot fail.
+                let _ = v.setattr("file", file);
+                let _ = v.setattr("row", row);
+                let _ = v.setattr("column", column);
+                let _ = v.setattr("value", value);
+                err
+            }
+            Fail::Study(m) => StudyError::new_err(m),
+            Fail::Model(m) => ModelError::new_err(m),
+        }
+    }
+}
+
+/// Runs `work` with the GIL released, then raises a pending Ctrl-C.
+fn detached<T: Send>(py: Python<'_>, work: impl Send + FnOnce() -> Result<T, Fail>) -> PyResult<T> {
+    let out = py.detach(work);
+    py.check_signals()?;
+    out.map_err(|f| f.into_py(py))
+}
+
+/// The JSON handed to Python: the CLI's report and the tables of its text/CSV output.
+#[derive(Serialize)]
+struct Out<'a, R: Serialize> {
+    report: &'a R,
+    tables: &'a [Table],
+}
+
+fn out_json<R: Serialize>(report: &R, tables: &[Table]) -> Result<String, Fail> {
+    serde_json::to_string(&Out { report, tables })
+        .map_err(|e| Fail::Study(format!("internal: serialising the report: {e}")))
+}
+
+/// The study's inputs, as the CLI's `--study`, `--legs`, `--kinematics` and criteria.
+struct Inputs {
+    study: Option<PathBuf>,
+    legs: Option<PathBuf>,
+    kinematics: Vec<String>,
+    /// Criteria overrides: sections of a criteria file as JSON (`{"botox": {"months":
+    /// 3}}`), over the study's criteria; with `preset`, over that preset.
+    criteria: Option<String>,
+}
+
+/// `base` with the criteria-file sections of `over` on top (a `preset` key starts from
+/// that preset instead); unknown sections and keys are errors, as in a criteria file.
+fn criteria_over(base: &Criteria, over: &str) -> Result<Criteria, Fail> {
+    let over: toml::Table = serde_json::from_str(over).map_err(|e| {
+        Fail::Study(format!(
+            "criteria: {e} (give sections of a criteria file, e.g. botox={{\"months\": 3}})"
+        ))
+    })?;
+    let table = if over.contains_key("preset") {
+        over
+    } else {
+        let mut t = toml::Table::try_from(base)
+            .map_err(|e| Fail::Study(format!("internal: criteria as TOML: {e}")))?;
+        for (section, value) in over {
+            match (t.get_mut(&section), value) {
+                (Some(toml::Value::Table(into)), toml::Value::Table(o)) => into.extend(o),
+                (_, v) => {
+                    t.insert(section, v);
+                }
+            }
+        }
+        t.insert("preset".into(), toml::Value::String("none".into()));
+        t
+    };
+    Ok(Criteria::from_table(table)?)
+}
+
+impl Inputs {
+    fn study(&self) -> Result<Study, Fail> {
+        let mut study = match &self.study {
+            Some(p) => Study::from_toml(p)?,
+            None => Study::brunner2008(),
+        };
+        if let Some(over) = &self.criteria {
+            let c = criteria_over(study.criteria(), over)?;
+            study.set_criteria(c);
+        }
+        Ok(study)
+    }
+
+    fn load_with(&self, study: Study) -> Result<(Study, Clinic, DataNote), Fail> {
+        let (legs, kinematics) = match (&self.legs, study.data()) {
+            (Some(l), _) => (l.clone(), self.kinematics.clone()),
+            (None, Some(d)) => (d.legs.clone(), d.kinematics.clone()),
+            (None, None) => {
+                return Err(Fail::Study(format!(
+                    "give legs and kinematics (study `{}` has no [data] section)",
+                    study.name()
+                )))
+            }
+        };
+        if kinematics.is_empty() {
+            return Err(Fail::Study("give the kinematics with the legs".into()));
+        }
+        let clinic = Clinic::load(&study, &legs, &kinematics)?;
+        let data = DataNote {
+            legs: legs.display().to_string(),
+            kinematics,
+            synthetic_sample: false,
+            study: study.name().to_owned(),
+            study_file: study.path().map(|p| p.display().to_string()),
+        };
+        Ok((study, clinic, data))
+    }
+
+    fn load(&self) -> Result<(Study, Clinic, DataNote), Fail> {
+        let study = self.study()?;
+        self.load_with(study)
+    }
+}
+
+/// The cohort: `{"report": <gaitkit cohort --format json>, "tables": [...]}`.
+#[pyfunction]
+#[pyo3(signature = (study, legs, kinematics, criteria))]
+fn cohort(
+    py: Python<'_>,
+    study: Option<PathBuf>,
+    legs: Option<PathBuf>,
+    kinematics: Vec<String>,
+    criteria: Option<String>,
+) -> PyResult<String> {
+    let inputs = Inputs {
+        study,
+        legs,
+        kinematics,
+        criteria,
+    };
+    detached(py, move || {
+        let (_, clinic, _) = inputs.load()?;
+        let report = clinic.cohort.report();
+        out_json(report, &tables::cohort_tables(report))
+    })
+}
+
+/// The per-leg parameters as CSV (`gaitkit params --out -`), with extra windows
+/// `NAME=START:END`.
+#[pyfunction]
+#[pyo3(signature = (study, legs, kinematics, criteria, windows))]
+fn params<'py>(
+    py: Python<'py>,
+    study: Option<PathBuf>,
+    legs: Option<PathBuf>,
+    kinematics: Vec<String>,
+    criteria: Option<String>,
+    windows: Vec<String>,
+) -> PyResult<Bound<'py, PyBytes>> {
+    let inputs = Inputs {
+        study,
+        legs,
+        kinematics,
+        criteria,
+    };
+    let csv = detached(py, move || {
+        let (study, clinic, _) = inputs.load()?;
+        let mut all = gait_study::params::windows(&study);
+        for spec in &windows {
+            let w = Window::parse(spec)?;
+            if all.iter().any(|x| x.name() == w.name()) {
+                return Err(Fail::Study(format!(
+                    "window {spec}: a window named `{}` exists already",
+                    w.name()
+                )));
+            }
+            all.push(w);
+        }
+        let table = ParamTable::compute(&clinic.cohort, &clinic.kinematics, &all);
+        let mut buf = Vec::new();
+        gait_study::params::write_csv(&table, &mut buf)
+            .map_err(|e| Fail::Study(format!("internal: writing the CSV: {e}")))?;
+        Ok(buf)
+    })?;
+    Ok(PyBytes::new(py, &csv))
+}
+
+/// The study's analysis: `{"report": <gaitkit analyze --format json>, "tables": [...]}`.
+#[pyfunction]
+#[pyo3(signature = (study, legs, kinematics, criteria))]
+fn analyze(
+    py: Python<'_>,
+    study: Option<PathBuf>,
+    legs: Option<PathBuf>,
+    kinematics: Vec<String>,
+    criteria: Option<String>,
+) -> PyResult<String> {
+    let inputs = Inputs {
+        study,
+        legs,
+        kinematics,
+        criteria,
+    };
+    detached(py, move || {
+        let (study, clinic, _) = inputs.load()?;
+        let report = clinic.analyze(&study)?;
+        let mut t = tables::cohort_tables(&report.cohort);
+        t.extend(tables::analysis_tables(&report));
+        out_json(&report, &t)
+    })
+}
+
+/// The curves' settings, as `gaitkit curves`' flags.
+#[derive(serde::Deserialize, Default)]
+#[serde(default, deny_unknown_fields)]
+struct CurvesOptions {
+    variables: Vec<String>,
+    groups: Vec<String>,
+    condition: Option<String>,
+    alpha: Option<f64>,
+    welch: bool,
+    unit: Option<String>,
+}
+
+fn curves_config(study: &Study, o: &CurvesOptions) -> Result<CurvesConfig, Fail> {
+    let mut c = CurvesConfig::default();
+    if !o.variables.is_empty() {
+        c.variables = o
+            .variables
+            .iter()
+            .map(|v| analysis::parameter(v))
+            .collect::<Result<_, _>>()?;
+    }
+    let groups = if o.groups.is_empty() {
+        study.group_names().into_iter().take(2).collect()
+    } else {
+        o.groups.clone()
+    };
+    let [a, b] = groups.as_slice() else {
+        return Err(Fail::Study(format!(
+            "groups {groups:?}: give two groups, a and b"
+        )));
+    };
+    if a == b {
+        return Err(Fail::Study(format!("groups: `{a}` twice")));
+    }
+    c.group_a = a.clone();
+    c.group_b = b.clone();
+    c.alpha = Alpha::new(o.alpha.unwrap_or(0.05)).map_err(|e| Fail::Study(chain(&e)))?;
+    c.variance = if o.welch {
+        Variance::Welch
+    } else {
+        Variance::Pooled
+    };
+    if let Some(u) = &o.unit {
+        c.unit = u.parse()?;
+    }
+    c.condition = match &o.condition {
+        Some(x) if study.conditions().iter().any(|s| s == x) => Some(x.clone()),
+        Some(x) => {
+            return Err(Fail::Study(format!(
+                "condition `{x}`: the study's conditions are {}",
+                if study.conditions().is_empty() {
+                    "none".to_owned()
+                } else {
+                    study.conditions().join(", ")
+                }
+            )))
+        }
+        None => study.conditions().first().cloned(),
+    };
+    Ok(c)
+}
+
+/// The pointwise curves: `{"report": <gaitkit curves --format json>, "tables": [...]}`;
+/// `options` is JSON of `gaitkit curves`' flags (variables, groups, condition, alpha,
+/// welch, unit).
+#[pyfunction]
+#[pyo3(signature = (study, legs, kinematics, criteria, options))]
+fn curves(
+    py: Python<'_>,
+    study: Option<PathBuf>,
+    legs: Option<PathBuf>,
+    kinematics: Vec<String>,
+    criteria: Option<String>,
+    options: String,
+) -> PyResult<String> {
+    let inputs = Inputs {
+        study,
+        legs,
+        kinematics,
+        criteria,
+    };
+    detached(py, move || {
+        let o: CurvesOptions = serde_json::from_str(&options)
+            .map_err(|e| Fail::Study(format!("curves options: {e}")))?;
+        let (study, clinic, _) = inputs.load()?;
+        let config = curves_config(&study, &o)?;
+        let report = clinic.curves(&config)?;
+        out_json(&report, &tables::curves_tables(&report))
+    })
+}
+
+/// The model's parameters after `set` (name, value) overrides, and its postures (the
+/// built-in file, or `postures`) — as `gaitkit simulate --set/--postures`.
+fn model_inputs(
+    set: &[(String, String)],
+    postures: Option<&Path>,
+) -> Result<(Parameters, PostureLibrary), Fail> {
+    let mut params = Parameters::default();
+    for (name, value) in set {
+        params
+            .set(name.trim(), value.trim())
+            .map_err(|e| model_fail(&e))?;
+    }
+    let library = match postures {
+        Some(p) => PostureLibrary::from_file(p).map_err(|e| match &e {
+            triceps_sim::PostureError::Io { .. } => file_only(chain(&e), p),
+            _ => model_fail(&e),
+        })?,
+        None => PostureLibrary::builtin().map_err(|e| model_fail(&e))?,
+    };
+    Ok((params, library))
+}
+
+fn muscles(name: &str) -> Result<Vec<Muscle>, Fail> {
+    Ok(match name {
+        "soleus" => vec![Muscle::Soleus],
+        "gastrocnemius" => vec![Muscle::Gastrocnemius],
+        "both" => vec![Muscle::Both],
+        "all" => Muscle::ALL.to_vec(),
+        other => {
+            return Err(Fail::Model(format!(
+                "muscle `{other}`: expected soleus, gastrocnemius, both or all"
+            )))
+        }
+    })
+}
+
+/// `gaitkit simulate --format json`'s report.
+#[derive(Serialize)]
+struct SimulateReport<'a> {
+    runs: &'a [RunResult],
+    claims: Option<Vec<ClaimVerdict>>,
+    postures_file: String,
+    parameters: &'a Parameters,
+}
+
+/// Runs the model: `{"report": <gaitkit simulate --format json>, "tables": [...]}`.
+/// One run at a time with the GIL released; Ctrl-C between runs stops it.
+#[pyfunction]
+#[pyo3(signature = (posture_set, muscle, posture, side, set, postures))]
+fn simulate(
+    py: Python<'_>,
+    posture_set: String,
+    muscle: String,
+    posture: String,
+    side: String,
+    set: Vec<(String, String)>,
+    postures: Option<PathBuf>,
+) -> PyResult<String> {
+    let fail = |f: Fail| f.into_py(py);
+    let (params, library) = model_inputs(&set, postures.as_deref()).map_err(fail)?;
+    let pset = library
+        .set(&posture_set)
+        .map_err(|e| fail(model_fail(&e)))?;
+    let chosen = if posture == "all" {
+        pset.postures.clone()
+    } else {
+        match pset.posture(&posture) {
+            Some(p) => vec![p.clone()],
+            None => {
+                return Err(fail(Fail::Model(format!(
+                    "posture `{posture}`: no such posture in set `{}` (available: {}, or all)",
+                    pset.name,
+                    pset.postures
+                        .iter()
+                        .map(|p| p.name.as_str())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ))))
+            }
+        }
+    };
+    let muscles = muscles(&muscle).map_err(fail)?;
+    let side = match side.as_str() {
+        "R" | "r" | "right" => Side::Right,
+        "L" | "l" | "left" => Side::Left,
+        other => {
+            return Err(fail(Fail::Model(format!(
+                "side `{other}`: expected R or L"
+            ))))
+        }
+    };
+    let model = Model::new(params.clone()).map_err(|e| fail(model_fail(&e)))?;
+    let mut runs = Vec::new();
+    for &m in &muscles {
+        for p in &chosen {
+            let r = detached(py, || {
+                model.run(p, m, side).map_err(|e| {
+                    Fail::Model(format!(
+                        "posture `{}` × {} ({}): {}",
+                        p.name,
+                        m.name(),
+                        side.letter(),
+                        chain(&e)
+                    ))
+                })
+            })?;
+            runs.push(r);
+        }
+    }
+    let names: Vec<String> = chosen.iter().map(|p| p.name.clone()).collect();
+    let claims = (muscles.len() == 3)
+        .then(|| claims::evaluate(&runs, &names).ok())
+        .flatten();
+    let mut t = vec![tables::model_table(&runs), tables::runs_table(&runs)];
+    if let Some(c) = &claims {
+        t.push(tables::claims_table(c));
+    }
+    let report = SimulateReport {
+        runs: &runs,
+        claims,
+        postures_file: library.source.display().to_string(),
+        parameters: &params,
+    };
+    out_json(&report, &t).map_err(fail)
+}
+
+/// The model beside the clinic: `{"report": <gaitkit summary --format json>,
+/// "tables": [...]}`. The model sweep runs on every core, one muscle at a time, with
+/// the GIL released and a Ctrl-C check between muscles.
+#[pyfunction]
+#[pyo3(signature = (study, legs, kinematics, criteria, posture_set, set, postures))]
+#[allow(clippy::too_many_arguments)]
+fn summary(
+    py: Python<'_>,
+    study: Option<PathBuf>,
+    legs: Option<PathBuf>,
+    kinematics: Vec<String>,
+    criteria: Option<String>,
+    posture_set: String,
+    set: Vec<(String, String)>,
+    postures: Option<PathBuf>,
+) -> PyResult<String> {
+    let inputs = Inputs {
+        study,
+        legs,
+        kinematics,
+        criteria,
+    };
+    let (study, clinic, data) = detached(py, || inputs.load())?;
+    let fail = |f: Fail| f.into_py(py);
+    let (params, library) = model_inputs(&set, postures.as_deref()).map_err(fail)?;
+    let pset = library
+        .set(&posture_set)
+        .map_err(|e| fail(model_fail(&e)))?;
+    let model = Model::new(params.clone()).map_err(|e| fail(model_fail(&e)))?;
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let mut runs = Vec::new();
+    for m in Muscle::ALL {
+        runs.extend(detached(py, || {
+            model
+                .sweep_on(pset, &[m], Side::Right, threads)
+                .map_err(|e| model_fail(&e))
+        })?);
+    }
+    detached(py, move || {
+        let report = gait_study::summary::assemble(
+            &study,
+            clinic.summary_input(data),
+            &pset.name,
+            params,
+            &runs,
+        )?;
+        out_json(&report, &tables::summary_tables(&report))
+    })
+}
+
+/// An opened C3D file: header, parameters, points and analogs (arrays as f64 bytes,
+/// native order; NaN for a missing point sample).
+#[pyfunction]
+fn read_c3d<'py>(py: Python<'py>, path: PathBuf) -> PyResult<Bound<'py, PyDict>> {
+    struct Read {
+        header: gait_c3d::binary::Header,
+        capture: Capture,
+        points: Vec<f64>,
+        analogs: Vec<f64>,
+        analog_samples: usize,
+    }
+    let p = path.clone();
+    let r = detached(py, move || {
+        let bytes =
+            std::fs::read(&p).map_err(|e| file_only(format!("{}: {e}", p.display()), &p))?;
+        let capture = Capture::from_bytes(&p, &bytes).map_err(|e| c3d_fail(&e, &p))?;
+        let header = gait_c3d::binary::read_layout(&p, &bytes)
+            .map_err(|e| c3d_fail(&e, &p))?
+            .header;
+        let n = capture.point_labels().len();
+        let frames = capture.frames();
+        let mut points = vec![f64::NAN; frames * n * 3];
+        for i in 0..n {
+            for (f, s) in capture
+                .point_samples(i)
+                .into_iter()
+                .enumerate()
+                .take(frames)
+            {
+                if let Some(xyz) = s {
+                    points[(f * n + i) * 3..(f * n + i) * 3 + 3].copy_from_slice(&xyz);
+                }
+            }
+        }
+        let channels: Vec<Vec<f64>> = (0..capture.analog_labels().len())
+            .map(|i| capture.analog_channel(i))
+            .collect();
+        let analog_samples = channels.first().map_or(0, Vec::len);
+        let mut analogs = vec![f64::NAN; channels.len() * analog_samples];
+        for (c, ch) in channels.iter().enumerate() {
+            for (s, x) in ch.iter().enumerate().take(analog_samples) {
+                analogs[s * channels.len() + c] = *x;
+            }
+        }
+        Ok(Read {
+            header,
+            capture,
+            points,
+            analogs,
+            analog_samples,
+        })
+    })?;
+    let c = &r.capture;
+    let h = PyDict::new(py);
+    h.set_item("parameter_block", r.header.parameter_block)?;
+    h.set_item("points", r.header.points)?;
+    h.set_item("analog_per_frame", r.header.analog_per_frame)?;
+    h.set_item("first_frame", r.header.first_frame)?;
+    h.set_item("last_frame", r.header.last_frame)?;
+    h.set_item("scale", r.header.scale)?;
+    h.set_item("data_block", r.header.data_block)?;
+    h.set_item("frame_rate", r.header.frame_rate)?;
+    let params = PyDict::new(py);
+    let mut all: Vec<_> = c.parameters().iter().collect();
+    all.sort_by(|a, b| (a.0, a.1).cmp(&(b.0, b.1)));
+    for (group, name, p) in all {
+        let g = match params.get_item(group)? {
+            Some(g) => g.cast_into::<PyDict>()?,
+            None => {
+                let g = PyDict::new(py);
+                params.set_item(group, &g)?;
+                g
+            }
+        };
+        match p.strings() {
+            Some(s) => g.set_item(name, PyList::new(py, s)?)?,
+            None => g.set_item(name, p.numbers().unwrap_or_default())?,
+        }
+    }
+    let events = PyList::empty(py);
+    for e in c.events() {
+        let d = PyDict::new(py);
+        d.set_item("side", e.side.letter())?;
+        d.set_item("kind", format!("{:?}", e.kind))?;
+        d.set_item("time_s", e.time_s)?;
+        d.set_item("frame", e.capture_frame)?;
+        events.append(d)?;
+    }
+    let out = PyDict::new(py);
+    out.set_item("path", path)?;
+    out.set_item("header", h)?;
+    out.set_item("parameters", params)?;
+    out.set_item("point_rate", c.point_rate())?;
+    out.set_item("first_frame", c.first_frame())?;
+    out.set_item("frames", c.frames())?;
+    out.set_item("point_labels", PyList::new(py, c.point_labels())?)?;
+    out.set_item("points", PyBytes::new(py, f64s_bytes(&r.points).as_slice()))?;
+    out.set_item("analog_rate", c.analog_rate())?;
+    out.set_item("analog_labels", PyList::new(py, c.analog_labels())?)?;
+    let units: Vec<&str> = (0..c.analog_labels().len())
+        .map(|i| c.analog_unit(i))
+        .collect();
+    out.set_item("analog_units", units)?;
+    out.set_item("analog_samples", r.analog_samples)?;
+    out.set_item(
+        "analogs",
+        PyBytes::new(py, f64s_bytes(&r.analogs).as_slice()),
+    )?;
+    out.set_item("events", events)?;
+    Ok(out)
+}
+
+fn f64s_bytes(v: &[f64]) -> Vec<u8> {
+    v.iter().flat_map(|x| x.to_ne_bytes()).collect()
+}
+
+fn collect_c3d(dir: &Path, out: &mut Vec<PathBuf>) -> Result<(), Fail> {
+    let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)
+        .and_then(|rd| rd.map(|e| e.map(|e| e.path())).collect())
+        .map_err(|e| file_only(format!("reading directory {}: {e}", dir.display()), dir))?;
+    entries.sort();
+    for p in entries {
+        if p.is_dir() {
+            collect_c3d(&p, out)?;
+        } else if p.extension().is_some_and(|e| e.eq_ignore_ascii_case("c3d")) {
+            out.push(p);
+        }
+    }
+    Ok(())
+}
+
+/// Imports C3D files (and directories searched for `*.c3d`) into the kinematics table,
+/// as CSV (`gaitkit import-c3d --strict --out`); the first file that cannot be read
+/// raises.
+#[pyfunction]
+#[pyo3(signature = (inputs, patient, visit_date))]
+fn import_c3d<'py>(
+    py: Python<'py>,
+    inputs: Vec<PathBuf>,
+    patient: Option<String>,
+    visit_date: Option<String>,
+) -> PyResult<Bound<'py, PyBytes>> {
+    let csv = detached(py, move || {
+        if let Some(d) = &visit_date {
+            if !gait_c3d::import::is_iso_date(d) {
+                return Err(Fail::Study(format!(
+                    "visit_date {d:?}: expected a date YYYY-MM-DD"
+                )));
+            }
+        }
+        let options = ImportOptions {
+            patient_id: patient,
+            visit_date,
+            ..Default::default()
+        };
+        let mut paths = Vec::new();
+        for input in &inputs {
+            if input.is_dir() {
+                collect_c3d(input, &mut paths)?;
+            } else {
+                paths.push(input.clone());
+            }
+        }
+        if paths.is_empty() {
+            return Err(Fail::Study(format!("no .c3d files in {inputs:?}")));
+        }
+        let files = paths
+            .iter()
+            .map(|p| import_file(p, &options).map_err(|e| c3d_fail(&e, p)))
+            .collect::<Result<Vec<FileImport>, Fail>>()?;
+        let rows: Vec<_> = files.iter().flat_map(FileImport::trials).collect();
+        for (i, (k, _)) in rows.iter().enumerate() {
+            if rows[..i].iter().any(|(o, _)| {
+                o.patient_id == k.patient_id
+                    && o.side == k.side
+                    && o.visit_date == k.visit_date
+                    && o.trial == k.trial
+            }) {
+                return Err(Fail::Study(format!(
+                    "trial {} of patient {} side {} appears twice (two files with the same name for one leg)",
+                    k.trial,
+                    k.patient_id,
+                    k.side.letter()
+                )));
+            }
+        }
+        let mut buf = Vec::new();
+        write_table(&mut buf, &rows, Path::new("<memory>"))
+            .map_err(|e| Fail::Study(format!("internal: writing the table: {}", chain(&e))))?;
+        Ok(buf)
+    })?;
+    Ok(PyBytes::new(py, &csv))
+}
+
+#[pymodule]
+fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add("GaitkitError", py.get_type::<GaitkitError>())?;
+    m.add("InputError", py.get_type::<InputError>())?;
+    m.add("StudyError", py.get_type::<StudyError>())?;
+    m.add("ModelError", py.get_type::<ModelError>())?;
+    m.add_function(wrap_pyfunction!(cohort, m)?)?;
+    m.add_function(wrap_pyfunction!(params, m)?)?;
+    m.add_function(wrap_pyfunction!(analyze, m)?)?;
+    m.add_function(wrap_pyfunction!(curves, m)?)?;
+    m.add_function(wrap_pyfunction!(simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(summary, m)?)?;
+    m.add_function(wrap_pyfunction!(read_c3d, m)?)?;
+    m.add_function(wrap_pyfunction!(import_c3d, m)?)?;
+    Ok(())
+}

@@ -1,0 +1,289 @@
+"""`import gaitkit` against the CLI: every function gives the CLI's JSON (or its CSV
+files) for the same inputs; a DataFrame in memory gives what its file gives; each
+error type carries where; the GIL is released and Ctrl-C stops the model.
+
+Where each expected value comes from: the `gaitkit` binary of the same workspace
+(conftest.GAITKIT), run on the same files, compared exactly (the same libraries
+compute both; the JSON's floats round-trip)."""
+
+import _thread
+import threading
+import time
+
+import numpy as np
+import pandas as pd
+import polars as pl
+import pytest
+from polars.testing import assert_frame_equal
+
+import gaitkit
+from conftest import (
+    C3D_DIR,
+    KINEMATICS,
+    LEGS,
+    PAIRED_STUDY,
+    SAMPLE,
+    assert_frame_is_csv,
+    cli,
+    cli_csv_dir,
+    cli_json,
+)
+
+FLATFOOT = C3D_DIR / "PiG_Motion-FlatFoot-Full.c3d"
+
+
+# ----------------------------------------------------------------- the CLI's JSON
+
+
+def test_cohort_equals_cli_json_and_csv(tmp_path):
+    c = gaitkit.cohort(LEGS, KINEMATICS)
+    assert c.to_dict() == cli_json("cohort", *SAMPLE)
+    out = cli_csv_dir(tmp_path, "cohort", *SAMPLE)
+    for name, frame in c.tables.items():
+        assert_frame_is_csv(frame, out / f"{name}.csv")
+    assert c.removed.height == len(c.to_dict()["removed"]) > 0
+    assert c.flow["legs_left"].to_list() == [s["legs_left"] for s in c.to_dict()["steps"]]
+
+
+def test_criteria_keywords_equal_cli_flags():
+    c = gaitkit.cohort(
+        LEGS, KINEMATICS, botox={"months": 3}, pf_at_initial_contact={"enabled": False}
+    )
+    expected = cli_json("cohort", *SAMPLE, "--botox-months", "3", "--no-pf-criterion")
+    assert c.to_dict() == expected
+    # and they change the cohort (the test could fail)
+    assert expected != cli_json("cohort", *SAMPLE)
+    none = gaitkit.cohort(LEGS, KINEMATICS, preset="none")
+    assert none.to_dict()["steps"] == [] or all(
+        s["removed_legs"] == 0 for s in none.to_dict()["steps"]
+    )
+
+
+def test_analyze_equals_cli_json_and_csv(tmp_path, analyze_json):
+    a = gaitkit.analyze(LEGS, KINEMATICS)
+    d = a.to_dict()
+    assert d == analyze_json
+    out = cli_csv_dir(tmp_path, "analyze", *SAMPLE)
+    assert sorted(p.stem for p in out.glob("*.csv")) == sorted(a.tables)
+    for name, frame in a.tables.items():
+        assert_frame_is_csv(frame, out / f"{name}.csv")
+    # the named DataFrames are the JSON's records, one row each, the CLI's keys
+    for name in ("descriptives", "correlations", "comparisons"):
+        frame = getattr(a, name)
+        assert frame.height == len(d[name]) > 0
+        assert frame.to_dicts()[0]["p" if name != "descriptives" else "mean"] == d[name][0][
+            "p" if name != "descriptives" else "mean"
+        ]
+    assert a.removed.height == len(d["cohort"]["removed"])
+    assert a.correlations.to_pandas()["rho"].tolist() == [r["rho"] for r in d["correlations"]]
+
+
+def test_paired_study_equals_cli():
+    a = gaitkit.analyze(study=PAIRED_STUDY)
+    assert a.to_dict() == cli_json("analyze", "--study", PAIRED_STUDY)
+    assert any(r["design"] == "paired" for r in a.to_dict()["comparisons"])
+
+
+def test_params_equals_cli_csv(tmp_path):
+    out = tmp_path / "params.csv"
+    cli("params", *SAMPLE, "--window", "early=0:10", "--out", out)
+    expected = pl.read_csv(out, infer_schema_length=None)
+    got = gaitkit.params(LEGS, KINEMATICS, windows=["early=0:10"])
+    assert_frame_equal(got, expected)
+    assert "ankle_plantarflexion_early_deg" in got.columns
+    assert got.to_pandas().shape == expected.shape
+
+
+def test_curves_equal_cli_json_with_numpy_arrays(tmp_path):
+    c = gaitkit.curves(LEGS, KINEMATICS, variables=["hip_flexion", "knee_flexion"], welch=True)
+    d = cli_json("curves", *SAMPLE, "--variables", "hip_flexion,knee_flexion", "--welch")
+    assert c.to_dict() == d
+    out = cli_csv_dir(tmp_path, "curves", *SAMPLE, "--variables", "hip_flexion,knee_flexion", "--welch")
+    for name, frame in c.tables.items():
+        assert_frame_is_csv(frame, out / f"{name}.csv")
+    hip = c.variables["hip_flexion"]
+    samples = d["variables"][0]["samples"]
+    assert isinstance(hip.mean_a, np.ndarray) and hip.mean_a.shape == (101,)
+    np.testing.assert_array_equal(hip.mean_a, [s["mean_a"] for s in samples])
+    np.testing.assert_array_equal(hip.p, [np.nan if s["p"] is None else s["p"] for s in samples])
+    assert hip.significant.dtype == bool
+    assert c.samples.height == 2 * 101
+
+
+def test_simulate_equals_cli_json():
+    sim = gaitkit.simulate(
+        "equinus", "soleus", posture="standing", set={"contact_stiffness_n_per_m": "2e5"}, report=True
+    )
+    d = cli_json(
+        "simulate", "--muscle", "soleus", "--posture", "standing",
+        "--set", "contact_stiffness_n_per_m=2e5",
+    )
+    assert sim.to_dict() == d
+    runs = gaitkit.simulate("equinus", "soleus", posture="standing", set={"contact_stiffness_n_per_m": "2e5"})
+    assert isinstance(runs, pl.DataFrame) and runs.height == 1
+    assert runs["pelvic_retraction_change_deg"][0] == d["runs"][0]["changes_deg"]["pelvic_retraction"]
+
+
+def test_simulate_all_equals_cli_json():
+    sim = gaitkit.simulate(report=True)
+    d = cli_json("simulate")
+    assert sim.to_dict() == d
+    assert sim.runs.height == len(d["runs"]) == 24
+    assert sim.claims.height == len(d["claims"])
+
+
+def test_summary_equals_cli_json():
+    s = gaitkit.summary(LEGS, KINEMATICS)
+    assert s.to_dict() == cli_json("summary", *SAMPLE)
+    assert len(s.tables) > 2
+
+
+def test_import_c3d_equals_cli_out(tmp_path):
+    out = tmp_path / "kin.csv"
+    cli("import-c3d", FLATFOOT, "--visit-date", "2024-05-01", "--out", out, "--strict")
+    expected = pl.read_csv(out, infer_schema_length=None)
+    got = gaitkit.import_c3d(FLATFOOT, visit_date="2024-05-01")
+    assert_frame_equal(got, expected)
+    assert got.height > 0
+
+
+def test_read_c3d_agrees_with_the_import():
+    c = gaitkit.read_c3d(FLATFOOT)
+    report = cli_json("import-c3d", FLATFOOT, "--visit-date", "2024-05-01", "--out", "/dev/null")
+    f = report["files"][0]
+    assert c.point_rate == f["point_rate_hz"] == 100.0
+    for side in f["sides"]:
+        for label in side["labels"]:
+            assert label in c.point_labels
+    h = c.header
+    assert c.points.shape == (h["last_frame"] - h["first_frame"] + 1, h["points"], 3)
+    assert c.parameters["POINT"]["RATE"] == [100.0]
+    assert c.analog_rate == 1000.0 and "R_GL" in [l.strip() for l in c.analog_labels]
+    assert c.analogs.shape == (c.points.shape[0] * h["analog_per_frame"] // len(c.analog_labels), len(c.analog_labels))
+    hip = c.point(next(l for l in c.point_labels if l.endswith("LHipAngles")))
+    assert np.isfinite(hip).any()
+    assert len(c.events) == 12
+
+
+# ------------------------------------------------- a DataFrame in memory, its file
+
+
+@pytest.mark.parametrize("reader", [pl.read_csv, pd.read_csv], ids=["polars", "pandas"])
+def test_dataframes_give_what_their_files_give(reader, analyze_json):
+    legs, kin = reader(LEGS), reader(KINEMATICS)
+    assert gaitkit.analyze(legs, kin).to_dict() == analyze_json
+    assert gaitkit.cohort(legs, kin).to_dict() == gaitkit.cohort(LEGS, KINEMATICS).to_dict()
+    assert_frame_equal(gaitkit.params(legs, [kin]), gaitkit.params(LEGS, KINEMATICS))
+
+
+# ---------------------------------------------------------------------- errors
+
+
+def bad_legs(tmp_path):
+    text = LEGS.read_text().splitlines()
+    header = text[0].split(",")
+    col = header.index("side")
+    cells = text[3].split(",")
+    cells[col] = "X"
+    text[3] = ",".join(cells)
+    p = tmp_path / "legs.csv"
+    p.write_text("\n".join(text) + "\n")
+    return p
+
+
+def test_input_error_names_file_row_column_value(tmp_path):
+    p = bad_legs(tmp_path)
+    with pytest.raises(gaitkit.InputError) as e:
+        gaitkit.cohort(p, KINEMATICS)
+    err = e.value
+    assert (err.file, err.row, err.column, err.value) == (str(p), 4, "side", "X")
+    # the CLI says the same
+    assert str(err) in cli("cohort", "--legs", p, "--kinematics", KINEMATICS, check=False).stderr
+    assert isinstance(err, gaitkit.GaitkitError)
+
+
+def test_input_error_from_a_dataframe_names_the_dataframe(tmp_path):
+    df = pl.read_csv(bad_legs(tmp_path), infer_schema_length=0)
+    with pytest.raises(gaitkit.InputError) as e:
+        gaitkit.analyze(df, KINEMATICS)
+    assert (e.value.file, e.value.row, e.value.column, e.value.value) == (
+        "<legs DataFrame>", 4, "side", "X",
+    )
+    assert "<legs DataFrame>" in str(e.value) and "gaitkit-" not in str(e.value)
+
+
+def test_missing_file_is_an_input_error():
+    with pytest.raises(gaitkit.InputError) as e:
+        gaitkit.params("/nonexistent/legs.csv", KINEMATICS)
+    assert e.value.file == "/nonexistent/legs.csv" and e.value.row is None
+
+
+def test_c3d_errors_are_input_errors():
+    for name in ("Empty.c3d", "badParameterOffset.c3d"):
+        path = C3D_DIR / name
+        with pytest.raises(gaitkit.InputError) as e:
+            gaitkit.read_c3d(path)
+        assert e.value.file == str(path)
+        with pytest.raises(gaitkit.InputError):
+            gaitkit.import_c3d(path, visit_date="2024-05-01")
+
+
+def test_study_errors():
+    with pytest.raises(gaitkit.StudyError, match="unknown criterion `botoxx`"):
+        gaitkit.cohort(LEGS, KINEMATICS, botoxx={"months": 3})
+    with pytest.raises(gaitkit.StudyError, match="no key `month`"):
+        gaitkit.cohort(LEGS, KINEMATICS, botox={"month": 3})
+    with pytest.raises(gaitkit.StudyError):
+        gaitkit.params(LEGS, KINEMATICS, windows=["bad=50:10"])
+    with pytest.raises(gaitkit.StudyError):
+        gaitkit.curves(LEGS, KINEMATICS, groups=["hemiplegia", "nobody"])
+    with pytest.raises(gaitkit.StudyError):
+        gaitkit.import_c3d(FLATFOOT, visit_date="May 1st")
+
+
+def test_model_errors():
+    with pytest.raises(gaitkit.ModelError, match="unknown parameter `nope`"):
+        gaitkit.simulate(set={"nope": 1})
+    with pytest.raises(gaitkit.ModelError):
+        gaitkit.simulate("no_such_set")
+    with pytest.raises(gaitkit.ModelError):
+        gaitkit.simulate(muscle="biceps")
+
+
+# ------------------------------------------------------------- GIL and Ctrl-C
+
+
+def test_simulate_releases_the_gil():
+    ticks = []
+    stop = threading.Event()
+
+    def tick():
+        while not stop.is_set():
+            ticks.append(time.perf_counter())
+            time.sleep(0.005)
+
+    t = threading.Thread(target=tick)
+    t.start()
+    time.sleep(0.05)
+    start = time.perf_counter()
+    gaitkit.simulate()
+    end = time.perf_counter()
+    stop.set()
+    t.join()
+    during = [x for x in ticks if start <= x <= end]
+    # the second thread kept running throughout: many ticks, no long gap
+    assert end - start > 0.5
+    assert len(during) > 20
+    gaps = np.diff([start, *during, end])
+    assert gaps.max() < 0.25 * (end - start)
+
+
+def test_ctrl_c_stops_simulate():
+    full = time.perf_counter()
+    timer = threading.Timer(0.3, _thread.interrupt_main)
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        gaitkit.simulate()
+    elapsed = time.perf_counter() - full
+    timer.join()
+    assert elapsed < 1.5

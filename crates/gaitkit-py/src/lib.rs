@@ -12,7 +12,7 @@
 
 use std::path::{Path, PathBuf};
 
-use gait_c3d::{import_file, write_table, C3dError, Capture, FileImport, ImportOptions};
+use gait_c3d::{import_file, write_table, C3dError, FileImport, ImportOptions};
 use gait_study::{tables, Clinic, DataNote, Study, Table};
 use gaitstats::analysis::{self, CurvesConfig};
 use gaitstats::stats::{Alpha, Variance};
@@ -20,7 +20,7 @@ use gaitstats::{Criteria, ParamTable, Window};
 use pyo3::create_exception;
 use pyo3::exceptions::PyException;
 use pyo3::prelude::*;
-use pyo3::types::{PyBytes, PyDict, PyList};
+use pyo3::types::PyBytes;
 use serde::Serialize;
 use triceps_sim::claims::{self, ClaimVerdict};
 use triceps_sim::{Model, Muscle, Parameters, PostureLibrary, RunResult, Side};
@@ -617,116 +617,80 @@ fn summary(
     })
 }
 
-/// An opened C3D file: header, parameters, points and analogs (arrays as f64 bytes,
-/// native order; NaN for a missing point sample).
+/// An opened C3D file: `(info, header, points, frames, point_count, analogs,
+/// samples, channels)` — `info` the JSON of `gaitkit c3d-info --format json` for the
+/// file, `header` the JSON of every header field, the arrays as f64 bytes in native
+/// order (points frames × points × 3, NaN where missing; analogs samples × channels).
 #[pyfunction]
-fn read_c3d<'py>(py: Python<'py>, path: PathBuf) -> PyResult<Bound<'py, PyDict>> {
-    struct Read {
-        header: gait_c3d::binary::Header,
-        capture: Capture,
-        points: Vec<f64>,
-        analogs: Vec<f64>,
-        analog_samples: usize,
-    }
-    let p = path.clone();
+#[allow(clippy::type_complexity)]
+fn read_c3d<'py>(
+    py: Python<'py>,
+    path: PathBuf,
+) -> PyResult<(
+    String,
+    String,
+    Bound<'py, PyBytes>,
+    usize,
+    usize,
+    Bound<'py, PyBytes>,
+    usize,
+    usize,
+)> {
     let r = detached(py, move || {
-        let bytes =
-            std::fs::read(&p).map_err(|e| file_only(format!("{}: {e}", p.display()), &p))?;
-        let capture = Capture::from_bytes(&p, &bytes).map_err(|e| c3d_fail(&e, &p))?;
-        let header = gait_c3d::binary::read_layout(&p, &bytes)
-            .map_err(|e| c3d_fail(&e, &p))?
-            .header;
-        let n = capture.point_labels().len();
-        let frames = capture.frames();
-        let mut points = vec![f64::NAN; frames * n * 3];
-        for i in 0..n {
-            for (f, s) in capture
-                .point_samples(i)
-                .into_iter()
-                .enumerate()
-                .take(frames)
-            {
-                if let Some(xyz) = s {
-                    points[(f * n + i) * 3..(f * n + i) * 3 + 3].copy_from_slice(&xyz);
-                }
+        let bytes = std::fs::read(&path).map_err(|e| {
+            file_only(
+                format!("{}: cannot read the file: {e}", path.display()),
+                &path,
+            )
+        })?;
+        let file = gait_c3d::reader::read(&path, &bytes).map_err(|e| c3d_fail(&e, &path))?;
+        let internal = |e: serde_json::Error| Fail::Study(format!("internal: {e}"));
+        let info =
+            serde_json::to_string(&gait_c3d::info::file_info(&path, &file)).map_err(internal)?;
+        let h = &file.header;
+        let header = serde_json::to_string(&serde_json::json!({
+            "parameter_block": h.parameter_block,
+            "points": h.points,
+            "analog_per_frame": h.analog_per_frame,
+            "first_frame": h.first_frame,
+            "last_frame": h.last_frame,
+            "max_gap": h.max_gap,
+            "scale": h.scale,
+            "data_block": h.data_block,
+            "analog_samples_per_frame": h.analog_samples_per_frame,
+            "frame_rate": h.frame_rate,
+            "events": h.events.iter().map(|e| serde_json::json!({
+                "label": e.label, "time_s": e.time_s, "display": e.display,
+            })).collect::<Vec<_>>(),
+        }))
+        .map_err(internal)?;
+        let (frames, n) = (file.points.frames, file.points.count);
+        let mut points = Vec::with_capacity(frames * n * 3);
+        for f in 0..frames {
+            for i in 0..n {
+                points.extend(file.points.get(f, i).unwrap_or([f64::NAN; 3]));
             }
         }
-        let channels: Vec<Vec<f64>> = (0..capture.analog_labels().len())
-            .map(|i| capture.analog_channel(i))
-            .collect();
-        let analog_samples = channels.first().map_or(0, Vec::len);
-        let mut analogs = vec![f64::NAN; channels.len() * analog_samples];
-        for (c, ch) in channels.iter().enumerate() {
-            for (s, x) in ch.iter().enumerate().take(analog_samples) {
-                analogs[s * channels.len() + c] = *x;
+        let (samples, channels) = (file.analogs.samples(), file.analogs.count);
+        let mut analogs = Vec::with_capacity(samples * channels);
+        for s in 0..samples {
+            for c in 0..channels {
+                analogs.push(file.analogs.get(s, c).unwrap_or(f64::NAN));
             }
         }
-        Ok(Read {
-            header,
-            capture,
-            points,
-            analogs,
-            analog_samples,
-        })
+        Ok((info, header, points, frames, n, analogs, samples, channels))
     })?;
-    let c = &r.capture;
-    let h = PyDict::new(py);
-    h.set_item("parameter_block", r.header.parameter_block)?;
-    h.set_item("points", r.header.points)?;
-    h.set_item("analog_per_frame", r.header.analog_per_frame)?;
-    h.set_item("first_frame", r.header.first_frame)?;
-    h.set_item("last_frame", r.header.last_frame)?;
-    h.set_item("scale", r.header.scale)?;
-    h.set_item("data_block", r.header.data_block)?;
-    h.set_item("frame_rate", r.header.frame_rate)?;
-    let params = PyDict::new(py);
-    let mut all: Vec<_> = c.parameters().iter().collect();
-    all.sort_by(|a, b| (a.0, a.1).cmp(&(b.0, b.1)));
-    for (group, name, p) in all {
-        let g = match params.get_item(group)? {
-            Some(g) => g.cast_into::<PyDict>()?,
-            None => {
-                let g = PyDict::new(py);
-                params.set_item(group, &g)?;
-                g
-            }
-        };
-        match p.strings() {
-            Some(s) => g.set_item(name, PyList::new(py, s)?)?,
-            None => g.set_item(name, p.numbers().unwrap_or_default())?,
-        }
-    }
-    let events = PyList::empty(py);
-    for e in c.events() {
-        let d = PyDict::new(py);
-        d.set_item("side", e.side.letter())?;
-        d.set_item("kind", format!("{:?}", e.kind))?;
-        d.set_item("time_s", e.time_s)?;
-        d.set_item("frame", e.capture_frame)?;
-        events.append(d)?;
-    }
-    let out = PyDict::new(py);
-    out.set_item("path", path)?;
-    out.set_item("header", h)?;
-    out.set_item("parameters", params)?;
-    out.set_item("point_rate", c.point_rate())?;
-    out.set_item("first_frame", c.first_frame())?;
-    out.set_item("frames", c.frames())?;
-    out.set_item("point_labels", PyList::new(py, c.point_labels())?)?;
-    out.set_item("points", PyBytes::new(py, f64s_bytes(&r.points).as_slice()))?;
-    out.set_item("analog_rate", c.analog_rate())?;
-    out.set_item("analog_labels", PyList::new(py, c.analog_labels())?)?;
-    let units: Vec<&str> = (0..c.analog_labels().len())
-        .map(|i| c.analog_unit(i))
-        .collect();
-    out.set_item("analog_units", units)?;
-    out.set_item("analog_samples", r.analog_samples)?;
-    out.set_item(
-        "analogs",
-        PyBytes::new(py, f64s_bytes(&r.analogs).as_slice()),
-    )?;
-    out.set_item("events", events)?;
-    Ok(out)
+    let (info, header, points, frames, n, analogs, samples, channels) = r;
+    Ok((
+        info,
+        header,
+        PyBytes::new(py, &f64s_bytes(&points)),
+        frames,
+        n,
+        PyBytes::new(py, &f64s_bytes(&analogs)),
+        samples,
+        channels,
+    ))
 }
 
 fn f64s_bytes(v: &[f64]) -> Vec<u8> {

@@ -7,6 +7,8 @@ Where each expected value comes from: the `gaitkit` binary of the same workspace
 compute both; the JSON's floats round-trip)."""
 
 import _thread
+import csv
+import json
 import threading
 import time
 
@@ -147,22 +149,30 @@ def test_import_c3d_equals_cli_out(tmp_path):
     assert got.height > 0
 
 
-def test_read_c3d_agrees_with_the_import():
+def test_read_c3d_equals_cli_info_and_export(tmp_path):
     c = gaitkit.read_c3d(FLATFOOT)
-    report = cli_json("import-c3d", FLATFOOT, "--visit-date", "2024-05-01", "--out", "/dev/null")
-    f = report["files"][0]
-    assert c.point_rate == f["point_rate_hz"] == 100.0
-    for side in f["sides"]:
-        for label in side["labels"]:
-            assert label in c.point_labels
+    info = json.loads(cli("c3d-info", FLATFOOT, "--format", "json").stdout)[0]
+    assert c.to_dict() == info
+    assert c.point_rate == 100.0 and c.analog_rate == 1000.0 and "R_GL" in c.analog_labels
+    assert c.parameters["POINT"]["RATE"] == 100.0
     h = c.header
     assert c.points.shape == (h["last_frame"] - h["first_frame"] + 1, h["points"], 3)
-    assert c.parameters["POINT"]["RATE"] == [100.0]
-    assert c.analog_rate == 1000.0 and "R_GL" in [l.strip() for l in c.analog_labels]
-    assert c.analogs.shape == (c.points.shape[0] * h["analog_per_frame"] // len(c.analog_labels), len(c.analog_labels))
-    hip = c.point(next(l for l in c.point_labels if l.endswith("LHipAngles")))
-    assert np.isfinite(hip).any()
-    assert len(c.events) == 12
+    # the arrays are the CLI's c3d-export CSVs (float data: as the 32-bit values stored)
+    pts, ana = tmp_path / "p.csv", tmp_path / "a.csv"
+    cli("c3d-export", FLATFOOT, "--points", pts, "--analogs", ana)
+    for path, array in ((pts, c.points.reshape(c.points.shape[0], -1)), (ana, c.analogs)):
+        with open(path, newline="") as f:
+            rows = list(csv.reader(f))[1:]
+        expected = np.array(
+            [[np.nan if x == "" else float(x) for x in r[2:]] for r in rows], dtype=np.float32
+        )
+        assert expected.shape == array.shape
+        np.testing.assert_array_equal(expected, array.astype(np.float32))
+    assert np.isnan(c.points).any() and np.isfinite(c.points).any()
+    import_report = cli_json("import-c3d", FLATFOOT, "--visit-date", "2024-05-01", "--out", tmp_path / "k.csv")
+    for side in import_report["files"][0]["sides"]:
+        for label in side["labels"]:
+            assert label in c.point_labels
 
 
 # ------------------------------------------------- a DataFrame in memory, its file

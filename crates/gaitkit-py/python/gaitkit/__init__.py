@@ -345,29 +345,32 @@ class Summary(Report):
 
 
 class C3D:
-    """An opened C3D file: ``header`` (dict), ``parameters`` (group → name → value:
-    list of strings or numbers), ``point_labels``, ``points`` (frames × points × 3,
-    NaN where missing), ``point_rate`` (Hz), ``analog_labels``, ``analog_units``,
-    ``analogs`` (samples × channels, scaled), ``analog_rate`` (Hz), ``events``."""
+    """An opened C3D file. ``to_dict()`` is ``gaitkit c3d-info --format json``'s entry
+    for it (processor, rates, labels, events, every parameter, warnings);
+    ``parameters`` (group → name → value), ``header`` (every header field),
+    ``point_labels``, ``points`` (frames × points × 3, NaN where missing),
+    ``point_rate`` (Hz), ``analog_labels``, ``analogs`` (samples × channels, scaled),
+    ``analog_rate`` (Hz), ``events``."""
 
-    def __init__(self, d: Mapping[str, Any]):
-        self.path: str = os.fspath(d["path"])
-        self.header: Dict[str, Any] = dict(d["header"])
-        self.parameters: Dict[str, Dict[str, Any]] = dict(d["parameters"])
-        self.point_rate: float = d["point_rate"]
-        self.first_frame: int = d["first_frame"]
-        self.point_labels: List[str] = list(d["point_labels"])
-        n = len(self.point_labels)
-        self.points: np.ndarray = np.frombuffer(d["points"], dtype=np.float64).reshape(d["frames"], n, 3).copy()
-        self.analog_rate: float = d["analog_rate"]
-        self.analog_labels: List[str] = list(d["analog_labels"])
-        self.analog_units: List[str] = list(d["analog_units"])
-        self.analogs: np.ndarray = (
-            np.frombuffer(d["analogs"], dtype=np.float64)
-            .reshape(d["analog_samples"], len(self.analog_labels))
-            .copy()
-        )
-        self.events: List[Dict[str, Any]] = list(d["events"])
+    def __init__(self, raw: tuple):
+        info, header, points, frames, n, analogs, samples, channels = raw
+        self._info: Dict[str, Any] = json.loads(info)
+        self.path: str = self._info["file"]
+        self.header: Dict[str, Any] = json.loads(header)
+        self.parameters: Dict[str, Dict[str, Any]] = self._info["parameters"]
+        self.point_rate: float = self._info["point_rate_hz"]
+        self.first_frame: int = self._info["first_frame"]
+        self.point_labels: List[str] = list(self._info["points"])
+        self.points: np.ndarray = np.frombuffer(points, dtype=np.float64).reshape(frames, n, 3).copy()
+        self.analog_rate: float = self._info["analog_rate_hz"]
+        self.analog_labels: List[str] = list(self._info["analogs"])
+        self.analogs: np.ndarray = np.frombuffer(analogs, dtype=np.float64).reshape(samples, channels).copy()
+        self.events: List[Dict[str, Any]] = list(self._info["events"])
+        self.warnings: List[str] = list(self._info["warnings"])
+
+    def to_dict(self) -> Dict[str, Any]:
+        """The CLI's ``c3d-info --format json`` entry for this file (a fresh copy)."""
+        return json.loads(json.dumps(self._info))
 
     def point(self, label: str) -> np.ndarray:
         """The samples of one point (frames × 3)."""

@@ -107,10 +107,11 @@ class C3D:
     """frames × points × 3, NaN where missing."""
     analog_rate: float
     analog_labels: List[str]
-    analog_units: List[str]
     analogs: np.ndarray
     """samples × channels, scaled."""
     events: List[Dict[str, Any]]
+    warnings: List[str]
+    def to_dict(self) -> Dict[str, Any]: ...
     def point(self, label: str) -> np.ndarray: ...
     def analog(self, label: str) -> np.ndarray: ...
 

@@ -4,6 +4,8 @@
 use std::io::Write;
 use std::path::Path;
 
+use gait_core::Column;
+
 use crate::capture::{Capture, Sample, Side};
 use crate::cycles::{find_cycles, Cycle, SkipReason, Skipped};
 use crate::error::C3dError;
@@ -12,39 +14,48 @@ use crate::labels::{find, Match};
 /// Samples per normalised cycle: 0, 1, …, 100 % of the cycle.
 pub const CYCLE_SAMPLES: usize = 101;
 
-/// The angle columns of the kinematics table, in order (degrees, Plug-in Gait signs).
-pub const ANGLE_COLUMNS: [&str; 9] = [
-    "pelvis_tilt",
-    "pelvis_obliquity",
-    "pelvis_rotation",
-    "hip_flexion",
-    "hip_adduction",
-    "hip_rotation",
-    "knee_flexion",
-    "ankle_dorsiflexion",
-    "foot_progression",
-];
+/// The angle columns of the kinematics table, in order (degrees, Plug-in Gait signs):
+/// the first nine of the one column list, [`gait_core::Column::ALL`].
+pub const ANGLE_COLUMNS: [&str; 9] = {
+    let c = Column::ALL;
+    [
+        c[0].name(),
+        c[1].name(),
+        c[2].name(),
+        c[3].name(),
+        c[4].name(),
+        c[5].name(),
+        c[6].name(),
+        c[7].name(),
+        c[8].name(),
+    ]
+};
 
-/// The full header of the kinematics table, in order.
-pub const HEADER: [&str; 17] = [
-    "patient_id",
-    "side",
-    "visit_date",
-    "trial",
-    "cycle_pct",
-    "foot_off_pct",
-    "pelvis_tilt",
-    "pelvis_obliquity",
-    "pelvis_rotation",
-    "hip_flexion",
-    "hip_adduction",
-    "hip_rotation",
-    "knee_flexion",
-    "ankle_dorsiflexion",
-    "foot_progression",
-    "ankle_moment",
-    "ankle_power",
-];
+/// The full header of the kinematics table, in order: the key columns, then every
+/// column of [`gait_core::Column::ALL`].
+pub const HEADER: [&str; 17] = {
+    let k = Column::KEY_COLUMNS;
+    let c = Column::ALL;
+    [
+        k[0],
+        k[1],
+        k[2],
+        k[3],
+        k[4],
+        k[5],
+        c[0].name(),
+        c[1].name(),
+        c[2].name(),
+        c[3].name(),
+        c[4].name(),
+        c[5].name(),
+        c[6].name(),
+        c[7].name(),
+        c[8].name(),
+        c[9].name(),
+        c[10].name(),
+    ]
+};
 
 /// Where each angle column comes from: (Plug-in Gait output without the side letter,
 /// component 0/1/2 = X/Y/Z).

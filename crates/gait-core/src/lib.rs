@@ -122,7 +122,7 @@ impl Column {
     ];
 
     /// The column's name in the CSV header.
-    pub fn name(self) -> &'static str {
+    pub const fn name(self) -> &'static str {
         match self {
             Column::PelvisTilt => "pelvis_tilt",
             Column::PelvisObliquity => "pelvis_obliquity",
@@ -137,6 +137,16 @@ impl Column {
             Column::AnklePower => "ankle_power",
         }
     }
+
+    /// The identifying and timing columns before the value columns, in order.
+    pub const KEY_COLUMNS: [&'static str; 6] = [
+        "patient_id",
+        "side",
+        "visit_date",
+        "trial",
+        "cycle_pct",
+        "foot_off_pct",
+    ];
 
     /// Kinetics may be empty for a sample; angles never.
     pub fn may_be_empty(self) -> bool {

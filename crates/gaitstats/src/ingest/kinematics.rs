@@ -16,14 +16,7 @@ use crate::variable::Column;
 pub const GRID_LEN: usize = 101;
 
 /// The identifying and timing columns every kinematics file must have.
-pub const KEY_COLUMNS: [&str; 6] = [
-    "patient_id",
-    "side",
-    "visit_date",
-    "trial",
-    "cycle_pct",
-    "foot_off_pct",
-];
+pub const KEY_COLUMNS: [&str; 6] = Column::KEY_COLUMNS;
 
 /// Two `cycle_pct` (or `foot_off_pct`) values closer than this are the same, %.
 const PCT_EPS: f64 = 1e-9;

@@ -3,9 +3,11 @@
 //! paper's signs).
 
 use gaitstats::analysis::{
-    AnalysisReport, ComparisonRow, CurvesReport, Design, LeftOut, Skipped, Unmatched,
+    AnalysisReport, ComparisonRow, CurveMethod, CurvesReport, Design, LeftOut, Skipped, Unmatched,
 };
 use gaitstats::cohort::CohortReport;
+use gaitstats::stats::spm::SpmRecord;
+use gaitstats::stats::Variance;
 use triceps_sim::claims::ClaimVerdict;
 use triceps_sim::{Angles, Muscle, RunResult};
 
@@ -568,12 +570,130 @@ pub fn curves_table(r: &CurvesReport) -> Table {
 }
 
 /// Toe-off, the stretches, then one table per variable with every sample.
+/// `random field theory` and the like.
+fn spm_method_label(method: CurveMethod, test: Variance) -> String {
+    match (method, test) {
+        (CurveMethod::Spm, Variance::Welch) => "random field theory, unequal variances".into(),
+        (CurveMethod::Spm, _) => "random field theory".into(),
+        (CurveMethod::SpmPermutation, _) => "permutation inference".into(),
+        _ => "uncorrected pointwise".into(),
+    }
+}
+
+fn spm_table(name: &str, title: &str, first: &str) -> Table {
+    Table::new(
+        name,
+        title,
+        &[
+            first,
+            "df",
+            "FWHM (% of cycle)",
+            "t*",
+            "inference",
+            "cluster start (% of cycle)",
+            "cluster end (% of cycle)",
+            "extent (% of cycle)",
+            "sign",
+            "p",
+            "note",
+        ],
+    )
+}
+
+/// One row per cluster of an SPM record, or one row saying there is none.
+fn push_spm_rows(t: &mut Table, label: &str, rec: &SpmRecord) {
+    let inference = match (rec.permutations, rec.exhaustive) {
+        (Some(n), Some(true)) => format!("all {n} permutations"),
+        (Some(n), _) => format!(
+            "{n} random permutations (seed {})",
+            rec.seed.map_or_else(String::new, |s| s.to_string())
+        ),
+        _ => "RFT".to_owned(),
+    };
+    // FWHM is in samples: one sample is 1 % of the cycle on the 101-sample grid.
+    let head = || -> Vec<Cell> {
+        vec![
+            label.into(),
+            Cell::num(rec.df.map(|d| d[1]), 2),
+            Cell::num(rec.fwhm, 2),
+            Cell::num(rec.threshold, 3),
+            inference.clone().into(),
+        ]
+    };
+    if rec.clusters.is_empty() {
+        let mut row = head();
+        row.extend([Cell::num(None, 1), Cell::num(None, 1), Cell::num(None, 1)]);
+        row.extend(["".into(), Cell::p(None)]);
+        row.push(
+            rec.reason
+                .clone()
+                .unwrap_or_else(|| "no cluster: |t| stays below t* over the whole cycle".into())
+                .into(),
+        );
+        t.push(row);
+    }
+    for c in &rec.clusters {
+        let mut row = head();
+        row.extend([
+            Cell::num(Some(c.start_pct), 1),
+            Cell::num(Some(c.end_pct), 1),
+            Cell::num(Some(c.extent_pct), 1),
+            if c.sign > 0 { "+" } else { "−" }.into(),
+            Cell::p(Some(c.p)),
+            "".into(),
+        ]);
+        t.push(row);
+    }
+}
+
+/// Toe-off, the SPM{t} clusters (and regressions), the uncorrected stretches, then
+/// one table per variable with every sample.
 pub fn curves_tables(r: &CurvesReport) -> Vec<Table> {
     let (a, b) = (&r.group_a, &r.group_b);
+    let mut spm_tables = Vec::new();
+    if r.method != CurveMethod::Pointwise {
+        let mut spm = spm_table(
+            "spm_clusters",
+            &format!(
+                "SPM{{t}} clusters ({a} − {b}, {}, alpha {}, {}, unit: {})",
+                spm_method_label(r.method, r.test),
+                r.alpha,
+                if r.two_tailed {
+                    "two-tailed"
+                } else {
+                    "one-tailed"
+                },
+                r.unit
+            ),
+            "variable",
+        );
+        for v in &r.variables {
+            if let Some(rec) = &v.spm {
+                push_spm_rows(&mut spm, v.variable.name(), rec);
+            }
+        }
+        spm_tables.push(spm);
+        if let Some(regs) = &r.regressions {
+            let x = regs.first().map(|g| g.x.as_str()).unwrap_or_default();
+            let mut t = spm_table(
+                "spm_regressions",
+                &format!("SPM{{t}} of each curve regressed on {x}, per group (slope; n legs)"),
+                "group / variable (n)",
+            );
+            for g in regs {
+                push_spm_rows(
+                    &mut t,
+                    &format!("{} / {} ({})", g.group, g.variable, g.n),
+                    &g.spm,
+                );
+            }
+            spm_tables.push(t);
+        }
+    }
     let mut stretches = Table::new(
         "stretches",
         &format!(
-            "Stretches where p < {} ({} t-test at each sample, uncorrected, {a} vs {b}, unit: {})",
+            "Uncorrected stretches where p < {} ({} t-test at each sample, not corrected for the ~100 tests; {a} vs {b}, unit: {})",
             r.alpha, r.test, r.unit
         ),
         &[
@@ -593,7 +713,9 @@ pub fn curves_tables(r: &CurvesReport) -> Vec<Table> {
             ]);
         }
     }
-    let mut out = vec![toe_off_table(r), stretches];
+    let mut out = vec![toe_off_table(r)];
+    out.extend(spm_tables);
+    out.push(stretches);
     for v in &r.variables {
         let u = v.unit;
         let header = vec![
@@ -606,7 +728,7 @@ pub fn curves_tables(r: &CurvesReport) -> Vec<Table> {
             format!("SEM {b} ({u})"),
             "t".to_owned(),
             "df".to_owned(),
-            "p".to_owned(),
+            "p (uncorrected)".to_owned(),
             format!("p < {} (uncorrected)", r.alpha),
             "note".to_owned(),
         ];

@@ -528,48 +528,85 @@ fn test_name(v: gaitstats::stats::Variance) -> &'static str {
     }
 }
 
-/// Where the groups differ: one row per variable (n, the stretches).
+/// Where the groups differ: one row per variable (n, the SPM{t} clusters with their
+/// p, and the uncorrected pointwise stretches).
 pub fn curves_table(r: &CurvesReport) -> Table {
-    let mut t = Table::new(
-        "curves",
-        &format!(
+    let spm = r.method != CurveMethod::Pointwise;
+    let title = if spm {
+        format!(
+            "Where {} and {} differ over the gait cycle: SPM{{t}} clusters ({}, alpha {}, {}) and, uncorrected, the pointwise {} t-tests with p < {}",
+            r.group_a,
+            r.group_b,
+            spm_method_label(r.method, r.test),
+            r.alpha,
+            if r.two_tailed { "two-tailed" } else { "one-tailed" },
+            test_name(r.test),
+            r.alpha
+        )
+    } else {
+        format!(
             "Where {} and {} differ over the gait cycle (pointwise {} t-tests, p < {}, uncorrected)",
             r.group_a,
             r.group_b,
             test_name(r.test),
             r.alpha
-        ),
-        &[
-            "variable",
-            "unit",
-            "n a",
-            "n b",
-            "stretches (% of cycle)",
-        ],
-    );
+        )
+    };
+    let mut header = vec!["variable", "unit", "n a", "n b"];
+    if spm {
+        header.push("SPM{t} clusters (% of cycle, p)");
+    }
+    header.push("uncorrected stretches (% of cycle)");
+    let mut t = Table::new("curves", &title, &header);
     for v in &r.variables {
         let stretches: Vec<String> = v
             .stretches
             .iter()
             .map(|s| format!("{}–{}", s.start_pct(), s.end_pct()))
             .collect();
-        t.push(vec![
+        let mut row: Vec<Cell> = vec![
             v.variable.name().into(),
             v.unit.into(),
             v.n_a.into(),
             v.n_b.into(),
+        ];
+        if let (true, Some(rec)) = (spm, &v.spm) {
+            let clusters: Vec<String> = rec
+                .clusters
+                .iter()
+                .map(|c| {
+                    format!(
+                        "{:.1}–{:.1} (p {})",
+                        c.start_pct,
+                        c.end_pct,
+                        Cell::p(Some(c.p)).display()
+                    )
+                })
+                .collect();
+            row.push(
+                if clusters.is_empty() {
+                    rec.reason.clone().unwrap_or_else(|| "none".into())
+                } else {
+                    clusters.join(", ")
+                }
+                .into(),
+            );
+        } else if spm {
+            row.push("".into());
+        }
+        row.push(
             if stretches.is_empty() {
                 v.reason.clone().unwrap_or_else(|| "none".into())
             } else {
                 stretches.join(", ")
             }
             .into(),
-        ]);
+        );
+        t.push(row);
     }
     t
 }
 
-/// Toe-off, the stretches, then one table per variable with every sample.
 /// `random field theory` and the like.
 fn spm_method_label(method: CurveMethod, test: Variance) -> String {
     match (method, test) {

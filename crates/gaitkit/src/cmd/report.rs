@@ -97,7 +97,7 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<ExitCode> {
     ));
     figs.push((
         "fig-curves".into(),
-        format!("Gait-cycle curves (the paper's Fig. 3): group means ± SEM, mean toe-off (dashed), the stretches where the groups differ (bar; pointwise t-tests, uncorrected), the normal band behind ({}).", normal.label()),
+        format!("Gait-cycle curves (the paper's Fig. 3): group means ± SEM, mean toe-off (dashed), the stretches where the pointwise t-tests give p < α (bar; uncorrected), the normal band behind ({}); beneath each panel the SPM{{t}} with ±t* (dashed) and its clusters shaded, with cluster p.", normal.label()),
         figures::to_svg(&plot::curves_figure(curves, &normal))?,
     ));
     let sensitivity = match (&args.sensitivity, &report.summary) {

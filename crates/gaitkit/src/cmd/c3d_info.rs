@@ -117,7 +117,7 @@ pub fn run(args: &C3dInfoArgs) -> anyhow::Result<ExitCode> {
                             .iter()
                             .map(|g| g.parameters.len())
                             .sum();
-                        files.push(vec![
+                        files.push_text(vec![
                             i.file.clone(),
                             i.processor.to_owned(),
                             i.point_rate_hz.to_string(),
@@ -132,11 +132,11 @@ pub fn run(args: &C3dInfoArgs) -> anyhow::Result<ExitCode> {
                             i.warnings.len().to_string(),
                         ]);
                         for w in &i.warnings {
-                            warnings.push(vec![i.file.clone(), w.clone()]);
+                            warnings.push_text(vec![i.file.clone(), w.clone()]);
                         }
                     }
                     Entry::Refused { file, error } => {
-                        errors.push(vec![file.clone(), error.clone()])
+                        errors.push_text(vec![file.clone(), error.clone()])
                     }
                 }
             }

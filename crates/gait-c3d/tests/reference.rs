@@ -13,7 +13,7 @@ use gait_c3d::{
 };
 use serde_json::Value;
 
-/// Angles: ezc3d and c3dio decode the same 32-bit floats and both interpolate linearly;
+/// Angles: ezc3d and gait-c3d decode the same 32-bit floats and both interpolate linearly;
 /// what is left is the order of floating-point operations (deg).
 const ANGLE_TOL_DEG: f64 = 1e-6;
 /// Kinetics: same argument (N·m/kg, W/kg).

@@ -97,7 +97,7 @@ fn c3d_info_lists_unreadable_files_with_the_byte_and_exits_1() {
     assert!(err.contains("at byte 753"), "{err}");
     // Table output: a row per file and the warnings (TYPE-2: parameters of an undefined group).
     let out = gaitkit()
-        .args(["c3d-info", &corpus("TYPE-2.C3D")])
+        .args(["--wide", "c3d-info", &corpus("TYPE-2.C3D")])
         .output()
         .unwrap();
     assert!(out.status.success());

@@ -85,11 +85,11 @@ pub fn run(args: &C3dInfoArgs) -> anyhow::Result<ExitCode> {
                 &[
                     "file",
                     "processor",
-                    "point rate (Hz)",
+                    "rate (Hz)",
                     "first frame",
                     "frames",
                     "points",
-                    "analog rate (Hz)",
+                    "analog (Hz)",
                     "analogs",
                     "events",
                     "groups",
@@ -107,6 +107,13 @@ pub fn run(args: &C3dInfoArgs) -> anyhow::Result<ExitCode> {
                 "Files that could not be read",
                 &["file", "error"],
             );
+            // The table names files by their file name (the JSON by the path as given).
+            let short = |f: &str| {
+                std::path::Path::new(f)
+                    .file_name()
+                    .map(|n| n.to_string_lossy().into_owned())
+                    .unwrap_or_else(|| f.to_owned())
+            };
             for e in &entries {
                 match e {
                     Entry::Read(i) => {
@@ -118,7 +125,7 @@ pub fn run(args: &C3dInfoArgs) -> anyhow::Result<ExitCode> {
                             .map(|g| g.parameters.len())
                             .sum();
                         files.push_text(vec![
-                            i.file.clone(),
+                            short(&i.file),
                             i.processor.to_owned(),
                             i.point_rate_hz.to_string(),
                             i.first_frame.to_string(),
@@ -132,11 +139,11 @@ pub fn run(args: &C3dInfoArgs) -> anyhow::Result<ExitCode> {
                             i.warnings.len().to_string(),
                         ]);
                         for w in &i.warnings {
-                            warnings.push_text(vec![i.file.clone(), w.clone()]);
+                            warnings.push_text(vec![short(&i.file), w.clone()]);
                         }
                     }
                     Entry::Refused { file, error } => {
-                        errors.push_text(vec![file.clone(), error.clone()])
+                        errors.push_text(vec![short(file), error.clone()])
                     }
                 }
             }

@@ -62,12 +62,14 @@ pub enum C3dError {
     MissingLabel { path: PathBuf, core: String },
     /// Several point labels match one Plug-in Gait output equally well.
     #[error(
-        "{path}: {core} matches several point labels: {candidates:?}; keep one subject per file"
+        "{path}: {core} matches several point labels: {candidates:?}; choose one with --subject NAME (subjects: {subjects:?}) or --model SUFFIX (suffixes: {models:?}, \"\" for none)"
     )]
     AmbiguousLabel {
         path: PathBuf,
         core: String,
         candidates: Vec<String>,
+        subjects: Vec<String>,
+        models: Vec<String>,
     },
     /// A named analog channel is not in `ANALOG:LABELS`.
     #[error("{path}: no analog channel {channel} (channels: {available})")]

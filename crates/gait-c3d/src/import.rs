@@ -8,8 +8,9 @@ use crate::emg::{
     cycle_envelope, linear_envelope, terminal_swing, Activity, EnvelopeSettings, TerminalSwing,
 };
 use crate::error::C3dError;
-use crate::kinematics::{side_cycles, NormalisedCycle, SideCycles, TrialKey};
-use crate::spatiotemporal::{side_spatiotemporal, CycleSpatiotemporal};
+use crate::kinematics::{side_cycles_with, NormalisedCycle, SideCycles, TrialKey};
+use crate::labels::LabelChoice;
+use crate::spatiotemporal::{side_spatiotemporal_with, CycleSpatiotemporal};
 
 /// What the caller decides about an import.
 #[derive(Debug, Clone, Default)]
@@ -23,6 +24,8 @@ pub struct ImportOptions {
     pub emg_channels: Vec<(Side, String)>,
     /// EMG envelope filters.
     pub envelope: EnvelopeSettings,
+    /// Which subject's / model's outputs, when a file holds several.
+    pub labels: LabelChoice,
 }
 
 /// Where the patient id came from.
@@ -138,7 +141,14 @@ pub fn import_capture(capture: &Capture, options: &ImportOptions) -> Result<File
         Some(p) => (p.clone(), Source::Option),
         None => {
             let names = capture.subject_names();
+            let chosen = options.labels.subject.as_deref().and_then(|s| {
+                names
+                    .iter()
+                    .find(|n| n.eq_ignore_ascii_case(s.trim()))
+                    .cloned()
+            });
             match names.as_slice() {
+                _ if chosen.is_some() => (chosen.unwrap_or_default(), Source::File),
                 [one] => (one.clone(), Source::File),
                 [] => (
                     path.file_stem()
@@ -152,7 +162,7 @@ pub fn import_capture(capture: &Capture, options: &ImportOptions) -> Result<File
                         group: "SUBJECTS".into(),
                         name: "NAMES".into(),
                         value: format!("{names:?}"),
-                        reason: "several subjects in one file; give the patient id".into(),
+                        reason: "several subjects in one file; choose one with --subject NAME (its outputs and patient id), or give the patient id (--patient)".into(),
                     })
                 }
             }
@@ -175,7 +185,7 @@ pub fn import_capture(capture: &Capture, options: &ImportOptions) -> Result<File
     }
     let sides = Side::BOTH
         .iter()
-        .map(|&s| side_cycles(capture, s))
+        .map(|&s| side_cycles_with(capture, s, &options.labels))
         .collect::<Result<Vec<_>, _>>()?;
     let mut emg = Vec::new();
     for (side, channel) in &options.emg_channels {
@@ -196,8 +206,12 @@ pub fn import_capture(capture: &Capture, options: &ImportOptions) -> Result<File
             Err(e) => return Err(e),
         }
     }
-    let mut spatiotemporal = side_spatiotemporal(capture, Side::Left)?;
-    spatiotemporal.extend(side_spatiotemporal(capture, Side::Right)?);
+    let mut spatiotemporal = side_spatiotemporal_with(capture, Side::Left, &options.labels)?;
+    spatiotemporal.extend(side_spatiotemporal_with(
+        capture,
+        Side::Right,
+        &options.labels,
+    )?);
     Ok(FileImport {
         path: path.to_owned(),
         patient_id,

@@ -7,7 +7,7 @@ use std::path::Path;
 use crate::capture::{Capture, Sample, Side};
 use crate::cycles::{find_cycles, Cycle, SkipReason, Skipped};
 use crate::error::C3dError;
-use crate::labels::{find, Match};
+use crate::labels::{choices, find_with, LabelChoice, Match};
 
 /// Samples per normalised cycle: 0, 1, …, 100 % of the cycle.
 pub const CYCLE_SAMPLES: usize = 101;
@@ -168,15 +168,20 @@ fn column_of(capture: &Capture, index: usize, component: usize, scale: f64) -> V
         .collect()
 }
 
-fn lookup(capture: &Capture, core: &str) -> Result<Option<usize>, C3dError> {
-    match find(capture.point_labels(), core) {
+fn lookup(capture: &Capture, core: &str, choice: &LabelChoice) -> Result<Option<usize>, C3dError> {
+    match find_with(capture.point_labels(), core, choice) {
         Match::Found(i) => Ok(Some(i)),
         Match::Missing => Ok(None),
-        Match::Ambiguous(candidates) => Err(C3dError::AmbiguousLabel {
-            path: capture.path().to_owned(),
-            core: core.to_owned(),
-            candidates,
-        }),
+        Match::Ambiguous(candidates) => {
+            let (subjects, models) = choices(&candidates, core);
+            Err(C3dError::AmbiguousLabel {
+                path: capture.path().to_owned(),
+                core: core.to_owned(),
+                candidates,
+                subjects,
+                models,
+            })
+        }
     }
 }
 
@@ -201,13 +206,17 @@ fn moment_scale(capture: &Capture) -> Result<f64, C3dError> {
     }
 }
 
-fn side_series(capture: &Capture, side: Side) -> Result<(SideSeries, Vec<String>), C3dError> {
+fn side_series(
+    capture: &Capture,
+    side: Side,
+    choice: &LabelChoice,
+) -> Result<(SideSeries, Vec<String>), C3dError> {
     let l = side.letter();
     let mut angles = Vec::new();
     let mut labels = Vec::new();
     for (output, comp) in ANGLE_SOURCES {
         let core = format!("{l}{output}");
-        let i = lookup(capture, &core)?.ok_or_else(|| C3dError::MissingLabel {
+        let i = lookup(capture, &core, choice)?.ok_or_else(|| C3dError::MissingLabel {
             path: capture.path().to_owned(),
             core: core.clone(),
         })?;
@@ -217,14 +226,14 @@ fn side_series(capture: &Capture, side: Side) -> Result<(SideSeries, Vec<String>
         angles.push(column_of(capture, i, comp, 1.0));
     }
     let mscale = moment_scale(capture)?;
-    let moment = match lookup(capture, &format!("{l}{}", MOMENT_SOURCE.0))? {
+    let moment = match lookup(capture, &format!("{l}{}", MOMENT_SOURCE.0), choice)? {
         Some(i) => {
             labels.push(capture.point_labels()[i].clone());
             Some(column_of(capture, i, MOMENT_SOURCE.1, mscale))
         }
         None => None,
     };
-    let power = match lookup(capture, &format!("{l}{}", POWER_SOURCE.0))? {
+    let power = match lookup(capture, &format!("{l}{}", POWER_SOURCE.0), choice)? {
         Some(i) => {
             labels.push(capture.point_labels()[i].clone());
             Some(column_of(capture, i, POWER_SOURCE.1, 1.0))
@@ -238,7 +247,7 @@ fn side_series(capture: &Capture, side: Side) -> Result<(SideSeries, Vec<String>
         } else {
             1.0
         };
-        optional.push(match lookup(capture, &format!("{l}{output}"))? {
+        optional.push(match lookup(capture, &format!("{l}{output}"), choice)? {
             Some(i) => {
                 if !labels.contains(&capture.point_labels()[i]) {
                     labels.push(capture.point_labels()[i].clone());
@@ -283,7 +292,16 @@ fn complete(series: &[Option<f64>], start: usize, end: usize) -> Option<Vec<f64>
 
 /// The cycles of one side: found from the events, checked for gaps, normalised.
 pub fn side_cycles(capture: &Capture, side: Side) -> Result<SideCycles, C3dError> {
-    let (series, labels) = side_series(capture, side)?;
+    side_cycles_with(capture, side, &LabelChoice::default())
+}
+
+/// [`side_cycles`] with the outputs chosen by subject prefix and model suffix.
+pub fn side_cycles_with(
+    capture: &Capture,
+    side: Side,
+    choice: &LabelChoice,
+) -> Result<SideCycles, C3dError> {
+    let (series, labels) = side_series(capture, side, choice)?;
     let (found, mut skipped) = find_cycles(capture.events(), side, capture.frames());
     let first = capture.first_frame();
     let mut cycles = Vec::new();

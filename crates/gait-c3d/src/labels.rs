@@ -65,6 +65,67 @@ pub fn find(labels: &[String], core: &str) -> Match {
     }
 }
 
+/// A lab's choice among several model outputs or subjects in one file.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct LabelChoice {
+    /// Keep only labels with this subject prefix (`Name:` before the output name).
+    pub subject: Option<String>,
+    /// Keep only labels with this model suffix after the output name (`V` for
+    /// `LHipAnglesV`; empty for the unsuffixed outputs).
+    pub model: Option<String>,
+}
+
+fn prefix(label: &str) -> Option<&str> {
+    label.rsplit_once(':').map(|(p, _)| p.trim())
+}
+
+fn suffix<'a>(label: &'a str, core: &str) -> Option<&'a str> {
+    let name = label.rsplit(':').next().unwrap_or(label).trim();
+    fit(label, core).map(|_| &name[core.len()..])
+}
+
+/// Looks `core` up among the labels `choice` keeps (indices into `labels`).
+pub fn find_with(labels: &[String], core: &str, choice: &LabelChoice) -> Match {
+    if choice.subject.is_none() && choice.model.is_none() {
+        return find(labels, core);
+    }
+    let kept: Vec<usize> = (0..labels.len())
+        .filter(|&i| {
+            let l = &labels[i];
+            choice
+                .subject
+                .as_deref()
+                .is_none_or(|s| prefix(l).is_some_and(|p| p.eq_ignore_ascii_case(s.trim())))
+                && choice.model.as_deref().is_none_or(|m| {
+                    suffix(l, core).is_some_and(|t| t.eq_ignore_ascii_case(m.trim()))
+                })
+        })
+        .collect();
+    let sub: Vec<String> = kept.iter().map(|&i| labels[i].clone()).collect();
+    match find(&sub, core) {
+        Match::Found(j) => Match::Found(kept[j]),
+        other => other,
+    }
+}
+
+/// The subject prefixes and model suffixes among `candidates` of `core` (for an error
+/// that says how to choose).
+pub fn choices(candidates: &[String], core: &str) -> (Vec<String>, Vec<String>) {
+    let mut subjects: Vec<String> = candidates
+        .iter()
+        .filter_map(|l| prefix(l).map(str::to_owned))
+        .collect();
+    subjects.sort();
+    subjects.dedup();
+    let mut models: Vec<String> = candidates
+        .iter()
+        .filter_map(|l| suffix(l, core).map(str::to_owned))
+        .collect();
+    models.sort();
+    models.dedup();
+    (subjects, models)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -89,6 +150,39 @@ mod tests {
             find(&l, "LAnkle"),
             Match::Ambiguous(labels(&["LAnkleAnglesV", "LAnkleMoment"]))
         );
+    }
+
+    #[test]
+    fn subject_and_model_choose_among_outputs() {
+        let l = labels(&[
+            "A:LKneeAngles",
+            "B:LKneeAngles",
+            "A:LKneeAnglesV",
+            "LKneeAnglesC2",
+        ]);
+        let subject = |s: &str| LabelChoice {
+            subject: Some(s.into()),
+            model: None,
+        };
+        let model = |m: &str| LabelChoice {
+            subject: None,
+            model: Some(m.into()),
+        };
+        assert!(matches!(find(&l, "LKneeAngles"), Match::Ambiguous(_)));
+        assert_eq!(find_with(&l, "LKneeAngles", &subject("b")), Match::Found(1));
+        // Subject A: the exact output wins over A's suffixed one.
+        assert_eq!(find_with(&l, "LKneeAngles", &subject("A")), Match::Found(0));
+        assert_eq!(find_with(&l, "LKneeAngles", &model("V")), Match::Found(2));
+        assert_eq!(find_with(&l, "LKneeAngles", &model("c2")), Match::Found(3));
+        assert_eq!(find_with(&l, "LKneeAngles", &subject("C")), Match::Missing);
+        let both = LabelChoice {
+            subject: Some("A".into()),
+            model: Some("".into()),
+        };
+        assert_eq!(find_with(&l, "LKneeAngles", &both), Match::Found(0));
+        let (s, m) = choices(&l, "LKneeAngles");
+        assert_eq!(s, ["A", "B"]);
+        assert_eq!(m, ["", "C2", "V"]);
     }
 
     #[test]

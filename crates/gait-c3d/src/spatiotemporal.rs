@@ -18,7 +18,7 @@
 use crate::capture::{Capture, EventKind, Side};
 use crate::cycles::{find_cycles, Cycle};
 use crate::error::C3dError;
-use crate::labels::{find, Match};
+use crate::labels::{choices, find_with, LabelChoice, Match};
 
 /// The spatiotemporal parameters of one cycle; `None` where an event or marker sample
 /// the definition needs is missing.
@@ -74,15 +74,24 @@ fn metres_per_unit(capture: &Capture) -> Result<f64, C3dError> {
     }
 }
 
-fn marker(capture: &Capture, core: &str) -> Result<Option<Vec<Option<[f64; 3]>>>, C3dError> {
-    match find(capture.point_labels(), core) {
+fn marker(
+    capture: &Capture,
+    core: &str,
+    choice: &LabelChoice,
+) -> Result<Option<Vec<Option<[f64; 3]>>>, C3dError> {
+    match find_with(capture.point_labels(), core, choice) {
         Match::Found(i) => Ok(Some(capture.point_samples(i))),
         Match::Missing => Ok(None),
-        Match::Ambiguous(candidates) => Err(C3dError::AmbiguousLabel {
-            path: capture.path().to_owned(),
-            core: core.to_owned(),
-            candidates,
-        }),
+        Match::Ambiguous(candidates) => {
+            let (subjects, models) = choices(&candidates, core);
+            Err(C3dError::AmbiguousLabel {
+                path: capture.path().to_owned(),
+                core: core.to_owned(),
+                candidates,
+                subjects,
+                models,
+            })
+        }
     }
 }
 
@@ -104,6 +113,20 @@ pub fn side_spatiotemporal(
     capture: &Capture,
     side: Side,
 ) -> Result<Vec<CycleSpatiotemporal>, C3dError> {
+    side_spatiotemporal_with(capture, side, &LabelChoice::default())
+}
+
+/// [`side_spatiotemporal`] with the markers of the chosen subject (its `Name:` prefix;
+/// the model suffix does not apply to markers).
+pub fn side_spatiotemporal_with(
+    capture: &Capture,
+    side: Side,
+    choice: &LabelChoice,
+) -> Result<Vec<CycleSpatiotemporal>, C3dError> {
+    let markers = LabelChoice {
+        subject: choice.subject.clone(),
+        model: None,
+    };
     let (cycles, _) = find_cycles(capture.events(), side, capture.frames());
     let other = match side {
         Side::Left => Side::Right,
@@ -112,10 +135,10 @@ pub fn side_spatiotemporal(
     let unit = metres_per_unit(capture)?;
     let l = side.letter();
     let o = other.letter();
-    let toe = marker(capture, &format!("{l}TOE"))?;
-    let heel = marker(capture, &format!("{l}HEE"))?;
-    let otoe = marker(capture, &format!("{o}TOE"))?;
-    let oheel = marker(capture, &format!("{o}HEE"))?;
+    let toe = marker(capture, &format!("{l}TOE"), &markers)?;
+    let heel = marker(capture, &format!("{l}HEE"), &markers)?;
+    let otoe = marker(capture, &format!("{o}TOE"), &markers)?;
+    let oheel = marker(capture, &format!("{o}HEE"), &markers)?;
     let rate = capture.point_rate();
     let first_index = |kind: EventKind, c: &Cycle| -> Option<usize> {
         capture

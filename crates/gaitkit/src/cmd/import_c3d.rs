@@ -40,6 +40,14 @@ pub struct ImportC3dArgs {
     /// mg_terminal_swing and the figures behind it).
     #[arg(long, value_name = "FILE.csv", requires = "emg_gastrocnemius")]
     pub emg_out: Option<PathBuf>,
+    /// The subject whose outputs to import when a file holds several (the `Name:` label
+    /// prefix; also the patient id when SUBJECTS:NAMES lists it).
+    #[arg(long, value_name = "NAME")]
+    pub subject: Option<String>,
+    /// The model whose outputs to import when a file holds several (the label suffix
+    /// after the output name, e.g. `V` for `LHipAnglesV`; "" for unsuffixed outputs).
+    #[arg(long, value_name = "SUFFIX")]
+    pub model: Option<String>,
     /// Where to write the spatiotemporal parameters of every cycle (cadence, walking
     /// speed, stride and step length and time, step width, single and double support,
     /// foot off %; docs/c3d.md).
@@ -177,6 +185,10 @@ pub fn run(args: &ImportC3dArgs) -> anyhow::Result<ExitCode> {
         patient_id: args.patient.clone(),
         visit_date: args.visit_date.clone(),
         emg_channels,
+        labels: gait_c3d::labels::LabelChoice {
+            subject: args.subject.clone(),
+            model: args.model.clone(),
+        },
         ..Default::default()
     };
     let mut paths = Vec::new();

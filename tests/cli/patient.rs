@@ -238,6 +238,44 @@ fn bad_input_names_the_patient_visit_condition_or_variable() {
 }
 
 #[test]
+fn two_conditions_are_overlaid_with_the_gps_change_against_the_mcid() {
+    // The paired sample: every leg barefoot and with an orthosis (afo).
+    let (legs, kin) = (
+        "data/sample-paired/legs.csv",
+        "data/sample-paired/kinematics.csv",
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("p.html");
+    gaitkit()
+        .args(["patient", "--legs", legs, "--kinematics", kin, "S0001"])
+        .args(["--condition", "barefoot", "--condition", "afo", "--out"])
+        .arg(&out)
+        .assert()
+        .success();
+    let html = std::fs::read_to_string(out).unwrap();
+    assert!(
+        html.contains("2003-11-07 barefoot (dashed)") && html.contains("2003-11-07 afo (solid)")
+    );
+    let change = table_rows(&html, "table-gps-change");
+    assert_eq!(change.len(), 3, "left, right, overall");
+    assert_eq!(change[0][0], "2003-11-07 barefoot");
+    assert_eq!(change[0][1], "2003-11-07 afo");
+    // A condition the patient does not have.
+    let run = gaitkit()
+        .args(["patient", "--legs", legs, "--kinematics", kin, "S0001"])
+        .args(["--condition", "shoes", "--out"])
+        .arg(dir.path().join("q.html"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&run.stderr);
+    assert_eq!(run.status.code(), Some(1));
+    assert!(
+        err.contains("--condition shoes") && err.contains("afo, barefoot"),
+        "{err}"
+    );
+}
+
+#[test]
 fn pdf_without_chromium_says_so_after_writing_the_page() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("p.html");

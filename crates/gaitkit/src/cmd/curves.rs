@@ -12,8 +12,8 @@ use std::process::ExitCode;
 
 use anyhow::Context;
 use clap::Args;
-use gaitstats::analysis::{self, CurvesConfig, Unit};
 use gaitstats::analysis::CurveMethod;
+use gaitstats::analysis::{self, CurvesConfig, Unit};
 use gaitstats::stats::spm::{SpmPermutations, Tails};
 use gaitstats::stats::{Alpha, Variance};
 use gaitstats::{Parameter, Window};

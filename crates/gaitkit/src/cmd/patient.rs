@@ -51,7 +51,8 @@ pub struct PatientArgs {
     /// A visit to show, YYYY-MM-DD (repeatable); default: every visit of the patient.
     #[arg(long = "visit", value_name = "DATE")]
     pub visits: Vec<String>,
-    /// A condition to show (repeatable); needs a `condition` column in the legs table.
+    /// A condition to show (repeatable; default: every condition of the visits shown);
+    /// needs a `condition` column in the legs table.
     #[arg(long = "condition", value_name = "C")]
     pub conditions: Vec<String>,
     #[command(flatten)]
@@ -65,9 +66,10 @@ pub struct PatientArgs {
     pub pdf: bool,
 }
 
-/// One visit of the patient: its legs' records, curves and scores.
+/// One visit (and condition) of the patient: its legs' records, curves and scores.
 struct Visit<'a> {
     date: NaiveDate,
+    condition: Option<String>,
     /// Left then right, where the legs table has the leg.
     records: Vec<&'a LegRecord>,
     /// Left, right: the leg's curves where the kinematics have it.
@@ -76,6 +78,14 @@ struct Visit<'a> {
 }
 
 impl Visit<'_> {
+    /// `2003-11-07`, or `2003-11-07 afo` with a condition.
+    fn name(&self) -> String {
+        match &self.condition {
+            Some(c) => format!("{} {c}", self.date),
+            None => self.date.to_string(),
+        }
+    }
+
     fn map(&self) -> Option<MovementAnalysisProfile> {
         Some(MovementAnalysisProfile {
             left: self.scores[0].clone()?,
@@ -128,42 +138,88 @@ pub fn run(args: &PatientArgs) -> anyhow::Result<ExitCode> {
     let mut dates: Vec<NaiveDate> = records.iter().map(|r| r.key.visit_date).collect();
     dates.sort();
     dates.dedup();
-    let dates = if args.visits.is_empty() {
-        dates
-    } else {
-        let mut chosen = Vec::new();
-        for v in &args.visits {
-            let d: NaiveDate = v
-                .trim()
-                .parse()
-                .with_context(|| format!("--visit {v}: expected a date YYYY-MM-DD"))?;
-            if !dates.contains(&d) {
-                bail!(
-                    "--visit {v}: patient `{}` has no visit on that date (visits: {})",
-                    args.patient,
-                    dates
-                        .iter()
-                        .map(|d| d.to_string())
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                );
-            }
-            if !chosen.contains(&d) {
-                chosen.push(d);
-            }
+    let mut chosen = Vec::new();
+    for v in &args.visits {
+        let d: NaiveDate = v
+            .trim()
+            .parse()
+            .with_context(|| format!("--visit {v}: expected a date YYYY-MM-DD"))?;
+        if !dates.contains(&d) {
+            bail!(
+                "--visit {v}: patient `{}` has no visit on that date (visits: {})",
+                args.patient,
+                dates
+                    .iter()
+                    .map(|d| d.to_string())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            );
         }
-        chosen.sort();
-        chosen
+        chosen.push(d);
+    }
+    let mut conditions: Vec<&str> = records
+        .iter()
+        .filter_map(|r| r.key.condition.as_deref())
+        .collect();
+    conditions.sort();
+    conditions.dedup();
+    for c in &args.conditions {
+        if !conditions.contains(&c.as_str()) {
+            bail!(
+                "--condition {c}: patient `{}` has no such condition (conditions: {})",
+                args.patient,
+                if conditions.is_empty() {
+                    "none".to_owned()
+                } else {
+                    conditions.join(", ")
+                }
+            );
+        }
+    }
+    // The sessions shown: (visit, condition) pairs of the patient, filtered.
+    let mut sessions: Vec<(NaiveDate, Option<String>)> = records
+        .iter()
+        .filter(|r| chosen.is_empty() || chosen.contains(&r.key.visit_date))
+        .filter(|r| {
+            args.conditions.is_empty()
+                || r.key
+                    .condition
+                    .as_ref()
+                    .is_some_and(|c| args.conditions.contains(c))
+        })
+        .map(|r| (r.key.visit_date, r.key.condition.clone()))
+        .collect();
+    // By date, then conditions in the order --condition gave them (the first is the
+    // baseline of the GPS change), else alphabetically.
+    let rank = |c: &Option<String>| {
+        c.as_ref()
+            .and_then(|c| args.conditions.iter().position(|x| x == c))
+            .unwrap_or(usize::MAX)
     };
+    sessions.sort_by(|a, b| (a.0, rank(&a.1), &a.1).cmp(&(b.0, rank(&b.1), &b.1)));
+    sessions.dedup();
+    if sessions.is_empty() {
+        bail!(
+            "patient `{}` has no visit {} in condition {}",
+            args.patient,
+            args.visits.join(", "),
+            args.conditions.join(", ")
+        );
+    }
     let files = Kinematics::expand(&args.kinematics).context("finding the kinematics files")?;
     let kin = Kinematics::read(&files).context("reading the kinematics")?;
 
     let mut visits = Vec::new();
-    for date in dates {
+    for (date, condition) in sessions {
         let mut curves = [None, None];
         let mut scores = [None, None];
         for (i, (side, _)) in SIDES.iter().enumerate() {
-            let key = LegKey::new(args.patient.clone(), *side, date);
+            let key = LegKey {
+                patient_id: args.patient.clone(),
+                side: *side,
+                visit_date: date,
+                condition: condition.clone(),
+            };
             if let Some(c) = kin.get(&key) {
                 curves[i] = Some(c);
                 scores[i] = Some(
@@ -177,8 +233,9 @@ pub fn run(args: &PatientArgs) -> anyhow::Result<ExitCode> {
             records: records
                 .iter()
                 .copied()
-                .filter(|r| r.key.visit_date == date)
+                .filter(|r| r.key.visit_date == date && r.key.condition == condition)
                 .collect(),
+            condition,
             curves,
             scores,
         });
@@ -413,9 +470,9 @@ impl Page<'_> {
             "dashed"
         };
         if self.visits.len() > 1 {
-            format!("{} ({style})", v.date)
+            format!("{} ({style})", v.name())
         } else {
-            v.date.to_string()
+            v.name()
         }
     }
 
@@ -441,12 +498,12 @@ impl Page<'_> {
             for i in 0..self.visits.len() {
                 let _ = write!(
                     s,
-                    "<span>{} visit {}</span>",
+                    "<span>{} {}</span>",
                     line(
                         plotters::style::RGBColor(90, 90, 90),
                         i + 1 != self.visits.len()
                     ),
-                    esc(&self.visits[i].date.to_string())
+                    esc(&self.visit_label(i))
                 );
             }
         }
@@ -484,7 +541,7 @@ impl Page<'_> {
                 let rec = v.records.iter().find(|r| r.key.side == *side);
                 let sd = c.foot_off_sd();
                 t.push_text(vec![
-                    v.date.to_string(),
+                    v.name(),
                     (*code).to_owned(),
                     c.trials().to_string(),
                     num(Some(c.foot_off_pct()), 1),
@@ -501,7 +558,7 @@ impl Page<'_> {
         let mut header = vec!["variable".to_owned()];
         for v in self.visits {
             for (_, code) in SIDES {
-                header.push(format!("{} {code} (deg)", v.date));
+                header.push(format!("{} {code} (deg)", v.name()));
             }
         }
         let h: Vec<&str> = header.iter().map(String::as_str).collect();
@@ -545,7 +602,7 @@ impl Page<'_> {
         let mut t = Table::new(
             "gps-change",
             &format!(
-                "GPS change from the first visit shown, against the minimal clinically important difference of {GPS_MCID_DEG}° (Baker et al. 2012); normal reference {}",
+                "GPS change from the first visit (or condition) shown, against the minimal clinically important difference of {GPS_MCID_DEG}° (Baker et al. 2012); normal reference {}",
                 self.set.label()
             ),
             &[
@@ -575,8 +632,8 @@ impl Page<'_> {
                     Some(_) => "within the MCID",
                 };
                 t.push_text(vec![
-                    first.date.to_string(),
-                    v.date.to_string(),
+                    first.name(),
+                    v.name(),
                     what.to_owned(),
                     num(a, 2),
                     num(b, 2),
@@ -650,7 +707,7 @@ impl Page<'_> {
             visits = self
                 .visits
                 .iter()
-                .map(|v| v.date.to_string())
+                .map(Visit::name)
                 .collect::<Vec<_>>()
                 .join(", "),
             set = esc(&self.set.label()),

@@ -15,8 +15,8 @@
 
 pub mod curves;
 pub mod flow;
-pub mod patient;
 pub mod indices;
+pub mod patient;
 pub mod png;
 pub mod scatter;
 pub mod sticks;

@@ -35,6 +35,7 @@ use crate::figures::patient::{
 };
 use crate::figures::{self, NORMAL_COLOUR};
 use crate::render::{num, Table};
+use gait_study::table::Cell;
 
 #[derive(Args, Debug)]
 pub struct PatientArgs {
@@ -329,6 +330,30 @@ fn tempfile_dir(pdf: &Path) -> anyhow::Result<PathBuf> {
     Ok(dir)
 }
 
+/// Table cells from the page's formatted text: numbers (as [`num`] wrote them, `+`
+/// for a signed change, `—` for missing) become number cells, so they are aligned as
+/// numbers; anything else stays text.
+fn typed(row: Vec<String>) -> Vec<Cell> {
+    row.into_iter()
+        .map(|t| {
+            if t == "—" {
+                return Cell::num(None, 0);
+            }
+            match t.parse::<f64>() {
+                Ok(v) => {
+                    let decimals = t.split_once('.').map_or(0, |(_, d)| d.len());
+                    if t.starts_with('+') {
+                        Cell::signed(Some(v), decimals)
+                    } else {
+                        Cell::num(Some(v), decimals)
+                    }
+                }
+                Err(_) => Cell::text(t),
+            }
+        })
+        .collect()
+}
+
 /// A panel's title and axis text, Plug-in Gait signs.
 fn describe(c: Column) -> (&'static str, &'static str) {
     match c {
@@ -349,8 +374,8 @@ fn describe(c: Column) -> (&'static str, &'static str) {
 /// The Plug-in Gait layout: rows pelvis, hip, knee, ankle (with the foot progression
 /// in its transverse column, as in the conventional report); columns sagittal,
 /// frontal, transverse; `Err(text)` a cell the kinematics table cannot fill.
-type Cell = Result<Column, &'static str>;
-const LAYOUT: [(&str, [Cell; 3]); 4] = [
+type LayoutCell = Result<Column, &'static str>;
+const LAYOUT: [(&str, [LayoutCell; 3]); 4] = [
     (
         "Pelvis",
         [
@@ -540,7 +565,7 @@ impl Page<'_> {
                 let Some(c) = v.curves[s] else { continue };
                 let rec = v.records.iter().find(|r| r.key.side == *side);
                 let sd = c.foot_off_sd();
-                t.push_text(vec![
+                t.push(typed(vec![
                     v.name(),
                     (*code).to_owned(),
                     c.trials().to_string(),
@@ -548,7 +573,7 @@ impl Page<'_> {
                     num(sd.is_finite().then_some(sd), 1),
                     num(rec.and_then(|r| r.age_years), 1),
                     num(rec.and_then(|r| r.body_mass_kg), 1),
-                ]);
+                ]));
             }
         }
         t
@@ -577,7 +602,7 @@ impl Page<'_> {
                     row.push(num(v.scores[s].as_ref().and_then(|x| x.gvs(c)), 2));
                 }
             }
-            t.push_text(row);
+            t.push(typed(row));
         }
         let mut row = vec!["GPS".to_owned()];
         for v in self.visits {
@@ -585,13 +610,13 @@ impl Page<'_> {
                 row.push(num(v.gps(s), 2));
             }
         }
-        t.push_text(row);
+        t.push(typed(row));
         let mut row = vec!["overall GPS (both legs)".to_owned()];
         for v in self.visits {
             row.push(num(v.overall(), 2));
             row.push(String::new());
         }
-        t.push_text(row);
+        t.push(typed(row));
         t
     }
 
@@ -631,7 +656,7 @@ impl Page<'_> {
                     Some(d) if d >= GPS_MCID_DEG => "worse by at least the MCID",
                     Some(_) => "within the MCID",
                 };
-                t.push_text(vec![
+                t.push(typed(vec![
                     first.name(),
                     v.name(),
                     what.to_owned(),
@@ -640,7 +665,7 @@ impl Page<'_> {
                     d.map(|d| format!("{d:+.2}")).unwrap_or_else(|| "—".into()),
                     format!("{GPS_MCID_DEG}"),
                     meaning.to_owned(),
-                ]);
+                ]));
             }
         }
         Some(t)

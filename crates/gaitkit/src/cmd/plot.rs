@@ -147,7 +147,7 @@ pub fn run(args: &PlotArgs) -> anyhow::Result<ExitCode> {
             let set = normative.resolve()?;
             let loaded = input.load()?;
             let report = curves_report(&loaded, alpha(stats.alpha)?, stats.method)?;
-            let fig = curves_figure(&report, &set)?;
+            let fig = curves_figure(&report, &set);
             (out, write_all(&[fig], out)?)
         }
         PlotFigure::Scatter { input, out } => {

@@ -35,6 +35,7 @@ use crate::figures::patient::{
 };
 use crate::figures::{self, NORMAL_COLOUR};
 use crate::render::{num, Table};
+use gait_study::table::Cell;
 
 #[derive(Args, Debug)]
 pub struct PatientArgs {
@@ -51,7 +52,8 @@ pub struct PatientArgs {
     /// A visit to show, YYYY-MM-DD (repeatable); default: every visit of the patient.
     #[arg(long = "visit", value_name = "DATE")]
     pub visits: Vec<String>,
-    /// A condition to show (repeatable); needs a `condition` column in the legs table.
+    /// A condition to show (repeatable; default: every condition of the visits shown);
+    /// needs a `condition` column in the legs table.
     #[arg(long = "condition", value_name = "C")]
     pub conditions: Vec<String>,
     #[command(flatten)]
@@ -65,9 +67,10 @@ pub struct PatientArgs {
     pub pdf: bool,
 }
 
-/// One visit of the patient: its legs' records, curves and scores.
+/// One visit (and condition) of the patient: its legs' records, curves and scores.
 struct Visit<'a> {
     date: NaiveDate,
+    condition: Option<String>,
     /// Left then right, where the legs table has the leg.
     records: Vec<&'a LegRecord>,
     /// Left, right: the leg's curves where the kinematics have it.
@@ -76,6 +79,14 @@ struct Visit<'a> {
 }
 
 impl Visit<'_> {
+    /// `2003-11-07`, or `2003-11-07 afo` with a condition.
+    fn name(&self) -> String {
+        match &self.condition {
+            Some(c) => format!("{} {c}", self.date),
+            None => self.date.to_string(),
+        }
+    }
+
     fn map(&self) -> Option<MovementAnalysisProfile> {
         Some(MovementAnalysisProfile {
             left: self.scores[0].clone()?,
@@ -128,42 +139,88 @@ pub fn run(args: &PatientArgs) -> anyhow::Result<ExitCode> {
     let mut dates: Vec<NaiveDate> = records.iter().map(|r| r.key.visit_date).collect();
     dates.sort();
     dates.dedup();
-    let dates = if args.visits.is_empty() {
-        dates
-    } else {
-        let mut chosen = Vec::new();
-        for v in &args.visits {
-            let d: NaiveDate = v
-                .trim()
-                .parse()
-                .with_context(|| format!("--visit {v}: expected a date YYYY-MM-DD"))?;
-            if !dates.contains(&d) {
-                bail!(
-                    "--visit {v}: patient `{}` has no visit on that date (visits: {})",
-                    args.patient,
-                    dates
-                        .iter()
-                        .map(|d| d.to_string())
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                );
-            }
-            if !chosen.contains(&d) {
-                chosen.push(d);
-            }
+    let mut chosen = Vec::new();
+    for v in &args.visits {
+        let d: NaiveDate = v
+            .trim()
+            .parse()
+            .with_context(|| format!("--visit {v}: expected a date YYYY-MM-DD"))?;
+        if !dates.contains(&d) {
+            bail!(
+                "--visit {v}: patient `{}` has no visit on that date (visits: {})",
+                args.patient,
+                dates
+                    .iter()
+                    .map(|d| d.to_string())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            );
         }
-        chosen.sort();
-        chosen
+        chosen.push(d);
+    }
+    let mut conditions: Vec<&str> = records
+        .iter()
+        .filter_map(|r| r.key.condition.as_deref())
+        .collect();
+    conditions.sort();
+    conditions.dedup();
+    for c in &args.conditions {
+        if !conditions.contains(&c.as_str()) {
+            bail!(
+                "--condition {c}: patient `{}` has no such condition (conditions: {})",
+                args.patient,
+                if conditions.is_empty() {
+                    "none".to_owned()
+                } else {
+                    conditions.join(", ")
+                }
+            );
+        }
+    }
+    // The sessions shown: (visit, condition) pairs of the patient, filtered.
+    let mut sessions: Vec<(NaiveDate, Option<String>)> = records
+        .iter()
+        .filter(|r| chosen.is_empty() || chosen.contains(&r.key.visit_date))
+        .filter(|r| {
+            args.conditions.is_empty()
+                || r.key
+                    .condition
+                    .as_ref()
+                    .is_some_and(|c| args.conditions.contains(c))
+        })
+        .map(|r| (r.key.visit_date, r.key.condition.clone()))
+        .collect();
+    // By date, then conditions in the order --condition gave them (the first is the
+    // baseline of the GPS change), else alphabetically.
+    let rank = |c: &Option<String>| {
+        c.as_ref()
+            .and_then(|c| args.conditions.iter().position(|x| x == c))
+            .unwrap_or(usize::MAX)
     };
+    sessions.sort_by(|a, b| (a.0, rank(&a.1), &a.1).cmp(&(b.0, rank(&b.1), &b.1)));
+    sessions.dedup();
+    if sessions.is_empty() {
+        bail!(
+            "patient `{}` has no visit {} in condition {}",
+            args.patient,
+            args.visits.join(", "),
+            args.conditions.join(", ")
+        );
+    }
     let files = Kinematics::expand(&args.kinematics).context("finding the kinematics files")?;
     let kin = Kinematics::read(&files).context("reading the kinematics")?;
 
     let mut visits = Vec::new();
-    for date in dates {
+    for (date, condition) in sessions {
         let mut curves = [None, None];
         let mut scores = [None, None];
         for (i, (side, _)) in SIDES.iter().enumerate() {
-            let key = LegKey::new(args.patient.clone(), *side, date);
+            let key = LegKey {
+                patient_id: args.patient.clone(),
+                side: *side,
+                visit_date: date,
+                condition: condition.clone(),
+            };
             if let Some(c) = kin.get(&key) {
                 curves[i] = Some(c);
                 scores[i] = Some(
@@ -177,8 +234,9 @@ pub fn run(args: &PatientArgs) -> anyhow::Result<ExitCode> {
             records: records
                 .iter()
                 .copied()
-                .filter(|r| r.key.visit_date == date)
+                .filter(|r| r.key.visit_date == date && r.key.condition == condition)
                 .collect(),
+            condition,
             curves,
             scores,
         });
@@ -272,6 +330,30 @@ fn tempfile_dir(pdf: &Path) -> anyhow::Result<PathBuf> {
     Ok(dir)
 }
 
+/// Table cells from the page's formatted text: numbers (as [`num`] wrote them, `+`
+/// for a signed change, `—` for missing) become number cells, so they are aligned as
+/// numbers; anything else stays text.
+fn typed(row: Vec<String>) -> Vec<Cell> {
+    row.into_iter()
+        .map(|t| {
+            if t == "—" {
+                return Cell::num(None, 0);
+            }
+            match t.parse::<f64>() {
+                Ok(v) => {
+                    let decimals = t.split_once('.').map_or(0, |(_, d)| d.len());
+                    if t.starts_with('+') {
+                        Cell::signed(Some(v), decimals)
+                    } else {
+                        Cell::num(Some(v), decimals)
+                    }
+                }
+                Err(_) => Cell::text(t),
+            }
+        })
+        .collect()
+}
+
 /// A panel's title and axis text, Plug-in Gait signs.
 fn describe(c: Column) -> (&'static str, &'static str) {
     match c {
@@ -292,8 +374,8 @@ fn describe(c: Column) -> (&'static str, &'static str) {
 /// The Plug-in Gait layout: rows pelvis, hip, knee, ankle (with the foot progression
 /// in its transverse column, as in the conventional report); columns sagittal,
 /// frontal, transverse; `Err(text)` a cell the kinematics table cannot fill.
-type Cell = Result<Column, &'static str>;
-const LAYOUT: [(&str, [Cell; 3]); 4] = [
+type LayoutCell = Result<Column, &'static str>;
+const LAYOUT: [(&str, [LayoutCell; 3]); 4] = [
     (
         "Pelvis",
         [
@@ -413,9 +495,9 @@ impl Page<'_> {
             "dashed"
         };
         if self.visits.len() > 1 {
-            format!("{} ({style})", v.date)
+            format!("{} ({style})", v.name())
         } else {
-            v.date.to_string()
+            v.name()
         }
     }
 
@@ -441,12 +523,12 @@ impl Page<'_> {
             for i in 0..self.visits.len() {
                 let _ = write!(
                     s,
-                    "<span>{} visit {}</span>",
+                    "<span>{} {}</span>",
                     line(
                         plotters::style::RGBColor(90, 90, 90),
                         i + 1 != self.visits.len()
                     ),
-                    esc(&self.visits[i].date.to_string())
+                    esc(&self.visit_label(i))
                 );
             }
         }
@@ -483,15 +565,15 @@ impl Page<'_> {
                 let Some(c) = v.curves[s] else { continue };
                 let rec = v.records.iter().find(|r| r.key.side == *side);
                 let sd = c.foot_off_sd();
-                t.push_text(vec![
-                    v.date.to_string(),
+                t.push(typed(vec![
+                    v.name(),
                     (*code).to_owned(),
                     c.trials().to_string(),
                     num(Some(c.foot_off_pct()), 1),
                     num(sd.is_finite().then_some(sd), 1),
                     num(rec.and_then(|r| r.age_years), 1),
                     num(rec.and_then(|r| r.body_mass_kg), 1),
-                ]);
+                ]));
             }
         }
         t
@@ -501,7 +583,7 @@ impl Page<'_> {
         let mut header = vec!["variable".to_owned()];
         for v in self.visits {
             for (_, code) in SIDES {
-                header.push(format!("{} {code} (deg)", v.date));
+                header.push(format!("{} {code} (deg)", v.name()));
             }
         }
         let h: Vec<&str> = header.iter().map(String::as_str).collect();
@@ -520,7 +602,7 @@ impl Page<'_> {
                     row.push(num(v.scores[s].as_ref().and_then(|x| x.gvs(c)), 2));
                 }
             }
-            t.push_text(row);
+            t.push(typed(row));
         }
         let mut row = vec!["GPS".to_owned()];
         for v in self.visits {
@@ -528,13 +610,13 @@ impl Page<'_> {
                 row.push(num(v.gps(s), 2));
             }
         }
-        t.push_text(row);
+        t.push(typed(row));
         let mut row = vec!["overall GPS (both legs)".to_owned()];
         for v in self.visits {
             row.push(num(v.overall(), 2));
             row.push(String::new());
         }
-        t.push_text(row);
+        t.push(typed(row));
         t
     }
 
@@ -545,7 +627,7 @@ impl Page<'_> {
         let mut t = Table::new(
             "gps-change",
             &format!(
-                "GPS change from the first visit shown, against the minimal clinically important difference of {GPS_MCID_DEG}° (Baker et al. 2012); normal reference {}",
+                "GPS change from the first visit (or condition) shown, against the minimal clinically important difference of {GPS_MCID_DEG}° (Baker et al. 2012); normal reference {}",
                 self.set.label()
             ),
             &[
@@ -574,16 +656,16 @@ impl Page<'_> {
                     Some(d) if d >= GPS_MCID_DEG => "worse by at least the MCID",
                     Some(_) => "within the MCID",
                 };
-                t.push_text(vec![
-                    first.date.to_string(),
-                    v.date.to_string(),
+                t.push(typed(vec![
+                    first.name(),
+                    v.name(),
                     what.to_owned(),
                     num(a, 2),
                     num(b, 2),
                     d.map(|d| format!("{d:+.2}")).unwrap_or_else(|| "—".into()),
                     format!("{GPS_MCID_DEG}"),
                     meaning.to_owned(),
-                ]);
+                ]));
             }
         }
         Some(t)
@@ -650,7 +732,7 @@ impl Page<'_> {
             visits = self
                 .visits
                 .iter()
-                .map(|v| v.date.to_string())
+                .map(Visit::name)
                 .collect::<Vec<_>>()
                 .join(", "),
             set = esc(&self.set.label()),

@@ -109,6 +109,11 @@ def test_curves_equal_cli_json_with_numpy_arrays(tmp_path):
     np.testing.assert_array_equal(hip.mean_a, [s["mean_a"] for s in samples])
     np.testing.assert_array_equal(hip.p, [np.nan if s["p"] is None else s["p"] for s in samples])
     assert hip.significant.dtype == bool
+    assert "reason" not in hip.arrays  # all null: not an array
+    # SPM{t}, as the CLI's JSON has it
+    spm = d["variables"][0]["spm"]
+    np.testing.assert_array_equal(hip.spm["t"], spm["t"])
+    assert hip.spm["threshold"] == spm["threshold"] and hip.spm["t"].shape == (101,)
     assert c.samples.height == 2 * 101
 
 

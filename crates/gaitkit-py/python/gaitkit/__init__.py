@@ -259,7 +259,8 @@ class Curve:
     """One variable over the gait cycle: every per-sample number of the report as a
     NumPy array (``pct``, ``mean_a``, ``sem_a``, ``mean_b``, ``sem_b``, ``t``, ``df``,
     ``p``, ``significant``, ``n_a``, ``n_b``, and any statistic the library adds),
-    NaN where missing."""
+    NaN where missing; ``spm``: the SPM{t} record (``t`` over the cycle, ``threshold``,
+    ``clusters``, …) with its number lists as arrays, None when not computed."""
 
     def __init__(self, v: Mapping[str, Any]):
         self.variable: str = v["variable"]
@@ -273,8 +274,18 @@ class Curve:
             present = [x for x in vals if x is not None]
             if present and all(isinstance(x, bool) for x in present):
                 self.arrays[k] = np.array([bool(x) for x in vals])
-            elif all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in present):
+            elif present and all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in present):
                 self.arrays[k] = np.array([np.nan if x is None else x for x in vals], dtype=float)
+        # SPM{t} (when the report has it): its lists of numbers as arrays.
+        spm = v.get("spm")
+        self.spm: Optional[Dict[str, Any]] = None
+        if isinstance(spm, dict):
+            self.spm = {
+                k: np.array(x, dtype=float)
+                if isinstance(x, list) and all(isinstance(y, (int, float)) for y in x)
+                else x
+                for k, x in spm.items()
+            }
 
     def __getattr__(self, name: str) -> np.ndarray:
         try:

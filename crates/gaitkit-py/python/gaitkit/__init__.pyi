@@ -65,6 +65,7 @@ class Curve:
     unit: str
     info: Dict[str, Any]
     arrays: Dict[str, np.ndarray]
+    spm: Optional[Dict[str, Any]]
     pct: np.ndarray
     n_a: np.ndarray
     mean_a: np.ndarray

@@ -22,6 +22,7 @@ fn corpus() -> PathBuf {
     root().join("../shared/data/c3d/corpus")
 }
 
+#[allow(clippy::result_large_err)] // a test helper returning the library's own error
 fn read_file(path: &Path) -> Result<C3dFile, gait_c3d::C3dError> {
     let bytes = std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     reader::read(path, &bytes)

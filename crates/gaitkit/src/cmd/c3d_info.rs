@@ -44,12 +44,13 @@ pub fn run(args: &C3dInfoArgs) -> anyhow::Result<ExitCode> {
     let mut read = Vec::new();
     let mut refused = Vec::new();
     for path in &args.files {
-        let result = std::fs::read(path)
-            .map_err(|source| gait_c3d::C3dError::Io {
+        let result = match std::fs::read(path) {
+            Ok(bytes) => reader::read(path, &bytes),
+            Err(source) => Err(gait_c3d::C3dError::Io {
                 path: path.clone(),
                 source,
-            })
-            .and_then(|bytes| reader::read(path, &bytes));
+            }),
+        };
         match result {
             Ok(file) => read.push((path, file)),
             Err(e) => refused.push((path, e.to_string())),

@@ -4,6 +4,7 @@
 
 use crate::analyze::{check_num, expected, run_json, KIN, LEGS};
 use crate::common::gaitkit;
+use serde_json::Value;
 
 #[test]
 fn curves_match_scipy_at_every_sample() {

@@ -298,7 +298,14 @@ fn same_but_added(
         }
         (Value::Number(a), Value::Number(b)) => {
             let (a, b) = (a.as_f64().unwrap(), b.as_f64().unwrap());
-            assert!(relative_matches(b, a), "{path}: pre-issue {a}, now {b}");
+            if path.contains(".attenuation[]") || path.contains(".model[]") {
+                // Model values: the engine was sped up since (issue 13) with every
+                // reported angle held within 0.01 deg of the pre-change snapshot
+                // (triceps-sim tests/engine_snapshot.rs); the same bound here.
+                assert!((b - a).abs() <= 0.01, "{path}: pre-issue {a}, now {b}");
+            } else {
+                assert!(relative_matches(b, a), "{path}: pre-issue {a}, now {b}");
+            }
         }
         _ => assert_eq!(pre, new, "{path}"),
     }

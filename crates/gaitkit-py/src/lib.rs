@@ -316,7 +316,13 @@ fn params<'py>(
             }
             all.push(w);
         }
-        let table = ParamTable::compute(&clinic.cohort, &clinic.kinematics, &all);
+        // The shipped normative set at free speed, as the CLI's `params` default.
+        let set = gaitstats::normative::NormativeTable::schwartz2008()
+            .and_then(|t| t.at_speed(gaitstats::normative::DEFAULT_SPEED))
+            .map_err(|e| Fail::Study(format!("the shipped normative table: {e}")))?;
+        let table = ParamTable::compute(&clinic.cohort, &clinic.kinematics, &all)
+            .with_gait_indices(&clinic.kinematics, &set)
+            .map_err(|e| Fail::Study(format!("the gait indices: {e}")))?;
         let mut buf = Vec::new();
         gait_study::params::write_csv(&table, &mut buf)
             .map_err(|e| Fail::Study(format!("internal: writing the CSV: {e}")))?;

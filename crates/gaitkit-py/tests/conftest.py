@@ -20,9 +20,8 @@ GAITKIT = Path(os.environ.get("GAITKIT_BIN", TARGET / "release" / "gaitkit"))
 LEGS = ROOT / "data" / "sample" / "legs.csv"
 KINEMATICS = ROOT / "data" / "sample" / "kinematics.csv"
 PAIRED_STUDY = ROOT / "data" / "studies" / "orthosis-paired.toml"
-C3D_DIR = ROOT.parent / "shared" / "data" / "c3d"
-if not C3D_DIR.is_dir():  # the lead's checkout and CI's clone sit beside shared/
-    C3D_DIR = Path("/work/shared/data/c3d")
+# The repository's own copies of the Vicon test captures.
+C3D_DIR = ROOT / "tests" / "data" / "c3d"
 SAMPLE = ["--legs", str(LEGS), "--kinematics", str(KINEMATICS)]
 
 

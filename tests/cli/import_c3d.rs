@@ -402,3 +402,318 @@ fn spatiotemporal_table_per_cycle() {
     }
     assert_eq!(n, 11);
 }
+
+const LEGS_HEADER: &str = "patient_id,side,diagnosis,involved,visit_date,age_years,body_mass_kg,full_gait_analysis,independent_walker,mg_terminal_swing,last_botox_date,last_casting_date,previous_surgery";
+
+/// One Vicon session in two folders, barefoot and with orthoses, the same file name in
+/// each: a manifest imports both in one call with their conditions, the trial ids do not
+/// clash, and `params` keeps the two conditions apart (the same capture in both, so
+/// both conditions' parameters are equal; nothing is pooled or dropped).
+#[test]
+fn manifest_imports_a_lab_export_with_conditions() {
+    let tmp = tempfile::tempdir().unwrap();
+    let src = root().join("tests/data/c3d/PiG_Motion-FlatFoot-Full.c3d");
+    for dir in ["s1/barefoot", "s1/afo"] {
+        std::fs::create_dir_all(tmp.path().join(dir)).unwrap();
+        std::fs::copy(&src, tmp.path().join(dir).join("Walk01.c3d")).unwrap();
+    }
+    let manifest = tmp.path().join("manifest.csv");
+    std::fs::write(
+        &manifest,
+        "file,patient_id,visit_date,condition\ns1/barefoot,P01,2024-03-05,barefoot\ns1/afo,P01,2024-03-05,afo\n",
+    )
+    .unwrap();
+    let kin = tmp.path().join("k.csv");
+    let st = tmp.path().join("st.csv");
+    gaitkit()
+        .args(["import-c3d", "--manifest"])
+        .arg(&manifest)
+        .arg("--out")
+        .arg(&kin)
+        .arg("--spatiotemporal-out")
+        .arg(&st)
+        .assert()
+        .success();
+    let (header, rows) = read_csv(&kin);
+    assert_eq!(
+        &header[..5],
+        ["patient_id", "side", "visit_date", "condition", "trial"]
+    );
+    // FlatFoot: 2 left + 3 right cycles per condition, 101 samples each.
+    for cond in ["barefoot", "afo"] {
+        let n = rows.iter().filter(|r| r[3] == cond).count();
+        assert_eq!(n, 5 * 101, "{cond}");
+    }
+    assert!(rows.iter().all(|r| r[0] == "P01" && r[2] == "2024-03-05"));
+    let (st_header, st_rows) = read_csv(&st);
+    assert_eq!(st_header[3], "condition");
+    assert!(st_rows.iter().any(|r| r[3] == "afo"));
+
+    let legs = tmp.path().join("legs.csv");
+    let mut text = format!("{LEGS_HEADER},condition\n");
+    for cond in ["barefoot", "afo"] {
+        for side in ["L", "R"] {
+            text.push_str(&format!(
+                "P01,{side},hemiplegia,true,2024-03-05,10,30,true,true,true,,,false,{cond}\n"
+            ));
+        }
+    }
+    std::fs::write(&legs, text).unwrap();
+    let params = tmp.path().join("p.csv");
+    gaitkit()
+        .arg("params")
+        .arg("--legs")
+        .arg(&legs)
+        .arg("--kinematics")
+        .arg(&kin)
+        .args(["--study", "data/studies/orthosis-paired.toml", "--out"])
+        .arg(&params)
+        .assert()
+        .success();
+    let (ph, prow) = read_csv(&params);
+    assert_eq!(ph[3], "condition");
+    assert_eq!(prow.len(), 4, "{prow:?}");
+    let trials = ph.iter().position(|h| h == "trials").unwrap();
+    let pf = ph
+        .iter()
+        .position(|h| h == "ankle_plantarflexion_stance_deg")
+        .unwrap();
+    for side in ["L", "R"] {
+        let of = |c: &str| {
+            prow.iter()
+                .find(|r| r[1] == side && r[3] == c)
+                .unwrap_or_else(|| panic!("{side} {c}"))
+                .clone()
+        };
+        let (b, a) = (of("barefoot"), of("afo"));
+        // Each condition's leg averages its own cycles (2 left, 3 right), not both folders'.
+        assert_eq!(b[trials], if side == "L" { "2" } else { "3" });
+        assert_eq!(b[trials], a[trials]);
+        assert_eq!(b[pf], a[pf]);
+    }
+}
+
+/// The same file name in two folders for one leg would give one trial id twice: the
+/// import stops and names both paths.
+#[test]
+fn a_trial_id_clash_across_folders_names_both_paths() {
+    let tmp = tempfile::tempdir().unwrap();
+    let src = root().join("tests/data/c3d/PiG_Motion-FlatFoot-Full.c3d");
+    for dir in ["day1", "day2"] {
+        std::fs::create_dir_all(tmp.path().join(dir)).unwrap();
+        std::fs::copy(&src, tmp.path().join(dir).join("Walk01.c3d")).unwrap();
+    }
+    let out = gaitkit()
+        .arg("import-c3d")
+        .arg(tmp.path().join("day1"))
+        .arg(tmp.path().join("day2"))
+        .args(["--visit-date", "2024-03-05", "--out"])
+        .arg(tmp.path().join("k.csv"))
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("Walk01_L1"), "{err}");
+    for d in ["day1", "day2"] {
+        let p = tmp.path().join(d).join("Walk01.c3d");
+        assert!(err.contains(&p.display().to_string()), "{err}");
+    }
+    assert!(!tmp.path().join("k.csv").exists());
+}
+
+/// Bad manifests: each error names the manifest, row, column and value.
+#[test]
+fn manifest_errors_name_row_column_and_value() {
+    let tmp = tempfile::tempdir().unwrap();
+    std::fs::create_dir_all(tmp.path().join("a")).unwrap();
+    std::fs::copy(
+        root().join("tests/data/c3d/PlugInC3D.c3d"),
+        tmp.path().join("a/PlugInC3D.c3d"),
+    )
+    .unwrap();
+    let cases = [
+        (
+            "file,patient_id\na,P1\nmissing_dir,P2\n",
+            "row 3, column file: \"missing_dir\"",
+        ),
+        (
+            "file,visit_date\na,2024-02-30\n",
+            "row 2, column visit_date: \"2024-02-30\"",
+        ),
+        ("file,condition\na,bare foot,\n", "row 2"),
+        ("file,condition\na,\"a,b\"\n", "row 2, column condition"),
+        ("path,patient_id\na,P1\n", "no `file` column"),
+        ("file,session\na,1\n", "unknown column `session`"),
+        (
+            "file\na\na\n",
+            "row 3, column file: \"a\" is listed already in row 2",
+        ),
+        ("file,patient_id\n,P1\n", "row 2, column file: empty"),
+    ];
+    for (text, want) in cases {
+        let m = tmp.path().join("m.csv");
+        std::fs::write(&m, text).unwrap();
+        let out = gaitkit()
+            .args(["import-c3d", "--manifest"])
+            .arg(&m)
+            .args(["--visit-date", "2024-03-05", "--out"])
+            .arg(tmp.path().join("k.csv"))
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "{text:?} was accepted");
+        assert!(err.contains(want), "{text:?}: {err}");
+        assert!(err.contains("m.csv"), "{text:?}: {err}");
+    }
+    // Some files with a condition and others without cannot share one table.
+    let m = tmp.path().join("m.csv");
+    std::fs::write(&m, "file,condition\na,afo\n").unwrap();
+    let out = gaitkit()
+        .args([
+            "import-c3d",
+            "tests/data/c3d/PiG_Motion3_FF.c3d",
+            "--manifest",
+        ])
+        .arg(&m)
+        .args(["--visit-date", "2024-03-05", "--out"])
+        .arg(tmp.path().join("k.csv"))
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("has the condition `afo` but") && err.contains("PiG_Motion3_FF.c3d"),
+        "{err}"
+    );
+}
+
+/// `legs merge`: the EMG fragment sets mg_terminal_swing in one step; the flags equal the
+/// fragment's (themselves checked against scipy in emg_fragment_matches_scipy_flags);
+/// legs without the channel or without EMG keep their value and are listed as such.
+#[test]
+fn legs_merge_sets_the_emg_flag_and_lists_every_leg() {
+    let tmp = tempfile::tempdir().unwrap();
+    let emg = tmp.path().join("emg.csv");
+    gaitkit()
+        .args([
+            "import-c3d",
+            "tests/data/c3d/PiG_Motion-FlatFoot-Full.c3d",
+            "tests/data/c3d/PiG_Motion3_FF.c3d",
+            "--visit-date",
+            "2020-01-01",
+            "--emg-gastrocnemius",
+            "R=R_GL,L=L_GL",
+            "--emg-out",
+        ])
+        .arg(&emg)
+        .arg("--out")
+        .arg(tmp.path().join("k.csv"))
+        .assert()
+        .success();
+    let (_, frag) = read_csv(&emg);
+    let flag = |p: &str, s: &str| {
+        frag.iter()
+            .find(|r| r[0] == p && r[1] == s)
+            .map(|r| r[3].clone())
+            .unwrap()
+    };
+    let legs = tmp.path().join("legs.csv");
+    let mut text = format!("{LEGS_HEADER},clinic_note\n");
+    // BELT_C's right leg says false in the legs table; its EMG says otherwise.
+    text.push_str("BELT_C,R,hemiplegia,true,2020-01-01,10,47.5,true,true,false,,,false,x\n");
+    text.push_str("BELT_C,L,hemiplegia,false,2020-01-01,10,47.5,true,true,,,,false,\"a, b\"\n");
+    text.push_str("flatFoot,R,diplegia,true,2020-01-01,12,74,true,true,true,,,false,\n");
+    text.push_str("OTHER,L,diplegia,true,2020-01-01,9,25,true,true,true,,,false,\n");
+    std::fs::write(&legs, &text).unwrap();
+    // flatFoot L is in the fragment but not in the legs table: an error naming the row.
+    let out_path = tmp.path().join("merged.csv");
+    let out = gaitkit()
+        .args(["legs", "merge", "--legs"])
+        .arg(&legs)
+        .arg("--emg")
+        .arg(&emg)
+        .arg("--out")
+        .arg(&out_path)
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("emg.csv: row")
+            && err.contains("flatFoot L 2020-01-01 is not in the legs table"),
+        "{err}"
+    );
+
+    text.push_str("flatFoot,L,diplegia,true,2020-01-01,12,74,,true,true,,,false,\n");
+    std::fs::write(&legs, &text).unwrap();
+    let out = gaitkit()
+        .args(["legs", "merge", "--format", "json", "--legs"])
+        .arg(&legs)
+        .arg("--emg")
+        .arg(&emg)
+        .arg("--out")
+        .arg(&out_path)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let account: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let status = |row: u64| {
+        account
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|l| l["row"] == row)
+            .map(|l| l["status"].as_str().unwrap().to_owned())
+            .unwrap()
+    };
+    let r_flag = flag("BELT_C", "R");
+    assert_eq!(
+        status(2),
+        if r_flag == "false" {
+            "unchanged"
+        } else {
+            "changed"
+        }
+    );
+    assert_eq!(status(3), "set");
+    assert_eq!(status(4), "no_usable_emg");
+    assert_eq!(status(5), "not_in_emg");
+    assert_eq!(status(6), "no_usable_emg");
+    let (mh, mrows) = read_csv(&out_path);
+    assert_eq!(mh.join(","), format!("{LEGS_HEADER},clinic_note"));
+    assert_eq!(mrows.len(), 5);
+    let mg = mh.iter().position(|h| h == "mg_terminal_swing").unwrap();
+    assert_eq!(mrows[0][mg], r_flag);
+    assert_eq!(mrows[1][mg], flag("BELT_C", "L"));
+    // Kept as written: no usable EMG (flatFoot has no R_GL) and not in the EMG (OTHER).
+    assert_eq!(mrows[2][mg], "true");
+    assert_eq!(mrows[3][mg], "true");
+    assert_eq!(mrows[1][13], "a, b");
+    // The table names the reason for a leg without the channel.
+    let out = gaitkit()
+        .args(["--wide", "legs", "merge", "--legs"])
+        .arg(&legs)
+        .arg("--emg")
+        .arg(&emg)
+        .arg("--out")
+        .arg(&out_path)
+        .output()
+        .unwrap();
+    let table = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        table.contains("kept: no usable EMG") && table.contains("no analog channel"),
+        "{table}"
+    );
+    // The merged table feeds the cohort as any legs table.
+    gaitkit()
+        .args(["cohort", "--legs"])
+        .arg(&out_path)
+        .arg("--kinematics")
+        .arg(tmp.path().join("k.csv"))
+        .assert()
+        .success();
+}

@@ -101,4 +101,20 @@ pub enum C3dError {
         #[source]
         source: csv::Error,
     },
+    /// A CSV table (the legs table, an EMG fragment) that cannot be used: where and why.
+    #[error("{path}: row {row}{}: {reason}", column.as_ref().map(|c| format!(", column {c}")).unwrap_or_default())]
+    Table {
+        path: PathBuf,
+        /// 1-based, the header being row 1.
+        row: usize,
+        column: Option<String>,
+        reason: String,
+    },
+    /// Reading a CSV table failed (I/O, an unbalanced quote, a row of another width).
+    #[error("{path}: cannot read the table")]
+    Csv {
+        path: PathBuf,
+        #[source]
+        source: csv::Error,
+    },
 }

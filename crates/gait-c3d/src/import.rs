@@ -20,6 +20,9 @@ pub struct ImportOptions {
     /// Visit date (ISO `YYYY-MM-DD`); default the file's capture date (`TRIAL:DATE`).
     /// There is no other default: a file without a date needs this.
     pub visit_date: Option<String>,
+    /// The condition of every trial of the file (e.g. `barefoot`, `afo`), written as a
+    /// `condition` column; `None`: the tables have no condition column.
+    pub condition: Option<String>,
     /// Gastrocnemius EMG channel per side (`ANALOG:LABELS` names), if any.
     pub emg_channels: Vec<(Side, String)>,
     /// EMG envelope filters.
@@ -59,6 +62,8 @@ pub struct FileImport {
     pub patient_id: String,
     pub patient_source: Source,
     pub visit_date: String,
+    /// The condition given for the file (`ImportOptions::condition`).
+    pub condition: Option<String>,
     pub point_rate_hz: f64,
     pub first_frame: i64,
     pub frames: usize,
@@ -91,6 +96,7 @@ impl FileImport {
                             patient_id: self.patient_id.clone(),
                             side: s.side,
                             visit_date: self.visit_date.clone(),
+                            condition: self.condition.clone(),
                             trial: format!("{}_{}{}", stem, s.side.letter(), i + 1),
                         },
                         c,
@@ -217,6 +223,7 @@ pub fn import_capture(capture: &Capture, options: &ImportOptions) -> Result<File
         patient_id,
         patient_source,
         visit_date,
+        condition: options.condition.clone(),
         point_rate_hz: capture.point_rate(),
         first_frame: capture.first_frame(),
         frames: capture.frames(),
@@ -299,6 +306,7 @@ pub struct LegEmg {
     pub patient_id: String,
     pub side: Side,
     pub visit_date: String,
+    pub condition: Option<String>,
     pub channel: String,
     pub unit: String,
     pub cycles: Vec<TerminalSwing>,
@@ -333,7 +341,10 @@ pub fn legs_emg(files: &[FileImport]) -> Vec<LegEmg> {
     for f in files {
         for e in &f.emg {
             let found = legs.iter_mut().find(|l| {
-                l.patient_id == f.patient_id && l.side == e.side && l.visit_date == f.visit_date
+                l.patient_id == f.patient_id
+                    && l.side == e.side
+                    && l.visit_date == f.visit_date
+                    && l.condition == f.condition
             });
             let leg = match found {
                 Some(l) => l,
@@ -342,6 +353,7 @@ pub fn legs_emg(files: &[FileImport]) -> Vec<LegEmg> {
                         patient_id: f.patient_id.clone(),
                         side: e.side,
                         visit_date: f.visit_date.clone(),
+                        condition: f.condition.clone(),
                         channel: e.channel.clone(),
                         unit: e.unit.clone(),
                         cycles: Vec::new(),
@@ -386,13 +398,24 @@ pub fn write_emg_fragment<W: Write>(out: W, legs: &[LegEmg], path: &Path) -> Res
         source,
     };
     let mut w = csv::Writer::from_writer(out);
-    w.write_record(EMG_HEADER).map_err(err)?;
+    // A `condition` column after `visit_date` when the import gave conditions.
+    let with_condition = legs.iter().any(|l| l.condition.is_some());
+    let mut header: Vec<&str> = EMG_HEADER.to_vec();
+    if with_condition {
+        header.insert(3, "condition");
+    }
+    w.write_record(&header).map_err(err)?;
     let opt = |v: Option<f64>| v.map(|x| x.to_string()).unwrap_or_default();
     for l in legs {
-        w.write_record([
+        let mut rec = vec![
             l.patient_id.clone(),
             l.side.letter().to_owned(),
             l.visit_date.clone(),
+        ];
+        if with_condition {
+            rec.push(l.condition.clone().unwrap_or_default());
+        }
+        rec.extend([
             l.terminal_swing_activity()
                 .map(|b| b.to_string())
                 .unwrap_or_default(),
@@ -403,8 +426,8 @@ pub fn write_emg_fragment<W: Write>(out: W, legs: &[LegEmg], path: &Path) -> Res
             opt(l.mean_of(|c| c.terminal_swing_mean)),
             opt(l.mean_of(|c| c.threshold)),
             l.problems.join("; "),
-        ])
-        .map_err(err)?;
+        ]);
+        w.write_record(&rec).map_err(err)?;
     }
     w.flush().map_err(|e| err(e.into()))?;
     Ok(())

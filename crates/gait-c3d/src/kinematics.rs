@@ -368,6 +368,8 @@ pub struct TrialKey {
     pub side: Side,
     /// ISO date of the gait analysis.
     pub visit_date: String,
+    /// The trial's condition; a `condition` column is written when any trial has one.
+    pub condition: Option<String>,
     /// Unique per leg: `<file stem>_<side><n>`, n counting the side's cycles from 1.
     pub trial: String,
 }
@@ -391,11 +393,16 @@ pub fn write_table<W: Write>(
                 .any(|(_, c)| c.optional.get(k).is_some_and(Option::is_some))
         })
         .collect();
-    let header: Vec<&str> = HEADER
+    let with_condition = rows.iter().any(|(k, _)| k.condition.is_some());
+    let mut header: Vec<&str> = HEADER
         .iter()
         .copied()
         .chain(present.iter().map(|&k| OPTIONAL_COLUMNS[k].0))
         .collect();
+    if with_condition {
+        // After the leg key's visit date, as in the legs table (docs/formats.md).
+        header.insert(3, "condition");
+    }
     w.write_record(&header).map_err(err)?;
     let mut rec: Vec<String> = Vec::with_capacity(header.len());
     for (key, c) in rows {
@@ -404,6 +411,9 @@ pub fn write_table<W: Write>(
             rec.push(key.patient_id.clone());
             rec.push(key.side.letter().to_owned());
             rec.push(key.visit_date.clone());
+            if with_condition {
+                rec.push(key.condition.clone().unwrap_or_default());
+            }
             rec.push(key.trial.clone());
             rec.push(p.to_string());
             rec.push(c.foot_off_pct.to_string());

@@ -33,6 +33,7 @@ pub mod import;
 pub mod info;
 pub mod kinematics;
 pub mod labels;
+pub mod merge;
 pub mod reader;
 pub mod spatiotemporal;
 

@@ -283,7 +283,13 @@ pub fn write_spatiotemporal<W: std::io::Write>(
         source,
     };
     let mut w = csv::Writer::from_writer(out);
-    w.write_record(SPATIOTEMPORAL_HEADER).map_err(err)?;
+    // A `condition` column after `visit_date` when the import gave conditions.
+    let with_condition = files.iter().any(|f| f.condition.is_some());
+    let mut header: Vec<&str> = SPATIOTEMPORAL_HEADER.to_vec();
+    if with_condition {
+        header.insert(3, "condition");
+    }
+    w.write_record(&header).map_err(err)?;
     let opt = |v: Option<f64>| v.map(|x| x.to_string()).unwrap_or_default();
     for f in files {
         let trials = f.trials();
@@ -293,10 +299,15 @@ pub fn write_spatiotemporal<W: std::io::Write>(
                 .find(|(k, n)| k.side == c.side && n.cycle.start_frame == c.start_frame)
                 .map(|(k, _)| k.trial.clone())
                 .unwrap_or_default();
-            w.write_record([
+            let mut rec = vec![
                 f.patient_id.clone(),
                 c.side.letter().to_owned(),
                 f.visit_date.clone(),
+            ];
+            if with_condition {
+                rec.push(f.condition.clone().unwrap_or_default());
+            }
+            rec.extend([
                 trial,
                 f.path.display().to_string(),
                 c.start_frame.to_string(),
@@ -313,8 +324,8 @@ pub fn write_spatiotemporal<W: std::io::Write>(
                 opt(c.step_length_m),
                 opt(c.walking_speed_m_s),
                 opt(c.step_width_m),
-            ])
-            .map_err(err)?;
+            ]);
+            w.write_record(&rec).map_err(err)?;
         }
     }
     w.flush().map_err(|e| err(e.into()))?;

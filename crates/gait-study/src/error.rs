@@ -12,6 +12,10 @@ pub enum StudyError {
         path: Option<PathBuf>,
         reason: String,
     },
+    /// A setting given on top of the study (a CLI flag, a keyword argument) that is not
+    /// valid: the setting as the caller wrote it, and why.
+    #[error("{setting}: {reason}")]
+    Setting { setting: String, reason: String },
     /// The study file could not be read.
     #[error("{}: {source}", path.display())]
     Io {

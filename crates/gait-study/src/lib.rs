@@ -28,6 +28,7 @@
 //! The library never prints: results are returned as data.
 
 pub mod error;
+pub mod overrides;
 pub mod params;
 pub mod report;
 pub mod study;
@@ -36,6 +37,7 @@ pub mod table;
 pub mod tables;
 
 pub use error::{Result, StudyError};
+pub use overrides::{AnalysisOverrides, Naming};
 pub use report::{Clinic, ModelSection, StudyInfo, StudyReport};
 pub use study::{SpearmanP, Study, StudyData};
 pub use summary::{DataNote, SummaryReport};

@@ -13,7 +13,7 @@
 use std::path::{Path, PathBuf};
 
 use gait_c3d::{import_file, write_table, C3dError, FileImport, ImportOptions};
-use gait_study::{tables, Clinic, DataNote, Study, Table};
+use gait_study::{tables, AnalysisOverrides, Clinic, DataNote, Naming, Study, Table};
 use gaitstats::analysis::{self, CurvesConfig};
 use gaitstats::stats::{Alpha, Variance};
 use gaitstats::{Criteria, ParamTable, Window};
@@ -333,13 +333,14 @@ fn params<'py>(
 
 /// The study's analysis: `{"report": <gaitkit analyze --format json>, "tables": [...]}`.
 #[pyfunction]
-#[pyo3(signature = (study, legs, kinematics, criteria))]
+#[pyo3(signature = (study, legs, kinematics, criteria, options))]
 fn analyze(
     py: Python<'_>,
     study: Option<PathBuf>,
     legs: Option<PathBuf>,
     kinematics: Vec<String>,
     criteria: Option<String>,
+    options: String,
 ) -> PyResult<String> {
     let inputs = Inputs {
         study,
@@ -348,7 +349,13 @@ fn analyze(
         criteria,
     };
     detached(py, move || {
-        let (study, clinic, _) = inputs.load()?;
+        // The CLI's analyze flags as keyword arguments, applied by the same function.
+        let overrides: AnalysisOverrides = serde_json::from_str(&options)
+            .map_err(|e| Fail::Study(format!("analyze settings: {e}")))?;
+        let mut study = inputs.study()?;
+        let config = overrides.apply(&study, Naming::Keywords)?;
+        *study.analysis_config_mut() = config;
+        let (study, clinic, _) = inputs.load_with(study)?;
         let report = clinic.analyze(&study)?;
         let mut t = tables::cohort_tables(&report.cohort);
         t.extend(tables::analysis_tables(&report));

@@ -41,6 +41,8 @@ enum Command {
     /// What a C3D file holds: processor, rates, frames, labels, events, every parameter.
     #[command(name = "c3d-info")]
     C3dInfo(cmd::c3d_info::C3dInfoArgs),
+    /// Legs-table tools: `legs merge` sets mg_terminal_swing from an EMG fragment.
+    Legs(cmd::legs::LegsArgs),
     /// A C3D file's points (and analog channels) as wide CSV tables.
     #[command(name = "c3d-export")]
     C3dExport(cmd::c3d_export::C3dExportArgs),
@@ -76,6 +78,7 @@ fn main() -> ExitCode {
         Command::ImportC3d(args) => cmd::import_c3d::run(args),
         Command::C3dInfo(args) => cmd::c3d_info::run(args),
         Command::C3dExport(args) => cmd::c3d_export::run(args),
+        Command::Legs(args) => cmd::legs::run(args),
         Command::Synth(args) => cmd::synth::run(args),
         Command::Plot(args) => cmd::plot::run(args),
         Command::Report(args) => cmd::report::run(args),

@@ -426,11 +426,63 @@ def params(
     return pl.read_csv(io.BytesIO(raw), infer_schema_length=None)
 
 
-def analyze(legs: Any = None, kinematics: Any = None, study: Optional[PathLike] = None, **criteria: Any) -> Analysis:
+def _list(v: Union[None, str, Iterable[str]]) -> List[str]:
+    if v is None:
+        return []
+    if isinstance(v, str):
+        return [x for x in v.split(",")]
+    return [str(x) for x in v]
+
+
+def analyze(
+    legs: Any = None,
+    kinematics: Any = None,
+    study: Optional[PathLike] = None,
+    *,
+    x: Union[None, str, Sequence[str]] = None,
+    y: Union[None, str, Sequence[str]] = None,
+    windows: Union[None, str, Sequence[str]] = None,
+    window: Union[None, str, Sequence[str]] = None,
+    groups: Union[None, str, Sequence[str]] = None,
+    compare: Union[None, str, Sequence[str]] = None,
+    welch: bool = False,
+    spearman_p: Optional[str] = None,
+    permutations: Optional[int] = None,
+    seed: Optional[int] = None,
+    adjust: Optional[str] = None,
+    unit: Optional[str] = None,
+    **criteria: Any,
+) -> Analysis:
     """Descriptives, the study's correlations and comparisons, as ``gaitkit
-    analyze``."""
+    analyze``.
+
+    The analysis settings are the CLI's flags as keyword arguments, applied over the
+    study's by the same library function: ``x``, ``y`` (parameters of the
+    correlations), ``windows`` (their windows), ``window`` (extra windows
+    ``"NAME=START:END"``), ``groups`` (one or two), ``compare`` (``"PARAM@WINDOW"``
+    comparisons replacing the study's), ``welch``, ``spearman_p`` (``"auto"``, ``"t"``,
+    ``"exact"``), ``permutations`` and ``seed`` (of an exact p), ``adjust`` (``"none"``,
+    ``"holm"``, ``"bh"``), ``unit`` (``"leg"``, ``"patient"``). Lists may be given as
+    sequences or comma-separated strings. Other keyword arguments are criteria
+    sections."""
+    options: Dict[str, Any] = {
+        "x": _list(x),
+        "y": _list(y),
+        "windows": _list(windows),
+        "window": _list(window),
+        "groups": _list(groups),
+        "compare": _list(compare),
+        "welch": bool(welch),
+        "spearman_p": spearman_p,
+        "permutations": permutations,
+        "seed": seed,
+        "adjust": adjust,
+        "unit": unit,
+    }
     with _Inputs(legs, kinematics) as i:
-        return Analysis(_native.analyze(_study(study), i.legs, i.kinematics, _criteria(criteria)))
+        return Analysis(
+            _native.analyze(_study(study), i.legs, i.kinematics, _criteria(criteria), json.dumps(options))
+        )
 
 
 def curves(

@@ -7,10 +7,11 @@ use std::process::ExitCode;
 
 use anyhow::Context;
 use clap::{Args, ValueEnum};
+use gait_study::overrides::{self, AnalysisOverrides, Naming};
 use gait_study::tables;
-use gaitstats::analysis::{self, AnalysisConfig, ComparisonSpec, CorrelationSpec, Unit};
-use gaitstats::stats::{Adjust, PValue, Permutation, Variance};
-use gaitstats::{Parameter, Window};
+use gait_study::SpearmanP;
+use gaitstats::analysis::{AnalysisConfig, Unit};
+use gaitstats::stats::{Adjust, Permutation};
 
 use super::input::{StudyInput, WindowArgs};
 use crate::render::{print_json, print_tables, Format};
@@ -104,178 +105,48 @@ fn parse_unit(s: &str) -> Result<Unit, String> {
 }
 
 impl StatsArgs {
-    /// Applies the flags given to `config`.
-    pub fn apply(&self, config: &mut AnalysisConfig) -> anyhow::Result<()> {
-        if self.welch {
-            config.variance = Variance::Welch;
+    /// The flags given, as settings over the study's (the one function the Python
+    /// package also calls).
+    pub fn overrides(&self) -> AnalysisOverrides {
+        AnalysisOverrides {
+            welch: self.welch,
+            spearman_p: match (self.exact, self.spearman_p) {
+                (true, _) | (_, Some(SpearmanPArg::Exact)) => Some(SpearmanP::Exact),
+                (_, Some(SpearmanPArg::T)) => Some(SpearmanP::T),
+                (_, Some(SpearmanPArg::Auto)) => Some(SpearmanP::Auto),
+                (false, None) => None,
+            },
+            permutations: Some(self.permutations),
+            seed: Some(self.seed),
+            adjust: self.adjust.map(|a| a.to_string()),
+            unit: self.unit.map(|u| u.to_string()),
+            ..AnalysisOverrides::default()
         }
-        let perm = || Permutation::new(self.permutations, self.seed).context("--permutations");
-        match (self.exact, self.spearman_p) {
-            (true, _) | (_, Some(SpearmanPArg::Exact)) => config.p_value = PValue::Exact(perm()?),
-            (_, Some(SpearmanPArg::T)) => config.p_value = PValue::TApprox,
-            (_, Some(SpearmanPArg::Auto)) => config.p_value = PValue::Auto,
-            (false, None) => {}
-        }
-        if let Some(a) = self.adjust {
-            config.adjust = a;
-        }
-        if let Some(u) = self.unit {
-            config.unit = u;
-        }
-        Ok(())
     }
 }
 
-fn parameters(names: &[String], flag: &str) -> anyhow::Result<Vec<Parameter>> {
-    names
-        .iter()
-        .map(|n| analysis::parameter(n).with_context(|| format!("--{flag} {n}")))
-        .collect()
-}
-
-/// The groups of `--groups` (default: the study's first `max`). A study that defines
-/// its groups (a study file) knows them all: another name is an error naming them.
+/// The groups of `--groups` (default: the study's first `max`).
 pub fn groups(
     list: &[String],
     max: usize,
     study: &gait_study::Study,
 ) -> anyhow::Result<Vec<String>> {
-    let default = study.group_names();
-    if list.is_empty() {
-        return Ok(default.iter().take(max).cloned().collect());
-    }
-    let g: Vec<String> = list.iter().map(|s| s.trim().to_owned()).collect();
-    if g.iter().any(String::is_empty) || g.len() > max {
-        anyhow::bail!(
-            "--groups {}: give {} group name(s), comma-separated",
-            list.join(","),
-            if max == 1 { "one" } else { "one or two" }
-        );
-    }
-    if g.len() == 2 && g[0] == g[1] {
-        anyhow::bail!("--groups {}: the two groups are the same", list.join(","));
-    }
-    if study.groups().is_some() {
-        if let Some(bad) = g.iter().find(|x| !study.has_group(x)) {
-            anyhow::bail!(
-                "--groups {}: the study `{}` has no group `{bad}` (its groups: {})",
-                list.join(","),
-                study.name(),
-                default.join(", ")
-            );
-        }
-    }
-    Ok(g)
+    Ok(overrides::groups(list, max, study, Naming::Flags)?)
 }
 
 impl AnalyzeArgs {
-    /// Whether a flag replaces the study's correlations and comparisons.
-    fn replaces_specs(&self) -> bool {
-        !(self.x.is_empty()
-            && self.y.is_empty()
-            && self.over.is_empty()
-            && self.groups.is_empty()
-            && self.compare.is_empty()
-            && self.windows.windows.is_empty())
-    }
-
     /// The analysis: the study's, with the flags given on top.
     pub fn config(&self, study: &gait_study::Study) -> anyhow::Result<AnalysisConfig> {
-        let mut config = study.analysis_config().clone();
-        self.stats.apply(&mut config)?;
-        if !self.replaces_specs() {
-            return Ok(config);
-        }
-        let windows = &mut config.windows;
-        let mut user_windows = Vec::new();
-        for spec in &self.windows.windows {
-            let w = Window::parse(spec).with_context(|| format!("--window {spec}"))?;
-            if windows.iter().any(|x| x.name() == w.name()) {
-                anyhow::bail!(
-                    "--window {spec}: a window named `{}` exists already",
-                    w.name()
-                );
-            }
-            user_windows.push(w.name().to_owned());
-            windows.push(w);
-        }
-        let over: Vec<String> = if self.over.is_empty() {
-            ["stance", "midstance"]
-                .into_iter()
-                .map(String::from)
-                .chain(user_windows)
-                .collect()
-        } else {
-            self.over.iter().map(|w| w.trim().to_owned()).collect()
+        let o = AnalysisOverrides {
+            x: self.x.clone(),
+            y: self.y.clone(),
+            windows: self.over.clone(),
+            window: self.windows.windows.clone(),
+            groups: self.groups.clone(),
+            compare: self.compare.clone(),
+            ..self.stats.overrides()
         };
-        for w in &over {
-            if !windows.iter().any(|x| x.name() == w) {
-                anyhow::bail!(
-                    "--windows {w}: no such window (defined: {}; add one with --window NAME=START:END)",
-                    windows.iter().map(|x| x.name()).collect::<Vec<_>>().join(", ")
-                );
-            }
-        }
-        let over_ref: Vec<&str> = over.iter().map(String::as_str).collect();
-        let xs = if self.x.is_empty() {
-            vec![Parameter::AnklePlantarflexion]
-        } else {
-            parameters(&self.x, "x")?
-        };
-        let ys = if self.y.is_empty() {
-            vec![Parameter::PelvicRetraction, Parameter::HipInternalRotation]
-        } else {
-            parameters(&self.y, "y")?
-        };
-        let groups = groups(&self.groups, 2, study)?;
-        let group_ref: Vec<&str> = groups.iter().map(String::as_str).collect();
-        // In a study with conditions, each correlation is asked in each condition.
-        let conditions: Vec<Option<String>> = if study.conditions().is_empty() {
-            vec![None]
-        } else {
-            study.conditions().iter().cloned().map(Some).collect()
-        };
-        let mut correlations = Vec::new();
-        for c in AnalysisConfig::correlation_set(&group_ref, &over_ref, &xs, &ys) {
-            for cond in &conditions {
-                correlations.push(CorrelationSpec {
-                    condition: cond.clone(),
-                    ..c.clone()
-                });
-            }
-        }
-        let comparisons = match (groups.as_slice(), self.compare.is_empty()) {
-            ([a, b], true) => AnalysisConfig::study_comparisons(a, b, &over_ref),
-            ([a, b], false) => self
-                .compare
-                .iter()
-                .map(|spec| {
-                    let (p, w) = spec.split_once('@').with_context(|| {
-                        format!(
-                            "--compare {spec}: expected PARAM@WINDOW, e.g. knee_flexion@midstance"
-                        )
-                    })?;
-                    let parameter =
-                        analysis::parameter(p).with_context(|| format!("--compare {spec}"))?;
-                    let w = w.trim();
-                    if !windows.iter().any(|x| x.name() == w) {
-                        anyhow::bail!("--compare {spec}: no window named `{w}`");
-                    }
-                    Ok(ComparisonSpec {
-                        parameter,
-                        window: w.to_owned(),
-                        group_a: a.clone(),
-                        group_b: b.clone(),
-                        condition: None,
-                        test: None,
-                    })
-                })
-                .collect::<anyhow::Result<Vec<_>>>()?,
-            _ => Vec::new(),
-        };
-        config.correlations = correlations;
-        config.comparisons = comparisons;
-        Ok(config)
+        Ok(o.apply(study, Naming::Flags)?)
     }
 }
 

@@ -21,8 +21,14 @@ use crate::render::{num, print_json, print_tables, Format, Table};
 #[derive(Args, Debug)]
 pub struct ImportC3dArgs {
     /// C3D files, or directories searched (recursively) for `*.c3d`.
-    #[arg(required = true, value_name = "FILES_OR_DIRS")]
+    #[arg(required_unless_present = "manifest", value_name = "FILES_OR_DIRS")]
     pub inputs: Vec<PathBuf>,
+    /// A whole lab export in one call: a CSV with a `file` column (a C3D file or a
+    /// folder searched for `*.c3d`, relative to the manifest's folder) and optional
+    /// `patient_id`, `visit_date` and `condition` columns; a non-empty cell overrides
+    /// the flags for that row's files (docs/c3d.md).
+    #[arg(long, value_name = "FILE.csv")]
+    pub manifest: Option<PathBuf>,
     /// The kinematics table to write (CSV, long format, one row per sample).
     #[arg(long, value_name = "FILE.csv")]
     pub out: PathBuf,
@@ -33,6 +39,10 @@ pub struct ImportC3dArgs {
     /// (TRIAL:DATE); Vicon Nexus writes none, so such files need this].
     #[arg(long, value_name = "YYYY-MM-DD")]
     pub visit_date: Option<String>,
+    /// The condition of every file (e.g. barefoot, afo), written as a `condition`
+    /// column of the kinematics, EMG and spatiotemporal tables.
+    #[arg(long, value_name = "NAME")]
+    pub condition: Option<String>,
     /// Gastrocnemius EMG channel per side, e.g. `R=R_GL,L=L_GL` (ANALOG:LABELS names).
     #[arg(long, value_name = "SIDE=CHANNEL,...", requires = "emg_out")]
     pub emg_gastrocnemius: Option<String>,
@@ -121,6 +131,8 @@ struct FileSummary<'a> {
     file: &'a Path,
     patient_id: &'a str,
     visit_date: &'a str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    condition: Option<&'a str>,
     point_rate_hz: f64,
     sides: Vec<SideSummary<'a>>,
 }
@@ -181,9 +193,13 @@ pub fn run(args: &ImportC3dArgs) -> anyhow::Result<ExitCode> {
         Some(spec) => parse_channels(spec)?,
         None => Vec::new(),
     };
+    if let Some(c) = &args.condition {
+        check_condition(c).context("--condition")?;
+    }
     let options = ImportOptions {
         patient_id: args.patient.clone(),
         visit_date: args.visit_date.clone(),
+        condition: args.condition.clone(),
         emg_channels,
         labels: gait_c3d::labels::LabelChoice {
             subject: args.subject.clone(),
@@ -191,21 +207,37 @@ pub fn run(args: &ImportC3dArgs) -> anyhow::Result<ExitCode> {
         },
         ..Default::default()
     };
-    let mut paths = Vec::new();
+    // (path, options): the files given, then the manifest's rows.
+    let mut jobs: Vec<(PathBuf, ImportOptions)> = Vec::new();
     for input in &args.inputs {
+        let mut paths = Vec::new();
         if input.is_dir() {
             collect_c3d(input, &mut paths)?;
         } else {
             paths.push(input.clone());
         }
+        jobs.extend(paths.into_iter().map(|p| (p, options.clone())));
     }
-    if paths.is_empty() {
+    if let Some(m) = &args.manifest {
+        jobs.extend(manifest_jobs(m, &options)?);
+    }
+    if jobs.is_empty() {
         bail!("no .c3d files in {:?}", args.inputs);
+    }
+    for (i, (p, _)) in jobs.iter().enumerate() {
+        if let Some((q, _)) = jobs[..i].iter().find(|(q, _)| same_file(p, q)) {
+            bail!(
+                "{} is given twice ({} and {}): each file is imported once",
+                p.display(),
+                q.display(),
+                p.display()
+            );
+        }
     }
     let mut files: Vec<FileImport> = Vec::new();
     let mut rejected = Vec::new();
-    for p in &paths {
-        match import_file(p, &options) {
+    for (p, o) in &jobs {
+        match import_file(p, o) {
             Ok(f) => files.push(f),
             Err(e) if args.strict => return Err(e).context("importing C3D files (--strict)"),
             Err(e) => rejected.push(Rejected {
@@ -218,23 +250,48 @@ pub fn run(args: &ImportC3dArgs) -> anyhow::Result<ExitCode> {
         let why: Vec<String> = rejected.iter().map(|r| r.error.clone()).collect();
         bail!("no C3D file could be imported:\n  {}", why.join("\n  "));
     }
-    // Trials must be unique per leg: two files with the same stem for one leg would clash.
-    let rows: Vec<_> = files.iter().flat_map(FileImport::trials).collect();
-    for (i, (k, _)) in rows.iter().enumerate() {
-        if rows[..i].iter().any(|(o, _)| {
+    // Conditions: every file has one, or none does (one table cannot hold both).
+    if let (Some(with), Some(without)) = (
+        files.iter().find(|f| f.condition.is_some()),
+        files.iter().find(|f| f.condition.is_none()),
+    ) {
+        bail!(
+            "{} has the condition `{}` but {} has none: give every file a condition (--condition, or the manifest's condition column)",
+            with.path.display(),
+            with.condition.as_deref().unwrap_or_default(),
+            without.path.display()
+        );
+    }
+    // Trials must be unique per leg: two files with the same name (in two folders) for
+    // one leg would give the same trial ids.
+    let rows: Vec<_> = files
+        .iter()
+        .flat_map(|f| f.trials().into_iter().map(move |t| (f, t)))
+        .collect();
+    for (i, (f, (k, _))) in rows.iter().enumerate() {
+        if let Some((g, _)) = rows[..i].iter().find(|(_, (o, _))| {
             o.patient_id == k.patient_id
                 && o.side == k.side
                 && o.visit_date == k.visit_date
+                && o.condition == k.condition
                 && o.trial == k.trial
         }) {
             bail!(
-                "trial {} of patient {} side {} appears twice (two files with the same name for one leg)",
+                "trial {} of patient {} side {} visit {}{} comes from two files, {} and {} (same file name): rename one, or give them other patients, visits or conditions",
                 k.trial,
                 k.patient_id,
-                k.side.letter()
+                k.side.letter(),
+                k.visit_date,
+                k.condition
+                    .as_deref()
+                    .map(|c| format!(" condition {c}"))
+                    .unwrap_or_default(),
+                g.path.display(),
+                f.path.display()
             );
         }
     }
+    let rows: Vec<_> = rows.into_iter().map(|(_, t)| t).collect();
     let out = std::fs::File::create(&args.out)
         .with_context(|| format!("creating {}", args.out.display()))?;
     write_table(std::io::BufWriter::new(out), &rows, &args.out)
@@ -266,6 +323,103 @@ pub fn run(args: &ImportC3dArgs) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
+/// A condition name: not empty, no comma (it is a CSV cell and a list item).
+fn check_condition(c: &str) -> anyhow::Result<()> {
+    if c.trim().is_empty() || c.trim() != c || c.contains(',') {
+        bail!("{c:?} is not a condition name (no spaces around it, no comma, not empty)");
+    }
+    Ok(())
+}
+
+fn same_file(a: &Path, b: &Path) -> bool {
+    match (a.canonicalize(), b.canonicalize()) {
+        (Ok(x), Ok(y)) => x == y,
+        _ => a == b,
+    }
+}
+
+/// The manifest's rows as import jobs: each row's file (or every `*.c3d` of its
+/// folder) with the row's patient, visit and condition over the flags.
+fn manifest_jobs(
+    manifest: &Path,
+    base: &ImportOptions,
+) -> anyhow::Result<Vec<(PathBuf, ImportOptions)>> {
+    let name = manifest.display();
+    let mut reader = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .from_path(manifest)
+        .with_context(|| format!("reading the manifest {name}"))?;
+    let header = reader
+        .headers()
+        .with_context(|| format!("{name}: reading the header"))?
+        .clone();
+    let col = |n: &str| header.iter().position(|h| h == n);
+    let Some(file_col) = col("file") else {
+        bail!(
+            "{name}: no `file` column (the header is {:?}; expected file, and optionally patient_id, visit_date, condition)",
+            header.iter().collect::<Vec<_>>()
+        );
+    };
+    let known = ["file", "patient_id", "visit_date", "condition"];
+    if let Some(bad) = header.iter().find(|h| !known.contains(h)) {
+        bail!("{name}: unknown column `{bad}` (expected file, patient_id, visit_date, condition)");
+    }
+    let (pid, date, cond) = (col("patient_id"), col("visit_date"), col("condition"));
+    let dir = manifest.parent().unwrap_or(Path::new(""));
+    let mut jobs = Vec::new();
+    let mut seen: Vec<(PathBuf, usize)> = Vec::new();
+    for (i, rec) in reader.records().enumerate() {
+        let row = i + 2; // the header is row 1, as a spreadsheet counts
+        let rec = rec.with_context(|| format!("{name}: row {row}"))?;
+        let cell = |c: Option<usize>| {
+            c.and_then(|c| rec.get(c))
+                .filter(|v| !v.is_empty())
+                .map(str::to_owned)
+        };
+        let Some(file) = cell(Some(file_col)) else {
+            bail!("{name}: row {row}, column file: empty (give a C3D file or a folder)");
+        };
+        let path = dir.join(&file);
+        if let Some((_, first)) = seen.iter().find(|(p, _)| same_file(p, &path)) {
+            bail!("{name}: row {row}, column file: {file:?} is listed already in row {first}");
+        }
+        seen.push((path.clone(), row));
+        let mut o = base.clone();
+        if let Some(p) = cell(pid) {
+            o.patient_id = Some(p);
+        }
+        if let Some(d) = cell(date) {
+            if !is_iso_date(&d) {
+                bail!("{name}: row {row}, column visit_date: {d:?} is not a date YYYY-MM-DD");
+            }
+            o.visit_date = Some(d);
+        }
+        if let Some(c) = cell(cond) {
+            check_condition(&c).with_context(|| format!("{name}: row {row}, column condition"))?;
+            o.condition = Some(c);
+        }
+        let mut paths = Vec::new();
+        if path.is_dir() {
+            collect_c3d(&path, &mut paths)?;
+            if paths.is_empty() {
+                bail!("{name}: row {row}, column file: the folder {file:?} holds no .c3d file");
+            }
+        } else if path.is_file() {
+            paths.push(path);
+        } else {
+            bail!(
+                "{name}: row {row}, column file: {file:?} is neither a file nor a folder (looked for {})",
+                path.display()
+            );
+        }
+        jobs.extend(paths.into_iter().map(|p| (p, o.clone())));
+    }
+    if jobs.is_empty() {
+        bail!("{name}: no rows");
+    }
+    Ok(jobs)
+}
+
 fn build_report<'a>(
     args: &'a ImportC3dArgs,
     files: &'a [FileImport],
@@ -279,6 +433,7 @@ fn build_report<'a>(
                 file: &f.path,
                 patient_id: &f.patient_id,
                 visit_date: &f.visit_date,
+                condition: f.condition.as_deref(),
                 point_rate_hz: f.point_rate_hz,
                 sides: f
                     .sides
@@ -334,6 +489,7 @@ fn report_tables(r: &Report) -> Vec<Table> {
             "file",
             "patient_id",
             "visit_date",
+            "condition",
             "rate (Hz)",
             "side",
             "cycles",
@@ -370,6 +526,7 @@ fn report_tables(r: &Report) -> Vec<Table> {
                 name.clone(),
                 f.patient_id.to_owned(),
                 f.visit_date.to_owned(),
+                f.condition.unwrap_or_default().to_owned(),
                 num(Some(f.point_rate_hz), 0),
                 s.side.to_owned(),
                 s.cycles.len().to_string(),

@@ -7,6 +7,7 @@ pub mod cohort;
 pub mod curves;
 pub mod import_c3d;
 pub mod input;
+pub mod legs;
 pub mod params;
 pub mod patient;
 pub mod plot;

@@ -1,0 +1,254 @@
+//! The analysis settings a caller gives on top of a study: the CLI's `analyze` flags
+//! and the Python package's keyword arguments, applied by one function so both give
+//! the same analysis.
+
+use gaitstats::analysis::{self, AnalysisConfig, ComparisonSpec, CorrelationSpec, Unit};
+use gaitstats::stats::{Adjust, PValue, Permutation, Variance};
+use gaitstats::{Parameter, Window};
+use serde::Deserialize;
+
+use crate::error::{Result, StudyError};
+use crate::study::{SpearmanP, Study};
+
+/// How a setting is named in errors: as a CLI flag (`--windows swing`) or as a
+/// keyword argument (`windows='swing'`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Naming {
+    Flags,
+    Keywords,
+}
+
+impl Naming {
+    fn name(self, setting: &str, value: &str) -> String {
+        match self {
+            Naming::Flags => format!("--{} {value}", setting.replace('_', "-")),
+            Naming::Keywords => format!("{setting}={value:?}"),
+        }
+    }
+}
+
+/// Settings over the study's analysis; every field left empty keeps the study's.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct AnalysisOverrides {
+    /// x parameters of the correlations (default `ankle_plantarflexion`).
+    pub x: Vec<String>,
+    /// y parameters (default `pelvic_retraction`, `hip_internal_rotation`).
+    pub y: Vec<String>,
+    /// Windows of the correlations and comparisons (default stance, midstance and
+    /// every user window).
+    pub windows: Vec<String>,
+    /// User windows `NAME=START:END`.
+    pub window: Vec<String>,
+    /// One or two groups (a, b).
+    pub groups: Vec<String>,
+    /// Comparisons `PARAM@WINDOW` replacing the study's.
+    pub compare: Vec<String>,
+    /// Welch's t-test instead of Student's.
+    pub welch: bool,
+    /// Spearman's p: auto, t or exact.
+    pub spearman_p: Option<SpearmanP>,
+    /// Monte-Carlo permutations of an exact p above n = 10.
+    pub permutations: Option<u64>,
+    /// Seed of the permutations.
+    pub seed: Option<u64>,
+    /// p adjustment: none, holm, bh.
+    pub adjust: Option<String>,
+    /// Unit of analysis: leg or patient.
+    pub unit: Option<String>,
+}
+
+impl AnalysisOverrides {
+    /// Whether a setting replaces the study's correlations and comparisons.
+    fn replaces_specs(&self) -> bool {
+        !(self.x.is_empty()
+            && self.y.is_empty()
+            && self.windows.is_empty()
+            && self.groups.is_empty()
+            && self.compare.is_empty()
+            && self.window.is_empty())
+    }
+
+    /// The study's analysis with these settings on top.
+    pub fn apply(&self, study: &Study, naming: Naming) -> Result<AnalysisConfig> {
+        let bad = |setting: &str, value: &str, reason: String| StudyError::Setting {
+            setting: naming.name(setting, value),
+            reason,
+        };
+        let mut config = study.analysis_config().clone();
+        if self.welch {
+            config.variance = Variance::Welch;
+        }
+        if let Some(method) = self.spearman_p {
+            config.p_value = match method {
+                SpearmanP::Auto => PValue::Auto,
+                SpearmanP::T => PValue::TApprox,
+                SpearmanP::Exact => {
+                    let n = self
+                        .permutations
+                        .unwrap_or(Permutation::DEFAULT_PERMUTATIONS);
+                    let seed = self.seed.unwrap_or(Permutation::DEFAULT_SEED);
+                    PValue::Exact(
+                        Permutation::new(n, seed)
+                            .map_err(|e| bad("permutations", &n.to_string(), e.to_string()))?,
+                    )
+                }
+            };
+        }
+        if let Some(a) = &self.adjust {
+            config.adjust = a
+                .parse::<Adjust>()
+                .map_err(|e| bad("adjust", a, e.to_string()))?;
+        }
+        if let Some(u) = &self.unit {
+            config.unit = u
+                .parse::<Unit>()
+                .map_err(|e| bad("unit", u, e.to_string()))?;
+        }
+        if !self.replaces_specs() {
+            return Ok(config);
+        }
+        let windows = &mut config.windows;
+        let mut user_windows = Vec::new();
+        for spec in &self.window {
+            let w = Window::parse(spec).map_err(|e| bad("window", spec, e.to_string()))?;
+            if windows.iter().any(|x| x.name() == w.name()) {
+                return Err(bad(
+                    "window",
+                    spec,
+                    format!("a window named `{}` exists already", w.name()),
+                ));
+            }
+            user_windows.push(w.name().to_owned());
+            windows.push(w);
+        }
+        let over: Vec<String> = if self.windows.is_empty() {
+            ["stance", "midstance"]
+                .into_iter()
+                .map(String::from)
+                .chain(user_windows)
+                .collect()
+        } else {
+            self.windows.iter().map(|w| w.trim().to_owned()).collect()
+        };
+        for w in &over {
+            if !windows.iter().any(|x| x.name() == w) {
+                return Err(bad(
+                    "windows",
+                    w,
+                    format!(
+                        "no such window (defined: {}; add one with {})",
+                        windows
+                            .iter()
+                            .map(|x| x.name())
+                            .collect::<Vec<_>>()
+                            .join(", "),
+                        naming.name("window", "NAME=START:END")
+                    ),
+                ));
+            }
+        }
+        let over_ref: Vec<&str> = over.iter().map(String::as_str).collect();
+        let parameters = |names: &[String], setting: &str| -> Result<Vec<Parameter>> {
+            names
+                .iter()
+                .map(|n| analysis::parameter(n).map_err(|e| bad(setting, n, e.to_string())))
+                .collect()
+        };
+        let xs = if self.x.is_empty() {
+            vec![Parameter::AnklePlantarflexion]
+        } else {
+            parameters(&self.x, "x")?
+        };
+        let ys = if self.y.is_empty() {
+            vec![Parameter::PelvicRetraction, Parameter::HipInternalRotation]
+        } else {
+            parameters(&self.y, "y")?
+        };
+        let groups = groups(&self.groups, 2, study, naming)?;
+        let group_ref: Vec<&str> = groups.iter().map(String::as_str).collect();
+        // In a study with conditions, each correlation is asked in each condition.
+        let conditions: Vec<Option<String>> = if study.conditions().is_empty() {
+            vec![None]
+        } else {
+            study.conditions().iter().cloned().map(Some).collect()
+        };
+        let mut correlations = Vec::new();
+        for c in AnalysisConfig::correlation_set(&group_ref, &over_ref, &xs, &ys) {
+            for cond in &conditions {
+                correlations.push(CorrelationSpec {
+                    condition: cond.clone(),
+                    ..c.clone()
+                });
+            }
+        }
+        let comparisons = match (groups.as_slice(), self.compare.is_empty()) {
+            ([a, b], true) => AnalysisConfig::study_comparisons(a, b, &over_ref),
+            ([a, b], false) => self
+                .compare
+                .iter()
+                .map(|spec| {
+                    let (p, w) = spec.split_once('@').ok_or_else(|| {
+                        bad(
+                            "compare",
+                            spec,
+                            "expected PARAM@WINDOW, e.g. knee_flexion@midstance".into(),
+                        )
+                    })?;
+                    let parameter =
+                        analysis::parameter(p).map_err(|e| bad("compare", spec, e.to_string()))?;
+                    let w = w.trim();
+                    if !windows.iter().any(|x| x.name() == w) {
+                        return Err(bad("compare", spec, format!("no window named `{w}`")));
+                    }
+                    Ok(ComparisonSpec {
+                        parameter,
+                        window: w.to_owned(),
+                        group_a: a.clone(),
+                        group_b: b.clone(),
+                        condition: None,
+                        test: None,
+                    })
+                })
+                .collect::<Result<Vec<_>>>()?,
+            _ => Vec::new(),
+        };
+        config.correlations = correlations;
+        config.comparisons = comparisons;
+        Ok(config)
+    }
+}
+
+/// The groups a caller names (default: the study's first `max`). A study that defines
+/// its groups (a study file) knows them all: another name is an error naming them.
+pub fn groups(list: &[String], max: usize, study: &Study, naming: Naming) -> Result<Vec<String>> {
+    let default = study.group_names();
+    if list.is_empty() {
+        return Ok(default.iter().take(max).cloned().collect());
+    }
+    let joined = list.join(",");
+    let bad = |reason: String| StudyError::Setting {
+        setting: naming.name("groups", &joined),
+        reason,
+    };
+    let g: Vec<String> = list.iter().map(|s| s.trim().to_owned()).collect();
+    if g.iter().any(String::is_empty) || g.len() > max {
+        return Err(bad(format!(
+            "give {} group name(s), comma-separated",
+            if max == 1 { "one" } else { "one or two" }
+        )));
+    }
+    if g.len() == 2 && g[0] == g[1] {
+        return Err(bad("the two groups are the same".into()));
+    }
+    if study.groups().is_some() {
+        if let Some(x) = g.iter().find(|x| !study.has_group(x)) {
+            return Err(bad(format!(
+                "the study `{}` has no group `{x}` (its groups: {})",
+                study.name(),
+                default.join(", ")
+            )));
+        }
+    }
+    Ok(g)
+}

@@ -1,0 +1,127 @@
+//! `gaitkit legs merge`: the EMG fragment of `import-c3d --emg-out` merged into a legs
+//! table in one step (docs/c3d.md), with an account of every leg.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::Context;
+use clap::{Args, Subcommand};
+use gait_c3d::merge::{merge_emg, write_merged, MergeStatus, Merged};
+
+use crate::render::{print_json, print_tables, Format, Table};
+
+#[derive(Args, Debug)]
+pub struct LegsArgs {
+    #[command(subcommand)]
+    pub command: LegsCommand,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum LegsCommand {
+    /// Set each leg's mg_terminal_swing from an EMG fragment (import-c3d --emg-out);
+    /// every other column is kept as written.
+    Merge(MergeArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct MergeArgs {
+    /// The legs table.
+    #[arg(long, value_name = "FILE.csv")]
+    pub legs: PathBuf,
+    /// The EMG fragment written by `import-c3d --emg-out`.
+    #[arg(long, value_name = "FILE.csv")]
+    pub emg: PathBuf,
+    /// Where to write the merged legs table (may not be one of the inputs).
+    #[arg(long, value_name = "FILE.csv")]
+    pub out: PathBuf,
+    /// Output format of the account.
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    pub format: Format,
+}
+
+pub fn run(args: &LegsArgs) -> anyhow::Result<ExitCode> {
+    match &args.command {
+        LegsCommand::Merge(m) => merge(m),
+    }
+}
+
+fn merge(args: &MergeArgs) -> anyhow::Result<ExitCode> {
+    for input in [&args.legs, &args.emg] {
+        if let (Ok(a), Ok(b)) = (
+            input.canonicalize(),
+            args.out
+                .parent()
+                .filter(|p| !p.as_os_str().is_empty())
+                .unwrap_or(std::path::Path::new("."))
+                .canonicalize()
+                .map(|d| d.join(args.out.file_name().unwrap_or_default())),
+        ) {
+            if a == b {
+                anyhow::bail!(
+                    "--out {}: is an input; write the merged table to a new file",
+                    args.out.display()
+                );
+            }
+        }
+    }
+    let merged = merge_emg(&args.legs, &args.emg).context("merging the EMG into the legs table")?;
+    let f = std::fs::File::create(&args.out)
+        .with_context(|| format!("creating {}", args.out.display()))?;
+    write_merged(std::io::BufWriter::new(f), &merged, &args.out)
+        .with_context(|| format!("writing {}", args.out.display()))?;
+    match args.format {
+        Format::Json => print_json(&merged.legs)?,
+        f => print_tables(&[account(&merged, &args.out)], f, None)?,
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn account(m: &Merged, out: &std::path::Path) -> Table {
+    let count = |s: MergeStatus| m.legs.iter().filter(|l| l.status == s).count();
+    let mut t = Table::new(
+        "legs_merge",
+        &format!(
+            "mg_terminal_swing from {} into {} → {} (set {}, unchanged {}, changed {}, no usable EMG {}, not in the EMG {})",
+            m.emg_file.display(),
+            m.legs_file.display(),
+            out.display(),
+            count(MergeStatus::Set),
+            count(MergeStatus::Unchanged),
+            count(MergeStatus::Changed),
+            count(MergeStatus::NoUsableEmg),
+            count(MergeStatus::NotInEmg),
+        ),
+        &[
+            "row",
+            "patient_id",
+            "side",
+            "visit_date",
+            "condition",
+            "status",
+            "before",
+            "after",
+            "EMG",
+        ],
+    );
+    for l in &m.legs {
+        let status = match l.status {
+            MergeStatus::Set => "set",
+            MergeStatus::Unchanged => "unchanged",
+            MergeStatus::Changed => "changed",
+            MergeStatus::NoUsableEmg => "kept: no usable EMG",
+            MergeStatus::NotInEmg => "kept: not in the EMG fragment",
+        };
+        t.push_text(vec![
+            l.row.to_string(),
+            l.patient_id.clone(),
+            l.side.clone(),
+            l.visit_date.clone(),
+            l.condition.clone().unwrap_or_default(),
+            status.to_owned(),
+            l.before.clone(),
+            l.after.clone(),
+            l.detail.clone(),
+        ]);
+    }
+    t
+}

@@ -708,10 +708,18 @@ fn legs_merge_sets_the_emg_flag_and_lists_every_leg() {
         table.contains("kept: no usable EMG") && table.contains("no analog channel"),
         "{table}"
     );
-    // The merged table feeds the cohort as any legs table.
+    // The merged table feeds the cohort as any legs table (without OTHER, who has no
+    // kinematics).
+    let merged_text = std::fs::read_to_string(&out_path).unwrap();
+    let kept: Vec<&str> = merged_text
+        .lines()
+        .filter(|l| !l.starts_with("OTHER,"))
+        .collect();
+    let for_cohort = tmp.path().join("merged-for-cohort.csv");
+    std::fs::write(&for_cohort, kept.join("\n") + "\n").unwrap();
     gaitkit()
         .args(["cohort", "--legs"])
-        .arg(&out_path)
+        .arg(&for_cohort)
         .arg("--kinematics")
         .arg(tmp.path().join("k.csv"))
         .assert()

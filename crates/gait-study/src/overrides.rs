@@ -22,7 +22,7 @@ impl Naming {
     fn name(self, setting: &str, value: &str) -> String {
         match self {
             Naming::Flags => format!("--{} {value}", setting.replace('_', "-")),
-            Naming::Keywords => format!("{setting}={value:?}"),
+            Naming::Keywords => format!("{setting}='{value}'"),
         }
     }
 }

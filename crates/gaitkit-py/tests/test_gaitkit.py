@@ -80,6 +80,45 @@ def test_analyze_equals_cli_json_and_csv(tmp_path, analyze_json):
     assert a.correlations.to_pandas()["rho"].tolist() == [r["rho"] for r in d["correlations"]]
 
 
+def test_analysis_settings_as_keyword_arguments_equal_the_cli_flags():
+    # The CLI's analyze flags as keyword arguments (applied by the same library function).
+    a = gaitkit.analyze(
+        LEGS,
+        KINEMATICS,
+        x="ankle_plantarflexion",
+        y=["knee_flexion", "hip_adduction"],
+        window="early=0:20",
+        windows=["stance", "early"],
+        compare=["knee_flexion@early", "hip_adduction@stance"],
+        welch=True,
+        spearman_p="t",
+        adjust="holm",
+        unit="patient",
+    )
+    want = cli_json(
+        "analyze", *SAMPLE, "--x", "ankle_plantarflexion", "--y", "knee_flexion,hip_adduction",
+        "--window", "early=0:20", "--windows", "stance,early",
+        "--compare", "knee_flexion@early,hip_adduction@stance",
+        "--welch", "--spearman-p", "t", "--adjust", "holm", "--unit", "patient",
+    )
+    d = a.to_dict()
+    assert d == want
+    assert {(c["parameter"], c["window"]) for c in d["comparisons"]} == {
+        ("knee_flexion", "early"),
+        ("hip_adduction", "stance"),
+    }
+    assert all(c["test"] == "welch" for c in d["comparisons"])
+
+
+def test_a_bad_analysis_setting_names_the_keyword():
+    with pytest.raises(gaitkit.StudyError, match=r"windows='swing': no such window"):
+        gaitkit.analyze(LEGS, KINEMATICS, windows="swing")
+    with pytest.raises(gaitkit.StudyError, match=r"compare='knee_flexion': expected PARAM@WINDOW"):
+        gaitkit.analyze(LEGS, KINEMATICS, compare="knee_flexion")
+    with pytest.raises(gaitkit.StudyError, match=r"unit='hips'"):
+        gaitkit.analyze(LEGS, KINEMATICS, unit="hips")
+
+
 def test_paired_study_equals_cli():
     a = gaitkit.analyze(study=PAIRED_STUDY)
     assert a.to_dict() == cli_json("analyze", "--study", PAIRED_STUDY)

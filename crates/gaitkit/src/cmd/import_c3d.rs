@@ -479,23 +479,20 @@ fn build_report<'a>(
 }
 
 fn report_tables(r: &Report) -> Vec<Table> {
+    // A condition column only when the import gave conditions.
+    let with_condition = r.files.iter().any(|f| f.condition.is_some());
+    let mut header = vec!["file", "patient_id", "visit_date"];
+    if with_condition {
+        header.push("condition");
+    }
+    header.extend(["rate (Hz)", "side", "cycles", "skipped", "skipped: reasons"]);
     let mut per_side = Table::new(
         "import_sides",
         &format!(
             "Cycles per file and side (written to {})",
             r.kinematics.display()
         ),
-        &[
-            "file",
-            "patient_id",
-            "visit_date",
-            "condition",
-            "rate (Hz)",
-            "side",
-            "cycles",
-            "skipped",
-            "skipped: reasons",
-        ],
+        &header,
     );
     let mut cycles = Table::new(
         "import_cycles",
@@ -522,17 +519,22 @@ fn report_tables(r: &Report) -> Vec<Table> {
                 .iter()
                 .map(|k| format!("{}–{}: {}", k.start_frame, k.end_frame, k.reason))
                 .collect();
-            per_side.push_text(vec![
+            let mut row = vec![
                 name.clone(),
                 f.patient_id.to_owned(),
                 f.visit_date.to_owned(),
-                f.condition.unwrap_or_default().to_owned(),
+            ];
+            if with_condition {
+                row.push(f.condition.unwrap_or_default().to_owned());
+            }
+            row.extend([
                 num(Some(f.point_rate_hz), 0),
                 s.side.to_owned(),
                 s.cycles.len().to_string(),
                 s.skipped.len().to_string(),
                 reasons.join("; "),
             ]);
+            per_side.push_text(row);
             for c in &s.cycles {
                 cycles.push_text(vec![
                     name.clone(),

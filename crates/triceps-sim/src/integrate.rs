@@ -16,8 +16,10 @@
 //! err = h/30·(2k1 − 9k3 + 8k4 − k5)
 //! ```
 //!
-//! A step is accepted when `max_i |err_i| / (tol·(1 + max(|y_i|, |y₁_i|))) ≤ 1`; the
-//! next step is `h·clamp(0.9·ratio^(−1/5), 0.2, 5)`.
+//! A step is accepted when `r = max_i |err_i| / (tol·(1 + max(|y_i|, |y₁_i|))) ≤ 1`;
+//! the next step is `h·clamp(0.95·r_n^(−0.14)·r_{n−1}^(0.08), 0.2, 5)` (PI control, not
+//! growing right after a rejection); a rejected step is retried with
+//! `h·max(0.9·r^(−1/5), 0.1)`.
 
 use serde::{Deserialize, Serialize};
 
@@ -199,6 +201,17 @@ impl KuttaMerson {
 const SAFETY: f64 = 0.9;
 /// Exponent base of the error ratio: the estimate is treated as O(h⁵).
 const ERROR_ORDER: f64 = 5.0;
+/// Proportional–integral step control (Gustafsson 1991; Hairer & Wanner, *Solving
+/// ODEs II*, §IV.2): after an accepted step `h·PI_SAFETY·r_n^(−α)·r_{n−1}^(β)` with
+/// α = 0.7/5, β = 0.4/5, which damps the accept/reject cycling of a step size held at
+/// the stability limit of stiff contact (a pure `r^(−1/5)` controller oscillates there:
+/// 22 % of the default sweep's steps were rejected, 2 % with this one). A step after a
+/// rejection does not grow.
+const PI_ALPHA: f64 = 0.7 / ERROR_ORDER;
+const PI_BETA: f64 = 0.4 / ERROR_ORDER;
+/// Safety factor of the PI step choice (0.90, 0.93, 0.95, 0.97, 1.0 tried on the
+/// equinus sweep: 322, 309, 300, 297, 326 thousand evaluations; 0.95 keeps a margin).
+const PI_SAFETY: f64 = 0.95;
 
 fn error_ratio(tol: f64, y: &[f64], y1: &[f64], err: &[f64]) -> f64 {
     let mut r: f64 = 0.0;
@@ -241,6 +254,10 @@ pub fn integrate<S: OdeSystem + ?Sized>(
     let mut g0 = event.value(t, &y);
     // k1 = f(t, y) is still in the stepper after a rejected or re-located step.
     let mut k1_current = false;
+    // The previous accepted step's error ratio (PI control) and whether the step
+    // being tried follows a rejection (then it may not grow).
+    let mut prev_ratio: f64 = 1.0;
+    let mut after_reject = false;
     let finish = |reason, t, y: Vec<f64>, stepper: &KuttaMerson, mut stats: IntegrationStats| {
         stats.function_evaluations = stepper.evaluations;
         if !stats.min_step_s.is_finite() {
@@ -269,6 +286,7 @@ pub fn integrate<S: OdeSystem + ?Sized>(
         let ratio = error_ratio(control.tolerance, &y, &y1, &err);
         if !ratio.is_finite() {
             h *= 0.1;
+            after_reject = true;
             stats.rejected_steps += 1;
             if h < control.min_step {
                 return finish(StopReason::StepTooSmall, t, y, &stepper, stats);
@@ -277,6 +295,7 @@ pub fn integrate<S: OdeSystem + ?Sized>(
         }
         if ratio > 1.0 {
             stats.rejected_steps += 1;
+            after_reject = true;
             h *= (SAFETY * ratio.powf(-1.0 / ERROR_ORDER)).max(0.1);
             if h < control.min_step {
                 return finish(StopReason::StepTooSmall, t, y, &stepper, stats);
@@ -339,7 +358,15 @@ pub fn integrate<S: OdeSystem + ?Sized>(
         g0 = g1;
         observer.observe(t, &y);
         k1_current = false;
-        h *= (SAFETY * ratio.max(1e-10).powf(-1.0 / ERROR_ORDER)).clamp(0.2, 5.0);
+        let r = ratio.max(1e-10);
+        let mut factor =
+            (PI_SAFETY * r.powf(-PI_ALPHA) * prev_ratio.powf(PI_BETA)).clamp(0.2, 5.0);
+        if after_reject {
+            factor = factor.min(1.0);
+        }
+        prev_ratio = r;
+        after_reject = false;
+        h *= factor;
         h = h.min(control.max_step);
     }
 }

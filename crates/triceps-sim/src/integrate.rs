@@ -359,8 +359,7 @@ pub fn integrate<S: OdeSystem + ?Sized>(
         observer.observe(t, &y);
         k1_current = false;
         let r = ratio.max(1e-10);
-        let mut factor =
-            (PI_SAFETY * r.powf(-PI_ALPHA) * prev_ratio.powf(PI_BETA)).clamp(0.2, 5.0);
+        let mut factor = (PI_SAFETY * r.powf(-PI_ALPHA) * prev_ratio.powf(PI_BETA)).clamp(0.2, 5.0);
         if after_reject {
             factor = factor.min(1.0);
         }

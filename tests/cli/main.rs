@@ -7,6 +7,7 @@ mod cohort;
 mod common;
 mod curves;
 mod import_c3d;
+mod ingest;
 mod patient;
 mod plot;
 mod report;

@@ -4,7 +4,7 @@ use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 
 use gaitstats::analysis::{self, Analysis, AnalysisReport, CurvesConfig, CurvesReport};
-use gaitstats::{Cohort, Criteria, Kinematics, LegsTable};
+use gaitstats::{Cohort, Criteria, Kinematics, LegsTable, ReadOptions};
 use serde::Serialize;
 use triceps_sim::claims::{self, ClaimVerdict};
 use triceps_sim::{Parameters, RunResult};
@@ -29,11 +29,12 @@ pub struct Clinic {
 
 impl Clinic {
     /// Reads the legs table and the kinematics (files or glob patterns) and applies
-    /// the study's criteria and groups.
+    /// the study's criteria and groups. The SD over each leg's trials is not kept (no
+    /// cohort output uses it; it would double the memory of a large cohort).
     pub fn load(study: &Study, legs: &Path, kinematics: &[String]) -> Result<Clinic> {
         let table = LegsTable::read(legs)?;
         let files = Kinematics::expand(kinematics)?;
-        let kin = Kinematics::read(&files)?;
+        let kin = Kinematics::read_with(&files, &ReadOptions::default().without_trial_sd())?;
         Clinic::from_tables(study, table, kin, kinematics.to_vec())
     }
 

@@ -105,9 +105,7 @@ impl From<gaitstats::Error> for Fail {
                 column,
                 value,
             },
-            gaitstats::Error::Io { path, .. } | gaitstats::Error::Csv { path, .. } => {
-                file_only(message, &path)
-            }
+            gaitstats::Error::Io { path, .. } => file_only(message, &path),
             _ => Fail::Study(message),
         }
     }

@@ -2,8 +2,9 @@
 //! samples (5.05 M kinematics rows): read both CSVs, apply the paper's criteria,
 //! trial-average, compute the windows, then the study's descriptives, eight Spearman
 //! correlations and thirteen t-tests ([`Analysis::run`]). The same computation in
-//! pandas + scipy is `benches/analyze_pandas.py` (run it on the same cohort:
-//! `gaitkit synth --out DIR --seed 11 --scale 45`); the target is ≥ 10× faster.
+//! pandas + scipy is `benches/analyze_pandas.py`, and the speed peer is Python polars'
+//! `read_csv` of the kinematics alone (`benches/read_polars.py`); run both on the same
+//! cohort (`gaitkit synth --out DIR --seed 11 --scale 45`). Figures: docs/analysis.md.
 //!
 //! `cargo bench -p gaitstats --bench analyze`
 
@@ -13,7 +14,7 @@ use std::time::Duration;
 use criterion::{criterion_group, criterion_main, Criterion};
 use gait_synth::{generate, SynthConfig};
 use gaitstats::analysis::{curves, Analysis, AnalysisConfig, CurvesConfig};
-use gaitstats::{Cohort, Criteria, Kinematics, LegsTable};
+use gaitstats::{Cohort, Criteria, Kinematics, LegsTable, ReadOptions};
 
 /// 45 copies of the study's design: 10,080 legs, 5 trials × 101 samples each.
 const SCALE: u32 = 45;
@@ -24,7 +25,12 @@ const SEED: u64 = 11;
 /// computed (so nothing is optimised away).
 fn analyze(legs: &Path, kin: &Path) -> usize {
     let legs = LegsTable::read(legs).expect("legs");
-    let kin = Kinematics::read(&[kin.to_path_buf()]).expect("kinematics");
+    // As `gaitkit analyze` reads them (gait_study::Clinic::load): without trial SDs.
+    let kin = Kinematics::read_with(
+        &[kin.to_path_buf()],
+        &ReadOptions::default().without_trial_sd(),
+    )
+    .expect("kinematics");
     let cohort = Cohort::apply(&legs, &kin, &Criteria::default()).expect("cohort");
     let report = Analysis::run(&cohort, &kin, &legs, &AnalysisConfig::study()).expect("analysis");
     report

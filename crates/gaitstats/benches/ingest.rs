@@ -1,6 +1,8 @@
-//! Ingest and per-leg parameters for a generated cohort of about 10,000 legs × 5
-//! trials × 101 samples (5 M rows), beside polars' own CSV read of the same file in the
-//! same run (the target: the whole ingest within 3× of the bare read).
+//! Ingest of a generated cohort of 10,080 legs × 5 trials × 101 samples (5.05 M rows,
+//! about 584 MB): the kinematics reader on one thread and on every core, beside the
+//! floor of any CSV path (reading the bytes and finding the line ends), and the whole
+//! ingest with per-leg parameters. Python polars' `read_csv` of the same file is the
+//! peer the issue measures against (docs/formats.md, "Speed"), outside criterion.
 //!
 //! `cargo bench -p gaitstats --bench ingest`
 
@@ -9,8 +11,7 @@ use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use gait_synth::{generate, SynthConfig};
-use gaitstats::{Cohort, Criteria, Kinematics, LegsTable, ParamTable, Window};
-use polars::prelude::*;
+use gaitstats::{Cohort, Criteria, Kinematics, LegsTable, ParamTable, ReadOptions, Window};
 
 /// 45 copies of the study's design: 10,080 legs, 5 trials × 101 samples each.
 const SCALE: u32 = 45;
@@ -24,17 +25,19 @@ fn cohort_dir() -> (tempfile::TempDir, PathBuf, PathBuf) {
     (dir, legs, kin)
 }
 
-fn bare_polars_read(path: &Path) -> DataFrame {
-    CsvReadOptions::default()
-        .with_has_header(true)
-        .try_into_reader_with_file_path(Some(path.to_path_buf()))
-        .and_then(|r| r.finish())
-        .expect("polars read")
+/// The bytes read and their line ends counted: no CSV reader can be faster.
+fn floor(path: &Path) -> usize {
+    let bytes = std::fs::read(path).expect("read");
+    bytes.iter().filter(|&&b| b == b'\n').count()
 }
 
 fn ingest_and_params(legs: &Path, kin: &Path) -> usize {
     let legs = LegsTable::read(legs).expect("legs");
-    let kin = Kinematics::read(&[kin.to_path_buf()]).expect("kinematics");
+    let kin = Kinematics::read_with(
+        &[kin.to_path_buf()],
+        &ReadOptions::default().without_trial_sd(),
+    )
+    .expect("kinematics");
     let cohort = Cohort::apply(&legs, &kin, &Criteria::default()).expect("cohort");
     ParamTable::compute(&cohort, &kin, &Window::defaults())
         .legs()
@@ -43,14 +46,32 @@ fn ingest_and_params(legs: &Path, kin: &Path) -> usize {
 
 fn bench(c: &mut Criterion) {
     let (_dir, legs, kin) = cohort_dir();
-    let rows = bare_polars_read(&kin).height() as u64;
+    let rows = floor(&kin) as u64;
     let mut g = c.benchmark_group("ingest_10k_legs");
     g.sample_size(10)
-        .measurement_time(Duration::from_secs(40))
+        .measurement_time(Duration::from_secs(30))
         .throughput(Throughput::Elements(rows));
-    g.bench_function("polars_csv_read", |b| {
-        b.iter(|| bare_polars_read(&kin).height())
-    });
+    g.bench_function("read_bytes_and_lines_floor", |b| b.iter(|| floor(&kin)));
+    let files = [kin.clone()];
+    for (name, options) in [
+        (
+            "kinematics_1_thread",
+            ReadOptions::default().without_trial_sd().threads(1),
+        ),
+        (
+            "kinematics_all_cores",
+            ReadOptions::default().without_trial_sd(),
+        ),
+        ("kinematics_all_cores_with_sd", ReadOptions::default()),
+    ] {
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                Kinematics::read_with(&files, &options)
+                    .expect("kinematics")
+                    .len()
+            })
+        });
+    }
     g.bench_function("ingest_cohort_params", |b| {
         b.iter(|| ingest_and_params(&legs, &kin))
     });

@@ -25,13 +25,6 @@ pub enum Error {
         #[source]
         source: std::io::Error,
     },
-    /// polars could not read the file (and no more precise diagnosis was possible).
-    #[error("{}: could not read as CSV", path.display())]
-    Csv {
-        path: PathBuf,
-        #[source]
-        source: polars::error::PolarsError,
-    },
     /// A criteria file or criteria setting that is invalid.
     #[error("criteria{}: {reason}", path.as_ref().map(|p| format!(" file {}", p.display())).unwrap_or_default())]
     Criteria {

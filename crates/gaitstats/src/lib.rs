@@ -33,7 +33,7 @@ pub mod window;
 
 pub use cohort::{Cohort, Criteria, GroupDef, Groups, Preset};
 pub use error::{Error, Result};
-pub use ingest::kinematics::{Kinematics, LegCurves, GRID_LEN};
+pub use ingest::kinematics::{Kinematics, LegCurves, ReadOptions, GRID_LEN};
 pub use ingest::legs::{LegRecord, LegsTable};
 pub use leg::{LegKey, Side, CONDITION_COLUMN};
 pub use params::ParamTable;

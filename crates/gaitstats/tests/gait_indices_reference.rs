@@ -73,7 +73,7 @@ fn gvs_gps_and_overall_gps_equal_the_numpy_reference_on_the_shipped_sample() {
             let want = leg["sd_at_50pct_deg"][c.name()].as_f64().unwrap();
             check(
                 format!("{k} SD {} at 50 %", c.name()),
-                Some(curves.column_sd(c)[50]),
+                curves.column_sd(c).map(|sd| sd[50]),
                 want,
             );
         }

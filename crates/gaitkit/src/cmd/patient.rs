@@ -449,7 +449,10 @@ impl Page<'_> {
                     visit_index: i,
                     visits: n,
                     mean,
-                    sd: curves.column_sd(c).to_vec(),
+                    sd: curves
+                        .column_sd(c)
+                        .expect("the patient report reads the kinematics with SDs")
+                        .to_vec(),
                     toe_off_pct: curves.foot_off_pct(),
                 });
             }

@@ -1,13 +1,26 @@
 //! The kinematics (`kinematics.csv`, several files, or a glob): long format, one row
 //! per sample of one trial of one leg; each trial resampled onto 0, 1, …, 100 % of the
 //! cycle and the trials of a leg averaged sample by sample.
+//!
+//! The reader streams: a file is read in blocks of [`BLOCK_BYTES`], each block cut at
+//! a trial boundary, its pieces parsed, validated and resampled in parallel (one piece
+//! per core), and the resampled trials added to their leg's running sums in file order
+//! (legs sharded over the cores, so every leg sees its trials in the same order as a
+//! sequential read, and the averages are the same to the bit). Memory is one block plus
+//! the running sums of the legs, whatever the size of the file.
 
+use std::borrow::Cow;
 use std::collections::{BTreeMap, HashMap};
+use std::hash::{Hash, Hasher};
+use std::io::Read;
 use std::path::{Path, PathBuf};
 
-use polars::prelude::*;
+use chrono::NaiveDate;
 
-use super::{read_as_text, read_header, read_with_schema, require_column, sheet_row, text_column};
+use super::text::{self, complete_prefix, is_blank, line_before, parse_f64, split, Lines};
+use super::{
+    check_visit, field_count_error, latest_visit, parse_header, require_column, split_error,
+};
 use crate::error::{Error, Result};
 use crate::leg::{parse_date, LegKey, Side, CONDITION_COLUMN};
 use crate::variable::Column;
@@ -18,8 +31,87 @@ pub const GRID_LEN: usize = 101;
 /// The identifying and timing columns every kinematics file must have.
 pub const KEY_COLUMNS: [&str; 6] = Column::KEY_COLUMNS;
 
+/// Largest plausible magnitude of a joint or segment angle, deg.
+pub const MAX_ANGLE_DEG: f64 = 180.0;
+
+/// Bytes read from a file at a time (a block grows only if one trial is larger).
+pub const BLOCK_BYTES: usize = 32 << 20;
+
+/// Below this many bytes a block is parsed on one thread.
+const PARALLEL_MIN_BYTES: usize = 1 << 20;
+
 /// Two `cycle_pct` (or `foot_off_pct`) values closer than this are the same, %.
 const PCT_EPS: f64 = 1e-9;
+
+/// The curve of a column a leg has no value for.
+static NAN_CURVE: [f64; GRID_LEN] = [f64::NAN; GRID_LEN];
+
+// A leg's columns are a bit set over `Column::ALL`.
+const _: () = assert!(Column::ALL.len() <= 64);
+
+/// The plausible range of an input column's values, and the limit as docs/formats.md
+/// states it; `None`: not range-checked (kinetics).
+pub fn plausible_range(column: Column) -> Option<(f64, f64)> {
+    match column {
+        Column::PelvisTilt
+        | Column::PelvisObliquity
+        | Column::PelvisRotation
+        | Column::HipFlexion
+        | Column::HipAdduction
+        | Column::HipRotation
+        | Column::KneeFlexion
+        | Column::AnkleDorsiflexion
+        | Column::FootProgression => Some((-MAX_ANGLE_DEG, MAX_ANGLE_DEG)),
+        _ => None,
+    }
+}
+
+/// How to read: whether to keep the SD over trials (the patient report's bands; it
+/// doubles the memory of the running sums) and on how many threads.
+#[derive(Debug, Clone)]
+pub struct ReadOptions {
+    trial_sd: bool,
+    threads: Option<usize>,
+    block_bytes: usize,
+}
+
+impl Default for ReadOptions {
+    /// The SD over trials kept, one thread per core.
+    fn default() -> Self {
+        ReadOptions {
+            trial_sd: true,
+            threads: None,
+            block_bytes: BLOCK_BYTES,
+        }
+    }
+}
+
+impl ReadOptions {
+    /// Do not keep the SD over trials ([`LegCurves::column_sd`] is then `None`).
+    pub fn without_trial_sd(mut self) -> Self {
+        self.trial_sd = false;
+        self
+    }
+
+    /// Parse on `n` threads (at least 1); default: the cores available.
+    pub fn threads(mut self, n: usize) -> Self {
+        self.threads = Some(n.max(1));
+        self
+    }
+
+    /// Read `n` bytes at a time (default [`BLOCK_BYTES`]; at least 64). Results do not
+    /// depend on it; tests use small blocks to cross many block and thread boundaries.
+    pub fn block_bytes(mut self, n: usize) -> Self {
+        self.block_bytes = n.max(64);
+        self
+    }
+
+    fn thread_count(&self) -> usize {
+        self.threads
+            .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
+            .clamp(1, 64)
+    }
+}
 
 /// Where a leg's first sample is, for error messages.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -29,18 +121,25 @@ pub struct SourceRow {
     pub row: usize,
 }
 
+/// The slot of column index `idx` in a bit set's dense storage.
+fn slot(mask: u64, idx: usize) -> Option<usize> {
+    (mask >> idx & 1 == 1).then(|| (mask & ((1u64 << idx) - 1)).count_ones() as usize)
+}
+
 /// One leg's trial-averaged curves on the 0..100 % grid.
 #[derive(Debug, Clone)]
 pub struct LegCurves {
     key: LegKey,
     trials: usize,
     foot_off_pct: f64,
-    /// Per [`Column`] (index), [`GRID_LEN`] samples; NaN where a value is missing
-    /// (empty kinetics in every trial, or a column the file does not have).
+    /// The columns the leg's files have (bit = [`Column::index`]).
+    present: u64,
+    /// Per present column (ascending index), [`GRID_LEN`] samples; NaN where every
+    /// trial's value is empty.
     values: Vec<[f64; GRID_LEN]>,
-    /// Per [`Column`], the sample SD over the trials (n − 1); NaN where fewer than two
-    /// trials have a value.
-    sd: Vec<[f64; GRID_LEN]>,
+    /// Per present column, the sample SD over the trials (n − 1); NaN where fewer than
+    /// two trials have a value. `None` when read without it.
+    sd: Option<Vec<[f64; GRID_LEN]>>,
     /// SD of the trials' `foot_off_pct` (n − 1); NaN with one trial.
     foot_off_sd: f64,
     source: SourceRow,
@@ -61,15 +160,18 @@ impl LegCurves {
         self.foot_off_pct
     }
 
-    /// The trial-averaged curve of an input column (input signs), NaN where missing.
+    /// The trial-averaged curve of an input column (input signs), NaN where missing
+    /// (empty in every trial, or a column the leg's files do not have).
     pub fn column(&self, column: Column) -> &[f64; GRID_LEN] {
-        &self.values[column.index()]
+        slot(self.present, column.index()).map_or(&NAN_CURVE, |s| &self.values[s])
     }
 
     /// The sample SD over the trials of an input column at each sample (n − 1
-    /// denominator), NaN where fewer than two trials have a value.
-    pub fn column_sd(&self, column: Column) -> &[f64; GRID_LEN] {
-        &self.sd[column.index()]
+    /// denominator), NaN where fewer than two trials have a value; `None` when the
+    /// kinematics were read without SDs ([`ReadOptions::without_trial_sd`]).
+    pub fn column_sd(&self, column: Column) -> Option<&[f64; GRID_LEN]> {
+        let sd = self.sd.as_ref()?;
+        Some(slot(self.present, column.index()).map_or(&NAN_CURVE, |s| &sd[s]))
     }
 
     /// SD of the trials' toe-off, % of cycle (n − 1); NaN with one trial.
@@ -93,16 +195,24 @@ pub struct Kinematics {
 }
 
 impl Kinematics {
-    /// Reads one or more kinematics files. A trial is identified by its file and its
-    /// (patient_id, side, visit_date, trial); trials of one leg may be spread over files.
-    ///
-    /// The same trial (leg and trial id) in two files, or the same file given twice, is
-    /// an error naming both places; so is a `condition` column in some files and not
-    /// in others.
+    /// Reads one or more kinematics files with the SD over trials
+    /// ([`Kinematics::read_with`] and [`ReadOptions::default`]).
     pub fn read(paths: &[PathBuf]) -> Result<Kinematics> {
-        let mut acc: HashMap<LegKey, LegAcc> = HashMap::new();
+        Kinematics::read_with(paths, &ReadOptions::default())
+    }
+
+    /// Reads one or more kinematics files. A trial is identified by its leg
+    /// (patient_id, side, visit_date[, condition]) and its `trial`; its rows are
+    /// consecutive; trials of one leg may be spread over files. Every known column the
+    /// header has is read.
+    ///
+    /// The same trial twice (in two files, or again further down one file), or the
+    /// same file given twice, is an error naming both places; so is a `condition`
+    /// column in some files and not in others.
+    pub fn read_with(paths: &[PathBuf], options: &ReadOptions) -> Result<Kinematics> {
+        let threads = options.thread_count();
+        let mut shards: Vec<Shard> = (0..threads).map(|_| Shard::default()).collect();
         let mut columns = Vec::new();
-        let mut seen: HashMap<(LegKey, String), SourceRow> = HashMap::new();
         let mut condition: Option<(bool, &Path)> = None;
         for (i, path) in paths.iter().enumerate() {
             let same = |a: &Path, b: &Path| match (a.canonicalize(), b.canonicalize()) {
@@ -118,7 +228,15 @@ impl Kinematics {
                     ),
                 ));
             }
-            let (present, has_condition) = read_file(path, &mut acc, &mut seen)?;
+            let ctx = FileCtx {
+                path,
+                paths,
+                file: i,
+                trial_sd: options.trial_sd,
+                threads,
+                block: options.block_bytes,
+            };
+            let (present, has_condition) = read_file(&ctx, &mut shards)?;
             match condition {
                 None => condition = Some((has_condition, path)),
                 Some((had, first)) if had != has_condition => {
@@ -147,13 +265,13 @@ impl Kinematics {
             }
         }
         columns.sort();
-        let legs = acc
-            .into_iter()
-            .map(|(key, a)| {
-                let curves = a.finish(key.clone());
-                (key, curves)
-            })
-            .collect();
+        let mut legs = BTreeMap::new();
+        for shard in shards {
+            for (key, acc) in shard.legs {
+                let curves = acc.finish(key.clone(), paths);
+                legs.insert(key, curves);
+            }
+        }
         Ok(Kinematics {
             files: paths.to_vec(),
             legs,
@@ -230,62 +348,201 @@ impl Kinematics {
     }
 }
 
+/// What every step of reading one file needs.
+struct FileCtx<'a> {
+    path: &'a Path,
+    /// Every file of the read.
+    paths: &'a [PathBuf],
+    /// Index of the file in the list read.
+    file: usize,
+    trial_sd: bool,
+    threads: usize,
+    block: usize,
+}
+
+/// Where the columns of one file are.
+struct Layout {
+    header: Vec<String>,
+    patient: usize,
+    side: usize,
+    visit: usize,
+    trial: usize,
+    condition: Option<usize>,
+    cycle: usize,
+    foot_off: usize,
+    /// The value columns the file has, ascending [`Column::index`], with their field.
+    values: Vec<(Column, usize)>,
+    mask: u64,
+    latest: NaiveDate,
+}
+
+impl Layout {
+    fn new(path: &Path, header: Vec<String>) -> Result<Layout> {
+        for c in KEY_COLUMNS {
+            require_column(path, &header, c)?;
+        }
+        for c in Column::REQUIRED {
+            require_column(path, &header, c.name())?;
+        }
+        let at = |name: &str| header.iter().position(|h| h == name);
+        let need = |name: &str| at(name).expect("required columns checked");
+        let mut values: Vec<(Column, usize)> = Column::ALL
+            .into_iter()
+            .filter_map(|c| at(c.name()).map(|i| (c, i)))
+            .collect();
+        values.sort_by_key(|(c, _)| c.index());
+        let mask = values.iter().fold(0u64, |m, (c, _)| m | 1 << c.index());
+        Ok(Layout {
+            patient: need("patient_id"),
+            side: need("side"),
+            visit: need("visit_date"),
+            trial: need("trial"),
+            condition: at(CONDITION_COLUMN),
+            cycle: need("cycle_pct"),
+            foot_off: need("foot_off_pct"),
+            values,
+            mask,
+            latest: latest_visit(),
+            header,
+        })
+    }
+
+    fn key_fields(&self) -> impl Iterator<Item = usize> + '_ {
+        [self.patient, self.side, self.visit, self.trial]
+            .into_iter()
+            .chain(self.condition)
+    }
+
+    /// Whether two split rows name the same trial, compared as written (trimmed; the
+    /// side in either case).
+    fn same_trial(&self, a: &[Cow<[u8]>], b: &[Cow<[u8]>]) -> bool {
+        self.key_fields().all(|i| {
+            let (x, y) = (text::trim(&a[i]), text::trim(&b[i]));
+            if i == self.side {
+                x.eq_ignore_ascii_case(y)
+            } else {
+                x == y
+            }
+        })
+    }
+}
+
+/// The legs whose key hashes to one shard, with their running sums.
+#[derive(Default)]
+struct Shard {
+    legs: HashMap<LegKey, LegAcc>,
+}
+
 /// A leg's running sums over its trials.
 struct LegAcc {
+    /// The columns with a slot (bit = [`Column::index`]).
+    mask: u64,
     sum: Vec<[f64; GRID_LEN]>,
-    count: Vec<[u32; GRID_LEN]>,
+    count: Vec<[u16; GRID_LEN]>,
     /// Welford's running mean and sum of squared deviations, for the SD over trials.
-    run_mean: Vec<[f64; GRID_LEN]>,
-    m2: Vec<[f64; GRID_LEN]>,
+    welford: Option<Vec<[[f64; GRID_LEN]; 2]>>,
     trials: usize,
     foot_off_sum: f64,
     foot_off: Vec<f64>,
-    source: SourceRow,
+    /// File index and first row of the leg's first sample.
+    source: (usize, usize),
+    /// Every trial added: its id, file index and first row.
+    ids: Vec<(String, usize, usize)>,
 }
 
 impl LegAcc {
-    fn new(source: SourceRow) -> Self {
+    fn new(source: (usize, usize), trial_sd: bool) -> Self {
         LegAcc {
-            sum: vec![[0.0; GRID_LEN]; Column::ALL.len()],
-            count: vec![[0; GRID_LEN]; Column::ALL.len()],
-            run_mean: vec![[0.0; GRID_LEN]; Column::ALL.len()],
-            m2: vec![[0.0; GRID_LEN]; Column::ALL.len()],
+            mask: 0,
+            sum: Vec::new(),
+            count: Vec::new(),
+            welford: trial_sd.then(Vec::new),
             trials: 0,
             foot_off_sum: 0.0,
             foot_off: Vec::new(),
             source,
+            ids: Vec::new(),
         }
     }
 
-    fn finish(self, key: LegKey) -> LegCurves {
-        let values = self
-            .sum
-            .iter()
-            .zip(&self.count)
-            .map(|(s, n)| {
-                let mut v = [f64::NAN; GRID_LEN];
-                for k in 0..GRID_LEN {
-                    if n[k] > 0 {
-                        v[k] = s[k] / f64::from(n[k]);
+    /// Adds one resampled trial (after the checks of [`Shard::add`]).
+    fn add(&mut self, t: &TrialOut) {
+        self.trials += 1;
+        self.foot_off_sum += t.foot_off;
+        self.foot_off.push(t.foot_off);
+        let mut bits = t.mask;
+        let mut j = 0;
+        while bits != 0 {
+            let idx = bits.trailing_zeros() as usize;
+            bits &= bits - 1;
+            let s = match slot(self.mask, idx) {
+                Some(s) => s,
+                None => {
+                    self.mask |= 1 << idx;
+                    let s = slot(self.mask, idx).expect("bit just set");
+                    self.sum.insert(s, [0.0; GRID_LEN]);
+                    self.count.insert(s, [0; GRID_LEN]);
+                    if let Some(w) = &mut self.welford {
+                        w.insert(s, [[0.0; GRID_LEN]; 2]);
+                    }
+                    s
+                }
+            };
+            let curve = &t.curves[j];
+            j += 1;
+            let (sum, count) = (&mut self.sum[s], &mut self.count[s]);
+            match &mut self.welford {
+                None => {
+                    for k in 0..GRID_LEN {
+                        let v = curve[k];
+                        if v.is_finite() {
+                            sum[k] += v;
+                            count[k] += 1;
+                        }
                     }
                 }
-                v
-            })
-            .collect();
-        let sd = self
-            .m2
-            .iter()
-            .zip(&self.count)
-            .map(|(m2, n)| {
-                let mut v = [f64::NAN; GRID_LEN];
-                for k in 0..GRID_LEN {
-                    if n[k] > 1 {
-                        v[k] = (m2[k] / f64::from(n[k] - 1)).sqrt();
+                Some(w) => {
+                    let [mean, m2] = &mut w[s];
+                    for k in 0..GRID_LEN {
+                        let v = curve[k];
+                        if v.is_finite() {
+                            sum[k] += v;
+                            count[k] += 1;
+                            let d = v - mean[k];
+                            mean[k] += d / f64::from(count[k]);
+                            m2[k] += d * (v - mean[k]);
+                        }
                     }
                 }
-                v
-            })
-            .collect();
+            }
+        }
+    }
+
+    fn finish(self, key: LegKey, paths: &[PathBuf]) -> LegCurves {
+        let mut values = self.sum;
+        for (v, n) in values.iter_mut().zip(&self.count) {
+            for k in 0..GRID_LEN {
+                v[k] = if n[k] > 0 {
+                    v[k] / f64::from(n[k])
+                } else {
+                    f64::NAN
+                };
+            }
+        }
+        let sd = self.welford.map(|w| {
+            w.iter()
+                .zip(&self.count)
+                .map(|([_, m2], n)| {
+                    let mut v = [f64::NAN; GRID_LEN];
+                    for k in 0..GRID_LEN {
+                        if n[k] > 1 {
+                            v[k] = (m2[k] / f64::from(n[k] - 1)).sqrt();
+                        }
+                    }
+                    v
+                })
+                .collect()
+        });
         let foot_off_pct = self.foot_off_sum / self.trials as f64;
         let foot_off_sd = if self.trials > 1 {
             let ss: f64 = self
@@ -301,377 +558,667 @@ impl LegAcc {
             key,
             trials: self.trials,
             foot_off_pct,
+            present: self.mask,
             values,
             sd,
             foot_off_sd,
-            source: self.source,
+            source: SourceRow {
+                path: paths[self.source.0].clone(),
+                row: self.source.1,
+            },
         }
     }
 }
 
-/// A numeric column as a contiguous slice with its validity (None = no nulls).
-struct NumColumn<'a> {
-    name: &'static str,
-    column: Option<Column>,
-    values: &'a [f64],
-    /// `None` when the column has no empty cell.
-    valid: Option<Vec<bool>>,
-}
-
-impl NumColumn<'_> {
-    fn get(&self, i: usize) -> Option<f64> {
-        match &self.valid {
-            Some(b) if !b[i] => None,
-            _ => Some(self.values[i]),
+impl Shard {
+    /// Adds a trial to its leg, unless the leg has that trial already.
+    fn add(&mut self, ctx: &FileCtx, t: &TrialOut) -> Result<()> {
+        if let Some(acc) = self.legs.get(&t.key) {
+            if let Some((_, file, row)) = acc.ids.iter().find(|(id, _, _)| *id == t.trial) {
+                let reason = if *file == ctx.file {
+                    format!(
+                        "trial `{}` of leg {} appears again here, after rows of other trials (its rows began on row {row}): the rows of one trial must be consecutive",
+                        t.trial, t.key
+                    )
+                } else {
+                    format!(
+                        "trial `{}` of leg {} is also in {} (row {row}): a trial may be in one file only",
+                        t.trial,
+                        t.key,
+                        ctx.paths[*file].display()
+                    )
+                };
+                return Err(Error::cell(ctx.path, t.row, "trial", &t.trial, reason));
+            }
         }
+        if self
+            .legs
+            .get(&t.key)
+            .is_some_and(|a| a.trials >= usize::from(u16::MAX))
+        {
+            return Err(Error::cell(
+                ctx.path,
+                t.row,
+                "trial",
+                &t.trial,
+                format!("leg {} has more than {} trials", t.key, u16::MAX),
+            ));
+        }
+        let acc = self
+            .legs
+            .entry(t.key.clone())
+            .or_insert_with(|| LegAcc::new((ctx.file, t.row), ctx.trial_sd));
+        acc.ids.push((t.trial.clone(), ctx.file, t.row));
+        acc.add(t);
+        Ok(())
     }
 }
 
-/// Reads one file into `acc`; returns the value columns present and whether the file
-/// has a `condition` column. `seen` holds every trial read so far, with where it starts.
-fn read_file(
-    path: &Path,
-    acc: &mut HashMap<LegKey, LegAcc>,
-    seen: &mut HashMap<(LegKey, String), SourceRow>,
-) -> Result<(Vec<Column>, bool)> {
-    let header = read_header(path)?;
-    let has_condition = header.iter().any(|h| h == CONDITION_COLUMN);
-    for c in KEY_COLUMNS {
-        require_column(path, &header, c)?;
-    }
-    for c in Column::REQUIRED {
-        require_column(path, &header, c.name())?;
-    }
-    let present: Vec<Column> = Column::ALL
-        .into_iter()
-        .filter(|c| header.iter().any(|h| h == c.name()))
-        .collect();
-    let numeric: Vec<&'static str> = ["cycle_pct", "foot_off_pct"]
-        .into_iter()
-        .chain(present.iter().map(|c| c.name()))
-        .collect();
-    let schema: Schema = numeric
-        .iter()
-        .map(|n| Field::new((*n).into(), DataType::Float64))
-        .collect();
-    let df = match read_with_schema(path, Some(schema)) {
-        Ok(df) => df,
-        Err(err) => return Err(diagnose(path, &numeric).unwrap_or(err)),
-    };
-    if df.height() == 0 {
-        return Err(Error::file(path, "the file has a header but no data rows"));
-    }
-    let polars_err = |source| Error::Csv {
+/// One validated trial resampled onto the grid.
+struct TrialOut {
+    shard: usize,
+    key: LegKey,
+    trial: String,
+    /// Spreadsheet row of its first sample.
+    row: usize,
+    foot_off: f64,
+    /// Its file's value columns; `curves` has one per bit, ascending.
+    mask: u64,
+    curves: Vec<[f64; GRID_LEN]>,
+}
+
+/// Reads `len` more bytes (or to the end of the file) onto `buf`; whether the file
+/// ended.
+fn fill(ctx: &FileCtx, file: &mut std::fs::File, buf: &mut Vec<u8>, len: usize) -> Result<bool> {
+    let want = len as u64;
+    let got = file
+        .by_ref()
+        .take(want)
+        .read_to_end(buf)
+        .map_err(|source| Error::Io {
+            path: ctx.path.to_path_buf(),
+            source,
+        })?;
+    Ok((got as u64) < want)
+}
+
+/// Reads one file into the shards; returns the value columns present and whether the
+/// file has a `condition` column.
+fn read_file(ctx: &FileCtx, shards: &mut [Shard]) -> Result<(Vec<Column>, bool)> {
+    let path = ctx.path;
+    let mut file = std::fs::File::open(path).map_err(|source| Error::Io {
         path: path.to_path_buf(),
         source,
-    };
-    // Float columns, each rechunked once so that it is one contiguous slice.
-    let chunked: Vec<Float64Chunked> = numeric
-        .iter()
-        .map(|n| {
-            df.column(n)
-                .and_then(|c| c.f64())
-                .map(|ca| ca.rechunk().into_owned())
-                .map_err(polars_err)
-        })
-        .collect::<Result<_>>()?;
-    let cols: Vec<NumColumn> = numeric
-        .iter()
-        .zip(&chunked)
-        .map(|(name, ca)| {
-            let arr = ca.downcast_as_array();
-            NumColumn {
-                name,
-                column: Column::ALL.into_iter().find(|c| c.name() == *name),
-                values: arr.values().as_slice(),
-                valid: arr
-                    .validity()
-                    .filter(|b| b.unset_bits() > 0)
-                    .map(|b| b.iter().collect()),
-            }
-        })
-        .collect();
-    for col in &cols {
-        check_values(path, col)?;
+    })?;
+    let mut buf: Vec<u8> = Vec::new();
+    let mut eof = fill(ctx, &mut file, &mut buf, ctx.block)?;
+    while !eof && complete_prefix(&buf) == 0 {
+        eof = fill(ctx, &mut file, &mut buf, ctx.block)?;
     }
-    let cycle = &cols[0];
-    let foot_off = &cols[1];
-    let values = &cols[2..];
+    let mut lines = Lines::new(&buf);
+    let header = parse_header(path, lines.next())?;
+    let mut start = lines.offset();
+    let layout = Layout::new(path, header)?;
+    let has_condition = layout.condition.is_some();
+    let present: Vec<Column> = layout.values.iter().map(|(c, _)| *c).collect();
 
-    // Rows into trials.
-    let patient = text_column(&df, path, "patient_id")?;
-    let side = text_column(&df, path, "side")?;
-    let visit = text_column(&df, path, "visit_date")?;
-    let trial = text_column(&df, path, "trial")?;
-    let condition = if has_condition {
-        Some(text_column(&df, path, CONDITION_COLUMN)?)
-    } else {
-        None
-    };
-    let mut trial_index: HashMap<(LegKey, String), usize> = HashMap::new();
-    let mut trials: Vec<(LegKey, Vec<u32>)> = Vec::new();
-    let mut prev: Option<(&str, &str, &str, &str, &str)> = None;
-    let mut current = 0usize;
-    for (i, (((p, s), v), t)) in patient
-        .iter()
-        .zip(side.iter())
-        .zip(visit.iter())
-        .zip(trial.iter())
-        .enumerate()
-    {
-        let row = sheet_row(i);
-        let c = condition
-            .as_ref()
-            .map_or("", |col| col.get(i).unwrap_or(""));
-        let here = (
-            p.unwrap_or(""),
-            s.unwrap_or(""),
-            v.unwrap_or(""),
-            t.unwrap_or(""),
-            c,
-        );
-        if prev != Some(here) {
-            let (p, s, v, t, c) = here;
-            let key_cells = [
-                ("patient_id", p),
-                ("side", s),
-                ("visit_date", v),
-                ("trial", t),
-                (CONDITION_COLUMN, c),
-            ];
-            for (name, value) in &key_cells[..if has_condition { 5 } else { 4 }] {
-                let (name, value) = (*name, *value);
-                if value.trim().is_empty() {
-                    return Err(Error::cell(path, row, name, value, "a value is required"));
-                }
+    let mut row0 = 2;
+    let mut trials = 0usize;
+    loop {
+        let cut = if eof {
+            buf.len()
+        } else {
+            let complete = start + complete_prefix(&buf[start..]);
+            if complete == start {
+                start
+            } else {
+                trial_start(&buf, start, complete, &layout)
             }
-            let side = Side::parse(s)
-                .ok_or_else(|| Error::cell(path, row, "side", s, "expected L or R"))?;
-            let visit_date = parse_date(v).ok_or_else(|| {
-                Error::cell(
-                    path,
-                    row,
-                    "visit_date",
-                    v,
-                    "expected an ISO date YYYY-MM-DD",
-                )
-            })?;
-            let key = LegKey {
-                patient_id: p.trim().to_owned(),
-                side,
-                visit_date,
-                condition: has_condition.then(|| c.trim().to_owned()),
-            };
-            let next = trials.len();
-            let id = (key.clone(), t.trim().to_owned());
-            current = *trial_index.entry(id.clone()).or_insert(next);
-            if current == next {
-                if let Some(first) = seen.get(&id) {
-                    return Err(Error::cell(
-                        path,
-                        row,
-                        "trial",
-                        t,
-                        format!(
-                            "trial `{}` of leg {key} is also in {} (row {}): a trial may be in one file only",
-                            t.trim(),
-                            first.path.display(),
-                            first.row
-                        ),
-                    ));
-                }
-                seen.insert(
-                    id,
-                    SourceRow {
-                        path: path.to_path_buf(),
-                        row,
-                    },
-                );
-                trials.push((key, Vec::with_capacity(GRID_LEN)));
-            }
-            prev = Some(here);
+        };
+        if cut == start && !eof {
+            // One trial fills the block: read more.
+            eof = fill(ctx, &mut file, &mut buf, ctx.block)?;
+            continue;
         }
-        trials[current].1.push(i as u32);
+        let region = &buf[start..cut];
+        trials += parse_block(ctx, &layout, region, row0, shards)?;
+        if eof {
+            break;
+        }
+        row0 += count_lines(region);
+        buf.drain(..cut);
+        start = 0;
+        eof = fill(ctx, &mut file, &mut buf, ctx.block)?;
     }
-
-    for (key, rows) in &mut trials {
-        let first = rows[0] as usize;
-        let (foot_off_pct, resampled) = resample_trial(path, key, rows, cycle, foot_off, values)?;
-        let leg = acc.entry(key.clone()).or_insert_with(|| {
-            LegAcc::new(SourceRow {
-                path: path.to_path_buf(),
-                row: sheet_row(first),
-            })
-        });
-        leg.trials += 1;
-        leg.foot_off_sum += foot_off_pct;
-        leg.foot_off.push(foot_off_pct);
-        for (col, curve) in values.iter().zip(&resampled) {
-            let c = col.column.expect("value columns are known columns").index();
-            let (sum, count) = (&mut leg.sum[c], &mut leg.count[c]);
-            let (mean, m2) = (&mut leg.run_mean[c], &mut leg.m2[c]);
-            for k in 0..GRID_LEN {
-                let v = curve[k];
-                if v.is_finite() {
-                    sum[k] += v;
-                    count[k] += 1;
-                    let d = v - mean[k];
-                    mean[k] += d / f64::from(count[k]);
-                    m2[k] += d * (v - mean[k]);
-                }
-            }
-        }
+    if trials == 0 {
+        return Err(Error::file(path, "the file has a header but no data rows"));
     }
     Ok((present, has_condition))
 }
 
-/// Nulls where values are required, and NaN or infinite values anywhere.
-fn check_values(path: &Path, col: &NumColumn) -> Result<()> {
-    let may_be_empty = col.column.is_some_and(Column::may_be_empty);
-    if let Some(valid) = &col.valid {
-        if !may_be_empty {
-            let i = valid.iter().position(|v| !v).unwrap_or(0);
-            return Err(Error::cell(
-                path,
-                sheet_row(i),
-                col.name,
-                "",
-                "empty cell: this column may never be empty",
-            ));
+/// Number of line ends in `buf` (`\r\n` counts once).
+fn count_lines(buf: &[u8]) -> usize {
+    let mut n = 0;
+    for i in memchr::memchr2_iter(b'\n', b'\r', buf) {
+        if buf[i] == b'\n' || buf.get(i + 1) != Some(&b'\n') {
+            n += 1;
         }
     }
-    if let Some(i) = (0..col.values.len()).find(|&i| col.get(i).is_some_and(|x| !x.is_finite())) {
-        return Err(Error::cell(
-            path,
-            sheet_row(i),
-            col.name,
-            &col.values[i].to_string(),
+    n
+}
+
+/// The start of the line at or after `pos` (`pos` itself when a line starts there).
+fn next_line_start(buf: &[u8], pos: usize) -> usize {
+    if pos == 0 || pos >= buf.len() {
+        return pos.min(buf.len());
+    }
+    if buf[pos - 1] == b'\n' || (buf[pos - 1] == b'\r' && buf[pos] != b'\n') {
+        return pos;
+    }
+    match memchr::memchr2(b'\n', b'\r', &buf[pos..]) {
+        Some(j) => {
+            let p = pos + j;
+            if buf[p] == b'\r' && buf.get(p + 1) == Some(&b'\n') {
+                p + 2
+            } else {
+                p + 1
+            }
+        }
+        None => buf.len(),
+    }
+}
+
+/// Within `buf[lo..end]` (`end` a line start), the start of the run of lines of the
+/// trial of the last non-blank line before `end`; blank lines go with the run. A line
+/// that cannot be split ends the run (it is reported where it is parsed).
+fn trial_start(buf: &[u8], lo: usize, end: usize, layout: &Layout) -> usize {
+    let width = layout.header.len();
+    let mut last: Vec<Cow<[u8]>> = Vec::with_capacity(width);
+    let mut here: Vec<Cow<[u8]>> = Vec::with_capacity(width);
+    let mut pos = end;
+    let mut have_last = false;
+    while pos > lo {
+        let (s, line) = line_before(buf, pos);
+        let s = s.max(lo);
+        if is_blank(line) {
+            pos = s;
+            continue;
+        }
+        if !have_last {
+            if split(line, &mut last).is_err() || last.len() != width {
+                return s;
+            }
+            have_last = true;
+        } else if split(line, &mut here).is_err()
+            || here.len() != width
+            || !layout.same_trial(&last, &here)
+        {
+            return pos;
+        }
+        pos = s;
+    }
+    lo
+}
+
+/// Parses one block (whole trials) on the threads and adds its trials to the shards in
+/// file order; returns the number of trials.
+fn parse_block(
+    ctx: &FileCtx,
+    layout: &Layout,
+    region: &[u8],
+    row0: usize,
+    shards: &mut [Shard],
+) -> Result<usize> {
+    let pieces = if ctx.threads > 1 && region.len() >= PARALLEL_MIN_BYTES.min(ctx.block / 8) {
+        ctx.threads
+    } else {
+        1
+    };
+    let mut bounds = vec![0usize];
+    for k in 1..pieces {
+        let target = next_line_start(region, region.len() * k / pieces);
+        if target >= region.len() {
+            break;
+        }
+        let s = trial_start(region, *bounds.last().expect("non-empty"), target, layout);
+        if s > *bounds.last().expect("non-empty") {
+            bounds.push(s);
+        }
+    }
+    bounds.push(region.len());
+    let mut rows = Vec::with_capacity(bounds.len() - 1);
+    let mut row = row0;
+    for w in bounds.windows(2) {
+        rows.push(row);
+        row += count_lines(&region[w[0]..w[1]]);
+    }
+    let shard_count = shards.len();
+    let parsed: Vec<(Vec<TrialOut>, Option<Error>)> = if bounds.len() == 2 {
+        vec![parse_piece(ctx, layout, region, row0, shard_count)]
+    } else {
+        std::thread::scope(|scope| {
+            let handles: Vec<_> = bounds
+                .windows(2)
+                .zip(&rows)
+                .map(|(w, &r)| {
+                    let piece = &region[w[0]..w[1]];
+                    scope.spawn(move || parse_piece(ctx, layout, piece, r, shard_count))
+                })
+                .collect();
+            handles
+                .into_iter()
+                .map(|h| h.join().expect("a parsing thread panicked"))
+                .collect()
+        })
+    };
+    // Trials up to the first parse error, in file order.
+    let mut first_parse_error = None;
+    let mut outs: Vec<Vec<TrialOut>> = Vec::with_capacity(parsed.len());
+    for (trials, err) in parsed {
+        outs.push(trials);
+        if err.is_some() {
+            first_parse_error = err;
+            break;
+        }
+    }
+    let n: usize = outs.iter().map(Vec::len).sum();
+    // Each shard takes its legs' trials in file order; the earliest error wins.
+    let add_all = |s: usize, shard: &mut Shard| -> Option<((usize, usize), Error)> {
+        for (p, trials) in outs.iter().enumerate() {
+            for (i, t) in trials.iter().enumerate() {
+                if t.shard == s {
+                    if let Err(e) = shard.add(ctx, t) {
+                        return Some(((p, i), e));
+                    }
+                }
+            }
+        }
+        None
+    };
+    let errors: Vec<((usize, usize), Error)> = if shards.len() == 1 || n < 2 {
+        shards
+            .iter_mut()
+            .enumerate()
+            .filter_map(|(s, shard)| add_all(s, shard))
+            .collect()
+    } else {
+        std::thread::scope(|scope| {
+            let handles: Vec<_> = shards
+                .iter_mut()
+                .enumerate()
+                .map(|(s, shard)| {
+                    let add_all = &add_all;
+                    scope.spawn(move || add_all(s, shard))
+                })
+                .collect();
+            handles
+                .into_iter()
+                .filter_map(|h| h.join().expect("a summing thread panicked"))
+                .collect()
+        })
+    };
+    if let Some((_, e)) = errors.into_iter().min_by_key(|(pos, _)| *pos) {
+        return Err(e);
+    }
+    match first_parse_error {
+        Some(e) => Err(e),
+        None => Ok(n),
+    }
+}
+
+/// The samples of the trial being read.
+struct Samples {
+    key: LegKey,
+    trial: String,
+    shard: usize,
+    rows: Vec<usize>,
+    /// Byte offset of each sample's line in the piece (to quote its cells in errors).
+    offsets: Vec<usize>,
+    cycle: Vec<f64>,
+    foot_off: Vec<f64>,
+    /// Per value column of the file; NaN where empty.
+    values: Vec<Vec<f64>>,
+}
+
+/// Parses a cell of a numeric column: a finite number within the column's plausible
+/// range; NaN when empty and the column may be empty.
+fn number(
+    ctx: &FileCtx,
+    row: usize,
+    name: &str,
+    raw: &[u8],
+    may_be_empty: bool,
+    range: Option<(f64, f64, &str)>,
+) -> Result<f64> {
+    let t = text::trim(raw);
+    if t.is_empty() {
+        return if may_be_empty {
+            Ok(f64::NAN)
+        } else {
+            Err(Error::cell(
+                ctx.path,
+                row,
+                name,
+                "",
+                "empty cell: this column may never be empty",
+            ))
+        };
+    }
+    match parse_f64(t) {
+        None => Err(Error::cell(
+            ctx.path,
+            row,
+            name,
+            &text::shown(t),
+            "not a number",
+        )),
+        Some(x) if !x.is_finite() => Err(Error::cell(
+            ctx.path,
+            row,
+            name,
+            &text::shown(t),
             "not a finite number",
-        ));
+        )),
+        Some(x) => match range {
+            Some((lo, hi, why)) if !(lo..=hi).contains(&x) => {
+                Err(Error::cell(ctx.path, row, name, &text::shown(t), why))
+            }
+            _ => Ok(x),
+        },
+    }
+}
+
+/// The shard of a leg.
+fn shard_of(key: &LegKey, shards: usize) -> usize {
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    key.hash(&mut h);
+    (h.finish() % shards as u64) as usize
+}
+
+/// Parses, validates and resamples the trials of one piece (whole trials; its first
+/// line is spreadsheet row `row0`). Returns the trials up to the first error, and it.
+fn parse_piece(
+    ctx: &FileCtx,
+    layout: &Layout,
+    piece: &[u8],
+    row0: usize,
+    shards: usize,
+) -> (Vec<TrialOut>, Option<Error>) {
+    let mut out = Vec::new();
+    match parse_piece_into(ctx, layout, piece, row0, shards, &mut out) {
+        Ok(()) => (out, None),
+        Err(e) => (out, Some(e)),
+    }
+}
+
+fn parse_piece_into(
+    ctx: &FileCtx,
+    layout: &Layout,
+    piece: &[u8],
+    row0: usize,
+    shards: usize,
+    out: &mut Vec<TrialOut>,
+) -> Result<()> {
+    let path = ctx.path;
+    let width = layout.header.len();
+    let angle_why: Vec<Option<(f64, f64, String)>> = layout
+        .values
+        .iter()
+        .map(|(c, _)| {
+            plausible_range(*c).map(|(lo, hi)| {
+                (
+                    lo,
+                    hi,
+                    format!(
+                        "not plausible: {} must lie in {lo}…{hi} deg (docs/formats.md)",
+                        c.name()
+                    ),
+                )
+            })
+        })
+        .collect();
+    let may_be_empty: Vec<bool> = layout
+        .values
+        .iter()
+        .map(|(c, _)| c.may_be_empty())
+        .collect();
+    let mut fields: Vec<Cow<[u8]>> = Vec::with_capacity(width);
+    let mut prev: Vec<Vec<u8>> = Vec::new();
+    let mut cur: Option<Samples> = None;
+    let mut lines = Lines::new(piece);
+    let mut row = row0;
+    loop {
+        let offset = lines.offset();
+        let Some(line) = lines.next() else { break };
+        let r = row;
+        row += 1;
+        if is_blank(line) {
+            continue;
+        }
+        split(line, &mut fields).map_err(|e| split_error(path, r, &layout.header, e))?;
+        if fields.len() != width {
+            return Err(field_count_error(path, r, fields.len(), width));
+        }
+        let same = cur.is_some()
+            && layout.key_fields().all(|i| {
+                let (x, y) = (text::trim(&fields[i]), prev[i].as_slice());
+                if i == layout.side {
+                    x.eq_ignore_ascii_case(y)
+                } else {
+                    x == y
+                }
+            });
+        if !same {
+            let (key, trial) = parse_key(ctx, layout, r, &fields)?;
+            let continues = cur
+                .as_ref()
+                .is_some_and(|s| s.key == key && s.trial == trial);
+            prev = fields.iter().map(|f| text::trim(f).to_vec()).collect();
+            if !continues {
+                if let Some(done) = cur.take() {
+                    out.push(finish_trial(ctx, layout, piece, done)?);
+                }
+                let shard = shard_of(&key, shards);
+                cur = Some(Samples {
+                    key,
+                    trial,
+                    shard,
+                    rows: Vec::with_capacity(GRID_LEN),
+                    offsets: Vec::with_capacity(GRID_LEN),
+                    cycle: Vec::with_capacity(GRID_LEN),
+                    foot_off: Vec::with_capacity(GRID_LEN),
+                    values: vec![Vec::with_capacity(GRID_LEN); layout.values.len()],
+                });
+            }
+        }
+        let s = cur.as_mut().expect("a trial is open");
+        let cycle = number(
+            ctx,
+            r,
+            "cycle_pct",
+            &fields[layout.cycle],
+            false,
+            Some((0.0, 100.0, "cycle_pct must lie in 0–100")),
+        )?;
+        let foot_off = number(
+            ctx,
+            r,
+            "foot_off_pct",
+            &fields[layout.foot_off],
+            false,
+            None,
+        )?;
+        if !(foot_off > 0.0 && foot_off < 100.0) {
+            return Err(Error::cell(
+                path,
+                r,
+                "foot_off_pct",
+                &text::shown(text::trim(&fields[layout.foot_off])),
+                "foot_off_pct must lie strictly between 0 and 100",
+            ));
+        }
+        for (j, (c, i)) in layout.values.iter().enumerate() {
+            let range = angle_why[j]
+                .as_ref()
+                .map(|(lo, hi, why)| (*lo, *hi, why.as_str()));
+            let v = number(ctx, r, c.name(), &fields[*i], may_be_empty[j], range)?;
+            s.values[j].push(v);
+        }
+        s.rows.push(r);
+        s.offsets.push(offset);
+        s.cycle.push(cycle);
+        s.foot_off.push(foot_off);
+    }
+    if let Some(done) = cur.take() {
+        out.push(finish_trial(ctx, layout, piece, done)?);
     }
     Ok(())
 }
 
-/// When polars cannot parse the file with its numeric columns typed, find the first
-/// cell that is not a number (reading everything as text).
-fn diagnose(path: &Path, numeric: &[&str]) -> Option<Error> {
-    let df = read_as_text(path).ok()?;
-    for name in numeric {
-        let col = text_column(&df, path, name).ok()?;
-        for (i, v) in col.iter().enumerate() {
-            if let Some(v) = v {
-                if v.trim().parse::<f64>().is_err() {
-                    return Some(Error::cell(path, sheet_row(i), name, v, "not a number"));
-                }
-            }
+/// The leg and trial id of a row.
+fn parse_key(
+    ctx: &FileCtx,
+    layout: &Layout,
+    row: usize,
+    fields: &[Cow<[u8]>],
+) -> Result<(LegKey, String)> {
+    let path = ctx.path;
+    let cell = |i: usize| -> Result<&str> {
+        let name = layout.header[i].as_str();
+        match super::text_cell(path, row, name, &fields[i])? {
+            Some(v) => Ok(v),
+            None => Err(Error::cell(path, row, name, "", "a value is required")),
         }
+    };
+    let patient = cell(layout.patient)?;
+    let side_text = cell(layout.side)?;
+    let visit_text = cell(layout.visit)?;
+    let trial = cell(layout.trial)?;
+    let condition = layout.condition.map(cell).transpose()?;
+    let side = Side::parse(side_text)
+        .ok_or_else(|| Error::cell(path, row, "side", side_text, "expected L or R"))?;
+    let visit_date = parse_date(visit_text).ok_or_else(|| {
+        Error::cell(
+            path,
+            row,
+            "visit_date",
+            visit_text,
+            "expected an ISO date YYYY-MM-DD",
+        )
+    })?;
+    check_visit(
+        path,
+        row,
+        "visit_date",
+        visit_text,
+        visit_date,
+        layout.latest,
+    )?;
+    Ok((
+        LegKey {
+            patient_id: patient.to_owned(),
+            side,
+            visit_date,
+            condition: condition.map(str::to_owned),
+        },
+        trial.to_owned(),
+    ))
+}
+
+/// The cell `field` of the line at `offset` of `piece`, as written (trimmed).
+fn written(piece: &[u8], offset: usize, field: usize) -> String {
+    let line = Lines::new(&piece[offset..]).next().unwrap_or_default();
+    let mut fields = Vec::new();
+    match split(line, &mut fields) {
+        Ok(()) => fields
+            .get(field)
+            .map(|f| text::shown(text::trim(f)))
+            .unwrap_or_default(),
+        Err(_) => String::new(),
     }
-    None
 }
 
 /// Validates one trial's samples and resamples every value column onto 0..100 %.
-fn resample_trial(
-    path: &Path,
-    key: &LegKey,
-    rows: &mut [u32],
-    cycle: &NumColumn,
-    foot_off: &NumColumn,
-    values: &[NumColumn],
-) -> Result<(f64, Vec<[f64; GRID_LEN]>)> {
-    let at = |i: u32| cycle.values[i as usize];
-    for &r in rows.iter() {
-        let x = at(r);
-        if !(0.0..=100.0).contains(&x) {
-            return Err(Error::cell(
-                path,
-                sheet_row(r as usize),
-                "cycle_pct",
-                &x.to_string(),
-                "cycle_pct must lie in 0–100",
-            ));
-        }
+fn finish_trial(ctx: &FileCtx, layout: &Layout, piece: &[u8], s: Samples) -> Result<TrialOut> {
+    let path = ctx.path;
+    let key = &s.key;
+    let at = |i: usize| s.cycle[i];
+    let cycle_text = |i: usize| written(piece, s.offsets[i], layout.cycle);
+    let mut order: Vec<usize> = (0..s.cycle.len()).collect();
+    if !order.windows(2).all(|w| at(w[0]) <= at(w[1])) {
+        order.sort_by(|&a, &b| at(a).total_cmp(&at(b)));
     }
-    if !rows.windows(2).all(|w| at(w[0]) <= at(w[1])) {
-        rows.sort_by(|&a, &b| at(a).total_cmp(&at(b)));
-    }
-    if let Some(w) = rows
+    if let Some(w) = order
         .windows(2)
         .find(|w| (at(w[1]) - at(w[0])).abs() < PCT_EPS)
     {
         let (a, b) = (w[0].min(w[1]), w[0].max(w[1]));
         return Err(Error::cell(
             path,
-            sheet_row(b as usize),
+            s.rows[b],
             "cycle_pct",
-            &at(b).to_string(),
+            &cycle_text(b),
             format!(
                 "duplicate sample: leg {key}, this trial already has cycle_pct {} on row {}",
-                at(a),
-                sheet_row(a as usize)
+                cycle_text(a),
+                s.rows[a]
             ),
         ));
     }
-    let (lo, hi) = (rows[0], rows[rows.len() - 1]);
+    let (lo, hi) = (order[0], order[order.len() - 1]);
     if at(lo) > PCT_EPS || at(hi) < 100.0 - PCT_EPS {
         return Err(Error::cell(
             path,
-            sheet_row(lo as usize),
+            s.rows[lo],
             "cycle_pct",
-            &format!("{}–{}", at(lo), at(hi)),
-            format!("the trial of leg {key} must span 0 to 100 % of the cycle"),
-        ));
-    }
-    let fo = foot_off.values[rows[0] as usize];
-    if let Some(&r) = rows
-        .iter()
-        .find(|&&r| (foot_off.values[r as usize] - fo).abs() > PCT_EPS)
-    {
-        return Err(Error::cell(
-            path,
-            sheet_row(r as usize),
-            "foot_off_pct",
-            &foot_off.values[r as usize].to_string(),
+            &format!("{}–{}", cycle_text(lo), cycle_text(hi)),
             format!(
-                "foot_off_pct differs within one trial (it is {fo} on another row of the trial)"
+                "the trial of leg {key} must span 0 to 100 % of the cycle (and its rows be consecutive)"
             ),
         ));
     }
-    if !(fo > 0.0 && fo < 100.0) {
+    let fo = s.foot_off[order[0]];
+    if let Some(&r) = order
+        .iter()
+        .find(|&&r| (s.foot_off[r] - fo).abs() > PCT_EPS)
+    {
         return Err(Error::cell(
             path,
-            sheet_row(rows[0] as usize),
+            s.rows[r],
             "foot_off_pct",
-            &fo.to_string(),
-            "foot_off_pct must lie strictly between 0 and 100",
+            &written(piece, s.offsets[r], layout.foot_off),
+            format!(
+                "foot_off_pct differs within one trial (it is {} on row {} of the trial)",
+                written(piece, s.offsets[order[0]], layout.foot_off),
+                s.rows[order[0]]
+            ),
         ));
     }
 
-    let on_grid = rows.len() == GRID_LEN
-        && rows
+    let on_grid = order.len() == GRID_LEN
+        && order
             .iter()
             .enumerate()
             .all(|(k, &r)| (at(r) - k as f64).abs() < PCT_EPS);
-    let resampled = values
+    let curves = s
+        .values
         .iter()
         .map(|col| {
             let mut out = [f64::NAN; GRID_LEN];
             if on_grid {
-                for (k, &r) in rows.iter().enumerate() {
-                    out[k] = col.get(r as usize).unwrap_or(f64::NAN);
+                for (k, &r) in order.iter().enumerate() {
+                    out[k] = col[r];
                 }
             } else {
                 let mut j = 0;
                 for (k, o) in out.iter_mut().enumerate() {
                     let x = k as f64;
-                    while j + 2 < rows.len() && at(rows[j + 1]) < x {
+                    while j + 2 < order.len() && at(order[j + 1]) < x {
                         j += 1;
                     }
-                    let (r0, r1) = (rows[j], rows[j + 1]);
+                    let (r0, r1) = (order[j], order[j + 1]);
                     let (x0, x1) = (at(r0), at(r1));
-                    let (y0, y1) = (
-                        col.get(r0 as usize).unwrap_or(f64::NAN),
-                        col.get(r1 as usize).unwrap_or(f64::NAN),
-                    );
+                    let (y0, y1) = (col[r0], col[r1]);
                     *o = if (x - x0).abs() < PCT_EPS {
                         y0
                     } else if (x - x1).abs() < PCT_EPS {
@@ -684,5 +1231,13 @@ fn resample_trial(
             out
         })
         .collect();
-    Ok((fo, resampled))
+    Ok(TrialOut {
+        shard: s.shard,
+        key: s.key,
+        trial: s.trial,
+        row: s.rows[0],
+        foot_off: fo,
+        mask: layout.mask,
+        curves,
+    })
 }

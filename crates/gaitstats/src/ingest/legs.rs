@@ -1,18 +1,30 @@
 //! The legs table (`legs.csv`): one row per leg per gait analysis.
 
+use std::borrow::Cow;
 use std::collections::{BTreeMap, BTreeSet, HashMap};
 use std::path::{Path, PathBuf};
 
 use chrono::NaiveDate;
 use serde::Serialize;
 
-use super::{read_as_text, read_header, require_column, sheet_row, text_column};
+use super::text::{is_blank, parse_f64, split, Lines};
+use super::{
+    check_visit, field_count_error, latest_visit, parse_header, read_all, require_column,
+    split_error, text_cell,
+};
 use crate::error::{Error, Result};
 use crate::leg::{parse_bool, parse_date, LegKey, Side, CONDITION_COLUMN};
 
 /// Columns every legs table must have. The criterion columns are required only while
 /// their criterion is on (checked by the cohort), the descriptive ones never.
 pub const REQUIRED_COLUMNS: [&str; 4] = ["patient_id", "side", "diagnosis", "visit_date"];
+
+/// Largest plausible age at a visit, years.
+pub const MAX_AGE_YEARS: f64 = 120.0;
+/// Largest plausible body mass, kg.
+pub const MAX_BODY_MASS_KG: f64 = 300.0;
+const AGE_LIMIT: &str = "age_years must lie in 0–120 (docs/formats.md)";
+const MASS_LIMIT: &str = "body_mass_kg must be above 0 and at most 300 kg (docs/formats.md)";
 
 /// One row of the legs table. Empty cells are `None`.
 #[derive(Debug, Clone, Serialize)]
@@ -55,69 +67,62 @@ pub struct LegsTable {
 }
 
 impl LegsTable {
-    /// Reads and validates a legs table: required columns, one row per leg, every
-    /// boolean, date and number parsed (a bad cell is an [`Error::Input`]).
+    /// Reads and validates a legs table: required columns, one row per leg, every row
+    /// with the header's number of fields, every boolean, date and number parsed and
+    /// plausible (docs/formats.md); a bad cell is an [`Error::Input`] naming file, row,
+    /// column and the value as written.
     pub fn read(path: &Path) -> Result<LegsTable> {
-        let header = read_header(path)?;
+        let bytes = read_all(path)?;
+        let mut lines = Lines::new(&bytes);
+        let header = parse_header(path, lines.next())?;
         for column in REQUIRED_COLUMNS {
             require_column(path, &header, column)?;
         }
-        let df = read_as_text(path)?;
-        if df.height() == 0 {
-            return Err(Error::file(path, "the file has a header but no data rows"));
-        }
-        let cell = |name: &str| -> Result<Vec<Option<String>>> {
-            if header.iter().any(|h| h == name) {
-                Ok(text_column(&df, path, name)?
-                    .iter()
-                    .map(|v| {
-                        v.map(str::trim)
-                            .filter(|v| !v.is_empty())
-                            .map(str::to_owned)
-                    })
-                    .collect())
-            } else {
-                Ok(vec![None; df.height()])
-            }
-        };
-        let patient = cell("patient_id")?;
-        let side = cell("side")?;
-        let diagnosis = cell("diagnosis")?;
-        let visit = cell("visit_date")?;
-        let involved = cell("involved")?;
-        let age = cell("age_years")?;
-        let mass = cell("body_mass_kg")?;
-        let full = cell("full_gait_analysis")?;
-        let walker = cell("independent_walker")?;
-        let mg = cell("mg_terminal_swing")?;
-        let botox = cell("last_botox_date")?;
-        let casting = cell("last_casting_date")?;
-        let surgery = cell("previous_surgery")?;
-        let condition = header
-            .iter()
-            .any(|h| h == CONDITION_COLUMN)
-            .then(|| cell(CONDITION_COLUMN))
-            .transpose()?;
-        // Every column's text, for groups defined on any column.
-        let mut all_cells: Vec<(String, Vec<Option<String>>)> = Vec::with_capacity(header.len());
-        for name in &header {
-            all_cells.push((name.clone(), cell(name)?));
-        }
+        let index = |name: &str| header.iter().position(|h| h == name);
+        let at = |name: &str| (name.to_owned(), index(name));
+        let patient = at("patient_id");
+        let side_col = at("side");
+        let diagnosis = at("diagnosis");
+        let visit = at("visit_date");
+        let involved = at("involved");
+        let age = at("age_years");
+        let mass = at("body_mass_kg");
+        let full = at("full_gait_analysis");
+        let walker = at("independent_walker");
+        let mg = at("mg_terminal_swing");
+        let botox = at("last_botox_date");
+        let casting = at("last_casting_date");
+        let surgery = at("previous_surgery");
+        let condition = index(CONDITION_COLUMN).map(|i| (CONDITION_COLUMN.to_owned(), Some(i)));
+        let latest = latest_visit();
 
-        let mut legs = Vec::with_capacity(df.height());
+        let mut legs = Vec::new();
         let mut seen: HashMap<LegKey, usize> = HashMap::new();
-        for i in 0..df.height() {
-            let row = sheet_row(i);
-            let required = |col: &[Option<String>], name: &str| -> Result<String> {
-                col[i]
-                    .clone()
-                    .ok_or_else(|| Error::cell(path, row, name, "", "a value is required"))
+        let mut fields: Vec<Cow<[u8]>> = Vec::with_capacity(header.len());
+        for (i, line) in lines.enumerate() {
+            let row = i + 2;
+            if is_blank(line) {
+                continue;
+            }
+            split(line, &mut fields).map_err(|e| split_error(path, row, &header, e))?;
+            if fields.len() != header.len() {
+                return Err(field_count_error(path, row, fields.len(), header.len()));
+            }
+            let mut cells: Vec<Option<&str>> = Vec::with_capacity(header.len());
+            for (name, raw) in header.iter().zip(&fields) {
+                cells.push(text_cell(path, row, name, raw)?);
+            }
+            let get = |col: &(String, Option<usize>)| col.1.and_then(|i| cells[i]);
+            let required = |col: &(String, Option<usize>)| -> Result<String> {
+                get(col)
+                    .map(str::to_owned)
+                    .ok_or_else(|| Error::cell(path, row, &col.0, "", "a value is required"))
             };
-            let patient_id = required(&patient, "patient_id")?;
-            let side_text = required(&side, "side")?;
+            let patient_id = required(&patient)?;
+            let side_text = required(&side_col)?;
             let side = Side::parse(&side_text)
                 .ok_or_else(|| Error::cell(path, row, "side", &side_text, "expected L or R"))?;
-            let visit_text = required(&visit, "visit_date")?;
+            let visit_text = required(&visit)?;
             let visit_date = parse_date(&visit_text).ok_or_else(|| {
                 Error::cell(
                     path,
@@ -127,8 +132,9 @@ impl LegsTable {
                     "expected an ISO date YYYY-MM-DD",
                 )
             })?;
+            check_visit(path, row, "visit_date", &visit_text, visit_date, latest)?;
             let condition = match &condition {
-                Some(col) => Some(required(col, CONDITION_COLUMN)?),
+                Some(col) => Some(required(col)?),
                 None => None,
             };
             let key = LegKey {
@@ -153,25 +159,23 @@ impl LegsTable {
                     ),
                 ));
             }
-            let boolean = |col: &[Option<String>], name: &str| -> Result<Option<bool>> {
-                col[i]
-                    .as_deref()
+            let boolean = |col: &(String, Option<usize>)| -> Result<Option<bool>> {
+                get(col)
                     .map(|v| {
                         parse_bool(v).ok_or_else(|| {
-                            Error::cell(path, row, name, v, "expected true/false, 1/0 or yes/no")
+                            Error::cell(path, row, &col.0, v, "expected true/false, 1/0 or yes/no")
                         })
                     })
                     .transpose()
             };
-            let date = |col: &[Option<String>], name: &str| -> Result<Option<NaiveDate>> {
-                col[i]
-                    .as_deref()
+            let date = |col: &(String, Option<usize>)| -> Result<Option<NaiveDate>> {
+                get(col)
                     .map(|v| {
                         parse_date(v).ok_or_else(|| {
                             Error::cell(
                                 path,
                                 row,
-                                name,
+                                &col.0,
                                 v,
                                 "expected an ISO date YYYY-MM-DD or empty",
                             )
@@ -179,15 +183,21 @@ impl LegsTable {
                     })
                     .transpose()
             };
-            let number = |col: &[Option<String>], name: &str| -> Result<Option<f64>> {
-                col[i]
-                    .as_deref()
-                    .map(|v| match v.parse::<f64>() {
-                        Ok(x) if x.is_finite() => Ok(x),
+            let number = |col: &(String, Option<usize>), lo: f64, hi: f64, what: &str| {
+                get(col)
+                    .map(|v| match parse_f64(v.as_bytes()) {
+                        Some(x) if x.is_finite() && (lo..=hi).contains(&x) => Ok(x),
+                        Some(x) if x.is_finite() => Err(Error::cell(
+                            path,
+                            row,
+                            &col.0,
+                            v,
+                            format!("not plausible: {what}"),
+                        )),
                         _ => Err(Error::cell(
                             path,
                             row,
-                            name,
+                            &col.0,
                             v,
                             "expected a finite number or empty",
                         )),
@@ -196,22 +206,26 @@ impl LegsTable {
             };
             legs.push(LegRecord {
                 row,
-                diagnosis: diagnosis[i].as_deref().map(str::to_lowercase),
-                involved: boolean(&involved, "involved")?,
-                age_years: number(&age, "age_years")?,
-                body_mass_kg: number(&mass, "body_mass_kg")?,
-                full_gait_analysis: boolean(&full, "full_gait_analysis")?,
-                independent_walker: boolean(&walker, "independent_walker")?,
-                mg_terminal_swing: boolean(&mg, "mg_terminal_swing")?,
-                last_botox_date: date(&botox, "last_botox_date")?,
-                last_casting_date: date(&casting, "last_casting_date")?,
-                previous_surgery: boolean(&surgery, "previous_surgery")?,
-                cells: all_cells
+                diagnosis: get(&diagnosis).map(str::to_lowercase),
+                involved: boolean(&involved)?,
+                age_years: number(&age, 0.0, MAX_AGE_YEARS, AGE_LIMIT)?,
+                body_mass_kg: number(&mass, f64::MIN_POSITIVE, MAX_BODY_MASS_KG, MASS_LIMIT)?,
+                full_gait_analysis: boolean(&full)?,
+                independent_walker: boolean(&walker)?,
+                mg_terminal_swing: boolean(&mg)?,
+                last_botox_date: date(&botox)?,
+                last_casting_date: date(&casting)?,
+                previous_surgery: boolean(&surgery)?,
+                cells: header
                     .iter()
-                    .filter_map(|(name, col)| col[i].clone().map(|v| (name.clone(), v)))
+                    .zip(&cells)
+                    .filter_map(|(name, v)| v.map(|v| (name.clone(), v.to_owned())))
                     .collect(),
                 key,
             });
+        }
+        if legs.is_empty() {
+            return Err(Error::file(path, "the file has a header but no data rows"));
         }
         Ok(LegsTable {
             path: path.to_path_buf(),

@@ -1,41 +1,45 @@
-//! Reading the two inputs: the legs table ([`legs`]) and the kinematics ([`kinematics`]).
+//! Reading the two inputs: the legs table ([`legs`]) and the kinematics ([`kinematics`]),
+//! both through the one CSV dialect of [`text`] (docs/formats.md).
 
 pub mod kinematics;
 pub mod legs;
+pub(crate) mod text;
 
-use std::io::{BufRead, BufReader};
+use std::borrow::Cow;
 use std::path::Path;
-use std::sync::Arc;
 
-use polars::prelude::*;
+use chrono::NaiveDate;
 
 use crate::error::{Error, Result};
 
-/// The header of a CSV file, read directly so that a missing or duplicated column is
-/// reported before polars sees the file; an empty file is an error.
-pub(crate) fn read_header(path: &Path) -> Result<Vec<String>> {
-    let file = std::fs::File::open(path).map_err(|source| Error::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    let mut line = String::new();
-    BufReader::new(file)
-        .read_line(&mut line)
-        .map_err(|source| Error::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
-    let line = line
-        .trim_start_matches('\u{feff}')
-        .trim_end_matches(['\r', '\n']);
-    if line.trim().is_empty() {
+/// Parses the header row (`line`, the file's first line): a UTF-8 byte-order mark is
+/// ignored, names are trimmed and unquoted; an empty file, an empty or duplicated name
+/// is an error.
+pub(crate) fn parse_header(path: &Path, line: Option<&[u8]>) -> Result<Vec<String>> {
+    let line = line.unwrap_or_default();
+    let line = line.strip_prefix("\u{feff}".as_bytes()).unwrap_or(line);
+    if text::is_blank(line) {
         return Err(Error::file(path, "the file is empty (no header row)"));
     }
-    let names: Vec<String> = line
-        .split(',')
-        .map(|s| s.trim().trim_matches('"').to_owned())
-        .collect();
-    for (i, name) in names.iter().enumerate() {
+    let mut fields: Vec<Cow<[u8]>> = Vec::new();
+    text::split(line, &mut fields).map_err(|e| Error::Input {
+        path: path.to_path_buf(),
+        row: Some(1),
+        column: Some(format!("#{}", e.field() + 1)),
+        value: None,
+        reason: e.reason().into(),
+    })?;
+    let mut names: Vec<String> = Vec::with_capacity(fields.len());
+    for (i, f) in fields.iter().enumerate() {
+        let name = std::str::from_utf8(text::trim(f))
+            .map_err(|_| Error::Input {
+                path: path.to_path_buf(),
+                row: Some(1),
+                column: Some(format!("#{}", i + 1)),
+                value: Some(text::shown(f)),
+                reason: "the column name is not UTF-8 text (save the file as UTF-8)".into(),
+            })?
+            .to_owned();
         if name.is_empty() {
             return Err(Error::Input {
                 path: path.to_path_buf(),
@@ -45,15 +49,16 @@ pub(crate) fn read_header(path: &Path) -> Result<Vec<String>> {
                 reason: "empty column name in the header".into(),
             });
         }
-        if names[..i].contains(name) {
+        if names.contains(&name) {
             return Err(Error::Input {
                 path: path.to_path_buf(),
                 row: Some(1),
                 column: Some(name.clone()),
-                value: Some(name.clone()),
+                value: Some(name),
                 reason: "the column appears twice in the header".into(),
             });
         }
+        names.push(name);
     }
     Ok(names)
 }
@@ -76,44 +81,128 @@ pub(crate) fn require_column(path: &Path, header: &[String], column: &str) -> Re
     }
 }
 
-/// Reads a CSV with every column as text (nulls for empty cells).
-pub(crate) fn read_as_text(path: &Path) -> Result<DataFrame> {
-    read_with_schema(path, None)
-}
-
-/// Reads a CSV; columns named in `schema` get its types, all others are text.
-pub(crate) fn read_with_schema(path: &Path, schema: Option<Schema>) -> Result<DataFrame> {
-    let mut options = CsvReadOptions::default()
-        .with_has_header(true)
-        .with_infer_schema_length(Some(0))
-        .with_raise_if_empty(true);
-    if let Some(schema) = schema {
-        options = options.with_schema_overwrite(Some(Arc::new(schema)));
+/// A row whose number of fields is not the header's.
+pub(crate) fn field_count_error(path: &Path, row: usize, got: usize, want: usize) -> Error {
+    Error::Input {
+        path: path.to_path_buf(),
+        row: Some(row),
+        column: None,
+        value: None,
+        reason: format!(
+            "the row has {got} field{} but the header has {want} column{} ({})",
+            if got == 1 { "" } else { "s" },
+            if want == 1 { "" } else { "s" },
+            if got < want {
+                "missing separators, or a cut-off row"
+            } else {
+                "an unquoted `,` in a value, or extra separators"
+            }
+        ),
     }
-    options
-        .try_into_reader_with_file_path(Some(path.to_path_buf()))
-        .and_then(|r| r.finish())
-        .map_err(|source| Error::Csv {
-            path: path.to_path_buf(),
-            source,
-        })
 }
 
-/// A text column of a frame read by [`read_as_text`].
-pub(crate) fn text_column<'a>(
-    df: &'a DataFrame,
+/// A row that cannot be split into fields (an unclosed quote…); the row's text is not
+/// echoed.
+pub(crate) fn split_error(
     path: &Path,
-    name: &str,
-) -> Result<&'a StringChunked> {
-    df.column(name)
-        .and_then(|c| c.str())
-        .map_err(|source| Error::Csv {
-            path: path.to_path_buf(),
-            source,
-        })
+    row: usize,
+    header: &[String],
+    e: text::SplitError,
+) -> Error {
+    Error::Input {
+        path: path.to_path_buf(),
+        row: Some(row),
+        column: Some(
+            header
+                .get(e.field())
+                .cloned()
+                .unwrap_or_else(|| format!("#{}", e.field() + 1)),
+        ),
+        value: None,
+        reason: e.reason().into(),
+    }
 }
 
-/// Spreadsheet row number of the 0-based data row `i` (the header is row 1).
-pub(crate) fn sheet_row(i: usize) -> usize {
-    i + 2
+/// A cell as trimmed UTF-8 text, `None` when empty.
+pub(crate) fn text_cell<'a>(
+    path: &Path,
+    row: usize,
+    column: &str,
+    raw: &'a [u8],
+) -> Result<Option<&'a str>> {
+    let t = text::trim(raw);
+    if t.is_empty() {
+        return Ok(None);
+    }
+    std::str::from_utf8(t).map(Some).map_err(|_| {
+        Error::cell(
+            path,
+            row,
+            column,
+            &text::shown(raw),
+            "not UTF-8 text (save the file as UTF-8)",
+        )
+    })
+}
+
+/// Earliest visit date accepted.
+pub const EARLIEST_VISIT: NaiveDate = match NaiveDate::from_ymd_opt(1900, 1, 1) {
+    Some(d) => d,
+    None => panic!("valid date"),
+};
+
+/// Today's date (UTC) from the system clock.
+pub(crate) fn today() -> NaiveDate {
+    let days = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_secs() / 86_400);
+    NaiveDate::from_ymd_opt(1970, 1, 1)
+        .and_then(|e| e.checked_add_days(chrono::Days::new(days)))
+        .unwrap_or(NaiveDate::MAX)
+}
+
+/// Latest visit date accepted: today (UTC) plus one day, so that a visit dated today
+/// in any time zone passes.
+pub(crate) fn latest_visit() -> NaiveDate {
+    today()
+        .checked_add_days(chrono::Days::new(1))
+        .unwrap_or(NaiveDate::MAX)
+}
+
+/// Error unless a visit date lies in 1900-01-01 ..= [`latest_visit`].
+pub(crate) fn check_visit(
+    path: &Path,
+    row: usize,
+    column: &str,
+    text: &str,
+    date: NaiveDate,
+    latest: NaiveDate,
+) -> Result<()> {
+    if date < EARLIEST_VISIT {
+        Err(Error::cell(
+            path,
+            row,
+            column,
+            text,
+            "a visit before 1900-01-01 is not plausible",
+        ))
+    } else if date > latest {
+        Err(Error::cell(
+            path,
+            row,
+            column,
+            text,
+            format!("a visit after today ({}) is not plausible", today()),
+        ))
+    } else {
+        Ok(())
+    }
+}
+
+/// Reads a whole (small) file.
+pub(crate) fn read_all(path: &Path) -> Result<Vec<u8>> {
+    std::fs::read(path).map_err(|source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    })
 }

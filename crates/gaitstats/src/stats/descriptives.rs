@@ -24,8 +24,12 @@ use super::outcome::{check_finite, Input, NotComputable};
 pub struct Descriptives {
     n: usize,
     mean: f64,
-    /// Sample variance, `None` for n = 1.
+    /// Sample variance, `None` for n = 1 (+inf when it exceeds the f64 range).
     variance: Option<f64>,
+    /// Sample SD, `None` for n = 1.
+    sd: Option<f64>,
+    /// Largest magnitude among the values.
+    largest: f64,
     constant: bool,
 }
 
@@ -46,23 +50,44 @@ impl Descriptives {
         }
         let first = values[0];
         let constant = values.iter().all(|&v| v == first);
+        let largest = values.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        // Below 2^500 (3e150) neither the sum nor a square can overflow; above it the
+        // values are scaled by a power of two (exact) before summing and squaring.
+        let scale = if largest > SCALE_ABOVE {
+            2f64.powi(largest.log2().ceil() as i32)
+        } else {
+            1.0
+        };
         let mean = if constant {
             first
-        } else {
+        } else if scale == 1.0 {
             values.iter().sum::<f64>() / n as f64
-        };
-        let variance = if n < 2 {
-            None
-        } else if constant {
-            Some(0.0)
         } else {
+            values.iter().map(|v| v / scale).sum::<f64>() / n as f64 * scale
+        };
+        let (variance, sd) = if n < 2 {
+            (None, None)
+        } else if constant {
+            (Some(0.0), Some(0.0))
+        } else if scale == 1.0 {
             let ss: f64 = values.iter().map(|&v| (v - mean) * (v - mean)).sum();
-            Some(ss / (n - 1) as f64)
+            let var = ss / (n - 1) as f64;
+            (Some(var), Some(var.sqrt()))
+        } else {
+            let m = mean / scale;
+            let ss: f64 = values
+                .iter()
+                .map(|&v| (v / scale - m) * (v / scale - m))
+                .sum();
+            let var = ss / (n - 1) as f64;
+            (Some(var * scale * scale), Some(var.sqrt() * scale))
         };
         Ok(Self {
             n,
             mean,
             variance,
+            sd,
+            largest,
             constant,
         })
     }
@@ -77,18 +102,41 @@ impl Descriptives {
         self.mean
     }
 
-    /// Sample variance `Σ(x − mean)² / (n − 1)` (unit²); needs n ≥ 2.
+    /// Sample variance `Σ(x − mean)² / (n − 1)` (unit²); needs n ≥ 2, and values
+    /// whose variance fits a 64-bit float.
     pub fn variance(&self) -> Result<f64, NotComputable> {
-        self.variance.ok_or(NotComputable::TooFew {
+        match self.variance {
+            None => Err(self.too_few()),
+            Some(v) if !v.is_finite() => Err(self.overflow("variance")),
+            Some(v) => Ok(v),
+        }
+    }
+
+    /// Sample standard deviation (n − 1 denominator); needs n ≥ 2. Computed with the
+    /// values scaled first, so it is finite whenever the values are.
+    pub fn sd(&self) -> Result<f64, NotComputable> {
+        match self.sd {
+            None => Err(self.too_few()),
+            Some(v) if !v.is_finite() => Err(self.overflow("standard deviation")),
+            Some(v) => Ok(v),
+        }
+    }
+
+    fn too_few(&self) -> NotComputable {
+        NotComputable::TooFew {
             what: Input::Values,
             n: self.n,
             min: 2,
-        })
+        }
     }
 
-    /// Sample standard deviation (n − 1 denominator); needs n ≥ 2.
-    pub fn sd(&self) -> Result<f64, NotComputable> {
-        self.variance().map(f64::sqrt)
+    /// The reason a statistic of these values overflows.
+    pub(crate) fn overflow(&self, statistic: &'static str) -> NotComputable {
+        NotComputable::Overflow {
+            what: Input::Values,
+            statistic,
+            largest: self.largest,
+        }
     }
 
     /// Standard error of the mean, SD / √n; needs n ≥ 2.
@@ -96,11 +144,20 @@ impl Descriptives {
         self.sd().map(|sd| sd / (self.n as f64).sqrt())
     }
 
+    /// Largest magnitude among the values.
+    pub(crate) fn largest(&self) -> f64 {
+        self.largest
+    }
+
     /// All values equal (variance exactly 0).
     pub(crate) fn is_constant(&self) -> bool {
         self.constant
     }
 }
+
+/// Magnitude above which [`Descriptives`] scales the values before summing and
+/// squaring (2^500 ≈ 3.3e150: below it no square or sum of squares can overflow).
+const SCALE_ABOVE: f64 = 3.273_390_607_896_142e150;
 
 /// [`Descriptives`] flattened for a report row: every statistic is a number or
 /// null, and `reason` says why when one is null.

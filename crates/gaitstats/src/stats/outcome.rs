@@ -169,6 +169,17 @@ pub enum NotComputable {
         /// The group's name.
         group: String,
     },
+    /// The values are so large that a statistic of them (a variance, a standard error)
+    /// exceeds the range of a 64-bit float; the data are in the wrong unit.
+    #[error("values of {what} up to {largest:e} are too large: the {statistic} exceeds the range of a 64-bit float (check the unit)")]
+    Overflow {
+        /// The input holding them.
+        what: Input,
+        /// The statistic that overflows, e.g. `variance`.
+        statistic: &'static str,
+        /// The largest magnitude in the input.
+        largest: f64,
+    },
     /// A numerical routine failed on valid input (defensive; not expected).
     #[error("numerical failure: {detail}")]
     Numerical {

@@ -106,7 +106,18 @@ impl TTest {
             });
         }
         let (na, nb) = (a.n() as f64, b.n() as f64);
-        let (va, vb) = (a.variance()?, b.variance()?);
+        let relabel = |e: NotComputable, what: Input| match e {
+            NotComputable::Overflow {
+                statistic, largest, ..
+            } => NotComputable::Overflow {
+                what,
+                statistic,
+                largest,
+            },
+            other => other,
+        };
+        let va = a.variance().map_err(|e| relabel(e, Input::GroupA))?;
+        let vb = b.variance().map_err(|e| relabel(e, Input::GroupB))?;
         let pooled_df = na + nb - 2.0;
         let pooled_var = ((na - 1.0) * va + (nb - 1.0) * vb) / pooled_df;
         let (df, se) = match variance {
@@ -118,6 +129,13 @@ impl TTest {
             }
         };
         let diff = a.mean() - b.mean();
+        if !(se.is_finite() && diff.is_finite() && pooled_var.is_finite()) {
+            return Err(NotComputable::Overflow {
+                what: Input::BothGroups,
+                statistic: "standard error of the difference",
+                largest: a.largest().max(b.largest()),
+            });
+        }
         let t = diff / se;
         let p = t_two_sided_p(t, df)?;
         let q = t_upper_quantile((1.0 - CONFIDENCE_LEVEL) / 2.0, df)?;

@@ -75,12 +75,13 @@ fn windows_and_mac_line_ends_and_a_trailing_blank_line_give_the_same_results() {
         "json",
     ]);
     let want_params = params_csv(LEGS, KIN);
-    for (name, eol) in [("crlf", "\r\n"), ("cr", "\r")] {
+    // The committed fixture has `\r\n` line ends: normalise, then write each kind.
+    for (name, eol) in [("lf", "\n"), ("crlf", "\r\n"), ("cr", "\r")] {
         let legs = rewritten(dir.path(), &format!("legs_{name}.csv"), LEGS, |t| {
-            t.replace('\n', eol) + eol
+            t.replace("\r\n", "\n").replace('\n', eol) + eol
         });
         let kin = rewritten(dir.path(), &format!("kin_{name}.csv"), KIN, |t| {
-            t.replace('\n', eol) + eol
+            t.replace("\r\n", "\n").replace('\n', eol) + eol
         });
         let (l, k) = (legs.to_str().unwrap(), kin.to_str().unwrap());
         let mut got = json_of(&[

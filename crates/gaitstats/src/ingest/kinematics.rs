@@ -882,6 +882,7 @@ struct Samples {
 
 /// Parses a cell of a numeric column: a finite number within the column's plausible
 /// range; NaN when empty and the column may be empty.
+#[inline]
 fn number(
     ctx: &FileCtx,
     row: usize,
@@ -891,6 +892,26 @@ fn number(
     range: Option<(f64, f64, &str)>,
 ) -> Result<f64> {
     let t = text::trim(raw);
+    if !t.is_empty() {
+        if let Some(x) = parse_f64(t) {
+            if x.is_finite() && range.is_none_or(|(lo, hi, _)| (lo..=hi).contains(&x)) {
+                return Ok(x);
+            }
+        }
+    }
+    not_a_number(ctx, row, name, t, may_be_empty, range)
+}
+
+/// The slow path of [`number`]: an empty cell, or an error.
+#[cold]
+fn not_a_number(
+    ctx: &FileCtx,
+    row: usize,
+    name: &str,
+    t: &[u8],
+    may_be_empty: bool,
+    range: Option<(f64, f64, &str)>,
+) -> Result<f64> {
     if t.is_empty() {
         return if may_be_empty {
             Ok(f64::NAN)
@@ -904,28 +925,20 @@ fn number(
             ))
         };
     }
-    match parse_f64(t) {
-        None => Err(Error::cell(
+    let shown = text::shown(t);
+    Err(match parse_f64(t) {
+        None => Error::cell(ctx.path, row, name, &shown, "not a number"),
+        Some(x) if !x.is_finite() => {
+            Error::cell(ctx.path, row, name, &shown, "not a finite number")
+        }
+        Some(_) => Error::cell(
             ctx.path,
             row,
             name,
-            &text::shown(t),
-            "not a number",
-        )),
-        Some(x) if !x.is_finite() => Err(Error::cell(
-            ctx.path,
-            row,
-            name,
-            &text::shown(t),
-            "not a finite number",
-        )),
-        Some(x) => match range {
-            Some((lo, hi, why)) if !(lo..=hi).contains(&x) => {
-                Err(Error::cell(ctx.path, row, name, &text::shown(t), why))
-            }
-            _ => Ok(x),
-        },
-    }
+            &shown,
+            range.map_or("out of range", |(_, _, why)| why),
+        ),
+    })
 }
 
 /// The shard of a leg.
@@ -1013,22 +1026,39 @@ fn parse_piece_into(
             let continues = cur
                 .as_ref()
                 .is_some_and(|s| s.key == key && s.trial == trial);
-            prev = fields.iter().map(|f| text::trim(f).to_vec()).collect();
+            prev.resize(width, Vec::new());
+            for (p, f) in prev.iter_mut().zip(&fields) {
+                p.clear();
+                p.extend_from_slice(text::trim(f));
+            }
             if !continues {
-                if let Some(done) = cur.take() {
-                    out.push(finish_trial(ctx, layout, piece, done)?);
-                }
                 let shard = shard_of(&key, shards);
-                cur = Some(Samples {
-                    key,
-                    trial,
-                    shard,
-                    rows: Vec::with_capacity(GRID_LEN),
-                    offsets: Vec::with_capacity(GRID_LEN),
-                    cycle: Vec::with_capacity(GRID_LEN),
-                    foot_off: Vec::with_capacity(GRID_LEN),
-                    values: vec![Vec::with_capacity(GRID_LEN); layout.values.len()],
-                });
+                let next = match cur.take() {
+                    Some(mut done) => {
+                        out.push(finish_trial(ctx, layout, piece, &done)?);
+                        // Reuse the buffers.
+                        done.rows.clear();
+                        done.offsets.clear();
+                        done.cycle.clear();
+                        done.foot_off.clear();
+                        done.values.iter_mut().for_each(Vec::clear);
+                        done.key = key;
+                        done.trial = trial;
+                        done.shard = shard;
+                        done
+                    }
+                    None => Samples {
+                        key,
+                        trial,
+                        shard,
+                        rows: Vec::with_capacity(GRID_LEN),
+                        offsets: Vec::with_capacity(GRID_LEN),
+                        cycle: Vec::with_capacity(GRID_LEN),
+                        foot_off: Vec::with_capacity(GRID_LEN),
+                        values: vec![Vec::with_capacity(GRID_LEN); layout.values.len()],
+                    },
+                };
+                cur = Some(next);
             }
         }
         let s = cur.as_mut().expect("a trial is open");
@@ -1070,7 +1100,7 @@ fn parse_piece_into(
         s.foot_off.push(foot_off);
     }
     if let Some(done) = cur.take() {
-        out.push(finish_trial(ctx, layout, piece, done)?);
+        out.push(finish_trial(ctx, layout, piece, &done)?);
     }
     Ok(())
 }
@@ -1139,7 +1169,7 @@ fn written(piece: &[u8], offset: usize, field: usize) -> String {
 }
 
 /// Validates one trial's samples and resamples every value column onto 0..100 %.
-fn finish_trial(ctx: &FileCtx, layout: &Layout, piece: &[u8], s: Samples) -> Result<TrialOut> {
+fn finish_trial(ctx: &FileCtx, layout: &Layout, piece: &[u8], s: &Samples) -> Result<TrialOut> {
     let path = ctx.path;
     let key = &s.key;
     let at = |i: usize| s.cycle[i];
@@ -1233,8 +1263,8 @@ fn finish_trial(ctx: &FileCtx, layout: &Layout, piece: &[u8], s: Samples) -> Res
         .collect();
     Ok(TrialOut {
         shard: s.shard,
-        key: s.key,
-        trial: s.trial,
+        key: s.key.clone(),
+        trial: s.trial.clone(),
         row: s.rows[0],
         foot_off: fo,
         mask: layout.mask,

@@ -122,17 +122,46 @@ impl SplitError {
 
 /// Splits one line into its fields (quotes removed, `""` unescaped), appending to `out`
 /// (cleared first).
+#[inline]
 pub(crate) fn split<'a>(line: &'a [u8], out: &mut Vec<Cow<'a, [u8]>>) -> Result<(), SplitError> {
     out.clear();
-    if memchr::memchr(b'"', line).is_none() {
-        let mut start = 0;
-        for i in memchr::memchr_iter(b',', line) {
-            out.push(Cow::Borrowed(&line[start..i]));
-            start = i + 1;
+    // Fast path: a line without quotes, searched eight bytes at a time for `,` and
+    // `"` (cells are a few bytes long, too short for a vectorised search per cell).
+    let mut start = 0;
+    let mut quoted = false;
+    let mut i = 0;
+    while i + 8 <= line.len() {
+        let word = u64::from_le_bytes(line[i..i + 8].try_into().expect("8 bytes"));
+        let quotes = bytes_equal(word, b'"');
+        if quotes != 0 {
+            quoted = true;
+            break;
         }
+        let mut commas = bytes_equal(word, b',');
+        while commas != 0 {
+            let at = i + (commas.trailing_zeros() / 8) as usize;
+            out.push(Cow::Borrowed(&line[start..at]));
+            start = at + 1;
+            commas &= commas - 1;
+        }
+        i += 8;
+    }
+    if !quoted {
+        for (j, &b) in line[i..].iter().enumerate() {
+            if b == b',' {
+                out.push(Cow::Borrowed(&line[start..i + j]));
+                start = i + j + 1;
+            } else if b == b'"' {
+                quoted = true;
+                break;
+            }
+        }
+    }
+    if !quoted {
         out.push(Cow::Borrowed(&line[start..]));
         return Ok(());
     }
+    out.clear();
     let mut pos = 0;
     loop {
         let field = out.len();
@@ -195,7 +224,16 @@ pub(crate) fn split<'a>(line: &'a [u8], out: &mut Vec<Cow<'a, [u8]>>) -> Result<
     }
 }
 
+/// The high bit of every byte of `word` equal to `b` (exact: no carries between bytes).
+#[inline]
+fn bytes_equal(word: u64, b: u8) -> u64 {
+    const LOW7: u64 = 0x7f7f_7f7f_7f7f_7f7f;
+    let x = word ^ (0x0101_0101_0101_0101 * u64::from(b));
+    !(((x & LOW7) + LOW7) | x) & !LOW7
+}
+
 /// `b` without leading and trailing blanks.
+#[inline]
 pub(crate) fn trim(b: &[u8]) -> &[u8] {
     let start = b
         .iter()
@@ -230,41 +268,41 @@ const POW10: [f64; 23] = [
 /// writes) take Clinger's fast path: the digits and the power of ten are exact `f64`s,
 /// so one IEEE division gives the correctly rounded value, the same bits as
 /// `from_str`; anything else goes to `from_str`.
+#[inline]
 pub(crate) fn parse_f64(b: &[u8]) -> Option<f64> {
-    let b = trim(b);
-    let (negative, digits) = match b.first() {
-        Some(b'-') => (true, &b[1..]),
-        Some(b'+') => (false, &b[1..]),
-        _ => (false, b),
+    let (negative, mut i) = match b.first() {
+        Some(b'-') => (true, 1),
+        Some(b'+') => (false, 1),
+        _ => (false, 0),
     };
+    let start = i;
     let mut mantissa: u64 = 0;
-    let mut n = 0usize;
-    let mut decimals = 0usize;
-    let mut seen_dot = false;
-    let mut fast = !digits.is_empty() && digits.len() <= 16;
-    if fast {
-        for &c in digits {
-            match c {
-                b'0'..=b'9' => {
-                    mantissa = mantissa * 10 + u64::from(c - b'0');
-                    n += 1;
-                    if seen_dot {
-                        decimals += 1;
-                    }
-                }
-                b'.' if !seen_dot => seen_dot = true,
-                _ => {
-                    fast = false;
-                    break;
-                }
-            }
-        }
+    while i < b.len() && b[i].is_ascii_digit() {
+        mantissa = mantissa
+            .wrapping_mul(10)
+            .wrapping_add(u64::from(b[i] - b'0'));
+        i += 1;
     }
-    if fast && n > 0 && n <= 15 {
+    let mut digits = i - start;
+    let mut decimals = 0;
+    if i < b.len() && b[i] == b'.' {
+        i += 1;
+        let frac = i;
+        while i < b.len() && b[i].is_ascii_digit() {
+            mantissa = mantissa
+                .wrapping_mul(10)
+                .wrapping_add(u64::from(b[i] - b'0'));
+            i += 1;
+        }
+        decimals = i - frac;
+        digits += decimals;
+    }
+    if i == b.len() && digits > 0 && digits <= 15 {
+        // mantissa < 10^15 < 2^53 and 10^decimals (≤ 10^15) are exact.
         let v = mantissa as f64 / POW10[decimals];
         return Some(if negative { -v } else { v });
     }
-    std::str::from_utf8(b).ok()?.parse::<f64>().ok()
+    std::str::from_utf8(trim(b)).ok()?.parse::<f64>().ok()
 }
 
 #[cfg(test)]
@@ -298,6 +336,16 @@ mod tests {
     #[test]
     fn quoting_within_a_line() {
         assert_eq!(fields("a,b,,c").unwrap(), ["a", "b", "", "c"]);
+        // Across the eight-byte words of the fast path, and at their edges.
+        let long = "H01,R,2004-01-14,1,0,60.25,-2.9292,41.2884,,0.0004,x";
+        assert_eq!(
+            fields(long).unwrap(),
+            long.split(',').collect::<Vec<_>>()
+        );
+        assert_eq!(fields(",,,,,,,,,").unwrap(), vec![""; 10]);
+        assert_eq!(fields("abcdefgh,").unwrap(), ["abcdefgh", ""]);
+        // A quote inside an unquoted cell is kept as written (the slow path).
+        assert_eq!(fields("abcdefghij\"k,l\"").unwrap(), ["abcdefghij\"k", "l\""]);
         assert_eq!(fields("\"a,b\",c").unwrap(), ["a,b", "c"]);
         assert_eq!(fields(" \"x\"\"y\" ,z").unwrap(), ["x\"y", "z"]);
         assert_eq!(fields("a,\"\"").unwrap(), ["a", ""]);

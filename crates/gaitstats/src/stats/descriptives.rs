@@ -203,3 +203,47 @@ impl DescriptivesRecord {
         }
     }
 }
+
+#[cfg(test)]
+mod overflow_tests {
+    use super::*;
+
+    /// Expected values in closed form: with x = (4, −2, 1)·1e300 the mean is 1e300 and
+    /// Σ(x − mean)² = (9 + 9 + 0)·1e600, so SD = √(18/2)·1e300 = 3e300; the variance
+    /// (9e600) exceeds f64 and is not computable, with its reason. Tolerance 1e-12
+    /// relative (three additions and one square root).
+    #[test]
+    fn huge_values_are_scaled_before_squaring() {
+        let d = Descriptives::new(&[4e300, -2e300, 1e300]).unwrap();
+        assert!((d.mean() - 1e300).abs() <= 1e-12 * 1e300);
+        assert!((d.sd().unwrap() - 3e300).abs() <= 1e-12 * 3e300);
+        let err = d.variance().unwrap_err();
+        assert!(matches!(err, NotComputable::Overflow { .. }), "{err}");
+        assert!(err.to_string().contains("variance exceeds"), "{err}");
+        let rec = DescriptivesRecord::compute(&[4e300, -2e300, 1e300]);
+        assert_eq!(rec.sd, Some(d.sd().unwrap()));
+        // Ordinary values take the unscaled path, to the bit.
+        let small = Descriptives::new(&[1.0, 2.0, 4.0]).unwrap();
+        assert!((small.variance().unwrap() - 7.0 / 3.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn a_t_test_on_huge_values_is_a_null_with_its_reason() {
+        use crate::stats::ttest::TTest;
+        use crate::stats::Variance;
+        let a = Descriptives::new(&[4e300, -2e300, 1e300]).unwrap();
+        let b = Descriptives::new(&[1.0, 2.0, 3.0]).unwrap();
+        let err = TTest::from_descriptives(&a, &b, Variance::Pooled).unwrap_err();
+        assert!(
+            matches!(
+                err,
+                NotComputable::Overflow {
+                    what: Input::GroupA,
+                    ..
+                }
+            ),
+            "{err}"
+        );
+        assert!(err.to_string().contains("group a"), "{err}");
+    }
+}

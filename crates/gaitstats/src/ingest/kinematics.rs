@@ -467,6 +467,16 @@ impl LegAcc {
 
     /// Adds one resampled trial (after the checks of [`Shard::add`]).
     fn add(&mut self, t: &TrialOut) {
+        if self.mask == 0 {
+            // Exactly one slot per column: growth by doubling would leave 16 slots for
+            // 11 columns, 40 % more memory per leg.
+            let n = t.mask.count_ones() as usize;
+            self.sum.reserve_exact(n);
+            self.count.reserve_exact(n);
+            if let Some(w) = &mut self.welford {
+                w.reserve_exact(n);
+            }
+        }
         self.trials += 1;
         self.foot_off_sum += t.foot_off;
         self.foot_off.push(t.foot_off);

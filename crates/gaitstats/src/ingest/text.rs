@@ -338,14 +338,14 @@ mod tests {
         assert_eq!(fields("a,b,,c").unwrap(), ["a", "b", "", "c"]);
         // Across the eight-byte words of the fast path, and at their edges.
         let long = "H01,R,2004-01-14,1,0,60.25,-2.9292,41.2884,,0.0004,x";
-        assert_eq!(
-            fields(long).unwrap(),
-            long.split(',').collect::<Vec<_>>()
-        );
+        assert_eq!(fields(long).unwrap(), long.split(',').collect::<Vec<_>>());
         assert_eq!(fields(",,,,,,,,,").unwrap(), vec![""; 10]);
         assert_eq!(fields("abcdefgh,").unwrap(), ["abcdefgh", ""]);
         // A quote inside an unquoted cell is kept as written (the slow path).
-        assert_eq!(fields("abcdefghij\"k,l\"").unwrap(), ["abcdefghij\"k", "l\""]);
+        assert_eq!(
+            fields("abcdefghij\"k,l\"").unwrap(),
+            ["abcdefghij\"k", "l\""]
+        );
         assert_eq!(fields("\"a,b\",c").unwrap(), ["a,b", "c"]);
         assert_eq!(fields(" \"x\"\"y\" ,z").unwrap(), ["x\"y", "z"]);
         assert_eq!(fields("a,\"\"").unwrap(), ["a", ""]);

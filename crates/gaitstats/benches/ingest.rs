@@ -2,7 +2,7 @@
 //! about 584 MB): the kinematics reader on one thread and on every core, beside the
 //! floor of any CSV path (reading the bytes and finding the line ends), and the whole
 //! ingest with per-leg parameters. Python polars' `read_csv` of the same file is the
-//! peer the issue measures against (docs/formats.md, "Speed"), outside criterion.
+//! peer the issue measures against (docs/analysis.md, "Performance"), outside criterion.
 //!
 //! `cargo bench -p gaitstats --bench ingest`
 

@@ -71,63 +71,60 @@ pub const ANGLE_SOURCES: [(&str, usize); 9] = [
     ("FootProgressAngles", 2),
 ];
 
-/// What an optional column holds.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Quantity {
-    /// An angle (deg).
-    Angle,
-    /// A moment per kg (N·m/kg; `POINT:MOMENT_UNITS` converted).
-    Moment,
-    /// A power per kg (W/kg).
-    Power,
-}
+/// What an optional column holds: the one list of `gait-core`.
+pub use gait_core::Quantity;
+
+/// Where each of [`gait_core::Column::OPTIONAL`] comes from, in its order: (Plug-in Gait
+/// output without the side letter, component X/Y/Z = 0/1/2).
+const OPTIONAL_SOURCES: [(&str, usize); 26] = [
+    ("KneeAngles", 1),
+    ("KneeAngles", 2),
+    ("AnkleAngles", 1),
+    ("AnkleAngles", 2),
+    ("FootProgressAngles", 0),
+    ("FootProgressAngles", 1),
+    ("ThoraxAngles", 0),
+    ("ThoraxAngles", 1),
+    ("ThoraxAngles", 2),
+    ("SpineAngles", 0),
+    ("SpineAngles", 1),
+    ("SpineAngles", 2),
+    ("ShoulderAngles", 0),
+    ("ShoulderAngles", 1),
+    ("ShoulderAngles", 2),
+    ("ElbowAngles", 0),
+    ("HipMoment", 0),
+    ("HipMoment", 1),
+    ("HipMoment", 2),
+    ("KneeMoment", 0),
+    ("KneeMoment", 1),
+    ("KneeMoment", 2),
+    ("AnkleMoment", 1),
+    ("AnkleMoment", 2),
+    ("HipPower", 2),
+    ("KneePower", 2),
+];
 
 /// The optional columns, after [`HEADER`], in order: (column, Plug-in Gait output without
-/// the side letter, component X/Y/Z = 0/1/2, quantity). Written when a file of the import
-/// holds the output; Plug-in Gait signs, as for the required columns (docs/formats.md).
-pub const OPTIONAL_COLUMNS: [(&str, &str, usize, Quantity); 26] = [
-    ("knee_adduction", "KneeAngles", 1, Quantity::Angle),
-    ("knee_rotation", "KneeAngles", 2, Quantity::Angle),
-    ("ankle_inversion", "AnkleAngles", 1, Quantity::Angle),
-    ("ankle_rotation", "AnkleAngles", 2, Quantity::Angle),
-    (
-        "foot_progression_tilt",
-        "FootProgressAngles",
-        0,
-        Quantity::Angle,
-    ),
-    (
-        "foot_progression_obliquity",
-        "FootProgressAngles",
-        1,
-        Quantity::Angle,
-    ),
-    ("thorax_tilt", "ThoraxAngles", 0, Quantity::Angle),
-    ("thorax_obliquity", "ThoraxAngles", 1, Quantity::Angle),
-    ("thorax_rotation", "ThoraxAngles", 2, Quantity::Angle),
-    ("spine_flexion", "SpineAngles", 0, Quantity::Angle),
-    ("spine_lateral_flexion", "SpineAngles", 1, Quantity::Angle),
-    ("spine_rotation", "SpineAngles", 2, Quantity::Angle),
-    ("shoulder_flexion", "ShoulderAngles", 0, Quantity::Angle),
-    ("shoulder_abduction", "ShoulderAngles", 1, Quantity::Angle),
-    ("shoulder_rotation", "ShoulderAngles", 2, Quantity::Angle),
-    ("elbow_flexion", "ElbowAngles", 0, Quantity::Angle),
-    ("hip_moment_sagittal", "HipMoment", 0, Quantity::Moment),
-    ("hip_moment_frontal", "HipMoment", 1, Quantity::Moment),
-    ("hip_moment_transverse", "HipMoment", 2, Quantity::Moment),
-    ("knee_moment_sagittal", "KneeMoment", 0, Quantity::Moment),
-    ("knee_moment_frontal", "KneeMoment", 1, Quantity::Moment),
-    ("knee_moment_transverse", "KneeMoment", 2, Quantity::Moment),
-    ("ankle_moment_frontal", "AnkleMoment", 1, Quantity::Moment),
-    (
-        "ankle_moment_transverse",
-        "AnkleMoment",
-        2,
-        Quantity::Moment,
-    ),
-    ("hip_power", "HipPower", 2, Quantity::Power),
-    ("knee_power", "KneePower", 2, Quantity::Power),
-];
+/// the side letter, component X/Y/Z = 0/1/2, quantity). Names and quantities are those of
+/// [`gait_core::Column::OPTIONAL`] (the list gaitstats reads too). Written when a file of
+/// the import holds the output; Plug-in Gait signs, as for the required columns
+/// (docs/formats.md).
+pub const OPTIONAL_COLUMNS: [(&str, &str, usize, Quantity); 26] = {
+    let mut out = [("", "", 0, Quantity::Angle); 26];
+    let mut i = 0;
+    while i < 26 {
+        let c = Column::OPTIONAL[i];
+        out[i] = (
+            c.name(),
+            OPTIONAL_SOURCES[i].0,
+            OPTIONAL_SOURCES[i].1,
+            c.quantity(),
+        );
+        i += 1;
+    }
+    out
+};
 
 /// `AnkleMoment` X (plantarflexor +), converted to N·m/kg.
 pub const MOMENT_SOURCE: (&str, usize) = ("AnkleMoment", 0);

@@ -42,7 +42,8 @@ pub struct AnalysisOverrides {
     pub window: Vec<String>,
     /// One or two groups (a, b).
     pub groups: Vec<String>,
-    /// Comparisons `PARAM@WINDOW` replacing the study's.
+    /// Comparisons `PARAM@WINDOW` (or the bare name of a leg-level parameter: `gps`,
+    /// `gvs_knee_flexion`, `cadence`) replacing the study's.
     pub compare: Vec<String>,
     /// Welch's t-test instead of Student's.
     pub welch: bool,
@@ -184,33 +185,24 @@ impl AnalysisOverrides {
         }
         let comparisons = match (groups.as_slice(), self.compare.is_empty()) {
             ([a, b], true) => AnalysisConfig::study_comparisons(a, b, &over_ref),
-            ([a, b], false) => self
-                .compare
-                .iter()
-                .map(|spec| {
-                    let (p, w) = spec.split_once('@').ok_or_else(|| {
-                        bad(
-                            "compare",
-                            spec,
-                            "expected PARAM@WINDOW, e.g. knee_flexion@midstance".into(),
-                        )
-                    })?;
-                    let parameter =
-                        analysis::parameter(p).map_err(|e| bad("compare", spec, e.to_string()))?;
-                    let w = w.trim();
-                    if !windows.iter().any(|x| x.name() == w) {
-                        return Err(bad("compare", spec, format!("no window named `{w}`")));
-                    }
-                    Ok(ComparisonSpec {
-                        parameter,
-                        window: w.to_owned(),
-                        group_a: a.clone(),
-                        group_b: b.clone(),
-                        condition: None,
-                        test: None,
+            ([a, b], false) => {
+                let defined: Vec<&str> = windows.iter().map(|x| x.name()).collect();
+                self.compare
+                    .iter()
+                    .map(|spec| {
+                        let (parameter, window) = analysis::parameter_at(spec, &defined)
+                            .map_err(|e| bad("compare", spec, e))?;
+                        Ok(ComparisonSpec {
+                            parameter,
+                            window,
+                            group_a: a.clone(),
+                            group_b: b.clone(),
+                            condition: None,
+                            test: None,
+                        })
                     })
-                })
-                .collect::<Result<Vec<_>>>()?,
+                    .collect::<Result<Vec<_>>>()?
+            }
             _ => Vec::new(),
         };
         config.correlations = correlations;

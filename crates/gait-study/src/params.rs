@@ -3,7 +3,7 @@
 
 use gaitstats::analysis::AnalysisConfig;
 use gaitstats::indices::GPS_VARIABLES;
-use gaitstats::{ParamTable, Window};
+use gaitstats::{ParamTable, Parameter, Window};
 
 use crate::study::Study;
 
@@ -24,7 +24,9 @@ pub fn windows(study: &Study) -> Vec<Window> {
 
 /// The header: `patient_id, side, visit_date, [condition,] group, trials,
 /// foot_off_pct`, then one column `<parameter>_<window>_<unit>` per parameter and
-/// window.
+/// window, then with gait indices `normative, gps_deg, gvs_<variable>_deg`, then with a
+/// spatiotemporal table one column `<parameter>_<unit>` per spatiotemporal parameter
+/// (`cadence_steps_per_min`, `walking_speed_m_s`, …).
 pub fn header(table: &ParamTable) -> Vec<String> {
     let mut header: Vec<String> = [
         "patient_id",
@@ -41,12 +43,7 @@ pub fn header(table: &ParamTable) -> Vec<String> {
         header.insert(3, "condition".to_owned());
     }
     for (p, win) in table.value_columns() {
-        let unit = match p.unit() {
-            "N·m/kg" => "Nm_per_kg",
-            "W/kg" => "W_per_kg",
-            u => u,
-        };
-        header.push(format!("{}_{}_{}", p.name(), win.name(), unit));
+        header.push(format!("{}_{}_{}", p.name(), win.name(), p.unit_tag()));
     }
     if table.normative().is_some() {
         header.push("normative".to_owned());
@@ -54,6 +51,10 @@ pub fn header(table: &ParamTable) -> Vec<String> {
         for c in GPS_VARIABLES {
             header.push(format!("gvs_{}_deg", c.name()));
         }
+    }
+    for s in table.spatiotemporal() {
+        let p = Parameter::Spatiotemporal(*s);
+        header.push(format!("{}_{}", p.name(), p.unit_tag()));
     }
     header
 }
@@ -96,6 +97,10 @@ pub fn rows(table: &ParamTable) -> Vec<Vec<String>> {
                 for c in GPS_VARIABLES {
                     row.push(f(scores.and_then(|s| s.gvs(c))));
                 }
+            }
+            for s in table.spatiotemporal() {
+                let v = leg.spatiotemporal.as_ref().and_then(|m| m.get(*s));
+                row.push(v.map(|x| format!("{x}")).unwrap_or_default());
             }
             row
         })

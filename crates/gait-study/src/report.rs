@@ -3,8 +3,11 @@
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 
-use gaitstats::analysis::{self, Analysis, AnalysisReport, CurvesConfig, CurvesReport};
-use gaitstats::{Cohort, Criteria, Kinematics, LegsTable};
+use gaitstats::analysis::{
+    self, Analysis, AnalysisReport, CurvesConfig, CurvesReport, LegInputs,
+};
+use gaitstats::normative::NormativeSet;
+use gaitstats::{Cohort, Criteria, Kinematics, LegsTable, SpatiotemporalTable};
 use serde::Serialize;
 use triceps_sim::claims::{self, ClaimVerdict};
 use triceps_sim::{Parameters, RunResult};
@@ -23,6 +26,11 @@ pub struct Clinic {
     pub kinematics: Kinematics,
     pub cohort: Cohort,
     pub criteria: Criteria,
+    /// The per-cycle spatiotemporal table, when given ([`Clinic::with_spatiotemporal`]).
+    pub spatiotemporal: Option<SpatiotemporalTable>,
+    /// The normative set of the analysis' `gps` and `gvs_*` (`None`: the shipped
+    /// Schwartz et al. 2008 set at the free speed).
+    pub normative: Option<NormativeSet>,
     legs_path: PathBuf,
     kinematics_files: Vec<String>,
 }
@@ -76,8 +84,28 @@ impl Clinic {
             kinematics,
             cohort,
             criteria: study.criteria().clone(),
+            spatiotemporal: None,
+            normative: None,
             kinematics_files,
         })
+    }
+
+    /// Reads the per-cycle spatiotemporal table at `path` and joins it to the legs:
+    /// a row whose leg is not in the legs table, or a `condition` column in one table
+    /// and not the other, is an error naming the file and row.
+    pub fn with_spatiotemporal(mut self, path: &Path) -> Result<Clinic> {
+        let table = SpatiotemporalTable::read(path)?;
+        table.check_legs(&self.legs)?;
+        self.spatiotemporal = Some(table);
+        Ok(self)
+    }
+
+    /// What the analysis' leg-level parameters are computed from.
+    pub fn leg_inputs(&self) -> LegInputs<'_> {
+        LegInputs {
+            normative: self.normative.as_ref(),
+            spatiotemporal: self.spatiotemporal.as_ref(),
+        }
     }
 
     /// The legs file read.
@@ -116,11 +144,12 @@ impl Clinic {
 
     /// The study's analysis of this cohort.
     pub fn analyze(&self, study: &Study) -> Result<AnalysisReport> {
-        Ok(Analysis::run(
+        Ok(Analysis::run_with(
             &self.cohort,
             &self.kinematics,
             &self.legs,
             study.analysis_config(),
+            self.leg_inputs(),
         )?)
     }
 

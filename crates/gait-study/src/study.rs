@@ -23,6 +23,8 @@ use crate::error::{Result, StudyError};
 pub struct StudyData {
     pub legs: PathBuf,
     pub kinematics: Vec<String>,
+    /// The per-cycle spatiotemporal table (`import-c3d --spatiotemporal-out`), if any.
+    pub spatiotemporal: Option<PathBuf>,
 }
 
 /// How the p of a Spearman correlation is obtained.
@@ -85,6 +87,7 @@ struct StudyFile {
 struct DataFile {
     legs: PathBuf,
     kinematics: OneOrMany,
+    spatiotemporal: Option<PathBuf>,
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -128,7 +131,8 @@ impl OneOrMany {
 struct CorrelationFile {
     x: OneOrMany,
     y: OneOrMany,
-    windows: OneOrMany,
+    /// Required unless every x and y is leg-level.
+    windows: Option<OneOrMany>,
     groups: Option<Vec<String>>,
     conditions: Option<Vec<String>>,
     method: Option<CorrMethod>,
@@ -322,17 +326,20 @@ fn p_value(kind: SpearmanP, permutations: Option<u64>, seed: Option<u64>) -> Res
     })
 }
 
-/// `PARAM@WINDOW` with both known.
-fn param_at(spec: &str, windows: &[Window], key: &str) -> Result<(Parameter, String)> {
-    let (p, w) = spec.split_once('@').ok_or_else(|| {
+/// `PARAM@WINDOW` with both known, or the bare name of a leg-level parameter (`gps`,
+/// `gvs_knee_flexion`, `cadence`; no window).
+fn param_at(spec: &str, windows: &[Window], key: &str) -> Result<(Parameter, Option<String>)> {
+    let defined: Vec<&str> = windows.iter().map(|x| x.name()).collect();
+    analysis::parameter_at(spec, &defined).map_err(|e| {
         StudyError::study(format!(
-            "{key}: `{spec}` is not PARAMETER@WINDOW (e.g. ankle_plantarflexion@stance)"
+            "{key}: `{spec}`: {e}{}",
+            if e.contains("no window named") {
+                "; add one under [[windows]]"
+            } else {
+                ""
+            }
         ))
-    })?;
-    let parameter = analysis::parameter(p.trim())
-        .map_err(|e| StudyError::study(format!("{key}: `{spec}`: {e}")))?;
-    let window = window_name(w.trim(), windows, key)?;
-    Ok((parameter, window))
+    })
 }
 
 fn window_name(w: &str, windows: &[Window], key: &str) -> Result<String> {
@@ -382,6 +389,7 @@ fn build(file: StudyFile, path: Option<&Path>) -> Result<Study> {
             .iter()
             .map(|k| base.join(k).to_string_lossy().into_owned())
             .collect(),
+        spatiotemporal: d.spatiotemporal.as_ref().map(|s| base.join(s)),
     });
     if file.groups.is_empty() {
         return Err(StudyError::study(
@@ -509,18 +517,36 @@ fn build(file: StudyFile, path: Option<&Path>) -> Result<Study> {
         let (xs, ys) = (params(&c.x)?, params(&c.y)?);
         let wins: Vec<String> = c
             .windows
-            .list()
+            .as_ref()
+            .map(|w| w.list())
+            .unwrap_or_default()
             .iter()
             .map(|w| window_name(w.trim(), &windows, &key))
             .collect::<Result<_>>()?;
+        let windowed = xs.iter().chain(&ys).any(|p| !p.is_leg_level());
+        if wins.is_empty() && windowed {
+            return Err(StudyError::study(format!(
+                "{key}: `windows` is needed (a windowed parameter is the mean over a window; only leg-level pairs such as gps with cadence take none)"
+            )));
+        }
+        let passes: Vec<Option<String>> = if wins.is_empty() {
+            vec![None]
+        } else {
+            wins.iter().cloned().map(Some).collect()
+        };
         for g in &groups {
             for cond in &conds {
-                for w in &wins {
+                for (k, w) in passes.iter().enumerate() {
                     for x in &xs {
                         for y in &ys {
+                            // Two leg-level parameters: one correlation, no window.
+                            let leg_level = x.is_leg_level() && y.is_leg_level();
+                            if leg_level && k > 0 {
+                                continue;
+                            }
                             correlations.push(CorrelationSpec {
                                 group: g.clone(),
-                                window: w.clone(),
+                                window: if leg_level { None } else { w.clone() },
                                 x: *x,
                                 y: *y,
                                 condition: cond.clone(),
@@ -537,7 +563,7 @@ fn build(file: StudyFile, path: Option<&Path>) -> Result<Study> {
     let mut paired = Vec::new();
     for (i, c) in file.comparisons.iter().enumerate() {
         let key = format!("comparisons[{}]", i + 1);
-        let params: Vec<(Parameter, String)> = c
+        let params: Vec<(Parameter, Option<String>)> = c
             .parameters
             .iter()
             .map(|s| param_at(s, &windows, &key))

@@ -324,7 +324,7 @@ pub fn assemble(
         .iter()
         .map(|c| FlexionDifference {
             parameter: c.parameter,
-            window: c.window.clone(),
+            window: c.window.clone().unwrap_or_default(),
             group_a: c.group_a.clone(),
             group_b: c.group_b.clone(),
             n_a: c.stats.n_a,
@@ -396,7 +396,7 @@ fn summary_row(
         for window in SUMMARY_WINDOWS {
             let row = analysis.correlations.iter().find(|c| {
                 c.group == *group
-                    && c.window == window
+                    && c.window.as_deref() == Some(window)
                     && c.x == Parameter::AnklePlantarflexion
                     && c.y == p.clinic
             });

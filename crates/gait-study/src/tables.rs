@@ -29,6 +29,10 @@ fn unit_slug(unit: &str) -> &'static str {
         "N·m/kg" => "n_m_per_kg",
         "W/kg" => "w_per_kg",
         "% of cycle" => "pct_cycle",
+        "s" => "s",
+        "m" => "m",
+        "m/s" => "m_per_s",
+        "steps/min" => "steps_per_min",
         _ => "other",
     }
 }
@@ -177,12 +181,17 @@ fn group_in_condition(d: &gaitstats::analysis::DescriptiveRow) -> String {
     }
 }
 
+/// Age and body mass (the rows without a window that are not leg-level parameters).
+fn demographic(d: &gaitstats::analysis::DescriptiveRow) -> bool {
+    d.window.is_none() && matches!(d.parameter.as_str(), "age_years" | "body_mass_kg")
+}
+
 /// Descriptives: one table per unit, then age and body mass.
 pub fn descriptives_tables(r: &AnalysisReport) -> Vec<Table> {
     let mut out = Vec::new();
     let mut units: Vec<&str> = Vec::new();
     for d in &r.descriptives {
-        if d.window.is_some() && !units.contains(&d.unit) {
+        if !demographic(d) && !units.contains(&d.unit) {
             units.push(d.unit);
         }
     }
@@ -207,7 +216,7 @@ pub fn descriptives_tables(r: &AnalysisReport) -> Vec<Table> {
         for d in r
             .descriptives
             .iter()
-            .filter(|d| d.window.is_some() && d.unit == u)
+            .filter(|d| !demographic(d) && d.unit == u)
         {
             t.push(vec![
                 group_in_condition(d).into(),
@@ -229,7 +238,7 @@ pub fn descriptives_tables(r: &AnalysisReport) -> Vec<Table> {
             "group", "quantity", "unit", "n", "mean", "SD", "SEM", "note",
         ],
     );
-    for d in r.descriptives.iter().filter(|d| d.window.is_none()) {
+    for d in r.descriptives.iter().filter(|d| demographic(d)) {
         demo.push(vec![
             group_in_condition(d).into(),
             d.parameter.clone().into(),
@@ -308,7 +317,7 @@ pub fn correlations_table(r: &AnalysisReport) -> Table {
             };
         }
         row.extend([
-            c.window.clone().into(),
+            c.window.clone().unwrap_or_default().into(),
             c.x.to_string().into(),
             c.y.to_string().into(),
             c.method.name().into(),
@@ -406,7 +415,10 @@ pub fn comparisons_tables(r: &AnalysisReport) -> Vec<Table> {
         let dec = decimals(u);
         for c in rows {
             let s = &c.stats;
-            let mut row: Vec<Cell> = vec![c.parameter.to_string().into(), c.window.clone().into()];
+            let mut row: Vec<Cell> = vec![
+                c.parameter.to_string().into(),
+                c.window.clone().unwrap_or_default().into(),
+            ];
             if paired {
                 let a = c.condition_a.clone().unwrap_or_else(|| c.group_a.clone());
                 let b = c.condition_b.clone().unwrap_or_else(|| c.group_b.clone());

@@ -381,7 +381,7 @@ fn curves_config(study: &Study, o: &CurvesOptions) -> Result<CurvesConfig, Fail>
         c.variables = o
             .variables
             .iter()
-            .map(|v| analysis::parameter(v))
+            .map(|v| analysis::curve_parameter(v))
             .collect::<Result<_, _>>()?;
     }
     let groups = if o.groups.is_empty() {

@@ -37,5 +37,6 @@ pub use ingest::kinematics::{Kinematics, LegCurves, GRID_LEN};
 pub use ingest::legs::{LegRecord, LegsTable};
 pub use leg::{LegKey, Side, CONDITION_COLUMN};
 pub use params::ParamTable;
-pub use variable::{Column, Parameter};
+pub use ingest::spatiotemporal::SpatiotemporalTable;
+pub use variable::{Column, Parameter, Spatiotemporal};
 pub use window::Window;

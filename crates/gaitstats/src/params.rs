@@ -7,14 +7,18 @@ use crate::cohort::Cohort;
 use crate::error::Result;
 use crate::indices::LegScores;
 use crate::ingest::kinematics::{Kinematics, LegCurves, GRID_LEN};
+use crate::ingest::spatiotemporal::{LegSpatiotemporal, SpatiotemporalTable};
 use crate::leg::LegKey;
 use crate::normative::NormativeSet;
 use crate::variable::Parameter;
 use crate::window::Window;
 
-/// A variable's trial-averaged curve in the paper's signs, NaN where missing.
+/// A windowed parameter's trial-averaged curve in the paper's signs, NaN where missing
+/// (all NaN for a leg-level parameter, which has no curve).
 pub fn curve(curves: &LegCurves, parameter: Parameter) -> [f64; GRID_LEN] {
-    let (column, sign) = parameter.source();
+    let Some((column, sign)) = parameter.curve_source() else {
+        return [f64::NAN; GRID_LEN];
+    };
     let mut out = *curves.column(column);
     for v in &mut out {
         *v *= sign;
@@ -37,6 +41,10 @@ pub struct LegParams {
     /// GVS and GPS against the normative set, once [`ParamTable::with_gait_indices`]
     /// has computed them.
     pub scores: Option<LegScores>,
+    /// The leg's spatiotemporal means, once [`ParamTable::with_spatiotemporal`] has
+    /// joined a table (`None` also for a leg the table lacks).
+    #[serde(skip)]
+    pub spatiotemporal: Option<LegSpatiotemporal>,
 }
 
 /// The parameter table of the included legs.
@@ -47,14 +55,19 @@ pub struct ParamTable {
     legs: Vec<LegParams>,
     /// The normative set of the scores ([`NormativeSet::label`]).
     normative: Option<String>,
+    /// The spatiotemporal parameters joined ([`ParamTable::with_spatiotemporal`]).
+    #[serde(skip)]
+    spatiotemporal: Vec<crate::variable::Spatiotemporal>,
 }
 
 impl ParamTable {
     /// Every parameter over every window for each included leg (cohort order).
     pub fn compute(cohort: &Cohort, kinematics: &Kinematics, windows: &[Window]) -> ParamTable {
-        let parameters: Vec<Parameter> = Parameter::ALL
-            .into_iter()
-            .filter(|p| kinematics.columns().contains(&p.source().0))
+        let parameters: Vec<Parameter> = Parameter::windowed()
+            .filter(|p| {
+                p.curve_source()
+                    .is_some_and(|(c, _)| kinematics.columns().contains(&c))
+            })
             .collect();
         let legs = cohort
             .included()
@@ -75,6 +88,7 @@ impl ParamTable {
                     foot_off_pct: c.foot_off_pct(),
                     values,
                     scores: None,
+                    spatiotemporal: None,
                 })
             })
             .collect();
@@ -83,7 +97,24 @@ impl ParamTable {
             windows: windows.to_vec(),
             legs,
             normative: None,
+            spatiotemporal: Vec::new(),
         }
+    }
+
+    /// Joins each leg's spatiotemporal means (the mean over its cycles) from `table`;
+    /// a leg the table lacks has none (missing, never an error: the table may cover
+    /// some sessions only).
+    pub fn with_spatiotemporal(mut self, table: &SpatiotemporalTable) -> ParamTable {
+        for leg in &mut self.legs {
+            leg.spatiotemporal = table.get(&leg.key).cloned();
+        }
+        self.spatiotemporal = table.columns().to_vec();
+        self
+    }
+
+    /// The spatiotemporal parameters joined (empty: none).
+    pub fn spatiotemporal(&self) -> &[crate::variable::Spatiotemporal] {
+        &self.spatiotemporal
     }
 
     /// Adds each leg's Gait Variable Scores and Gait Profile Score against `set`
@@ -134,8 +165,16 @@ impl ParamTable {
         &leg.values
     }
 
-    /// A leg's value of `parameter` over the window named `window`.
+    /// A leg's value of `parameter` over the window named `window` (a leg-level
+    /// parameter ignores the window: its GPS or GVS once computed, its spatiotemporal
+    /// mean once joined).
     pub fn value(&self, leg: &LegParams, parameter: Parameter, window: &str) -> Option<f64> {
+        match parameter {
+            Parameter::Gps => return leg.scores.as_ref()?.gps(),
+            Parameter::Gvs(c) => return leg.scores.as_ref()?.gvs(c),
+            Parameter::Spatiotemporal(s) => return leg.spatiotemporal.as_ref()?.get(s),
+            _ => {}
+        }
         let p = self.parameters.iter().position(|x| *x == parameter)?;
         let w = self.windows.iter().position(|x| x.name() == window)?;
         leg.values[p * self.windows.len() + w]

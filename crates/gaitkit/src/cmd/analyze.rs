@@ -13,7 +13,7 @@ use gait_study::SpearmanP;
 use gaitstats::analysis::{AnalysisConfig, Unit};
 use gaitstats::stats::{Adjust, Permutation};
 
-use super::input::{StudyInput, WindowArgs};
+use super::input::{NormativeArgs, StudyInput, WindowArgs};
 use crate::render::{print_json, print_tables, Format};
 
 #[derive(Args, Debug)]
@@ -24,8 +24,14 @@ pub struct AnalyzeArgs {
     pub windows: WindowArgs,
     #[command(flatten)]
     pub stats: StatsArgs,
+    /// The normative set of the leg-level parameters gps and gvs_* (default the shipped
+    /// Schwartz et al. 2008 table at the free speed).
+    #[command(flatten)]
+    pub normative: NormativeArgs,
     /// x parameters of the correlations, comma-separated (default: the study's;
-    /// ankle_plantarflexion in the paper's). With --y, --windows, --groups or
+    /// ankle_plantarflexion in the paper's). Any parameter of docs/formats.md: the
+    /// windowed ones over --windows, the leg-level ones (gps, gvs_knee_flexion,
+    /// cadence, …) as they are. With --y, --windows, --groups or
     /// --compare the flags replace the study's correlations.
     #[arg(long = "x", value_name = "PARAM", value_delimiter = ',')]
     pub x: Vec<String>,
@@ -43,7 +49,8 @@ pub struct AnalyzeArgs {
     #[arg(long, value_name = "A,B", value_delimiter = ',')]
     pub groups: Vec<String>,
     /// Replace the comparisons by these, PARAM@WINDOW, comma-separated (e.g.
-    /// knee_flexion@midstance).
+    /// knee_flexion@midstance), or the bare name of a leg-level parameter (gps,
+    /// gvs_knee_flexion, cadence).
     #[arg(long, value_name = "PARAM@WINDOW", value_delimiter = ',')]
     pub compare: Vec<String>,
     /// Output format.
@@ -154,7 +161,8 @@ pub fn run(args: &AnalyzeArgs) -> anyhow::Result<ExitCode> {
     let mut study = args.input.study()?;
     let config = args.config(&study)?;
     *study.analysis_config_mut() = config;
-    let loaded = args.input.load_with(study)?;
+    let mut loaded = args.input.load_with(study)?;
+    loaded.clinic.normative = Some(args.normative.resolve()?);
     let report = loaded
         .clinic
         .analyze(&loaded.study)

@@ -87,7 +87,8 @@ pub fn parse_regress_on(spec: &str) -> anyhow::Result<(Parameter, Window)> {
     let (p, w) = spec.split_once('@').with_context(|| {
         format!("--regress-on {spec}: expected PARAMETER@WINDOW, e.g. ankle_plantarflexion@stance")
     })?;
-    let parameter = analysis::parameter(p).with_context(|| format!("--regress-on {spec}"))?;
+    let parameter =
+        analysis::curve_parameter(p).with_context(|| format!("--regress-on {spec}"))?;
     let known = analysis::AnalysisConfig::study_windows();
     let window = match known.iter().find(|k| k.name() == w.trim()) {
         Some(k) => k.clone(),
@@ -118,7 +119,7 @@ impl CurvesArgs {
             c.variables = self
                 .variables
                 .iter()
-                .map(|v| analysis::parameter(v).with_context(|| format!("--variables {v}")))
+                .map(|v| analysis::curve_parameter(v).with_context(|| format!("--variables {v}")))
                 .collect::<anyhow::Result<_>>()?;
         }
         let g = groups(&self.groups, 2, study)?;

@@ -176,6 +176,11 @@ pub struct StudyInput {
     /// Kinematics: CSV files or glob patterns (e.g. 'trials/*.csv'); default as --legs.
     #[arg(long, value_name = "FILE|GLOB", num_args = 1.., requires = "legs")]
     pub kinematics: Vec<String>,
+    /// The per-cycle spatiotemporal table (`gaitkit import-c3d --spatiotemporal-out`):
+    /// its means per leg become the leg-level parameters cadence, walking_speed, …
+    /// (docs/formats.md). Default: the study's [data] spatiotemporal, if any.
+    #[arg(long, value_name = "FILE")]
+    pub spatiotemporal: Option<PathBuf>,
     #[command(flatten)]
     pub criteria: CriteriaArgs,
 }
@@ -288,7 +293,7 @@ impl StudyInput {
         } else {
             None
         };
-        let clinic = Clinic::load(&study, &legs, &kinematics).with_context(|| {
+        let mut clinic = Clinic::load(&study, &legs, &kinematics).with_context(|| {
             format!(
                 "loading the study `{}` on {} and {}",
                 study.name(),
@@ -296,6 +301,15 @@ impl StudyInput {
                 kinematics.join(", ")
             )
         })?;
+        let spatiotemporal = self
+            .spatiotemporal
+            .clone()
+            .or_else(|| study.data().and_then(|d| d.spatiotemporal.clone()));
+        if let Some(path) = spatiotemporal {
+            clinic = clinic.with_spatiotemporal(&path).with_context(|| {
+                format!("the spatiotemporal table {}", path.display())
+            })?;
+        }
         let data = DataNote {
             legs: legs.display().to_string(),
             kinematics: kinematics.clone(),

@@ -33,9 +33,12 @@ pub fn run(args: &ParamsArgs) -> anyhow::Result<ExitCode> {
         .resolve_over(&gait_study::params::windows(&loaded.study))?;
     let set = args.normative.resolve()?;
     let clinic = &loaded.clinic;
-    let table = ParamTable::compute(&clinic.cohort, &clinic.kinematics, &windows)
+    let mut table = ParamTable::compute(&clinic.cohort, &clinic.kinematics, &windows)
         .with_gait_indices(&clinic.kinematics, &set)
         .context("the gait indices")?;
+    if let Some(st) = &clinic.spatiotemporal {
+        table = table.with_spatiotemporal(st);
+    }
     if args.out.as_os_str() == "-" {
         write_params(&table, std::io::stdout().lock())?;
     } else {
@@ -58,7 +61,8 @@ pub fn run(args: &ParamsArgs) -> anyhow::Result<ExitCode> {
 
 /// The CSV of `gait_study::params` (header: `patient_id, side, visit_date, group,
 /// trials, foot_off_pct`, then `<parameter>_<window>_<unit>`, then with gait indices
-/// `normative`, `gps_deg` and `gvs_<variable>_deg`; empty = missing).
+/// `normative`, `gps_deg` and `gvs_<variable>_deg`, with a spatiotemporal table its
+/// parameters `<parameter>_<unit>`; empty = missing).
 pub fn write_params<W: std::io::Write>(table: &ParamTable, out: W) -> anyhow::Result<()> {
     gait_study::params::write_csv(table, out)?;
     Ok(())

@@ -368,6 +368,8 @@ fn describe(c: Column) -> (&'static str, &'static str) {
         Column::FootProgression => ("Foot progression", "deg (internal +)"),
         Column::AnkleMoment => ("Ankle moment", "N·m/kg (plantarflexor +)"),
         Column::AnklePower => ("Ankle power", "W/kg (generation +)"),
+        // The optional columns: their name and unit (no panel of the layout uses them).
+        c => (c.name(), c.unit()),
     }
 }
 

@@ -249,11 +249,24 @@ pub fn flow_figure(loaded: &Loaded) -> FlowFigure {
 /// points are the per-leg parameters the correlation was computed on (the legs of
 /// the group with both values; the unit is the leg).
 pub fn scatter_figure(loaded: &Loaded, report: &AnalysisReport) -> ScatterFigure {
-    let params = ParamTable::compute(
+    let mut params = ParamTable::compute(
         &loaded.clinic.cohort,
         &loaded.clinic.kinematics,
         &report.windows,
     );
+    // The leg-level parameters' values, as the analysis computed them.
+    let inputs = loaded.clinic.leg_inputs();
+    let shipped = gaitstats::normative::NormativeTable::schwartz2008()
+        .and_then(|t| t.at_speed(gaitstats::normative::DEFAULT_SPEED))
+        .ok();
+    if let Some(set) = inputs.normative.or(shipped.as_ref()) {
+        if let Ok(p) = params.clone().with_gait_indices(&loaded.clinic.kinematics, set) {
+            params = p;
+        }
+    }
+    if let Some(st) = inputs.spatiotemporal {
+        params = params.with_spatiotemporal(st);
+    }
     let groups: Vec<&str> = {
         let mut g: Vec<&str> = Vec::new();
         for c in &report.correlations {
@@ -274,8 +287,8 @@ pub fn scatter_figure(loaded: &Loaded, report: &AnalysisReport) -> ScatterFigure
                 .filter(|l| c.condition.is_none() || l.key.condition == c.condition)
                 .filter_map(|l| {
                     Some((
-                        params.value(l, c.x, &c.window)?,
-                        params.value(l, c.y, &c.window)?,
+                        params.value(l, c.x, c.window.as_deref().unwrap_or(""))?,
+                        params.value(l, c.y, c.window.as_deref().unwrap_or(""))?,
                     ))
                 })
                 .collect();
@@ -285,7 +298,7 @@ pub fn scatter_figure(loaded: &Loaded, report: &AnalysisReport) -> ScatterFigure
                     None => c.group.clone(),
                 },
                 group_index: groups.iter().position(|g| *g == c.group).unwrap_or(0),
-                window: c.window.clone(),
+                window: c.window.clone().unwrap_or_else(|| "leg-level".to_owned()),
                 x: c.x,
                 y: c.y,
                 points,

@@ -98,6 +98,8 @@ pub fn title(parameter: Parameter) -> (&'static str, &'static str) {
         Parameter::HipAdduction => ("Hip adduction", "adduction +"),
         Parameter::AnkleMoment => ("Ankle moment", "plantarflexor +"),
         Parameter::AnklePower => ("Ankle power", "generation +"),
+        Parameter::Optional(c) => (c.name(), c.positive()),
+        p => (p.name(), ""),
     }
 }
 
@@ -130,7 +132,7 @@ impl NormalBand {
     /// Plug-in Gait curve times the parameter's sign; the SD unchanged). `None` for a
     /// variable the set does not have.
     pub fn of(set: &NormativeSet, parameter: Parameter) -> Option<NormalBand> {
-        let (column, sign) = parameter.source();
+        let (column, sign) = parameter.curve_source()?;
         let curve = set.column(column)?;
         Some(NormalBand {
             pct: curve.pct().to_vec(),

@@ -50,6 +50,8 @@ use serde::Serialize;
 use crate::cohort::{Cohort, CohortReport};
 use crate::ingest::kinematics::{Kinematics, GRID_LEN};
 use crate::ingest::legs::LegsTable;
+use crate::ingest::spatiotemporal::SpatiotemporalTable;
+use crate::normative::{NormativeSet, NormativeTable, DEFAULT_SPEED};
 use crate::leg::{LegKey, Side};
 use crate::params::{self, ParamTable};
 use crate::stats::spm::{Design as SpmDesign, Method, SpmPermutations, SpmRecord, SpmT, Tails};
@@ -134,8 +136,9 @@ impl CorrMethod {
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
 pub struct CorrelationSpec {
     pub group: String,
-    /// A window name of [`AnalysisConfig::windows`].
-    pub window: String,
+    /// A window name of [`AnalysisConfig::windows`], for the windowed parameters of the
+    /// pair; `None` when both are leg-level (`gps`, `cadence`, …).
+    pub window: Option<String>,
     pub x: Parameter,
     pub y: Parameter,
     /// Only legs in this condition (`None`: every leg of the group).
@@ -166,8 +169,8 @@ pub use crate::stats::ComparisonTest as Test;
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
 pub struct ComparisonSpec {
     pub parameter: Parameter,
-    /// A window name of [`AnalysisConfig::windows`].
-    pub window: String,
+    /// A window name of [`AnalysisConfig::windows`]; `None` for a leg-level parameter.
+    pub window: Option<String>,
     pub group_a: String,
     pub group_b: String,
     /// Only legs in this condition (`None`: every leg of the groups).
@@ -193,7 +196,8 @@ pub enum Pairing {
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
 pub struct PairedSpec {
     pub parameter: Parameter,
-    pub window: String,
+    /// `None` for a leg-level parameter.
+    pub window: Option<String>,
     pub group: String,
     pub pairing: Pairing,
     pub test: Test,
@@ -262,7 +266,9 @@ impl AnalysisConfig {
         w
     }
 
-    /// Every combination, ordered group, window, x, y.
+    /// Every combination, ordered group, window, x, y. A pair of two leg-level
+    /// parameters has no window: it is asked once per group (with the first window's
+    /// pairs).
     pub fn correlation_set(
         groups: &[&str],
         windows: &[&str],
@@ -271,12 +277,16 @@ impl AnalysisConfig {
     ) -> Vec<CorrelationSpec> {
         let mut out = Vec::new();
         for g in groups {
-            for w in windows {
+            for (k, w) in windows.iter().enumerate() {
                 for x in xs {
                     for y in ys {
+                        let leg_level = x.is_leg_level() && y.is_leg_level();
+                        if leg_level && k > 0 {
+                            continue;
+                        }
                         out.push(CorrelationSpec {
                             group: (*g).to_owned(),
-                            window: (*w).to_owned(),
+                            window: (!leg_level).then(|| (*w).to_owned()),
                             x: *x,
                             y: *y,
                             condition: None,
@@ -302,7 +312,7 @@ impl AnalysisConfig {
             .flat_map(|p| {
                 windows.iter().map(move |w| ComparisonSpec {
                     parameter: *p,
-                    window: (*w).to_owned(),
+                    window: Some((*w).to_owned()),
                     group_a: group_a.to_owned(),
                     group_b: group_b.to_owned(),
                     condition: None,
@@ -369,6 +379,29 @@ impl AnalysisConfig {
         out
     }
 
+    /// The window of a spec naming `parameters`: its index, `None` when every
+    /// parameter is leg-level (a window given then is ignored for them); a windowed
+    /// parameter without a window is an error.
+    fn spec_window(
+        &self,
+        window: Option<&str>,
+        parameters: &[Parameter],
+    ) -> Result<Option<usize>, AnalysisError> {
+        if parameters.iter().all(|p| p.is_leg_level()) {
+            return Ok(None);
+        }
+        match window {
+            Some(w) => self.window_index(w).map(Some),
+            None => Err(AnalysisError::NoWindow {
+                parameter: parameters
+                    .iter()
+                    .find(|p| !p.is_leg_level())
+                    .map_or("", |p| p.name())
+                    .to_owned(),
+            }),
+        }
+    }
+
     fn window_index(&self, name: &str) -> Result<usize, AnalysisError> {
         self.windows
             .iter()
@@ -397,8 +430,21 @@ pub enum AnalysisError {
     #[error("unknown unit of analysis `{0}`: expected leg or patient")]
     UnknownUnit(String),
     /// A parameter name that does not exist.
-    #[error("unknown parameter `{name}` (known: {})", Parameter::ALL.map(|p| p.name()).join(", "))]
+    #[error("unknown parameter `{name}` (known: {})", Parameter::every().map(|p| p.name()).collect::<Vec<_>>().join(", "))]
     UnknownParameter { name: String },
+    /// A windowed parameter asked without a window.
+    #[error("parameter `{parameter}` is the mean over a window: write {parameter}@WINDOW")]
+    NoWindow { parameter: String },
+    /// A leg-level parameter where a curve is needed.
+    #[error("`{name}` is a leg-level parameter (one number per leg): it has no curve over the gait cycle")]
+    NotACurve { name: String },
+    /// A parameter whose data the inputs lack (an optional kinematics column, a
+    /// spatiotemporal table or column).
+    #[error("parameter `{parameter}`: {reason}")]
+    MissingData { parameter: String, reason: String },
+    /// The normative set cannot score the legs (a variable it lacks).
+    #[error("the gait indices (gps, gvs_*): {0}")]
+    Normative(String),
     /// A design that cannot be run (an unpaired test in a paired design, …).
     #[error("{0}")]
     Design(String),
@@ -426,11 +472,61 @@ fn unpaired_stats(test: Test, a: &[f64], b: &[f64]) -> ComparisonStats {
     stats
 }
 
-/// Looks up a parameter by its output name (`ankle_plantarflexion`, ...).
+/// Looks up a parameter by its output name (`ankle_plantarflexion`, `knee_power`,
+/// `gps`, `gvs_knee_flexion`, `cadence`, ...).
 pub fn parameter(name: &str) -> Result<Parameter, AnalysisError> {
     Parameter::from_name(name.trim()).ok_or_else(|| AnalysisError::UnknownParameter {
         name: name.to_owned(),
     })
+}
+
+/// A parameter with a curve over the gait cycle (a windowed one): for `gaitkit
+/// curves`' variables and regressions. A leg-level name is an error saying so.
+pub fn curve_parameter(name: &str) -> Result<Parameter, AnalysisError> {
+    let p = parameter(name)?;
+    if p.is_leg_level() {
+        return Err(AnalysisError::NotACurve {
+            name: name.trim().to_owned(),
+        });
+    }
+    Ok(p)
+}
+
+/// A `PARAMETER@WINDOW` of a windowed parameter, or the bare name of a leg-level one
+/// (`gps`, `gvs_knee_flexion`, `cadence`): the parameter and its window (`None` for a
+/// leg-level parameter). `defined` are the window names known.
+pub fn parameter_at(spec: &str, defined: &[&str]) -> Result<(Parameter, Option<String>), String> {
+    match spec.split_once('@') {
+        Some((p, w)) => {
+            let p = parameter(p).map_err(|e| e.to_string())?;
+            let w = w.trim();
+            if p.is_leg_level() {
+                return Err(format!(
+                    "`{}` is a leg-level parameter with no window: write it without @{w}",
+                    p.name()
+                ));
+            }
+            if !defined.contains(&w) {
+                return Err(format!(
+                    "no window named `{w}` (defined: {})",
+                    defined.join(", ")
+                ));
+            }
+            Ok((p, Some(w.to_owned())))
+        }
+        None => {
+            let p = parameter(spec).map_err(|e| e.to_string())?;
+            if p.is_leg_level() {
+                Ok((p, None))
+            } else {
+                Err(format!(
+                    "`{}` is the mean over a window: write PARAMETER@WINDOW, e.g. {}@stance (leg-level parameters such as gps or cadence take no window)",
+                    spec.trim(),
+                    p.name()
+                ))
+            }
+        }
+    }
 }
 
 /// A leg left out of one test, and why.
@@ -501,8 +597,9 @@ pub struct DescriptiveRow {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub condition: Option<String>,
     pub parameter: String,
+    /// The window (null for age, body mass and the leg-level parameters).
     pub window: Option<String>,
-    /// `deg`, `N·m/kg`, `W/kg`, `years`, `kg`.
+    /// `deg`, `N·m/kg`, `W/kg`, `s`, `m`, …, `years`, `kg`.
     pub unit: &'static str,
     /// n, mean, sd, sem, reason (flattened).
     #[serde(flatten)]
@@ -520,7 +617,8 @@ pub struct DescriptiveRow {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CorrelationRow {
     pub group: String,
-    pub window: String,
+    /// The window of the windowed parameters (null when both are leg-level).
+    pub window: Option<String>,
     pub x: Parameter,
     pub y: Parameter,
     /// The condition of the legs correlated (null when the study has none).
@@ -644,7 +742,8 @@ fn small_note(n_a: usize, n_b: usize, paired: bool) -> Option<String> {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ComparisonRow {
     pub parameter: Parameter,
-    pub window: String,
+    /// The window (null for a leg-level parameter).
+    pub window: Option<String>,
     /// `deg`, `N·m/kg` or `W/kg`.
     pub unit: &'static str,
     /// `unpaired`, `paired` or `left_right`.
@@ -699,10 +798,18 @@ pub enum Analysis {}
 /// A value an observation may carry.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Field {
-    /// A parameter over the window of this index.
-    Param(Parameter, usize),
+    /// A parameter over the window of this index (`None`: a leg-level parameter).
+    Param(Parameter, Option<usize>),
     Age,
     Mass,
+}
+
+impl Field {
+    /// The field of `p`, over window `w` for a windowed parameter (a leg-level one has
+    /// none, whatever window its spec names).
+    fn of(p: Parameter, w: Option<usize>) -> Field {
+        Field::Param(p, if p.is_leg_level() { None } else { w })
+    }
 }
 
 /// An included leg with what the analysis reads of it.
@@ -772,7 +879,10 @@ impl<'a> Context<'a> {
 
     fn value(&self, leg: &LegView<'_>, field: Field) -> Option<f64> {
         match field {
-            Field::Param(p, w) => self.table.value(leg.params, p, self.windows[w].name()),
+            Field::Param(p, w) => {
+                self.table
+                    .value(leg.params, p, w.map_or("", |w| self.windows[w].name()))
+            }
             Field::Age => leg.age_years,
             Field::Mass => leg.body_mass_kg,
         }
@@ -780,7 +890,8 @@ impl<'a> Context<'a> {
 
     fn missing_reason(&self, field: Field) -> String {
         match field {
-            Field::Param(p, w) => format!(
+            Field::Param(p, None) => leg_level_missing(p),
+            Field::Param(p, Some(w)) => format!(
                 "no {} value over {} (an empty sample in the window)",
                 p.name(),
                 self.windows[w].name()
@@ -884,16 +995,84 @@ fn by_unit<V: AsRef<[f64]>>(
     }
 }
 
+/// Why a leg has no value of a leg-level parameter.
+fn leg_level_missing(p: Parameter) -> String {
+    match p {
+        Parameter::Gps => {
+            "no gps value (a GVS variable is missing for this leg)".to_owned()
+        }
+        Parameter::Gvs(_) => format!(
+            "no {} value (the variable is missing for this leg)",
+            p.name()
+        ),
+        _ => format!(
+            "no {} value (the spatiotemporal table has no cycle of this leg with one)",
+            p.name()
+        ),
+    }
+}
+
+/// Whether the kinematics have the column of a windowed parameter (leg-level ones are
+/// checked by [`LegInputs::check`]).
 fn present(kinematics: &Kinematics, p: Parameter) -> bool {
-    kinematics.columns().contains(&p.source().0)
+    p.curve_source()
+        .is_none_or(|(c, _)| kinematics.columns().contains(&c))
 }
 
 fn absent_reason(p: Parameter) -> String {
     format!(
         "the kinematics have no `{}` column (needed for {})",
-        p.source().0.name(),
+        p.curve_source().map_or("", |(c, _)| c.name()),
         p.name()
     )
+}
+
+/// What the leg-level parameters are computed from, besides the kinematics: the
+/// normative set of `gps` and `gvs_*` (default: the shipped Schwartz et al. 2008 set
+/// at the free speed) and the spatiotemporal table of the spatiotemporal parameters.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct LegInputs<'a> {
+    pub normative: Option<&'a NormativeSet>,
+    pub spatiotemporal: Option<&'a SpatiotemporalTable>,
+}
+
+impl LegInputs<'_> {
+    /// Error unless the inputs hold what `p` needs: an optional kinematics column
+    /// (naming the kinematics files), a spatiotemporal table and its column (naming
+    /// the table). The study's core columns are not checked here: an absent one skips
+    /// its statistics, as before.
+    fn check(&self, kinematics: &Kinematics, p: Parameter) -> Result<(), AnalysisError> {
+        let missing = |reason: String| AnalysisError::MissingData {
+            parameter: p.name().to_owned(),
+            reason,
+        };
+        match p {
+            Parameter::Optional(c) if !kinematics.columns().contains(&c) => {
+                Err(missing(format!(
+                    "the kinematics ({}) have no `{}` column",
+                    kinematics
+                        .files()
+                        .iter()
+                        .map(|f| f.display().to_string())
+                        .collect::<Vec<_>>()
+                        .join(", "),
+                    c.name()
+                )))
+            }
+            Parameter::Spatiotemporal(s) => match self.spatiotemporal {
+                None => Err(missing(
+                    "no spatiotemporal table was given (--spatiotemporal FILE, or [data] spatiotemporal in the study file; `gaitkit import-c3d --spatiotemporal-out` writes one)".to_owned(),
+                )),
+                Some(t) if !t.columns().contains(&s) => Err(missing(format!(
+                    "the spatiotemporal table {} has no `{}` column",
+                    t.path().display(),
+                    s.column()
+                ))),
+                Some(_) => Ok(()),
+            },
+            _ => Ok(()),
+        }
+    }
 }
 
 fn p_value_settings(p: PValue) -> (&'static str, Option<u64>, Option<u64>) {
@@ -916,15 +1095,40 @@ impl Analysis {
         legs: &LegsTable,
         config: &AnalysisConfig,
     ) -> Result<AnalysisReport, AnalysisError> {
+        Analysis::run_with(cohort, kinematics, legs, config, LegInputs::default())
+    }
+
+    /// [`Analysis::run`] with the inputs of the leg-level parameters (`gps`, `gvs_*`
+    /// against `inputs.normative`, the spatiotemporal parameters from
+    /// `inputs.spatiotemporal`). Asking for a parameter whose data the inputs lack (an
+    /// optional kinematics column, a spatiotemporal table or column) is an error
+    /// naming the parameter and the file.
+    pub fn run_with(
+        cohort: &Cohort,
+        kinematics: &Kinematics,
+        legs: &LegsTable,
+        config: &AnalysisConfig,
+        inputs: LegInputs<'_>,
+    ) -> Result<AnalysisReport, AnalysisError> {
+        let asked: Vec<Parameter> = config
+            .correlations
+            .iter()
+            .flat_map(|c| [c.x, c.y])
+            .chain(config.comparisons.iter().map(|c| c.parameter))
+            .chain(config.paired.iter().map(|c| c.parameter))
+            .collect();
+        for p in &asked {
+            inputs.check(kinematics, *p)?;
+        }
         let mut skipped = Vec::new();
         let mut corr_specs = Vec::new();
         for c in &config.correlations {
-            let w = config.window_index(&c.window)?;
+            let w = config.spec_window(c.window.as_deref(), &[c.x, c.y])?;
             match [c.x, c.y].into_iter().find(|p| !present(kinematics, *p)) {
                 Some(p) => skipped.push(Skipped {
                     kind: "correlation",
                     what: format!("{} vs {}", c.x, c.y),
-                    window: Some(c.window.clone()),
+                    window: c.window.clone(),
                     reason: absent_reason(p),
                 }),
                 None => corr_specs.push((c, w)),
@@ -932,14 +1136,14 @@ impl Analysis {
         }
         let mut comp_specs = Vec::new();
         for c in &config.comparisons {
-            let w = config.window_index(&c.window)?;
+            let w = config.spec_window(c.window.as_deref(), &[c.parameter])?;
             if present(kinematics, c.parameter) {
                 comp_specs.push((c, w));
             } else {
                 skipped.push(Skipped {
                     kind: "comparison",
                     what: c.parameter.name().to_owned(),
-                    window: Some(c.window.clone()),
+                    window: c.window.clone(),
                     reason: absent_reason(c.parameter),
                 });
             }
@@ -947,7 +1151,7 @@ impl Analysis {
 
         let mut paired_specs = Vec::new();
         for c in &config.paired {
-            let w = config.window_index(&c.window)?;
+            let w = config.spec_window(c.window.as_deref(), &[c.parameter])?;
             if !c.test.is_paired() {
                 return Err(AnalysisError::Design(format!(
                     "{} is not a paired test (paired designs use paired_t or wilcoxon)",
@@ -960,7 +1164,7 @@ impl Analysis {
                 skipped.push(Skipped {
                     kind: "comparison",
                     what: c.parameter.name().to_owned(),
-                    window: Some(c.window.clone()),
+                    window: c.window.clone(),
                     reason: absent_reason(c.parameter),
                 });
             }
@@ -974,7 +1178,28 @@ impl Analysis {
             }
         }
 
-        let table = ParamTable::compute(cohort, kinematics, &config.windows);
+        let mut table = ParamTable::compute(cohort, kinematics, &config.windows);
+        if asked
+            .iter()
+            .any(|p| matches!(p, Parameter::Gps | Parameter::Gvs(_)))
+        {
+            let shipped;
+            let set = match inputs.normative {
+                Some(s) => s,
+                None => {
+                    shipped = NormativeTable::schwartz2008()
+                        .and_then(|t| t.at_speed(DEFAULT_SPEED))
+                        .map_err(|e| AnalysisError::Normative(e.to_string()))?;
+                    &shipped
+                }
+            };
+            table = table
+                .with_gait_indices(kinematics, set)
+                .map_err(|e| AnalysisError::Normative(e.to_string()))?;
+        }
+        if let Some(st) = inputs.spatiotemporal {
+            table = table.with_spatiotemporal(st);
+        }
         let ctx = Context::new(cohort, legs, &table, &config.windows, config.unit);
 
         // Descriptives: every parameter × window used, then age and body mass.
@@ -985,14 +1210,14 @@ impl Analysis {
             }
         };
         for (c, w) in &corr_specs {
-            use_field(Field::Param(c.x, *w));
-            use_field(Field::Param(c.y, *w));
+            use_field(Field::of(c.x, *w));
+            use_field(Field::of(c.y, *w));
         }
         for (c, w) in &comp_specs {
-            use_field(Field::Param(c.parameter, *w));
+            use_field(Field::of(c.parameter, *w));
         }
         for (c, w) in &paired_specs {
-            use_field(Field::Param(c.parameter, *w));
+            use_field(Field::of(c.parameter, *w));
         }
         fields.push(Field::Age);
         fields.push(Field::Mass);
@@ -1023,7 +1248,7 @@ impl Analysis {
                 let (parameter, window, unit) = match f {
                     Field::Param(p, w) => (
                         p.name().to_owned(),
-                        Some(config.windows[*w].name().to_owned()),
+                        w.map(|w| config.windows[w].name().to_owned()),
                         p.unit(),
                     ),
                     Field::Age => ("age_years".to_owned(), None, "years"),
@@ -1050,7 +1275,7 @@ impl Analysis {
                 let g = ctx.gather(
                     &c.group,
                     c.condition.as_deref(),
-                    &[Field::Param(c.x, *w), Field::Param(c.y, *w)],
+                    &[Field::of(c.x, *w), Field::of(c.y, *w)],
                 );
                 let mut stats = match c.method {
                     CorrMethod::Spearman => {
@@ -1081,7 +1306,7 @@ impl Analysis {
         let mut comparisons: Vec<ComparisonRow> = comp_specs
             .iter()
             .map(|(c, w)| {
-                let f = [Field::Param(c.parameter, *w)];
+                let f = [Field::of(c.parameter, *w)];
                 let a = ctx.gather(&c.group_a, c.condition.as_deref(), &f);
                 let b = ctx.gather(&c.group_b, c.condition.as_deref(), &f);
                 let test = c.test.unwrap_or(match config.variance {
@@ -1629,8 +1854,8 @@ mod tests {
         for name in c
             .correlations
             .iter()
-            .map(|x| &x.window)
-            .chain(c.comparisons.iter().map(|x| &x.window))
+            .map(|x| x.window.as_deref().unwrap())
+            .chain(c.comparisons.iter().map(|x| x.window.as_deref().unwrap()))
         {
             assert!(c.window_index(name).is_ok(), "{name}");
         }

@@ -133,8 +133,8 @@ fn pairs<'c, 'a>(ctx: &'c Context<'a>, spec: &PairedSpec) -> (Vec<Pair<'c, 'a>>,
 }
 
 /// Runs one paired comparison.
-pub(super) fn compare(ctx: &Context<'_>, spec: &PairedSpec, window: usize) -> ComparisonRow {
-    let field = Field::Param(spec.parameter, window);
+pub(super) fn compare(ctx: &Context<'_>, spec: &PairedSpec, window: Option<usize>) -> ComparisonRow {
+    let field = Field::of(spec.parameter, window);
     let (pairs, unmatched) = pairs(ctx, spec);
     let mut left_out = Vec::new();
     let mut rows: Vec<(&str, [f64; 2])> = Vec::new();
@@ -176,7 +176,7 @@ pub(super) fn compare(ctx: &Context<'_>, spec: &PairedSpec, window: usize) -> Co
     };
     ComparisonRow {
         parameter: spec.parameter,
-        window: ctx.windows[window].name().to_owned(),
+        window: window.map(|w| ctx.windows[w].name().to_owned()),
         unit: spec.parameter.unit(),
         design,
         group_a,

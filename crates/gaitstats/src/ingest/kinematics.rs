@@ -246,10 +246,10 @@ struct LegAcc {
 impl LegAcc {
     fn new(source: SourceRow) -> Self {
         LegAcc {
-            sum: vec![[0.0; GRID_LEN]; Column::ALL.len()],
-            count: vec![[0; GRID_LEN]; Column::ALL.len()],
-            run_mean: vec![[0.0; GRID_LEN]; Column::ALL.len()],
-            m2: vec![[0.0; GRID_LEN]; Column::ALL.len()],
+            sum: vec![[0.0; GRID_LEN]; Column::EVERY.len()],
+            count: vec![[0; GRID_LEN]; Column::EVERY.len()],
+            run_mean: vec![[0.0; GRID_LEN]; Column::EVERY.len()],
+            m2: vec![[0.0; GRID_LEN]; Column::EVERY.len()],
             trials: 0,
             foot_off_sum: 0.0,
             foot_off: Vec::new(),
@@ -342,7 +342,7 @@ fn read_file(
     for c in Column::REQUIRED {
         require_column(path, &header, c.name())?;
     }
-    let present: Vec<Column> = Column::ALL
+    let present: Vec<Column> = Column::EVERY
         .into_iter()
         .filter(|c| header.iter().any(|h| h == c.name()))
         .collect();
@@ -382,7 +382,7 @@ fn read_file(
             let arr = ca.downcast_as_array();
             NumColumn {
                 name,
-                column: Column::ALL.into_iter().find(|c| c.name() == *name),
+                column: Column::from_name(name),
                 values: arr.values().as_slice(),
                 valid: arr
                     .validity()

@@ -1,7 +1,9 @@
-//! Reading the two inputs: the legs table ([`legs`]) and the kinematics ([`kinematics`]).
+//! Reading the inputs: the legs table ([`legs`]), the kinematics ([`kinematics`]) and
+//! the per-cycle spatiotemporal table ([`spatiotemporal`]).
 
 pub mod kinematics;
 pub mod legs;
+pub mod spatiotemporal;
 
 use std::io::{BufRead, BufReader};
 use std::path::Path;

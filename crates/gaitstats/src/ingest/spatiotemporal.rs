@@ -1,0 +1,284 @@
+//! The per-cycle spatiotemporal table (`gaitkit import-c3d --spatiotemporal-out`): one
+//! row per gait cycle, `patient_id, side, visit_date, [condition,] trial, file,
+//! start_frame, end_frame`, then the parameters (`stride_time_s`, `cadence_steps_per_min`,
+//! …; empty where an event or marker was missing). Each leg's parameter is the mean over
+//! its cycles that have a value.
+
+use std::collections::{BTreeMap, HashMap};
+use std::path::{Path, PathBuf};
+
+use polars::prelude::StringChunked;
+
+use super::{read_as_text, read_header, require_column, sheet_row, text_column};
+use crate::error::{Error, Result};
+use crate::ingest::legs::LegsTable;
+use crate::leg::{parse_date, LegKey, Side, CONDITION_COLUMN};
+use crate::variable::Spatiotemporal;
+
+/// The trimmed text of row `i` (empty for a null cell).
+fn at(col: &StringChunked, i: usize) -> &str {
+    col.get(i).unwrap_or("").trim()
+}
+
+/// The leg key columns every spatiotemporal table must have (and `condition` when the
+/// legs table has one).
+pub const KEY_COLUMNS: [&str; 3] = ["patient_id", "side", "visit_date"];
+
+/// One leg's spatiotemporal parameters: the mean over its cycles.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LegSpatiotemporal {
+    /// Per [`Spatiotemporal::ALL`]: the mean over the cycles with a value; `None` when no
+    /// cycle has one (or the table lacks the column).
+    means: [Option<f64>; 12],
+    /// Cycles (rows) of the leg.
+    pub cycles: usize,
+    /// Spreadsheet row of the leg's first cycle.
+    pub first_row: usize,
+}
+
+impl LegSpatiotemporal {
+    /// The leg's mean of `parameter`.
+    pub fn get(&self, parameter: Spatiotemporal) -> Option<f64> {
+        self.means[parameter.index()]
+    }
+}
+
+/// The per-leg means of a spatiotemporal table.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpatiotemporalTable {
+    path: PathBuf,
+    has_condition: bool,
+    columns: Vec<Spatiotemporal>,
+    legs: BTreeMap<LegKey, LegSpatiotemporal>,
+}
+
+impl SpatiotemporalTable {
+    /// Reads a per-cycle table. Every key cell must be valid (a value, `L`/`R`, an ISO
+    /// date), every parameter cell a finite number or empty; the same cycle (leg, file,
+    /// start frame) twice is an error naming both rows.
+    pub fn read(path: &Path) -> Result<SpatiotemporalTable> {
+        let header = read_header(path)?;
+        for c in KEY_COLUMNS {
+            require_column(path, &header, c)?;
+        }
+        let has_condition = header.iter().any(|h| h == CONDITION_COLUMN);
+        let columns: Vec<Spatiotemporal> = Spatiotemporal::ALL
+            .into_iter()
+            .filter(|s| header.iter().any(|h| h == s.column()))
+            .collect();
+        if columns.is_empty() {
+            return Err(Error::Input {
+                path: path.to_path_buf(),
+                row: Some(1),
+                column: None,
+                value: None,
+                reason: format!(
+                    "no spatiotemporal column (expected those `gaitkit import-c3d --spatiotemporal-out` writes: {})",
+                    Spatiotemporal::ALL.map(|s| s.column()).join(", ")
+                ),
+            });
+        }
+        let df = read_as_text(path)?;
+        if df.height() == 0 {
+            return Err(Error::file(path, "the file has a header but no data rows"));
+        }
+        let patient = text_column(&df, path, "patient_id")?;
+        let side = text_column(&df, path, "side")?;
+        let visit = text_column(&df, path, "visit_date")?;
+        let condition = if has_condition {
+            Some(text_column(&df, path, CONDITION_COLUMN)?)
+        } else {
+            None
+        };
+        let cycle_cols: Vec<&str> = ["file", "start_frame"]
+            .into_iter()
+            .filter(|c| header.iter().any(|h| h == c))
+            .collect();
+        let cycle_id: Vec<_> = cycle_cols
+            .iter()
+            .map(|c| text_column(&df, path, c))
+            .collect::<Result<_>>()?;
+        let values: Vec<_> = columns
+            .iter()
+            .map(|s| text_column(&df, path, s.column()))
+            .collect::<Result<_>>()?;
+
+        let mut sums: HashMap<LegKey, ([f64; 12], [u32; 12], usize, usize)> = HashMap::new();
+        let mut seen: HashMap<(LegKey, Vec<String>), usize> = HashMap::new();
+        for i in 0..df.height() {
+            let row = sheet_row(i);
+            let cell = |col: &StringChunked| -> String { at(col, i).to_owned() };
+            let (p, s, v) = (at(patient, i), at(side, i), at(visit, i));
+            for (name, value) in [("patient_id", p), ("side", s), ("visit_date", v)] {
+                if value.is_empty() {
+                    return Err(Error::cell(path, row, name, value, "a value is required"));
+                }
+            }
+            let side = Side::parse(s)
+                .ok_or_else(|| Error::cell(path, row, "side", s, "expected L or R"))?;
+            let visit_date = parse_date(v).ok_or_else(|| {
+                Error::cell(
+                    path,
+                    row,
+                    "visit_date",
+                    v,
+                    "expected an ISO date YYYY-MM-DD",
+                )
+            })?;
+            let cond = match &condition {
+                Some(col) => {
+                    let c = at(col, i);
+                    if c.is_empty() {
+                        return Err(Error::cell(
+                            path,
+                            row,
+                            CONDITION_COLUMN,
+                            c,
+                            "a value is required",
+                        ));
+                    }
+                    Some(c.to_owned())
+                }
+                None => None,
+            };
+            let key = LegKey {
+                patient_id: p.to_owned(),
+                side,
+                visit_date,
+                condition: cond,
+            };
+            if !cycle_id.is_empty() {
+                let id: Vec<String> = cycle_id.iter().map(|c| cell(c)).collect();
+                if let Some(first) = seen.insert((key.clone(), id.clone()), row) {
+                    return Err(Error::cell(
+                        path,
+                        row,
+                        cycle_cols[cycle_cols.len() - 1],
+                        &id.join(" "),
+                        format!(
+                            "the same cycle of leg {key} ({}) is also on row {first}",
+                            cycle_cols.join(", ")
+                        ),
+                    ));
+                }
+            }
+            let acc = sums.entry(key).or_insert(([0.0; 12], [0; 12], 0, row));
+            acc.2 += 1;
+            for (s, col) in columns.iter().zip(&values) {
+                let text = at(col, i);
+                if text.is_empty() {
+                    continue;
+                }
+                let x: f64 = text
+                    .parse()
+                    .map_err(|_| Error::cell(path, row, s.column(), text, "not a number"))?;
+                if !x.is_finite() {
+                    return Err(Error::cell(
+                        path,
+                        row,
+                        s.column(),
+                        text,
+                        "not a finite number",
+                    ));
+                }
+                acc.0[s.index()] += x;
+                acc.1[s.index()] += 1;
+            }
+        }
+        let legs = sums
+            .into_iter()
+            .map(|(key, (sum, n, cycles, first_row))| {
+                let mut means = [None; 12];
+                for k in 0..12 {
+                    if n[k] > 0 {
+                        means[k] = Some(sum[k] / f64::from(n[k]));
+                    }
+                }
+                (
+                    key,
+                    LegSpatiotemporal {
+                        means,
+                        cycles,
+                        first_row,
+                    },
+                )
+            })
+            .collect();
+        Ok(SpatiotemporalTable {
+            path: path.to_path_buf(),
+            has_condition,
+            columns,
+            legs,
+        })
+    }
+
+    /// Checks the table against the legs table: the `condition` column in both or in
+    /// neither, and every leg of the table a leg of the legs table (an error naming the
+    /// file and the leg's first row otherwise).
+    pub fn check_legs(&self, legs: &LegsTable) -> Result<()> {
+        let legs_condition = legs.has_column(CONDITION_COLUMN);
+        if legs_condition != self.has_condition {
+            let (with, without) = if self.has_condition {
+                (self.path.as_path(), legs.path())
+            } else {
+                (legs.path(), self.path.as_path())
+            };
+            return Err(Error::Input {
+                path: self.path.clone(),
+                row: Some(1),
+                column: Some(CONDITION_COLUMN.into()),
+                value: None,
+                reason: format!(
+                    "leg key clash: {} has a `condition` column and {} has none; give both tables the column, or neither",
+                    with.display(),
+                    without.display()
+                ),
+            });
+        }
+        let known: std::collections::HashSet<&LegKey> =
+            legs.legs().iter().map(|r| &r.key).collect();
+        if let Some((key, leg)) = self
+            .legs
+            .iter()
+            .filter(|(k, _)| !known.contains(k))
+            .min_by_key(|(_, l)| l.first_row)
+        {
+            return Err(Error::cell(
+                &self.path,
+                leg.first_row,
+                "patient_id",
+                &key.to_string(),
+                format!(
+                    "this leg is not in the legs table {}",
+                    legs.path().display()
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The file read.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// The parameters the table has a column for.
+    pub fn columns(&self) -> &[Spatiotemporal] {
+        &self.columns
+    }
+
+    /// One leg's means.
+    pub fn get(&self, key: &LegKey) -> Option<&LegSpatiotemporal> {
+        self.legs.get(key)
+    }
+
+    /// Number of legs.
+    pub fn len(&self) -> usize {
+        self.legs.len()
+    }
+
+    /// Whether the table holds no leg.
+    pub fn is_empty(&self) -> bool {
+        self.legs.is_empty()
+    }
+}

@@ -7,6 +7,7 @@ mod cohort;
 mod common;
 mod curves;
 mod import_c3d;
+mod leg_params;
 mod patient;
 mod plot;
 mod report;

@@ -287,7 +287,15 @@ impl Column {
     /// What the column holds.
     pub const fn quantity(self) -> Quantity {
         match self {
-            Column::AnkleMoment | Column::HipMomentSagittal | Column::HipMomentFrontal | Column::HipMomentTransverse | Column::KneeMomentSagittal | Column::KneeMomentFrontal | Column::KneeMomentTransverse | Column::AnkleMomentFrontal | Column::AnkleMomentTransverse => Quantity::Moment,
+            Column::AnkleMoment
+            | Column::HipMomentSagittal
+            | Column::HipMomentFrontal
+            | Column::HipMomentTransverse
+            | Column::KneeMomentSagittal
+            | Column::KneeMomentFrontal
+            | Column::KneeMomentTransverse
+            | Column::AnkleMomentFrontal
+            | Column::AnkleMomentTransverse => Quantity::Moment,
             Column::AnklePower | Column::HipPower | Column::KneePower => Quantity::Power,
             _ => Quantity::Angle,
         }

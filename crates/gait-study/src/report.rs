@@ -3,9 +3,7 @@
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 
-use gaitstats::analysis::{
-    self, Analysis, AnalysisReport, CurvesConfig, CurvesReport, LegInputs,
-};
+use gaitstats::analysis::{self, Analysis, AnalysisReport, CurvesConfig, CurvesReport, LegInputs};
 use gaitstats::normative::NormativeSet;
 use gaitstats::{Cohort, Criteria, Kinematics, LegsTable, SpatiotemporalTable};
 use serde::Serialize;

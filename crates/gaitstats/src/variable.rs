@@ -195,7 +195,11 @@ impl Parameter {
                     .into_iter()
                     .map(Parameter::Gvs),
             )
-            .chain(Spatiotemporal::ALL.into_iter().map(Parameter::Spatiotemporal))
+            .chain(
+                Spatiotemporal::ALL
+                    .into_iter()
+                    .map(Parameter::Spatiotemporal),
+            )
     }
 
     /// Every parameter: windowed, then leg-level.

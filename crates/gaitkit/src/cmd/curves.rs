@@ -87,8 +87,7 @@ pub fn parse_regress_on(spec: &str) -> anyhow::Result<(Parameter, Window)> {
     let (p, w) = spec.split_once('@').with_context(|| {
         format!("--regress-on {spec}: expected PARAMETER@WINDOW, e.g. ankle_plantarflexion@stance")
     })?;
-    let parameter =
-        analysis::curve_parameter(p).with_context(|| format!("--regress-on {spec}"))?;
+    let parameter = analysis::curve_parameter(p).with_context(|| format!("--regress-on {spec}"))?;
     let known = analysis::AnalysisConfig::study_windows();
     let window = match known.iter().find(|k| k.name() == w.trim()) {
         Some(k) => k.clone(),

@@ -306,9 +306,9 @@ impl StudyInput {
             .clone()
             .or_else(|| study.data().and_then(|d| d.spatiotemporal.clone()));
         if let Some(path) = spatiotemporal {
-            clinic = clinic.with_spatiotemporal(&path).with_context(|| {
-                format!("the spatiotemporal table {}", path.display())
-            })?;
+            clinic = clinic
+                .with_spatiotemporal(&path)
+                .with_context(|| format!("the spatiotemporal table {}", path.display()))?;
         }
         let data = DataNote {
             legs: legs.display().to_string(),

@@ -260,7 +260,10 @@ pub fn scatter_figure(loaded: &Loaded, report: &AnalysisReport) -> ScatterFigure
         .and_then(|t| t.at_speed(gaitstats::normative::DEFAULT_SPEED))
         .ok();
     if let Some(set) = inputs.normative.or(shipped.as_ref()) {
-        if let Ok(p) = params.clone().with_gait_indices(&loaded.clinic.kinematics, set) {
+        if let Ok(p) = params
+            .clone()
+            .with_gait_indices(&loaded.clinic.kinematics, set)
+        {
             params = p;
         }
     }

@@ -51,8 +51,8 @@ use crate::cohort::{Cohort, CohortReport};
 use crate::ingest::kinematics::{Kinematics, GRID_LEN};
 use crate::ingest::legs::LegsTable;
 use crate::ingest::spatiotemporal::SpatiotemporalTable;
-use crate::normative::{NormativeSet, NormativeTable, DEFAULT_SPEED};
 use crate::leg::{LegKey, Side};
+use crate::normative::{NormativeSet, NormativeTable, DEFAULT_SPEED};
 use crate::params::{self, ParamTable};
 use crate::stats::spm::{Design as SpmDesign, Method, SpmPermutations, SpmRecord, SpmT, Tails};
 use crate::stats::{
@@ -998,9 +998,7 @@ fn by_unit<V: AsRef<[f64]>>(
 /// Why a leg has no value of a leg-level parameter.
 fn leg_level_missing(p: Parameter) -> String {
     match p {
-        Parameter::Gps => {
-            "no gps value (a GVS variable is missing for this leg)".to_owned()
-        }
+        Parameter::Gps => "no gps value (a GVS variable is missing for this leg)".to_owned(),
         Parameter::Gvs(_) => format!(
             "no {} value (the variable is missing for this leg)",
             p.name()

@@ -133,7 +133,11 @@ fn pairs<'c, 'a>(ctx: &'c Context<'a>, spec: &PairedSpec) -> (Vec<Pair<'c, 'a>>,
 }
 
 /// Runs one paired comparison.
-pub(super) fn compare(ctx: &Context<'_>, spec: &PairedSpec, window: Option<usize>) -> ComparisonRow {
+pub(super) fn compare(
+    ctx: &Context<'_>,
+    spec: &PairedSpec,
+    window: Option<usize>,
+) -> ComparisonRow {
     let field = Field::of(spec.parameter, window);
     let (pairs, unmatched) = pairs(ctx, spec);
     let mut left_out = Vec::new();

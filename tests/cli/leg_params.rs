@@ -238,3 +238,38 @@ fn missing_data_and_bad_syntax_are_errors_naming_parameter_and_file() {
         &["st.csv", "row 4", "C9", "not in the legs table"],
     );
 }
+
+/// A paired design with a leg-level parameter: left_right paired t of gps (involved
+/// against the other leg), criteria off, on the shipped sample.
+#[test]
+fn gps_in_a_left_right_design() {
+    let e = &expected()["sample"]["left_right_gps"];
+    let dir = tempfile::tempdir().unwrap();
+    let study = dir.path().join("lr.toml");
+    std::fs::write(
+        &study,
+        "name = \"lr\"\n[criteria]\npreset = \"none\"\n[[groups]]\nname = \"hemiplegia\"\ncolumn = \"diagnosis\"\nvalues = [\"hemiplegia\"]\n[[comparisons]]\ndesign = \"left_right\"\ngroups = [\"hemiplegia\"]\nparameters = [\"gps\"]\n",
+    )
+    .unwrap();
+    let study = study.display().to_string();
+    let j = json_of(&[
+        "analyze",
+        "--study",
+        &study,
+        "--legs",
+        "data/sample/legs.csv",
+        "--kinematics",
+        "data/sample/kinematics.csv",
+        "--format",
+        "json",
+    ]);
+    let c = &j["comparisons"][0];
+    assert_eq!(c["design"], "left_right");
+    assert_eq!(c["parameter"], "gps");
+    assert_eq!(c["window"], Value::Null);
+    assert_eq!(c["n_pairs"], e["n_pairs"]);
+    for k in ["mean_a", "mean_b", "t"] {
+        close(&format!("left_right gps {k}"), &c[k], &e[k]);
+    }
+    close_p("left_right gps", &c["p"], &e["p"]);
+}

@@ -7,7 +7,9 @@ computed independently of gaitkit with numpy, pandas and scipy.
    gait_indices_reference.py (Baker et al. 2009: GVS = RMS over the 51 normative samples,
    GPS = RMS of the nine GVS); then per group the Spearman correlation of gps with
    ankle_plantarflexion over stance (scipy.stats.spearmanr, t-approximation p) and the
-   Student t-test of gps hemiplegia vs diplegia (scipy.stats.ttest_ind).
+   Student t-test of gps hemiplegia vs diplegia (scipy.stats.ttest_ind); and, with the
+   criteria off, the left_right paired t-test (scipy.stats.ttest_rel) of gps, the
+   involved hemiplegic leg against the other leg of the same visit.
 2. The fixture tests/data/leg_params/ (three Plug-in Gait captures of tests/data/c3d
    imported by `gaitkit import-c3d`, see its study.toml): left against right legs,
    Student t-tests (scipy.stats.ttest_ind) of walking_speed (the mean of the leg's cycles
@@ -91,6 +93,24 @@ def sample_part():
     a = [x for grp, x, _ in rows if grp == "hemiplegia"]
     b = [x for grp, x, _ in rows if grp == "diplegia"]
     out["comparison"] = student(a, b)
+    # left_right (criteria none): hemiplegia, the involved leg's gps against the other
+    # leg's at the same visit, scipy.stats.ttest_rel.
+    pairs = {}
+    for _, r in legs.iterrows():
+        if r["diagnosis"].strip().lower() != "hemiplegia":
+            continue
+        leg = curves.get((r["patient_id"], r["side"], r["visit_date"]))
+        if leg is None:
+            continue
+        slot = "a" if ar.boolean(r["involved"]) else "b"
+        pairs.setdefault((r["patient_id"], r["visit_date"]), {})[slot] = gps(leg, normal)
+    full = [(v["a"], v["b"]) for v in pairs.values() if "a" in v and "b" in v]
+    x = np.array([p[0] for p in full])
+    y = np.array([p[1] for p in full])
+    r = st.ttest_rel(x, y)
+    out["left_right_gps"] = {"n_pairs": len(full), "mean_a": float(x.mean()),
+                             "mean_b": float(y.mean()), "t": float(r.statistic),
+                             "p": float(r.pvalue)}
     return out
 
 

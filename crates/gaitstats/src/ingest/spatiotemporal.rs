@@ -43,6 +43,14 @@ impl LegSpatiotemporal {
     }
 }
 
+/// A leg's running sums while reading.
+struct LegAcc {
+    sum: [f64; 12],
+    n: [u32; 12],
+    cycles: usize,
+    first_row: usize,
+}
+
 /// The per-leg means of a spatiotemporal table.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SpatiotemporalTable {
@@ -103,11 +111,10 @@ impl SpatiotemporalTable {
             .map(|s| text_column(&df, path, s.column()))
             .collect::<Result<_>>()?;
 
-        let mut sums: HashMap<LegKey, ([f64; 12], [u32; 12], usize, usize)> = HashMap::new();
+        let mut sums: HashMap<LegKey, LegAcc> = HashMap::new();
         let mut seen: HashMap<(LegKey, Vec<String>), usize> = HashMap::new();
         for i in 0..df.height() {
             let row = sheet_row(i);
-            let cell = |col: &StringChunked| -> String { at(col, i).to_owned() };
             let (p, s, v) = (at(patient, i), at(side, i), at(visit, i));
             for (name, value) in [("patient_id", p), ("side", s), ("visit_date", v)] {
                 if value.is_empty() {
@@ -148,7 +155,7 @@ impl SpatiotemporalTable {
                 condition: cond,
             };
             if !cycle_id.is_empty() {
-                let id: Vec<String> = cycle_id.iter().map(|c| cell(c)).collect();
+                let id: Vec<String> = cycle_id.iter().map(|c| at(c, i).to_owned()).collect();
                 if let Some(first) = seen.insert((key.clone(), id.clone()), row) {
                     return Err(Error::cell(
                         path,
@@ -162,8 +169,13 @@ impl SpatiotemporalTable {
                     ));
                 }
             }
-            let acc = sums.entry(key).or_insert(([0.0; 12], [0; 12], 0, row));
-            acc.2 += 1;
+            let acc = sums.entry(key).or_insert(LegAcc {
+                sum: [0.0; 12],
+                n: [0; 12],
+                cycles: 0,
+                first_row: row,
+            });
+            acc.cycles += 1;
             for (s, col) in columns.iter().zip(&values) {
                 let text = at(col, i);
                 if text.is_empty() {
@@ -181,25 +193,25 @@ impl SpatiotemporalTable {
                         "not a finite number",
                     ));
                 }
-                acc.0[s.index()] += x;
-                acc.1[s.index()] += 1;
+                acc.sum[s.index()] += x;
+                acc.n[s.index()] += 1;
             }
         }
         let legs = sums
             .into_iter()
-            .map(|(key, (sum, n, cycles, first_row))| {
+            .map(|(key, a)| {
                 let mut means = [None; 12];
-                for k in 0..12 {
-                    if n[k] > 0 {
-                        means[k] = Some(sum[k] / f64::from(n[k]));
+                for ((m, s), n) in means.iter_mut().zip(a.sum).zip(a.n) {
+                    if n > 0 {
+                        *m = Some(s / f64::from(n));
                     }
                 }
                 (
                     key,
                     LegSpatiotemporal {
                         means,
-                        cycles,
-                        first_row,
+                        cycles: a.cycles,
+                        first_row: a.first_row,
                     },
                 )
             })
@@ -280,5 +292,57 @@ impl SpatiotemporalTable {
     /// Whether the table holds no leg.
     pub fn is_empty(&self) -> bool {
         self.legs.is_empty()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn table(text: &str) -> (tempfile::TempDir, PathBuf) {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("st.csv");
+        std::fs::write(&path, text).unwrap();
+        (dir, path)
+    }
+
+    const HEAD: &str = "patient_id,side,visit_date,trial,file,start_frame,end_frame,cadence_steps_per_min,walking_speed_m_s\n";
+
+    /// Means over the cycles with a value (closed form: (100 + 110) / 2, 1.0 alone).
+    #[test]
+    fn a_leg_is_the_mean_of_its_cycles_with_a_value() {
+        let (_d, p) = table(&format!(
+            "{HEAD}A,L,2024-01-10,t1,f.c3d,10,110,100,1.0\nA,L,2024-01-10,,f.c3d,110,210,110,\nA,R,2024-01-10,t2,f.c3d,60,160,90,0.9\n"
+        ));
+        let t = SpatiotemporalTable::read(&p).unwrap();
+        let key = LegKey::new("A", Side::Left, parse_date("2024-01-10").unwrap());
+        let leg = t.get(&key).unwrap();
+        assert_eq!(leg.get(Spatiotemporal::Cadence), Some(105.0));
+        assert_eq!(leg.get(Spatiotemporal::WalkingSpeed), Some(1.0));
+        assert_eq!(leg.get(Spatiotemporal::StepWidth), None);
+        assert_eq!(leg.cycles, 2);
+        assert_eq!(t.len(), 2);
+        assert_eq!(
+            t.columns(),
+            [Spatiotemporal::Cadence, Spatiotemporal::WalkingSpeed]
+        );
+    }
+
+    #[test]
+    fn bad_rows_name_file_row_and_column() {
+        let (_d, p) = table(&format!(
+            "{HEAD}A,L,2024-01-10,t1,f.c3d,10,110,100,1.0\nA,L,2024-01-10,t1,f.c3d,10,110,100,1.0\n"
+        ));
+        let e = SpatiotemporalTable::read(&p).unwrap_err().to_string();
+        assert!(e.contains("row 3") && e.contains("also on row 2"), "{e}");
+        let (_d, p) = table(&format!("{HEAD}A,L,2024-01-10,t1,f.c3d,10,110,fast,1.0\n"));
+        let e = SpatiotemporalTable::read(&p).unwrap_err().to_string();
+        assert!(
+            e.contains("row 2") && e.contains("cadence_steps_per_min") && e.contains("fast"),
+            "{e}"
+        );
+        let (_d, p) = table(&format!("{HEAD}A,X,2024-01-10,t1,f.c3d,10,110,100,1.0\n"));
+        let e = SpatiotemporalTable::read(&p).unwrap_err().to_string();
+        assert!(e.contains("expected L or R"), "{e}");
     }
 }

@@ -33,7 +33,7 @@
 //! let cohort = Cohort::apply(&legs, &kin, &Criteria::default())?;
 //! let report = Analysis::run(&cohort, &kin, &legs, &AnalysisConfig::study()).unwrap();
 //! for c in &report.correlations {
-//!     println!("{} {} {} vs {}: rho = {:?}", c.group, c.window, c.x, c.y, c.stats.rho);
+//!     println!("{} {:?} {} vs {}: rho = {:?}", c.group, c.window, c.x, c.y, c.stats.rho);
 //! }
 //! # Ok::<(), gaitstats::Error>(())
 //! ```

@@ -8,6 +8,7 @@ mod common;
 mod curves;
 mod import_c3d;
 mod ingest;
+mod leg_params;
 mod patient;
 mod plot;
 mod report;

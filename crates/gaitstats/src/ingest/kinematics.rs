@@ -46,24 +46,14 @@ const PCT_EPS: f64 = 1e-9;
 /// The curve of a column a leg has no value for.
 static NAN_CURVE: [f64; GRID_LEN] = [f64::NAN; GRID_LEN];
 
-// A leg's columns are a bit set over `Column::ALL`.
-const _: () = assert!(Column::ALL.len() <= 64);
+// A leg's columns are a bit set over `Column::EVERY`.
+const _: () = assert!(Column::EVERY.len() <= 64);
 
 /// The plausible range of an input column's values, and the limit as docs/formats.md
 /// states it; `None`: not range-checked (kinetics).
 pub fn plausible_range(column: Column) -> Option<(f64, f64)> {
-    match column {
-        Column::PelvisTilt
-        | Column::PelvisObliquity
-        | Column::PelvisRotation
-        | Column::HipFlexion
-        | Column::HipAdduction
-        | Column::HipRotation
-        | Column::KneeFlexion
-        | Column::AnkleDorsiflexion
-        | Column::FootProgression => Some((-MAX_ANGLE_DEG, MAX_ANGLE_DEG)),
-        _ => None,
-    }
+    // Every angle column, the optional planes included; kinetics are not checked.
+    (column.quantity() == gait_core::Quantity::Angle).then_some((-MAX_ANGLE_DEG, MAX_ANGLE_DEG))
 }
 
 /// How to read: whether to keep the SD over trials (the patient report's bands; it
@@ -386,7 +376,7 @@ impl Layout {
         }
         let at = |name: &str| header.iter().position(|h| h == name);
         let need = |name: &str| at(name).expect("required columns checked");
-        let mut values: Vec<(Column, usize)> = Column::ALL
+        let mut values: Vec<(Column, usize)> = Column::EVERY
             .into_iter()
             .filter_map(|c| at(c.name()).map(|i| (c, i)))
             .collect();

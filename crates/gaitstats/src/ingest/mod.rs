@@ -1,8 +1,10 @@
-//! Reading the two inputs: the legs table ([`legs`]) and the kinematics ([`kinematics`]),
-//! both through the one CSV dialect of [`text`] (docs/formats.md).
+//! Reading the inputs: the legs table ([`legs`]), the kinematics ([`kinematics`]) and
+//! the per-cycle spatiotemporal table ([`spatiotemporal`]), all through the one CSV
+//! dialect of [`text`] (docs/formats.md).
 
 pub mod kinematics;
 pub mod legs;
+pub mod spatiotemporal;
 pub(crate) mod text;
 
 use std::borrow::Cow;

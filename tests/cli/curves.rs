@@ -533,3 +533,137 @@ fn spm_tables_label_the_methods() {
         assert!(text.contains(h), "missing {h}:\n{text}");
     }
 }
+
+// ------------------------------------------------------------- paired designs
+//
+// Expected values: `tests/reference/spm_designs_expected.json`, written by
+// `tests/reference/spm_designs_reference.py`: the shipped paired cohort
+// (data/sample-paired with data/studies/orthosis-paired.toml: barefoot − afo within
+// each involved leg) and the shipped sample's left–right pairs
+// (tests/data/spm_designs/sample-left-right.toml: involved − other leg), the pairs
+// formed and the curves rebuilt from the CSVs in Python, then spm1d 0.4.55
+// `ttest_paired(A, B).inference(0.05, two_tailed=True, interp=True)`. Tolerances as
+// above (gaitstats::stats::prec). Where spm1d refuses (zero variance: the synthetic
+// AFO leaves hip flexion and foot progression unchanged), gaitkit reports the SPM{t}
+// as not computable with the reason.
+
+fn spm_designs_expected() -> Value {
+    let path = crate::common::root().join("tests/reference/spm_designs_expected.json");
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+fn leg_key(v: &Value) -> String {
+    format!(
+        "{}|{}|{}|{}",
+        v["patient_id"].as_str().unwrap(),
+        v["side"].as_str().unwrap(),
+        v["visit_date"].as_str().unwrap(),
+        v["condition"].as_str().unwrap_or("")
+    )
+}
+
+fn check_designs(study: &str, key: &str, design: &str) {
+    let want = spm_designs_expected()[key].as_array().unwrap().clone();
+    let j = crate::common::json_of(&["curves", "--study", study, "--format", "json"]);
+    let designs = j["designs"].as_array().expect("a `designs` array");
+    assert_eq!(designs.len(), want.len(), "{key}: one block per group × variable");
+    for w in &want {
+        let what = format!("{key} {} {}", w["group"], w["variable"]);
+        let d = designs
+            .iter()
+            .find(|d| d["group"] == w["group"] && d["variable"] == w["variable"])
+            .unwrap_or_else(|| panic!("{what}: missing"));
+        assert_eq!(d["design"], design, "{what}");
+        assert_eq!(d["a"], w["a"], "{what}");
+        assert_eq!(d["b"], w["b"], "{what}");
+        assert_eq!(d["n_pairs"], w["n_pairs"], "{what}");
+        assert_eq!(d["spm"]["design"], "paired", "{what}");
+        assert_eq!(d["spm"]["inference"], "rft", "{what}");
+        // The same legs are unmatched, each with its reason.
+        let got: std::collections::BTreeMap<String, String> = d["unmatched"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|u| (leg_key(u), u["reason"].as_str().unwrap().to_owned()))
+            .collect();
+        let exp: std::collections::BTreeMap<String, String> = w["unmatched"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|u| (leg_key(u), u["reason"].as_str().unwrap().to_owned()))
+            .collect();
+        assert_eq!(
+            got.keys().collect::<Vec<_>>(),
+            exp.keys().collect::<Vec<_>>(),
+            "{what}: unmatched legs"
+        );
+        for (k, reason) in &exp {
+            assert!(got[k].contains(reason.as_str()), "{what}: {k}: {} lacks {reason}", got[k]);
+        }
+        if w.get("error").is_some() {
+            assert!(d["spm"]["t"].is_null(), "{what}: spm1d refuses ({})", w["error"]);
+            let reason = d["spm"]["reason"].as_str().unwrap();
+            assert!(reason.contains("variance"), "{what}: {reason}");
+        } else {
+            check_spm(&d["spm"], w, &what);
+        }
+    }
+}
+
+#[test]
+fn spm_paired_designs_equal_spm1d_on_the_paired_cohort() {
+    check_designs(
+        "data/studies/orthosis-paired.toml",
+        "paired_condition",
+        "paired",
+    );
+    let j = crate::common::json_of(&[
+        "curves",
+        "--study",
+        "data/studies/orthosis-paired.toml",
+        "--format",
+        "json",
+    ]);
+    let d = &j["designs"][0];
+    assert_eq!(d["by"], "condition");
+    assert_eq!(d["condition_a"], "barefoot");
+    assert_eq!(d["condition_b"], "afo");
+    assert_eq!(d["unit"], "deg");
+}
+
+#[test]
+fn spm_left_right_equals_spm1d_on_the_shipped_sample() {
+    check_designs(
+        "tests/data/spm_designs/sample-left-right.toml",
+        "left_right",
+        "left_right",
+    );
+}
+
+#[test]
+fn spm_designs_in_the_tables() {
+    let out = gaitkit()
+        .args([
+            "curves",
+            "--study",
+            "tests/data/spm_designs/sample-left-right.toml",
+            "--format",
+            "markdown",
+        ])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8(out.stdout).unwrap();
+    for want in [
+        "SPM{t} of the study's paired designs over the gait cycle",
+        "left–right, hemiplegia: involved − other / pelvic_retraction (59)",
+        "left–right, diplegia: involved − other / hip_flexion (2; 96 unmatched)",
+        "Legs without their pair in the paired designs",
+        "both legs are involved: no uninvolved leg to pair with",
+    ] {
+        assert!(text.contains(want), "missing `{want}`");
+    }
+    // Without paired designs the JSON has no `designs` key.
+    let j = run_json("curves", &[]);
+    assert!(j.get("designs").is_none());
+}

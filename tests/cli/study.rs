@@ -412,13 +412,22 @@ fn brunner2008_study_file_leaves_every_summary_value_unchanged() {
     assert_eq!(p_free(&pre["explanation"]), p_free(&new["explanation"]));
     pre.as_object_mut().unwrap().remove("explanation");
     new.as_object_mut().unwrap().remove("explanation");
+    // The verdicts' text changed in issue 11 (they rest on SPM{t} regression clusters
+    // now and name the method; tests/cli/summary.rs checks them); every value stays.
+    for doc in [&mut pre, &mut new] {
+        for row in doc["rows"].as_array_mut().unwrap() {
+            assert!(row["verdict"].is_string());
+            row.as_object_mut().unwrap().remove("verdict");
+        }
+    }
     let added = |path: &str| -> &'static [&'static str] {
         if path == "summary" {
             &["groups", "condition"]
         } else if path == "summary.data" {
             &["study", "study_file"]
         } else if path.contains(".clinic[]") {
-            &["p_method"]
+            // p_method: issue 10; spm (the cell's SPM{t} regression): issue 11.
+            &["p_method", "spm"]
         } else {
             &[]
         }

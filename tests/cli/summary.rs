@@ -195,3 +195,164 @@ fn summary_prints_tables_and_markdown() {
         .unwrap()
         .contains("| variable"));
 }
+
+/// `curves --regress-on ankle_plantarflexion@WINDOW` of every proximal curve.
+fn regressions(window: &str) -> Vec<serde_json::Value> {
+    let x = format!("ankle_plantarflexion@{window}");
+    json(&[
+        "curves",
+        "--legs",
+        LEGS,
+        "--kinematics",
+        KIN,
+        "--format",
+        "json",
+        "--variables",
+        "pelvic_retraction,hip_internal_rotation,hip_adduction,hip_flexion,pelvis_obliquity,pelvis_tilt",
+        "--regress-on",
+        &x,
+    ])["regressions"]
+        .as_array()
+        .unwrap()
+        .clone()
+}
+
+// The verdicts' SPM{t} regressions are `curves --regress-on`'s, run separately (the
+// summary computes nothing a second way; hip_extension = −hip_flexion flips the
+// clusters' signs only), and those of pelvic retraction and hip internal rotation
+// over stance equal spm1d 0.4.55's `regress` (tests/reference/spm_expected.json,
+// key end_to_end.sample.regressions; tolerances of gaitstats::stats::prec). Each
+// verdict follows the documented rule (docs/summary.md) from the JSON's own numbers.
+#[test]
+fn summary_verdicts_rest_on_the_spm_regressions() {
+    use gaitstats::stats::prec::{P_ABSOLUTE, P_SMALL, SPM_ENDPOINT_PCT, SPM_P_RELATIVE};
+    let summary = json(&["summary", "--format", "json"]);
+    let reference: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(
+            crate::common::root().join("tests/reference/spm_expected.json"),
+        )
+        .unwrap(),
+    )
+    .unwrap();
+    let spm1d = reference["end_to_end"]["sample"]["regressions"]
+        .as_array()
+        .unwrap();
+    let by_window = [
+        ("stance", regressions("stance")),
+        ("midstance", regressions("midstance")),
+    ];
+    let mut checked_spm1d = 0;
+    for row in summary["rows"].as_array().unwrap() {
+        let var = row["variable"].as_str().unwrap();
+        let (y, sign) = clinic_of(var);
+        for c in row["clinic"].as_array().unwrap() {
+            let spm = &c["spm"];
+            let window = c["window"].as_str().unwrap();
+            let what = format!("{var} {} {window}", c["group"]);
+            assert_eq!(spm["method"], "SPM{t} regression, RFT, α 0.05");
+            assert_eq!(spm["x"], format!("ankle_plantarflexion@{window}"));
+            assert_eq!(spm["curve"], y);
+            assert_eq!(spm["sign"], sign);
+            assert_eq!(spm["note"].is_string(), sign < 0.0, "{what}");
+            let regs = &by_window.iter().find(|(w, _)| *w == window).unwrap().1;
+            let r = regs
+                .iter()
+                .find(|r| r["group"] == c["group"] && r["variable"] == y)
+                .unwrap_or_else(|| panic!("{what}: no regression"));
+            assert_eq!(spm["n"], r["n"], "{what}");
+            assert_eq!(spm["threshold"], r["spm"]["threshold"], "{what}");
+            let got = spm["clusters"].as_array().unwrap();
+            let exp = r["spm"]["clusters"].as_array().unwrap();
+            assert_eq!(got.len(), exp.len(), "{what}");
+            let [w0, w1] = [0, 1].map(|i| spm["window_pct"][i].as_f64().unwrap());
+            for (g, e) in got.iter().zip(exp) {
+                for k in ["start_pct", "end_pct", "extent_pct", "p"] {
+                    assert_eq!(g[k], e[k], "{what}: {k}");
+                }
+                assert_eq!(
+                    g["sign"].as_f64().unwrap(),
+                    sign * e["sign"].as_f64().unwrap(),
+                    "{what}: sign"
+                );
+                let inside = g["start_pct"].as_f64().unwrap() <= w1
+                    && g["end_pct"].as_f64().unwrap() >= w0;
+                assert_eq!(g["in_window"], inside, "{what}");
+            }
+            if window == "midstance" {
+                assert_eq!((w0, w1), (10.0, 30.0));
+            }
+            if let Some(s) = spm1d
+                .iter()
+                .find(|s| s["group"] == c["group"] && s["variable"] == y && window == "stance")
+            {
+                checked_spm1d += 1;
+                assert_eq!(spm["n"], s["n"], "{what}");
+                let want = s["clusters"].as_array().unwrap();
+                assert_eq!(got.len(), want.len(), "{what}: spm1d clusters {want:?}");
+                for (g, w) in got.iter().zip(want) {
+                    for (k, wk) in [("start_pct", "start"), ("end_pct", "end")] {
+                        let err = (g[k].as_f64().unwrap() - w[wk].as_f64().unwrap()).abs();
+                        assert!(err <= SPM_ENDPOINT_PCT, "{what}: {k}");
+                    }
+                    let (p, wp) = (g["p"].as_f64().unwrap(), w["p"].as_f64().unwrap());
+                    if wp < P_SMALL {
+                        assert!((p - wp).abs() <= P_ABSOLUTE, "{what}: p {p} vs {wp}");
+                    } else {
+                        assert!((p - wp).abs() <= SPM_P_RELATIVE * wp, "{what}: p {p} vs {wp}");
+                    }
+                }
+            }
+        }
+        // The verdict: the model's direction against the clusters within stance.
+        let verdict = row["verdict"].as_str().unwrap();
+        let both = row["model"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|m| m["muscle"] == "both")
+            .unwrap()["stance_mean_deg"]
+            .as_f64()
+            .unwrap();
+        let direction = if both.abs() < 0.05 { 0.0 } else { both.signum() };
+        for c in row["clinic"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|c| c["window"] == "stance")
+        {
+            let g = c["group"].as_str().unwrap();
+            let inside: Vec<f64> = c["spm"]["clusters"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .filter(|k| k["in_window"] == true)
+                .map(|k| k["sign"].as_f64().unwrap())
+                .collect();
+            let agree = inside.iter().any(|s| *s == direction);
+            let against = inside.iter().any(|s| *s != direction);
+            let n = c["spm"]["n"].as_u64().unwrap().min(c["n"].as_u64().unwrap());
+            let word = if n < 5 {
+                "too few legs to judge"
+            } else if direction == 0.0 {
+                if inside.is_empty() {
+                    "does not"
+                } else {
+                    "shows an association the model does not predict"
+                }
+            } else {
+                match (agree, against) {
+                    (true, false) => "agrees",
+                    (false, true) => "contradicts it",
+                    (true, true) => "is mixed",
+                    (false, false) => "does not",
+                }
+            };
+            let sep = if n < 5 { ": " } else { " " };
+            assert!(
+                verdict.contains(&format!("{g}{sep}{word} (SPM{{t}} regression, RFT, α 0.05, on ankle_plantarflexion@stance")),
+                "{var}: {verdict} lacks {g} {word}"
+            );
+        }
+    }
+    assert_eq!(checked_spm1d, 4, "pelvic retraction and hip rotation, two groups");
+}

@@ -124,11 +124,17 @@ impl Clinic {
         )?)
     }
 
-    /// The curves of `config`; both groups must have legs.
+    /// The curves of `config` (with its paired designs, if any); both groups must
+    /// have legs.
     pub fn curves(&self, config: &CurvesConfig) -> Result<CurvesReport> {
         self.require_group(&config.group_a)?;
         self.require_group(&config.group_b)?;
-        Ok(analysis::curves(&self.cohort, &self.kinematics, config)?)
+        Ok(analysis::curves_with_legs(
+            &self.cohort,
+            &self.kinematics,
+            &self.legs,
+            config,
+        )?)
     }
 
     /// What the summary reads of this clinic.
@@ -253,6 +259,7 @@ impl StudyReport {
         out.extend(tables::analysis_tables(&self.analysis));
         if let Some(c) = &self.curves {
             out.push(tables::curves_table(c));
+            out.extend(tables::curve_designs_tables(c));
             out.push(tables::toe_off_table(c));
         }
         if let Some(m) = &self.model {

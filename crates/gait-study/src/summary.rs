@@ -10,8 +10,14 @@
 //! make; nothing is computed a second way (the one transformation, hip extension =
 //! −hip flexion, flips the sign of rho and is stated).
 
-use gaitstats::analysis::{Analysis, AnalysisConfig, AnalysisReport, CorrelationSpec, SMALL_N};
-use gaitstats::{Cohort, Kinematics, LegsTable, Parameter};
+use gaitstats::analysis::{
+    regression_curves, Analysis, AnalysisConfig, AnalysisReport, CorrelationSpec, CurveMethod,
+    CurvesConfig, RegressionCurves, SMALL_N,
+};
+use gaitstats::stats::spm::Tails;
+use gaitstats::stats::Alpha;
+use gaitstats::window::Span;
+use gaitstats::{Cohort, Kinematics, LegsTable, Parameter, Window};
 use serde::Serialize;
 use triceps_sim::{Angles, Muscle, Parameters, RunResult, Side};
 
@@ -48,6 +54,9 @@ pub const ALPHA: f64 = 0.05;
 
 /// The windows of the summary's correlations.
 pub const SUMMARY_WINDOWS: [&str; 2] = ["stance", "midstance"];
+
+/// The method the verdicts rest on, as the verdicts name it.
+pub const SPM_METHOD: &str = "SPM{t} regression, RFT, α 0.05";
 
 /// A proximal variable: the model's angle and the clinical parameter it is read
 /// against.
@@ -149,6 +158,51 @@ pub struct ClinicCell {
     /// How p was obtained (`t_approx`, `enumeration`, …).
     pub p_method: Option<String>,
     pub reason: Option<String>,
+    /// The same question at every % of the cycle: the SPM{t} regression of the
+    /// variable's curve on the legs' plantarflexion averaged over this window.
+    pub spm: CellSpm,
+}
+
+/// A clinic cell's SPM{t} regression (in the model variable's sign).
+#[derive(Debug, Clone, Serialize)]
+pub struct CellSpm {
+    /// [`SPM_METHOD`]: `SPM{t} regression, RFT, α 0.05` (two-tailed).
+    pub method: &'static str,
+    /// The per-leg regressor, e.g. `ankle_plantarflexion@stance`.
+    pub x: String,
+    /// The curve regressed: the clinical parameter (`hip_flexion` for hip_extension).
+    pub curve: Parameter,
+    /// +1, or −1 when the model's variable has no curve of its own (hip extension =
+    /// −hip flexion): t and the clusters' signs are then those of −curve.
+    pub sign: f64,
+    /// Legs with the curve and the regressor.
+    pub n: usize,
+    /// The window on the cycle, % of cycle (stance ends at the legs' mean toe-off).
+    pub window_pct: Option<[f64; 2]>,
+    /// Critical threshold t*.
+    pub threshold: Option<f64>,
+    /// Every supra-threshold cluster of the slope's SPM{t}, and whether it lies
+    /// (at least partly) within the window.
+    pub clusters: Vec<CellCluster>,
+    /// Why the SPM{t} is not computable (null when it is).
+    pub reason: Option<String>,
+    /// Stated when the curve is not the model variable's own (its sign flipped).
+    pub note: Option<String>,
+}
+
+/// One supra-threshold cluster of a [`CellSpm`].
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct CellCluster {
+    /// % of cycle (interpolated, as spm1d's).
+    pub start_pct: f64,
+    pub end_pct: f64,
+    pub extent_pct: f64,
+    /// Cluster-level p (RFT).
+    pub p: f64,
+    /// +1: plantarflexion goes with more of the model's variable; −1: with less.
+    pub sign: i8,
+    /// Overlaps the cell's window.
+    pub in_window: bool,
 }
 
 /// One row of the summary.
@@ -314,9 +368,10 @@ pub fn assemble(
         &summary_config(study),
     )?;
     let groups = study.group_names();
+    let regressions = summary_regressions(study, &clinic)?;
     let rows = PROXIMAL
         .iter()
-        .map(|p| summary_row(p, runs, &analysis, &groups))
+        .map(|p| summary_row(p, runs, &analysis, &groups, &regressions))
         .collect();
     let attenuation: Vec<Attenuation> = Muscle::ALL.iter().map(|m| attenuation(*m, runs)).collect();
     let flexion: Vec<FlexionDifference> = analysis
@@ -381,11 +436,139 @@ fn model_effect(p: &Proximal, muscle: Muscle, runs: &[RunResult]) -> ModelEffect
     }
 }
 
+/// The regressions the verdicts read: per window of [`SUMMARY_WINDOWS`], group and
+/// proximal variable, its curve on the legs' plantarflexion over that window (the
+/// study's first condition, its unit of analysis), RFT at α 0.05, two-tailed.
+struct Regressions {
+    /// (window, the window's definition, the records; empty when a curve is absent).
+    by_window: Vec<(String, Window, Vec<RegressionCurves>)>,
+    /// The clinical parameters whose kinematics column is missing.
+    absent: Vec<Parameter>,
+}
+
+fn summary_regressions(study: &Study, clinic: &ClinicInput<'_>) -> Result<Regressions> {
+    let analysis = study.analysis_config();
+    let config = CurvesConfig {
+        condition: study.conditions().first().cloned(),
+        unit: analysis.unit,
+        // Alpha's default is 0.05 = ALPHA (tested below).
+        alpha: Alpha::default(),
+        method: CurveMethod::Spm,
+        tails: Tails::Two,
+        ..CurvesConfig::default()
+    };
+    let has = |p: Parameter| clinic.kinematics.columns().contains(&p.source().0);
+    let present: Vec<Parameter> = PROXIMAL
+        .iter()
+        .map(|p| p.clinic)
+        .filter(|p| has(*p))
+        .collect();
+    let absent = PROXIMAL
+        .iter()
+        .map(|p| p.clinic)
+        .filter(|p| !has(*p))
+        .collect();
+    let groups = study.group_names();
+    let mut by_window = Vec::new();
+    for w in SUMMARY_WINDOWS {
+        let window = analysis.windows[analysis.window_index(w)?].clone();
+        let records = if has(Parameter::AnklePlantarflexion) {
+            regression_curves(
+                clinic.cohort,
+                clinic.kinematics,
+                &groups,
+                &present,
+                Parameter::AnklePlantarflexion,
+                &window,
+                &config,
+            )
+        } else {
+            Vec::new()
+        };
+        by_window.push((w.to_owned(), window, records));
+    }
+    Ok(Regressions { by_window, absent })
+}
+
+/// The SPM{t} of `p`'s curve in `group` over `window`, in the model variable's sign.
+fn cell_spm(p: &Proximal, group: &str, window: &str, regs: &Regressions) -> CellSpm {
+    let x = format!("{}@{window}", Parameter::AnklePlantarflexion.name());
+    let note = (p.sign < 0.0).then(|| {
+        format!(
+            "{} has no curve of its own: the SPM{{t}} of {} with its sign flipped ({} = −{})",
+            p.model,
+            p.clinic.name(),
+            p.model,
+            p.clinic.name()
+        )
+    });
+    let mut cell = CellSpm {
+        method: SPM_METHOD,
+        x,
+        curve: p.clinic,
+        sign: p.sign,
+        n: 0,
+        window_pct: None,
+        threshold: None,
+        clusters: Vec::new(),
+        reason: None,
+        note,
+    };
+    let Some((_, def, records)) = regs.by_window.iter().find(|(w, _, _)| w == window) else {
+        cell.reason = Some(format!("no window `{window}`"));
+        return cell;
+    };
+    if regs.absent.contains(&p.clinic) || records.is_empty() {
+        let missing = if regs.absent.contains(&p.clinic) {
+            p.clinic
+        } else {
+            Parameter::AnklePlantarflexion
+        };
+        cell.reason = Some(format!(
+            "the kinematics have no `{}` column (needed for {})",
+            missing.source().0.name(),
+            missing.name()
+        ));
+        return cell;
+    }
+    let Some(r) = records
+        .iter()
+        .find(|r| r.group == group && r.variable == p.clinic)
+    else {
+        cell.reason = Some("not in the regressions".into());
+        return cell;
+    };
+    cell.n = r.n;
+    cell.window_pct = match def.span() {
+        Span::Stance => r.toe_off_pct.map(|t| [0.0, t]),
+        Span::Fixed { start_pct, end_pct } => Some([start_pct, end_pct]),
+    };
+    cell.threshold = r.spm.threshold;
+    cell.reason = r.spm.reason.clone();
+    cell.clusters = r
+        .spm
+        .clusters
+        .iter()
+        .map(|c| CellCluster {
+            start_pct: c.start_pct,
+            end_pct: c.end_pct,
+            extent_pct: c.extent_pct,
+            p: c.p,
+            sign: if p.sign < 0.0 { -c.sign } else { c.sign },
+            in_window: cell
+                .window_pct
+                .is_some_and(|[a, b]| c.start_pct <= b && c.end_pct >= a),
+        })
+        .collect();
+    cell
+}
+
 fn summary_row(
     p: &Proximal,
     runs: &[RunResult],
     analysis: &AnalysisReport,
     groups: &[String],
+    regs: &Regressions,
 ) -> SummaryRow {
     let model: Vec<ModelEffect> = Muscle::ALL
         .iter()
@@ -415,6 +598,7 @@ fn summary_row(
                         .and_then(|m| serde_json::to_value(m).ok())
                         .and_then(|v| v.as_str().map(str::to_owned)),
                     reason: c.stats.reason.clone(),
+                    spm: cell_spm(p, group, window, regs),
                 },
                 None => ClinicCell {
                     group: group.clone(),
@@ -426,6 +610,7 @@ fn summary_row(
                     p: None,
                     p_method: None,
                     reason: Some("not in the analysis".into()),
+                    spm: cell_spm(p, group, window, regs),
                 },
             });
         }
@@ -464,37 +649,107 @@ fn verdict(p: &Proximal, model: &[ModelEffect], clinic: &[ClinicCell]) -> String
     };
     let mut parts = vec![model_text];
     for cell in clinic.iter().filter(|c| c.window == "stance") {
-        let text = match (cell.rho, cell.p) {
-            (Some(rho), Some(pv)) if cell.n < SMALL_N => format!(
-                "{}: too few legs to judge (rho {rho:.2}, p {}, n {} < {SMALL_N})",
-                cell.group,
-                fmt_p(pv),
-                cell.n
-            ),
-            (Some(rho), Some(pv)) => {
-                let stats = format!("rho {rho:.2}, p {}, n {}", fmt_p(pv), cell.n);
-                let word = if pv >= ALPHA || direction == 0.0 {
-                    if direction == 0.0 && pv < ALPHA {
-                        "shows a correlation the model does not predict"
-                    } else {
-                        "does not"
-                    }
-                } else if rho.signum() == direction {
-                    "agrees"
-                } else {
-                    "contradicts it"
-                };
-                format!("{} {word} ({stats})", cell.group)
-            }
-            _ => format!(
-                "{}: not computable ({})",
-                cell.group,
-                cell.reason.as_deref().unwrap_or("no value")
-            ),
-        };
-        parts.push(text);
+        parts.push(group_verdict(cell, direction));
     }
     parts.join("; ")
+}
+
+/// The Spearman numbers quoted beside the SPM verdict.
+fn spearman_text(cell: &ClinicCell) -> String {
+    match (cell.rho, cell.p) {
+        (Some(rho), Some(pv)) => format!("Spearman rho {rho:.2}, p {}, n {}", fmt_p(pv), cell.n),
+        _ => format!(
+            "Spearman not computable: {}",
+            cell.reason.as_deref().unwrap_or("no value")
+        ),
+    }
+}
+
+/// A cluster as the verdict quotes it: `12.3–40.1 % (t +, p 0.004)`.
+fn cluster_text(c: &CellCluster) -> String {
+    format!(
+        "{:.1}–{:.1} % (t {}, p {})",
+        c.start_pct,
+        c.end_pct,
+        if c.sign > 0 { "+" } else { "−" },
+        fmt_p(c.p)
+    )
+}
+
+/// One group's verdict: SPM{t} clusters within the window against the model's
+/// `direction` (+1, −1, or 0 for no clear effect), never on fewer than
+/// [`SMALL_N`] legs; the Spearman numbers quoted beside.
+fn group_verdict(cell: &ClinicCell, direction: f64) -> String {
+    let spm = &cell.spm;
+    let rho = spearman_text(cell);
+    let basis = |detail: String| format!("{}, on {}: {detail}; {rho}", spm.method, spm.x);
+    if let Some(reason) = &spm.reason {
+        return format!(
+            "{}: not computable ({})",
+            cell.group,
+            basis(format!("{reason}, n {}", spm.n))
+        );
+    }
+    let n_min = spm.n.min(cell.n);
+    if n_min < SMALL_N {
+        return format!(
+            "{}: too few legs to judge ({})",
+            cell.group,
+            basis(format!("n {} < {SMALL_N}", spm.n))
+        );
+    }
+    let window = spm
+        .window_pct
+        .map(|[a, b]| format!("{a:.0}–{b:.0} %"))
+        .unwrap_or_else(|| "?".into());
+    let inside: Vec<&CellCluster> = spm.clusters.iter().filter(|c| c.in_window).collect();
+    let list = |cs: &[&CellCluster]| {
+        cs.iter()
+            .map(|c| cluster_text(c))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let t_star = spm.threshold.map_or("?".into(), |t| format!("{t:.2}"));
+    let none = format!("no supra-threshold cluster within stance {window} (t* ±{t_star}), n {}", spm.n);
+    let within = |cs: &[&CellCluster]| {
+        format!("cluster {} within stance {window}, n {}", list(cs), spm.n)
+    };
+    let (word, detail) = if direction == 0.0 {
+        if inside.is_empty() {
+            ("does not", none)
+        } else {
+            (
+                "shows an association the model does not predict",
+                within(&inside),
+            )
+        }
+    } else {
+        let agree: Vec<&CellCluster> = inside
+            .iter()
+            .copied()
+            .filter(|c| f64::from(c.sign) == direction)
+            .collect();
+        let against: Vec<&CellCluster> = inside
+            .iter()
+            .copied()
+            .filter(|c| f64::from(c.sign) != direction)
+            .collect();
+        match (agree.is_empty(), against.is_empty()) {
+            (true, true) => ("does not", none),
+            (false, true) => ("agrees", within(&agree)),
+            (true, false) => ("contradicts it", within(&against)),
+            (false, false) => (
+                "is mixed",
+                format!(
+                    "agrees over {}, contradicts over {} within stance {window}, n {}",
+                    list(&agree),
+                    list(&against),
+                    spm.n
+                ),
+            ),
+        }
+    };
+    format!("{} {word} ({})", cell.group, basis(detail))
 }
 
 /// A p-value in words: `<0.001`, else three decimals.
@@ -573,6 +828,12 @@ mod tests {
         for p in &PROXIMAL {
             assert!(Angles::NAMES.contains(&p.model), "{}", p.model);
         }
+    }
+
+    #[test]
+    fn the_spm_alpha_is_the_summary_alpha() {
+        assert_eq!(Alpha::default().value(), ALPHA);
+        assert!(SPM_METHOD.contains("α 0.05"));
     }
 
     #[test]

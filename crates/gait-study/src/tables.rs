@@ -683,8 +683,94 @@ fn push_spm_rows(t: &mut Table, label: &str, rec: &SpmRecord) {
     }
 }
 
-/// Toe-off, the SPM{t} clusters (and regressions), the uncorrected stretches, then
-/// one table per variable with every sample.
+/// A paired curve design as a label: `paired by condition, hemiplegia: barefoot − afo`.
+fn design_label(d: &gaitstats::analysis::DesignCurves) -> String {
+    let kind = match d.by {
+        "left_right" => "left–right".to_owned(),
+        by => format!("paired by {by}"),
+    };
+    let condition = match (d.by, &d.condition_a) {
+        ("condition", _) | (_, None) => String::new(),
+        (_, Some(c)) => format!(" ({c})"),
+    };
+    format!("{kind}, {}: {} − {}{condition}", d.group, d.a, d.b)
+}
+
+/// The study's paired designs over the cycle (empty without them): the SPM{t} of
+/// a − b per design, group and variable, then the legs without their pair.
+pub fn curve_designs_tables(r: &CurvesReport) -> Vec<Table> {
+    let Some(designs) = &r.designs else {
+        return Vec::new();
+    };
+    let method = designs
+        .first()
+        .map(|d| match d.spm.inference {
+            gaitstats::stats::spm::Method::Permutation => "permutation inference",
+            _ => "random field theory",
+        })
+        .unwrap_or("random field theory");
+    let mut t = spm_table(
+        "spm_designs",
+        &format!(
+            "SPM{{t}} of the study's paired designs over the gait cycle (paired: a − b within each pair; {method}, alpha {}, {}, unit: {})",
+            r.alpha,
+            if r.two_tailed { "two-tailed" } else { "one-tailed" },
+            r.unit
+        ),
+        "design / variable (n pairs)",
+    );
+    let mut unmatched = Table::new(
+        "spm_designs_unmatched",
+        "Legs without their pair in the paired designs over the cycle (never dropped silently)",
+        &[
+            "design",
+            "patient_id",
+            "side",
+            "visit_date",
+            "condition",
+            "reason",
+        ],
+    );
+    let mut listed: Vec<String> = Vec::new();
+    for d in designs {
+        let label = design_label(d);
+        push_spm_rows(
+            &mut t,
+            &format!(
+                "{label} / {} ({}{})",
+                d.variable,
+                d.n_pairs,
+                if d.unmatched.is_empty() {
+                    String::new()
+                } else {
+                    format!("; {} unmatched", d.unmatched.len())
+                }
+            ),
+            &d.spm,
+        );
+        if !listed.contains(&label) {
+            for u in &d.unmatched {
+                unmatched.push(vec![
+                    label.clone().into(),
+                    u.patient_id.clone().into(),
+                    u.side.to_string().into(),
+                    u.visit_date.to_string().into(),
+                    u.condition.clone().unwrap_or_default().into(),
+                    u.reason.clone().into(),
+                ]);
+            }
+            listed.push(label);
+        }
+    }
+    let mut out = vec![t];
+    if !unmatched.rows.is_empty() {
+        out.push(unmatched);
+    }
+    out
+}
+
+/// Toe-off, the SPM{t} clusters (and regressions, and the study's paired designs),
+/// the uncorrected stretches, then one table per variable with every sample.
 pub fn curves_tables(r: &CurvesReport) -> Vec<Table> {
     let (a, b) = (&r.group_a, &r.group_b);
     let mut spm_tables = Vec::new();
@@ -727,6 +813,7 @@ pub fn curves_tables(r: &CurvesReport) -> Vec<Table> {
             spm_tables.push(t);
         }
     }
+    spm_tables.extend(curve_designs_tables(r));
     let mut stretches = Table::new(
         "stretches",
         &format!(
@@ -997,9 +1084,75 @@ pub fn summary_tables(r: &SummaryReport) -> Vec<Table> {
             ]);
         }
     }
+    let mut spm = Table::new(
+        "summary_spm",
+        &format!(
+            "Clinic over the cycle: {}, per group{condition}, of the variable's curve on the legs' ankle plantarflexion over the window (hip_extension = −hip_flexion: the SPM{{t}} of hip_flexion, sign flipped){}",
+            crate::summary::SPM_METHOD,
+            if r.data.synthetic_sample { " — SYNTHETIC sample, not patient data" } else { "" }
+        ),
+        &[
+            "variable",
+            "group",
+            "regressor",
+            "n",
+            "window (% of cycle)",
+            "t*",
+            "clusters within the window (% of cycle, sign of t, p)",
+            "clusters outside (% of cycle)",
+        ],
+    );
+    for row in &r.rows {
+        for g in &r.groups {
+            for c in row.clinic.iter().filter(|c| &c.group == g) {
+                let s = &c.spm;
+                let list = |inside: bool| -> String {
+                    let parts: Vec<String> = s
+                        .clusters
+                        .iter()
+                        .filter(|k| k.in_window == inside)
+                        .map(|k| {
+                            format!(
+                                "{:.1}–{:.1} ({}, p {})",
+                                k.start_pct,
+                                k.end_pct,
+                                if k.sign > 0 { "+" } else { "−" },
+                                crate::summary::fmt_p(k.p)
+                            )
+                        })
+                        .collect();
+                    if parts.is_empty() {
+                        "none".into()
+                    } else {
+                        parts.join("; ")
+                    }
+                };
+                let (inside, outside) = match &s.reason {
+                    Some(reason) => (format!("not computable: {reason}"), String::new()),
+                    None => (list(true), list(false)),
+                };
+                spm.push(vec![
+                    row.variable.into(),
+                    g.clone().into(),
+                    s.x.clone().into(),
+                    Cell::Count(s.n),
+                    s.window_pct
+                        .map_or_else(String::new, |[a, b]| format!("{a:.0}–{b:.0}"))
+                        .into(),
+                    Cell::num(s.threshold, 2),
+                    inside.into(),
+                    outside.into(),
+                ]);
+            }
+        }
+    }
     let mut verdicts = Table::new(
         "summary_verdicts",
-        "Verdicts (stance)",
+        &format!(
+            "Verdicts (stance): {} clusters within stance against the model's direction (never on n < {}); Spearman beside",
+            crate::summary::SPM_METHOD,
+            gaitstats::analysis::SMALL_N
+        ),
         &["variable", "verdict"],
     );
     for row in &r.rows {
@@ -1057,5 +1210,5 @@ pub fn summary_tables(r: &SummaryReport) -> Vec<Table> {
         &["explanation"],
     );
     why.push(vec![r.explanation.clone().into()]);
-    vec![main, clinic, verdicts, att, flex, why]
+    vec![main, clinic, spm, verdicts, att, flex, why]
 }

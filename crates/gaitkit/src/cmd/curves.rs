@@ -3,7 +3,8 @@
 //! SPM{t} of a − b with its clusters (random field theory by default, or
 //! permutations), the uncorrected t-test at each sample with its stretches
 //! where p < α, and each group's mean toe-off; with `--regress-on`, each curve
-//! regressed per group on a per-leg scalar.
+//! regressed per group on a per-leg scalar; with a study holding paired designs
+//! (by condition, by visit, left–right), the SPM{t} of a − b per design.
 //!
 //! Exit codes: 0 success; 1 bad input or an invalid option combination; 2 usage.
 
@@ -13,7 +14,7 @@ use std::process::ExitCode;
 use anyhow::Context;
 use clap::Args;
 use gaitstats::analysis::CurveMethod;
-use gaitstats::analysis::{self, CurvesConfig, Unit};
+use gaitstats::analysis::{self, CurveDesignSpec, CurvesConfig, Unit};
 use gaitstats::stats::spm::{SpmPermutations, Tails};
 use gaitstats::stats::{Alpha, Variance};
 use gaitstats::{Parameter, Window};
@@ -169,6 +170,9 @@ impl CurvesArgs {
             }
             c.regress_on = Some(parse_regress_on(spec)?);
         }
+        // The study's paired designs (by condition, by visit, left–right): one SPM{t}
+        // of a − b per design, group and variable.
+        c.designs = CurveDesignSpec::from_paired(&study.analysis_config().paired);
         Ok(c)
     }
 }

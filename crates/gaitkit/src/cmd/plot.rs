@@ -19,7 +19,7 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use triceps_sim::{Model, Muscle, Parameters, PostureLibrary, RunResult, Side};
 
 use super::input::{Loaded, NormativeArgs, StudyInput};
-use crate::figures::curves::{normal_label, CurvePanel, CurvesFigure, NormalBand};
+use crate::figures::curves::{normal_label, CurvePanel, CurvesFigure, NormalBand, Signs};
 use crate::figures::flow::FlowFigure;
 use crate::figures::scatter::{ScatterFigure, ScatterPanel};
 use crate::figures::sticks::{StickRun, SticksFigure};
@@ -81,6 +81,12 @@ pub struct StatsArgs {
     /// spm-perm (permutations) or pointwise (no strip, only the uncorrected bar).
     #[arg(long, value_name = "METHOD", default_value = "spm", value_parser = parse_method)]
     pub method: CurveMethod,
+    /// Orientation of the curve figures: pig (Plug-in Gait's, as Nexus and Polygon
+    /// draw them: dorsiflexion, flexion, internal rotation up; default) or paper (the
+    /// paper's signs: plantarflexion, pelvic retraction up). Each axis states it;
+    /// tables and JSON are always in the paper's signs.
+    #[arg(long, value_enum, value_name = "SIGNS", default_value_t = Signs::Pig)]
+    pub signs: Signs,
 }
 
 fn parse_method(s: &str) -> Result<CurveMethod, String> {
@@ -147,7 +153,7 @@ pub fn run(args: &PlotArgs) -> anyhow::Result<ExitCode> {
             let set = normative.resolve()?;
             let loaded = input.load()?;
             let report = curves_report(&loaded, alpha(stats.alpha)?, stats.method)?;
-            let fig = curves_figure(&report, &set);
+            let fig = curves_figure(&report, &set, stats.signs);
             (out, write_all(&[fig], out)?)
         }
         PlotFigure::Scatter { input, out } => {
@@ -303,16 +309,18 @@ pub fn scatter_figure(loaded: &Loaded, report: &AnalysisReport) -> ScatterFigure
     }
 }
 
-/// The curves figure of the library's curves report, with the normal band of `set`.
-pub fn curves_figure(report: &CurvesReport, set: &NormativeSet) -> CurvesFigure {
+/// The curves figure of the library's curves report, with the normal band of `set`,
+/// drawn in `signs`.
+pub fn curves_figure(report: &CurvesReport, set: &NormativeSet, signs: Signs) -> CurvesFigure {
     let panels = report
         .variables
         .iter()
-        .map(|v| CurvePanel::from_report(v, report, NormalBand::of(set, v.variable)))
+        .map(|v| CurvePanel::from_report(v, report, NormalBand::of(set, v.variable), signs))
         .collect();
     CurvesFigure {
         panels,
         normal_label: normal_label(set),
+        signs,
     }
 }
 

@@ -51,7 +51,11 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<ExitCode> {
     bar.set_message("reading the cohort");
     let loaded = args.input.load()?;
     bar.inc(1);
-    let curves_config = plot::curves_config(&loaded, alpha, args.stats.method)?;
+    let mut curves_config = plot::curves_config(&loaded, alpha, args.stats.method)?;
+    // The study's paired designs over the cycle: one SPM{t} of a − b per design.
+    curves_config.designs = gaitstats::analysis::CurveDesignSpec::from_paired(
+        &loaded.study.analysis_config().paired,
+    );
     let (model, runs) = plot::model_runs(&args.model, &bar)?;
     bar.set_message("analysis, curves, summary");
     // The summary reads the right-leg runs above; on a left-leg report it runs its own
@@ -97,8 +101,11 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<ExitCode> {
     ));
     figs.push((
         "fig-curves".into(),
-        format!("Gait-cycle curves (the paper's Fig. 3): group means ± SEM, mean toe-off (dashed), the stretches where the pointwise t-tests give p < α (bar; uncorrected), the normal band behind ({}); beneath each panel the SPM{{t}} with ±t* (dashed) and its clusters shaded, with cluster p.", normal.label()),
-        figures::to_svg(&plot::curves_figure(curves, &normal))?,
+        format!("Gait-cycle curves (the paper's Fig. 3): group means ± SEM, mean toe-off (dashed), the stretches where the pointwise t-tests give p < α (bar; uncorrected), the normal band behind ({}); beneath each panel the SPM{{t}} with ±t* (dashed) and its clusters shaded, with cluster p. Drawn in {}: {} (each axis states it; the tables are in the paper's signs).", normal.label(), args.stats.signs.heading(), match args.stats.signs {
+            figures::curves::Signs::Pig => "dorsiflexion, flexion and internal rotation up, as Nexus and Polygon draw them; the SPM{t} is that of the plotted curve",
+            figures::curves::Signs::Paper => "plantarflexion and pelvic retraction up (--signs paper)",
+        }),
+        figures::to_svg(&plot::curves_figure(curves, &normal, args.stats.signs))?,
     ));
     let sensitivity = match (&args.sensitivity, &report.summary) {
         (Some(path), Some(sum)) => {
@@ -312,6 +319,9 @@ fn html(h: &HtmlInput) -> String {
     s.push_str(&fig("fig-curves"));
     if let Some(c) = &r.curves {
         s.push_str(&mark(tables::curves_table(c)));
+        for t in tables::curve_designs_tables(c) {
+            s.push_str(&mark(t));
+        }
         s.push_str(&mark(tables::toe_off_table(c)));
     }
     s.push_str("<h2 id=\"model\">6. The model</h2>\n");

@@ -5,6 +5,13 @@
 //! Schwartz et al. 2008 at free speed, named in the legend) behind them; beneath each
 //! panel the SPM{t} of a − b with ±t* (dashed) and its supra-threshold clusters
 //! shaded, each with its cluster p.
+//!
+//! Orientation ([`Signs`]): by default the curves are drawn as Plug-in Gait's Nexus
+//! and Polygon draw them — dorsiflexion, flexion, internal rotation (and pelvic
+//! protraction) up; `--signs paper` draws the paper's signs (plantarflexion, pelvic
+//! retraction up). Each panel's y-axis states which; the SPM{t} strip's t is the t of
+//! the plotted curve (a flipped variable flips t and its clusters' signs, not their
+//! extent or p). Tables and JSON stay in the paper's signs.
 
 use gaitstats::analysis::{CurvesReport, VariableCurves};
 use gaitstats::normative::NormativeSet;
@@ -15,6 +22,38 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::{font, format_p, group_colour, DrawResult, Figure, NORMAL_COLOUR, SIGNIFICANCE_COLOUR};
+
+/// The sign convention a curve figure is drawn in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum Signs {
+    /// Plug-in Gait's plotting orientation (Nexus, Polygon): dorsiflexion, flexion,
+    /// internal rotation up (the default).
+    #[default]
+    #[value(name = "pig")]
+    Pig,
+    /// The paper's signs: plantarflexion and pelvic retraction up.
+    #[value(name = "paper")]
+    Paper,
+}
+
+impl Signs {
+    /// The factor from the paper's sign of `parameter` to the plotted sign.
+    pub fn factor(self, parameter: Parameter) -> f64 {
+        match self {
+            // Paper = sign × Plug-in Gait with sign ±1, so Plug-in Gait = sign × paper.
+            Signs::Pig => parameter.source().1,
+            Signs::Paper => 1.0,
+        }
+    }
+
+    /// How the figure's heading names the orientation (each axis says which way is up).
+    pub fn heading(self) -> &'static str {
+        match self {
+            Signs::Pig => "Plug-in Gait signs",
+            Signs::Paper => "the paper's signs",
+        }
+    }
+}
 
 /// The SPM{t} curve, its thresholds and clusters (a colour no group uses).
 pub const SPM_COLOUR: RGBColor = RGBColor(110, 60, 150);
@@ -27,6 +66,9 @@ pub struct SpmStrip {
     /// Critical threshold t*.
     pub threshold: f64,
     pub two_tailed: bool,
+    /// +1, or −1 when the curve is drawn flipped (t is then −t, and a one-tailed
+    /// threshold lies at −t*).
+    pub tail_sign: f64,
     /// `RFT` or `N permutations`.
     pub inference: String,
     /// (start, end, p, sign) per cluster, % of cycle.
@@ -35,11 +77,13 @@ pub struct SpmStrip {
 
 impl SpmStrip {
     /// The strip of a computable SPM record (`None` when it is not computable).
-    pub fn from_record(rec: &SpmRecord) -> Option<SpmStrip> {
+    /// `factor` (±1) flips t and the clusters' signs for a variable drawn flipped.
+    pub fn from_record(rec: &SpmRecord, factor: f64) -> Option<SpmStrip> {
         Some(SpmStrip {
-            t: rec.t.clone()?,
+            t: rec.t.as_ref()?.iter().map(|t| factor * t).collect(),
             threshold: rec.threshold?,
             two_tailed: rec.two_tailed,
+            tail_sign: factor,
             inference: match (rec.permutations, rec.exhaustive) {
                 (Some(n), Some(true)) => format!("all {n} permutations"),
                 (Some(n), _) => format!("{n} permutations"),
@@ -48,7 +92,10 @@ impl SpmStrip {
             clusters: rec
                 .clusters
                 .iter()
-                .map(|c| (c.start_pct, c.end_pct, c.p, c.sign))
+                .map(|c| {
+                    let sign = if factor < 0.0 { -c.sign } else { c.sign };
+                    (c.start_pct, c.end_pct, c.p, sign)
+                })
                 .collect(),
         })
     }
@@ -57,7 +104,11 @@ impl SpmStrip {
     pub fn text(&self) -> String {
         let head = format!(
             "SPM{{t}} {}t* = {:.2} ({})",
-            if self.two_tailed { "±" } else { "" },
+            match (self.two_tailed, self.tail_sign < 0.0) {
+                (true, _) => "±",
+                (false, true) => "−",
+                (false, false) => "",
+            },
             self.threshold,
             self.inference
         );
@@ -84,7 +135,7 @@ pub fn normal_label(set: &NormativeSet) -> String {
     format!("normal ±1 SD ({})", set.label())
 }
 
-/// Panel title and the direction that is positive.
+/// Panel title and the direction that is positive, in the paper's signs.
 pub fn title(parameter: Parameter) -> (&'static str, &'static str) {
     match parameter {
         Parameter::HipFlexion => ("Hip flexion", "flexion +"),
@@ -98,6 +149,29 @@ pub fn title(parameter: Parameter) -> (&'static str, &'static str) {
         Parameter::HipAdduction => ("Hip adduction", "adduction +"),
         Parameter::AnkleMoment => ("Ankle moment", "plantarflexor +"),
         Parameter::AnklePower => ("Ankle power", "generation +"),
+    }
+}
+
+/// Panel title and the y-axis text in `signs`: the unit, the direction up and the
+/// convention, e.g. `deg, dorsiflexion + (Plug-in Gait)`.
+pub fn axis(parameter: Parameter, signs: Signs) -> (&'static str, String) {
+    let (name, paper) = title(parameter);
+    let unit = parameter.unit();
+    match signs {
+        Signs::Paper => (name, format!("{unit}, {paper} (paper)")),
+        Signs::Pig => {
+            let up = match parameter {
+                Parameter::AnklePlantarflexion => "dorsiflexion +",
+                Parameter::PelvicRetraction => "internal (protraction) +",
+                // Every other variable has the Plug-in Gait sign in the paper too.
+                _ => paper,
+            };
+            let name = match parameter {
+                Parameter::AnklePlantarflexion => "Ankle dors/plan",
+                _ => name,
+            };
+            (name, format!("{unit}, {up} (Plug-in Gait)"))
+        }
     }
 }
 
@@ -156,15 +230,25 @@ pub struct CurvePanel {
     pub normal: Option<NormalBand>,
     /// The SPM{t} drawn beneath the curves (none with method pointwise).
     pub spm: Option<SpmStrip>,
+    /// The orientation drawn (the means, the band and t are already in it).
+    pub signs: Signs,
 }
 
 impl CurvePanel {
-    /// The panel of one variable of the library's curves report.
+    /// The panel of one variable of the library's curves report (paper's signs),
+    /// drawn in `signs`; `normal` is in the paper's signs too.
     pub fn from_report(
         variable: &VariableCurves,
         report: &CurvesReport,
         normal: Option<NormalBand>,
+        signs: Signs,
     ) -> CurvePanel {
+        let f = signs.factor(variable.variable);
+        let flip = |v: Option<f64>| v.map(|x| f * x);
+        let normal = normal.map(|n| NormalBand {
+            mean: n.mean.iter().map(|m| f * m).collect(),
+            ..n
+        });
         let rec = &variable.samples;
         let toe = |g: &str| {
             report
@@ -180,14 +264,14 @@ impl CurvePanel {
                 GroupSeries {
                     group: report.group_a.clone(),
                     n: variable.n_a,
-                    mean: rec.iter().map(|r| r.mean_a).collect(),
+                    mean: rec.iter().map(|r| flip(r.mean_a)).collect(),
                     sem: rec.iter().map(|r| r.sem_a).collect(),
                     toe_off_pct: toe(&report.group_a),
                 },
                 GroupSeries {
                     group: report.group_b.clone(),
                     n: variable.n_b,
-                    mean: rec.iter().map(|r| r.mean_b).collect(),
+                    mean: rec.iter().map(|r| flip(r.mean_b)).collect(),
                     sem: rec.iter().map(|r| r.sem_b).collect(),
                     toe_off_pct: toe(&report.group_b),
                 },
@@ -203,7 +287,11 @@ impl CurvePanel {
                 _ => "Student".to_owned(),
             },
             normal,
-            spm: variable.spm.as_ref().and_then(SpmStrip::from_record),
+            spm: variable
+                .spm
+                .as_ref()
+                .and_then(|r| SpmStrip::from_record(r, f)),
+            signs,
         }
     }
 
@@ -272,7 +360,7 @@ impl CurvePanel {
     }
 
     fn draw_curves<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
-        let (name, positive) = title(self.parameter);
+        let (name, y_desc) = axis(self.parameter, self.signs);
         let (y0, y1) = self.y_range();
         let mut chart = ChartBuilder::on(area)
             .caption(name, font(19.0))
@@ -285,7 +373,7 @@ impl CurvePanel {
             .configure_mesh()
             .disable_mesh()
             .x_desc("% of gait cycle")
-            .y_desc(format!("{} ({positive})", self.parameter.unit()))
+            .y_desc(y_desc)
             .label_style(font(13.0))
             .axis_desc_style(font(14.0))
             .x_labels(6)
@@ -386,7 +474,7 @@ fn draw_spm<DB: DrawingBackend>(spm: &SpmStrip, area: &DrawingArea<DB, Shift>) -
     chart
         .configure_mesh()
         .disable_mesh()
-        .y_desc("SPM{t}")
+        .y_desc("SPM{t} (of the plotted curve)")
         .label_style(font(12.0))
         .axis_desc_style(font(13.0))
         .x_labels(6)
@@ -412,9 +500,9 @@ fn draw_spm<DB: DrawingBackend>(spm: &SpmStrip, area: &DrawingArea<DB, Shift>) -
             SPM_COLOUR.mix(0.45).filled(),
         )))?;
     }
-    let mut levels = vec![spm.threshold];
+    let mut levels = vec![spm.tail_sign * spm.threshold];
     if spm.two_tailed {
-        levels.push(-spm.threshold);
+        levels.push(-spm.tail_sign * spm.threshold);
     }
     for u in levels {
         chart.draw_series(DashedLineSeries::new(
@@ -468,6 +556,8 @@ pub struct CurvesFigure {
     pub panels: Vec<CurvePanel>,
     /// The normal band's legend (names the normative set in use).
     pub normal_label: String,
+    /// The orientation drawn (named in the heading).
+    pub signs: Signs,
 }
 
 /// Panel size, px.
@@ -502,10 +592,7 @@ impl Figure for CurvesFigure {
             .unwrap_or_default();
         let names: Vec<&str> = groups.iter().map(|g| g.0.as_str()).collect();
         head.draw(&Text::new(
-            format!(
-                "Gait-cycle curves, {} (the paper's signs)",
-                names.join(" vs ")
-            ),
+            format!("Gait-cycle curves, {} ({})", names.join(" vs "), self.signs.heading()),
             (10, 8),
             font(17.0),
         ))?;

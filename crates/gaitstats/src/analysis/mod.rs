@@ -38,7 +38,10 @@
 //! # Ok::<(), gaitstats::Error>(())
 //! ```
 
+mod design_curves;
 mod paired;
+
+pub use design_curves::{design_curves, CurveDesignSpec, DesignCurves};
 
 use std::collections::{BTreeSet, HashMap};
 use std::fmt;
@@ -1204,6 +1207,9 @@ pub struct CurvesConfig {
     /// averaged over a window), e.g. ankle plantarflexion over stance; inferred by
     /// `method` (RFT when the method is pointwise).
     pub regress_on: Option<(Parameter, Window)>,
+    /// The study's paired designs compared over the cycle ([`curves_with_legs`]; they
+    /// need the legs table's `involved`): one SPM{t} of a − b per design and variable.
+    pub designs: Vec<CurveDesignSpec>,
 }
 
 /// How [`curves`] compares the groups' curves.
@@ -1275,6 +1281,7 @@ impl Default for CurvesConfig {
             tails: Tails::Two,
             permutations: SpmPermutations::default(),
             regress_on: None,
+            designs: Vec::new(),
         }
     }
 }
@@ -1324,6 +1331,8 @@ pub struct RegressionCurves {
     pub n: usize,
     /// Patients with two legs entered as independent observations (0 with unit patient).
     pub patients_with_two_legs: usize,
+    /// The mean toe-off of these observations, % of cycle (null with none).
+    pub toe_off_pct: Option<f64>,
     /// The SPM{t} of the slope (design `regression`).
     pub spm: SpmRecord,
     pub left_out: Vec<LeftOut>,
@@ -1353,6 +1362,10 @@ pub struct CurvesReport {
     /// With `regress_on`: per group and variable, the curve regressed on the scalar.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub regressions: Option<Vec<RegressionCurves>>,
+    /// With the study's paired designs ([`curves_with_legs`]): per design and
+    /// variable, the SPM{t} of the pairs' differences.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub designs: Option<Vec<DesignCurves>>,
     pub skipped: Vec<Skipped>,
 }
 
@@ -1391,17 +1404,15 @@ pub fn curves(
     kinematics: &Kinematics,
     config: &CurvesConfig,
 ) -> Result<CurvesReport, AnalysisError> {
+    if !config.designs.is_empty() {
+        return Err(AnalysisError::Design(
+            "paired curve designs need the legs table (involved legs): use curves_with_legs"
+                .into(),
+        ));
+    }
     let present_groups: BTreeSet<&str> =
         cohort.included().iter().map(|i| i.group.as_str()).collect();
-    let legs: Vec<(
-        &crate::cohort::Included,
-        &crate::ingest::kinematics::LegCurves,
-    )> = cohort
-        .included()
-        .iter()
-        .filter(|inc| config.condition.is_none() || inc.key.condition == config.condition)
-        .filter_map(|inc| kinematics.get(&inc.key).map(|c| (inc, c)))
-        .collect();
+    let legs = curve_legs(cohort, kinematics, config.condition.as_deref());
     let group_reason = missing_group(&present_groups, &config.group_a)
         .or_else(|| missing_group(&present_groups, &config.group_b));
 
@@ -1540,17 +1551,94 @@ pub fn curves(
         toe_off,
         variables,
         regressions,
+        designs: None,
         skipped,
     })
+}
+
+/// [`curves`], and with `config.designs` the study's paired designs over the cycle
+/// ([`design_curves`]; `legs` gives each leg's `involved`).
+pub fn curves_with_legs(
+    cohort: &Cohort,
+    kinematics: &Kinematics,
+    legs: &LegsTable,
+    config: &CurvesConfig,
+) -> Result<CurvesReport, AnalysisError> {
+    let plain = CurvesConfig {
+        designs: Vec::new(),
+        ..config.clone()
+    };
+    let mut report = curves(cohort, kinematics, &plain)?;
+    if !config.designs.is_empty() {
+        report.designs = Some(design_curves(
+            cohort,
+            kinematics,
+            legs,
+            config,
+            &config.designs,
+        )?);
+    }
+    Ok(report)
+}
+
+/// An included leg and its curves.
+type CurveLegRef<'a> = (
+    &'a crate::cohort::Included,
+    &'a crate::ingest::kinematics::LegCurves,
+);
+
+/// The included legs with kinematics, in `condition` when given.
+fn curve_legs<'a>(
+    cohort: &'a Cohort,
+    kinematics: &'a Kinematics,
+    condition: Option<&str>,
+) -> Vec<CurveLegRef<'a>> {
+    cohort
+        .included()
+        .iter()
+        .filter(|inc| condition.is_none() || inc.key.condition.as_deref() == condition)
+        .filter_map(|inc| kinematics.get(&inc.key).map(|c| (inc, c)))
+        .collect()
+}
+
+/// Per group and variable, the variable's curve regressed on the per-leg scalar `x`
+/// averaged over `window` (the legs of `config.condition`, per `config.unit`),
+/// inferred as `config` says (RFT when its method is pointwise): the regressions of
+/// [`curves`] with `regress_on`, for any groups. A variable the kinematics lack gives
+/// a record whose every leg is left out with the reason.
+pub fn regression_curves(
+    cohort: &Cohort,
+    kinematics: &Kinematics,
+    groups: &[String],
+    variables: &[Parameter],
+    x: Parameter,
+    window: &Window,
+    config: &CurvesConfig,
+) -> Vec<RegressionCurves> {
+    let present_groups: BTreeSet<&str> =
+        cohort.included().iter().map(|i| i.group.as_str()).collect();
+    let legs = curve_legs(cohort, kinematics, config.condition.as_deref());
+    let mut out = Vec::new();
+    for g in groups {
+        for v in variables {
+            out.push(regression(
+                &legs,
+                g,
+                *v,
+                x,
+                window,
+                config,
+                &present_groups,
+            ));
+        }
+    }
+    out
 }
 
 /// One group's regression of `var`'s curve on `xp` over `window`, per leg (or
 /// patient: the curve and the scalar averaged over the patient's legs).
 fn regression(
-    legs: &[(
-        &crate::cohort::Included,
-        &crate::ingest::kinematics::LegCurves,
-    )],
+    legs: &[CurveLegRef<'_>],
     group: &str,
     var: Parameter,
     xp: Parameter,
@@ -1576,6 +1664,7 @@ fn regression(
             (None, Some(x)) => {
                 let mut row = y.to_vec();
                 row.push(x);
+                row.push(c.foot_off_pct());
                 rows.push((inc.key.patient_id.as_str(), row));
                 None
             }
@@ -1584,8 +1673,9 @@ fn regression(
             left_out.push(LeftOut::of(&inc.key, reason));
         }
     }
-    let (columns, _, two) = by_unit(&rows, GRID_LEN + 1, config.unit);
+    let (columns, _, two) = by_unit(&rows, GRID_LEN + 2, config.unit);
     let n = columns.first().map_or(0, Vec::len);
+    let toe_off_pct = (n > 0).then(|| columns[GRID_LEN + 1].iter().sum::<f64>() / n as f64);
     let curves: Vec<Vec<f64>> = (0..n)
         .map(|i| columns[..GRID_LEN].iter().map(|c| c[i]).collect())
         .collect();
@@ -1611,6 +1701,7 @@ fn regression(
         x: format!("{}@{}", xp.name(), window.name()),
         n,
         patients_with_two_legs: two,
+        toe_off_pct,
         spm,
         left_out,
     }

@@ -8,48 +8,88 @@ use super::{
     by_unit, small_note, ComparisonRow, ComparisonStats, Context, Design, Field, LeftOut, LegView,
     PairedSpec, Pairing, Test, Unmatched,
 };
-use crate::leg::Side;
+use crate::leg::{LegKey, Side};
 use crate::stats::{self, Descriptives, SpearmanRecord};
 
+/// A leg as the pairing reads it: its key, group and whether it is involved.
+pub(super) trait PairLeg {
+    fn key(&self) -> &LegKey;
+    fn group(&self) -> &str;
+    fn involved(&self) -> Option<bool>;
+}
+
+impl PairLeg for LegView<'_> {
+    fn key(&self) -> &LegKey {
+        self.key
+    }
+    fn group(&self) -> &str {
+        self.group
+    }
+    fn involved(&self) -> Option<bool> {
+        self.involved
+    }
+}
+
 /// A pair's two legs.
-struct Pair<'c, 'a> {
-    a: &'c LegView<'a>,
-    b: &'c LegView<'a>,
+pub(super) struct Pair<'c, T> {
+    pub(super) a: &'c T,
+    pub(super) b: &'c T,
 }
 
 /// The pairs of `spec` in its group, and the legs without a pair.
-fn pairs<'c, 'a>(ctx: &'c Context<'a>, spec: &PairedSpec) -> (Vec<Pair<'c, 'a>>, Vec<Unmatched>) {
-    let in_condition = |l: &LegView<'_>| match (&spec.pairing, &spec.condition) {
+fn pairs<'c, 'a>(
+    ctx: &'c Context<'a>,
+    spec: &PairedSpec,
+) -> (Vec<Pair<'c, LegView<'a>>>, Vec<Unmatched>) {
+    pairs_of(
+        &ctx.legs,
+        &spec.group,
+        &spec.pairing,
+        spec.condition.as_deref(),
+    )
+}
+
+/// The pairs `pairing` forms among the legs of `group` (by visit and left–right: only
+/// legs in `condition`, when given), and the legs without a pair, with the reason.
+pub(super) fn pairs_of<'c, T: PairLeg>(
+    legs: &'c [T],
+    group_name: &str,
+    pairing: &Pairing,
+    condition: Option<&str>,
+) -> (Vec<Pair<'c, T>>, Vec<Unmatched>) {
+    let in_condition = |l: &T| match (pairing, condition) {
         (Pairing::Conditions { .. }, _) | (_, None) => true,
-        (_, Some(c)) => l.key.condition.as_ref() == Some(c),
+        (_, Some(c)) => l.key().condition.as_deref() == Some(c),
     };
-    let group: Vec<&'c LegView<'a>> = ctx
-        .legs
+    let group: Vec<&'c T> = legs
         .iter()
-        .filter(|l| l.group == spec.group && in_condition(l))
+        .filter(|l| l.group() == group_name && in_condition(l))
         .collect();
     let mut out = Vec::new();
     let mut unmatched = Vec::new();
-    match &spec.pairing {
+    match pairing {
         Pairing::Conditions { a, b } => {
             // Legs by (patient, side, visit); each needs its a and its b.
-            let mut by_leg: BTreeMap<_, Vec<&LegView<'a>>> = BTreeMap::new();
+            let mut by_leg: BTreeMap<_, Vec<&T>> = BTreeMap::new();
             for l in &group {
                 by_leg
-                    .entry((&l.key.patient_id, l.key.side, l.key.visit_date))
+                    .entry((&l.key().patient_id, l.key().side, l.key().visit_date))
                     .or_default()
                     .push(*l);
             }
             for legs in by_leg.values() {
-                let find = |c: &str| legs.iter().find(|l| l.key.condition.as_deref() == Some(c));
+                let find = |c: &str| {
+                    legs.iter()
+                        .find(|l| l.key().condition.as_deref() == Some(c))
+                };
                 match (find(a), find(b)) {
-                    (Some(x), Some(y)) => out.push(Pair { a: x, b: y }),
+                    (Some(x), Some(y)) => out.push(Pair { a: *x, b: *y }),
                     (Some(x), None) => unmatched.push(Unmatched::of(
-                        x.key,
+                        x.key(),
                         format!("no `{b}` trial of this leg at this visit (included)"),
                     )),
                     (None, Some(y)) => unmatched.push(Unmatched::of(
-                        y.key,
+                        y.key(),
                         format!("no `{a}` trial of this leg at this visit (included)"),
                     )),
                     (None, None) => {}
@@ -57,25 +97,25 @@ fn pairs<'c, 'a>(ctx: &'c Context<'a>, spec: &PairedSpec) -> (Vec<Pair<'c, 'a>>,
             }
         }
         Pairing::Visits => {
-            let mut by_leg: BTreeMap<_, Vec<&LegView<'a>>> = BTreeMap::new();
+            let mut by_leg: BTreeMap<_, Vec<&T>> = BTreeMap::new();
             for l in &group {
                 by_leg
-                    .entry((&l.key.patient_id, l.key.side, &l.key.condition))
+                    .entry((&l.key().patient_id, l.key().side, &l.key().condition))
                     .or_default()
                     .push(*l);
             }
             for legs in by_leg.values_mut() {
-                legs.sort_by_key(|l| l.key.visit_date);
+                legs.sort_by_key(|l| l.key().visit_date);
                 match legs.as_slice() {
                     [only] => unmatched.push(Unmatched::of(
-                        only.key,
+                        only.key(),
                         "only one visit of this leg is included",
                     )),
                     [first, middle @ .., last] => {
-                        out.push(Pair { a: first, b: last });
+                        out.push(Pair { a: *first, b: *last });
                         for m in middle {
                             unmatched.push(Unmatched::of(
-                                m.key,
+                                m.key(),
                                 "neither the first nor the last visit of this leg",
                             ));
                         }
@@ -85,43 +125,43 @@ fn pairs<'c, 'a>(ctx: &'c Context<'a>, spec: &PairedSpec) -> (Vec<Pair<'c, 'a>>,
             }
         }
         Pairing::LeftRight => {
-            let mut by_visit: BTreeMap<_, Vec<&LegView<'a>>> = BTreeMap::new();
+            let mut by_visit: BTreeMap<_, Vec<&T>> = BTreeMap::new();
             for l in &group {
                 by_visit
-                    .entry((&l.key.patient_id, l.key.visit_date, &l.key.condition))
+                    .entry((&l.key().patient_id, l.key().visit_date, &l.key().condition))
                     .or_default()
                     .push(*l);
             }
             for legs in by_visit.values() {
-                let side = |s: Side| legs.iter().find(|l| l.key.side == s);
+                let side = |s: Side| legs.iter().find(|l| l.key().side == s).copied();
                 match (side(Side::Left), side(Side::Right)) {
-                    (Some(l), Some(r)) => match (l.involved, r.involved) {
+                    (Some(l), Some(r)) => match (l.involved(), r.involved()) {
                         (Some(true), Some(false)) => out.push(Pair { a: l, b: r }),
                         (Some(false), Some(true)) => out.push(Pair { a: r, b: l }),
                         (Some(true), Some(true)) => {
                             for x in [l, r] {
                                 unmatched.push(Unmatched::of(
-                                    x.key,
+                                    x.key(),
                                     "both legs are involved: no uninvolved leg to pair with",
                                 ));
                             }
                         }
                         (Some(false), Some(false)) => {
                             for x in [l, r] {
-                                unmatched.push(Unmatched::of(x.key, "neither leg is involved"));
+                                unmatched.push(Unmatched::of(x.key(), "neither leg is involved"));
                             }
                         }
                         _ => {
                             for x in [l, r] {
                                 unmatched.push(Unmatched::of(
-                                    x.key,
+                                    x.key(),
                                     "`involved` is empty for a leg of this patient",
                                 ));
                             }
                         }
                     },
                     (Some(x), None) | (None, Some(x)) => unmatched.push(Unmatched::of(
-                        x.key,
+                        x.key(),
                         "the other leg of this patient at this visit is not included",
                     )),
                     (None, None) => {}

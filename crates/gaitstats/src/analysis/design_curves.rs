@@ -1,0 +1,244 @@
+//! The paired designs over the gait cycle: for each paired design of a study
+//! (condition a against b of one leg, its first against its last visit, or the
+//! involved against the other leg of one patient), the SPM{t} of the pairs'
+//! differences a − b at every % of the cycle (spm1d's `ttest_paired`), with the
+//! same inference as the two-sample curves ([`CurvesConfig`]'s method, α and tails).
+//!
+//! The pairs are those of the scalar paired comparisons ([`super::paired`]): one
+//! rule forms them, and the legs without their pair are listed with the reason.
+
+use serde::Serialize;
+
+use super::paired::{pairs_of, PairLeg};
+use super::{
+    by_unit, missing_group, present, spm_record, AnalysisError, CurvesConfig, Design, LeftOut,
+    PairedSpec, Pairing, Unmatched,
+};
+use crate::cohort::Cohort;
+use crate::ingest::kinematics::{Kinematics, LegCurves, GRID_LEN};
+use crate::ingest::legs::LegsTable;
+use crate::leg::LegKey;
+use crate::params;
+use crate::stats::spm::{Design as SpmDesign, Method, SpmRecord, SpmT};
+use crate::stats::{Curves, NotComputable};
+use crate::variable::Parameter;
+
+/// One paired design of curves: the pairs `pairing` forms in `group` (by visit and
+/// left–right: among the legs in `condition`, when given).
+#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+pub struct CurveDesignSpec {
+    pub group: String,
+    pub pairing: Pairing,
+    pub condition: Option<String>,
+}
+
+impl CurveDesignSpec {
+    /// The distinct designs of a study's paired comparisons, in their order (the
+    /// scalar specs repeat a design per parameter and test; a curve design is one
+    /// per group, pairing and condition).
+    pub fn from_paired(specs: &[PairedSpec]) -> Vec<CurveDesignSpec> {
+        let mut out: Vec<CurveDesignSpec> = Vec::new();
+        for s in specs {
+            let d = CurveDesignSpec {
+                group: s.group.clone(),
+                pairing: s.pairing.clone(),
+                condition: match s.pairing {
+                    Pairing::Conditions { .. } => None,
+                    _ => s.condition.clone(),
+                },
+            };
+            if !out.contains(&d) {
+                out.push(d);
+            }
+        }
+        out
+    }
+
+    /// `paired` (by condition or by visit) or `left_right`.
+    pub fn design(&self) -> Design {
+        match self.pairing {
+            Pairing::LeftRight => Design::LeftRight,
+            _ => Design::Paired,
+        }
+    }
+
+    /// What a and b are: the two conditions, `first visit` / `last visit`, or
+    /// `involved` / `other`.
+    pub fn labels(&self) -> (String, String) {
+        match &self.pairing {
+            Pairing::Conditions { a, b } => (a.clone(), b.clone()),
+            Pairing::Visits => ("first visit".into(), "last visit".into()),
+            Pairing::LeftRight => ("involved".into(), "other".into()),
+        }
+    }
+}
+
+/// One variable's curves compared within the pairs of one design.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DesignCurves {
+    /// `paired` (by condition or visit) or `left_right`.
+    pub design: Design,
+    /// `condition`, `visit` or `left_right`.
+    pub by: &'static str,
+    pub group: String,
+    /// What a and b are (the differences are a − b): the conditions, `first visit` /
+    /// `last visit`, or `involved` / `other`.
+    pub a: String,
+    pub b: String,
+    /// The conditions of a and b (paired by visit and left–right: the condition the
+    /// pairs were formed in, for both; null without conditions).
+    pub condition_a: Option<String>,
+    pub condition_b: Option<String>,
+    pub variable: Parameter,
+    /// `deg`, `N·m/kg` or `W/kg`.
+    pub unit: &'static str,
+    /// Pairs entering the SPM{t} (with unit patient: patients).
+    pub n_pairs: usize,
+    /// Patients with two pairs entered as independent observations (0 with unit patient).
+    pub patients_with_two_legs: usize,
+    /// The SPM{t} of a − b (design `paired`: spm1d's `ttest_paired`).
+    pub spm: SpmRecord,
+    /// Legs without their pair, with the reason.
+    pub unmatched: Vec<Unmatched>,
+    /// Legs of a pair whose curve has an empty sample (the pair is left out).
+    pub left_out: Vec<LeftOut>,
+}
+
+/// An included leg with its curves.
+struct CurveLeg<'a> {
+    key: &'a LegKey,
+    group: &'a str,
+    involved: Option<bool>,
+    curves: &'a LegCurves,
+}
+
+impl PairLeg for CurveLeg<'_> {
+    fn key(&self) -> &LegKey {
+        self.key
+    }
+    fn group(&self) -> &str {
+        self.group
+    }
+    fn involved(&self) -> Option<bool> {
+        self.involved
+    }
+}
+
+/// Per design and variable of `config.variables` (those the kinematics have), the
+/// SPM{t} of the pairs' differences, inferred as `config` says (RFT when its method
+/// is pointwise: the paired curves have no uncorrected variant here). `legs` gives
+/// each leg's `involved` (left–right).
+pub fn design_curves(
+    cohort: &Cohort,
+    kinematics: &Kinematics,
+    legs: &LegsTable,
+    config: &CurvesConfig,
+    designs: &[CurveDesignSpec],
+) -> Result<Vec<DesignCurves>, AnalysisError> {
+    let present_groups = cohort
+        .included()
+        .iter()
+        .map(|i| i.group.as_str())
+        .collect();
+    let all: Vec<CurveLeg<'_>> = cohort
+        .included()
+        .iter()
+        .filter_map(|inc| {
+            kinematics.get(&inc.key).map(|c| CurveLeg {
+                key: &inc.key,
+                group: &inc.group,
+                involved: legs.legs().get(inc.record).and_then(|r| r.involved),
+                curves: c,
+            })
+        })
+        .collect();
+    let method = config.method.spm_inference().unwrap_or(Method::Rft);
+    let mut out = Vec::new();
+    for d in designs {
+        let (pairs, unmatched) = pairs_of(&all, &d.group, &d.pairing, d.condition.as_deref());
+        let (a, b) = d.labels();
+        let (condition_a, condition_b) = match &d.pairing {
+            Pairing::Conditions { a, b } => (Some(a.clone()), Some(b.clone())),
+            _ => (d.condition.clone(), d.condition.clone()),
+        };
+        let reason = missing_group(&present_groups, &d.group);
+        for &var in &config.variables {
+            if !present(kinematics, var) {
+                continue;
+            }
+            let mut left_out = Vec::new();
+            let mut rows: Vec<(&str, Vec<f64>)> = Vec::new();
+            for p in &pairs {
+                let ya = params::curve(p.a.curves, var);
+                let yb = params::curve(p.b.curves, var);
+                let empty = |leg: &CurveLeg<'_>, y: &[f64]| {
+                    y.iter().position(|v| !v.is_finite()).map(|k| {
+                        LeftOut::of(
+                            leg.key,
+                            format!(
+                                "no {} value at {k} % of the cycle (empty sample): its pair is left out",
+                                var.name()
+                            ),
+                        )
+                    })
+                };
+                match (empty(p.a, &ya), empty(p.b, &yb)) {
+                    (None, None) => {
+                        let mut row = ya.to_vec();
+                        row.extend_from_slice(&yb);
+                        rows.push((p.a.key.patient_id.as_str(), row));
+                    }
+                    (x, y) => left_out.extend(x.into_iter().chain(y)),
+                }
+            }
+            let (columns, _, two) = by_unit(&rows, 2 * GRID_LEN, config.unit);
+            let n = columns.first().map_or(0, Vec::len);
+            let side = |offset: usize| -> Vec<Vec<f64>> {
+                (0..n)
+                    .map(|i| {
+                        columns[offset..offset + GRID_LEN]
+                            .iter()
+                            .map(|c| c[i])
+                            .collect()
+                    })
+                    .collect()
+            };
+            let (ca, cb) = (side(0), side(GRID_LEN));
+            let spm = spm_record(
+                config,
+                method,
+                SpmDesign::Paired,
+                reason.as_deref(),
+                || {
+                    let build = |rows: Vec<Vec<f64>>| {
+                        Curves::new(rows, GRID_LEN).map_err(|_| NotComputable::Numerical {
+                            detail: "paired curves",
+                        })
+                    };
+                    SpmT::paired(&build(ca)?, &build(cb)?)
+                },
+            );
+            out.push(DesignCurves {
+                design: d.design(),
+                by: match d.pairing {
+                    Pairing::Conditions { .. } => "condition",
+                    Pairing::Visits => "visit",
+                    Pairing::LeftRight => "left_right",
+                },
+                group: d.group.clone(),
+                a: a.clone(),
+                b: b.clone(),
+                condition_a: condition_a.clone(),
+                condition_b: condition_b.clone(),
+                variable: var,
+                unit: var.unit(),
+                n_pairs: n,
+                patients_with_two_legs: two,
+                spm,
+                unmatched: unmatched.clone(),
+                left_out,
+            });
+        }
+    }
+    Ok(out)
+}

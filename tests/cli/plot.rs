@@ -136,10 +136,11 @@ fn curves_have_both_groups_the_scipy_stretches_and_toe_off() {
     let t = texts(&doc);
     let e = &expected()["curves"];
     // The six panels, each with its axis labels and units.
+    // By default in Plug-in Gait's plotting orientation, stated on each axis.
     for title in [
         "Hip flexion",
         "Knee flexion",
-        "Ankle dorsi-/plantarflexion",
+        "Ankle dors/plan",
         "Hip rotation",
         "Pelvic rotation",
         "Foot progression",
@@ -148,14 +149,20 @@ fn curves_have_both_groups_the_scipy_stretches_and_toe_off() {
     }
     assert_eq!(t.iter().filter(|x| *x == "% of gait cycle").count(), 6);
     for y in [
-        "deg (flexion +)",
-        "deg (plantarflexion +)",
-        "deg (internal +)",
-        "deg (retraction +)",
+        "deg, flexion + (Plug-in Gait)",
+        "deg, dorsiflexion + (Plug-in Gait)",
+        "deg, internal + (Plug-in Gait)",
+        "deg, internal (protraction) + (Plug-in Gait)",
     ] {
         assert!(t.iter().any(|x| x == y), "y label {y}: {t:?}");
     }
-    assert_eq!(t.iter().filter(|x| x.starts_with("deg (")).count(), 6);
+    assert_eq!(
+        t.iter()
+            .filter(|x| x.starts_with("deg, ") && x.ends_with("(Plug-in Gait)"))
+            .count(),
+        6
+    );
+    assert!(t.iter().any(|x| x.contains("(Plug-in Gait signs)")), "{t:?}");
     // Legend: the groups with their n (the fixture's: 18 and 17 legs).
     let groups = &expected()["cohort"]["groups"];
     for g in ["hemiplegia", "diplegia"] {
@@ -432,4 +439,73 @@ fn curves_draw_the_spm_strip_with_threshold_and_clusters() {
     let dir = plot("curves", &args);
     let svg = read(dir.path(), "curves.svg");
     assert!(!svg.contains("SPM{t} ±t*"));
+}
+
+/// Pearson's r of two equally long sequences.
+fn pearson(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len() as f64;
+    let (ma, mb) = (a.iter().sum::<f64>() / n, b.iter().sum::<f64>() / n);
+    let cov: f64 = a.iter().zip(b).map(|(x, y)| (x - ma) * (y - mb)).sum();
+    let va: f64 = a.iter().map(|x| (x - ma).powi(2)).sum();
+    let vb: f64 = b.iter().map(|y| (y - mb).powi(2)).sum();
+    cov / (va * vb).sqrt()
+}
+
+#[test]
+fn curves_signs_paper_flips_exactly_the_variables_plug_in_gait_signs_differently() {
+    // The same figure drawn in both orientations. Pixel y is affine in the plotted
+    // value, so a curve drawn flipped (ankle: dorsiflexion = −plantarflexion; pelvis:
+    // rotation = −retraction) has pixel heights correlated −1 with the other drawing,
+    // and one drawn the same way +1 — the group means and the SPM{t} line alike.
+    let pig = plot("curves", &fixture());
+    let mut args = fixture().to_vec();
+    args.extend(["--signs", "paper"]);
+    let paper = plot("curves", &args);
+    let heights = |dir: &Path, colour: &str| -> Vec<Vec<f64>> {
+        let svg = read(dir, "curves.svg");
+        let doc = roxmltree::Document::parse(&svg).unwrap();
+        doc.descendants()
+            .filter(|n| {
+                n.has_tag_name("polyline")
+                    && n.attribute("stroke") == Some(colour)
+                    && n.attribute("stroke-width") == Some("2")
+            })
+            .map(|n| points(&n))
+            .filter(|p| p.len() == 101)
+            .map(|p| p.iter().map(|(_, y)| *y).collect())
+            .collect()
+    };
+    let flipped = [false, false, true, false, true, false];
+    for colour in [HEMI, DI, SPM] {
+        let (a, b) = (heights(pig.path(), colour), heights(paper.path(), colour));
+        assert_eq!(a.len(), 6, "{colour}");
+        assert_eq!(b.len(), 6, "{colour}");
+        for (i, f) in flipped.iter().enumerate() {
+            let r = pearson(&a[i], &b[i]);
+            let want = if *f { -1.0 } else { 1.0 };
+            // Pixel coordinates are whole pixels: r is ±1 up to the rounding.
+            assert!((r - want).abs() < 0.05, "panel {i} {colour}: r {r}");
+        }
+    }
+    let svg = read(paper.path(), "curves.svg");
+    let doc = roxmltree::Document::parse(&svg).unwrap();
+    let t = texts(&doc);
+    for y in [
+        "deg, plantarflexion + (paper)",
+        "deg, retraction + (paper)",
+        "deg, flexion + (paper)",
+    ] {
+        assert!(t.iter().any(|x| x == y), "y label {y}: {t:?}");
+    }
+    assert!(t.iter().any(|x| x == "Ankle dorsi-/plantarflexion"));
+    assert!(t.iter().any(|x| x.contains("(the paper's signs)")), "{t:?}");
+    // A bad value names the option and the choices.
+    let out = crate::common::gaitkit()
+        .args(["plot", "curves", "--signs", "nexus", "--out"])
+        .arg(paper.path())
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("--signs") && err.contains("pig") && err.contains("paper"), "{err}");
 }

@@ -117,6 +117,7 @@ fn report_is_self_contained_with_every_section_and_figure() {
         "table-claims",
         "table-summary",
         "table-summary_clinic",
+        "table-summary_spm",
     ] {
         assert!(html.contains(&format!("<table id=\"{t}\">")), "{t}");
     }
@@ -292,4 +293,66 @@ window.addEventListener('load', function () {
     // logs nothing, so any such line is a problem.
     let console: Vec<&str> = log.lines().filter(|l| l.contains(":CONSOLE")).collect();
     assert!(console.is_empty(), "console messages: {console:?}");
+}
+
+#[test]
+fn report_of_a_paired_study_has_its_designs_over_the_cycle_and_spm_verdicts() {
+    // The shipped paired cohort: the report shows the paired designs' SPM{t} (the
+    // numbers of `curves --study`, checked against spm1d in tests/cli/curves.rs), the
+    // summary's verdicts name the SPM method, and the curve figure states its
+    // orientation (Plug-in Gait's by default, the paper's on request).
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("report.html");
+    gaitkit()
+        .args(["report", "--study", "data/studies/orthosis-paired.toml", "--out"])
+        .arg(&out)
+        .assert()
+        .success();
+    let html = std::fs::read_to_string(&out).unwrap();
+    let rows = table_rows(&html, "table-spm_designs");
+    let curves = crate::common::json_of(&[
+        "curves",
+        "--study",
+        "data/studies/orthosis-paired.toml",
+        "--format",
+        "json",
+    ]);
+    let knee = curves["designs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|d| d["group"] == "hemiplegia" && d["variable"] == "knee_flexion")
+        .unwrap();
+    let label = format!(
+        "paired by condition, hemiplegia: barefoot − afo / knee_flexion ({})",
+        knee["n_pairs"]
+    );
+    let row = rows
+        .iter()
+        .find(|r| r[0] == label)
+        .unwrap_or_else(|| panic!("no row {label}: {rows:?}"));
+    let start = column(&html, "table-spm_designs", "cluster start (% of cycle)");
+    assert_eq!(
+        row[start],
+        format!("{:.1}", knee["spm"]["clusters"][0]["start_pct"].as_f64().unwrap())
+    );
+    assert!(html.contains("<table id=\"table-summary_spm\">"));
+    assert!(html.contains("SPM{t} regression, RFT, α 0.05"));
+    assert!(html.contains("Drawn in Plug-in Gait signs"));
+    assert!(html.contains("deg, dorsiflexion + (Plug-in Gait)"));
+    gaitkit()
+        .args([
+            "report",
+            "--study",
+            "data/studies/orthosis-paired.toml",
+            "--signs",
+            "paper",
+            "--out",
+        ])
+        .arg(&out)
+        .assert()
+        .success();
+    let html = std::fs::read_to_string(&out).unwrap();
+    assert!(html.contains("Drawn in the paper&#39;s signs") || html.contains("Drawn in the paper's signs"));
+    assert!(html.contains("deg, plantarflexion + (paper)"));
 }

@@ -830,6 +830,63 @@ mod tests {
         }
     }
 
+    fn cell(n: usize, clusters: &[(f64, f64, i8)]) -> ClinicCell {
+        ClinicCell {
+            group: "hemiplegia".into(),
+            window: "stance".into(),
+            y: Parameter::PelvicRetraction,
+            sign: 1.0,
+            n,
+            rho: Some(0.3),
+            p: Some(0.04),
+            p_method: Some("t_approx".into()),
+            reason: None,
+            spm: CellSpm {
+                method: SPM_METHOD,
+                x: "ankle_plantarflexion@stance".into(),
+                curve: Parameter::PelvicRetraction,
+                sign: 1.0,
+                n,
+                window_pct: Some([0.0, 60.0]),
+                threshold: Some(3.0),
+                clusters: clusters
+                    .iter()
+                    .map(|&(a, b, sign)| CellCluster {
+                        start_pct: a,
+                        end_pct: b,
+                        extent_pct: b - a,
+                        p: 0.01,
+                        sign,
+                        in_window: a <= 60.0 && b >= 0.0,
+                    })
+                    .collect(),
+                reason: None,
+                note: None,
+            },
+        }
+    }
+
+    #[test]
+    fn group_verdicts_follow_the_clusters_within_stance() {
+        // The rules of docs/summary.md, one case each.
+        let v = |n, c: &[(f64, f64, i8)], d| group_verdict(&cell(n, c), d);
+        assert!(v(20, &[(10.0, 30.0, 1)], 1.0).starts_with("hemiplegia agrees (SPM{t} regression, RFT, α 0.05, on ankle_plantarflexion@stance: cluster 10.0–30.0 % (t +, p 0.010)"));
+        assert!(v(20, &[(10.0, 30.0, 1)], -1.0).starts_with("hemiplegia contradicts it ("));
+        assert!(v(20, &[(10.0, 30.0, 1), (40.0, 50.0, -1)], 1.0).starts_with("hemiplegia is mixed ("));
+        // A cluster in swing only does not count.
+        let swing = v(20, &[(70.0, 90.0, 1)], 1.0);
+        assert!(swing.starts_with("hemiplegia does not (") && swing.contains("no supra-threshold cluster within stance 0–60 %"), "{swing}");
+        assert!(v(20, &[], 0.0).starts_with("hemiplegia does not ("));
+        assert!(v(20, &[(10.0, 30.0, -1)], 0.0).starts_with("hemiplegia shows an association the model does not predict ("));
+        // Never on n < 5, whatever the clusters say; the Spearman numbers beside.
+        let small = v(4, &[(10.0, 30.0, 1)], 1.0);
+        assert!(small.starts_with("hemiplegia: too few legs to judge (") && small.contains("n 4 < 5"), "{small}");
+        assert!(small.contains("Spearman rho 0.30, p 0.040, n 4"), "{small}");
+        let mut c = cell(20, &[]);
+        c.spm.reason = Some("zero variance".into());
+        assert!(group_verdict(&c, 1.0).starts_with("hemiplegia: not computable ("));
+    }
+
     #[test]
     fn the_spm_alpha_is_the_summary_alpha() {
         assert_eq!(Alpha::default().value(), ALPHA);

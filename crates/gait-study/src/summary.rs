@@ -471,7 +471,17 @@ fn summary_regressions(study: &Study, clinic: &ClinicInput<'_>) -> Result<Regres
     let groups = study.group_names();
     let mut by_window = Vec::new();
     for w in SUMMARY_WINDOWS {
-        let window = analysis.windows[analysis.window_index(w)?].clone();
+        let window = analysis
+            .windows
+            .iter()
+            .find(|x| x.name() == w)
+            .cloned()
+            .ok_or_else(|| {
+                StudyError::study(format!(
+                    "the summary needs the window `{w}`, which study `{}` does not define",
+                    study.name()
+                ))
+            })?;
         let records = if has(Parameter::AnklePlantarflexion) {
             regression_curves(
                 clinic.cohort,

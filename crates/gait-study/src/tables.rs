@@ -1087,19 +1087,18 @@ pub fn summary_tables(r: &SummaryReport) -> Vec<Table> {
     let mut spm = Table::new(
         "summary_spm",
         &format!(
-            "Clinic over the cycle: {}, per group{condition}, of the variable's curve on the legs' ankle plantarflexion over the window (hip_extension = −hip_flexion: the SPM{{t}} of hip_flexion, sign flipped){}",
+            "Clinic over the cycle: {}, per group{condition}, of the variable's curve on the legs' ankle plantarflexion averaged over the window (x = ankle_plantarflexion@window; hip_extension = −hip_flexion: the SPM{{t}} of hip_flexion, sign flipped){}",
             crate::summary::SPM_METHOD,
             if r.data.synthetic_sample { " — SYNTHETIC sample, not patient data" } else { "" }
         ),
         &[
             "variable",
             "group",
-            "regressor",
-            "n",
             "window (% of cycle)",
+            "n",
             "t*",
-            "clusters within the window (% of cycle, sign of t, p)",
-            "clusters outside (% of cycle)",
+            "clusters within (% of cycle; t sign, p)",
+            "clusters outside",
         ],
     );
     for row in &r.rows {
@@ -1131,14 +1130,14 @@ pub fn summary_tables(r: &SummaryReport) -> Vec<Table> {
                     Some(reason) => (format!("not computable: {reason}"), String::new()),
                     None => (list(true), list(false)),
                 };
+                let window = s.x.split_once('@').map_or("", |(_, w)| w);
                 spm.push(vec![
                     row.variable.into(),
                     g.clone().into(),
-                    s.x.clone().into(),
-                    Cell::Count(s.n),
                     s.window_pct
-                        .map_or_else(String::new, |[a, b]| format!("{a:.0}–{b:.0}"))
+                        .map_or_else(|| window.to_owned(), |[a, b]| format!("{window} {a:.0}–{b:.0}"))
                         .into(),
+                    Cell::Count(s.n),
                     Cell::num(s.threshold, 2),
                     inside.into(),
                     outside.into(),

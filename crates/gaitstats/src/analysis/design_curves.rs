@@ -135,7 +135,7 @@ pub fn design_curves(
     config: &CurvesConfig,
     designs: &[CurveDesignSpec],
 ) -> Result<Vec<DesignCurves>, AnalysisError> {
-    let present_groups = cohort
+    let present_groups: std::collections::BTreeSet<&str> = cohort
         .included()
         .iter()
         .map(|i| i.group.as_str())
@@ -182,7 +182,7 @@ pub fn design_curves(
                         )
                     })
                 };
-                match (empty(p.a, &ya), empty(p.b, &yb)) {
+                match (empty(p.a, &ya[..]), empty(p.b, &yb[..])) {
                     (None, None) => {
                         let mut row = ya.to_vec();
                         row.extend_from_slice(&yb);

@@ -604,6 +604,18 @@ fn check_designs(study: &str, key: &str, design: &str) {
             assert!(d["spm"]["t"].is_null(), "{what}: spm1d refuses ({})", w["error"]);
             let reason = d["spm"]["reason"].as_str().unwrap();
             assert!(reason.contains("variance"), "{what}: {reason}");
+        } else if w["fwhm"].as_f64().unwrap() > 1e6 {
+            // The synthetic AFO shifts some curves by a constant per leg: the pairs'
+            // residuals are then constant over the cycle, their gradients float
+            // rounding, and the FWHM (both spm1d's and ours, ~1e12 samples) is that
+            // rounding — meaningless beyond "far smoother than the 100-sample field",
+            // where the resels, t* and clusters no longer depend on it. Both must say
+            // so; every other number is compared as usual.
+            let fwhm = d["spm"]["fwhm"].as_f64().unwrap();
+            assert!(fwhm > 1e6, "{what}: FWHM {fwhm} vs spm1d {}", w["fwhm"]);
+            let mut w = w.clone();
+            w["fwhm"] = d["spm"]["fwhm"].clone();
+            check_spm(&d["spm"], &w, &what);
         } else {
             check_spm(&d["spm"], w, &what);
         }

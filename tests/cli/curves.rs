@@ -566,7 +566,11 @@ fn check_designs(study: &str, key: &str, design: &str) {
     let want = spm_designs_expected()[key].as_array().unwrap().clone();
     let j = crate::common::json_of(&["curves", "--study", study, "--format", "json"]);
     let designs = j["designs"].as_array().expect("a `designs` array");
-    assert_eq!(designs.len(), want.len(), "{key}: one block per group × variable");
+    assert_eq!(
+        designs.len(),
+        want.len(),
+        "{key}: one block per group × variable"
+    );
     for w in &want {
         let what = format!("{key} {} {}", w["group"], w["variable"]);
         let d = designs
@@ -598,10 +602,18 @@ fn check_designs(study: &str, key: &str, design: &str) {
             "{what}: unmatched legs"
         );
         for (k, reason) in &exp {
-            assert!(got[k].contains(reason.as_str()), "{what}: {k}: {} lacks {reason}", got[k]);
+            assert!(
+                got[k].contains(reason.as_str()),
+                "{what}: {k}: {} lacks {reason}",
+                got[k]
+            );
         }
         if w.get("error").is_some() {
-            assert!(d["spm"]["t"].is_null(), "{what}: spm1d refuses ({})", w["error"]);
+            assert!(
+                d["spm"]["t"].is_null(),
+                "{what}: spm1d refuses ({})",
+                w["error"]
+            );
             let reason = d["spm"]["reason"].as_str().unwrap();
             assert!(reason.contains("variance"), "{what}: {reason}");
         } else if w["fwhm"].as_f64().unwrap() > 1e6 {
@@ -664,7 +676,11 @@ fn spm_designs_in_the_tables() {
         ])
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let text = String::from_utf8(out.stdout).unwrap();
     for want in [
         "SPM{t} of the study's paired designs over the gait cycle",

@@ -162,7 +162,10 @@ fn curves_have_both_groups_the_scipy_stretches_and_toe_off() {
             .count(),
         6
     );
-    assert!(t.iter().any(|x| x.contains("(Plug-in Gait signs)")), "{t:?}");
+    assert!(
+        t.iter().any(|x| x.contains("(Plug-in Gait signs)")),
+        "{t:?}"
+    );
     // Legend: the groups with their n (the fixture's: 18 and 17 legs).
     let groups = &expected()["cohort"]["groups"];
     for g in ["hemiplegia", "diplegia"] {
@@ -507,5 +510,8 @@ fn curves_signs_paper_flips_exactly_the_variables_plug_in_gait_signs_differently
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("--signs") && err.contains("pig") && err.contains("paper"), "{err}");
+    assert!(
+        err.contains("--signs") && err.contains("pig") && err.contains("paper"),
+        "{err}"
+    );
 }

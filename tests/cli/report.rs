@@ -304,7 +304,12 @@ fn report_of_a_paired_study_has_its_designs_over_the_cycle_and_spm_verdicts() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("report.html");
     gaitkit()
-        .args(["report", "--study", "data/studies/orthosis-paired.toml", "--out"])
+        .args([
+            "report",
+            "--study",
+            "data/studies/orthosis-paired.toml",
+            "--out",
+        ])
         .arg(&out)
         .assert()
         .success();
@@ -334,7 +339,10 @@ fn report_of_a_paired_study_has_its_designs_over_the_cycle_and_spm_verdicts() {
     let start = column(&html, "table-spm_designs", "cluster start (% of cycle)");
     assert_eq!(
         row[start],
-        format!("{:.1}", knee["spm"]["clusters"][0]["start_pct"].as_f64().unwrap())
+        format!(
+            "{:.1}",
+            knee["spm"]["clusters"][0]["start_pct"].as_f64().unwrap()
+        )
     );
     assert!(html.contains("<table id=\"table-summary_spm\">"));
     assert!(html.contains("SPM{t} regression, RFT, α 0.05"));
@@ -353,6 +361,9 @@ fn report_of_a_paired_study_has_its_designs_over_the_cycle_and_spm_verdicts() {
         .assert()
         .success();
     let html = std::fs::read_to_string(&out).unwrap();
-    assert!(html.contains("Drawn in the paper&#39;s signs") || html.contains("Drawn in the paper's signs"));
+    assert!(
+        html.contains("Drawn in the paper&#39;s signs")
+            || html.contains("Drawn in the paper's signs")
+    );
     assert!(html.contains("deg, plantarflexion + (paper)"));
 }

@@ -228,10 +228,8 @@ fn summary_verdicts_rest_on_the_spm_regressions() {
     use gaitstats::stats::prec::{P_ABSOLUTE, P_SMALL, SPM_ENDPOINT_PCT, SPM_P_RELATIVE};
     let summary = json(&["summary", "--format", "json"]);
     let reference: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(
-            crate::common::root().join("tests/reference/spm_expected.json"),
-        )
-        .unwrap(),
+        &std::fs::read_to_string(crate::common::root().join("tests/reference/spm_expected.json"))
+            .unwrap(),
     )
     .unwrap();
     let spm1d = reference["end_to_end"]["sample"]["regressions"]
@@ -274,8 +272,8 @@ fn summary_verdicts_rest_on_the_spm_regressions() {
                     sign * e["sign"].as_f64().unwrap(),
                     "{what}: sign"
                 );
-                let inside = g["start_pct"].as_f64().unwrap() <= w1
-                    && g["end_pct"].as_f64().unwrap() >= w0;
+                let inside =
+                    g["start_pct"].as_f64().unwrap() <= w1 && g["end_pct"].as_f64().unwrap() >= w0;
                 assert_eq!(g["in_window"], inside, "{what}");
             }
             if window == "midstance" {
@@ -298,7 +296,10 @@ fn summary_verdicts_rest_on_the_spm_regressions() {
                     if wp < P_SMALL {
                         assert!((p - wp).abs() <= P_ABSOLUTE, "{what}: p {p} vs {wp}");
                     } else {
-                        assert!((p - wp).abs() <= SPM_P_RELATIVE * wp, "{what}: p {p} vs {wp}");
+                        assert!(
+                            (p - wp).abs() <= SPM_P_RELATIVE * wp,
+                            "{what}: p {p} vs {wp}"
+                        );
                     }
                 }
             }
@@ -313,7 +314,11 @@ fn summary_verdicts_rest_on_the_spm_regressions() {
             .unwrap()["stance_mean_deg"]
             .as_f64()
             .unwrap();
-        let direction = if both.abs() < 0.05 { 0.0 } else { both.signum() };
+        let direction = if both.abs() < 0.05 {
+            0.0
+        } else {
+            both.signum()
+        };
         for c in row["clinic"]
             .as_array()
             .unwrap()
@@ -330,7 +335,10 @@ fn summary_verdicts_rest_on_the_spm_regressions() {
                 .collect();
             let agree = inside.iter().any(|s| *s == direction);
             let against = inside.iter().any(|s| *s != direction);
-            let n = c["spm"]["n"].as_u64().unwrap().min(c["n"].as_u64().unwrap());
+            let n = c["spm"]["n"]
+                .as_u64()
+                .unwrap()
+                .min(c["n"].as_u64().unwrap());
             let word = if n < 5 {
                 "too few legs to judge"
             } else if direction == 0.0 {
@@ -354,5 +362,8 @@ fn summary_verdicts_rest_on_the_spm_regressions() {
             );
         }
     }
-    assert_eq!(checked_spm1d, 4, "pelvic retraction and hip rotation, two groups");
+    assert_eq!(
+        checked_spm1d, 4,
+        "pelvic retraction and hip rotation, two groups"
+    );
 }

@@ -720,10 +720,12 @@ fn group_verdict(cell: &ClinicCell, direction: f64) -> String {
             .join(", ")
     };
     let t_star = spm.threshold.map_or("?".into(), |t| format!("{t:.2}"));
-    let none = format!("no supra-threshold cluster within stance {window} (t* ±{t_star}), n {}", spm.n);
-    let within = |cs: &[&CellCluster]| {
-        format!("cluster {} within stance {window}, n {}", list(cs), spm.n)
-    };
+    let none = format!(
+        "no supra-threshold cluster within stance {window} (t* ±{t_star}), n {}",
+        spm.n
+    );
+    let within =
+        |cs: &[&CellCluster]| format!("cluster {} within stance {window}, n {}", list(cs), spm.n);
     let (word, detail) = if direction == 0.0 {
         if inside.is_empty() {
             ("does not", none)
@@ -882,15 +884,25 @@ mod tests {
         let v = |n, c: &[(f64, f64, i8)], d| group_verdict(&cell(n, c), d);
         assert!(v(20, &[(10.0, 30.0, 1)], 1.0).starts_with("hemiplegia agrees (SPM{t} regression, RFT, α 0.05, on ankle_plantarflexion@stance: cluster 10.0–30.0 % (t +, p 0.010)"));
         assert!(v(20, &[(10.0, 30.0, 1)], -1.0).starts_with("hemiplegia contradicts it ("));
-        assert!(v(20, &[(10.0, 30.0, 1), (40.0, 50.0, -1)], 1.0).starts_with("hemiplegia is mixed ("));
+        assert!(
+            v(20, &[(10.0, 30.0, 1), (40.0, 50.0, -1)], 1.0).starts_with("hemiplegia is mixed (")
+        );
         // A cluster in swing only does not count.
         let swing = v(20, &[(70.0, 90.0, 1)], 1.0);
-        assert!(swing.starts_with("hemiplegia does not (") && swing.contains("no supra-threshold cluster within stance 0–60 %"), "{swing}");
+        assert!(
+            swing.starts_with("hemiplegia does not (")
+                && swing.contains("no supra-threshold cluster within stance 0–60 %"),
+            "{swing}"
+        );
         assert!(v(20, &[], 0.0).starts_with("hemiplegia does not ("));
-        assert!(v(20, &[(10.0, 30.0, -1)], 0.0).starts_with("hemiplegia shows an association the model does not predict ("));
+        assert!(v(20, &[(10.0, 30.0, -1)], 0.0)
+            .starts_with("hemiplegia shows an association the model does not predict ("));
         // Never on n < 5, whatever the clusters say; the Spearman numbers beside.
         let small = v(4, &[(10.0, 30.0, 1)], 1.0);
-        assert!(small.starts_with("hemiplegia: too few legs to judge (") && small.contains("n 4 < 5"), "{small}");
+        assert!(
+            small.starts_with("hemiplegia: too few legs to judge (") && small.contains("n 4 < 5"),
+            "{small}"
+        );
         assert!(small.contains("Spearman rho 0.30, p 0.040, n 4"), "{small}");
         let mut c = cell(20, &[]);
         c.spm.reason = Some("zero variance".into());

@@ -1135,7 +1135,10 @@ pub fn summary_tables(r: &SummaryReport) -> Vec<Table> {
                     row.variable.into(),
                     g.clone().into(),
                     s.window_pct
-                        .map_or_else(|| window.to_owned(), |[a, b]| format!("{window} {a:.0}–{b:.0}"))
+                        .map_or_else(
+                            || window.to_owned(),
+                            |[a, b]| format!("{window} {a:.0}–{b:.0}"),
+                        )
                         .into(),
                     Cell::Count(s.n),
                     Cell::num(s.threshold, 2),

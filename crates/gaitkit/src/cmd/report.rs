@@ -53,9 +53,8 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<ExitCode> {
     bar.inc(1);
     let mut curves_config = plot::curves_config(&loaded, alpha, args.stats.method)?;
     // The study's paired designs over the cycle: one SPM{t} of a − b per design.
-    curves_config.designs = gaitstats::analysis::CurveDesignSpec::from_paired(
-        &loaded.study.analysis_config().paired,
-    );
+    curves_config.designs =
+        gaitstats::analysis::CurveDesignSpec::from_paired(&loaded.study.analysis_config().paired);
     let (model, runs) = plot::model_runs(&args.model, &bar)?;
     bar.set_message("analysis, curves, summary");
     // The summary reads the right-leg runs above; on a left-leg report it runs its own

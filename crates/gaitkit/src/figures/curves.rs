@@ -592,7 +592,11 @@ impl Figure for CurvesFigure {
             .unwrap_or_default();
         let names: Vec<&str> = groups.iter().map(|g| g.0.as_str()).collect();
         head.draw(&Text::new(
-            format!("Gait-cycle curves, {} ({})", names.join(" vs "), self.signs.heading()),
+            format!(
+                "Gait-cycle curves, {} ({})",
+                names.join(" vs "),
+                self.signs.heading()
+            ),
             (10, 8),
             font(17.0),
         ))?;

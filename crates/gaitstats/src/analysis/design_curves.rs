@@ -135,11 +135,8 @@ pub fn design_curves(
     config: &CurvesConfig,
     designs: &[CurveDesignSpec],
 ) -> Result<Vec<DesignCurves>, AnalysisError> {
-    let present_groups: std::collections::BTreeSet<&str> = cohort
-        .included()
-        .iter()
-        .map(|i| i.group.as_str())
-        .collect();
+    let present_groups: std::collections::BTreeSet<&str> =
+        cohort.included().iter().map(|i| i.group.as_str()).collect();
     let all: Vec<CurveLeg<'_>> = cohort
         .included()
         .iter()
@@ -204,20 +201,14 @@ pub fn design_curves(
                     .collect()
             };
             let (ca, cb) = (side(0), side(GRID_LEN));
-            let spm = spm_record(
-                config,
-                method,
-                SpmDesign::Paired,
-                reason.as_deref(),
-                || {
-                    let build = |rows: Vec<Vec<f64>>| {
-                        Curves::new(rows, GRID_LEN).map_err(|_| NotComputable::Numerical {
-                            detail: "paired curves",
-                        })
-                    };
-                    SpmT::paired(&build(ca)?, &build(cb)?)
-                },
-            );
+            let spm = spm_record(config, method, SpmDesign::Paired, reason.as_deref(), || {
+                let build = |rows: Vec<Vec<f64>>| {
+                    Curves::new(rows, GRID_LEN).map_err(|_| NotComputable::Numerical {
+                        detail: "paired curves",
+                    })
+                };
+                SpmT::paired(&build(ca)?, &build(cb)?)
+            });
             out.push(DesignCurves {
                 design: d.design(),
                 by: match d.pairing {

@@ -1406,8 +1406,7 @@ pub fn curves(
 ) -> Result<CurvesReport, AnalysisError> {
     if !config.designs.is_empty() {
         return Err(AnalysisError::Design(
-            "paired curve designs need the legs table (involved legs): use curves_with_legs"
-                .into(),
+            "paired curve designs need the legs table (involved legs): use curves_with_legs".into(),
         ));
     }
     let present_groups: BTreeSet<&str> =
@@ -1621,15 +1620,7 @@ pub fn regression_curves(
     let mut out = Vec::new();
     for g in groups {
         for v in variables {
-            out.push(regression(
-                &legs,
-                g,
-                *v,
-                x,
-                window,
-                config,
-                &present_groups,
-            ));
+            out.push(regression(&legs, g, *v, x, window, config, &present_groups));
         }
     }
     out

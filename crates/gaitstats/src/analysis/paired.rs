@@ -112,7 +112,10 @@ pub(super) fn pairs_of<'c, T: PairLeg>(
                         "only one visit of this leg is included",
                     )),
                     [first, middle @ .., last] => {
-                        out.push(Pair { a: *first, b: *last });
+                        out.push(Pair {
+                            a: *first,
+                            b: *last,
+                        });
                         for m in middle {
                             unmatched.push(Unmatched::of(
                                 m.key(),

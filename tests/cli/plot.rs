@@ -484,6 +484,13 @@ fn curves_signs_paper_flips_exactly_the_variables_plug_in_gait_signs_differently
         assert_eq!(a.len(), 6, "{colour}");
         assert_eq!(b.len(), 6, "{colour}");
         for (i, f) in flipped.iter().enumerate() {
+            if a[i].iter().all(|y| *y == a[i][0]) {
+                // A line pinned to the strip's edge (the fixture's t is far off the
+                // strip's scale for hip flexion and pelvic rotation): the same edge
+                // unflipped, the other edge flipped.
+                assert_eq!(a[i] == b[i], !*f, "panel {i} {colour}");
+                continue;
+            }
             let r = pearson(&a[i], &b[i]);
             let want = if *f { -1.0 } else { 1.0 };
             // Pixel coordinates are whole pixels: r is ±1 up to the rounding.

@@ -284,6 +284,16 @@ pub fn run(args: &AnalyzeArgs) -> anyhow::Result<ExitCode> {
     let config = args.config(&study)?;
     *study.analysis_config_mut() = config;
     let loaded = args.input.load_with(study)?;
+    // A group named on the command line must have legs: an analysis of an empty group
+    // is only nulls (issue 14: no silent empties).
+    if !args.groups.is_empty() {
+        for g in groups(&args.groups, 2, &loaded.study)? {
+            loaded
+                .clinic
+                .require_group(&g)
+                .with_context(|| format!("--groups {}", args.groups.join(",")))?;
+        }
+    }
     let report = loaded
         .clinic
         .analyze(&loaded.study)

@@ -2,9 +2,11 @@
 //! channels named, a legs-table fragment with `mg_terminal_swing`).
 //!
 //! Prints, per file, the cycles found per side and those skipped with the reason, and
-//! the files that could not be read. Exit codes: 0 when at least one file was imported
-//! (unreadable files are listed, not fatal, unless `--strict`); 1 when no file could be
-//! imported, with `--strict` on the first unreadable file, or on a bad option.
+//! the files that could not be read. Exit codes: 0 when at least one gait cycle was
+//! imported (unreadable files are listed, not fatal, unless `--strict`); 1 when no file
+//! could be imported, when the files read give no cycle at all (every skip reason is
+//! listed and no table is written), with `--strict` on the first unreadable file, or on
+//! a bad option.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -220,6 +222,15 @@ pub fn run(args: &ImportC3dArgs) -> anyhow::Result<ExitCode> {
     }
     // Trials must be unique per leg: two files with the same stem for one leg would clash.
     let rows: Vec<_> = files.iter().flat_map(FileImport::trials).collect();
+    if rows.is_empty() {
+        // Nothing to write: a header-only table would pass for an import (issue 14).
+        bail!(
+            "no gait cycle could be imported from {} file(s); nothing written to {}:\n  {}",
+            paths.len(),
+            args.out.display(),
+            no_cycle_reasons(&files, &rejected).join("\n  ")
+        );
+    }
     for (i, (k, _)) in rows.iter().enumerate() {
         if rows[..i].iter().any(|(o, _)| {
             o.patient_id == k.patient_id
@@ -264,6 +275,37 @@ pub fn run(args: &ImportC3dArgs) -> anyhow::Result<ExitCode> {
         }
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// Why each file gave no cycle: per side, every skipped foot-strike pair with its reason,
+/// or that the side has fewer than two foot strikes; then the files not read.
+fn no_cycle_reasons(files: &[FileImport], rejected: &[Rejected]) -> Vec<String> {
+    let mut out = Vec::new();
+    for f in files {
+        for s in &f.sides {
+            let side = s.side.letter();
+            if s.skipped.is_empty() {
+                // Every pair of consecutive foot strikes is a cycle or a skip.
+                out.push(format!(
+                    "{}: side {side}: fewer than two foot strikes of this side in EVENT",
+                    f.path.display()
+                ));
+            }
+            for k in &s.skipped {
+                out.push(format!(
+                    "{}: side {side}: cycle from frame {} to {} skipped: {}",
+                    f.path.display(),
+                    k.start_frame,
+                    k.end_frame,
+                    k.reason
+                ));
+            }
+        }
+    }
+    for r in rejected {
+        out.push(format!("{}: not read: {}", r.file.display(), r.error));
+    }
+    out
 }
 
 fn build_report<'a>(

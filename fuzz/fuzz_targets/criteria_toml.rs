@@ -1,0 +1,11 @@
+//! A criteria file (`gaitstats::Criteria::from_toml`) on arbitrary bytes.
+#![no_main]
+use libfuzzer_sys::fuzz_target;
+
+gaitkit_fuzz::bounded_allocator!();
+
+fuzz_target!(|data: &[u8]| {
+    gaitkit_fuzz::limit_allocations(data.len(), 16, 64 << 20);
+    let path = gaitkit_fuzz::to_shm("criteria.toml", data);
+    let _ = gaitstats::Criteria::from_toml(&path);
+});

@@ -1,0 +1,12 @@
+//! The legs table (`gaitstats::LegsTable::read`) on arbitrary bytes: an error or a table,
+//! never a panic.
+#![no_main]
+use libfuzzer_sys::fuzz_target;
+
+gaitkit_fuzz::bounded_allocator!();
+
+fuzz_target!(|data: &[u8]| {
+    gaitkit_fuzz::limit_allocations(data.len(), 16, 64 << 20);
+    let path = gaitkit_fuzz::to_shm("legs.csv", data);
+    let _ = gaitstats::LegsTable::read(&path);
+});

@@ -1,0 +1,11 @@
+//! A study file (`gait_study::Study::from_toml`) on arbitrary bytes.
+#![no_main]
+use libfuzzer_sys::fuzz_target;
+
+gaitkit_fuzz::bounded_allocator!();
+
+fuzz_target!(|data: &[u8]| {
+    gaitkit_fuzz::limit_allocations(data.len(), 16, 64 << 20);
+    let path = gaitkit_fuzz::to_shm("study.toml", data);
+    let _ = gait_study::Study::from_toml(&path);
+});

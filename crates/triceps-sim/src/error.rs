@@ -19,6 +19,15 @@ pub enum ModelError {
         value: String,
         reason: String,
     },
+    /// A parameter value outside the range in which a run finishes in reasonable time
+    /// and the model means something (`triceps_sim::params::RANGES`, docs/model.md).
+    #[error("parameter `{name}` = {value}: outside its allowed range [{min}, {max}] (docs/model.md, Parameters and their defaults)")]
+    OutOfRange {
+        name: String,
+        value: f64,
+        min: f64,
+        max: f64,
+    },
 }
 
 /// A posture file that cannot be read or used.

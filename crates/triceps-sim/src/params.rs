@@ -202,7 +202,70 @@ impl Default for Parameters {
     }
 }
 
+/// The allowed range of every numeric parameter: `(name, min, max)`, both ends included.
+///
+/// The bounds keep a run finite in time: the integrator's step follows the fastest time
+/// scale of the model, √(m/k) for a spring k on a mass m and m/c for a damper c, so a
+/// stiffness or damping far above the defaults (contact 1e12 N/m: ~1e3× more steps) or
+/// a tolerance far below them makes one run take hours; gravity beyond ±100 m/s² (10 g)
+/// or a simulated time beyond 10 s is no experiment of this model. Lengths are bounded by
+/// the bodies (≤ 0.5 m: no offset on a segment of Table 1 is longer), angles by ±45°.
+/// Each bound is stated in docs/model.md (Parameters and their defaults).
+pub const RANGES: &[(&str, f64, f64)] = &[
+    ("gravity_m_s2", -100.0, 100.0),
+    ("hip_half_width_m", 0.0, 0.5),
+    ("shoulder_half_width_m", 0.0, 0.5),
+    ("knee_valgus_deg", 0.0, 45.0),
+    ("toe_out_deg", 0.0, 45.0),
+    ("ankle_height_m", 0.0, 0.5),
+    ("ankle_to_heel_m", 0.0, 0.5),
+    ("pelvis_trunk_gap_m", 0.0, 0.5),
+    ("trunk_head_gap_m", 0.0, 0.5),
+    ("spine_spring_ap_m", 0.0, 0.5),
+    ("spine_spring_ml_m", 0.0, 0.5),
+    ("neck_spring_ap_m", 0.0, 0.5),
+    ("neck_spring_ml_m", 0.0, 0.5),
+    ("spine_spring_stiffness_n_per_m", 0.0, 1e6),
+    ("neck_spring_stiffness_n_per_m", 0.0, 1e6),
+    ("spring_damping_n_s_per_m", 0.0, 1e3),
+    ("spine_twist_stiffness_n_m_per_rad", 0.0, 1e5),
+    ("spine_twist_damping_n_m_s_per_rad", 0.0, 1e3),
+    ("neck_twist_stiffness_n_m_per_rad", 0.0, 1e5),
+    ("neck_twist_damping_n_m_s_per_rad", 0.0, 1e3),
+    ("muscle_shortening_m", 0.0, 0.2),
+    ("muscle_stiffness_n_per_m", 0.0, 1e5),
+    ("muscle_stiffness_both_n_per_m", 0.0, 1e5),
+    ("muscle_damping_n_s_per_m", 0.0, 1e3),
+    ("soleus_origin_posterior_m", 0.0, 0.5),
+    ("soleus_origin_distal_m", 0.0, 0.5),
+    ("gastrocnemius_origin_posterior_m", 0.0, 0.5),
+    ("gastrocnemius_origin_proximal_m", 0.0, 0.5),
+    ("insertion_posterior_m", 0.0, 0.5),
+    ("insertion_distal_m", 0.0, 0.5),
+    ("contact_stiffness_n_per_m", 1e3, 1e7),
+    ("contact_damping_ratio", 0.0, 10.0),
+    ("contact_reference_mass_kg", 0.01, 50.0),
+    ("friction_coefficient", 0.0, 5.0),
+    ("friction_slip_velocity_m_s", 1e-6, 1.0),
+    ("joint_stop_stiffness_n_m_per_rad", 0.0, 1e6),
+    ("joint_stop_damping_n_m_s_per_rad", 0.0, 1e4),
+    ("tolerance", 1e-12, 1e-2),
+    ("initial_step_s", 1e-12, 0.01),
+    ("max_step_s", 1e-6, 0.05),
+    ("min_step_s", 1e-15, 1e-4),
+    ("t_max_s", 0.001, 10.0),
+    ("max_steps", 1.0, 5e7),
+];
+
 impl Parameters {
+    /// The allowed range `[min, max]` of a numeric parameter (see [`RANGES`]).
+    pub fn range(name: &str) -> Option<(f64, f64)> {
+        RANGES
+            .iter()
+            .find(|(n, _, _)| *n == name)
+            .map(|&(_, lo, hi)| (lo, hi))
+    }
+
     /// Every parameter by name with its value, in declaration order.
     pub fn entries(&self) -> Vec<(String, toml::Value)> {
         match toml::Value::try_from(self) {
@@ -268,7 +331,8 @@ impl Parameters {
         Ok(())
     }
 
-    /// Check every value is finite and in its range.
+    /// Check every value is finite, of its sign, and inside its allowed range
+    /// ([`RANGES`]; [`ModelError::OutOfRange`] names the parameter, value and range).
     pub fn validate(&self) -> Result<(), ModelError> {
         for (name, v) in self.entries() {
             if let toml::Value::Float(x) = v {
@@ -307,6 +371,24 @@ impl Parameters {
                     name: name.into(),
                     value: x.to_string(),
                     reason: "must be positive".into(),
+                });
+            }
+        }
+        for (name, v) in self.entries() {
+            let x = match v {
+                toml::Value::Float(x) => x,
+                toml::Value::Integer(i) => i as f64,
+                _ => continue,
+            };
+            let Some((min, max)) = Parameters::range(&name) else {
+                continue;
+            };
+            if !(min..=max).contains(&x) {
+                return Err(ModelError::OutOfRange {
+                    name,
+                    value: x,
+                    min,
+                    max,
                 });
             }
         }

@@ -4,8 +4,9 @@
 //! every parameter in force.
 //!
 //! Exit codes: 0 success (runs that reach `t_max_s` without recoil are reported and
-//! flagged, not errors); 1 bad input (unknown posture, set, parameter or value;
-//! unreadable posture file; a start posture inside the floor).
+//! flagged, not errors); 1 bad input (unknown posture, set, parameter or value, a value
+//! outside its allowed range — docs/model.md lists them; unreadable posture file; a
+//! start posture inside the floor). On a terminal, stderr shows a progress bar per run.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -165,8 +166,12 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<ExitCode> {
         Some(path) => Some(TrajectoryWriter::create(path, &model)?),
         None => None,
     };
+    // Progress per run on a terminal's stderr only (24 runs take a few seconds; with
+    // a stiff contact or a tight tolerance, minutes).
+    let bar = super::plot::progress((cfg.muscles.len() * cfg.postures.len()) as u64);
     for &m in &cfg.muscles {
         for p in &cfg.postures {
+            bar.set_message(format!("{} × {}", p.name, m.name()));
             let what = || {
                 format!(
                     "posture `{}` × {} ({})",
@@ -184,8 +189,10 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<ExitCode> {
                 None => model.run(p, m, cfg.side).with_context(what)?,
             };
             runs.push(r);
+            bar.inc(1);
         }
     }
+    bar.finish_and_clear();
     if let Some(w) = trajectory {
         w.finish()?;
     }

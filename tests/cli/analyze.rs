@@ -605,3 +605,37 @@ fn kinetics_comparisons_are_skipped_without_the_columns() {
         &Value::Array(expected()["unit_leg"]["comparisons"].as_array().unwrap()[..11].to_vec()),
     );
 }
+
+/// Issue 14, item 5: `--groups` naming a group without legs (none in the table, or all
+/// removed by the criteria) is an error naming it, not a report of nulls.
+#[test]
+fn groups_without_legs_are_errors_naming_the_group() {
+    for (groups, empty) in [
+        ("hemiplegia,quadriplegia", "quadriplegia"),
+        ("idiopathic toe walking,diplegia", "idiopathic toe walking"),
+        ("nobody", "nobody"),
+    ] {
+        let out = gaitkit()
+            .args([
+                "analyze",
+                "--legs",
+                "tests/data/cohort_small/legs.csv",
+                "--kinematics",
+                "tests/data/cohort_small/kinematics.csv",
+                "--groups",
+                groups,
+                "--format",
+                "json",
+            ])
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(1), "{groups}");
+        assert!(out.stdout.is_empty(), "no report of an empty group");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.contains(&format!("--groups {groups}"))
+                && err.contains(&format!("group `{empty}` has no included legs")),
+            "{err}"
+        );
+    }
+}

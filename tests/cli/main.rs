@@ -2,6 +2,9 @@
 //! They run the release binary built by `cargo test --release --workspace`.
 
 mod analyze;
+/// C3D files built in memory (shared with gait-c3d's tests).
+#[path = "../../crates/gait-c3d/tests/support/build.rs"]
+mod c3d_build;
 mod c3d_info;
 mod cohort;
 mod common;

@@ -283,3 +283,57 @@ fn csv_format_prints_the_sections() {
         .stdout(predicate::str::contains("# runs"))
         .stdout(predicate::str::contains("muscle,change at recoil,toe_off"));
 }
+
+/// Issue 14, item 5: settings a run cannot finish with in reasonable time are refused
+/// before any run, naming the parameter, the value and the allowed range (docs/model.md).
+#[test]
+fn settings_that_cannot_finish_are_refused_with_the_range() {
+    for (set, want) in [
+        (
+            "contact_stiffness_n_per_m=1e12",
+            "parameter `contact_stiffness_n_per_m` = 1e12: outside its allowed range [1000, 1e7]",
+        ),
+        (
+            "gravity_m_s2=1e10",
+            "parameter `gravity_m_s2` = 1e10: outside its allowed range [-100, 100]",
+        ),
+        (
+            "tolerance=1e-15",
+            "parameter `tolerance` = 1e-15: outside its allowed range [1e-12, 0.01]",
+        ),
+        (
+            "t_max_s=3600",
+            "parameter `t_max_s` = 3600: outside its allowed range [0.001, 10]",
+        ),
+        (
+            "max_steps=1000000000",
+            "parameter `max_steps` = 1e9: outside its allowed range [1, 5e7]",
+        ),
+    ] {
+        let started = std::time::Instant::now();
+        gaitkit()
+            .args(["simulate", "--set", set])
+            .assert()
+            .code(1)
+            .stdout(predicate::str::is_empty())
+            .stderr(predicate::str::contains(format!("--set {set}")))
+            .stderr(predicate::str::contains(want));
+        // Refused up front, not after running (a full default sweep takes seconds).
+        assert!(started.elapsed().as_secs_f64() < 30.0);
+    }
+    // The bounds themselves are accepted (one short run each).
+    gaitkit()
+        .args([
+            "simulate",
+            "--posture",
+            "standing",
+            "--muscle",
+            "soleus",
+            "--set",
+            "contact_stiffness_n_per_m=1e7",
+            "--set",
+            "gravity_m_s2=-100",
+        ])
+        .assert()
+        .code(0);
+}

@@ -83,7 +83,11 @@ impl Capture {
             return Err(C3dError::Truncated {
                 path: path.to_owned(),
                 section: "data section",
-                needed: p.data_start + (p.frames_declared as u64 * p.frame_bytes) as usize,
+                needed: usize::try_from(
+                    (p.data_start as u64)
+                        .saturating_add((p.frames_declared as u64).saturating_mul(p.frame_bytes)),
+                )
+                .unwrap_or(usize::MAX),
                 len: file.len,
             });
         }
@@ -373,13 +377,15 @@ fn read_events(
         }
         match (side, kind) {
             (Some(side), Some(kind)) => {
-                let capture_frame = (time_s * rate).round() as i64 + 1;
+                // Saturating: a time beyond any capture gives a frame outside the
+                // stored ones (its cycle is skipped as outside the data), never a wrap.
+                let capture_frame = ((time_s * rate).round() as i64).saturating_add(1);
                 events.push(GaitEvent {
                     side,
                     kind,
                     time_s,
                     capture_frame,
-                    index: capture_frame - first_frame,
+                    index: capture_frame.saturating_sub(first_frame),
                 });
             }
             _ => other += 1,

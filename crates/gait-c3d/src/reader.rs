@@ -314,15 +314,23 @@ pub struct Points {
 impl Points {
     /// Sample of point `point` at stored frame `frame` (0-based): `None` when missing.
     pub fn get(&self, frame: usize, point: usize) -> Option<[f64; 3]> {
-        let s = self.samples.get(frame * self.count + point)?;
+        let s = self.samples.get(self.index(frame, point)?)?;
         (s[3] >= 0.0).then_some([s[0], s[1], s[2]])
     }
 
     /// The residual of a sample (negative: missing).
     pub fn residual(&self, frame: usize, point: usize) -> f64 {
-        self.samples
-            .get(frame * self.count + point)
+        self.index(frame, point)
+            .and_then(|i| self.samples.get(i))
             .map_or(-1.0, |s| s[3])
+    }
+
+    /// Position of a sample in `samples` (`None` past the points or on overflow).
+    fn index(&self, frame: usize, point: usize) -> Option<usize> {
+        if point >= self.count {
+            return None;
+        }
+        frame.checked_mul(self.count)?.checked_add(point)
     }
 }
 
@@ -352,7 +360,8 @@ impl Analogs {
         if channel >= self.count {
             return None;
         }
-        self.values.get(sample * self.count + channel).copied()
+        let i = sample.checked_mul(self.count)?.checked_add(channel)?;
+        self.values.get(i).copied()
     }
 
     /// One channel, all samples.
@@ -803,17 +812,37 @@ fn parameter(
 }
 
 /// An integer parameter read as unsigned 16-bit (writers store counts above 32767 so).
-fn count_param(params: &ParameterSection, group: &str, name: &str) -> Option<usize> {
-    let p = params.get(group, name)?;
-    match &p.value {
+/// A count stored as a float must be a whole number in 0..=65535, as a 16-bit one is:
+/// a larger one would size the labels and the frame before the file can bound them.
+fn count_param(
+    path: &Path,
+    params: &ParameterSection,
+    group: &str,
+    name: &str,
+) -> Result<Option<usize>, C3dError> {
+    let Some(p) = params.get(group, name) else {
+        return Ok(None);
+    };
+    Ok(match &p.value {
         Value::Ints(v) => v.first().map(|&x| usize::from(x as u16)),
         Value::Bytes(v) => v.first().map(|&x| usize::from(x as u8)),
-        Value::Floats(v) => v
-            .first()
-            .filter(|x| x.is_finite() && **x >= 0.0)
-            .map(|&x| x as usize),
+        Value::Floats(v) => match v.first() {
+            None => None,
+            Some(&x) if x.is_finite() && x >= 0.0 && x <= f32::from(u16::MAX) => {
+                Some(x as usize)
+            }
+            Some(_) => {
+                return Err(C3dError::BadParameter {
+                    path: path.to_owned(),
+                    group: group.into(),
+                    name: name.into(),
+                    value: p.describe(),
+                    reason: "a count must be a whole number from 0 to 65535".into(),
+                })
+            }
+        },
         Value::Text(_) => None,
-    }
+    })
 }
 
 fn read_data(
@@ -826,7 +855,7 @@ fn read_data(
 ) -> Result<(Points, Analogs), C3dError> {
     let mut warn =
         |offset: Option<usize>, message: String| warnings.push(Warning { offset, message });
-    let point_count = match count_param(params, "POINT", "USED") {
+    let point_count = match count_param(path, params, "POINT", "USED")? {
         Some(n) => {
             if n != usize::from(header.points) {
                 warn(
@@ -859,7 +888,7 @@ fn read_data(
     } else {
         0
     };
-    let frames_declared = match count_param(params, "POINT", "FRAMES") {
+    let frames_declared = match count_param(path, params, "POINT", "FRAMES")? {
         Some(n) if n != 0 => {
             if n != header_frames {
                 warn(
@@ -893,7 +922,7 @@ fn read_data(
     } else {
         param_rate
     };
-    let analog_count = match count_param(params, "ANALOG", "USED") {
+    let analog_count = match count_param(path, params, "ANALOG", "USED")? {
         Some(n) => n,
         None => {
             let spf = usize::from(header.analog_samples_per_frame);
@@ -935,7 +964,13 @@ fn read_data(
     let analog_float = header.scale < 0.0;
     let pw = if point_float { 4 } else { 2 };
     let aw = if analog_float { 4 } else { 2 };
-    let frame_bytes = point_count as u64 * 4 * pw + (analog_count * per_frame) as u64 * aw;
+    // Counts are at most 65535 (16-bit) but samples per frame come from a float ratio
+    // (saturated to usize::MAX at worst): saturating arithmetic, then bounded by the file.
+    let frame_bytes = (point_count as u64 * 4 * pw).saturating_add(
+        (analog_count as u64)
+            .saturating_mul(per_frame as u64)
+            .saturating_mul(aw),
+    );
     let data_start = header.data_block.saturating_sub(1) * BLOCK;
     if header.data_block == 0 && frames_declared > 0 && frame_bytes > 0 {
         return Err(C3dError::Header {
@@ -975,10 +1010,12 @@ fn read_data(
         labels.resize(point_count, String::new());
     }
     labels.truncate(point_count);
+    // frames ≤ (file bytes) / frame_bytes here, so both capacities are at most 4× the
+    // data section (an f64 per stored 2- or 4-byte value) and cannot overflow.
     let mut samples = Vec::with_capacity(if frame_bytes == 0 {
         0
     } else {
-        frames * point_count
+        frames.saturating_mul(point_count)
     });
     let mut alabels = params.joined_strings("ANALOG", "LABELS");
     if alabels.len() < analog_count {
@@ -1028,7 +1065,9 @@ fn read_data(
     let mut values = Vec::with_capacity(if frame_bytes == 0 {
         0
     } else {
-        frames * per_frame * analog_count
+        frames
+            .saturating_mul(per_frame)
+            .saturating_mul(analog_count)
     });
     let abs_scale = scale.abs();
     let mut at = data_start;

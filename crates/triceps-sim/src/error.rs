@@ -2,6 +2,15 @@
 
 use std::path::PathBuf;
 
+/// A number as a person writes it: `1e12`, `1e-15`, `0.67`, `1000`.
+fn num(x: f64) -> String {
+    if x != 0.0 && x.is_finite() && (x.abs() >= 1e6 || x.abs() < 1e-3) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}
+
 /// A model that cannot be built or a parameter that cannot be used.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
@@ -21,7 +30,7 @@ pub enum ModelError {
     },
     /// A parameter value outside the range in which a run finishes in reasonable time
     /// and the model means something (`triceps_sim::params::RANGES`, docs/model.md).
-    #[error("parameter `{name}` = {value}: outside its allowed range [{min}, {max}] (docs/model.md, Parameters and their defaults)")]
+    #[error("parameter `{name}` = {}: outside its allowed range [{}, {}] (docs/model.md, Parameters and their defaults)", num(*value), num(*min), num(*max))]
     OutOfRange {
         name: String,
         value: f64,

@@ -7,5 +7,5 @@ gaitkit_fuzz::bounded_allocator!();
 fuzz_target!(|data: &[u8]| {
     gaitkit_fuzz::limit_allocations(data.len(), 16, 64 << 20);
     let path = gaitkit_fuzz::to_shm("criteria.toml", data);
-    let _ = gaitstats::Criteria::from_toml(&path);
+    gaitkit_fuzz::run::toml::criteria_toml(&path);
 });

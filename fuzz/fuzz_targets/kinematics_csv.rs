@@ -7,5 +7,5 @@ gaitkit_fuzz::bounded_allocator!();
 fuzz_target!(|data: &[u8]| {
     gaitkit_fuzz::limit_allocations(data.len(), 16, 64 << 20);
     let path = gaitkit_fuzz::to_shm("kinematics.csv", data);
-    let _ = gaitstats::Kinematics::read(&[path]);
+    gaitkit_fuzz::run::csv::kinematics_csv(&path);
 });

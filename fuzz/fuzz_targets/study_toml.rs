@@ -7,5 +7,5 @@ gaitkit_fuzz::bounded_allocator!();
 fuzz_target!(|data: &[u8]| {
     gaitkit_fuzz::limit_allocations(data.len(), 16, 64 << 20);
     let path = gaitkit_fuzz::to_shm("study.toml", data);
-    let _ = gait_study::Study::from_toml(&path);
+    gaitkit_fuzz::run::toml::study_toml(&path);
 });

@@ -1,6 +1,13 @@
 //! Helpers shared by the fuzz targets: inputs written to `/dev/shm` for the readers that
 //! take a path, and an allocator that turns any single oversized allocation into a crash.
 
+/// The targets' bodies (shared with the stable corpus-replay tests).
+pub mod run {
+    pub mod c3d;
+    pub mod csv;
+    pub mod toml;
+}
+
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicUsize, Ordering};

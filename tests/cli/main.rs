@@ -9,6 +9,7 @@ mod c3d_info;
 mod cohort;
 mod common;
 mod curves;
+mod fuzz_corpus;
 mod import_c3d;
 mod patient;
 mod plot;

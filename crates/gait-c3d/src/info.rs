@@ -29,7 +29,8 @@ pub fn file_events(file: &C3dFile) -> (Vec<FileEvent>, Vec<Warning>) {
     let rate = file.points.rate;
     let frame = |t: f64| -> i64 {
         if rate > 0.0 && t.is_finite() {
-            (t * rate).round() as i64 + 1
+            // Saturating: an event far beyond any capture never wraps (issue 14).
+            ((t * rate).round() as i64).saturating_add(1)
         } else {
             0
         }
@@ -41,7 +42,7 @@ pub fn file_events(file: &C3dFile) -> (Vec<FileEvent>, Vec<Warning>) {
         let contexts = p.joined_strings("EVENT", "CONTEXTS");
         let labels = p.joined_strings("EVENT", "LABELS");
         let times = p.joined_numbers("EVENT", "TIMES");
-        let pairs = times.len() >= 2 * n;
+        let pairs = times.len() >= n.saturating_mul(2);
         if n > 0 && (labels.len() < n || !(pairs || times.len() == n)) {
             warnings.push(Warning {
                 offset: Some(used.offset),

@@ -12,6 +12,8 @@
 pub enum Val {
     Ints(Vec<i16>),
     Floats(Vec<f32>),
+    /// Floats of dims [2, count] (as `EVENT:TIMES`: minutes, seconds).
+    Pairs(Vec<f32>),
     /// Strings padded to a common width: dims [width, count].
     Strs(Vec<String>),
     /// One character string (dims [len]).
@@ -155,7 +157,7 @@ impl Spec {
                 "LABELS",
                 Val::Strs(self.events.iter().map(|e| e.1.clone()).collect()),
             ),
-            p("EVENT", "TIMES", Val::Floats(times)),
+            p("EVENT", "TIMES", Val::Pairs(times)),
             p("FORCE_PLATFORM", "USED", Val::Ints(vec![1])),
             p("FORCE_PLATFORM", "TYPE", Val::Ints(vec![2])),
             p("FORCE_PLATFORM", "ZERO", Val::Ints(vec![1, 10])),
@@ -215,6 +217,15 @@ impl Spec {
                     body.push(4);
                     body.push(1);
                     body.push(v.len() as u8);
+                    for x in v {
+                        body.extend_from_slice(&x.to_le_bytes());
+                    }
+                }
+                Val::Pairs(v) => {
+                    body.push(4);
+                    body.push(2);
+                    body.push(2);
+                    body.push((v.len() / 2) as u8);
                     for x in v {
                         body.extend_from_slice(&x.to_le_bytes());
                     }

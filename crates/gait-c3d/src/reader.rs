@@ -763,8 +763,12 @@ fn parameter(
             ))
         }
     };
-    // At most 7 dimensions of at most 255: fits in u64 and is checked before use.
-    let count: u64 = dims.iter().map(|&d| d as u64).product();
+    // Up to 255 dimensions of up to 255 each (the standard says 7, files say anything):
+    // a saturating product, checked against the record before use (issue 14: the plain
+    // product overflowed on a fuzzed file with 255 dimensions).
+    let count: u64 = dims
+        .iter()
+        .fold(1u64, |acc, &d| acc.saturating_mul(d as u64));
     let data_end = (dims_end as u64).saturating_add(count.saturating_mul(width as u64));
     if data_end > record_end as u64 {
         return Err(r.bad(

@@ -276,3 +276,35 @@ fn extreme_counts_in_header_and_parameters_are_bounded() {
         let _ = exercise("event_time.c3d", &s.build());
     }
 }
+
+/// Found by the `c3d` fuzz target (fuzz/README.md): a parameter with more dimensions
+/// than the standard's 7 (up to 255 of up to 255 each) overflowed the product of its
+/// dimensions ("attempt to multiply with overflow" in reader::parameter). Now the
+/// product saturates and the record is refused as running past the next one.
+#[test]
+fn a_parameter_with_255_dimensions_is_an_error_not_an_overflow() {
+    for (ndims, d) in [(8usize, 255u8), (20, 255), (255, 255), (255, 1), (9, 16)] {
+        let mut spec = walking(2);
+        spec.extra.push(Param {
+            group: "POINT".into(),
+            name: "DIMS".into(),
+            value: Val::Raw {
+                kind: 2,
+                dims: vec![d; ndims],
+                data: vec![0; 4],
+            },
+        });
+        let r = exercise("many_dims.c3d", &spec.build());
+        if d == 1 {
+            // 255 dimensions of 1: one integer; the file reads (a gap after the record
+            // is tolerated) and imports.
+            assert_eq!(r.unwrap().sides[0].cycles.len(), 2);
+            continue;
+        }
+        let e = r.unwrap_err();
+        assert!(
+            matches!(e, C3dError::Parameters { .. }) && e.to_string().contains("run past the record"),
+            "{e}"
+        );
+    }
+}

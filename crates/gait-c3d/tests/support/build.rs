@@ -18,6 +18,8 @@ pub enum Val {
     Strs(Vec<String>),
     /// One character string (dims [len]).
     Str(String),
+    /// A record body as stored: type byte, dimensions, data bytes (for malformed ones).
+    Raw { kind: i8, dims: Vec<u8>, data: Vec<u8> },
 }
 
 /// A parameter: group, name, value.
@@ -229,6 +231,12 @@ impl Spec {
                     for x in v {
                         body.extend_from_slice(&x.to_le_bytes());
                     }
+                }
+                Val::Raw { kind, dims, data } => {
+                    body.push(*kind as u8);
+                    body.push(dims.len() as u8);
+                    body.extend_from_slice(dims);
+                    body.extend_from_slice(data);
                 }
                 Val::Strs(v) => {
                     let w = v.iter().map(String::len).max().unwrap_or(0).max(1);

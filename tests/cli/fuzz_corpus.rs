@@ -16,7 +16,10 @@ use crate::common::root;
 fn inputs(target: &str) -> (Vec<PathBuf>, Vec<PathBuf>) {
     let list = |dir: PathBuf| -> Vec<PathBuf> {
         let mut v: Vec<PathBuf> = match std::fs::read_dir(&dir) {
-            Ok(r) => r.map(|e| e.unwrap().path()).filter(|p| p.is_file()).collect(),
+            Ok(r) => r
+                .map(|e| e.unwrap().path())
+                .filter(|p| p.is_file() && p.extension().is_none_or(|e| e != "md"))
+                .collect(),
             Err(_) => Vec::new(),
         };
         v.sort();

@@ -10,11 +10,16 @@ use std::path::{Path, PathBuf};
 #[path = "../../../fuzz/src/run/c3d.rs"]
 mod run;
 
+/// The files of `fuzz/<dir>` (none when the directory does not exist: git keeps no
+/// empty regressions directory).
 fn inputs(dir: &str) -> Vec<PathBuf> {
     let d = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz").join(dir);
     let mut v: Vec<PathBuf> = match std::fs::read_dir(&d) {
-        Ok(r) => r.map(|e| e.unwrap().path()).filter(|p| p.is_file()).collect(),
-        Err(e) => panic!("{}: {e}", d.display()),
+        Ok(r) => r
+            .map(|e| e.unwrap().path())
+            .filter(|p| p.is_file() && p.extension().is_none_or(|e| e != "md"))
+            .collect(),
+        Err(_) => Vec::new(),
     };
     v.sort();
     v

@@ -35,7 +35,11 @@ fn inputs(target: &str) -> (Vec<PathBuf>, Vec<PathBuf>) {
 /// files), so the test fails if the corpus is lost or the entry point stops reading.
 fn replay(target: &str, run: fn(&std::path::Path) -> bool, min_ok: usize) {
     let (corpus, regressions) = inputs(target);
-    assert!(corpus.len() >= 5, "{target}: {} corpus inputs", corpus.len());
+    assert!(
+        corpus.len() >= 5,
+        "{target}: {} corpus inputs",
+        corpus.len()
+    );
     let ok = corpus.iter().chain(&regressions).filter(|p| run(p)).count();
     assert!(ok >= min_ok, "{target}: only {ok} inputs accepted");
 }

@@ -438,7 +438,12 @@ fn the_five_c3dio_crash_classes_import_or_fail_cleanly() {
     // 1. A valid file with 54 events (13 strides per side): every cycle imported.
     let f = built(tmp.path(), "many_events.c3d", &walking(13));
     let o = import(&f, &out);
-    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
     let (_, rows) = read_csv(&out);
     assert_eq!(rows.len(), 2 * 13 * 101);
     // 2. EVENT:USED negative: an error naming the file and the parameter.
@@ -453,20 +458,32 @@ fn the_five_c3dio_crash_classes_import_or_fail_cleanly() {
     assert_eq!(o.status.code(), Some(1));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(
-        err.contains("neg_used.c3d") && err.contains("EVENT:USED = [-1]") && !err.contains("panick"),
+        err.contains("neg_used.c3d")
+            && err.contains("EVENT:USED = [-1]")
+            && !err.contains("panick"),
         "{err}"
     );
     // 3. FORCE_PLATFORM:CHANNEL missing: imported.
     let mut s = walking(3);
     s.drop.push("FORCE_PLATFORM:CHANNEL".into());
     let o = import(&built(tmp.path(), "no_fp_channel.c3d", &s), &out);
-    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
     assert_eq!(read_csv(&out).1.len(), 2 * 3 * 101);
     // 4. Analog count 0 in the header: the parameters decide; imported.
     let mut s = walking(3);
     s.header_words.push((3, 0));
     let o = import(&built(tmp.path(), "analog0.c3d", &s), &out);
-    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
     // 5. Analog samples per frame = −1 and no ANALOG:RATE: frames of 65535 × 2 analog
     // values cannot be in the file: an error naming it, in bounded memory.
     let mut s = walking(3);
@@ -534,6 +551,11 @@ fn an_import_without_any_cycle_is_an_error_with_the_reasons() {
         .arg(&out)
         .output()
         .unwrap();
-    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
     assert_eq!(read_csv(&out).1.len(), 2 * 2 * 101);
 }

@@ -832,9 +832,7 @@ fn count_param(
         Value::Bytes(v) => v.first().map(|&x| usize::from(x as u8)),
         Value::Floats(v) => match v.first() {
             None => None,
-            Some(&x) if x.is_finite() && x >= 0.0 && x <= f32::from(u16::MAX) => {
-                Some(x as usize)
-            }
+            Some(&x) if x.is_finite() && x >= 0.0 && x <= f32::from(u16::MAX) => Some(x as usize),
             Some(_) => {
                 return Err(C3dError::BadParameter {
                     path: path.to_owned(),

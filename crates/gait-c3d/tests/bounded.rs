@@ -13,7 +13,7 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::path::Path;
 
-use gait_c3d::{import_capture, Capture, C3dError, ImportOptions, Side};
+use gait_c3d::{import_capture, C3dError, Capture, ImportOptions, Side};
 
 #[path = "support/build.rs"]
 mod build;
@@ -95,7 +95,13 @@ fn a_valid_file_with_53_or_more_events_imports_every_cycle() {
         assert!(n >= 54, "{n}");
         let f = exercise("many_events.c3d", &spec.build()).unwrap();
         for side in &f.sides {
-            assert_eq!(side.cycles.len(), strides, "{:?}: {:?}", side.side, side.skipped);
+            assert_eq!(
+                side.cycles.len(),
+                strides,
+                "{:?}: {:?}",
+                side.side,
+                side.skipped
+            );
             assert!(side.skipped.is_empty(), "{:?}", side.skipped);
             // Foot off at 60 % of each 40-frame stride.
             for c in &side.cycles {
@@ -123,7 +129,10 @@ fn event_used_negative_is_an_error_naming_it() {
             matches!(&e, C3dError::BadParameter { group, name, .. } if group == "EVENT" && name == "USED"),
             "{e:?}"
         );
-        assert!(msg.contains("EVENT:USED") && msg.contains(&used.to_string()), "{msg}");
+        assert!(
+            msg.contains("EVENT:USED") && msg.contains(&used.to_string()),
+            "{msg}"
+        );
     }
     // More events declared than the file lists: an error naming the counts.
     let mut spec = walking(3);
@@ -132,7 +141,9 @@ fn event_used_negative_is_an_error_naming_it() {
         name: "USED".into(),
         value: Val::Ints(vec![i16::MAX]),
     });
-    let msg = exercise("big_used.c3d", &spec.build()).unwrap_err().to_string();
+    let msg = exercise("big_used.c3d", &spec.build())
+        .unwrap_err()
+        .to_string();
     assert!(msg.contains("EVENT:USED = 32767"), "{msg}");
 }
 
@@ -150,7 +161,12 @@ fn force_platform_channel_missing_is_read() {
             spec.drop.push(format!("FORCE_PLATFORM:{n}"));
         }
     }
-    assert_eq!(exercise("fp_used_only.c3d", &spec.build()).unwrap().sides[0].cycles.len(), 3);
+    assert_eq!(
+        exercise("fp_used_only.c3d", &spec.build()).unwrap().sides[0]
+            .cycles
+            .len(),
+        3
+    );
 }
 
 #[test]
@@ -196,7 +212,12 @@ fn analog_samples_per_frame_minus_one_is_bounded() {
     // ANALOG:USED = −1 (65535 channels): the frame size exceeds the file, so no frame
     // is read (an error for import: the data section is too short), and nothing is
     // allocated from the declared sizes.
-    for (drop_rate, used) in [(false, None), (true, None), (true, Some(-1i16)), (false, Some(-1))] {
+    for (drop_rate, used) in [
+        (false, None),
+        (true, None),
+        (true, Some(-1i16)),
+        (false, Some(-1)),
+    ] {
         let mut spec = walking(3);
         spec.header_words.push((10, 0xFFFF));
         if drop_rate {
@@ -303,7 +324,8 @@ fn a_parameter_with_255_dimensions_is_an_error_not_an_overflow() {
         }
         let e = r.unwrap_err();
         assert!(
-            matches!(e, C3dError::Parameters { .. }) && e.to_string().contains("run past the record"),
+            matches!(e, C3dError::Parameters { .. })
+                && e.to_string().contains("run past the record"),
             "{e}"
         );
     }

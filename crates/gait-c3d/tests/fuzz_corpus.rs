@@ -13,7 +13,9 @@ mod run;
 /// The files of `fuzz/<dir>` (none when the directory does not exist: git keeps no
 /// empty regressions directory).
 fn inputs(dir: &str) -> Vec<PathBuf> {
-    let d = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz").join(dir);
+    let d = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../fuzz")
+        .join(dir);
     let mut v: Vec<PathBuf> = match std::fs::read_dir(&d) {
         Ok(r) => r
             .map(|e| e.unwrap().path())

@@ -19,7 +19,11 @@ pub enum Val {
     /// One character string (dims [len]).
     Str(String),
     /// A record body as stored: type byte, dimensions, data bytes (for malformed ones).
-    Raw { kind: i8, dims: Vec<u8>, data: Vec<u8> },
+    Raw {
+        kind: i8,
+        dims: Vec<u8>,
+        data: Vec<u8>,
+    },
 }
 
 /// A parameter: group, name, value.
@@ -74,7 +78,11 @@ pub fn pig_labels() -> Vec<String> {
 /// `n` alternating events per side over the capture: each side strikes every
 /// `stride_s` seconds and lifts off 60 % of the stride later; the right side half a
 /// stride after the left. Events are returned interleaved in time order.
-pub fn gait_events(strides_per_side: usize, stride_s: f32, start_s: f32) -> Vec<(String, String, f32)> {
+pub fn gait_events(
+    strides_per_side: usize,
+    stride_s: f32,
+    start_s: f32,
+) -> Vec<(String, String, f32)> {
     let mut v = Vec::new();
     for k in 0..=strides_per_side {
         for (side, offset) in [("Left", 0.0f32), ("Right", 0.5f32)] {
@@ -124,10 +132,18 @@ impl Spec {
             p("POINT", "USED", Val::Ints(vec![self.labels.len() as i16])),
             p("POINT", "SCALE", Val::Floats(vec![-1.0])),
             p("POINT", "RATE", Val::Floats(vec![self.rate])),
-            p("POINT", "FRAMES", Val::Ints(vec![self.frames as u16 as i16])),
+            p(
+                "POINT",
+                "FRAMES",
+                Val::Ints(vec![self.frames as u16 as i16]),
+            ),
             p("POINT", "LABELS", Val::Strs(self.labels.clone())),
             p("POINT", "MOMENT_UNITS", Val::Str("Nmm".into())),
-            p("ANALOG", "USED", Val::Ints(vec![self.analog_channels as i16])),
+            p(
+                "ANALOG",
+                "USED",
+                Val::Ints(vec![self.analog_channels as i16]),
+            ),
             p(
                 "ANALOG",
                 "RATE",
@@ -136,14 +152,22 @@ impl Spec {
             p(
                 "ANALOG",
                 "LABELS",
-                Val::Strs((1..=self.analog_channels).map(|i| format!("EMG{i}")).collect()),
+                Val::Strs(
+                    (1..=self.analog_channels)
+                        .map(|i| format!("EMG{i}"))
+                        .collect(),
+                ),
             ),
             p(
                 "ANALOG",
                 "UNITS",
                 Val::Strs(vec!["V".to_owned(); self.analog_channels]),
             ),
-            p("ANALOG", "SCALE", Val::Floats(vec![1.0; self.analog_channels])),
+            p(
+                "ANALOG",
+                "SCALE",
+                Val::Floats(vec![1.0; self.analog_channels]),
+            ),
             p("ANALOG", "OFFSET", Val::Ints(vec![0; self.analog_channels])),
             p("ANALOG", "GEN_SCALE", Val::Floats(vec![1.0])),
             p("TRIAL", "DATE", Val::Ints(vec![2024, 5, 1])),
@@ -165,7 +189,11 @@ impl Spec {
             p("FORCE_PLATFORM", "ZERO", Val::Ints(vec![1, 10])),
             p("FORCE_PLATFORM", "CORNERS", Val::Floats(vec![0.0; 12])),
             p("FORCE_PLATFORM", "ORIGIN", Val::Floats(vec![0.0; 3])),
-            p("FORCE_PLATFORM", "CHANNEL", Val::Ints(vec![1, 2, 1, 2, 1, 2])),
+            p(
+                "FORCE_PLATFORM",
+                "CHANNEL",
+                Val::Ints(vec![1, 2, 1, 2, 1, 2]),
+            ),
         ];
         v.retain(|x| !self.drop.contains(&format!("{}:{}", x.group, x.name)));
         for r in &self.replace {
@@ -291,7 +319,8 @@ impl Spec {
             for (i, _) in self.labels.iter().enumerate() {
                 let base = 10.0 + i as f32;
                 for c in 0..3 {
-                    let v = base + (c as f32 + 1.0) * (2.0 * std::f32::consts::PI * t + c as f32).sin();
+                    let v =
+                        base + (c as f32 + 1.0) * (2.0 * std::f32::consts::PI * t + c as f32).sin();
                     data.extend_from_slice(&v.to_le_bytes());
                 }
                 data.extend_from_slice(&0.0f32.to_le_bytes());

@@ -9,6 +9,9 @@
 //! single allocation of each thread: it must stay under 8 × the file's length + 16 MiB
 //! (a decoded f64 sample is at most 4× the 2 bytes it comes from).
 
+// The crate's error carries the file's path and the offending value, as the library does.
+#![allow(clippy::result_large_err)]
+
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::path::Path;

@@ -378,28 +378,22 @@ fn constant_variable_is_not_computable() {
 
 #[test]
 fn missing_group_is_null_with_reason() {
-    let j = run_json("analyze", &["--groups", "hemiplegia,quadriplegia"]);
-    let why = "group `quadriplegia` has no observations";
-    for d in j["descriptives"].as_array().unwrap() {
-        if d["group"] == "quadriplegia" {
-            assert_eq!(d["n"], 0);
-            assert_eq!(d["mean"], Value::Null);
-            assert_eq!(d["reason"], why);
-        }
-    }
-    for c in j["correlations"].as_array().unwrap() {
-        if c["group"] == "quadriplegia" {
-            assert_eq!(c["rho"], Value::Null);
-            assert_eq!(c["reason"], why);
-        }
-    }
-    for c in j["comparisons"].as_array().unwrap() {
-        assert_eq!(c["n_b"], 0);
-        assert_eq!(c["t"], Value::Null);
-        assert_eq!(c["mean_b"], Value::Null);
-        assert!(c["mean_a"].is_number());
-        assert_eq!(c["reason"], why);
-    }
+    // Issue 14 (no silent empties): `--groups` naming a group without legs used to give
+    // nulls with the reason "group `quadriplegia` has no observations"; now the CLI
+    // refuses it, naming the group (the library's analysis keeps the null-with-reason
+    // contract for a study's own groups).
+    let out = gaitkit()
+        .args(["analyze", "--legs", LEGS, "--kinematics", KIN])
+        .args(["--groups", "hemiplegia,quadriplegia", "--format", "json"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert!(out.stdout.is_empty());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("group `quadriplegia` has no included legs"),
+        "{err}"
+    );
 }
 
 #[test]

@@ -724,6 +724,7 @@ fn legs_merge_sets_the_emg_flag_and_lists_every_leg() {
         .arg(tmp.path().join("k.csv"))
         .assert()
         .success();
+}
 
 /// Writes a built C3D file into `dir`.
 fn built(dir: &Path, name: &str, spec: &crate::c3d_build::Spec) -> std::path::PathBuf {

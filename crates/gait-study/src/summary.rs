@@ -457,7 +457,10 @@ fn summary_regressions(study: &Study, clinic: &ClinicInput<'_>) -> Result<Regres
         tails: Tails::Two,
         ..CurvesConfig::default()
     };
-    let has = |p: Parameter| clinic.kinematics.columns().contains(&p.source().0);
+    let has = |p: Parameter| {
+        p.curve_source()
+            .is_some_and(|(c, _)| clinic.kinematics.columns().contains(&c))
+    };
     let present: Vec<Parameter> = PROXIMAL
         .iter()
         .map(|p| p.clinic)
@@ -536,7 +539,7 @@ fn cell_spm(p: &Proximal, group: &str, window: &str, regs: &Regressions) -> Cell
         };
         cell.reason = Some(format!(
             "the kinematics have no `{}` column (needed for {})",
-            missing.source().0.name(),
+            missing.curve_source().map_or("", |(c, _)| c.name()),
             missing.name()
         ));
         return cell;

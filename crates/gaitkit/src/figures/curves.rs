@@ -41,7 +41,7 @@ impl Signs {
     pub fn factor(self, parameter: Parameter) -> f64 {
         match self {
             // Paper = sign × Plug-in Gait with sign ±1, so Plug-in Gait = sign × paper.
-            Signs::Pig => parameter.source().1,
+            Signs::Pig => parameter.curve_source().map_or(1.0, |(_, sign)| sign),
             Signs::Paper => 1.0,
         }
     }

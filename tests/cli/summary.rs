@@ -333,7 +333,7 @@ fn summary_verdicts_rest_on_the_spm_regressions() {
                 .filter(|k| k["in_window"] == true)
                 .map(|k| k["sign"].as_f64().unwrap())
                 .collect();
-            let agree = inside.iter().any(|s| *s == direction);
+            let agree = inside.contains(&direction);
             let against = inside.iter().any(|s| *s != direction);
             let n = c["spm"]["n"]
                 .as_u64()

@@ -113,7 +113,7 @@ def test_analysis_settings_as_keyword_arguments_equal_the_cli_flags():
 def test_a_bad_analysis_setting_names_the_keyword():
     with pytest.raises(gaitkit.StudyError, match=r"windows='swing': no such window"):
         gaitkit.analyze(LEGS, KINEMATICS, windows="swing")
-    with pytest.raises(gaitkit.StudyError, match=r"compare='knee_flexion': expected PARAM@WINDOW"):
+    with pytest.raises(gaitkit.StudyError, match=r"compare='knee_flexion': `knee_flexion` is the mean over a window: write PARAMETER@WINDOW"):
         gaitkit.analyze(LEGS, KINEMATICS, compare="knee_flexion")
     with pytest.raises(gaitkit.StudyError, match=r"unit='hips'"):
         gaitkit.analyze(LEGS, KINEMATICS, unit="hips")

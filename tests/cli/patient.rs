@@ -419,7 +419,13 @@ window.addEventListener('load', function () {
     let console: Vec<&str> = log.lines().filter(|l| l.contains(":CONSOLE")).collect();
     assert!(console.is_empty(), "console messages: {console:?}");
     // A screenshot of the page itself, to look at (not compared).
-    let shot = root().join("target/patient-page.png");
+    // Into the build directory (CARGO_TARGET_DIR, else ./target), which a clean clone
+    // built elsewhere does not have yet.
+    let target = std::env::var_os("CARGO_TARGET_DIR")
+        .map(std::path::PathBuf::from)
+        .unwrap_or_else(|| root().join("target"));
+    std::fs::create_dir_all(&target).unwrap();
+    let shot = target.join("patient-page.png");
     let plain = dir.path().join("patient.html");
     let status = Command::new(&chromium)
         .args(common)
@@ -433,6 +439,7 @@ window.addEventListener('load', function () {
         .output()
         .unwrap();
     assert!(status.status.success());
-    let png = std::fs::read(&shot).unwrap();
+    let png = std::fs::read(&shot)
+        .unwrap_or_else(|e| panic!("chromium wrote no screenshot {}: {e}", shot.display()));
     assert!(png.starts_with(b"\x89PNG"), "a PNG screenshot");
 }

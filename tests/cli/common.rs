@@ -32,3 +32,15 @@ pub fn json_of(args: &[&str]) -> serde_json::Value {
     );
     serde_json::from_slice(&out.stdout).expect("gaitkit prints JSON")
 }
+
+/// Runs `cmd`, asserts it failed (showing its stdout otherwise), and returns its
+/// standard error, where the CLI names what was wrong.
+pub fn failure(cmd: &mut assert_cmd::Command) -> String {
+    let out = cmd.output().expect("run gaitkit");
+    assert!(
+        !out.status.success(),
+        "expected an error; stdout:\n{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}

@@ -7,7 +7,7 @@ use std::path::Path;
 use predicates::prelude::*;
 use serde_json::Value;
 
-use crate::common::{gaitkit, root};
+use crate::common::{failure, gaitkit, root};
 
 /// Same bound as gait-c3d's reference tests: ezc3d and gaitkit decode the same floats;
 /// the CSV writes shortest round-trip decimals, so only operation order differs (deg).
@@ -503,16 +503,14 @@ fn a_trial_id_clash_across_folders_names_both_paths() {
         std::fs::create_dir_all(tmp.path().join(dir)).unwrap();
         std::fs::copy(&src, tmp.path().join(dir).join("Walk01.c3d")).unwrap();
     }
-    let out = gaitkit()
-        .arg("import-c3d")
-        .arg(tmp.path().join("day1"))
-        .arg(tmp.path().join("day2"))
-        .args(["--visit-date", "2024-03-05", "--out"])
-        .arg(tmp.path().join("k.csv"))
-        .output()
-        .unwrap();
-    assert!(!out.status.success());
-    let err = String::from_utf8_lossy(&out.stderr);
+    let err = failure(
+        gaitkit()
+            .arg("import-c3d")
+            .arg(tmp.path().join("day1"))
+            .arg(tmp.path().join("day2"))
+            .args(["--visit-date", "2024-03-05", "--out"])
+            .arg(tmp.path().join("k.csv")),
+    );
     assert!(err.contains("Walk01_L1"), "{err}");
     for d in ["day1", "day2"] {
         let p = tmp.path().join(d).join("Walk01.c3d");
@@ -627,17 +625,15 @@ fn legs_merge_sets_the_emg_flag_and_lists_every_leg() {
     std::fs::write(&legs, &text).unwrap();
     // flatFoot L is in the fragment but not in the legs table: an error naming the row.
     let out_path = tmp.path().join("merged.csv");
-    let out = gaitkit()
-        .args(["legs", "merge", "--legs"])
-        .arg(&legs)
-        .arg("--emg")
-        .arg(&emg)
-        .arg("--out")
-        .arg(&out_path)
-        .output()
-        .unwrap();
-    assert!(!out.status.success());
-    let err = String::from_utf8_lossy(&out.stderr);
+    let err = failure(
+        gaitkit()
+            .args(["legs", "merge", "--legs"])
+            .arg(&legs)
+            .arg("--emg")
+            .arg(&emg)
+            .arg("--out")
+            .arg(&out_path),
+    );
     assert!(
         err.contains("emg.csv: row")
             && err.contains("flatFoot L 2020-01-01 is not in the legs table"),

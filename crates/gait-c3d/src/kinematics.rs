@@ -359,7 +359,7 @@ pub fn side_cycles_with(
 }
 
 /// One trial's identity in the kinematics table.
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
 pub struct TrialKey {
     pub patient_id: String,
     pub side: Side,

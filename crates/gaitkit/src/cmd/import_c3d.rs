@@ -8,12 +8,14 @@
 //! listed and no table is written), with `--strict` on the first unreadable file, or on
 //! a bad option.
 
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use anyhow::{bail, Context};
 use clap::Args;
 use gait_c3d::import::is_iso_date;
+use gait_c3d::kinematics::TrialKey;
 use gait_c3d::{
     import_file, legs_emg, write_emg_fragment, write_table, FileImport, ImportOptions, Side,
 };
@@ -226,8 +228,9 @@ pub fn run(args: &ImportC3dArgs) -> anyhow::Result<ExitCode> {
     if jobs.is_empty() {
         bail!("no .c3d files in {:?}", args.inputs);
     }
-    for (i, (p, _)) in jobs.iter().enumerate() {
-        if let Some((q, _)) = jobs[..i].iter().find(|(q, _)| same_file(p, q)) {
+    let mut given: HashMap<PathBuf, &Path> = HashMap::new();
+    for (p, _) in &jobs {
+        if let Some(q) = given.insert(identity(p), p) {
             bail!(
                 "{} is given twice ({} and {}): each file is imported once",
                 p.display(),
@@ -264,7 +267,13 @@ pub fn run(args: &ImportC3dArgs) -> anyhow::Result<ExitCode> {
             without.path.display()
         );
     }
-    if files.iter().all(|f| f.trials().is_empty()) {
+    // Trials must be unique per leg: two files with the same name (in two folders) for
+    // one leg would give the same trial ids.
+    let rows: Vec<_> = files
+        .iter()
+        .flat_map(|f| f.trials().into_iter().map(move |t| (f, t)))
+        .collect();
+    if rows.is_empty() {
         // Nothing to write: a header-only table would pass for an import (issue 14).
         bail!(
             "no gait cycle could be imported from {} file(s); nothing written to {}:\n  {}",
@@ -273,20 +282,9 @@ pub fn run(args: &ImportC3dArgs) -> anyhow::Result<ExitCode> {
             no_cycle_reasons(&files, &rejected).join("\n  ")
         );
     }
-    // Trials must be unique per leg: two files with the same name (in two folders) for
-    // one leg would give the same trial ids.
-    let rows: Vec<_> = files
-        .iter()
-        .flat_map(|f| f.trials().into_iter().map(move |t| (f, t)))
-        .collect();
-    for (i, (f, (k, _))) in rows.iter().enumerate() {
-        if let Some((g, _)) = rows[..i].iter().find(|(_, (o, _))| {
-            o.patient_id == k.patient_id
-                && o.side == k.side
-                && o.visit_date == k.visit_date
-                && o.condition == k.condition
-                && o.trial == k.trial
-        }) {
+    let mut trial_files: HashMap<&TrialKey, &Path> = HashMap::new();
+    for (f, (k, _)) in &rows {
+        if let Some(g) = trial_files.insert(k, &f.path) {
             bail!(
                 "trial {} of patient {} side {} visit {}{} comes from two files, {} and {} (same file name): rename one, or give them other patients, visits or conditions",
                 k.trial,
@@ -297,7 +295,7 @@ pub fn run(args: &ImportC3dArgs) -> anyhow::Result<ExitCode> {
                     .as_deref()
                     .map(|c| format!(" condition {c}"))
                     .unwrap_or_default(),
-                g.path.display(),
+                g.display(),
                 f.path.display()
             );
         }
@@ -342,11 +340,10 @@ fn check_condition(c: &str) -> anyhow::Result<()> {
     Ok(())
 }
 
-fn same_file(a: &Path, b: &Path) -> bool {
-    match (a.canonicalize(), b.canonicalize()) {
-        (Ok(x), Ok(y)) => x == y,
-        _ => a == b,
-    }
+/// What makes two paths the same file: the canonical path (symlinks, `..`), else the
+/// path as given when it cannot be resolved.
+fn identity(p: &Path) -> PathBuf {
+    p.canonicalize().unwrap_or_else(|_| p.to_owned())
 }
 
 /// The manifest's rows as import jobs: each row's file (or every `*.c3d` of its
@@ -378,7 +375,7 @@ fn manifest_jobs(
     let (pid, date, cond) = (col("patient_id"), col("visit_date"), col("condition"));
     let dir = manifest.parent().unwrap_or(Path::new(""));
     let mut jobs = Vec::new();
-    let mut seen: Vec<(PathBuf, usize)> = Vec::new();
+    let mut seen: HashMap<PathBuf, usize> = HashMap::new();
     for (i, rec) in reader.records().enumerate() {
         let row = i + 2; // the header is row 1, as a spreadsheet counts
         let rec = rec.with_context(|| format!("{name}: row {row}"))?;
@@ -391,10 +388,9 @@ fn manifest_jobs(
             bail!("{name}: row {row}, column file: empty (give a C3D file or a folder)");
         };
         let path = dir.join(&file);
-        if let Some((_, first)) = seen.iter().find(|(p, _)| same_file(p, &path)) {
+        if let Some(first) = seen.insert(identity(&path), row) {
             bail!("{name}: row {row}, column file: {file:?} is listed already in row {first}");
         }
-        seen.push((path.clone(), row));
         let mut o = base.clone();
         if let Some(p) = cell(pid) {
             o.patient_id = Some(p);

@@ -1000,8 +1000,6 @@ pub struct Dynamics<'a> {
     model: &'a Model,
     muscles: Vec<SpringDamper>,
     k: Kinematics,
-    /// The mass matrix in compact tree rows, factorised in place.
-    m: Vec<f64>,
     qf: DVector<f64>,
 }
 
@@ -1012,7 +1010,6 @@ impl<'a> Dynamics<'a> {
             model,
             muscles,
             k: model.mb.kinematics_buffer(),
-            m: model.mb.mass_rows_buffer(),
             qf: DVector::zeros(nv),
         }
     }
@@ -1048,8 +1045,7 @@ impl OdeSystem for Dynamics<'_> {
             l.apply(mb, q, v, &mut self.qf);
         }
         mb.generalized_forces(k, self.qf.as_mut_slice());
-        mb.mass_matrix_rows(k, &mut self.m);
-        if !mb.solve_mass_rows(&mut self.m, self.qf.as_mut_slice()) {
+        if !mb.solve_mass_articulated(k, self.qf.as_mut_slice()) {
             return Err(SimError::SingularMassMatrix { time_s: t });
         }
         let (dq, dv) = dy.split_at_mut(nq);

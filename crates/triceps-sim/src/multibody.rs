@@ -23,6 +23,8 @@ use crate::body::Body;
 use crate::error::ModelError;
 use crate::joint::{DofMotion, Joint, JointKind};
 
+mod articulated;
+
 /// A tree of rigid bodies joined by joints; bodies are listed parents first.
 #[derive(Debug, Clone)]
 pub struct Multibody {
@@ -82,6 +84,8 @@ pub struct Kinematics {
     composite: Vec<(f64, Vector3<f64>, Matrix3<f64>)>,
     /// Each degree of freedom's motion (ω, t) at the pelvis origin.
     motions: Vec<(Vector3<f64>, Vector3<f64>)>,
+    /// Buffers of [`Multibody::solve_mass_articulated`].
+    articulated: articulated::Articulated,
 }
 
 /// The rotation matrix of the (not necessarily unit) quaternion (w, x, y, z),
@@ -354,6 +358,7 @@ impl Multibody {
             moment: vec![Vector3::zeros(); n],
             composite: vec![(0.0, Vector3::zeros(), Matrix3::zeros()); n],
             motions: vec![(Vector3::zeros(), Vector3::zeros()); self.nv],
+            articulated: articulated::Articulated::new(n),
         }
     }
 
@@ -557,12 +562,7 @@ impl Multibody {
                 cp.2 += inertia;
             }
         }
-        for (slot, d) in k.motions.iter_mut().zip(&k.dofs) {
-            *slot = match *d {
-                DofMotion::Rotation { axis, pivot } => (axis, (pivot - r0).cross(&axis)),
-                DofMotion::Translation { axis } => (Vector3::zeros(), axis),
-            };
-        }
+        self.dof_motions(k);
         let motions = &k.motions;
         for a in 0..self.nv {
             let body = self.dof_body[a];
@@ -582,6 +582,18 @@ impl Multibody {
                 let (wb, tb) = motions[bb];
                 *slot = wpart.dot(&wb) + tpart.dot(&tb);
             }
+        }
+    }
+
+    /// Each degree of freedom's motion (ω, t) as a spatial vector at the pelvis
+    /// origin, into `k.motions`.
+    fn dof_motions(&self, k: &mut Kinematics) {
+        let r0 = k.origin[0];
+        for (slot, d) in k.motions.iter_mut().zip(&k.dofs) {
+            *slot = match *d {
+                DofMotion::Rotation { axis, pivot } => (axis, (pivot - r0).cross(&axis)),
+                DofMotion::Translation { axis } => (Vector3::zeros(), axis),
+            };
         }
     }
 

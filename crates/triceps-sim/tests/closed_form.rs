@@ -308,3 +308,50 @@ fn composite_mass_matrix_and_tree_factorisation_match_the_dense_forms() {
     assert!(mb.solve_mass(&mut m1, &mut x));
     assert!((&x - &dense).abs().max() < 1e-9 * dense.abs().max());
 }
+
+#[test]
+fn articulated_body_solve_matches_the_dense_cholesky() {
+    // M x = τ by the articulated-body recursion (never forming M) against nalgebra's
+    // dense Cholesky of the Jacobian-built mass matrix, on the full 13-body model in
+    // tumbling states of both legs and several right-hand sides.
+    use triceps_sim::{Model, Parameters, PostureLibrary, Side};
+    let model = Model::new(Parameters::default()).unwrap();
+    let lib = PostureLibrary::builtin().unwrap();
+    let mb = model.multibody();
+    let mut k = mb.kinematics_buffer();
+    for (case, (posture, side)) in [
+        ("preswing", Side::Left),
+        ("mid_stance", Side::Right),
+        ("initial_contact", Side::Right),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let p = lib.set("equinus").unwrap().posture(posture).unwrap();
+        let mut q = model.start_coordinates(p, side).unwrap();
+        let o = mb.q_offset(0) + 3;
+        let c = case as f64;
+        let r = nalgebra::UnitQuaternion::from_euler_angles(0.3 - c, -0.2 + 0.5 * c, 0.7 * c);
+        q[o] = r.w;
+        q[o + 1] = r.i;
+        q[o + 2] = r.j;
+        q[o + 3] = r.k;
+        let v: Vec<f64> = (0..mb.nv()).map(|i| (i as f64 * 0.37 + c).cos()).collect();
+        mb.kinematics(q.as_slice(), &v, &mut k);
+        let mut m = DMatrix::zeros(mb.nv(), mb.nv());
+        mb.mass_matrix_jacobian(&k, &mut m);
+        let chol = m.clone().cholesky().unwrap();
+        for shift in [0.0, 1.3, 2.9] {
+            let rhs = DVector::from_fn(mb.nv(), |i, _| (i as f64 + shift).sin() * 10.0);
+            let dense = chol.solve(&rhs);
+            let mut x = rhs.clone();
+            assert!(mb.solve_mass_articulated(&mut k, x.as_mut_slice()));
+            let err = (&x - &dense).abs().max();
+            assert!(
+                err < 1e-9 * dense.abs().max(),
+                "{posture}: max |Δx| {err:e} against {:e}",
+                dense.abs().max()
+            );
+        }
+    }
+}

@@ -1,0 +1,258 @@
+//! M(q) x = τ solved in O(n) by the articulated-body recursion (Featherstone 2008,
+//! ch. 7), without forming M.
+//!
+//! With zero velocity, no gravity and no external force, the articulated-body
+//! algorithm's joint accelerations are exactly M⁻¹τ: the right-hand side τ = Q − h
+//! is assembled as before (velocity products, springs, contacts, gravity), and only
+//! the solve changes. Every spatial quantity is expressed in one frame — lab axes, at
+//! the pelvis origin — so no coordinate transform is needed between a body and its
+//! parent, and at zero velocity the spatial accelerations of a body and its parent
+//! simply add. Spatial vectors are (angular; linear): motions (ω; velocity of the
+//! point at the pelvis origin), forces (moment about the pelvis origin; force).
+//!
+//! Per body i with motion subspace S (6 × nᵢ), leaves first:
+//!
+//! ```text
+//! Iᴬ = Iᵢ + Σ_children Iᵃ        pᴬ = Σ_children pᵃ
+//! U = Iᴬ S    D = Sᵀ U (= L Lᵀ)    u = τᵢ − Sᵀ pᴬ
+//! Iᵃ = Iᴬ − U D⁻¹ Uᵀ              pᵃ = pᴬ + U D⁻¹ u
+//! ```
+//!
+//! then root first: `xᵢ = D⁻¹ (u − Uᵀ a_parent)`, `aᵢ = a_parent + S xᵢ`.
+
+use nalgebra::{Matrix3, Vector3};
+
+use super::{Kinematics, Multibody};
+use crate::joint::JointKind;
+
+/// A spatial vector (angular; linear).
+type Sv = [f64; 6];
+
+/// Per-body buffers of the recursion, reused between evaluations.
+#[derive(Debug, Clone)]
+pub(super) struct Articulated {
+    /// Articulated inertia Iᴬ (symmetric 6 × 6, row-major).
+    ia: Vec<[Sv; 6]>,
+    /// Force pᴬ handed up by the children.
+    pa: Vec<Sv>,
+    /// U = Iᴬ S, column by column (the first nᵢ are used).
+    u: Vec<[Sv; 6]>,
+    /// Lower Cholesky factor of D = Sᵀ Iᴬ S (the leading nᵢ × nᵢ block is used), with
+    /// the reciprocals of its diagonal on the diagonal.
+    l: Vec<[[f64; 6]; 6]>,
+    /// u = τ − Sᵀ pᴬ.
+    tau: Vec<[f64; 6]>,
+    /// Spatial acceleration of the body in the forward pass.
+    acc: Vec<Sv>,
+}
+
+impl Articulated {
+    pub(super) fn new(bodies: usize) -> Self {
+        Self {
+            ia: vec![[[0.0; 6]; 6]; bodies],
+            pa: vec![[0.0; 6]; bodies],
+            u: vec![[[0.0; 6]; 6]; bodies],
+            l: vec![[[0.0; 6]; 6]; bodies],
+            tau: vec![[0.0; 6]; bodies],
+            acc: vec![[0.0; 6]; bodies],
+        }
+    }
+}
+
+#[inline(always)]
+fn dot6(a: &Sv, b: &Sv) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3] + a[4] * b[4] + a[5] * b[5]
+}
+
+#[inline(always)]
+fn motion(m: &(Vector3<f64>, Vector3<f64>)) -> Sv {
+    [m.0.x, m.0.y, m.0.z, m.1.x, m.1.y, m.1.z]
+}
+
+/// Solve L Lᵀ b = b in place (L lower, leading N × N block, its diagonal stored as
+/// reciprocals: divisions are the slowest step of the recursion).
+#[inline(always)]
+fn chol_solve<const N: usize>(l: &[[f64; 6]; 6], b: &mut [f64; N]) {
+    for r in 0..N {
+        let mut s = b[r];
+        for p in 0..r {
+            s -= l[r][p] * b[p];
+        }
+        b[r] = s * l[r][r];
+    }
+    for r in (0..N).rev() {
+        let mut s = b[r];
+        for p in r + 1..N {
+            s -= l[p][r] * b[p];
+        }
+        b[r] = s * l[r][r];
+    }
+}
+
+/// The spatial inertia at `r0` (lab axes) of a body of mass `m`, centre of mass `com`
+/// and inertia `ic` about it (lab axes).
+#[inline(always)]
+fn spatial_inertia(m: f64, com: &Vector3<f64>, ic: &Matrix3<f64>, r0: &Vector3<f64>) -> [Sv; 6] {
+    let c = com - r0;
+    let io = ic + (Matrix3::identity() * c.norm_squared() - c * c.transpose()) * m;
+    let h = c * m;
+    // [[I_O, [h]×], [−[h]× = [h]×ᵀ, m·1]]
+    [
+        [io[(0, 0)], io[(0, 1)], io[(0, 2)], 0.0, -h.z, h.y],
+        [io[(1, 0)], io[(1, 1)], io[(1, 2)], h.z, 0.0, -h.x],
+        [io[(2, 0)], io[(2, 1)], io[(2, 2)], -h.y, h.x, 0.0],
+        [0.0, h.z, -h.y, m, 0.0, 0.0],
+        [-h.z, 0.0, h.x, 0.0, m, 0.0],
+        [h.y, -h.x, 0.0, 0.0, 0.0, m],
+    ]
+}
+
+impl Multibody {
+    /// Solve M(q) x = rhs in place (rhs becomes x) by the articulated-body recursion,
+    /// for the kinematics `k` of [`Multibody::kinematics`] (or
+    /// [`Multibody::positions`] with the degree-of-freedom motions). Returns `false`
+    /// if a joint's articulated inertia is not positive definite. Equal to
+    /// [`Multibody::solve_mass_rows`] on [`Multibody::mass_matrix_rows`] up to
+    /// rounding.
+    pub fn solve_mass_articulated(&self, k: &mut Kinematics, x: &mut [f64]) -> bool {
+        self.dof_motions(k);
+        let r0 = k.origin[0];
+        let ab = &mut k.articulated;
+        for (i, b) in self.bodies.iter().enumerate() {
+            ab.ia[i] = spatial_inertia(b.mass, &k.com[i], &k.inertia[i], &r0);
+            ab.pa[i] = [0.0; 6];
+        }
+        for i in (0..self.bodies.len()).rev() {
+            let v0 = self.v_offset[i];
+            let parent = self.joints[i].parent;
+            let ok = match self.joints[i].kind {
+                JointKind::Revolute { .. } => backward::<1>(ab, i, parent, &k.motions, v0, x),
+                JointKind::Spherical => backward::<3>(ab, i, parent, &k.motions, v0, x),
+                JointKind::SphericalSlide { .. } => {
+                    backward::<4>(ab, i, parent, &k.motions, v0, x)
+                }
+                JointKind::Free => backward::<6>(ab, i, parent, &k.motions, v0, x),
+            };
+            if !ok {
+                return false;
+            }
+        }
+        for i in 0..self.bodies.len() {
+            let v0 = self.v_offset[i];
+            let parent = self.joints[i].parent;
+            match self.joints[i].kind {
+                JointKind::Revolute { .. } => forward::<1>(ab, i, parent, &k.motions, v0, x),
+                JointKind::Spherical => forward::<3>(ab, i, parent, &k.motions, v0, x),
+                JointKind::SphericalSlide { .. } => forward::<4>(ab, i, parent, &k.motions, v0, x),
+                JointKind::Free => forward::<6>(ab, i, parent, &k.motions, v0, x),
+            }
+        }
+        true
+    }
+}
+
+/// The leaves-first step for body `i` with `N` degrees of freedom starting at `v0`;
+/// `tau[v0..v0 + N]` holds its generalised forces. `false` if D is not positive
+/// definite.
+#[inline(always)]
+fn backward<const N: usize>(
+    ab: &mut Articulated,
+    i: usize,
+    parent: Option<usize>,
+    motions: &[(Vector3<f64>, Vector3<f64>)],
+    v0: usize,
+    tau: &[f64],
+) -> bool {
+    let ia = ab.ia[i];
+    let pa = ab.pa[i];
+    let mut s = [[0.0; 6]; N];
+    for (j, sj) in s.iter_mut().enumerate() {
+        *sj = motion(&motions[v0 + j]);
+    }
+    let mut u = [[0.0; 6]; 6];
+    for j in 0..N {
+        for r in 0..6 {
+            u[j][r] = dot6(&ia[r], &s[j]);
+        }
+    }
+    let mut l = [[0.0; 6]; 6];
+    for j in 0..N {
+        for c in 0..=j {
+            let mut v = dot6(&s[j], &u[c]);
+            for p in 0..c {
+                v -= l[j][p] * l[c][p];
+            }
+            if c == j {
+                if v.is_nan() || v <= 0.0 {
+                    return false;
+                }
+                l[j][j] = 1.0 / v.sqrt();
+            } else {
+                l[j][c] = v * l[c][c];
+            }
+        }
+    }
+    let mut t = [0.0; 6];
+    for j in 0..N {
+        t[j] = tau[v0 + j] - dot6(&s[j], &pa);
+    }
+    if let Some(p) = parent {
+        // W = U D⁻¹ row by row; Iᵃ = Iᴬ − W Uᵀ and pᵃ = pᴬ + W u go to the parent.
+        let mut w = [[0.0; N]; 6];
+        for (r, wr) in w.iter_mut().enumerate() {
+            for j in 0..N {
+                wr[j] = u[j][r];
+            }
+            chol_solve::<N>(&l, wr);
+        }
+        let mut tn = [0.0; N];
+        tn.copy_from_slice(&t[..N]);
+        let (ip, pp) = (&mut ab.ia[p], &mut ab.pa[p]);
+        for r in 0..6 {
+            for c in 0..6 {
+                let mut v = ia[r][c];
+                for j in 0..N {
+                    v -= w[r][j] * u[j][c];
+                }
+                ip[r][c] += v;
+            }
+            let mut f = pa[r];
+            for j in 0..N {
+                f += w[r][j] * tn[j];
+            }
+            pp[r] += f;
+        }
+    }
+    ab.u[i] = u;
+    ab.l[i] = l;
+    ab.tau[i] = t;
+    true
+}
+
+/// The root-first step for body `i`: its joint accelerations into `x[v0..v0 + N]`.
+#[inline(always)]
+fn forward<const N: usize>(
+    ab: &mut Articulated,
+    i: usize,
+    parent: Option<usize>,
+    motions: &[(Vector3<f64>, Vector3<f64>)],
+    v0: usize,
+    x: &mut [f64],
+) {
+    let ap = parent.map_or([0.0; 6], |p| ab.acc[p]);
+    let (u, l, t) = (&ab.u[i], &ab.l[i], &ab.tau[i]);
+    let mut b = [0.0; N];
+    for j in 0..N {
+        b[j] = t[j] - dot6(&u[j], &ap);
+    }
+    chol_solve::<N>(l, &mut b);
+    let mut a = ap;
+    for (j, &bj) in b.iter().enumerate() {
+        let sj = motion(&motions[v0 + j]);
+        for r in 0..6 {
+            a[r] += sj[r] * bj;
+        }
+        x[v0 + j] = bj;
+    }
+    ab.acc[i] = a;
+}

@@ -1044,8 +1044,7 @@ impl OdeSystem for Dynamics<'_> {
         for l in &md.limits {
             l.apply(mb, q, v, &mut self.qf);
         }
-        mb.generalized_forces(k, self.qf.as_mut_slice());
-        if !mb.solve_mass_articulated(k, self.qf.as_mut_slice()) {
+        if !mb.accelerations(k, self.qf.as_mut_slice()) {
             return Err(SimError::SingularMassMatrix { time_s: t });
         }
         let (dq, dv) = dy.split_at_mut(nq);

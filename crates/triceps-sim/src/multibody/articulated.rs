@@ -109,18 +109,47 @@ fn spatial_inertia(m: f64, com: &Vector3<f64>, ic: &Matrix3<f64>, r0: &Vector3<f
 
 impl Multibody {
     /// Solve M(q) x = rhs in place (rhs becomes x) by the articulated-body recursion,
-    /// for the kinematics `k` of [`Multibody::kinematics`] (or
-    /// [`Multibody::positions`] with the degree-of-freedom motions). Returns `false`
-    /// if a joint's articulated inertia is not positive definite. Equal to
+    /// for the kinematics `k` of [`Multibody::kinematics`]. Returns `false` if a
+    /// joint's articulated inertia is not positive definite. Equal to
     /// [`Multibody::solve_mass_rows`] on [`Multibody::mass_matrix_rows`] up to
     /// rounding.
     pub fn solve_mass_articulated(&self, k: &mut Kinematics, x: &mut [f64]) -> bool {
+        self.articulated(k, x, false)
+    }
+
+    /// The accelerations v̇ = M⁻¹(τ + Q − h) into `tau`, where τ is `tau` (joint-space
+    /// forces), Q the generalised forces of the body wrenches accumulated in `k` by
+    /// [`Multibody::add_body_force`] / [`Multibody::add_body_torque`], and h the
+    /// velocity products: [`Multibody::generalized_forces`] followed by
+    /// [`Multibody::solve_mass_articulated`], in one recursion (each body's net
+    /// wrench enters as its bias force instead of being summed over its subtree and
+    /// projected on every joint first). `false` as for the solve.
+    pub fn accelerations(&self, k: &mut Kinematics, tau: &mut [f64]) -> bool {
+        self.articulated(k, tau, true)
+    }
+
+    fn articulated(&self, k: &mut Kinematics, x: &mut [f64], wrenches: bool) -> bool {
         self.dof_motions(k);
         let r0 = k.origin[0];
         let ab = &mut k.articulated;
         for (i, b) in self.bodies.iter().enumerate() {
             ab.ia[i] = spatial_inertia(b.mass, &k.com[i], &k.inertia[i], &r0);
-            ab.pa[i] = [0.0; 6];
+            ab.pa[i] = if wrenches {
+                // Bias force: minus (applied wrench − inertial wrench at v̇ = 0),
+                // moments about the pelvis origin.
+                let c = k.com[i];
+                let r = c - k.origin[i];
+                let w = k.omega[i];
+                let ac = k.acc0[i] + k.alpha0[i].cross(&r) + w.cross(&w.cross(&r));
+                let iw = &k.inertia[i];
+                let f = k.force[i] - ac * b.mass;
+                let n = k.moment[i]
+                    - (c.cross(&(ac * b.mass)) + iw * k.alpha0[i] + w.cross(&(iw * w)))
+                    - r0.cross(&f);
+                [-n.x, -n.y, -n.z, -f.x, -f.y, -f.z]
+            } else {
+                [0.0; 6]
+            };
         }
         for i in (0..self.bodies.len()).rev() {
             let v0 = self.v_offset[i];
@@ -153,7 +182,8 @@ impl Multibody {
 
 /// The leaves-first step for body `i` with `N` degrees of freedom starting at `v0`;
 /// `tau[v0..v0 + N]` holds its generalised forces. `false` if D is not positive
-/// definite.
+/// definite. Only the upper triangle of the articulated inertias handed to a parent
+/// is accumulated (they are symmetric); it is mirrored here.
 #[inline(always)]
 fn backward<const N: usize>(
     ab: &mut Articulated,
@@ -163,19 +193,35 @@ fn backward<const N: usize>(
     v0: usize,
     tau: &[f64],
 ) -> bool {
-    let ia = ab.ia[i];
-    let pa = ab.pa[i];
+    let Articulated {
+        ia: ia_all,
+        pa: pa_all,
+        u: u_all,
+        l: l_all,
+        tau: t_all,
+        ..
+    } = ab;
+    let (ia_before, ia_rest) = ia_all.split_at_mut(i);
+    let ia = &mut ia_rest[0];
+    for r in 1..6 {
+        for c in 0..r {
+            ia[r][c] = ia[c][r];
+        }
+    }
+    let ia = &*ia;
+    let (pa_before, pa_rest) = pa_all.split_at_mut(i);
+    let pa = &pa_rest[0];
     let mut s = [[0.0; 6]; N];
     for (j, sj) in s.iter_mut().enumerate() {
         *sj = motion(&motions[v0 + j]);
     }
-    let mut u = [[0.0; 6]; 6];
+    let u = &mut u_all[i];
     for j in 0..N {
         for r in 0..6 {
             u[j][r] = dot6(&ia[r], &s[j]);
         }
     }
-    let mut l = [[0.0; 6]; 6];
+    let l = &mut l_all[i];
     for j in 0..N {
         for c in 0..=j {
             let mut v = dot6(&s[j], &u[c]);
@@ -192,24 +238,25 @@ fn backward<const N: usize>(
             }
         }
     }
-    let mut t = [0.0; 6];
+    let t = &mut t_all[i];
+    let mut tn = [0.0; N];
     for j in 0..N {
-        t[j] = tau[v0 + j] - dot6(&s[j], &pa);
+        tn[j] = tau[v0 + j] - dot6(&s[j], pa);
+        t[j] = tn[j];
     }
     if let Some(p) = parent {
-        // W = U D⁻¹ row by row; Iᵃ = Iᴬ − W Uᵀ and pᵃ = pᴬ + W u go to the parent.
+        // W = U D⁻¹ row by row; Iᵃ = Iᴬ − W Uᵀ (upper triangle) and pᵃ = pᴬ + W u
+        // go to the parent.
         let mut w = [[0.0; N]; 6];
         for (r, wr) in w.iter_mut().enumerate() {
             for j in 0..N {
                 wr[j] = u[j][r];
             }
-            chol_solve::<N>(&l, wr);
+            chol_solve::<N>(l, wr);
         }
-        let mut tn = [0.0; N];
-        tn.copy_from_slice(&t[..N]);
-        let (ip, pp) = (&mut ab.ia[p], &mut ab.pa[p]);
+        let (ip, pp) = (&mut ia_before[p], &mut pa_before[p]);
         for r in 0..6 {
-            for c in 0..6 {
+            for c in r..6 {
                 let mut v = ia[r][c];
                 for j in 0..N {
                     v -= w[r][j] * u[j][c];
@@ -223,9 +270,6 @@ fn backward<const N: usize>(
             pp[r] += f;
         }
     }
-    ab.u[i] = u;
-    ab.l[i] = l;
-    ab.tau[i] = t;
     true
 }
 

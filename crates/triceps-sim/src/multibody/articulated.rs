@@ -14,7 +14,7 @@
 //!
 //! ```text
 //! Iᴬ = Iᵢ + Σ_children Iᵃ        pᴬ = Σ_children pᵃ
-//! U = Iᴬ S    D = Sᵀ U (= L Lᵀ)    u = τᵢ − Sᵀ pᴬ
+//! U = Iᴬ S    D = Sᵀ U    u = τᵢ − Sᵀ pᴬ
 //! Iᵃ = Iᴬ − U D⁻¹ Uᵀ              pᵃ = pᴬ + U D⁻¹ u
 //! ```
 //!
@@ -33,15 +33,16 @@ type Sv = [f64; 6];
 pub(super) struct Articulated {
     /// Articulated inertia Iᴬ (symmetric 6 × 6, row-major).
     ia: Vec<[Sv; 6]>,
-    /// Force pᴬ handed up by the children.
+    /// Force pᴬ handed up by the children (and the body's own bias force).
     pa: Vec<Sv>,
-    /// U = Iᴬ S, column by column (the first nᵢ are used).
-    u: Vec<[Sv; 6]>,
-    /// Lower Cholesky factor of D = Sᵀ Iᴬ S (the leading nᵢ × nᵢ block is used), with
-    /// the reciprocals of its diagonal on the diagonal.
+    /// Z = U L⁻ᵀ with U = Iᴬ S, column by column (the first nᵢ are used).
+    z: Vec<[Sv; 6]>,
+    /// The unit lower factor L of D = Sᵀ Iᴬ S = L Δ Lᵀ (strictly lower part used).
     l: Vec<[[f64; 6]; 6]>,
-    /// u = τ − Sᵀ pᴬ.
-    tau: Vec<[f64; 6]>,
+    /// 1/Δ.
+    dinv: Vec<[f64; 6]>,
+    /// w = L⁻¹ (τ − Sᵀ pᴬ).
+    w: Vec<[f64; 6]>,
     /// Spatial acceleration of the body in the forward pass.
     acc: Vec<Sv>,
 }
@@ -51,9 +52,10 @@ impl Articulated {
         Self {
             ia: vec![[[0.0; 6]; 6]; bodies],
             pa: vec![[0.0; 6]; bodies],
-            u: vec![[[0.0; 6]; 6]; bodies],
+            z: vec![[[0.0; 6]; 6]; bodies],
             l: vec![[[0.0; 6]; 6]; bodies],
-            tau: vec![[0.0; 6]; bodies],
+            dinv: vec![[0.0; 6]; bodies],
+            w: vec![[0.0; 6]; bodies],
             acc: vec![[0.0; 6]; bodies],
         }
     }
@@ -67,26 +69,6 @@ fn dot6(a: &Sv, b: &Sv) -> f64 {
 #[inline(always)]
 fn motion(m: &(Vector3<f64>, Vector3<f64>)) -> Sv {
     [m.0.x, m.0.y, m.0.z, m.1.x, m.1.y, m.1.z]
-}
-
-/// Solve L Lᵀ b = b in place (L lower, leading N × N block, its diagonal stored as
-/// reciprocals: divisions are the slowest step of the recursion).
-#[inline(always)]
-fn chol_solve<const N: usize>(l: &[[f64; 6]; 6], b: &mut [f64; N]) {
-    for r in 0..N {
-        let mut s = b[r];
-        for p in 0..r {
-            s -= l[r][p] * b[p];
-        }
-        b[r] = s * l[r][r];
-    }
-    for r in (0..N).rev() {
-        let mut s = b[r];
-        for p in r + 1..N {
-            s -= l[p][r] * b[p];
-        }
-        b[r] = s * l[r][r];
-    }
 }
 
 /// The spatial inertia at `r0` (lab axes) of a body of mass `m`, centre of mass `com`
@@ -184,6 +166,11 @@ impl Multibody {
 /// `tau[v0..v0 + N]` holds its generalised forces. `false` if D is not positive
 /// definite. Only the upper triangle of the articulated inertias handed to a parent
 /// is accumulated (they are symmetric); it is mirrored here.
+///
+/// D = L Δ Lᵀ (L unit lower) is factorised together with Z = U L⁻ᵀ, column by column:
+/// `Z_j = U_j − Σ_{p<j} L_jp Z_p`, `Δ_j = s_j·Z_j`, `L_rj = s_r·Z_j / Δ_j` (since
+/// Sᵀ Z = L Δ). Then U D⁻¹ Uᵀ = Z Δ⁻¹ Zᵀ and U D⁻¹ u = Z Δ⁻¹ w with w = L⁻¹ u: one
+/// division per degree of freedom and no square root.
 #[inline(always)]
 fn backward<const N: usize>(
     ab: &mut Articulated,
@@ -196,9 +183,10 @@ fn backward<const N: usize>(
     let Articulated {
         ia: ia_all,
         pa: pa_all,
-        u: u_all,
+        z: z_all,
         l: l_all,
-        tau: t_all,
+        dinv: dinv_all,
+        w: w_all,
         ..
     } = ab;
     let (ia_before, ia_rest) = ia_all.split_at_mut(i);
@@ -215,57 +203,55 @@ fn backward<const N: usize>(
     for (j, sj) in s.iter_mut().enumerate() {
         *sj = motion(&motions[v0 + j]);
     }
-    let u = &mut u_all[i];
+    let (z, l, dinv) = (&mut z_all[i], &mut l_all[i], &mut dinv_all[i]);
     for j in 0..N {
+        let mut zj = [0.0; 6];
         for r in 0..6 {
-            u[j][r] = dot6(&ia[r], &s[j]);
-        }
-    }
-    let l = &mut l_all[i];
-    for j in 0..N {
-        for c in 0..=j {
-            let mut v = dot6(&s[j], &u[c]);
-            for p in 0..c {
-                v -= l[j][p] * l[c][p];
+            let mut v = dot6(&ia[r], &s[j]);
+            for p in 0..j {
+                v -= l[j][p] * z[p][r];
             }
-            if c == j {
-                if v.is_nan() || v <= 0.0 {
-                    return false;
-                }
-                l[j][j] = 1.0 / v.sqrt();
-            } else {
-                l[j][c] = v * l[c][c];
-            }
+            zj[r] = v;
         }
+        let d = dot6(&s[j], &zj);
+        if d.is_nan() || d <= 0.0 {
+            return false;
+        }
+        let di = 1.0 / d;
+        dinv[j] = di;
+        for r in j + 1..N {
+            l[r][j] = dot6(&s[r], &zj) * di;
+        }
+        z[j] = zj;
     }
-    let t = &mut t_all[i];
-    let mut tn = [0.0; N];
+    let w = &mut w_all[i];
     for j in 0..N {
-        tn[j] = tau[v0 + j] - dot6(&s[j], pa);
-        t[j] = tn[j];
+        let mut v = tau[v0 + j] - dot6(&s[j], pa);
+        for p in 0..j {
+            v -= l[j][p] * w[p];
+        }
+        w[j] = v;
     }
     if let Some(p) = parent {
-        // W = U D⁻¹ row by row; Iᵃ = Iᴬ − W Uᵀ (upper triangle) and pᵃ = pᴬ + W u
-        // go to the parent.
-        let mut w = [[0.0; N]; 6];
-        for (r, wr) in w.iter_mut().enumerate() {
-            for j in 0..N {
-                wr[j] = u[j][r];
+        // Iᵃ = Iᴬ − Z Δ⁻¹ Zᵀ (upper triangle) and pᵃ = pᴬ + Z Δ⁻¹ w go to the parent.
+        let mut zs = [[0.0; 6]; N];
+        for j in 0..N {
+            for r in 0..6 {
+                zs[j][r] = z[j][r] * dinv[j];
             }
-            chol_solve::<N>(l, wr);
         }
         let (ip, pp) = (&mut ia_before[p], &mut pa_before[p]);
         for r in 0..6 {
             for c in r..6 {
                 let mut v = ia[r][c];
                 for j in 0..N {
-                    v -= w[r][j] * u[j][c];
+                    v -= zs[j][r] * z[j][c];
                 }
                 ip[r][c] += v;
             }
             let mut f = pa[r];
             for j in 0..N {
-                f += w[r][j] * tn[j];
+                f += zs[j][r] * w[j];
             }
             pp[r] += f;
         }
@@ -273,7 +259,8 @@ fn backward<const N: usize>(
     true
 }
 
-/// The root-first step for body `i`: its joint accelerations into `x[v0..v0 + N]`.
+/// The root-first step for body `i`: its joint accelerations
+/// x = L⁻ᵀ Δ⁻¹ (w − Zᵀ a_parent) into `x[v0..v0 + N]`.
 #[inline(always)]
 fn forward<const N: usize>(
     ab: &mut Articulated,
@@ -284,12 +271,18 @@ fn forward<const N: usize>(
     x: &mut [f64],
 ) {
     let ap = parent.map_or([0.0; 6], |p| ab.acc[p]);
-    let (u, l, t) = (&ab.u[i], &ab.l[i], &ab.tau[i]);
+    let (z, l, dinv, w) = (&ab.z[i], &ab.l[i], &ab.dinv[i], &ab.w[i]);
     let mut b = [0.0; N];
     for j in 0..N {
-        b[j] = t[j] - dot6(&u[j], &ap);
+        b[j] = (w[j] - dot6(&z[j], &ap)) * dinv[j];
     }
-    chol_solve::<N>(l, &mut b);
+    for j in (0..N).rev() {
+        let mut v = b[j];
+        for r in j + 1..N {
+            v -= l[r][j] * b[r];
+        }
+        b[j] = v;
+    }
     let mut a = ap;
     for (j, &bj) in b.iter().enumerate() {
         let sj = motion(&motions[v0 + j]);

@@ -23,7 +23,7 @@
 use nalgebra::{Matrix3, Vector3};
 
 use super::{Kinematics, Multibody};
-use crate::joint::JointKind;
+use crate::joint::{DofMotion, JointKind};
 
 /// A spatial vector (angular; linear).
 type Sv = [f64; 6];
@@ -136,13 +136,45 @@ impl Multibody {
         for i in (0..self.bodies.len()).rev() {
             let v0 = self.v_offset[i];
             let parent = self.joints[i].parent;
-            let ok = match self.joints[i].kind {
-                JointKind::Revolute { .. } => backward::<1>(ab, i, parent, &k.motions, v0, x),
-                JointKind::Spherical => backward::<3>(ab, i, parent, &k.motions, v0, x),
-                JointKind::SphericalSlide { .. } => {
-                    backward::<4>(ab, i, parent, &k.motions, v0, x)
+            let ia = &mut ab.ia[i];
+            for r in 1..6 {
+                for c in 0..r {
+                    ia[r][c] = ia[c][r];
                 }
-                JointKind::Free => backward::<6>(ab, i, parent, &k.motions, v0, x),
+            }
+            let ia = &*ia;
+            let rot = &k.rot[i];
+            let ok = match self.joints[i].kind {
+                JointKind::Revolute { .. } => {
+                    let s = Dense([motion(&k.motions[v0])]);
+                    let u = [mat_vec(ia, &s.0[0])];
+                    backward::<1, _>(ab, i, parent, &s, &u, &[x[v0]])
+                }
+                JointKind::Spherical => {
+                    let s = LabRotations(pivot(&k.dofs, v0) - r0);
+                    let u = lab_rotations(ia, &s.0);
+                    let t = to_lab(rot, &[x[v0], x[v0 + 1], x[v0 + 2]]);
+                    backward::<3, _>(ab, i, parent, &s, &u, &t)
+                }
+                JointKind::SphericalSlide { .. } => {
+                    let s = LabRotationsSlide(pivot(&k.dofs, v0) - r0, motion(&k.motions[v0 + 3]));
+                    let u3 = lab_rotations(ia, &s.0);
+                    let u = [u3[0], u3[1], u3[2], mat_vec(ia, &s.1)];
+                    let t3 = to_lab(rot, &[x[v0], x[v0 + 1], x[v0 + 2]]);
+                    backward::<4, _>(ab, i, parent, &s, &u, &[t3[0], t3[1], t3[2], x[v0 + 3]])
+                }
+                JointKind::Free => {
+                    // Rotations about the lab axes through the body origin, then
+                    // translations along them; the body's own coordinates are
+                    // translations (lab axes) first, rotations about its axes next.
+                    let s = LabFree(k.origin[i] - r0);
+                    let u3 = lab_rotations(ia, &s.0);
+                    let col = |c: usize| [ia[0][c], ia[1][c], ia[2][c], ia[3][c], ia[4][c], ia[5][c]];
+                    let u = [u3[0], u3[1], u3[2], col(3), col(4), col(5)];
+                    let t3 = to_lab(rot, &[x[v0 + 3], x[v0 + 4], x[v0 + 5]]);
+                    let t = [t3[0], t3[1], t3[2], x[v0], x[v0 + 1], x[v0 + 2]];
+                    backward::<6, _>(ab, i, parent, &s, &u, &t)
+                }
             };
             if !ok {
                 return false;
@@ -151,34 +183,222 @@ impl Multibody {
         for i in 0..self.bodies.len() {
             let v0 = self.v_offset[i];
             let parent = self.joints[i].parent;
+            let rot = &k.rot[i];
             match self.joints[i].kind {
-                JointKind::Revolute { .. } => forward::<1>(ab, i, parent, &k.motions, v0, x),
-                JointKind::Spherical => forward::<3>(ab, i, parent, &k.motions, v0, x),
-                JointKind::SphericalSlide { .. } => forward::<4>(ab, i, parent, &k.motions, v0, x),
-                JointKind::Free => forward::<6>(ab, i, parent, &k.motions, v0, x),
+                JointKind::Revolute { .. } => {
+                    let s = Dense([motion(&k.motions[v0])]);
+                    x[v0] = forward::<1, _>(ab, i, parent, &s)[0];
+                }
+                JointKind::Spherical => {
+                    let s = LabRotations(pivot(&k.dofs, v0) - r0);
+                    let xl = forward::<3, _>(ab, i, parent, &s);
+                    x[v0..v0 + 3].copy_from_slice(&from_lab(rot, &xl));
+                }
+                JointKind::SphericalSlide { .. } => {
+                    let s = LabRotationsSlide(pivot(&k.dofs, v0) - r0, motion(&k.motions[v0 + 3]));
+                    let xl = forward::<4, _>(ab, i, parent, &s);
+                    x[v0..v0 + 3].copy_from_slice(&from_lab(rot, &[xl[0], xl[1], xl[2]]));
+                    x[v0 + 3] = xl[3];
+                }
+                JointKind::Free => {
+                    let s = LabFree(k.origin[i] - r0);
+                    let xl = forward::<6, _>(ab, i, parent, &s);
+                    x[v0..v0 + 3].copy_from_slice(&xl[3..6]);
+                    x[v0 + 3..v0 + 6].copy_from_slice(&from_lab(rot, &[xl[0], xl[1], xl[2]]));
+                }
             }
         }
         true
     }
 }
 
-/// The leaves-first step for body `i` with `N` degrees of freedom starting at `v0`;
-/// `tau[v0..v0 + N]` holds its generalised forces. `false` if D is not positive
-/// definite. Only the upper triangle of the articulated inertias handed to a parent
-/// is accumulated (they are symmetric); it is mirrored here.
+/// The pivot of the rotational degree of freedom `d` relative to the lab origin.
+#[inline(always)]
+fn pivot(dofs: &[DofMotion], d: usize) -> Vector3<f64> {
+    match dofs[d] {
+        DofMotion::Rotation { pivot, .. } => pivot,
+        DofMotion::Translation { .. } => unreachable!("a rotational degree of freedom"),
+    }
+}
+
+/// I·s for a symmetric spatial inertia.
+#[inline(always)]
+fn mat_vec(ia: &[Sv; 6], s: &Sv) -> Sv {
+    [
+        dot6(&ia[0], s),
+        dot6(&ia[1], s),
+        dot6(&ia[2], s),
+        dot6(&ia[3], s),
+        dot6(&ia[4], s),
+        dot6(&ia[5], s),
+    ]
+}
+
+/// A joint's motion subspace S (N columns), with the two products the recursion
+/// needs, so that sparse columns cost only their non-zero entries.
+trait Columns<const N: usize> {
+    /// s_j · v.
+    fn dot(&self, j: usize, v: &Sv) -> f64;
+    /// a += x s_j.
+    fn axpy(&self, j: usize, a: &mut Sv, x: f64);
+}
+
+/// Columns as given.
+struct Dense<const N: usize>([Sv; N]);
+
+impl<const N: usize> Columns<N> for Dense<N> {
+    #[inline(always)]
+    fn dot(&self, j: usize, v: &Sv) -> f64 {
+        dot6(&self.0[j], v)
+    }
+    #[inline(always)]
+    fn axpy(&self, j: usize, a: &mut Sv, x: f64) {
+        for (ar, sr) in a.iter_mut().zip(&self.0[j]) {
+            *ar += sr * x;
+        }
+    }
+}
+
+/// Rotations about the lab axes through the point p (relative to the pelvis origin):
+/// s_k = (e_k; p × e_k). A spherical joint's subspace in lab axes instead of its own:
+/// the articulated inertia and force handed to the parent do not depend on the
+/// basis, and the joint's forces and accelerations are rotated in and out with
+/// `to_lab` / `from_lab`.
+struct LabRotations(Vector3<f64>);
+
+#[inline(always)]
+fn lab_rotation_dot(p: &Vector3<f64>, k: usize, v: &Sv) -> f64 {
+    match k {
+        0 => v[0] + p.z * v[4] - p.y * v[5],
+        1 => v[1] - p.z * v[3] + p.x * v[5],
+        _ => v[2] + p.y * v[3] - p.x * v[4],
+    }
+}
+
+#[inline(always)]
+fn lab_rotation_axpy(p: &Vector3<f64>, k: usize, a: &mut Sv, x: f64) {
+    match k {
+        0 => {
+            a[0] += x;
+            a[4] += p.z * x;
+            a[5] -= p.y * x;
+        }
+        1 => {
+            a[1] += x;
+            a[3] -= p.z * x;
+            a[5] += p.x * x;
+        }
+        _ => {
+            a[2] += x;
+            a[3] += p.y * x;
+            a[4] -= p.x * x;
+        }
+    }
+}
+
+impl Columns<3> for LabRotations {
+    #[inline(always)]
+    fn dot(&self, j: usize, v: &Sv) -> f64 {
+        lab_rotation_dot(&self.0, j, v)
+    }
+    #[inline(always)]
+    fn axpy(&self, j: usize, a: &mut Sv, x: f64) {
+        lab_rotation_axpy(&self.0, j, a, x)
+    }
+}
+
+/// [`LabRotations`] and a slide (the spherical-plus-slide joint).
+struct LabRotationsSlide(Vector3<f64>, Sv);
+
+impl Columns<4> for LabRotationsSlide {
+    #[inline(always)]
+    fn dot(&self, j: usize, v: &Sv) -> f64 {
+        if j < 3 {
+            lab_rotation_dot(&self.0, j, v)
+        } else {
+            dot6(&self.1, v)
+        }
+    }
+    #[inline(always)]
+    fn axpy(&self, j: usize, a: &mut Sv, x: f64) {
+        if j < 3 {
+            lab_rotation_axpy(&self.0, j, a, x)
+        } else {
+            for (ar, sr) in a.iter_mut().zip(&self.1) {
+                *ar += sr * x;
+            }
+        }
+    }
+}
+
+/// [`LabRotations`] through the body origin, then translations along the lab axes
+/// (the floating base).
+struct LabFree(Vector3<f64>);
+
+impl Columns<6> for LabFree {
+    #[inline(always)]
+    fn dot(&self, j: usize, v: &Sv) -> f64 {
+        if j < 3 {
+            lab_rotation_dot(&self.0, j, v)
+        } else {
+            v[j]
+        }
+    }
+    #[inline(always)]
+    fn axpy(&self, j: usize, a: &mut Sv, x: f64) {
+        if j < 3 {
+            lab_rotation_axpy(&self.0, j, a, x)
+        } else {
+            a[j] += x;
+        }
+    }
+}
+
+/// U = Iᴬ S for [`LabRotations`] through `p`, using their sparsity.
+#[inline(always)]
+fn lab_rotations(ia: &[Sv; 6], p: &Vector3<f64>) -> [Sv; 3] {
+    let mut u = [[0.0; 6]; 3];
+    for r in 0..6 {
+        let row = &ia[r];
+        u[0][r] = row[0] + row[4] * p.z - row[5] * p.y;
+        u[1][r] = row[1] - row[3] * p.z + row[5] * p.x;
+        u[2][r] = row[2] + row[3] * p.y - row[4] * p.x;
+    }
+    u
+}
+
+/// A joint's generalised forces about its own axes (the columns of `rot`) as forces
+/// about the lab axes: R τ.
+#[inline(always)]
+fn to_lab(rot: &Matrix3<f64>, t: &[f64; 3]) -> [f64; 3] {
+    let v = rot * Vector3::new(t[0], t[1], t[2]);
+    [v.x, v.y, v.z]
+}
+
+/// Accelerations about the lab axes as the joint's own: Rᵀ x.
+#[inline(always)]
+fn from_lab(rot: &Matrix3<f64>, x: &[f64; 3]) -> [f64; 3] {
+    let v = rot.transpose() * Vector3::new(x[0], x[1], x[2]);
+    [v.x, v.y, v.z]
+}
+
+/// The leaves-first step for body `i` with `N` degrees of freedom, motion subspace
+/// `s`, U = Iᴬ S in `u` and generalised forces `t` (all in the same basis; Iᴬ already
+/// mirrored). `false` if D is not positive definite. Only the upper triangle of the
+/// articulated inertia handed to the parent is accumulated (it is symmetric).
 ///
 /// D = L Δ Lᵀ (L unit lower) is factorised together with Z = U L⁻ᵀ, column by column:
 /// `Z_j = U_j − Σ_{p<j} L_jp Z_p`, `Δ_j = s_j·Z_j`, `L_rj = s_r·Z_j / Δ_j` (since
 /// Sᵀ Z = L Δ). Then U D⁻¹ Uᵀ = Z Δ⁻¹ Zᵀ and U D⁻¹ u = Z Δ⁻¹ w with w = L⁻¹ u: one
 /// division per degree of freedom and no square root.
 #[inline(always)]
-fn backward<const N: usize>(
+fn backward<const N: usize, S: Columns<N>>(
     ab: &mut Articulated,
     i: usize,
     parent: Option<usize>,
-    motions: &[(Vector3<f64>, Vector3<f64>)],
-    v0: usize,
-    tau: &[f64],
+    s: &S,
+    u: &[Sv; N],
+    t: &[f64; N],
 ) -> bool {
     let Articulated {
         ia: ia_all,
@@ -190,43 +410,31 @@ fn backward<const N: usize>(
         ..
     } = ab;
     let (ia_before, ia_rest) = ia_all.split_at_mut(i);
-    let ia = &mut ia_rest[0];
-    for r in 1..6 {
-        for c in 0..r {
-            ia[r][c] = ia[c][r];
-        }
-    }
-    let ia = &*ia;
+    let ia = &ia_rest[0];
     let (pa_before, pa_rest) = pa_all.split_at_mut(i);
     let pa = &pa_rest[0];
-    let mut s = [[0.0; 6]; N];
-    for (j, sj) in s.iter_mut().enumerate() {
-        *sj = motion(&motions[v0 + j]);
-    }
     let (z, l, dinv) = (&mut z_all[i], &mut l_all[i], &mut dinv_all[i]);
     for j in 0..N {
-        let mut zj = [0.0; 6];
-        for r in 0..6 {
-            let mut v = dot6(&ia[r], &s[j]);
-            for p in 0..j {
-                v -= l[j][p] * z[p][r];
+        let mut zj = u[j];
+        for p in 0..j {
+            for r in 0..6 {
+                zj[r] -= l[j][p] * z[p][r];
             }
-            zj[r] = v;
         }
-        let d = dot6(&s[j], &zj);
+        let d = s.dot(j, &zj);
         if d.is_nan() || d <= 0.0 {
             return false;
         }
         let di = 1.0 / d;
         dinv[j] = di;
         for r in j + 1..N {
-            l[r][j] = dot6(&s[r], &zj) * di;
+            l[r][j] = s.dot(r, &zj) * di;
         }
         z[j] = zj;
     }
     let w = &mut w_all[i];
     for j in 0..N {
-        let mut v = tau[v0 + j] - dot6(&s[j], pa);
+        let mut v = t[j] - s.dot(j, pa);
         for p in 0..j {
             v -= l[j][p] * w[p];
         }
@@ -260,16 +468,14 @@ fn backward<const N: usize>(
 }
 
 /// The root-first step for body `i`: its joint accelerations
-/// x = L⁻ᵀ Δ⁻¹ (w − Zᵀ a_parent) into `x[v0..v0 + N]`.
+/// x = L⁻ᵀ Δ⁻¹ (w − Zᵀ a_parent) in the basis `s` of [`backward`].
 #[inline(always)]
-fn forward<const N: usize>(
+fn forward<const N: usize, S: Columns<N>>(
     ab: &mut Articulated,
     i: usize,
     parent: Option<usize>,
-    motions: &[(Vector3<f64>, Vector3<f64>)],
-    v0: usize,
-    x: &mut [f64],
-) {
+    s: &S,
+) -> [f64; N] {
     let ap = parent.map_or([0.0; 6], |p| ab.acc[p]);
     let (z, l, dinv, w) = (&ab.z[i], &ab.l[i], &ab.dinv[i], &ab.w[i]);
     let mut b = [0.0; N];
@@ -285,11 +491,8 @@ fn forward<const N: usize>(
     }
     let mut a = ap;
     for (j, &bj) in b.iter().enumerate() {
-        let sj = motion(&motions[v0 + j]);
-        for r in 0..6 {
-            a[r] += sj[r] * bj;
-        }
-        x[v0 + j] = bj;
+        s.axpy(j, &mut a, bj);
     }
     ab.acc[i] = a;
+    b
 }

@@ -898,12 +898,7 @@ impl Model {
         let mut y0 = vec![0.0; nq + nv];
         y0[..nq].copy_from_slice(q0.as_slice());
         let mut sys = Dynamics::new(self, muscles.clone());
-        let mut event = RecoilEvent {
-            model: self,
-            muscles: muscles.clone(),
-            latched: vec![false; muscles.len()],
-            k: self.mb.kinematics_buffer(),
-        };
+        let mut event = RecoilEvent::new(self, muscles.clone());
         let mut obs = RunObserver {
             model: self,
             side,
@@ -913,6 +908,7 @@ impl Model {
             min_knee: f64::INFINITY,
             last_min_knee: f64::INFINITY,
             record,
+            contact_bodies: self.mb.ancestry(self.contacts.iter().map(|c| c.body)),
         };
         let control = StepControl {
             tolerance: p.tolerance,
@@ -1068,25 +1064,65 @@ struct RecoilEvent<'a> {
     muscles: Vec<SpringDamper>,
     latched: Vec<bool>,
     k: Kinematics,
+    /// The bodies the muscles' lengths depend on (their attachments' ancestry).
+    bodies: Vec<usize>,
+    /// The coordinates and muscle lengths of the last `value` call: the integrator
+    /// accepts the state it has just evaluated, so `accept` need not recompute them.
+    last_q: Vec<f64>,
+    lengths: Vec<f64>,
+}
+
+impl<'a> RecoilEvent<'a> {
+    fn new(model: &'a Model, muscles: Vec<SpringDamper>) -> Self {
+        let bodies = model
+            .mb
+            .ancestry(muscles.iter().flat_map(|s| [s.body_a, s.body_b]));
+        Self {
+            model,
+            latched: vec![false; muscles.len()],
+            lengths: vec![f64::NAN; muscles.len()],
+            muscles,
+            k: model.mb.kinematics_buffer(),
+            bodies,
+            last_q: Vec::new(),
+        }
+    }
+
+    /// The muscles' lengths at `q` into `self.lengths`.
+    fn measure(&mut self, q: &[f64]) {
+        if self.last_q.as_slice() == q {
+            return;
+        }
+        let mb = &self.model.mb;
+        mb.positions_of(&self.bodies, q, &mut self.k);
+        for (s, len) in self.muscles.iter().zip(self.lengths.iter_mut()) {
+            *len = s.length(mb, &self.k);
+        }
+        self.last_q.clear();
+        self.last_q.extend_from_slice(q);
+    }
 }
 
 impl Event for RecoilEvent<'_> {
     fn value(&mut self, _t: f64, y: &[f64]) -> f64 {
-        let mb = &self.model.mb;
-        mb.positions(&y[..mb.nq()], &mut self.k);
+        self.measure(&y[..self.model.mb.nq()]);
         let mut g = f64::NEG_INFINITY;
-        for (s, l) in self.muscles.iter().zip(&self.latched) {
+        for ((s, l), len) in self.muscles.iter().zip(&self.latched).zip(&self.lengths) {
             if !l {
-                g = g.max(s.length(mb, &self.k) - s.natural_length);
+                g = g.max(len - s.natural_length);
             }
         }
         g
     }
     fn accept(&mut self, _t: f64, y: &[f64]) {
-        let mb = &self.model.mb;
-        mb.positions(&y[..mb.nq()], &mut self.k);
-        for (s, l) in self.muscles.iter().zip(self.latched.iter_mut()) {
-            if s.length(mb, &self.k) <= s.natural_length {
+        self.measure(&y[..self.model.mb.nq()]);
+        for ((s, l), len) in self
+            .muscles
+            .iter()
+            .zip(self.latched.iter_mut())
+            .zip(&self.lengths)
+        {
+            if *len <= s.natural_length {
                 *l = true;
             }
         }
@@ -1102,6 +1138,9 @@ struct RunObserver<'a, 'r> {
     min_knee: f64,
     last_min_knee: f64,
     record: Option<&'r mut dyn FnMut(Frame)>,
+    /// The ancestry of the contact points' bodies (all the observer needs without a
+    /// record).
+    contact_bodies: Vec<usize>,
 }
 
 impl Observer for RunObserver<'_, '_> {
@@ -1112,7 +1151,7 @@ impl Observer for RunObserver<'_, '_> {
         if self.record.is_some() {
             mb.kinematics(q, v, &mut self.k);
         } else {
-            mb.positions(q, &mut self.k);
+            mb.positions_of(&self.contact_bodies, q, &mut self.k);
         }
         for c in &md.contacts {
             let z = mb.point(&self.k, c.body, &c.local).z;

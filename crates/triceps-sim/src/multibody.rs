@@ -316,24 +316,52 @@ impl Multibody {
     /// Positions only: every body's rotation, origin and centre of mass for `q`
     /// (what the recoil event and the observer need; no velocities).
     pub fn positions(&self, q: &[f64], k: &mut Kinematics) {
-        for (i, j) in self.joints.iter().enumerate() {
-            let qo = self.q_offset[i];
-            let (rp, op) = match j.parent {
-                Some(p) => (k.rot[p], k.origin[p]),
-                None => (Matrix3::identity(), Vector3::zeros()),
-            };
-            let r = self.child_rotation(i, &rp, q);
-            let o = match j.kind {
-                JointKind::Free => Vector3::new(q[qo], q[qo + 1], q[qo + 2]),
-                JointKind::SphericalSlide { axis } => {
-                    op + rp * j.parent_point + r * axis * q[qo + 4]
-                }
-                _ => op + rp * j.parent_point,
-            };
-            k.rot[i] = r;
-            k.origin[i] = o;
-            k.com[i] = o + r * self.bodies[i].com;
+        for i in 0..self.bodies.len() {
+            self.position_of(i, q, k);
         }
+    }
+
+    /// The bodies `of` and all their ancestors, parents first: the set
+    /// [`Multibody::positions_of`] needs.
+    pub fn ancestry(&self, of: impl IntoIterator<Item = usize>) -> Vec<usize> {
+        let mut keep = vec![false; self.bodies.len()];
+        for b in of {
+            let mut at = Some(b);
+            while let Some(i) = at {
+                keep[i] = true;
+                at = self.joints[i].parent;
+            }
+        }
+        (0..keep.len()).filter(|&i| keep[i]).collect()
+    }
+
+    /// [`Multibody::positions`] for the bodies of an [`Multibody::ancestry`] only (the
+    /// others keep what they held).
+    pub fn positions_of(&self, bodies: &[usize], q: &[f64], k: &mut Kinematics) {
+        for &i in bodies {
+            self.position_of(i, q, k);
+        }
+    }
+
+    #[inline]
+    fn position_of(&self, i: usize, q: &[f64], k: &mut Kinematics) {
+        let j = &self.joints[i];
+        let qo = self.q_offset[i];
+        let (rp, op) = match j.parent {
+            Some(p) => (k.rot[p], k.origin[p]),
+            None => (Matrix3::identity(), Vector3::zeros()),
+        };
+        let r = self.child_rotation(i, &rp, q);
+        let o = match j.kind {
+            JointKind::Free => Vector3::new(q[qo], q[qo + 1], q[qo + 2]),
+            JointKind::SphericalSlide { axis } => {
+                op + rp * j.parent_point + r * axis * q[qo + 4]
+            }
+            _ => op + rp * j.parent_point,
+        };
+        k.rot[i] = r;
+        k.origin[i] = o;
+        k.com[i] = o + r * self.bodies[i].com;
     }
 
     /// An empty kinematics buffer sized for this tree.

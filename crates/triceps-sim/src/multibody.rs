@@ -48,6 +48,9 @@ pub struct Multibody {
     anc_start: Vec<usize>,
     /// Whether each joint's rest orientation is the identity (skips a product).
     rest_identity: Vec<bool>,
+    /// Each body's inertia as principal axes (body frame; `None` when they are the
+    /// body's own) and principal moments: I = Q diag(λ) Qᵀ.
+    principal: Vec<(Option<Matrix3<f64>>, Vector3<f64>)>,
     nq: usize,
     nv: usize,
 }
@@ -192,7 +195,21 @@ impl Multibody {
             .iter()
             .map(|j| *j.rest.matrix() == Matrix3::identity())
             .collect();
+        let principal = bodies
+            .iter()
+            .map(|b| {
+                let i = b.inertia;
+                let off = i[(0, 1)].abs() + i[(0, 2)].abs() + i[(1, 2)].abs();
+                if off == 0.0 && i[(1, 0)] == 0.0 && i[(2, 0)] == 0.0 && i[(2, 1)] == 0.0 {
+                    (None, i.diagonal())
+                } else {
+                    let e = nalgebra::SymmetricEigen::new(i);
+                    (Some(e.eigenvectors), e.eigenvalues)
+                }
+            })
+            .collect();
         Ok(Self {
+            principal,
             rest_identity,
             anc_flat,
             anc_row,
@@ -305,6 +322,19 @@ impl Multibody {
     /// `R_parent · R_rest · R_joint(q)`.
     #[inline]
     fn child_rotation(&self, i: usize, rp: &Matrix3<f64>, q: &[f64]) -> Matrix3<f64> {
+        if let JointKind::Revolute { axis } = self.joints[i].kind {
+            if axis == Vector3::y() {
+                // A turn about y mixes only the first and third columns.
+                let (sn, c) = q[self.q_offset[i]].sin_cos();
+                let m = if self.rest_identity[i] {
+                    *rp
+                } else {
+                    rp * self.joints[i].rest.matrix()
+                };
+                let (c0, c1, c2) = (m.column(0), m.column(1), m.column(2));
+                return Matrix3::from_columns(&[c0 * c - c2 * sn, c1.into_owned(), c0 * sn + c2 * c]);
+            }
+        }
         let rj = self.joint_rotation(i, q);
         if self.rest_identity[i] {
             rp * rj
@@ -362,6 +392,23 @@ impl Multibody {
         k.rot[i] = r;
         k.origin[i] = o;
         k.com[i] = o + r * self.bodies[i].com;
+    }
+
+    /// Body `i`'s inertia about its centre of mass in lab axes for its rotation `r`:
+    /// R I Rᵀ = Σ_k λ_k c_k c_kᵀ with c_k the principal axes in the lab (symmetric,
+    /// a third of the products of R I Rᵀ).
+    #[inline]
+    fn lab_inertia(&self, i: usize, r: &Matrix3<f64>) -> Matrix3<f64> {
+        let (axes, l) = &self.principal[i];
+        let c = match axes {
+            Some(q) => r * q,
+            None => *r,
+        };
+        let e = |a: usize, b: usize| {
+            l.x * c[(a, 0)] * c[(b, 0)] + l.y * c[(a, 1)] * c[(b, 1)] + l.z * c[(a, 2)] * c[(b, 2)]
+        };
+        let (xx, yy, zz, xy, xz, yz) = (e(0, 0), e(1, 1), e(2, 2), e(0, 1), e(0, 2), e(1, 2));
+        Matrix3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz)
     }
 
     /// An empty kinematics buffer sized for this tree.
@@ -489,7 +536,7 @@ impl Multibody {
                 }
             }
             k.com[i] = k.origin[i] + k.rot[i] * self.bodies[i].com;
-            k.inertia[i] = k.rot[i] * self.bodies[i].inertia * k.rot[i].transpose();
+            k.inertia[i] = self.lab_inertia(i, &k.rot[i]);
         }
     }
 

@@ -71,22 +71,36 @@ fn motion(m: &(Vector3<f64>, Vector3<f64>)) -> Sv {
     [m.0.x, m.0.y, m.0.z, m.1.x, m.1.y, m.1.z]
 }
 
-/// The spatial inertia at `r0` (lab axes) of a body of mass `m`, centre of mass `com`
-/// and inertia `ic` about it (lab axes).
+/// The upper triangle (the recursion mirrors it) of the spatial inertia at `r0`
+/// (lab axes) of a body of mass `m`, centre of mass `com` and inertia `ic` about it
+/// (lab axes): [[I_O, [h]×], [[h]×ᵀ, m·1]] with h = m(com − r0) and
+/// I_O = I_c + m(|c|²1 − c cᵀ).
 #[inline(always)]
-fn spatial_inertia(m: f64, com: &Vector3<f64>, ic: &Matrix3<f64>, r0: &Vector3<f64>) -> [Sv; 6] {
+fn spatial_inertia(ia: &mut [Sv; 6], m: f64, com: &Vector3<f64>, ic: &Matrix3<f64>, r0: &Vector3<f64>) {
     let c = com - r0;
-    let io = ic + (Matrix3::identity() * c.norm_squared() - c * c.transpose()) * m;
     let h = c * m;
-    // [[I_O, [h]×], [−[h]× = [h]×ᵀ, m·1]]
-    [
-        [io[(0, 0)], io[(0, 1)], io[(0, 2)], 0.0, -h.z, h.y],
-        [io[(1, 0)], io[(1, 1)], io[(1, 2)], h.z, 0.0, -h.x],
-        [io[(2, 0)], io[(2, 1)], io[(2, 2)], -h.y, h.x, 0.0],
-        [0.0, h.z, -h.y, m, 0.0, 0.0],
-        [-h.z, 0.0, h.x, 0.0, m, 0.0],
-        [h.y, -h.x, 0.0, 0.0, 0.0, m],
-    ]
+    let (hx, hy, hz) = (h.x, h.y, h.z);
+    ia[0][0] = ic[(0, 0)] + hy * c.y + hz * c.z;
+    ia[0][1] = ic[(0, 1)] - hx * c.y;
+    ia[0][2] = ic[(0, 2)] - hx * c.z;
+    ia[1][1] = ic[(1, 1)] + hx * c.x + hz * c.z;
+    ia[1][2] = ic[(1, 2)] - hy * c.z;
+    ia[2][2] = ic[(2, 2)] + hx * c.x + hy * c.y;
+    ia[0][3] = 0.0;
+    ia[0][4] = -hz;
+    ia[0][5] = hy;
+    ia[1][3] = hz;
+    ia[1][4] = 0.0;
+    ia[1][5] = -hx;
+    ia[2][3] = -hy;
+    ia[2][4] = hx;
+    ia[2][5] = 0.0;
+    ia[3][3] = m;
+    ia[3][4] = 0.0;
+    ia[3][5] = 0.0;
+    ia[4][4] = m;
+    ia[4][5] = 0.0;
+    ia[5][5] = m;
 }
 
 impl Multibody {
@@ -115,7 +129,7 @@ impl Multibody {
         let r0 = k.origin[0];
         let ab = &mut k.articulated;
         for (i, b) in self.bodies.iter().enumerate() {
-            ab.ia[i] = spatial_inertia(b.mass, &k.com[i], &k.inertia[i], &r0);
+            spatial_inertia(&mut ab.ia[i], b.mass, &k.com[i], &k.inertia[i], &r0);
             ab.pa[i] = if wrenches {
                 // Bias force: minus (applied wrench − inertial wrench at v̇ = 0),
                 // moments about the pelvis origin.

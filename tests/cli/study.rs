@@ -298,7 +298,11 @@ fn same_but_added(
         }
         (Value::Number(a), Value::Number(b)) => {
             let (a, b) = (a.as_f64().unwrap(), b.as_f64().unwrap());
-            if path.contains(".attenuation[]") || path.contains(".model[]") {
+            if path.ends_with(".model_parameters.tolerance") {
+                // The default tolerance went from 1e-6 to 1e-5 with issue 13 (docs/model.md,
+                // "Engine speed-up": converged, no angle moves by more than 4e-5 deg).
+                assert_eq!((a, b), (1e-6, 1e-5), "{path}");
+            } else if path.contains(".attenuation[]") || path.contains(".model[]") {
                 // Model values: the engine was sped up since (issue 13) with every
                 // reported angle held within 0.01 deg of the pre-change snapshot
                 // (triceps-sim tests/engine_snapshot.rs); the same bound here.

@@ -192,7 +192,7 @@ impl Default for Parameters {
             elbow_stop: JointStop::On,
             joint_stop_stiffness_n_m_per_rad: 1000.0,
             joint_stop_damping_n_m_s_per_rad: 20.0,
-            tolerance: 1e-6,
+            tolerance: 1e-5,
             initial_step_s: 1e-5,
             max_step_s: 0.005,
             min_step_s: 1e-12,

@@ -70,7 +70,7 @@ impl SpringDamper {
         if len <= 0.0 {
             return 0.0;
         }
-        let u = d / len;
+        let u = d * (1.0 / len);
         let rate = u.dot(
             &(mb.point_velocity(k, self.body_b, &xb) - mb.point_velocity(k, self.body_a, &xa)),
         );

@@ -66,9 +66,18 @@ fn dot6(a: &Sv, b: &Sv) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3] + a[4] * b[4] + a[5] * b[5]
 }
 
+/// A degree of freedom's motion as a spatial vector at `r0` (only the revolute and
+/// slide ones are needed: the rotations of spherical joints enter as
+/// [`LabRotations`]).
 #[inline(always)]
-fn motion(m: &(Vector3<f64>, Vector3<f64>)) -> Sv {
-    [m.0.x, m.0.y, m.0.z, m.1.x, m.1.y, m.1.z]
+fn motion_at(d: &DofMotion, r0: &Vector3<f64>) -> Sv {
+    match *d {
+        DofMotion::Rotation { axis, pivot } => {
+            let t = (pivot - r0).cross(&axis);
+            [axis.x, axis.y, axis.z, t.x, t.y, t.z]
+        }
+        DofMotion::Translation { axis } => [0.0, 0.0, 0.0, axis.x, axis.y, axis.z],
+    }
 }
 
 /// The upper triangle (the recursion mirrors it) of the spatial inertia at `r0`
@@ -125,7 +134,6 @@ impl Multibody {
     }
 
     fn articulated(&self, k: &mut Kinematics, x: &mut [f64], wrenches: bool) -> bool {
-        self.dof_motions(k);
         let r0 = k.origin[0];
         let ab = &mut k.articulated;
         for (i, b) in self.bodies.iter().enumerate() {
@@ -160,7 +168,7 @@ impl Multibody {
             let rot = &k.rot[i];
             let ok = match self.joints[i].kind {
                 JointKind::Revolute { .. } => {
-                    let s = Dense([motion(&k.motions[v0])]);
+                    let s = Dense([motion_at(&k.dofs[v0], &r0)]);
                     let u = [mat_vec(ia, &s.0[0])];
                     backward::<1, _>(ab, i, parent, &s, &u, &[x[v0]])
                 }
@@ -171,7 +179,7 @@ impl Multibody {
                     backward::<3, _>(ab, i, parent, &s, &u, &t)
                 }
                 JointKind::SphericalSlide { .. } => {
-                    let s = LabRotationsSlide(pivot(&k.dofs, v0) - r0, motion(&k.motions[v0 + 3]));
+                    let s = LabRotationsSlide(pivot(&k.dofs, v0) - r0, motion_at(&k.dofs[v0 + 3], &r0));
                     let u3 = lab_rotations(ia, &s.0);
                     let u = [u3[0], u3[1], u3[2], mat_vec(ia, &s.1)];
                     let t3 = to_lab(rot, &[x[v0], x[v0 + 1], x[v0 + 2]]);
@@ -200,7 +208,7 @@ impl Multibody {
             let rot = &k.rot[i];
             match self.joints[i].kind {
                 JointKind::Revolute { .. } => {
-                    let s = Dense([motion(&k.motions[v0])]);
+                    let s = Dense([motion_at(&k.dofs[v0], &r0)]);
                     x[v0] = forward::<1, _>(ab, i, parent, &s)[0];
                 }
                 JointKind::Spherical => {
@@ -209,7 +217,7 @@ impl Multibody {
                     x[v0..v0 + 3].copy_from_slice(&from_lab(rot, &xl));
                 }
                 JointKind::SphericalSlide { .. } => {
-                    let s = LabRotationsSlide(pivot(&k.dofs, v0) - r0, motion(&k.motions[v0 + 3]));
+                    let s = LabRotationsSlide(pivot(&k.dofs, v0) - r0, motion_at(&k.dofs[v0 + 3], &r0));
                     let xl = forward::<4, _>(ab, i, parent, &s);
                     x[v0..v0 + 3].copy_from_slice(&from_lab(rot, &[xl[0], xl[1], xl[2]]));
                     x[v0 + 3] = xl[3];

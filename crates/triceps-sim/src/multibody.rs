@@ -320,7 +320,7 @@ impl Multibody {
     }
 
     /// `R_parent · R_rest · R_joint(q)`.
-    #[inline]
+    #[inline(always)]
     fn child_rotation(&self, i: usize, rp: &Matrix3<f64>, q: &[f64]) -> Matrix3<f64> {
         if let JointKind::Revolute { axis } = self.joints[i].kind {
             if axis == Vector3::y() {
@@ -463,7 +463,11 @@ impl Multibody {
             };
             match j.kind {
                 JointKind::Free => {
-                    let r = self.child_rotation(i, &rp, q);
+                    let r = if j.parent.is_none() && self.rest_identity[i] {
+                        self.joint_rotation(i, q)
+                    } else {
+                        self.child_rotation(i, &rp, q)
+                    };
                     let o = Vector3::new(q[qo], q[qo + 1], q[qo + 2]);
                     let wb = Vector3::new(v[vo + 3], v[vo + 4], v[vo + 5]);
                     k.rot[i] = r;

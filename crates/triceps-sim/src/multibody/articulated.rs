@@ -185,6 +185,13 @@ impl Multibody {
                     let t3 = to_lab(rot, &[x[v0], x[v0 + 1], x[v0 + 2]]);
                     backward::<4, _>(ab, i, parent, &s, &u, &[t3[0], t3[1], t3[2], x[v0 + 3]])
                 }
+                JointKind::Free if i == 0 => {
+                    // The floating base at the pelvis origin: the unit spatial axes.
+                    let t3 = to_lab(rot, &[x[v0 + 3], x[v0 + 4], x[v0 + 5]]);
+                    let t = [t3[0], t3[1], t3[2], x[v0], x[v0 + 1], x[v0 + 2]];
+                    let u = *ia;
+                    backward::<6, _>(ab, i, parent, &Unit6, &u, &t)
+                }
                 JointKind::Free => {
                     // Rotations about the lab axes through the body origin, then
                     // translations along them; the body's own coordinates are
@@ -221,6 +228,11 @@ impl Multibody {
                     let xl = forward::<4, _>(ab, i, parent, &s);
                     x[v0..v0 + 3].copy_from_slice(&from_lab(rot, &[xl[0], xl[1], xl[2]]));
                     x[v0 + 3] = xl[3];
+                }
+                JointKind::Free if i == 0 => {
+                    let xl = forward::<6, _>(ab, i, parent, &Unit6);
+                    x[v0..v0 + 3].copy_from_slice(&xl[3..6]);
+                    x[v0 + 3..v0 + 6].copy_from_slice(&from_lab(rot, &[xl[0], xl[1], xl[2]]));
                 }
                 JointKind::Free => {
                     let s = LabFree(k.origin[i] - r0);
@@ -350,6 +362,21 @@ impl Columns<4> for LabRotationsSlide {
                 *ar += sr * x;
             }
         }
+    }
+}
+
+/// The six unit spatial axes: rotations about the lab axes through the pelvis origin,
+/// then translations along them (the floating base, whose origin is that point).
+struct Unit6;
+
+impl Columns<6> for Unit6 {
+    #[inline(always)]
+    fn dot(&self, j: usize, v: &Sv) -> f64 {
+        v[j]
+    }
+    #[inline(always)]
+    fn axpy(&self, j: usize, a: &mut Sv, x: f64) {
+        a[j] += x;
     }
 }
 

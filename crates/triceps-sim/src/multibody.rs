@@ -526,17 +526,23 @@ impl Multibody {
                     };
                     let w = wp + rel;
                     let alpha = alp + wp.cross(&rel);
-                    let d = slide_u * slide_s;
-                    let o = jc + d;
                     k.rot[i] = r;
-                    k.origin[i] = o;
                     k.omega[i] = w;
-                    k.vel[i] = vj + w.cross(&d) + slide_u * slide_sd;
                     k.alpha0[i] = alpha;
-                    k.acc0[i] = aj
-                        + alpha.cross(&d)
-                        + w.cross(&w.cross(&d))
-                        + 2.0 * w.cross(&(slide_u * slide_sd));
+                    if let JointKind::SphericalSlide { .. } = j.kind {
+                        let d = slide_u * slide_s;
+                        k.origin[i] = jc + d;
+                        k.vel[i] = vj + w.cross(&d) + slide_u * slide_sd;
+                        k.acc0[i] = aj
+                            + alpha.cross(&d)
+                            + w.cross(&w.cross(&d))
+                            + 2.0 * w.cross(&(slide_u * slide_sd));
+                    } else {
+                        // No slide: the origin is the joint centre.
+                        k.origin[i] = jc;
+                        k.vel[i] = vj;
+                        k.acc0[i] = aj;
+                    }
                 }
             }
             k.com[i] = k.origin[i] + k.rot[i] * self.bodies[i].com;

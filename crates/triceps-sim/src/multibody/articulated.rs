@@ -2,9 +2,11 @@
 //! ch. 7), without forming M.
 //!
 //! With zero velocity, no gravity and no external force, the articulated-body
-//! algorithm's joint accelerations are exactly M⁻¹τ: the right-hand side τ = Q − h
-//! is assembled as before (velocity products, springs, contacts, gravity), and only
-//! the solve changes. Every spatial quantity is expressed in one frame — lab axes, at
+//! algorithm's joint accelerations are exactly M⁻¹τ ([`Multibody::solve_mass_articulated`]).
+//! The engine ([`Multibody::accelerations`]) also hands each body's net wrench — the
+//! applied one (springs, contacts, gravity) less the inertial one at v̇ = 0 (velocity
+//! products) — to the recursion as its bias force pᵢ, which gives M⁻¹(τ + Q − h) in
+//! the same pass. Every spatial quantity is expressed in one frame — lab axes, at
 //! the pelvis origin — so no coordinate transform is needed between a body and its
 //! parent, and at zero velocity the spatial accelerations of a body and its parent
 //! simply add. Spatial vectors are (angular; linear): motions (ω; velocity of the
@@ -13,7 +15,7 @@
 //! Per body i with motion subspace S (6 × nᵢ), leaves first:
 //!
 //! ```text
-//! Iᴬ = Iᵢ + Σ_children Iᵃ        pᴬ = Σ_children pᵃ
+//! Iᴬ = Iᵢ + Σ_children Iᵃ        pᴬ = pᵢ + Σ_children pᵃ
 //! U = Iᴬ S    D = Sᵀ U    u = τᵢ − Sᵀ pᴬ
 //! Iᵃ = Iᴬ − U D⁻¹ Uᵀ              pᵃ = pᴬ + U D⁻¹ u
 //! ```

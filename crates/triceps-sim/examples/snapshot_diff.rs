@@ -40,8 +40,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let mut evals = 0;
         for ((set, r), s) in runs.iter().zip(stored) {
             evals += r.stats.function_evaluations;
-            worst_t = worst_t.max((s["recoil_time_s"].as_f64().unwrap_or(f64::NAN) - r.recoil_time_s).abs());
-            for (key, values) in [("changes_deg", r.changes_deg.values()), ("end_deg", r.end_deg.values())] {
+            worst_t = worst_t
+                .max((s["recoil_time_s"].as_f64().unwrap_or(f64::NAN) - r.recoil_time_s).abs());
+            for (key, values) in [
+                ("changes_deg", r.changes_deg.values()),
+                ("end_deg", r.end_deg.values()),
+            ] {
                 for (name, v) in Angles::NAMES.iter().zip(values) {
                     let d = (s[key][name].as_f64().unwrap_or(f64::NAN) - v).abs();
                     if d > worst {

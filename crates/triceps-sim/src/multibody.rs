@@ -332,7 +332,11 @@ impl Multibody {
                     rp * self.joints[i].rest.matrix()
                 };
                 let (c0, c1, c2) = (m.column(0), m.column(1), m.column(2));
-                return Matrix3::from_columns(&[c0 * c - c2 * sn, c1.into_owned(), c0 * sn + c2 * c]);
+                return Matrix3::from_columns(&[
+                    c0 * c - c2 * sn,
+                    c1.into_owned(),
+                    c0 * sn + c2 * c,
+                ]);
             }
         }
         let rj = self.joint_rotation(i, q);
@@ -384,9 +388,7 @@ impl Multibody {
         let r = self.child_rotation(i, &rp, q);
         let o = match j.kind {
             JointKind::Free => Vector3::new(q[qo], q[qo + 1], q[qo + 2]),
-            JointKind::SphericalSlide { axis } => {
-                op + rp * j.parent_point + r * axis * q[qo + 4]
-            }
+            JointKind::SphericalSlide { axis } => op + rp * j.parent_point + r * axis * q[qo + 4],
             _ => op + rp * j.parent_point,
         };
         k.rot[i] = r;

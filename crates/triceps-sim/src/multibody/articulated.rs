@@ -87,7 +87,13 @@ fn motion_at(d: &DofMotion, r0: &Vector3<f64>) -> Sv {
 /// (lab axes): [[I_O, [h]×], [[h]×ᵀ, m·1]] with h = m(com − r0) and
 /// I_O = I_c + m(|c|²1 − c cᵀ).
 #[inline(always)]
-fn spatial_inertia(ia: &mut [Sv; 6], m: f64, com: &Vector3<f64>, ic: &Matrix3<f64>, r0: &Vector3<f64>) {
+fn spatial_inertia(
+    ia: &mut [Sv; 6],
+    m: f64,
+    com: &Vector3<f64>,
+    ic: &Matrix3<f64>,
+    r0: &Vector3<f64>,
+) {
     let c = com - r0;
     let h = c * m;
     let (hx, hy, hz) = (h.x, h.y, h.z);
@@ -181,7 +187,8 @@ impl Multibody {
                     backward::<3, _>(ab, i, parent, &s, &u, &t)
                 }
                 JointKind::SphericalSlide { .. } => {
-                    let s = LabRotationsSlide(pivot(&k.dofs, v0) - r0, motion_at(&k.dofs[v0 + 3], &r0));
+                    let s =
+                        LabRotationsSlide(pivot(&k.dofs, v0) - r0, motion_at(&k.dofs[v0 + 3], &r0));
                     let u3 = lab_rotations(ia, &s.0);
                     let u = [u3[0], u3[1], u3[2], mat_vec(ia, &s.1)];
                     let t3 = to_lab(rot, &[x[v0], x[v0 + 1], x[v0 + 2]]);
@@ -200,7 +207,8 @@ impl Multibody {
                     // translations (lab axes) first, rotations about its axes next.
                     let s = LabFree(k.origin[i] - r0);
                     let u3 = lab_rotations(ia, &s.0);
-                    let col = |c: usize| [ia[0][c], ia[1][c], ia[2][c], ia[3][c], ia[4][c], ia[5][c]];
+                    let col =
+                        |c: usize| [ia[0][c], ia[1][c], ia[2][c], ia[3][c], ia[4][c], ia[5][c]];
                     let u = [u3[0], u3[1], u3[2], col(3), col(4), col(5)];
                     let t3 = to_lab(rot, &[x[v0 + 3], x[v0 + 4], x[v0 + 5]]);
                     let t = [t3[0], t3[1], t3[2], x[v0], x[v0 + 1], x[v0 + 2]];
@@ -226,7 +234,8 @@ impl Multibody {
                     x[v0..v0 + 3].copy_from_slice(&from_lab(rot, &xl));
                 }
                 JointKind::SphericalSlide { .. } => {
-                    let s = LabRotationsSlide(pivot(&k.dofs, v0) - r0, motion_at(&k.dofs[v0 + 3], &r0));
+                    let s =
+                        LabRotationsSlide(pivot(&k.dofs, v0) - r0, motion_at(&k.dofs[v0 + 3], &r0));
                     let xl = forward::<4, _>(ab, i, parent, &s);
                     x[v0..v0 + 3].copy_from_slice(&from_lab(rot, &[xl[0], xl[1], xl[2]]));
                     x[v0 + 3] = xl[3];

@@ -22,6 +22,10 @@
 //!
 //! then root first: `xᵢ = D⁻¹ (u − Uᵀ a_parent)`, `aᵢ = a_parent + S xᵢ`.
 
+// Index loops over fixed-size matrix entries read as the formulas do (and unroll
+// fully); iterator chains over rows and columns would hide which entry is which.
+#![allow(clippy::needless_range_loop)]
+
 use nalgebra::{Matrix3, Vector3};
 
 use super::{Kinematics, Multibody};

@@ -998,13 +998,37 @@ fn parse_piece_into(
     let mut fields: Vec<Cow<[u8]>> = Vec::with_capacity(width);
     let mut prev: Vec<Vec<u8>> = Vec::new();
     let mut cur: Option<Samples> = None;
-    let mut lines = Lines::new(piece);
+    let plain = PlainRow::new(layout, &may_be_empty);
+    // The key fields of the last row as written, when it had no quote (then a row
+    // whose key fields are the same bytes is of the same trial).
+    let mut prev_raw: Vec<u8> = Vec::new();
+    let mut prev_key: Vec<(usize, usize)> = vec![(0, 0); plain.keys];
+    let mut prev_plain = false;
+    let mut scratch = vec![0.0; layout.values.len() + 2];
+    let mut pos = 0;
     let mut row = row0;
-    loop {
-        let offset = lines.offset();
-        let Some(line) = lines.next() else { break };
+    while pos < piece.len() {
+        let offset = pos;
         let r = row;
         row += 1;
+        if prev_plain {
+            if let Some(end) = plain.parse(&piece[pos..], &prev_raw, &prev_key, &mut scratch) {
+                // The same trial as the row before (`prev_plain` implies one is open).
+                let s = cur.as_mut().expect("a trial is open");
+                s.cycle.push(scratch[0]);
+                s.foot_off.push(scratch[1]);
+                for (col, &v) in s.values.iter_mut().zip(&scratch[2..]) {
+                    col.push(v);
+                }
+                s.rows.push(r);
+                s.offsets.push(offset);
+                pos += end + terminator_len(&piece[pos + end..]);
+                continue;
+            }
+        }
+        let mut lines = Lines::new(&piece[pos..]);
+        let line = lines.next().expect("pos < piece.len()");
+        pos += lines.offset();
         if is_blank(line) {
             continue;
         }
@@ -1021,6 +1045,7 @@ fn parse_piece_into(
                     x == y
                 }
             });
+        prev_plain = false;
         if !same {
             let (key, trial) = parse_key(ctx, layout, r, &fields)?;
             let continues = cur
@@ -1098,6 +1123,16 @@ fn parse_piece_into(
         s.offsets.push(offset);
         s.cycle.push(cycle);
         s.foot_off.push(foot_off);
+        if memchr::memchr(b'"', line).is_none() {
+            // Unquoted: every field is a slice of the line as written.
+            prev_raw.clear();
+            for (k, &i) in plain.key_fields.iter().enumerate() {
+                let start = prev_raw.len();
+                prev_raw.extend_from_slice(&fields[i]);
+                prev_key[k] = (start, prev_raw.len());
+            }
+            prev_plain = true;
+        }
     }
     if let Some(done) = cur.take() {
         out.push(finish_trial(ctx, layout, piece, &done)?);
@@ -1271,3 +1306,208 @@ fn finish_trial(ctx: &FileCtx, layout: &Layout, piece: &[u8], s: &Samples) -> Re
         curves,
     })
 }
+
+/// Length of the line terminator at the start of `rest` (`\r\n`, `\n`, `\r`; 0 at the
+/// end of the buffer), as [`Lines`] steps over it.
+#[inline]
+fn terminator_len(rest: &[u8]) -> usize {
+    match rest {
+        [b'\r', b'\n', ..] => 2,
+        [] => 0,
+        _ => 1,
+    }
+}
+
+/// What a field of a kinematics row is, for [`PlainRow`].
+#[derive(Debug, Clone, Copy)]
+enum Role {
+    /// A key field (patient_id, side, visit_date, trial, condition): the n-th.
+    Key(usize),
+    /// A column the reader does not use.
+    Skip,
+    /// A number: its slot in the scratch row (0 cycle_pct, 1 foot_off_pct, 2.. the
+    /// value columns), whether it may be empty, and its accepted range (`open`: the
+    /// ends excluded).
+    Number {
+        slot: usize,
+        may_be_empty: bool,
+        lo: f64,
+        hi: f64,
+        open: bool,
+    },
+}
+
+/// The one-pass reader of a plain row: split, compared and parsed in a single walk
+/// over the bytes, for the rows that make up nearly every file. A row qualifies when
+/// it has no quote, its key fields are byte for byte those of the row before (same
+/// trial), every number is written `-?d*.d*` with 1 to 15 digits and no blank, every
+/// value lies in its column's range, and it has exactly the header's field count.
+/// Any other row is read by the general path (split, trim, [`parse_f64`], checks),
+/// which gives the same values for plain rows and every error message; so this path
+/// changes speed only.
+struct PlainRow {
+    roles: Vec<Role>,
+    /// Field index of each key field, in field order.
+    key_fields: Vec<usize>,
+    keys: usize,
+}
+
+impl PlainRow {
+    fn new(layout: &Layout, may_be_empty: &[bool]) -> PlainRow {
+        let width = layout.header.len();
+        let mut roles = vec![Role::Skip; width];
+        roles[layout.cycle] = Role::Number {
+            slot: 0,
+            may_be_empty: false,
+            lo: 0.0,
+            hi: 100.0,
+            open: false,
+        };
+        roles[layout.foot_off] = Role::Number {
+            slot: 1,
+            may_be_empty: false,
+            lo: 0.0,
+            hi: 100.0,
+            open: true,
+        };
+        for (j, (c, i)) in layout.values.iter().enumerate() {
+            let (lo, hi) = plausible_range(*c).unwrap_or((f64::NEG_INFINITY, f64::INFINITY));
+            roles[*i] = Role::Number {
+                slot: j + 2,
+                may_be_empty: may_be_empty[j],
+                lo,
+                hi,
+                open: false,
+            };
+        }
+        let mut key_fields: Vec<usize> = layout.key_fields().collect();
+        key_fields.sort_unstable();
+        for (k, &i) in key_fields.iter().enumerate() {
+            roles[i] = Role::Key(k);
+        }
+        PlainRow {
+            roles,
+            keys: key_fields.len(),
+            key_fields,
+        }
+    }
+
+    /// Reads the plain row at the start of `rest` into `out` (by slot); returns the
+    /// length of its line (without terminator), `None` when the row is not plain.
+    /// `prev` holds the previous row's key fields, `prev_key` their ranges in it.
+    #[inline]
+    fn parse(
+        &self,
+        rest: &[u8],
+        prev: &[u8],
+        prev_key: &[(usize, usize)],
+        out: &mut [f64],
+    ) -> Option<usize> {
+        let last = self.roles.len() - 1;
+        let mut p = 0;
+        for (f, role) in self.roles.iter().enumerate() {
+            match *role {
+                Role::Key(k) => {
+                    let (a, b) = prev_key[k];
+                    let want = &prev[a..b];
+                    if rest.get(p..p + want.len())? != want {
+                        return None;
+                    }
+                    p += want.len();
+                }
+                Role::Skip => loop {
+                    match rest.get(p) {
+                        None | Some(b',' | b'\n' | b'\r') => break,
+                        Some(b'"') => return None,
+                        Some(_) => p += 1,
+                    }
+                },
+                Role::Number {
+                    slot,
+                    may_be_empty,
+                    lo,
+                    hi,
+                    open,
+                } => {
+                    let (v, end) = plain_number(rest, p)?;
+                    let v = match v {
+                        Some(v) => {
+                            let inside = if open {
+                                v > lo && v < hi
+                            } else {
+                                v >= lo && v <= hi
+                            };
+                            if !inside {
+                                return None;
+                            }
+                            v
+                        }
+                        None if may_be_empty => f64::NAN,
+                        None => return None,
+                    };
+                    out[slot] = v;
+                    p = end;
+                }
+            }
+            // The separator after the field, or the line's end after the last.
+            match rest.get(p) {
+                Some(b',') if f < last => p += 1,
+                None | Some(b'\n' | b'\r') if f == last => return Some(p),
+                _ => return None,
+            }
+        }
+        None
+    }
+}
+
+/// A number written `-?d*.d*` (1 to 15 digits in all) at `b[p..]`: its value (the
+/// bits of `str::parse::<f64>`: the digits and the power of ten are exact `f64`s, so
+/// one IEEE division rounds correctly, Clinger's fast path) and the position after it;
+/// `Some((None, p))` for an empty field (nothing before the next `,` or line end is
+/// left to the caller's check); `None` for anything else.
+#[inline(always)]
+fn plain_number(b: &[u8], mut p: usize) -> Option<(Option<f64>, usize)> {
+    let negative = b.get(p) == Some(&b'-');
+    p += usize::from(negative);
+    let start = p;
+    let mut mantissa: u64 = 0;
+    while let Some(&c) = b.get(p) {
+        let d = c.wrapping_sub(b'0');
+        if d > 9 {
+            break;
+        }
+        mantissa = mantissa.wrapping_mul(10).wrapping_add(u64::from(d));
+        p += 1;
+    }
+    let mut digits = p - start;
+    let mut decimals = 0;
+    if b.get(p) == Some(&b'.') {
+        p += 1;
+        let frac = p;
+        while let Some(&c) = b.get(p) {
+            let d = c.wrapping_sub(b'0');
+            if d > 9 {
+                break;
+            }
+            mantissa = mantissa.wrapping_mul(10).wrapping_add(u64::from(d));
+            p += 1;
+        }
+        decimals = p - frac;
+        digits += decimals;
+    }
+    if digits == 0 {
+        // Empty (nothing consumed) or a lone sign or point: not plain.
+        return (p == start && !negative).then_some((None, p));
+    }
+    if digits > 15 {
+        return None;
+    }
+    // mantissa < 10^15 < 2^53 and 10^decimals (≤ 10^15) are exact.
+    let v = mantissa as f64 / POW10[decimals];
+    Some((Some(if negative { -v } else { v }), p))
+}
+
+/// Powers of ten exactly representable as `f64` (to 10^15, all [`plain_number`] needs).
+const POW10: [f64; 16] = [
+    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+];

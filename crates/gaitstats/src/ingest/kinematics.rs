@@ -681,11 +681,12 @@ fn read_file(ctx: &FileCtx, shards: &mut [Shard]) -> Result<(Vec<Column>, bool)>
             continue;
         }
         let region = &buf[start..cut];
-        trials += parse_block(ctx, &layout, region, row0, shards)?;
+        let (n, lines) = parse_block(ctx, &layout, region, row0, shards)?;
+        trials += n;
         if eof {
             break;
         }
-        row0 += count_lines(region);
+        row0 += lines;
         buf.drain(..cut);
         start = 0;
         eof = fill(ctx, &mut file, &mut buf, ctx.block)?;
@@ -698,6 +699,10 @@ fn read_file(ctx: &FileCtx, shards: &mut [Shard]) -> Result<(Vec<Column>, bool)>
 
 /// Number of line ends in `buf` (`\r\n` counts once).
 fn count_lines(buf: &[u8]) -> usize {
+    if memchr::memchr(b'\r', buf).is_none() {
+        // Only `\n`: a plain count, which the compiler vectorises.
+        return buf.iter().filter(|&&b| b == b'\n').count();
+    }
     let mut n = 0;
     for i in memchr::memchr2_iter(b'\n', b'\r', buf) {
         if buf[i] == b'\n' || buf.get(i + 1) != Some(&b'\n') {
@@ -761,14 +766,14 @@ fn trial_start(buf: &[u8], lo: usize, end: usize, layout: &Layout) -> usize {
 }
 
 /// Parses one block (whole trials) on the threads and adds its trials to the shards in
-/// file order; returns the number of trials.
+/// file order; returns the number of trials and of lines.
 fn parse_block(
     ctx: &FileCtx,
     layout: &Layout,
     region: &[u8],
     row0: usize,
     shards: &mut [Shard],
-) -> Result<usize> {
+) -> Result<(usize, usize)> {
     let pieces = if ctx.threads > 1 && region.len() >= PARALLEL_MIN_BYTES.min(ctx.block / 8) {
         ctx.threads
     } else {
@@ -786,14 +791,17 @@ fn parse_block(
         }
     }
     bounds.push(region.len());
+    // The first row of each piece (the last piece's lines are counted by its parse).
     let mut rows = Vec::with_capacity(bounds.len() - 1);
     let mut row = row0;
     for w in bounds.windows(2) {
         rows.push(row);
-        row += count_lines(&region[w[0]..w[1]]);
+        if w[1] < region.len() {
+            row += count_lines(&region[w[0]..w[1]]);
+        }
     }
     let shard_count = shards.len();
-    let parsed: Vec<(Vec<TrialOut>, Option<Error>)> = if bounds.len() == 2 {
+    let parsed: Vec<(Vec<TrialOut>, Result<usize>)> = if bounds.len() == 2 {
         vec![parse_piece(ctx, layout, region, row0, shard_count)]
     } else {
         std::thread::scope(|scope| {
@@ -813,12 +821,17 @@ fn parse_block(
     };
     // Trials up to the first parse error, in file order.
     let mut first_parse_error = None;
+    let mut lines = 0;
     let mut outs: Vec<Vec<TrialOut>> = Vec::with_capacity(parsed.len());
-    for (trials, err) in parsed {
+    let last_row = *rows.last().expect("one piece at least");
+    for (trials, read) in parsed {
         outs.push(trials);
-        if err.is_some() {
-            first_parse_error = err;
-            break;
+        match read {
+            Ok(n) => lines = n,
+            Err(e) => {
+                first_parse_error = Some(e);
+                break;
+            }
         }
     }
     let n: usize = outs.iter().map(Vec::len).sum();
@@ -862,7 +875,7 @@ fn parse_block(
     }
     match first_parse_error {
         Some(e) => Err(e),
-        None => Ok(n),
+        None => Ok((n, last_row - row0 + lines)),
     }
 }
 
@@ -949,19 +962,18 @@ fn shard_of(key: &LegKey, shards: usize) -> usize {
 }
 
 /// Parses, validates and resamples the trials of one piece (whole trials; its first
-/// line is spreadsheet row `row0`). Returns the trials up to the first error, and it.
+/// line is spreadsheet row `row0`). Returns the trials up to the first error, and it;
+/// without an error, also the number of lines read.
 fn parse_piece(
     ctx: &FileCtx,
     layout: &Layout,
     piece: &[u8],
     row0: usize,
     shards: usize,
-) -> (Vec<TrialOut>, Option<Error>) {
+) -> (Vec<TrialOut>, Result<usize>) {
     let mut out = Vec::new();
-    match parse_piece_into(ctx, layout, piece, row0, shards, &mut out) {
-        Ok(()) => (out, None),
-        Err(e) => (out, Some(e)),
-    }
+    let lines = parse_piece_into(ctx, layout, piece, row0, shards, &mut out);
+    (out, lines)
 }
 
 fn parse_piece_into(
@@ -971,7 +983,7 @@ fn parse_piece_into(
     row0: usize,
     shards: usize,
     out: &mut Vec<TrialOut>,
-) -> Result<()> {
+) -> Result<usize> {
     let path = ctx.path;
     let width = layout.header.len();
     let angle_why: Vec<Option<(f64, f64, String)>> = layout
@@ -1002,7 +1014,7 @@ fn parse_piece_into(
     // The key fields of the last row as written, when it had no quote (then a row
     // whose key fields are the same bytes is of the same trial).
     let mut prev_raw: Vec<u8> = Vec::new();
-    let mut prev_key: Vec<(usize, usize)> = vec![(0, 0); plain.keys];
+    let mut prev_key: Vec<(usize, usize)> = vec![(0, 0); plain.runs.len()];
     let mut prev_plain = false;
     let mut scratch = vec![0.0; layout.values.len() + 2];
     let mut pos = 0;
@@ -1125,10 +1137,14 @@ fn parse_piece_into(
         s.foot_off.push(foot_off);
         if memchr::memchr(b'"', line).is_none() {
             // Unquoted: every field is a slice of the line as written.
+            // Each run of adjacent key fields as one span of the line, its
+            // separators included.
             prev_raw.clear();
-            for (k, &i) in plain.key_fields.iter().enumerate() {
+            for (k, &(first, last)) in plain.runs.iter().enumerate() {
+                let at = |f: &[u8]| f.as_ptr() as usize - line.as_ptr() as usize;
+                let (a, b) = (at(&fields[first]), at(&fields[last]) + fields[last].len());
                 let start = prev_raw.len();
-                prev_raw.extend_from_slice(&fields[i]);
+                prev_raw.extend_from_slice(&line[a..b]);
                 prev_key[k] = (start, prev_raw.len());
             }
             prev_plain = true;
@@ -1137,7 +1153,7 @@ fn parse_piece_into(
     if let Some(done) = cur.take() {
         out.push(finish_trial(ctx, layout, piece, &done)?);
     }
-    Ok(())
+    Ok(row - row0)
 }
 
 /// The leg and trial id of a row.
@@ -1346,10 +1362,11 @@ enum Role {
 /// which gives the same values for plain rows and every error message; so this path
 /// changes speed only.
 struct PlainRow {
-    roles: Vec<Role>,
-    /// Field index of each key field, in field order.
-    key_fields: Vec<usize>,
-    keys: usize,
+    /// The fields in order, a run of adjacent key fields as one step; each with the
+    /// index of its (last) field.
+    steps: Vec<(Role, usize)>,
+    /// The runs of adjacent key fields: first and last field index.
+    runs: Vec<(usize, usize)>,
 }
 
 impl PlainRow {
@@ -1380,21 +1397,35 @@ impl PlainRow {
                 open: false,
             };
         }
+        let mut runs: Vec<(usize, usize)> = Vec::new();
         let mut key_fields: Vec<usize> = layout.key_fields().collect();
         key_fields.sort_unstable();
-        for (k, &i) in key_fields.iter().enumerate() {
-            roles[i] = Role::Key(k);
+        for i in key_fields {
+            match runs.last_mut() {
+                Some((_, last)) if *last + 1 == i => *last = i,
+                _ => runs.push((i, i)),
+            }
         }
-        PlainRow {
-            roles,
-            keys: key_fields.len(),
-            key_fields,
+        let mut steps = Vec::new();
+        let mut f = 0;
+        while f < width {
+            match runs.iter().position(|&(first, _)| first == f) {
+                Some(k) => {
+                    steps.push((Role::Key(k), runs[k].1));
+                    f = runs[k].1 + 1;
+                }
+                None => {
+                    steps.push((roles[f], f));
+                    f += 1;
+                }
+            }
         }
+        PlainRow { steps, runs }
     }
 
     /// Reads the plain row at the start of `rest` into `out` (by slot); returns the
     /// length of its line (without terminator), `None` when the row is not plain.
-    /// `prev` holds the previous row's key fields, `prev_key` their ranges in it.
+    /// `prev` holds the previous row's runs of key fields, `prev_key` their spans.
     #[inline]
     fn parse(
         &self,
@@ -1403,14 +1434,14 @@ impl PlainRow {
         prev_key: &[(usize, usize)],
         out: &mut [f64],
     ) -> Option<usize> {
-        let last = self.roles.len() - 1;
+        let last = self.steps.last()?.1;
         let mut p = 0;
-        for (f, role) in self.roles.iter().enumerate() {
-            match *role {
+        for &(role, f) in &self.steps {
+            match role {
                 Role::Key(k) => {
                     let (a, b) = prev_key[k];
                     let want = &prev[a..b];
-                    if rest.get(p..p + want.len())? != want {
+                    if !same_bytes(rest.get(p..p + want.len())?, want) {
                         return None;
                     }
                     p += want.len();
@@ -1458,6 +1489,23 @@ impl PlainRow {
         }
         None
     }
+}
+
+/// Whether two short byte strings of equal length are equal, eight bytes at a time
+/// (inline: the key fields are a few bytes, too short to be worth a `memcmp` call).
+#[inline(always)]
+fn same_bytes(a: &[u8], b: &[u8]) -> bool {
+    debug_assert_eq!(a.len(), b.len());
+    let mut x = a.chunks_exact(8);
+    let mut y = b.chunks_exact(8);
+    for (u, v) in x.by_ref().zip(y.by_ref()) {
+        if u64::from_le_bytes(u.try_into().expect("8 bytes"))
+            != u64::from_le_bytes(v.try_into().expect("8 bytes"))
+        {
+            return false;
+        }
+    }
+    x.remainder().iter().zip(y.remainder()).all(|(u, v)| u == v)
 }
 
 /// A number written `-?d*.d*` (1 to 15 digits in all) at `b[p..]`: its value (the

@@ -17,7 +17,9 @@ use std::path::{Path, PathBuf};
 
 use chrono::NaiveDate;
 
-use super::text::{self, complete_prefix, is_blank, line_before, parse_f64, split, Lines};
+use super::text::{
+    self, complete_prefix, is_blank, line_before, parse_f64, plain_number, split, Lines,
+};
 use super::{
     check_visit, field_count_error, latest_visit, parse_header, require_column, split_error,
 };
@@ -642,20 +644,149 @@ fn fill(ctx: &FileCtx, file: &mut std::fs::File, buf: &mut Vec<u8>, len: usize) 
     Ok((got as u64) < want)
 }
 
+/// The bytes of a file, a window of blocks at a time: a memory map of a regular
+/// file (no copy; the pages of the blocks read are handed back, so the memory held is
+/// about one block whatever the file's size), else (a pipe, a special file, or a
+/// file that cannot be mapped) blocks read into a buffer.
+enum Blocks {
+    Mapped {
+        map: memmap2::Mmap,
+        /// The window is `map[base..limit]`.
+        base: usize,
+        limit: usize,
+        /// The pages before this offset have been handed back.
+        released: usize,
+        block: usize,
+    },
+    Read {
+        file: std::fs::File,
+        buf: Vec<u8>,
+        eof: bool,
+        block: usize,
+    },
+}
+
+impl Blocks {
+    fn open(ctx: &FileCtx) -> Result<Blocks> {
+        let io = |source| Error::Io {
+            path: ctx.path.to_path_buf(),
+            source,
+        };
+        let file = std::fs::File::open(ctx.path).map_err(io)?;
+        let regular = file.metadata().map_err(io)?.is_file();
+        if regular {
+            // SAFETY: the map is only read, through `&[u8]`. A file changed by another
+            // program while it is read may give torn rows (reported as bad rows) and
+            // one truncated meanwhile ends the process with SIGBUS, as for any
+            // memory-mapped reader; gait exports are written once and then read.
+            if let Ok(map) = unsafe { memmap2::Mmap::map(&file) } {
+                let _ = map.advise(memmap2::Advice::Sequential);
+                return Ok(Blocks::Mapped {
+                    limit: ctx.block.min(map.len()),
+                    map,
+                    base: 0,
+                    released: 0,
+                    block: ctx.block,
+                });
+            }
+        }
+        let mut blocks = Blocks::Read {
+            file,
+            buf: Vec::new(),
+            eof: false,
+            block: ctx.block,
+        };
+        blocks.more(ctx)?;
+        Ok(blocks)
+    }
+
+    /// The bytes of the window.
+    fn buf(&self) -> &[u8] {
+        match self {
+            Blocks::Mapped {
+                map, base, limit, ..
+            } => &map[*base..*limit],
+            Blocks::Read { buf, .. } => buf,
+        }
+    }
+
+    /// Whether the window reaches the end of the file.
+    fn eof(&self) -> bool {
+        match self {
+            Blocks::Mapped { map, limit, .. } => *limit == map.len(),
+            Blocks::Read { eof, .. } => *eof,
+        }
+    }
+
+    /// Widens the window by one block.
+    fn more(&mut self, ctx: &FileCtx) -> Result<()> {
+        match self {
+            Blocks::Mapped {
+                map, limit, block, ..
+            } => *limit = limit.saturating_add(*block).min(map.len()),
+            Blocks::Read {
+                file,
+                buf,
+                eof,
+                block,
+            } => *eof = fill(ctx, file, buf, *block)?,
+        }
+        Ok(())
+    }
+
+    /// Drops the first `n` bytes of the window and moves on by one block.
+    fn consume(&mut self, ctx: &FileCtx, n: usize) -> Result<()> {
+        match self {
+            Blocks::Mapped {
+                map,
+                base,
+                limit,
+                released,
+                block,
+            } => {
+                *base += n;
+                *limit = base.saturating_add(*block).min(map.len()).max(*limit);
+                // Hand back the whole pages read (they stay in the page cache; only
+                // this process's hold on them goes).
+                const PAGE: usize = 4096;
+                let upto = *base / PAGE * PAGE;
+                if upto > *released {
+                    // SAFETY: the pages before `base` are never read again (every
+                    // slice into them has been dropped: the window starts at `base`).
+                    // Should the advice fail, the memory is only held longer.
+                    let _ = unsafe {
+                        map.unchecked_advise_range(
+                            memmap2::UncheckedAdvice::DontNeed,
+                            *released,
+                            upto - *released,
+                        )
+                    };
+                    *released = upto;
+                }
+            }
+            Blocks::Read {
+                file,
+                buf,
+                eof,
+                block,
+            } => {
+                buf.drain(..n);
+                *eof = fill(ctx, file, buf, *block)?;
+            }
+        }
+        Ok(())
+    }
+}
+
 /// Reads one file into the shards; returns the value columns present and whether the
 /// file has a `condition` column.
 fn read_file(ctx: &FileCtx, shards: &mut [Shard]) -> Result<(Vec<Column>, bool)> {
     let path = ctx.path;
-    let mut file = std::fs::File::open(path).map_err(|source| Error::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    let mut buf: Vec<u8> = Vec::new();
-    let mut eof = fill(ctx, &mut file, &mut buf, ctx.block)?;
-    while !eof && complete_prefix(&buf) == 0 {
-        eof = fill(ctx, &mut file, &mut buf, ctx.block)?;
+    let mut blocks = Blocks::open(ctx)?;
+    while !blocks.eof() && complete_prefix(blocks.buf()) == 0 {
+        blocks.more(ctx)?;
     }
-    let mut lines = Lines::new(&buf);
+    let mut lines = Lines::new(blocks.buf());
     let header = parse_header(path, lines.next())?;
     let mut start = lines.offset();
     let layout = Layout::new(path, header)?;
@@ -665,6 +796,8 @@ fn read_file(ctx: &FileCtx, shards: &mut [Shard]) -> Result<(Vec<Column>, bool)>
     let mut row0 = 2;
     let mut trials = 0usize;
     loop {
+        let eof = blocks.eof();
+        let buf = blocks.buf();
         let cut = if eof {
             buf.len()
         } else {
@@ -672,12 +805,12 @@ fn read_file(ctx: &FileCtx, shards: &mut [Shard]) -> Result<(Vec<Column>, bool)>
             if complete == start {
                 start
             } else {
-                trial_start(&buf, start, complete, &layout)
+                trial_start(buf, start, complete, &layout)
             }
         };
         if cut == start && !eof {
             // One trial fills the block: read more.
-            eof = fill(ctx, &mut file, &mut buf, ctx.block)?;
+            blocks.more(ctx)?;
             continue;
         }
         let region = &buf[start..cut];
@@ -687,9 +820,8 @@ fn read_file(ctx: &FileCtx, shards: &mut [Shard]) -> Result<(Vec<Column>, bool)>
             break;
         }
         row0 += lines;
-        buf.drain(..cut);
+        blocks.consume(ctx, cut)?;
         start = 0;
-        eof = fill(ctx, &mut file, &mut buf, ctx.block)?;
     }
     if trials == 0 {
         return Err(Error::file(path, "the file has a header but no data rows"));
@@ -700,8 +832,11 @@ fn read_file(ctx: &FileCtx, shards: &mut [Shard]) -> Result<(Vec<Column>, bool)>
 /// Number of line ends in `buf` (`\r\n` counts once).
 fn count_lines(buf: &[u8]) -> usize {
     if memchr::memchr(b'\r', buf).is_none() {
-        // Only `\n`: a plain count, which the compiler vectorises.
-        return buf.iter().filter(|&&b| b == b'\n').count();
+        // Only `\n`: counted in byte-wide counters, 255 bytes at a time (vectorised).
+        return buf
+            .chunks(255)
+            .map(|c| usize::from(c.iter().fold(0u8, |n, &b| n + u8::from(b == b'\n'))))
+            .sum();
     }
     let mut n = 0;
     for i in memchr::memchr2_iter(b'\n', b'\r', buf) {
@@ -1507,55 +1642,3 @@ fn same_bytes(a: &[u8], b: &[u8]) -> bool {
     }
     x.remainder().iter().zip(y.remainder()).all(|(u, v)| u == v)
 }
-
-/// A number written `-?d*.d*` (1 to 15 digits in all) at `b[p..]`: its value (the
-/// bits of `str::parse::<f64>`: the digits and the power of ten are exact `f64`s, so
-/// one IEEE division rounds correctly, Clinger's fast path) and the position after it;
-/// `Some((None, p))` for an empty field (nothing before the next `,` or line end is
-/// left to the caller's check); `None` for anything else.
-#[inline(always)]
-fn plain_number(b: &[u8], mut p: usize) -> Option<(Option<f64>, usize)> {
-    let negative = b.get(p) == Some(&b'-');
-    p += usize::from(negative);
-    let start = p;
-    let mut mantissa: u64 = 0;
-    while let Some(&c) = b.get(p) {
-        let d = c.wrapping_sub(b'0');
-        if d > 9 {
-            break;
-        }
-        mantissa = mantissa.wrapping_mul(10).wrapping_add(u64::from(d));
-        p += 1;
-    }
-    let mut digits = p - start;
-    let mut decimals = 0;
-    if b.get(p) == Some(&b'.') {
-        p += 1;
-        let frac = p;
-        while let Some(&c) = b.get(p) {
-            let d = c.wrapping_sub(b'0');
-            if d > 9 {
-                break;
-            }
-            mantissa = mantissa.wrapping_mul(10).wrapping_add(u64::from(d));
-            p += 1;
-        }
-        decimals = p - frac;
-        digits += decimals;
-    }
-    if digits == 0 {
-        // Empty (nothing consumed) or a lone sign or point: not plain.
-        return (p == start && !negative).then_some((None, p));
-    }
-    if digits > 15 {
-        return None;
-    }
-    // mantissa < 10^15 < 2^53 and 10^decimals (≤ 10^15) are exact.
-    let v = mantissa as f64 / POW10[decimals];
-    Some((Some(if negative { -v } else { v }), p))
-}
-
-/// Powers of ten exactly representable as `f64` (to 10^15, all [`plain_number`] needs).
-const POW10: [f64; 16] = [
-    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
-];

@@ -305,6 +305,54 @@ pub(crate) fn parse_f64(b: &[u8]) -> Option<f64> {
     std::str::from_utf8(trim(b)).ok()?.parse::<f64>().ok()
 }
 
+/// A number written `-?d*.d*` (1 to 15 digits in all) at `b[p..]`: its value (the
+/// bits of `str::parse::<f64>`: the digits and the power of ten are exact `f64`s, so
+/// one IEEE division rounds correctly, Clinger's fast path) and the position after it;
+/// `Some((None, p))` for an empty field (nothing before the next `,` or line end is
+/// left to the caller's check); `None` for anything else.
+#[inline(always)]
+pub(crate) fn plain_number(b: &[u8], mut p: usize) -> Option<(Option<f64>, usize)> {
+    let negative = b.get(p) == Some(&b'-');
+    p += usize::from(negative);
+    let start = p;
+    let mut mantissa: u64 = 0;
+    while let Some(&c) = b.get(p) {
+        let d = c.wrapping_sub(b'0');
+        if d > 9 {
+            break;
+        }
+        mantissa = mantissa.wrapping_mul(10).wrapping_add(u64::from(d));
+        p += 1;
+    }
+    let mut digits = p - start;
+    let mut decimals = 0;
+    if b.get(p) == Some(&b'.') {
+        p += 1;
+        let frac = p;
+        while let Some(&c) = b.get(p) {
+            let d = c.wrapping_sub(b'0');
+            if d > 9 {
+                break;
+            }
+            mantissa = mantissa.wrapping_mul(10).wrapping_add(u64::from(d));
+            p += 1;
+        }
+        decimals = p - frac;
+        digits += decimals;
+    }
+    if digits == 0 {
+        // Empty (nothing consumed) or a lone sign or point: not plain.
+        return (p == start && !negative).then_some((None, p));
+    }
+    if digits > 15 {
+        return None;
+    }
+    // mantissa < 10^15 < 2^53 (exact through i64, one instruction where u64 → f64
+    // takes several) and 10^decimals (≤ 10^15) are exact.
+    let v = mantissa as i64 as f64 / POW10[decimals];
+    Some((Some(if negative { -v } else { v }), p))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -18,7 +18,7 @@ use std::path::{Path, PathBuf};
 use chrono::NaiveDate;
 
 use super::text::{
-    self, complete_prefix, is_blank, line_before, parse_f64, plain_number, split, Lines,
+    self, complete_prefix, is_blank, line_before, parse_f64, plain_digits, split, Lines,
 };
 use super::{
     check_visit, field_count_error, latest_visit, parse_header, require_column, split_error,
@@ -575,29 +575,29 @@ impl LegAcc {
 impl Shard {
     /// Adds a trial to its leg, unless the leg has that trial already.
     fn add(&mut self, ctx: &FileCtx, t: &TrialOut) -> Result<()> {
-        if let Some(acc) = self.legs.get(&t.key) {
-            if let Some((_, file, row)) = acc.ids.iter().find(|(id, _, _)| *id == t.trial) {
-                let reason = if *file == ctx.file {
-                    format!(
-                        "trial `{}` of leg {} appears again here, after rows of other trials (its rows began on row {row}): the rows of one trial must be consecutive",
-                        t.trial, t.key
-                    )
-                } else {
-                    format!(
-                        "trial `{}` of leg {} is also in {} (row {row}): a trial may be in one file only",
-                        t.trial,
-                        t.key,
-                        ctx.paths[*file].display()
-                    )
-                };
-                return Err(Error::cell(ctx.path, t.row, "trial", &t.trial, reason));
-            }
+        // One lookup for a leg already seen (the key is cloned only for a new leg).
+        if !self.legs.contains_key(&t.key) {
+            self.legs
+                .insert(t.key.clone(), LegAcc::new((ctx.file, t.row), ctx.trial_sd));
         }
-        if self
-            .legs
-            .get(&t.key)
-            .is_some_and(|a| a.trials >= usize::from(u16::MAX))
-        {
+        let acc = self.legs.get_mut(&t.key).expect("inserted above");
+        if let Some((_, file, row)) = acc.ids.iter().find(|(id, _, _)| *id == t.trial) {
+            let reason = if *file == ctx.file {
+                format!(
+                    "trial `{}` of leg {} appears again here, after rows of other trials (its rows began on row {row}): the rows of one trial must be consecutive",
+                    t.trial, t.key
+                )
+            } else {
+                format!(
+                    "trial `{}` of leg {} is also in {} (row {row}): a trial may be in one file only",
+                    t.trial,
+                    t.key,
+                    ctx.paths[*file].display()
+                )
+            };
+            return Err(Error::cell(ctx.path, t.row, "trial", &t.trial, reason));
+        }
+        if acc.trials >= usize::from(u16::MAX) {
             return Err(Error::cell(
                 ctx.path,
                 t.row,
@@ -606,10 +606,6 @@ impl Shard {
                 format!("leg {} has more than {} trials", t.key, u16::MAX),
             ));
         }
-        let acc = self
-            .legs
-            .entry(t.key.clone())
-            .or_insert_with(|| LegAcc::new((ctx.file, t.row), ctx.trial_sd));
         acc.ids.push((t.trial.clone(), ctx.file, t.row));
         acc.add(t);
         Ok(())
@@ -1145,7 +1141,7 @@ fn parse_piece_into(
     let mut fields: Vec<Cow<[u8]>> = Vec::with_capacity(width);
     let mut prev: Vec<Vec<u8>> = Vec::new();
     let mut cur: Option<Samples> = None;
-    let plain = PlainRow::new(layout, &may_be_empty);
+    let mut plain = PlainRow::new(layout, &may_be_empty);
     // The key fields of the last row as written, when it had no quote (then a row
     // whose key fields are the same bytes is of the same trial).
     let mut prev_raw: Vec<u8> = Vec::new();
@@ -1416,37 +1412,37 @@ fn finish_trial(ctx: &FileCtx, layout: &Layout, piece: &[u8], s: &Samples) -> Re
             .iter()
             .enumerate()
             .all(|(k, &r)| (at(r) - k as f64).abs() < PCT_EPS);
-    let curves = s
-        .values
-        .iter()
-        .map(|col| {
-            let mut out = [f64::NAN; GRID_LEN];
-            if on_grid {
-                for (k, &r) in order.iter().enumerate() {
-                    out[k] = col[r];
-                }
-            } else {
-                let mut j = 0;
-                for (k, o) in out.iter_mut().enumerate() {
-                    let x = k as f64;
-                    while j + 2 < order.len() && at(order[j + 1]) < x {
-                        j += 1;
-                    }
-                    let (r0, r1) = (order[j], order[j + 1]);
-                    let (x0, x1) = (at(r0), at(r1));
-                    let (y0, y1) = (col[r0], col[r1]);
-                    *o = if (x - x0).abs() < PCT_EPS {
-                        y0
-                    } else if (x - x1).abs() < PCT_EPS {
-                        y1
-                    } else {
-                        y0 + (y1 - y0) * (x - x0) / (x1 - x0)
-                    };
-                }
+    // Written in place (an array built and then moved into the Vec is a copy per
+    // column); a trial already in order on the grid is copied as it is.
+    let identity = on_grid && order.iter().enumerate().all(|(k, &r)| k == r);
+    let mut curves = vec![[f64::NAN; GRID_LEN]; s.values.len()];
+    for (out, col) in curves.iter_mut().zip(&s.values) {
+        if identity {
+            out.copy_from_slice(&col[..GRID_LEN]);
+        } else if on_grid {
+            for (k, &r) in order.iter().enumerate() {
+                out[k] = col[r];
             }
-            out
-        })
-        .collect();
+        } else {
+            let mut j = 0;
+            for (k, o) in out.iter_mut().enumerate() {
+                let x = k as f64;
+                while j + 2 < order.len() && at(order[j + 1]) < x {
+                    j += 1;
+                }
+                let (r0, r1) = (order[j], order[j + 1]);
+                let (x0, x1) = (at(r0), at(r1));
+                let (y0, y1) = (col[r0], col[r1]);
+                *o = if (x - x0).abs() < PCT_EPS {
+                    y0
+                } else if (x - x1).abs() < PCT_EPS {
+                    y1
+                } else {
+                    y0 + (y1 - y0) * (x - x0) / (x1 - x0)
+                };
+            }
+        }
+    }
     Ok(TrialOut {
         shard: s.shard,
         key: s.key.clone(),
@@ -1472,20 +1468,14 @@ fn terminator_len(rest: &[u8]) -> usize {
 /// What a field of a kinematics row is, for [`PlainRow`].
 #[derive(Debug, Clone, Copy)]
 enum Role {
-    /// A key field (patient_id, side, visit_date, trial, condition): the n-th.
+    /// A run of adjacent key fields (patient_id, side, visit_date, trial, condition):
+    /// the n-th.
     Key(usize),
     /// A column the reader does not use.
     Skip,
-    /// A number: its slot in the scratch row (0 cycle_pct, 1 foot_off_pct, 2.. the
-    /// value columns), whether it may be empty, and its accepted range (`open`: the
-    /// ends excluded).
-    Number {
-        slot: usize,
-        may_be_empty: bool,
-        lo: f64,
-        hi: f64,
-        open: bool,
-    },
+    /// A number: its slot in the row read (0 cycle_pct, 1 foot_off_pct, 2.. the value
+    /// columns), and whether it may be empty.
+    Number { slot: usize, may_be_empty: bool },
 }
 
 /// The one-pass reader of a plain row: split, compared and parsed in a single walk
@@ -1502,35 +1492,39 @@ struct PlainRow {
     steps: Vec<(Role, usize)>,
     /// The runs of adjacent key fields: first and last field index.
     runs: Vec<(usize, usize)>,
+    /// Per slot, the accepted range, both ends included (the open range of
+    /// foot_off_pct as its closed equivalent in `f64`s).
+    lo: Vec<f64>,
+    hi: Vec<f64>,
+    /// Per slot, the signed digits and the power of ten of the row being read.
+    digits: Vec<f64>,
+    pow: Vec<f64>,
 }
 
 impl PlainRow {
     fn new(layout: &Layout, may_be_empty: &[bool]) -> PlainRow {
         let width = layout.header.len();
+        let slots = layout.values.len() + 2;
         let mut roles = vec![Role::Skip; width];
+        let (mut lo, mut hi) = (vec![0.0; slots], vec![0.0; slots]);
         roles[layout.cycle] = Role::Number {
             slot: 0,
             may_be_empty: false,
-            lo: 0.0,
-            hi: 100.0,
-            open: false,
         };
+        (lo[0], hi[0]) = (0.0, 100.0);
         roles[layout.foot_off] = Role::Number {
             slot: 1,
             may_be_empty: false,
-            lo: 0.0,
-            hi: 100.0,
-            open: true,
         };
+        // 0 < x < 100 ⟺ smallest positive f64 ≤ x ≤ the f64 below 100.
+        (lo[1], hi[1]) = (f64::from_bits(1), f64::from_bits(100f64.to_bits() - 1));
         for (j, (c, i)) in layout.values.iter().enumerate() {
-            let (lo, hi) = plausible_range(*c).unwrap_or((f64::NEG_INFINITY, f64::INFINITY));
             roles[*i] = Role::Number {
                 slot: j + 2,
                 may_be_empty: may_be_empty[j],
-                lo,
-                hi,
-                open: false,
             };
+            (lo[j + 2], hi[j + 2]) =
+                plausible_range(*c).unwrap_or((f64::NEG_INFINITY, f64::INFINITY));
         }
         let mut runs: Vec<(usize, usize)> = Vec::new();
         let mut key_fields: Vec<usize> = layout.key_fields().collect();
@@ -1555,15 +1549,23 @@ impl PlainRow {
                 }
             }
         }
-        PlainRow { steps, runs }
+        PlainRow {
+            steps,
+            runs,
+            lo,
+            hi,
+            digits: vec![0.0; slots],
+            pow: vec![1.0; slots],
+        }
     }
 
-    /// Reads the plain row at the start of `rest` into `out` (by slot); returns the
-    /// length of its line (without terminator), `None` when the row is not plain.
-    /// `prev` holds the previous row's runs of key fields, `prev_key` their spans.
+    /// Reads the plain row at the start of `rest` into `out` (by slot; NaN for an
+    /// empty cell); returns the length of its line (without terminator), `None` when
+    /// the row is not plain. `prev` holds the previous row's runs of key fields,
+    /// `prev_key` their spans.
     #[inline]
     fn parse(
-        &self,
+        &mut self,
         rest: &[u8],
         prev: &[u8],
         prev_key: &[(usize, usize)],
@@ -1571,6 +1573,7 @@ impl PlainRow {
     ) -> Option<usize> {
         let last = self.steps.last()?.1;
         let mut p = 0;
+        let mut end = None;
         for &(role, f) in &self.steps {
             match role {
                 Role::Key(k) => {
@@ -1588,41 +1591,47 @@ impl PlainRow {
                         Some(_) => p += 1,
                     }
                 },
-                Role::Number {
-                    slot,
-                    may_be_empty,
-                    lo,
-                    hi,
-                    open,
-                } => {
-                    let (v, end) = plain_number(rest, p)?;
-                    let v = match v {
-                        Some(v) => {
-                            let inside = if open {
-                                v > lo && v < hi
-                            } else {
-                                v >= lo && v <= hi
-                            };
-                            if !inside {
-                                return None;
-                            }
-                            v
-                        }
-                        None if may_be_empty => f64::NAN,
+                Role::Number { slot, may_be_empty } => {
+                    let (v, after) = plain_digits(rest, p)?;
+                    let (d, pow) = match v {
+                        Some(v) => v,
+                        None if may_be_empty => (f64::NAN, 1.0),
                         None => return None,
                     };
-                    out[slot] = v;
-                    p = end;
+                    self.digits[slot] = d;
+                    self.pow[slot] = pow;
+                    p = after;
                 }
             }
             // The separator after the field, or the line's end after the last.
             match rest.get(p) {
                 Some(b',') if f < last => p += 1,
-                None | Some(b'\n' | b'\r') if f == last => return Some(p),
+                None | Some(b'\n' | b'\r') if f == last => {
+                    end = Some(p);
+                    break;
+                }
                 _ => return None,
             }
         }
-        None
+        // The divisions of the whole row at once (vectorised; the parse above never
+        // waits for one), then the ranges (NaN, an empty cell, passes).
+        let mut inside = true;
+        for ((((o, &d), &pow), &lo), &hi) in out
+            .iter_mut()
+            .zip(&self.digits)
+            .zip(&self.pow)
+            .zip(&self.lo)
+            .zip(&self.hi)
+        {
+            let v = d / pow;
+            *o = v;
+            inside &= !(v < lo) & !(v > hi);
+        }
+        if inside {
+            end
+        } else {
+            None
+        }
     }
 }
 

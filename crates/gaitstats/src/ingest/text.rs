@@ -305,13 +305,15 @@ pub(crate) fn parse_f64(b: &[u8]) -> Option<f64> {
     std::str::from_utf8(trim(b)).ok()?.parse::<f64>().ok()
 }
 
-/// A number written `-?d*.d*` (1 to 15 digits in all) at `b[p..]`: its value (the
-/// bits of `str::parse::<f64>`: the digits and the power of ten are exact `f64`s, so
-/// one IEEE division rounds correctly, Clinger's fast path) and the position after it;
-/// `Some((None, p))` for an empty field (nothing before the next `,` or line end is
-/// left to the caller's check); `None` for anything else.
+/// A number written `-?d*.d*` (1 to 15 digits in all) at `b[p..]`, as the two exact
+/// `f64`s whose IEEE quotient is its value: the signed digits (< 10^15 < 2^53) and
+/// the power of ten of its decimals (≤ 10^15). One division then rounds correctly,
+/// to the bits of `str::parse::<f64>` (Clinger's fast path; `-d / 10^k` is `-(d /
+/// 10^k)` exactly, -0 included). Returns them and the position after the number;
+/// `Some((None, p))` for an empty field (whether `,` or the line's end follows is the
+/// caller's check); `None` for anything else (the general parser's business).
 #[inline(always)]
-pub(crate) fn plain_number(b: &[u8], mut p: usize) -> Option<(Option<f64>, usize)> {
+pub(crate) fn plain_digits(b: &[u8], mut p: usize) -> Option<(Option<(f64, f64)>, usize)> {
     let negative = b.get(p) == Some(&b'-');
     p += usize::from(negative);
     let start = p;
@@ -347,10 +349,16 @@ pub(crate) fn plain_number(b: &[u8], mut p: usize) -> Option<(Option<f64>, usize
     if digits > 15 {
         return None;
     }
-    // mantissa < 10^15 < 2^53 (exact through i64, one instruction where u64 → f64
-    // takes several) and 10^decimals (≤ 10^15) are exact.
-    let v = mantissa as i64 as f64 / POW10[decimals];
-    Some((Some(if negative { -v } else { v }), p))
+    // Exact through i64 (one instruction, where u64 → f64 takes several).
+    let m = mantissa as i64 as f64;
+    Some((Some((if negative { -m } else { m }, POW10[decimals])), p))
+}
+
+/// [`plain_digits`] with the division done: the value, bit for bit `str::parse`'s.
+#[cfg(test)]
+pub(crate) fn plain_number(b: &[u8], p: usize) -> Option<(Option<f64>, usize)> {
+    let (v, end) = plain_digits(b, p)?;
+    Some((v.map(|(m, pow)| m / pow), end))
 }
 
 #[cfg(test)]

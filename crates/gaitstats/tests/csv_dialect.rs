@@ -173,6 +173,60 @@ fn quoted_cells_are_unquoted() {
     );
 }
 
+/// The one-pass reader of plain rows and the general reader agree to the bit. Expected
+/// values: the fixture as it is (every row plain, so read by the one-pass reader);
+/// against it, the fixture with every other row written so that only the general
+/// reader takes it (blanks around cells, a `+` sign, more than 15 digits, an exponent,
+/// the side in lower case, a quoted key), and the fixture with an extra column the
+/// reader does not use (plain, empty, and quoted with a comma).
+#[test]
+fn rows_the_one_pass_reader_declines_read_the_same_as_plain_rows() {
+    let dir = tempfile::tempdir().unwrap();
+    let k = text("kinematics.csv");
+    let want = kin(&fixture("kinematics.csv")).unwrap();
+    let mut mixed = String::new();
+    let mut extra = String::new();
+    for (i, line) in k.lines().enumerate() {
+        extra += line;
+        extra += match (i, i % 3) {
+            (0, _) => ",note\n",
+            (_, 0) => ",walked barefoot\n",
+            (_, 1) => ",\n",
+            _ => ",\"a, \"\"quoted\"\" note\"\n",
+        };
+        if i == 0 || i % 2 == 0 {
+            mixed += line;
+            mixed += "\n";
+            continue;
+        }
+        let cells: Vec<String> = line
+            .split(',')
+            .enumerate()
+            .map(|(j, c)| match (i / 2 % 6, j) {
+                (0, _) => format!(" {c} "),
+                (1, j) if j >= 4 && !c.is_empty() && !c.starts_with('-') => format!("+{c}"),
+                (2, j) if j >= 4 && c.contains('.') => format!("{c}0000000000000000"),
+                (3, j) if j >= 4 && !c.is_empty() => format!("{c}e0"),
+                (4, 1) => c.to_lowercase(),
+                (5, 0) => format!("\"{c}\""),
+                _ => c.to_owned(),
+            })
+            .collect();
+        mixed += &cells.join(",");
+        mixed += "\n";
+    }
+    assert_ne!(mixed, k);
+    for (name, t) in [("mixed", &mixed), ("extra_column", &extra)] {
+        let p = write(dir.path(), &format!("{name}.csv"), t);
+        for threads in [1, 2] {
+            let opts = ReadOptions::default().threads(threads).block_bytes(4096);
+            let got = Kinematics::read_with(&[p.clone()], &opts)
+                .unwrap_or_else(|e| panic!("{name}: {e}"));
+            assert_same(&want, &got);
+        }
+    }
+}
+
 // ------------------------------------------------------------------ field counts
 
 #[test]

@@ -446,4 +446,99 @@ mod tests {
             assert_eq!(parse_f64(bad.as_bytes()), None, "{bad}");
         }
     }
+
+    /// Expected values: Rust's own `f64::from_str`, bit for bit, on the numbers the
+    /// one-pass reader takes (`-?d*.d*`, 1 to 15 digits); everything else it must
+    /// decline (`None`), leaving it to `parse_f64`. Exhaustive on the shapes gait
+    /// exports write, random (proptest) beyond them.
+    #[test]
+    fn plain_numbers_parse_to_the_bits_of_from_str() {
+        let check = |s: &str| {
+            let want: Option<f64> = s.parse().ok();
+            let plain = {
+                let b = s.strip_prefix('-').unwrap_or(s);
+                let digits = b.bytes().filter(u8::is_ascii_digit).count();
+                !b.is_empty()
+                    && b.bytes().all(|c| c.is_ascii_digit() || c == b'.')
+                    && b.bytes().filter(|&c| c == b'.').count() <= 1
+                    && (1..=15).contains(&digits)
+            };
+            // Followed by a separator, as in a row.
+            let row = format!("{s},x");
+            // Taken: a number that ends where the field does (the row reader
+            // declines a row whose number is followed by anything but a separator).
+            match plain_number(row.as_bytes(), 0) {
+                Some((Some(v), end)) if end == s.len() => {
+                    assert!(plain, "{s}: taken but not plain");
+                    let w = want.expect("std parses it");
+                    assert_eq!(v.to_bits(), w.to_bits(), "{s}: {v} vs {w}");
+                }
+                Some((None, 0)) if s.is_empty() => {}
+                _ => assert!(!plain, "{s}: plain but declined"),
+            }
+        };
+        for s in [
+            "",
+            "0",
+            "-0",
+            "-0.0",
+            "0.0000",
+            "100",
+            "62.35",
+            "-10.5936",
+            "179.9999",
+            "999999999999999",
+            "99999999.9999999",
+            "0.000000000000001",
+            "-.5",
+            "5.",
+            "1234567890123456",
+            "1.234567890123456",
+            "+1",
+            "1e5",
+            "-",
+            ".",
+            "-.",
+            "1.2.3",
+            " 1",
+            "1 ",
+            "0x10",
+            "inf",
+            "NaN",
+        ] {
+            check(s);
+        }
+        for int in 0..=400 {
+            for frac in [
+                0u64,
+                1,
+                5,
+                9,
+                10,
+                99,
+                1234,
+                5000,
+                9999,
+                12345678,
+                99999999999,
+            ] {
+                check(&format!("{int}.{frac}"));
+                check(&format!("-{int}.{frac:04}"));
+            }
+        }
+        proptest::proptest!(|(
+            neg in proptest::bool::ANY,
+            int in "[0-9]{0,12}",
+            point in proptest::bool::ANY,
+            frac in "[0-9]{0,12}",
+            tail in "[0-9e.+ -]{0,2}",
+        )| {
+            let s = format!(
+                "{}{int}{}{frac}{tail}",
+                if neg { "-" } else { "" },
+                if point { "." } else { "" }
+            );
+            check(&s);
+        });
+    }
 }

@@ -257,13 +257,32 @@ impl Kinematics {
             }
         }
         columns.sort();
-        let mut legs = BTreeMap::new();
-        for shard in shards {
-            for (key, acc) in shard.legs {
-                let curves = acc.finish(key.clone(), paths);
-                legs.insert(key, curves);
-            }
-        }
+        // Each shard's legs finished on its own thread, then ordered by key.
+        let finish = |shard: Shard| -> Vec<(LegKey, LegCurves)> {
+            shard
+                .legs
+                .into_iter()
+                .map(|(key, acc)| {
+                    let curves = acc.finish(key.clone(), paths);
+                    (key, curves)
+                })
+                .collect()
+        };
+        let finished: Vec<Vec<(LegKey, LegCurves)>> = if shards.len() == 1 {
+            shards.into_iter().map(finish).collect()
+        } else {
+            std::thread::scope(|scope| {
+                let handles: Vec<_> = shards
+                    .into_iter()
+                    .map(|shard| scope.spawn(move || finish(shard)))
+                    .collect();
+                handles
+                    .into_iter()
+                    .map(|h| h.join().expect("a finishing thread panicked"))
+                    .collect()
+            })
+        };
+        let legs: BTreeMap<LegKey, LegCurves> = finished.into_iter().flatten().collect();
         Ok(Kinematics {
             files: paths.to_vec(),
             legs,

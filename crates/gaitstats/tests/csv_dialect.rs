@@ -220,7 +220,7 @@ fn rows_the_one_pass_reader_declines_read_the_same_as_plain_rows() {
         let p = write(dir.path(), &format!("{name}.csv"), t);
         for threads in [1, 2] {
             let opts = ReadOptions::default().threads(threads).block_bytes(4096);
-            let got = Kinematics::read_with(&[p.clone()], &opts)
+            let got = Kinematics::read_with(std::slice::from_ref(&p), &opts)
                 .unwrap_or_else(|e| panic!("{name}: {e}"));
             assert_same(&want, &got);
         }

@@ -1644,7 +1644,7 @@ impl PlainRow {
         {
             let v = d / pow;
             *o = v;
-            inside &= !(v < lo) & !(v > hi);
+            inside &= v.is_nan() | ((v >= lo) & (v <= hi));
         }
         if inside {
             end

@@ -69,29 +69,46 @@ impl ParamTable {
                     .is_some_and(|(c, _)| kinematics.columns().contains(&c))
             })
             .collect();
-        let legs = cohort
-            .included()
-            .iter()
-            .filter_map(|inc| {
-                let c = kinematics.get(&inc.key)?;
-                let mut values = Vec::with_capacity(parameters.len() * windows.len());
-                for p in &parameters {
-                    let y = curve(c, *p);
-                    for w in windows {
-                        values.push(w.mean(&y, c.foot_off_pct()));
-                    }
+        let leg = |inc: &crate::cohort::Included| {
+            let c = kinematics.get(&inc.key)?;
+            let mut values = Vec::with_capacity(parameters.len() * windows.len());
+            for p in &parameters {
+                let y = curve(c, *p);
+                for w in windows {
+                    values.push(w.mean(&y, c.foot_off_pct()));
                 }
-                Some(LegParams {
-                    key: inc.key.clone(),
-                    group: inc.group.clone(),
-                    trials: c.trials(),
-                    foot_off_pct: c.foot_off_pct(),
-                    values,
-                    scores: None,
-                    spatiotemporal: None,
-                })
+            }
+            Some(LegParams {
+                key: inc.key.clone(),
+                group: inc.group.clone(),
+                trials: c.trials(),
+                foot_off_pct: c.foot_off_pct(),
+                values,
+                scores: None,
+                spatiotemporal: None,
             })
-            .collect();
+        };
+        // Legs are independent: a chunk per core, joined in cohort order.
+        let included = cohort.included();
+        let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+        let legs: Vec<LegParams> = if threads < 2 || included.len() < 1024 {
+            included.iter().filter_map(leg).collect()
+        } else {
+            let chunk = included.len().div_ceil(threads);
+            std::thread::scope(|scope| {
+                let handles: Vec<_> = included
+                    .chunks(chunk)
+                    .map(|part| {
+                        let leg = &leg;
+                        scope.spawn(move || part.iter().filter_map(leg).collect::<Vec<_>>())
+                    })
+                    .collect();
+                handles
+                    .into_iter()
+                    .flat_map(|h| h.join().expect("a parameter thread panicked"))
+                    .collect()
+            })
+        };
         ParamTable {
             parameters,
             windows: windows.to_vec(),

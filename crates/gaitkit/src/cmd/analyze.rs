@@ -186,5 +186,9 @@ pub fn run(args: &AnalyzeArgs) -> anyhow::Result<ExitCode> {
             print_tables(&t, f, args.csv_dir.as_deref())?;
         }
     }
+    // The process ends next: its memory goes back at once. Freeing every leg's curves
+    // one by one first cost 2–3 % of the run (issue 14; more at 100,000 legs).
+    std::mem::forget(report);
+    std::mem::forget(loaded);
     Ok(ExitCode::SUCCESS)
 }

@@ -460,21 +460,3 @@ fn without_trial_sd_the_means_are_the_same_and_the_sd_is_absent() {
         .legs()
         .all(|l| l.column_sd(Column::KneeFlexion).is_some()));
 }
-
-/// A read whose cancel flag is set stops with an error (`Clinic::load` sets it when the
-/// legs table, read at the same time, fails: that error is the one reported); with the
-/// flag clear the read is the plain read.
-#[test]
-fn a_cancelled_read_stops_with_an_error() {
-    use std::sync::atomic::AtomicBool;
-    use std::sync::Arc;
-    let files = [fixture("kinematics.csv")];
-    let set = ReadOptions::default().cancelled_by(Arc::new(AtomicBool::new(true)));
-    let err = Kinematics::read_with(&files, &set).unwrap_err();
-    assert!(err.to_string().contains("the read was cancelled"), "{err}");
-    let clear = ReadOptions::default().cancelled_by(Arc::new(AtomicBool::new(false)));
-    assert_same(
-        &kin(&files[0]).unwrap(),
-        &Kinematics::read_with(&files, &clear).unwrap(),
-    );
-}

@@ -2,8 +2,6 @@
 
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Arc;
 
 use gaitstats::analysis::{self, Analysis, AnalysisReport, CurvesConfig, CurvesReport, LegInputs};
 use gaitstats::normative::NormativeSet;
@@ -39,28 +37,11 @@ impl Clinic {
     /// Reads the legs table and the kinematics (files or glob patterns) and applies
     /// the study's criteria and groups. The SD over each leg's trials is not kept (no
     /// cohort output uses it; it would double the memory of a large cohort).
-    ///
-    /// The two tables are read at the same time (the legs table on this thread, the
-    /// kinematics on their own); an error in the legs table is reported first, as if
-    /// it had been read first, and stops the kinematics read at its next block.
     pub fn load(study: &Study, legs: &Path, kinematics: &[String]) -> Result<Clinic> {
-        let cancel = Arc::new(AtomicBool::new(false));
-        let options = ReadOptions::default()
-            .without_trial_sd()
-            .cancelled_by(Arc::clone(&cancel));
-        let (table, kin) = std::thread::scope(|scope| {
-            let kin = scope.spawn(|| {
-                let files = Kinematics::expand(kinematics)?;
-                Kinematics::read_with(&files, &options)
-            });
-            let table = LegsTable::read(legs);
-            if table.is_err() {
-                cancel.store(true, Ordering::Relaxed);
-            }
-            (table, kin.join().expect("the kinematics thread panicked"))
-        });
-        let table = table?;
-        Clinic::from_tables(study, table, kin?, kinematics.to_vec())
+        let table = LegsTable::read(legs)?;
+        let files = Kinematics::expand(kinematics)?;
+        let kin = Kinematics::read_with(&files, &ReadOptions::default().without_trial_sd())?;
+        Clinic::from_tables(study, table, kin, kinematics.to_vec())
     }
 
     /// The cohort of tables already read.

@@ -14,8 +14,6 @@ use std::collections::{BTreeMap, HashMap};
 use std::hash::{Hash, Hasher};
 use std::io::Read;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Arc;
 
 use chrono::NaiveDate;
 
@@ -67,7 +65,6 @@ pub struct ReadOptions {
     trial_sd: bool,
     threads: Option<usize>,
     block_bytes: usize,
-    cancel: Option<Arc<AtomicBool>>,
 }
 
 impl Default for ReadOptions {
@@ -77,7 +74,6 @@ impl Default for ReadOptions {
             trial_sd: true,
             threads: None,
             block_bytes: BLOCK_BYTES,
-            cancel: None,
         }
     }
 }
@@ -99,14 +95,6 @@ impl ReadOptions {
     /// depend on it; tests use small blocks to cross many block and thread boundaries.
     pub fn block_bytes(mut self, n: usize) -> Self {
         self.block_bytes = n.max(64);
-        self
-    }
-
-    /// Stop at the next block once `flag` is set (the read then fails with
-    /// "the read was cancelled"): for a caller that reads another table meanwhile and
-    /// will report that table's error instead.
-    pub fn cancelled_by(mut self, flag: Arc<AtomicBool>) -> Self {
-        self.cancel = Some(flag);
         self
     }
 
@@ -239,7 +227,6 @@ impl Kinematics {
                 trial_sd: options.trial_sd,
                 threads,
                 block: options.block_bytes,
-                cancel: options.cancel.as_deref(),
             };
             let (present, has_condition) = read_file(&ctx, &mut shards)?;
             match condition {
@@ -382,7 +369,6 @@ struct FileCtx<'a> {
     trial_sd: bool,
     threads: usize,
     block: usize,
-    cancel: Option<&'a AtomicBool>,
 }
 
 /// Where the columns of one file are.
@@ -825,9 +811,6 @@ fn read_file(ctx: &FileCtx, shards: &mut [Shard]) -> Result<(Vec<Column>, bool)>
     let mut row0 = 2;
     let mut trials = 0usize;
     loop {
-        if ctx.cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
-            return Err(Error::file(path, "the read was cancelled"));
-        }
         let eof = blocks.eof();
         let buf = blocks.buf();
         let cut = if eof {

@@ -17,7 +17,9 @@ use std::path::{Path, PathBuf};
 
 use chrono::NaiveDate;
 
-use super::text::{self, complete_prefix, is_blank, line_before, parse_f64, split, Lines};
+use super::text::{
+    self, complete_prefix, is_blank, line_before, parse_f64, plain_digits, split, Lines,
+};
 use super::{
     check_visit, field_count_error, latest_visit, parse_header, require_column, split_error,
 };
@@ -255,13 +257,32 @@ impl Kinematics {
             }
         }
         columns.sort();
-        let mut legs = BTreeMap::new();
-        for shard in shards {
-            for (key, acc) in shard.legs {
-                let curves = acc.finish(key.clone(), paths);
-                legs.insert(key, curves);
-            }
-        }
+        // Each shard's legs finished on its own thread, then ordered by key.
+        let finish = |shard: Shard| -> Vec<(LegKey, LegCurves)> {
+            shard
+                .legs
+                .into_iter()
+                .map(|(key, acc)| {
+                    let curves = acc.finish(key.clone(), paths);
+                    (key, curves)
+                })
+                .collect()
+        };
+        let finished: Vec<Vec<(LegKey, LegCurves)>> = if shards.len() == 1 {
+            shards.into_iter().map(finish).collect()
+        } else {
+            std::thread::scope(|scope| {
+                let handles: Vec<_> = shards
+                    .into_iter()
+                    .map(|shard| scope.spawn(move || finish(shard)))
+                    .collect();
+                handles
+                    .into_iter()
+                    .map(|h| h.join().expect("a finishing thread panicked"))
+                    .collect()
+            })
+        };
+        let legs: BTreeMap<LegKey, LegCurves> = finished.into_iter().flatten().collect();
         Ok(Kinematics {
             files: paths.to_vec(),
             legs,
@@ -573,29 +594,29 @@ impl LegAcc {
 impl Shard {
     /// Adds a trial to its leg, unless the leg has that trial already.
     fn add(&mut self, ctx: &FileCtx, t: &TrialOut) -> Result<()> {
-        if let Some(acc) = self.legs.get(&t.key) {
-            if let Some((_, file, row)) = acc.ids.iter().find(|(id, _, _)| *id == t.trial) {
-                let reason = if *file == ctx.file {
-                    format!(
-                        "trial `{}` of leg {} appears again here, after rows of other trials (its rows began on row {row}): the rows of one trial must be consecutive",
-                        t.trial, t.key
-                    )
-                } else {
-                    format!(
-                        "trial `{}` of leg {} is also in {} (row {row}): a trial may be in one file only",
-                        t.trial,
-                        t.key,
-                        ctx.paths[*file].display()
-                    )
-                };
-                return Err(Error::cell(ctx.path, t.row, "trial", &t.trial, reason));
-            }
+        // One lookup for a leg already seen (the key is cloned only for a new leg).
+        if !self.legs.contains_key(&t.key) {
+            self.legs
+                .insert(t.key.clone(), LegAcc::new((ctx.file, t.row), ctx.trial_sd));
         }
-        if self
-            .legs
-            .get(&t.key)
-            .is_some_and(|a| a.trials >= usize::from(u16::MAX))
-        {
+        let acc = self.legs.get_mut(&t.key).expect("inserted above");
+        if let Some((_, file, row)) = acc.ids.iter().find(|(id, _, _)| *id == t.trial) {
+            let reason = if *file == ctx.file {
+                format!(
+                    "trial `{}` of leg {} appears again here, after rows of other trials (its rows began on row {row}): the rows of one trial must be consecutive",
+                    t.trial, t.key
+                )
+            } else {
+                format!(
+                    "trial `{}` of leg {} is also in {} (row {row}): a trial may be in one file only",
+                    t.trial,
+                    t.key,
+                    ctx.paths[*file].display()
+                )
+            };
+            return Err(Error::cell(ctx.path, t.row, "trial", &t.trial, reason));
+        }
+        if acc.trials >= usize::from(u16::MAX) {
             return Err(Error::cell(
                 ctx.path,
                 t.row,
@@ -604,10 +625,6 @@ impl Shard {
                 format!("leg {} has more than {} trials", t.key, u16::MAX),
             ));
         }
-        let acc = self
-            .legs
-            .entry(t.key.clone())
-            .or_insert_with(|| LegAcc::new((ctx.file, t.row), ctx.trial_sd));
         acc.ids.push((t.trial.clone(), ctx.file, t.row));
         acc.add(t);
         Ok(())
@@ -642,20 +659,149 @@ fn fill(ctx: &FileCtx, file: &mut std::fs::File, buf: &mut Vec<u8>, len: usize) 
     Ok((got as u64) < want)
 }
 
+/// The bytes of a file, a window of blocks at a time: a memory map of a regular
+/// file (no copy; the pages of the blocks read are handed back, so the memory held is
+/// about one block whatever the file's size), else (a pipe, a special file, or a
+/// file that cannot be mapped) blocks read into a buffer.
+enum Blocks {
+    Mapped {
+        map: memmap2::Mmap,
+        /// The window is `map[base..limit]`.
+        base: usize,
+        limit: usize,
+        /// The pages before this offset have been handed back.
+        released: usize,
+        block: usize,
+    },
+    Read {
+        file: std::fs::File,
+        buf: Vec<u8>,
+        eof: bool,
+        block: usize,
+    },
+}
+
+impl Blocks {
+    fn open(ctx: &FileCtx) -> Result<Blocks> {
+        let io = |source| Error::Io {
+            path: ctx.path.to_path_buf(),
+            source,
+        };
+        let file = std::fs::File::open(ctx.path).map_err(io)?;
+        let regular = file.metadata().map_err(io)?.is_file();
+        if regular {
+            // SAFETY: the map is only read, through `&[u8]`. A file changed by another
+            // program while it is read may give torn rows (reported as bad rows) and
+            // one truncated meanwhile ends the process with SIGBUS, as for any
+            // memory-mapped reader; gait exports are written once and then read.
+            if let Ok(map) = unsafe { memmap2::Mmap::map(&file) } {
+                let _ = map.advise(memmap2::Advice::Sequential);
+                return Ok(Blocks::Mapped {
+                    limit: ctx.block.min(map.len()),
+                    map,
+                    base: 0,
+                    released: 0,
+                    block: ctx.block,
+                });
+            }
+        }
+        let mut blocks = Blocks::Read {
+            file,
+            buf: Vec::new(),
+            eof: false,
+            block: ctx.block,
+        };
+        blocks.more(ctx)?;
+        Ok(blocks)
+    }
+
+    /// The bytes of the window.
+    fn buf(&self) -> &[u8] {
+        match self {
+            Blocks::Mapped {
+                map, base, limit, ..
+            } => &map[*base..*limit],
+            Blocks::Read { buf, .. } => buf,
+        }
+    }
+
+    /// Whether the window reaches the end of the file.
+    fn eof(&self) -> bool {
+        match self {
+            Blocks::Mapped { map, limit, .. } => *limit == map.len(),
+            Blocks::Read { eof, .. } => *eof,
+        }
+    }
+
+    /// Widens the window by one block.
+    fn more(&mut self, ctx: &FileCtx) -> Result<()> {
+        match self {
+            Blocks::Mapped {
+                map, limit, block, ..
+            } => *limit = limit.saturating_add(*block).min(map.len()),
+            Blocks::Read {
+                file,
+                buf,
+                eof,
+                block,
+            } => *eof = fill(ctx, file, buf, *block)?,
+        }
+        Ok(())
+    }
+
+    /// Drops the first `n` bytes of the window and moves on by one block.
+    fn consume(&mut self, ctx: &FileCtx, n: usize) -> Result<()> {
+        match self {
+            Blocks::Mapped {
+                map,
+                base,
+                limit,
+                released,
+                block,
+            } => {
+                *base += n;
+                *limit = base.saturating_add(*block).min(map.len()).max(*limit);
+                // Hand back the whole pages read (they stay in the page cache; only
+                // this process's hold on them goes).
+                const PAGE: usize = 4096;
+                let upto = *base / PAGE * PAGE;
+                if upto > *released {
+                    // SAFETY: the pages before `base` are never read again (every
+                    // slice into them has been dropped: the window starts at `base`).
+                    // Should the advice fail, the memory is only held longer.
+                    let _ = unsafe {
+                        map.unchecked_advise_range(
+                            memmap2::UncheckedAdvice::DontNeed,
+                            *released,
+                            upto - *released,
+                        )
+                    };
+                    *released = upto;
+                }
+            }
+            Blocks::Read {
+                file,
+                buf,
+                eof,
+                block,
+            } => {
+                buf.drain(..n);
+                *eof = fill(ctx, file, buf, *block)?;
+            }
+        }
+        Ok(())
+    }
+}
+
 /// Reads one file into the shards; returns the value columns present and whether the
 /// file has a `condition` column.
 fn read_file(ctx: &FileCtx, shards: &mut [Shard]) -> Result<(Vec<Column>, bool)> {
     let path = ctx.path;
-    let mut file = std::fs::File::open(path).map_err(|source| Error::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    let mut buf: Vec<u8> = Vec::new();
-    let mut eof = fill(ctx, &mut file, &mut buf, ctx.block)?;
-    while !eof && complete_prefix(&buf) == 0 {
-        eof = fill(ctx, &mut file, &mut buf, ctx.block)?;
+    let mut blocks = Blocks::open(ctx)?;
+    while !blocks.eof() && complete_prefix(blocks.buf()) == 0 {
+        blocks.more(ctx)?;
     }
-    let mut lines = Lines::new(&buf);
+    let mut lines = Lines::new(blocks.buf());
     let header = parse_header(path, lines.next())?;
     let mut start = lines.offset();
     let layout = Layout::new(path, header)?;
@@ -665,6 +811,8 @@ fn read_file(ctx: &FileCtx, shards: &mut [Shard]) -> Result<(Vec<Column>, bool)>
     let mut row0 = 2;
     let mut trials = 0usize;
     loop {
+        let eof = blocks.eof();
+        let buf = blocks.buf();
         let cut = if eof {
             buf.len()
         } else {
@@ -672,23 +820,23 @@ fn read_file(ctx: &FileCtx, shards: &mut [Shard]) -> Result<(Vec<Column>, bool)>
             if complete == start {
                 start
             } else {
-                trial_start(&buf, start, complete, &layout)
+                trial_start(buf, start, complete, &layout)
             }
         };
         if cut == start && !eof {
             // One trial fills the block: read more.
-            eof = fill(ctx, &mut file, &mut buf, ctx.block)?;
+            blocks.more(ctx)?;
             continue;
         }
         let region = &buf[start..cut];
-        trials += parse_block(ctx, &layout, region, row0, shards)?;
+        let (n, lines) = parse_block(ctx, &layout, region, row0, shards)?;
+        trials += n;
         if eof {
             break;
         }
-        row0 += count_lines(region);
-        buf.drain(..cut);
+        row0 += lines;
+        blocks.consume(ctx, cut)?;
         start = 0;
-        eof = fill(ctx, &mut file, &mut buf, ctx.block)?;
     }
     if trials == 0 {
         return Err(Error::file(path, "the file has a header but no data rows"));
@@ -698,6 +846,13 @@ fn read_file(ctx: &FileCtx, shards: &mut [Shard]) -> Result<(Vec<Column>, bool)>
 
 /// Number of line ends in `buf` (`\r\n` counts once).
 fn count_lines(buf: &[u8]) -> usize {
+    if memchr::memchr(b'\r', buf).is_none() {
+        // Only `\n`: counted in byte-wide counters, 255 bytes at a time (vectorised).
+        return buf
+            .chunks(255)
+            .map(|c| usize::from(c.iter().fold(0u8, |n, &b| n + u8::from(b == b'\n'))))
+            .sum();
+    }
     let mut n = 0;
     for i in memchr::memchr2_iter(b'\n', b'\r', buf) {
         if buf[i] == b'\n' || buf.get(i + 1) != Some(&b'\n') {
@@ -761,14 +916,14 @@ fn trial_start(buf: &[u8], lo: usize, end: usize, layout: &Layout) -> usize {
 }
 
 /// Parses one block (whole trials) on the threads and adds its trials to the shards in
-/// file order; returns the number of trials.
+/// file order; returns the number of trials and of lines.
 fn parse_block(
     ctx: &FileCtx,
     layout: &Layout,
     region: &[u8],
     row0: usize,
     shards: &mut [Shard],
-) -> Result<usize> {
+) -> Result<(usize, usize)> {
     let pieces = if ctx.threads > 1 && region.len() >= PARALLEL_MIN_BYTES.min(ctx.block / 8) {
         ctx.threads
     } else {
@@ -786,14 +941,17 @@ fn parse_block(
         }
     }
     bounds.push(region.len());
+    // The first row of each piece (the last piece's lines are counted by its parse).
     let mut rows = Vec::with_capacity(bounds.len() - 1);
     let mut row = row0;
     for w in bounds.windows(2) {
         rows.push(row);
-        row += count_lines(&region[w[0]..w[1]]);
+        if w[1] < region.len() {
+            row += count_lines(&region[w[0]..w[1]]);
+        }
     }
     let shard_count = shards.len();
-    let parsed: Vec<(Vec<TrialOut>, Option<Error>)> = if bounds.len() == 2 {
+    let parsed: Vec<(Vec<TrialOut>, Result<usize>)> = if bounds.len() == 2 {
         vec![parse_piece(ctx, layout, region, row0, shard_count)]
     } else {
         std::thread::scope(|scope| {
@@ -813,12 +971,17 @@ fn parse_block(
     };
     // Trials up to the first parse error, in file order.
     let mut first_parse_error = None;
+    let mut lines = 0;
     let mut outs: Vec<Vec<TrialOut>> = Vec::with_capacity(parsed.len());
-    for (trials, err) in parsed {
+    let last_row = *rows.last().expect("one piece at least");
+    for (trials, read) in parsed {
         outs.push(trials);
-        if err.is_some() {
-            first_parse_error = err;
-            break;
+        match read {
+            Ok(n) => lines = n,
+            Err(e) => {
+                first_parse_error = Some(e);
+                break;
+            }
         }
     }
     let n: usize = outs.iter().map(Vec::len).sum();
@@ -862,7 +1025,7 @@ fn parse_block(
     }
     match first_parse_error {
         Some(e) => Err(e),
-        None => Ok(n),
+        None => Ok((n, last_row - row0 + lines)),
     }
 }
 
@@ -949,19 +1112,18 @@ fn shard_of(key: &LegKey, shards: usize) -> usize {
 }
 
 /// Parses, validates and resamples the trials of one piece (whole trials; its first
-/// line is spreadsheet row `row0`). Returns the trials up to the first error, and it.
+/// line is spreadsheet row `row0`). Returns the trials up to the first error, and it;
+/// without an error, also the number of lines read.
 fn parse_piece(
     ctx: &FileCtx,
     layout: &Layout,
     piece: &[u8],
     row0: usize,
     shards: usize,
-) -> (Vec<TrialOut>, Option<Error>) {
+) -> (Vec<TrialOut>, Result<usize>) {
     let mut out = Vec::new();
-    match parse_piece_into(ctx, layout, piece, row0, shards, &mut out) {
-        Ok(()) => (out, None),
-        Err(e) => (out, Some(e)),
-    }
+    let lines = parse_piece_into(ctx, layout, piece, row0, shards, &mut out);
+    (out, lines)
 }
 
 fn parse_piece_into(
@@ -971,7 +1133,7 @@ fn parse_piece_into(
     row0: usize,
     shards: usize,
     out: &mut Vec<TrialOut>,
-) -> Result<()> {
+) -> Result<usize> {
     let path = ctx.path;
     let width = layout.header.len();
     let angle_why: Vec<Option<(f64, f64, String)>> = layout
@@ -998,13 +1160,37 @@ fn parse_piece_into(
     let mut fields: Vec<Cow<[u8]>> = Vec::with_capacity(width);
     let mut prev: Vec<Vec<u8>> = Vec::new();
     let mut cur: Option<Samples> = None;
-    let mut lines = Lines::new(piece);
+    let mut plain = PlainRow::new(layout, &may_be_empty);
+    // The key fields of the last row as written, when it had no quote (then a row
+    // whose key fields are the same bytes is of the same trial).
+    let mut prev_raw: Vec<u8> = Vec::new();
+    let mut prev_key: Vec<(usize, usize)> = vec![(0, 0); plain.runs.len()];
+    let mut prev_plain = false;
+    let mut scratch = vec![0.0; layout.values.len() + 2];
+    let mut pos = 0;
     let mut row = row0;
-    loop {
-        let offset = lines.offset();
-        let Some(line) = lines.next() else { break };
+    while pos < piece.len() {
+        let offset = pos;
         let r = row;
         row += 1;
+        if prev_plain {
+            if let Some(end) = plain.parse(&piece[pos..], &prev_raw, &prev_key, &mut scratch) {
+                // The same trial as the row before (`prev_plain` implies one is open).
+                let s = cur.as_mut().expect("a trial is open");
+                s.cycle.push(scratch[0]);
+                s.foot_off.push(scratch[1]);
+                for (col, &v) in s.values.iter_mut().zip(&scratch[2..]) {
+                    col.push(v);
+                }
+                s.rows.push(r);
+                s.offsets.push(offset);
+                pos += end + terminator_len(&piece[pos + end..]);
+                continue;
+            }
+        }
+        let mut lines = Lines::new(&piece[pos..]);
+        let line = lines.next().expect("pos < piece.len()");
+        pos += lines.offset();
         if is_blank(line) {
             continue;
         }
@@ -1021,6 +1207,7 @@ fn parse_piece_into(
                     x == y
                 }
             });
+        prev_plain = false;
         if !same {
             let (key, trial) = parse_key(ctx, layout, r, &fields)?;
             let continues = cur
@@ -1098,11 +1285,25 @@ fn parse_piece_into(
         s.offsets.push(offset);
         s.cycle.push(cycle);
         s.foot_off.push(foot_off);
+        if memchr::memchr(b'"', line).is_none() {
+            // Unquoted: every field is a slice of the line as written.
+            // Each run of adjacent key fields as one span of the line, its
+            // separators included.
+            prev_raw.clear();
+            for (k, &(first, last)) in plain.runs.iter().enumerate() {
+                let at = |f: &[u8]| f.as_ptr() as usize - line.as_ptr() as usize;
+                let (a, b) = (at(&fields[first]), at(&fields[last]) + fields[last].len());
+                let start = prev_raw.len();
+                prev_raw.extend_from_slice(&line[a..b]);
+                prev_key[k] = (start, prev_raw.len());
+            }
+            prev_plain = true;
+        }
     }
     if let Some(done) = cur.take() {
         out.push(finish_trial(ctx, layout, piece, &done)?);
     }
-    Ok(())
+    Ok(row - row0)
 }
 
 /// The leg and trial id of a row.
@@ -1230,37 +1431,37 @@ fn finish_trial(ctx: &FileCtx, layout: &Layout, piece: &[u8], s: &Samples) -> Re
             .iter()
             .enumerate()
             .all(|(k, &r)| (at(r) - k as f64).abs() < PCT_EPS);
-    let curves = s
-        .values
-        .iter()
-        .map(|col| {
-            let mut out = [f64::NAN; GRID_LEN];
-            if on_grid {
-                for (k, &r) in order.iter().enumerate() {
-                    out[k] = col[r];
-                }
-            } else {
-                let mut j = 0;
-                for (k, o) in out.iter_mut().enumerate() {
-                    let x = k as f64;
-                    while j + 2 < order.len() && at(order[j + 1]) < x {
-                        j += 1;
-                    }
-                    let (r0, r1) = (order[j], order[j + 1]);
-                    let (x0, x1) = (at(r0), at(r1));
-                    let (y0, y1) = (col[r0], col[r1]);
-                    *o = if (x - x0).abs() < PCT_EPS {
-                        y0
-                    } else if (x - x1).abs() < PCT_EPS {
-                        y1
-                    } else {
-                        y0 + (y1 - y0) * (x - x0) / (x1 - x0)
-                    };
-                }
+    // Written in place (an array built and then moved into the Vec is a copy per
+    // column); a trial already in order on the grid is copied as it is.
+    let identity = on_grid && order.iter().enumerate().all(|(k, &r)| k == r);
+    let mut curves = vec![[f64::NAN; GRID_LEN]; s.values.len()];
+    for (out, col) in curves.iter_mut().zip(&s.values) {
+        if identity {
+            out.copy_from_slice(&col[..GRID_LEN]);
+        } else if on_grid {
+            for (k, &r) in order.iter().enumerate() {
+                out[k] = col[r];
             }
-            out
-        })
-        .collect();
+        } else {
+            let mut j = 0;
+            for (k, o) in out.iter_mut().enumerate() {
+                let x = k as f64;
+                while j + 2 < order.len() && at(order[j + 1]) < x {
+                    j += 1;
+                }
+                let (r0, r1) = (order[j], order[j + 1]);
+                let (x0, x1) = (at(r0), at(r1));
+                let (y0, y1) = (col[r0], col[r1]);
+                *o = if (x - x0).abs() < PCT_EPS {
+                    y0
+                } else if (x - x1).abs() < PCT_EPS {
+                    y1
+                } else {
+                    y0 + (y1 - y0) * (x - x0) / (x1 - x0)
+                };
+            }
+        }
+    }
     Ok(TrialOut {
         shard: s.shard,
         key: s.key.clone(),
@@ -1270,4 +1471,202 @@ fn finish_trial(ctx: &FileCtx, layout: &Layout, piece: &[u8], s: &Samples) -> Re
         mask: layout.mask,
         curves,
     })
+}
+
+/// Length of the line terminator at the start of `rest` (`\r\n`, `\n`, `\r`; 0 at the
+/// end of the buffer), as [`Lines`] steps over it.
+#[inline]
+fn terminator_len(rest: &[u8]) -> usize {
+    match rest {
+        [b'\r', b'\n', ..] => 2,
+        [] => 0,
+        _ => 1,
+    }
+}
+
+/// What a field of a kinematics row is, for [`PlainRow`].
+#[derive(Debug, Clone, Copy)]
+enum Role {
+    /// A run of adjacent key fields (patient_id, side, visit_date, trial, condition):
+    /// the n-th.
+    Key(usize),
+    /// A column the reader does not use.
+    Skip,
+    /// A number: its slot in the row read (0 cycle_pct, 1 foot_off_pct, 2.. the value
+    /// columns), and whether it may be empty.
+    Number { slot: usize, may_be_empty: bool },
+}
+
+/// The one-pass reader of a plain row: split, compared and parsed in a single walk
+/// over the bytes, for the rows that make up nearly every file. A row qualifies when
+/// it has no quote, its key fields are byte for byte those of the row before (same
+/// trial), every number is written `-?d*.d*` with 1 to 15 digits and no blank, every
+/// value lies in its column's range, and it has exactly the header's field count.
+/// Any other row is read by the general path (split, trim, [`parse_f64`], checks),
+/// which gives the same values for plain rows and every error message; so this path
+/// changes speed only.
+struct PlainRow {
+    /// The fields in order, a run of adjacent key fields as one step; each with the
+    /// index of its (last) field.
+    steps: Vec<(Role, usize)>,
+    /// The runs of adjacent key fields: first and last field index.
+    runs: Vec<(usize, usize)>,
+    /// Per slot, the accepted range, both ends included (the open range of
+    /// foot_off_pct as its closed equivalent in `f64`s).
+    lo: Vec<f64>,
+    hi: Vec<f64>,
+    /// Per slot, the signed digits and the power of ten of the row being read.
+    digits: Vec<f64>,
+    pow: Vec<f64>,
+}
+
+impl PlainRow {
+    fn new(layout: &Layout, may_be_empty: &[bool]) -> PlainRow {
+        let width = layout.header.len();
+        let slots = layout.values.len() + 2;
+        let mut roles = vec![Role::Skip; width];
+        let (mut lo, mut hi) = (vec![0.0; slots], vec![0.0; slots]);
+        roles[layout.cycle] = Role::Number {
+            slot: 0,
+            may_be_empty: false,
+        };
+        (lo[0], hi[0]) = (0.0, 100.0);
+        roles[layout.foot_off] = Role::Number {
+            slot: 1,
+            may_be_empty: false,
+        };
+        // 0 < x < 100 ⟺ smallest positive f64 ≤ x ≤ the f64 below 100.
+        (lo[1], hi[1]) = (f64::from_bits(1), f64::from_bits(100f64.to_bits() - 1));
+        for (j, (c, i)) in layout.values.iter().enumerate() {
+            roles[*i] = Role::Number {
+                slot: j + 2,
+                may_be_empty: may_be_empty[j],
+            };
+            (lo[j + 2], hi[j + 2]) =
+                plausible_range(*c).unwrap_or((f64::NEG_INFINITY, f64::INFINITY));
+        }
+        let mut runs: Vec<(usize, usize)> = Vec::new();
+        let mut key_fields: Vec<usize> = layout.key_fields().collect();
+        key_fields.sort_unstable();
+        for i in key_fields {
+            match runs.last_mut() {
+                Some((_, last)) if *last + 1 == i => *last = i,
+                _ => runs.push((i, i)),
+            }
+        }
+        let mut steps = Vec::new();
+        let mut f = 0;
+        while f < width {
+            match runs.iter().position(|&(first, _)| first == f) {
+                Some(k) => {
+                    steps.push((Role::Key(k), runs[k].1));
+                    f = runs[k].1 + 1;
+                }
+                None => {
+                    steps.push((roles[f], f));
+                    f += 1;
+                }
+            }
+        }
+        PlainRow {
+            steps,
+            runs,
+            lo,
+            hi,
+            digits: vec![0.0; slots],
+            pow: vec![1.0; slots],
+        }
+    }
+
+    /// Reads the plain row at the start of `rest` into `out` (by slot; NaN for an
+    /// empty cell); returns the length of its line (without terminator), `None` when
+    /// the row is not plain. `prev` holds the previous row's runs of key fields,
+    /// `prev_key` their spans.
+    #[inline]
+    fn parse(
+        &mut self,
+        rest: &[u8],
+        prev: &[u8],
+        prev_key: &[(usize, usize)],
+        out: &mut [f64],
+    ) -> Option<usize> {
+        let last = self.steps.last()?.1;
+        let mut p = 0;
+        let mut end = None;
+        for &(role, f) in &self.steps {
+            match role {
+                Role::Key(k) => {
+                    let (a, b) = prev_key[k];
+                    let want = &prev[a..b];
+                    if !same_bytes(rest.get(p..p + want.len())?, want) {
+                        return None;
+                    }
+                    p += want.len();
+                }
+                Role::Skip => loop {
+                    match rest.get(p) {
+                        None | Some(b',' | b'\n' | b'\r') => break,
+                        Some(b'"') => return None,
+                        Some(_) => p += 1,
+                    }
+                },
+                Role::Number { slot, may_be_empty } => {
+                    let (v, after) = plain_digits(rest, p)?;
+                    let (d, pow) = match v {
+                        Some(v) => v,
+                        None if may_be_empty => (f64::NAN, 1.0),
+                        None => return None,
+                    };
+                    self.digits[slot] = d;
+                    self.pow[slot] = pow;
+                    p = after;
+                }
+            }
+            // The separator after the field, or the line's end after the last.
+            match rest.get(p) {
+                Some(b',') if f < last => p += 1,
+                None | Some(b'\n' | b'\r') if f == last => {
+                    end = Some(p);
+                    break;
+                }
+                _ => return None,
+            }
+        }
+        // The divisions of the whole row at once (vectorised; the parse above never
+        // waits for one), then the ranges (NaN, an empty cell, passes).
+        let mut inside = true;
+        for ((((o, &d), &pow), &lo), &hi) in out
+            .iter_mut()
+            .zip(&self.digits)
+            .zip(&self.pow)
+            .zip(&self.lo)
+            .zip(&self.hi)
+        {
+            let v = d / pow;
+            *o = v;
+            inside &= v.is_nan() | ((v >= lo) & (v <= hi));
+        }
+        if inside {
+            end
+        } else {
+            None
+        }
+    }
+}
+
+/// Whether two short byte strings of equal length are equal, eight bytes at a time
+/// (inline: the key fields are a few bytes, too short to be worth a `memcmp` call).
+#[inline(always)]
+fn same_bytes(a: &[u8], b: &[u8]) -> bool {
+    debug_assert_eq!(a.len(), b.len());
+    let mut x = a.chunks_exact(8);
+    let mut y = b.chunks_exact(8);
+    for (u, v) in x.by_ref().zip(y.by_ref()) {
+        if u64::from_le_bytes(u.try_into().expect("8 bytes"))
+            != u64::from_le_bytes(v.try_into().expect("8 bytes"))
+        {
+            return false;
+        }
+    }
+    x.remainder().iter().zip(y.remainder()).all(|(u, v)| u == v)
 }

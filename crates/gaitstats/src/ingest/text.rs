@@ -305,6 +305,62 @@ pub(crate) fn parse_f64(b: &[u8]) -> Option<f64> {
     std::str::from_utf8(trim(b)).ok()?.parse::<f64>().ok()
 }
 
+/// A number written `-?d*.d*` (1 to 15 digits in all) at `b[p..]`, as the two exact
+/// `f64`s whose IEEE quotient is its value: the signed digits (< 10^15 < 2^53) and
+/// the power of ten of its decimals (≤ 10^15). One division then rounds correctly,
+/// to the bits of `str::parse::<f64>` (Clinger's fast path; `-d / 10^k` is `-(d /
+/// 10^k)` exactly, -0 included). Returns them and the position after the number;
+/// `Some((None, p))` for an empty field (whether `,` or the line's end follows is the
+/// caller's check); `None` for anything else (the general parser's business).
+#[inline(always)]
+pub(crate) fn plain_digits(b: &[u8], mut p: usize) -> Option<(Option<(f64, f64)>, usize)> {
+    let negative = b.get(p) == Some(&b'-');
+    p += usize::from(negative);
+    let start = p;
+    let mut mantissa: u64 = 0;
+    while let Some(&c) = b.get(p) {
+        let d = c.wrapping_sub(b'0');
+        if d > 9 {
+            break;
+        }
+        mantissa = mantissa.wrapping_mul(10).wrapping_add(u64::from(d));
+        p += 1;
+    }
+    let mut digits = p - start;
+    let mut decimals = 0;
+    if b.get(p) == Some(&b'.') {
+        p += 1;
+        let frac = p;
+        while let Some(&c) = b.get(p) {
+            let d = c.wrapping_sub(b'0');
+            if d > 9 {
+                break;
+            }
+            mantissa = mantissa.wrapping_mul(10).wrapping_add(u64::from(d));
+            p += 1;
+        }
+        decimals = p - frac;
+        digits += decimals;
+    }
+    if digits == 0 {
+        // Empty (nothing consumed) or a lone sign or point: not plain.
+        return (p == start && !negative).then_some((None, p));
+    }
+    if digits > 15 {
+        return None;
+    }
+    // Exact through i64 (one instruction, where u64 → f64 takes several).
+    let m = mantissa as i64 as f64;
+    Some((Some((if negative { -m } else { m }, POW10[decimals])), p))
+}
+
+/// [`plain_digits`] with the division done: the value, bit for bit `str::parse`'s.
+#[cfg(test)]
+pub(crate) fn plain_number(b: &[u8], p: usize) -> Option<(Option<f64>, usize)> {
+    let (v, end) = plain_digits(b, p)?;
+    Some((v.map(|(m, pow)| m / pow), end))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -389,5 +445,100 @@ mod tests {
         for bad in ["", "-", ".", "1.2.3", "12,5", "1e", "abc", "1 2"] {
             assert_eq!(parse_f64(bad.as_bytes()), None, "{bad}");
         }
+    }
+
+    /// Expected values: Rust's own `f64::from_str`, bit for bit, on the numbers the
+    /// one-pass reader takes (`-?d*.d*`, 1 to 15 digits); everything else it must
+    /// decline (`None`), leaving it to `parse_f64`. Exhaustive on the shapes gait
+    /// exports write, random (proptest) beyond them.
+    #[test]
+    fn plain_numbers_parse_to_the_bits_of_from_str() {
+        let check = |s: &str| {
+            let want: Option<f64> = s.parse().ok();
+            let plain = {
+                let b = s.strip_prefix('-').unwrap_or(s);
+                let digits = b.bytes().filter(u8::is_ascii_digit).count();
+                !b.is_empty()
+                    && b.bytes().all(|c| c.is_ascii_digit() || c == b'.')
+                    && b.bytes().filter(|&c| c == b'.').count() <= 1
+                    && (1..=15).contains(&digits)
+            };
+            // Followed by a separator, as in a row.
+            let row = format!("{s},x");
+            // Taken: a number that ends where the field does (the row reader
+            // declines a row whose number is followed by anything but a separator).
+            match plain_number(row.as_bytes(), 0) {
+                Some((Some(v), end)) if end == s.len() => {
+                    assert!(plain, "{s}: taken but not plain");
+                    let w = want.expect("std parses it");
+                    assert_eq!(v.to_bits(), w.to_bits(), "{s}: {v} vs {w}");
+                }
+                Some((None, 0)) if s.is_empty() => {}
+                _ => assert!(!plain, "{s}: plain but declined"),
+            }
+        };
+        for s in [
+            "",
+            "0",
+            "-0",
+            "-0.0",
+            "0.0000",
+            "100",
+            "62.35",
+            "-10.5936",
+            "179.9999",
+            "999999999999999",
+            "99999999.9999999",
+            "0.000000000000001",
+            "-.5",
+            "5.",
+            "1234567890123456",
+            "1.234567890123456",
+            "+1",
+            "1e5",
+            "-",
+            ".",
+            "-.",
+            "1.2.3",
+            " 1",
+            "1 ",
+            "0x10",
+            "inf",
+            "NaN",
+        ] {
+            check(s);
+        }
+        for int in 0..=400 {
+            for frac in [
+                0u64,
+                1,
+                5,
+                9,
+                10,
+                99,
+                1234,
+                5000,
+                9999,
+                12345678,
+                99999999999,
+            ] {
+                check(&format!("{int}.{frac}"));
+                check(&format!("-{int}.{frac:04}"));
+            }
+        }
+        proptest::proptest!(|(
+            neg in proptest::bool::ANY,
+            int in "[0-9]{0,12}",
+            point in proptest::bool::ANY,
+            frac in "[0-9]{0,12}",
+            tail in "[0-9e.+ -]{0,2}",
+        )| {
+            let s = format!(
+                "{}{int}{}{frac}{tail}",
+                if neg { "-" } else { "" },
+                if point { "." } else { "" }
+            );
+            check(&s);
+        });
     }
 }

@@ -305,6 +305,21 @@ pub(crate) fn parse_f64(b: &[u8]) -> Option<f64> {
     std::str::from_utf8(trim(b)).ok()?.parse::<f64>().ok()
 }
 
+/// The ASCII digits at `b[p..]` appended to `mantissa` (wrapping: the caller bounds the
+/// count); returns the position after them.
+#[inline(always)]
+fn accumulate_digits(b: &[u8], mut p: usize, mantissa: &mut u64) -> usize {
+    while let Some(&c) = b.get(p) {
+        let d = c.wrapping_sub(b'0');
+        if d > 9 {
+            break;
+        }
+        *mantissa = mantissa.wrapping_mul(10).wrapping_add(u64::from(d));
+        p += 1;
+    }
+    p
+}
+
 /// A number written `-?d*.d*` (1 to 15 digits in all) at `b[p..]`, as the two exact
 /// `f64`s whose IEEE quotient is its value: the signed digits (< 10^15 < 2^53) and
 /// the power of ten of its decimals (≤ 10^15). One division then rounds correctly,
@@ -318,27 +333,13 @@ pub(crate) fn plain_digits(b: &[u8], mut p: usize) -> Option<(Option<(f64, f64)>
     p += usize::from(negative);
     let start = p;
     let mut mantissa: u64 = 0;
-    while let Some(&c) = b.get(p) {
-        let d = c.wrapping_sub(b'0');
-        if d > 9 {
-            break;
-        }
-        mantissa = mantissa.wrapping_mul(10).wrapping_add(u64::from(d));
-        p += 1;
-    }
+    p = accumulate_digits(b, p, &mut mantissa);
     let mut digits = p - start;
     let mut decimals = 0;
     if b.get(p) == Some(&b'.') {
         p += 1;
         let frac = p;
-        while let Some(&c) = b.get(p) {
-            let d = c.wrapping_sub(b'0');
-            if d > 9 {
-                break;
-            }
-            mantissa = mantissa.wrapping_mul(10).wrapping_add(u64::from(d));
-            p += 1;
-        }
+        p = accumulate_digits(b, p, &mut mantissa);
         decimals = p - frac;
         digits += decimals;
     }

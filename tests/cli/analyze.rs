@@ -9,7 +9,7 @@
 use gaitstats::stats::prec::{p_matches, relative_matches};
 use serde_json::Value;
 
-use crate::common::{gaitkit, json_of, root};
+use crate::common::{gaitkit, json_of, root, stdout_of};
 
 pub const LEGS: &str = "tests/data/analyze_fixture/legs.csv";
 pub const KIN: &str = "tests/data/analyze_fixture/kinematics.csv";
@@ -564,24 +564,19 @@ fn kinetics_comparisons_are_skipped_without_the_columns() {
     let dir = tempfile::tempdir().unwrap();
     let kin = dir.path().join("kinematics.csv");
     std::fs::write(&kin, stripped).unwrap();
-    let out = gaitkit()
-        .args([
-            "analyze",
-            "--legs",
-            LEGS,
-            "--format",
-            "json",
-            "--kinematics",
-        ])
-        .arg(&kin)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    let stdout = stdout_of(
+        gaitkit()
+            .args([
+                "analyze",
+                "--legs",
+                LEGS,
+                "--format",
+                "json",
+                "--kinematics",
+            ])
+            .arg(&kin),
     );
-    let j: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let j: Value = serde_json::from_slice(&stdout).unwrap();
     assert_eq!(j["comparisons"].as_array().unwrap().len(), 11);
     let skipped = j["skipped"].as_array().unwrap();
     let what: Vec<&str> = skipped

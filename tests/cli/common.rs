@@ -21,16 +21,22 @@ pub fn shared_data() -> PathBuf {
     root().join("../shared/data")
 }
 
+/// Runs `cmd`, asserts it succeeded (showing its stderr otherwise), and returns its
+/// standard output.
+pub fn stdout_of(cmd: &mut assert_cmd::Command) -> Vec<u8> {
+    let out = cmd.output().expect("run gaitkit");
+    assert!(
+        out.status.success(),
+        "{cmd:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out.stdout
+}
+
 /// Runs `gaitkit ARGS`, asserts it succeeded (showing its stderr otherwise), and
 /// parses its standard output as JSON.
 pub fn json_of(args: &[&str]) -> serde_json::Value {
-    let out = gaitkit().args(args).output().expect("run gaitkit");
-    assert!(
-        out.status.success(),
-        "gaitkit {args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("gaitkit prints JSON")
+    serde_json::from_slice(&stdout_of(gaitkit().args(args))).expect("gaitkit prints JSON")
 }
 
 /// Runs `cmd`, asserts it failed (showing its stdout otherwise), and returns its

@@ -3,7 +3,7 @@
 //! (stored in `tests/reference/analyze_expected.json`, key `curves`).
 
 use crate::analyze::{check_num, expected, run_json, KIN, LEGS};
-use crate::common::gaitkit;
+use crate::common::{gaitkit, stdout_of};
 use serde_json::Value;
 
 #[test]
@@ -666,22 +666,14 @@ fn spm_left_right_equals_spm1d_on_the_shipped_sample() {
 
 #[test]
 fn spm_designs_in_the_tables() {
-    let out = gaitkit()
-        .args([
-            "curves",
-            "--study",
-            "tests/data/spm_designs/sample-left-right.toml",
-            "--format",
-            "markdown",
-        ])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let text = String::from_utf8(out.stdout).unwrap();
+    let stdout = stdout_of(gaitkit().args([
+        "curves",
+        "--study",
+        "tests/data/spm_designs/sample-left-right.toml",
+        "--format",
+        "markdown",
+    ]));
+    let text = String::from_utf8(stdout).unwrap();
     for want in [
         "SPM{t} of the study's paired designs over the gait cycle",
         "left–right, hemiplegia: involved − other / pelvic_retraction (59)",

@@ -7,7 +7,7 @@ use std::path::Path;
 use predicates::prelude::*;
 use serde_json::Value;
 
-use crate::common::{failure, gaitkit, root};
+use crate::common::{failure, gaitkit, root, stdout_of};
 
 /// Same bound as gait-c3d's reference tests: ezc3d and gaitkit decode the same floats;
 /// the CSV writes shortest round-trip decimals, so only operation order differs (deg).
@@ -642,21 +642,16 @@ fn legs_merge_sets_the_emg_flag_and_lists_every_leg() {
 
     text.push_str("flatFoot,L,diplegia,true,2020-01-01,12,74,,true,true,,,false,\n");
     std::fs::write(&legs, &text).unwrap();
-    let out = gaitkit()
-        .args(["legs", "merge", "--format", "json", "--legs"])
-        .arg(&legs)
-        .arg("--emg")
-        .arg(&emg)
-        .arg("--out")
-        .arg(&out_path)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    let stdout = stdout_of(
+        gaitkit()
+            .args(["legs", "merge", "--format", "json", "--legs"])
+            .arg(&legs)
+            .arg("--emg")
+            .arg(&emg)
+            .arg("--out")
+            .arg(&out_path),
     );
-    let account: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let account: Value = serde_json::from_slice(&stdout).unwrap();
     let status = |row: u64| {
         account
             .as_array()

@@ -7,7 +7,7 @@
 use std::path::{Path, PathBuf};
 
 use crate::analyze::{KIN, LEGS};
-use crate::common::{gaitkit, json_of, root};
+use crate::common::{gaitkit, json_of, root, stdout_of};
 
 fn rewritten(dir: &Path, name: &str, from: &str, f: impl Fn(&str) -> String) -> PathBuf {
     let text = std::fs::read_to_string(root().join(from)).unwrap();
@@ -50,16 +50,9 @@ fn fails(command: &str, legs: &Path, kin: &Path) -> String {
 
 /// `gaitkit params --out -`: the per-leg CSV.
 fn params_csv(legs: &str, kin: &str) -> String {
-    let out = gaitkit()
-        .args(["params", "--legs", legs, "--kinematics", kin, "--out", "-"])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).unwrap()
+    let stdout =
+        stdout_of(gaitkit().args(["params", "--legs", legs, "--kinematics", kin, "--out", "-"]));
+    String::from_utf8(stdout).unwrap()
 }
 
 #[test]

@@ -12,7 +12,7 @@
 use gaitstats::stats::prec::{p_matches, relative_matches};
 use serde_json::Value;
 
-use crate::common::{gaitkit, json_of, root};
+use crate::common::{gaitkit, json_of, root, stdout_of};
 
 const STUDY: &str = "tests/data/leg_params/study.toml";
 
@@ -138,16 +138,8 @@ fn spatiotemporal_and_optional_column_parameters_compare_on_imported_c3d() {
 /// `params` writes the optional-column parameters and the spatiotemporal means.
 #[test]
 fn params_writes_optional_and_spatiotemporal_columns() {
-    let out = gaitkit()
-        .args(["params", "--study", STUDY, "--out", "-"])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let mut rd = csv::Reader::from_reader(out.stdout.as_slice());
+    let stdout = stdout_of(gaitkit().args(["params", "--study", STUDY, "--out", "-"]));
+    let mut rd = csv::Reader::from_reader(stdout.as_slice());
     let header: Vec<String> = rd.headers().unwrap().iter().map(String::from).collect();
     for col in [
         "knee_rotation_stance_deg",

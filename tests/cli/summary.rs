@@ -3,7 +3,7 @@
 //! same inputs, prints (the summary computes nothing a second way; the stance-posture
 //! means and sums below are recomputed here from simulate's own output).
 
-use crate::common::{gaitkit, json_of as json};
+use crate::common::{gaitkit, json_of as json, stdout_of};
 
 const LEGS: &str = "data/sample/legs.csv";
 const KIN: &str = "data/sample/kinematics.csv";
@@ -172,13 +172,8 @@ fn summary_numbers_equal_analyze_and_simulate() {
 
 #[test]
 fn summary_prints_tables_and_markdown() {
-    let out = gaitkit().args(["summary", "--wide"]).output().unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let text = String::from_utf8(out.stdout).unwrap();
+    let stdout = stdout_of(gaitkit().args(["summary", "--wide"]));
+    let text = String::from_utf8(stdout).unwrap();
     assert!(
         text.contains("SYNTHETIC sample, not patient data"),
         "{text}"
@@ -186,14 +181,8 @@ fn summary_prints_tables_and_markdown() {
     assert!(text.contains("stance rho"));
     assert!(text.contains("hemiplegia"));
     assert!(text.contains("model: plantarflexor overactivity"));
-    let out = gaitkit()
-        .args(["summary", "--format", "markdown"])
-        .output()
-        .unwrap();
-    assert!(out.status.success());
-    assert!(String::from_utf8(out.stdout)
-        .unwrap()
-        .contains("| variable"));
+    let markdown = stdout_of(gaitkit().args(["summary", "--format", "markdown"]));
+    assert!(String::from_utf8(markdown).unwrap().contains("| variable"));
 }
 
 /// `curves --regress-on ankle_plantarflexion@WINDOW` of every proximal curve.

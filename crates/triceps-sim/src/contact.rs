@@ -69,7 +69,7 @@ impl ContactLaw {
     }
 
     /// [`ContactLaw::apply`] accumulating the floor's forces into the feet's wrenches
-    /// (for [`Multibody::generalized_forces`]); returns the deepest penetration (m).
+    /// (for [`Multibody::accelerations`]); returns the deepest penetration (m).
     pub fn add_wrenches(&self, mb: &Multibody, k: &mut Kinematics, points: &[ContactPoint]) -> f64 {
         let mut deepest: f64 = 0.0;
         for p in points {

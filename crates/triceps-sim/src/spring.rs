@@ -61,7 +61,7 @@ impl SpringDamper {
     }
 
     /// [`SpringDamper::apply`] accumulating the two point forces into the bodies'
-    /// wrenches (for [`Multibody::generalized_forces`]); returns the tension (N).
+    /// wrenches (for [`Multibody::accelerations`]); returns the tension (N).
     pub fn add_wrenches(&self, mb: &Multibody, k: &mut Kinematics) -> f64 {
         let xa = mb.point(k, self.body_a, &self.point_a);
         let xb = mb.point(k, self.body_b, &self.point_b);

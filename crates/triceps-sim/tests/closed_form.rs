@@ -355,3 +355,43 @@ fn articulated_body_solve_matches_the_dense_cholesky() {
         }
     }
 }
+
+#[test]
+fn articulated_body_accelerations_match_the_generalised_forces_and_dense_solve() {
+    // The engine's one-pass accelerations, M⁻¹(τ + Q − h) with the body wrenches and
+    // velocity products as the recursion's bias forces, against the reference path:
+    // Q − h by the O(n) backward pass (`generalized_forces`), then nalgebra's dense
+    // Cholesky of the Jacobian-built mass matrix. Tumbling state, forces and torques on
+    // five bodies, joint-space torques on every degree of freedom.
+    use triceps_sim::{Model, Parameters, PostureLibrary, Side};
+    let model = Model::new(Parameters::default()).unwrap();
+    let lib = PostureLibrary::builtin().unwrap();
+    let mb = model.multibody();
+    let p = lib.set("equinus").unwrap().posture("mid_stance").unwrap();
+    let q = model.start_coordinates(p, Side::Right).unwrap();
+    let v: Vec<f64> = (0..mb.nv()).map(|i| (i as f64 * 0.61).sin()).collect();
+    let mut k = mb.kinematics_buffer();
+    mb.kinematics(q.as_slice(), &v, &mut k);
+    mb.clear_wrenches(&mut k);
+    for (n, body) in [0, 1, 4, 9, 12].into_iter().enumerate() {
+        let c = n as f64;
+        let x = k.com[body] + Vector3::new(0.05 * c, -0.02, 0.1);
+        mb.add_body_force(&mut k, body, &x, &Vector3::new(10.0 - c, 3.0 * c, -40.0));
+        mb.add_body_torque(&mut k, body, &Vector3::new(0.5, -c, 0.2 * c));
+    }
+    let tau: Vec<f64> = (0..mb.nv()).map(|i| (i as f64 * 0.37).cos()).collect();
+    let mut reference = k.clone();
+    let mut rhs = DVector::from_vec(tau.clone());
+    mb.generalized_forces(&mut reference, rhs.as_mut_slice());
+    let mut m = DMatrix::zeros(mb.nv(), mb.nv());
+    mb.mass_matrix_jacobian(&reference, &mut m);
+    let dense = m.cholesky().unwrap().solve(&rhs);
+    let mut x = tau;
+    assert!(mb.accelerations(&mut k, &mut x));
+    let err = (DVector::from_vec(x) - &dense).abs().max();
+    assert!(
+        err < 1e-9 * dense.abs().max(),
+        "max |Δv̇| {err:e} against {:e}",
+        dense.abs().max()
+    );
+}

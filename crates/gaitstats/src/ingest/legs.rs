@@ -1,17 +1,13 @@
 //! The legs table (`legs.csv`): one row per leg per gait analysis.
 
-use std::borrow::Cow;
 use std::collections::{BTreeMap, BTreeSet, HashMap};
 use std::path::{Path, PathBuf};
 
 use chrono::NaiveDate;
 use serde::Serialize;
 
-use super::text::{is_blank, parse_f64, split, Lines};
-use super::{
-    check_visit, field_count_error, latest_visit, parse_header, read_all, require_column,
-    split_error, text_cell,
-};
+use super::text::{parse_f64, Lines};
+use super::{check_visit, for_each_record, latest_visit, parse_header, read_all, require_column};
 use crate::error::{Error, Result};
 use crate::leg::{parse_bool, parse_date, LegKey, Side, CONDITION_COLUMN};
 
@@ -98,20 +94,7 @@ impl LegsTable {
 
         let mut legs = Vec::new();
         let mut seen: HashMap<LegKey, usize> = HashMap::new();
-        let mut fields: Vec<Cow<[u8]>> = Vec::with_capacity(header.len());
-        for (i, line) in lines.enumerate() {
-            let row = i + 2;
-            if is_blank(line) {
-                continue;
-            }
-            split(line, &mut fields).map_err(|e| split_error(path, row, &header, e))?;
-            if fields.len() != header.len() {
-                return Err(field_count_error(path, row, fields.len(), header.len()));
-            }
-            let mut cells: Vec<Option<&str>> = Vec::with_capacity(header.len());
-            for (name, raw) in header.iter().zip(&fields) {
-                cells.push(text_cell(path, row, name, raw)?);
-            }
+        for_each_record(path, &header, lines, |row, cells| {
             let get = |col: &(String, Option<usize>)| col.1.and_then(|i| cells[i]);
             let required = |col: &(String, Option<usize>)| -> Result<String> {
                 get(col)
@@ -218,12 +201,13 @@ impl LegsTable {
                 previous_surgery: boolean(&surgery)?,
                 cells: header
                     .iter()
-                    .zip(&cells)
+                    .zip(cells)
                     .filter_map(|(name, v)| v.map(|v| (name.clone(), v.to_owned())))
                     .collect(),
                 key,
             });
-        }
+            Ok(())
+        })?;
         if legs.is_empty() {
             return Err(Error::file(path, "the file has a header but no data rows"));
         }

@@ -147,6 +147,35 @@ pub(crate) fn text_cell<'a>(
     })
 }
 
+/// Every record of a text table after its header: blank lines skipped (but counted in
+/// the spreadsheet row), each line split into exactly the header's number of fields,
+/// each cell trimmed UTF-8 text (`None` when empty); `record(row, cells)` gets the
+/// spreadsheet row (the header is row 1) and the cells in header order.
+pub(crate) fn for_each_record<'a>(
+    path: &Path,
+    header: &[String],
+    lines: impl Iterator<Item = &'a [u8]>,
+    mut record: impl FnMut(usize, &[Option<&str>]) -> Result<()>,
+) -> Result<()> {
+    let mut fields: Vec<Cow<[u8]>> = Vec::with_capacity(header.len());
+    for (i, line) in lines.enumerate() {
+        let row = i + 2;
+        if text::is_blank(line) {
+            continue;
+        }
+        text::split(line, &mut fields).map_err(|e| split_error(path, row, header, e))?;
+        if fields.len() != header.len() {
+            return Err(field_count_error(path, row, fields.len(), header.len()));
+        }
+        let mut cells: Vec<Option<&str>> = Vec::with_capacity(header.len());
+        for (name, raw) in header.iter().zip(&fields) {
+            cells.push(text_cell(path, row, name, raw)?);
+        }
+        record(row, &cells)?;
+    }
+    Ok(())
+}
+
 /// Earliest visit date accepted.
 pub const EARLIEST_VISIT: NaiveDate = match NaiveDate::from_ymd_opt(1900, 1, 1) {
     Some(d) => d,

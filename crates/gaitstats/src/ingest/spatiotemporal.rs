@@ -7,10 +7,8 @@
 use std::collections::{BTreeMap, HashMap};
 use std::path::{Path, PathBuf};
 
-use std::borrow::Cow;
-
-use super::text::{is_blank, split, Lines};
-use super::{field_count_error, parse_header, read_all, require_column, split_error, text_cell};
+use super::text::Lines;
+use super::{for_each_record, parse_header, read_all, require_column};
 use crate::error::{Error, Result};
 use crate::ingest::legs::LegsTable;
 use crate::leg::{parse_date, LegKey, Side, CONDITION_COLUMN};
@@ -31,21 +29,13 @@ impl TextTable {
         let header = parse_header(path, lines.next())?;
         let mut columns: Vec<Vec<String>> = vec![Vec::new(); header.len()];
         let mut rows = Vec::new();
-        let mut fields: Vec<Cow<[u8]>> = Vec::with_capacity(header.len());
-        for (i, line) in lines.enumerate() {
-            let row = i + 2;
-            if is_blank(line) {
-                continue;
-            }
-            split(line, &mut fields).map_err(|e| split_error(path, row, &header, e))?;
-            if fields.len() != header.len() {
-                return Err(field_count_error(path, row, fields.len(), header.len()));
-            }
-            for ((name, raw), col) in header.iter().zip(&fields).zip(&mut columns) {
-                col.push(text_cell(path, row, name, raw)?.unwrap_or("").to_owned());
+        for_each_record(path, &header, lines, |row, cells| {
+            for (cell, col) in cells.iter().zip(&mut columns) {
+                col.push(cell.unwrap_or("").to_owned());
             }
             rows.push(row);
-        }
+            Ok(())
+        })?;
         Ok(TextTable {
             header,
             columns,

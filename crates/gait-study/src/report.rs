@@ -38,10 +38,17 @@ impl Clinic {
     /// the study's criteria and groups. The SD over each leg's trials is not kept (no
     /// cohort output uses it; it would double the memory of a large cohort).
     pub fn load(study: &Study, legs: &Path, kinematics: &[String]) -> Result<Clinic> {
-        let table = LegsTable::read(legs)?;
-        let files = Kinematics::expand(kinematics)?;
-        let kin = Kinematics::read_with(&files, &ReadOptions::default().without_trial_sd())?;
-        Clinic::from_tables(study, table, kin, kinematics.to_vec())
+        // The legs table is read on a thread of its own while the kinematics are
+        // (it is small; this takes its time off the start of a run). Its error, if
+        // any, is reported first, as when the two were read one after the other.
+        let (table, kin) = std::thread::scope(|scope| {
+            let table = scope.spawn(|| LegsTable::read(legs));
+            let kin = Kinematics::expand(kinematics).and_then(|files| {
+                Kinematics::read_with(&files, &ReadOptions::default().without_trial_sd())
+            });
+            (table.join().expect("the legs-table thread panicked"), kin)
+        });
+        Clinic::from_tables(study, table?, kin?, kinematics.to_vec())
     }
 
     /// The cohort of tables already read.

@@ -8,6 +8,13 @@
 //! Exit codes: 0 success; 1 an error (bad input, unreadable file, invalid option
 //! value); 2 a usage error reported by the argument parser.
 
+/// The allocator: mimalloc, not the system's. A run allocates each trial's resampled
+/// curves on the parsing threads and frees them on another; glibc's per-thread
+/// arenas then grow and shrink by `mprotect` and fault in fresh pages, which cost
+/// 10–15 % of `analyze` (issue 14; docs/analysis.md, "Performance").
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};

@@ -47,6 +47,17 @@ pub struct LegParams {
     pub spatiotemporal: Option<LegSpatiotemporal>,
 }
 
+/// Where a parameter over a window is in a [`ParamTable`] ([`ParamTable::locate`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ValueAt {
+    /// A windowed parameter: its column in each leg's values.
+    Column(usize),
+    /// A leg-level parameter (GPS, GVS, a spatiotemporal mean).
+    LegLevel(Parameter),
+    /// Not in the table.
+    Absent,
+}
+
 /// The parameter table of the included legs.
 #[derive(Debug, Clone, Serialize)]
 pub struct ParamTable {
@@ -186,14 +197,34 @@ impl ParamTable {
     /// parameter ignores the window: its GPS or GVS once computed, its spatiotemporal
     /// mean once joined).
     pub fn value(&self, leg: &LegParams, parameter: Parameter, window: &str) -> Option<f64> {
-        match parameter {
-            Parameter::Gps => return leg.scores.as_ref()?.gps(),
-            Parameter::Gvs(c) => return leg.scores.as_ref()?.gvs(c),
-            Parameter::Spatiotemporal(s) => return leg.spatiotemporal.as_ref()?.get(s),
-            _ => {}
+        self.value_at(leg, self.locate(parameter, window))
+    }
+
+    /// Where [`ParamTable::value`] finds `parameter` over the window named `window`,
+    /// found once for reading many legs with [`ParamTable::value_at`].
+    pub fn locate(&self, parameter: Parameter, window: &str) -> ValueAt {
+        if parameter.is_leg_level() {
+            return ValueAt::LegLevel(parameter);
         }
-        let p = self.parameters.iter().position(|x| *x == parameter)?;
-        let w = self.windows.iter().position(|x| x.name() == window)?;
-        leg.values[p * self.windows.len() + w]
+        let p = self.parameters.iter().position(|x| *x == parameter);
+        let w = self.windows.iter().position(|x| x.name() == window);
+        match (p, w) {
+            (Some(p), Some(w)) => ValueAt::Column(p * self.windows.len() + w),
+            _ => ValueAt::Absent,
+        }
+    }
+
+    /// A leg's value at a place [`ParamTable::locate`] found.
+    #[inline]
+    pub fn value_at(&self, leg: &LegParams, at: ValueAt) -> Option<f64> {
+        match at {
+            ValueAt::Column(i) => leg.values[i],
+            ValueAt::LegLevel(Parameter::Gps) => leg.scores.as_ref()?.gps(),
+            ValueAt::LegLevel(Parameter::Gvs(c)) => leg.scores.as_ref()?.gvs(c),
+            ValueAt::LegLevel(Parameter::Spatiotemporal(s)) => {
+                leg.spatiotemporal.as_ref()?.get(s)
+            }
+            ValueAt::LegLevel(_) | ValueAt::Absent => None,
+        }
     }
 }

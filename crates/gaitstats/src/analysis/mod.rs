@@ -798,6 +798,14 @@ pub struct AnalysisReport {
 #[derive(Debug)]
 pub enum Analysis {}
 
+/// Where a [`Field`] is for every leg ([`Context::locate`]).
+#[derive(Debug, Clone, Copy)]
+enum Located {
+    Table(params::ValueAt),
+    Age,
+    Mass,
+}
+
 /// A value an observation may carry.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Field {
@@ -881,13 +889,27 @@ impl<'a> Context<'a> {
     }
 
     fn value(&self, leg: &LegView<'_>, field: Field) -> Option<f64> {
+        self.value_at(leg, self.locate(field))
+    }
+
+    /// Where each leg has `field`: found once for the legs of a gather.
+    fn locate(&self, field: Field) -> Located {
         match field {
-            Field::Param(p, w) => {
+            Field::Param(p, w) => Located::Table(
                 self.table
-                    .value(leg.params, p, w.map_or("", |w| self.windows[w].name()))
-            }
-            Field::Age => leg.age_years,
-            Field::Mass => leg.body_mass_kg,
+                    .locate(p, w.map_or("", |w| self.windows[w].name())),
+            ),
+            Field::Age => Located::Age,
+            Field::Mass => Located::Mass,
+        }
+    }
+
+    #[inline]
+    fn value_at(&self, leg: &LegView<'_>, at: Located) -> Option<f64> {
+        match at {
+            Located::Table(at) => self.table.value_at(leg.params, at),
+            Located::Age => leg.age_years,
+            Located::Mass => leg.body_mass_kg,
         }
     }
 
@@ -910,6 +932,7 @@ impl<'a> Context<'a> {
         let mut rows: Vec<(&str, Vec<f64>)> = Vec::new();
         let in_condition =
             |l: &LegView<'_>| condition.is_none() || l.key.condition.as_deref() == condition;
+        let at: Vec<(Field, Located)> = fields.iter().map(|f| (*f, self.locate(*f))).collect();
         for leg in self
             .legs
             .iter()
@@ -917,11 +940,11 @@ impl<'a> Context<'a> {
         {
             let mut vals = Vec::with_capacity(fields.len());
             let mut missing = None;
-            for f in fields {
-                match self.value(leg, *f) {
+            for &(f, at) in &at {
+                match self.value_at(leg, at) {
                     Some(v) => vals.push(v),
                     None => {
-                        missing = Some(*f);
+                        missing = Some(f);
                         break;
                     }
                 }

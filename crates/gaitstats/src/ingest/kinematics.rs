@@ -985,15 +985,22 @@ fn parse_block(
         }
     }
     let n: usize = outs.iter().map(Vec::len).sum();
-    // Each shard takes its legs' trials in file order; the earliest error wins.
-    let add_all = |s: usize, shard: &mut Shard| -> Option<((usize, usize), Error)> {
-        for (p, trials) in outs.iter().enumerate() {
-            for (i, t) in trials.iter().enumerate() {
-                if t.shard == s {
-                    if let Err(e) = shard.add(ctx, t) {
-                        return Some(((p, i), e));
-                    }
-                }
+    // Each shard takes its legs' trials in file order (with their place in the file
+    // order); the earliest error wins. The trials are freed on the shards' threads as
+    // they are added, not on this one after them.
+    let mut per_shard: Vec<Vec<((usize, usize), TrialOut)>> =
+        (0..shards.len()).map(|_| Vec::new()).collect();
+    for (p, trials) in outs.into_iter().enumerate() {
+        for (i, t) in trials.into_iter().enumerate() {
+            per_shard[t.shard].push(((p, i), t));
+        }
+    }
+    let add_all = |shard: &mut Shard,
+                   trials: Vec<((usize, usize), TrialOut)>|
+     -> Option<((usize, usize), Error)> {
+        for (pos, t) in trials {
+            if let Err(e) = shard.add(ctx, &t) {
+                return Some((pos, e));
             }
         }
         None
@@ -1001,17 +1008,17 @@ fn parse_block(
     let errors: Vec<((usize, usize), Error)> = if shards.len() == 1 || n < 2 {
         shards
             .iter_mut()
-            .enumerate()
-            .filter_map(|(s, shard)| add_all(s, shard))
+            .zip(per_shard)
+            .filter_map(|(shard, trials)| add_all(shard, trials))
             .collect()
     } else {
         std::thread::scope(|scope| {
             let handles: Vec<_> = shards
                 .iter_mut()
-                .enumerate()
-                .map(|(s, shard)| {
+                .zip(per_shard)
+                .map(|(shard, trials)| {
                     let add_all = &add_all;
-                    scope.spawn(move || add_all(s, shard))
+                    scope.spawn(move || add_all(shard, trials))
                 })
                 .collect();
             handles

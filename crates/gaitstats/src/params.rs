@@ -221,9 +221,7 @@ impl ParamTable {
             ValueAt::Column(i) => leg.values[i],
             ValueAt::LegLevel(Parameter::Gps) => leg.scores.as_ref()?.gps(),
             ValueAt::LegLevel(Parameter::Gvs(c)) => leg.scores.as_ref()?.gvs(c),
-            ValueAt::LegLevel(Parameter::Spatiotemporal(s)) => {
-                leg.spatiotemporal.as_ref()?.get(s)
-            }
+            ValueAt::LegLevel(Parameter::Spatiotemporal(s)) => leg.spatiotemporal.as_ref()?.get(s),
             ValueAt::LegLevel(_) | ValueAt::Absent => None,
         }
     }

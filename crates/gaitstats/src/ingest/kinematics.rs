@@ -1044,10 +1044,31 @@ struct Samples {
     rows: Vec<usize>,
     /// Byte offset of each sample's line in the piece (to quote its cells in errors).
     offsets: Vec<usize>,
-    cycle: Vec<f64>,
-    foot_off: Vec<f64>,
-    /// Per value column of the file; NaN where empty.
-    values: Vec<Vec<f64>>,
+    /// The values of a sample.
+    width: usize,
+    /// The samples in rows of `width`: cycle_pct, foot_off_pct, then the file's value
+    /// columns (NaN where empty). One copy per row, where a vector per column took
+    /// one push per value.
+    data: Vec<f64>,
+}
+
+impl Samples {
+    fn len(&self) -> usize {
+        self.rows.len()
+    }
+
+    fn cycle(&self, i: usize) -> f64 {
+        self.data[i * self.width]
+    }
+
+    fn foot_off(&self, i: usize) -> f64 {
+        self.data[i * self.width + 1]
+    }
+
+    /// Value column `j` of sample `i`.
+    fn value(&self, i: usize, j: usize) -> f64 {
+        self.data[i * self.width + 2 + j]
+    }
 }
 
 /// Parses a cell of a numeric column: a finite number within the column's plausible
@@ -1184,11 +1205,7 @@ fn parse_piece_into(
             if let Some(end) = plain.parse(&piece[pos..], &prev_raw, &prev_key, &mut scratch) {
                 // The same trial as the row before (`prev_plain` implies one is open).
                 let s = cur.as_mut().expect("a trial is open");
-                s.cycle.push(scratch[0]);
-                s.foot_off.push(scratch[1]);
-                for (col, &v) in s.values.iter_mut().zip(&scratch[2..]) {
-                    col.push(v);
-                }
+                s.data.extend_from_slice(&scratch);
                 s.rows.push(r);
                 s.offsets.push(offset);
                 pos += end + terminator_len(&piece[pos + end..]);
@@ -1233,9 +1250,7 @@ fn parse_piece_into(
                         // Reuse the buffers.
                         done.rows.clear();
                         done.offsets.clear();
-                        done.cycle.clear();
-                        done.foot_off.clear();
-                        done.values.iter_mut().for_each(Vec::clear);
+                        done.data.clear();
                         done.key = key;
                         done.trial = trial;
                         done.shard = shard;
@@ -1247,9 +1262,8 @@ fn parse_piece_into(
                         shard,
                         rows: Vec::with_capacity(GRID_LEN),
                         offsets: Vec::with_capacity(GRID_LEN),
-                        cycle: Vec::with_capacity(GRID_LEN),
-                        foot_off: Vec::with_capacity(GRID_LEN),
-                        values: vec![Vec::with_capacity(GRID_LEN); layout.values.len()],
+                        width: scratch.len(),
+                        data: Vec::with_capacity(GRID_LEN * scratch.len()),
                     },
                 };
                 cur = Some(next);
@@ -1281,17 +1295,17 @@ fn parse_piece_into(
                 "foot_off_pct must lie strictly between 0 and 100",
             ));
         }
+        scratch[0] = cycle;
+        scratch[1] = foot_off;
         for (j, (c, i)) in layout.values.iter().enumerate() {
             let range = angle_why[j]
                 .as_ref()
                 .map(|(lo, hi, why)| (*lo, *hi, why.as_str()));
-            let v = number(ctx, r, c.name(), &fields[*i], may_be_empty[j], range)?;
-            s.values[j].push(v);
+            scratch[j + 2] = number(ctx, r, c.name(), &fields[*i], may_be_empty[j], range)?;
         }
+        s.data.extend_from_slice(&scratch);
         s.rows.push(r);
         s.offsets.push(offset);
-        s.cycle.push(cycle);
-        s.foot_off.push(foot_off);
         if memchr::memchr(b'"', line).is_none() {
             // Unquoted: every field is a slice of the line as written.
             // Each run of adjacent key fields as one span of the line, its
@@ -1380,9 +1394,9 @@ fn written(piece: &[u8], offset: usize, field: usize) -> String {
 fn finish_trial(ctx: &FileCtx, layout: &Layout, piece: &[u8], s: &Samples) -> Result<TrialOut> {
     let path = ctx.path;
     let key = &s.key;
-    let at = |i: usize| s.cycle[i];
+    let at = |i: usize| s.cycle(i);
     let cycle_text = |i: usize| written(piece, s.offsets[i], layout.cycle);
-    let mut order: Vec<usize> = (0..s.cycle.len()).collect();
+    let mut order: Vec<usize> = (0..s.len()).collect();
     if !order.windows(2).all(|w| at(w[0]) <= at(w[1])) {
         order.sort_by(|&a, &b| at(a).total_cmp(&at(b)));
     }
@@ -1415,10 +1429,10 @@ fn finish_trial(ctx: &FileCtx, layout: &Layout, piece: &[u8], s: &Samples) -> Re
             ),
         ));
     }
-    let fo = s.foot_off[order[0]];
+    let fo = s.foot_off(order[0]);
     if let Some(&r) = order
         .iter()
-        .find(|&&r| (s.foot_off[r] - fo).abs() > PCT_EPS)
+        .find(|&&r| (s.foot_off(r) - fo).abs() > PCT_EPS)
     {
         return Err(Error::cell(
             path,
@@ -1441,15 +1455,24 @@ fn finish_trial(ctx: &FileCtx, layout: &Layout, piece: &[u8], s: &Samples) -> Re
     // Written in place (an array built and then moved into the Vec is a copy per
     // column); a trial already in order on the grid is copied as it is.
     let identity = on_grid && order.iter().enumerate().all(|(k, &r)| k == r);
-    let mut curves = vec![[f64::NAN; GRID_LEN]; s.values.len()];
-    for (out, col) in curves.iter_mut().zip(&s.values) {
-        if identity {
-            out.copy_from_slice(&col[..GRID_LEN]);
-        } else if on_grid {
-            for (k, &r) in order.iter().enumerate() {
-                out[k] = col[r];
+    let columns = s.width - 2;
+    let mut curves = vec![[f64::NAN; GRID_LEN]; columns];
+    if identity {
+        // Sample k is grid point k: the rows as they are, column by column.
+        for (k, row) in s.data.chunks_exact(s.width).enumerate() {
+            for (out, &v) in curves.iter_mut().zip(&row[2..]) {
+                out[k] = v;
             }
-        } else {
+        }
+    } else {
+        for (c, out) in curves.iter_mut().enumerate() {
+            let col = |r: usize| s.value(r, c);
+            if on_grid {
+                for (k, &r) in order.iter().enumerate() {
+                    out[k] = col(r);
+                }
+                continue;
+            }
             let mut j = 0;
             for (k, o) in out.iter_mut().enumerate() {
                 let x = k as f64;
@@ -1458,7 +1481,7 @@ fn finish_trial(ctx: &FileCtx, layout: &Layout, piece: &[u8], s: &Samples) -> Re
                 }
                 let (r0, r1) = (order[j], order[j + 1]);
                 let (x0, x1) = (at(r0), at(r1));
-                let (y0, y1) = (col[r0], col[r1]);
+                let (y0, y1) = (col(r0), col(r1));
                 *o = if (x - x0).abs() < PCT_EPS {
                     y0
                 } else if (x - x1).abs() < PCT_EPS {
@@ -1525,6 +1548,10 @@ struct PlainRow {
     /// Per slot, the signed digits and the power of ten of the row being read.
     digits: Vec<f64>,
     pow: Vec<f64>,
+    /// When the row is one run of key fields and then numbers only (the layout of
+    /// every export seen): the numbers' slots and whether each may be empty, read by
+    /// [`PlainRow::parse_numbers`] without the per-field dispatch.
+    numbers: Option<Vec<(usize, bool)>>,
 }
 
 impl PlainRow {
@@ -1575,6 +1602,16 @@ impl PlainRow {
                 }
             }
         }
+        let numbers = match steps.split_first() {
+            Some(((Role::Key(0), _), rest)) if runs.len() == 1 && !rest.is_empty() => rest
+                .iter()
+                .map(|(role, _)| match role {
+                    Role::Number { slot, may_be_empty } => Some((*slot, *may_be_empty)),
+                    _ => None,
+                })
+                .collect(),
+            _ => None,
+        };
         PlainRow {
             steps,
             runs,
@@ -1582,7 +1619,45 @@ impl PlainRow {
             hi,
             digits: vec![0.0; slots],
             pow: vec![1.0; slots],
+            numbers,
         }
+    }
+
+    /// [`PlainRow::parse`] for a row of one key run and then numbers only.
+    #[inline(always)]
+    fn parse_numbers(
+        &self,
+        numbers: &[(usize, bool)],
+        rest: &[u8],
+        want: &[u8],
+        out: &mut [f64],
+    ) -> Option<usize> {
+        let mut p = want.len();
+        if !same_bytes(rest.get(..p)?, want) || rest.get(p) != Some(&b',') {
+            return None;
+        }
+        p += 1;
+        let last = numbers.len() - 1;
+        for (i, &(slot, may_be_empty)) in numbers.iter().enumerate() {
+            let (v, after) = plain_digits(rest, p)?;
+            out[slot] = match v {
+                Some((d, pow)) => d / pow,
+                None if may_be_empty => f64::NAN,
+                None => return None,
+            };
+            p = after;
+            // A comma after every number but the last, the line's end after it.
+            match rest.get(p) {
+                Some(b',') if i < last => p += 1,
+                None | Some(b'\n' | b'\r') if i == last => break,
+                _ => return None,
+            }
+        }
+        let mut inside = true;
+        for ((&v, &lo), &hi) in out.iter().zip(&self.lo).zip(&self.hi) {
+            inside &= v.is_nan() | ((v >= lo) & (v <= hi));
+        }
+        inside.then_some(p)
     }
 
     /// Reads the plain row at the start of `rest` into `out` (by slot; NaN for an
@@ -1597,6 +1672,10 @@ impl PlainRow {
         prev_key: &[(usize, usize)],
         out: &mut [f64],
     ) -> Option<usize> {
+        if let Some(numbers) = &self.numbers {
+            let (a, b) = prev_key[0];
+            return self.parse_numbers(numbers, rest, &prev[a..b], out);
+        }
         let last = self.steps.last()?.1;
         let mut p = 0;
         let mut end = None;

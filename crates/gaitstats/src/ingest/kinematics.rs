@@ -16,6 +16,7 @@ use std::io::Read;
 use std::path::{Path, PathBuf};
 
 use chrono::NaiveDate;
+use rayon::prelude::*;
 
 use super::text::{
     self, complete_prefix, is_blank, line_before, parse_f64, plain_digits, split, Lines,
@@ -41,6 +42,11 @@ pub const BLOCK_BYTES: usize = 32 << 20;
 
 /// Below this many bytes a block is parsed on one thread.
 const PARALLEL_MIN_BYTES: usize = 1 << 20;
+
+/// Pieces of a block per thread, and shards of the legs per thread: work stealing
+/// then evens out threads that run at different speeds.
+const PIECES_PER_THREAD: usize = 4;
+const SHARDS_PER_THREAD: usize = 4;
 
 /// Two `cycle_pct` (or `foot_off_pct`) values closer than this are the same, %.
 const PCT_EPS: f64 = 1e-9;
@@ -203,7 +209,24 @@ impl Kinematics {
     /// column in some files and not in others.
     pub fn read_with(paths: &[PathBuf], options: &ReadOptions) -> Result<Kinematics> {
         let threads = options.thread_count();
-        let mut shards: Vec<Shard> = (0..threads).map(|_| Shard::default()).collect();
+        // The worker threads of the whole read; without them (one thread, or a pool
+        // the system refuses) everything runs on this one.
+        let pool = (threads > 1)
+            .then(|| {
+                rayon::ThreadPoolBuilder::new()
+                    .num_threads(threads)
+                    .build()
+                    .ok()
+            })
+            .flatten();
+        let threads = if pool.is_some() { threads } else { 1 };
+        // Several shards per thread: a thread that runs slower takes fewer.
+        let shard_count = if threads > 1 {
+            threads * SHARDS_PER_THREAD
+        } else {
+            1
+        };
+        let mut shards: Vec<Shard> = (0..shard_count).map(|_| Shard::default()).collect();
         let mut columns = Vec::new();
         let mut condition: Option<(bool, &Path)> = None;
         for (i, path) in paths.iter().enumerate() {
@@ -227,6 +250,7 @@ impl Kinematics {
                 trial_sd: options.trial_sd,
                 threads,
                 block: options.block_bytes,
+                pool: pool.as_ref(),
             };
             let (present, has_condition) = read_file(&ctx, &mut shards)?;
             match condition {
@@ -268,19 +292,11 @@ impl Kinematics {
                 })
                 .collect()
         };
-        let finished: Vec<Vec<(LegKey, LegCurves)>> = if shards.len() == 1 {
-            shards.into_iter().map(finish).collect()
-        } else {
-            std::thread::scope(|scope| {
-                let handles: Vec<_> = shards
-                    .into_iter()
-                    .map(|shard| scope.spawn(move || finish(shard)))
-                    .collect();
-                handles
-                    .into_iter()
-                    .map(|h| h.join().expect("a finishing thread panicked"))
-                    .collect()
-            })
+        let finished: Vec<Vec<(LegKey, LegCurves)>> = match &pool {
+            None => shards.into_iter().map(finish).collect(),
+            Some(pool) => {
+                pool.install(|| shards.into_par_iter().with_max_len(1).map(finish).collect())
+            }
         };
         let legs: BTreeMap<LegKey, LegCurves> = finished.into_iter().flatten().collect();
         Ok(Kinematics {
@@ -369,6 +385,8 @@ struct FileCtx<'a> {
     trial_sd: bool,
     threads: usize,
     block: usize,
+    /// The read's worker threads (`None`: one thread).
+    pool: Option<&'a rayon::ThreadPool>,
 }
 
 /// Where the columns of one file are.
@@ -514,12 +532,13 @@ impl LegAcc {
             let (sum, count) = (&mut self.sum[s], &mut self.count[s]);
             match &mut self.welford {
                 None => {
+                    // Without a branch (vectorised): a missing sample adds +0, which
+                    // leaves every sum as it is (a sum from +0 is never -0).
                     for k in 0..GRID_LEN {
                         let v = curve[k];
-                        if v.is_finite() {
-                            sum[k] += v;
-                            count[k] += 1;
-                        }
+                        let finite = v.is_finite();
+                        sum[k] += if finite { v } else { 0.0 };
+                        count[k] += u16::from(finite);
                     }
                 }
                 Some(w) => {
@@ -925,7 +944,7 @@ fn parse_block(
     shards: &mut [Shard],
 ) -> Result<(usize, usize)> {
     let pieces = if ctx.threads > 1 && region.len() >= PARALLEL_MIN_BYTES.min(ctx.block / 8) {
-        ctx.threads
+        ctx.threads * PIECES_PER_THREAD
     } else {
         1
     };
@@ -951,23 +970,20 @@ fn parse_block(
         }
     }
     let shard_count = shards.len();
-    let parsed: Vec<(Vec<TrialOut>, Result<usize>)> = if bounds.len() == 2 {
-        vec![parse_piece(ctx, layout, region, row0, shard_count)]
-    } else {
-        std::thread::scope(|scope| {
-            let handles: Vec<_> = bounds
-                .windows(2)
-                .zip(&rows)
-                .map(|(w, &r)| {
-                    let piece = &region[w[0]..w[1]];
-                    scope.spawn(move || parse_piece(ctx, layout, piece, r, shard_count))
-                })
-                .collect();
-            handles
-                .into_iter()
-                .map(|h| h.join().expect("a parsing thread panicked"))
+    let parsed: Vec<(Vec<TrialOut>, Result<usize>)> = match ctx.pool {
+        Some(pool) if bounds.len() > 2 => pool.install(|| {
+            bounds
+                .par_windows(2)
+                .zip(rows.par_iter())
+                .with_max_len(1)
+                .map(|(w, &r)| parse_piece(ctx, layout, &region[w[0]..w[1]], r, shard_count))
                 .collect()
-        })
+        }),
+        _ => bounds
+            .windows(2)
+            .zip(&rows)
+            .map(|(w, &r)| parse_piece(ctx, layout, &region[w[0]..w[1]], r, shard_count))
+            .collect(),
     };
     // Trials up to the first parse error, in file order.
     let mut first_parse_error = None;
@@ -1005,27 +1021,20 @@ fn parse_block(
         }
         None
     };
-    let errors: Vec<((usize, usize), Error)> = if shards.len() == 1 || n < 2 {
-        shards
+    let errors: Vec<((usize, usize), Error)> = match ctx.pool {
+        Some(pool) if n > 1 => pool.install(|| {
+            shards
+                .par_iter_mut()
+                .zip(per_shard.into_par_iter())
+                .with_max_len(1)
+                .filter_map(|(shard, trials)| add_all(shard, trials))
+                .collect()
+        }),
+        _ => shards
             .iter_mut()
             .zip(per_shard)
             .filter_map(|(shard, trials)| add_all(shard, trials))
-            .collect()
-    } else {
-        std::thread::scope(|scope| {
-            let handles: Vec<_> = shards
-                .iter_mut()
-                .zip(per_shard)
-                .map(|(shard, trials)| {
-                    let add_all = &add_all;
-                    scope.spawn(move || add_all(shard, trials))
-                })
-                .collect();
-            handles
-                .into_iter()
-                .filter_map(|h| h.join().expect("a summing thread panicked"))
-                .collect()
-        })
+            .collect(),
     };
     if let Some((_, e)) = errors.into_iter().min_by_key(|(pos, _)| *pos) {
         return Err(e);

@@ -99,26 +99,18 @@ impl ParamTable {
                 spatiotemporal: None,
             })
         };
-        // Legs are independent: a chunk per core, joined in cohort order.
+        // Legs are independent: shared out by work stealing (a core slowed by a busy
+        // neighbour takes fewer), collected in cohort order.
         let included = cohort.included();
-        let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
-        let legs: Vec<LegParams> = if threads < 2 || included.len() < 1024 {
+        let legs: Vec<LegParams> = if included.len() < 1024 {
             included.iter().filter_map(leg).collect()
         } else {
-            let chunk = included.len().div_ceil(threads);
-            std::thread::scope(|scope| {
-                let handles: Vec<_> = included
-                    .chunks(chunk)
-                    .map(|part| {
-                        let leg = &leg;
-                        scope.spawn(move || part.iter().filter_map(leg).collect::<Vec<_>>())
-                    })
-                    .collect();
-                handles
-                    .into_iter()
-                    .flat_map(|h| h.join().expect("a parameter thread panicked"))
-                    .collect()
-            })
+            use rayon::prelude::*;
+            included
+                .par_iter()
+                .with_min_len(256)
+                .filter_map(leg)
+                .collect()
         };
         ParamTable {
             parameters,

@@ -986,18 +986,8 @@ fn by_unit<V: AsRef<[f64]>>(
     fields: usize,
     unit: Unit,
 ) -> (Vec<Vec<f64>>, usize, usize) {
-    let mut order: Vec<&str> = Vec::new();
-    let mut by_patient: HashMap<&str, Vec<usize>> = HashMap::new();
-    for (i, (p, _)) in rows.iter().enumerate() {
-        by_patient
-            .entry(p)
-            .or_insert_with(|| {
-                order.push(p);
-                Vec::new()
-            })
-            .push(i);
-    }
-    let mut values = vec![Vec::with_capacity(order.len()); fields];
+    let patients = patients_of(rows);
+    let mut values = vec![Vec::with_capacity(patients.len()); fields];
     match unit {
         Unit::Leg => {
             for (_, vals) in rows {
@@ -1005,20 +995,44 @@ fn by_unit<V: AsRef<[f64]>>(
                     values[k].push(*v);
                 }
             }
-            let two = order.iter().filter(|p| by_patient[*p].len() > 1).count();
-            (values, order.len(), two)
+            let two = patients.iter().filter(|idx| idx.len() > 1).count();
+            (values, patients.len(), two)
         }
         Unit::Patient => {
-            for p in &order {
-                let idx = &by_patient[p];
+            for idx in &patients {
                 for (k, out) in values.iter_mut().enumerate() {
                     let sum: f64 = idx.iter().map(|&i| rows[i].1.as_ref()[k]).sum();
                     out.push(sum / idx.len() as f64);
                 }
             }
-            (values, order.len(), 0)
+            (values, patients.len(), 0)
         }
     }
+}
+
+/// The rows of each patient, patients in order of first appearance. Rows in the
+/// cohort's order are sorted by patient, each patient's rows one run: then no hash
+/// map is needed (it was most of the statistics' time at 4,000 legs).
+fn patients_of<V>(rows: &[(&str, V)]) -> Vec<Vec<usize>> {
+    let mut patients: Vec<Vec<usize>> = Vec::new();
+    if rows.windows(2).all(|w| w[0].0 <= w[1].0) {
+        for (i, (p, _)) in rows.iter().enumerate() {
+            match patients.last_mut() {
+                Some(run) if rows[run[0]].0 == *p => run.push(i),
+                _ => patients.push(vec![i]),
+            }
+        }
+        return patients;
+    }
+    let mut index: HashMap<&str, usize> = HashMap::with_capacity(rows.len());
+    for (i, (p, _)) in rows.iter().enumerate() {
+        let k = *index.entry(p).or_insert_with(|| {
+            patients.push(Vec::new());
+            patients.len() - 1
+        });
+        patients[k].push(i);
+    }
+    patients
 }
 
 /// Why a leg has no value of a leg-level parameter.
@@ -1981,6 +1995,18 @@ mod tests {
         // P1: (1 + 3)/2 = 2, (10 + 30)/2 = 20; P2 as is; patients in order of first leg.
         assert_eq!(v, [vec![2.0, 2.0], vec![20.0, 20.0]]);
         assert_eq!((patients, two), (2, 0));
+        // Rows sorted by patient (the cohort's order) are grouped by runs, others
+        // through a map: the same patients, in order of first appearance.
+        let sorted = [("P1", ()), ("P1", ()), ("P2", ()), ("P3", ())];
+        assert_eq!(patients_of(&sorted), [vec![0, 1], vec![2], vec![3]]);
+        let unsorted = [("P2", ()), ("P1", ()), ("P2", ()), ("P3", ())];
+        assert_eq!(patients_of(&unsorted), [vec![0, 2], vec![1], vec![3]]);
+        let (v, patients, two) = by_unit(
+            &[("P1", [1.0]), ("P1", [3.0]), ("P2", [5.0])],
+            1,
+            Unit::Patient,
+        );
+        assert_eq!((v, patients, two), (vec![vec![2.0, 5.0]], 2, 0));
     }
 
     #[test]

@@ -444,6 +444,38 @@ fn block_and_thread_boundaries_do_not_change_a_bit() {
         .unwrap_err();
         assert_cell(&err, &p, 2000, Some("hip_adduction"), Some("x"));
     }
+    // The first trial's rows again at the end of the file: the error names the row
+    // where they appear again and the row where they began, however the file is cut
+    // (rows of pieces after the first are counted only once the pieces before them are
+    // read).
+    let k = text("kinematics.csv");
+    let lines: Vec<&str> = k.lines().collect();
+    let first_trial: Vec<&str> = lines[1..]
+        .iter()
+        .take_while(|l| l.split(',').take(4).eq(lines[1].split(',').take(4)))
+        .copied()
+        .collect();
+    let again = lines.len() + 1;
+    let p = write(
+        dir.path(),
+        "again.csv",
+        &format!("{k}{}\n", first_trial.join("\n")),
+    );
+    for (threads, block) in [(1, 1 << 20), (2, 4096), (3, 10_000)] {
+        let err = Kinematics::read_with(
+            std::slice::from_ref(&p),
+            &ReadOptions::default().threads(threads).block_bytes(block),
+        )
+        .unwrap_err();
+        assert_cell(
+            &err,
+            &p,
+            again,
+            Some("trial"),
+            Some(lines[1].split(',').nth(3).unwrap()),
+        );
+        assert!(err.to_string().contains("its rows began on row 2"), "{err}");
+    }
 }
 
 #[test]

@@ -863,24 +863,6 @@ fn read_file(ctx: &FileCtx, shards: &mut [Shard]) -> Result<(Vec<Column>, bool)>
     Ok((present, has_condition))
 }
 
-/// Number of line ends in `buf` (`\r\n` counts once).
-fn count_lines(buf: &[u8]) -> usize {
-    if memchr::memchr(b'\r', buf).is_none() {
-        // Only `\n`: counted in byte-wide counters, 255 bytes at a time (vectorised).
-        return buf
-            .chunks(255)
-            .map(|c| usize::from(c.iter().fold(0u8, |n, &b| n + u8::from(b == b'\n'))))
-            .sum();
-    }
-    let mut n = 0;
-    for i in memchr::memchr2_iter(b'\n', b'\r', buf) {
-        if buf[i] == b'\n' || buf.get(i + 1) != Some(&b'\n') {
-            n += 1;
-        }
-    }
-    n
-}
-
 /// The start of the line at or after `pos` (`pos` itself when a line starts there).
 fn next_line_start(buf: &[u8], pos: usize) -> usize {
     if pos == 0 || pos >= buf.len() {
@@ -960,42 +942,55 @@ fn parse_block(
         }
     }
     bounds.push(region.len());
-    // The first row of each piece (the last piece's lines are counted by its parse).
-    let mut rows = Vec::with_capacity(bounds.len() - 1);
-    let mut row = row0;
-    for w in bounds.windows(2) {
-        rows.push(row);
-        if w[1] < region.len() {
-            row += count_lines(&region[w[0]..w[1]]);
-        }
-    }
+    // The pieces after the first are parsed with rows counted from 0 (their first
+    // rows are known only once the pieces before them are read: counting their lines
+    // first was a serial pass over the block); their trials' rows are moved on below,
+    // and a piece with an error is read again from its true first row, so that the
+    // error names the row of the file.
     let shard_count = shards.len();
+    let first_row = |k: usize| if k == 0 { row0 } else { 0 };
     let parsed: Vec<(Vec<TrialOut>, Result<usize>)> = match ctx.pool {
         Some(pool) if bounds.len() > 2 => pool.install(|| {
             bounds
                 .par_windows(2)
-                .zip(rows.par_iter())
+                .enumerate()
                 .with_max_len(1)
-                .map(|(w, &r)| parse_piece(ctx, layout, &region[w[0]..w[1]], r, shard_count))
+                .map(|(k, w)| {
+                    parse_piece(ctx, layout, &region[w[0]..w[1]], first_row(k), shard_count)
+                })
                 .collect()
         }),
         _ => bounds
             .windows(2)
-            .zip(&rows)
-            .map(|(w, &r)| parse_piece(ctx, layout, &region[w[0]..w[1]], r, shard_count))
+            .enumerate()
+            .map(|(k, w)| parse_piece(ctx, layout, &region[w[0]..w[1]], first_row(k), shard_count))
             .collect(),
     };
     // Trials up to the first parse error, in file order.
     let mut first_parse_error = None;
-    let mut lines = 0;
     let mut outs: Vec<Vec<TrialOut>> = Vec::with_capacity(parsed.len());
-    let last_row = *rows.last().expect("one piece at least");
-    for (trials, read) in parsed {
-        outs.push(trials);
+    // The first row of the piece at hand.
+    let mut row = row0;
+    for (k, (mut trials, read)) in parsed.into_iter().enumerate() {
         match read {
-            Ok(n) => lines = n,
+            Ok(lines) => {
+                if k > 0 {
+                    for t in &mut trials {
+                        t.row += row;
+                    }
+                }
+                outs.push(trials);
+                row += lines;
+            }
             Err(e) => {
-                first_parse_error = Some(e);
+                let (trials, read) = if k > 0 {
+                    let piece = &region[bounds[k]..bounds[k + 1]];
+                    parse_piece(ctx, layout, piece, row, shard_count)
+                } else {
+                    (trials, Err(e))
+                };
+                outs.push(trials);
+                first_parse_error = read.err();
                 break;
             }
         }
@@ -1041,7 +1036,7 @@ fn parse_block(
     }
     match first_parse_error {
         Some(e) => Err(e),
-        None => Ok((n, last_row - row0 + lines)),
+        None => Ok((n, row - row0)),
     }
 }
 

@@ -1462,10 +1462,12 @@ fn finish_trial(ctx: &FileCtx, layout: &Layout, piece: &[u8], s: &Samples) -> Re
     let columns = s.width - 2;
     let mut curves = vec![[f64::NAN; GRID_LEN]; columns];
     if identity {
-        // Sample k is grid point k: the rows as they are, column by column.
-        for (k, row) in s.data.chunks_exact(s.width).enumerate() {
-            for (out, &v) in curves.iter_mut().zip(&row[2..]) {
-                out[k] = v;
+        // Sample k is grid point k: each column read down the rows.
+        for (c, out) in curves.iter_mut().enumerate() {
+            let at = 2 + c;
+            assert!(at < s.width, "a value column within the row");
+            for (o, row) in out.iter_mut().zip(s.data.chunks_exact(s.width)) {
+                *o = row[at];
             }
         }
     } else {

@@ -282,15 +282,19 @@ impl Kinematics {
         }
         columns.sort();
         // Each shard's legs finished on its own thread, then ordered by key.
+        // Sorted by key on the shards' threads: the map below is then built from
+        // sorted runs (merged, not sorted, on this one).
         let finish = |shard: Shard| -> Vec<(LegKey, LegCurves)> {
-            shard
+            let mut legs: Vec<(LegKey, LegCurves)> = shard
                 .legs
                 .into_iter()
                 .map(|(key, acc)| {
                     let curves = acc.finish(key.clone(), paths);
                     (key, curves)
                 })
-                .collect()
+                .collect();
+            legs.sort_unstable_by(|a, b| a.0.cmp(&b.0));
+            legs
         };
         let finished: Vec<Vec<(LegKey, LegCurves)>> = match &pool {
             None => shards.into_iter().map(finish).collect(),
@@ -298,6 +302,8 @@ impl Kinematics {
                 pool.install(|| shards.into_par_iter().with_max_len(1).map(finish).collect())
             }
         };
+        // The workers are done: let them go now, not spin beside the rest of the run.
+        drop(pool);
         let legs: BTreeMap<LegKey, LegCurves> = finished.into_iter().flatten().collect();
         Ok(Kinematics {
             files: paths.to_vec(),

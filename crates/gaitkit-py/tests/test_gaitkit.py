@@ -336,8 +336,14 @@ def test_ctrl_c_stops_simulate():
     full = time.perf_counter()
     timer = threading.Timer(0.3, _thread.interrupt_main)
     timer.start()
-    with pytest.raises(KeyboardInterrupt):
-        gaitkit.simulate()
+    with pytest.raises(KeyboardInterrupt) as stopped:
+        # Simulations one after another until the Ctrl-C at 0.3 s stops one: a single
+        # default simulation (48 runs, 0.8 s here) ended before it once, in a CI run.
+        for _ in range(10):
+            gaitkit.simulate()
     elapsed = time.perf_counter() - full
     timer.join()
+    # Stopped inside a simulation (between two of its runs, tens of ms each), not
+    # after one had ended.
+    assert stopped.traceback[-1].name == "simulate", stopped.traceback
     assert elapsed < 1.5

@@ -989,14 +989,17 @@ fn parse_block(
                 row += lines;
             }
             Err(e) => {
-                let (trials, read) = if k > 0 {
+                let (trials, e) = if k > 0 {
                     let piece = &region[bounds[k]..bounds[k + 1]];
-                    parse_piece(ctx, layout, piece, row, shard_count)
+                    let (trials, read) = parse_piece(ctx, layout, piece, row, shard_count);
+                    // The same bytes give the same error again (and an error still,
+                    // should they not).
+                    (trials, read.err().unwrap_or(e))
                 } else {
-                    (trials, Err(e))
+                    (trials, e)
                 };
                 outs.push(trials);
-                first_parse_error = read.err();
+                first_parse_error = Some(e);
                 break;
             }
         }
@@ -1054,7 +1057,7 @@ struct Samples {
     rows: Vec<usize>,
     /// Byte offset of each sample's line in the piece (to quote its cells in errors).
     offsets: Vec<usize>,
-    /// The values of a sample.
+    /// The number of values of a sample.
     width: usize,
     /// The samples in rows of `width`: cycle_pct, foot_off_pct, then the file's value
     /// columns (NaN where empty). One copy per row, where a vector per column took

@@ -2,6 +2,8 @@
 
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 
 use gaitstats::analysis::{self, Analysis, AnalysisReport, CurvesConfig, CurvesReport, LegInputs};
 use gaitstats::normative::NormativeSet;
@@ -40,12 +42,22 @@ impl Clinic {
     pub fn load(study: &Study, legs: &Path, kinematics: &[String]) -> Result<Clinic> {
         // The legs table is read on a thread of its own while the kinematics are
         // (it is small; this takes its time off the start of a run). Its error, if
-        // any, is reported first, as when the two were read one after the other.
+        // any, is reported first, as when the two were read one after the other, and
+        // stops the kinematics' read at its next block.
+        let failed = Arc::new(AtomicBool::new(false));
         let (table, kin) = std::thread::scope(|scope| {
-            let table = scope.spawn(|| LegsTable::read(legs));
-            let kin = Kinematics::expand(kinematics).and_then(|files| {
-                Kinematics::read_with(&files, &ReadOptions::default().without_trial_sd())
+            let table = scope.spawn(|| {
+                let table = LegsTable::read(legs);
+                if table.is_err() {
+                    failed.store(true, Ordering::Relaxed);
+                }
+                table
             });
+            let options = ReadOptions::default()
+                .without_trial_sd()
+                .cancelled_by(Arc::clone(&failed));
+            let kin = Kinematics::expand(kinematics)
+                .and_then(|files| Kinematics::read_with(&files, &options));
             (table.join().expect("the legs-table thread panicked"), kin)
         });
         Clinic::from_tables(study, table?, kin?, kinematics.to_vec())

@@ -9,6 +9,7 @@ compute both; the JSON's floats round-trip)."""
 import _thread
 import csv
 import json
+import signal
 import threading
 import time
 
@@ -333,17 +334,20 @@ def test_simulate_releases_the_gil():
 
 
 def test_ctrl_c_stops_simulate():
-    full = time.perf_counter()
-    timer = threading.Timer(0.3, _thread.interrupt_main)
-    timer.start()
-    with pytest.raises(KeyboardInterrupt) as stopped:
-        # Simulations one after another until the Ctrl-C at 0.3 s stops one: a single
-        # default simulation (48 runs, 0.8 s here) ended before it once, in a CI run.
-        for _ in range(10):
+    # Python's own Ctrl-C handler, whatever the process was started with: a shell starts
+    # a background job with SIGINT ignored, and then Python installs none and
+    # `interrupt_main` does nothing.
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        full = time.perf_counter()
+        timer = threading.Timer(0.3, _thread.interrupt_main)
+        timer.start()
+        with pytest.raises(KeyboardInterrupt) as stopped:
             gaitkit.simulate()
-    elapsed = time.perf_counter() - full
-    timer.join()
-    # Stopped inside a simulation (between two of its runs, tens of ms each), not
-    # after one had ended.
+        elapsed = time.perf_counter() - full
+        timer.join()
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    # Stopped inside the simulation (between two of its runs, tens of ms each).
     assert stopped.traceback[-1].name == "simulate", stopped.traceback
     assert elapsed < 1.5

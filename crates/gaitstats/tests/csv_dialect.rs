@@ -478,6 +478,27 @@ fn block_and_thread_boundaries_do_not_change_a_bit() {
     }
 }
 
+/// A read whose flag is set stops with an error naming the file (the CLI sets it when
+/// the legs table, read beside the kinematics, fails); unset, it changes nothing.
+#[test]
+fn a_cancelled_read_stops_with_an_error() {
+    use std::sync::atomic::AtomicBool;
+    use std::sync::Arc;
+    let files = [fixture("kinematics.csv")];
+    let flag = Arc::new(AtomicBool::new(false));
+    let whole =
+        Kinematics::read_with(&files, &ReadOptions::default().cancelled_by(flag.clone())).unwrap();
+    assert_same(&Kinematics::read(&files).unwrap(), &whole);
+    flag.store(true, std::sync::atomic::Ordering::Relaxed);
+    let err =
+        Kinematics::read_with(&files, &ReadOptions::default().cancelled_by(flag)).unwrap_err();
+    let msg = err.to_string();
+    assert!(
+        msg.contains("cancelled") && msg.contains("kinematics.csv"),
+        "{msg}"
+    );
+}
+
 #[test]
 fn without_trial_sd_the_means_are_the_same_and_the_sd_is_absent() {
     let files = [fixture("kinematics.csv")];

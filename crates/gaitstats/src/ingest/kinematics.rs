@@ -17,6 +17,8 @@ use std::path::{Path, PathBuf};
 
 use chrono::NaiveDate;
 use rayon::prelude::*;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 
 use super::text::{
     self, complete_prefix, is_blank, line_before, parse_f64, plain_digits, split, Lines,
@@ -71,6 +73,7 @@ pub struct ReadOptions {
     trial_sd: bool,
     threads: Option<usize>,
     block_bytes: usize,
+    cancel: Option<Arc<AtomicBool>>,
 }
 
 impl Default for ReadOptions {
@@ -80,6 +83,7 @@ impl Default for ReadOptions {
             trial_sd: true,
             threads: None,
             block_bytes: BLOCK_BYTES,
+            cancel: None,
         }
     }
 }
@@ -101,6 +105,14 @@ impl ReadOptions {
     /// depend on it; tests use small blocks to cross many block and thread boundaries.
     pub fn block_bytes(mut self, n: usize) -> Self {
         self.block_bytes = n.max(64);
+        self
+    }
+
+    /// Stop at the next block once `flag` is set (another read the caller runs beside
+    /// this one has failed, so this one's result will not be used): the read then ends
+    /// with an error saying so.
+    pub fn cancelled_by(mut self, flag: Arc<AtomicBool>) -> Self {
+        self.cancel = Some(flag);
         self
     }
 
@@ -251,6 +263,7 @@ impl Kinematics {
                 threads,
                 block: options.block_bytes,
                 pool: pool.as_ref(),
+                cancel: options.cancel.as_deref(),
             };
             let (present, has_condition) = read_file(&ctx, &mut shards)?;
             match condition {
@@ -393,6 +406,8 @@ struct FileCtx<'a> {
     block: usize,
     /// The read's worker threads (`None`: one thread).
     pool: Option<&'a rayon::ThreadPool>,
+    /// Set when the read is to stop ([`ReadOptions::cancelled_by`]).
+    cancel: Option<&'a AtomicBool>,
 }
 
 /// Where the columns of one file are.
@@ -836,6 +851,9 @@ fn read_file(ctx: &FileCtx, shards: &mut [Shard]) -> Result<(Vec<Column>, bool)>
     let mut row0 = 2;
     let mut trials = 0usize;
     loop {
+        if ctx.cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
+            return Err(Error::file(path, "the read was cancelled"));
+        }
         let eof = blocks.eof();
         let buf = blocks.buf();
         let cut = if eof {

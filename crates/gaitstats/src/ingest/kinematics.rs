@@ -309,12 +309,7 @@ impl Kinematics {
             legs.sort_unstable_by(|a, b| a.0.cmp(&b.0));
             legs
         };
-        let finished: Vec<Vec<(LegKey, LegCurves)>> = match &pool {
-            None => shards.into_iter().map(finish).collect(),
-            Some(pool) => {
-                pool.install(|| shards.into_par_iter().with_max_len(1).map(finish).collect())
-            }
-        };
+        let finished = shared(pool.as_ref(), shards, finish);
         // The workers are done: let them go now, not spin beside the rest of the run.
         drop(pool);
         let legs: BTreeMap<LegKey, LegCurves> = finished.into_iter().flatten().collect();
@@ -973,23 +968,14 @@ fn parse_block(
     // error names the row of the file.
     let shard_count = shards.len();
     let first_row = |k: usize| if k == 0 { row0 } else { 0 };
-    let parsed: Vec<(Vec<TrialOut>, Result<usize>)> = match ctx.pool {
-        Some(pool) if bounds.len() > 2 => pool.install(|| {
-            bounds
-                .par_windows(2)
-                .enumerate()
-                .with_max_len(1)
-                .map(|(k, w)| {
-                    parse_piece(ctx, layout, &region[w[0]..w[1]], first_row(k), shard_count)
-                })
-                .collect()
-        }),
-        _ => bounds
-            .windows(2)
-            .enumerate()
-            .map(|(k, w)| parse_piece(ctx, layout, &region[w[0]..w[1]], first_row(k), shard_count))
-            .collect(),
-    };
+    let pieces: Vec<(usize, &[u8])> = bounds
+        .windows(2)
+        .map(|w| &region[w[0]..w[1]])
+        .enumerate()
+        .collect();
+    let parsed = shared(ctx.pool, pieces, |(k, piece)| {
+        parse_piece(ctx, layout, piece, first_row(k), shard_count)
+    });
     // Trials up to the first parse error, in file order.
     let mut first_parse_error = None;
     let mut outs: Vec<Vec<TrialOut>> = Vec::with_capacity(parsed.len());
@@ -1043,27 +1029,29 @@ fn parse_block(
         }
         None
     };
-    let errors: Vec<((usize, usize), Error)> = match ctx.pool {
-        Some(pool) if n > 1 => pool.install(|| {
-            shards
-                .par_iter_mut()
-                .zip(per_shard.into_par_iter())
-                .with_max_len(1)
-                .filter_map(|(shard, trials)| add_all(shard, trials))
-                .collect()
-        }),
-        _ => shards
-            .iter_mut()
-            .zip(per_shard)
-            .filter_map(|(shard, trials)| add_all(shard, trials))
-            .collect(),
-    };
-    if let Some((_, e)) = errors.into_iter().min_by_key(|(pos, _)| *pos) {
+    let work: Vec<_> = shards.iter_mut().zip(per_shard).collect();
+    let errors = shared(ctx.pool, work, |(shard, trials)| add_all(shard, trials));
+    if let Some((_, e)) = errors.into_iter().flatten().min_by_key(|(pos, _)| *pos) {
         return Err(e);
     }
     match first_parse_error {
         Some(e) => Err(e),
         None => Ok((n, row - row0)),
+    }
+}
+
+/// `f` over `items`, results in the items' order: on the read's pool one item per task
+/// (work stealing: a slower thread takes fewer), or in turn on this thread without one.
+fn shared<T: Send, R: Send>(
+    pool: Option<&rayon::ThreadPool>,
+    items: Vec<T>,
+    f: impl Fn(T) -> R + Sync + Send,
+) -> Vec<R> {
+    match pool {
+        Some(pool) if items.len() > 1 => {
+            pool.install(|| items.into_par_iter().with_max_len(1).map(f).collect())
+        }
+        _ => items.into_iter().map(f).collect(),
     }
 }
 
@@ -1686,11 +1674,18 @@ impl PlainRow {
                 _ => return None,
             }
         }
+        self.in_ranges(out).then_some(p)
+    }
+
+    /// Whether every value of the row read lies in its slot's range (NaN, an empty
+    /// cell, passes).
+    #[inline(always)]
+    fn in_ranges(&self, out: &[f64]) -> bool {
         let mut inside = true;
         for ((&v, &lo), &hi) in out.iter().zip(&self.lo).zip(&self.hi) {
             inside &= v.is_nan() | ((v >= lo) & (v <= hi));
         }
-        inside.then_some(p)
+        inside
     }
 
     /// Reads the plain row at the start of `rest` into `out` (by slot; NaN for an
@@ -1752,20 +1747,11 @@ impl PlainRow {
             }
         }
         // The divisions of the whole row at once (vectorised; the parse above never
-        // waits for one), then the ranges (NaN, an empty cell, passes).
-        let mut inside = true;
-        for ((((o, &d), &pow), &lo), &hi) in out
-            .iter_mut()
-            .zip(&self.digits)
-            .zip(&self.pow)
-            .zip(&self.lo)
-            .zip(&self.hi)
-        {
-            let v = d / pow;
-            *o = v;
-            inside &= v.is_nan() | ((v >= lo) & (v <= hi));
+        // waits for one), then the ranges.
+        for ((o, &d), &pow) in out.iter_mut().zip(&self.digits).zip(&self.pow) {
+            *o = d / pow;
         }
-        if inside {
+        if self.in_ranges(out) {
             end
         } else {
             None

@@ -1,15 +1,15 @@
 #!/usr/bin/env bash
 # Builds the seed corpora of every fuzz target into DIR (default /tmp/gaitkit-fuzz-seeds)
-# from the repository's test data and the shared C3D files (../shared/data/c3d, the
-# BTKData samples). Run from the repository root: bash fuzz/seeds/make_seeds.sh [DIR]
+# from the repository's test data (the C3D files: tests/data/c3d and the corpus
+# tests/data/c3d-corpus, BTKData samples).
+# Run from the repository root: bash fuzz/seeds/make_seeds.sh [DIR]
 set -euo pipefail
 S=${1:-/tmp/gaitkit-fuzz-seeds}
-SHARED=${SHARED:-../shared/data/c3d}
 rm -rf "$S"
 mkdir -p "$S"/{c3d,legs_csv,kinematics_csv,study_toml,criteria_toml,postures_toml}
 # C3D: every file's first 12 KiB (header + parameter section), the small files whole, and
 # each Intel capture shrunk to the frames of its first gait cycle (fuzz/seeds/shrink_c3d.py).
-for f in tests/data/c3d/*.c3d "$SHARED"/corpus/*.[cC]3[dD]; do
+for f in tests/data/c3d/*.c3d tests/data/c3d-corpus/*.[cC]3[dD]; do
   [ -s "$f" ] || continue
   b=$(basename "$f")
   head -c 12288 "$f" > "$S/c3d/head-$b"

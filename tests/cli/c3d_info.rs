@@ -4,14 +4,10 @@
 //! (written by `tests/reference/c3d_corpus_reference.py`): labels, frame counts, rates,
 //! first frames and point coordinates at chosen frames (1e-3 mm or 1e-6 relative).
 
-use crate::common::{gaitkit, json_of, root, shared_data};
+use crate::common::{c3d_corpus, gaitkit, json_of, root};
 
 fn corpus(name: &str) -> String {
-    shared_data()
-        .join("c3d/corpus")
-        .join(name)
-        .display()
-        .to_string()
+    c3d_corpus().join(name).display().to_string()
 }
 
 fn reference(name: &str) -> serde_json::Value {

@@ -16,9 +16,9 @@ pub fn gaitkit() -> assert_cmd::Command {
     cmd
 }
 
-/// The shared real data (`../shared/data`), when present on this machine.
-pub fn shared_data() -> PathBuf {
-    root().join("../shared/data")
+/// The C3D corpus: 50 public sample files from many vendors (tests/data/c3d-corpus).
+pub fn c3d_corpus() -> PathBuf {
+    root().join("tests/data/c3d-corpus")
 }
 
 /// Runs `cmd`, asserts it succeeded (showing its stderr otherwise), and returns its

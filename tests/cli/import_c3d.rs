@@ -1,6 +1,7 @@
-//! End-to-end tests of `gaitkit import-c3d` on the real files in tests/data/c3d
-//! (copies of ../shared/data/c3d). Expected values come from the ezc3d and scipy
-//! references stored under tests/reference/ (see c3d_reference.py, emg_reference.py).
+//! End-to-end tests of `gaitkit import-c3d` on the real files in tests/data/c3d (public
+//! BTKData samples, see tests/data/c3d-corpus/README.md). Expected values come from the
+//! ezc3d and scipy references stored under tests/reference/ (see c3d_reference.py,
+//! emg_reference.py).
 
 use std::path::Path;
 
@@ -300,7 +301,7 @@ fn emg_fragment_matches_scipy_flags() {
         .all(|x| x[3].is_empty() && x[10].contains("no analog channel")));
 }
 
-/// Import the shared files, then compute the per-leg parameters on the result.
+/// Import the real files, then compute the per-leg parameters on the result.
 #[test]
 fn import_then_params_runs_clean() {
     let tmp = tempfile::tempdir().unwrap();

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Reference values for gait-c3d's reader, from an independent reader (ezc3d 1.7.2).
 
-For every file of ../shared/data/c3d/corpus/ (and the walking trials of
+For every file of tests/data/c3d-corpus/ (and the walking trials of
 tests/data/c3d/) this script opens the file with ezc3d and stores in
 tests/reference/c3d_corpus/<file name>.json what the Rust test
 (crates/gait-c3d/tests/corpus.rs) compares, not the data wholesale:
@@ -38,7 +38,7 @@ import ezc3d
 import numpy as np
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
-CORPUS = (ROOT / ".." / "shared" / "data" / "c3d" / "corpus").resolve()
+CORPUS = ROOT / "tests" / "data" / "c3d-corpus"
 LOCAL = ROOT / "tests" / "data" / "c3d"
 OUT = ROOT / "tests" / "reference" / "c3d_corpus"
 

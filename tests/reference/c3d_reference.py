@@ -199,7 +199,7 @@ def main():
         except Exception as e:  # ezc3d raises RuntimeError / IOError
             rejected[name] = f"{type(e).__name__}: {e}"
     (OUT / "rejected.json").write_text(json.dumps(rejected, indent=1) + "\n")
-    corpus = (ROOT / ".." / "shared" / "data" / "c3d" / "corpus").resolve()
+    corpus = ROOT / "tests" / "data" / "c3d-corpus"
     for name in ("PiG_Motion-FlatFoot-Full.c3d", "PiG_Motion3_FF.c3d", "PlugInC3D.c3d",
                  "PiG_Motion3_noFF.c3d"):
         ref = one_file((corpus if name == "PiG_Motion3_noFF.c3d" else DATA) / name)

@@ -25,7 +25,7 @@ FILES = [
     ROOT / "tests/data/c3d/PiG_Motion-FlatFoot-Full.c3d",
     ROOT / "tests/data/c3d/PiG_Motion3_FF.c3d",
     ROOT / "tests/data/c3d/PlugInC3D.c3d",
-    (ROOT / "../shared/data/c3d/corpus/PiG_Motion3_noFF.c3d").resolve(),
+    ROOT / "tests/data/c3d-corpus/PiG_Motion3_noFF.c3d",
 ]
 OUT = ROOT / "tests/reference/spatiotemporal"
 

@@ -1,4 +1,4 @@
-//! Time to read the whole shared corpus (50 files, 18 MB): every header, parameter and
+//! Time to read the whole C3D corpus (tests/data/c3d-corpus) (50 files, 18 MB): every header, parameter and
 //! sample decoded, from bytes already in memory (file reading excluded), and the
 //! c3d-info summary of each.
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -6,7 +6,7 @@ use gait_c3d::{info, reader};
 use std::path::PathBuf;
 
 fn bench(c: &mut Criterion) {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/c3d/corpus");
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/c3d-corpus");
     let mut files: Vec<(PathBuf, Vec<u8>)> = std::fs::read_dir(&dir)
         .unwrap()
         .map(|e| e.unwrap().path())

@@ -1,4 +1,4 @@
-//! The reader against ezc3d on every file of the shared C3D corpus.
+//! The reader against ezc3d on every file of the C3D corpus (tests/data/c3d-corpus).
 //!
 //! Expected values: `tests/reference/c3d_corpus/*.json`, written once by
 //! `tests/reference/c3d_corpus_reference.py` with ezc3d 1.7.2 (the field's reference
@@ -19,7 +19,7 @@ fn root() -> PathBuf {
 }
 
 fn corpus() -> PathBuf {
-    root().join("../shared/data/c3d/corpus")
+    root().join("tests/data/c3d-corpus")
 }
 
 #[allow(clippy::result_large_err)] // a test helper returning the library's own error

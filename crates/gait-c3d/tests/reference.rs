@@ -70,7 +70,7 @@ fn events_cycles_and_curves_equal_ezc3d() {
     for stem in WALKING.iter().copied().chain(["PiG_Motion3_noFF"]) {
         let r = reference(&format!("c3d/{stem}.json"));
         let path = if stem == "PiG_Motion3_noFF" {
-            root().join("../shared/data/c3d/corpus/PiG_Motion3_noFF.c3d")
+            root().join("tests/data/c3d-corpus/PiG_Motion3_noFF.c3d")
         } else {
             data(&format!("{stem}.c3d"))
         };

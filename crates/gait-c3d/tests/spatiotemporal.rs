@@ -21,7 +21,7 @@ const FILES: [(&str, &str); 4] = [
     ("tests/data/c3d", "PiG_Motion-FlatFoot-Full"),
     ("tests/data/c3d", "PiG_Motion3_FF"),
     ("tests/data/c3d", "PlugInC3D"),
-    ("../shared/data/c3d/corpus", "PiG_Motion3_noFF"),
+    ("tests/data/c3d-corpus", "PiG_Motion3_noFF"),
 ];
 
 fn fields(c: &CycleSpatiotemporal) -> [(&'static str, Option<f64>); 13] {

@@ -1,5 +1,5 @@
 //! What the `legs_csv` and `kinematics_csv` fuzz targets do with one input file; also
-//! replayed by the stable test tests/cli/fuzz_corpus.rs (included with `#[path]`).
+//! replayed by the stable test crates/gaitkit/tests/cli/fuzz_corpus.rs (included with `#[path]`).
 
 use std::path::Path;
 

@@ -1,5 +1,5 @@
 //! What the TOML fuzz targets do with one input file; also replayed by the stable test
-//! tests/cli/fuzz_corpus.rs (included with `#[path]`).
+//! crates/gaitkit/tests/cli/fuzz_corpus.rs (included with `#[path]`).
 
 use std::path::Path;
 

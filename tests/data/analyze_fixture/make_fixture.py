@@ -1,4 +1,4 @@
-"""Writes the analysis fixture used by `tests/cli/analyze.rs` and `tests/cli/curves.rs`
+"""Writes the analysis fixture used by `crates/gaitkit/tests/cli/analyze.rs` and `crates/gaitkit/tests/cli/curves.rs`
 (legs.csv, kinematics.csv). SYNTHETIC — NOT PATIENT DATA.
 
 Run once from this directory: python3 make_fixture.py (numpy, seeded; the CSVs are

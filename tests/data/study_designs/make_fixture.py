@@ -1,4 +1,4 @@
-"""Writes the study-design fixture used by `tests/cli/study.rs` (legs.csv,
+"""Writes the study-design fixture used by `crates/gaitkit/tests/cli/study.rs` (legs.csv,
 kinematics.csv). SYNTHETIC — NOT PATIENT DATA.
 
 Run once from this directory: python3 make_fixture.py (numpy, seeded; the CSVs are

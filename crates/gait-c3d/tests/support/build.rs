@@ -3,7 +3,7 @@
 //! parameter a test wants to add, drop or break. Written from the C3D format as the C3D
 //! User Guide gives it (header words, parameter records, float data).
 //!
-//! Shared by crates/gait-c3d/tests/bounded.rs and tests/cli/import_c3d.rs (`#[path]`).
+//! Shared by crates/gait-c3d/tests/bounded.rs and crates/gaitkit/tests/cli/import_c3d.rs (`#[path]`).
 
 #![allow(dead_code)]
 

@@ -417,7 +417,7 @@ fn brunner2008_study_file_leaves_every_summary_value_unchanged() {
     pre.as_object_mut().unwrap().remove("explanation");
     new.as_object_mut().unwrap().remove("explanation");
     // The verdicts' text changed in issue 11 (they rest on SPM{t} regression clusters
-    // now and name the method; tests/cli/summary.rs checks them); every value stays.
+    // now and name the method; crates/gaitkit/tests/cli/summary.rs checks them); every value stays.
     for doc in [&mut pre, &mut new] {
         for row in doc["rows"].as_array_mut().unwrap() {
             assert!(row["verdict"].is_string());

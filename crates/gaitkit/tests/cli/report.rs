@@ -298,7 +298,7 @@ window.addEventListener('load', function () {
 #[test]
 fn report_of_a_paired_study_has_its_designs_over_the_cycle_and_spm_verdicts() {
     // The shipped paired cohort: the report shows the paired designs' SPM{t} (the
-    // numbers of `curves --study`, checked against spm1d in tests/cli/curves.rs), the
+    // numbers of `curves --study`, checked against spm1d in crates/gaitkit/tests/cli/curves.rs), the
     // summary's verdicts name the SPM method, and the curve figure states its
     // orientation (Plug-in Gait's by default, the paper's on request).
     let dir = tempfile::tempdir().unwrap();

@@ -6,9 +6,9 @@
 
 use std::path::PathBuf;
 
-#[path = "../../fuzz/src/run/csv.rs"]
+#[path = "../../../../fuzz/src/run/csv.rs"]
 mod csv_run;
-#[path = "../../fuzz/src/run/toml.rs"]
+#[path = "../../../../fuzz/src/run/toml.rs"]
 mod toml_run;
 
 use crate::common::root;

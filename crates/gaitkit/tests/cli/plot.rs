@@ -387,7 +387,7 @@ fn bad_input_names_the_file() {
 #[test]
 fn curves_draw_the_spm_strip_with_threshold_and_clusters() {
     // Each panel's strip states t* and the clusters of `gaitkit curves` (spm1d's,
-    // checked in tests/cli/curves.rs) and draws the 101-sample SPM{t} curve.
+    // checked in crates/gaitkit/tests/cli/curves.rs) and draws the 101-sample SPM{t} curve.
     let dir = plot("curves", &fixture());
     let svg = read(dir.path(), "curves.svg");
     let doc = roxmltree::Document::parse(&svg).expect("curves.svg is XML");

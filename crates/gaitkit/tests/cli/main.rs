@@ -1,9 +1,9 @@
-//! Workspace-level end-to-end tests of the `gaitkit` binary, one module per subcommand.
-//! They run the release binary built by `cargo test --release --workspace`.
+//! End-to-end tests of the `gaitkit` binary, one module per subcommand. They run the
+//! binary Cargo builds for this crate (`cargo test --release -p gaitkit`).
 
 mod analyze;
 /// C3D files built in memory (shared with gait-c3d's tests).
-#[path = "../../crates/gait-c3d/tests/support/build.rs"]
+#[path = "../../../gait-c3d/tests/support/build.rs"]
 mod c3d_build;
 mod c3d_info;
 mod cohort;

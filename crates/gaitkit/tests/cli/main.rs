@@ -15,6 +15,7 @@ mod ingest;
 mod leg_params;
 mod patient;
 mod plot;
+mod readme;
 mod report;
 mod sensitivity;
 mod simulate;

@@ -12,15 +12,36 @@
 //! [`SynthCohort::write_to`] writes `legs.csv`, `kinematics.csv` and `README.txt`;
 //! the same [`SynthConfig`] always gives the same bytes (ChaCha8 random streams).
 //!
-//! ```no_run
-//! use gait_synth::{generate, SynthConfig};
-//!
-//! let config = SynthConfig::new(2008, 1)?;
-//! let cohort = generate(&config)?;
-//! println!("{} legs, {} kinematics rows", cohort.legs().len(), cohort.kinematics_rows());
-//! cohort.write_to(std::path::Path::new("sample-out"))?;
-//! # Ok::<(), gait_synth::SynthError>(())
 //! ```
+//! use gait_synth::{generate, SynthConfig, SAMPLE_SEED};
+//!
+//! // The shipped sample's design: 224 legs of 111 children, in memory.
+//! let cohort = generate(&SynthConfig::new(SAMPLE_SEED, 1)?)?;
+//! assert_eq!(cohort.legs().len(), 224);
+//! let flow = cohort.designed_flow();
+//! assert_eq!(flow.hemiplegia, (49, 49)); // (patients, legs) the criteria keep
+//! assert_eq!(flow.diplegia, (47, 80));
+//!
+//! // legs.csv into any writer: the header, then one row per leg.
+//! let mut legs = Vec::new();
+//! let rows = cohort.write_legs(&mut legs)?;
+//! let text = String::from_utf8(legs)?;
+//! assert!(text.starts_with("patient_id,side,diagnosis,"));
+//! assert_eq!(rows as usize, text.lines().count() - 1);
+//!
+//! // kinematics.csv is streamed from the model, one row per sample.
+//! assert_eq!(cohort.write_kinematics(std::io::sink())?, cohort.kinematics_rows());
+//!
+//! // Or the three files into a directory.
+//! let dir = std::env::temp_dir().join(format!("gait-synth-doc-{}", std::process::id()));
+//! let written = cohort.write_to(&dir)?;
+//! assert_eq!(written.legs_rows, 224);
+//! assert!(std::fs::read_to_string(&written.readme)?.starts_with("SYNTHETIC"));
+//! std::fs::remove_dir_all(&dir)?;
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+#![warn(missing_docs)]
 
 mod conditions;
 mod design;
@@ -55,8 +76,11 @@ pub enum SynthError {
     /// A configuration value outside its valid range.
     #[error("synth option `{field}` = {value}: {reason}")]
     InvalidConfig {
+        /// The option's name (`scale`).
         field: &'static str,
+        /// The value given, as text.
         value: String,
+        /// Why it is refused (the valid range).
         reason: String,
     },
     /// The normative table could not be used.
@@ -65,7 +89,9 @@ pub enum SynthError {
     /// A file or directory could not be written.
     #[error("{}: {source}", path.display())]
     Io {
+        /// The file or directory.
         path: PathBuf,
+        /// The operating system's error.
         #[source]
         source: io::Error,
     },
@@ -124,19 +150,23 @@ impl SynthConfig {
         self
     }
 
+    /// The seed of the random streams.
     pub fn seed(&self) -> u64 {
         self.seed
     }
 
+    /// How many copies of the study's design are drawn.
     pub fn scale(&self) -> u32 {
         self.scale
     }
 
+    /// How many trials each leg has and on which grid.
     pub fn layout(&self) -> TrialLayout {
         self.layout
     }
 }
 
+/// The body side of a leg (gaitstats' own).
 pub use gaitstats::Side;
 
 /// One row of the synthetic legs table, with what the design intends for it.
@@ -163,9 +193,11 @@ pub struct SynthLeg {
 }
 
 impl SynthLeg {
+    /// The pseudonymous patient id (`S0001`, …; says nothing about the group).
     pub fn patient_id(&self) -> &str {
         &self.patient_id
     }
+    /// The leg's side.
     pub fn side(&self) -> Side {
         self.side
     }
@@ -177,9 +209,11 @@ impl SynthLeg {
     pub fn group(&self) -> Group {
         self.group
     }
+    /// Whether the diagnosis involves this leg.
     pub fn involved(&self) -> bool {
         self.involved
     }
+    /// The date of the gait analysis.
     pub fn visit_date(&self) -> NaiveDate {
         self.visit_date
     }
@@ -191,21 +225,27 @@ impl SynthLeg {
     pub fn body_mass_kg(&self) -> f64 {
         self.body_mass_kg
     }
+    /// Whether the visit was a full gait analysis (kinematics and kinetics).
     pub fn full_gait_analysis(&self) -> bool {
         self.full_gait_analysis
     }
+    /// Whether the child walks without aids.
     pub fn independent_walker(&self) -> bool {
         self.independent_walker
     }
+    /// Whether the medial gastrocnemius is active in terminal swing (EMG).
     pub fn mg_terminal_swing(&self) -> bool {
         self.mg_terminal_swing
     }
+    /// The last botulinum toxin injection into this leg, if any.
     pub fn last_botox_date(&self) -> Option<NaiveDate> {
         self.last_botox_date
     }
+    /// The last serial casting of this leg, if any.
     pub fn last_casting_date(&self) -> Option<NaiveDate> {
         self.last_casting_date
     }
+    /// Whether this leg had orthopaedic surgery before the visit.
     pub fn previous_surgery(&self) -> bool {
         self.previous_surgery
     }
@@ -222,23 +262,30 @@ impl SynthLeg {
 /// The cohort flow the design intends, for the study's default criteria in order.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct DesignedFlow {
+    /// Legs before any criterion.
     pub legs_in: usize,
+    /// Patients before any criterion.
     pub patients_in: usize,
     /// Legs removed by each criterion, in the study's order, and legs left after it.
     pub steps: Vec<(Criterion, usize, usize)>,
-    /// (patients, legs) left in hemiplegia and in diplegia.
+    /// (patients, legs) left in hemiplegia.
     pub hemiplegia: (usize, usize),
+    /// (patients, legs) left in diplegia.
     pub diplegia: (usize, usize),
 }
 
 /// What [`SynthCohort::write_to`] wrote.
 #[derive(Debug, Clone)]
 pub struct WrittenFiles {
+    /// The path of `legs.csv`.
     pub legs: PathBuf,
+    /// The path of `kinematics.csv`.
     pub kinematics: PathBuf,
+    /// The path of `README.txt`.
     pub readme: PathBuf,
-    /// Data rows (header excluded) of `legs.csv` and of `kinematics.csv`.
+    /// Data rows (header excluded) of `legs.csv`.
     pub legs_rows: u64,
+    /// Data rows (header excluded) of `kinematics.csv`.
     pub kinematics_rows: u64,
 }
 
@@ -292,6 +339,7 @@ pub const LEGS_COLUMNS: [&str; 14] = [
 pub(crate) use gaitstats::Column as Var;
 
 impl SynthCohort {
+    /// The configuration the cohort was generated from.
     pub fn config(&self) -> &SynthConfig {
         &self.config
     }
@@ -311,7 +359,7 @@ impl SynthCohort {
         design::flow(&self.legs)
     }
 
-    /// Write `legs.csv` (header + one row per leg).
+    /// Write `legs.csv` (header + one row per leg); returns the data rows written.
     pub fn write_legs<W: Write>(&self, out: W) -> io::Result<u64> {
         let mut w = BufWriter::with_capacity(1 << 16, out);
         writeln!(w, "{}", LEGS_COLUMNS.join(","))?;
@@ -325,7 +373,8 @@ impl SynthCohort {
         Ok(self.legs.len() as u64)
     }
 
-    /// Stream `kinematics.csv` (header + one row per sample), evaluating the model.
+    /// Stream `kinematics.csv` (header + one row per sample), evaluating the model;
+    /// returns the data rows written.
     pub fn write_kinematics<W: Write>(&self, out: W) -> io::Result<u64> {
         let mut w = BufWriter::with_capacity(1 << 20, out);
         let mut header = String::from("patient_id,side,visit_date,trial,cycle_pct,foot_off_pct");
@@ -414,7 +463,7 @@ mod tests {
     fn designed_flow_matches_the_design_tables() {
         let c = generate(&SynthConfig::new(5, 1).unwrap()).unwrap();
         let f = c.designed_flow();
-        // The design (design.rs, docs/sample-cohort.md): 111 children, 224 legs.
+        // The design (src/design/, docs/sample-cohort.md): 111 children, 224 legs.
         assert_eq!((f.legs_in, f.patients_in), (224, 111));
         let removed: Vec<usize> = f.steps.iter().map(|s| s.1).collect();
         assert_eq!(removed, [6, 61, 3, 6, 6, 5, 4, 4]);

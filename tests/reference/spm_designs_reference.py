@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Reference values for the paired designs of `gaitkit curves --study` (issue 11, item 4),
+"""Reference values for the paired designs of `gaitkit curves --study`,
 computed independently of gaitkit with pandas / numpy and spm1d 0.4.55.
 
 Two shipped data sets (both SYNTHETIC — NOT PATIENT DATA):

@@ -378,7 +378,7 @@ fn constant_variable_is_not_computable() {
 
 #[test]
 fn missing_group_is_null_with_reason() {
-    // Issue 14 (no silent empties): `--groups` naming a group without legs used to give
+    // No silent empties: `--groups` naming a group without legs used to give
     // nulls with the reason "group `quadriplegia` has no observations"; now the CLI
     // refuses it, naming the group (the library's analysis keeps the null-with-reason
     // contract for a study's own groups).
@@ -595,7 +595,7 @@ fn kinetics_comparisons_are_skipped_without_the_columns() {
     );
 }
 
-/// Issue 14, item 5: `--groups` naming a group without legs (none in the table, or all
+/// No silent empties: `--groups` naming a group without legs (none in the table, or all
 /// removed by the criteria) is an error naming it, not a report of nulls.
 #[test]
 fn groups_without_legs_are_errors_naming_the_group() {

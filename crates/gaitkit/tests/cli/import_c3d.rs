@@ -743,7 +743,7 @@ fn import(file: &Path, out: &Path) -> std::process::Output {
         .unwrap()
 }
 
-/// Issue 14's five crash classes of c3dio, end to end: each file built in the test
+/// The five classes of input that crashed the c3dio crate, end to end: each file built in the test
 /// gives a table or a clean error naming the file, never a panic.
 #[test]
 fn the_five_c3dio_crash_classes_import_or_fail_cleanly() {
@@ -814,7 +814,7 @@ fn the_five_c3dio_crash_classes_import_or_fail_cleanly() {
     );
 }
 
-/// Issue 14, item 5: files that give no cycle are an error listing why, per file and
+/// No silent empties: files that give no cycle are an error listing why, per file and
 /// side, and no table is written (it used to be a header-only CSV and exit 0).
 #[test]
 fn an_import_without_any_cycle_is_an_error_with_the_reasons() {

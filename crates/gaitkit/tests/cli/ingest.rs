@@ -1,5 +1,5 @@
 //! End to end: CSV as labs save it and the plausibility limits through `gaitkit analyze`
-//! and `gaitkit params` (issue 14, items 3 and 4). A file rewritten with Windows or
+//! and `gaitkit params`. A file rewritten with Windows or
 //! old-Mac line ends and a trailing blank line gives the very JSON of the original
 //! (expected output: the original's, itself checked against scipy in analyze.rs); a
 //! bad file exits 1 with a message naming file, row, column and value as written.

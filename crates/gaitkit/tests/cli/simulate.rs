@@ -284,7 +284,7 @@ fn csv_format_prints_the_sections() {
         .stdout(predicate::str::contains("muscle,change at recoil,toe_off"));
 }
 
-/// Issue 14, item 5: settings a run cannot finish with in reasonable time are refused
+/// No silent hang: settings a run cannot finish with in reasonable time are refused
 /// before any run, naming the parameter, the value and the allowed range (docs/model.md).
 #[test]
 fn settings_that_cannot_finish_are_refused_with_the_range() {

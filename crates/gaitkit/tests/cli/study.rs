@@ -1,4 +1,4 @@
-//! End-to-end tests of `gaitkit analyze --study FILE` (issue 10's study designs).
+//! End-to-end tests of `gaitkit analyze --study FILE` (study files and their designs).
 //!
 //! * On the committed fixture `tests/data/study_designs` (SYNTHETIC; its
 //!   make_fixture.py says what each leg is for) with the study files `unpaired.toml`
@@ -14,9 +14,9 @@
 //! * Nothing is pooled across conditions: no descriptive equals what averaging a
 //!   leg's barefoot and afo trials together would give (also from the reference).
 //! * On the shipped sample: `--study data/studies/brunner2008.toml` equals the run
-//!   without `--study` exactly, and equals the pre-issue-10 outputs
+//!   without `--study` exactly, and equals the outputs from before study files
 //!   `tests/data/pre_study/{analyze,summary}.json` (written by the binary of commit
-//!   e25c363, before issue 10, on the same sample) but for the keys issue 10 adds.
+//!   e25c363 on the same sample) but for the keys study files add.
 //! * Errors: a `condition` column in one table only, an unknown group in `--groups`
 //!   with a study file, a group without legs in `curves`.
 
@@ -280,7 +280,7 @@ fn same_but_added(
             for k in n.keys() {
                 assert!(
                     p.contains_key(k) || added(path).contains(&k.as_str()),
-                    "{path}: key `{k}` is new and not one issue 10 adds"
+                    "{path}: key `{k}` is new and not one study files add"
                 );
             }
             for (k, v) in p {
@@ -299,23 +299,24 @@ fn same_but_added(
         (Value::Number(a), Value::Number(b)) => {
             let (a, b) = (a.as_f64().unwrap(), b.as_f64().unwrap());
             if path.ends_with(".model_parameters.tolerance") {
-                // The default tolerance went from 1e-6 to 1e-5 with issue 13 (docs/model.md,
-                // "Engine speed-up": converged, no angle moves by more than 4e-5 deg).
+                // The default tolerance went from 1e-6 to 1e-5 with the engine speed-up
+                // (docs/model.md, "Engine speed-up": converged, no angle moves by more
+                // than 4e-5 deg).
                 assert_eq!((a, b), (1e-6, 1e-5), "{path}");
             } else if path.contains(".attenuation[]") || path.contains(".model[]") {
-                // Model values: the engine was sped up since (issue 13) with every
+                // Model values: the engine was sped up since, with every
                 // reported angle held within 0.01 deg of the pre-change snapshot
                 // (triceps-sim tests/engine_snapshot.rs); the same bound here.
-                assert!((b - a).abs() <= 0.01, "{path}: pre-issue {a}, now {b}");
+                assert!((b - a).abs() <= 0.01, "{path}: before {a}, now {b}");
             } else {
-                assert!(relative_matches(b, a), "{path}: pre-issue {a}, now {b}");
+                assert!(relative_matches(b, a), "{path}: before {a}, now {b}");
             }
         }
         _ => assert_eq!(pre, new, "{path}"),
     }
 }
 
-/// The keys issue 10 adds to `analyze --format json`, by where they are.
+/// The keys study files add to `analyze --format json`, by where they are.
 fn analyze_added(path: &str) -> &'static [&'static str] {
     let last = path.rsplit('.').next().unwrap_or("");
     if last.starts_with("comparisons[]") {
@@ -362,10 +363,10 @@ fn brunner2008_study_file_reproduces_the_pre_issue_analysis() {
         "--study brunner2008.toml and the built-in study print the same JSON"
     );
     let new: Value = serde_json::from_slice(&with_study.stdout).unwrap();
-    // Written by the pre-issue-10 binary (commit e25c363):
+    // Written by the binary from before study files (commit e25c363):
     // gaitkit analyze --legs data/sample/legs.csv --kinematics data/sample/kinematics.csv --format json
     let mut pre = read_json("tests/data/pre_study/analyze.json");
-    // The one value issue 10 changes: Spearman's p is "auto" (for n = 49 and 80
+    // The one value study files change: Spearman's p is "auto" (for n = 49 and 80
     // that is the t-approximation, as before: p_method stays t_approx below).
     assert_eq!(pre["settings"]["spearman_p"], "t_approx");
     assert_eq!(new["settings"]["spearman_p"], "auto");
@@ -398,10 +399,10 @@ fn brunner2008_study_file_leaves_every_summary_value_unchanged() {
         "json",
     ];
     let mut new = json_of(&args);
-    // Written by the pre-issue-10 binary (commit e25c363):
+    // Written by the binary from before study files (commit e25c363):
     // gaitkit summary --legs data/sample/legs.csv --kinematics data/sample/kinematics.csv --format json
     let mut pre = read_json("tests/data/pre_study/summary.json");
-    // The explanation's text prints p < 0.001 as "<0.001" now (issue 10, point 5);
+    // The explanation's text prints p < 0.001 as "<0.001" now;
     // its numbers are those of `flexion`, compared below.
     let p_free = |s: &Value| {
         let s = s.as_str().unwrap();
@@ -416,8 +417,9 @@ fn brunner2008_study_file_leaves_every_summary_value_unchanged() {
     assert_eq!(p_free(&pre["explanation"]), p_free(&new["explanation"]));
     pre.as_object_mut().unwrap().remove("explanation");
     new.as_object_mut().unwrap().remove("explanation");
-    // The verdicts' text changed in issue 11 (they rest on SPM{t} regression clusters
-    // now and name the method; crates/gaitkit/tests/cli/summary.rs checks them); every value stays.
+    // The verdicts' text changed since: they rest on SPM{t} regression clusters now and
+    // name the method (crates/gaitkit/tests/cli/summary.rs checks them); every value
+    // stays.
     for doc in [&mut pre, &mut new] {
         for row in doc["rows"].as_array_mut().unwrap() {
             assert!(row["verdict"].is_string());
@@ -430,7 +432,7 @@ fn brunner2008_study_file_leaves_every_summary_value_unchanged() {
         } else if path == "summary.data" {
             &["study", "study_file"]
         } else if path.contains(".clinic[]") {
-            // p_method: issue 10; spm (the cell's SPM{t} regression): issue 11.
+            // p_method: added with study files; spm: the cell's SPM{t} regression.
             &["p_method", "spm"]
         } else {
             &[]

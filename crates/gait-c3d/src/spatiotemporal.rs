@@ -247,27 +247,7 @@ pub fn analysis_values(capture: &Capture) -> Vec<AnalysisValue> {
 }
 
 /// The header of the per-cycle spatiotemporal table (`import-c3d --spatiotemporal-out`).
-pub const SPATIOTEMPORAL_HEADER: [&str; 19] = [
-    "patient_id",
-    "side",
-    "visit_date",
-    "trial",
-    "file",
-    "start_frame",
-    "end_frame",
-    "stride_time_s",
-    "cadence_steps_per_min",
-    "foot_off_pct",
-    "opposite_foot_off_pct",
-    "opposite_foot_contact_pct",
-    "step_time_s",
-    "single_support_s",
-    "double_support_s",
-    "stride_length_m",
-    "step_length_m",
-    "walking_speed_m_s",
-    "step_width_m",
-];
+pub const SPATIOTEMPORAL_HEADER: [&str; 19] = gait_core::spatiotemporal::HEADER;
 
 /// Writes one row per cycle of every file: the leg, the kinematics trial id of the cycle
 /// (empty when the cycle was skipped for the kinematics table, e.g. for a gap in an

@@ -1,7 +1,9 @@
 //! `gait-core`: the vocabulary every gaitkit crate shares, in one place — the body
 //! [`Side`] and the kinematics table's [`Column`]s (names, units, signs). The
 //! statistics (`gaitstats`), the model (`triceps-sim`) and the C3D reader
-//! (`gait-c3d`) all use these types; none defines its own.
+//! (`gait-c3d`) all use these types; none defines its own. The column lists of the
+//! legs table ([`legs`]) and of the per-cycle spatiotemporal table
+//! ([`spatiotemporal`]) live here too, for the readers and the writers alike.
 //!
 //! ```
 //! use gait_core::{Column, Side};
@@ -11,6 +13,9 @@
 //! assert_eq!(Column::AnkleDorsiflexion.name(), "ankle_dorsiflexion");
 //! assert!(Column::AnklePower.may_be_empty());
 //! ```
+
+pub mod legs;
+pub mod spatiotemporal;
 
 use std::fmt;
 

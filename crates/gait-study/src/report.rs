@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
-use gaitstats::analysis::{self, Analysis, AnalysisReport, CurvesConfig, CurvesReport, LegInputs};
+use gaitstats::analysis::{self, AnalysisReport, CurvesConfig, CurvesReport, LegInputs};
 use gaitstats::normative::NormativeSet;
 use gaitstats::{Cohort, Criteria, Kinematics, LegsTable, ReadOptions, SpatiotemporalTable};
 use serde::Serialize;
@@ -162,7 +162,7 @@ impl Clinic {
 
     /// The study's analysis of this cohort.
     pub fn analyze(&self, study: &Study) -> Result<AnalysisReport> {
-        Ok(Analysis::run_with(
+        Ok(analysis::run_with(
             &self.cohort,
             &self.kinematics,
             &self.legs,

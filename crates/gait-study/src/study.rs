@@ -7,8 +7,8 @@
 use std::path::{Path, PathBuf};
 
 use gaitstats::analysis::{
-    self, AnalysisConfig, ComparisonSpec, CorrMethod, CorrelationSpec, Design, PairedSpec, Pairing,
-    Test, Unit, CYCLE_0_25,
+    self, AnalysisConfig, ComparisonDesign as Design, ComparisonSpec, CorrMethod, CorrelationSpec,
+    PairedSpec, Pairing, Test, Unit, CYCLE_0_25,
 };
 use gaitstats::cohort::{GroupDef, Groups, Preset};
 use gaitstats::stats::{Adjust, PValue, Permutation, Variance};
@@ -161,7 +161,18 @@ impl Study {
     /// rotation over stance and mid-stance per group, and the hemiplegia-vs-diplegia
     /// comparisons of [`AnalysisConfig::study_comparisons`].
     pub fn brunner2008() -> Study {
-        let mut config = AnalysisConfig::study();
+        let (groups, windows) = (
+            [analysis::GROUP_A, analysis::GROUP_B],
+            ["stance", "midstance"],
+        );
+        let mut config = AnalysisConfig::new(AnalysisConfig::study_windows());
+        config.correlations = AnalysisConfig::correlation_set(
+            &groups,
+            &windows,
+            &[Parameter::AnklePlantarflexion],
+            &[Parameter::PelvicRetraction, Parameter::HipInternalRotation],
+        );
+        config.comparisons = AnalysisConfig::study_comparisons(groups[0], groups[1], &windows);
         config.p_value = PValue::Auto;
         Study {
             name: "brunner2008".into(),

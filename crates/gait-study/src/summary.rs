@@ -5,13 +5,13 @@
 //! model's crouch attenuation beside the groups' measured hip and knee flexion in
 //! stance.
 //!
-//! Every number comes from one run of `gaitstats::analysis::Analysis::run` and the
+//! Every number comes from one run of `gaitstats::analysis::run` and the
 //! model runs passed in — the same calls `gaitkit analyze` and `gaitkit simulate`
 //! make; nothing is computed a second way (the one transformation, hip extension =
 //! −hip flexion, flips the sign of rho and is stated).
 
 use gaitstats::analysis::{
-    regression_curves, Analysis, AnalysisConfig, AnalysisReport, CorrelationSpec, CurveMethod,
+    self, regression_curves, AnalysisConfig, AnalysisReport, CorrelationSpec, CurveMethod,
     CurvesConfig, RegressionCurves, SMALL_N,
 };
 use gaitstats::stats::spm::Tails;
@@ -361,7 +361,7 @@ pub fn assemble(
         .cloned()
         .collect();
     let runs = runs.as_slice();
-    let analysis = Analysis::run(
+    let analysis = analysis::run(
         clinic.cohort,
         clinic.kinematics,
         clinic.legs,

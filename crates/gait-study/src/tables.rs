@@ -3,7 +3,8 @@
 //! paper's signs).
 
 use gaitstats::analysis::{
-    AnalysisReport, ComparisonRow, CurveMethod, CurvesReport, Design, LeftOut, Skipped, Unmatched,
+    AnalysisReport, ComparisonDesign as Design, ComparisonRow, CurveMethod, CurvesReport, LeftOut,
+    Skipped, Unmatched,
 };
 use gaitstats::cohort::CohortReport;
 use gaitstats::stats::spm::SpmRecord;
@@ -455,7 +456,7 @@ pub fn comparisons_tables(r: &AnalysisReport) -> Vec<Table> {
                 Cell::num(s.mean_diff, dec),
                 Cell::num(s.ci_low, dec),
                 Cell::num(s.ci_high, dec),
-                Cell::num(s.t, 3),
+                Cell::num(s.t(), 3),
                 Cell::num(s.df, 1),
                 Cell::num(s.statistic, 3),
                 Cell::p(s.p),

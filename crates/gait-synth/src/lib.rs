@@ -271,22 +271,7 @@ pub fn generate(config: &SynthConfig) -> Result<SynthCohort, SynthError> {
 /// Column order of `legs.csv`. The last column, `synth_expected`, is not part of the
 /// input format: it records what the design intends for the leg (`included`, or the
 /// name of the first criterion it should fail); readers keep and ignore it.
-pub const LEGS_COLUMNS: [&str; 14] = [
-    "patient_id",
-    "side",
-    "diagnosis",
-    "involved",
-    "visit_date",
-    "age_years",
-    "body_mass_kg",
-    "full_gait_analysis",
-    "independent_walker",
-    "mg_terminal_swing",
-    "last_botox_date",
-    "last_casting_date",
-    "previous_surgery",
-    "synth_expected",
-];
+pub const LEGS_COLUMNS: [&str; 14] = gaitstats::ingest::legs::columns_with("synth_expected");
 
 /// The synthesised variables: the kinematics table's value columns, in its order.
 pub(crate) use gaitstats::Column as Var;

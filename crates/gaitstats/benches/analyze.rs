@@ -1,7 +1,7 @@
 //! `analyze` end to end on a generated cohort of about 10,000 legs × 5 trials × 101
 //! samples (5.05 M kinematics rows): read both CSVs, apply the paper's criteria,
 //! trial-average, compute the windows, then the study's descriptives, eight Spearman
-//! correlations and thirteen t-tests ([`Analysis::run`]). The same computation in
+//! correlations and thirteen t-tests (`analysis::run`). The same computation in
 //! pandas + scipy is `benches/analyze_pandas.py`, and the speed peer is Python polars'
 //! `read_csv` of the kinematics alone (`benches/read_polars.py`); run both on the same
 //! cohort (`gaitkit synth --out DIR --seed 11 --scale 45`). Figures: docs/analysis.md.
@@ -13,13 +13,28 @@ use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use gait_synth::{generate, SynthConfig};
-use gaitstats::analysis::{curves, Analysis, AnalysisConfig, CurvesConfig};
-use gaitstats::{Cohort, Criteria, Kinematics, LegsTable, ReadOptions};
+use gaitstats::analysis::{self, curves, AnalysisConfig, CurvesConfig, GROUP_A, GROUP_B};
+use gaitstats::{Cohort, Criteria, Kinematics, LegsTable, Parameter, ReadOptions};
 
 /// 45 copies of the study's design: 10,080 legs, 5 trials × 101 samples each.
 const SCALE: u32 = 45;
 /// The seed of the benchmark cohort (the pandas script's cohort uses the same).
 const SEED: u64 = 11;
+
+/// The paper's analysis, as `data/studies/brunner2008.toml` writes it: the eight
+/// correlations and thirteen comparisons over stance and mid-stance.
+fn study_config() -> AnalysisConfig {
+    let windows = ["stance", "midstance"];
+    let mut config = AnalysisConfig::new(AnalysisConfig::study_windows());
+    config.correlations = AnalysisConfig::correlation_set(
+        &[GROUP_A, GROUP_B],
+        &windows,
+        &[Parameter::AnklePlantarflexion],
+        &[Parameter::PelvicRetraction, Parameter::HipInternalRotation],
+    );
+    config.comparisons = AnalysisConfig::study_comparisons(GROUP_A, GROUP_B, &windows);
+    config
+}
 
 /// Read, criteria, parameters and statistics; returns the number of correlations
 /// computed (so nothing is optimised away).
@@ -32,7 +47,7 @@ fn analyze(legs: &Path, kin: &Path) -> usize {
     )
     .expect("kinematics");
     let cohort = Cohort::apply(&legs, &kin, &Criteria::default()).expect("cohort");
-    let report = Analysis::run(&cohort, &kin, &legs, &AnalysisConfig::study()).expect("analysis");
+    let report = analysis::run(&cohort, &kin, &legs, &study_config()).expect("analysis");
     report
         .correlations
         .iter()
@@ -64,7 +79,7 @@ fn bench(c: &mut Criterion) {
     let cohort = Cohort::apply(&legs, &kin, &Criteria::default()).expect("cohort");
     g.bench_function("params_statistics_only", |b| {
         b.iter(|| {
-            Analysis::run(&cohort, &kin, &legs, &AnalysisConfig::study())
+            analysis::run(&cohort, &kin, &legs, &study_config())
                 .expect("analysis")
                 .comparisons
                 .len()

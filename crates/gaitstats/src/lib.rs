@@ -36,6 +36,7 @@ pub use error::{Error, Result};
 pub use ingest::kinematics::{Kinematics, LegCurves, ReadOptions, GRID_LEN};
 pub use ingest::legs::{LegRecord, LegsTable};
 pub use ingest::spatiotemporal::SpatiotemporalTable;
+pub use ingest::Source;
 pub use leg::{LegKey, Side, CONDITION_COLUMN};
 pub use params::ParamTable;
 pub use variable::{Column, Parameter, Spatiotemporal};

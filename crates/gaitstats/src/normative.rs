@@ -41,6 +41,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use crate::error::{Error, Result};
+use crate::ingest::Source;
 use crate::variable::Column;
 
 /// The shipped table (`speed,variable,cycle_pct,mean_deg_or_unit,sd`), Schwartz et al.
@@ -141,15 +142,33 @@ impl NormativeTable {
 
     /// Reads a lab's own table (or a copy of the shipped one); its name is the file's.
     pub fn read(path: &Path) -> Result<NormativeTable> {
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+        Self::read_source(Source::Path(path))
+    }
+
+    /// [`read`](Self::read) from any reader; errors name the source `name` where they
+    /// would name the file, and so does the table.
+    pub fn read_from(reader: impl std::io::Read, name: &str) -> Result<NormativeTable> {
+        let bytes = crate::ingest::read_to_end(reader, name)?;
+        Self::read_source(Source::bytes(name, &bytes))
+    }
+
+    /// [`read`](Self::read) from a file or from bytes ([`Source`]): a file's table is
+    /// named by its file name, bytes' by their given name.
+    pub fn read_source(source: Source<'_>) -> Result<NormativeTable> {
+        let path = source.name();
+        let bytes = source.content()?;
+        let text = std::str::from_utf8(&bytes).map_err(|_| Error::Io {
             path: path.to_path_buf(),
-            source,
+            source: std::io::Error::new(
+                std::io::ErrorKind::InvalidData,
+                "stream did not contain valid UTF-8",
+            ),
         })?;
         let name = path
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_else(|| path.display().to_string());
-        Self::parse(&text, path, &name)
+        Self::parse(text, path, &name)
     }
 
     /// Parses a table's text; `path` names it in errors, `name` on figures and tables.

@@ -59,22 +59,10 @@ impl Spatiotemporal {
         }
     }
 
-    /// The column of the per-cycle table it is read from.
+    /// The column of the per-cycle table it is read from (its entry of
+    /// [`gait_core::spatiotemporal::PARAMETER_COLUMNS`], in the order of [`ALL`](Self::ALL)).
     pub const fn column(self) -> &'static str {
-        match self {
-            Spatiotemporal::StrideTime => "stride_time_s",
-            Spatiotemporal::Cadence => "cadence_steps_per_min",
-            Spatiotemporal::FootOff => "foot_off_pct",
-            Spatiotemporal::OppositeFootOff => "opposite_foot_off_pct",
-            Spatiotemporal::OppositeFootContact => "opposite_foot_contact_pct",
-            Spatiotemporal::StepTime => "step_time_s",
-            Spatiotemporal::SingleSupport => "single_support_s",
-            Spatiotemporal::DoubleSupport => "double_support_s",
-            Spatiotemporal::StrideLength => "stride_length_m",
-            Spatiotemporal::StepLength => "step_length_m",
-            Spatiotemporal::WalkingSpeed => "walking_speed_m_s",
-            Spatiotemporal::StepWidth => "step_width_m",
-        }
+        gait_core::spatiotemporal::PARAMETER_COLUMNS[self as usize]
     }
 
     /// The unit: `s`, `steps/min`, `% of cycle`, `m`, `m/s`.

@@ -13,9 +13,9 @@
 mod common;
 
 use gaitstats::stats::{
-    compare, mann_whitney_u, pearson, spearman, ttest_rel, wilcoxon, ComparisonTest, Input,
-    MannWhitneyRecord, NotComputable, PMethod, PValue, PairedTTestRecord, PearsonRecord,
-    RankPMethod, SpearmanRecord, TTestRecord, Variance, WilcoxonRecord,
+    compare, mann_whitney_u, pearson, spearman, ttest_ind, ttest_rel, wilcoxon, ComparisonTest,
+    Input, MannWhitneyRecord, NotComputable, PMethod, PValue, PairedTTestRecord, PearsonRecord,
+    RankPMethod, SpearmanRecord, Variance, WilcoxonRecord,
 };
 use proptest::prelude::*;
 use serde_json::Value;
@@ -424,7 +424,8 @@ fn compare_reports_each_test_as_scipy() {
             let name = name(case);
             assert_eq!(r.test, test);
             assert_eq!(r.n_pairs, Some(a.len()));
-            assert_eq!(r.n_a, None);
+            // A paired record counts the pairs as the observations of a and of b.
+            assert_eq!((r.n_a, r.n_b), (a.len(), a.len()));
             let expected = if key == "ttest_rel" {
                 &case["t"]
             } else {
@@ -448,7 +449,7 @@ fn compare_reports_each_test_as_scipy() {
                 // numpy mean of a − b (scipy's ttest_rel mean difference)
                 let d: Vec<f64> = a.iter().zip(&b).map(|(x, y)| x - y).collect();
                 let m = d.iter().sum::<f64>() / d.len() as f64;
-                assert!((r.mean_difference.unwrap() - m).abs() <= 1e-12 * m.abs().max(1.0));
+                assert!((r.mean_diff.unwrap() - m).abs() <= 1e-12 * m.abs().max(1.0));
             }
             assert_eq!(r.note.is_some(), a.len() < 5, "{name}");
         }
@@ -456,28 +457,32 @@ fn compare_reports_each_test_as_scipy() {
     for case in cases(&exp, "mannwhitneyu") {
         let (a, b) = (floats(&case["a"]), floats(&case["b"]));
         let r = compare(ComparisonTest::MannWhitney, &a, &b);
-        assert_eq!(
-            (r.n_a, r.n_b, r.n_pairs),
-            (Some(a.len()), Some(b.len()), None)
-        );
+        assert_eq!((r.n_a, r.n_b, r.n_pairs), (a.len(), b.len(), None));
         assert_eq!(r.statistic, num(&case["statistic"]), "{}", name(case));
         assert_eq!(r.p_method.as_deref(), case["method"].as_str());
     }
-    // Student and Welch as the existing TTestRecord.
+    // Student and Welch as ttest_ind.
     let (a, b) = ([12.0, 14.0, 11.0, 15.0, 13.0], [9.0, 10.0, 8.5, 11.0]);
     for (test, v) in [
         (ComparisonTest::Student, Variance::Pooled),
         (ComparisonTest::Welch, Variance::Welch),
     ] {
         let r = compare(test, &a, &b);
-        let t = TTestRecord::compute(&a, &b, v);
-        assert_eq!((r.statistic, r.df, r.p), (t.t, t.df, t.p));
+        let t = ttest_ind(&a, &b, v).unwrap();
         assert_eq!(
-            (r.ci_low, r.ci_high, r.mean_difference),
-            (t.ci_low, t.ci_high, t.mean_diff)
+            (r.statistic, r.t(), r.df, r.p),
+            (Some(t.t()), Some(t.t()), Some(t.df()), Some(t.p()))
+        );
+        assert_eq!(
+            (r.ci_low, r.ci_high, r.mean_diff, r.hedges_g),
+            (
+                Some(t.ci().low()),
+                Some(t.ci().high()),
+                Some(t.mean_diff()),
+                Some(t.hedges_g())
+            )
         );
         assert_eq!(r.note.as_deref(), Some("n < 5: 4 in group b"));
-        assert_eq!(r.note, t.note);
     }
     for test in ComparisonTest::ALL {
         assert_eq!(test.name().parse::<ComparisonTest>(), Ok(test));

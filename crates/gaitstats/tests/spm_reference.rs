@@ -22,7 +22,7 @@ use gaitstats::stats::prec::{
     P_ABSOLUTE, P_SMALL, SPM_ENDPOINT_PCT, SPM_FWHM_RELATIVE, SPM_P_RELATIVE,
     SPM_THRESHOLD_RELATIVE, SPM_T_RELATIVE,
 };
-use gaitstats::stats::spm::{Design, Method, SpmInference, SpmPermutations, SpmT, Tails};
+use gaitstats::stats::spm::{Method, SpmDesign, SpmInference, SpmPermutations, SpmT, Tails};
 use gaitstats::stats::{Alpha, Curves, Variance};
 use serde_json::Value;
 
@@ -368,7 +368,7 @@ fn swapping_groups_flips_t_and_keeps_the_inference() {
     );
     approx::assert_relative_eq!(i.threshold(), j.threshold(), max_relative = 1e-12);
     assert_eq!(i.clusters().len(), j.clusters().len());
-    assert_eq!(ab.design(), Design::TwoSample);
+    assert_eq!(ab.design(), SpmDesign::TwoSample);
 }
 
 #[test]

@@ -12,9 +12,9 @@ mod common;
 use approx::assert_relative_eq;
 use gaitstats::stats::prec::p_matches;
 use gaitstats::stats::{
-    adjust, adjust_available, pointwise, spearman, ttest_ind, Adjust, Alpha, Curves, Descriptives,
-    DescriptivesRecord, Input, NotComputable, PMethod, PValue, Permutation, SpearmanRecord,
-    TTestRecord, Variance,
+    adjust, adjust_available, compare, pointwise, spearman, ttest_ind, Adjust, Alpha,
+    ComparisonTest, Curves, Descriptives, DescriptivesRecord, Input, NotComputable, PMethod,
+    PValue, Permutation, SpearmanRecord, Variance,
 };
 use proptest::prelude::*;
 use serde_json::Value;
@@ -512,7 +512,7 @@ fn not_computable_serialises_to_nulls_with_a_reason() {
         })
     ));
 
-    let rec = TTestRecord::compute(&[1.0], &[2.0, 3.0, 4.0], Variance::Welch);
+    let rec = compare(ComparisonTest::Welch, &[1.0], &[2.0, 3.0, 4.0]);
     let json = serde_json::to_value(&rec).unwrap();
     assert_eq!(json["test"], "welch");
     assert_eq!(
@@ -527,13 +527,13 @@ fn not_computable_serialises_to_nulls_with_a_reason() {
         json["reason"],
         "too few observations in group a: n = 1, at least 2 needed"
     );
-    let rec = TTestRecord::compute(&[1.0; 4], &[1.0; 3], Variance::Pooled);
-    assert_eq!(rec.test, Variance::Pooled);
+    let rec = compare(ComparisonTest::Student, &[1.0; 4], &[1.0; 3]);
+    assert_eq!(rec.test, ComparisonTest::Student);
     assert_eq!(
         rec.reason.as_deref(),
         Some("zero variance in both groups: all values are equal")
     );
-    let rec = TTestRecord::compute(&[], &[1.0, 2.0], Variance::Pooled);
+    let rec = compare(ComparisonTest::Student, &[], &[1.0, 2.0]);
     assert_eq!(rec.mean_a, None);
     assert_eq!(rec.mean_b, Some(1.5));
 

@@ -11,15 +11,15 @@ use serde::Serialize;
 
 use super::paired::{pairs_of, PairLeg};
 use super::{
-    by_unit, missing_group, present, spm_record, AnalysisError, CurvesConfig, Design, LeftOut,
-    PairedSpec, Pairing, Unmatched,
+    by_unit, missing_group, present, spm_record, AnalysisError, ComparisonDesign, CurvesConfig,
+    LeftOut, PairedSpec, Pairing, Unmatched,
 };
 use crate::cohort::Cohort;
 use crate::ingest::kinematics::{Kinematics, LegCurves, GRID_LEN};
 use crate::ingest::legs::LegsTable;
 use crate::leg::LegKey;
 use crate::params;
-use crate::stats::spm::{Design as SpmDesign, Method, SpmRecord, SpmT};
+use crate::stats::spm::{Method, SpmDesign, SpmRecord, SpmT};
 use crate::stats::{Curves, NotComputable};
 use crate::variable::Parameter;
 
@@ -55,10 +55,10 @@ impl CurveDesignSpec {
     }
 
     /// `paired` (by condition or by visit) or `left_right`.
-    pub fn design(&self) -> Design {
+    pub fn design(&self) -> ComparisonDesign {
         match self.pairing {
-            Pairing::LeftRight => Design::LeftRight,
-            _ => Design::Paired,
+            Pairing::LeftRight => ComparisonDesign::LeftRight,
+            _ => ComparisonDesign::Paired,
         }
     }
 
@@ -77,7 +77,7 @@ impl CurveDesignSpec {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct DesignCurves {
     /// `paired` (by condition or visit) or `left_right`.
-    pub design: Design,
+    pub design: ComparisonDesign,
     /// `condition`, `visit` or `left_right`.
     pub by: &'static str,
     pub group: String,

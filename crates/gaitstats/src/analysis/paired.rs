@@ -5,11 +5,11 @@
 use std::collections::BTreeMap;
 
 use super::{
-    by_unit, small_note, ComparisonRow, ComparisonStats, Context, Design, Field, LeftOut, LegView,
-    PairedSpec, Pairing, Test, Unmatched,
+    by_unit, ComparisonDesign, ComparisonRow, Context, Field, LeftOut, LegView, PairedSpec,
+    Pairing, Unmatched,
 };
 use crate::leg::{LegKey, Side};
-use crate::stats::{self, Descriptives, SpearmanRecord};
+use crate::stats::{self, SpearmanRecord};
 
 /// A leg as the pairing reads it: its key, group and whether it is involved.
 pub(super) trait PairLeg {
@@ -194,7 +194,7 @@ pub(super) fn compare(
     }
     let (values, patients, two) = by_unit(&rows, 2, ctx.unit);
     let (a, b) = (&values[0], &values[1]);
-    let mut stats = test_stats(spec.test, a, b);
+    let mut stats = stats::compare(spec.test, a, b);
     if let Some(r) = ctx.missing_group(&spec.group) {
         stats.reason = Some(r);
     }
@@ -204,21 +204,21 @@ pub(super) fn compare(
             spec.group.clone(),
             Some(a.clone()),
             Some(b.clone()),
-            Design::Paired,
+            ComparisonDesign::Paired,
         ),
         Pairing::Visits => (
             format!("{} first visit", spec.group),
             format!("{} last visit", spec.group),
             spec.condition.clone(),
             spec.condition.clone(),
-            Design::Paired,
+            ComparisonDesign::Paired,
         ),
         Pairing::LeftRight => (
             "involved".to_owned(),
             "other".to_owned(),
             spec.condition.clone(),
             spec.condition.clone(),
-            Design::LeftRight,
+            ComparisonDesign::LeftRight,
         ),
     };
     ComparisonRow {
@@ -241,40 +241,6 @@ pub(super) fn compare(
         left_out,
         unmatched,
     }
-}
-
-/// A comparison's statistics from [`stats::compare`], with the means of a and b.
-pub(super) fn test_stats(test: Test, a: &[f64], b: &[f64]) -> ComparisonStats {
-    let mean = |v: &[f64]| Descriptives::new(v).ok().map(|d| d.mean());
-    let r = stats::compare(test, a, b);
-    let t = match test {
-        Test::Student | Test::Welch | Test::PairedT => r.statistic,
-        _ => None,
-    };
-    let mut stats = ComparisonStats {
-        test,
-        n_a: r.n_a.or(r.n_pairs).unwrap_or(a.len()),
-        n_b: r.n_b.or(r.n_pairs).unwrap_or(b.len()),
-        mean_a: mean(a),
-        mean_b: mean(b),
-        mean_diff: r.mean_difference,
-        ci_low: r.ci_low,
-        ci_high: r.ci_high,
-        t,
-        df: r.df,
-        p: r.p,
-        hedges_g: None,
-        reason: r.reason,
-        statistic: r.statistic,
-        mean_difference: r.mean_difference,
-        n_pairs: r.n_pairs,
-        p_method: r.p_method,
-        note: r.note,
-    };
-    if stats.note.is_none() {
-        stats.note = small_note(a.len(), b.len(), test.is_paired());
-    }
-    stats
 }
 
 /// Pearson's r of `x` and `y`, in the shape of a correlation row's record.

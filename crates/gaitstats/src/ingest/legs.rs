@@ -7,13 +7,13 @@ use chrono::NaiveDate;
 use serde::Serialize;
 
 use super::text::{parse_f64, Lines};
-use super::{check_visit, for_each_record, latest_visit, parse_header, read_all, require_column};
+use super::{
+    check_visit, for_each_record, latest_visit, parse_header, read_to_end, require_column, Source,
+};
 use crate::error::{Error, Result};
 use crate::leg::{parse_bool, parse_date, LegKey, Side, CONDITION_COLUMN};
 
-/// Columns every legs table must have. The criterion columns are required only while
-/// their criterion is on (checked by the cohort), the descriptive ones never.
-pub const REQUIRED_COLUMNS: [&str; 4] = ["patient_id", "side", "diagnosis", "visit_date"];
+pub use gait_core::legs::{columns_with, COLUMNS, REQUIRED_COLUMNS};
 
 /// Largest plausible age at a visit, years.
 pub const MAX_AGE_YEARS: f64 = 120.0;
@@ -68,7 +68,20 @@ impl LegsTable {
     /// plausible (docs/formats.md); a bad cell is an [`Error::Input`] naming file, row,
     /// column and the value as written.
     pub fn read(path: &Path) -> Result<LegsTable> {
-        let bytes = read_all(path)?;
+        LegsTable::read_source(Source::Path(path))
+    }
+
+    /// [`read`](Self::read) from any reader; errors name the source `name` where they
+    /// would name the file.
+    pub fn read_from(reader: impl std::io::Read, name: &str) -> Result<LegsTable> {
+        let bytes = read_to_end(reader, name)?;
+        LegsTable::read_source(Source::bytes(name, &bytes))
+    }
+
+    /// [`read`](Self::read) from a file or from bytes ([`Source`]).
+    pub fn read_source(source: Source<'_>) -> Result<LegsTable> {
+        let path = source.name();
+        let bytes = source.content()?;
         let mut lines = Lines::new(&bytes);
         let header = parse_header(path, lines.next())?;
         for column in REQUIRED_COLUMNS {

@@ -230,6 +230,79 @@ pub(crate) fn check_visit(
     }
 }
 
+/// Where a table is read from: a file, or bytes already in memory (a download, an
+/// upload, a test's fixture) under a name that the errors give where they would give
+/// the file's path. Every table reader takes one ([`LegsTable::read_source`],
+/// [`SpatiotemporalTable::read_source`], [`NormativeTable::read_source`],
+/// [`Kinematics::read_sources`]); the same bad input gives the same error from both,
+/// the name in place of the path.
+///
+/// [`LegsTable::read_source`]: crate::LegsTable::read_source
+/// [`SpatiotemporalTable::read_source`]: crate::SpatiotemporalTable::read_source
+/// [`NormativeTable::read_source`]: crate::normative::NormativeTable::read_source
+/// [`Kinematics::read_sources`]: crate::Kinematics::read_sources
+///
+/// ```
+/// use gaitstats::ingest::Source;
+///
+/// let table = b"patient_id,side,diagnosis,visit_date\nP1,L,hemiplegia,2020-01-15\n";
+/// let source = Source::bytes("legs.csv", table);
+/// assert_eq!(source.name().to_str(), Some("legs.csv"));
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Source<'a> {
+    /// A file, read whole (the kinematics reader maps it and reads it a block at a
+    /// time).
+    Path(&'a Path),
+    /// Bytes in memory, named `name` in errors.
+    Bytes {
+        /// What the errors call the source, e.g. `legs.csv`.
+        name: &'a str,
+        /// The table's bytes, as a file would hold them.
+        bytes: &'a [u8],
+    },
+}
+
+impl<'a> Source<'a> {
+    /// The bytes `bytes`, named `name` in errors.
+    pub fn bytes(name: &'a str, bytes: &'a [u8]) -> Self {
+        Source::Bytes { name, bytes }
+    }
+
+    /// What errors name: the path of a file, the given name of bytes.
+    pub fn name(&self) -> &'a Path {
+        match *self {
+            Source::Path(p) => p,
+            Source::Bytes { name, .. } => Path::new(name),
+        }
+    }
+
+    /// The whole content: a file read, bytes borrowed.
+    pub(crate) fn content(&self) -> Result<Cow<'a, [u8]>> {
+        match *self {
+            Source::Path(p) => read_all(p).map(Cow::Owned),
+            Source::Bytes { bytes, .. } => Ok(Cow::Borrowed(bytes)),
+        }
+    }
+}
+
+impl<'a> From<&'a Path> for Source<'a> {
+    fn from(path: &'a Path) -> Self {
+        Source::Path(path)
+    }
+}
+
+/// Reads a whole [`std::io::Read`] for a reader's `read_from`; an I/O error names the
+/// source as `name`.
+pub(crate) fn read_to_end(mut reader: impl std::io::Read, name: &str) -> Result<Vec<u8>> {
+    let mut bytes = Vec::new();
+    reader.read_to_end(&mut bytes).map_err(|source| Error::Io {
+        path: Path::new(name).to_path_buf(),
+        source,
+    })?;
+    Ok(bytes)
+}
+
 /// Reads a whole (small) file.
 pub(crate) fn read_all(path: &Path) -> Result<Vec<u8>> {
     std::fs::read(path).map_err(|source| Error::Io {

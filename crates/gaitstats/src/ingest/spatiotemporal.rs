@@ -8,7 +8,7 @@ use std::collections::{BTreeMap, HashMap};
 use std::path::{Path, PathBuf};
 
 use super::text::Lines;
-use super::{for_each_record, parse_header, read_all, require_column};
+use super::{for_each_record, parse_header, read_to_end, require_column, Source};
 use crate::error::{Error, Result};
 use crate::ingest::legs::LegsTable;
 use crate::leg::{parse_date, LegKey, Side, CONDITION_COLUMN};
@@ -23,8 +23,9 @@ struct TextTable {
 }
 
 impl TextTable {
-    fn read(path: &Path) -> Result<TextTable> {
-        let bytes = read_all(path)?;
+    fn read(source: Source<'_>) -> Result<TextTable> {
+        let path = source.name();
+        let bytes = source.content()?;
         let mut lines = Lines::new(&bytes);
         let header = parse_header(path, lines.next())?;
         let mut columns: Vec<Vec<String>> = vec![Vec::new(); header.len()];
@@ -56,9 +57,7 @@ fn at(col: &[String], i: usize) -> &str {
     &col[i]
 }
 
-/// The leg key columns every spatiotemporal table must have (and `condition` when the
-/// legs table has one).
-pub const KEY_COLUMNS: [&str; 3] = ["patient_id", "side", "visit_date"];
+pub use gait_core::spatiotemporal::{HEADER, KEY_COLUMNS, PARAMETER_COLUMNS};
 
 /// One leg's spatiotemporal parameters: the mean over its cycles.
 #[derive(Debug, Clone, PartialEq)]
@@ -101,7 +100,20 @@ impl SpatiotemporalTable {
     /// date), every parameter cell a finite number or empty; the same cycle (leg, file,
     /// start frame) twice is an error naming both rows.
     pub fn read(path: &Path) -> Result<SpatiotemporalTable> {
-        let table = TextTable::read(path)?;
+        SpatiotemporalTable::read_source(Source::Path(path))
+    }
+
+    /// [`read`](Self::read) from any reader; errors name the source `name` where they
+    /// would name the file.
+    pub fn read_from(reader: impl std::io::Read, name: &str) -> Result<SpatiotemporalTable> {
+        let bytes = read_to_end(reader, name)?;
+        SpatiotemporalTable::read_source(Source::bytes(name, &bytes))
+    }
+
+    /// [`read`](Self::read) from a file or from bytes ([`Source`]).
+    pub fn read_source(source: Source<'_>) -> Result<SpatiotemporalTable> {
+        let path = source.name();
+        let table = TextTable::read(source)?;
         let header = &table.header;
         for c in KEY_COLUMNS {
             require_column(path, header, c)?;

@@ -14,7 +14,7 @@
 //! let t = compare(ComparisonTest::PairedT, &barefoot, &afo);
 //! let w = compare("wilcoxon".parse().unwrap(), &barefoot, &afo);
 //! assert_eq!((t.n_pairs, w.n_pairs), (Some(6), Some(6)));
-//! assert_eq!(t.mean_difference, w.mean_difference); // mean of a − b, both
+//! assert_eq!(t.mean_diff, w.mean_diff); // mean of a − b, both
 //! assert_eq!(w.statistic, Some(1.5));
 //! assert_eq!(w.p_method.as_deref(), Some("exact_conditional"));
 //! let json = serde_json::to_value(&w).unwrap();
@@ -28,7 +28,7 @@ use serde::Serialize;
 
 use super::descriptives::Descriptives;
 use super::mannwhitney::{self, mann_whitney_u};
-use super::outcome::{small_sample_note, Input, NotComputable};
+use super::outcome::{small_sample_note, Input, NotComputable, NoteWording};
 use super::paired::{differences, ttest_rel};
 use super::ttest::{ttest_ind, Variance};
 use super::wilcoxon::{self, wilcoxon};
@@ -88,6 +88,14 @@ impl ComparisonTest {
         matches!(self, ComparisonTest::PairedT | ComparisonTest::Wilcoxon)
     }
 
+    /// True for Student, Welch and the paired t-test (their statistic is t).
+    pub fn is_t_test(self) -> bool {
+        matches!(
+            self,
+            ComparisonTest::Student | ComparisonTest::Welch | ComparisonTest::PairedT
+        )
+    }
+
     /// What [`ComparisonRecord::statistic`] holds for this test.
     pub fn statistic_name(self) -> &'static str {
         match self {
@@ -120,74 +128,127 @@ impl FromStr for ComparisonTest {
     }
 }
 
-/// Any comparison flattened for a report row: the keys every design reports,
-/// numbers or null, plus the reason and the small-sample note.
+/// The one record of a two-sample comparison, whatever its test: what the analysis
+/// report's comparison rows, their tables and the Python package read (numbers or
+/// null, plus the reason and the small-sample note).
 ///
-/// JSON keys: `test, n_a, n_b, n_pairs, statistic, df, p, p_method,
-/// mean_difference, ci_low, ci_high, reason, note`.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+/// JSON keys, in this order (the output contract of the report's comparison rows):
+/// `test, n_a, n_b, mean_a, mean_b, mean_diff, ci_low, ci_high, t, df, p, hedges_g,
+/// reason, statistic, mean_difference, n_pairs, p_method, note`. Two keys are
+/// written from one field each: `t` is [`statistic`](Self::statistic) for the
+/// t-tests (null for the rank tests), and `mean_difference` repeats `mean_diff` (the
+/// name every design shares).
+#[derive(Debug, Clone, PartialEq)]
 pub struct ComparisonRecord {
     /// The test.
     pub test: ComparisonTest,
-    /// Size of group a (unpaired tests; null for paired ones).
-    pub n_a: Option<usize>,
-    /// Size of group b (unpaired tests).
-    pub n_b: Option<usize>,
+    /// Observations of group a (the number of pairs in a paired design).
+    pub n_a: usize,
+    /// Observations of group b (the number of pairs in a paired design).
+    pub n_b: usize,
     /// Number of pairs (paired tests; null for unpaired ones).
     pub n_pairs: Option<usize>,
+    /// Mean of a (null if empty).
+    pub mean_a: Option<f64>,
+    /// Mean of b (null if empty).
+    pub mean_b: Option<f64>,
+    /// a − b: the difference of the group means (unpaired) or the mean of the
+    /// pairwise differences (paired). Student and Welch report it with its CI as the
+    /// test's estimate, null when the test is not; the other tests fill it whenever
+    /// the means exist.
+    pub mean_diff: Option<f64>,
+    /// Lower bound of the 95 % CI of the mean difference (t-tests only).
+    pub ci_low: Option<f64>,
+    /// Upper bound of the 95 % CI of the mean difference (t-tests only).
+    pub ci_high: Option<f64>,
     /// As scipy reports it: t (Student, Welch, paired t), U of group a (Mann–Whitney),
     /// W = min(W+, W−) (Wilcoxon).
     pub statistic: Option<f64>,
     /// Degrees of freedom (t-tests only).
     pub df: Option<f64>,
-    /// Two-sided p-value.
+    /// Two-sided p-value (scipy's defaults).
     pub p: Option<f64>,
     /// How p was obtained: `t` for the t-tests; `exact`, `exact_conditional` or
     /// `normal_approx` for the rank tests ([`RankPMethod`](super::RankPMethod)).
     pub p_method: Option<String>,
-    /// a − b: the difference of the group means (unpaired) or the mean of the
-    /// pairwise differences (paired); filled whenever computable, also when the
-    /// test is not.
-    pub mean_difference: Option<f64>,
-    /// Lower bound of the 95 % CI of the mean difference (t-tests only).
-    pub ci_low: Option<f64>,
-    /// Upper bound of the 95 % CI of the mean difference (t-tests only).
-    pub ci_high: Option<f64>,
+    /// Hedges' g (Student and Welch only).
+    pub hedges_g: Option<f64>,
     /// Why the test is null.
     pub reason: Option<String>,
-    /// `n < 5: ...` when a group or the pairs number fewer than 5.
+    /// `n < 5: ...` when a group or the pairs number fewer than [`SMALL_N`](super::SMALL_N).
     pub note: Option<String>,
+}
+
+impl ComparisonRecord {
+    /// The t statistic: [`statistic`](Self::statistic) for the t-tests, `None` for
+    /// the rank tests.
+    pub fn t(&self) -> Option<f64> {
+        self.statistic.filter(|_| self.test.is_t_test())
+    }
+}
+
+impl Serialize for ComparisonRecord {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+        let mut s = serializer.serialize_struct("ComparisonRecord", 18)?;
+        s.serialize_field("test", &self.test)?;
+        s.serialize_field("n_a", &self.n_a)?;
+        s.serialize_field("n_b", &self.n_b)?;
+        s.serialize_field("mean_a", &self.mean_a)?;
+        s.serialize_field("mean_b", &self.mean_b)?;
+        s.serialize_field("mean_diff", &self.mean_diff)?;
+        s.serialize_field("ci_low", &self.ci_low)?;
+        s.serialize_field("ci_high", &self.ci_high)?;
+        s.serialize_field("t", &self.t())?;
+        s.serialize_field("df", &self.df)?;
+        s.serialize_field("p", &self.p)?;
+        s.serialize_field("hedges_g", &self.hedges_g)?;
+        s.serialize_field("reason", &self.reason)?;
+        s.serialize_field("statistic", &self.statistic)?;
+        s.serialize_field("mean_difference", &self.mean_diff)?;
+        s.serialize_field("n_pairs", &self.n_pairs)?;
+        s.serialize_field("p_method", &self.p_method)?;
+        s.serialize_field("note", &self.note)?;
+        s.end()
+    }
 }
 
 /// Runs `test` on `a` and `b` (groups for unpaired tests; pairs by position for
 /// paired ones; differences are a − b) and records it. Never panics: a test that is
 /// not computable gives nulls and the reason.
 pub fn compare(test: ComparisonTest, a: &[f64], b: &[f64]) -> ComparisonRecord {
+    let mean = |v: &[f64]| Descriptives::new(v).ok().map(|d| d.mean());
+    let (n_a, n_b, n_pairs, mean_diff) = if test.is_paired() {
+        let n = a.len().min(b.len());
+        let diff = differences(a, b).ok().and_then(|d| mean(&d));
+        (n, n, Some(n), diff)
+    } else {
+        (
+            a.len(),
+            b.len(),
+            None,
+            mean(a).zip(mean(b)).map(|(x, y)| x - y),
+        )
+    };
     let mut r = ComparisonRecord {
         test,
-        n_a: None,
-        n_b: None,
-        n_pairs: None,
+        n_a,
+        n_b,
+        n_pairs,
+        mean_a: mean(a),
+        mean_b: mean(b),
+        mean_diff,
+        ci_low: None,
+        ci_high: None,
         statistic: None,
         df: None,
         p: None,
         p_method: None,
-        mean_difference: None,
-        ci_low: None,
-        ci_high: None,
+        hedges_g: None,
         reason: None,
         note: None,
     };
-    let mean = |v: &[f64]| Descriptives::new(v).ok().map(|d| d.mean());
     let mut n_ranked = None;
-    if test.is_paired() {
-        r.n_pairs = Some(a.len().min(b.len()));
-        r.mean_difference = differences(a, b).ok().and_then(|d| mean(&d));
-    } else {
-        r.n_a = Some(a.len());
-        r.n_b = Some(b.len());
-        r.mean_difference = mean(a).zip(mean(b)).map(|(x, y)| x - y);
-    }
     let outcome: Result<(), NotComputable> = match test {
         ComparisonTest::Student | ComparisonTest::Welch => {
             let variance = if test == ComparisonTest::Welch {
@@ -195,14 +256,17 @@ pub fn compare(test: ComparisonTest, a: &[f64], b: &[f64]) -> ComparisonRecord {
             } else {
                 Variance::Pooled
             };
-            ttest_ind(a, b, variance).map(|t| {
+            let t = ttest_ind(a, b, variance);
+            // The unpaired t-tests' difference is their estimate, null with them.
+            r.mean_diff = t.as_ref().ok().map(|t| t.mean_diff());
+            t.map(|t| {
                 r.statistic = Some(t.t());
                 r.df = Some(t.df());
                 r.p = Some(t.p());
                 r.p_method = Some("t".into());
-                r.mean_difference = Some(t.mean_diff());
                 r.ci_low = Some(t.ci().low());
                 r.ci_high = Some(t.ci().high());
+                r.hedges_g = Some(t.hedges_g());
             })
         }
         ComparisonTest::PairedT => ttest_rel(a, b).map(|t| {
@@ -210,7 +274,7 @@ pub fn compare(test: ComparisonTest, a: &[f64], b: &[f64]) -> ComparisonRecord {
             r.df = Some(t.df());
             r.p = Some(t.p());
             r.p_method = Some("t".into());
-            r.mean_difference = Some(t.mean_diff());
+            r.mean_diff = Some(t.mean_diff());
             r.ci_low = Some(t.ci().low());
             r.ci_high = Some(t.ci().high());
         }),
@@ -227,12 +291,13 @@ pub fn compare(test: ComparisonTest, a: &[f64], b: &[f64]) -> ComparisonRecord {
         }),
     };
     r.reason = outcome.err().map(|e| e.to_string());
+    let counts = NoteWording::Counts(None);
     r.note = match test {
         // The rank tests' notes also give the smallest p the test can reach.
         ComparisonTest::MannWhitney => mannwhitney::note(a.len(), b.len()),
-        ComparisonTest::Wilcoxon => wilcoxon::note(a.len().min(b.len()), n_ranked),
-        _ if test.is_paired() => small_sample_note(&[(Input::Pairs, a.len().min(b.len()))], None),
-        _ => small_sample_note(&[(Input::GroupA, a.len()), (Input::GroupB, b.len())], None),
+        ComparisonTest::Wilcoxon => wilcoxon::note(n_pairs.unwrap_or(0), n_ranked),
+        _ if test.is_paired() => small_sample_note(&[(Input::Pairs, n_a)], counts),
+        _ => small_sample_note(&[(Input::GroupA, n_a), (Input::GroupB, n_b)], counts),
     };
     r
 }

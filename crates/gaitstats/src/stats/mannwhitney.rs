@@ -34,7 +34,9 @@
 use serde::Serialize;
 
 use super::dist::normal_two_sided_p;
-use super::outcome::{check_finite, small_sample_note, three_digits, Input, NotComputable};
+use super::outcome::{
+    check_finite, small_sample_note, three_digits, Input, NotComputable, NoteWording,
+};
 use super::ranks::{doubled_ranks, has_ties, tie_term, RankPMethod};
 
 /// The result of a Mann–Whitney U test of group a against group b.
@@ -299,7 +301,7 @@ pub(crate) fn note(na: usize, nb: usize) -> Option<String> {
     });
     small_sample_note(
         &[(Input::GroupA, na), (Input::GroupB, nb)],
-        extra.as_deref(),
+        NoteWording::Counts(extra.as_deref()),
     )
 }
 

@@ -25,7 +25,7 @@
 //! Every statistic returns `Result<_, `[`NotComputable`]`>`: too few observations, a
 //! constant variable, a missing group, a NaN. Never NaN, never a panic. The
 //! `*Record` types ([`DescriptivesRecord`], [`SpearmanRecord`], [`PearsonRecord`],
-//! [`TTestRecord`], [`PairedTTestRecord`], [`MannWhitneyRecord`], [`WilcoxonRecord`],
+//! [`ComparisonRecord`] (every two-sample test), [`PairedTTestRecord`], [`MannWhitneyRecord`], [`WilcoxonRecord`],
 //! [`SampleRecord`]) flatten a result into `Option<f64>` fields plus a `reason`
 //! string, so a report serialises a non-computable statistic as JSON nulls with the
 //! reason beside them. The records of tests and correlations also carry a `note`
@@ -74,14 +74,14 @@ pub use compare::{compare, ComparisonRecord, ComparisonTest, ParseTestError};
 pub use descriptives::{Descriptives, DescriptivesRecord};
 pub use mannwhitney::{mann_whitney_u, MannWhitney, MannWhitneyRecord};
 pub use outcome::{
-    small_sample_note, ConfidenceInterval, Input, NotComputable, StatsError, SMALL_N,
+    small_sample_note, ConfidenceInterval, Input, NotComputable, NoteWording, StatsError, SMALL_N,
 };
 pub use paired::{ttest_rel, PairedTTest, PairedTTestRecord};
 pub use pearson::{pearson, Pearson, PearsonRecord};
 pub use pointwise::{pointwise, Alpha, Curves, Pointwise, SamplePoint, SampleRecord, Stretch};
 pub use ranks::RankPMethod;
 pub use spearman::{spearman, ExactP, PMethod, PValue, Permutation, Spearman, SpearmanRecord};
-pub use ttest::{ttest_ind, TTest, TTestRecord, Variance};
+pub use ttest::{ttest_ind, TTest, Variance};
 pub use wilcoxon::{wilcoxon, Wilcoxon, WilcoxonRecord};
 
 /// Coverage of every confidence interval reported: 95 %.

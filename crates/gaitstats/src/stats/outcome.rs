@@ -239,28 +239,62 @@ pub enum StatsError {
 /// p < 0.125.)
 pub const SMALL_N: usize = 5;
 
+/// How a small-sample note words the counts (both wordings come from
+/// [`small_sample_note`], so the threshold and the rule are one).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum NoteWording<'a> {
+    /// Only the small counts, e.g. `n < 5: 4 pairs` or `n < 5: 3 in group a, 2 in
+    /// group b`, followed by `; ` and the extra text if given (what the small n
+    /// implies for the test, e.g. the smallest p it can reach): the statistics'
+    /// records.
+    Counts(Option<&'a str>),
+    /// Every count by its short name, e.g. `n < 5 in a group (n_a = 3, n_b = 7); read
+    /// with caution`: the unpaired comparison rows of the analysis report, whose
+    /// output contract has given both group sizes beside the caution from the start
+    /// (its tables and JSON are compared byte for byte with saved outputs).
+    GroupSizes,
+}
+
 /// The `note` of a result whose counts include one below [`SMALL_N`]: `None` when
-/// every count is at least 5, else `n < 5: ` followed by the small counts, e.g.
-/// `n < 5: 4 pairs` or `n < 5: 3 in group a, 2 in group b`, and `extra` if given.
-pub fn small_sample_note(counts: &[(Input, usize)], extra: Option<&str>) -> Option<String> {
-    let small: Vec<String> = counts
-        .iter()
-        .filter(|(_, n)| *n < SMALL_N)
-        .map(|(what, n)| match what {
-            Input::Pairs => format!("{n} pair{}", if *n == 1 { "" } else { "s" }),
-            Input::Values => format!("{n} value{}", if *n == 1 { "" } else { "s" }),
-            other => format!("{n} in {}", other.name()),
-        })
-        .collect();
-    if small.is_empty() {
+/// every count is at least [`SMALL_N`], else the note in `wording`.
+pub fn small_sample_note(counts: &[(Input, usize)], wording: NoteWording<'_>) -> Option<String> {
+    if counts.iter().all(|(_, n)| *n >= SMALL_N) {
         return None;
     }
-    let mut note = format!("n < {SMALL_N}: {}", small.join(", "));
-    if let Some(extra) = extra {
-        note.push_str("; ");
-        note.push_str(extra);
+    match wording {
+        NoteWording::Counts(extra) => {
+            let small: Vec<String> = counts
+                .iter()
+                .filter(|(_, n)| *n < SMALL_N)
+                .map(|(what, n)| match what {
+                    Input::Pairs => format!("{n} pair{}", if *n == 1 { "" } else { "s" }),
+                    Input::Values => format!("{n} value{}", if *n == 1 { "" } else { "s" }),
+                    other => format!("{n} in {}", other.name()),
+                })
+                .collect();
+            let mut note = format!("n < {SMALL_N}: {}", small.join(", "));
+            if let Some(extra) = extra {
+                note.push_str("; ");
+                note.push_str(extra);
+            }
+            Some(note)
+        }
+        NoteWording::GroupSizes => {
+            let sizes: Vec<String> = counts
+                .iter()
+                .map(|(what, n)| match what {
+                    Input::GroupA => format!("n_a = {n}"),
+                    Input::GroupB => format!("n_b = {n}"),
+                    other => format!("{} = {n}", other.name()),
+                })
+                .collect();
+            Some(format!(
+                "n < {SMALL_N} in a group ({}); read with caution",
+                sizes.join(", ")
+            ))
+        }
     }
-    Some(note)
 }
 
 /// `v` to 3 significant digits for a sentence: 0.125, 0.0159, 1.

@@ -29,7 +29,9 @@ use serde::Serialize;
 
 use super::descriptives::Descriptives;
 use super::dist::{t_two_sided_p, t_upper_quantile};
-use super::outcome::{check_finite, small_sample_note, ConfidenceInterval, Input, NotComputable};
+use super::outcome::{
+    check_finite, small_sample_note, ConfidenceInterval, Input, NotComputable, NoteWording,
+};
 use super::CONFIDENCE_LEVEL;
 
 /// The differences `a[i] − b[i]`, after checking lengths and finiteness.
@@ -183,7 +185,7 @@ impl PairedTTestRecord {
 
     /// Record of a computed result; `n_pairs` is the number of pairs given.
     pub fn from_result(n_pairs: usize, result: &Result<PairedTTest, NotComputable>) -> Self {
-        let note = small_sample_note(&[(Input::Pairs, n_pairs)], None);
+        let note = small_sample_note(&[(Input::Pairs, n_pairs)], NoteWording::Counts(None));
         match result {
             Ok(t) => Self {
                 test: Self::TEST,

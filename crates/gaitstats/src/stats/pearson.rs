@@ -28,7 +28,9 @@
 use serde::Serialize;
 
 use super::dist::t_two_sided_p_xy;
-use super::outcome::{check_finite, small_sample_note, ConfidenceInterval, Input, NotComputable};
+use super::outcome::{
+    check_finite, small_sample_note, ConfidenceInterval, Input, NotComputable, NoteWording,
+};
 use super::spearman::fisher_ci;
 
 /// A Pearson correlation.
@@ -175,7 +177,7 @@ impl PearsonRecord {
 
     /// Record of a computed result; `n` is the number of pairs given.
     pub fn from_result(n: usize, result: &Result<Pearson, NotComputable>) -> Self {
-        let note = small_sample_note(&[(Input::Pairs, n)], None);
+        let note = small_sample_note(&[(Input::Pairs, n)], NoteWording::Counts(None));
         match result {
             Ok(r) => Self {
                 method: Self::METHOD,

@@ -48,7 +48,8 @@ use statrs::statistics::{Data, OrderStatistics, RankTieBreaker};
 
 use super::dist::{normal_upper_quantile, t_two_sided_p_xy};
 use super::outcome::{
-    check_finite, small_sample_note, ConfidenceInterval, Input, NotComputable, StatsError,
+    check_finite, small_sample_note, ConfidenceInterval, Input, NotComputable, NoteWording,
+    StatsError,
 };
 use super::CONFIDENCE_LEVEL;
 
@@ -504,7 +505,7 @@ impl SpearmanRecord {
 
     /// Record of a computed result; `n` is the number of pairs given.
     pub fn from_result(n: usize, result: &Result<Spearman, NotComputable>) -> Self {
-        let note = small_sample_note(&[(Input::Pairs, n)], None);
+        let note = small_sample_note(&[(Input::Pairs, n)], NoteWording::Counts(None));
         match result {
             Ok(s) => Self {
                 n: s.n(),

@@ -36,7 +36,7 @@ use serde::Serialize;
 
 use super::descriptives::Descriptives;
 use super::dist::{t_two_sided_p, t_upper_quantile};
-use super::outcome::{small_sample_note, ConfidenceInterval, Input, NotComputable};
+use super::outcome::{ConfidenceInterval, Input, NotComputable};
 use super::CONFIDENCE_LEVEL;
 
 /// Which variance the t-test assumes.
@@ -224,97 +224,4 @@ fn describe_group(values: &[f64], what: Input) -> Result<Descriptives, NotComput
         });
     }
     Descriptives::of(values, what)
-}
-
-/// A t-test flattened for a report row (the output contract's comparison keys plus
-/// the CI and effect size): numbers or null, plus the reason.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct TTestRecord {
-    /// `student` or `welch`.
-    pub test: Variance,
-    /// Size of group a.
-    pub n_a: usize,
-    /// Size of group b.
-    pub n_b: usize,
-    /// Mean of group a (null if empty).
-    pub mean_a: Option<f64>,
-    /// Mean of group b (null if empty).
-    pub mean_b: Option<f64>,
-    /// Mean difference a − b.
-    pub mean_diff: Option<f64>,
-    /// Lower bound of its 95 % CI.
-    pub ci_low: Option<f64>,
-    /// Upper bound of its 95 % CI.
-    pub ci_high: Option<f64>,
-    /// t statistic.
-    pub t: Option<f64>,
-    /// Degrees of freedom.
-    pub df: Option<f64>,
-    /// Two-sided p-value.
-    pub p: Option<f64>,
-    /// Hedges' g.
-    pub hedges_g: Option<f64>,
-    /// Why the test is null.
-    pub reason: Option<String>,
-    /// `n < 5: 3 in group a` when a group has fewer than 5 observations.
-    pub note: Option<String>,
-}
-
-impl TTestRecord {
-    /// Test and record. Means are filled whenever a group has a value, even when the
-    /// test itself is not computable.
-    pub fn compute(a: &[f64], b: &[f64], variance: Variance) -> Self {
-        let mean = |v: &[f64]| Descriptives::new(v).ok().map(|d| d.mean());
-        let result = ttest_ind(a, b, variance);
-        let mut record = Self::from_result(variance, &result);
-        record.n_a = a.len();
-        record.n_b = b.len();
-        record.mean_a = mean(a);
-        record.mean_b = mean(b);
-        record.note =
-            small_sample_note(&[(Input::GroupA, a.len()), (Input::GroupB, b.len())], None);
-        record
-    }
-
-    /// Record of a computed result (n and means zero / null when not computable; use
-    /// [`compute`](Self::compute) to keep them).
-    pub fn from_result(variance: Variance, result: &Result<TTest, NotComputable>) -> Self {
-        match result {
-            Ok(t) => Self {
-                test: variance,
-                n_a: t.n_a(),
-                n_b: t.n_b(),
-                mean_a: Some(t.mean_a()),
-                mean_b: Some(t.mean_b()),
-                mean_diff: Some(t.mean_diff()),
-                ci_low: Some(t.ci().low()),
-                ci_high: Some(t.ci().high()),
-                t: Some(t.t()),
-                df: Some(t.df()),
-                p: Some(t.p()),
-                hedges_g: Some(t.hedges_g()),
-                reason: None,
-                note: small_sample_note(
-                    &[(Input::GroupA, t.n_a()), (Input::GroupB, t.n_b())],
-                    None,
-                ),
-            },
-            Err(e) => Self {
-                test: variance,
-                n_a: 0,
-                n_b: 0,
-                mean_a: None,
-                mean_b: None,
-                mean_diff: None,
-                ci_low: None,
-                ci_high: None,
-                t: None,
-                df: None,
-                p: None,
-                hedges_g: None,
-                reason: Some(e.to_string()),
-                note: None,
-            },
-        }
-    }
 }

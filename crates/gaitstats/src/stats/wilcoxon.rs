@@ -41,7 +41,7 @@
 use serde::Serialize;
 
 use super::dist::normal_two_sided_p;
-use super::outcome::{small_sample_note, three_digits, Input, NotComputable};
+use super::outcome::{small_sample_note, three_digits, Input, NotComputable, NoteWording};
 use super::paired::differences;
 use super::ranks::{doubled_ranks, has_ties, tie_term, RankPMethod};
 
@@ -283,5 +283,8 @@ pub(crate) fn note(n_pairs: usize, n_ranked: Option<usize>) -> Option<String> {
             three_digits(floor)
         )
     });
-    small_sample_note(&[(Input::Pairs, n_pairs)], extra.as_deref())
+    small_sample_note(
+        &[(Input::Pairs, n_pairs)],
+        NoteWording::Counts(extra.as_deref()),
+    )
 }

@@ -72,11 +72,11 @@ use model::Data;
 
 pub use permutation::{SpmPermutations, EXHAUSTIVE_LIMIT};
 
-/// The design of an SPM{t}.
+/// The design of an SPM{t}'s linear model: which curves are tested against what.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 #[non_exhaustive]
-pub enum Design {
+pub enum SpmDesign {
     /// Two independent groups (t = a − b).
     TwoSample,
     /// Paired curves (t of the differences a − b).
@@ -87,14 +87,14 @@ pub enum Design {
     Regression,
 }
 
-impl Design {
+impl SpmDesign {
     /// `two_sample`, `paired`, `one_sample`, `regression`.
     pub fn name(self) -> &'static str {
         match self {
-            Design::TwoSample => "two_sample",
-            Design::Paired => "paired",
-            Design::OneSample => "one_sample",
-            Design::Regression => "regression",
+            SpmDesign::TwoSample => "two_sample",
+            SpmDesign::Paired => "paired",
+            SpmDesign::OneSample => "one_sample",
+            SpmDesign::Regression => "regression",
         }
     }
 }
@@ -124,7 +124,7 @@ pub enum Method {
 /// estimated smoothness and the resel counts, ready for inference.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SpmT {
-    design: Design,
+    design: SpmDesign,
     variance: Variance,
     t: Vec<f64>,
     df: f64,
@@ -167,7 +167,7 @@ impl SpmT {
             n_a: a.legs(),
             n_b: b.legs(),
         };
-        Self::build(Design::TwoSample, variance, data, q)
+        Self::build(SpmDesign::TwoSample, variance, data, q)
     }
 
     /// Paired curves: curve i of `a` with curve i of `b` (t of a − b).
@@ -193,7 +193,7 @@ impl SpmT {
         let y: Vec<f64> = a.data().iter().zip(b.data()).map(|(x, y)| x - y).collect();
         model::check_variance(&y, a.legs(), q, Input::Pairs)?;
         let data = Data::OneSample { y, n: a.legs() };
-        Self::build(Design::Paired, Variance::Pooled, data, q)
+        Self::build(SpmDesign::Paired, Variance::Pooled, data, q)
     }
 
     /// One group against a reference curve `mu` (one value per sample; `None`: 0).
@@ -235,7 +235,7 @@ impl SpmT {
             y: data,
             n: y.legs(),
         };
-        Self::build(Design::OneSample, Variance::Pooled, data, q)
+        Self::build(SpmDesign::OneSample, Variance::Pooled, data, q)
     }
 
     /// The curves `y` regressed on the scalar `x` (one value per curve): t of the
@@ -271,11 +271,11 @@ impl SpmT {
             y: model::rows(y),
             x: x.to_vec(),
         };
-        Self::build(Design::Regression, Variance::Pooled, data, q)
+        Self::build(SpmDesign::Regression, Variance::Pooled, data, q)
     }
 
     fn build(
-        design: Design,
+        design: SpmDesign,
         variance: Variance,
         data: Data,
         q: usize,
@@ -313,7 +313,7 @@ impl SpmT {
     }
 
     /// The design.
-    pub fn design(&self) -> Design {
+    pub fn design(&self) -> SpmDesign {
         self.design
     }
     /// Pooled (equal variances) or Welch (ReML degrees of freedom); two-sample only.
@@ -498,7 +498,7 @@ impl Cluster {
 /// An SPM{t} with its inference.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SpmInference {
-    design: Design,
+    design: SpmDesign,
     t: Vec<f64>,
     df: f64,
     fwhm: f64,
@@ -515,7 +515,7 @@ pub struct SpmInference {
 
 impl SpmInference {
     /// The design.
-    pub fn design(&self) -> Design {
+    pub fn design(&self) -> SpmDesign {
         self.design
     }
     /// t at every sample.
@@ -620,7 +620,7 @@ impl From<&Cluster> for ClusterRecord {
 /// with a `reason` when not computable.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SpmRecord {
-    pub design: Design,
+    pub design: SpmDesign,
     /// t at every sample.
     pub t: Option<Vec<f64>>,
     /// spm1d's `(1, error df)`.
@@ -649,7 +649,7 @@ pub struct SpmRecord {
 impl SpmRecord {
     /// The record of an inference, or of why it could not be made.
     pub fn of(
-        design: Design,
+        design: SpmDesign,
         alpha: Alpha,
         tails: Tails,
         method: Method,

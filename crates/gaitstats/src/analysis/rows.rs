@@ -1,0 +1,202 @@
+//! The report of an analysis: its rows (descriptives, correlations, comparisons),
+//! the legs left out or unmatched, the skipped statistics and the settings.
+
+use chrono::NaiveDate;
+use serde::Serialize;
+
+use crate::cohort::CohortReport;
+use crate::leg::{LegKey, Side};
+use crate::stats::{Adjust, ComparisonRecord, DescriptivesRecord, SpearmanRecord, Variance};
+use crate::variable::Parameter;
+use crate::window::Window;
+
+use super::config::{ComparisonDesign, CorrMethod, Unit};
+
+/// A leg left out of one test, and why.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LeftOut {
+    pub patient_id: String,
+    pub side: Side,
+    pub visit_date: NaiveDate,
+    /// The leg's condition (only when the tables have a `condition` column).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub condition: Option<String>,
+    /// e.g. `no ankle_moment value over stance (an empty sample in the window)`.
+    pub reason: String,
+}
+
+impl LeftOut {
+    /// The leg of `key`, left out for `reason`.
+    pub fn of(key: &LegKey, reason: impl Into<String>) -> Self {
+        LeftOut {
+            patient_id: key.patient_id.clone(),
+            side: key.side,
+            visit_date: key.visit_date,
+            condition: key.condition.clone(),
+            reason: reason.into(),
+        }
+    }
+}
+
+/// A requested statistic that was not run because its input column is absent.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Skipped {
+    /// `correlation`, `comparison` or `curve`.
+    pub kind: &'static str,
+    /// The parameters, e.g. `ankle_moment` or `ankle_plantarflexion vs ankle_power`.
+    pub what: String,
+    /// The window (`null` for curves).
+    pub window: Option<String>,
+    pub reason: String,
+}
+
+/// The settings an analysis ran with (the `settings` object of the JSON).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Settings {
+    /// `leg` or `patient`.
+    pub unit: Unit,
+    /// `student` or `welch`.
+    pub test: Variance,
+    /// `t_approx` or `permutation` (the record's `p_method` says enumeration or
+    /// Monte-Carlo).
+    pub spearman_p: &'static str,
+    /// Monte-Carlo permutations above the enumeration limit (permutation p only).
+    pub permutations: Option<u64>,
+    /// Monte-Carlo seed (permutation p only).
+    pub seed: Option<u64>,
+    /// `none`, `holm` or `bh`.
+    pub adjust: Adjust,
+    /// Coverage of every confidence interval (0.95).
+    pub confidence_level: f64,
+}
+
+/// One row of `descriptives`: a group's n, mean, SD, SEM of one parameter over one
+/// window (or of `age_years` / `body_mass_kg`, whose `window` is null).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DescriptiveRow {
+    pub group: String,
+    /// The condition of the legs described (only when the tables have a `condition`
+    /// column: then a group is described in each condition, never pooled).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub condition: Option<String>,
+    pub parameter: String,
+    /// The window (null for age, body mass and the leg-level parameters).
+    pub window: Option<String>,
+    /// `deg`, `N·m/kg`, `W/kg`, `s`, `m`, …, `years`, `kg`.
+    pub unit: &'static str,
+    /// n, mean, sd, sem, reason (flattened).
+    #[serde(flatten)]
+    pub stats: DescriptivesRecord,
+    /// Legs behind the n observations.
+    pub legs: usize,
+    /// Distinct patients behind them.
+    pub patients: usize,
+    /// Patients with more than one leg among the observations (0 with unit patient).
+    pub patients_with_two_legs: usize,
+    pub left_out: Vec<LeftOut>,
+}
+
+/// One row of `correlations`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CorrelationRow {
+    pub group: String,
+    /// The window of the windowed parameters (null when both are leg-level).
+    pub window: Option<String>,
+    pub x: Parameter,
+    pub y: Parameter,
+    /// The condition of the legs correlated (null when the study has none).
+    pub condition: Option<String>,
+    /// `spearman` or `pearson`.
+    pub method: CorrMethod,
+    /// n, rho (Pearson's r under `pearson`), p, p_method, permutations, ci_low,
+    /// ci_high, reason, ci_reason, note (flattened).
+    #[serde(flatten)]
+    pub stats: SpearmanRecord,
+    /// p after the report's adjustment (`= p` with `adjust: none`).
+    pub p_adjusted: Option<f64>,
+    pub legs: usize,
+    pub patients: usize,
+    /// Patients with two legs entered as independent pairs (0 with unit patient).
+    pub patients_with_two_legs: usize,
+    pub left_out: Vec<LeftOut>,
+}
+
+/// A pair that could not be formed, and why (a paired design never drops a leg
+/// silently).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Unmatched {
+    pub patient_id: String,
+    pub side: Side,
+    pub visit_date: NaiveDate,
+    pub condition: Option<String>,
+    pub reason: String,
+}
+
+impl Unmatched {
+    pub(super) fn of(key: &LegKey, reason: impl Into<String>) -> Self {
+        Unmatched {
+            patient_id: key.patient_id.clone(),
+            side: key.side,
+            visit_date: key.visit_date,
+            condition: key.condition.clone(),
+            reason: reason.into(),
+        }
+    }
+}
+
+/// Below this many observations in a group (or pairs), a test carries a note and no
+/// summary verdict rests on it (the statistics' threshold, [`stats::SMALL_N`]).
+pub use crate::stats::SMALL_N;
+
+/// One row of `comparisons`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ComparisonRow {
+    pub parameter: Parameter,
+    /// The window (null for a leg-level parameter).
+    pub window: Option<String>,
+    /// `deg`, `N·m/kg` or `W/kg`.
+    pub unit: &'static str,
+    /// `unpaired`, `paired` or `left_right`.
+    pub design: ComparisonDesign,
+    /// Unpaired: the two groups. Paired: both the group; left–right: `involved` and
+    /// `other` within the group.
+    pub group_a: String,
+    pub group_b: String,
+    /// The group of a paired design (null for unpaired).
+    pub group: Option<String>,
+    /// The conditions compared (paired by condition), or the one condition an
+    /// unpaired comparison is restricted to (both the same); null otherwise.
+    pub condition_a: Option<String>,
+    pub condition_b: Option<String>,
+    /// test, n_a, n_b, mean_a, mean_b, mean_diff, ci_low, ci_high, t, df, p,
+    /// hedges_g, reason, statistic, mean_difference, n_pairs, p_method, note
+    /// (flattened).
+    #[serde(flatten)]
+    pub stats: ComparisonRecord,
+    /// p after the report's adjustment (`= p` with `adjust: none`).
+    pub p_adjusted: Option<f64>,
+    pub legs_a: usize,
+    pub legs_b: usize,
+    pub patients_a: usize,
+    pub patients_b: usize,
+    /// Patients with two legs entered as independent observations, both groups
+    /// together (0 with unit patient).
+    pub patients_with_two_legs: usize,
+    pub left_out: Vec<LeftOut>,
+    /// Legs of a paired design without their pair, with the reason (empty for
+    /// unpaired).
+    pub unmatched: Vec<Unmatched>,
+}
+
+/// Everything `gaitkit analyze` prints; the output contract's `cohort`,
+/// `descriptives`, `correlations`, `comparisons` plus `settings`, `windows`, `skipped`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct AnalysisReport {
+    pub cohort: CohortReport,
+    pub settings: Settings,
+    pub windows: Vec<Window>,
+    pub descriptives: Vec<DescriptiveRow>,
+    pub correlations: Vec<CorrelationRow>,
+    pub comparisons: Vec<ComparisonRow>,
+    pub skipped: Vec<Skipped>,
+}

@@ -10,6 +10,7 @@
 //! Long work runs with the GIL released; the model runs one at a time between checks
 //! for Ctrl-C (`KeyboardInterrupt`).
 
+use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
 
 use gait_c3d::{import_file, write_table, C3dError, FileImport, ImportOptions};
@@ -22,8 +23,10 @@ use pyo3::exceptions::PyException;
 use pyo3::prelude::*;
 use pyo3::types::PyBytes;
 use serde::Serialize;
-use triceps_sim::claims::{self, ClaimVerdict};
-use triceps_sim::{Model, Muscle, Parameters, PostureLibrary, RunResult, Side};
+use triceps_sim::simulate::{
+    self as sim, MuscleChoice, Override, SimulateError, SimulationObserver, SimulationSetup,
+};
+use triceps_sim::{Frame, Model, Muscle, Parameters, PostureLibrary, RunResult, Side};
 
 create_exception!(
     _native,
@@ -474,31 +477,50 @@ fn model_inputs(
     Ok((params, library))
 }
 
-fn muscles(name: &str) -> Result<Vec<Muscle>, Fail> {
-    Ok(match name {
-        "soleus" => vec![Muscle::Soleus],
-        "gastrocnemius" => vec![Muscle::Gastrocnemius],
-        "both" => vec![Muscle::Both],
-        "all" => Muscle::ALL.to_vec(),
-        other => {
-            return Err(Fail::Model(format!(
-                "muscle `{other}`: expected soleus, gastrocnemius, both or all"
-            )))
+/// A simulation's error as the Python exception says it: the cause of a parameter,
+/// posture or model error without the command line's flag names.
+fn simulate_fail(e: SimulateError) -> Fail {
+    match e {
+        SimulateError::Parameter { source, .. } | SimulateError::Model { source } => {
+            model_fail(&source)
         }
-    })
+        SimulateError::Postures { path, source } => match &source {
+            triceps_sim::PostureError::Io { .. } => file_only(chain(&source), &path),
+            _ => model_fail(&source),
+        },
+        SimulateError::BuiltinPostures { source } | SimulateError::PostureSet { source, .. } => {
+            model_fail(&source)
+        }
+        SimulateError::UnknownPosture {
+            name,
+            set,
+            available,
+            ..
+        } => Fail::Model(format!(
+            "posture `{name}`: no such posture in set `{set}` (available: {}, or all)",
+            available.join(", ")
+        )),
+        other => model_fail(&other),
+    }
 }
 
-/// `gaitkit simulate --format json`'s report.
-#[derive(Serialize)]
-struct SimulateReport<'a> {
-    runs: &'a [RunResult],
-    claims: Option<Vec<ClaimVerdict>>,
-    postures_file: String,
-    parameters: &'a Parameters,
+/// Checks for Ctrl-C after each run, taking the GIL back for the check.
+struct Interrupts(Option<PyErr>);
+
+impl SimulationObserver for Interrupts {
+    fn run_finished(&mut self, _run: &RunResult, _frames: &[Frame]) -> ControlFlow<()> {
+        match Python::attach(|py| py.check_signals()) {
+            Ok(()) => ControlFlow::Continue(()),
+            Err(e) => {
+                self.0 = Some(e);
+                ControlFlow::Break(())
+            }
+        }
+    }
 }
 
 /// Runs the model: `{"report": <gaitkit simulate --format json>, "tables": [...]}`.
-/// One run at a time with the GIL released; Ctrl-C between runs stops it.
+/// The runs go with the GIL released; Ctrl-C between runs stops them.
 #[pyfunction]
 #[pyo3(signature = (posture_set, muscle, posture, side, set, postures))]
 fn simulate(
@@ -510,72 +532,30 @@ fn simulate(
     set: Vec<(String, String)>,
     postures: Option<PathBuf>,
 ) -> PyResult<String> {
-    let fail = |f: Fail| f.into_py(py);
-    let (params, library) = model_inputs(&set, postures.as_deref()).map_err(fail)?;
-    let pset = library
-        .set(&posture_set)
-        .map_err(|e| fail(model_fail(&e)))?;
-    let chosen = if posture == "all" {
-        pset.postures.clone()
-    } else {
-        match pset.posture(&posture) {
-            Some(p) => vec![p.clone()],
-            None => {
-                return Err(fail(Fail::Model(format!(
-                    "posture `{posture}`: no such posture in set `{}` (available: {}, or all)",
-                    pset.name,
-                    pset.postures
-                        .iter()
-                        .map(|p| p.name.as_str())
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                ))))
-            }
-        }
+    let fail = |e: SimulateError| simulate_fail(e).into_py(py);
+    let setup = SimulationSetup {
+        posture_set,
+        posture,
+        muscles: MuscleChoice::parse(&muscle).map_err(fail)?,
+        side: sim::parse_side(&side).map_err(fail)?,
+        overrides: set.iter().map(|(n, v)| Override::new(n, v)).collect(),
+        postures,
     };
-    let muscles = muscles(&muscle).map_err(fail)?;
-    let side = match side.as_str() {
-        "R" | "r" | "right" => Side::Right,
-        "L" | "l" | "left" => Side::Left,
-        other => {
-            return Err(fail(Fail::Model(format!(
-                "side `{other}`: expected R or L"
-            ))))
-        }
-    };
-    let model = Model::new(params.clone()).map_err(|e| fail(model_fail(&e)))?;
-    let mut runs = Vec::new();
-    for &m in &muscles {
-        for p in &chosen {
-            let r = detached(py, || {
-                model.run(p, m, side).map_err(|e| {
-                    Fail::Model(format!(
-                        "posture `{}` × {} ({}): {}",
-                        p.name,
-                        m.name(),
-                        side.letter(),
-                        chain(&e)
-                    ))
-                })
-            })?;
-            runs.push(r);
-        }
+    let mut interrupts = Interrupts(None);
+    let result = py.detach(|| sim::simulate(&setup, &mut interrupts));
+    if let Some(e) = interrupts.0 {
+        return Err(e);
     }
-    let names: Vec<String> = chosen.iter().map(|p| p.name.clone()).collect();
-    let claims = (muscles.len() == 3)
-        .then(|| claims::evaluate(&runs, &names).ok())
-        .flatten();
-    let mut t = vec![tables::model_table(&runs), tables::runs_table(&runs)];
-    if let Some(c) = &claims {
+    py.check_signals()?;
+    let sim = result.map_err(fail)?;
+    let mut t = vec![
+        tables::model_table(&sim.runs),
+        tables::runs_table(&sim.runs),
+    ];
+    if let Some(c) = &sim.claims {
         t.push(tables::claims_table(c));
     }
-    let report = SimulateReport {
-        runs: &runs,
-        claims,
-        postures_file: library.source.display().to_string(),
-        parameters: &params,
-    };
-    out_json(&report, &t).map_err(fail)
+    out_json(&sim, &t).map_err(|f| f.into_py(py))
 }
 
 /// The model beside the clinic: `{"report": <gaitkit summary --format json>,

@@ -50,6 +50,7 @@ pub mod muscle;
 pub mod params;
 pub mod posture;
 pub mod sensitivity;
+pub mod simulate;
 pub mod spring;
 
 pub use angles::{Angles, Changes};

@@ -68,7 +68,9 @@ pub fn run(args: &SummaryArgs) -> anyhow::Result<ExitCode> {
 /// them side by side.
 pub fn build(args: &SummaryArgs) -> anyhow::Result<(Loaded, SummaryReport)> {
     let loaded = args.input.load()?;
-    let (params, library) = super::simulate::model_inputs(&args.set, args.postures.as_deref())?;
+    let overrides = triceps_sim::simulate::Override::parse_all(&args.set);
+    let (params, library) =
+        triceps_sim::simulate::model_inputs(&overrides, args.postures.as_deref())?;
     let set = library
         .set(&args.posture_set)
         .with_context(|| format!("--posture-set {}", args.posture_set))?;

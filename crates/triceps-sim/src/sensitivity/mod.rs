@@ -20,8 +20,11 @@
 //! summarised together: [`summarize`] depends only on the samples, sorted by index,
 //! so the merge of all slices equals the single run.
 
+pub mod beside;
 pub mod design;
+mod error;
 pub mod ranges;
+pub mod shard;
 pub mod stats;
 
 use std::collections::BTreeMap;
@@ -38,8 +41,13 @@ use crate::muscle::{Muscle, Side};
 use crate::params::Parameters;
 use crate::posture::PostureLibrary;
 
+pub use beside::{Beside, BesideValue, BesideVerdict, ModelValue};
 pub use design::Design;
+pub use error::SensitivityError;
 pub use ranges::{Distribution, Factor, Ranges, RangesError, Target, Value};
+pub use shard::{
+    merge, merge_files, run, Outcome, Progress, ShardSpec, Slice, StudyInputs, StudyOptions,
+};
 
 /// The stance postures the summary's model effect averages over (`gaitkit
 /// summary`: the weight-bearing phases from initial contact to pre-swing).
@@ -377,7 +385,7 @@ fn direction(x: f64) -> i8 {
 }
 
 /// A number or a category name (a discrete factor's range and default).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(untagged)]
 pub enum Scalar {
     Number(f64),
@@ -385,10 +393,10 @@ pub enum Scalar {
 }
 
 /// One factor as the report lists it.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ParameterRow {
     pub name: String,
-    pub distribution: &'static str,
+    pub distribution: String,
     pub low: Scalar,
     pub high: Scalar,
     pub default: Scalar,
@@ -396,12 +404,12 @@ pub struct ParameterRow {
 }
 
 /// One cell: a posture × muscle × angle.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Cell {
     pub posture_set: String,
     pub posture: String,
     pub muscle: Muscle,
-    pub angle: &'static str,
+    pub angle: String,
     /// The change at the defaults (deg); `None` if the default run failed.
     pub default: Option<f64>,
     /// Median and 5 % / 95 % quantiles over the samples that ran this set and
@@ -412,24 +420,24 @@ pub struct Cell {
 }
 
 /// The share of samples in which a claim holds.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ClaimShare {
     pub claim: u8,
     pub share_holding: Option<f64>,
 }
 
 /// The share of samples whose summary variable moves as at the defaults.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct DirectionShare {
-    pub variable: &'static str,
+    pub variable: String,
     pub muscle: Muscle,
     pub share_agreeing: Option<f64>,
 }
 
 /// The band of one summary variable: its mean change over the stance postures.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SummaryBand {
-    pub variable: &'static str,
+    pub variable: String,
     pub muscle: Muscle,
     /// At the defaults of the study's posture set (deg).
     pub default: Option<f64>,
@@ -440,7 +448,7 @@ pub struct SummaryBand {
 }
 
 /// Which kind of sensitivity index.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum IndexKind {
     Prcc,
@@ -449,7 +457,7 @@ pub enum IndexKind {
 }
 
 /// One parameter's influence on one headline output.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct IndexRow {
     /// `<variable>/<muscle>`: the stance mean of a summary variable.
     pub output: String,
@@ -461,7 +469,7 @@ pub struct IndexRow {
 }
 
 /// A run left out of the statistics.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FailedRun {
     pub sample: usize,
     pub posture: String,
@@ -471,7 +479,7 @@ pub struct FailedRun {
 }
 
 /// The result of a study (the JSON contract of `gaitkit sensitivity`).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Report {
     pub samples: usize,
     pub seed: u64,
@@ -482,9 +490,55 @@ pub struct Report {
     pub directions: Vec<DirectionShare>,
     pub indices: Vec<IndexRow>,
     pub failed_runs: Vec<FailedRun>,
-    /// Added to the keys: the band of each summary variable's stance mean
-    /// (what `gaitkit summary` prints as the model's value).
+    /// The band of each summary variable's stance mean (what `gaitkit summary`
+    /// prints as the model's value).
     pub summary_variables: Vec<SummaryBand>,
+}
+
+impl IndexKind {
+    /// The name in the JSON report and the tables.
+    pub fn name(&self) -> &'static str {
+        match self {
+            IndexKind::Prcc => "prcc",
+            IndexKind::FirstOrder => "first_order",
+            IndexKind::TotalOrder => "total_order",
+        }
+    }
+
+    /// The indices a design gives, the one that ranks the parameters first: partial
+    /// rank correlation for LHS; total- then first-order Sobol indices for Saltelli.
+    pub fn of(design: Design) -> &'static [IndexKind] {
+        match design {
+            Design::Lhs => &[IndexKind::Prcc],
+            Design::Sobol => &[IndexKind::TotalOrder, IndexKind::FirstOrder],
+        }
+    }
+}
+
+impl Report {
+    /// The `top` strongest drivers of every headline output (in
+    /// [`headline_outputs`] order): ranked by the magnitude of the design's first
+    /// index kind ([`IndexKind::of`]), each followed by its other kinds' rows.
+    pub fn drivers(&self, top: usize) -> Vec<&IndexRow> {
+        let kinds = IndexKind::of(self.design);
+        let mut out = Vec::new();
+        for (output, _, _) in headline_outputs() {
+            let mut ranked: Vec<&IndexRow> = self
+                .indices
+                .iter()
+                .filter(|i| i.output == output && i.kind == kinds[0])
+                .collect();
+            ranked.sort_by(|a, b| b.value.abs().total_cmp(&a.value.abs()));
+            for row in ranked.into_iter().take(top) {
+                for kind in kinds {
+                    out.extend(self.indices.iter().find(|i| {
+                        i.output == output && i.parameter == row.parameter && i.kind == *kind
+                    }));
+                }
+            }
+        }
+        out
+    }
 }
 
 fn scalar(f: &Factor, x: f64) -> Scalar {
@@ -539,7 +593,7 @@ pub fn summarize(
             };
             ParameterRow {
                 name: f.name.clone(),
-                distribution: f.distribution.name(),
+                distribution: f.distribution.name().to_owned(),
                 low,
                 high,
                 default,
@@ -568,7 +622,7 @@ pub fn summarize(
                         posture_set: d.posture_set.clone(),
                         posture: p.clone(),
                         muscle: m,
-                        angle: name,
+                        angle: (*name).to_owned(),
                         default: def.filter(|r| r.ok()).map(|r| r.changes_deg[a].0),
                         median: q(0.5),
                         p05: q(0.05),
@@ -608,7 +662,7 @@ pub fn summarize(
             means.sort_by(|x, y| x.total_cmp(y));
             let q = |q: f64| (!means.is_empty()).then(|| stats::quantile_sorted(&means, q));
             summary_variables.push(SummaryBand {
-                variable: v,
+                variable: v.to_owned(),
                 muscle: m,
                 default,
                 median: q(0.5),
@@ -616,7 +670,7 @@ pub fn summarize(
                 p95: q(0.95),
             });
             directions.push(DirectionShare {
-                variable: v,
+                variable: v.to_owned(),
                 muscle: m,
                 share_agreeing: match want {
                     Some(w) if !got.is_empty() => {

@@ -1,0 +1,167 @@
+//! `gaitkit sensitivity`: how much each prediction and each of the paper's claims
+//! depends on what the paper did not say. Samples the factors of a ranges file
+//! (`data/sensitivity.toml` by default) by Latin hypercube or Saltelli's design, runs
+//! the whole sweep for every sample on every core, and reports bands, the claims'
+//! and directions' shares, and the drivers of each headline output
+//! (`triceps_sim::sensitivity`).
+//!
+//! `--shard K/M` runs the K-th of M slices of the design and writes a slice file
+//! (JSON); `gaitkit sensitivity merge FILES...` summarises slices into the report,
+//! byte for byte what the unsharded run prints.
+//!
+//! Exit codes: 0 success (failed runs are listed, not errors); 1 bad input (ranges
+//! or posture file, parameter, shard, slice files that do not belong together).
+
+mod beside;
+mod render;
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use anyhow::Context;
+use clap::{Args, Subcommand, ValueEnum};
+use indicatif::ProgressBar;
+use triceps_sim::sensitivity::{self as sens, Design, Outcome, StudyOptions};
+
+use crate::render::Format;
+
+pub use beside::{claims_table_json, read_report, Beside, WithSensitivity};
+pub use render::render;
+
+/// The sampling design.
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DesignArg {
+    /// Latin hypercube; partial rank correlation coefficients.
+    Lhs,
+    /// Saltelli's design (N·(k + 2) samples); Sobol first- and total-order indices.
+    Sobol,
+}
+
+#[derive(Args, Debug)]
+#[command(args_conflicts_with_subcommands = true)]
+pub struct SensitivityArgs {
+    #[command(subcommand)]
+    pub command: Option<SensitivityCommand>,
+    #[command(flatten)]
+    pub run: RunArgs,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum SensitivityCommand {
+    /// Combine the slice files of `--shard` runs into the report.
+    Merge(MergeArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct RunArgs {
+    /// Base samples N (the Saltelli design runs N·(k + 2)).
+    #[arg(long, value_name = "N", default_value_t = 200)]
+    pub samples: usize,
+    /// Seed of the design (and of the bootstrap).
+    #[arg(long, value_name = "S", default_value_t = 1)]
+    pub seed: u64,
+    /// Sampling design.
+    #[arg(long, value_enum, default_value_t = DesignArg::Lhs)]
+    pub design: DesignArg,
+    /// Fix the posture set (drops the ranges file's `ankle_set` factor); without it
+    /// the set is `equinus` and the ankle set is sampled as the file says.
+    #[arg(long, value_name = "NAME")]
+    pub posture_set: Option<String>,
+    /// Ranges file (TOML, the form of data/sensitivity.toml); default: the shipped one.
+    #[arg(long, value_name = "FILE")]
+    pub ranges: Option<PathBuf>,
+    /// Posture file (TOML, the form of data/postures.toml); default: the shipped one.
+    #[arg(long, value_name = "FILE")]
+    pub postures: Option<PathBuf>,
+    /// Override a model parameter for every sample (repeatable), as for `simulate`.
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    pub set: Vec<String>,
+    /// Worker threads (default: every core).
+    #[arg(long, value_name = "T")]
+    pub threads: Option<usize>,
+    /// Run only slice K of M (1 ≤ K ≤ M) and write its slice file (JSON) for
+    /// `sensitivity merge`.
+    #[arg(long, value_name = "K/M")]
+    pub shard: Option<String>,
+    /// Output format (not for --shard, which writes a slice file).
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    pub format: Format,
+    /// Write to this file instead of stdout.
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
+}
+
+#[derive(Args, Debug)]
+pub struct MergeArgs {
+    /// The slice files, all M of them, in any order.
+    #[arg(required = true, value_name = "FILES")]
+    pub files: Vec<PathBuf>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    pub format: Format,
+    /// Write to this file instead of stdout.
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
+}
+
+/// The samples' progress bar on a terminal's stderr.
+struct Bar(ProgressBar);
+
+impl sens::Progress for Bar {
+    fn begin(&self, samples: usize) {
+        self.0.set_length(samples as u64);
+        self.0.set_message("samples");
+    }
+    fn sample_done(&self) {
+        self.0.inc(1);
+    }
+    fn end(&self) {
+        self.0.finish_and_clear();
+    }
+}
+
+pub fn run(args: &SensitivityArgs) -> anyhow::Result<ExitCode> {
+    let (bytes, out) = match &args.command {
+        Some(SensitivityCommand::Merge(m)) => {
+            (render(&sens::merge_files(&m.files)?, m.format)?, &m.out)
+        }
+        None => {
+            let a = &args.run;
+            let options = StudyOptions {
+                samples: a.samples,
+                seed: a.seed,
+                design: match a.design {
+                    DesignArg::Lhs => Design::Lhs,
+                    DesignArg::Sobol => Design::Sobol,
+                },
+                posture_set: a.posture_set.clone(),
+                ranges: a.ranges.clone(),
+                postures: a.postures.clone(),
+                set: a.set.clone(),
+                threads: a.threads,
+                shard: a.shard.clone(),
+            };
+            let bytes = match sens::run(&options, &Bar(super::plot::progress(0)))? {
+                Outcome::Slice(slice) => slice.to_json()?.into_bytes(),
+                Outcome::Report(report) => render(&report, a.format)?,
+            };
+            (bytes, &a.out)
+        }
+    };
+    write_out(out.as_deref(), &bytes)?;
+    Ok(ExitCode::SUCCESS)
+}
+
+fn write_out(out: Option<&Path>, bytes: &[u8]) -> anyhow::Result<()> {
+    match out {
+        Some(p) => std::fs::write(p, bytes).with_context(|| format!("writing {}", p.display())),
+        None => {
+            let stdout = std::io::stdout();
+            let mut o = stdout.lock();
+            o.write_all(bytes)?;
+            o.flush()?;
+            Ok(())
+        }
+    }
+}

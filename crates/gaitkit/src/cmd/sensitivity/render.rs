@@ -1,0 +1,172 @@
+//! The sensitivity report as tables, and in each output format.
+
+use std::io::Write;
+
+use triceps_sim::sensitivity::{self as sens, Design, Report};
+
+use crate::render::{num, to_markdown, to_text, write_csv, Format, Table};
+
+/// A share as a percentage with one decimal.
+pub(super) fn pct(x: Option<f64>) -> String {
+    num(x.map(|v| 100.0 * v), 1)
+}
+
+fn scalar(s: &sens::Scalar) -> String {
+    match s {
+        sens::Scalar::Number(x) => format!("{x}"),
+        sens::Scalar::Text(t) => t.clone(),
+    }
+}
+
+/// Strongest drivers shown per output in the text formats.
+const TOP_DRIVERS: usize = 5;
+
+/// A table of `rows` under `name`, `title` and `header`.
+fn table(
+    name: &str,
+    title: &str,
+    header: &[&str],
+    rows: impl Iterator<Item = Vec<String>>,
+) -> Table {
+    let mut t = Table::new(name, title, header);
+    rows.for_each(|r| t.push_text(r));
+    t
+}
+
+/// The claims' shares as a table.
+pub(super) fn claims(name: &str, title: &str, r: &[sens::ClaimShare]) -> Table {
+    let rows = r
+        .iter()
+        .map(|c| vec![c.claim.to_string(), pct(c.share_holding)]);
+    table(name, title, &["claim", "holding (%)"], rows)
+}
+
+/// The report as tables.
+pub fn tables(r: &Report) -> Vec<Table> {
+    let band = |d: Option<f64>, m: Option<f64>, lo: Option<f64>, hi: Option<f64>| {
+        [num(d, 2), num(m, 2), num(lo, 2), num(hi, 2)]
+    };
+    let study = vec![
+        r.samples.to_string(),
+        r.seed.to_string(),
+        r.design.name().to_owned(),
+        r.parameters.len().to_string(),
+        r.failed_runs.len().to_string(),
+    ];
+    let summary = r.summary_variables.iter().map(|b| {
+        let mut row = vec![b.variable.clone(), b.muscle.name().to_owned()];
+        row.extend(band(b.default, b.median, b.p05, b.p95));
+        row.push(pct(r.share_agreeing(&b.variable, b.muscle)));
+        row
+    });
+    let directions = r.directions.iter().map(|d| {
+        vec![
+            d.variable.clone(),
+            d.muscle.name().to_owned(),
+            pct(d.share_agreeing),
+        ]
+    });
+    let title = match r.design {
+        Design::Lhs => format!("Drivers of each headline output: partial rank correlation (95 % CI), the {TOP_DRIVERS} strongest"),
+        Design::Sobol => format!("Drivers of each headline output: Sobol total-order and first-order indices (95 % bootstrap CI), the {TOP_DRIVERS} largest total-order"),
+    };
+    let drivers = r.drivers(TOP_DRIVERS).into_iter().map(|i| {
+        vec![
+            i.output.clone(),
+            i.parameter.clone(),
+            i.kind.name().to_owned(),
+            num(Some(i.value), 3),
+            num(Some(i.ci_low), 3),
+            num(Some(i.ci_high), 3),
+        ]
+    });
+    let cells = r.cells.iter().map(|c| {
+        let mut row = vec![
+            c.posture_set.clone(),
+            c.posture.clone(),
+            c.muscle.name().to_owned(),
+            c.angle.clone(),
+        ];
+        row.extend(band(c.default, c.median, c.p05, c.p95));
+        row
+    });
+    let parameters = r.parameters.iter().map(|p| {
+        vec![
+            p.name.clone(),
+            p.distribution.clone(),
+            scalar(&p.low),
+            scalar(&p.high),
+            scalar(&p.default),
+            p.reason.clone(),
+        ]
+    });
+    let failed = r.failed_runs.iter().map(|f| {
+        vec![
+            f.sample.to_string(),
+            f.posture.clone(),
+            f.muscle.name().to_owned(),
+            f.reason.clone(),
+        ]
+    });
+    vec![
+        table("study", "Sensitivity study", &["samples (N)", "seed", "design", "factors", "failed runs"], std::iter::once(study)),
+        table(
+            "summary_variables",
+            "Summary variables: mean change over the stance postures (deg), default and 5–95 % band",
+            &["variable", "muscle", "default (deg)", "median (deg)", "p05 (deg)", "p95 (deg)", "direction as default (%)"],
+            summary,
+        ),
+        claims("claims", "The paper's claims: share of samples in which each holds", &r.claims),
+        table(
+            "directions",
+            "Summary variables: share of samples whose direction (stance mean; |change| < 0.05 deg is none) agrees with the default's",
+            &["variable", "muscle", "agreeing (%)"],
+            directions,
+        ),
+        table("indices", &title, &["output", "parameter", "index", "value", "ci low", "ci high"], drivers),
+        table(
+            "cells",
+            "Every cell: change at recoil (deg), default and 5–95 % band",
+            &["posture_set", "posture", "muscle", "angle", "default (deg)", "median (deg)", "p05 (deg)", "p95 (deg)"],
+            cells,
+        ),
+        table("parameters", "Factors", &["name", "distribution", "low", "high", "default", "reason"], parameters),
+        table(
+            "failed_runs",
+            "Runs left out of the statistics (JSON lists each one's parameters)",
+            &["sample", "posture", "muscle", "reason"],
+            failed,
+        ),
+    ]
+}
+
+/// The report in `format`, as bytes.
+pub fn render(r: &Report, format: Format) -> anyhow::Result<Vec<u8>> {
+    let mut out = Vec::new();
+    match format {
+        Format::Json => {
+            serde_json::to_writer_pretty(&mut out, r)?;
+            writeln!(out)?;
+        }
+        Format::Table => {
+            for t in tables(r) {
+                writeln!(out, "{}", to_text(&t))?;
+            }
+        }
+        Format::Markdown => {
+            for t in tables(r) {
+                writeln!(out, "{}", to_markdown(&t))?;
+            }
+        }
+        Format::Csv => {
+            for (i, t) in tables(r).iter().enumerate() {
+                if i > 0 {
+                    writeln!(out)?;
+                }
+                writeln!(out, "# {}", t.name)?;
+                write_csv(t, &mut out)?;
+            }
+        }
+    }
+    Ok(out)
+}

@@ -28,7 +28,6 @@ sed 's/$/\r/' tests/data/cohort_small/legs.csv > "$S/legs_csv/crlf.csv"
 # TOML: the shipped studies and postures, the criteria example of docs/criteria.md.
 cp data/studies/*.toml tests/data/study_designs/*.toml "$S/study_toml/"
 cp data/postures.toml "$S/postures_toml/data.toml"
-cp crates/triceps-sim/data/postures.toml "$S/postures_toml/crate.toml"
 awk '/```toml/{f=1;next}/```/{if(f){exit}}f' docs/criteria.md > "$S/criteria_toml/doc.toml"
 printf 'preset = "none"\n[diagnosis]\nenabled = true\ninclude = ["hemiplegia"]\n' > "$S/criteria_toml/none.toml"
 printf 'preset = "brunner2008"\n[botox]\nmonths = 3\n' > "$S/criteria_toml/preset.toml"

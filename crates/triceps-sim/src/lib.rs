@@ -52,6 +52,7 @@ pub mod posture;
 pub mod sensitivity;
 pub mod simulate;
 pub mod spring;
+pub mod summary_vars;
 
 pub use angles::{Angles, Changes};
 pub use error::{ModelError, PostureError, SimError};

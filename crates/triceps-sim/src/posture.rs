@@ -30,8 +30,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::PostureError;
 
-/// The shipped posture file, embedded at build time.
-pub const BUILTIN_POSTURES: &str = include_str!("../data/postures.toml");
+/// The shipped posture file, the workspace's `data/postures.toml`, embedded at build
+/// time.
+pub const BUILTIN_POSTURES: &str = include_str!("../../../data/postures.toml");
 
 /// How a leg's ankle is set.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]

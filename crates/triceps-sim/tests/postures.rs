@@ -187,9 +187,8 @@ fn more_muscle_work_means_more_plantarflexion_for_soleus() {
     assert!(b.changes_deg.ankle_plantarflexion > a.changes_deg.ankle_plantarflexion + 1.0);
 }
 
-/// The built-in postures are embedded from the crate's own copy (so that the crate
-/// packages on its own); the workspace's shipped `data/postures.toml` must be the same
-/// bytes.
+/// The built-in postures are the workspace's shipped `data/postures.toml`, byte for
+/// byte (the one copy users read and edit).
 #[test]
 fn shipped_postures_file_is_the_embedded_one() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
@@ -197,6 +196,6 @@ fn shipped_postures_file_is_the_embedded_one() {
     assert_eq!(
         shipped,
         triceps_sim::BUILTIN_POSTURES,
-        "data/postures.toml and crates/triceps-sim/data/postures.toml differ: copy one onto the other"
+        "the built-in postures are not data/postures.toml"
     );
 }

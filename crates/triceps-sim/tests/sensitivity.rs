@@ -374,13 +374,13 @@ fn a_failed_run_is_listed_with_its_parameters() {
 }
 
 #[test]
-fn the_crate_copy_of_the_ranges_equals_the_shipped_file() {
-    // The crate embeds crates/triceps-sim/data/sensitivity.toml (so it packages on
-    // its own); the workspace's data/sensitivity.toml must be the same file.
+fn the_builtin_ranges_are_the_shipped_file() {
+    // The crate embeds the workspace's data/sensitivity.toml, the one copy users
+    // read and edit.
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let shipped = std::fs::read_to_string(root.join("../../data/sensitivity.toml")).unwrap();
     assert!(
         shipped == triceps_sim::sensitivity::ranges::BUILTIN_RANGES,
-        "data/sensitivity.toml and crates/triceps-sim/data/sensitivity.toml differ: copy one onto the other"
+        "the built-in ranges are not data/sensitivity.toml"
     );
 }

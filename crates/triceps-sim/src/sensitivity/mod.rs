@@ -49,29 +49,7 @@ pub use shard::{
     merge, merge_files, run, Outcome, Progress, ShardSpec, Slice, StudyInputs, StudyOptions,
 };
 
-/// The stance postures the summary's model effect averages over (`gaitkit
-/// summary`: the weight-bearing phases from initial contact to pre-swing).
-pub const STANCE_POSTURES: [&str; 5] = [
-    "initial_contact",
-    "loading_response",
-    "mid_stance",
-    "late_stance",
-    "preswing",
-];
-
-/// The summary's six proximal variables (model angle names).
-pub const SUMMARY_VARIABLES: [&str; 6] = [
-    "pelvic_retraction",
-    "hip_internal_rotation",
-    "hip_adduction",
-    "hip_extension",
-    "pelvic_obliquity",
-    "pelvic_anterior_tilt",
-];
-
-/// A stance mean smaller than this has no direction (deg; the summary's "no clear
-/// effect").
-pub const NO_EFFECT_DEG: f64 = 0.05;
+pub use crate::summary_vars::{NO_EFFECT_DEG, STANCE_POSTURES, SUMMARY_VARIABLES};
 
 /// Bootstrap resamples of the Sobol indices' confidence intervals.
 pub const BOOTSTRAP_RESAMPLES: usize = 1000;

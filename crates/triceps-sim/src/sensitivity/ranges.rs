@@ -41,9 +41,9 @@ use serde::{Deserialize, Serialize};
 use crate::params::Parameters;
 use crate::posture::{AnkleSetting, PostureLibrary, PostureSet};
 
-/// The shipped ranges file, embedded at build time (the crate's copy of the
-/// workspace's `data/sensitivity.toml`, so the crate packages on its own; tested equal).
-pub const BUILTIN_RANGES: &str = include_str!("../../data/sensitivity.toml");
+/// The shipped ranges file, the workspace's `data/sensitivity.toml`, embedded at
+/// build time.
+pub const BUILTIN_RANGES: &str = include_str!("../../../../data/sensitivity.toml");
 
 /// How a factor is sampled.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]

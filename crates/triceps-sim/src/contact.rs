@@ -13,7 +13,7 @@
 
 use nalgebra::{DVector, Vector3};
 
-use crate::multibody::{Kinematics, Multibody};
+use crate::multibody::{BodyKinematics, Multibody};
 
 /// A point of a body that may touch the floor Z = 0.
 #[derive(Debug, Clone, PartialEq)]
@@ -42,7 +42,7 @@ impl ContactLaw {
     pub fn apply(
         &self,
         mb: &Multibody,
-        k: &Kinematics,
+        k: &BodyKinematics,
         points: &[ContactPoint],
         qf: &mut DVector<f64>,
     ) -> f64 {
@@ -70,7 +70,12 @@ impl ContactLaw {
 
     /// [`ContactLaw::apply`] accumulating the floor's forces into the feet's wrenches
     /// (for [`Multibody::accelerations`]); returns the deepest penetration (m).
-    pub fn add_wrenches(&self, mb: &Multibody, k: &mut Kinematics, points: &[ContactPoint]) -> f64 {
+    pub fn add_wrenches(
+        &self,
+        mb: &Multibody,
+        k: &mut BodyKinematics,
+        points: &[ContactPoint],
+    ) -> f64 {
         let mut deepest: f64 = 0.0;
         for p in points {
             let x = mb.point(k, p.body, &p.local);

@@ -3,7 +3,7 @@
 
 use nalgebra::{DVector, Vector3};
 
-use crate::multibody::{Kinematics, Multibody};
+use crate::multibody::{BodyKinematics, Multibody};
 
 /// Whether a spring can push.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -33,12 +33,12 @@ pub struct SpringDamper {
 
 impl SpringDamper {
     /// Current length (m).
-    pub fn length(&self, mb: &Multibody, k: &Kinematics) -> f64 {
+    pub fn length(&self, mb: &Multibody, k: &BodyKinematics) -> f64 {
         (mb.point(k, self.body_b, &self.point_b) - mb.point(k, self.body_a, &self.point_a)).norm()
     }
 
     /// Add the spring's generalised force to `qf`; returns its tension (N, + pulls).
-    pub fn apply(&self, mb: &Multibody, k: &Kinematics, qf: &mut DVector<f64>) -> f64 {
+    pub fn apply(&self, mb: &Multibody, k: &BodyKinematics, qf: &mut DVector<f64>) -> f64 {
         let xa = mb.point(k, self.body_a, &self.point_a);
         let xb = mb.point(k, self.body_b, &self.point_b);
         let d = xb - xa;
@@ -62,7 +62,7 @@ impl SpringDamper {
 
     /// [`SpringDamper::apply`] accumulating the two point forces into the bodies'
     /// wrenches (for [`Multibody::accelerations`]); returns the tension (N).
-    pub fn add_wrenches(&self, mb: &Multibody, k: &mut Kinematics) -> f64 {
+    pub fn add_wrenches(&self, mb: &Multibody, k: &mut BodyKinematics) -> f64 {
         let xa = mb.point(k, self.body_a, &self.point_a);
         let xb = mb.point(k, self.body_b, &self.point_b);
         let d = xb - xa;
@@ -85,7 +85,7 @@ impl SpringDamper {
     }
 
     /// Stored elastic energy (J); exact for the undamped element.
-    pub fn potential_energy(&self, mb: &Multibody, k: &Kinematics) -> f64 {
+    pub fn potential_energy(&self, mb: &Multibody, k: &BodyKinematics) -> f64 {
         let s = self.length(mb, k) - self.natural_length;
         match self.law {
             SpringLaw::Linear => 0.5 * self.stiffness * s * s,

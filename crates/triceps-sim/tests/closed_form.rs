@@ -7,7 +7,7 @@ use triceps_sim::body::{Body, Shape};
 use triceps_sim::error::SimError;
 use triceps_sim::integrate::{integrate, Event, NoObserver, OdeSystem, StepControl, StopReason};
 use triceps_sim::joint::{Joint, JointKind};
-use triceps_sim::multibody::{Kinematics, Multibody};
+use triceps_sim::multibody::{BodyKinematics, Multibody};
 use triceps_sim::spring::{SpringDamper, SpringLaw};
 
 const G: f64 = 9.81;
@@ -17,7 +17,7 @@ struct Sys {
     mb: Multibody,
     springs: Vec<SpringDamper>,
     gravity: f64,
-    k: Kinematics,
+    k: BodyKinematics,
 }
 
 impl Sys {
@@ -68,7 +68,7 @@ impl OdeSystem for Sys {
 
 /// Event: the pendulum's centre of mass passes below the pivot (x crosses 0).
 struct ComCrossesVertical {
-    k: Kinematics,
+    k: BodyKinematics,
     mb: Multibody,
 }
 impl Event for ComCrossesVertical {
@@ -192,7 +192,7 @@ fn pendulum_large_angle_period() {
 /// Event: the two bodies' separation falls to the spring's natural length.
 struct SeparationAtRest {
     mb: Multibody,
-    k: Kinematics,
+    k: BodyKinematics,
     rest: f64,
 }
 impl Event for SeparationAtRest {

@@ -28,7 +28,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::{Kinematics, Multibody};
+use super::{BodyKinematics, Multibody};
 use crate::joint::{DofMotion, JointKind};
 
 /// A spatial vector (angular; linear).
@@ -130,7 +130,7 @@ impl Multibody {
     /// joint's articulated inertia is not positive definite. Equal to
     /// [`Multibody::solve_mass_rows`] on [`Multibody::mass_matrix_rows`] up to
     /// rounding.
-    pub fn solve_mass_articulated(&self, k: &mut Kinematics, x: &mut [f64]) -> bool {
+    pub fn solve_mass_articulated(&self, k: &mut BodyKinematics, x: &mut [f64]) -> bool {
         self.articulated(k, x, false)
     }
 
@@ -141,11 +141,11 @@ impl Multibody {
     /// [`Multibody::solve_mass_articulated`], in one recursion (each body's net
     /// wrench enters as its bias force instead of being summed over its subtree and
     /// projected on every joint first). `false` as for the solve.
-    pub fn accelerations(&self, k: &mut Kinematics, tau: &mut [f64]) -> bool {
+    pub fn accelerations(&self, k: &mut BodyKinematics, tau: &mut [f64]) -> bool {
         self.articulated(k, tau, true)
     }
 
-    fn articulated(&self, k: &mut Kinematics, x: &mut [f64], wrenches: bool) -> bool {
+    fn articulated(&self, k: &mut BodyKinematics, x: &mut [f64], wrenches: bool) -> bool {
         let r0 = k.origin[0];
         let ab = &mut k.articulated;
         for (i, b) in self.bodies.iter().enumerate() {

@@ -1,0 +1,85 @@
+//! What a run gives: its result (recoil, angle changes, start and end
+//! configurations, statistics), its recorded frames, and the stick-figure segments.
+
+use serde::Serialize;
+
+use crate::angles::{Angles, Changes};
+use crate::integrate::StopReason;
+use crate::muscle::{Muscle, Side};
+
+/// The pose of one body in a configuration.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BodyPose {
+    pub name: String,
+    /// Body-frame origin (its proximal joint centre; the pelvis's centre) in the lab (m).
+    pub origin_m: [f64; 3],
+    /// Centre of mass in the lab (m).
+    pub com_m: [f64; 3],
+    /// Body-to-lab rotation as a unit quaternion (w, x, y, z).
+    pub orientation_wxyz: [f64; 4],
+}
+
+/// A snapshot of the model: time, generalised coordinates and every body's pose.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Configuration {
+    pub time_s: f64,
+    /// Generalised coordinates q (see [`crate::joint`]).
+    pub coordinates: Vec<f64>,
+    pub bodies: Vec<BodyPose>,
+}
+
+/// A body drawn as a line from its proximal to its distal landmark (lab, m).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Segment {
+    pub body: String,
+    pub proximal_m: [f64; 3],
+    pub distal_m: [f64; 3],
+}
+
+/// Counters and extremes of one run.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct RunStats {
+    /// Accepted integration steps.
+    pub steps: u64,
+    pub rejected_steps: u64,
+    /// Evaluations of the equations of motion.
+    pub function_evaluations: u64,
+    /// Deepest floor penetration over all accepted states (m).
+    pub max_penetration_m: f64,
+    /// Least knee flexion of either leg over all accepted states (deg).
+    pub min_knee_flexion_deg: f64,
+    /// Knee flexion of either leg at the end, the lesser (deg).
+    pub end_min_knee_flexion_deg: f64,
+    pub min_step_s: f64,
+    pub max_step_s: f64,
+}
+
+/// The result of one run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunResult {
+    pub posture_set: String,
+    pub posture: String,
+    pub muscle: Muscle,
+    pub side: Side,
+    /// Whether the muscle length reached its new natural length before `t_max_s`.
+    pub recoiled: bool,
+    pub stop_reason: StopReason,
+    /// Time of the reading: the recoil, or `t_max_s` if none (s).
+    pub recoil_time_s: f64,
+    /// End minus start of the nine angles (deg, the paper's signs).
+    pub changes_deg: Changes,
+    /// Angles at the start (deg).
+    pub start_deg: Angles,
+    /// Angles at the reading (deg).
+    pub end_deg: Angles,
+    pub start: Configuration,
+    pub end: Configuration,
+    pub stats: RunStats,
+}
+
+/// One recorded instant of a run, for drawing.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Frame {
+    pub configuration: Configuration,
+    pub angles_deg: Angles,
+}

@@ -50,7 +50,9 @@ pub mod muscle;
 pub mod params;
 pub mod posture;
 pub mod sensitivity;
+pub mod simulate;
 pub mod spring;
+pub mod summary_vars;
 
 pub use angles::{Angles, Changes};
 pub use error::{ModelError, PostureError, SimError};

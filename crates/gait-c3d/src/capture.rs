@@ -21,7 +21,9 @@ pub enum EventKind {
 /// A gait event of one side.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct GaitEvent {
+    /// The side the event belongs to.
     pub side: Side,
+    /// Foot strike or foot off.
     pub kind: EventKind,
     /// Time from the start of the capture (s), `EVENT:TIMES` minutes·60 + seconds.
     pub time_s: f64,
@@ -60,11 +62,19 @@ impl std::fmt::Debug for Capture {
 impl Capture {
     /// Opens and reads a C3D file.
     pub fn open(path: &Path) -> Result<Self, C3dError> {
-        let bytes = std::fs::read(path).map_err(|source| C3dError::Io {
-            path: path.to_owned(),
-            source,
-        })?;
-        Self::from_bytes(path, &bytes)
+        let file = reader::read_path(path)?;
+        Self::from_file(path, file)
+    }
+
+    /// Reads a C3D file from any byte source ([`reader::read_from`]); `name` names it in
+    /// errors and is the capture's path.
+    pub fn from_reader<R: std::io::Read>(
+        name: impl AsRef<Path>,
+        source: R,
+    ) -> Result<Self, C3dError> {
+        let name = name.as_ref();
+        let file = reader::read_from(name, source)?;
+        Self::from_file(name, file)
     }
 
     /// Reads a C3D file held in memory; `path` names it in errors.

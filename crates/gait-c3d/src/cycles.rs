@@ -6,6 +6,7 @@ use crate::capture::{EventKind, GaitEvent, Side};
 /// A gait cycle in stored-frame indices (0-based into the stored frames).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 pub struct Cycle {
+    /// The side of the cycle.
     pub side: Side,
     /// Index of the opening foot strike.
     pub start: usize,
@@ -43,8 +44,11 @@ pub enum SkipReason {
     /// An angle column has a missing sample inside the cycle (column, first capture
     /// frame missing, number of frames missing).
     Gap {
+        /// The angle column.
         column: &'static str,
+        /// The first capture frame missing.
         frame: i64,
+        /// How many frames are missing.
         missing: usize,
     },
 }
@@ -82,11 +86,13 @@ impl std::fmt::Display for SkipReason {
 /// A foot-strike pair that was not turned into a cycle.
 #[derive(Debug, Clone, PartialEq, Eq, serde::Serialize)]
 pub struct Skipped {
+    /// The side of the skipped pair.
     pub side: Side,
     /// Capture frame of the opening foot strike.
     pub start_frame: i64,
     /// Capture frame of the closing foot strike.
     pub end_frame: i64,
+    /// Why the pair is no cycle.
     pub reason: SkipReason,
 }
 

@@ -84,7 +84,9 @@ pub const THRESHOLD_SD: f64 = 3.0;
 /// Whether the muscle is active in terminal swing.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 pub enum Activity {
+    /// Terminal-swing mean above the threshold.
     Active,
+    /// Terminal-swing mean at or below the threshold.
     Quiet,
 }
 
@@ -101,6 +103,7 @@ pub struct TerminalSwing {
     pub baseline_sd: f64,
     /// `baseline_mean + 3·baseline_sd`.
     pub threshold: f64,
+    /// Whether the terminal-swing mean is above the threshold.
     pub activity: Activity,
 }
 

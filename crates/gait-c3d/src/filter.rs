@@ -80,11 +80,22 @@ impl C {
 #[non_exhaustive]
 pub enum Band {
     /// Below the cutoff (Hz).
-    LowPass { cutoff_hz: f64 },
+    LowPass {
+        /// The cutoff (Hz).
+        cutoff_hz: f64,
+    },
     /// Above the cutoff (Hz).
-    HighPass { cutoff_hz: f64 },
+    HighPass {
+        /// The cutoff (Hz).
+        cutoff_hz: f64,
+    },
     /// Between the two edges (Hz); `low_hz < high_hz`.
-    BandPass { low_hz: f64, high_hz: f64 },
+    BandPass {
+        /// The low edge (Hz).
+        low_hz: f64,
+        /// The high edge (Hz).
+        high_hz: f64,
+    },
 }
 
 /// Why a filter cannot be designed or applied.
@@ -94,21 +105,37 @@ pub enum FilterError {
     /// A critical frequency is not inside (0, fs/2).
     #[error("critical frequency {frequency_hz} Hz must be inside (0, {nyquist_hz}) Hz (the Nyquist frequency of {rate_hz} Hz sampling)")]
     Frequency {
+        /// The critical frequency (Hz).
         frequency_hz: f64,
+        /// Half the sampling rate (Hz).
         nyquist_hz: f64,
+        /// The sampling rate (Hz).
         rate_hz: f64,
     },
     /// Band edges in the wrong order.
     #[error(
         "band-pass edges {low_hz} Hz and {high_hz} Hz: the low edge must be below the high edge"
     )]
-    BandOrder { low_hz: f64, high_hz: f64 },
+    BandOrder {
+        /// The low edge (Hz).
+        low_hz: f64,
+        /// The high edge (Hz).
+        high_hz: f64,
+    },
     /// Order 0 or above 8 (ba form loses precision beyond that).
     #[error("filter order {order}: must be 1 to 8")]
-    Order { order: usize },
+    Order {
+        /// The order given.
+        order: usize,
+    },
     /// The signal is not longer than the padding `filtfilt` needs.
     #[error("signal of {len} samples is too short: filtfilt pads {padlen} samples at each end and needs more than that")]
-    TooShort { len: usize, padlen: usize },
+    TooShort {
+        /// The signal's length (samples).
+        len: usize,
+        /// The padding at each end (samples).
+        padlen: usize,
+    },
 }
 
 /// A digital Butterworth filter in transfer-function form (`b`, `a`, with `a[0] = 1`).

@@ -34,15 +34,20 @@ pub struct ImportOptions {
 /// Where the patient id came from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 pub enum Source {
+    /// Given by the caller (`ImportOptions::patient_id`).
     Option,
+    /// The file's `SUBJECTS:NAMES`.
     File,
+    /// The file name without its extension.
     FileName,
 }
 
 /// One side's EMG: the channel and each cycle's terminal-swing figures.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct SideEmg {
+    /// The side the channel is for.
     pub side: Side,
+    /// The channel as `ANALOG:LABELS` names it.
     pub channel: String,
     /// `ANALOG:UNITS` of the channel (e.g. `V`).
     pub unit: String,
@@ -58,17 +63,25 @@ pub struct SideEmg {
 /// A file imported.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct FileImport {
+    /// The file.
     pub path: PathBuf,
+    /// The patient id (see `patient_source`).
     pub patient_id: String,
+    /// Where the patient id came from.
     pub patient_source: Source,
+    /// The visit date (ISO `YYYY-MM-DD`).
     pub visit_date: String,
     /// The condition given for the file (`ImportOptions::condition`).
     pub condition: Option<String>,
+    /// Point frame rate (Hz).
     pub point_rate_hz: f64,
+    /// The capture frame number of the first stored frame.
     pub first_frame: i64,
+    /// Frames stored.
     pub frames: usize,
     /// Left then right.
     pub sides: Vec<SideCycles>,
+    /// The EMG of each named channel, in the order given.
     pub emg: Vec<SideEmg>,
     /// Spatiotemporal parameters of every cycle the events give, left then right.
     pub spatiotemporal: Vec<CycleSpatiotemporal>,
@@ -303,12 +316,19 @@ fn side_emg(
 /// One leg's EMG summary over all its cycles (all files of that patient, side and visit).
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct LegEmg {
+    /// The patient id.
     pub patient_id: String,
+    /// The side.
     pub side: Side,
+    /// The visit date (ISO).
     pub visit_date: String,
+    /// The condition, if the import gave conditions.
     pub condition: Option<String>,
+    /// The EMG channel (of the leg's first file).
     pub channel: String,
+    /// The channel's unit (the first file that gives one).
     pub unit: String,
+    /// Every cycle's terminal-swing figures, file by file.
     pub cycles: Vec<TerminalSwing>,
     /// Files of this leg whose EMG could not be used, with the reason.
     pub problems: Vec<String>,

@@ -1,7 +1,7 @@
 //! What `gaitkit c3d-info` shows of a file, and the wide CSV of `gaitkit c3d-export`.
 
 use std::io::Write;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use serde::ser::{SerializeMap, SerializeSeq};
 use serde::{Serialize, Serializer};
@@ -29,7 +29,7 @@ pub fn file_events(file: &C3dFile) -> (Vec<FileEvent>, Vec<Warning>) {
     let rate = file.points.rate;
     let frame = |t: f64| -> i64 {
         if rate > 0.0 && t.is_finite() {
-            // Saturating: an event far beyond any capture never wraps (issue 14).
+            // Saturating: an event far beyond any capture never wraps.
             ((t * rate).round() as i64).saturating_add(1)
         } else {
             0
@@ -93,19 +93,80 @@ pub fn file_events(file: &C3dFile) -> (Vec<FileEvent>, Vec<Warning>) {
 /// The summary `gaitkit c3d-info` prints for one file.
 #[derive(Debug, Serialize)]
 pub struct FileInfo<'a> {
+    /// The path as given.
     pub file: String,
+    /// `Intel`, `DEC` or `MIPS`.
     pub processor: &'static str,
+    /// Point frame rate (Hz).
     pub point_rate_hz: f64,
     /// The header's first frame, 1-based as stored.
     pub first_frame: u16,
     /// The number of frames stored.
     pub frames: usize,
+    /// The point labels.
     pub points: Vec<String>,
+    /// Analog sample rate (Hz).
     pub analog_rate_hz: f64,
+    /// The analog channel labels.
     pub analogs: Vec<String>,
+    /// The events ([`file_events`]).
     pub events: Vec<FileEvent>,
+    /// Every parameter.
     pub parameters: Parameters<'a>,
+    /// What the reader tolerated, and a malformed `EVENT` group.
     pub warnings: Vec<String>,
+}
+
+impl FileInfo<'_> {
+    /// How many parameters the file holds, over all groups.
+    pub fn parameter_count(&self) -> usize {
+        self.parameters
+            .0
+            .groups
+            .iter()
+            .map(|g| g.parameters.len())
+            .sum()
+    }
+}
+
+/// What `gaitkit c3d-info` shows of one file: its summary, or why it could not be read.
+#[derive(Debug, Serialize)]
+#[serde(untagged)]
+pub enum InfoEntry<'a> {
+    /// The file was read.
+    Read(FileInfo<'a>),
+    /// The file could not be read.
+    Refused {
+        /// The path as given.
+        file: String,
+        /// The error (without its causes).
+        error: String,
+    },
+}
+
+/// Reads every file; one that cannot be read does not stop the others. In the order
+/// given, except that a path given twice is shown twice at its first place.
+pub fn read_all(paths: &[PathBuf]) -> Vec<(&Path, Result<C3dFile, C3dError>)> {
+    let first = |p: &PathBuf| paths.iter().position(|x| x == p).unwrap_or(usize::MAX);
+    let mut order: Vec<usize> = (0..paths.len()).collect();
+    order.sort_by_key(|&i| first(&paths[i]));
+    order
+        .into_iter()
+        .map(|i| (paths[i].as_path(), crate::reader::read_path(&paths[i])))
+        .collect()
+}
+
+/// The entries of files read by [`read_all`], in its order.
+pub fn info_entries<'a>(read: &'a [(&Path, Result<C3dFile, C3dError>)]) -> Vec<InfoEntry<'a>> {
+    read.iter()
+        .map(|(path, r)| match r {
+            Ok(f) => InfoEntry::Read(file_info(path, f)),
+            Err(e) => InfoEntry::Refused {
+                file: path.display().to_string(),
+                error: e.to_string(),
+            },
+        })
+        .collect()
 }
 
 /// The parameter section as JSON: `{GROUP: {NAME: value}}` in file order; a value is a

@@ -144,6 +144,7 @@ struct SideSeries {
 /// A normalised gait cycle: 101 samples of each column.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct NormalisedCycle {
+    /// The cycle in stored frames and capture frames.
     pub cycle: Cycle,
     /// `foot_off_pct`: the foot off's position in the cycle (%).
     pub foot_off_pct: f64,
@@ -161,8 +162,11 @@ pub struct NormalisedCycle {
 /// The cycles of one side of one capture.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct SideCycles {
+    /// The side.
     pub side: Side,
+    /// The cycles imported, in time order.
     pub cycles: Vec<NormalisedCycle>,
+    /// The foot-strike pairs skipped, with the reason.
     pub skipped: Vec<Skipped>,
     /// The point labels used for each output (angle sources first, then moment, power).
     pub labels: Vec<String>,
@@ -361,7 +365,9 @@ pub fn side_cycles_with(
 /// One trial's identity in the kinematics table.
 #[derive(Debug, Clone, PartialEq, Eq, Hash)]
 pub struct TrialKey {
+    /// The patient id.
     pub patient_id: String,
+    /// The side.
     pub side: Side,
     /// ISO date of the gait analysis.
     pub visit_date: String,

@@ -29,11 +29,16 @@ pub enum MergeStatus {
 pub struct LegMerge {
     /// 1-based row of the legs table (header = row 1).
     pub row: usize,
+    /// The leg's patient id.
     pub patient_id: String,
+    /// `L` or `R`.
     pub side: String,
+    /// The visit date as written.
     pub visit_date: String,
     #[serde(skip_serializing_if = "Option::is_none")]
+    /// The condition, when the tables have a condition column.
     pub condition: Option<String>,
+    /// What the merge did.
     pub status: MergeStatus,
     /// The legs table's value before, as written (empty when absent).
     pub before: String,
@@ -46,10 +51,15 @@ pub struct LegMerge {
 /// The merged legs table, ready to write, and the per-leg account.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Merged {
+    /// The legs table read.
     pub legs_file: PathBuf,
+    /// The EMG fragment read.
     pub emg_file: PathBuf,
+    /// The merged table's header (the legs table's, with `mg_terminal_swing` added when absent).
     pub header: Vec<String>,
+    /// The merged table's rows, in the legs table's order.
     pub rows: Vec<Vec<String>>,
+    /// What the merge did to each leg, in the legs table's order.
     pub legs: Vec<LegMerge>,
 }
 
@@ -312,4 +322,77 @@ pub fn write_merged<W: std::io::Write>(
     }
     w.flush().map_err(|e| err(e.into()))?;
     Ok(())
+}
+
+impl Merged {
+    /// How many legs the merge gave `status`.
+    pub fn count(&self, status: MergeStatus) -> usize {
+        self.legs.iter().filter(|l| l.status == status).count()
+    }
+}
+
+/// An error of [`merge_emg_to`].
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum MergeError {
+    /// The output is one of the inputs: merging would overwrite what it reads.
+    #[error("{}: is an input; write the merged table to a new file", out.display())]
+    OutIsInput {
+        /// The output as given.
+        out: PathBuf,
+    },
+    /// The tables cannot be merged ([`merge_emg`]'s errors).
+    #[error(transparent)]
+    Merge(Box<C3dError>),
+    /// The output could not be created.
+    #[error("creating {}", path.display())]
+    Create {
+        /// The output.
+        path: PathBuf,
+        /// The I/O error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// The merged table could not be written.
+    #[error("writing {}", path.display())]
+    Write {
+        /// The output.
+        path: PathBuf,
+        /// The writer's error.
+        #[source]
+        source: Box<C3dError>,
+    },
+}
+
+/// Whether `out` (which need not exist yet) names the file `input`: both resolved
+/// (symlinks, `..`), `out` through its folder.
+fn is_same_file(input: &Path, out: &Path) -> bool {
+    let resolved_out = out
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."))
+        .canonicalize()
+        .map(|d| d.join(out.file_name().unwrap_or_default()));
+    matches!((input.canonicalize(), resolved_out), (Ok(a), Ok(b)) if a == b)
+}
+
+/// `gaitkit legs merge` in one call: merges the EMG fragment at `emg` into the legs
+/// table at `legs` ([`merge_emg`]) and writes the merged table to `out`, which may not
+/// be one of the inputs. Nothing is written when the merge fails.
+pub fn merge_emg_to(legs: &Path, emg: &Path, out: &Path) -> Result<Merged, MergeError> {
+    if [legs, emg].iter().any(|input| is_same_file(input, out)) {
+        return Err(MergeError::OutIsInput {
+            out: out.to_owned(),
+        });
+    }
+    let merged = merge_emg(legs, emg).map_err(|e| MergeError::Merge(Box::new(e)))?;
+    let f = std::fs::File::create(out).map_err(|source| MergeError::Create {
+        path: out.to_owned(),
+        source,
+    })?;
+    write_merged(std::io::BufWriter::new(f), &merged, out).map_err(|source| MergeError::Write {
+        path: out.to_owned(),
+        source: Box::new(source),
+    })?;
+    Ok(merged)
 }

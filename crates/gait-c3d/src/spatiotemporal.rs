@@ -21,24 +21,40 @@ use crate::error::C3dError;
 use crate::labels::{choices, find_with, LabelChoice, Match};
 
 /// The spatiotemporal parameters of one cycle; `None` where an event or marker sample
-/// the definition needs is missing.
+/// the definition needs is missing. Symbols as in the module's documentation.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct CycleSpatiotemporal {
+    /// The side of the cycle.
     pub side: Side,
-    /// Capture frames of the opening and closing foot strikes.
+    /// Capture frame of the opening foot strike.
     pub start_frame: i64,
+    /// Capture frame of the closing foot strike.
     pub end_frame: i64,
+    /// Stride time `(b − a)/r` (s).
     pub stride_time_s: f64,
+    /// Cadence `120 / stride time` (steps/min: two steps a stride).
     pub cadence_steps_per_min: f64,
+    /// The side's foot off (% of the cycle).
     pub foot_off_pct: f64,
+    /// The opposite side's first foot off inside the cycle (% of the cycle).
     pub opposite_foot_off_pct: Option<f64>,
+    /// The opposite side's first foot strike inside the cycle (% of the cycle).
     pub opposite_foot_contact_pct: Option<f64>,
+    /// Step time `(b − ofs)/r` (s).
     pub step_time_s: Option<f64>,
+    /// Single support `(ofs − ofo)/r` (s).
     pub single_support_s: Option<f64>,
+    /// Double support `((ofo − a) + (fo − ofs))/r` (s).
     pub double_support_s: Option<f64>,
+    /// Stride length: the distance of the side's toe marker from `a` to `b` (m).
     pub stride_length_m: Option<f64>,
+    /// Step length: the side's toe at `b` minus the opposite toe at `ofs`, along the
+    /// stride direction (m).
     pub step_length_m: Option<f64>,
+    /// Walking speed: stride length / stride time (m/s).
     pub walking_speed_m_s: Option<f64>,
+    /// Step width: the distance of the opposite heel at `ofs` from the line of the
+    /// side's heel from `a` to `b` (m).
     pub step_width_m: Option<f64>,
 }
 
@@ -218,9 +234,13 @@ pub fn side_spatiotemporal_with(
 /// One value of Nexus's `ANALYSIS` group.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct AnalysisValue {
+    /// `ANALYSIS:CONTEXTS` (`Left`, `Right`).
     pub context: String,
+    /// `ANALYSIS:NAMES` (e.g. `Cadence`).
     pub name: String,
+    /// `ANALYSIS:UNITS`.
     pub unit: String,
+    /// `ANALYSIS:VALUES`.
     pub value: f64,
 }
 

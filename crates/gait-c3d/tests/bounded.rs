@@ -1,5 +1,5 @@
-//! Issue 14, item 2: every count or size read from a C3D file is checked against the
-//! file before anything is allocated, and no arithmetic on header fields wraps.
+//! Every count or size read from a C3D file is checked against the file before
+//! anything is allocated, and no arithmetic on header fields wraps.
 //!
 //! The five crash classes found against c3dio 0.8, each on a file built in the test
 //! (tests/support/build.rs), give a clean error or a correct read: a valid file with ≥ 53

@@ -12,7 +12,8 @@
 
 use std::path::{Path, PathBuf};
 
-use gait_c3d::{import_file, write_table, C3dError, FileImport, ImportOptions};
+use gait_c3d::batch::{BatchError, BatchImport, Unreadable};
+use gait_c3d::{C3dError, ImportOptions};
 use gait_study::{tables, AnalysisOverrides, Clinic, DataNote, Naming, Study, Table};
 use gaitstats::analysis::{self, CurvesConfig};
 use gaitstats::stats::{Alpha, Variance};
@@ -648,13 +649,7 @@ fn read_c3d<'py>(
     usize,
 )> {
     let r = detached(py, move || {
-        let bytes = std::fs::read(&path).map_err(|e| {
-            file_only(
-                format!("{}: cannot read the file: {e}", path.display()),
-                &path,
-            )
-        })?;
-        let file = gait_c3d::reader::read(&path, &bytes).map_err(|e| c3d_fail(&e, &path))?;
+        let file = gait_c3d::reader::read_path(&path).map_err(|e| c3d_fail(&e, &path))?;
         let internal = |e: serde_json::Error| Fail::Study(format!("internal: {e}"));
         let info =
             serde_json::to_string(&gait_c3d::info::file_info(&path, &file)).map_err(internal)?;
@@ -708,24 +703,49 @@ fn f64s_bytes(v: &[f64]) -> Vec<u8> {
     v.iter().flat_map(|x| x.to_ne_bytes()).collect()
 }
 
-fn collect_c3d(dir: &Path, out: &mut Vec<PathBuf>) -> Result<(), Fail> {
-    let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)
-        .and_then(|rd| rd.map(|e| e.map(|e| e.path())).collect())
-        .map_err(|e| file_only(format!("reading directory {}: {e}", dir.display()), dir))?;
-    entries.sort();
-    for p in entries {
-        if p.is_dir() {
-            collect_c3d(&p, out)?;
-        } else if p.extension().is_some_and(|e| e.eq_ignore_ascii_case("c3d")) {
-            out.push(p);
-        }
+/// A batch import's error as the Python exception: a file, folder or manifest cell it
+/// names is an `InputError` pointing there; the rest are `StudyError`s.
+fn batch_fail(e: BatchError) -> Fail {
+    let message = chain(&e);
+    match e {
+        BatchError::Read(inner) => c3d_fail(&inner, inner.path()),
+        BatchError::Dir { path, .. }
+        | BatchError::ManifestOpen { path, .. }
+        | BatchError::ManifestHeader { path, .. } => file_only(message, &path),
+        BatchError::ManifestRow { path, row, .. } => Fail::Input {
+            message,
+            file: Some(path.display().to_string()),
+            row: Some(row),
+            column: None,
+            value: None,
+        },
+        BatchError::ManifestCondition { path, row, source } => Fail::Input {
+            message,
+            file: Some(path.display().to_string()),
+            row: Some(row),
+            column: Some("condition".into()),
+            value: Some(source.value),
+        },
+        BatchError::Manifest {
+            path,
+            row,
+            column,
+            value,
+            ..
+        } => Fail::Input {
+            message,
+            file: Some(path.display().to_string()),
+            row,
+            column,
+            value,
+        },
+        _ => Fail::Study(message),
     }
-    Ok(())
 }
 
 /// Imports C3D files (and directories searched for `*.c3d`) into the kinematics table,
-/// as CSV (`gaitkit import-c3d --strict --out`); the first file that cannot be read
-/// raises.
+/// as CSV (`gaitkit import-c3d --strict --out`): the same batch import, so the same
+/// rules; the first file that cannot be read raises.
 #[pyfunction]
 #[pyo3(signature = (inputs, patient, visit_date))]
 fn import_c3d<'py>(
@@ -742,44 +762,20 @@ fn import_c3d<'py>(
                 )));
             }
         }
-        let options = ImportOptions {
-            patient_id: patient,
-            visit_date,
-            ..Default::default()
+        let request = BatchImport {
+            inputs,
+            manifest: None,
+            options: ImportOptions {
+                patient_id: patient,
+                visit_date,
+                ..Default::default()
+            },
+            unreadable: Unreadable::Stop,
         };
-        let mut paths = Vec::new();
-        for input in &inputs {
-            if input.is_dir() {
-                collect_c3d(input, &mut paths)?;
-            } else {
-                paths.push(input.clone());
-            }
-        }
-        if paths.is_empty() {
-            return Err(Fail::Study(format!("no .c3d files in {inputs:?}")));
-        }
-        let files = paths
-            .iter()
-            .map(|p| import_file(p, &options).map_err(|e| c3d_fail(&e, p)))
-            .collect::<Result<Vec<FileImport>, Fail>>()?;
-        let rows: Vec<_> = files.iter().flat_map(FileImport::trials).collect();
-        for (i, (k, _)) in rows.iter().enumerate() {
-            if rows[..i].iter().any(|(o, _)| {
-                o.patient_id == k.patient_id
-                    && o.side == k.side
-                    && o.visit_date == k.visit_date
-                    && o.trial == k.trial
-            }) {
-                return Err(Fail::Study(format!(
-                    "trial {} of patient {} side {} appears twice (two files with the same name for one leg)",
-                    k.trial,
-                    k.patient_id,
-                    k.side.letter()
-                )));
-            }
-        }
+        let batch = request.import().map_err(batch_fail)?;
         let mut buf = Vec::new();
-        write_table(&mut buf, &rows, Path::new("<memory>"))
+        batch
+            .write_kinematics(&mut buf, Path::new("<memory>"))
             .map_err(|e| Fail::Study(format!("internal: writing the table: {}", chain(&e))))?;
         Ok(buf)
     })?;

@@ -8,8 +8,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Args, ValueEnum};
-use gait_c3d::info::{file_info, FileInfo};
-use gait_c3d::reader;
+use gait_c3d::info::{info_entries, read_all, InfoEntry};
 
 use crate::render::{print_json, print_tables, Format, Table};
 
@@ -33,50 +32,14 @@ pub struct C3dInfoArgs {
     pub format: InfoFormat,
 }
 
-#[derive(serde::Serialize)]
-#[serde(untagged)]
-enum Entry<'a> {
-    Read(FileInfo<'a>),
-    Refused { file: String, error: String },
-}
-
 pub fn run(args: &C3dInfoArgs) -> anyhow::Result<ExitCode> {
-    let mut read = Vec::new();
-    let mut refused = Vec::new();
-    for path in &args.files {
-        let result = match std::fs::read(path) {
-            Ok(bytes) => reader::read(path, &bytes),
-            Err(source) => Err(gait_c3d::C3dError::Io {
-                path: path.clone(),
-                source,
-            }),
-        };
-        match result {
-            Ok(file) => read.push((path, file)),
-            Err(e) => refused.push((path, e.to_string())),
-        }
-    }
-    let code = if refused.is_empty() {
+    let read = read_all(&args.files);
+    let code = if read.iter().all(|(_, r)| r.is_ok()) {
         ExitCode::SUCCESS
     } else {
         ExitCode::from(1)
     };
-    // File order as given, read or not.
-    let mut entries: Vec<(usize, Entry)> = read
-        .iter()
-        .map(|(p, f)| (position(args, p), Entry::Read(file_info(p, f))))
-        .chain(refused.iter().map(|(p, e)| {
-            (
-                position(args, p),
-                Entry::Refused {
-                    file: p.display().to_string(),
-                    error: e.clone(),
-                },
-            )
-        }))
-        .collect();
-    entries.sort_by_key(|(i, _)| *i);
-    let entries: Vec<Entry> = entries.into_iter().map(|(_, e)| e).collect();
+    let entries = info_entries(&read);
     match args.format {
         InfoFormat::Json => print_json(&entries)?,
         InfoFormat::Table => {
@@ -117,14 +80,7 @@ pub fn run(args: &C3dInfoArgs) -> anyhow::Result<ExitCode> {
             };
             for e in &entries {
                 match e {
-                    Entry::Read(i) => {
-                        let params: usize = i
-                            .parameters
-                            .0
-                            .groups
-                            .iter()
-                            .map(|g| g.parameters.len())
-                            .sum();
+                    InfoEntry::Read(i) => {
                         files.push_text(vec![
                             short(&i.file),
                             i.processor.to_owned(),
@@ -136,14 +92,14 @@ pub fn run(args: &C3dInfoArgs) -> anyhow::Result<ExitCode> {
                             i.analogs.len().to_string(),
                             i.events.len().to_string(),
                             i.parameters.0.groups.len().to_string(),
-                            params.to_string(),
+                            i.parameter_count().to_string(),
                             i.warnings.len().to_string(),
                         ]);
                         for w in &i.warnings {
                             warnings.push_text(vec![short(&i.file), w.clone()]);
                         }
                     }
-                    Entry::Refused { file, error } => {
+                    InfoEntry::Refused { file, error } => {
                         errors.push_text(vec![short(file), error.clone()])
                     }
                 }
@@ -159,8 +115,4 @@ pub fn run(args: &C3dInfoArgs) -> anyhow::Result<ExitCode> {
         }
     }
     Ok(code)
-}
-
-fn position(args: &C3dInfoArgs, p: &PathBuf) -> usize {
-    args.files.iter().position(|x| x == p).unwrap_or(usize::MAX)
 }

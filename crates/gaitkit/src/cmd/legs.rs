@@ -4,9 +4,8 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use anyhow::Context;
 use clap::{Args, Subcommand};
-use gait_c3d::merge::{merge_emg, write_merged, MergeStatus, Merged};
+use gait_c3d::merge::{merge_emg_to, MergeError, MergeStatus, Merged};
 
 use crate::render::{print_json, print_tables, Format, Table};
 
@@ -46,29 +45,14 @@ pub fn run(args: &LegsArgs) -> anyhow::Result<ExitCode> {
 }
 
 fn merge(args: &MergeArgs) -> anyhow::Result<ExitCode> {
-    for input in [&args.legs, &args.emg] {
-        if let (Ok(a), Ok(b)) = (
-            input.canonicalize(),
-            args.out
-                .parent()
-                .filter(|p| !p.as_os_str().is_empty())
-                .unwrap_or(std::path::Path::new("."))
-                .canonicalize()
-                .map(|d| d.join(args.out.file_name().unwrap_or_default())),
-        ) {
-            if a == b {
-                anyhow::bail!(
-                    "--out {}: is an input; write the merged table to a new file",
-                    args.out.display()
-                );
-            }
+    let merged = match merge_emg_to(&args.legs, &args.emg, &args.out) {
+        Ok(m) => m,
+        Err(e @ MergeError::OutIsInput { .. }) => anyhow::bail!("--out {e}"),
+        Err(MergeError::Merge(e)) => {
+            return Err(anyhow::Error::new(*e).context("merging the EMG into the legs table"))
         }
-    }
-    let merged = merge_emg(&args.legs, &args.emg).context("merging the EMG into the legs table")?;
-    let f = std::fs::File::create(&args.out)
-        .with_context(|| format!("creating {}", args.out.display()))?;
-    write_merged(std::io::BufWriter::new(f), &merged, &args.out)
-        .with_context(|| format!("writing {}", args.out.display()))?;
+        Err(e) => return Err(e.into()),
+    };
     match args.format {
         Format::Json => print_json(&merged.legs)?,
         f => print_tables(&[account(&merged, &args.out)], f, None)?,
@@ -77,7 +61,7 @@ fn merge(args: &MergeArgs) -> anyhow::Result<ExitCode> {
 }
 
 fn account(m: &Merged, out: &std::path::Path) -> Table {
-    let count = |s: MergeStatus| m.legs.iter().filter(|l| l.status == s).count();
+    let count = |s: MergeStatus| m.count(s);
     let mut t = Table::new(
         "legs_merge",
         &format!(

@@ -20,7 +20,6 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod cmd;
-mod figures;
 mod render;
 
 #[derive(Parser, Debug)]

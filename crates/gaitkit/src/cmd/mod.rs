@@ -1,6 +1,7 @@
 //! One module per subcommand: its clap arguments, their validation, and `run`.
 
 pub mod analyze;
+pub mod args;
 pub mod c3d_export;
 pub mod c3d_info;
 pub mod cohort;

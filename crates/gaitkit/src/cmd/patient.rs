@@ -28,12 +28,12 @@ use gaitstats::normative::NormativeSet;
 use gaitstats::{Column, Kinematics, LegCurves, LegKey, LegRecord, LegsTable, Side};
 
 use super::input::{NormativeArgs, SAMPLE_LEGS};
-use super::report::{esc, html_table};
-use crate::figures::curves::{normal_label, NormalBand};
-use crate::figures::patient::{
+use gait_pages::figures::curves::{normal_label, NormalBand};
+use gait_pages::figures::patient::{
     LegSeries, MapFigure, MapGroup, PatientPanel, LEFT_COLOUR, RIGHT_COLOUR,
 };
-use crate::figures::{self, NORMAL_COLOUR};
+use gait_pages::figures::{self, NORMAL_COLOUR};
+use gait_pages::html::{escape as esc, table as html_table};
 use crate::render::{num, Table};
 use gait_study::table::Cell;
 
@@ -507,7 +507,7 @@ impl Page<'_> {
     }
 
     fn legend(&self) -> String {
-        let line = |colour: plotters::style::RGBColor, dashed: bool| {
+        let line = |colour: (u8, u8, u8), dashed: bool| {
             format!(
                 "<svg width=\"34\" height=\"12\" aria-hidden=\"true\"><line x1=\"1\" y1=\"6\" x2=\"33\" y2=\"6\" \
                  stroke=\"rgb({},{},{})\" stroke-width=\"2.5\"{}/></svg>",
@@ -521,8 +521,8 @@ impl Page<'_> {
         let _ = write!(
             s,
             "<span>{} left</span><span>{} right</span>",
-            line(LEFT_COLOUR, false),
-            line(RIGHT_COLOUR, false)
+            line((LEFT_COLOUR.0, LEFT_COLOUR.1, LEFT_COLOUR.2), false),
+            line((RIGHT_COLOUR.0, RIGHT_COLOUR.1, RIGHT_COLOUR.2), false)
         );
         if self.visits.len() > 1 {
             for i in 0..self.visits.len() {
@@ -530,7 +530,7 @@ impl Page<'_> {
                     s,
                     "<span>{} {}</span>",
                     line(
-                        plotters::style::RGBColor(90, 90, 90),
+                        (90, 90, 90),
                         i + 1 != self.visits.len()
                     ),
                     esc(&self.visit_label(i))

@@ -6,7 +6,7 @@
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use triceps_sim::Segment;
+use triceps_sim::{Model, Muscle, RunResult, Segment};
 
 use super::{font, DrawResult, Figure};
 
@@ -24,6 +24,7 @@ pub enum View {
 }
 
 impl View {
+    /// The three views, in the figure's column order.
     pub const ALL: [View; 3] = [View::Lateral, View::Frontal, View::Top];
 
     /// Column heading, with the axes shown.
@@ -48,11 +49,15 @@ impl View {
 /// One run drawn: its start and end segments.
 #[derive(Debug, Clone)]
 pub struct StickRun {
+    /// The start posture's name.
     pub posture: String,
+    /// Whether the leg recoiled before t_max.
     pub recoiled: bool,
     /// Time of the reading (recoil, or t_max), s.
     pub recoil_time_s: f64,
+    /// The segments at the start.
     pub start: Vec<Segment>,
+    /// The segments at the reading.
     pub end: Vec<Segment>,
 }
 
@@ -77,7 +82,9 @@ pub struct SticksFigure {
     pub muscle: String,
     /// Posture set and side, for the title.
     pub posture_set: String,
+    /// `R` or `L`.
     pub side: String,
+    /// One row per run, in posture order.
     pub runs: Vec<StickRun>,
     /// File stem (`sticks-soleus`).
     pub stem: String,
@@ -93,6 +100,34 @@ pub const END_COLOUR: RGBColor = RGBColor(0, 0, 0);
 pub const SCALE_BAR_M: f64 = 0.2;
 
 impl SticksFigure {
+    /// One stick figure per muscle condition of `runs` (made with `model`), rows in
+    /// the runs' posture order; a condition without runs has no figure.
+    pub fn from_runs(model: &Model, runs: &[RunResult]) -> Vec<SticksFigure> {
+        Muscle::ALL
+            .iter()
+            .filter_map(|m| {
+                let rs: Vec<&RunResult> = runs.iter().filter(|r| r.muscle == *m).collect();
+                let first = rs.first()?;
+                Some(SticksFigure {
+                    muscle: m.name().to_owned(),
+                    posture_set: first.posture_set.clone(),
+                    side: first.side.letter().to_owned(),
+                    stem: format!("sticks-{}", m.name()),
+                    runs: rs
+                        .iter()
+                        .map(|r| StickRun {
+                            posture: r.posture.clone(),
+                            recoiled: r.recoiled,
+                            recoil_time_s: r.recoil_time_s,
+                            start: model.segments(&r.start),
+                            end: model.segments(&r.end),
+                        })
+                        .collect(),
+                })
+            })
+            .collect()
+    }
+
     /// Bounding box of a view over every run, (xmin, xmax, ymin, ymax), m.
     fn bounds(&self, view: View) -> (f64, f64, f64, f64) {
         let mut b = (

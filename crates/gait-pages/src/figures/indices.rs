@@ -17,10 +17,13 @@ pub const ROWS: usize = 14;
 /// The heat map's data.
 #[derive(Debug, Clone)]
 pub struct IndicesFigure {
+    /// The heading.
     pub title: String,
     /// `prcc` or `total_order`.
     pub kind: String,
+    /// The columns: one per output.
     pub outputs: Vec<String>,
+    /// The rows: one per parameter, strongest first.
     pub parameters: Vec<String>,
     /// values[row][column].
     pub values: Vec<Vec<Option<f64>>>,

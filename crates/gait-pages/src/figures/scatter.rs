@@ -2,27 +2,37 @@
 //! retraction and against hip internal rotation, per group and window, one leg per
 //! point, with Spearman's ρ, its p and n printed in the panel.
 
-use gaitstats::Parameter;
+use gait_study::Clinic;
+use gaitstats::analysis::AnalysisReport;
+use gaitstats::normative::{NormativeTable, DEFAULT_SPEED};
+use gaitstats::{ParamTable, Parameter};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{font, format_p, group_colour, DrawResult, Figure};
+use super::{font, figure_p, group_colour, DrawResult, Figure};
 
 /// One correlation's panel.
 #[derive(Debug, Clone)]
 pub struct ScatterPanel {
+    /// The group (with its condition, if any), as the panel's title names it.
     pub group: String,
     /// Index of the group (its colour).
     pub group_index: usize,
+    /// The window of the parameters (`leg-level` for leg-level ones).
     pub window: String,
+    /// The parameter on the x axis.
     pub x: Parameter,
+    /// The parameter on the y axis.
     pub y: Parameter,
     /// One point per leg (x, y), units of the parameters.
     pub points: Vec<(f64, f64)>,
     /// ρ, p, n of the library's result; `None` with the reason when not computable.
     pub rho: Option<f64>,
+    /// p of ρ.
     pub p: Option<f64>,
+    /// Legs with both values.
     pub n: usize,
+    /// Why ρ is not computable, when it is not.
     pub reason: Option<String>,
 }
 
@@ -30,7 +40,7 @@ impl ScatterPanel {
     /// The statistics line printed in the panel.
     pub fn stats_text(&self) -> String {
         match (self.rho, self.p) {
-            (Some(r), Some(p)) => format!("ρ = {r:.3}, p = {}, n = {}", format_p(p), self.n),
+            (Some(r), Some(p)) => format!("ρ = {r:.3}, p = {}, n = {}", figure_p(p), self.n),
             _ => format!(
                 "ρ not computable ({}), n = {}",
                 self.reason.as_deref().unwrap_or("no result"),
@@ -39,6 +49,7 @@ impl ScatterPanel {
         }
     }
 
+    /// Draws the panel on `area`.
     pub fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
         let range = |v: &mut dyn Iterator<Item = f64>| {
             let (lo, hi) = v.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
@@ -95,12 +106,75 @@ pub fn label(p: Parameter) -> String {
 /// The figure: a grid of panels, one row per group.
 #[derive(Debug, Clone)]
 pub struct ScatterFigure {
+    /// One panel per correlation, row by row.
     pub panels: Vec<ScatterPanel>,
     /// Panels per row.
     pub columns: usize,
 }
 
 const PANEL: (u32, u32) = (380, 330);
+
+impl ScatterFigure {
+    /// One panel per correlation of the analysis: ρ, p and n are the analysis' own; the
+    /// points are the per-leg parameters the correlation was computed on (the legs of
+    /// the group with both values; the unit is the leg).
+    pub fn from_analysis(clinic: &Clinic, report: &AnalysisReport) -> Self {
+        let mut params = ParamTable::compute(&clinic.cohort, &clinic.kinematics, &report.windows);
+        // The leg-level parameters' values, as the analysis computed them.
+        let inputs = clinic.leg_inputs();
+        let shipped = NormativeTable::schwartz2008()
+            .and_then(|t| t.at_speed(DEFAULT_SPEED))
+            .ok();
+        if let Some(set) = inputs.normative.or(shipped.as_ref()) {
+            if let Ok(p) = params.clone().with_gait_indices(&clinic.kinematics, set) {
+                params = p;
+            }
+        }
+        if let Some(st) = inputs.spatiotemporal {
+            params = params.with_spatiotemporal(st);
+        }
+        let mut groups: Vec<&str> = Vec::new();
+        for c in &report.correlations {
+            if !groups.contains(&c.group.as_str()) {
+                groups.push(&c.group);
+            }
+        }
+        let panels: Vec<ScatterPanel> = report
+            .correlations
+            .iter()
+            .map(|c| {
+                let window = c.window.as_deref().unwrap_or("");
+                let points: Vec<(f64, f64)> = params
+                    .legs()
+                    .iter()
+                    .filter(|l| l.group == c.group)
+                    .filter(|l| c.condition.is_none() || l.key.condition == c.condition)
+                    .filter_map(|l| Some((params.value(l, c.x, window)?, params.value(l, c.y, window)?)))
+                    .collect();
+                ScatterPanel {
+                    group: match &c.condition {
+                        Some(cond) => format!("{} ({cond})", c.group),
+                        None => c.group.clone(),
+                    },
+                    group_index: groups.iter().position(|g| *g == c.group).unwrap_or(0),
+                    window: c.window.clone().unwrap_or_else(|| "leg-level".to_owned()),
+                    x: c.x,
+                    y: c.y,
+                    points,
+                    rho: c.stats.rho,
+                    p: c.stats.p,
+                    n: c.stats.n,
+                    reason: c.stats.reason.clone(),
+                }
+            })
+            .collect();
+        let per_group = panels.len() / groups.len().max(1);
+        ScatterFigure {
+            panels,
+            columns: per_group.clamp(1, 4),
+        }
+    }
+}
 
 impl Figure for ScatterFigure {
     fn name(&self) -> &str {

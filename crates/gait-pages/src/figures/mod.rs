@@ -21,13 +21,13 @@ pub mod png;
 pub mod scatter;
 pub mod sticks;
 
-use std::path::Path;
 use std::sync::Once;
 
-use anyhow::{anyhow, Context};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::FontStyle;
+
+use crate::error::PagesError;
 
 /// The family every text of every figure is set in (registered to DejaVu Sans).
 pub const FONT: &str = "sans-serif";
@@ -62,77 +62,87 @@ pub trait Figure {
 /// An image format for figure files.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ImageFormat {
+    /// Scalable vector graphics (text as text, in the [`FONT`] family).
     Svg,
+    /// 8-bit RGB bitmap, text rasterised with the embedded DejaVu Sans.
     Png,
 }
 
 impl ImageFormat {
+    /// The file extension: `svg` or `png`.
     pub fn extension(self) -> &'static str {
         match self {
             ImageFormat::Svg => "svg",
             ImageFormat::Png => "png",
         }
     }
+
+    /// The file name of `figure` in this format: `<name>.<extension>`.
+    pub fn file_name<F: Figure>(self, figure: &F) -> String {
+        format!("{}.{}", figure.name(), self.extension())
+    }
+}
+
+/// A drawing error as [`PagesError::Draw`], naming the figure.
+fn draw_error<F: Figure, E: std::fmt::Display>(figure: &F) -> impl Fn(E) -> PagesError + '_ {
+    move |e| PagesError::Draw {
+        figure: figure.name().to_owned(),
+        message: e.to_string(),
+    }
+}
+
+/// Fills `root` white, draws `figure` on it and presents it.
+fn draw_on<F: Figure, DB: DrawingBackend>(
+    figure: &F,
+    root: &DrawingArea<DB, Shift>,
+) -> Result<(), PagesError> {
+    root.fill(&WHITE).map_err(draw_error(figure))?;
+    figure.draw(root).map_err(draw_error(figure))?;
+    root.present().map_err(draw_error(figure))
 }
 
 /// The figure as an SVG document.
-pub fn to_svg<F: Figure>(figure: &F) -> anyhow::Result<String> {
+pub fn to_svg<F: Figure>(figure: &F) -> Result<String, PagesError> {
     register_fonts();
     let mut out = String::new();
     {
         let root = SVGBackend::with_string(&mut out, figure.size()).into_drawing_area();
-        root.fill(&WHITE)
-            .map_err(|e| anyhow!("drawing {}: {e}", figure.name()))?;
-        figure
-            .draw(&root)
-            .map_err(|e| anyhow!("drawing {}: {e}", figure.name()))?;
-        root.present()
-            .map_err(|e| anyhow!("drawing {}: {e}", figure.name()))?;
+        draw_on(figure, &root)?;
     }
     Ok(out)
 }
 
 /// The figure as a PNG file (8-bit RGB).
-pub fn to_png<F: Figure>(figure: &F) -> anyhow::Result<Vec<u8>> {
+pub fn to_png<F: Figure>(figure: &F) -> Result<Vec<u8>, PagesError> {
     register_fonts();
     let (w, h) = figure.size();
     let mut rgb = vec![0u8; w as usize * h as usize * 3];
     {
-        let font = ab_glyph::FontRef::try_from_slice(DEJAVU_SANS)
-            .context("parsing the embedded DejaVu Sans")?;
+        let font = ab_glyph::FontRef::try_from_slice(DEJAVU_SANS).map_err(PagesError::Font)?;
         let root = png::PngBackend::new(&mut rgb, (w, h), font).into_drawing_area();
-        root.fill(&WHITE)
-            .map_err(|e| anyhow!("drawing {}: {e}", figure.name()))?;
-        figure
-            .draw(&root)
-            .map_err(|e| anyhow!("drawing {}: {e}", figure.name()))?;
-        root.present()
-            .map_err(|e| anyhow!("drawing {}: {e}", figure.name()))?;
+        draw_on(figure, &root)?;
     }
+    let encoding = |source| PagesError::PngEncoding {
+        figure: figure.name().to_owned(),
+        source,
+    };
     let mut out = Vec::new();
     {
         let mut enc = ::png::Encoder::new(&mut out, w, h);
         enc.set_color(::png::ColorType::Rgb);
         enc.set_depth(::png::BitDepth::Eight);
-        let mut writer = enc.write_header().context("encoding PNG")?;
-        writer.write_image_data(&rgb).context("encoding PNG")?;
+        let mut writer = enc.write_header().map_err(encoding)?;
+        writer.write_image_data(&rgb).map_err(encoding)?;
     }
     Ok(out)
 }
 
-/// Writes the figure to `dir/<name>.<ext>`; returns the path.
-pub fn write<F: Figure>(
-    figure: &F,
-    dir: &Path,
-    format: ImageFormat,
-) -> anyhow::Result<std::path::PathBuf> {
-    let path = dir.join(format!("{}.{}", figure.name(), format.extension()));
-    let bytes = match format {
-        ImageFormat::Svg => to_svg(figure)?.into_bytes(),
-        ImageFormat::Png => to_png(figure)?,
-    };
-    std::fs::write(&path, bytes).with_context(|| format!("writing {}", path.display()))?;
-    Ok(path)
+/// The figure's file in `format`: the SVG document's bytes or the PNG file.
+pub fn render<F: Figure>(figure: &F, format: ImageFormat) -> Result<Vec<u8>, PagesError> {
+    match format {
+        ImageFormat::Svg => to_svg(figure).map(String::into_bytes),
+        ImageFormat::Png => to_png(figure),
+    }
 }
 
 /// Colours of the groups, in order (Okabe–Ito palette: distinguishable with colour
@@ -155,9 +165,12 @@ pub const SIGNIFICANCE_COLOUR: RGBColor = RGBColor(40, 40, 40);
 /// The normal band behind the curves.
 pub const NORMAL_COLOUR: RGBColor = RGBColor(200, 200, 200);
 
-/// A p-value as printed in every panel and table: 3 decimals, or 3 significant
-/// digits in scientific notation below 0.001.
-pub fn format_p(p: f64) -> String {
+/// A p-value as every figure prints it in its panels (the scatter panels' p, the
+/// curves' cluster p): 3 decimals from 0.001 up (`0.046`), below that 3 significant
+/// digits in scientific notation (`1.23e-4`, `0.00e0` for 0). The tables print p
+/// with `gait_study::table::format_p` instead, which writes `<0.001` below 0.001; a
+/// figure keeps the digits because its panel has no table beside it to look them up.
+pub fn figure_p(p: f64) -> String {
     if p >= 0.001 {
         format!("{p:.3}")
     } else {
@@ -176,7 +189,9 @@ mod tests {
 
     #[test]
     fn p_values_print_as_reported() {
-        assert_eq!(format_p(0.04567), "0.046");
-        assert_eq!(format_p(0.00012345), "1.23e-4");
+        assert_eq!(figure_p(0.04567), "0.046");
+        assert_eq!(figure_p(0.001), "0.001");
+        assert_eq!(figure_p(0.00012345), "1.23e-4");
+        assert_eq!(figure_p(0.0), "0.00e0");
     }
 }

@@ -21,18 +21,16 @@ use gaitstats::Parameter;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{font, format_p, group_colour, DrawResult, Figure, NORMAL_COLOUR, SIGNIFICANCE_COLOUR};
+use super::{font, figure_p, group_colour, DrawResult, Figure, NORMAL_COLOUR, SIGNIFICANCE_COLOUR};
 
 /// The sign convention a curve figure is drawn in.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Signs {
     /// Plug-in Gait's plotting orientation (Nexus, Polygon): dorsiflexion, flexion,
     /// internal rotation up (the default).
     #[default]
-    #[value(name = "pig")]
     Pig,
     /// The paper's signs: plantarflexion and pelvic retraction up.
-    #[value(name = "paper")]
     Paper,
 }
 
@@ -65,6 +63,7 @@ pub struct SpmStrip {
     pub t: Vec<f64>,
     /// Critical threshold t*.
     pub threshold: f64,
+    /// Whether the inference is two-tailed (thresholds at ±t*).
     pub two_tailed: bool,
     /// +1, or −1 when the curve is drawn flipped (t is then −t, and a one-tailed
     /// threshold lies at −t*).
@@ -122,7 +121,7 @@ impl SpmStrip {
                 if *p < 1e-15 {
                     format!("{s:.0}–{e:.0} % p < 1e-15")
                 } else {
-                    format!("{s:.0}–{e:.0} % p = {}", format_p(*p))
+                    format!("{s:.0}–{e:.0} % p = {}", figure_p(*p))
                 }
             })
             .collect();
@@ -180,6 +179,7 @@ pub fn axis(parameter: Parameter, signs: Signs) -> (&'static str, String) {
 /// One group's curve.
 #[derive(Debug, Clone)]
 pub struct GroupSeries {
+    /// The group's name.
     pub group: String,
     /// Legs in the group.
     pub n: usize,
@@ -194,8 +194,11 @@ pub struct GroupSeries {
 /// The normal band: mean ± SD on its own grid, and the set it comes from.
 #[derive(Debug, Clone)]
 pub struct NormalBand {
+    /// Sample positions, % of cycle.
     pub pct: Vec<f64>,
+    /// The normal mean at each sample (the variable's unit).
     pub mean: Vec<f64>,
+    /// The normal SD at each sample.
     pub sd: Vec<f64>,
     /// The legend: [`normal_label`] of the set.
     pub label: String,
@@ -220,15 +223,19 @@ impl NormalBand {
 /// One variable's panel.
 #[derive(Debug, Clone)]
 pub struct CurvePanel {
+    /// The variable drawn.
     pub parameter: Parameter,
     /// Sample positions, % of cycle.
     pub pct: Vec<f64>,
+    /// Each group's curve, in the comparison's order.
     pub groups: Vec<GroupSeries>,
     /// Stretches where p < α: (start, end) % of cycle, both ends included.
     pub stretches: Vec<(f64, f64)>,
+    /// The significance level of the bar and the SPM{t}.
     pub alpha: f64,
     /// The test behind the bar (`Student` or `Welch`).
     pub test: String,
+    /// The normal band behind the curves (`None`: the set lacks the variable).
     pub normal: Option<NormalBand>,
     /// The SPM{t} drawn beneath the curves (none with method pointwise).
     pub spm: Option<SpmStrip>,
@@ -555,6 +562,7 @@ fn mean_runs(pct: &[f64], mean: &[Option<f64>]) -> Vec<Vec<(f64, f64)>> {
 /// The figure: panels in a grid (two columns, as the paper's Fig. 3).
 #[derive(Debug, Clone)]
 pub struct CurvesFigure {
+    /// One panel per variable.
     pub panels: Vec<CurvePanel>,
     /// The normal band's legend (names the normative set in use).
     pub normal_label: String,
@@ -569,6 +577,23 @@ const PANEL_WITH_SPM: u32 = 560;
 const COLUMNS: usize = 2;
 /// Title and legend height, px.
 const HEAD: u32 = 64;
+
+impl CurvesFigure {
+    /// The curves figure of the library's curves report: one panel per variable, with
+    /// the normal band of `set`, drawn in `signs`.
+    pub fn from_report(report: &CurvesReport, set: &NormativeSet, signs: Signs) -> Self {
+        let panels = report
+            .variables
+            .iter()
+            .map(|v| CurvePanel::from_report(v, report, NormalBand::of(set, v.variable), signs))
+            .collect();
+        CurvesFigure {
+            panels,
+            normal_label: normal_label(set),
+            signs,
+        }
+    }
+}
 
 impl Figure for CurvesFigure {
     fn name(&self) -> &str {

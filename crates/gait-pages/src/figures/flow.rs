@@ -2,6 +2,7 @@
 //! start, one box per criterion in the order they ran with the legs it removed and
 //! the legs left, and one box per group at the end.
 
+use gait_study::{Clinic, Study};
 use gaitstats::cohort::CohortReport;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -12,6 +13,7 @@ use super::{font, group_colour, DrawResult, Figure};
 /// The flow figure of one cohort.
 #[derive(Debug, Clone)]
 pub struct FlowFigure {
+    /// The cohort's flow: counts before and after each criterion, per group.
     pub report: CohortReport,
     /// Group names in the order of the other figures (their colours).
     pub group_order: Vec<String>,
@@ -25,6 +27,14 @@ const MAIN_X: (i32, i32) = (60, 420);
 const SIDE_X: (i32, i32) = (500, 880);
 
 impl FlowFigure {
+    /// The flow of `clinic`'s cohort, its groups in the order `study` names them.
+    pub fn of(clinic: &Clinic, study: &Study) -> Self {
+        FlowFigure {
+            report: clinic.cohort.report().clone(),
+            group_order: study.group_names(),
+        }
+    }
+
     /// The text of the start box.
     pub fn start_text(&self) -> String {
         format!(

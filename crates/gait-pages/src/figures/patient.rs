@@ -26,6 +26,7 @@ pub fn side_colour(left: bool) -> RGBColor {
 /// One leg at one visit (or condition) in a panel.
 #[derive(Debug, Clone)]
 pub struct LegSeries {
+    /// The left leg (red), else the right (green).
     pub left: bool,
     /// 0 for the first visit shown, 1 for the second, …: earlier ones are dashed.
     pub visit_index: usize,
@@ -50,10 +51,13 @@ impl LegSeries {
 pub struct PatientPanel {
     /// Element id and file stem (`panel-knee_flexion`).
     pub id: String,
+    /// The variable, as the panel's title.
     pub title: String,
     /// Axis text: unit and the positive direction (`deg, flexion +`).
     pub y_desc: String,
+    /// Each leg at each session shown.
     pub series: Vec<LegSeries>,
+    /// The normal band behind the curves (`None`: the set lacks the variable).
     pub normal: Option<NormalBand>,
 }
 
@@ -201,6 +205,7 @@ impl Figure for PatientPanel {
 /// One bar group of the MAP: a variable's GVS, or a GPS.
 #[derive(Debug, Clone)]
 pub struct MapGroup {
+    /// The variable (or `GPS`, `Overall GPS`) under the group.
     pub label: String,
     /// (left?, visit index, value, deg); `left = None` for the overall GPS.
     pub bars: Vec<(Option<bool>, usize, Option<f64>)>,
@@ -210,7 +215,9 @@ pub struct MapGroup {
 /// overall GPS, per visit.
 #[derive(Debug, Clone)]
 pub struct MapFigure {
+    /// The bar groups, left to right.
     pub groups: Vec<MapGroup>,
+    /// How many sessions the page shows (earlier ones pale).
     pub visits: usize,
     /// The normative set, named under the chart.
     pub normative: String,

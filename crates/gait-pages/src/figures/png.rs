@@ -30,6 +30,8 @@ pub struct PngBackend<'a> {
 }
 
 impl<'a> PngBackend<'a> {
+    /// A backend drawing into `buffer` (8-bit RGB, `size.0 × size.1` pixels), its text
+    /// set in `font`.
     pub fn new(buffer: &'a mut [u8], size: (u32, u32), font: FontRef<'static>) -> Self {
         PngBackend {
             inner: BitMapBackend::with_buffer(buffer, size),

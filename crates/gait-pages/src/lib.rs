@@ -7,6 +7,8 @@
 //!   ([`figures::to_png`]) with the embedded DejaVu Sans;
 //! - [`report`]: the study report as one self-contained HTML page
 //!   ([`ReportPage`](report::ReportPage));
+//! - [`patient`]: the single-patient page of a
+//!   [`gait_study::patient::PatientPage`]'s content;
 //! - [`html`]: the one HTML escaping of text from data ([`html::escape`]) and the
 //!   tables and figures as the pages write them.
 //!
@@ -36,6 +38,7 @@
 pub mod error;
 pub mod figures;
 pub mod html;
+pub mod patient;
 pub mod report;
 
 pub use error::PagesError;

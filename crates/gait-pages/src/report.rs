@@ -112,8 +112,8 @@ impl ReportPage<'_> {
         for s in SticksFigure::from_runs(self.model, self.runs) {
             sticks.push((s.name().to_owned(), to_svg(&s)?, s.muscle.clone()));
         }
-        let criteria = serde_json::to_string_pretty(&self.clinic.criteria)
-            .map_err(PagesError::Criteria)?;
+        let criteria =
+            serde_json::to_string_pretty(&self.clinic.criteria).map_err(PagesError::Criteria)?;
         Ok(self.write(&criteria, &figs, &sticks, indices.as_deref()))
     }
 

@@ -30,6 +30,7 @@
 pub mod error;
 pub mod overrides;
 pub mod params;
+pub mod patient;
 pub mod report;
 pub mod study;
 pub mod summary;

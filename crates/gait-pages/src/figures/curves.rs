@@ -21,7 +21,7 @@ use gaitstats::Parameter;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{font, figure_p, group_colour, DrawResult, Figure, NORMAL_COLOUR, SIGNIFICANCE_COLOUR};
+use super::{figure_p, font, group_colour, DrawResult, Figure, NORMAL_COLOUR, SIGNIFICANCE_COLOUR};
 
 /// The sign convention a curve figure is drawn in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]

@@ -9,7 +9,7 @@ use gaitstats::{ParamTable, Parameter};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{font, figure_p, group_colour, DrawResult, Figure};
+use super::{figure_p, font, group_colour, DrawResult, Figure};
 
 /// One correlation's panel.
 #[derive(Debug, Clone)]
@@ -149,7 +149,9 @@ impl ScatterFigure {
                     .iter()
                     .filter(|l| l.group == c.group)
                     .filter(|l| c.condition.is_none() || l.key.condition == c.condition)
-                    .filter_map(|l| Some((params.value(l, c.x, window)?, params.value(l, c.y, window)?)))
+                    .filter_map(|l| {
+                        Some((params.value(l, c.x, window)?, params.value(l, c.y, window)?))
+                    })
                     .collect();
                 ScatterPanel {
                     group: match &c.condition {

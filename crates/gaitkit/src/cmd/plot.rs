@@ -86,7 +86,10 @@ pub fn run(args: &PlotArgs) -> anyhow::Result<ExitCode> {
                 .clinic
                 .analyze(&loaded.study)
                 .context("running the analysis")?;
-            write_all(&[ScatterFigure::from_analysis(&loaded.clinic, &analysis)], out)?
+            write_all(
+                &[ScatterFigure::from_analysis(&loaded.clinic, &analysis)],
+                out,
+            )?
         }
         PlotFigure::Flow { input, out } => {
             let loaded = input.load()?;
@@ -152,7 +155,11 @@ pub fn curves_config(
 
 /// The library's curve comparison of the loaded cohort at level `alpha`: the
 /// uncorrected t-test at each sample and the SPM{t} inferred by `method`.
-fn curves_report(loaded: &Loaded, alpha: Alpha, method: CurveMethod) -> anyhow::Result<CurvesReport> {
+fn curves_report(
+    loaded: &Loaded,
+    alpha: Alpha,
+    method: CurveMethod,
+) -> anyhow::Result<CurvesReport> {
     let config = curves_config(loaded, alpha, method)?;
     loaded
         .clinic

@@ -1,0 +1,362 @@
+//! The single-patient page as one self-contained, print-ready HTML page, from the
+//! content `gait_study::patient` chose: the Plug-in Gait layout of kinematics (pelvis,
+//! hip, knee, ankle, foot progression; sagittal, frontal, transverse columns) and the
+//! kinetics the data have (ankle moment and power), each leg's mean ± SD over its
+//! trials with its toe-off, left red and right green, earlier visits dashed, over the
+//! normal band; the spatiotemporal table; the Movement Analysis Profile with each
+//! leg's GPS and the overall GPS; with two or more sessions the GPS change against its
+//! MCID. The normative set in use is named on every figure and table.
+
+use std::fmt::Write as _;
+
+use gait_study::patient::{panel_label, PatientPage, SIDES};
+use gaitstats::indices::GPS_VARIABLES;
+use gaitstats::Column;
+use plotters::style::RGBColor;
+
+use crate::figures::curves::{normal_label, NormalBand};
+use crate::figures::patient::{
+    LegSeries, MapFigure, MapGroup, PatientPanel, LEFT_COLOUR, RIGHT_COLOUR,
+};
+use crate::figures::{to_svg, NORMAL_COLOUR};
+use crate::html::{escape, table};
+use crate::PagesError;
+
+/// Where the page's inputs came from: the shipped synthetic sample is marked as such.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Inputs {
+    /// The shipped sample (`data/sample/`): the page says SYNTHETIC — NOT PATIENT DATA.
+    ShippedSample,
+    /// The user's own tables.
+    Given,
+}
+
+/// The Plug-in Gait layout: rows pelvis, hip, knee, ankle (with the foot progression
+/// in its transverse column, as in the conventional report); columns sagittal,
+/// frontal, transverse; `Err(text)` a cell the kinematics table cannot fill.
+type LayoutCell = Result<Column, &'static str>;
+const LAYOUT: [(&str, [LayoutCell; 3]); 4] = [
+    (
+        "Pelvis",
+        [
+            Ok(Column::PelvisTilt),
+            Ok(Column::PelvisObliquity),
+            Ok(Column::PelvisRotation),
+        ],
+    ),
+    (
+        "Hip",
+        [
+            Ok(Column::HipFlexion),
+            Ok(Column::HipAdduction),
+            Ok(Column::HipRotation),
+        ],
+    ),
+    (
+        "Knee",
+        [
+            Ok(Column::KneeFlexion),
+            Err("Knee varus/valgus: not in gaitkit's kinematics table"),
+            Err("Knee rotation: not in gaitkit's kinematics table"),
+        ],
+    ),
+    (
+        "Ankle / foot",
+        [
+            Ok(Column::AnkleDorsiflexion),
+            Err(""),
+            Ok(Column::FootProgression),
+        ],
+    ),
+];
+
+const STYLE: &str = "body{font-family:sans-serif;margin:1.5em auto;max-width:1200px;padding:0 1em;color:#111}\
+h1{font-size:1.5em;margin:.2em 0}h2{font-size:1.2em;border-bottom:1px solid #ccc;padding-bottom:.15em;margin-top:1.4em}\
+table{border-collapse:collapse;margin:.6em 0;font-size:.85em}caption{text-align:left;font-weight:bold;padding:.3em 0}\
+th,td{border:1px solid #ddd;padding:.15em .45em}th{background:#f3f3f3}td.num{text-align:right;font-variant-numeric:tabular-nums}\
+figure{margin:0}figure svg{width:100%;height:auto;display:block}figcaption{font-size:.85em;color:#444}\
+.grid{display:grid;grid-template-columns:5.5em repeat(3,1fr);gap:.3em .6em;align-items:center}\
+.grid .head{font-weight:bold;text-align:center}.grid .row{font-weight:bold}\
+.missing{font-size:.8em;color:#666;border:1px dashed #ccc;padding:.5em;text-align:center}\
+.kinetics{display:grid;grid-template-columns:repeat(3,1fr);gap:.3em .6em}\
+.legend{display:flex;flex-wrap:wrap;gap:.4em 1.4em;font-size:.85em;margin:.4em 0}.legend svg{vertical-align:middle}\
+.note{background:#fff8e0;border:1px solid #e8d890;padding:.4em .8em;font-size:.9em}.refs{font-size:.8em;color:#444}\
+@page{size:A4 portrait;margin:10mm}\
+@media print{body{margin:0;max-width:none;font-size:10pt}h2{break-after:avoid}figure,table,.grid>*{break-inside:avoid}\
+#map-section{break-before:page}}";
+
+/// Each leg's series in the panel of column `c`, session by session, left then right;
+/// a leg whose curve of `c` has no finite sample is left out.
+fn series(page: &PatientPage, c: Column) -> Vec<LegSeries> {
+    let n = page.visits.len();
+    let mut out = Vec::new();
+    for (i, v) in page.visits.iter().enumerate() {
+        for (s, leg) in v.legs.iter().enumerate() {
+            let Some(leg) = leg else { continue };
+            let curves = &leg.curves;
+            let mean = curves.column(c).to_vec();
+            if mean.iter().all(|x| !x.is_finite()) {
+                continue;
+            }
+            out.push(LegSeries {
+                left: s == 0,
+                visit_index: i,
+                visits: n,
+                mean,
+                sd: curves
+                    .column_sd(c)
+                    .expect("the patient report reads the kinematics with SDs")
+                    .to_vec(),
+                toe_off_pct: curves.foot_off_pct(),
+            });
+        }
+    }
+    out
+}
+
+/// The panel of `c` as a `<figure>` with inline SVG, or a note when the data lack it.
+fn panel(page: &PatientPage, c: Column) -> Result<String, PagesError> {
+    let (title, y_desc) = panel_label(c);
+    let series = series(page, c);
+    if !page.columns.contains(&c) || series.is_empty() {
+        return Ok(format!(
+            "<div class=\"missing\" id=\"missing-{}\">{title}: no data for this patient</div>",
+            c.name()
+        ));
+    }
+    let set = &page.normative;
+    let normal = set.column(c).map(|n| NormalBand {
+        pct: n.pct().to_vec(),
+        mean: n.mean().to_vec(),
+        sd: n.sd().to_vec(),
+        label: normal_label(set),
+    });
+    let p = PatientPanel {
+        id: format!("panel-{}", c.name()),
+        title: title.to_owned(),
+        y_desc: y_desc.to_owned(),
+        series,
+        normal,
+    };
+    let svg = to_svg(&p)?;
+    Ok(format!(
+        "<figure class=\"figure panel\" id=\"{}\">{svg}</figure>",
+        p.id
+    ))
+}
+
+/// Session `i` as the legend and notes name it: with several sessions, its line style
+/// (the last solid, earlier ones dashed).
+fn visit_label(page: &PatientPage, i: usize) -> String {
+    let v = &page.visits[i];
+    let style = if i + 1 == page.visits.len() {
+        "solid"
+    } else {
+        "dashed"
+    };
+    if page.visits.len() > 1 {
+        format!("{} ({style})", v.name())
+    } else {
+        v.name()
+    }
+}
+
+/// The legend of the curve panels: sides, sessions, SD band, toe-off tick, normal band.
+fn legend(page: &PatientPage) -> String {
+    let line = |colour: RGBColor, dashed: bool| {
+        format!(
+            "<svg width=\"34\" height=\"12\" aria-hidden=\"true\"><line x1=\"1\" y1=\"6\" x2=\"33\" y2=\"6\" \
+             stroke=\"rgb({},{},{})\" stroke-width=\"2.5\"{}/></svg>",
+            colour.0,
+            colour.1,
+            colour.2,
+            if dashed { " stroke-dasharray=\"5,4\"" } else { "" }
+        )
+    };
+    let mut s = String::from("<div class=\"legend\">");
+    let _ = write!(
+        s,
+        "<span>{} left</span><span>{} right</span>",
+        line(LEFT_COLOUR, false),
+        line(RIGHT_COLOUR, false)
+    );
+    let n = page.visits.len();
+    if n > 1 {
+        for i in 0..n {
+            let _ = write!(
+                s,
+                "<span>{} {}</span>",
+                line(RGBColor(90, 90, 90), i + 1 != n),
+                escape(&visit_label(page, i))
+            );
+        }
+    }
+    let _ = write!(
+        s,
+        "<span>lighter band: ± 1 SD over the leg's trials</span>\
+         <span>tick at the top: the leg's mean toe-off</span>\
+         <span><svg width=\"24\" height=\"12\" aria-hidden=\"true\"><rect width=\"24\" height=\"12\" \
+         fill=\"rgb({},{},{})\"/></svg> {}</span></div>",
+        NORMAL_COLOUR.0,
+        NORMAL_COLOUR.1,
+        NORMAL_COLOUR.2,
+        escape(&normal_label(&page.normative))
+    );
+    s
+}
+
+/// The Movement Analysis Profile: each GVS, each leg's GPS and the overall GPS, a bar
+/// per session and leg with kinematics.
+pub fn map_figure(page: &PatientPage) -> MapFigure {
+    let mut groups = Vec::new();
+    for c in GPS_VARIABLES {
+        let mut bars = Vec::new();
+        for (i, v) in page.visits.iter().enumerate() {
+            for s in 0..2 {
+                if v.legs[s].is_some() {
+                    bars.push((Some(s == 0), i, v.scores(s).and_then(|x| x.gvs(c))));
+                }
+            }
+        }
+        groups.push(MapGroup {
+            label: panel_label(c).0.to_owned(),
+            bars,
+        });
+    }
+    let mut bars = Vec::new();
+    let mut overall = Vec::new();
+    for (i, v) in page.visits.iter().enumerate() {
+        for s in 0..2 {
+            if v.legs[s].is_some() {
+                bars.push((Some(s == 0), i, v.gps(s)));
+            }
+        }
+        overall.push((None, i, v.overall()));
+    }
+    groups.push(MapGroup {
+        label: "GPS".to_owned(),
+        bars,
+    });
+    groups.push(MapGroup {
+        label: "Overall GPS".to_owned(),
+        bars: overall,
+    });
+    MapFigure {
+        groups,
+        visits: page.visits.len(),
+        normative: page.normative.label(),
+    }
+}
+
+/// The whole page; `version` is the program's, named in its first paragraph.
+pub fn html(page: &PatientPage, version: &str, inputs: Inputs) -> Result<String, PagesError> {
+    let set = &page.normative;
+    let mut s = String::new();
+    let _ = write!(
+        s,
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\
+         <title>gaitkit patient {id}</title><style>{STYLE}</style></head><body>\n\
+         <h1>Gait analysis: patient {id}</h1>\n\
+         <p>Diagnosis: {diag}. Visit{plural} shown: {visits}. Normal reference: <b>{set}</b>. \
+         Legs table <code>{legs}</code>; kinematics <code>{kin}</code>; gaitkit {version}.</p>\n",
+        id = escape(&page.patient),
+        diag = escape(page.diagnosis().unwrap_or("—")),
+        plural = if page.visits.len() > 1 { "s" } else { "" },
+        visits = page
+            .visits
+            .iter()
+            .map(|v| v.name())
+            .collect::<Vec<_>>()
+            .join(", "),
+        set = escape(&set.label()),
+        legs = escape(&page.legs.display().to_string()),
+        kin = escape(&page.kinematics.join(", ")),
+    );
+    if inputs == Inputs::ShippedSample {
+        s.push_str(
+            "<p class=\"note\">These inputs are the shipped sample: SYNTHETIC — NOT PATIENT DATA \
+             (see data/sample/README.txt).</p>\n",
+        );
+    }
+    for (i, v) in page.visits.iter().enumerate() {
+        for (leg, (_, code)) in v.legs.iter().zip(SIDES) {
+            if leg.is_none() {
+                let _ = writeln!(
+                    s,
+                    "<p class=\"note\">Visit {}: no kinematics for the {code} leg; it is left out.</p>",
+                    escape(&visit_label(page, i))
+                );
+            }
+        }
+    }
+
+    s.push_str("<h2 id=\"kinematics\">Kinematics</h2>\n");
+    s.push_str(&legend(page));
+    s.push_str("<div class=\"grid\"><div></div><div class=\"head\">Sagittal</div><div class=\"head\">Frontal</div><div class=\"head\">Transverse</div>\n");
+    for (row, cells) in LAYOUT {
+        let _ = write!(s, "<div class=\"row\">{row}</div>");
+        for cell in cells {
+            match cell {
+                Ok(c) => s.push_str(&panel(page, c)?),
+                Err("") => s.push_str("<div></div>"),
+                Err(note) => {
+                    let _ = write!(s, "<div class=\"missing\">{}</div>", escape(note));
+                }
+            }
+        }
+        s.push('\n');
+    }
+    s.push_str("</div>\n");
+
+    s.push_str("<h2 id=\"kinetics\">Kinetics</h2>\n<div class=\"kinetics\">");
+    let mut any = false;
+    for c in [Column::AnkleMoment, Column::AnklePower] {
+        if page.columns.contains(&c) && !series(page, c).is_empty() {
+            any = true;
+            s.push_str(&panel(page, c)?);
+        }
+    }
+    s.push_str("</div>\n");
+    if !any {
+        s.push_str("<p class=\"note\">No kinetics for this patient (the ankle moment and power columns are empty or absent): the kinetics panels are left out.</p>\n");
+    }
+    s.push_str("<p class=\"missing\">Hip and knee moments and powers are not in gaitkit's kinematics table: their panels are left out.</p>\n");
+
+    s.push_str("<h2 id=\"spatiotemporal\">Spatiotemporal</h2>\n");
+    s.push_str(&table(&page.spatiotemporal_table()));
+    s.push_str("<p class=\"missing\">Walking speed, cadence and stride length are not in gaitkit's input tables: only the toe-off (stance phase) is shown.</p>\n");
+
+    s.push_str("<section id=\"map-section\"><h2 id=\"map\">Movement Analysis Profile and Gait Profile Score</h2>\n");
+    let _ = writeln!(
+        s,
+        "<figure class=\"figure\" id=\"fig-map\">{}<figcaption>Gait Variable Score (RMS difference from the normal mean over the {} samples of {}) of each variable, \
+         each leg's GPS (RMS of its nine GVS) and the overall GPS (15 GVS: the left pelvis and both legs' hip, knee, ankle and foot), \
+         Baker et al. 2009. Left red, right green{}.</figcaption></figure>",
+        to_svg(&map_figure(page))?,
+        set.column(Column::KneeFlexion)
+            .map(|c| c.pct().len())
+            .unwrap_or(0),
+        escape(&set.label()),
+        if page.visits.len() > 1 {
+            "; earlier visits pale, the last full colour; visits in date order within each group"
+        } else {
+            ""
+        }
+    );
+    s.push_str(&table(&page.gvs_table()));
+    if let Some(t) = page.change_table() {
+        s.push_str(&table(&t));
+    }
+    s.push_str("</section>\n");
+    let _ = writeln!(
+        s,
+        "<p class=\"refs\">Baker R, McGinley JL, Schwartz MH, Beynon S, Rozumalski A, Graham HK, Tirosh O. \
+         The Gait Profile Score and Movement Analysis Profile. Gait Posture 30 (2009) 265–269. \
+         Baker R, McGinley JL, Schwartz M, Thomason P, Rodda J, Graham HK. The minimal clinically important \
+         difference for the Gait Profile Score. Gait Posture 35 (2012) 612–615. \
+         Normal reference: {} (shipped: Schwartz MH, Rozumalski A, Trost JP. J Biomech 41 (2008) 1639–1650).</p>",
+        escape(&set.label())
+    );
+    s.push_str("</body></html>\n");
+    Ok(s)
+}

@@ -5,13 +5,13 @@ use std::path::PathBuf;
 use chrono::NaiveDate;
 
 /// Why the page's content could not be built: the value asked for, and what the data
-/// have instead.
+/// have instead. (The readers' errors are boxed: they are large, and rare.)
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum PatientError {
     /// The legs table could not be read.
     #[error("reading the legs table")]
-    Legs(#[source] gaitstats::Error),
+    Legs(#[source] Box<gaitstats::Error>),
     /// Conditions were asked for, but the legs table has no `condition` column.
     #[error("the legs table {} has no `condition` column", path.display())]
     NoConditionColumn {
@@ -73,10 +73,10 @@ pub enum PatientError {
     },
     /// The kinematics patterns could not be expanded into files.
     #[error("finding the kinematics files")]
-    KinematicsFiles(#[source] gaitstats::Error),
+    KinematicsFiles(#[source] Box<gaitstats::Error>),
     /// The kinematics could not be read.
     #[error("reading the kinematics")]
-    Kinematics(#[source] gaitstats::Error),
+    Kinematics(#[source] Box<gaitstats::Error>),
     /// A leg's GVS and GPS could not be computed (the normative set lacks a variable).
     #[error("the gait indices of leg {leg}")]
     Indices {
@@ -84,7 +84,7 @@ pub enum PatientError {
         leg: String,
         /// Why.
         #[source]
-        source: gaitstats::Error,
+        source: Box<gaitstats::Error>,
     },
     /// No session shown has kinematics for either leg.
     #[error("patient `{patient}` has no kinematics in {} for the visits shown", kinematics.join(", "))]

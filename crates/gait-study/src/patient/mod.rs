@@ -126,11 +126,11 @@ impl PatientPage {
         request: &PatientPageRequest,
         normative: &NormativeSet,
     ) -> Result<PatientPage, PatientError> {
-        let table = LegsTable::read(&request.legs).map_err(PatientError::Legs)?;
+        let table = LegsTable::read(&request.legs).map_err(|e| PatientError::Legs(Box::new(e)))?;
         let sessions = sessions(request, &table)?;
-        let files =
-            Kinematics::expand(&request.kinematics).map_err(PatientError::KinematicsFiles)?;
-        let kin = Kinematics::read(&files).map_err(PatientError::Kinematics)?;
+        let files = Kinematics::expand(&request.kinematics)
+            .map_err(|e| PatientError::KinematicsFiles(Box::new(e)))?;
+        let kin = Kinematics::read(&files).map_err(|e| PatientError::Kinematics(Box::new(e)))?;
         let mut visits = Vec::new();
         for (date, condition) in sessions {
             let mut legs = [None, None];
@@ -145,7 +145,7 @@ impl PatientPage {
                     let scores = LegScores::compute(c, normative).map_err(|source| {
                         PatientError::Indices {
                             leg: key.to_string(),
-                            source,
+                            source: Box::new(source),
                         }
                     })?;
                     *leg = Some(VisitLeg {

@@ -91,9 +91,9 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<ExitCode> {
                 tables: beside.tables(),
                 claims: super::sensitivity::claims_table_json(&json),
                 indices: IndicesFigure::from_report(&json),
-                file: beside.file,
+                file: beside.file.clone(),
                 samples: beside.samples,
-                design: beside.design,
+                design: beside.design.clone(),
             })
         }
         (Some(_), None) => {

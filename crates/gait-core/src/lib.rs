@@ -14,6 +14,8 @@
 //! assert!(Column::AnklePower.may_be_empty());
 //! ```
 
+#![warn(missing_docs)]
+
 pub mod legs;
 pub mod spatiotemporal;
 
@@ -25,8 +27,10 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 pub enum Side {
     #[serde(rename = "L")]
+    /// The left leg or side (`L`).
     Left,
     #[serde(rename = "R")]
+    /// The right leg or side (`R`).
     Right,
 }
 

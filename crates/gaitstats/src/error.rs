@@ -11,29 +11,42 @@ pub enum Error {
     /// A problem with one cell, row or column of an input file.
     #[error("{}{}{}{}: {reason}", path.display(), fmt_row(*row), fmt_column(column.as_deref()), fmt_value(value.as_deref()))]
     Input {
+        /// The file (or the name of the bytes) read.
         path: PathBuf,
         /// Spreadsheet row (header = 1); `None` when the problem is the whole file.
         row: Option<usize>,
+        /// The column, when one is at fault.
         column: Option<String>,
+        /// The value as written, when one is at fault.
         value: Option<String>,
+        /// What is wrong.
         reason: String,
     },
     /// The file could not be read.
     #[error("{}: {source}", path.display())]
     Io {
+        /// The file.
         path: PathBuf,
         #[source]
+        /// The I/O error.
         source: std::io::Error,
     },
     /// A criteria file or criteria setting that is invalid.
     #[error("criteria{}: {reason}", path.as_ref().map(|p| format!(" file {}", p.display())).unwrap_or_default())]
     Criteria {
+        /// The criteria file, when the criteria came from one.
         path: Option<PathBuf>,
+        /// What is wrong.
         reason: String,
     },
     /// A window definition that is invalid.
     #[error("window `{name}`: {reason}")]
-    Window { name: String, reason: String },
+    Window {
+        /// The window's name.
+        name: String,
+        /// What is wrong.
+        reason: String,
+    },
 }
 
 impl Error {

@@ -128,7 +128,9 @@ impl LegScores {
 /// Both legs of one visit: the Movement Analysis Profile.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct MovementAnalysisProfile {
+    /// The left leg's scores.
     pub left: LegScores,
+    /// The right leg's scores.
     pub right: LegScores,
 }
 

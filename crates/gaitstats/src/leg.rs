@@ -14,10 +14,14 @@ pub use gait_core::Side;
 /// different conditions are different legs and are never averaged together.
 #[derive(Debug, Clone, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
 pub struct LegKey {
+    /// The patient.
     pub patient_id: String,
+    /// The leg.
     pub side: Side,
+    /// The visit.
     pub visit_date: NaiveDate,
     #[serde(skip_serializing_if = "Option::is_none")]
+    /// The condition of the trial (barefoot, orthosis, …), when the tables have one.
     pub condition: Option<String>,
 }
 

@@ -5,19 +5,74 @@
 //! [`Cohort`] (inclusion and exclusion with an audit trail), [`Window`] and
 //! [`ParamTable`] (per-leg parameters in the paper's signs).
 //!
-//! ```no_run
-//! use std::path::{Path, PathBuf};
-//! use gaitstats::{Cohort, Criteria, Kinematics, LegsTable, ParamTable, Window};
+//! # Load a cohort and apply the study's criteria
 //!
-//! let legs = LegsTable::read(Path::new("data/sample/legs.csv"))?;
-//! let kin = Kinematics::read(&[PathBuf::from("data/sample/kinematics.csv")])?;
+//! The shipped sample (`data/sample`), read from its files, or from bytes already in
+//! memory through [`Source`] (errors then name the source as given):
+//!
+//! ```
+//! use std::path::Path;
+//! use gaitstats::{Cohort, Criteria, Kinematics, LegsTable, ParamTable, Source, Window};
+//!
+//! let sample = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/sample");
+//! let legs = LegsTable::read(&sample.join("legs.csv"))?;
+//! let kin = Kinematics::read(&[sample.join("kinematics.csv")])?;
+//! // The paper's eight criteria (Brunner et al. 2008), in order, with an audit trail.
 //! let cohort = Cohort::apply(&legs, &kin, &Criteria::default())?;
-//! println!("{} legs included", cohort.included().len());
+//! assert!(!cohort.included().is_empty());
+//! assert!(cohort.included().len() < legs.legs().len());
 //! let params = ParamTable::compute(&cohort, &kin, &Window::defaults());
+//! assert_eq!(params.legs().len(), cohort.included().len());
+//!
+//! // A table in memory: the same reader, the name in place of a path in errors.
+//! let bad = b"patient_id,side,diagnosis,visit_date\nP1,X,hemiplegia,2020-01-15\n";
+//! let err = LegsTable::read_source(Source::bytes("upload.csv", bad)).unwrap_err();
+//! assert!(err.to_string().starts_with("upload.csv, row 2"));
 //! # Ok::<(), gaitstats::Error>(())
 //! ```
 //!
+//! # A Spearman correlation
+//!
+//! ```
+//! use gaitstats::stats::{spearman, PValue, SpearmanRecord};
+//!
+//! let plantarflexion = [8.0, 12.5, 6.0, 15.0, 10.0, 9.5];
+//! let retraction = [2.0, 6.0, 1.0, 7.5, 4.0, 5.0];
+//! let r = spearman(&plantarflexion, &retraction, PValue::TApprox).unwrap();
+//! assert!(r.rho() > 0.9 && r.p() < 0.05);
+//! // The record a report writes: numbers or null, the reason, the small-n note.
+//! let rec = SpearmanRecord::compute(&plantarflexion, &retraction, PValue::TApprox);
+//! assert_eq!(rec.n, 6);
+//! ```
+//!
+//! # An SPM{t} test of two groups of curves
+//!
+//! ```
+//! use gaitstats::stats::spm::{SpmT, Tails};
+//! use gaitstats::stats::{Alpha, Curves, Variance};
+//!
+//! // Eight curves per group over 21 samples: group a lies 3 units above group b
+//! // in the middle of the cycle.
+//! let curve = |shift: f64, k: usize| -> Vec<f64> {
+//!     (0..21)
+//!         .map(|i| {
+//!             let x = i as f64 / 20.0;
+//!             let bump = if (0.3..=0.7).contains(&x) { shift } else { 0.0 };
+//!             (x * 6.0).sin() + bump + 0.3 * ((k * 7 + i * 3) % 5) as f64
+//!         })
+//!         .collect()
+//! };
+//! let a = Curves::new((0..8).map(|k| curve(3.0, k)).collect::<Vec<_>>(), 21).unwrap();
+//! let b = Curves::new((0..8).map(|k| curve(0.0, k + 1)).collect::<Vec<_>>(), 21).unwrap();
+//! let spm = SpmT::two_sample(&a, &b, Variance::Pooled).unwrap();
+//! let inference = spm.rft(Alpha::default(), Tails::Two).unwrap();
+//! assert!(!inference.clusters().is_empty()); // the difference is found
+//! assert!(spm.t()[10] > inference.threshold());
+//! ```
+//!
 //! The library never prints: results and exclusions are returned as data.
+
+#![warn(missing_docs)]
 
 pub mod analysis;
 pub mod cohort;

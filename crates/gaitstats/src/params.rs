@@ -29,7 +29,9 @@ pub fn curve(curves: &LegCurves, parameter: Parameter) -> [f64; GRID_LEN] {
 /// One included leg's parameters.
 #[derive(Debug, Clone, Serialize)]
 pub struct LegParams {
+    /// The leg.
     pub key: LegKey,
+    /// Its group.
     pub group: String,
     /// Trials averaged.
     pub trials: usize,
@@ -163,10 +165,12 @@ impl ParamTable {
         &self.parameters
     }
 
+    /// The windows the parameters are computed over.
     pub fn windows(&self) -> &[Window] {
         &self.windows
     }
 
+    /// Every included leg's parameters, in the cohort's order.
     pub fn legs(&self) -> &[LegParams] {
         &self.legs
     }

@@ -8,17 +8,29 @@ pub use gait_core::Column;
 /// ([`crate::ingest::spatiotemporal`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Spatiotemporal {
+    /// Stride time, s.
     StrideTime,
+    /// Cadence, steps/min.
     Cadence,
+    /// Foot off, % of the cycle.
     FootOff,
+    /// Opposite foot off, % of the cycle.
     OppositeFootOff,
+    /// Opposite foot contact, % of the cycle.
     OppositeFootContact,
+    /// Step time, s.
     StepTime,
+    /// Single support, s.
     SingleSupport,
+    /// Double support, s.
     DoubleSupport,
+    /// Stride length, m.
     StrideLength,
+    /// Step length, m.
     StepLength,
+    /// Walking speed, m/s.
     WalkingSpeed,
+    /// Step width, m.
     StepWidth,
 }
 

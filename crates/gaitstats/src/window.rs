@@ -17,7 +17,12 @@ pub enum Span {
     /// From initial contact (0 %) to the leg's mean toe-off (`foot_off_pct`).
     Stance,
     /// A fixed stretch, % of cycle, both ends included.
-    Fixed { start_pct: f64, end_pct: f64 },
+    Fixed {
+        /// Start, % of the cycle.
+        start_pct: f64,
+        /// End, % of the cycle.
+        end_pct: f64,
+    },
 }
 
 /// A named window.
@@ -127,10 +132,12 @@ impl Window {
         Window::fixed(name, num(a)?, num(b)?)
     }
 
+    /// The window's name, e.g. `stance`.
     pub fn name(&self) -> &str {
         &self.name
     }
 
+    /// Where the window lies in the cycle.
     pub fn span(&self) -> Span {
         self.span
     }

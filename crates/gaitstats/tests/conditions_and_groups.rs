@@ -1,5 +1,5 @@
-//! Conditions, duplicate inputs, study groups and criteria presets: the cases of
-//! issue 10 at the library level, each error naming file, row, column and value.
+//! Conditions, duplicate inputs, study groups and criteria presets at the library
+//! level, each error naming file, row, column and value.
 //! Fixtures are written into a temporary directory from `tests/data/cohort_small`.
 
 use std::path::{Path, PathBuf};

@@ -1,4 +1,4 @@
-//! CSV as labs save it, and the plausibility limits (issue 14, items 3 and 4): every
+//! CSV as labs save it, and the plausibility limits: every
 //! case asserts the file, row, column and value the error names. Expected values are
 //! the fixture's own (tests/data/cohort_small): a file rewritten with other line ends,
 //! blank lines or quotes must give the same legs and the same curves to the bit.

@@ -84,14 +84,18 @@ impl CorrMethod {
 /// study has conditions, in one `condition`).
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
 pub struct CorrelationSpec {
+    /// The group whose legs are correlated.
     pub group: String,
     /// A window name of [`AnalysisConfig::windows`], for the windowed parameters of the
     /// pair; `None` when both are leg-level (`gps`, `cadence`, …).
     pub window: Option<String>,
+    /// The first variable.
     pub x: Parameter,
+    /// The second variable.
     pub y: Parameter,
     /// Only legs in this condition (`None`: every leg of the group).
     pub condition: Option<String>,
+    /// Spearman (default) or Pearson.
     pub method: CorrMethod,
 }
 
@@ -119,10 +123,13 @@ pub use crate::stats::ComparisonTest as Test;
 /// One comparison to compute: `parameter` over `window`, `group_a` against `group_b`.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
 pub struct ComparisonSpec {
+    /// The parameter compared.
     pub parameter: Parameter,
     /// A window name of [`AnalysisConfig::windows`]; `None` for a leg-level parameter.
     pub window: Option<String>,
+    /// Group a (differences are a − b).
     pub group_a: String,
+    /// Group b.
     pub group_b: String,
     /// Only legs in this condition (`None`: every leg of the groups).
     pub condition: Option<String>,
@@ -135,7 +142,12 @@ pub struct ComparisonSpec {
 #[non_exhaustive]
 pub enum Pairing {
     /// The same leg and visit in condition `a` and in condition `b`.
-    Conditions { a: String, b: String },
+    Conditions {
+        /// Condition a (differences are a − b).
+        a: String,
+        /// Condition b.
+        b: String,
+    },
     /// The same leg (and condition) at its first and at its last visit (a = first).
     Visits,
     /// The involved leg (a) and the other leg (b) of one patient at one visit.
@@ -146,11 +158,15 @@ pub enum Pairing {
 /// `pairing` says, by `test` ([`Test::PairedT`] or [`Test::Wilcoxon`]).
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
 pub struct PairedSpec {
+    /// The parameter compared.
     pub parameter: Parameter,
     /// `None` for a leg-level parameter.
     pub window: Option<String>,
+    /// The group whose legs are paired.
     pub group: String,
+    /// How the two observations of a pair are found.
     pub pairing: Pairing,
+    /// The paired test: [`Test::PairedT`] or [`Test::Wilcoxon`].
     pub test: Test,
     /// Pairs by visit or left–right: only legs in this condition (`None`: every leg;
     /// a study with conditions asks one condition at a time, so that the pairs of
@@ -158,7 +174,7 @@ pub struct PairedSpec {
     pub condition: Option<String>,
 }
 
-/// What [`run`] computes, and how.
+/// What [`run`](super::run) computes, and how.
 #[derive(Debug, Clone, PartialEq)]
 pub struct AnalysisConfig {
     /// Leg (default) or patient.
@@ -270,7 +286,7 @@ impl AnalysisConfig {
     /// rotation over each of `study_windows` (the paper's: stance and midstance);
     /// knee flexion at initial contact and over loading response; hip flexion over
     /// stance; anterior pelvic tilt over 0–25 % (`cycle_0_25`); foot progression over
-    /// stance; ankle moment and power over stance (left out by [`run`], and
+    /// stance; ankle moment and power over stance (left out by [`run`](super::run), and
     /// listed under `skipped`, when the kinematics have no such column).
     pub fn study_comparisons(
         group_a: &str,
@@ -369,23 +385,42 @@ pub(super) fn cycle_0_25() -> Window {
 pub enum AnalysisError {
     /// A correlation or comparison names a window that is not defined.
     #[error("unknown window `{window}` (defined: {})", known.join(", "))]
-    UnknownWindow { window: String, known: Vec<String> },
+    UnknownWindow {
+        /// The name asked.
+        window: String,
+        /// The windows defined.
+        known: Vec<String>,
+    },
     /// A unit of analysis other than `leg` or `patient`.
     #[error("unknown unit of analysis `{0}`: expected leg or patient")]
     UnknownUnit(String),
     /// A parameter name that does not exist.
     #[error("unknown parameter `{name}` (known: {})", Parameter::every().map(|p| p.name()).collect::<Vec<_>>().join(", "))]
-    UnknownParameter { name: String },
+    UnknownParameter {
+        /// The name asked.
+        name: String,
+    },
     /// A windowed parameter asked without a window.
     #[error("parameter `{parameter}` is the mean over a window: write {parameter}@WINDOW")]
-    NoWindow { parameter: String },
+    NoWindow {
+        /// The parameter.
+        parameter: String,
+    },
     /// A leg-level parameter where a curve is needed.
     #[error("`{name}` is a leg-level parameter (one number per leg): it has no curve over the gait cycle")]
-    NotACurve { name: String },
+    NotACurve {
+        /// The name asked.
+        name: String,
+    },
     /// A parameter whose data the inputs lack (an optional kinematics column, a
     /// spatiotemporal table or column).
     #[error("parameter `{parameter}`: {reason}")]
-    MissingData { parameter: String, reason: String },
+    MissingData {
+        /// The parameter.
+        parameter: String,
+        /// What the inputs lack, naming the file.
+        reason: String,
+    },
     /// The normative set cannot score the legs (a variable it lacks).
     #[error("the gait indices (gps, gvs_*): {0}")]
     Normative(String),
@@ -395,8 +430,10 @@ pub enum AnalysisError {
     /// An invalid statistics option (alpha, permutations).
     #[error("{context}: {source}")]
     Stats {
+        /// What was being set up, e.g. `adjusting p-values`.
         context: &'static str,
         #[source]
+        /// The invalid option.
         source: StatsError,
     },
 }

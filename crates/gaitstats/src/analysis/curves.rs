@@ -147,6 +147,7 @@ impl Default for CurvesConfig {
 /// A group's mean toe-off (% of cycle) over its legs (or patients).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ToeOff {
+    /// The group of the curve.
     pub group: String,
     /// n, mean, sd, sem, reason (flattened), % of cycle.
     #[serde(flatten)]
@@ -156,11 +157,13 @@ pub struct ToeOff {
 /// One variable's pointwise comparison.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct VariableCurves {
+    /// The variable compared.
     pub variable: Parameter,
     /// `deg`, `N·m/kg` or `W/kg`.
     pub unit: &'static str,
     /// Observations (legs or patients) in group a and b.
     pub n_a: usize,
+    /// Legs (or patients) of group b.
     pub n_b: usize,
     /// Patients with two legs entered as independent curves (0 with unit patient).
     pub patients_with_two_legs: usize,
@@ -175,13 +178,16 @@ pub struct VariableCurves {
     /// The SPM{t} of a − b with its inference and clusters (`null` with method
     /// `pointwise`).
     pub spm: Option<SpmRecord>,
+    /// Legs left out of this variable, with the reason.
     pub left_out: Vec<LeftOut>,
 }
 
 /// One group's regression of a variable's curve on the per-leg scalar.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RegressionCurves {
+    /// The group whose curves are regressed.
     pub group: String,
+    /// The variable regressed.
     pub variable: Parameter,
     /// The scalar: `PARAMETER@WINDOW`, e.g. `ankle_plantarflexion@stance`.
     pub x: String,
@@ -193,19 +199,26 @@ pub struct RegressionCurves {
     pub toe_off_pct: Option<f64>,
     /// The SPM{t} of the slope (design `regression`).
     pub spm: SpmRecord,
+    /// Legs left out of this regression, with the reason.
     pub left_out: Vec<LeftOut>,
 }
 
 /// Everything `gaitkit curves` prints.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CurvesReport {
+    /// The cohort the curves are of.
     pub cohort: CohortReport,
+    /// Group a (differences are a − b).
     pub group_a: String,
+    /// Group b.
     pub group_b: String,
     /// The condition compared (null: every leg).
     pub condition: Option<String>,
+    /// Leg or patient as the unit of analysis.
     pub unit: Unit,
+    /// Student or Welch at each sample.
     pub test: Variance,
+    /// Significance level of the tests.
     pub alpha: f64,
     /// `spm` (RFT), `spm-perm` or `pointwise`.
     pub method: CurveMethod,
@@ -216,6 +229,7 @@ pub struct CurvesReport {
     pub pointwise: &'static str,
     /// Each group's mean toe-off, % of cycle.
     pub toe_off: Vec<ToeOff>,
+    /// One comparison per variable, in the order asked.
     pub variables: Vec<VariableCurves>,
     /// With `regress_on`: per group and variable, the curve regressed on the scalar.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -224,6 +238,7 @@ pub struct CurvesReport {
     /// variable, the SPM{t} of the pairs' differences.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub designs: Option<Vec<DesignCurves>>,
+    /// Variables not compared because their column is absent.
     pub skipped: Vec<Skipped>,
 }
 

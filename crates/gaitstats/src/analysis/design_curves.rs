@@ -27,8 +27,11 @@ use crate::variable::Parameter;
 /// left–right: among the legs in `condition`, when given).
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
 pub struct CurveDesignSpec {
+    /// The group whose legs are paired.
     pub group: String,
+    /// How the two curves of a pair are found.
     pub pairing: Pairing,
+    /// Only legs in this condition (`None`: every leg; ignored when pairing by condition).
     pub condition: Option<String>,
 }
 
@@ -80,15 +83,19 @@ pub struct DesignCurves {
     pub design: ComparisonDesign,
     /// `condition`, `visit` or `left_right`.
     pub by: &'static str,
+    /// The group whose legs are paired.
     pub group: String,
     /// What a and b are (the differences are a − b): the conditions, `first visit` /
     /// `last visit`, or `involved` / `other`.
     pub a: String,
+    /// What b is: a condition, `last visit`, or `other` (leg).
     pub b: String,
     /// The conditions of a and b (paired by visit and left–right: the condition the
     /// pairs were formed in, for both; null without conditions).
     pub condition_a: Option<String>,
+    /// The condition of the b curves (null when the study has none).
     pub condition_b: Option<String>,
+    /// The variable compared.
     pub variable: Parameter,
     /// `deg`, `N·m/kg` or `W/kg`.
     pub unit: &'static str,

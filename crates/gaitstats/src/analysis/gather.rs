@@ -294,7 +294,9 @@ pub(super) fn absent_reason(p: Parameter) -> String {
 /// at the free speed) and the spatiotemporal table of the spatiotemporal parameters.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct LegInputs<'a> {
+    /// The normative set of `gps` and `gvs_*` (`None`: the shipped one).
     pub normative: Option<&'a NormativeSet>,
+    /// The spatiotemporal table of the spatiotemporal parameters.
     pub spatiotemporal: Option<&'a SpatiotemporalTable>,
 }
 

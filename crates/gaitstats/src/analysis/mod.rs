@@ -1,6 +1,6 @@
 //! The study's analysis: descriptives per group, the Spearman correlations, the
 //! group comparisons ([`run`]) and the pointwise comparison of curves over
-//! the gait cycle ([`curves`]), on the included legs of a [`Cohort`].
+//! the gait cycle ([`curves`]), on the included legs of a [`Cohort`](crate::Cohort).
 //!
 //! Every number comes from [`crate::stats`]; this module decides *what* is tested on
 //! *which* observations:
@@ -18,9 +18,9 @@
 //! * **Not computable.** A statistic that cannot be computed (n too small, zero
 //!   variance, a group with no legs at all) is `null` in JSON with a `reason`;
 //!   never NaN.
-//! * **Multiplicity.** With [`Adjust::Holm`] or [`Adjust::BenjaminiHochberg`] the
+//! * **Multiplicity.** With [`Adjust::Holm`](crate::stats::Adjust::Holm) or [`Adjust::BenjaminiHochberg`](crate::stats::Adjust::BenjaminiHochberg) the
 //!   p-values of every computable correlation and comparison of the report form one
-//!   family (`p_adjusted`); [`Adjust::None`] (the default, as in the paper) leaves
+//!   family (`p_adjusted`); [`Adjust::None`](crate::stats::Adjust::None) (the default, as in the paper) leaves
 //!   `p_adjusted` equal to `p`.
 //!
 //! ```no_run

@@ -18,7 +18,7 @@ use super::rows::LeftOut;
 /// Per group and variable, the variable's curve regressed on the per-leg scalar `x`
 /// averaged over `window` (the legs of `config.condition`, per `config.unit`),
 /// inferred as `config` says (RFT when its method is pointwise): the regressions of
-/// [`curves`] with `regress_on`, for any groups. A variable the kinematics lack gives
+/// [`curves`](super::curves()) with `regress_on`, for any groups. A variable the kinematics lack gives
 /// a record whose every leg is left out with the reason.
 pub fn regression_curves(
     cohort: &Cohort,

@@ -15,8 +15,11 @@ use super::config::{ComparisonDesign, CorrMethod, Unit};
 /// A leg left out of one test, and why.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct LeftOut {
+    /// The patient of the leg.
     pub patient_id: String,
+    /// Its side.
     pub side: Side,
+    /// The visit.
     pub visit_date: NaiveDate,
     /// The leg's condition (only when the tables have a `condition` column).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -47,6 +50,7 @@ pub struct Skipped {
     pub what: String,
     /// The window (`null` for curves).
     pub window: Option<String>,
+    /// Why it was not run (the absent column).
     pub reason: String,
 }
 
@@ -74,11 +78,13 @@ pub struct Settings {
 /// window (or of `age_years` / `body_mass_kg`, whose `window` is null).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct DescriptiveRow {
+    /// The group described.
     pub group: String,
     /// The condition of the legs described (only when the tables have a `condition`
     /// column: then a group is described in each condition, never pooled).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub condition: Option<String>,
+    /// The parameter (or `age_years`, `body_mass_kg`).
     pub parameter: String,
     /// The window (null for age, body mass and the leg-level parameters).
     pub window: Option<String>,
@@ -93,16 +99,20 @@ pub struct DescriptiveRow {
     pub patients: usize,
     /// Patients with more than one leg among the observations (0 with unit patient).
     pub patients_with_two_legs: usize,
+    /// Legs left out of this row, with the reason.
     pub left_out: Vec<LeftOut>,
 }
 
 /// One row of `correlations`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CorrelationRow {
+    /// The group whose legs are correlated.
     pub group: String,
     /// The window of the windowed parameters (null when both are leg-level).
     pub window: Option<String>,
+    /// The first variable.
     pub x: Parameter,
+    /// The second variable.
     pub y: Parameter,
     /// The condition of the legs correlated (null when the study has none).
     pub condition: Option<String>,
@@ -114,10 +124,13 @@ pub struct CorrelationRow {
     pub stats: SpearmanRecord,
     /// p after the report's adjustment (`= p` with `adjust: none`).
     pub p_adjusted: Option<f64>,
+    /// Legs behind the n pairs.
     pub legs: usize,
+    /// Distinct patients behind them.
     pub patients: usize,
     /// Patients with two legs entered as independent pairs (0 with unit patient).
     pub patients_with_two_legs: usize,
+    /// Legs left out of this correlation, with the reason.
     pub left_out: Vec<LeftOut>,
 }
 
@@ -125,10 +138,15 @@ pub struct CorrelationRow {
 /// silently).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Unmatched {
+    /// The patient of the leg.
     pub patient_id: String,
+    /// Its side.
     pub side: Side,
+    /// The visit.
     pub visit_date: NaiveDate,
+    /// The leg's condition (null when the tables have none).
     pub condition: Option<String>,
+    /// Why the leg has no pair.
     pub reason: String,
 }
 
@@ -145,12 +163,13 @@ impl Unmatched {
 }
 
 /// Below this many observations in a group (or pairs), a test carries a note and no
-/// summary verdict rests on it (the statistics' threshold, [`stats::SMALL_N`]).
+/// summary verdict rests on it (the statistics' threshold, [`crate::stats::SMALL_N`]).
 pub use crate::stats::SMALL_N;
 
 /// One row of `comparisons`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ComparisonRow {
+    /// The parameter compared.
     pub parameter: Parameter,
     /// The window (null for a leg-level parameter).
     pub window: Option<String>,
@@ -161,12 +180,14 @@ pub struct ComparisonRow {
     /// Unpaired: the two groups. Paired: both the group; left–right: `involved` and
     /// `other` within the group.
     pub group_a: String,
+    /// What b is (see `group_a`).
     pub group_b: String,
     /// The group of a paired design (null for unpaired).
     pub group: Option<String>,
     /// The conditions compared (paired by condition), or the one condition an
     /// unpaired comparison is restricted to (both the same); null otherwise.
     pub condition_a: Option<String>,
+    /// The condition of b (see `condition_a`).
     pub condition_b: Option<String>,
     /// test, n_a, n_b, mean_a, mean_b, mean_diff, ci_low, ci_high, t, df, p,
     /// hedges_g, reason, statistic, mean_difference, n_pairs, p_method, note
@@ -175,13 +196,18 @@ pub struct ComparisonRow {
     pub stats: ComparisonRecord,
     /// p after the report's adjustment (`= p` with `adjust: none`).
     pub p_adjusted: Option<f64>,
+    /// Legs behind the observations of a.
     pub legs_a: usize,
+    /// Legs behind the observations of b.
     pub legs_b: usize,
+    /// Distinct patients behind a.
     pub patients_a: usize,
+    /// Distinct patients behind b.
     pub patients_b: usize,
     /// Patients with two legs entered as independent observations, both groups
     /// together (0 with unit patient).
     pub patients_with_two_legs: usize,
+    /// Legs left out of this comparison, with the reason.
     pub left_out: Vec<LeftOut>,
     /// Legs of a paired design without their pair, with the reason (empty for
     /// unpaired).
@@ -192,11 +218,18 @@ pub struct ComparisonRow {
 /// `descriptives`, `correlations`, `comparisons` plus `settings`, `windows`, `skipped`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct AnalysisReport {
+    /// The cohort's flow and counts.
     pub cohort: CohortReport,
+    /// The settings the analysis ran with.
     pub settings: Settings,
+    /// Every window defined.
     pub windows: Vec<Window>,
+    /// Each group's descriptives of every parameter used.
     pub descriptives: Vec<DescriptiveRow>,
+    /// The correlations, in the order asked.
     pub correlations: Vec<CorrelationRow>,
+    /// The comparisons (unpaired, then paired), in the order asked.
     pub comparisons: Vec<ComparisonRow>,
+    /// Statistics not run because their input column is absent.
     pub skipped: Vec<Skipped>,
 }

@@ -25,6 +25,7 @@ fn on() -> bool {
 #[serde(deny_unknown_fields)]
 pub struct Switch {
     #[serde(default = "on")]
+    /// Whether the criterion is applied.
     pub enabled: bool,
 }
 
@@ -38,6 +39,7 @@ impl Default for Switch {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct DiagnosisCriterion {
+    /// Whether the criterion is applied.
     pub enabled: bool,
     /// Default: `hemiplegia`, `diplegia` (the paper's two groups).
     pub include: Vec<String>,
@@ -57,6 +59,7 @@ impl Default for DiagnosisCriterion {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct PlantarflexionCriterion {
+    /// Whether the criterion is applied.
     pub enabled: bool,
     /// Degrees; default 5 (the paper's).
     pub min_deg: f64,
@@ -76,6 +79,7 @@ impl Default for PlantarflexionCriterion {
 #[serde(deny_unknown_fields)]
 pub struct MonthsCriterion {
     #[serde(default = "on")]
+    /// Whether the criterion is applied.
     pub enabled: bool,
     /// Calendar months before the visit (the day clamped to the month's end).
     pub months: u32,
@@ -85,15 +89,21 @@ pub struct MonthsCriterion {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Criteria {
+    /// Diagnosis in the list ([`Criterion::Diagnosis`]).
     pub diagnosis: DiagnosisCriterion,
+    /// Only involved legs ([`Criterion::Involved`]).
     pub involved: Switch,
+    /// A full gait analysis ([`Criterion::FullGaitAnalysis`]).
     pub full_gait_analysis: Switch,
+    /// Plantarflexion at initial contact ([`Criterion::PfAtInitialContact`]).
     pub pf_at_initial_contact: PlantarflexionCriterion,
+    /// Gastrocnemius in terminal swing ([`Criterion::MgTerminalSwing`]).
     pub mg_terminal_swing: Switch,
     /// Default 6 months (the paper's).
     pub botox: MonthsCriterion,
     /// Default 12 months (the paper's).
     pub casting: MonthsCriterion,
+    /// No previous surgery ([`Criterion::PreviousSurgery`]).
     pub previous_surgery: Switch,
 }
 
@@ -121,17 +131,26 @@ impl Default for Criteria {
 /// One criterion (the order of the variants is the order they run).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum Criterion {
+    /// Diagnosis in the study's list (by default hemiplegia or diplegia).
     Diagnosis,
+    /// Only the involved leg.
     Involved,
+    /// A full gait analysis was done (`full_gait_analysis`).
     FullGaitAnalysis,
+    /// Ankle plantarflexion at initial contact of at least the threshold (5° by default).
     PfAtInitialContact,
+    /// Medial gastrocnemius active in terminal swing.
     MgTerminalSwing,
+    /// No botulinum toxin within the months before the visit.
     Botox,
+    /// No serial casting within the months before the visit.
     Casting,
+    /// No previous surgery.
     PreviousSurgery,
 }
 
 impl Criterion {
+    /// Every criterion, in the order they are applied.
     pub const ALL: [Criterion; 8] = [
         Criterion::Diagnosis,
         Criterion::Involved,

@@ -25,21 +25,29 @@ const MASS_LIMIT: &str = "body_mass_kg must be above 0 and at most 300 kg (docs/
 /// One row of the legs table. Empty cells are `None`.
 #[derive(Debug, Clone, Serialize)]
 pub struct LegRecord {
+    /// The leg (patient, side, visit, condition).
     pub key: LegKey,
     /// Spreadsheet row in the legs file (header = 1).
     pub row: usize,
     /// Lower-cased and trimmed; diagnoses match case-insensitively.
     pub diagnosis: Option<String>,
+    /// Whether this is the involved leg (empty: unknown).
     pub involved: Option<bool>,
     /// Age at the visit, years.
     pub age_years: Option<f64>,
     /// Body mass, kg.
     pub body_mass_kg: Option<f64>,
+    /// Whether a full gait analysis was done.
     pub full_gait_analysis: Option<bool>,
+    /// Whether the patient walks independently.
     pub independent_walker: Option<bool>,
+    /// Whether the medial gastrocnemius is active in terminal swing.
     pub mg_terminal_swing: Option<bool>,
+    /// The last botulinum toxin injection.
     pub last_botox_date: Option<NaiveDate>,
+    /// The last serial casting.
     pub last_casting_date: Option<NaiveDate>,
+    /// Whether the leg had surgery before.
     pub previous_surgery: Option<bool>,
     /// Every non-empty cell of the row as written (trimmed), by column name — what a
     /// study's groups may be defined on.

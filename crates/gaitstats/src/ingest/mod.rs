@@ -1,6 +1,6 @@
 //! Reading the inputs: the legs table ([`legs`]), the kinematics ([`kinematics`]) and
 //! the per-cycle spatiotemporal table ([`spatiotemporal`]), all through the one CSV
-//! dialect of [`text`] (docs/formats.md).
+//! dialect of `text` (docs/formats.md).
 
 pub mod kinematics;
 pub mod legs;

@@ -126,6 +126,7 @@ impl ReadOptions {
 /// Where a leg's first sample is, for error messages.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct SourceRow {
+    /// The file.
     pub path: PathBuf,
     /// Spreadsheet row (header = 1).
     pub row: usize,
@@ -156,6 +157,7 @@ pub struct LegCurves {
 }
 
 impl LegCurves {
+    /// The leg.
     pub fn key(&self) -> &LegKey {
         &self.key
     }

@@ -17,7 +17,7 @@
 //! height the largest |t| of a smooth random field of the estimated smoothness
 //! exceeds with probability α, so the chance of any false cluster anywhere in the
 //! cycle is α — unlike a t-test at each of 101 samples at level α
-//! ([`pointwise`](super::pointwise), "uncorrected").
+//! ([`pointwise`](super::pointwise()), "uncorrected").
 //!
 //! **Clusters.** Stretches where t ≥ t* (or t ≤ −t* two-tailed), ends interpolated
 //! to t* between samples (spm1d's `interp=True`); a cluster touching 0 % or 100 %
@@ -620,6 +620,7 @@ impl From<&Cluster> for ClusterRecord {
 /// with a `reason` when not computable.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SpmRecord {
+    /// The design of the test.
     pub design: SpmDesign,
     /// t at every sample.
     pub t: Option<Vec<f64>>,
@@ -629,7 +630,9 @@ pub struct SpmRecord {
     pub fwhm: Option<f64>,
     /// Resel counts.
     pub resels: Option<[f64; 2]>,
+    /// Significance level.
     pub alpha: f64,
+    /// Whether both tails are tested.
     pub two_tailed: bool,
     /// `rft` or `permutation`.
     pub inference: Method,
@@ -641,6 +644,7 @@ pub struct SpmRecord {
     pub seed: Option<u64>,
     /// Critical threshold t*.
     pub threshold: Option<f64>,
+    /// The suprathreshold clusters, in order along the cycle.
     pub clusters: Vec<ClusterRecord>,
     /// Why the statistics are null.
     pub reason: Option<String>,

@@ -484,7 +484,7 @@ fn simulate_fail(e: SimulateError) -> Fail {
         SimulateError::Parameter { source, .. } | SimulateError::Model { source } => {
             model_fail(&source)
         }
-        SimulateError::Postures { path, source } => match &source {
+        SimulateError::Postures { path, source } => match source.as_ref() {
             triceps_sim::PostureError::Io { .. } => file_only(chain(&source), &path),
             _ => model_fail(&source),
         },

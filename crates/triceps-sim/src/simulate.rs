@@ -95,14 +95,14 @@ pub enum SimulateError {
         path: PathBuf,
         /// What is wrong with it.
         #[source]
-        source: PostureError,
+        source: Box<PostureError>,
     },
     /// The built-in posture file failed to parse (a broken build).
     #[error("the built-in data/postures.toml")]
     BuiltinPostures {
         /// What is wrong with it.
         #[source]
-        source: PostureError,
+        source: Box<PostureError>,
     },
     /// No posture set of that name.
     #[error("--posture-set {name}")]
@@ -111,7 +111,7 @@ pub enum SimulateError {
         name: String,
         /// The library's answer (with the sets available).
         #[source]
-        source: PostureError,
+        source: Box<PostureError>,
     },
     /// No posture of that name in the chosen set.
     #[error("--posture {name}: no such posture in set `{set}` of {} (available: {}, or all)", file.display(), available.join(", "))]
@@ -187,11 +187,11 @@ pub fn posture_library(path: Option<&Path>) -> Result<PostureLibrary, SimulateEr
     match path {
         Some(path) => PostureLibrary::from_file(path).map_err(|source| SimulateError::Postures {
             path: path.to_owned(),
-            source,
+            source: Box::new(source),
         }),
-        None => {
-            PostureLibrary::builtin().map_err(|source| SimulateError::BuiltinPostures { source })
-        }
+        None => PostureLibrary::builtin().map_err(|source| SimulateError::BuiltinPostures {
+            source: Box::new(source),
+        }),
     }
 }
 
@@ -311,7 +311,7 @@ fn chosen_postures(
         .set(&setup.posture_set)
         .map_err(|source| SimulateError::PostureSet {
             name: setup.posture_set.clone(),
-            source,
+            source: Box::new(source),
         })?;
     if setup.posture == "all" {
         return Ok(set.postures.clone());

@@ -16,7 +16,7 @@ use super::shard::SLICE_KIND;
 pub enum SensitivityError {
     /// A parameter override (`--set`) or the posture set.
     #[error(transparent)]
-    Setup(#[from] SimulateError),
+    Setup(Box<SimulateError>),
     /// The ranges file cannot be read.
     #[error("reading --ranges {}", path.display())]
     ReadRanges {
@@ -42,7 +42,7 @@ pub enum SensitivityError {
         source_name: String,
         /// What is wrong with it.
         #[source]
-        source: PostureError,
+        source: Box<PostureError>,
     },
     /// The ranges file's text cannot be used.
     #[error("ranges file {source_name}")]
@@ -51,7 +51,7 @@ pub enum SensitivityError {
         source_name: String,
         /// What is wrong with it.
         #[source]
-        source: RangesError,
+        source: Box<RangesError>,
     },
     /// Zero base samples.
     #[error("--samples 0: need at least one sample")]
@@ -218,4 +218,10 @@ pub enum SensitivityError {
         /// The angle.
         angle: String,
     },
+}
+
+impl From<SimulateError> for SensitivityError {
+    fn from(e: SimulateError) -> Self {
+        Self::Setup(Box::new(e))
+    }
 }

@@ -175,13 +175,13 @@ impl StudyInputs {
         let library = PostureLibrary::parse(&self.postures_text, Path::new(&self.postures_source))
             .map_err(|source| SensitivityError::PostureFile {
                 source_name: self.postures_source.clone(),
-                source,
+                source: Box::new(source),
             })?;
         library
             .set(&self.posture_set)
             .map_err(|source| SimulateError::PostureSet {
                 name: self.posture_set.clone(),
-                source,
+                source: Box::new(source),
             })?;
         let mut ranges = Ranges::parse(
             &self.ranges_text,
@@ -191,7 +191,7 @@ impl StudyInputs {
         )
         .map_err(|source| SensitivityError::RangesFile {
             source_name: self.ranges_source.clone(),
-            source,
+            source: Box::new(source),
         })?;
         if self.fixed_set {
             ranges = ranges.without_ankle_set();

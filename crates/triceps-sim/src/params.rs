@@ -132,8 +132,8 @@ pub struct Parameters {
     /// **(default)**: about critical for the shank and foot (0.1 kg·m² about the knee).
     pub joint_stop_damping_n_m_s_per_rad: f64,
     /// Kutta–Merson error tolerance per step, absolute and relative, on every state
-    /// component (m, rad, m/s, rad/s). Default 1e-5 **(default)** (1e-6 until issue
-    /// 13): converged — tightening it 10× changes no reported angle of the default
+    /// component (m, rad, m/s, rad/s). Default 1e-5 **(default)** (1e-6 before the
+    /// engine's speed-up): converged — tightening it 10× changes no reported angle of the default
     /// runs by more than 7e-5° (docs/specification/model.md asks < 0.01°; tested) — and
     /// near the stability floor of the step size, where looser tolerances save little
     /// (3e-5: −3 % evaluations) and tighter ones cost (1e-6: +20 %).

@@ -18,9 +18,13 @@ pub enum SpringLaw {
 /// body `body_b` (body frames, m).
 #[derive(Debug, Clone, PartialEq)]
 pub struct SpringDamper {
+    /// The first body.
     pub body_a: usize,
+    /// Its attachment point (body frame, m).
     pub point_a: Vector3<f64>,
+    /// The second body.
     pub body_b: usize,
+    /// Its attachment point (body frame, m).
     pub point_b: Vector3<f64>,
     /// Stiffness (N/m).
     pub stiffness: f64,
@@ -28,6 +32,7 @@ pub struct SpringDamper {
     pub damping: f64,
     /// Natural length L₀ (m).
     pub natural_length: f64,
+    /// How force follows length and speed.
     pub law: SpringLaw,
 }
 
@@ -104,6 +109,7 @@ impl SpringDamper {
 pub struct TwistSpring {
     /// The child body of the joint.
     pub body: usize,
+    /// The twist axis (child frame, unit).
     pub axis: Vector3<f64>,
     /// N·m/rad.
     pub stiffness: f64,
@@ -171,9 +177,11 @@ pub enum LimitSide {
 /// the joint back, never pulls: τ = max(0, k·δ + c·δ̇), δ the overrun.
 #[derive(Debug, Clone, PartialEq)]
 pub struct JointLimit {
+    /// The child body of the joint.
     pub body: usize,
     /// Limit angle (rad).
     pub limit: f64,
+    /// Which side of the limit is the overrun.
     pub side: LimitSide,
     /// N·m/rad.
     pub stiffness: f64,

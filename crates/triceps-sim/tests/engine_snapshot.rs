@@ -10,7 +10,7 @@
 
 use triceps_sim::{Angles, Model, Muscle, Parameters, PostureLibrary, Side};
 
-/// Issue 13: every reported angle within 0.01° of the engine before the speed-up.
+/// Every reported angle within 0.01° of the engine before the speed-up.
 const ANGLE_TOL_DEG: f64 = 0.01;
 /// The recoil instant within 0.1 ms of the engine before the speed-up.
 const RECOIL_TIME_TOL_S: f64 = 1e-4;

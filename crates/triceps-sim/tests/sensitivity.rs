@@ -172,7 +172,7 @@ fn library() -> PostureLibrary {
 }
 
 #[test]
-fn shipped_ranges_cover_what_the_issue_lists() {
+fn shipped_ranges_cover_every_unstated_choice() {
     let lib = library();
     let r = Ranges::builtin(&lib, "equinus").unwrap();
     let names: Vec<&str> = r.factors.iter().map(|f| f.name.as_str()).collect();

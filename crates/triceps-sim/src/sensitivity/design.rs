@@ -26,6 +26,7 @@ pub enum Design {
 }
 
 impl Design {
+    /// The name in reports and on the command line.
     pub fn name(&self) -> &'static str {
         match self {
             Design::Lhs => "lhs",
@@ -45,7 +46,9 @@ impl Design {
 /// The role of a Saltelli row.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum SaltelliRow {
+    /// Row A of base sample j.
     A(usize),
+    /// Row B of base sample j.
     B(usize),
     /// A_B^(i) of base sample j: (j, i).
     AB(usize, usize),

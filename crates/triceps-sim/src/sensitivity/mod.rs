@@ -77,10 +77,13 @@ impl<'de> Deserialize<'de> for Exact {
 /// One run of one sample, compactly.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RunRecord {
+    /// The start posture.
     pub posture: String,
+    /// The muscle condition.
     pub muscle: Muscle,
     /// Why the integration stopped; `None` when the run failed (`error`).
     pub stop_reason: Option<StopReason>,
+    /// Why the run failed, when it did.
     pub error: Option<String>,
     /// The nine angle changes in [`Angles::NAMES`] order (deg).
     pub changes_deg: Vec<Exact>,
@@ -134,24 +137,32 @@ pub struct SampleResult {
 /// The default runs of one posture set.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct DefaultRuns {
+    /// The posture set.
     pub posture_set: String,
+    /// Its postures, in file order.
     pub postures: Vec<String>,
+    /// Its runs, muscle then posture.
     pub runs: Vec<RunRecord>,
 }
 
 /// A sensitivity study: what to sample and how to run it.
 #[derive(Debug, Clone)]
 pub struct Study {
+    /// The factors.
     pub ranges: Ranges,
+    /// The sampling design.
     pub design: Design,
     /// Base samples N (the design has N rows, or N·(k + 2) for Saltelli).
     pub samples: usize,
+    /// Seed of the design and of the bootstrap.
     pub seed: u64,
     /// The study's posture set (the default of `ankle_set`).
     pub posture_set: String,
     /// Parameters the factors are applied to.
     pub base: Parameters,
+    /// The postures.
     pub library: PostureLibrary,
+    /// The simulated leg.
     pub side: Side,
 }
 
@@ -366,62 +377,85 @@ fn direction(x: f64) -> i8 {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(untagged)]
 pub enum Scalar {
+    /// A number.
     Number(f64),
+    /// A category name.
     Text(String),
 }
 
 /// One factor as the report lists it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ParameterRow {
+    /// The factor (a parameter or posture offset name).
     pub name: String,
+    /// `uniform`, `log_uniform`, `normal` or `discrete`.
     pub distribution: String,
+    /// The low end of its range (a discrete factor: its first category).
     pub low: Scalar,
+    /// The high end of its range (a discrete factor: its last category).
     pub high: Scalar,
+    /// Its value at the defaults.
     pub default: Scalar,
+    /// Why it is a factor, as the ranges file says.
     pub reason: String,
 }
 
 /// One cell: a posture × muscle × angle.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Cell {
+    /// The posture set.
     pub posture_set: String,
+    /// The start posture.
     pub posture: String,
+    /// The muscle condition.
     pub muscle: Muscle,
+    /// The angle ([`Angles::NAMES`]).
     pub angle: String,
     /// The change at the defaults (deg); `None` if the default run failed.
     pub default: Option<f64>,
     /// Median and 5 % / 95 % quantiles over the samples that ran this set and
     /// whose run recoiled (deg); `None` when there are none.
     pub median: Option<f64>,
+    /// 5 % quantile (deg).
     pub p05: Option<f64>,
+    /// 95 % quantile (deg).
     pub p95: Option<f64>,
 }
 
 /// The share of samples in which a claim holds.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ClaimShare {
+    /// The claim (1–4, [`crate::claims`]).
     pub claim: u8,
+    /// Share of the judged samples in which it holds; `None` when none was judged.
     pub share_holding: Option<f64>,
 }
 
 /// The share of samples whose summary variable moves as at the defaults.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct DirectionShare {
+    /// The summary variable ([`SUMMARY_VARIABLES`]).
     pub variable: String,
+    /// The muscle condition.
     pub muscle: Muscle,
+    /// Share of the samples with a stance mean whose direction is the default's; `None` without a default or samples.
     pub share_agreeing: Option<f64>,
 }
 
 /// The band of one summary variable: its mean change over the stance postures.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SummaryBand {
+    /// The summary variable ([`SUMMARY_VARIABLES`]).
     pub variable: String,
+    /// The muscle condition.
     pub muscle: Muscle,
     /// At the defaults of the study's posture set (deg).
     pub default: Option<f64>,
     /// Over every sample whose stance runs all recoiled (deg).
     pub median: Option<f64>,
+    /// 5 % quantile (deg).
     pub p05: Option<f64>,
+    /// 95 % quantile (deg).
     pub p95: Option<f64>,
 }
 
@@ -429,8 +463,11 @@ pub struct SummaryBand {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum IndexKind {
+    /// Partial rank correlation coefficient (LHS).
     Prcc,
+    /// Sobol first-order index (Saltelli).
     FirstOrder,
+    /// Sobol total-order index (Saltelli).
     TotalOrder,
 }
 
@@ -439,34 +476,53 @@ pub enum IndexKind {
 pub struct IndexRow {
     /// `<variable>/<muscle>`: the stance mean of a summary variable.
     pub output: String,
+    /// The factor.
     pub parameter: String,
+    /// Which index.
     pub kind: IndexKind,
+    /// The estimate.
     pub value: f64,
+    /// Lower end of its 95 % confidence interval.
     pub ci_low: f64,
+    /// Upper end of its 95 % confidence interval.
     pub ci_high: f64,
 }
 
 /// A run left out of the statistics.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FailedRun {
+    /// The design row.
     pub sample: usize,
+    /// The start posture.
     pub posture: String,
+    /// The muscle condition.
     pub muscle: Muscle,
+    /// Why it cannot be used ([`RunRecord::failure`]).
     pub reason: String,
+    /// The sample's factor values by name.
     pub parameters: BTreeMap<String, Scalar>,
 }
 
 /// The result of a study (the JSON contract of `gaitkit sensitivity`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Report {
+    /// Base samples N.
     pub samples: usize,
+    /// Seed of the design and of the bootstrap.
     pub seed: u64,
+    /// The sampling design.
     pub design: Design,
+    /// The factors, in ranges-file order.
     pub parameters: Vec<ParameterRow>,
+    /// Every posture × muscle × angle of every posture set run.
     pub cells: Vec<Cell>,
+    /// The four claims' shares.
     pub claims: Vec<ClaimShare>,
+    /// Each summary variable's share of samples agreeing in direction.
     pub directions: Vec<DirectionShare>,
+    /// Every factor's influence on every headline output.
     pub indices: Vec<IndexRow>,
+    /// The runs left out of the statistics.
     pub failed_runs: Vec<FailedRun>,
     /// The band of each summary variable's stance mean (what `gaitkit summary`
     /// prints as the model's value).

@@ -49,13 +49,18 @@ pub const BUILTIN_RANGES: &str = include_str!("../../../../data/sensitivity.toml
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Distribution {
+    /// Uniform on [low, high].
     Uniform,
+    /// Uniform in log on [low, high] (both > 0).
     LogUniform,
+    /// Normal with mean (low + high)/2 and sd (high − low)/4.
     Normal,
+    /// One of `values`, each equally likely.
     Discrete,
 }
 
 impl Distribution {
+    /// The name in ranges files and reports.
     pub fn name(&self) -> &'static str {
         match self {
             Distribution::Uniform => "uniform",
@@ -70,8 +75,11 @@ impl Distribution {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Joint {
+    /// Hip flexion (deg).
     HipFlexion,
+    /// Knee flexion (deg).
     KneeFlexion,
+    /// Ankle dorsiflexion (deg).
     AnkleDorsiflexion,
 }
 
@@ -82,7 +90,12 @@ pub enum Target {
     /// A numeric field of [`Parameters`].
     Parameter(String),
     /// Degrees added to one joint angle of one start posture.
-    PostureOffset { posture: String, joint: Joint },
+    PostureOffset {
+        /// The posture.
+        posture: String,
+        /// The joint angle.
+        joint: Joint,
+    },
     /// The swing leg's hip or knee flexion (deg, absolute).
     SwingLeg(Joint),
     /// The posture set (its ankle angles).
@@ -92,23 +105,30 @@ pub enum Target {
 /// A factor's value in one sample.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Value {
+    /// A numeric factor's value.
     Number(f64),
+    /// A discrete factor's category (index into its `values`).
     Category(usize),
 }
 
 /// One uncertain input of the model.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Factor {
+    /// The factor's name (the parameter's, or the file's for offsets and sets).
     pub name: String,
+    /// What it sets.
     pub target: Target,
+    /// How it is sampled.
     pub distribution: Distribution,
     /// Range (uniform, log-uniform) or mean ∓ 2 sd (normal); unused for discrete.
     pub low: f64,
+    /// The other end of the range (see `low`).
     pub high: f64,
     /// Categories of a discrete factor.
     pub values: Vec<String>,
     /// The value the model uses without the study.
     pub default: Value,
+    /// Why it is uncertain: what the paper does not say.
     pub reason: String,
 }
 
@@ -156,27 +176,39 @@ pub fn standard_normal_quantile(p: f64) -> f64 {
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum RangesError {
+    /// The file cannot be read.
     #[error("reading {path}")]
     Io {
+        /// The file.
         path: PathBuf,
+        /// The I/O error.
         #[source]
         source: std::io::Error,
     },
     /// TOML syntax or a field of the wrong type; `line`/`column` are 1-based.
     #[error("{path}:{line}:{column}: {reason}")]
     Parse {
+        /// The file.
         path: PathBuf,
+        /// The line (1-based).
         line: usize,
+        /// The column (1-based).
         column: usize,
+        /// What the TOML reader says.
         reason: String,
     },
     /// A factor that parses but cannot be used.
     #[error("{path}: parameter `{name}`, field `{field}` = {value}: {reason}")]
     Value {
+        /// The file.
         path: PathBuf,
+        /// The factor.
         name: String,
+        /// The field.
         field: String,
+        /// Its value, as written.
         value: String,
+        /// Why it cannot be used.
         reason: String,
     },
 }
@@ -203,6 +235,7 @@ struct RawFactor {
 pub struct Ranges {
     /// Where they came from (a path, or `builtin:data/sensitivity.toml`).
     pub source: PathBuf,
+    /// The factors, in file order.
     pub factors: Vec<Factor>,
 }
 

@@ -42,8 +42,11 @@ pub fn ranks(x: &[f64]) -> Vec<f64> {
 /// A coefficient with its 95 % confidence interval.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Estimate {
+    /// The estimate.
     pub value: f64,
+    /// Lower end of the 95 % confidence interval.
     pub ci_low: f64,
+    /// Upper end of the 95 % confidence interval.
     pub ci_high: f64,
 }
 
@@ -115,7 +118,9 @@ pub fn prcc(x: &[Vec<f64>], y: &[f64]) -> Option<Vec<Option<Estimate>>> {
 /// f(A_B^(i)_j) for base samples j (rows) and factors i.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SaltelliOutputs {
+    /// a[j] = f(A_j).
     pub a: Vec<f64>,
+    /// b[j] = f(B_j).
     pub b: Vec<f64>,
     /// ab[j][i] = f(A_B^(i)_j).
     pub ab: Vec<Vec<f64>>,
@@ -124,7 +129,9 @@ pub struct SaltelliOutputs {
 /// First- and total-order Sobol indices of every factor.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SobolIndices {
+    /// First-order index of each factor.
     pub first_order: Vec<Estimate>,
+    /// Total-order index of each factor.
     pub total_order: Vec<Estimate>,
 }
 

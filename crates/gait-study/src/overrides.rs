@@ -14,7 +14,9 @@ use crate::study::{SpearmanP, Study};
 /// keyword argument (`windows='swing'`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Naming {
+    /// As a CLI flag: `--windows swing`.
     Flags,
+    /// As a Python keyword argument: `windows='swing'`.
     Keywords,
 }
 

@@ -1,209 +1,35 @@
-//! A study's inputs ([`Clinic`]) and its whole report ([`StudyReport`]).
+//! A study's whole report ([`StudyReport`]): the study, the analysis of its
+//! [`ClinicalData`], curves, model runs and the summary.
 
-use std::collections::BTreeSet;
-use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Arc;
-
-use gaitstats::analysis::{self, Analysis, AnalysisReport, CurvesConfig, CurvesReport, LegInputs};
-use gaitstats::normative::NormativeSet;
-use gaitstats::{Cohort, Criteria, Kinematics, LegsTable, ReadOptions, SpatiotemporalTable};
+use gaitstats::analysis::{AnalysisReport, CurvesConfig, CurvesReport};
+use gaitstats::Criteria;
 use serde::Serialize;
 use triceps_sim::claims::{self, ClaimVerdict};
 use triceps_sim::{Parameters, RunResult};
 
-use crate::error::{Result, StudyError};
+use crate::clinical::ClinicalData;
+use crate::error::Result;
 use crate::study::Study;
-use crate::summary::{self, ClinicInput, DataNote, SummaryReport};
-use crate::table::Table;
+use crate::summary::{self, DataNote, SummaryReport};
+use crate::table_model::Table;
 use crate::tables;
-
-/// A study's clinical inputs: the legs table, the kinematics and the cohort the
-/// study's criteria and groups leave.
-#[derive(Debug, Clone)]
-pub struct Clinic {
-    pub legs: LegsTable,
-    pub kinematics: Kinematics,
-    pub cohort: Cohort,
-    pub criteria: Criteria,
-    /// The per-cycle spatiotemporal table, when given ([`Clinic::with_spatiotemporal`]).
-    pub spatiotemporal: Option<SpatiotemporalTable>,
-    /// The normative set of the analysis' `gps` and `gvs_*` (`None`: the shipped
-    /// Schwartz et al. 2008 set at the free speed).
-    pub normative: Option<NormativeSet>,
-    legs_path: PathBuf,
-    kinematics_files: Vec<String>,
-}
-
-impl Clinic {
-    /// Reads the legs table and the kinematics (files or glob patterns) and applies
-    /// the study's criteria and groups. The SD over each leg's trials is not kept (no
-    /// cohort output uses it; it would double the memory of a large cohort).
-    pub fn load(study: &Study, legs: &Path, kinematics: &[String]) -> Result<Clinic> {
-        // The legs table is read on a thread of its own while the kinematics are
-        // (it is small; this takes its time off the start of a run). Its error, if
-        // any, is reported first, as when the two were read one after the other, and
-        // stops the kinematics' read at its next block.
-        let failed = Arc::new(AtomicBool::new(false));
-        let (table, kin) = std::thread::scope(|scope| {
-            let table = scope.spawn(|| {
-                let table = LegsTable::read(legs);
-                if table.is_err() {
-                    failed.store(true, Ordering::Relaxed);
-                }
-                table
-            });
-            let options = ReadOptions::default()
-                .without_trial_sd()
-                .cancelled_by(Arc::clone(&failed));
-            let kin = Kinematics::expand(kinematics)
-                .and_then(|files| Kinematics::read_with(&files, &options));
-            (table.join().expect("the legs-table thread panicked"), kin)
-        });
-        Clinic::from_tables(study, table?, kin?, kinematics.to_vec())
-    }
-
-    /// The cohort of tables already read.
-    pub fn from_tables(
-        study: &Study,
-        legs: LegsTable,
-        kinematics: Kinematics,
-        kinematics_files: Vec<String>,
-    ) -> Result<Clinic> {
-        if !study.conditions().is_empty() && !kinematics.has_condition() {
-            return Err(StudyError::study(format!(
-                "study `{}` declares conditions ({}) but the kinematics have no `condition` column",
-                study.name(),
-                study.conditions().join(", ")
-            )));
-        }
-        let cohort =
-            Cohort::apply_with(&legs, &kinematics, study.criteria(), &study.cohort_groups())?;
-        if !study.conditions().is_empty() {
-            let found: BTreeSet<&str> = cohort
-                .included()
-                .iter()
-                .filter_map(|i| i.key.condition.as_deref())
-                .collect();
-            if let Some(unknown) = found
-                .iter()
-                .find(|c| !study.conditions().iter().any(|s| s == *c))
-            {
-                return Err(StudyError::study(format!(
-                    "the data have condition `{unknown}`, which study `{}` does not declare (conditions: {})",
-                    study.name(),
-                    study.conditions().join(", ")
-                )));
-            }
-        }
-        Ok(Clinic {
-            legs_path: legs.path().to_path_buf(),
-            legs,
-            kinematics,
-            cohort,
-            criteria: study.criteria().clone(),
-            spatiotemporal: None,
-            normative: None,
-            kinematics_files,
-        })
-    }
-
-    /// Reads the per-cycle spatiotemporal table at `path` and joins it to the legs:
-    /// a row whose leg is not in the legs table, or a `condition` column in one table
-    /// and not the other, is an error naming the file and row.
-    pub fn with_spatiotemporal(mut self, path: &Path) -> Result<Clinic> {
-        let table = SpatiotemporalTable::read(path)?;
-        table.check_legs(&self.legs)?;
-        self.spatiotemporal = Some(table);
-        Ok(self)
-    }
-
-    /// What the analysis' leg-level parameters are computed from.
-    pub fn leg_inputs(&self) -> LegInputs<'_> {
-        LegInputs {
-            normative: self.normative.as_ref(),
-            spatiotemporal: self.spatiotemporal.as_ref(),
-        }
-    }
-
-    /// The legs file read.
-    pub fn legs_path(&self) -> &Path {
-        &self.legs_path
-    }
-
-    /// The kinematics files or patterns given.
-    pub fn kinematics_files(&self) -> &[String] {
-        &self.kinematics_files
-    }
-
-    /// The groups with at least one included leg.
-    pub fn groups_present(&self) -> Vec<String> {
-        let set: BTreeSet<&str> = self
-            .cohort
-            .included()
-            .iter()
-            .map(|i| i.group.as_str())
-            .collect();
-        set.into_iter().map(str::to_owned).collect()
-    }
-
-    /// Error unless `group` has included legs ([`StudyError::EmptyGroup`]).
-    pub fn require_group(&self, group: &str) -> Result<()> {
-        let present = self.groups_present();
-        if present.iter().any(|g| g == group) {
-            Ok(())
-        } else {
-            Err(StudyError::EmptyGroup {
-                group: group.to_owned(),
-                present,
-            })
-        }
-    }
-
-    /// The study's analysis of this cohort.
-    pub fn analyze(&self, study: &Study) -> Result<AnalysisReport> {
-        Ok(Analysis::run_with(
-            &self.cohort,
-            &self.kinematics,
-            &self.legs,
-            study.analysis_config(),
-            self.leg_inputs(),
-        )?)
-    }
-
-    /// The curves of `config` (with its paired designs, if any); both groups must
-    /// have legs.
-    pub fn curves(&self, config: &CurvesConfig) -> Result<CurvesReport> {
-        self.require_group(&config.group_a)?;
-        self.require_group(&config.group_b)?;
-        Ok(analysis::curves_with_legs(
-            &self.cohort,
-            &self.kinematics,
-            &self.legs,
-            config,
-        )?)
-    }
-
-    /// What the summary reads of this clinic.
-    pub fn summary_input(&self, data: DataNote) -> ClinicInput<'_> {
-        ClinicInput {
-            cohort: &self.cohort,
-            kinematics: &self.kinematics,
-            legs: &self.legs,
-            data,
-        }
-    }
-}
 
 /// The study as the report names it.
 #[derive(Debug, Clone, Serialize)]
 pub struct StudyInfo {
+    /// The study's name.
     pub name: String,
+    /// What the study is, in one line.
     pub description: Option<String>,
+    /// The study file (null when built in).
     pub file: Option<String>,
+    /// The study's groups, in order.
     pub groups: Vec<String>,
+    /// The conditions the study declares.
     pub conditions: Vec<String>,
+    /// The criteria preset the study started from.
     pub criteria_preset: &'static str,
+    /// The criteria in force.
     pub criteria: Criteria,
 }
 
@@ -225,12 +51,16 @@ impl StudyInfo {
 /// The model's part of a report.
 #[derive(Debug, Clone, Serialize)]
 pub struct ModelSection {
+    /// The posture set the runs used.
     pub posture_set: String,
+    /// The model's parameters.
     pub parameters: Parameters,
+    /// Every run: posture × muscle condition × side.
     pub runs: Vec<RunResult>,
     /// The paper's claims against these runs (empty when the runs lack a posture a
     /// claim needs; `claims_reason` says which).
     pub claims: Vec<ClaimVerdict>,
+    /// Why the claims were not evaluated (null when they were).
     pub claims_reason: Option<String>,
 }
 
@@ -260,11 +90,17 @@ impl ModelSection {
 /// A study's whole report: one serde value, one set of tables.
 #[derive(Debug, Clone, Serialize)]
 pub struct StudyReport {
+    /// The study's identity and settings.
     pub study: StudyInfo,
+    /// Which inputs were read.
     pub data: DataNote,
+    /// The study's analysis.
     pub analysis: AnalysisReport,
+    /// The curves of the first two groups (null when the study has fewer).
     pub curves: Option<CurvesReport>,
+    /// The model's runs and claims (null without a model run).
     pub model: Option<ModelSection>,
+    /// The model beside the clinic (null without a model run).
     pub summary: Option<SummaryReport>,
 }
 
@@ -273,7 +109,7 @@ impl StudyReport {
     /// the model's runs, the claims and the summary.
     pub fn build(
         study: &Study,
-        clinic: &Clinic,
+        clinic: &ClinicalData,
         data: DataNote,
         curves: Option<&CurvesConfig>,
         model: Option<ModelSection>,

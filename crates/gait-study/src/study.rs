@@ -21,7 +21,9 @@ use crate::error::{Result, StudyError};
 /// study file's folder).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct StudyData {
+    /// The legs table.
     pub legs: PathBuf,
+    /// The kinematics files or glob patterns.
     pub kinematics: Vec<String>,
     /// The per-cycle spatiotemporal table (`import-c3d --spatiotemporal-out`), if any.
     pub spatiotemporal: Option<PathBuf>,
@@ -40,6 +42,10 @@ pub enum SpearmanP {
     /// A permutation p everywhere (enumeration for n ≤ 10, seeded Monte-Carlo above).
     Exact,
 }
+
+/// The shipped study file of the paper, `data/studies/brunner2008.toml`: what
+/// [`Study::brunner2008`] reads.
+pub const BRUNNER2008_TOML: &str = include_str!("../../../data/studies/brunner2008.toml");
 
 /// A validated study.
 #[derive(Debug, Clone, PartialEq)]
@@ -154,29 +160,17 @@ struct ComparisonFile {
 }
 
 impl Study {
-    /// The paper's study (Brunner et al. 2008), as `data/studies/brunner2008.toml`
-    /// writes it: groups by `diagnosis` (hemiplegia and diplegia, those the diagnosis
-    /// criterion admits — so `--diagnoses` changes the groups too), the eight criteria,
-    /// Spearman of ankle plantarflexion with pelvic retraction and hip internal
-    /// rotation over stance and mid-stance per group, and the hemiplegia-vs-diplegia
-    /// comparisons of [`AnalysisConfig::study_comparisons`].
+    /// The paper's study (Brunner et al. 2008): the shipped
+    /// `data/studies/brunner2008.toml` ([`BRUNNER2008_TOML`]), with one difference
+    /// from reading that file with `--study`: its groups are the diagnoses the
+    /// diagnosis criterion admits (hemiplegia and diplegia, the two the file names),
+    /// so that `--diagnoses` changes the groups too. No path: nothing is resolved
+    /// against it and reports name no file.
     pub fn brunner2008() -> Study {
-        let mut config = AnalysisConfig::study();
-        config.p_value = PValue::Auto;
-        Study {
-            name: "brunner2008".into(),
-            description: Some(
-                "Brunner et al., Gait & Posture 28 (2008) 150-156: hemiplegia and diplegia, the paper's eight criteria, Spearman of plantarflexion with pelvic retraction and hip internal rotation, Student's t-tests between the groups".into(),
-            ),
-            path: None,
-            data: None,
-            groups: None,
-            preset: Preset::Brunner2008,
-            criteria: Criteria::default(),
-            conditions: Vec::new(),
-            config,
-            spearman_p: SpearmanP::Auto,
-        }
+        let mut study = Study::from_toml_str(BRUNNER2008_TOML, None)
+            .expect("the shipped data/studies/brunner2008.toml is a valid study (tested)");
+        study.groups = None;
+        study
     }
 
     /// Reads and validates a study file.
@@ -720,6 +714,36 @@ fn build(file: StudyFile, path: Option<&Path>) -> Result<Study> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_built_in_study_is_the_shipped_file() {
+        let file =
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/studies/brunner2008.toml");
+        let read = Study::from_toml(&file).expect("the shipped study file");
+        let built_in = Study::brunner2008();
+        assert_eq!(built_in.name(), "brunner2008");
+        assert_eq!(built_in.name(), read.name());
+        assert_eq!(built_in.description(), read.description());
+        assert_eq!(built_in.preset(), read.preset());
+        assert_eq!(built_in.criteria(), read.criteria());
+        assert_eq!(built_in.conditions(), read.conditions());
+        assert_eq!(built_in.spearman_p(), read.spearman_p());
+        assert_eq!(built_in.analysis_config(), read.analysis_config());
+        assert_eq!(built_in.data(), None);
+        assert_eq!(built_in.path(), None);
+        // Its groups follow the diagnosis criterion, which admits exactly the file's
+        // two groups, each one diagnosis.
+        assert_eq!(built_in.groups(), None);
+        assert_eq!(built_in.group_names(), read.group_names());
+        for g in read.groups().expect("the file's groups") {
+            assert_eq!(g.column, "diagnosis");
+            assert_eq!(g.values, std::slice::from_ref(&g.name));
+        }
+        // The paper's analysis as gaitstats defines it (Spearman p: auto).
+        let mut paper = AnalysisConfig::study();
+        paper.p_value = PValue::Auto;
+        assert_eq!(built_in.analysis_config(), &paper);
+    }
 
     #[test]
     fn a_criteria_section_may_list_only_what_changes() {

@@ -13,10 +13,10 @@
 use std::path::{Path, PathBuf};
 
 use gait_c3d::{import_file, write_table, C3dError, FileImport, ImportOptions};
-use gait_study::{tables, AnalysisOverrides, Clinic, DataNote, Naming, Study, Table};
+use gait_study::{input, tables, AnalysisOverrides, ClinicalData, DataNote, Naming, Study, Table};
 use gaitstats::analysis::{self, CurvesConfig};
 use gaitstats::stats::{Alpha, Variance};
-use gaitstats::{Criteria, ParamTable, Window};
+use gaitstats::{Criteria, ParamTable};
 use pyo3::create_exception;
 use pyo3::exceptions::PyException;
 use pyo3::prelude::*;
@@ -189,31 +189,15 @@ struct Inputs {
     criteria: Option<String>,
 }
 
-/// `base` with the criteria-file sections of `over` on top (a `preset` key starts from
-/// that preset instead); unknown sections and keys are errors, as in a criteria file.
+/// `base` with the criteria-file sections of `over` (JSON) on top
+/// (`gait_study::input::criteria_with_sections`).
 fn criteria_over(base: &Criteria, over: &str) -> Result<Criteria, Fail> {
-    let over: toml::Table = serde_json::from_str(over).map_err(|e| {
+    let sections: toml::Table = serde_json::from_str(over).map_err(|e| {
         Fail::Study(format!(
             "criteria: {e} (give sections of a criteria file, e.g. botox={{\"months\": 3}})"
         ))
     })?;
-    let table = if over.contains_key("preset") {
-        over
-    } else {
-        let mut t = toml::Table::try_from(base)
-            .map_err(|e| Fail::Study(format!("internal: criteria as TOML: {e}")))?;
-        for (section, value) in over {
-            match (t.get_mut(&section), value) {
-                (Some(toml::Value::Table(into)), toml::Value::Table(o)) => into.extend(o),
-                (_, v) => {
-                    t.insert(section, v);
-                }
-            }
-        }
-        t.insert("preset".into(), toml::Value::String("none".into()));
-        t
-    };
-    Ok(Criteria::from_table(table)?)
+    Ok(input::criteria_with_sections(base, sections)?)
 }
 
 impl Inputs {
@@ -229,21 +213,19 @@ impl Inputs {
         Ok(study)
     }
 
-    fn load_with(&self, study: Study) -> Result<(Study, Clinic, DataNote), Fail> {
-        let (legs, kinematics) = match (&self.legs, study.data()) {
-            (Some(l), _) => (l.clone(), self.kinematics.clone()),
-            (None, Some(d)) => (d.legs.clone(), d.kinematics.clone()),
-            (None, None) => {
-                return Err(Fail::Study(format!(
-                    "give legs and kinematics (study `{}` has no [data] section)",
-                    study.name()
-                )))
-            }
-        };
+    fn load_with(&self, study: Study) -> Result<(Study, ClinicalData, DataNote), Fail> {
+        let files = input::data_files(
+            &study,
+            self.legs.as_deref(),
+            &self.kinematics,
+            &input::Fallback::StudyOnly,
+        )
+        .map_err(|e| Fail::Study(e.to_string()))?;
+        let (legs, kinematics) = (files.legs, files.kinematics);
         if kinematics.is_empty() {
             return Err(Fail::Study("give the kinematics with the legs".into()));
         }
-        let clinic = Clinic::load(&study, &legs, &kinematics)?;
+        let clinic = ClinicalData::load(&study, &legs, &kinematics)?;
         let data = DataNote {
             legs: legs.display().to_string(),
             kinematics,
@@ -254,7 +236,7 @@ impl Inputs {
         Ok((study, clinic, data))
     }
 
-    fn load(&self) -> Result<(Study, Clinic, DataNote), Fail> {
+    fn load(&self) -> Result<(Study, ClinicalData, DataNote), Fail> {
         let study = self.study()?;
         self.load_with(study)
     }
@@ -303,17 +285,12 @@ fn params<'py>(
     };
     let csv = detached(py, move || {
         let (study, clinic, _) = inputs.load()?;
-        let mut all = gait_study::params::windows(&study);
-        for spec in &windows {
-            let w = Window::parse(spec)?;
-            if all.iter().any(|x| x.name() == w.name()) {
-                return Err(Fail::Study(format!(
-                    "window {spec}: a window named `{}` exists already",
-                    w.name()
-                )));
-            }
-            all.push(w);
-        }
+        let all = input::with_windows(&gait_study::params::windows(&study), &windows).map_err(
+            |e| match e {
+                input::WindowSpecError::Parse { source, .. } => Fail::from(*source),
+                e => Fail::Study(format!("window {e}")),
+            },
+        )?;
         // The shipped normative set at free speed, as the CLI's `params` default.
         let set = gaitstats::normative::NormativeTable::schwartz2008()
             .and_then(|t| t.at_speed(gaitstats::normative::DEFAULT_SPEED))
@@ -600,32 +577,40 @@ fn summary(
         kinematics,
         criteria,
     };
-    let (study, clinic, data) = detached(py, || inputs.load())?;
-    let fail = |f: Fail| f.into_py(py);
-    let (params, library) = model_inputs(&set, postures.as_deref()).map_err(fail)?;
-    let pset = library
-        .set(&posture_set)
-        .map_err(|e| fail(model_fail(&e)))?;
-    let model = Model::new(params.clone()).map_err(|e| fail(model_fail(&e)))?;
+    let (params, library) = model_inputs(&set, postures.as_deref()).map_err(|f| f.into_py(py))?;
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let mut runs = Vec::new();
-    for m in Muscle::ALL {
-        runs.extend(detached(py, || {
-            model
-                .sweep_on(pset, &[m], Side::Right, threads)
-                .map_err(|e| model_fail(&e))
-        })?);
-    }
-    detached(py, move || {
-        let report = gait_study::summary::assemble(
-            &study,
-            clinic.summary_input(data),
-            &pset.name,
-            params,
-            &runs,
-        )?;
+    // Ctrl-C is looked for between the muscle conditions' sweeps, with the GIL taken
+    // back for the check; the KeyboardInterrupt it raises is the one handed back.
+    let mut interrupt = None;
+    let out = py.detach(|| {
+        let (study, clinic, data) = inputs.load()?;
+        let model = gait_study::summary::ModelInputs {
+            parameters: params,
+            postures: &library,
+            posture_set: &posture_set,
+            threads,
+        };
+        let report = gait_study::summary::run_until(&study, &clinic, data, &model, || {
+            Python::attach(|py| py.check_signals().map_err(|e| interrupt = Some(e)).is_ok())
+        })
+        .map_err(summary_fail)?;
         out_json(&report, &tables::summary_tables(&report))
-    })
+    });
+    if let Some(e) = interrupt {
+        return Err(e);
+    }
+    py.check_signals()?;
+    out.map_err(|f| f.into_py(py))
+}
+
+fn summary_fail(e: gait_study::summary::SummaryError) -> Fail {
+    use gait_study::summary::SummaryError as E;
+    match e {
+        E::Study(inner) => (*inner).into(),
+        E::Model(inner) => model_fail(&*inner),
+        E::Sweep(inner) => model_fail(&*inner),
+        other => model_fail(&other),
+    }
 }
 
 /// An opened C3D file: `(info, header, points, frames, point_count, analogs,

@@ -25,7 +25,7 @@ pub enum Format {
     Markdown,
 }
 
-pub use gait_study::table::Table;
+pub use gait_study::Table;
 
 /// How wide text tables may be: the terminal's width on a terminal, else `COLUMNS`,
 /// else 120 columns; [`Width::Full`] (`--wide`) never wraps.

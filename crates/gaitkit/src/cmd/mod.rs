@@ -8,6 +8,7 @@ pub mod curves;
 pub mod import_c3d;
 pub mod input;
 pub mod legs;
+pub mod options;
 pub mod params;
 pub mod patient;
 pub mod plot;

@@ -35,7 +35,7 @@ use crate::figures::patient::{
 };
 use crate::figures::{self, NORMAL_COLOUR};
 use crate::render::{num, Table};
-use gait_study::table::Cell;
+use gait_study::Cell;
 
 #[derive(Args, Debug)]
 pub struct PatientArgs {

@@ -4,11 +4,9 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use anyhow::Context;
 use clap::Args;
-use gait_study::summary::{self, SummaryReport};
+use gait_study::summary::{self, SummaryError, SummaryReport};
 use gait_study::tables::summary_tables;
-use triceps_sim::{Model, Muscle, Side};
 
 use super::input::{Loaded, StudyInput};
 use crate::render::{print_json, print_tables, Format};
@@ -68,36 +66,22 @@ pub fn run(args: &SummaryArgs) -> anyhow::Result<ExitCode> {
 /// them side by side.
 pub fn build(args: &SummaryArgs) -> anyhow::Result<(Loaded, SummaryReport)> {
     let loaded = args.input.load()?;
-    let (params, library) = super::simulate::model_inputs(&args.set, args.postures.as_deref())?;
-    let set = library
-        .set(&args.posture_set)
-        .with_context(|| format!("--posture-set {}", args.posture_set))?;
-    let missing: Vec<&str> = summary::SUMMARY_POSTURES
-        .iter()
-        .copied()
-        .filter(|p| set.posture(p).is_none())
-        .collect();
-    if !missing.is_empty() {
-        anyhow::bail!(
-            "posture set `{}` of {} lacks {} (the summary reads {})",
-            set.name,
-            library.source.display(),
-            missing.join(", "),
-            summary::SUMMARY_POSTURES.join(", ")
-        );
-    }
-    let model = Model::new(params.clone()).context("building the model")?;
-    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let runs = model
-        .sweep_on(set, &Muscle::ALL, Side::Right, threads)
-        .context("running the model sweep")?;
-    let report = summary::assemble(
-        &loaded.study,
-        loaded.clinic.summary_input(loaded.data.clone()),
-        &set.name,
-        params,
-        &runs,
-    )
-    .context("assembling the summary")?;
+    let (parameters, library) = super::simulate::model_inputs(&args.set, args.postures.as_deref())?;
+    let model = summary::ModelInputs {
+        parameters,
+        postures: &library,
+        posture_set: &args.posture_set,
+        threads: std::thread::available_parallelism().map_or(1, |n| n.get()),
+    };
+    let report =
+        summary::run(&loaded.study, &loaded.clinic, loaded.data.clone(), &model).map_err(|e| {
+            match e {
+                SummaryError::PostureSet(_) => {
+                    anyhow::Error::new(e).context(format!("--posture-set {}", args.posture_set))
+                }
+                SummaryError::Study(_) => anyhow::Error::new(e).context("assembling the summary"),
+                e => e.into(),
+            }
+        })?;
     Ok((loaded, report))
 }

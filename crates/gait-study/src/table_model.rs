@@ -3,7 +3,7 @@
 //! precision, an empty cell for a missing number) and HTML.
 //!
 //! ```
-//! use gait_study::table::{Cell, Table};
+//! use gait_study::table_model::{Cell, Table};
 //!
 //! let mut t = Table::new("t", "Title", &["group", "rho", "p"]);
 //! t.push(vec![Cell::text("hemiplegia"), Cell::num(Some(0.4234), 2), Cell::p(Some(0.0004))]);
@@ -16,6 +16,8 @@
 
 use serde::Serialize;
 
+use crate::p_value::{format_p, PStyle};
+
 /// One cell.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(untagged)]
@@ -24,8 +26,11 @@ pub enum Cell {
     Text(String),
     /// A number shown with `decimals` places (`signed`: with its sign, `+1.20`).
     Number {
+        /// The number (`None`: missing).
         value: Option<f64>,
+        /// Decimal places for reading.
         decimals: usize,
+        /// Whether the sign is always shown (`+1.20`).
         signed: bool,
     },
     /// A p-value: three decimals, `<0.001` below that.
@@ -80,7 +85,7 @@ impl Cell {
                 }
             }
             Cell::Number { value: Some(x), .. } => format!("{x}"),
-            Cell::P(Some(p)) if p.is_finite() => format_p(*p),
+            Cell::P(Some(p)) if p.is_finite() => format_p(*p, PStyle::Threshold),
             Cell::Number { value: None, .. } | Cell::P(_) => "—".into(),
         }
     }
@@ -98,15 +103,6 @@ impl Cell {
     /// Whether the cell is a number (right-aligned).
     pub fn is_numeric(&self) -> bool {
         !matches!(self, Cell::Text(_))
-    }
-}
-
-/// A p-value for reading: `<0.001`, else three decimals.
-pub fn format_p(p: f64) -> String {
-    if p < 0.001 {
-        "<0.001".into()
-    } else {
-        format!("{p:.3}")
     }
 }
 
@@ -139,8 +135,11 @@ impl From<usize> for Cell {
 pub struct Table {
     /// Section name: the CSV file stem (`<name>.csv`) and the HTML id (`table-<name>`).
     pub name: String,
+    /// The title above the table.
     pub title: String,
+    /// Column names, with their units.
     pub header: Vec<String>,
+    /// The rows, as many cells as the header has names.
     pub rows: Vec<Vec<Cell>>,
 }
 

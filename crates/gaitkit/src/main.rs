@@ -11,7 +11,7 @@
 /// The allocator: mimalloc, not the system's. A run allocates each trial's resampled
 /// curves on the parsing threads and frees them on another; glibc's per-thread
 /// arenas then grow and shrink by `mprotect` and fault in fresh pages, which cost
-/// 10–15 % of `analyze` (issue 14; docs/analysis.md, "Performance").
+/// 10–15 % of `analyze` (docs/analysis.md, "Performance").
 #[global_allocator]
 static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
 

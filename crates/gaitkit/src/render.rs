@@ -177,7 +177,7 @@ pub fn print_tables(
 /// Print a serialisable report as pretty JSON on stdout.
 pub fn print_json<T: serde::Serialize>(report: &T) -> anyhow::Result<()> {
     // Buffered: the standard output's own buffer flushes at every line, a write call
-    // per line of the pretty JSON (issue 14: 10 ms of a 4,000-leg analysis).
+    // per line of the pretty JSON (10 ms of a 4,000-leg analysis).
     let mut out = std::io::BufWriter::with_capacity(1 << 16, std::io::stdout().lock());
     serde_json::to_writer_pretty(&mut out, report)?;
     writeln!(out)?;

@@ -164,7 +164,7 @@ pub fn run(args: &AnalyzeArgs) -> anyhow::Result<ExitCode> {
     let mut loaded = args.input.load_with(study)?;
     loaded.clinic.normative = Some(args.normative.resolve()?);
     // A group named on the command line must have legs: an analysis of an empty group
-    // is only nulls (issue 14: no silent empties).
+    // is only nulls, never a silent empty result.
     if !args.groups.is_empty() {
         for g in groups(&args.groups, 2, &loaded.study)? {
             loaded
@@ -187,7 +187,7 @@ pub fn run(args: &AnalyzeArgs) -> anyhow::Result<ExitCode> {
         }
     }
     // The process ends next: its memory goes back at once. Freeing every leg's curves
-    // one by one first cost 2–3 % of the run (issue 14; more at 100,000 legs).
+    // one by one first cost 2–3 % of the run (more at 100,000 legs).
     std::mem::forget(report);
     std::mem::forget(loaded);
     Ok(ExitCode::SUCCESS)

@@ -8,7 +8,7 @@
 
 use std::fmt::Write as _;
 
-use gait_study::{tables, Clinic, Study, StudyReport, Table};
+use gait_study::{tables, ClinicalData, Study, StudyReport, Table};
 use gaitstats::normative::NormativeSet;
 use triceps_sim::{Model, RunResult};
 
@@ -47,7 +47,7 @@ pub struct ReportPage<'a> {
     /// The study the report is of (its groups name the flow's boxes).
     pub study: &'a Study,
     /// Its legs, kinematics and cohort (the flow and the scatter plots' points).
-    pub clinic: &'a Clinic,
+    pub clinic: &'a ClinicalData,
     /// The report: analysis, curves, model and summary.
     pub report: &'a StudyReport,
     /// ` — <note>` appended to every table's title (the shipped sample standing in for

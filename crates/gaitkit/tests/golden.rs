@@ -2,8 +2,10 @@
 //! saved before the library-first redesign (`tests/golden/`).
 //!
 //! Each line of `tests/golden/cases.txt` is `NAME | ARGS`: the command runs in an
-//! empty directory (so the files it writes are its own), with `@` in ARGS standing for
-//! the repository root. Its exit code, standard output, standard error and every file
+//! empty directory (so the files it writes are its own) that holds one symbolic link,
+//! `@`, to the repository root; ARGS name the shipped files through it
+//! (`@/data/sample/legs.csv`), so that what the outputs print of a path, and the
+//! widths of the tables that print it, do not depend on where the clone is. Its exit code, standard output, standard error and every file
 //! it wrote are compared with `tests/golden/NAME/` (the root's path written back as
 //! `@`). Set `GAITKIT_BLESS=1` to write the saved outputs instead of comparing; a
 //! change of output is then visible, and reviewable, in `git diff`. An output over
@@ -25,27 +27,28 @@ fn golden_dir() -> PathBuf {
 
 /// The cases of `cases.txt`: name and arguments.
 fn cases() -> Vec<(String, Vec<String>)> {
-    let root = root();
-    let root = root.to_str().expect("UTF-8 root");
     let text = fs::read_to_string(golden_dir().join("cases.txt")).expect("cases.txt");
     text.lines()
         .filter(|l| !l.trim().is_empty() && !l.trim_start().starts_with('#'))
         .map(|l| {
             let (name, args) = l.split_once('|').expect("NAME | ARGS");
-            let args = args
-                .split_whitespace()
-                .map(|a| a.replace('@', root))
-                .collect();
+            let args = args.split_whitespace().map(str::to_owned).collect();
             (name.trim().to_owned(), args)
         })
         .collect()
 }
 
-/// Every file under `dir`, by path relative to it.
+/// Every file under `dir`, by path relative to it (symbolic links are not followed:
+/// the `@` link to the repository is not an output).
 fn files_under(dir: &Path, base: &Path, out: &mut BTreeMap<String, Vec<u8>>) {
     for entry in fs::read_dir(dir).expect("read_dir") {
-        let path = entry.expect("entry").path();
-        if path.is_dir() {
+        let entry = entry.expect("entry");
+        let path = entry.path();
+        let kind = entry.file_type().expect("file type");
+        if kind.is_symlink() {
+            continue;
+        }
+        if kind.is_dir() {
             files_under(&path, base, out);
         } else {
             let rel = path.strip_prefix(base).expect("under base");
@@ -103,9 +106,9 @@ fn run_case(args: &[String]) -> BTreeMap<String, Vec<u8>> {
     let scratch = tempfile::tempdir().expect("tempdir");
     let scratch_path = fs::canonicalize(scratch.path()).expect("canonical tempdir");
     let scratch_s = scratch_path.to_str().expect("UTF-8 tempdir").to_owned();
-    let args: Vec<String> = args.iter().map(|a| a.replace("$OUT", &scratch_s)).collect();
+    std::os::unix::fs::symlink(&root, scratch_path.join("@")).expect("link @ to the root");
     let out = Command::new(env!("CARGO_BIN_EXE_gaitkit"))
-        .args(&args)
+        .args(args)
         .current_dir(&scratch_path)
         .env("COLUMNS", "120")
         .env_remove("GAITKIT_BLESS")

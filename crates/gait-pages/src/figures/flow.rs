@@ -2,7 +2,7 @@
 //! start, one box per criterion in the order they ran with the legs it removed and
 //! the legs left, and one box per group at the end.
 
-use gait_study::{Clinic, Study};
+use gait_study::{ClinicalData, Study};
 use gaitstats::cohort::CohortReport;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -28,7 +28,7 @@ const SIDE_X: (i32, i32) = (500, 880);
 
 impl FlowFigure {
     /// The flow of `clinic`'s cohort, its groups in the order `study` names them.
-    pub fn of(clinic: &Clinic, study: &Study) -> Self {
+    pub fn of(clinic: &ClinicalData, study: &Study) -> Self {
         FlowFigure {
             report: clinic.cohort.report().clone(),
             group_order: study.group_names(),

@@ -2,7 +2,7 @@
 //! retraction and against hip internal rotation, per group and window, one leg per
 //! point, with Spearman's ρ, its p and n printed in the panel.
 
-use gait_study::Clinic;
+use gait_study::ClinicalData;
 use gaitstats::analysis::AnalysisReport;
 use gaitstats::normative::{NormativeTable, DEFAULT_SPEED};
 use gaitstats::{ParamTable, Parameter};
@@ -118,7 +118,7 @@ impl ScatterFigure {
     /// One panel per correlation of the analysis: ρ, p and n are the analysis' own; the
     /// points are the per-leg parameters the correlation was computed on (the legs of
     /// the group with both values; the unit is the leg).
-    pub fn from_analysis(clinic: &Clinic, report: &AnalysisReport) -> Self {
+    pub fn from_analysis(clinic: &ClinicalData, report: &AnalysisReport) -> Self {
         let mut params = ParamTable::compute(&clinic.cohort, &clinic.kinematics, &report.windows);
         // The leg-level parameters' values, as the analysis computed them.
         let inputs = clinic.leg_inputs();

@@ -5,7 +5,7 @@ use gaitstats::indices::{GPS_MCID_DEG, GPS_VARIABLES};
 use gaitstats::Column;
 
 use super::{PatientPage, SIDES};
-use crate::table::{Cell, Table};
+use crate::table_model::{Cell, Table};
 
 /// A variable's panel title and axis text, in Plug-in Gait signs.
 pub fn panel_label(c: Column) -> (&'static str, &'static str) {

@@ -24,6 +24,7 @@ pub mod beside;
 pub mod design;
 mod error;
 pub mod ranges;
+mod report;
 pub mod shard;
 pub mod stats;
 
@@ -45,6 +46,10 @@ pub use beside::{Beside, BesideValue, BesideVerdict, ModelValue};
 pub use design::Design;
 pub use error::SensitivityError;
 pub use ranges::{Distribution, Factor, Ranges, RangesError, Target, Value};
+pub use report::{
+    Cell, ClaimShare, DirectionShare, FailedRun, IndexKind, IndexRow, ParameterRow, Report, Scalar,
+    SummaryBand,
+};
 pub use shard::{
     merge, merge_files, run, Outcome, Progress, ShardSpec, Slice, StudyInputs, StudyOptions,
 };
@@ -370,208 +375,6 @@ fn direction(x: f64) -> i8 {
         1
     } else {
         -1
-    }
-}
-
-/// A number or a category name (a discrete factor's range and default).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(untagged)]
-pub enum Scalar {
-    /// A number.
-    Number(f64),
-    /// A category name.
-    Text(String),
-}
-
-/// One factor as the report lists it.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct ParameterRow {
-    /// The factor (a parameter or posture offset name).
-    pub name: String,
-    /// `uniform`, `log_uniform`, `normal` or `discrete`.
-    pub distribution: String,
-    /// The low end of its range (a discrete factor: its first category).
-    pub low: Scalar,
-    /// The high end of its range (a discrete factor: its last category).
-    pub high: Scalar,
-    /// Its value at the defaults.
-    pub default: Scalar,
-    /// Why it is a factor, as the ranges file says.
-    pub reason: String,
-}
-
-/// One cell: a posture × muscle × angle.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Cell {
-    /// The posture set.
-    pub posture_set: String,
-    /// The start posture.
-    pub posture: String,
-    /// The muscle condition.
-    pub muscle: Muscle,
-    /// The angle ([`Angles::NAMES`]).
-    pub angle: String,
-    /// The change at the defaults (deg); `None` if the default run failed.
-    pub default: Option<f64>,
-    /// Median and 5 % / 95 % quantiles over the samples that ran this set and
-    /// whose run recoiled (deg); `None` when there are none.
-    pub median: Option<f64>,
-    /// 5 % quantile (deg).
-    pub p05: Option<f64>,
-    /// 95 % quantile (deg).
-    pub p95: Option<f64>,
-}
-
-/// The share of samples in which a claim holds.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct ClaimShare {
-    /// The claim (1–4, [`crate::claims`]).
-    pub claim: u8,
-    /// Share of the judged samples in which it holds; `None` when none was judged.
-    pub share_holding: Option<f64>,
-}
-
-/// The share of samples whose summary variable moves as at the defaults.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct DirectionShare {
-    /// The summary variable ([`SUMMARY_VARIABLES`]).
-    pub variable: String,
-    /// The muscle condition.
-    pub muscle: Muscle,
-    /// Share of the samples with a stance mean whose direction is the default's; `None` without a default or samples.
-    pub share_agreeing: Option<f64>,
-}
-
-/// The band of one summary variable: its mean change over the stance postures.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct SummaryBand {
-    /// The summary variable ([`SUMMARY_VARIABLES`]).
-    pub variable: String,
-    /// The muscle condition.
-    pub muscle: Muscle,
-    /// At the defaults of the study's posture set (deg).
-    pub default: Option<f64>,
-    /// Over every sample whose stance runs all recoiled (deg).
-    pub median: Option<f64>,
-    /// 5 % quantile (deg).
-    pub p05: Option<f64>,
-    /// 95 % quantile (deg).
-    pub p95: Option<f64>,
-}
-
-/// Which kind of sensitivity index.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum IndexKind {
-    /// Partial rank correlation coefficient (LHS).
-    Prcc,
-    /// Sobol first-order index (Saltelli).
-    FirstOrder,
-    /// Sobol total-order index (Saltelli).
-    TotalOrder,
-}
-
-/// One parameter's influence on one headline output.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct IndexRow {
-    /// `<variable>/<muscle>`: the stance mean of a summary variable.
-    pub output: String,
-    /// The factor.
-    pub parameter: String,
-    /// Which index.
-    pub kind: IndexKind,
-    /// The estimate.
-    pub value: f64,
-    /// Lower end of its 95 % confidence interval.
-    pub ci_low: f64,
-    /// Upper end of its 95 % confidence interval.
-    pub ci_high: f64,
-}
-
-/// A run left out of the statistics.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct FailedRun {
-    /// The design row.
-    pub sample: usize,
-    /// The start posture.
-    pub posture: String,
-    /// The muscle condition.
-    pub muscle: Muscle,
-    /// Why it cannot be used ([`RunRecord::failure`]).
-    pub reason: String,
-    /// The sample's factor values by name.
-    pub parameters: BTreeMap<String, Scalar>,
-}
-
-/// The result of a study (the JSON contract of `gaitkit sensitivity`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Report {
-    /// Base samples N.
-    pub samples: usize,
-    /// Seed of the design and of the bootstrap.
-    pub seed: u64,
-    /// The sampling design.
-    pub design: Design,
-    /// The factors, in ranges-file order.
-    pub parameters: Vec<ParameterRow>,
-    /// Every posture × muscle × angle of every posture set run.
-    pub cells: Vec<Cell>,
-    /// The four claims' shares.
-    pub claims: Vec<ClaimShare>,
-    /// Each summary variable's share of samples agreeing in direction.
-    pub directions: Vec<DirectionShare>,
-    /// Every factor's influence on every headline output.
-    pub indices: Vec<IndexRow>,
-    /// The runs left out of the statistics.
-    pub failed_runs: Vec<FailedRun>,
-    /// The band of each summary variable's stance mean (what `gaitkit summary`
-    /// prints as the model's value).
-    pub summary_variables: Vec<SummaryBand>,
-}
-
-impl IndexKind {
-    /// The name in the JSON report and the tables.
-    pub fn name(&self) -> &'static str {
-        match self {
-            IndexKind::Prcc => "prcc",
-            IndexKind::FirstOrder => "first_order",
-            IndexKind::TotalOrder => "total_order",
-        }
-    }
-
-    /// The indices a design gives, the one that ranks the parameters first: partial
-    /// rank correlation for LHS; total- then first-order Sobol indices for Saltelli.
-    pub fn of(design: Design) -> &'static [IndexKind] {
-        match design {
-            Design::Lhs => &[IndexKind::Prcc],
-            Design::Sobol => &[IndexKind::TotalOrder, IndexKind::FirstOrder],
-        }
-    }
-}
-
-impl Report {
-    /// The `top` strongest drivers of every headline output (in
-    /// [`headline_outputs`] order): ranked by the magnitude of the design's first
-    /// index kind ([`IndexKind::of`]), each followed by its other kinds' rows.
-    pub fn drivers(&self, top: usize) -> Vec<&IndexRow> {
-        let kinds = IndexKind::of(self.design);
-        let mut out = Vec::new();
-        for (output, _, _) in headline_outputs() {
-            let mut ranked: Vec<&IndexRow> = self
-                .indices
-                .iter()
-                .filter(|i| i.output == output && i.kind == kinds[0])
-                .collect();
-            ranked.sort_by(|a, b| b.value.abs().total_cmp(&a.value.abs()));
-            for row in ranked.into_iter().take(top) {
-                for kind in kinds {
-                    out.extend(self.indices.iter().find(|i| {
-                        i.output == output && i.parameter == row.parameter && i.kind == *kind
-                    }));
-                }
-            }
-        }
-        out
     }
 }
 

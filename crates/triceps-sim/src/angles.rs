@@ -37,14 +37,30 @@ pub fn cardan_yxz(r: &Matrix3<f64>) -> (f64, f64, f64) {
 /// The nine reported angles (deg), in the paper's signs (see the module docs).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
 pub struct Angles {
+    /// Pelvic obliquity (deg): lab → pelvis Cardan angle b about the anteroposterior
+    /// axis, + when the simulated side's hip rises.
     pub pelvic_obliquity: f64,
+    /// Pelvic anterior tilt (deg): lab → pelvis Cardan angle a about the mediolateral
+    /// axis, + when the top of the pelvis tips forward.
     pub pelvic_anterior_tilt: f64,
+    /// Pelvic retraction (deg): lab → pelvis Cardan angle c about the long axis,
+    /// + when the simulated side moves back (external rotation of that side).
     pub pelvic_retraction: f64,
+    /// Hip adduction (deg): pelvis → thigh Cardan angle b, + when the knee moves medially.
     pub hip_adduction: f64,
+    /// Hip extension (deg): pelvis → thigh Cardan angle a, + when the knee moves back.
     pub hip_extension: f64,
+    /// Hip internal rotation (deg): pelvis → thigh Cardan angle c, + when the toes turn
+    /// medially.
     pub hip_internal_rotation: f64,
+    /// Knee extension (deg): minus the thigh → shank Cardan angle a (flexion), so 0 when
+    /// straight and negative when flexed.
     pub knee_extension: f64,
+    /// Ankle plantarflexion (deg): angle of the foot about the ankle axis from its
+    /// neutral (toe-out) orientation in the shank, + toes down.
     pub ankle_plantarflexion: f64,
+    /// Foot inclination (deg): pitch of the sole's heel-to-toe axis against the floor,
+    /// heel up +, as a directed angle that passes 90° without folding.
     pub foot_inclination: f64,
 }
 
@@ -108,9 +124,14 @@ impl Angles {
 /// Lab orientations of the four bodies the angles are read from.
 #[derive(Debug, Clone, Copy)]
 pub struct LegFrames {
+    /// Pelvis orientation (body → lab rotation).
     pub pelvis: Matrix3<f64>,
+    /// Simulated-side thigh orientation (body → lab rotation).
     pub thigh: Matrix3<f64>,
+    /// Simulated-side shank orientation (body → lab rotation).
     pub shank: Matrix3<f64>,
+    /// Simulated-side foot orientation (body → lab rotation); its X is the
+    /// heel-to-toe axis.
     pub foot: Matrix3<f64>,
     /// The ankle joint's neutral orientation in the shank frame (the toe-out).
     pub ankle_rest: Matrix3<f64>,

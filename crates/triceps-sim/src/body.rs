@@ -13,11 +13,26 @@ use serde::Serialize;
 #[serde(tag = "shape", rename_all = "snake_case")]
 pub enum Shape {
     /// Solid sphere of radius `radius` (m).
-    Sphere { radius: f64 },
+    Sphere {
+        /// Radius (m).
+        radius: f64,
+    },
     /// Solid box; `ap` along local X, `ml` along local Y, `height` along local Z (m).
-    Box { ap: f64, ml: f64, height: f64 },
+    Box {
+        /// Anteroposterior depth, along local X (m).
+        ap: f64,
+        /// Mediolateral width, along local Y (m).
+        ml: f64,
+        /// Height, along local Z (m).
+        height: f64,
+    },
     /// Solid circular cylinder of `radius` and `length` (m), its axis along local Z.
-    Cylinder { radius: f64, length: f64 },
+    Cylinder {
+        /// Radius (m).
+        radius: f64,
+        /// Length along the axis, local Z (m).
+        length: f64,
+    },
 }
 
 impl Shape {

@@ -33,13 +33,15 @@ pub const KNEE_AT_STOP_TOL_DEG: f64 = 0.1;
 pub struct ClaimVerdict {
     /// 1–4, as numbered in docs/specification/model.md.
     pub claim: u8,
+    /// The claim in words, as the paper states it.
     pub statement: &'static str,
     /// Whether every criterion held.
     pub reproduced: bool,
     /// The criteria that failed, posture by posture (empty when reproduced).
     pub failures: Vec<String>,
-    /// How many individual criteria were checked, and how many held.
+    /// How many individual criteria were checked.
     pub checked: usize,
+    /// How many of the `checked` criteria held.
     pub held: usize,
 }
 
@@ -47,8 +49,11 @@ pub struct ClaimVerdict {
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[error("claim {claim} needs the run {posture} × {muscle}, which is not in the sweep")]
 pub struct MissingRun {
+    /// The claim (1–4) that needed the run.
     pub claim: u8,
+    /// The posture name of the missing run.
     pub posture: String,
+    /// The muscle condition of the missing run (`soleus`, `gastrocnemius` or `both`).
     pub muscle: &'static str,
 }
 

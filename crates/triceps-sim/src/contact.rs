@@ -18,6 +18,7 @@ use crate::multibody::{BodyKinematics, Multibody};
 /// A point of a body that may touch the floor Z = 0.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ContactPoint {
+    /// Index of the body (in the multibody's body order) the point is fixed to.
     pub body: usize,
     /// Body-frame position (m).
     pub local: Vector3<f64>,

@@ -44,6 +44,8 @@ pub trait Event {
 
 /// Sees the start state, every accepted step and the final state.
 pub trait Observer {
+    /// Called with time `t` (s) and state `y` at the start, after every accepted step
+    /// and at the end.
     fn observe(&mut self, t: f64, y: &[f64]);
 }
 
@@ -110,11 +112,13 @@ pub struct IntegrationStats {
 /// The driver's result.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Integration {
+    /// Why the driver stopped.
     pub reason: StopReason,
     /// Final time (s).
     pub t: f64,
     /// Final state.
     pub y: Vec<f64>,
+    /// Steps taken, rejected and evaluations spent.
     pub stats: IntegrationStats,
 }
 

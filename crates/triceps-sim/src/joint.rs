@@ -25,9 +25,16 @@ pub enum JointKind {
     Spherical,
     /// Three rotations about the joint centre and a slide along `axis` (unit vector,
     /// child frame), which turns with the child.
-    SphericalSlide { axis: Vector3<f64> },
+    SphericalSlide {
+        /// The slide direction (unit vector, child frame).
+        axis: Vector3<f64>,
+    },
     /// One rotation about `axis` (unit vector, joint frame = child frame).
-    Revolute { axis: Vector3<f64> },
+    Revolute {
+        /// The hinge axis (unit vector, joint frame = child frame); positive angles
+        /// turn the child right-handed about it.
+        axis: Vector3<f64>,
+    },
 }
 
 impl JointKind {
@@ -55,6 +62,7 @@ impl JointKind {
 /// A joint joining a body to its parent (or to the lab when `parent` is `None`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Joint {
+    /// Which degrees of freedom the joint allows, with their axes.
     pub kind: JointKind,
     /// Parent body index; `None` joins the body to the lab frame.
     pub parent: Option<usize>,
@@ -69,11 +77,16 @@ pub struct Joint {
 /// `axis` through `pivot`, or a translation along `axis`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum DofMotion {
+    /// A rotation about a line through a point.
     Rotation {
+        /// The rotation axis (unit vector, lab).
         axis: Vector3<f64>,
+        /// A point on the axis (lab, m).
         pivot: Vector3<f64>,
     },
+    /// A translation.
     Translation {
+        /// The direction of motion (unit vector, lab).
         axis: Vector3<f64>,
     },
 }

@@ -13,7 +13,9 @@ use crate::error::ModelError;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum JointStop {
+    /// The stop acts: the joint cannot extend past 0° flexion.
     On,
+    /// No stop: the joint may hyperextend.
     Off,
 }
 

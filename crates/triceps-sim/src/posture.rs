@@ -51,6 +51,8 @@ pub struct LegAngles {
     pub hip_flexion_deg: f64,
     /// Knee flexion (deg, + flexion).
     pub knee_flexion_deg: f64,
+    /// The ankle: a fixed dorsiflexion, or (the swing leg's default) whatever keeps
+    /// the sole level.
     pub ankle: AnkleSetting,
 }
 
@@ -69,18 +71,23 @@ pub enum OtherLeg {
 pub struct Posture {
     /// The set it belongs to (e.g. `equinus`).
     pub set: String,
+    /// The posture's name (e.g. `standing`, `mid_stance`), unique within its set.
     pub name: String,
     /// The simulated leg.
     pub simulated: LegAngles,
     /// The other leg.
     pub other: LegAngles,
+    /// Whether the other leg copies the simulated one or is in swing (the file's
+    /// `other_leg`).
     pub other_leg: OtherLeg,
 }
 
 /// A named set of postures (e.g. `equinus`, `perry`).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct PostureSet {
+    /// The set's name, unique within its file.
     pub name: String,
+    /// Its postures, in file order (at least one).
     pub postures: Vec<Posture>,
 }
 
@@ -96,6 +103,7 @@ impl PostureSet {
 pub struct PostureLibrary {
     /// Where it came from (a path, or `builtin:data/postures.toml`).
     pub source: PathBuf,
+    /// Its posture sets, in file order (at least one).
     pub sets: Vec<PostureSet>,
 }
 

@@ -27,9 +27,13 @@ pub use run::Dynamics;
 /// One row of the paper's Table 1.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SegmentSpec {
+    /// Segment name without side (`upper_arm`, not `upper_arm_r`); the paired segments
+    /// use the same row on both sides.
     pub name: &'static str,
-    /// kg.
+    /// Mass (kg).
     pub mass: f64,
+    /// The uniform-density solid the segment is (sizes in m), from which its centre of
+    /// mass and inertia follow.
     pub shape: Shape,
 }
 
@@ -107,18 +111,31 @@ fn spec(name: &str) -> SegmentSpec {
 
 /// Body indices of the 13-segment model.
 pub mod index {
+    /// The pelvis: the floating base, first in the tree.
     pub const PELVIS: usize = 0;
+    /// The trunk, on the pelvis by a spherical-plus-slide joint.
     pub const TRUNK: usize = 1;
+    /// The head, on the trunk by a spherical-plus-slide joint.
     pub const HEAD: usize = 2;
+    /// Right upper arm (spherical shoulder on the trunk).
     pub const UPPER_ARM_R: usize = 3;
+    /// Right forearm with hand (revolute elbow).
     pub const FOREARM_R: usize = 4;
+    /// Left upper arm (spherical shoulder on the trunk).
     pub const UPPER_ARM_L: usize = 5;
+    /// Left forearm with hand (revolute elbow).
     pub const FOREARM_L: usize = 6;
+    /// Right thigh (spherical hip on the pelvis).
     pub const THIGH_R: usize = 7;
+    /// Right shank (revolute knee).
     pub const SHANK_R: usize = 8;
+    /// Right foot (revolute ankle); carries four sole contact points.
     pub const FOOT_R: usize = 9;
+    /// Left thigh (spherical hip on the pelvis).
     pub const THIGH_L: usize = 10;
+    /// Left shank (revolute knee).
     pub const SHANK_L: usize = 11;
+    /// Left foot (revolute ankle); carries four sole contact points.
     pub const FOOT_L: usize = 12;
 }
 
@@ -165,13 +182,18 @@ pub struct Model {
 /// Whether the floor acts (off only for conservation tests).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 pub enum ContactMode {
+    /// The floor acts at the sole contact points (every real run).
     On,
+    /// No floor: the body floats, so energy and momentum can be checked for
+    /// conservation.
     Off,
 }
 
 /// How the muscles are activated in a run: (muscle, side) pairs.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Activation {
+    /// The muscles activated at t = 0, each on its side; [`Muscle::Both`] adds
+    /// soleus and gastrocnemius, each at the both-muscles stiffness.
     pub muscles: Vec<(Muscle, Side)>,
 }
 

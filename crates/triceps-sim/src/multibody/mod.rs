@@ -228,9 +228,12 @@ impl Multibody {
         })
     }
 
+    /// The bodies in tree order (every parent before its children).
     pub fn bodies(&self) -> &[Body] {
         &self.bodies
     }
+    /// The joints, one per body and in the same order: `joints()[i]` joins body `i`
+    /// to its parent.
     pub fn joints(&self) -> &[Joint] {
         &self.joints
     }

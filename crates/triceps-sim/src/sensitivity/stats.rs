@@ -118,11 +118,11 @@ pub fn prcc(x: &[Vec<f64>], y: &[f64]) -> Option<Vec<Option<Estimate>>> {
 /// f(A_B^(i)_j) for base samples j (rows) and factors i.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SaltelliOutputs {
-    /// a[j] = f(A_j).
+    /// `a[j]` = f(A_j), the output at base sample j of matrix A.
     pub a: Vec<f64>,
-    /// b[j] = f(B_j).
+    /// `b[j]` = f(B_j), the output at base sample j of matrix B.
     pub b: Vec<f64>,
-    /// ab[j][i] = f(A_B^(i)_j).
+    /// `ab[j][i]` = f(A_B^(i)_j), the output at row j of A with factor i taken from B.
     pub ab: Vec<Vec<f64>>,
 }
 

@@ -1,4 +1,7 @@
 //! Time to import the shipped test files (tests/data/c3d), with the EMG envelope.
+
+// criterion's macros define undocumented public functions.
+#![allow(missing_docs)]
 use criterion::{criterion_group, criterion_main, Criterion};
 use gait_c3d::{import_file, ImportOptions, Side};
 use std::path::PathBuf;

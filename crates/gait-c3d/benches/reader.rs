@@ -1,6 +1,9 @@
 //! Time to read the whole C3D corpus (tests/data/c3d-corpus) (50 files, 18 MB): every header, parameter and
 //! sample decoded, from bytes already in memory (file reading excluded), and the
 //! c3d-info summary of each.
+
+// criterion's macros define undocumented public functions.
+#![allow(missing_docs)]
 use criterion::{criterion_group, criterion_main, Criterion};
 use gait_c3d::{info, reader};
 use std::path::PathBuf;

@@ -28,6 +28,9 @@ thread_local! {
     static LARGEST: Cell<usize> = const { Cell::new(0) };
 }
 
+// A counting allocator is unsafe by its trait's contract; it only forwards to the
+// system allocator and records the largest request.
+#[allow(unsafe_code)]
 unsafe impl GlobalAlloc for Peak {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
         note(layout.size());

@@ -8,6 +8,9 @@
 //!
 //! `cargo bench -p gaitstats --bench analyze`
 
+// criterion's macros define undocumented public functions.
+#![allow(missing_docs)]
+
 use std::path::Path;
 use std::time::Duration;
 

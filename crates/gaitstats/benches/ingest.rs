@@ -6,6 +6,9 @@
 //!
 //! `cargo bench -p gaitstats --bench ingest`
 
+// criterion's macros define undocumented public functions.
+#![allow(missing_docs)]
+
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 

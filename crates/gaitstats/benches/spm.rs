@@ -8,6 +8,9 @@
 //!
 //! `cargo bench -p gaitstats --bench spm`
 
+// criterion's macros define undocumented public functions.
+#![allow(missing_docs)]
+
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, Criterion};

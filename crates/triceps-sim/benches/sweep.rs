@@ -4,6 +4,9 @@
 //!
 //! `cargo bench -p triceps-sim --bench sweep`
 
+// criterion's macros define undocumented public functions.
+#![allow(missing_docs)]
+
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion};

@@ -87,7 +87,9 @@ impl<'a> Blocks<'a> {
             // program while it is read may give torn rows (reported as bad rows) and
             // one truncated meanwhile ends the process with SIGBUS, as for any
             // memory-mapped reader; gait exports are written once and then read.
-            if let Ok(map) = unsafe { memmap2::Mmap::map(&file) } {
+            #[allow(unsafe_code)]
+            let mapped = unsafe { memmap2::Mmap::map(&file) };
+            if let Ok(map) = mapped {
                 let _ = map.advise(memmap2::Advice::Sequential);
                 return Ok(Blocks::Mapped {
                     limit: ctx.block.min(map.len()),
@@ -181,6 +183,7 @@ impl<'a> Blocks<'a> {
                     // SAFETY: the pages before `base` are never read again (every
                     // slice into them has been dropped: the window starts at `base`).
                     // Should the advice fail, the memory is only held longer.
+                    #[allow(unsafe_code)]
                     let _ = unsafe {
                         map.unchecked_advise_range(
                             memmap2::UncheckedAdvice::DontNeed,

@@ -7,6 +7,8 @@
 //!   ([`figures::to_png`]) with the embedded DejaVu Sans;
 //! - [`report`]: the study report as one self-contained HTML page
 //!   ([`ReportPage`](report::ReportPage));
+//! - [`sensitivity`]: the sensitivity report's claims table and share format, shared
+//!   by the report page and the CLI;
 //! - [`patient`]: the single-patient page of a
 //!   [`gait_study::patient::PatientPage`]'s content;
 //! - [`html`]: the one HTML escaping of text from data ([`html::escape`]) and the
@@ -14,10 +16,11 @@
 //!
 //! ```
 //! use gait_pages::figures::{indices::IndicesFigure, to_svg, Figure};
+//! use triceps_sim::sensitivity::IndexKind;
 //!
 //! let figure = IndicesFigure {
 //!     title: "Which choices drive the model's outputs".to_owned(),
-//!     kind: "prcc".to_owned(),
+//!     kind: IndexKind::Prcc,
 //!     outputs: vec!["knee soleus".to_owned()],
 //!     parameters: vec!["contact_stiffness_n_per_m".to_owned()],
 //!     values: vec![vec![Some(0.62)]],
@@ -40,5 +43,6 @@ pub mod figures;
 pub mod html;
 pub mod patient;
 pub mod report;
+pub mod sensitivity;
 
 pub use error::PagesError;

@@ -10,6 +10,7 @@ use std::fmt::Write as _;
 
 use gait_study::{tables, ClinicalData, Study, StudyReport, Table};
 use gaitstats::normative::NormativeSet;
+use triceps_sim::sensitivity::{Beside, Report};
 use triceps_sim::{Model, RunResult};
 
 use crate::figures::curves::{CurvesFigure, Signs};
@@ -19,10 +20,12 @@ use crate::figures::scatter::ScatterFigure;
 use crate::figures::sticks::SticksFigure;
 use crate::figures::{to_svg, Figure};
 use crate::html::{escape, figure, table};
+use crate::sensitivity::claims_table;
 use crate::PagesError;
 
-/// The sensitivity study beside the summary: its tables, already built by the front
-/// end that read its report, and the indices figure of its JSON.
+/// The sensitivity study beside the summary: the bands and shares beside the
+/// summary's values and verdicts, the claims' shares and the indices figure of its
+/// report ([`SensitivitySection::new`]).
 #[derive(Debug, Clone)]
 pub struct SensitivitySection {
     /// The sensitivity report's file, as the page names it.
@@ -37,6 +40,25 @@ pub struct SensitivitySection {
     pub claims: Table,
     /// Which choices drive the model's outputs (`None`: the report has no indices).
     pub indices: Option<IndicesFigure>,
+}
+
+impl SensitivitySection {
+    /// The section of `report` put `beside` the summary, with `tables` (the bands and
+    /// shares beside the summary's model values and verdicts).
+    pub fn new(report: &Report, beside: &Beside, tables: Vec<Table>) -> Self {
+        Self {
+            tables,
+            claims: claims_table(
+                "sensitivity_claims",
+                "The paper's claims under the sensitivity study: share of samples in which each holds",
+                &report.claims,
+            ),
+            indices: IndicesFigure::from_report(report),
+            file: beside.file.clone(),
+            samples: beside.samples,
+            design: beside.design.clone(),
+        }
+    }
 }
 
 /// Everything the report page shows.

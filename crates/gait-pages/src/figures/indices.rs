@@ -2,12 +2,14 @@
 //! (the six summary variables' stance means × soleus, gastrocnemius, both), one row
 //! per parameter (the strongest by their largest |index| over the outputs), each
 //! cell coloured by the index (PRCC −1 … +1 blue–white–red; Sobol total order 0 … 1
-//! white–red) with its value written in it. Read from a `gaitkit sensitivity --format
-//! json` report.
+//! white–red) with its value written in it. Built from a sensitivity
+//! [`Report`] (what `gaitkit sensitivity --format json` writes).
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+use triceps_sim::sensitivity::{Design, IndexKind, IndexRow, Report};
 
 use super::{font, DrawResult, Figure};
 
@@ -19,8 +21,8 @@ pub const ROWS: usize = 14;
 pub struct IndicesFigure {
     /// The heading.
     pub title: String,
-    /// `prcc` or `total_order`.
-    pub kind: String,
+    /// [`IndexKind::Prcc`] (LHS) or [`IndexKind::TotalOrder`] (Sobol).
+    pub kind: IndexKind,
     /// The columns: one per output.
     pub outputs: Vec<String>,
     /// The rows: one per parameter, strongest first.
@@ -30,29 +32,24 @@ pub struct IndicesFigure {
 }
 
 impl IndicesFigure {
-    /// From the report JSON: PRCC for LHS, total order for Sobol; the `ROWS`
-    /// parameters with the largest |index| over the outputs.
-    pub fn from_report(v: &serde_json::Value) -> Option<Self> {
-        let kind = if v["design"] == "sobol" {
-            "total_order"
-        } else {
-            "prcc"
+    /// From a sensitivity report: PRCC for LHS, total order for Sobol; the `ROWS`
+    /// parameters with the largest |index| over the outputs. `None` when the report
+    /// has no index of that kind.
+    pub fn from_report(report: &Report) -> Option<Self> {
+        let kind = match report.design {
+            Design::Sobol => IndexKind::TotalOrder,
+            Design::Lhs => IndexKind::Prcc,
         };
-        let idx = v["indices"].as_array()?;
+        let rows: Vec<&IndexRow> = report.indices.iter().filter(|i| i.kind == kind).collect();
         let mut outputs: Vec<String> = Vec::new();
         let mut params: Vec<(String, f64)> = Vec::new();
-        for i in idx.iter().filter(|i| i["kind"] == kind) {
-            let (o, p, x) = (
-                i["output"].as_str()?,
-                i["parameter"].as_str()?,
-                i["value"].as_f64()?,
-            );
-            if !outputs.iter().any(|s| s == o) {
-                outputs.push(o.to_owned());
+        for i in &rows {
+            if !outputs.iter().any(|s| *s == i.output) {
+                outputs.push(i.output.clone());
             }
-            match params.iter_mut().find(|(n, _)| n == p) {
-                Some((_, m)) => *m = m.max(x.abs()),
-                None => params.push((p.to_owned(), x.abs())),
+            match params.iter_mut().find(|(n, _)| *n == i.parameter) {
+                Some((_, m)) => *m = m.max(i.value.abs()),
+                None => params.push((i.parameter.clone(), i.value.abs())),
             }
         }
         if outputs.is_empty() {
@@ -67,13 +64,9 @@ impl IndicesFigure {
                 outputs
                     .iter()
                     .map(|o| {
-                        idx.iter()
-                            .find(|i| {
-                                i["kind"] == kind
-                                    && i["parameter"] == p.as_str()
-                                    && i["output"] == o.as_str()
-                            })
-                            .and_then(|i| i["value"].as_f64())
+                        rows.iter()
+                            .find(|i| i.parameter == *p && i.output == *o)
+                            .map(|i| i.value)
                     })
                     .collect()
             })
@@ -81,11 +74,11 @@ impl IndicesFigure {
         Some(Self {
             title: format!(
                 "Drivers of the model's stance-mean changes: {} ({} samples); the {} strongest parameters",
-                if kind == "prcc" { "partial rank correlation" } else { "Sobol total-order index" },
-                v["samples"],
+                if kind == IndexKind::Prcc { "partial rank correlation" } else { "Sobol total-order index" },
+                report.samples,
                 ROWS
             ),
-            kind: kind.to_owned(),
+            kind,
             outputs,
             parameters,
             values,
@@ -182,7 +175,7 @@ impl Figure for IndicesFigure {
             }
         }
         let y = TOP + CELL_H * self.parameters.len() as i32 + 20;
-        let legend = if self.kind == "prcc" {
+        let legend = if self.kind == IndexKind::Prcc {
             "blue: the output falls as the parameter rises; red: it rises; white: no partial rank correlation (ankle_set: equinus 0, perry 1)"
         } else {
             "red: the share of the output's variance the parameter is involved in (total order; ankle_set: equinus 0, perry 1)"

@@ -13,7 +13,6 @@ use std::process::ExitCode;
 
 use anyhow::Context;
 use clap::Args;
-use gait_pages::figures::indices::IndicesFigure;
 use gait_pages::report::{ReportPage, SensitivitySection};
 use gait_study::{ModelSection, StudyReport};
 use triceps_sim::Parameters;
@@ -85,16 +84,9 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<ExitCode> {
     bar.set_message("figures");
     let sensitivity = match (&args.sensitivity, &report.summary) {
         (Some(path), Some(sum)) => {
-            let beside = super::sensitivity::Beside::read(path, sum)?;
-            let json = super::sensitivity::read_report(path)?;
-            Some(SensitivitySection {
-                tables: beside.tables(),
-                claims: super::sensitivity::claims_table_json(&json),
-                indices: IndicesFigure::from_report(&json),
-                file: beside.file.clone(),
-                samples: beside.samples,
-                design: beside.design.clone(),
-            })
+            let file = triceps_sim::sensitivity::Report::read(path)?;
+            let beside = super::sensitivity::Beside::of(path, &file, sum)?;
+            Some(SensitivitySection::new(&file, &beside, beside.tables()))
         }
         (Some(_), None) => {
             anyhow::bail!("--sensitivity: this report has no summary to put it beside")

@@ -3,17 +3,11 @@
 
 use std::path::Path;
 
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 use triceps_sim::sensitivity::{self as sens, Report};
 
-use super::render::{claims, pct};
 use crate::render::{num, Table};
-
-/// Read a report written by `gaitkit sensitivity --format json` (for `report
-/// --sensitivity`'s figure), checked against the report's types.
-pub fn read_report(path: &Path) -> anyhow::Result<serde_json::Value> {
-    Ok(serde_json::to_value(Report::read(path)?)?)
-}
+use gait_pages::sensitivity::pct;
 
 /// A sensitivity report beside a summary ([`sens::Beside`]), with its tables.
 #[derive(Debug, Clone, Serialize)]
@@ -38,6 +32,15 @@ pub struct WithSensitivity<'a> {
 impl Beside {
     /// Reads the report at `path` and puts it beside `summary`'s model values.
     pub fn read(path: &Path, summary: &gait_study::summary::SummaryReport) -> anyhow::Result<Self> {
+        Self::of(path, &Report::read(path)?, summary)
+    }
+
+    /// Puts `report` (read from `path`) beside `summary`'s model values.
+    pub fn of(
+        path: &Path,
+        report: &Report,
+        summary: &gait_study::summary::SummaryReport,
+    ) -> anyhow::Result<Self> {
         let values: Vec<sens::ModelValue> = summary
             .rows
             .iter()
@@ -56,7 +59,6 @@ impl Beside {
             .iter()
             .map(|r| (r.variable, r.verdict.as_str()))
             .collect();
-        let report = Report::read(path)?;
         Ok(Self(report.beside(
             path,
             &summary.posture_set,
@@ -106,15 +108,4 @@ impl Beside {
         }
         vec![t, v]
     }
-}
-
-/// The claims' shares of a sensitivity report (the JSON of [`read_report`]) as a
-/// table; none when it is not a report.
-pub fn claims_table_json(v: &serde_json::Value) -> Table {
-    let shares = Report::deserialize(v).map(|r| r.claims).unwrap_or_default();
-    claims(
-        "sensitivity_claims",
-        "The paper's claims under the sensitivity study: share of samples in which each holds",
-        &shares,
-    )
 }

@@ -26,7 +26,7 @@ use triceps_sim::sensitivity::{self as sens, Design, Outcome, StudyOptions};
 
 use crate::render::Format;
 
-pub use beside::{claims_table_json, read_report, Beside, WithSensitivity};
+pub use beside::{Beside, WithSensitivity};
 pub use render::render;
 
 /// The sampling design.

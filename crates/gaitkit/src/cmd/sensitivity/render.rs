@@ -2,14 +2,10 @@
 
 use std::io::Write;
 
+use gait_pages::sensitivity::{claims_table, pct};
 use triceps_sim::sensitivity::{self as sens, Design, Report};
 
 use crate::render::{num, to_markdown, to_text, write_csv, Format, Table};
-
-/// A share as a percentage with one decimal.
-pub(super) fn pct(x: Option<f64>) -> String {
-    num(x.map(|v| 100.0 * v), 1)
-}
 
 fn scalar(s: &sens::Scalar) -> String {
     match s {
@@ -31,14 +27,6 @@ fn table(
     let mut t = Table::new(name, title, header);
     rows.for_each(|r| t.push_text(r));
     t
-}
-
-/// The claims' shares as a table.
-pub(super) fn claims(name: &str, title: &str, r: &[sens::ClaimShare]) -> Table {
-    let rows = r
-        .iter()
-        .map(|c| vec![c.claim.to_string(), pct(c.share_holding)]);
-    table(name, title, &["claim", "holding (%)"], rows)
 }
 
 /// The report as tables.
@@ -116,7 +104,7 @@ pub fn tables(r: &Report) -> Vec<Table> {
             &["variable", "muscle", "default (deg)", "median (deg)", "p05 (deg)", "p95 (deg)", "direction as default (%)"],
             summary,
         ),
-        claims("claims", "The paper's claims: share of samples in which each holds", &r.claims),
+        claims_table("claims", "The paper's claims: share of samples in which each holds", &r.claims),
         table(
             "directions",
             "Summary variables: share of samples whose direction (stance mean; |change| < 0.05 deg is none) agrees with the default's",

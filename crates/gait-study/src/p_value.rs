@@ -54,6 +54,11 @@ mod tests {
             );
         }
         assert_eq!(format_p(0.0123, PStyle::Threshold), "0.012");
+        // The figures' style keeps the digits below a thousandth.
+        assert_eq!(format_p(0.04567, PStyle::Scientific), "0.046");
+        assert_eq!(format_p(0.001, PStyle::Scientific), "0.001");
+        assert_eq!(format_p(0.00012345, PStyle::Scientific), "1.23e-4");
+        assert_eq!(format_p(0.0, PStyle::Scientific), "0.00e0");
         assert_eq!(format_p(f64::NAN, PStyle::Threshold), "NaN");
         assert_eq!(format_p(f64::NAN, PStyle::Scientific), "NaN");
     }

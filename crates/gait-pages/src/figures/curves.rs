@@ -13,6 +13,7 @@
 //! the plotted curve (a flipped variable flips t and its clusters' signs, not their
 //! extent or p). Tables and JSON stay in the paper's signs.
 
+use gait_study::p_value::{format_p, PStyle};
 use gaitstats::analysis::{CurvesReport, VariableCurves};
 use gaitstats::normative::NormativeSet;
 use gaitstats::stats::spm::SpmRecord;
@@ -21,7 +22,7 @@ use gaitstats::Parameter;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{figure_p, font, group_colour, DrawResult, Figure, NORMAL_COLOUR, SIGNIFICANCE_COLOUR};
+use super::{font, group_colour, DrawResult, Figure, NORMAL_COLOUR, SIGNIFICANCE_COLOUR};
 
 /// The sign convention a curve figure is drawn in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -121,7 +122,7 @@ impl SpmStrip {
                 if *p < 1e-15 {
                     format!("{s:.0}–{e:.0} % p < 1e-15")
                 } else {
-                    format!("{s:.0}–{e:.0} % p = {}", figure_p(*p))
+                    format!("{s:.0}–{e:.0} % p = {}", format_p(*p, PStyle::Scientific))
                 }
             })
             .collect();

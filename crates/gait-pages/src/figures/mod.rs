@@ -165,33 +165,7 @@ pub const SIGNIFICANCE_COLOUR: RGBColor = RGBColor(40, 40, 40);
 /// The normal band behind the curves.
 pub const NORMAL_COLOUR: RGBColor = RGBColor(200, 200, 200);
 
-/// A p-value as every figure prints it in its panels (the scatter panels' p, the
-/// curves' cluster p): 3 decimals from 0.001 up (`0.046`), below that 3 significant
-/// digits in scientific notation (`1.23e-4`, `0.00e0` for 0). The tables print p
-/// with `gait_study::table::format_p` instead, which writes `<0.001` below 0.001; a
-/// figure keeps the digits because its panel has no table beside it to look them up.
-pub fn figure_p(p: f64) -> String {
-    if p >= 0.001 {
-        format!("{p:.3}")
-    } else {
-        format!("{p:.2e}")
-    }
-}
-
 /// A text style of the figure font.
 pub fn font(size: f64) -> TextStyle<'static> {
     (FONT, size).into_font().color(&BLACK)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn p_values_print_as_reported() {
-        assert_eq!(figure_p(0.04567), "0.046");
-        assert_eq!(figure_p(0.001), "0.001");
-        assert_eq!(figure_p(0.00012345), "1.23e-4");
-        assert_eq!(figure_p(0.0), "0.00e0");
-    }
 }

@@ -2,6 +2,7 @@
 //! retraction and against hip internal rotation, per group and window, one leg per
 //! point, with Spearman's ρ, its p and n printed in the panel.
 
+use gait_study::p_value::{format_p, PStyle};
 use gait_study::ClinicalData;
 use gaitstats::analysis::AnalysisReport;
 use gaitstats::normative::{NormativeTable, DEFAULT_SPEED};
@@ -9,7 +10,7 @@ use gaitstats::{ParamTable, Parameter};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{figure_p, font, group_colour, DrawResult, Figure};
+use super::{font, group_colour, DrawResult, Figure};
 
 /// One correlation's panel.
 #[derive(Debug, Clone)]
@@ -40,7 +41,11 @@ impl ScatterPanel {
     /// The statistics line printed in the panel.
     pub fn stats_text(&self) -> String {
         match (self.rho, self.p) {
-            (Some(r), Some(p)) => format!("ρ = {r:.3}, p = {}, n = {}", figure_p(p), self.n),
+            (Some(r), Some(p)) => format!(
+                "ρ = {r:.3}, p = {}, n = {}",
+                format_p(p, PStyle::Scientific),
+                self.n
+            ),
             _ => format!(
                 "ρ not computable ({}), n = {}",
                 self.reason.as_deref().unwrap_or("no result"),

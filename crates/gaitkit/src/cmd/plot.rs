@@ -20,8 +20,7 @@ use gaitstats::stats::Alpha;
 use indicatif::ProgressBar;
 use triceps_sim::{Model, Muscle, Parameters, PostureLibrary, RunResult};
 
-pub use super::args::progress;
-use super::args::{alpha, ModelArgs, OutArgs, StatsArgs};
+use super::args::{alpha, progress, ModelArgs, OutArgs, StatsArgs};
 use super::input::{Loaded, NormativeArgs, StudyInput};
 
 #[derive(Args, Debug)]

@@ -16,10 +16,11 @@ use anyhow::Context;
 use clap::{Args, ValueEnum};
 use indicatif::ProgressBar;
 use triceps_sim::simulate::{self, MuscleChoice, Override, SimulationObserver, SimulationSetup};
-use triceps_sim::{Frame, Model, Muscle, Posture, RunResult, Side};
+use triceps_sim::{Frame, Model, Muscle, Posture, RunResult};
 
 use gait_study::tables;
 
+use super::args::{progress, SideArg};
 use crate::render::{print_json, print_tables, Format};
 
 /// Which muscle condition(s) to run.
@@ -30,15 +31,6 @@ pub enum MuscleArg {
     Both,
     /// All three conditions.
     All,
-}
-
-/// The simulated leg.
-#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub enum SideArg {
-    #[value(name = "R")]
-    R,
-    #[value(name = "L")]
-    L,
 }
 
 #[derive(Args, Debug)]
@@ -102,7 +94,7 @@ impl SimulationObserver for Observer<'_> {
         let r = created.transpose().map(|w| self.writer = w);
         // Progress per run on a terminal's stderr only (24 runs take a few seconds;
         // with a stiff contact or a tight tolerance, minutes).
-        self.bar = super::plot::progress(runs as u64);
+        self.bar = progress(runs as u64);
         self.go(r)
     }
     fn wants_frames(&self) -> bool {
@@ -132,10 +124,7 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<ExitCode> {
             MuscleArg::Both => MuscleChoice::One(Muscle::Both),
             MuscleArg::All => MuscleChoice::All,
         },
-        side: match args.side {
-            SideArg::R => Side::Right,
-            SideArg::L => Side::Left,
-        },
+        side: args.side.side(),
         overrides: Override::parse_all(&args.set),
         postures: args.postures.clone(),
     };

@@ -142,7 +142,7 @@ pub fn run(args: &SensitivityArgs) -> anyhow::Result<ExitCode> {
                 threads: a.threads,
                 shard: a.shard.clone(),
             };
-            let bytes = match sens::run(&options, &Bar(super::plot::progress(0)))? {
+            let bytes = match sens::run(&options, &Bar(super::args::progress(0)))? {
                 Outcome::Slice(slice) => slice.to_json()?.into_bytes(),
                 Outcome::Report(report) => render(&report, a.format)?,
             };

@@ -44,7 +44,7 @@ impl IndicesFigure {
         let mut outputs: Vec<String> = Vec::new();
         let mut params: Vec<(String, f64)> = Vec::new();
         for i in &rows {
-            if !outputs.iter().any(|s| *s == i.output) {
+            if !outputs.contains(&i.output) {
                 outputs.push(i.output.clone());
             }
             match params.iter_mut().find(|(n, _)| *n == i.parameter) {

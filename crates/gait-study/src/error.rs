@@ -56,6 +56,9 @@ pub enum StudyError {
     /// Reading the inputs or applying the criteria failed.
     #[error(transparent)]
     Input(#[from] gaitstats::Error),
+    /// A model run the report needs failed.
+    #[error(transparent)]
+    Model(#[from] triceps_sim::SimError),
 }
 
 /// `Result` with [`StudyError`].

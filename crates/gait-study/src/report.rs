@@ -5,7 +5,7 @@ use gaitstats::analysis::{AnalysisReport, CurvesConfig, CurvesReport};
 use gaitstats::Criteria;
 use serde::Serialize;
 use triceps_sim::claims::{self, ClaimVerdict};
-use triceps_sim::{Parameters, RunResult};
+use triceps_sim::{Model, Muscle, Parameters, PostureSet, RunResult, Side};
 
 use crate::clinical::ClinicalData;
 use crate::error::Result;
@@ -134,6 +134,43 @@ impl StudyReport {
             model,
             summary,
         })
+    }
+
+    /// [`StudyReport::build`] with `model`'s `runs` of one leg (every posture of `set`
+    /// × muscle condition): the model section holds `runs`; the summary reads
+    /// right-leg runs, since its verdicts are stated for the right leg, so when any run
+    /// is of the left leg `model` sweeps `set` on the right leg for it.
+    pub fn with_model_runs(
+        study: &Study,
+        clinic: &ClinicalData,
+        data: DataNote,
+        curves: Option<&CurvesConfig>,
+        model: &Model,
+        set: &PostureSet,
+        runs: Vec<RunResult>,
+    ) -> Result<StudyReport> {
+        let parameters = model.parameters().clone();
+        let all_right = runs.iter().all(|r| r.side == Side::Right);
+        let summary_runs = if all_right {
+            runs.clone()
+        } else {
+            model.sweep(set, &Muscle::ALL, Side::Right)?
+        };
+        let mut report = StudyReport::build(
+            study,
+            clinic,
+            data,
+            curves,
+            Some(ModelSection::new(
+                &set.name,
+                parameters.clone(),
+                summary_runs,
+            )),
+        )?;
+        if !all_right {
+            report.model = Some(ModelSection::new(&set.name, parameters, runs));
+        }
+        Ok(report)
     }
 
     /// Every section's tables, in report order.

@@ -18,7 +18,7 @@ use gait_pages::figures::{self, Figure, ImageFormat};
 use gaitstats::analysis::{CurveMethod, CurvesConfig, CurvesReport};
 use gaitstats::stats::Alpha;
 use indicatif::ProgressBar;
-use triceps_sim::{Model, Muscle, Parameters, PostureLibrary, RunResult};
+use triceps_sim::{Model, Muscle, Parameters, PostureLibrary, PostureSet, RunResult};
 
 use super::args::{alpha, progress, ModelArgs, OutArgs, StatsArgs};
 use super::input::{Loaded, NormativeArgs, StudyInput};
@@ -168,20 +168,22 @@ fn curves_report(
 
 /// How many runs [`model_runs`] makes (progress steps).
 pub fn model_run_count(model: &ModelArgs) -> anyhow::Result<u64> {
+    Ok((posture_set(model)?.postures.len() * Muscle::ALL.len()) as u64)
+}
+
+/// The built-in posture set `--posture-set` names.
+pub fn posture_set(model: &ModelArgs) -> anyhow::Result<PostureSet> {
     let library = PostureLibrary::builtin().context("the built-in data/postures.toml")?;
     let set = library
         .set(&model.posture_set)
         .with_context(|| format!("--posture-set {}", model.posture_set))?;
-    Ok((set.postures.len() * Muscle::ALL.len()) as u64)
+    Ok(set.clone())
 }
 
 /// Every posture of the set × the three muscle conditions, on one side; one step of
 /// `bar` per run.
 pub fn model_runs(model: &ModelArgs, bar: &ProgressBar) -> anyhow::Result<(Model, Vec<RunResult>)> {
-    let library = PostureLibrary::builtin().context("the built-in data/postures.toml")?;
-    let set = library
-        .set(&model.posture_set)
-        .with_context(|| format!("--posture-set {}", model.posture_set))?;
+    let set = posture_set(model)?;
     let sim = Model::new(Parameters::default()).context("building the model")?;
     let mut runs = Vec::new();
     for m in Muscle::ALL {

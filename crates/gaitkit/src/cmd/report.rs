@@ -14,8 +14,7 @@ use std::process::ExitCode;
 use anyhow::Context;
 use clap::Args;
 use gait_pages::report::{ReportPage, SensitivitySection};
-use gait_study::{ModelSection, StudyReport};
-use triceps_sim::Parameters;
+use gait_study::StudyReport;
 
 use super::args::{alpha, progress, ModelArgs, StatsArgs};
 use super::input::{NormativeArgs, StudyInput};
@@ -54,32 +53,16 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<ExitCode> {
         gaitstats::analysis::CurveDesignSpec::from_paired(&loaded.study.analysis_config().paired);
     let (model, runs) = plot::model_runs(&args.model, &bar)?;
     bar.set_message("analysis, curves, summary");
-    // The summary reads the right-leg runs above; on a left-leg report it runs its own
-    // right-leg sweep (the summary's verdicts are stated for the right leg).
-    let summary_runs = if runs.iter().all(|r| r.side == triceps_sim::Side::Right) {
-        runs.clone()
-    } else {
-        let library = triceps_sim::PostureLibrary::builtin()?;
-        let set = library.set(&args.model.posture_set)?;
-        model.sweep(set, &triceps_sim::Muscle::ALL, triceps_sim::Side::Right)?
-    };
-    let mut report = StudyReport::build(
+    let report = StudyReport::with_model_runs(
         &loaded.study,
         &loaded.clinic,
         loaded.data.clone(),
         Some(&curves_config),
-        Some(ModelSection::new(
-            &args.model.posture_set,
-            Parameters::default(),
-            summary_runs,
-        )),
+        &model,
+        &plot::posture_set(&args.model)?,
+        runs.clone(),
     )
     .context("building the report")?;
-    if let Some(m) = &mut report.model {
-        if runs.iter().any(|r| r.side != triceps_sim::Side::Right) {
-            *m = ModelSection::new(&args.model.posture_set, Parameters::default(), runs.clone());
-        }
-    }
     bar.inc(2);
     bar.set_message("figures");
     let sensitivity = match (&args.sensitivity, &report.summary) {

@@ -26,7 +26,7 @@ use triceps_sim::sensitivity::{self as sens, Design, Outcome, StudyOptions};
 
 use crate::render::Format;
 
-pub use beside::{claims_table_json, read_report, Beside, WithSensitivity};
+pub use beside::{Beside, WithSensitivity};
 pub use render::render;
 
 /// The sampling design.
@@ -142,7 +142,7 @@ pub fn run(args: &SensitivityArgs) -> anyhow::Result<ExitCode> {
                 threads: a.threads,
                 shard: a.shard.clone(),
             };
-            let bytes = match sens::run(&options, &Bar(super::plot::progress(0)))? {
+            let bytes = match sens::run(&options, &Bar(super::args::progress(0)))? {
                 Outcome::Slice(slice) => slice.to_json()?.into_bytes(),
                 Outcome::Report(report) => render(&report, a.format)?,
             };

@@ -55,6 +55,7 @@
 pub mod clinical;
 pub mod error;
 pub mod input;
+pub mod options;
 pub mod overrides;
 pub mod p_value;
 pub mod params;
@@ -67,6 +68,7 @@ pub mod tables;
 
 pub use clinical::ClinicalData;
 pub use error::{Result, StudyError};
+pub use options::{CurvesOptions, CurvesOptionsError};
 pub use overrides::{AnalysisOverrides, Naming};
 pub use p_value::{format_p, PStyle};
 pub use report::{ModelSection, StudyInfo, StudyReport};

@@ -21,7 +21,7 @@ pub enum Naming {
 }
 
 impl Naming {
-    fn name(self, setting: &str, value: &str) -> String {
+    pub(crate) fn name(self, setting: &str, value: &str) -> String {
         match self {
             Naming::Flags => format!("--{} {value}", setting.replace('_', "-")),
             Naming::Keywords => format!("{setting}='{value}'"),

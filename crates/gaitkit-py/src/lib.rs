@@ -15,9 +15,11 @@ use std::path::{Path, PathBuf};
 
 use gait_c3d::batch::{BatchError, BatchImport, Unreadable};
 use gait_c3d::{C3dError, ImportOptions};
-use gait_study::{input, tables, AnalysisOverrides, ClinicalData, DataNote, Naming, Study, Table};
-use gaitstats::analysis::{self, CurvesConfig};
-use gaitstats::stats::{Alpha, Variance};
+use gait_study::{
+    input, tables, AnalysisOverrides, ClinicalData, CurvesOptions, CurvesOptionsError, DataNote,
+    Naming, Study, Table,
+};
+use gaitstats::analysis;
 use gaitstats::{Criteria, ParamTable};
 use pyo3::create_exception;
 use pyo3::exceptions::PyException;
@@ -128,6 +130,15 @@ impl From<gait_study::StudyError> for Fail {
 impl From<analysis::AnalysisError> for Fail {
     fn from(e: analysis::AnalysisError) -> Self {
         Fail::Study(chain(&e))
+    }
+}
+
+impl From<CurvesOptionsError> for Fail {
+    fn from(e: CurvesOptionsError) -> Self {
+        match e {
+            CurvesOptionsError::Study(inner) => inner.into(),
+            other => Fail::Study(chain(&other)),
+        }
     }
 }
 
@@ -342,68 +353,6 @@ fn analyze(
     })
 }
 
-/// The curves' settings, as `gaitkit curves`' flags.
-#[derive(serde::Deserialize, Default)]
-#[serde(default, deny_unknown_fields)]
-struct CurvesOptions {
-    variables: Vec<String>,
-    groups: Vec<String>,
-    condition: Option<String>,
-    alpha: Option<f64>,
-    welch: bool,
-    unit: Option<String>,
-}
-
-fn curves_config(study: &Study, o: &CurvesOptions) -> Result<CurvesConfig, Fail> {
-    let mut c = CurvesConfig::default();
-    if !o.variables.is_empty() {
-        c.variables = o
-            .variables
-            .iter()
-            .map(|v| analysis::curve_parameter(v))
-            .collect::<Result<_, _>>()?;
-    }
-    let groups = if o.groups.is_empty() {
-        study.group_names().into_iter().take(2).collect()
-    } else {
-        o.groups.clone()
-    };
-    let [a, b] = groups.as_slice() else {
-        return Err(Fail::Study(format!(
-            "groups {groups:?}: give two groups, a and b"
-        )));
-    };
-    if a == b {
-        return Err(Fail::Study(format!("groups: `{a}` twice")));
-    }
-    c.group_a = a.clone();
-    c.group_b = b.clone();
-    c.alpha = Alpha::new(o.alpha.unwrap_or(0.05)).map_err(|e| Fail::Study(chain(&e)))?;
-    c.variance = if o.welch {
-        Variance::Welch
-    } else {
-        Variance::Pooled
-    };
-    if let Some(u) = &o.unit {
-        c.unit = u.parse()?;
-    }
-    c.condition = match &o.condition {
-        Some(x) if study.conditions().iter().any(|s| s == x) => Some(x.clone()),
-        Some(x) => {
-            return Err(Fail::Study(format!(
-                "condition `{x}`: the study's conditions are {}",
-                if study.conditions().is_empty() {
-                    "none".to_owned()
-                } else {
-                    study.conditions().join(", ")
-                }
-            )))
-        }
-        None => study.conditions().first().cloned(),
-    };
-    Ok(c)
-}
-
 /// The pointwise curves: `{"report": <gaitkit curves --format json>, "tables": [...]}`;
 /// `options` is JSON of `gaitkit curves`' flags (variables, groups, condition, alpha,
 /// welch, unit).
@@ -427,7 +376,7 @@ fn curves(
         let o: CurvesOptions = serde_json::from_str(&options)
             .map_err(|e| Fail::Study(format!("curves options: {e}")))?;
         let (study, clinic, _) = inputs.load()?;
-        let config = curves_config(&study, &o)?;
+        let config = o.config(&study, Naming::Keywords)?;
         let report = clinic.curves(&config)?;
         out_json(&report, &tables::curves_tables(&report))
     })

@@ -13,15 +13,12 @@ use std::process::ExitCode;
 
 use anyhow::Context;
 use clap::Args;
-use gaitstats::analysis::CurveMethod;
-use gaitstats::analysis::{self, CurveDesignSpec, CurvesConfig, Unit};
-use gaitstats::stats::spm::{SpmPermutations, Tails};
-use gaitstats::stats::{Alpha, Variance};
-use gaitstats::{Parameter, Window};
+use gaitstats::analysis::{CurveMethod, CurvesConfig, Unit};
+use gaitstats::stats::spm::SpmPermutations;
 
 use gait_study::tables::curves_tables;
+use gait_study::{CurvesOptions, Naming};
 
-use super::analyze::groups;
 use super::input::StudyInput;
 use crate::render::{print_json, print_tables, Format};
 
@@ -83,30 +80,6 @@ fn parse_method(s: &str) -> Result<CurveMethod, String> {
     s.parse()
 }
 
-/// `PARAMETER@WINDOW`: a parameter name and a study window or `NAME=START:END`.
-pub fn parse_regress_on(spec: &str) -> anyhow::Result<(Parameter, Window)> {
-    let (p, w) = spec.split_once('@').with_context(|| {
-        format!("--regress-on {spec}: expected PARAMETER@WINDOW, e.g. ankle_plantarflexion@stance")
-    })?;
-    let parameter = analysis::curve_parameter(p).with_context(|| format!("--regress-on {spec}"))?;
-    let known = analysis::AnalysisConfig::study_windows();
-    let window = match known.iter().find(|k| k.name() == w.trim()) {
-        Some(k) => k.clone(),
-        None if w.contains('=') => {
-            Window::parse(w).with_context(|| format!("--regress-on {spec}"))?
-        }
-        None => anyhow::bail!(
-            "--regress-on {spec}: unknown window `{w}` (known: {}; or NAME=START:END)",
-            known
-                .iter()
-                .map(|k| k.name())
-                .collect::<Vec<_>>()
-                .join(", ")
-        ),
-    };
-    Ok((parameter, window))
-}
-
 fn parse_unit(s: &str) -> Result<Unit, String> {
     s.parse()
         .map_err(|e: gaitstats::analysis::AnalysisError| e.to_string())
@@ -114,66 +87,20 @@ fn parse_unit(s: &str) -> Result<Unit, String> {
 
 impl CurvesArgs {
     fn config(&self, study: &gait_study::Study) -> anyhow::Result<CurvesConfig> {
-        let mut c = CurvesConfig::default();
-        if !self.variables.is_empty() {
-            c.variables = self
-                .variables
-                .iter()
-                .map(|v| analysis::curve_parameter(v).with_context(|| format!("--variables {v}")))
-                .collect::<anyhow::Result<_>>()?;
-        }
-        let g = groups(&self.groups, 2, study)?;
-        if g.len() != 2 {
-            anyhow::bail!("--groups {}: give two groups, a,b", self.groups.join(","));
-        }
-        c.group_a = g[0].clone();
-        c.group_b = g[1].clone();
-        c.alpha = Alpha::new(self.alpha).context("--alpha")?;
-        c.variance = if self.welch {
-            Variance::Welch
-        } else {
-            Variance::Pooled
+        let options = CurvesOptions {
+            alpha: self.alpha,
+            method: self.method,
+            one_tailed: self.one_tailed,
+            regress_on: self.regress_on.clone(),
+            permutations: self.permutations,
+            seed: self.seed,
+            variables: self.variables.clone(),
+            groups: self.groups.clone(),
+            condition: self.condition.clone(),
+            welch: self.welch,
+            unit: self.unit,
         };
-        c.unit = self.unit;
-        c.condition = match &self.condition {
-            Some(x) if study.conditions().iter().any(|s| s == x) => Some(x.clone()),
-            Some(x) => anyhow::bail!(
-                "--condition {x}: the study's conditions are {}",
-                if study.conditions().is_empty() {
-                    "none".to_owned()
-                } else {
-                    study.conditions().join(", ")
-                }
-            ),
-            None => study.conditions().first().cloned(),
-        };
-        c.method = self.method;
-        c.tails = if self.one_tailed {
-            Tails::One
-        } else {
-            Tails::Two
-        };
-        c.permutations =
-            SpmPermutations::new(self.permutations, self.seed).context("--permutations")?;
-        if self.welch && self.method == CurveMethod::SpmPermutation {
-            anyhow::bail!(
-                "--welch with --method spm-perm: permutation inference uses t only, so it \
-                 does not assume equal variances; drop --welch (or use --method spm)"
-            );
-        }
-        if let Some(spec) = &self.regress_on {
-            if self.method == CurveMethod::Pointwise {
-                anyhow::bail!(
-                    "--regress-on needs --method spm or spm-perm (a regression has no \
-                     uncorrected pointwise variant here)"
-                );
-            }
-            c.regress_on = Some(parse_regress_on(spec)?);
-        }
-        // The study's paired designs (by condition, by visit, left–right): one SPM{t}
-        // of a − b per design, group and variable.
-        c.designs = CurveDesignSpec::from_paired(&study.analysis_config().paired);
-        Ok(c)
+        Ok(options.config(study, Naming::Flags)?)
     }
 }
 

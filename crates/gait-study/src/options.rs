@@ -1,0 +1,235 @@
+//! The curves' settings a caller gives on top of a study: the CLI's `curves` flags and
+//! the Python package's keyword arguments, turned into one [`CurvesConfig`] by one
+//! function so both compare the same curves.
+
+use std::fmt::Display;
+use std::str::FromStr;
+
+use gaitstats::analysis::{self, CurveDesignSpec, CurveMethod, CurvesConfig, Unit};
+use gaitstats::stats::spm::{SpmPermutations, Tails};
+use gaitstats::stats::{Alpha, Variance};
+use gaitstats::{Parameter, Window};
+use serde::{Deserialize, Deserializer};
+
+use crate::error::StudyError;
+use crate::overrides::{groups, Naming};
+use crate::study::Study;
+
+/// A curves setting that is not valid.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum CurvesOptionsError {
+    /// A value that does not parse: the setting as the caller wrote it (`--alpha`,
+    /// `variables='x'`), the parse's error as the cause.
+    #[error("{setting}")]
+    Value {
+        /// The setting as the caller wrote it.
+        setting: String,
+        /// Why its value does not parse.
+        #[source]
+        source: Box<dyn std::error::Error + Send + Sync>,
+    },
+    /// Two settings that cannot go together, and what to change.
+    #[error("{0}")]
+    Conflict(String),
+    /// A setting the study cannot take.
+    #[error(transparent)]
+    Study(#[from] StudyError),
+}
+
+/// The settings of a curves comparison over the study's; every field left at its
+/// default keeps the study's (groups, condition) or the comparison's default.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct CurvesOptions {
+    /// Significance level of the SPM inference and of the uncorrected stretches.
+    pub alpha: f64,
+    /// spm, spm-perm or pointwise.
+    #[serde(deserialize_with = "from_str")]
+    pub method: CurveMethod,
+    /// One-tailed SPM inference (a above b, or a positive slope, only).
+    pub one_tailed: bool,
+    /// A per-leg scalar `PARAMETER@WINDOW` each curve is regressed on, per group.
+    pub regress_on: Option<String>,
+    /// spm-perm: Monte-Carlo permutations above the enumerated ones.
+    pub permutations: u64,
+    /// spm-perm: seed of the Monte-Carlo permutations.
+    pub seed: u64,
+    /// The variables (default: the paper's six).
+    pub variables: Vec<String>,
+    /// The two groups a, b (default: the study's first two).
+    pub groups: Vec<String>,
+    /// The condition of the legs compared (default: the study's first, if any).
+    pub condition: Option<String>,
+    /// Welch's unequal variances.
+    pub welch: bool,
+    /// Unit of analysis: leg or patient.
+    #[serde(deserialize_with = "from_str")]
+    pub unit: Unit,
+}
+
+impl Default for CurvesOptions {
+    fn default() -> Self {
+        CurvesOptions {
+            alpha: 0.05,
+            method: CurveMethod::default(),
+            one_tailed: false,
+            regress_on: None,
+            permutations: SpmPermutations::DEFAULT_ITERATIONS,
+            seed: SpmPermutations::default().seed(),
+            variables: Vec::new(),
+            groups: Vec::new(),
+            condition: None,
+            welch: false,
+            unit: Unit::default(),
+        }
+    }
+}
+
+fn from_str<'de, D, T>(d: D) -> Result<T, D::Error>
+where
+    D: Deserializer<'de>,
+    T: FromStr,
+    T::Err: Display,
+{
+    let s = String::deserialize(d)?;
+    s.parse().map_err(serde::de::Error::custom)
+}
+
+/// A switch as the caller writes it: `--welch` or `welch`.
+fn switch(naming: Naming, setting: &str) -> String {
+    match naming {
+        Naming::Flags => format!("--{}", setting.replace('_', "-")),
+        Naming::Keywords => setting.to_owned(),
+    }
+}
+
+fn value_error(
+    setting: String,
+    source: impl std::error::Error + Send + Sync + 'static,
+) -> CurvesOptionsError {
+    CurvesOptionsError::Value {
+        setting,
+        source: Box::new(source),
+    }
+}
+
+impl CurvesOptions {
+    /// The comparison these settings ask of `study`, with the study's paired designs
+    /// (by condition, by visit, left–right): one SPM{t} of a − b per design.
+    pub fn config(
+        &self,
+        study: &Study,
+        naming: Naming,
+    ) -> Result<CurvesConfig, CurvesOptionsError> {
+        let bad = |setting: &str, value: &str, reason: String| StudyError::Setting {
+            setting: naming.name(setting, value),
+            reason,
+        };
+        let mut c = CurvesConfig::default();
+        if !self.variables.is_empty() {
+            c.variables = self
+                .variables
+                .iter()
+                .map(|v| {
+                    analysis::curve_parameter(v)
+                        .map_err(|e| value_error(naming.name("variables", v), e))
+                })
+                .collect::<Result<_, _>>()?;
+        }
+        let g = groups(&self.groups, 2, study, naming)?;
+        if g.len() != 2 {
+            let joined = self.groups.join(",");
+            return Err(bad("groups", &joined, "give two groups, a,b".into()).into());
+        }
+        c.group_a = g[0].clone();
+        c.group_b = g[1].clone();
+        c.alpha = Alpha::new(self.alpha).map_err(|e| value_error(switch(naming, "alpha"), e))?;
+        c.variance = if self.welch {
+            Variance::Welch
+        } else {
+            Variance::Pooled
+        };
+        c.unit = self.unit;
+        c.condition = match &self.condition {
+            Some(x) if study.conditions().iter().any(|s| s == x) => Some(x.clone()),
+            Some(x) => {
+                let known = if study.conditions().is_empty() {
+                    "none".to_owned()
+                } else {
+                    study.conditions().join(", ")
+                };
+                let reason = format!("the study's conditions are {known}");
+                return Err(bad("condition", x, reason).into());
+            }
+            None => study.conditions().first().cloned(),
+        };
+        c.method = self.method;
+        c.tails = if self.one_tailed {
+            Tails::One
+        } else {
+            Tails::Two
+        };
+        c.permutations = SpmPermutations::new(self.permutations, self.seed)
+            .map_err(|e| value_error(switch(naming, "permutations"), e))?;
+        if self.welch && self.method == CurveMethod::SpmPermutation {
+            return Err(StudyError::Setting {
+                setting: format!(
+                    "{} with {}",
+                    switch(naming, "welch"),
+                    naming.name("method", "spm-perm")
+                ),
+                reason: format!(
+                    "permutation inference uses t only, so it does not assume equal \
+                     variances; drop {} (or use {})",
+                    switch(naming, "welch"),
+                    naming.name("method", "spm")
+                ),
+            }
+            .into());
+        }
+        if let Some(spec) = &self.regress_on {
+            if self.method == CurveMethod::Pointwise {
+                return Err(CurvesOptionsError::Conflict(format!(
+                    "{} needs {} or spm-perm (a regression has no uncorrected pointwise \
+                     variant here)",
+                    switch(naming, "regress_on"),
+                    naming.name("method", "spm")
+                )));
+            }
+            c.regress_on = Some(regress_on(spec, naming)?);
+        }
+        c.designs = CurveDesignSpec::from_paired(&study.analysis_config().paired);
+        Ok(c)
+    }
+}
+
+/// `PARAMETER@WINDOW`: a parameter name and a study window or `NAME=START:END`.
+pub fn regress_on(spec: &str, naming: Naming) -> Result<(Parameter, Window), CurvesOptionsError> {
+    let setting = || naming.name("regress_on", spec);
+    let Some((p, w)) = spec.split_once('@') else {
+        return Err(StudyError::Setting {
+            setting: setting(),
+            reason: "expected PARAMETER@WINDOW, e.g. ankle_plantarflexion@stance".into(),
+        }
+        .into());
+    };
+    let parameter = analysis::curve_parameter(p).map_err(|e| value_error(setting(), e))?;
+    let known = analysis::AnalysisConfig::study_windows();
+    let window = match known.iter().find(|k| k.name() == w.trim()) {
+        Some(k) => k.clone(),
+        None if w.contains('=') => Window::parse(w).map_err(|e| value_error(setting(), e))?,
+        None => {
+            let names: Vec<&str> = known.iter().map(|k| k.name()).collect();
+            return Err(StudyError::Setting {
+                setting: setting(),
+                reason: format!(
+                    "unknown window `{w}` (known: {}; or NAME=START:END)",
+                    names.join(", ")
+                ),
+            }
+            .into());
+        }
+    };
+    Ok((parameter, window))
+}

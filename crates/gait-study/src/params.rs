@@ -3,9 +3,39 @@
 
 use gaitstats::analysis::AnalysisConfig;
 use gaitstats::indices::GPS_VARIABLES;
+use gaitstats::normative::NormativeSet;
 use gaitstats::{ParamTable, Parameter, Window};
 
+use crate::clinical::ClinicalData;
 use crate::study::Study;
+
+/// The gait indices of the parameter table could not be computed (a variable the
+/// normative set lacks, as the cause).
+#[derive(Debug, thiserror::Error)]
+#[error("the gait indices")]
+pub struct GaitIndicesError {
+    /// Why the scores could not be computed.
+    #[source]
+    pub source: gaitstats::Error,
+}
+
+/// The per-leg parameter table of the included legs: every parameter over `windows`
+/// (e.g. [`windows`] and the caller's), each leg's Gait Profile Score and Gait
+/// Variable Scores against `normative`, and the spatiotemporal parameters when the
+/// clinic has a spatiotemporal table.
+pub fn table(
+    clinic: &ClinicalData,
+    windows: &[Window],
+    normative: &NormativeSet,
+) -> Result<ParamTable, GaitIndicesError> {
+    let mut table = ParamTable::compute(&clinic.cohort, &clinic.kinematics, windows)
+        .with_gait_indices(&clinic.kinematics, normative)
+        .map_err(|source| GaitIndicesError { source })?;
+    if let Some(st) = &clinic.spatiotemporal {
+        table = table.with_spatiotemporal(st);
+    }
+    Ok(table)
+}
 
 /// The windows of the parameter table: the standard ones, then the study's own.
 pub fn windows(study: &Study) -> Vec<Window> {

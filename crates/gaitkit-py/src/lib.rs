@@ -20,7 +20,7 @@ use gait_study::{
     Naming, Study, Table,
 };
 use gaitstats::analysis;
-use gaitstats::{Criteria, ParamTable};
+use gaitstats::Criteria;
 use pyo3::create_exception;
 use pyo3::exceptions::PyException;
 use pyo3::prelude::*;
@@ -310,9 +310,8 @@ fn params<'py>(
         let set = gaitstats::normative::NormativeTable::schwartz2008()
             .and_then(|t| t.at_speed(gaitstats::normative::DEFAULT_SPEED))
             .map_err(|e| Fail::Study(format!("the shipped normative table: {e}")))?;
-        let table = ParamTable::compute(&clinic.cohort, &clinic.kinematics, &all)
-            .with_gait_indices(&clinic.kinematics, &set)
-            .map_err(|e| Fail::Study(format!("the gait indices: {e}")))?;
+        let table =
+            gait_study::params::table(&clinic, &all, &set).map_err(|e| Fail::Study(chain(&e)))?;
         let mut buf = Vec::new();
         gait_study::params::write_csv(&table, &mut buf)
             .map_err(|e| Fail::Study(format!("internal: writing the CSV: {e}")))?;

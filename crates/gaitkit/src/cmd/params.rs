@@ -33,12 +33,7 @@ pub fn run(args: &ParamsArgs) -> anyhow::Result<ExitCode> {
         .resolve_over(&gait_study::params::windows(&loaded.study))?;
     let set = args.normative.resolve()?;
     let clinic = &loaded.clinic;
-    let mut table = ParamTable::compute(&clinic.cohort, &clinic.kinematics, &windows)
-        .with_gait_indices(&clinic.kinematics, &set)
-        .context("the gait indices")?;
-    if let Some(st) = &clinic.spatiotemporal {
-        table = table.with_spatiotemporal(st);
-    }
+    let table = gait_study::params::table(clinic, &windows, &set)?;
     if args.out.as_os_str() == "-" {
         write_params(&table, std::io::stdout().lock())?;
     } else {

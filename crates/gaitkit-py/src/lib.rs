@@ -29,7 +29,7 @@ use serde::Serialize;
 use triceps_sim::simulate::{
     self as sim, MuscleChoice, Override, SimulateError, SimulationObserver, SimulationSetup,
 };
-use triceps_sim::{Frame, Parameters, PostureLibrary, RunResult};
+use triceps_sim::{Frame, RunResult};
 
 create_exception!(
     _native,
@@ -381,28 +381,6 @@ fn curves(
     })
 }
 
-/// The model's parameters after `set` (name, value) overrides, and its postures (the
-/// built-in file, or `postures`) — as `gaitkit simulate --set/--postures`.
-fn model_inputs(
-    set: &[(String, String)],
-    postures: Option<&Path>,
-) -> Result<(Parameters, PostureLibrary), Fail> {
-    let mut params = Parameters::default();
-    for (name, value) in set {
-        params
-            .set(name.trim(), value.trim())
-            .map_err(|e| model_fail(&e))?;
-    }
-    let library = match postures {
-        Some(p) => PostureLibrary::from_file(p).map_err(|e| match &e {
-            triceps_sim::PostureError::Io { .. } => file_only(chain(&e), p),
-            _ => model_fail(&e),
-        })?,
-        None => PostureLibrary::builtin().map_err(|e| model_fail(&e))?,
-    };
-    Ok((params, library))
-}
-
 /// A simulation's error as the Python exception says it: the cause of a parameter,
 /// posture or model error without the command line's flag names.
 fn simulate_fail(e: SimulateError) -> Fail {
@@ -506,7 +484,9 @@ fn summary(
         kinematics,
         criteria,
     };
-    let (params, library) = model_inputs(&set, postures.as_deref()).map_err(|f| f.into_py(py))?;
+    let overrides: Vec<Override> = set.iter().map(|(n, v)| Override::new(n, v)).collect();
+    let (params, library) = sim::model_inputs(&overrides, postures.as_deref())
+        .map_err(|e| simulate_fail(e).into_py(py))?;
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
     // Ctrl-C is looked for between the muscle conditions' sweeps, with the GIL taken
     // back for the check; the KeyboardInterrupt it raises is the one handed back.

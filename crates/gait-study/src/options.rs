@@ -233,3 +233,49 @@ pub fn regress_on(spec: &str, naming: Naming) -> Result<(Parameter, Window), Cur
     };
     Ok((parameter, window))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn errors_name_the_setting_as_the_caller_wrote_it() {
+        let study = Study::brunner2008();
+        let one = CurvesOptions {
+            groups: vec!["hemiplegia".into()],
+            ..CurvesOptions::default()
+        };
+        let flags = one.config(&study, Naming::Flags).unwrap_err().to_string();
+        assert_eq!(flags, "--groups hemiplegia: give two groups, a,b");
+        let keywords = one
+            .config(&study, Naming::Keywords)
+            .unwrap_err()
+            .to_string();
+        assert_eq!(keywords, "groups='hemiplegia': give two groups, a,b");
+        let pointwise = CurvesOptions {
+            method: CurveMethod::Pointwise,
+            regress_on: Some("ankle_plantarflexion@stance".into()),
+            ..CurvesOptions::default()
+        };
+        let e = pointwise.config(&study, Naming::Flags).unwrap_err();
+        assert!(e
+            .to_string()
+            .starts_with("--regress-on needs --method spm or spm-perm"));
+    }
+
+    #[test]
+    fn defaults_compare_the_studys_first_two_groups() {
+        let study = Study::brunner2008();
+        let c = CurvesOptions::default()
+            .config(&study, Naming::Keywords)
+            .unwrap();
+        let groups = study.group_names();
+        assert_eq!(
+            (c.group_a, c.group_b),
+            (groups[0].clone(), groups[1].clone())
+        );
+        assert_eq!(c.alpha, Alpha::new(0.05).unwrap());
+        let (p, w) = regress_on("ankle_plantarflexion@stance", Naming::Flags).unwrap();
+        assert_eq!((p, w.name()), (Parameter::AnklePlantarflexion, "stance"));
+    }
+}

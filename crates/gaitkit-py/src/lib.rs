@@ -353,8 +353,9 @@ fn analyze(
 }
 
 /// The pointwise curves: `{"report": <gaitkit curves --format json>, "tables": [...]}`;
-/// `options` is JSON of `gaitkit curves`' flags (variables, groups, condition, alpha,
-/// welch, unit).
+/// `options` is JSON of `gaitkit curves`' flags (`gait_study::CurvesOptions`: variables,
+/// groups, condition, alpha, welch, unit, method, one_tailed, regress_on, permutations,
+/// seed), turned into the comparison by the same function as the CLI's.
 #[pyfunction]
 #[pyo3(signature = (study, legs, kinematics, criteria, options))]
 fn curves(

@@ -15,10 +15,12 @@ use std::path::{Path, PathBuf};
 
 use gait_c3d::batch::{BatchError, BatchImport, Unreadable};
 use gait_c3d::{C3dError, ImportOptions};
-use gait_study::{input, tables, AnalysisOverrides, ClinicalData, DataNote, Naming, Study, Table};
-use gaitstats::analysis::{self, CurvesConfig};
-use gaitstats::stats::{Alpha, Variance};
-use gaitstats::{Criteria, ParamTable};
+use gait_study::{
+    input, tables, AnalysisOverrides, ClinicalData, CurvesOptions, CurvesOptionsError, DataNote,
+    Naming, Study, Table,
+};
+use gaitstats::analysis;
+use gaitstats::Criteria;
 use pyo3::create_exception;
 use pyo3::exceptions::PyException;
 use pyo3::prelude::*;
@@ -27,7 +29,7 @@ use serde::Serialize;
 use triceps_sim::simulate::{
     self as sim, MuscleChoice, Override, SimulateError, SimulationObserver, SimulationSetup,
 };
-use triceps_sim::{Frame, Parameters, PostureLibrary, RunResult};
+use triceps_sim::{Frame, RunResult};
 
 create_exception!(
     _native,
@@ -128,6 +130,15 @@ impl From<gait_study::StudyError> for Fail {
 impl From<analysis::AnalysisError> for Fail {
     fn from(e: analysis::AnalysisError) -> Self {
         Fail::Study(chain(&e))
+    }
+}
+
+impl From<CurvesOptionsError> for Fail {
+    fn from(e: CurvesOptionsError) -> Self {
+        match e {
+            CurvesOptionsError::Study(inner) => inner.into(),
+            other => Fail::Study(chain(&other)),
+        }
     }
 }
 
@@ -299,9 +310,8 @@ fn params<'py>(
         let set = gaitstats::normative::NormativeTable::schwartz2008()
             .and_then(|t| t.at_speed(gaitstats::normative::DEFAULT_SPEED))
             .map_err(|e| Fail::Study(format!("the shipped normative table: {e}")))?;
-        let table = ParamTable::compute(&clinic.cohort, &clinic.kinematics, &all)
-            .with_gait_indices(&clinic.kinematics, &set)
-            .map_err(|e| Fail::Study(format!("the gait indices: {e}")))?;
+        let table =
+            gait_study::params::table(&clinic, &all, &set).map_err(|e| Fail::Study(chain(&e)))?;
         let mut buf = Vec::new();
         gait_study::params::write_csv(&table, &mut buf)
             .map_err(|e| Fail::Study(format!("internal: writing the CSV: {e}")))?;
@@ -342,71 +352,10 @@ fn analyze(
     })
 }
 
-/// The curves' settings, as `gaitkit curves`' flags.
-#[derive(serde::Deserialize, Default)]
-#[serde(default, deny_unknown_fields)]
-struct CurvesOptions {
-    variables: Vec<String>,
-    groups: Vec<String>,
-    condition: Option<String>,
-    alpha: Option<f64>,
-    welch: bool,
-    unit: Option<String>,
-}
-
-fn curves_config(study: &Study, o: &CurvesOptions) -> Result<CurvesConfig, Fail> {
-    let mut c = CurvesConfig::default();
-    if !o.variables.is_empty() {
-        c.variables = o
-            .variables
-            .iter()
-            .map(|v| analysis::curve_parameter(v))
-            .collect::<Result<_, _>>()?;
-    }
-    let groups = if o.groups.is_empty() {
-        study.group_names().into_iter().take(2).collect()
-    } else {
-        o.groups.clone()
-    };
-    let [a, b] = groups.as_slice() else {
-        return Err(Fail::Study(format!(
-            "groups {groups:?}: give two groups, a and b"
-        )));
-    };
-    if a == b {
-        return Err(Fail::Study(format!("groups: `{a}` twice")));
-    }
-    c.group_a = a.clone();
-    c.group_b = b.clone();
-    c.alpha = Alpha::new(o.alpha.unwrap_or(0.05)).map_err(|e| Fail::Study(chain(&e)))?;
-    c.variance = if o.welch {
-        Variance::Welch
-    } else {
-        Variance::Pooled
-    };
-    if let Some(u) = &o.unit {
-        c.unit = u.parse()?;
-    }
-    c.condition = match &o.condition {
-        Some(x) if study.conditions().iter().any(|s| s == x) => Some(x.clone()),
-        Some(x) => {
-            return Err(Fail::Study(format!(
-                "condition `{x}`: the study's conditions are {}",
-                if study.conditions().is_empty() {
-                    "none".to_owned()
-                } else {
-                    study.conditions().join(", ")
-                }
-            )))
-        }
-        None => study.conditions().first().cloned(),
-    };
-    Ok(c)
-}
-
 /// The pointwise curves: `{"report": <gaitkit curves --format json>, "tables": [...]}`;
-/// `options` is JSON of `gaitkit curves`' flags (variables, groups, condition, alpha,
-/// welch, unit).
+/// `options` is JSON of `gaitkit curves`' flags (`gait_study::CurvesOptions`: variables,
+/// groups, condition, alpha, welch, unit, method, one_tailed, regress_on, permutations,
+/// seed), turned into the comparison by the same function as the CLI's.
 #[pyfunction]
 #[pyo3(signature = (study, legs, kinematics, criteria, options))]
 fn curves(
@@ -427,32 +376,10 @@ fn curves(
         let o: CurvesOptions = serde_json::from_str(&options)
             .map_err(|e| Fail::Study(format!("curves options: {e}")))?;
         let (study, clinic, _) = inputs.load()?;
-        let config = curves_config(&study, &o)?;
+        let config = o.config(&study, Naming::Keywords)?;
         let report = clinic.curves(&config)?;
         out_json(&report, &tables::curves_tables(&report))
     })
-}
-
-/// The model's parameters after `set` (name, value) overrides, and its postures (the
-/// built-in file, or `postures`) — as `gaitkit simulate --set/--postures`.
-fn model_inputs(
-    set: &[(String, String)],
-    postures: Option<&Path>,
-) -> Result<(Parameters, PostureLibrary), Fail> {
-    let mut params = Parameters::default();
-    for (name, value) in set {
-        params
-            .set(name.trim(), value.trim())
-            .map_err(|e| model_fail(&e))?;
-    }
-    let library = match postures {
-        Some(p) => PostureLibrary::from_file(p).map_err(|e| match &e {
-            triceps_sim::PostureError::Io { .. } => file_only(chain(&e), p),
-            _ => model_fail(&e),
-        })?,
-        None => PostureLibrary::builtin().map_err(|e| model_fail(&e))?,
-    };
-    Ok((params, library))
 }
 
 /// A simulation's error as the Python exception says it: the cause of a parameter,
@@ -558,7 +485,9 @@ fn summary(
         kinematics,
         criteria,
     };
-    let (params, library) = model_inputs(&set, postures.as_deref()).map_err(|f| f.into_py(py))?;
+    let overrides: Vec<Override> = set.iter().map(|(n, v)| Override::new(n, v)).collect();
+    let (params, library) = sim::model_inputs(&overrides, postures.as_deref())
+        .map_err(|e| simulate_fail(e).into_py(py))?;
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
     // Ctrl-C is looked for between the muscle conditions' sweeps, with the GIL taken
     // back for the check; the KeyboardInterrupt it raises is the one handed back.

@@ -43,7 +43,7 @@ fn study_config() -> AnalysisConfig {
 /// computed (so nothing is optimised away).
 fn analyze(legs: &Path, kin: &Path) -> usize {
     let legs = LegsTable::read(legs).expect("legs");
-    // As `gaitkit analyze` reads them (gait_study::Clinic::load): without trial SDs.
+    // As `gaitkit analyze` reads them (gait_study::ClinicalData::load): without trial SDs.
     let kin = Kinematics::read_with(
         &[kin.to_path_buf()],
         &ReadOptions::default().without_trial_sd(),

@@ -53,8 +53,6 @@
 //! # Ok::<(), gait_c3d::C3dError>(())
 //! ```
 
-#![warn(missing_docs)]
-
 pub mod batch;
 pub mod capture;
 pub mod cycles;

@@ -14,8 +14,6 @@
 //! assert!(Column::AnklePower.may_be_empty());
 //! ```
 
-#![warn(missing_docs)]
-
 pub mod legs;
 pub mod spatiotemporal;
 

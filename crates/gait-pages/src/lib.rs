@@ -36,8 +36,6 @@
 //! The library never prints and never writes files: figures come back as SVG text or
 //! PNG bytes, pages as HTML text, errors as [`PagesError`].
 
-#![warn(missing_docs)]
-
 pub mod error;
 pub mod figures;
 pub mod html;

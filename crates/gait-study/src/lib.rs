@@ -50,8 +50,6 @@
 //!
 //! The library never prints: results are returned as data.
 
-#![warn(missing_docs)]
-
 pub mod clinical;
 pub mod error;
 pub mod input;

@@ -72,8 +72,6 @@
 //!
 //! The library never prints: results and exclusions are returned as data.
 
-#![warn(missing_docs)]
-
 pub mod analysis;
 pub mod cohort;
 pub mod error;

@@ -37,8 +37,6 @@
 //!
 //! The library never prints; progress and trajectories come back as data.
 
-#![warn(missing_docs)]
-
 pub mod angles;
 pub mod body;
 pub mod claims;

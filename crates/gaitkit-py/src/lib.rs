@@ -1,10 +1,10 @@
-//! `gaitkit._native`: the gaitkit libraries for the Python package `gaitkit`.
+//! `pygaitkit._native`: the gaitkit libraries for the Python package `pygaitkit`.
 //!
 //! Thin on purpose: every function resolves its inputs the way the CLI does, calls
 //! `gait-study`, `gaitstats`, `triceps-sim` or `gait-c3d`, and hands back the report
 //! as the CLI's JSON (the same serde types) together with the report's tables (the
 //! `gait_study::Table` model every output renders), as one JSON text. The Python half
-//! (`python/gaitkit`) turns those into dicts and polars DataFrames, and DataFrames
+//! (`python/pygaitkit`) turns those into dicts and polars DataFrames, and DataFrames
 //! given as input into CSV files the libraries read.
 //!
 //! Long work runs with the GIL released; the model runs one at a time between checks

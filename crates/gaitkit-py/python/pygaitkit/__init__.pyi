@@ -1,4 +1,4 @@
-"""Type stubs of the Python package `gaitkit` (see __init__.py for the docs)."""
+"""Type stubs of the Python package `pygaitkit` (see __init__.py for the docs)."""
 
 import os
 from typing import Any, Dict, Iterable, List, Literal, Mapping, Optional, Sequence, Union, overload

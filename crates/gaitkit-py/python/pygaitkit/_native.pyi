@@ -1,5 +1,5 @@
-"""The native half of `gaitkit` (Rust): JSON texts and CSV bytes that __init__.py
-turns into reports and DataFrames. Use the functions of `gaitkit`, not these."""
+"""The native half of `pygaitkit` (Rust): JSON texts and CSV bytes that __init__.py
+turns into reports and DataFrames. Use the functions of `pygaitkit`, not these."""
 
 from typing import Any, Dict, List, Optional, Tuple
 

@@ -1,4 +1,4 @@
-"""gaitkit: clinical gait analysis from Python, DataFrames in and out.
+"""pygaitkit: clinical gait analysis from Python, DataFrames in and out.
 
 The functions call gaitkit's Rust libraries directly (no CLI process): the same
 study, criteria, statistics and model as the ``gaitkit`` command line, with the
@@ -10,7 +10,7 @@ report objects whose ``.to_dict()`` equals the CLI's ``--format json``.
 Criteria are keyword arguments, each a section of a criteria file
 (docs/criteria.md) over the study's criteria::
 
-    gaitkit.cohort("legs.csv", "kinematics.csv", botox={"months": 3},
+    pygaitkit.cohort("legs.csv", "kinematics.csv", botox={"months": 3},
                    pf_at_initial_contact={"enabled": False})
 
 ``preset="none"`` (or ``"brunner2008"``) starts from that preset instead.
@@ -200,7 +200,7 @@ class Report:
         return json.loads(json.dumps(self._report))
 
     def __repr__(self) -> str:
-        return f"<gaitkit.{type(self).__name__}: tables {', '.join(self.tables)}>"
+        return f"<pygaitkit.{type(self).__name__}: tables {', '.join(self.tables)}>"
 
 
 class Cohort(Report):
@@ -294,7 +294,7 @@ class Curve:
             raise AttributeError(name) from None
 
     def __repr__(self) -> str:
-        return f"<gaitkit.Curve {self.variable} ({self.unit}): {', '.join(self.arrays)}>"
+        return f"<pygaitkit.Curve {self.variable} ({self.unit}): {', '.join(self.arrays)}>"
 
 
 class Curves(Report):
@@ -393,7 +393,7 @@ class C3D:
 
     def __repr__(self) -> str:
         return (
-            f"<gaitkit.C3D {os.path.basename(self.path)}: {self.points.shape[0]} frames at "
+            f"<pygaitkit.C3D {os.path.basename(self.path)}: {self.points.shape[0]} frames at "
             f"{self.point_rate:g} Hz, {len(self.point_labels)} points, "
             f"{len(self.analog_labels)} analog channels at {self.analog_rate:g} Hz>"
         )

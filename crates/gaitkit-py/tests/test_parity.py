@@ -1,4 +1,4 @@
-"""`import gaitkit` against the CLI: every function gives the CLI's JSON (or its CSV
+"""`import pygaitkit` against the CLI: every function gives the CLI's JSON (or its CSV
 files) for the same inputs; a DataFrame in memory gives what its file gives; each
 error type carries where; the GIL is released and Ctrl-C stops the model.
 
@@ -19,7 +19,7 @@ import polars as pl
 import pytest
 from polars.testing import assert_frame_equal
 
-import gaitkit
+import pygaitkit
 from conftest import (
     C3D_DIR,
     KINEMATICS,
@@ -39,7 +39,7 @@ FLATFOOT = C3D_DIR / "PiG_Motion-FlatFoot-Full.c3d"
 
 
 def test_cohort_equals_cli_json_and_csv(tmp_path):
-    c = gaitkit.cohort(LEGS, KINEMATICS)
+    c = pygaitkit.cohort(LEGS, KINEMATICS)
     assert c.to_dict() == cli_json("cohort", *SAMPLE)
     out = cli_csv_dir(tmp_path, "cohort", *SAMPLE)
     for name, frame in c.tables.items():
@@ -49,21 +49,21 @@ def test_cohort_equals_cli_json_and_csv(tmp_path):
 
 
 def test_criteria_keywords_equal_cli_flags():
-    c = gaitkit.cohort(
+    c = pygaitkit.cohort(
         LEGS, KINEMATICS, botox={"months": 3}, pf_at_initial_contact={"enabled": False}
     )
     expected = cli_json("cohort", *SAMPLE, "--botox-months", "3", "--no-pf-criterion")
     assert c.to_dict() == expected
     # and they change the cohort (the test could fail)
     assert expected != cli_json("cohort", *SAMPLE)
-    none = gaitkit.cohort(LEGS, KINEMATICS, preset="none")
+    none = pygaitkit.cohort(LEGS, KINEMATICS, preset="none")
     assert none.to_dict()["steps"] == [] or all(
         s["removed_legs"] == 0 for s in none.to_dict()["steps"]
     )
 
 
 def test_analyze_equals_cli_json_and_csv(tmp_path, analyze_json):
-    a = gaitkit.analyze(LEGS, KINEMATICS)
+    a = pygaitkit.analyze(LEGS, KINEMATICS)
     d = a.to_dict()
     assert d == analyze_json
     out = cli_csv_dir(tmp_path, "analyze", *SAMPLE)
@@ -83,7 +83,7 @@ def test_analyze_equals_cli_json_and_csv(tmp_path, analyze_json):
 
 def test_analysis_settings_as_keyword_arguments_equal_the_cli_flags():
     # The CLI's analyze flags as keyword arguments (applied by the same library function).
-    a = gaitkit.analyze(
+    a = pygaitkit.analyze(
         LEGS,
         KINEMATICS,
         x="ankle_plantarflexion",
@@ -112,16 +112,16 @@ def test_analysis_settings_as_keyword_arguments_equal_the_cli_flags():
 
 
 def test_a_bad_analysis_setting_names_the_keyword():
-    with pytest.raises(gaitkit.StudyError, match=r"windows='swing': no such window"):
-        gaitkit.analyze(LEGS, KINEMATICS, windows="swing")
-    with pytest.raises(gaitkit.StudyError, match=r"compare='knee_flexion': `knee_flexion` is the mean over a window: write PARAMETER@WINDOW"):
-        gaitkit.analyze(LEGS, KINEMATICS, compare="knee_flexion")
-    with pytest.raises(gaitkit.StudyError, match=r"unit='hips'"):
-        gaitkit.analyze(LEGS, KINEMATICS, unit="hips")
+    with pytest.raises(pygaitkit.StudyError, match=r"windows='swing': no such window"):
+        pygaitkit.analyze(LEGS, KINEMATICS, windows="swing")
+    with pytest.raises(pygaitkit.StudyError, match=r"compare='knee_flexion': `knee_flexion` is the mean over a window: write PARAMETER@WINDOW"):
+        pygaitkit.analyze(LEGS, KINEMATICS, compare="knee_flexion")
+    with pytest.raises(pygaitkit.StudyError, match=r"unit='hips'"):
+        pygaitkit.analyze(LEGS, KINEMATICS, unit="hips")
 
 
 def test_paired_study_equals_cli():
-    a = gaitkit.analyze(study=PAIRED_STUDY)
+    a = pygaitkit.analyze(study=PAIRED_STUDY)
     assert a.to_dict() == cli_json("analyze", "--study", PAIRED_STUDY)
     assert any(r["design"] == "paired" for r in a.to_dict()["comparisons"])
 
@@ -130,14 +130,14 @@ def test_params_equals_cli_csv(tmp_path):
     out = tmp_path / "params.csv"
     cli("params", *SAMPLE, "--window", "early=0:10", "--out", out)
     expected = pl.read_csv(out, infer_schema_length=None)
-    got = gaitkit.params(LEGS, KINEMATICS, windows=["early=0:10"])
+    got = pygaitkit.params(LEGS, KINEMATICS, windows=["early=0:10"])
     assert_frame_equal(got, expected)
     assert "ankle_plantarflexion_early_deg" in got.columns
     assert got.to_pandas().shape == expected.shape
 
 
 def test_curves_equal_cli_json_with_numpy_arrays(tmp_path):
-    c = gaitkit.curves(LEGS, KINEMATICS, variables=["hip_flexion", "knee_flexion"], welch=True)
+    c = pygaitkit.curves(LEGS, KINEMATICS, variables=["hip_flexion", "knee_flexion"], welch=True)
     d = cli_json("curves", *SAMPLE, "--variables", "hip_flexion,knee_flexion", "--welch")
     assert c.to_dict() == d
     out = cli_csv_dir(tmp_path, "curves", *SAMPLE, "--variables", "hip_flexion,knee_flexion", "--welch")
@@ -158,7 +158,7 @@ def test_curves_equal_cli_json_with_numpy_arrays(tmp_path):
 
 
 def test_simulate_equals_cli_json():
-    sim = gaitkit.simulate(
+    sim = pygaitkit.simulate(
         "equinus", "soleus", posture="standing", set={"contact_stiffness_n_per_m": "2e5"}, report=True
     )
     d = cli_json(
@@ -166,13 +166,13 @@ def test_simulate_equals_cli_json():
         "--set", "contact_stiffness_n_per_m=2e5",
     )
     assert sim.to_dict() == d
-    runs = gaitkit.simulate("equinus", "soleus", posture="standing", set={"contact_stiffness_n_per_m": "2e5"})
+    runs = pygaitkit.simulate("equinus", "soleus", posture="standing", set={"contact_stiffness_n_per_m": "2e5"})
     assert isinstance(runs, pl.DataFrame) and runs.height == 1
     assert runs["pelvic_retraction_change_deg"][0] == d["runs"][0]["changes_deg"]["pelvic_retraction"]
 
 
 def test_simulate_all_equals_cli_json():
-    sim = gaitkit.simulate(report=True)
+    sim = pygaitkit.simulate(report=True)
     d = cli_json("simulate")
     assert sim.to_dict() == d
     assert sim.runs.height == len(d["runs"]) == 24
@@ -180,7 +180,7 @@ def test_simulate_all_equals_cli_json():
 
 
 def test_summary_equals_cli_json():
-    s = gaitkit.summary(LEGS, KINEMATICS)
+    s = pygaitkit.summary(LEGS, KINEMATICS)
     assert s.to_dict() == cli_json("summary", *SAMPLE)
     assert len(s.tables) > 2
 
@@ -189,13 +189,13 @@ def test_import_c3d_equals_cli_out(tmp_path):
     out = tmp_path / "kin.csv"
     cli("import-c3d", FLATFOOT, "--visit-date", "2024-05-01", "--out", out, "--strict")
     expected = pl.read_csv(out, infer_schema_length=None)
-    got = gaitkit.import_c3d(FLATFOOT, visit_date="2024-05-01")
+    got = pygaitkit.import_c3d(FLATFOOT, visit_date="2024-05-01")
     assert_frame_equal(got, expected)
     assert got.height > 0
 
 
 def test_read_c3d_equals_cli_info_and_export(tmp_path):
-    c = gaitkit.read_c3d(FLATFOOT)
+    c = pygaitkit.read_c3d(FLATFOOT)
     info = json.loads(cli("c3d-info", FLATFOOT, "--format", "json").stdout)[0]
     assert c.to_dict() == info
     assert c.point_rate == 100.0 and c.analog_rate == 1000.0 and "R_GL" in c.analog_labels
@@ -226,9 +226,9 @@ def test_read_c3d_equals_cli_info_and_export(tmp_path):
 @pytest.mark.parametrize("reader", [pl.read_csv, pd.read_csv], ids=["polars", "pandas"])
 def test_dataframes_give_what_their_files_give(reader, analyze_json):
     legs, kin = reader(LEGS), reader(KINEMATICS)
-    assert gaitkit.analyze(legs, kin).to_dict() == analyze_json
-    assert gaitkit.cohort(legs, kin).to_dict() == gaitkit.cohort(LEGS, KINEMATICS).to_dict()
-    assert_frame_equal(gaitkit.params(legs, [kin]), gaitkit.params(LEGS, KINEMATICS))
+    assert pygaitkit.analyze(legs, kin).to_dict() == analyze_json
+    assert pygaitkit.cohort(legs, kin).to_dict() == pygaitkit.cohort(LEGS, KINEMATICS).to_dict()
+    assert_frame_equal(pygaitkit.params(legs, [kin]), pygaitkit.params(LEGS, KINEMATICS))
 
 
 # ---------------------------------------------------------------------- errors
@@ -248,19 +248,19 @@ def bad_legs(tmp_path):
 
 def test_input_error_names_file_row_column_value(tmp_path):
     p = bad_legs(tmp_path)
-    with pytest.raises(gaitkit.InputError) as e:
-        gaitkit.cohort(p, KINEMATICS)
+    with pytest.raises(pygaitkit.InputError) as e:
+        pygaitkit.cohort(p, KINEMATICS)
     err = e.value
     assert (err.file, err.row, err.column, err.value) == (str(p), 4, "side", "X")
     # the CLI says the same
     assert str(err) in cli("cohort", "--legs", p, "--kinematics", KINEMATICS, check=False).stderr
-    assert isinstance(err, gaitkit.GaitkitError)
+    assert isinstance(err, pygaitkit.GaitkitError)
 
 
 def test_input_error_from_a_dataframe_names_the_dataframe(tmp_path):
     df = pl.read_csv(bad_legs(tmp_path), infer_schema_length=0)
-    with pytest.raises(gaitkit.InputError) as e:
-        gaitkit.analyze(df, KINEMATICS)
+    with pytest.raises(pygaitkit.InputError) as e:
+        pygaitkit.analyze(df, KINEMATICS)
     assert (e.value.file, e.value.row, e.value.column, e.value.value) == (
         "<legs DataFrame>", 4, "side", "X",
     )
@@ -268,41 +268,41 @@ def test_input_error_from_a_dataframe_names_the_dataframe(tmp_path):
 
 
 def test_missing_file_is_an_input_error():
-    with pytest.raises(gaitkit.InputError) as e:
-        gaitkit.params("/nonexistent/legs.csv", KINEMATICS)
+    with pytest.raises(pygaitkit.InputError) as e:
+        pygaitkit.params("/nonexistent/legs.csv", KINEMATICS)
     assert e.value.file == "/nonexistent/legs.csv" and e.value.row is None
 
 
 def test_c3d_errors_are_input_errors():
     for name in ("Empty.c3d", "badParameterOffset.c3d"):
         path = C3D_DIR / name
-        with pytest.raises(gaitkit.InputError) as e:
-            gaitkit.read_c3d(path)
+        with pytest.raises(pygaitkit.InputError) as e:
+            pygaitkit.read_c3d(path)
         assert e.value.file == str(path)
-        with pytest.raises(gaitkit.InputError):
-            gaitkit.import_c3d(path, visit_date="2024-05-01")
+        with pytest.raises(pygaitkit.InputError):
+            pygaitkit.import_c3d(path, visit_date="2024-05-01")
 
 
 def test_study_errors():
-    with pytest.raises(gaitkit.StudyError, match="unknown criterion `botoxx`"):
-        gaitkit.cohort(LEGS, KINEMATICS, botoxx={"months": 3})
-    with pytest.raises(gaitkit.StudyError, match="no key `month`"):
-        gaitkit.cohort(LEGS, KINEMATICS, botox={"month": 3})
-    with pytest.raises(gaitkit.StudyError):
-        gaitkit.params(LEGS, KINEMATICS, windows=["bad=50:10"])
-    with pytest.raises(gaitkit.StudyError):
-        gaitkit.curves(LEGS, KINEMATICS, groups=["hemiplegia", "nobody"])
-    with pytest.raises(gaitkit.StudyError):
-        gaitkit.import_c3d(FLATFOOT, visit_date="May 1st")
+    with pytest.raises(pygaitkit.StudyError, match="unknown criterion `botoxx`"):
+        pygaitkit.cohort(LEGS, KINEMATICS, botoxx={"months": 3})
+    with pytest.raises(pygaitkit.StudyError, match="no key `month`"):
+        pygaitkit.cohort(LEGS, KINEMATICS, botox={"month": 3})
+    with pytest.raises(pygaitkit.StudyError):
+        pygaitkit.params(LEGS, KINEMATICS, windows=["bad=50:10"])
+    with pytest.raises(pygaitkit.StudyError):
+        pygaitkit.curves(LEGS, KINEMATICS, groups=["hemiplegia", "nobody"])
+    with pytest.raises(pygaitkit.StudyError):
+        pygaitkit.import_c3d(FLATFOOT, visit_date="May 1st")
 
 
 def test_model_errors():
-    with pytest.raises(gaitkit.ModelError, match="unknown parameter `nope`"):
-        gaitkit.simulate(set={"nope": 1})
-    with pytest.raises(gaitkit.ModelError):
-        gaitkit.simulate("no_such_set")
-    with pytest.raises(gaitkit.ModelError):
-        gaitkit.simulate(muscle="biceps")
+    with pytest.raises(pygaitkit.ModelError, match="unknown parameter `nope`"):
+        pygaitkit.simulate(set={"nope": 1})
+    with pytest.raises(pygaitkit.ModelError):
+        pygaitkit.simulate("no_such_set")
+    with pytest.raises(pygaitkit.ModelError):
+        pygaitkit.simulate(muscle="biceps")
 
 
 # ------------------------------------------------------------- GIL and Ctrl-C
@@ -321,7 +321,7 @@ def test_simulate_releases_the_gil():
     t.start()
     time.sleep(0.05)
     start = time.perf_counter()
-    gaitkit.simulate()
+    pygaitkit.simulate()
     end = time.perf_counter()
     stop.set()
     t.join()
@@ -343,7 +343,7 @@ def test_ctrl_c_stops_simulate():
         timer = threading.Timer(0.3, _thread.interrupt_main)
         timer.start()
         with pytest.raises(KeyboardInterrupt) as stopped:
-            gaitkit.simulate()
+            pygaitkit.simulate()
         elapsed = time.perf_counter() - full
         timer.join()
     finally:

@@ -43,6 +43,29 @@ pub struct ClaimVerdict {
     pub checked: usize,
     /// How many of the `checked` criteria held.
     pub held: usize,
+    /// The criteria that are the sign of one angle's change in one run (claims 1
+    /// and 2), each with its outcome: what a reader of one angle (the summary's
+    /// verdicts) takes from the claim. Not in the JSON, whose `failures` say the same
+    /// in words.
+    #[serde(skip)]
+    pub angle_criteria: Vec<AngleCriterion>,
+}
+
+/// One criterion of a claim that is the sign of one model angle's change in one run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AngleCriterion {
+    /// The start posture of the run.
+    pub posture: String,
+    /// The muscle condition of the run.
+    pub muscle: Muscle,
+    /// The model angle (one of [`crate::Angles::NAMES`], the paper's signs).
+    pub angle: &'static str,
+    /// The sign of the change the paper predicts for `angle`: +1 or −1.
+    pub expected: i8,
+    /// The run's change of `angle`, deg.
+    pub value_deg: f64,
+    /// Whether the criterion held.
+    pub held: bool,
 }
 
 /// Why a claim could not be evaluated.
@@ -77,6 +100,7 @@ struct Tally {
     failures: Vec<String>,
     checked: usize,
     held: usize,
+    angle_criteria: Vec<AngleCriterion>,
 }
 impl Tally {
     fn new() -> Self {
@@ -84,7 +108,26 @@ impl Tally {
             failures: Vec::new(),
             checked: 0,
             held: 0,
+            angle_criteria: Vec::new(),
         }
+    }
+    /// [`Tally::check`] of a criterion on one angle's sign, which it also records.
+    fn check_angle(
+        &mut self,
+        ok: bool,
+        run: (&str, Muscle),
+        (angle, expected, value_deg): (&'static str, i8, f64),
+        what: impl FnOnce() -> String,
+    ) {
+        self.angle_criteria.push(AngleCriterion {
+            posture: run.0.to_owned(),
+            muscle: run.1,
+            angle,
+            expected,
+            value_deg,
+            held: ok,
+        });
+        self.check(ok, what);
     }
     fn check(&mut self, ok: bool, what: impl FnOnce() -> String) {
         self.checked += 1;
@@ -102,6 +145,7 @@ impl Tally {
             failures: self.failures,
             checked: self.checked,
             held: self.held,
+            angle_criteria: self.angle_criteria,
         }
     }
 }
@@ -127,15 +171,25 @@ pub fn evaluate(runs: &[RunResult], postures: &[String]) -> Result<Vec<ClaimVerd
     let mut t = Tally::new();
     for p in postures {
         let c = get(1, p, Muscle::Soleus)?;
-        t.check(c.ankle_plantarflexion > 0.0, || {
-            format!("{p}: plantarflexion {:.2}", c.ankle_plantarflexion)
-        });
-        t.check(c.knee_extension >= -KNEE_AT_STOP_TOL_DEG, || {
-            format!("{p}: knee extension {:.2}", c.knee_extension)
-        });
-        t.check(c.hip_adduction > 0.0, || {
-            format!("{p}: hip adduction {:.2}", c.hip_adduction)
-        });
+        let run = (p.as_str(), Muscle::Soleus);
+        t.check_angle(
+            c.ankle_plantarflexion > 0.0,
+            run,
+            ("ankle_plantarflexion", 1, c.ankle_plantarflexion),
+            || format!("{p}: plantarflexion {:.2}", c.ankle_plantarflexion),
+        );
+        t.check_angle(
+            c.knee_extension >= -KNEE_AT_STOP_TOL_DEG,
+            run,
+            ("knee_extension", 1, c.knee_extension),
+            || format!("{p}: knee extension {:.2}", c.knee_extension),
+        );
+        t.check_angle(
+            c.hip_adduction > 0.0,
+            run,
+            ("hip_adduction", 1, c.hip_adduction),
+            || format!("{p}: hip adduction {:.2}", c.hip_adduction),
+        );
     }
     for (names, sign, label) in [
         (&EARLY[..], 1.0, "early/mid stance"),
@@ -143,14 +197,41 @@ pub fn evaluate(runs: &[RunResult], postures: &[String]) -> Result<Vec<ClaimVerd
     ] {
         for p in names {
             let c = get(1, p, Muscle::Soleus)?;
-            for (name, v) in [
-                ("hip flexion", -c.hip_extension),
-                ("hip internal rotation", c.hip_internal_rotation),
-                ("pelvic retraction", c.pelvic_retraction),
-                ("pelvic anterior tilt", c.pelvic_anterior_tilt),
-                ("pelvic obliquity (rise)", c.pelvic_obliquity),
+            // (words, value as worded, model angle, its sign against the words)
+            for (name, v, angle, to_angle) in [
+                ("hip flexion", -c.hip_extension, "hip_extension", -1),
+                (
+                    "hip internal rotation",
+                    c.hip_internal_rotation,
+                    "hip_internal_rotation",
+                    1,
+                ),
+                (
+                    "pelvic retraction",
+                    c.pelvic_retraction,
+                    "pelvic_retraction",
+                    1,
+                ),
+                (
+                    "pelvic anterior tilt",
+                    c.pelvic_anterior_tilt,
+                    "pelvic_anterior_tilt",
+                    1,
+                ),
+                (
+                    "pelvic obliquity (rise)",
+                    c.pelvic_obliquity,
+                    "pelvic_obliquity",
+                    1,
+                ),
             ] {
-                t.check(sign * v > 0.0, || format!("{p} ({label}): {name} {v:.2}"));
+                let expected: i8 = if sign > 0.0 { to_angle } else { -to_angle };
+                t.check_angle(
+                    sign * v > 0.0,
+                    (p, Muscle::Soleus),
+                    (angle, expected, f64::from(to_angle) * v),
+                    || format!("{p} ({label}): {name} {v:.2}"),
+                );
             }
         }
     }
@@ -169,15 +250,36 @@ pub fn evaluate(runs: &[RunResult], postures: &[String]) -> Result<Vec<ClaimVerd
                 g.ankle_plantarflexion, s.ankle_plantarflexion
             )
         });
-        for (name, v) in [
-            ("knee flexion", -g.knee_extension),
-            ("hip flexion", -g.hip_extension),
-            ("hip internal rotation", g.hip_internal_rotation),
-            ("hip adduction", g.hip_adduction),
-            ("pelvic anterior tilt", g.pelvic_anterior_tilt),
-            ("pelvic obliquity (rise)", g.pelvic_obliquity),
+        // (words, value as worded, model angle, its sign against the words)
+        for (name, v, angle, to_angle) in [
+            ("knee flexion", -g.knee_extension, "knee_extension", -1),
+            ("hip flexion", -g.hip_extension, "hip_extension", -1),
+            (
+                "hip internal rotation",
+                g.hip_internal_rotation,
+                "hip_internal_rotation",
+                1,
+            ),
+            ("hip adduction", g.hip_adduction, "hip_adduction", 1),
+            (
+                "pelvic anterior tilt",
+                g.pelvic_anterior_tilt,
+                "pelvic_anterior_tilt",
+                1,
+            ),
+            (
+                "pelvic obliquity (rise)",
+                g.pelvic_obliquity,
+                "pelvic_obliquity",
+                1,
+            ),
         ] {
-            t.check(v > 0.0, || format!("{p}: {name} {v:.2}"));
+            t.check_angle(
+                v > 0.0,
+                (p, Muscle::Gastrocnemius),
+                (angle, to_angle, f64::from(to_angle) * v),
+                || format!("{p}: {name} {v:.2}"),
+            );
         }
     }
     out.push(t.verdict(

@@ -1,6 +1,7 @@
 //! The clinic's side of the summary: the SPM{t} regressions of each proximal
 //! variable's curve on plantarflexion, and each row's clinic cells.
 
+use super::stance::split_at_foot_off;
 use super::*;
 
 /// The regressions the verdicts read: per window of [`SUMMARY_WINDOWS`], group and
@@ -89,6 +90,7 @@ pub(super) fn cell_spm(p: &Proximal, group: &str, window: &str, regs: &Regressio
         sign: p.sign,
         n: 0,
         window_pct: None,
+        stance_pct: None,
         threshold: None,
         clusters: Vec::new(),
         reason: None,
@@ -123,21 +125,29 @@ pub(super) fn cell_spm(p: &Proximal, group: &str, window: &str, regs: &Regressio
         Span::Stance => r.toe_off_pct.map(|t| [0.0, t]),
         Span::Fixed { start_pct, end_pct } => Some([start_pct, end_pct]),
     };
+    cell.stance_pct = r.toe_off_pct.map(|t| [0.0, t]);
     cell.threshold = r.spm.threshold;
     cell.reason = r.spm.reason.clone();
     cell.clusters = r
         .spm
         .clusters
         .iter()
-        .map(|c| CellCluster {
-            start_pct: c.start_pct,
-            end_pct: c.end_pct,
-            extent_pct: c.extent_pct,
-            p: c.p,
-            sign: if p.sign < 0.0 { -c.sign } else { c.sign },
-            in_window: cell
-                .window_pct
-                .is_some_and(|[a, b]| c.start_pct <= b && c.end_pct >= a),
+        .map(|c| {
+            let (stance_part_pct, stance_share, swing_part_pct) =
+                split_at_foot_off(c.start_pct, c.end_pct, cell.stance_pct);
+            CellCluster {
+                start_pct: c.start_pct,
+                end_pct: c.end_pct,
+                extent_pct: c.extent_pct,
+                p: c.p,
+                sign: if p.sign < 0.0 { -c.sign } else { c.sign },
+                in_window: cell
+                    .window_pct
+                    .is_some_and(|[a, b]| c.start_pct <= b && c.end_pct >= a),
+                stance_part_pct,
+                stance_share,
+                swing_part_pct,
+            }
         })
         .collect();
     cell
@@ -149,6 +159,7 @@ pub(super) fn summary_row(
     analysis: &AnalysisReport,
     groups: &[String],
     regs: &Regressions,
+    model_claims: VariableClaims,
 ) -> SummaryRow {
     let model: Vec<ModelEffect> = Muscle::ALL
         .iter()
@@ -170,6 +181,8 @@ pub(super) fn summary_row(
                     y: p.clinic,
                     sign: p.sign,
                     n: c.stats.n,
+                    patients: c.patients,
+                    patients_with_two_legs: c.patients_with_two_legs,
                     rho: c.stats.rho.map(|r| p.sign * r),
                     p: c.stats.p,
                     p_method: c
@@ -186,6 +199,8 @@ pub(super) fn summary_row(
                     y: p.clinic,
                     sign: p.sign,
                     n: 0,
+                    patients: 0,
+                    patients_with_two_legs: 0,
                     rho: None,
                     p: None,
                     p_method: None,
@@ -195,11 +210,13 @@ pub(super) fn summary_row(
             });
         }
     }
-    let verdict = verdict(p, &model, &clinic);
+    let (verdict, groups) = verdict(p, &model, &model_claims, &clinic);
     SummaryRow {
         variable: p.model,
         model,
         clinic,
+        model_claims,
+        groups,
         verdict,
     }
 }

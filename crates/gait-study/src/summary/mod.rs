@@ -12,13 +12,14 @@
 
 use gaitstats::analysis::{
     self, regression_curves, AnalysisConfig, AnalysisReport, CorrelationSpec, CurveMethod,
-    CurvesConfig, RegressionCurves, SMALL_N,
+    CurvesConfig, RegressionCurves, Unit, SMALL_N,
 };
 use gaitstats::stats::spm::Tails;
 use gaitstats::stats::Alpha;
 use gaitstats::window::Span;
 use gaitstats::{Cohort, Kinematics, LegsTable, Parameter, Window};
 use serde::Serialize;
+use triceps_sim::claims::{self, ClaimVerdict};
 use triceps_sim::{Angles, Muscle, Parameters, RunResult, Side};
 
 use crate::error::{Result, StudyError};
@@ -26,14 +27,21 @@ use crate::p_value::{format_p, PStyle};
 use crate::study::Study;
 
 mod clinic;
+mod conclusion;
 mod model;
 mod run;
+mod stance;
+mod variable_claims;
 mod verdicts;
 
 use clinic::{summary_regressions, summary_row};
+pub use conclusion::{Conclusion, ModelUncertainty, Pattern};
 use model::{attenuation, model_effect};
 pub use run::{run, run_until, ModelInputs, SummaryError};
+pub use stance::cluster_text;
+pub use variable_claims::{ClaimOnVariable, FailedCriterion, VariableClaims};
 use verdicts::{explanation, verdict};
+pub use verdicts::{Agreement, GroupVerdict};
 
 use triceps_sim::sensitivity::SUMMARY_VARIABLES;
 /// The stance postures the model's "stance" effect averages over and the model
@@ -75,6 +83,9 @@ struct Proximal {
     /// What a positive / negative change does, in words.
     positive: &'static str,
     negative: &'static str,
+    /// A positive / negative change as a noun ("more pelvic retraction").
+    positive_noun: &'static str,
+    negative_noun: &'static str,
 }
 
 /// The proximal variables, in the order (and with the names) of
@@ -86,6 +97,8 @@ const PROXIMAL: [Proximal; SUMMARY_VARIABLES.len()] = [
         sign: 1.0,
         positive: "retracts the pelvis",
         negative: "protracts the pelvis",
+        positive_noun: "pelvic retraction",
+        negative_noun: "pelvic protraction",
     },
     Proximal {
         model: SUMMARY_VARIABLES[1],
@@ -93,6 +106,8 @@ const PROXIMAL: [Proximal; SUMMARY_VARIABLES.len()] = [
         sign: 1.0,
         positive: "rotates the hip internally",
         negative: "rotates the hip externally",
+        positive_noun: "hip internal rotation",
+        negative_noun: "hip external rotation",
     },
     Proximal {
         model: SUMMARY_VARIABLES[2],
@@ -100,6 +115,8 @@ const PROXIMAL: [Proximal; SUMMARY_VARIABLES.len()] = [
         sign: 1.0,
         positive: "adducts the hip",
         negative: "abducts the hip",
+        positive_noun: "hip adduction",
+        negative_noun: "hip abduction",
     },
     Proximal {
         model: SUMMARY_VARIABLES[3],
@@ -107,6 +124,8 @@ const PROXIMAL: [Proximal; SUMMARY_VARIABLES.len()] = [
         sign: -1.0,
         positive: "extends the hip",
         negative: "flexes the hip",
+        positive_noun: "hip extension",
+        negative_noun: "hip flexion",
     },
     Proximal {
         model: SUMMARY_VARIABLES[4],
@@ -114,6 +133,8 @@ const PROXIMAL: [Proximal; SUMMARY_VARIABLES.len()] = [
         sign: 1.0,
         positive: "raises the pelvis on that side",
         negative: "lowers the pelvis on that side",
+        positive_noun: "pelvic rise on that side",
+        negative_noun: "pelvic drop on that side",
     },
     Proximal {
         model: SUMMARY_VARIABLES[5],
@@ -121,6 +142,8 @@ const PROXIMAL: [Proximal; SUMMARY_VARIABLES.len()] = [
         sign: 1.0,
         positive: "tilts the pelvis anteriorly",
         negative: "tilts the pelvis posteriorly",
+        positive_noun: "anterior pelvic tilt",
+        negative_noun: "posterior pelvic tilt",
     },
 ];
 
@@ -158,6 +181,11 @@ pub struct ClinicCell {
     pub sign: f64,
     /// Legs in the correlation.
     pub n: usize,
+    /// Patients those legs belong to.
+    pub patients: usize,
+    /// Patients with both legs in the correlation (not independent observations
+    /// when the unit is the leg).
+    pub patients_with_two_legs: usize,
     /// rho of plantarflexion with the model's variable (sign × rho of y).
     pub rho: Option<f64>,
     /// p of the Spearman correlation.
@@ -187,6 +215,9 @@ pub struct CellSpm {
     pub n: usize,
     /// The window on the cycle, % of cycle (stance ends at the legs' mean toe-off).
     pub window_pct: Option<[f64; 2]>,
+    /// Stance on the cycle: 0 % to the regression's legs' mean foot off, % of cycle
+    /// (null when the legs have no foot off).
+    pub stance_pct: Option<[f64; 2]>,
     /// Critical threshold t*.
     pub threshold: Option<f64>,
     /// Every supra-threshold cluster of the slope's SPM{t}, and whether it lies
@@ -213,6 +244,14 @@ pub struct CellCluster {
     pub sign: i8,
     /// Overlaps the cell's window.
     pub in_window: bool,
+    /// The cluster's part within stance (0 % to the legs' mean foot off), % of
+    /// cycle: `[start, end]`, null when the cluster lies in swing only or the legs
+    /// have no foot off.
+    pub stance_part_pct: Option<[f64; 2]>,
+    /// Share of stance the cluster covers, 0–1 (null without a foot off).
+    pub stance_share: Option<f64>,
+    /// The cluster's part after foot off (swing), % of cycle (null when none).
+    pub swing_part_pct: Option<[f64; 2]>,
 }
 
 /// One row of the summary.
@@ -224,6 +263,12 @@ pub struct SummaryRow {
     pub model: Vec<ModelEffect>,
     /// The clinic's cells: each group × window.
     pub clinic: Vec<ClinicCell>,
+    /// What the paper's claims say of this variable in this model (the claims
+    /// evaluated once, on the summary's runs: [`SummaryReport::claims`]).
+    pub model_claims: VariableClaims,
+    /// Each group's verdict (stance window), typed; [`SummaryRow::verdict`] joins
+    /// their words after the model's.
+    pub groups: Vec<GroupVerdict>,
     /// The verdict, in plain words.
     pub verdict: String,
 }
@@ -279,18 +324,29 @@ pub struct SummaryReport {
     pub groups: Vec<String>,
     /// The condition whose legs the correlations use (null without conditions).
     pub condition: Option<String>,
+    /// The unit of analysis of the correlations (`leg`, `patient`).
+    pub unit: Unit,
     /// The model's posture set.
     pub posture_set: String,
     /// The stance postures the model's stance effect averages over.
     pub stance_postures: Vec<&'static str>,
     /// One row per proximal variable.
     pub rows: Vec<SummaryRow>,
+    /// The paper's four claims against the summary's runs (`triceps_sim::claims`,
+    /// as `gaitkit simulate` reports them; empty when the runs lack a posture a claim
+    /// needs, `claims_reason` says which).
+    pub claims: Vec<ClaimVerdict>,
+    /// Why the claims were not evaluated (null when they were).
+    pub claims_reason: Option<String>,
     /// The model's crouch attenuation, per muscle condition.
     pub attenuation: Vec<Attenuation>,
     /// The groups' measured stance hip and knee flexion.
     pub flexion: Vec<FlexionDifference>,
     /// Attenuation and flexion in words.
     pub explanation: String,
+    /// One conclusion per group: what the pattern is consistent with, how strong
+    /// the evidence is and what the model's uncertainty does to it.
+    pub conclusions: Vec<Conclusion>,
     /// The cohort the correlations are over.
     pub cohort: gaitstats::cohort::CohortReport,
     /// The model's parameters.
@@ -412,9 +468,22 @@ pub fn assemble(
     )?;
     let groups = study.group_names();
     let regressions = summary_regressions(study, &clinic)?;
+    let mut postures: Vec<String> = Vec::new();
+    for r in runs {
+        if !postures.contains(&r.posture) {
+            postures.push(r.posture.clone());
+        }
+    }
+    let (claims, claims_reason) = match claims::evaluate(runs, &postures) {
+        Ok(c) => (c, None),
+        Err(e) => (Vec::new(), Some(e.to_string())),
+    };
     let rows = PROXIMAL
         .iter()
-        .map(|p| summary_row(p, runs, &analysis, &groups, &regressions))
+        .map(|p| {
+            let on = VariableClaims::of(p.model, &claims, claims_reason.as_deref());
+            summary_row(p, runs, &analysis, &groups, &regressions, on)
+        })
         .collect();
     let attenuation: Vec<Attenuation> = Muscle::ALL.iter().map(|m| attenuation(*m, runs)).collect();
     let flexion: Vec<FlexionDifference> = analysis
@@ -435,19 +504,33 @@ pub fn assemble(
         })
         .collect();
     let explanation = explanation(&attenuation, &flexion);
-    Ok(SummaryReport {
+    let mut report = SummaryReport {
         data: clinic.data,
         groups,
         condition: study.conditions().first().cloned(),
+        unit: study.analysis_config().unit,
         posture_set: posture_set.to_owned(),
         stance_postures: STANCE_POSTURES.to_vec(),
         rows,
+        claims,
+        claims_reason,
         attenuation,
         flexion,
         explanation,
+        conclusions: Vec::new(),
         cohort: analysis.cohort.clone(),
         model_parameters: params,
-    })
+    };
+    report.conclusions = conclusion::conclusions(&report, None);
+    Ok(report)
+}
+
+impl SummaryReport {
+    /// Words the model's uncertainty (a sensitivity study read beside this summary)
+    /// into every group's conclusion: the conclusions are rebuilt with it.
+    pub fn set_uncertainty(&mut self, uncertainty: &ModelUncertainty) {
+        self.conclusions = conclusion::conclusions(self, Some(uncertainty));
+    }
 }
 
 #[cfg(test)]

@@ -1,13 +1,14 @@
-//! The summary's tables: model beside clinic, verdicts, crouch attenuation,
-//! stance flexion and the explanation.
+//! The summary's tables: model beside clinic, the paper's claims, verdicts,
+//! conclusions, crouch attenuation, stance flexion and the explanation.
 
 use triceps_sim::Muscle;
 
-use crate::summary::SummaryReport;
+use crate::summary::{cluster_text, SummaryReport};
 use crate::table_model::{Cell, Table};
 
-/// The summary: model beside clinic, verdicts, crouch attenuation, stance flexion,
-/// the explanation.
+/// The summary: model beside clinic, the paper's claims against the summary's runs,
+/// verdicts, one conclusion per group, crouch attenuation, stance flexion, the
+/// explanation.
 pub fn summary_tables(r: &SummaryReport) -> Vec<Table> {
     let condition = r
         .condition
@@ -83,9 +84,10 @@ pub fn summary_tables(r: &SummaryReport) -> Vec<Table> {
             "variable",
             "group",
             "window (% of cycle)",
+            "stance (% of cycle)",
             "n",
             "t*",
-            "clusters within (% of cycle; t sign, p)",
+            "clusters within the window (% of cycle; stance part; t sign, p)",
             "clusters outside",
         ],
     );
@@ -98,15 +100,7 @@ pub fn summary_tables(r: &SummaryReport) -> Vec<Table> {
                         .clusters
                         .iter()
                         .filter(|k| k.in_window == inside)
-                        .map(|k| {
-                            format!(
-                                "{:.1}–{:.1} ({}, p {})",
-                                k.start_pct,
-                                k.end_pct,
-                                if k.sign > 0 { "+" } else { "−" },
-                                crate::p_value::format_p(k.p, crate::p_value::PStyle::Threshold)
-                            )
-                        })
+                        .map(cluster_text)
                         .collect();
                     if parts.is_empty() {
                         "none".into()
@@ -128,6 +122,9 @@ pub fn summary_tables(r: &SummaryReport) -> Vec<Table> {
                             |[a, b]| format!("{window} {a:.0}–{b:.0}"),
                         )
                         .into(),
+                    s.stance_pct
+                        .map_or_else(String::new, |[a, b]| format!("{a:.0}–{b:.0}"))
+                        .into(),
                     Cell::Count(s.n),
                     Cell::num(s.threshold, 2),
                     inside.into(),
@@ -139,7 +136,7 @@ pub fn summary_tables(r: &SummaryReport) -> Vec<Table> {
     let mut verdicts = Table::new(
         "summary_verdicts",
         &format!(
-            "Verdicts (stance): {} clusters within stance against the model's direction (never on n < {}); Spearman beside",
+            "Verdicts (stance): the model's direction with both muscles and the paper's claims on the variable; {} clusters within stance (0 % to the group's mean foot off; each by its stance part, the whole range alongside) against the model's direction (never on n < {}); Spearman beside",
             crate::summary::SPM_METHOD,
             gaitstats::analysis::SMALL_N
         ),
@@ -147,6 +144,29 @@ pub fn summary_tables(r: &SummaryReport) -> Vec<Table> {
     );
     for row in &r.rows {
         verdicts.push(vec![row.variable.into(), row.verdict.clone().into()]);
+    }
+    let mut conclusions = Table::new(
+        "summary_conclusions",
+        &format!(
+            "Conclusions: per group, what the pattern is consistent with (a direct effect of triceps overactivity or a compensation), how strong the evidence is and what the model's uncertainty does to it{}",
+            if r.data.synthetic_sample { " — SYNTHETIC sample, not patient data" } else { "" }
+        ),
+        &["group", "pattern", "conclusion"],
+    );
+    for c in &r.conclusions {
+        let pattern = serde_json::to_value(c.pattern)
+            .ok()
+            .and_then(|v| v.as_str().map(str::to_owned))
+            .unwrap_or_default();
+        conclusions.push(vec![
+            c.group.clone().into(),
+            pattern.into(),
+            c.text.clone().into(),
+        ]);
+    }
+    let mut claims = super::model::claims_table(&r.claims);
+    if let Some(reason) = &r.claims_reason {
+        claims.title = format!("{} — not evaluated: {reason}", claims.title);
     }
     let mut att = Table::new(
         "summary_attenuation",
@@ -200,5 +220,15 @@ pub fn summary_tables(r: &SummaryReport) -> Vec<Table> {
         &["explanation"],
     );
     why.push(vec![r.explanation.clone().into()]);
-    vec![main, clinic, spm, verdicts, att, flex, why]
+    vec![
+        main,
+        clinic,
+        spm,
+        claims,
+        verdicts,
+        conclusions,
+        att,
+        flex,
+        why,
+    ]
 }

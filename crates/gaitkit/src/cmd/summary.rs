@@ -31,15 +31,21 @@ pub struct SummaryArgs {
     #[arg(long, value_name = "DIR")]
     pub csv_dir: Option<PathBuf>,
     /// A `gaitkit sensitivity --format json` report: put its band and agreeing share
-    /// beside every model value and verdict.
+    /// beside every model value and verdict, and word the model's uncertainty into
+    /// each group's conclusion.
     #[arg(long, value_name = "FILE")]
     pub sensitivity: Option<PathBuf>,
 }
 
 pub fn run(args: &SummaryArgs) -> anyhow::Result<ExitCode> {
-    let (loaded, report) = build(args)?;
+    let (loaded, mut report) = build(args)?;
     let beside = match &args.sensitivity {
-        Some(path) => Some(super::sensitivity::Beside::read(path, &report)?),
+        Some(path) => {
+            let study = triceps_sim::sensitivity::Report::read(path)?;
+            let beside = super::sensitivity::Beside::of(path, &study, &report)?;
+            report.set_uncertainty(&summary::ModelUncertainty::new(&beside, &study));
+            Some(beside)
+        }
         None => None,
     };
     match args.format {

@@ -30,11 +30,6 @@ pub struct WithSensitivity<'a> {
 }
 
 impl Beside {
-    /// Reads the report at `path` and puts it beside `summary`'s model values.
-    pub fn read(path: &Path, summary: &gait_study::summary::SummaryReport) -> anyhow::Result<Self> {
-        Self::of(path, &Report::read(path)?, summary)
-    }
-
     /// Puts `report` (read from `path`) beside `summary`'s model values.
     pub fn of(
         path: &Path,

@@ -316,11 +316,57 @@ fn conclusion(r: &SummaryReport, group: &str, u: Option<&ModelUncertainty>) -> C
                     format_p(pv, PStyle::Threshold)
                 )
             });
-            s.push(format!(
-                "{head}: the data show no sign of a direct effect of triceps overactivity on the hip and pelvis: none of the {} variables judged is associated with plantarflexion within stance{largest}, {}.",
-                none.len(),
-                predicted(&none)
-            ));
+            // The scalar correlation alone may reach α where the SPM{t} finds no
+            // cluster: said, with its Bonferroni reading, and the headline softened.
+            let spearman_only: Vec<&&Read<'_>> = none
+                .iter()
+                .filter(|x| x.cell.p.is_some_and(|p| p < ALPHA))
+                .collect();
+            if spearman_only.is_empty() {
+                s.push(format!(
+                    "{head}: the data show no sign of a direct effect of triceps overactivity on the hip and pelvis: none of the {} judged is associated with plantarflexion within stance{largest}, {}.",
+                    count(none.len(), "variable"),
+                    predicted(&none)
+                ));
+            } else {
+                let level = ALPHA / judged as f64;
+                let each: Vec<String> = spearman_only
+                    .iter()
+                    .map(|x| {
+                        let rho = x.cell.rho.unwrap_or(f64::NAN);
+                        let way = if x.direction == 0.0 {
+                            "where the model has no clear effect"
+                        } else if rho.signum() == x.direction {
+                            "in the model's direction"
+                        } else {
+                            "against the model's direction"
+                        };
+                        format!(
+                            "{} (rho {rho:.2}, {}, p {}, {way})",
+                            x.row.variable,
+                            effect_size_word(rho),
+                            format_p(x.cell.p.unwrap_or(f64::NAN), PStyle::Threshold)
+                        )
+                    })
+                    .collect();
+                let survive = spearman_only
+                    .iter()
+                    .all(|x| x.cell.p.is_some_and(|p| p < level));
+                s.push(format!(
+                    "{head}: the data give no clear sign of a direct effect of triceps overactivity on the hip and pelvis: the SPM{{t}} finds no cluster within stance on any of the {} judged, {}.",
+                    count(none.len(), "variable"),
+                    predicted(&none)
+                ));
+                s.push(format!(
+                    "The scalar Spearman correlation alone reaches p < {ALPHA} for {}; {}.",
+                    and_list(&each),
+                    if survive {
+                        format!("below the Bonferroni level {level:.4} for {}, but found at no % of the cycle: weak evidence", count(judged, "test"))
+                    } else {
+                        format!("not below the Bonferroni level {level:.4} for {}, and found at no % of the cycle: no evidence of an effect", count(judged, "test"))
+                    }
+                ));
+            }
             if let Some(power) = &power {
                 s.push(format!("{}.", capitalize(power)));
             }
@@ -379,8 +425,10 @@ fn conclusion(r: &SummaryReport, group: &str, u: Option<&ModelUncertainty>) -> C
             (b, _) => format!("{b} keep their"),
         };
         s.push(format!(
-            "Of the {judged} variables judged, {k} {} associated within stance, and {keep} Spearman p below {level:.4} (Bonferroni for {judged} tests).",
+            "Of the {} judged, {k} {} associated within stance, and {keep} Spearman p below {level:.4} (Bonferroni for {}).",
+            count(judged, "variable"),
             if k == 1 { "is" } else { "are" },
+            count(judged, "test"),
         ));
         // Where in the cycle: the push acts only in stance.
         let into_swing: Vec<&Read<'_>> = decisive
@@ -503,6 +551,11 @@ fn conclusion(r: &SummaryReport, group: &str, u: Option<&ModelUncertainty>) -> C
             .collect::<Vec<_>>()
             .join(" "),
     }
+}
+
+/// "1 test", "6 tests".
+fn count(n: usize, word: &str) -> String {
+    format!("{n} {word}{}", if n == 1 { "" } else { "s" })
 }
 
 fn capitalize(s: &str) -> String {
@@ -783,11 +836,26 @@ mod tests {
         let c = one(&r, None);
         assert_eq!(c.pattern, Pattern::NoAssociation);
         assert!(
-            c.text
-                .starts_with("hemiplegia (40 legs): the data show no sign of a direct effect"),
+            c.text.starts_with(
+                "hemiplegia (40 legs): the data give no clear sign of a direct effect"
+            ),
             "{}",
             c.text
         );
+    }
+
+    #[test]
+    fn a_spearman_p_without_an_spm_cluster_is_said_and_weighed() {
+        // cell(): Spearman rho 0.30, p 0.04; no cluster.
+        let r = report(&[(3.0, &[], true), (2.0, &[], true)], 40, true);
+        let c = one(&r, None);
+        assert_eq!(c.pattern, Pattern::NoAssociation);
+        for part in [
+            "the data give no clear sign of a direct effect",
+            "The scalar Spearman correlation alone reaches p < 0.05 for pelvic_retraction (rho 0.30, moderate, p 0.040, in the model's direction) and hip_internal_rotation (rho 0.30, moderate, p 0.040, in the model's direction); not below the Bonferroni level 0.0250 for 2 tests, and found at no % of the cycle: no evidence of an effect.",
+        ] {
+            assert!(c.text.contains(part), "{part}\n in {}", c.text);
+        }
     }
 
     #[test]

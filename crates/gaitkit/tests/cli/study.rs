@@ -428,12 +428,25 @@ fn brunner2008_study_file_leaves_every_summary_value_unchanged() {
     }
     let added = |path: &str| -> &'static [&'static str] {
         if path == "summary" {
-            &["groups", "condition"]
+            // unit, claims, claims_reason, conclusions: the verdicts read from the
+            // claims table, and one conclusion per group.
+            &[
+                "groups",
+                "condition",
+                "unit",
+                "claims",
+                "claims_reason",
+                "conclusions",
+            ]
         } else if path == "summary.data" {
             &["study", "study_file"]
         } else if path.contains(".clinic[]") {
-            // p_method: added with study files; spm: the cell's SPM{t} regression.
-            &["p_method", "spm"]
+            // p_method: added with study files; spm: the cell's SPM{t} regression;
+            // patients: whose legs the correlation holds.
+            &["p_method", "spm", "patients", "patients_with_two_legs"]
+        } else if path.starts_with("summary.rows[]") {
+            // The paper's claims on the row's variable, and each group's typed verdict.
+            &["model_claims", "groups"]
         } else {
             &[]
         }

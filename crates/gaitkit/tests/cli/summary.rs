@@ -180,7 +180,8 @@ fn summary_prints_tables_and_markdown() {
     );
     assert!(text.contains("stance rho"));
     assert!(text.contains("hemiplegia"));
-    assert!(text.contains("model: plantarflexor overactivity"));
+    assert!(text.contains("model: with both muscles this model retracts the pelvis"));
+    assert!(text.contains("Conclusions: per group"));
     let markdown = stdout_of(gaitkit().args(["summary", "--format", "markdown"]));
     assert!(String::from_utf8(markdown).unwrap().contains("| variable"));
 }
@@ -261,9 +262,27 @@ fn summary_verdicts_rest_on_the_spm_regressions() {
                     sign * e["sign"].as_f64().unwrap(),
                     "{what}: sign"
                 );
-                let inside =
-                    g["start_pct"].as_f64().unwrap() <= w1 && g["end_pct"].as_f64().unwrap() >= w0;
-                assert_eq!(g["in_window"], inside, "{what}");
+                let (start, end) = (
+                    g["start_pct"].as_f64().unwrap(),
+                    g["end_pct"].as_f64().unwrap(),
+                );
+                assert_eq!(g["in_window"], start <= w1 && end >= w0, "{what}");
+                // The cluster split at the legs' mean foot off (the regression's).
+                let foot_off = r["toe_off_pct"].as_f64().unwrap();
+                assert_eq!(spm["stance_pct"][1].as_f64(), Some(foot_off), "{what}");
+                let (a, b) = (start.max(0.0), end.min(foot_off));
+                if b > a {
+                    assert_eq!(g["stance_part_pct"][0].as_f64(), Some(a), "{what}");
+                    assert_eq!(g["stance_part_pct"][1].as_f64(), Some(b), "{what}");
+                    assert!(close(
+                        g["stance_share"].as_f64().unwrap(),
+                        (b - a) / foot_off
+                    ));
+                } else {
+                    assert!(g["stance_part_pct"].is_null(), "{what}");
+                    assert_eq!(g["stance_share"].as_f64(), Some(0.0), "{what}");
+                }
+                assert_eq!(g["swing_part_pct"].is_null(), end <= foot_off, "{what}");
             }
             if window == "midstance" {
                 assert_eq!((w0, w1), (10.0, 30.0));
@@ -319,7 +338,7 @@ fn summary_verdicts_rest_on_the_spm_regressions() {
                 .as_array()
                 .unwrap()
                 .iter()
-                .filter(|k| k["in_window"] == true)
+                .filter(|k| !k["stance_part_pct"].is_null())
                 .map(|k| k["sign"].as_f64().unwrap())
                 .collect();
             let agree = inside.contains(&direction);
@@ -332,16 +351,16 @@ fn summary_verdicts_rest_on_the_spm_regressions() {
                 "too few legs to judge"
             } else if direction == 0.0 {
                 if inside.is_empty() {
-                    "does not"
+                    "shows no association within stance"
                 } else {
                     "shows an association the model does not predict"
                 }
             } else {
                 match (agree, against) {
-                    (true, false) => "agrees",
-                    (false, true) => "contradicts it",
+                    (true, false) => "agrees with the model's direction",
+                    (false, true) => "contradicts the model's direction",
                     (true, true) => "is mixed",
-                    (false, false) => "does not",
+                    (false, false) => "shows no association within stance",
                 }
             };
             let sep = if n < 5 { ": " } else { " " };
@@ -355,4 +374,118 @@ fn summary_verdicts_rest_on_the_spm_regressions() {
         checked_spm1d, 4,
         "pelvic retraction and hip rotation, two groups"
     );
+}
+
+// The verdicts' model part and the claims table are one evaluation: the summary's
+// `claims` are `simulate`'s (run separately on the same default model and posture
+// set), and a row's verdict says a claim fails exactly when a criterion of that claim
+// on its variable fails.
+#[test]
+fn summary_verdicts_agree_with_the_claims_table() {
+    let summary = json(&["summary", "--format", "json"]);
+    let simulate = json(&["simulate", "--format", "json"]);
+    assert_eq!(summary["claims"], simulate["claims"]);
+    assert!(summary["claims_reason"].is_null());
+    let claims = simulate["claims"].as_array().unwrap();
+    for row in summary["rows"].as_array().unwrap() {
+        let var = row["variable"].as_str().unwrap();
+        let verdict = row["verdict"].as_str().unwrap();
+        let on = row["model_claims"]["claims"].as_array().unwrap();
+        assert!(
+            !on.is_empty(),
+            "{var}: claims 1 and 2 have criteria on every proximal angle"
+        );
+        let mut failing = false;
+        for c in on {
+            let n = c["claim"].as_u64().unwrap();
+            let failures = c["failures"].as_array().unwrap();
+            let whole = claims.iter().find(|k| k["claim"] == n).unwrap();
+            if !failures.is_empty() {
+                failing = true;
+                assert_eq!(whole["reproduced"], false, "{var}: claim {n}");
+                assert!(
+                    verdict.contains(&format!("claim {n} ("))
+                        && verdict.contains("fails for it in this model"),
+                    "{var}: {verdict}"
+                );
+                // Each failure is one of the claims table's, posture and value alike.
+                for f in failures {
+                    let posture = f["posture"].as_str().unwrap();
+                    assert!(
+                        whole["failures"]
+                            .as_array()
+                            .unwrap()
+                            .iter()
+                            .any(|t| t.as_str().unwrap().starts_with(posture)),
+                        "{var}: {posture} not among claim {n}'s failures"
+                    );
+                }
+            }
+        }
+        assert_eq!(
+            verdict.contains("hold in this model"),
+            !failing,
+            "{var}: {verdict}"
+        );
+    }
+}
+
+// One conclusion per group on the shipped sample: hemiplegia's associations with
+// pelvic retraction and hip internal rotation have the model's direction (the latter
+// through swing as well), diplegia's none; without --sensitivity the model's
+// uncertainty is said not to be assessed, with it its shares are worded in.
+#[test]
+fn summary_concludes_per_group() {
+    let summary = json(&["summary", "--format", "json"]);
+    let c = summary["conclusions"].as_array().unwrap();
+    assert_eq!(c.len(), 2);
+    assert_eq!(c[0]["group"], "hemiplegia");
+    assert_eq!(c[0]["pattern"], "direct_effect");
+    assert_eq!(c[1]["group"], "diplegia");
+    assert_eq!(c[1]["pattern"], "no_association");
+    let text = |i: usize| c[i]["text"].as_str().unwrap().to_owned();
+    assert!(text(0).contains("The association with hip_internal_rotation goes on through swing"));
+    assert!(text(0).contains("does not confirm the paper's mechanism"));
+    assert!(text(1).contains("crouch does not explain the missing association"));
+    for i in 0..2 {
+        assert_eq!(c[i]["uncertainty_assessed"], false);
+        assert!(text(i).contains("The model's uncertainty was not assessed"));
+    }
+    let hip = summary["rows"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|r| r["variable"] == "hip_internal_rotation")
+        .unwrap();
+    assert_eq!(hip["groups"][0]["agreement"], "agrees");
+    assert_eq!(hip["groups"][0]["into_swing"], true);
+    assert_eq!(hip["groups"][0]["stance_share"].as_f64(), Some(1.0));
+
+    let sens = crate::common::root().join("crates/gaitkit/tests/golden/inputs/sensitivity.json");
+    let with = json(&[
+        "summary",
+        "--format",
+        "json",
+        "--sensitivity",
+        sens.to_str().unwrap(),
+    ]);
+    for c in with["conclusions"].as_array().unwrap() {
+        assert_eq!(c["uncertainty_assessed"], true);
+        let t = c["text"].as_str().unwrap();
+        assert!(
+            t.contains("Across the model's uncertainty (") && t.contains("12 samples, lhs"),
+            "{t}"
+        );
+        assert!(
+            t.contains("The paper's claims hold in 0 % (claim 1)"),
+            "{t}"
+        );
+    }
+    // Every format carries them: the tables too.
+    let md = String::from_utf8(stdout_of(
+        gaitkit().args(["summary", "--format", "markdown"]),
+    ))
+    .unwrap();
+    assert!(md.contains("### Conclusions: per group"));
+    assert!(md.contains("| hemiplegia | direct_effect  |"), "{md}");
 }

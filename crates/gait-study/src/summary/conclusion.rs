@@ -92,6 +92,11 @@ impl ModelUncertainty {
 /// not rest on the default parameters.
 pub const ROBUST_SHARE: f64 = 0.95;
 
+/// A group whose n detects at 80 % power only correlations of at least this size
+/// (a large effect, [`effect_size_word`]) is too small for a missing association to
+/// favour a compensation.
+pub const UNDERPOWERED_RHO: f64 = 0.5;
+
 /// Below this many sensitivity samples the shares are called coarse.
 pub const FEW_SAMPLES: u64 = 100;
 
@@ -363,7 +368,7 @@ fn conclusion(r: &SummaryReport, group: &str, u: Option<&ModelUncertainty>) -> C
                     if survive {
                         format!("below the Bonferroni level {level:.4} for {}, but found at no % of the cycle: weak evidence", count(judged, "test"))
                     } else {
-                        format!("not below the Bonferroni level {level:.4} for {}, and found at no % of the cycle: no evidence of an effect", count(judged, "test"))
+                        format!("not below the Bonferroni level {level:.4} for {}, and found at no % of the cycle: little evidence of an effect", count(judged, "test"))
                     }
                 ));
             }
@@ -531,7 +536,8 @@ fn conclusion(r: &SummaryReport, group: &str, u: Option<&ModelUncertainty>) -> C
             ));
         }
     } else if pattern == Pattern::NoAssociation {
-        s.push(crouch_sentence(r, group));
+        let underpowered = detectable_rho(n).is_none_or(|d| d >= UNDERPOWERED_RHO);
+        s.push(crouch_sentence(r, group, underpowered));
         s.push(format!("As for the model, {claims_overall}."));
     }
 
@@ -568,7 +574,12 @@ fn capitalize(s: &str) -> String {
 /// Whether the group walks more crouched than the other group (its measured stance
 /// flexion higher, p < [`ALPHA`]), and what the model's crouch attenuation (claim 4)
 /// says of that as an explanation.
-fn crouch_sentence(r: &SummaryReport, group: &str) -> String {
+fn crouch_sentence(r: &SummaryReport, group: &str, underpowered: bool) -> String {
+    let instead = if underpowered {
+        "with so few legs the missing association says little: these data cannot tell a direct effect from a compensation"
+    } else {
+        "a compensation, or another cause of the hip and pelvis pattern, fits this better than a direct effect"
+    };
     let more: Vec<String> = r
         .flexion
         .iter()
@@ -590,7 +601,7 @@ fn crouch_sentence(r: &SummaryReport, group: &str) -> String {
         })
         .collect();
     if more.is_empty() {
-        return "A compensation, or another cause of the hip and pelvis pattern, fits this better than a direct effect.".into();
+        return format!("{}.", capitalize(instead));
     }
     let ratio = r
         .attenuation
@@ -603,7 +614,7 @@ fn crouch_sentence(r: &SummaryReport, group: &str) -> String {
             pct(q)
         ),
         Some(q) => format!(
-            "but in this model crouch does not remove the proximal effect ({} of standing's; claim 4 fails), so crouch does not explain the missing association, and a compensation or another cause of the hip and pelvis pattern fits better than a direct effect",
+            "but in this model crouch does not remove the proximal effect ({} of standing's; claim 4 fails), so crouch does not explain the missing association; {instead}",
             pct(q)
         ),
         None => "the model shows no proximal effect in standing to compare crouch with".into(),
@@ -852,7 +863,7 @@ mod tests {
         assert_eq!(c.pattern, Pattern::NoAssociation);
         for part in [
             "the data give no clear sign of a direct effect",
-            "The scalar Spearman correlation alone reaches p < 0.05 for pelvic_retraction (rho 0.30, moderate, p 0.040, in the model's direction) and hip_internal_rotation (rho 0.30, moderate, p 0.040, in the model's direction); not below the Bonferroni level 0.0250 for 2 tests, and found at no % of the cycle: no evidence of an effect.",
+            "The scalar Spearman correlation alone reaches p < 0.05 for pelvic_retraction (rho 0.30, moderate, p 0.040, in the model's direction) and hip_internal_rotation (rho 0.30, moderate, p 0.040, in the model's direction); not below the Bonferroni level 0.0250 for 2 tests, and found at no % of the cycle: little evidence of an effect.",
         ] {
             assert!(c.text.contains(part), "{part}\n in {}", c.text);
         }

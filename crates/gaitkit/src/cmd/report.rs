@@ -53,7 +53,7 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<ExitCode> {
         gaitstats::analysis::CurveDesignSpec::from_paired(&loaded.study.analysis_config().paired);
     let (model, runs) = plot::model_runs(&args.model, &bar)?;
     bar.set_message("analysis, curves, summary");
-    let report = StudyReport::with_model_runs(
+    let mut report = StudyReport::with_model_runs(
         &loaded.study,
         &loaded.clinic,
         loaded.data.clone(),
@@ -65,10 +65,11 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<ExitCode> {
     .context("building the report")?;
     bar.inc(2);
     bar.set_message("figures");
-    let sensitivity = match (&args.sensitivity, &report.summary) {
+    let sensitivity = match (&args.sensitivity, report.summary.as_mut()) {
         (Some(path), Some(sum)) => {
             let file = triceps_sim::sensitivity::Report::read(path)?;
             let beside = super::sensitivity::Beside::of(path, &file, sum)?;
+            sum.set_uncertainty(&gait_study::summary::ModelUncertainty::new(&beside, &file));
             Some(SensitivitySection::new(&file, &beside, beside.tables()))
         }
         (Some(_), None) => {

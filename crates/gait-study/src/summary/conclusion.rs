@@ -738,14 +738,13 @@ mod tests {
         }
     }
 
+    /// (model stance mean, clusters (start, end, sign), claims on the variable hold).
+    type Row<'a> = (f64, &'a [(f64, f64, i8)], bool);
+
     /// A summary of one group ("hemiplegia", stance 0–60 %) with one row per
     /// (model stance mean, clusters, claims on the variable hold), and the paper's
     /// four claims all holding or all failing.
-    fn report(
-        rows: &[(f64, &[(f64, f64, i8)], bool)],
-        n: usize,
-        all_claims: bool,
-    ) -> SummaryReport {
+    fn report(rows: &[Row<'_>], n: usize, all_claims: bool) -> SummaryReport {
         let rows = rows
             .iter()
             .zip(&PROXIMAL)

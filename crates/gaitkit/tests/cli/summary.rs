@@ -447,8 +447,8 @@ fn summary_concludes_per_group() {
     assert!(text(0).contains("The association with hip_internal_rotation goes on through swing"));
     assert!(text(0).contains("does not confirm the paper's mechanism"));
     assert!(text(1).contains("crouch does not explain the missing association"));
-    for i in 0..2 {
-        assert_eq!(c[i]["uncertainty_assessed"], false);
+    for (i, conclusion) in c.iter().enumerate() {
+        assert_eq!(conclusion["uncertainty_assessed"], false);
         assert!(text(i).contains("The model's uncertainty was not assessed"));
     }
     let hip = summary["rows"]

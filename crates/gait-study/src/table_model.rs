@@ -141,6 +141,11 @@ pub struct Table {
     pub header: Vec<String>,
     /// The rows, as many cells as the header has names.
     pub rows: Vec<Vec<Cell>>,
+    /// How many leading columns name a row: a text table too wide for its width is
+    /// split into column groups, each repeating these. `None`: [`Table::key_columns`]
+    /// chooses.
+    #[serde(skip)]
+    pub keys: Option<usize>,
 }
 
 impl Table {
@@ -151,6 +156,7 @@ impl Table {
             title: title.to_owned(),
             header: header.iter().map(|h| (*h).to_owned()).collect(),
             rows: Vec::new(),
+            keys: None,
         }
     }
 
@@ -161,6 +167,7 @@ impl Table {
             title: title.to_owned(),
             header,
             rows: Vec::new(),
+            keys: None,
         }
     }
 
@@ -198,6 +205,43 @@ impl Table {
                 .rows
                 .iter()
                 .all(|r| r.get(i).is_some_and(Cell::is_numeric))
+    }
+
+    /// Marks the first `n` columns as the ones that name a row.
+    pub fn with_keys(mut self, n: usize) -> Self {
+        self.keys = Some(n);
+        self
+    }
+
+    /// How many leading columns name a row (at least one, for a table with columns):
+    /// those marked with [`Table::with_keys`]; unmarked, the fewest leading text
+    /// columns, at most three, whose values tell every row apart (`variable, group`
+    /// where each variable has a row per group), else the first column.
+    ///
+    /// ```
+    /// use gait_study::table_model::{Cell, Table};
+    ///
+    /// let mut t = Table::new("t", "T", &["variable", "group", "rho (1)"]);
+    /// t.push(vec![Cell::text("pelvis"), Cell::text("hemiplegia"), Cell::num(Some(0.4), 2)]);
+    /// t.push(vec![Cell::text("pelvis"), Cell::text("diplegia"), Cell::num(Some(0.1), 2)]);
+    /// assert_eq!(t.key_columns(), 2);
+    /// assert_eq!(t.clone().with_keys(1).key_columns(), 1);
+    /// ```
+    pub fn key_columns(&self) -> usize {
+        let n = self.header.len();
+        if let Some(k) = self.keys {
+            return k.min(n);
+        }
+        let distinct = |k: usize| {
+            let mut seen = std::collections::HashSet::new();
+            self.rows
+                .iter()
+                .all(|r| seen.insert(r.iter().take(k).map(Cell::display).collect::<Vec<_>>()))
+        };
+        (1..=n.min(3))
+            .take_while(|&k| !self.numeric_column(k - 1))
+            .find(|&k| distinct(k))
+            .unwrap_or(n.min(1))
     }
 
     /// The column named `name`.

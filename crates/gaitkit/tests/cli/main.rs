@@ -23,3 +23,4 @@ mod simulate;
 mod study;
 mod summary;
 mod synth;
+mod width;

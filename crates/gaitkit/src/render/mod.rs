@@ -8,7 +8,8 @@ use std::path::Path;
 
 use anyhow::Context;
 use clap::ValueEnum;
-use comfy_table::{presets, CellAlignment, ContentArrangement};
+
+mod text;
 
 /// How a report is printed.
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -27,8 +28,9 @@ pub enum Format {
 
 pub use gait_study::Table;
 
-/// How wide text tables may be: the terminal's width on a terminal, else `COLUMNS`,
-/// else 120 columns; [`Width::Full`] (`--wide`) never wraps.
+/// How wide text tables may be: [`Width::Fit`] fits them to the terminal (its width
+/// on a terminal, else `COLUMNS`, else 120 columns); [`Width::Full`] (`--wide`) never
+/// wraps or splits them.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Width {
     Fit,
@@ -37,84 +39,45 @@ pub enum Width {
 
 static WIDTH: std::sync::OnceLock<Width> = std::sync::OnceLock::new();
 
+/// The narrowest width text tables are fitted to: a `COLUMNS` below it counts as it.
+const MIN_COLUMNS: usize = 40;
+
+/// The width text tables are fitted to off a terminal without `COLUMNS`.
+const DEFAULT_COLUMNS: usize = 120;
+
 /// Sets the width policy once, from the global `--wide` flag.
 pub fn set_width(width: Width) {
     let _ = WIDTH.set(width);
 }
 
 /// The columns text tables are fitted to, or `None` for full width.
-fn columns() -> Option<u16> {
+fn columns() -> Option<usize> {
     use std::io::IsTerminal;
     if WIDTH.get() == Some(&Width::Full) {
         return None;
     }
     if std::io::stdout().is_terminal() {
         if let Some((terminal_size::Width(w), _)) = terminal_size::terminal_size() {
-            return Some(w);
+            return Some(usize::from(w).max(MIN_COLUMNS));
         }
     }
     Some(
         std::env::var("COLUMNS")
             .ok()
-            .and_then(|c| c.trim().parse().ok())
-            .filter(|&c: &u16| c >= 40)
-            .unwrap_or(120),
+            .and_then(|c| c.trim().parse::<usize>().ok())
+            .map_or(DEFAULT_COLUMNS, |c| c.max(MIN_COLUMNS)),
     )
 }
 
-fn comfy(t: &Table, preset: &str, fit: Option<u16>) -> comfy_table::Table {
-    let mut c = comfy_table::Table::new();
-    c.load_preset(preset).set_header(t.header.clone());
-    match fit {
-        Some(w) => {
-            c.set_content_arrangement(ContentArrangement::Dynamic)
-                .set_width(w);
-        }
-        None => {
-            c.set_content_arrangement(ContentArrangement::Disabled);
-        }
-    }
-    for row in t.display_rows() {
-        c.add_row(row);
-    }
-    for (i, col) in c.column_iter_mut().enumerate() {
-        if t.numeric_column(i) {
-            col.set_cell_alignment(CellAlignment::Right);
-        }
-    }
-    // Short labels (a variable, group or window name) are never broken mid-word.
-    if fit.is_some() {
-        for i in 0..t.header.len() {
-            let short = t
-                .display_rows()
-                .iter()
-                .all(|r| r.get(i).is_some_and(|c| c.chars().count() <= 24));
-            if short && !t.numeric_column(i) {
-                if let Some(col) = c.column_mut(i) {
-                    col.set_constraint(comfy_table::ColumnConstraint::ContentWidth);
-                }
-            }
-        }
-    }
-    c
-}
-
-/// Aligned text (numbers right-aligned), wrapped to the width in force.
+/// Aligned text (numbers right-aligned), fitted to the width in force: wrapped at
+/// spaces, split into column groups that repeat the key columns (`text`).
 pub fn to_text(t: &Table) -> String {
-    format!(
-        "{}\n{}\n",
-        t.title,
-        comfy(t, presets::ASCII_BORDERS_ONLY_CONDENSED, columns())
-    )
+    text::to_text(t, columns())
 }
 
 /// A Markdown table (never wrapped: Markdown rows are one line each).
 pub fn to_markdown(t: &Table) -> String {
-    format!(
-        "### {}\n\n{}\n",
-        t.title,
-        comfy(t, presets::ASCII_MARKDOWN, None)
-    )
+    text::to_markdown(t)
 }
 
 /// CSV: full precision, empty cells for missing numbers.

@@ -71,9 +71,8 @@ pub fn wrap(s: &str, w: usize) -> String {
 struct Column {
     /// Unwrapped: the widest cell or header.
     natural: usize,
-    /// Narrowed before the table is split: [`SOFT_TEXT`] for text (never below its
-    /// longest word, never above `natural`); a number column's widest number (or
-    /// header word).
+    /// Narrowed before the table is split: its widest cell, at most [`SOFT_TEXT`]
+    /// for text, never below `hard` (the header wraps at its spaces).
     soft: usize,
     /// The narrowest at all: the longest word (a number column: its widest number).
     hard: usize,
@@ -86,14 +85,12 @@ fn columns(header: &[String], rows: &[Vec<String>], t: &Table) -> Vec<Column> {
         .map(|i| {
             let cells = rows.iter().filter_map(|r| r.get(i));
             let numeric = t.numeric_column(i);
-            let natural = cells.clone().map(|c| width(c)).fold(width(&header[i]), usize::max);
+            let widest_cell = cells.clone().map(|c| width(c)).max().unwrap_or(0);
+            let natural = widest_cell.max(width(&header[i]));
             let longest = |c: &String| if numeric { width(c) } else { longest_word(c) };
             let hard = cells.map(longest).fold(longest_word(&header[i]), usize::max);
-            let soft = if numeric {
-                hard
-            } else {
-                natural.min(SOFT_TEXT).max(hard)
-            };
+            // A header wraps at its spaces before the table is split.
+            let soft = widest_cell.min(SOFT_TEXT).max(hard);
             Column {
                 natural,
                 soft,

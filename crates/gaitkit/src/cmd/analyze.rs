@@ -14,7 +14,7 @@ use gaitstats::analysis::{AnalysisConfig, Unit};
 use gaitstats::stats::{Adjust, Permutation};
 
 use super::input::{NormativeArgs, StudyInput, WindowArgs};
-use crate::render::{print_json, print_tables, Format};
+use crate::render::{print_json, print_tables, workbook_path, Dest, Format};
 
 #[derive(Args, Debug)]
 pub struct AnalyzeArgs {
@@ -59,6 +59,9 @@ pub struct AnalyzeArgs {
     /// With --format csv: write one CSV per section into this directory.
     #[arg(long, value_name = "DIR")]
     pub csv_dir: Option<PathBuf>,
+    /// With --format xlsx: the workbook to write (one sheet per table).
+    #[arg(long, value_name = "FILE.xlsx")]
+    pub out: Option<PathBuf>,
 }
 
 /// How Spearman's p is obtained (`--spearman-p`).
@@ -158,6 +161,7 @@ impl AnalyzeArgs {
 }
 
 pub fn run(args: &AnalyzeArgs) -> anyhow::Result<ExitCode> {
+    let workbook = workbook_path(args.format, args.out.as_deref(), "--out")?;
     let mut study = args.input.study()?;
     let config = args.config(&study)?;
     *study.analysis_config_mut() = config;
@@ -183,7 +187,15 @@ pub fn run(args: &AnalyzeArgs) -> anyhow::Result<ExitCode> {
             let mut t = tables::cohort_tables(&report.cohort);
             t.extend(tables::analysis_tables(&report));
             loaded.mark(&mut t);
-            print_tables(&t, f, args.csv_dir.as_deref())?;
+            print_tables(
+                &t,
+                f,
+                &Dest {
+                    csv_dir: args.csv_dir.as_deref(),
+                    workbook,
+                    about: loaded.about(),
+                },
+            )?;
         }
     }
     // The process ends next: its memory goes back at once. Freeing every leg's curves

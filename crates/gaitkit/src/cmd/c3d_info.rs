@@ -10,7 +10,9 @@ use std::process::ExitCode;
 use clap::{Args, ValueEnum};
 use gait_c3d::info::{info_entries, read_all, InfoEntry};
 
-use crate::render::{print_json, print_tables, Format, Table};
+use gait_study::table_model::Cell;
+
+use crate::render::{print_json, print_tables, workbook_path, Dest, Format, Table};
 
 /// How `c3d-info` prints.
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -20,6 +22,8 @@ pub enum InfoFormat {
     Table,
     /// One JSON array, one object per file (with every parameter).
     Json,
+    /// An Excel workbook of the tables (needs --out FILE.xlsx).
+    Xlsx,
 }
 
 #[derive(Args, Debug)]
@@ -30,9 +34,26 @@ pub struct C3dInfoArgs {
     /// Output format.
     #[arg(long, value_enum, default_value_t = InfoFormat::Table)]
     pub format: InfoFormat,
+    /// With --format xlsx: the workbook to write (one sheet per table).
+    #[arg(long, value_name = "FILE.xlsx")]
+    pub out: Option<PathBuf>,
+}
+
+/// A rate in Hz with as many decimals as it has (at most 6): 100, 59.94.
+fn rate(hz: f64) -> Cell {
+    let decimals = (0..6)
+        .find(|d| format!("{hz:.d$}").parse::<f64>() == Ok(hz))
+        .unwrap_or(6);
+    Cell::num(Some(hz), decimals)
 }
 
 pub fn run(args: &C3dInfoArgs) -> anyhow::Result<ExitCode> {
+    let format = match args.format {
+        InfoFormat::Table => Format::Table,
+        InfoFormat::Json => Format::Json,
+        InfoFormat::Xlsx => Format::Xlsx,
+    };
+    let workbook = workbook_path(format, args.out.as_deref(), "--out")?;
     let read = read_all(&args.files);
     let code = if read.iter().all(|(_, r)| r.is_ok()) {
         ExitCode::SUCCESS
@@ -42,7 +63,7 @@ pub fn run(args: &C3dInfoArgs) -> anyhow::Result<ExitCode> {
     let entries = info_entries(&read);
     match args.format {
         InfoFormat::Json => print_json(&entries)?,
-        InfoFormat::Table => {
+        InfoFormat::Table | InfoFormat::Xlsx => {
             let mut files = Table::new(
                 "files",
                 "C3D files",
@@ -81,19 +102,19 @@ pub fn run(args: &C3dInfoArgs) -> anyhow::Result<ExitCode> {
             for e in &entries {
                 match e {
                     InfoEntry::Read(i) => {
-                        files.push_text(vec![
-                            short(&i.file),
-                            i.processor.to_owned(),
-                            i.point_rate_hz.to_string(),
-                            i.first_frame.to_string(),
-                            i.frames.to_string(),
-                            i.points.len().to_string(),
-                            i.analog_rate_hz.to_string(),
-                            i.analogs.len().to_string(),
-                            i.events.len().to_string(),
-                            i.parameters.0.groups.len().to_string(),
-                            i.parameter_count().to_string(),
-                            i.warnings.len().to_string(),
+                        files.push(vec![
+                            Cell::text(short(&i.file)),
+                            Cell::text(i.processor),
+                            rate(i.point_rate_hz),
+                            Cell::Count(usize::from(i.first_frame)),
+                            Cell::Count(i.frames),
+                            Cell::Count(i.points.len()),
+                            rate(i.analog_rate_hz),
+                            Cell::Count(i.analogs.len()),
+                            Cell::Count(i.events.len()),
+                            Cell::Count(i.parameters.0.groups.len()),
+                            Cell::Count(i.parameter_count()),
+                            Cell::Count(i.warnings.len()),
                         ]);
                         for w in &i.warnings {
                             warnings.push_text(vec![short(&i.file), w.clone()]);
@@ -111,7 +132,17 @@ pub fn run(args: &C3dInfoArgs) -> anyhow::Result<ExitCode> {
             if !errors.rows.is_empty() {
                 tables.push(errors);
             }
-            print_tables(&tables, Format::Table, None)?;
+            let about = args
+                .files
+                .iter()
+                .map(|f| ("file".to_owned(), f.display().to_string()))
+                .collect();
+            let dest = Dest {
+                workbook,
+                about,
+                ..Dest::default()
+            };
+            print_tables(&tables, format, &dest)?;
         }
     }
     Ok(code)

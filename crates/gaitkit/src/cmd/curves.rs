@@ -20,7 +20,7 @@ use gait_study::tables::curves_tables;
 use gait_study::{CurvesOptions, Naming};
 
 use super::input::StudyInput;
-use crate::render::{print_json, print_tables, Format};
+use crate::render::{print_json, print_tables, workbook_path, Dest, Format};
 
 #[derive(Args, Debug)]
 pub struct CurvesArgs {
@@ -74,6 +74,9 @@ pub struct CurvesArgs {
     /// With --format csv: write one CSV per section into this directory.
     #[arg(long, value_name = "DIR")]
     pub csv_dir: Option<PathBuf>,
+    /// With --format xlsx: the workbook to write (one sheet per table).
+    #[arg(long, value_name = "FILE.xlsx")]
+    pub out: Option<PathBuf>,
 }
 
 fn parse_method(s: &str) -> Result<CurveMethod, String> {
@@ -105,6 +108,7 @@ impl CurvesArgs {
 }
 
 pub fn run(args: &CurvesArgs) -> anyhow::Result<ExitCode> {
+    let workbook = workbook_path(args.format, args.out.as_deref(), "--out")?;
     let loaded = args.input.load()?;
     let config = args.config(&loaded.study)?;
     let report = loaded
@@ -116,7 +120,15 @@ pub fn run(args: &CurvesArgs) -> anyhow::Result<ExitCode> {
         f => {
             let mut t = curves_tables(&report);
             loaded.mark(&mut t);
-            print_tables(&t, f, args.csv_dir.as_deref())?
+            print_tables(
+                &t,
+                f,
+                &Dest {
+                    csv_dir: args.csv_dir.as_deref(),
+                    workbook,
+                    about: loaded.about(),
+                },
+            )?
         }
     }
     Ok(ExitCode::SUCCESS)

@@ -58,6 +58,28 @@ impl Loaded {
             .unwrap_or_default()
     }
 
+    /// The study and the data read, for a workbook's first sheet.
+    pub fn about(&self) -> Vec<(String, String)> {
+        let d = &self.data;
+        vec![
+            ("study".to_owned(), d.study.clone()),
+            (
+                "study file".to_owned(),
+                d.study_file
+                    .clone()
+                    .unwrap_or_else(|| "built in".to_owned()),
+            ),
+            ("legs".to_owned(), d.legs.clone()),
+            ("kinematics".to_owned(), d.kinematics.join(", ")),
+            (
+                "data".to_owned(),
+                self.default_note
+                    .clone()
+                    .unwrap_or_else(|| "the files above".to_owned()),
+            ),
+        ]
+    }
+
     /// Marks every table's title with [`Loaded::title_suffix`].
     pub fn mark(&self, tables: &mut [gait_study::Table]) {
         let suffix = self.title_suffix();

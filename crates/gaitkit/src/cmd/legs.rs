@@ -7,7 +7,7 @@ use std::process::ExitCode;
 use clap::{Args, Subcommand};
 use gait_c3d::merge::{merge_emg_to, MergeError, MergeStatus, Merged};
 
-use crate::render::{print_json, print_tables, Format, Table};
+use crate::render::{print_json, print_tables, workbook_path, Dest, Format, Table};
 
 #[derive(Args, Debug)]
 pub struct LegsArgs {
@@ -36,6 +36,9 @@ pub struct MergeArgs {
     /// Output format of the account.
     #[arg(long, value_enum, default_value_t = Format::Table)]
     pub format: Format,
+    /// With --format xlsx: the workbook of the account (one sheet per table).
+    #[arg(long, value_name = "FILE.xlsx")]
+    pub tables_out: Option<PathBuf>,
 }
 
 pub fn run(args: &LegsArgs) -> anyhow::Result<ExitCode> {
@@ -45,6 +48,7 @@ pub fn run(args: &LegsArgs) -> anyhow::Result<ExitCode> {
 }
 
 fn merge(args: &MergeArgs) -> anyhow::Result<ExitCode> {
+    let workbook = workbook_path(args.format, args.tables_out.as_deref(), "--tables-out")?;
     let merged = match merge_emg_to(&args.legs, &args.emg, &args.out) {
         Ok(m) => m,
         Err(e @ MergeError::OutIsInput { .. }) => anyhow::bail!("--out {e}"),
@@ -55,7 +59,21 @@ fn merge(args: &MergeArgs) -> anyhow::Result<ExitCode> {
     };
     match args.format {
         Format::Json => print_json(&merged.legs)?,
-        f => print_tables(&[account(&merged, &args.out)], f, None)?,
+        f => {
+            let about = [
+                ("legs", &args.legs),
+                ("EMG", &args.emg),
+                ("merged legs", &args.out),
+            ]
+            .map(|(k, p)| (k.to_owned(), p.display().to_string()))
+            .to_vec();
+            let dest = Dest {
+                workbook,
+                about,
+                ..Dest::default()
+            };
+            print_tables(&[account(&merged, &args.out)], f, &dest)?
+        }
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -21,7 +21,7 @@ use triceps_sim::{Frame, Model, Muscle, Posture, RunResult};
 use gait_study::tables;
 
 use super::args::{progress, SideArg};
-use crate::render::{print_json, print_tables, Format};
+use crate::render::{print_json, print_tables, workbook_path, Dest, Format};
 
 /// Which muscle condition(s) to run.
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -60,6 +60,9 @@ pub struct SimulateArgs {
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Table)]
     pub format: Format,
+    /// With --format xlsx: the workbook to write (one sheet per table).
+    #[arg(long, value_name = "FILE.xlsx")]
+    pub out: Option<PathBuf>,
     /// Write the time course of every body's position and orientation and every
     /// reported angle to this CSV file (one row per accepted step of every run).
     #[arg(long, value_name = "FILE.csv")]
@@ -115,6 +118,7 @@ impl SimulationObserver for Observer<'_> {
 }
 
 pub fn run(args: &SimulateArgs) -> anyhow::Result<ExitCode> {
+    let workbook = workbook_path(args.format, args.out.as_deref(), "--out")?;
     let setup = SimulationSetup {
         posture_set: args.posture_set.clone(),
         posture: args.posture.clone(),
@@ -147,7 +151,22 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<ExitCode> {
             let runs = &sim.runs;
             let mut t = vec![tables::model_table(runs), tables::runs_table(runs)];
             t.extend(sim.claims.as_deref().map(tables::claims_table));
-            print_tables(&t, f, None)?
+            let about = vec![
+                ("posture set".to_owned(), args.posture_set.clone()),
+                (
+                    "postures".to_owned(),
+                    args.postures.as_ref().map_or_else(
+                        || "built in (data/postures.toml)".to_owned(),
+                        |p| p.display().to_string(),
+                    ),
+                ),
+            ];
+            let dest = Dest {
+                workbook,
+                about,
+                ..Dest::default()
+            };
+            print_tables(&t, f, &dest)?
         }
     }
     Ok(ExitCode::SUCCESS)

@@ -9,7 +9,7 @@ use gait_study::summary::{self, SummaryError, SummaryReport};
 use gait_study::tables::summary_tables;
 
 use super::input::{Loaded, StudyInput};
-use crate::render::{print_json, print_tables, Format};
+use crate::render::{print_json, print_tables, workbook_path, Dest, Format};
 
 #[derive(Args, Debug)]
 pub struct SummaryArgs {
@@ -30,6 +30,9 @@ pub struct SummaryArgs {
     /// With --format csv: write one CSV per section into this directory.
     #[arg(long, value_name = "DIR")]
     pub csv_dir: Option<PathBuf>,
+    /// With --format xlsx: the workbook to write (one sheet per table).
+    #[arg(long, value_name = "FILE.xlsx")]
+    pub out: Option<PathBuf>,
     /// A `gaitkit sensitivity --format json` report: put its band and agreeing share
     /// beside every model value and verdict.
     #[arg(long, value_name = "FILE")]
@@ -37,6 +40,7 @@ pub struct SummaryArgs {
 }
 
 pub fn run(args: &SummaryArgs) -> anyhow::Result<ExitCode> {
+    let workbook = workbook_path(args.format, args.out.as_deref(), "--out")?;
     let (loaded, report) = build(args)?;
     let beside = match &args.sensitivity {
         Some(path) => Some(super::sensitivity::Beside::read(path, &report)?),
@@ -56,7 +60,15 @@ pub fn run(args: &SummaryArgs) -> anyhow::Result<ExitCode> {
                 t.extend(b.tables());
             }
             loaded.mark(&mut t);
-            print_tables(&t, f, args.csv_dir.as_deref())?
+            print_tables(
+                &t,
+                f,
+                &Dest {
+                    csv_dir: args.csv_dir.as_deref(),
+                    workbook,
+                    about: loaded.about(),
+                },
+            )?
         }
     }
     Ok(ExitCode::SUCCESS)

@@ -9,7 +9,7 @@ use anyhow::Context;
 use clap::{Args, ValueEnum};
 use gait_synth::{self as synth, SynthConfig, TrialLayout};
 
-use crate::render::{print_tables, Format, Table};
+use crate::render::{print_tables, workbook_path, Dest, Format, Table};
 
 /// Trial layout on the command line.
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -45,9 +45,13 @@ pub struct SynthArgs {
     /// How to print the summary of what was written.
     #[arg(long, value_enum, default_value_t = Format::Table)]
     pub format: Format,
+    /// With --format xlsx: the workbook of the summary (one sheet per table).
+    #[arg(long, value_name = "FILE.xlsx")]
+    pub tables_out: Option<PathBuf>,
 }
 
 pub fn run(args: &SynthArgs) -> anyhow::Result<ExitCode> {
+    let workbook = workbook_path(args.format, args.tables_out.as_deref(), "--tables-out")?;
     let mut config = SynthConfig::new(args.seed, args.scale).context("invalid --scale")?;
     if let Some(layout) = args.layout {
         config = config.with_layout(match layout {
@@ -143,7 +147,14 @@ pub fn run(args: &SynthArgs) -> anyhow::Result<ExitCode> {
                 },
             },
         }))?,
-        format => print_tables(&[files, steps, groups], format, None)?,
+        format => {
+            let dest = Dest {
+                workbook,
+                about: vec![("data".to_owned(), "SYNTHETIC — NOT PATIENT DATA".to_owned())],
+                ..Dest::default()
+            };
+            print_tables(&[files, steps, groups], format, &dest)?
+        }
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -10,6 +10,7 @@ use anyhow::Context;
 use clap::ValueEnum;
 
 mod text;
+pub mod xlsx;
 
 /// How a report is printed.
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -24,6 +25,9 @@ pub enum Format {
     Csv,
     /// Markdown tables.
     Markdown,
+    /// An Excel workbook (needs `--out FILE.xlsx`): a first sheet naming the study and
+    /// the data, then one sheet per table, numbers at full precision.
+    Xlsx,
 }
 
 pub use gait_study::Table;
@@ -91,13 +95,69 @@ pub fn write_csv<W: Write>(t: &Table, out: W) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// Print `tables` in `format` (not JSON: the caller serialises its own report), to
-/// stdout, or for CSV with a directory, one file per table.
-pub fn print_tables(
-    tables: &[Table],
+/// Where a command's tables go besides standard output, and what the workbook's
+/// first sheet says.
+#[derive(Debug, Default)]
+pub struct Dest<'a> {
+    /// With `--format csv`: one file per table in this directory.
+    pub csv_dir: Option<&'a Path>,
+    /// With `--format xlsx`: the workbook.
+    pub workbook: Option<&'a Path>,
+    /// The workbook's first sheet, beside the program's version and command line:
+    /// the study, the input files.
+    pub about: Vec<(String, String)>,
+}
+
+/// The workbook file of `--format xlsx` (given as `flag`), refused without one (a
+/// binary workbook is no output for a terminal) and refused with another format.
+pub fn workbook_path<'a>(
     format: Format,
-    csv_dir: Option<&Path>,
-) -> anyhow::Result<()> {
+    out: Option<&'a Path>,
+    flag: &str,
+) -> anyhow::Result<Option<&'a Path>> {
+    match (format, out) {
+        (Format::Xlsx, None) => anyhow::bail!(
+            "--format xlsx writes a binary workbook, not text for the terminal: name the file with {flag} FILE.xlsx"
+        ),
+        (Format::Xlsx, Some(p)) => Ok(Some(p)),
+        (_, Some(p)) => anyhow::bail!(
+            "{flag} {} names the workbook of --format xlsx: add --format xlsx, or leave {flag} out",
+            p.display()
+        ),
+        (_, None) => Ok(None),
+    }
+}
+
+/// The first sheet's lines every workbook has: the program and its version, and the
+/// command line (with the input files as given).
+fn about_program(about: &[(String, String)]) -> Vec<(String, String)> {
+    let command: Vec<String> = std::iter::once("gaitkit".to_owned())
+        .chain(
+            std::env::args_os()
+                .skip(1)
+                .map(|a| a.to_string_lossy().into_owned()),
+        )
+        .collect();
+    let mut all = vec![
+        (
+            "program".to_owned(),
+            format!("gaitkit {}", env!("CARGO_PKG_VERSION")),
+        ),
+        ("command".to_owned(), command.join(" ")),
+    ];
+    all.extend(about.iter().cloned());
+    all
+}
+
+/// The workbook of `tables` as bytes, with `about` on its first sheet (after the
+/// program and the command line).
+pub fn workbook_bytes(tables: &[Table], about: &[(String, String)]) -> anyhow::Result<Vec<u8>> {
+    xlsx::workbook(tables, &about_program(about))
+}
+
+/// Print `tables` in `format` (not JSON: the caller serialises its own report), to
+/// stdout; for CSV with a directory, one file per table; for xlsx, the workbook.
+pub fn print_tables(tables: &[Table], format: Format, dest: &Dest) -> anyhow::Result<()> {
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
     match format {
@@ -111,7 +171,7 @@ pub fn print_tables(
                 writeln!(out, "{}", to_markdown(t))?;
             }
         }
-        Format::Csv => match csv_dir {
+        Format::Csv => match dest.csv_dir {
             Some(dir) => {
                 std::fs::create_dir_all(dir)
                     .with_context(|| format!("creating CSV directory {}", dir.display()))?;
@@ -132,6 +192,14 @@ pub fn print_tables(
                 }
             }
         },
+        Format::Xlsx => {
+            let path = dest
+                .workbook
+                .context("--format xlsx writes a binary workbook: name the file (FILE.xlsx)")?;
+            let bytes = workbook_bytes(tables, &dest.about)?;
+            std::fs::write(path, bytes).with_context(|| format!("writing {}", path.display()))?;
+            eprintln!("wrote {} ({} tables)", path.display(), tables.len());
+        }
         Format::Json => anyhow::bail!("internal: JSON is serialised by the caller"),
     }
     Ok(())

@@ -88,7 +88,9 @@ fn columns(header: &[String], rows: &[Vec<String>], t: &Table) -> Vec<Column> {
             let widest_cell = cells.clone().map(|c| width(c)).max().unwrap_or(0);
             let natural = widest_cell.max(width(&header[i]));
             let longest = |c: &String| if numeric { width(c) } else { longest_word(c) };
-            let hard = cells.map(longest).fold(longest_word(&header[i]), usize::max);
+            let hard = cells
+                .map(longest)
+                .fold(longest_word(&header[i]), usize::max);
             // A header wraps at its spaces before the table is split.
             let soft = widest_cell.min(SOFT_TEXT).max(hard);
             Column {
@@ -139,7 +141,8 @@ fn fitted(cols: &[Column], columns: Vec<usize>, w: usize) -> Option<Group> {
 fn plan(cols: &[Column], keys: usize, w: usize) -> Vec<Group> {
     let n = cols.len();
     let all: Vec<usize> = (0..n).collect();
-    let sum = |ix: &[usize], f: fn(&Column) -> usize| ix.iter().map(|&i| f(&cols[i])).sum::<usize>();
+    let sum =
+        |ix: &[usize], f: fn(&Column) -> usize| ix.iter().map(|&i| f(&cols[i])).sum::<usize>();
     if sum(&all, |c| c.soft) + frame(n) <= w {
         if let Some(g) = fitted(cols, all.clone(), w) {
             return vec![g];
@@ -155,7 +158,8 @@ fn plan(cols: &[Column], keys: usize, w: usize) -> Vec<Group> {
     let mut members: Vec<Vec<usize>> = vec![Vec::new()];
     for c in k..n {
         let current = members.last_mut().expect("a group");
-        let with = key_soft + sum(current, |c| c.soft) + cols[c].soft + frame(k + current.len() + 1);
+        let with =
+            key_soft + sum(current, |c| c.soft) + cols[c].soft + frame(k + current.len() + 1);
         if !current.is_empty() && with > w {
             members.push(vec![c]);
         } else {
@@ -259,7 +263,10 @@ mod tests {
         assert_eq!(wrap("a bb ccc dddd", 6), "a bb\nccc\ndddd");
         assert_eq!(wrap("fits as it is", 13), "fits as it is");
         // A word wider than the width stands whole.
-        assert_eq!(wrap("PiG_Motion-FlatFoot-Full.c3d x", 8), "PiG_Motion-FlatFoot-Full.c3d\nx");
+        assert_eq!(
+            wrap("PiG_Motion-FlatFoot-Full.c3d x", 8),
+            "PiG_Motion-FlatFoot-Full.c3d\nx"
+        );
     }
 
     #[test]

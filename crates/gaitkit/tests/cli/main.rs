@@ -24,3 +24,4 @@ mod study;
 mod summary;
 mod synth;
 mod width;
+mod xlsx;

@@ -102,7 +102,10 @@ fn every_command_s_tables_fit_80_and_120_columns_without_breaking_a_word() {
     let mut report = Vec::new();
     for (name, args) in commands() {
         let wide = run(&args, None, scratch.path());
-        assert!(wide.contains("+="), "{name}: no text table printed:\n{wide}");
+        assert!(
+            wide.contains("+="),
+            "{name}: no text table printed:\n{wide}"
+        );
         let mut widest = Vec::new();
         for columns in [80, 120] {
             let text = run(&args, Some(columns), scratch.path());

@@ -21,7 +21,7 @@ use gait_c3d::batch::{
 use gait_c3d::import::is_iso_date;
 use gait_c3d::ImportOptions;
 
-use crate::render::{print_json, print_tables, Format};
+use crate::render::{print_json, print_tables, workbook_path, Dest, Format};
 
 #[derive(Args, Debug)]
 pub struct ImportC3dArgs {
@@ -77,6 +77,9 @@ pub struct ImportC3dArgs {
     /// With --format csv: write one CSV per report section into this directory.
     #[arg(long, value_name = "DIR")]
     pub csv_dir: Option<PathBuf>,
+    /// With --format xlsx: the workbook of the report (one sheet per table).
+    #[arg(long, value_name = "FILE.xlsx")]
+    pub tables_out: Option<PathBuf>,
 }
 
 pub fn run(args: &ImportC3dArgs) -> anyhow::Result<ExitCode> {
@@ -140,7 +143,15 @@ pub fn run(args: &ImportC3dArgs) -> anyhow::Result<ExitCode> {
             if args.emg_out.is_some() {
                 tables.push(render::emg_table(&batch.files));
             }
-            print_tables(&tables, f, args.csv_dir.as_deref())?
+            let dest = Dest {
+                csv_dir: args.csv_dir.as_deref(),
+                workbook: workbook_path(f, args.tables_out.as_deref(), "--tables-out")?,
+                about: vec![(
+                    "kinematics table".to_owned(),
+                    args.out.display().to_string(),
+                )],
+            };
+            print_tables(&tables, f, &dest)?
         }
     }
     Ok(ExitCode::SUCCESS)

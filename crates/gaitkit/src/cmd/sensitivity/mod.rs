@@ -122,6 +122,14 @@ impl sens::Progress for Bar {
 }
 
 pub fn run(args: &SensitivityArgs) -> anyhow::Result<ExitCode> {
+    // A workbook is binary: refused on the terminal before the runs start.
+    let (format, out) = match &args.command {
+        Some(SensitivityCommand::Merge(m)) => (m.format, &m.out),
+        None => (args.run.format, &args.run.out),
+    };
+    if format == Format::Xlsx {
+        crate::render::workbook_path(format, out.as_deref(), "--out")?;
+    }
     let (bytes, out) = match &args.command {
         Some(SensitivityCommand::Merge(m)) => {
             (render(&sens::merge_files(&m.files)?, m.format)?, &m.out)

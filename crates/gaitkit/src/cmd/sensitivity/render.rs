@@ -146,6 +146,7 @@ pub fn render(r: &Report, format: Format) -> anyhow::Result<Vec<u8>> {
                 writeln!(out, "{}", to_markdown(&t))?;
             }
         }
+        Format::Xlsx => out = crate::render::workbook_bytes(&tables(r), &[])?,
         Format::Csv => {
             for (i, t) in tables(r).iter().enumerate() {
                 if i > 0 {

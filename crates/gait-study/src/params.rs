@@ -8,6 +8,7 @@ use gaitstats::{ParamTable, Parameter, Window};
 
 use crate::clinical::ClinicalData;
 use crate::study::Study;
+use crate::table_model::{Cell, Table};
 
 /// The gait indices of the parameter table could not be computed (a variable the
 /// normative set lacks, as the cause).
@@ -93,48 +94,61 @@ fn has_condition(table: &ParamTable) -> bool {
     table.legs().iter().any(|l| l.key.condition.is_some())
 }
 
-/// The rows as CSV text, in [`header`]'s order; empty = missing.
-pub fn rows(table: &ParamTable) -> Vec<Vec<String>> {
+/// The rows as typed cells, in [`header`]'s order: numbers at full precision (an
+/// empty number where missing), the leg's names as text.
+pub fn cells(table: &ParamTable) -> Vec<Vec<Cell>> {
     let with_condition = has_condition(table);
+    let num = |v: Option<f64>| Cell::num(v, 2);
     table
         .legs()
         .iter()
         .map(|leg| {
             let mut row = vec![
-                leg.key.patient_id.clone(),
-                leg.key.side.to_string(),
-                leg.key.visit_date.to_string(),
+                Cell::text(leg.key.patient_id.clone()),
+                Cell::text(leg.key.side.to_string()),
+                Cell::text(leg.key.visit_date.to_string()),
             ];
             if with_condition {
-                row.push(leg.key.condition.clone().unwrap_or_default());
+                row.push(Cell::text(leg.key.condition.clone().unwrap_or_default()));
             }
             row.extend([
-                leg.group.clone(),
-                leg.trials.to_string(),
-                format!("{}", leg.foot_off_pct),
+                Cell::text(leg.group.clone()),
+                Cell::Count(leg.trials),
+                num(Some(leg.foot_off_pct)),
             ]);
-            row.extend(
-                table
-                    .row_values(leg)
-                    .iter()
-                    .map(|v| v.map(|x| format!("{x}")).unwrap_or_default()),
-            );
+            row.extend(table.row_values(leg).iter().map(|v| num(*v)));
             if let Some(n) = table.normative() {
-                let f = |v: Option<f64>| v.map(|x| format!("{x}")).unwrap_or_default();
-                row.push(n.to_owned());
+                row.push(Cell::text(n));
                 let scores = leg.scores.as_ref();
-                row.push(f(scores.and_then(|s| s.gps())));
+                row.push(num(scores.and_then(|s| s.gps())));
                 for c in GPS_VARIABLES {
-                    row.push(f(scores.and_then(|s| s.gvs(c))));
+                    row.push(num(scores.and_then(|s| s.gvs(c))));
                 }
             }
             for s in table.spatiotemporal() {
                 let v = leg.spatiotemporal.as_ref().and_then(|m| m.get(*s));
-                row.push(v.map(|x| format!("{x}")).unwrap_or_default());
+                row.push(num(v));
             }
             row
         })
         .collect()
+}
+
+/// The rows as CSV text, in [`header`]'s order; empty = missing.
+pub fn rows(table: &ParamTable) -> Vec<Vec<String>> {
+    cells(table)
+        .iter()
+        .map(|r| r.iter().map(Cell::csv).collect())
+        .collect()
+}
+
+/// The parameter table in the table model every exporter reads (named `params`; the
+/// leg's patient, side and visit name its rows).
+pub fn table_model(table: &ParamTable) -> Table {
+    let mut t = Table::with_header("params", "Per-leg parameters", header(table));
+    t.keys = Some(3);
+    t.rows = cells(table);
+    t
 }
 
 /// Writes the table as CSV.

@@ -7,8 +7,10 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::Context;
-use clap::Args;
+use clap::{Args, ValueEnum};
 use gaitstats::ParamTable;
+
+use crate::render::{print_tables, workbook_path, Dest, Format};
 
 use super::input::{NormativeArgs, StudyInput, WindowArgs};
 
@@ -20,9 +22,23 @@ pub struct ParamsArgs {
     pub windows: WindowArgs,
     #[command(flatten)]
     pub normative: NormativeArgs,
-    /// The CSV file to write ('-' for standard output).
+    /// The file to write: CSV ('-' for standard output), or with --format xlsx the
+    /// workbook.
     #[arg(long, value_name = "FILE.csv")]
     pub out: PathBuf,
+    /// csv, or xlsx (a workbook: the about sheet, then the table).
+    #[arg(long, value_enum, default_value_t = ParamsFormat::Csv)]
+    pub format: ParamsFormat,
+}
+
+/// How `params` writes its table.
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum ParamsFormat {
+    /// CSV, full precision, empty where missing.
+    #[default]
+    Csv,
+    /// An Excel workbook (not to standard output).
+    Xlsx,
 }
 
 pub fn run(args: &ParamsArgs) -> anyhow::Result<ExitCode> {
@@ -34,7 +50,19 @@ pub fn run(args: &ParamsArgs) -> anyhow::Result<ExitCode> {
     let set = args.normative.resolve()?;
     let clinic = &loaded.clinic;
     let table = gait_study::params::table(clinic, &windows, &set)?;
-    if args.out.as_os_str() == "-" {
+    if args.format == ParamsFormat::Xlsx {
+        let out = (args.out.as_os_str() != "-").then_some(args.out.as_path());
+        let dest = Dest {
+            workbook: workbook_path(Format::Xlsx, out, "--out")?,
+            about: loaded.about(),
+            ..Dest::default()
+        };
+        print_tables(
+            &[gait_study::params::table_model(&table)],
+            Format::Xlsx,
+            &dest,
+        )?;
+    } else if args.out.as_os_str() == "-" {
         write_params(&table, std::io::stdout().lock())?;
     } else {
         let file = std::fs::File::create(&args.out)

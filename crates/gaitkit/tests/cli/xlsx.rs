@@ -142,6 +142,36 @@ fn analyze_workbook_holds_every_table_with_numbers_at_full_precision() {
 }
 
 #[test]
+fn params_workbook_equals_the_csv() {
+    let dir = tempfile::tempdir().expect("scratch");
+    let out = dir.path().join("params.xlsx");
+    stdout_of(
+        gaitkit()
+            .args(["params", "--format", "xlsx", "--out"])
+            .arg(&out),
+    );
+    let csv =
+        String::from_utf8(stdout_of(gaitkit().args(["params", "--out", "-"]))).expect("UTF-8");
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
+    let first: Vec<&str> = lines.next().expect("a leg").split(',').collect();
+    let range = sheet(&out, "params");
+    let row = &find(
+        &range,
+        &[
+            ("patient_id", first[0]),
+            ("side", first[1]),
+            ("visit_date", first[2]),
+        ],
+    )[0];
+    for h in ["gps_deg", "ankle_plantarflexion_stance_deg", "foot_off_pct"] {
+        let i = header.iter().position(|x| *x == h).expect(h);
+        let want: f64 = first[i].parse().expect("a number");
+        assert_eq!(row[column(&range, h)], Data::Float(want), "{h}");
+    }
+}
+
+#[test]
 fn a_missing_number_is_an_empty_cell() {
     let dir = tempfile::tempdir().expect("scratch");
     let out = dir.path().join("curves.xlsx");

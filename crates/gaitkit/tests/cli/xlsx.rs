@@ -150,11 +150,16 @@ fn params_workbook_equals_the_csv() {
             .args(["params", "--format", "xlsx", "--out"])
             .arg(&out),
     );
-    let csv =
-        String::from_utf8(stdout_of(gaitkit().args(["params", "--out", "-"]))).expect("UTF-8");
-    let mut lines = csv.lines();
-    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
-    let first: Vec<&str> = lines.next().expect("a leg").split(',').collect();
+    let csv = stdout_of(gaitkit().args(["params", "--out", "-"]));
+    let mut reader = csv::Reader::from_reader(csv.as_slice());
+    let header: Vec<String> = reader
+        .headers()
+        .expect("header")
+        .iter()
+        .map(String::from)
+        .collect();
+    let first = reader.records().next().expect("a leg").expect("a row");
+    let first: Vec<&str> = first.iter().collect();
     let range = sheet(&out, "params");
     let row = &find(
         &range,

@@ -156,10 +156,9 @@ fn plan(cols: &[Column], keys: usize, w: usize) -> Vec<Group> {
     let key_ix: Vec<usize> = (0..k).collect();
     let key_soft = sum(&key_ix, |c| c.soft);
     let mut members: Vec<Vec<usize>> = vec![Vec::new()];
-    for c in k..n {
+    for (c, column) in cols.iter().enumerate().skip(k) {
         let current = members.last_mut().expect("a group");
-        let with =
-            key_soft + sum(current, |c| c.soft) + cols[c].soft + frame(k + current.len() + 1);
+        let with = key_soft + sum(current, |c| c.soft) + column.soft + frame(k + current.len() + 1);
         if !current.is_empty() && with > w {
             members.push(vec![c]);
         } else {

@@ -36,7 +36,7 @@ fn find<'a>(range: &'a Range<Data>, want: &[(&str, &str)]) -> Vec<&'a [Data]> {
     range
         .rows()
         .skip(1)
-        .filter(|r| want.iter().all(|(h, v)| r[col(h)].to_string() == *v))
+        .filter(|r| want.iter().all(|(h, v)| r[col(h)] == *v))
         .collect()
 }
 
@@ -46,7 +46,7 @@ fn column(range: &Range<Data>, name: &str) -> usize {
         .next()
         .expect("header")
         .iter()
-        .position(|c| c.to_string() == name)
+        .position(|c| *c == name)
         .unwrap_or_else(|| panic!("column {name}"))
 }
 
@@ -86,7 +86,7 @@ fn analyze_workbook_holds_every_table_with_numbers_at_full_precision() {
     let value = |item: &str| {
         about
             .rows()
-            .find(|r| r[0].to_string() == item)
+            .find(|r| r[0] == item)
             .map(|r| r[1].to_string())
             .unwrap_or_else(|| panic!("{item} on the about sheet"))
     };

@@ -23,3 +23,5 @@ mod simulate;
 mod study;
 mod summary;
 mod synth;
+mod width;
+mod xlsx;

@@ -8,7 +8,9 @@ use std::path::Path;
 
 use anyhow::Context;
 use clap::ValueEnum;
-use comfy_table::{presets, CellAlignment, ContentArrangement};
+
+mod text;
+pub mod xlsx;
 
 /// How a report is printed.
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -23,12 +25,16 @@ pub enum Format {
     Csv,
     /// Markdown tables.
     Markdown,
+    /// An Excel workbook (needs `--out FILE.xlsx`): a first sheet naming the study and
+    /// the data, then one sheet per table, numbers at full precision.
+    Xlsx,
 }
 
 pub use gait_study::Table;
 
-/// How wide text tables may be: the terminal's width on a terminal, else `COLUMNS`,
-/// else 120 columns; [`Width::Full`] (`--wide`) never wraps.
+/// How wide text tables may be: [`Width::Fit`] fits them to the terminal (its width
+/// on a terminal, else `COLUMNS`, else 120 columns); [`Width::Full`] (`--wide`) never
+/// wraps or splits them.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Width {
     Fit,
@@ -37,84 +43,45 @@ pub enum Width {
 
 static WIDTH: std::sync::OnceLock<Width> = std::sync::OnceLock::new();
 
+/// The narrowest width text tables are fitted to: a `COLUMNS` below it counts as it.
+const MIN_COLUMNS: usize = 40;
+
+/// The width text tables are fitted to off a terminal without `COLUMNS`.
+const DEFAULT_COLUMNS: usize = 120;
+
 /// Sets the width policy once, from the global `--wide` flag.
 pub fn set_width(width: Width) {
     let _ = WIDTH.set(width);
 }
 
 /// The columns text tables are fitted to, or `None` for full width.
-fn columns() -> Option<u16> {
+fn columns() -> Option<usize> {
     use std::io::IsTerminal;
     if WIDTH.get() == Some(&Width::Full) {
         return None;
     }
     if std::io::stdout().is_terminal() {
         if let Some((terminal_size::Width(w), _)) = terminal_size::terminal_size() {
-            return Some(w);
+            return Some(usize::from(w).max(MIN_COLUMNS));
         }
     }
     Some(
         std::env::var("COLUMNS")
             .ok()
-            .and_then(|c| c.trim().parse().ok())
-            .filter(|&c: &u16| c >= 40)
-            .unwrap_or(120),
+            .and_then(|c| c.trim().parse::<usize>().ok())
+            .map_or(DEFAULT_COLUMNS, |c| c.max(MIN_COLUMNS)),
     )
 }
 
-fn comfy(t: &Table, preset: &str, fit: Option<u16>) -> comfy_table::Table {
-    let mut c = comfy_table::Table::new();
-    c.load_preset(preset).set_header(t.header.clone());
-    match fit {
-        Some(w) => {
-            c.set_content_arrangement(ContentArrangement::Dynamic)
-                .set_width(w);
-        }
-        None => {
-            c.set_content_arrangement(ContentArrangement::Disabled);
-        }
-    }
-    for row in t.display_rows() {
-        c.add_row(row);
-    }
-    for (i, col) in c.column_iter_mut().enumerate() {
-        if t.numeric_column(i) {
-            col.set_cell_alignment(CellAlignment::Right);
-        }
-    }
-    // Short labels (a variable, group or window name) are never broken mid-word.
-    if fit.is_some() {
-        for i in 0..t.header.len() {
-            let short = t
-                .display_rows()
-                .iter()
-                .all(|r| r.get(i).is_some_and(|c| c.chars().count() <= 24));
-            if short && !t.numeric_column(i) {
-                if let Some(col) = c.column_mut(i) {
-                    col.set_constraint(comfy_table::ColumnConstraint::ContentWidth);
-                }
-            }
-        }
-    }
-    c
-}
-
-/// Aligned text (numbers right-aligned), wrapped to the width in force.
+/// Aligned text (numbers right-aligned), fitted to the width in force: wrapped at
+/// spaces, split into column groups that repeat the key columns (`text`).
 pub fn to_text(t: &Table) -> String {
-    format!(
-        "{}\n{}\n",
-        t.title,
-        comfy(t, presets::ASCII_BORDERS_ONLY_CONDENSED, columns())
-    )
+    text::to_text(t, columns())
 }
 
 /// A Markdown table (never wrapped: Markdown rows are one line each).
 pub fn to_markdown(t: &Table) -> String {
-    format!(
-        "### {}\n\n{}\n",
-        t.title,
-        comfy(t, presets::ASCII_MARKDOWN, None)
-    )
+    text::to_markdown(t)
 }
 
 /// CSV: full precision, empty cells for missing numbers.
@@ -128,13 +95,69 @@ pub fn write_csv<W: Write>(t: &Table, out: W) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// Print `tables` in `format` (not JSON: the caller serialises its own report), to
-/// stdout, or for CSV with a directory, one file per table.
-pub fn print_tables(
-    tables: &[Table],
+/// Where a command's tables go besides standard output, and what the workbook's
+/// first sheet says.
+#[derive(Debug, Default)]
+pub struct Dest<'a> {
+    /// With `--format csv`: one file per table in this directory.
+    pub csv_dir: Option<&'a Path>,
+    /// With `--format xlsx`: the workbook.
+    pub workbook: Option<&'a Path>,
+    /// The workbook's first sheet, beside the program's version and command line:
+    /// the study, the input files.
+    pub about: Vec<(String, String)>,
+}
+
+/// The workbook file of `--format xlsx` (given as `flag`), refused without one (a
+/// binary workbook is no output for a terminal) and refused with another format.
+pub fn workbook_path<'a>(
     format: Format,
-    csv_dir: Option<&Path>,
-) -> anyhow::Result<()> {
+    out: Option<&'a Path>,
+    flag: &str,
+) -> anyhow::Result<Option<&'a Path>> {
+    match (format, out) {
+        (Format::Xlsx, None) => anyhow::bail!(
+            "--format xlsx writes a binary workbook, not text for the terminal: name the file with {flag} FILE.xlsx"
+        ),
+        (Format::Xlsx, Some(p)) => Ok(Some(p)),
+        (_, Some(p)) => anyhow::bail!(
+            "{flag} {} names the workbook of --format xlsx: add --format xlsx, or leave {flag} out",
+            p.display()
+        ),
+        (_, None) => Ok(None),
+    }
+}
+
+/// The first sheet's lines every workbook has: the program and its version, and the
+/// command line (with the input files as given).
+fn about_program(about: &[(String, String)]) -> Vec<(String, String)> {
+    let command: Vec<String> = std::iter::once("gaitkit".to_owned())
+        .chain(
+            std::env::args_os()
+                .skip(1)
+                .map(|a| a.to_string_lossy().into_owned()),
+        )
+        .collect();
+    let mut all = vec![
+        (
+            "program".to_owned(),
+            format!("gaitkit {}", env!("CARGO_PKG_VERSION")),
+        ),
+        ("command".to_owned(), command.join(" ")),
+    ];
+    all.extend(about.iter().cloned());
+    all
+}
+
+/// The workbook of `tables` as bytes, with `about` on its first sheet (after the
+/// program and the command line).
+pub fn workbook_bytes(tables: &[Table], about: &[(String, String)]) -> anyhow::Result<Vec<u8>> {
+    xlsx::workbook(tables, &about_program(about))
+}
+
+/// Print `tables` in `format` (not JSON: the caller serialises its own report), to
+/// stdout; for CSV with a directory, one file per table; for xlsx, the workbook.
+pub fn print_tables(tables: &[Table], format: Format, dest: &Dest) -> anyhow::Result<()> {
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
     match format {
@@ -148,7 +171,7 @@ pub fn print_tables(
                 writeln!(out, "{}", to_markdown(t))?;
             }
         }
-        Format::Csv => match csv_dir {
+        Format::Csv => match dest.csv_dir {
             Some(dir) => {
                 std::fs::create_dir_all(dir)
                     .with_context(|| format!("creating CSV directory {}", dir.display()))?;
@@ -169,6 +192,14 @@ pub fn print_tables(
                 }
             }
         },
+        Format::Xlsx => {
+            let path = dest
+                .workbook
+                .context("--format xlsx writes a binary workbook: name the file (FILE.xlsx)")?;
+            let bytes = workbook_bytes(tables, &dest.about)?;
+            std::fs::write(path, bytes).with_context(|| format!("writing {}", path.display()))?;
+            eprintln!("wrote {} ({} tables)", path.display(), tables.len());
+        }
         Format::Json => anyhow::bail!("internal: JSON is serialised by the caller"),
     }
     Ok(())

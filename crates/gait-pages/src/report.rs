@@ -79,9 +79,10 @@ pub struct ReportPage<'a> {
     pub normal: &'a NormativeSet,
     /// The orientation the curves are drawn in.
     pub signs: Signs,
-    /// The model of the stick figures and its runs (every posture × muscle condition).
-    pub model: &'a Model,
-    /// The runs drawn as stick figures.
+    /// The model of the stick figures (`None`: the study does not ask for the model,
+    /// and the page has no model sections).
+    pub model: Option<&'a Model>,
+    /// The runs drawn as stick figures (every posture × muscle condition).
     pub runs: &'a [RunResult],
     /// The sensitivity study beside the summary, when given.
     pub sensitivity: Option<&'a SensitivitySection>,
@@ -95,31 +96,62 @@ figure{margin:1em 0}figure svg{max-width:100%;height:auto;display:block}figcapti
 .note{background:#fff8e0;border:1px solid #e8d890;padding:.5em 1em}.sticks{display:flex;flex-wrap:wrap;gap:1em}\
 .sticks figure{flex:0 1 auto}";
 
+/// A figure of the page: its id, caption and SVG.
+type PageFigure = (String, String, String);
+
 impl ReportPage<'_> {
-    /// The page's figures: (id, caption, SVG) of the flow, scatter and curves figures.
-    fn figures(&self) -> Result<Vec<(String, String, String)>, PagesError> {
-        let curves = self.report.curves.as_ref().ok_or(PagesError::NoCurves)?;
-        let orientation = match self.signs {
+    /// The caption of the curve figures' orientation.
+    fn orientation(&self) -> String {
+        let how = match self.signs {
             Signs::Pig => "dorsiflexion, flexion and internal rotation up, as Nexus and Polygon draw them; the SPM{t} is that of the plotted curve",
             Signs::Paper => "plantarflexion and pelvic retraction up (--signs paper)",
         };
-        Ok(vec![
-            (
-                "fig-flow".into(),
-                "Cohort flow: legs removed by each criterion, in the order the criteria ran.".into(),
-                to_svg(&FlowFigure::of(self.clinic, self.study))?,
-            ),
-            (
-                "fig-scatter".into(),
-                "Plantarflexion against pelvic retraction and hip internal rotation, one point per leg; ρ, p and n are those of the correlations table.".into(),
-                to_svg(&ScatterFigure::from_analysis(self.clinic, &self.report.analysis))?,
-            ),
-            (
-                "fig-curves".into(),
-                format!("Gait-cycle curves (the paper's Fig. 3): group means ± SEM, mean toe-off (dashed), the stretches where the pointwise t-tests give p < α (bar; uncorrected), the normal band behind ({}); beneath each panel the SPM{{t}} with ±t* (dashed) and its clusters shaded, with cluster p. Drawn in {}: {} (each axis states it; the tables are in the paper's signs).", self.normal.label(), self.signs.heading(), orientation),
-                to_svg(&CurvesFigure::from_report(curves, self.normal, self.signs))?,
-            ),
-        ])
+        format!(
+            "Drawn in {}: {how} (each axis states it; the tables are in the paper's signs).",
+            self.signs.heading()
+        )
+    }
+
+    /// The page's figures: the flow, the scatter plots (when the study asks
+    /// correlations), and per curves comparison the groups' curves and one figure per
+    /// paired design.
+    fn figures(&self) -> Result<Vec<PageFigure>, PagesError> {
+        let mut out = vec![(
+            "fig-flow".into(),
+            "Cohort flow: legs removed by each criterion, in the order the criteria ran.".into(),
+            to_svg(&FlowFigure::of(self.clinic, self.study))?,
+        )];
+        if !self.report.analysis.correlations.is_empty() {
+            let scatter = ScatterFigure::from_analysis(self.clinic, &self.report.analysis);
+            out.push(("fig-scatter".into(), scatter.caption(), to_svg(&scatter)?));
+        }
+        for (i, c) in self.report.curves.iter().enumerate() {
+            if c.group_a.is_some() {
+                let fig = CurvesFigure::from_report(c, self.normal, self.signs);
+                out.push((
+                    format!("fig-curves-{}", i + 1),
+                    format!("Gait-cycle curves, {}{}: group means ± SEM, mean toe-off (dashed), the stretches where the pointwise t-tests give p < α (bar; uncorrected), the normal band behind ({}); beneath each panel the two-sample SPM{{t}} of a − b with ±t* (dashed) and its clusters shaded, with cluster p; a warning in red where the SPM{{t}} cannot be trusted. {}",
+                        fig.title,
+                        c.condition.as_deref().map(|x| format!(" ({x})")).unwrap_or_default(),
+                        self.normal.label(),
+                        self.orientation()),
+                    to_svg(&fig)?,
+                ));
+            }
+            for (k, fig) in
+                CurvesFigure::from_designs(c, self.normal, self.signs, tables::design_label)
+                    .into_iter()
+                    .enumerate()
+            {
+                out.push((
+                    format!("fig-design-{}-{}", i + 1, k + 1),
+                    format!("Gait-cycle curves of the pairs, {}: both members' means ± SEM over the pairs, their mean toe-off (dashed), the normal band behind ({}); beneath each panel the SPM{{t}} of the pairs' differences a − b (paired) with ±t* (dashed) and its clusters shaded, with cluster p; a warning in red where the SPM{{t}} cannot be trusted or is not computable. {}",
+                        fig.title, self.normal.label(), self.orientation()),
+                    to_svg(&fig)?,
+                ));
+            }
+        }
+        Ok(out)
     }
 
     /// The whole page.
@@ -131,8 +163,10 @@ impl ReportPage<'_> {
             .map(to_svg)
             .transpose()?;
         let mut sticks = Vec::new();
-        for s in SticksFigure::from_runs(self.model, self.runs) {
-            sticks.push((s.name().to_owned(), to_svg(&s)?, s.muscle.clone()));
+        if let Some(model) = self.model {
+            for s in SticksFigure::from_runs(model, self.runs) {
+                sticks.push((s.name().to_owned(), to_svg(&s)?, s.muscle.clone()));
+            }
         }
         let criteria =
             serde_json::to_string_pretty(&self.clinic.criteria).map_err(PagesError::Criteria)?;
@@ -144,7 +178,7 @@ impl ReportPage<'_> {
     fn write(
         &self,
         criteria: &str,
-        figs: &[(String, String, String)],
+        figs: &[PageFigure],
         sticks: &[(String, String, String)],
         indices: Option<&str>,
     ) -> String {
@@ -228,49 +262,66 @@ impl ReportPage<'_> {
         for t in tables::descriptives_tables(a) {
             s.push_str(&mark(t));
         }
-        s.push_str("<h2 id=\"correlations\">3. Correlations</h2>\n");
-        s.push_str(&mark(tables::correlations_table(a)));
-        s.push_str(&fig("fig-scatter"));
-        s.push_str("<h2 id=\"comparisons\">4. Comparisons</h2>\n");
+        let mut section = 2;
+        let mut heading = |s: &mut String, id: &str, title: &str| {
+            section += 1;
+            let _ = writeln!(s, "<h2 id=\"{id}\">{section}. {title}</h2>");
+        };
+        if !a.correlations.is_empty() {
+            heading(&mut s, "correlations", "Correlations");
+            s.push_str(&mark(tables::correlations_table(a)));
+            s.push_str(&fig("fig-scatter"));
+        }
+        heading(&mut s, "comparisons", "Comparisons");
         for t in tables::comparisons_tables(a) {
             s.push_str(&mark(t));
         }
         if let Some(t) = tables::skipped_table(&a.skipped) {
             s.push_str(&mark(t));
         }
-        s.push_str("<h2 id=\"curves\">5. Curves over the gait cycle</h2>\n");
-        s.push_str(&fig("fig-curves"));
-        if let Some(c) = &r.curves {
-            s.push_str(&mark(tables::curves_table(c)));
+        if !r.curves.is_empty() {
+            heading(&mut s, "curves", "Curves over the gait cycle");
+        }
+        for (i, c) in r.curves.iter().enumerate() {
+            if c.group_a.is_some() {
+                s.push_str(&fig(&format!("fig-curves-{}", i + 1)));
+                s.push_str(&mark(tables::curves_table(c)));
+                s.push_str(&mark(tables::toe_off_table(c)));
+            }
+            for f in figs
+                .iter()
+                .filter(|f| f.0.starts_with(&format!("fig-design-{}-", i + 1)))
+            {
+                s.push_str(&figure(&f.0, &f.1, &f.2));
+            }
             for t in tables::curve_designs_tables(c) {
                 s.push_str(&mark(t));
             }
-            s.push_str(&mark(tables::toe_off_table(c)));
         }
-        s.push_str("<h2 id=\"model\">6. The model</h2>\n");
         if let Some(m) = &r.model {
+            heading(&mut s, "model", "The model");
             s.push_str(&mark(tables::model_table(&m.runs)));
             if !m.claims.is_empty() {
                 s.push_str(&mark(tables::claims_table(&m.claims)));
             }
+            s.push_str("<div class=\"sticks\">\n");
+            for (stem, svg, muscle) in sticks {
+                s.push_str(&figure(
+                    &format!("fig-{stem}"),
+                    &format!("Stick figures, {muscle} activated: start posture (grey) and at recoil (black); lateral, frontal and top views."),
+                    svg,
+                ));
+            }
+            s.push_str("</div>\n");
         }
-        s.push_str("<div class=\"sticks\">\n");
-        for (stem, svg, muscle) in sticks {
-            s.push_str(&figure(
-                &format!("fig-{stem}"),
-                &format!("Stick figures, {muscle} activated: start posture (grey) and at recoil (black); lateral, frontal and top views."),
-                svg,
-            ));
-        }
-        s.push_str("</div>\n");
-        s.push_str("<h2 id=\"summary\">7. Summary: the model beside the clinic</h2>\n");
         if let Some(sum) = &r.summary {
+            heading(&mut s, "summary", "Summary: the model beside the clinic");
             for t in tables::summary_tables(sum) {
                 s.push_str(&mark(t));
             }
         }
         if let Some(beside) = self.sensitivity {
-            s.push_str("<h2 id=\"sensitivity\">8. How sure is the model?</h2>\n");
+            heading(&mut s, "sensitivity", "How sure is the model?");
             let _ = writeln!(
                 s,
                 "<p>The model's values and verdicts above under the choices the paper leaves open \

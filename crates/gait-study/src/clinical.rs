@@ -171,11 +171,13 @@ impl ClinicalData {
         )?)
     }
 
-    /// The curves of `config` (with its paired designs, if any); both groups must
-    /// have legs.
+    /// The curves of `config` (with its paired designs, if any); both groups compared
+    /// must have legs.
     pub fn curves(&self, config: &CurvesConfig) -> Result<CurvesReport> {
-        self.require_group(&config.group_a)?;
-        self.require_group(&config.group_b)?;
+        if config.between_groups {
+            self.require_group(&config.group_a)?;
+            self.require_group(&config.group_b)?;
+        }
         Ok(analysis::curves_with_legs(
             &self.cohort,
             &self.kinematics,

@@ -57,7 +57,7 @@ pub struct CurvesOptions {
     pub seed: u64,
     /// The variables (default: the paper's six).
     pub variables: Vec<String>,
-    /// The two groups a, b (default: the study's first two).
+    /// The two groups a, b (default: the pairs the study compares, `Study::curve_pairs`).
     pub groups: Vec<String>,
     /// The condition of the legs compared (default: the study's first, if any).
     pub condition: Option<String>,
@@ -115,13 +115,86 @@ fn value_error(
 }
 
 impl CurvesOptions {
-    /// The comparison these settings ask of `study`, with the study's paired designs
-    /// (by condition, by visit, left–right): one SPM{t} of a − b per design.
+    /// The comparison these settings ask of `study`: the first of
+    /// [`CurvesOptions::configs`] (the pair of groups `groups` names, else the study's
+    /// first, with the study's paired designs); an error when the study compares
+    /// nothing over the cycle.
     pub fn config(
         &self,
         study: &Study,
         naming: Naming,
     ) -> Result<CurvesConfig, CurvesOptionsError> {
+        let mut all = self.configs(study, naming)?;
+        if all.is_empty() {
+            return Err(CurvesOptionsError::Conflict(format!(
+                "the study `{}` compares nothing over the gait cycle (no unpaired comparison \
+                 of two groups, no paired design): give two groups with {}",
+                study.name(),
+                naming.name("groups", "A,B")
+            )));
+        }
+        Ok(all.remove(0))
+    }
+
+    /// Every comparison over the cycle these settings ask of `study` (none when it
+    /// asks none and `groups` names none): one per pair of groups ([`Study::curve_pairs`], or the pair `groups` names),
+    /// the study's paired designs (by condition, by visit, left–right; one SPM{t} of
+    /// a − b per design) on the first; a study with paired designs only gives one
+    /// comparison of those designs alone (`between_groups` false).
+    pub fn configs(
+        &self,
+        study: &Study,
+        naming: Naming,
+    ) -> Result<Vec<CurvesConfig>, CurvesOptionsError> {
+        let pairs = if self.groups.is_empty() {
+            study.curve_pairs()
+        } else {
+            match groups(&self.groups, 2, study, naming)?.as_slice() {
+                [a, b] => vec![(a.clone(), b.clone())],
+                _ => {
+                    return Err(StudyError::Setting {
+                        setting: naming.name("groups", &self.groups.join(",")),
+                        reason: "give two groups, a,b".into(),
+                    }
+                    .into())
+                }
+            }
+        };
+        let base = self.base(study, naming)?;
+        let designs = CurveDesignSpec::from_paired(&study.analysis_config().paired);
+        if pairs.is_empty() {
+            if designs.is_empty() {
+                return Ok(Vec::new());
+            }
+            if self.regress_on.is_some() {
+                return Err(CurvesOptionsError::Conflict(format!(
+                    "{} regresses the curves of two compared groups; the study `{}` compares \
+                     no groups: give two with {}",
+                    switch(naming, "regress_on"),
+                    study.name(),
+                    naming.name("groups", "A,B")
+                )));
+            }
+            return Ok(vec![CurvesConfig {
+                between_groups: false,
+                designs,
+                ..base
+            }]);
+        }
+        Ok(pairs
+            .into_iter()
+            .enumerate()
+            .map(|(i, (a, b))| CurvesConfig {
+                group_a: a,
+                group_b: b,
+                designs: if i == 0 { designs.clone() } else { Vec::new() },
+                ..base.clone()
+            })
+            .collect())
+    }
+
+    /// Every setting but the groups and the designs.
+    fn base(&self, study: &Study, naming: Naming) -> Result<CurvesConfig, CurvesOptionsError> {
         let bad = |setting: &str, value: &str, reason: String| StudyError::Setting {
             setting: naming.name(setting, value),
             reason,
@@ -137,13 +210,6 @@ impl CurvesOptions {
                 })
                 .collect::<Result<_, _>>()?;
         }
-        let g = groups(&self.groups, 2, study, naming)?;
-        if g.len() != 2 {
-            let joined = self.groups.join(",");
-            return Err(bad("groups", &joined, "give two groups, a,b".into()).into());
-        }
-        c.group_a = g[0].clone();
-        c.group_b = g[1].clone();
         c.alpha = Alpha::new(self.alpha).map_err(|e| value_error(switch(naming, "alpha"), e))?;
         c.variance = if self.welch {
             Variance::Welch
@@ -199,7 +265,6 @@ impl CurvesOptions {
             }
             c.regress_on = Some(regress_on(spec, naming)?);
         }
-        c.designs = CurveDesignSpec::from_paired(&study.analysis_config().paired);
         Ok(c)
     }
 }
@@ -274,8 +339,33 @@ mod tests {
             (c.group_a, c.group_b),
             (groups[0].clone(), groups[1].clone())
         );
+        assert!(c.between_groups && c.designs.is_empty());
         assert_eq!(c.alpha, Alpha::new(0.05).unwrap());
         let (p, w) = regress_on("ankle_plantarflexion@stance", Naming::Flags).unwrap();
         assert_eq!((p, w.name()), (Parameter::AnklePlantarflexion, "stance"));
+    }
+
+    #[test]
+    fn a_one_group_paired_study_compares_its_pairs_only() {
+        let study = Study::from_toml_str(
+            "name = \"one\"\nconditions = [\"barefoot\", \"afo\"]\n[[groups]]\nname = \"all\"\ncolumn = \"involved\"\nvalues = [\"true\"]\n[criteria]\npreset = \"none\"\n[[comparisons]]\ndesign = \"paired\"\nby = \"condition\"\na = \"barefoot\"\nb = \"afo\"\nparameters = [\"knee_flexion@stance\"]\n",
+            None,
+        )
+        .unwrap();
+        let all = CurvesOptions::default()
+            .configs(&study, Naming::Flags)
+            .unwrap();
+        assert_eq!(all.len(), 1);
+        assert!(!all[0].between_groups);
+        assert_eq!(all[0].designs.len(), 1);
+        assert_eq!(all[0].designs[0].group, "all");
+        // Asking for a regression on groups the study does not compare is an error.
+        let e = CurvesOptions {
+            regress_on: Some("ankle_plantarflexion@stance".into()),
+            ..CurvesOptions::default()
+        }
+        .config(&study, Naming::Flags)
+        .unwrap_err();
+        assert!(e.to_string().starts_with("--regress-on regresses"), "{e}");
     }
 }

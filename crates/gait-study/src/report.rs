@@ -96,8 +96,9 @@ pub struct StudyReport {
     pub data: DataNote,
     /// The study's analysis.
     pub analysis: AnalysisReport,
-    /// The curves of the first two groups (null when the study has fewer).
-    pub curves: Option<CurvesReport>,
+    /// The curves the study asks: one comparison per pair of groups it compares, the
+    /// study's paired designs on the first (empty when none was asked).
+    pub curves: Vec<CurvesReport>,
     /// The model's runs and claims (null without a model run).
     pub model: Option<ModelSection>,
     /// The model beside the clinic (null without a model run).
@@ -105,17 +106,21 @@ pub struct StudyReport {
 }
 
 impl StudyReport {
-    /// Analysis, curves of the first two groups (when the study has two), and, given
-    /// the model's runs, the claims and the summary.
+    /// Analysis, the curves of each of `curves` (`CurvesOptions::configs`: what the
+    /// study asks over the cycle), and, given the model's runs, the claims and the
+    /// summary.
     pub fn build(
         study: &Study,
         clinic: &ClinicalData,
         data: DataNote,
-        curves: Option<&CurvesConfig>,
+        curves: &[CurvesConfig],
         model: Option<ModelSection>,
     ) -> Result<StudyReport> {
         let analysis = clinic.analyze(study)?;
-        let curves = curves.map(|c| clinic.curves(c)).transpose()?;
+        let curves = curves
+            .iter()
+            .map(|c| clinic.curves(c))
+            .collect::<Result<Vec<_>>>()?;
         let summary = match &model {
             Some(m) => Some(summary::assemble(
                 study,
@@ -144,7 +149,7 @@ impl StudyReport {
         study: &Study,
         clinic: &ClinicalData,
         data: DataNote,
-        curves: Option<&CurvesConfig>,
+        curves: &[CurvesConfig],
         model: &Model,
         set: &PostureSet,
         runs: Vec<RunResult>,
@@ -177,10 +182,14 @@ impl StudyReport {
     pub fn tables(&self) -> Vec<Table> {
         let mut out = tables::cohort_tables(&self.analysis.cohort);
         out.extend(tables::analysis_tables(&self.analysis));
-        if let Some(c) = &self.curves {
-            out.push(tables::curves_table(c));
+        for c in &self.curves {
+            if c.group_a.is_some() {
+                out.push(tables::curves_table(c));
+            }
             out.extend(tables::curve_designs_tables(c));
-            out.push(tables::toe_off_table(c));
+            if c.group_a.is_some() {
+                out.push(tables::toe_off_table(c));
+            }
         }
         if let Some(m) = &self.model {
             out.push(tables::model_table(&m.runs));

@@ -62,6 +62,7 @@ pub struct Study {
     conditions: Vec<String>,
     config: AnalysisConfig,
     spearman_p: SpearmanP,
+    model: bool,
 }
 
 // ---------------------------------------------------------------------------------
@@ -86,6 +87,9 @@ struct StudyFile {
     correlations: Vec<CorrelationFile>,
     #[serde(default)]
     comparisons: Vec<ComparisonFile>,
+    /// The triceps model's sections in the report (runs, claims, summary).
+    #[serde(default)]
+    model: bool,
 }
 
 #[derive(Debug, Deserialize)]
@@ -291,12 +295,36 @@ impl Study {
         &mut self.config
     }
 
-    /// The two groups a curve comparison or figure sets side by side: the first two.
+    /// The two groups a figure sets side by side when nothing else says: the first two.
     pub fn curve_groups(&self) -> Option<(String, String)> {
         match self.group_names().as_slice() {
             [a, b, ..] => Some((a.clone(), b.clone())),
             _ => None,
         }
+    }
+
+    /// The pairs of groups the study compares over the gait cycle: the distinct
+    /// (a, b) of its unpaired comparisons, in their order. A study that asks no
+    /// comparison at all (neither unpaired nor paired) compares its first two groups,
+    /// when it has two; a study with only paired designs compares none.
+    pub fn curve_pairs(&self) -> Vec<(String, String)> {
+        let mut out: Vec<(String, String)> = Vec::new();
+        for c in &self.config.comparisons {
+            let pair = (c.group_a.clone(), c.group_b.clone());
+            if !out.contains(&pair) {
+                out.push(pair);
+            }
+        }
+        if out.is_empty() && self.config.paired.is_empty() {
+            out.extend(self.curve_groups());
+        }
+        out
+    }
+
+    /// Whether the study asks for the triceps model's sections (`model = true`): its
+    /// runs, the paper's claims and the summary beside the clinic.
+    pub fn includes_model(&self) -> bool {
+        self.model
     }
 }
 
@@ -708,6 +736,7 @@ fn build(file: StudyFile, path: Option<&Path>) -> Result<Study> {
         conditions,
         config,
         spearman_p,
+        model: file.model,
     })
 }
 
@@ -730,6 +759,7 @@ mod tests {
         assert_eq!(built_in.spearman_p(), read.spearman_p());
         assert_eq!(built_in.analysis_config(), read.analysis_config());
         assert_eq!(built_in.data(), None);
+        assert!(built_in.includes_model() && read.includes_model());
         assert_eq!(built_in.path(), None);
         // Its groups follow the diagnosis criterion, which admits exactly the file's
         // two groups, each one diagnosis.

@@ -13,15 +13,15 @@
 //! the plotted curve (a flipped variable flips t and its clusters' signs, not their
 //! extent or p). Tables and JSON stay in the paper's signs.
 
-use gait_study::p_value::{format_p, PStyle};
-use gaitstats::analysis::{CurvesReport, VariableCurves};
+use gaitstats::analysis::{CurvesReport, DesignCurves, VariableCurves};
 use gaitstats::normative::NormativeSet;
-use gaitstats::stats::spm::SpmRecord;
 use gaitstats::stats::Variance;
 use gaitstats::Parameter;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
+use super::spm_strip::{draw_spm, not_computable_lines};
+pub use super::spm_strip::{warning_lines, SpmStrip, SPM_COLOUR, WARNING_COLOUR};
 use super::{font, group_colour, DrawResult, Figure, NORMAL_COLOUR, SIGNIFICANCE_COLOUR};
 
 /// The sign convention a curve figure is drawn in.
@@ -51,82 +51,6 @@ impl Signs {
             Signs::Pig => "Plug-in Gait signs",
             Signs::Paper => "the paper's signs",
         }
-    }
-}
-
-/// The SPM{t} curve, its thresholds and clusters (a colour no group uses).
-pub const SPM_COLOUR: RGBColor = RGBColor(110, 60, 150);
-
-/// The SPM{t} strip beneath a panel's curves.
-#[derive(Debug, Clone)]
-pub struct SpmStrip {
-    /// t at every sample.
-    pub t: Vec<f64>,
-    /// Critical threshold t*.
-    pub threshold: f64,
-    /// Whether the inference is two-tailed (thresholds at ±t*).
-    pub two_tailed: bool,
-    /// +1, or −1 when the curve is drawn flipped (t is then −t, and a one-tailed
-    /// threshold lies at −t*).
-    pub tail_sign: f64,
-    /// `RFT` or `N permutations`.
-    pub inference: String,
-    /// (start, end, p, sign) per cluster, % of cycle.
-    pub clusters: Vec<(f64, f64, f64, i8)>,
-}
-
-impl SpmStrip {
-    /// The strip of a computable SPM record (`None` when it is not computable).
-    /// `factor` (±1) flips t and the clusters' signs for a variable drawn flipped.
-    pub fn from_record(rec: &SpmRecord, factor: f64) -> Option<SpmStrip> {
-        Some(SpmStrip {
-            t: rec.t.as_ref()?.iter().map(|t| factor * t).collect(),
-            threshold: rec.threshold?,
-            two_tailed: rec.two_tailed,
-            tail_sign: factor,
-            inference: match (rec.permutations, rec.exhaustive) {
-                (Some(n), Some(true)) => format!("all {n} permutations"),
-                (Some(n), _) => format!("{n} permutations"),
-                _ => "RFT".to_owned(),
-            },
-            clusters: rec
-                .clusters
-                .iter()
-                .map(|c| {
-                    let sign = if factor < 0.0 { -c.sign } else { c.sign };
-                    (c.start_pct, c.end_pct, c.p, sign)
-                })
-                .collect(),
-        })
-    }
-
-    /// The text printed in the strip: t*, the inference and each cluster with p.
-    pub fn text(&self) -> String {
-        let head = format!(
-            "SPM{{t}} {}t* = {:.2} ({})",
-            match (self.two_tailed, self.tail_sign < 0.0) {
-                (true, _) => "±",
-                (false, true) => "−",
-                (false, false) => "",
-            },
-            self.threshold,
-            self.inference
-        );
-        if self.clusters.is_empty() {
-            return format!("{head}: no cluster");
-        }
-        let parts: Vec<String> = self
-            .clusters
-            .iter()
-            .map(|(s, e, p, _)| {
-                if *p < 1e-15 {
-                    format!("{s:.0}–{e:.0} % p < 1e-15")
-                } else {
-                    format!("{s:.0}–{e:.0} % p = {}", format_p(*p, PStyle::Scientific))
-                }
-            })
-            .collect();
-        format!("{head}: {}", parts.join(", "))
     }
 }
 
@@ -240,6 +164,9 @@ pub struct CurvePanel {
     pub normal: Option<NormalBand>,
     /// The SPM{t} drawn beneath the curves (none with method pointwise).
     pub spm: Option<SpmStrip>,
+    /// Where an SPM{t} was asked but is not computable: why, in words (drawn in the
+    /// strip's place; empty otherwise).
+    pub spm_note: Vec<String>,
     /// The orientation drawn (the means, the band and t are already in it).
     pub signs: Signs,
 }
@@ -267,23 +194,27 @@ impl CurvePanel {
                 .find(|t| t.group == g)
                 .and_then(|t| t.stats.mean)
         };
+        let (a, b) = (
+            report.group_a.clone().unwrap_or_default(),
+            report.group_b.clone().unwrap_or_default(),
+        );
         CurvePanel {
             parameter: variable.variable,
             pct: rec.iter().map(|r| r.pct).collect(),
             groups: vec![
                 GroupSeries {
-                    group: report.group_a.clone(),
+                    toe_off_pct: toe(&a),
+                    group: a,
                     n: variable.n_a,
                     mean: rec.iter().map(|r| flip(r.mean_a)).collect(),
                     sem: rec.iter().map(|r| r.sem_a).collect(),
-                    toe_off_pct: toe(&report.group_a),
                 },
                 GroupSeries {
-                    group: report.group_b.clone(),
+                    toe_off_pct: toe(&b),
+                    group: b,
                     n: variable.n_b,
                     mean: rec.iter().map(|r| flip(r.mean_b)).collect(),
                     sem: rec.iter().map(|r| r.sem_b).collect(),
-                    toe_off_pct: toe(&report.group_b),
                 },
             ],
             stretches: variable
@@ -301,8 +232,65 @@ impl CurvePanel {
                 .spm
                 .as_ref()
                 .and_then(|r| SpmStrip::from_record(r, f)),
+            spm_note: variable
+                .spm
+                .as_ref()
+                .filter(|r| r.t.is_none())
+                .map(not_computable_lines)
+                .unwrap_or_default(),
             signs,
         }
+    }
+
+    /// The panel of one paired design's variable: both members' curves (the two
+    /// conditions, visits or legs; mean ± SEM over the pairs) and the SPM{t} of the
+    /// pairs' differences beneath; no pointwise bar (the paired curves have none).
+    pub fn from_design(d: &DesignCurves, normal: Option<NormalBand>, signs: Signs) -> CurvePanel {
+        let f = signs.factor(d.variable);
+        let flip = |v: &[Option<f64>]| v.iter().map(|x| x.map(|x| f * x)).collect();
+        let normal = normal.map(|n| NormalBand {
+            mean: n.mean.iter().map(|m| f * m).collect(),
+            ..n
+        });
+        let q = d.mean_a.len();
+        CurvePanel {
+            parameter: d.variable,
+            pct: (0..q)
+                .map(|i| 100.0 * i as f64 / (q.max(2) - 1) as f64)
+                .collect(),
+            groups: vec![
+                GroupSeries {
+                    group: d.a.clone(),
+                    n: d.n_pairs,
+                    mean: flip(&d.mean_a),
+                    sem: d.sem_a.clone(),
+                    toe_off_pct: d.toe_off_a,
+                },
+                GroupSeries {
+                    group: d.b.clone(),
+                    n: d.n_pairs,
+                    mean: flip(&d.mean_b),
+                    sem: d.sem_b.clone(),
+                    toe_off_pct: d.toe_off_b,
+                },
+            ],
+            stretches: Vec::new(),
+            alpha: d.spm.alpha,
+            test: String::new(),
+            normal,
+            spm: SpmStrip::from_record(&d.spm, f),
+            spm_note: if d.spm.t.is_none() {
+                not_computable_lines(&d.spm)
+            } else {
+                Vec::new()
+            },
+            signs,
+        }
+    }
+
+    /// Whether a strip is drawn beneath the curves (an SPM{t}, or why there is none).
+    pub fn has_strip(&self) -> bool {
+        self.spm.is_some() || !self.spm_note.is_empty()
     }
 
     /// The text printed under the panel's bar: where the groups differ.
@@ -358,14 +346,24 @@ impl CurvePanel {
 
     /// Draws the panel on `area`: the curves, and the SPM{t} strip beneath them.
     pub fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
+        if !self.has_strip() {
+            return self.draw_curves(area);
+        }
+        let h = area.dim_in_pixel().1;
+        let (top, bottom) = area.split_vertically(h * 64 / 100);
+        self.draw_curves(&top)?;
         match &self.spm {
-            Some(spm) => {
-                let h = area.dim_in_pixel().1;
-                let (top, bottom) = area.split_vertically(h * 64 / 100);
-                self.draw_curves(&top)?;
-                draw_spm(spm, &bottom)
+            Some(spm) => draw_spm(spm, &bottom),
+            None => {
+                for (i, line) in self.spm_note.iter().enumerate() {
+                    bottom.draw(&Text::new(
+                        line.clone(),
+                        (64, 24 + 20 * i as i32),
+                        font(13.0).color(&WARNING_COLOUR),
+                    ))?;
+                }
+                Ok(())
             }
-            None => self.draw_curves(area),
         }
     }
 
@@ -456,82 +454,15 @@ impl CurvePanel {
                 SIGNIFICANCE_COLOUR.filled(),
             )))?;
         }
-        chart.draw_series(std::iter::once(Text::new(
-            self.stretch_text(),
-            (1.5, y0 + 0.12 * (y1 - y0)),
-            font(12.0),
-        )))?;
+        if !self.test.is_empty() {
+            chart.draw_series(std::iter::once(Text::new(
+                self.stretch_text(),
+                (1.5, y0 + 0.12 * (y1 - y0)),
+                font(12.0),
+            )))?;
+        }
         Ok(())
     }
-}
-
-/// The SPM{t} strip: t over the cycle, ±t* dashed, clusters shaded between t and t*.
-fn draw_spm<DB: DrawingBackend>(spm: &SpmStrip, area: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
-    let n = spm.t.len();
-    let pct = |i: usize| 100.0 * i as f64 / (n - 1).max(1) as f64;
-    let lo = spm.t.iter().copied().fold(-spm.threshold, f64::min);
-    let hi = spm.t.iter().copied().fold(spm.threshold, f64::max);
-    let pad = 0.08 * (hi - lo).max(1.0);
-    // Room above for the strip's text.
-    let (y0, y1) = (lo - pad, hi + pad + 0.22 * (hi - lo).max(1.0));
-    let mut chart = ChartBuilder::on(area)
-        .margin(8)
-        .margin_top(0)
-        .margin_right(18)
-        .x_label_area_size(30)
-        .y_label_area_size(56)
-        .build_cartesian_2d(0f64..100f64, y0..y1)?;
-    chart
-        .configure_mesh()
-        .disable_mesh()
-        .y_desc("SPM{t} (of the plotted curve)")
-        .label_style(font(12.0))
-        .axis_desc_style(font(13.0))
-        .x_labels(6)
-        .y_labels(4)
-        .x_label_formatter(&|v| format!("{v:.0}"))
-        .y_label_formatter(&|v| format!("{v:.0}"))
-        .draw()?;
-    chart.draw_series(std::iter::once(PathElement::new(
-        vec![(0.0, 0.0), (100.0, 0.0)],
-        BLACK.mix(0.3),
-    )))?;
-    for (s, e, _, sign) in &spm.clusters {
-        let u = f64::from(*sign) * spm.threshold;
-        let mut pts = vec![(*s, u)];
-        pts.extend(
-            (0..n)
-                .map(|i| (pct(i), spm.t[i]))
-                .filter(|(x, _)| x > s && x < e),
-        );
-        pts.push((*e, u));
-        chart.draw_series(std::iter::once(Polygon::new(
-            pts,
-            SPM_COLOUR.mix(0.45).filled(),
-        )))?;
-    }
-    let mut levels = vec![spm.tail_sign * spm.threshold];
-    if spm.two_tailed {
-        levels.push(-spm.tail_sign * spm.threshold);
-    }
-    for u in levels {
-        chart.draw_series(DashedLineSeries::new(
-            vec![(0.0, u), (100.0, u)],
-            5,
-            4,
-            RGBColor(200, 30, 30).stroke_width(1),
-        ))?;
-    }
-    chart.draw_series(LineSeries::new(
-        (0..n).map(|i| (pct(i), spm.t[i])),
-        SPM_COLOUR.stroke_width(2),
-    ))?;
-    chart.draw_series(std::iter::once(Text::new(
-        spm.text(),
-        (1.5, y1 - 0.04 * (y1 - y0)),
-        font(12.0),
-    )))?;
-    Ok(())
 }
 
 /// Runs of consecutive samples with mean and SEM both defined.
@@ -563,6 +494,10 @@ fn mean_runs(pct: &[f64], mean: &[Option<f64>]) -> Vec<Vec<(f64, f64)>> {
 /// The figure: panels in a grid (two columns, as the paper's Fig. 3).
 #[derive(Debug, Clone)]
 pub struct CurvesFigure {
+    /// The file stem: `curves`, or `curves-<design>` for a paired design.
+    pub name: String,
+    /// What the curves are: `hemiplegia vs diplegia`, or the design's label.
+    pub title: String,
     /// One panel per variable.
     pub panels: Vec<CurvePanel>,
     /// The normal band's legend (names the normative set in use).
@@ -588,7 +523,13 @@ impl CurvesFigure {
             .iter()
             .map(|v| CurvePanel::from_report(v, report, NormalBand::of(set, v.variable), signs))
             .collect();
+        let title = match (&report.group_a, &report.group_b) {
+            (Some(a), Some(b)) => format!("{a} vs {b}"),
+            _ => String::new(),
+        };
         CurvesFigure {
+            name: "curves".to_owned(),
+            title,
             panels,
             normal_label: normal_label(set),
             signs,
@@ -596,14 +537,47 @@ impl CurvesFigure {
     }
 }
 
+impl CurvesFigure {
+    /// One figure per paired design of the report (by condition, by visit,
+    /// left–right; per group and condition): a panel per variable with both members'
+    /// curves and the SPM{t} of the pairs' differences. `label` names each design
+    /// (`gait_study::tables::design_label`), in the figure's title and its file stem.
+    pub fn from_designs(
+        report: &CurvesReport,
+        set: &NormativeSet,
+        signs: Signs,
+        label: impl Fn(&DesignCurves) -> String,
+    ) -> Vec<CurvesFigure> {
+        let mut out: Vec<CurvesFigure> = Vec::new();
+        for d in report.designs.iter().flatten() {
+            let title = label(d);
+            let panel = CurvePanel::from_design(d, NormalBand::of(set, d.variable), signs);
+            match out.iter_mut().find(|f| f.title == title) {
+                Some(f) => f.panels.push(panel),
+                None => {
+                    let k = out.len() + 1;
+                    out.push(CurvesFigure {
+                        name: format!("curves-design-{k}"),
+                        title,
+                        panels: vec![panel],
+                        normal_label: normal_label(set),
+                        signs,
+                    });
+                }
+            }
+        }
+        out
+    }
+}
+
 impl Figure for CurvesFigure {
     fn name(&self) -> &str {
-        "curves"
+        &self.name
     }
 
     fn size(&self) -> (u32, u32) {
         let rows = self.panels.len().div_ceil(COLUMNS).max(1);
-        let h = if self.panels.iter().any(|p| p.spm.is_some()) {
+        let h = if self.panels.iter().any(CurvePanel::has_strip) {
             PANEL_WITH_SPM
         } else {
             PANEL.1
@@ -618,11 +592,10 @@ impl Figure for CurvesFigure {
             .first()
             .map(|p| p.groups.iter().map(|g| (g.group.clone(), g.n)).collect())
             .unwrap_or_default();
-        let names: Vec<&str> = groups.iter().map(|g| g.0.as_str()).collect();
         head.draw(&Text::new(
             format!(
                 "Gait-cycle curves, {} ({})",
-                names.join(" vs "),
+                self.title,
                 self.signs.heading()
             ),
             (10, 8),
@@ -657,20 +630,27 @@ impl Figure for CurvesFigure {
             ))?;
             entry(format!("{g} (n = {n}) mean ± SEM"), &mut x)?;
         }
+        let pointwise = self.panels.iter().any(|p| !p.test.is_empty());
         head.draw(&PathElement::new(
             vec![(x + 10, y - 8), (x + 10, y + 8)],
             BLACK.stroke_width(1),
         ))?;
         entry("mean toe-off (dashed)".to_owned(), &mut x)?;
-        head.draw(&Rectangle::new(
-            [(x, y - 3), (x + 20, y + 3)],
-            SIGNIFICANCE_COLOUR.filled(),
-        ))?;
-        let alpha = self.panels.first().map(|p| p.alpha).unwrap_or(0.05);
-        entry(format!("uncorrected p < {alpha}"), &mut x)?;
+        if pointwise {
+            head.draw(&Rectangle::new(
+                [(x, y - 3), (x + 20, y + 3)],
+                SIGNIFICANCE_COLOUR.filled(),
+            ))?;
+            let alpha = self.panels.first().map(|p| p.alpha).unwrap_or(0.05);
+            entry(format!("uncorrected p < {alpha}"), &mut x)?;
+        }
         if self.panels.iter().any(|p| p.spm.is_some()) {
-            // On the title's line (the legend's line is full).
-            let (mut x, y) = (560, 16);
+            // On the title's line (the legend's line is full), after the title.
+            let title_w = head
+                .estimate_text_size(&self.title, &font(17.0))
+                .map(|(w, _)| w as i32)
+                .unwrap_or(0);
+            let (mut x, y) = (560.max(title_w + 330), 16);
             head.draw(&PathElement::new(
                 vec![(x, y), (x + 20, y)],
                 SPM_COLOUR.stroke_width(2),

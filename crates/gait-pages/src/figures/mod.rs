@@ -19,6 +19,7 @@ pub mod indices;
 pub mod patient;
 pub mod png;
 pub mod scatter;
+pub mod spm_strip;
 pub mod sticks;
 
 use std::sync::Once;

@@ -1,10 +1,11 @@
-//! Scatter plots of the study's correlations: plantarflexion against pelvic
-//! retraction and against hip internal rotation, per group and window, one leg per
-//! point, with Spearman's ρ, its p and n printed in the panel.
+//! Scatter plots of the study's correlations (in the paper's study plantarflexion
+//! against pelvic retraction and against hip internal rotation), per group,
+//! condition and window, one leg per point, with ρ, its p and n printed in the
+//! panel; the caption names the study's own variables ([`ScatterFigure::caption`]).
 
 use gait_study::p_value::{format_p, PStyle};
 use gait_study::ClinicalData;
-use gaitstats::analysis::AnalysisReport;
+use gaitstats::analysis::{AnalysisReport, CorrMethod};
 use gaitstats::normative::{NormativeTable, DEFAULT_SPEED};
 use gaitstats::{ParamTable, Parameter};
 use plotters::coord::Shift;
@@ -103,6 +104,14 @@ impl ScatterPanel {
     }
 }
 
+/// `Spearman` or `Pearson`, as the figure names a correlation's method.
+fn method_name(method: &CorrMethod) -> String {
+    let mut c = method.name().chars();
+    c.next()
+        .map(|f| f.to_uppercase().collect::<String>() + c.as_str())
+        .unwrap_or_default()
+}
+
 /// The parameter as an axis label (words, not the snake-case name).
 pub fn label(p: Parameter) -> String {
     p.name().replace('_', " ")
@@ -115,6 +124,46 @@ pub struct ScatterFigure {
     pub panels: Vec<ScatterPanel>,
     /// Panels per row.
     pub columns: usize,
+    /// The methods of the correlations drawn (`Spearman`, `Pearson`), in order.
+    pub methods: Vec<String>,
+}
+
+/// `a`, `a and b`, `a, b and c`.
+fn words(items: &[String]) -> String {
+    match items {
+        [] => String::new(),
+        [one] => one.clone(),
+        [init @ .., last] => format!("{} and {last}", init.join(", ")),
+    }
+}
+
+impl ScatterFigure {
+    /// The figure's caption from the study's own correlations: `ankle plantarflexion
+    /// against pelvic retraction and hip internal rotation, …`, one point per leg.
+    pub fn caption(&self) -> String {
+        let mut pairs: Vec<(String, Vec<String>)> = Vec::new();
+        for p in &self.panels {
+            let (x, y) = (label(p.x), label(p.y));
+            match pairs.iter_mut().find(|(px, _)| *px == x) {
+                Some((_, ys)) if !ys.contains(&y) => ys.push(y),
+                Some(_) => {}
+                None => pairs.push((x, vec![y])),
+            }
+        }
+        let what: Vec<String> = pairs
+            .iter()
+            .map(|(x, ys)| format!("{x} against {}", words(ys)))
+            .collect();
+        let mut first = what.join("; ");
+        if let Some(c) = first.get(..1) {
+            first = c.to_uppercase() + &first[1..];
+        }
+        format!(
+            "{first} ({} correlations), one point per leg, per group, condition and window; \
+             ρ, p and n are those of the correlations table.",
+            words(&self.methods)
+        )
+    }
 }
 
 const PANEL: (u32, u32) = (380, 330);
@@ -176,9 +225,17 @@ impl ScatterFigure {
             })
             .collect();
         let per_group = panels.len() / groups.len().max(1);
+        let mut methods: Vec<String> = Vec::new();
+        for c in &report.correlations {
+            let m = method_name(&c.method);
+            if !methods.contains(&m) {
+                methods.push(m);
+            }
+        }
         ScatterFigure {
             panels,
             columns: per_group.clamp(1, 4),
+            methods,
         }
     }
 }
@@ -197,7 +254,10 @@ impl Figure for ScatterFigure {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
         let (head, body) = root.split_vertically(36);
         head.draw(&Text::new(
-            "Spearman correlations, one point per leg (the paper's signs)",
+            format!(
+                "{} correlations, one point per leg (the paper's signs)",
+                words(&self.methods)
+            ),
             (10, 8),
             font(17.0),
         ))?;

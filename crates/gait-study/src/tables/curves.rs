@@ -47,11 +47,12 @@ fn test_name(v: gaitstats::stats::Variance) -> &'static str {
 /// p, and the uncorrected pointwise stretches).
 pub fn curves_table(r: &CurvesReport) -> Table {
     let spm = r.method != CurveMethod::Pointwise;
+    let (group_a, group_b) = groups(r);
     let title = if spm {
         format!(
             "Where {} and {} differ over the gait cycle: SPM{{t}} clusters ({}, alpha {}, {}) and, uncorrected, the pointwise {} t-tests with p < {}",
-            r.group_a,
-            r.group_b,
+            group_a,
+            group_b,
             spm_method_label(r.method, r.test),
             r.alpha,
             if r.two_tailed { "two-tailed" } else { "one-tailed" },
@@ -61,8 +62,8 @@ pub fn curves_table(r: &CurvesReport) -> Table {
     } else {
         format!(
             "Where {} and {} differ over the gait cycle (pointwise {} t-tests, p < {}, uncorrected)",
-            r.group_a,
-            r.group_b,
+            group_a,
+            group_b,
             test_name(r.test),
             r.alpha
         )
@@ -98,14 +99,15 @@ pub fn curves_table(r: &CurvesReport) -> Table {
                     )
                 })
                 .collect();
-            row.push(
-                if clusters.is_empty() {
-                    rec.reason.clone().unwrap_or_else(|| "none".into())
-                } else {
-                    clusters.join(", ")
-                }
-                .into(),
-            );
+            let mut text = if clusters.is_empty() {
+                rec.reason.clone().unwrap_or_else(|| "none".into())
+            } else {
+                clusters.join(", ")
+            };
+            if let Some(w) = warning_text(rec) {
+                text = format!("{text} — {w}");
+            }
+            row.push(text.into());
         } else if spm {
             row.push("".into());
         }
@@ -120,6 +122,21 @@ pub fn curves_table(r: &CurvesReport) -> Table {
         t.push(row);
     }
     t
+}
+
+/// The compared groups' names (empty when the groups are not compared).
+fn groups(r: &CurvesReport) -> (&str, &str) {
+    (
+        r.group_a.as_deref().unwrap_or_default(),
+        r.group_b.as_deref().unwrap_or_default(),
+    )
+}
+
+/// An SPM record's warning as a table's note: `WARNING: <reason>. What to do: …`.
+pub fn warning_text(rec: &SpmRecord) -> Option<String> {
+    rec.warning
+        .as_ref()
+        .map(|w| format!("WARNING: {}. What to do: {}.", w.reason, w.what_to_do))
 }
 
 /// `random field theory` and the like.
@@ -172,16 +189,18 @@ fn push_spm_rows(t: &mut Table, label: &str, rec: &SpmRecord) {
             inference.clone().into(),
         ]
     };
+    let warning = warning_text(rec);
     if rec.clusters.is_empty() {
         let mut row = head();
         row.extend([Cell::num(None, 1), Cell::num(None, 1), Cell::num(None, 1)]);
         row.extend(["".into(), Cell::p(None)]);
-        row.push(
-            rec.reason
-                .clone()
-                .unwrap_or_else(|| "no cluster: |t| stays below t* over the whole cycle".into())
-                .into(),
-        );
+        // The warning restates a zero-variance reason with what to do: it stands alone.
+        let note = match (&warning, &rec.reason) {
+            (Some(w), _) => w.clone(),
+            (None, Some(r)) => r.clone(),
+            (None, None) => "no cluster: |t| stays below t* over the whole cycle".into(),
+        };
+        row.push(note.into());
         t.push(row);
     }
     for c in &rec.clusters {
@@ -192,14 +211,14 @@ fn push_spm_rows(t: &mut Table, label: &str, rec: &SpmRecord) {
             Cell::num(Some(c.extent_pct), 1),
             if c.sign > 0 { "+" } else { "−" }.into(),
             Cell::p(Some(c.p)),
-            "".into(),
+            warning.clone().unwrap_or_default().into(),
         ]);
         t.push(row);
     }
 }
 
 /// A paired curve design as a label: `paired by condition, hemiplegia: barefoot − afo`.
-fn design_label(d: &gaitstats::analysis::DesignCurves) -> String {
+pub fn design_label(d: &gaitstats::analysis::DesignCurves) -> String {
     let kind = match d.by {
         "left_right" => "left–right".to_owned(),
         by => format!("paired by {by}"),
@@ -287,7 +306,12 @@ pub fn curve_designs_tables(r: &CurvesReport) -> Vec<Table> {
 /// Toe-off, the SPM{t} clusters (and regressions, and the study's paired designs),
 /// the uncorrected stretches, then one table per variable with every sample.
 pub fn curves_tables(r: &CurvesReport) -> Vec<Table> {
-    let (a, b) = (&r.group_a, &r.group_b);
+    let (a, b) = groups(r);
+    if r.group_a.is_none() {
+        let mut out = curve_designs_tables(r);
+        out.extend(skipped_table(&r.skipped));
+        return out;
+    }
     let mut spm_tables = Vec::new();
     if r.method != CurveMethod::Pointwise {
         let mut spm = spm_table(

@@ -82,6 +82,8 @@ pub use analysis::{
     skipped_table,
 };
 pub use cohort::cohort_tables;
-pub use curves::{curve_designs_tables, curves_table, curves_tables, toe_off_table};
+pub use curves::{
+    curve_designs_tables, curves_table, curves_tables, design_label, toe_off_table, warning_text,
+};
 pub use model::{claims_table, model_table, runs_table, ANGLE_LABELS};
 pub use summary::summary_tables;

@@ -12,6 +12,7 @@ pub mod legs;
 pub mod options;
 pub mod params;
 pub mod patient;
+pub mod pdf;
 pub mod plot;
 pub mod report;
 pub mod sensitivity;

@@ -11,10 +11,10 @@
 //! headless Chromium (the HTML page is written first); 2 usage.
 
 use std::fmt;
-use std::path::{Path, PathBuf};
-use std::process::{Command, ExitCode};
+use std::path::PathBuf;
+use std::process::ExitCode;
 
-use anyhow::{bail, Context};
+use anyhow::Context;
 use clap::Args;
 use gait_pages::patient::Inputs;
 use gait_study::patient::{PatientError, PatientPage, PatientPageRequest};
@@ -72,7 +72,7 @@ pub fn run(args: &PatientArgs) -> anyhow::Result<ExitCode> {
     println!("{}", args.out.display());
     if args.pdf {
         let pdf = args.out.with_extension("pdf");
-        print_pdf(&args.out, &pdf)?;
+        super::pdf::print_pdf(&args.out, &pdf)?;
         println!("{}", pdf.display());
     }
     Ok(ExitCode::SUCCESS)
@@ -111,67 +111,4 @@ fn flagged(error: PatientError) -> anyhow::Error {
         _ => return error.into(),
     };
     Flagged { flag, error }.into()
-}
-
-/// Headless Chromium: the CHROMIUM variable, or `chromium` / `chromium-browser` on PATH.
-fn find_chromium() -> Option<PathBuf> {
-    if let Some(p) = std::env::var_os("CHROMIUM") {
-        return Some(PathBuf::from(p));
-    }
-    let path = std::env::var_os("PATH")?;
-    ["chromium", "chromium-browser"].iter().find_map(|name| {
-        std::env::split_paths(&path)
-            .map(|d| d.join(name))
-            .find(|p| p.is_file())
-    })
-}
-
-/// Prints the page to `pdf` (A4, the page's own print stylesheet).
-fn print_pdf(html: &Path, pdf: &Path) -> anyhow::Result<()> {
-    let Some(chromium) = find_chromium() else {
-        bail!(
-            "--pdf: headless Chromium was not found (install Debian's `chromium`, or set \
-             CHROMIUM to its path); the HTML page {} was written",
-            html.display()
-        );
-    };
-    let abs = std::fs::canonicalize(html).with_context(|| format!("{}", html.display()))?;
-    let profile = profile_dir(pdf)?;
-    let out = Command::new(&chromium)
-        .args([
-            "--headless",
-            "--no-sandbox",
-            "--disable-gpu",
-            "--no-first-run",
-            "--disable-background-networking",
-            "--disable-extensions",
-            "--no-pdf-header-footer",
-        ])
-        .arg(format!("--user-data-dir={}", profile.display()))
-        .arg(format!("--print-to-pdf={}", pdf.display()))
-        .arg(format!("file://{}", abs.display()))
-        .output()
-        .with_context(|| format!("--pdf: running {}", chromium.display()));
-    let _ = std::fs::remove_dir_all(&profile);
-    let out = out?;
-    if !out.status.success() || !pdf.is_file() {
-        bail!(
-            "--pdf: {} could not print {}: {}",
-            chromium.display(),
-            html.display(),
-            String::from_utf8_lossy(&out.stderr).trim()
-        );
-    }
-    Ok(())
-}
-
-/// A fresh Chromium profile directory beside the PDF.
-fn profile_dir(pdf: &Path) -> anyhow::Result<PathBuf> {
-    let dir = pdf
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."))
-        .join(format!(".gaitkit-chromium-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
-    Ok(dir)
 }

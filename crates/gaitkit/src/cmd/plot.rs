@@ -15,8 +15,9 @@ use gait_pages::figures::flow::FlowFigure;
 use gait_pages::figures::scatter::ScatterFigure;
 use gait_pages::figures::sticks::SticksFigure;
 use gait_pages::figures::{self, Figure, ImageFormat};
-use gaitstats::analysis::{CurveMethod, CurvesConfig, CurvesReport};
-use gaitstats::stats::Alpha;
+use gait_study::{CurvesOptions, Naming};
+use gaitstats::analysis::CurvesConfig;
+use gaitstats::normative::NormativeSet;
 use indicatif::ProgressBar;
 use triceps_sim::{Model, Muscle, Parameters, PostureLibrary, PostureSet, RunResult};
 
@@ -75,9 +76,7 @@ pub fn run(args: &PlotArgs) -> anyhow::Result<ExitCode> {
         } => {
             let set = normative.resolve()?;
             let loaded = input.load()?;
-            let report = curves_report(&loaded, alpha(stats.alpha)?, stats.method)?;
-            let fig = CurvesFigure::from_report(&report, &set, stats.signs.signs());
-            write_all(&[fig], out)?
+            write_all(&curves_figures(&loaded, stats, &set)?, out)?
         }
         PlotFigure::Scatter { input, out } => {
             let loaded = input.load()?;
@@ -128,42 +127,52 @@ pub fn write_all<F: Figure>(figs: &[F], out: &OutArgs) -> anyhow::Result<Vec<Pat
     Ok(written)
 }
 
-/// The curve comparison of the study's first two groups (in its first condition,
-/// if it has conditions) at level `alpha`; both groups must have legs.
-pub fn curves_config(
-    loaded: &Loaded,
-    alpha: Alpha,
-    method: CurveMethod,
-) -> anyhow::Result<CurvesConfig> {
-    let Some((a, b)) = loaded.study.curve_groups() else {
-        anyhow::bail!(
-            "study `{}` has fewer than two groups: the curves compare two",
-            loaded.study.name()
-        );
-    };
-    Ok(CurvesConfig {
-        alpha,
-        group_a: a,
-        group_b: b,
-        condition: loaded.study.conditions().first().cloned(),
+/// The curve comparisons the study asks (`CurvesOptions::configs`: one per pair of
+/// groups it compares, its paired designs on the first) at the flags' α and method,
+/// in the study's unit and first condition.
+pub fn curves_configs(loaded: &Loaded, stats: &StatsArgs) -> anyhow::Result<Vec<CurvesConfig>> {
+    alpha(stats.alpha)?;
+    let options = CurvesOptions {
+        alpha: stats.alpha,
+        method: stats.method,
         unit: loaded.study.analysis_config().unit,
-        method,
-        ..CurvesConfig::default()
-    })
+        ..CurvesOptions::default()
+    };
+    Ok(options.configs(&loaded.study, Naming::Flags)?)
 }
 
-/// The library's curve comparison of the loaded cohort at level `alpha`: the
-/// uncorrected t-test at each sample and the SPM{t} inferred by `method`.
-fn curves_report(
+/// Per comparison the groups' curves (`curves.svg`, `curves-2.svg`, …) and one
+/// figure per paired design (`curves-design-K.svg`).
+fn curves_figures(
     loaded: &Loaded,
-    alpha: Alpha,
-    method: CurveMethod,
-) -> anyhow::Result<CurvesReport> {
-    let config = curves_config(loaded, alpha, method)?;
-    loaded
-        .clinic
-        .curves(&config)
-        .context("comparing the curves")
+    stats: &StatsArgs,
+    set: &NormativeSet,
+) -> anyhow::Result<Vec<CurvesFigure>> {
+    let configs = curves_configs(loaded, stats)?;
+    if configs.is_empty() {
+        anyhow::bail!(
+            "the study `{}` compares nothing over the gait cycle (no unpaired comparison, no paired design)",
+            loaded.study.name()
+        );
+    }
+    let signs = stats.signs.signs();
+    let mut out = Vec::new();
+    for (i, config) in configs.iter().enumerate() {
+        let report = loaded
+            .clinic
+            .curves(config)
+            .context("comparing the curves")?;
+        if report.group_a.is_some() {
+            let mut fig = CurvesFigure::from_report(&report, set, signs);
+            if i > 0 {
+                fig.name = format!("curves-{}", i + 1);
+            }
+            out.push(fig);
+        }
+        let label = gait_study::tables::design_label;
+        out.extend(CurvesFigure::from_designs(&report, set, signs, label));
+    }
+    Ok(out)
 }
 
 /// How many runs [`model_runs`] makes (progress steps).

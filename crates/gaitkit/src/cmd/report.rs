@@ -1,8 +1,10 @@
-//! `gaitkit report [--study S] [--legs L --kinematics K] [--out report.html]`: one
-//! self-contained HTML file (figures as inline SVG, no script, no network access
-//! needed to view it) with the cohort flow, descriptives, correlations, comparisons
-//! (every design of the study), curves, the model's table, its claims and the
-//! summary (model beside clinic), written by `gait_pages::report::ReportPage`.
+//! `gaitkit report [--study S] [--legs L --kinematics K] [--out report.html] [--pdf]`:
+//! one self-contained HTML file (figures as inline SVG, no script, no network access
+//! needed to view it) with what the study asks: the cohort flow, descriptives,
+//! correlations with their scatter plots, comparisons (every design of the study),
+//! the curves of each design over the cycle, and — when the study asks for the model
+//! (`model = true`) — the model's table, its claims and the summary (model beside
+//! clinic), written by `gait_pages::report::ReportPage`; `--pdf` prints it.
 //!
 //! Without inputs it runs on the shipped synthetic sample (`data/sample/`) and the
 //! paper's study, and says so. A progress bar shows on a terminal's stderr, never on
@@ -16,7 +18,7 @@ use clap::Args;
 use gait_pages::report::{ReportPage, SensitivitySection};
 use gait_study::StudyReport;
 
-use super::args::{alpha, progress, ModelArgs, StatsArgs};
+use super::args::{progress, ModelArgs, StatsArgs};
 use super::input::{NormativeArgs, StudyInput};
 use super::plot;
 
@@ -37,31 +39,47 @@ pub struct ReportArgs {
     /// the summary's model values and verdicts, and a figure of the indices.
     #[arg(long, value_name = "FILE")]
     pub sensitivity: Option<PathBuf>,
+    /// Also print the report to PDF (the --out path with .pdf) through headless
+    /// Chromium (`chromium` on PATH, or the CHROMIUM variable).
+    #[arg(long)]
+    pub pdf: bool,
 }
 
 pub fn run(args: &ReportArgs) -> anyhow::Result<ExitCode> {
     let normal = args.normative.resolve()?;
-    let alpha = alpha(args.stats.alpha)?;
-    // Load, analysis and curves, summary, figures, writing; the model runs add theirs.
-    let bar = progress(5 + plot::model_run_count(&args.model)?);
-    bar.set_message("reading the cohort");
     let loaded = args.input.load()?;
-    bar.inc(1);
-    let mut curves_config = plot::curves_config(&loaded, alpha, args.stats.method)?;
-    // The study's paired designs over the cycle: one SPM{t} of a − b per design.
-    curves_config.designs =
-        gaitstats::analysis::CurveDesignSpec::from_paired(&loaded.study.analysis_config().paired);
-    let (model, runs) = plot::model_runs(&args.model, &bar)?;
+    // The model's sections only when the study asks for them (`model = true`).
+    let with_model = loaded.study.includes_model();
+    if args.sensitivity.is_some() && !with_model {
+        anyhow::bail!(
+            "--sensitivity: the study `{}` does not ask for the model (model = true), so the \
+             report has no summary to put it beside",
+            loaded.study.name()
+        );
+    }
+    let runs_count = if with_model {
+        plot::model_run_count(&args.model)?
+    } else {
+        0
+    };
+    // Analysis and curves, summary, figures, writing; the model runs add theirs.
+    let bar = progress(4 + runs_count);
+    let curves = plot::curves_configs(&loaded, &args.stats)?;
+    let (model, runs) = if with_model {
+        let (m, r) = plot::model_runs(&args.model, &bar)?;
+        (Some(m), r)
+    } else {
+        (None, Vec::new())
+    };
     bar.set_message("analysis, curves, summary");
-    let report = StudyReport::with_model_runs(
-        &loaded.study,
-        &loaded.clinic,
-        loaded.data.clone(),
-        Some(&curves_config),
-        &model,
-        &plot::posture_set(&args.model)?,
-        runs.clone(),
-    )
+    let (study, clinic, data) = (&loaded.study, &loaded.clinic, loaded.data.clone());
+    let report = match &model {
+        Some(m) => {
+            let set = plot::posture_set(&args.model)?;
+            StudyReport::with_model_runs(study, clinic, data, &curves, m, &set, runs.clone())
+        }
+        None => StudyReport::build(study, clinic, data, &curves, None),
+    }
     .context("building the report")?;
     bar.inc(2);
     bar.set_message("figures");
@@ -70,9 +88,6 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<ExitCode> {
             let file = triceps_sim::sensitivity::Report::read(path)?;
             let beside = super::sensitivity::Beside::of(path, &file, sum)?;
             Some(SensitivitySection::new(&file, &beside, beside.tables()))
-        }
-        (Some(_), None) => {
-            anyhow::bail!("--sensitivity: this report has no summary to put it beside")
         }
         _ => None,
     };
@@ -84,7 +99,7 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<ExitCode> {
         title_suffix: &loaded.title_suffix(),
         normal: &normal,
         signs: args.stats.signs.signs(),
-        model: &model,
+        model: model.as_ref(),
         runs: &runs,
         sensitivity: sensitivity.as_ref(),
     };
@@ -96,5 +111,10 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<ExitCode> {
     bar.inc(1);
     bar.finish_and_clear();
     println!("{}", args.out.display());
+    if args.pdf {
+        let pdf = args.out.with_extension("pdf");
+        super::pdf::print_pdf(&args.out, &pdf)?;
+        println!("{}", pdf.display());
+    }
     Ok(ExitCode::SUCCESS)
 }

@@ -45,6 +45,10 @@ pub struct CurvesConfig {
     pub group_a: String,
     /// Default `diplegia`.
     pub group_b: String,
+    /// Compare group a with group b (default true). False: only the paired designs
+    /// (`designs`), for a study that asks no comparison between groups — one group
+    /// paired by condition or visit; `group_a` and `group_b` are then not read.
+    pub between_groups: bool,
     /// Leg (default) or patient (a patient's curves averaged sample by sample).
     pub unit: Unit,
     /// Student (default) or Welch at each sample.
@@ -131,6 +135,7 @@ impl Default for CurvesConfig {
             variables: DEFAULT_CURVE_VARIABLES.to_vec(),
             group_a: GROUP_A.into(),
             group_b: GROUP_B.into(),
+            between_groups: true,
             unit: Unit::Leg,
             variance: Variance::Pooled,
             alpha: Alpha::default(),
@@ -208,10 +213,11 @@ pub struct RegressionCurves {
 pub struct CurvesReport {
     /// The cohort the curves are of.
     pub cohort: CohortReport,
-    /// Group a (differences are a − b).
-    pub group_a: String,
-    /// Group b.
-    pub group_b: String,
+    /// Group a (differences are a − b); null when the groups are not compared
+    /// (only the study's paired designs).
+    pub group_a: Option<String>,
+    /// Group b (null as `group_a`).
+    pub group_b: Option<String>,
     /// The condition compared (null: every leg).
     pub condition: Option<String>,
     /// Leg or patient as the unit of analysis.
@@ -281,6 +287,9 @@ pub fn curves(
         return Err(AnalysisError::Design(
             "paired curve designs need the legs table (involved legs): use curves_with_legs".into(),
         ));
+    }
+    if !config.between_groups {
+        return Ok(paired_only(cohort, config));
     }
     let present_groups: BTreeSet<&str> =
         cohort.included().iter().map(|i| i.group.as_str()).collect();
@@ -411,8 +420,8 @@ pub fn curves(
     });
     Ok(CurvesReport {
         cohort: cohort.report().clone(),
-        group_a: config.group_a.clone(),
-        group_b: config.group_b.clone(),
+        group_a: Some(config.group_a.clone()),
+        group_b: Some(config.group_b.clone()),
         condition: config.condition.clone(),
         unit: config.unit,
         test: config.variance,
@@ -426,6 +435,28 @@ pub fn curves(
         designs: None,
         skipped,
     })
+}
+
+/// The report of a comparison without groups compared: no variables, no toe-off;
+/// [`curves_with_legs`] adds the paired designs.
+fn paired_only(cohort: &Cohort, config: &CurvesConfig) -> CurvesReport {
+    CurvesReport {
+        cohort: cohort.report().clone(),
+        group_a: None,
+        group_b: None,
+        condition: config.condition.clone(),
+        unit: config.unit,
+        test: config.variance,
+        alpha: config.alpha.value(),
+        method: config.method,
+        two_tailed: config.tails == Tails::Two,
+        pointwise: "uncorrected",
+        toe_off: Vec::new(),
+        variables: Vec::new(),
+        regressions: None,
+        designs: None,
+        skipped: Vec::new(),
+    }
 }
 
 /// [`curves`], and with `config.designs` the study's paired designs over the cycle

@@ -20,7 +20,7 @@ use crate::ingest::legs::LegsTable;
 use crate::leg::LegKey;
 use crate::params;
 use crate::stats::spm::{Method, SpmDesign, SpmRecord, SpmT};
-use crate::stats::{Curves, NotComputable};
+use crate::stats::{Curves, DescriptivesRecord, NotComputable};
 use crate::variable::Parameter;
 
 /// One paired design of curves: the pairs `pairing` forms in `group` (by visit and
@@ -101,6 +101,19 @@ pub struct DesignCurves {
     pub unit: &'static str,
     /// Pairs entering the SPM{t} (with unit patient: patients).
     pub n_pairs: usize,
+    /// The a curves' mean at every sample (0, 1, …, 100 % of the cycle; null where
+    /// there is no pair), in the variable's unit.
+    pub mean_a: Vec<Option<f64>>,
+    /// The a curves' SEM at every sample (null below two pairs).
+    pub sem_a: Vec<Option<f64>>,
+    /// The b curves' mean at every sample.
+    pub mean_b: Vec<Option<f64>>,
+    /// The b curves' SEM at every sample.
+    pub sem_b: Vec<Option<f64>>,
+    /// The a legs' mean toe-off, % of cycle (null without pairs).
+    pub toe_off_a: Option<f64>,
+    /// The b legs' mean toe-off, % of cycle.
+    pub toe_off_b: Option<f64>,
     /// Patients with two pairs entered as independent observations (0 with unit patient).
     pub patients_with_two_legs: usize,
     /// The SPM{t} of a − b (design `paired`: spm1d's `ttest_paired`).
@@ -190,12 +203,14 @@ pub fn design_curves(
                     (None, None) => {
                         let mut row = ya.to_vec();
                         row.extend_from_slice(&yb);
+                        row.extend([p.a.curves.foot_off_pct(), p.b.curves.foot_off_pct()]);
                         rows.push((p.a.key.patient_id.as_str(), row));
                     }
                     (x, y) => left_out.extend(x.into_iter().chain(y)),
                 }
             }
-            let (columns, _, two) = by_unit(&rows, 2 * GRID_LEN, config.unit);
+            // Per pair: the a curve, the b curve, then the a and b toe-offs.
+            let (columns, _, two) = by_unit(&rows, 2 * GRID_LEN + 2, config.unit);
             let n = columns.first().map_or(0, Vec::len);
             let side = |offset: usize| -> Vec<Vec<f64>> {
                 (0..n)
@@ -208,6 +223,17 @@ pub fn design_curves(
                     .collect()
             };
             let (ca, cb) = (side(0), side(GRID_LEN));
+            let described = |offset: usize| -> (Vec<Option<f64>>, Vec<Option<f64>>) {
+                columns[offset..offset + GRID_LEN]
+                    .iter()
+                    .map(|c| {
+                        let d = DescriptivesRecord::compute(c);
+                        (d.mean, d.sem)
+                    })
+                    .unzip()
+            };
+            let ((mean_a, sem_a), (mean_b, sem_b)) = (described(0), described(GRID_LEN));
+            let toe_off = |k: usize| DescriptivesRecord::compute(&columns[2 * GRID_LEN + k]).mean;
             let spm = spm_record(config, method, SpmDesign::Paired, reason.as_deref(), || {
                 let build = |rows: Vec<Vec<f64>>| {
                     Curves::new(rows, GRID_LEN).map_err(|_| NotComputable::Numerical {
@@ -231,6 +257,12 @@ pub fn design_curves(
                 variable: var,
                 unit: var.unit(),
                 n_pairs: n,
+                mean_a,
+                sem_a,
+                mean_b,
+                sem_b,
+                toe_off_a: toe_off(0),
+                toe_off_b: toe_off(1),
                 patients_with_two_legs: two,
                 spm,
                 unmatched: unmatched.clone(),

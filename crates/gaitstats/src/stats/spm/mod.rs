@@ -62,6 +62,7 @@ mod clusters;
 mod model;
 mod permutation;
 mod rft;
+mod warning;
 
 use serde::Serialize;
 
@@ -71,6 +72,7 @@ use super::ttest::Variance;
 use model::Data;
 
 pub use permutation::{SpmPermutations, EXHAUSTIVE_LIMIT};
+pub use warning::{SpmWarning, SpmWarningKind, DEGENERATE_FWHM_FACTOR};
 
 /// The design of an SPM{t}'s linear model: which curves are tested against what.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -568,6 +570,13 @@ impl SpmInference {
     pub fn clusters(&self) -> &[Cluster] {
         &self.clusters
     }
+    /// Why this inference cannot be trusted, if it cannot: random field theory on a
+    /// degenerate smoothness estimate ([`SpmWarning::smoothness`]). The numbers are
+    /// unchanged (spm1d's); the warning says what they rest on.
+    pub fn warning(&self) -> Option<SpmWarning> {
+        SpmWarning::smoothness(self.fwhm, self.t.len(), self.method)
+    }
+
     /// Flattened for output (the JSON contract's `spm` object).
     pub fn record(&self) -> SpmRecord {
         SpmRecord {
@@ -585,6 +594,7 @@ impl SpmInference {
             threshold: Some(self.threshold),
             clusters: self.clusters.iter().map(ClusterRecord::from).collect(),
             reason: None,
+            warning: self.warning(),
         }
     }
 }
@@ -648,6 +658,10 @@ pub struct SpmRecord {
     pub clusters: Vec<ClusterRecord>,
     /// Why the statistics are null.
     pub reason: Option<String>,
+    /// Why the result cannot be trusted, in words, with what to do (null when nothing
+    /// is wrong): a degenerate smoothness estimate under random field theory, or a
+    /// sample with zero variance ([`SpmWarning`]).
+    pub warning: Option<SpmWarning>,
 }
 
 impl SpmRecord {
@@ -676,6 +690,7 @@ impl SpmRecord {
                 threshold: None,
                 clusters: Vec::new(),
                 reason: Some(e.to_string()),
+                warning: SpmWarning::not_computable(e, design),
             },
         }
     }

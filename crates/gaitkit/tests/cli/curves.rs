@@ -616,7 +616,14 @@ fn check_designs(study: &str, key: &str, design: &str) {
             );
             let reason = d["spm"]["reason"].as_str().unwrap();
             assert!(reason.contains("variance"), "{what}: {reason}");
+            // Said in words, with what to do.
+            assert_eq!(d["spm"]["warning"]["kind"], "zero_variance", "{what}");
+            assert!(d["spm"]["warning"]["what_to_do"].is_string(), "{what}");
         } else if w["fwhm"].as_f64().unwrap() > 1e6 {
+            // Degenerate smoothness: the numbers stay spm1d's (below), and the
+            // record says they cannot be trusted (docs/statistics.md's criterion:
+            // FWHM above ten times the field's length).
+            assert_eq!(d["spm"]["warning"]["kind"], "degenerate_smoothness", "{what}");
             // The synthetic AFO shifts some curves by a constant per leg: the pairs'
             // residuals are then constant over the cycle, their gradients float
             // rounding, and the FWHM (both spm1d's and ours, ~1e12 samples) is that
@@ -629,6 +636,7 @@ fn check_designs(study: &str, key: &str, design: &str) {
             w["fwhm"] = d["spm"]["fwhm"].clone();
             check_spm(&d["spm"], &w, &what);
         } else {
+            assert!(d["spm"]["warning"].is_null(), "{what}: {}", d["spm"]["warning"]);
             check_spm(&d["spm"], w, &what);
         }
     }

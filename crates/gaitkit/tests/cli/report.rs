@@ -15,7 +15,7 @@ use crate::common::gaitkit;
 const FIGURES: [&str; 6] = [
     "fig-flow",
     "fig-scatter",
-    "fig-curves",
+    "fig-curves-1",
     "fig-sticks-soleus",
     "fig-sticks-gastrocnemius",
     "fig-sticks-both",
@@ -344,8 +344,17 @@ fn report_of_a_paired_study_has_its_designs_over_the_cycle_and_spm_verdicts() {
             knee["spm"]["clusters"][0]["start_pct"].as_f64().unwrap()
         )
     );
-    assert!(html.contains("<table id=\"table-summary_spm\">"));
-    assert!(html.contains("SPM{t} regression, RFT, α 0.05"));
+    // The study asks no comparison between its groups and not the model: no
+    // hemiplegia-vs-diplegia curves, no model or summary sections; each design's
+    // figure draws both conditions' curves.
+    assert!(!html.contains("id=\"fig-curves-1\""));
+    for id in ["model", "summary"] {
+        assert!(!html.contains(&format!("<h2 id=\"{id}\">")), "section {id}");
+    }
+    assert!(html.contains("id=\"fig-design-1-1\""));
+    assert!(html.contains("id=\"fig-design-1-2\""));
+    assert!(html.contains("Gait-cycle curves, paired by condition, hemiplegia: barefoot − afo"));
+    assert!(html.contains("barefoot (n = 14) mean ± SEM"));
     assert!(html.contains("Drawn in Plug-in Gait signs"));
     assert!(html.contains("deg, dorsiflexion + (Plug-in Gait)"));
     gaitkit()
@@ -366,4 +375,73 @@ fn report_of_a_paired_study_has_its_designs_over_the_cycle_and_spm_verdicts() {
             || html.contains("Drawn in the paper's signs")
     );
     assert!(html.contains("deg, plantarflexion + (paper)"));
+}
+
+#[test]
+fn report_and_curves_of_a_one_group_paired_study() {
+    // data/studies/afo-onegroup.toml: one group (every involved leg), barefoot against
+    // AFO; no --groups. The curves are the paired design's only; the SPM{t} rows the
+    // shipped synthetic AFO makes degenerate say so in words (the numbers are
+    // spm1d's, checked in crates/gaitkit/tests/cli/curves.rs on the same pairs).
+    let study = "data/studies/afo-onegroup.toml";
+    let j = crate::common::json_of(&["curves", "--study", study, "--format", "json"]);
+    assert!(j["group_a"].is_null() && j["group_b"].is_null());
+    assert_eq!(j["variables"].as_array().unwrap().len(), 0);
+    let designs = j["designs"].as_array().unwrap();
+    assert_eq!(designs.len(), 6);
+    let by = |v: &str| designs.iter().find(|d| d["variable"] == v).unwrap();
+    assert_eq!(by("knee_flexion")["group"], "involved legs");
+    assert!(by("knee_flexion")["spm"]["warning"].is_null());
+    assert_eq!(
+        by("ankle_plantarflexion")["spm"]["warning"]["kind"],
+        "degenerate_smoothness"
+    );
+    assert_eq!(by("hip_flexion")["spm"]["warning"]["kind"], "zero_variance");
+    // Both conditions' curves: the afo mean is the barefoot mean plus the mean of the
+    // pairs' differences (linearity of the mean; SEMs non-negative).
+    let ankle = by("ankle_plantarflexion");
+    for i in [0usize, 50, 100] {
+        let (a, b) = (
+            ankle["mean_a"][i].as_f64().unwrap(),
+            ankle["mean_b"][i].as_f64().unwrap(),
+        );
+        assert!(a.is_finite() && b.is_finite() && a != b, "sample {i}");
+        assert!(ankle["sem_a"][i].as_f64().unwrap() >= 0.0);
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("report.html");
+    gaitkit()
+        .args(["report", "--study", study, "--out"])
+        .arg(&out)
+        .assert()
+        .success();
+    let html = std::fs::read_to_string(&out).unwrap();
+    for id in ["cohort", "descriptives", "correlations", "comparisons", "curves"] {
+        assert!(html.contains(&format!("<h2 id=\"{id}\">")), "section {id}");
+    }
+    for id in ["model", "summary"] {
+        assert!(!html.contains(&format!("<h2 id=\"{id}\">")), "section {id}");
+    }
+    assert!(html.contains("id=\"fig-design-1-1\""));
+    assert!(!html.contains("id=\"fig-curves-1\""));
+    // The scatter caption names the study's own variables.
+    assert!(html.contains("Ankle plantarflexion against knee flexion and pelvic retraction"));
+    let rows = table_rows(&html, "table-spm_designs");
+    let note = column(&html, "table-spm_designs", "note");
+    let ankle_row = rows
+        .iter()
+        .find(|r| r[0].contains("ankle_plantarflexion"))
+        .unwrap();
+    assert!(
+        ankle_row[note].starts_with("WARNING: degenerate smoothness"),
+        "{}",
+        ankle_row[note]
+    );
+    // --sensitivity needs the model's summary, which this study does not ask for.
+    gaitkit()
+        .args(["report", "--study", study, "--sensitivity", "x.json", "--out"])
+        .arg(&out)
+        .assert()
+        .failure()
+        .stderr(predicates::str::contains("does not ask for the model"));
 }

@@ -87,6 +87,12 @@ impl ModelSection {
     }
 }
 
+/// The curves of each of `configs` (`CurvesOptions::configs`: what the study asks
+/// over the cycle), in order.
+pub fn study_curves(clinic: &ClinicalData, configs: &[CurvesConfig]) -> Result<Vec<CurvesReport>> {
+    configs.iter().map(|c| clinic.curves(c)).collect()
+}
+
 /// A study's whole report: one serde value, one set of tables.
 #[derive(Debug, Clone, Serialize)]
 pub struct StudyReport {
@@ -117,10 +123,7 @@ impl StudyReport {
         model: Option<ModelSection>,
     ) -> Result<StudyReport> {
         let analysis = clinic.analyze(study)?;
-        let curves = curves
-            .iter()
-            .map(|c| clinic.curves(c))
-            .collect::<Result<Vec<_>>>()?;
+        let curves = study_curves(clinic, curves)?;
         let summary = match &model {
             Some(m) => Some(summary::assemble(
                 study,

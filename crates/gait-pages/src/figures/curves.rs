@@ -570,6 +570,31 @@ impl CurvesFigure {
     }
 }
 
+impl CurvesFigure {
+    /// Every curve figure of the study's comparisons, in order: per comparison the
+    /// groups' curves (`curves`, then `curves-2`, …; none when it compares no groups)
+    /// and its paired designs' figures (`curves-design-K`).
+    pub fn of_reports(
+        reports: &[CurvesReport],
+        set: &NormativeSet,
+        signs: Signs,
+    ) -> Vec<CurvesFigure> {
+        let mut out = Vec::new();
+        for (i, report) in reports.iter().enumerate() {
+            if report.group_a.is_some() {
+                let mut fig = CurvesFigure::from_report(report, set, signs);
+                if i > 0 {
+                    fig.name = format!("curves-{}", i + 1);
+                }
+                out.push(fig);
+            }
+            let label = gait_study::tables::design_label;
+            out.extend(CurvesFigure::from_designs(report, set, signs, label));
+        }
+        out
+    }
+}
+
 impl Figure for CurvesFigure {
     fn name(&self) -> &str {
         &self.name

@@ -4,7 +4,9 @@
 //! permutations), the uncorrected t-test at each sample with its stretches
 //! where p < α, and each group's mean toe-off; with `--regress-on`, each curve
 //! regressed per group on a per-leg scalar; with a study holding paired designs
-//! (by condition, by visit, left–right), the SPM{t} of a − b per design.
+//! (by condition, by visit, left–right), the SPM{t} of a − b per design with both
+//! members' curves. A study with paired designs only (one group) compares no groups
+//! and needs no `--groups`; an SPM{t} that cannot be trusted carries a warning.
 //!
 //! Exit codes: 0 success; 1 bad input or an invalid option combination; 2 usage.
 
@@ -53,8 +55,9 @@ pub struct CurvesArgs {
     /// foot_progression).
     #[arg(long, value_name = "LIST", value_delimiter = ',')]
     pub variables: Vec<String>,
-    /// The two groups compared, a,b (differences a − b; default: the study's first
-    /// two, hemiplegia,diplegia in the paper's).
+    /// The two groups compared, a,b (differences a − b; default: the first pair the
+    /// study's unpaired comparisons name, hemiplegia,diplegia in the paper's; none for
+    /// a study with paired designs only).
     #[arg(long, value_name = "A,B", value_delimiter = ',')]
     pub groups: Vec<String>,
     /// Compare the legs in this condition (default: the study's first condition, when

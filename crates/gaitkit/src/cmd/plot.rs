@@ -141,38 +141,22 @@ pub fn curves_configs(loaded: &Loaded, stats: &StatsArgs) -> anyhow::Result<Vec<
     Ok(options.configs(&loaded.study, Naming::Flags)?)
 }
 
-/// Per comparison the groups' curves (`curves.svg`, `curves-2.svg`, …) and one
-/// figure per paired design (`curves-design-K.svg`).
+/// Every curve figure of the study (`CurvesFigure::of_reports`).
 fn curves_figures(
     loaded: &Loaded,
     stats: &StatsArgs,
     set: &NormativeSet,
 ) -> anyhow::Result<Vec<CurvesFigure>> {
     let configs = curves_configs(loaded, stats)?;
-    if configs.is_empty() {
+    let reports = gait_study::report::study_curves(&loaded.clinic, &configs)
+        .context("comparing the curves")?;
+    if reports.is_empty() {
         anyhow::bail!(
-            "the study `{}` compares nothing over the gait cycle (no unpaired comparison, no paired design)",
+            "the study `{}` compares nothing over the gait cycle",
             loaded.study.name()
         );
     }
-    let signs = stats.signs.signs();
-    let mut out = Vec::new();
-    for (i, config) in configs.iter().enumerate() {
-        let report = loaded
-            .clinic
-            .curves(config)
-            .context("comparing the curves")?;
-        if report.group_a.is_some() {
-            let mut fig = CurvesFigure::from_report(&report, set, signs);
-            if i > 0 {
-                fig.name = format!("curves-{}", i + 1);
-            }
-            out.push(fig);
-        }
-        let label = gait_study::tables::design_label;
-        out.extend(CurvesFigure::from_designs(&report, set, signs, label));
-    }
-    Ok(out)
+    Ok(CurvesFigure::of_reports(&reports, set, stats.signs.signs()))
 }
 
 /// How many runs [`model_runs`] makes (progress steps).

@@ -623,7 +623,10 @@ fn check_designs(study: &str, key: &str, design: &str) {
             // Degenerate smoothness: the numbers stay spm1d's (below), and the
             // record says they cannot be trusted (docs/statistics.md's criterion:
             // FWHM above ten times the field's length).
-            assert_eq!(d["spm"]["warning"]["kind"], "degenerate_smoothness", "{what}");
+            assert_eq!(
+                d["spm"]["warning"]["kind"], "degenerate_smoothness",
+                "{what}"
+            );
             // The synthetic AFO shifts some curves by a constant per leg: the pairs'
             // residuals are then constant over the cycle, their gradients float
             // rounding, and the FWHM (both spm1d's and ours, ~1e12 samples) is that
@@ -636,7 +639,11 @@ fn check_designs(study: &str, key: &str, design: &str) {
             w["fwhm"] = d["spm"]["fwhm"].clone();
             check_spm(&d["spm"], &w, &what);
         } else {
-            assert!(d["spm"]["warning"].is_null(), "{what}: {}", d["spm"]["warning"]);
+            assert!(
+                d["spm"]["warning"].is_null(),
+                "{what}: {}",
+                d["spm"]["warning"]
+            );
             check_spm(&d["spm"], w, &what);
         }
     }

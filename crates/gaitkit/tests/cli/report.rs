@@ -416,7 +416,13 @@ fn report_and_curves_of_a_one_group_paired_study() {
         .assert()
         .success();
     let html = std::fs::read_to_string(&out).unwrap();
-    for id in ["cohort", "descriptives", "correlations", "comparisons", "curves"] {
+    for id in [
+        "cohort",
+        "descriptives",
+        "correlations",
+        "comparisons",
+        "curves",
+    ] {
         assert!(html.contains(&format!("<h2 id=\"{id}\">")), "section {id}");
     }
     for id in ["model", "summary"] {
@@ -439,7 +445,14 @@ fn report_and_curves_of_a_one_group_paired_study() {
     );
     // --sensitivity needs the model's summary, which this study does not ask for.
     gaitkit()
-        .args(["report", "--study", study, "--sensitivity", "x.json", "--out"])
+        .args([
+            "report",
+            "--study",
+            study,
+            "--sensitivity",
+            "x.json",
+            "--out",
+        ])
         .arg(&out)
         .assert()
         .failure()

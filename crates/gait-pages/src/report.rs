@@ -1,8 +1,11 @@
 //! The study report as one self-contained HTML page: figures as inline SVG, no script,
-//! no network access needed to view it. Sections: the cohort flow, descriptives,
-//! correlations, comparisons (every design of the study), curves, the model's table,
-//! its claims and stick figures, the summary (model beside clinic) and, when given,
-//! the sensitivity study beside the summary. Every table is built by
+//! no network access needed to view it. Its sections are those the study asks: the
+//! cohort flow, descriptives, correlations (when asked) with their scatter plots,
+//! comparisons (every design of the study), the curves of each design over the cycle
+//! (per pair of groups; per paired design both members' curves and the paired
+//! SPM{t}), and, when the study asks for the model, the model's table, its claims and
+//! stick figures, the summary (model beside clinic) and, when given, the sensitivity
+//! study beside the summary. Every table is built by
 //! `gait_study::tables` (the same builders the text, Markdown and CSV outputs use):
 //! the page formats numbers, it computes none.
 

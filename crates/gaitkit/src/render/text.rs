@@ -153,6 +153,10 @@ fn plan(cols: &[Column], keys: usize, w: usize) -> Vec<Group> {
     while k > 1 && sum(&(0..k).collect::<Vec<_>>(), |c| c.soft) + frame(k) > w / 2 {
         k -= 1;
     }
+    // A first column wider than half the width repeats nowhere: plain column groups.
+    if cols.first().is_some_and(|c| c.soft + frame(1) > w / 2) {
+        k = 0;
+    }
     let key_ix: Vec<usize> = (0..k).collect();
     let key_soft = sum(&key_ix, |c| c.soft);
     let mut members: Vec<Vec<usize>> = vec![Vec::new()];
@@ -165,7 +169,7 @@ fn plan(cols: &[Column], keys: usize, w: usize) -> Vec<Group> {
             current.push(c);
         }
     }
-    members
+    let mut groups: Vec<Group> = members
         .into_iter()
         .map(|m| {
             let with_keys: Vec<usize> = key_ix.iter().copied().chain(m.iter().copied()).collect();
@@ -178,7 +182,14 @@ fn plan(cols: &[Column], keys: usize, w: usize) -> Vec<Group> {
                     columns: m,
                 })
         })
-        .collect()
+        .collect();
+    // Every group printed its column alone: the keys get a block of their own.
+    if k > 0 && !groups.iter().any(|g| g.columns.first() == Some(&0)) {
+        if let Some(g) = fitted(cols, key_ix, w) {
+            groups.insert(0, g);
+        }
+    }
+    groups
 }
 
 fn block(header: &[String], rows: &[Vec<String>], cols: &[Column], g: &Group) -> String {

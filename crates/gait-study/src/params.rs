@@ -8,6 +8,7 @@ use gaitstats::{ParamTable, Parameter, Window};
 
 use crate::clinical::ClinicalData;
 use crate::study::Study;
+use crate::table_model::Cell;
 
 /// The gait indices of the parameter table could not be computed (a variable the
 /// normative set lacks, as the cause).
@@ -95,42 +96,46 @@ fn has_condition(table: &ParamTable) -> bool {
 
 /// The rows as CSV text, in [`header`]'s order; empty = missing.
 pub fn rows(table: &ParamTable) -> Vec<Vec<String>> {
+    cells(table)
+        .iter()
+        .map(|r| r.iter().map(Cell::csv).collect())
+        .collect()
+}
+
+/// The rows as typed cells, in [`header`]'s order (keys and group as text, `trials`
+/// a count, every value a number, missing as `None`): what [`rows`] writes, for a
+/// front end that keeps the types (the Python package's DataFrame).
+pub fn cells(table: &ParamTable) -> Vec<Vec<Cell>> {
     let with_condition = has_condition(table);
+    let num = |v: Option<f64>| Cell::num(v, 0);
     table
         .legs()
         .iter()
         .map(|leg| {
-            let mut row = vec![
-                leg.key.patient_id.clone(),
-                leg.key.side.to_string(),
-                leg.key.visit_date.to_string(),
+            let mut row: Vec<Cell> = vec![
+                leg.key.patient_id.clone().into(),
+                leg.key.side.to_string().into(),
+                leg.key.visit_date.to_string().into(),
             ];
             if with_condition {
-                row.push(leg.key.condition.clone().unwrap_or_default());
+                row.push(leg.key.condition.clone().unwrap_or_default().into());
             }
             row.extend([
-                leg.group.clone(),
-                leg.trials.to_string(),
-                format!("{}", leg.foot_off_pct),
+                leg.group.clone().into(),
+                Cell::Count(leg.trials),
+                num(Some(leg.foot_off_pct)),
             ]);
-            row.extend(
-                table
-                    .row_values(leg)
-                    .iter()
-                    .map(|v| v.map(|x| format!("{x}")).unwrap_or_default()),
-            );
+            row.extend(table.row_values(leg).iter().map(|v| num(*v)));
             if let Some(n) = table.normative() {
-                let f = |v: Option<f64>| v.map(|x| format!("{x}")).unwrap_or_default();
-                row.push(n.to_owned());
+                row.push(n.to_owned().into());
                 let scores = leg.scores.as_ref();
-                row.push(f(scores.and_then(|s| s.gps())));
+                row.push(num(scores.and_then(|s| s.gps())));
                 for c in GPS_VARIABLES {
-                    row.push(f(scores.and_then(|s| s.gvs(c))));
+                    row.push(num(scores.and_then(|s| s.gvs(c))));
                 }
             }
             for s in table.spatiotemporal() {
-                let v = leg.spatiotemporal.as_ref().and_then(|m| m.get(*s));
-                row.push(v.map(|x| format!("{x}")).unwrap_or_default());
+                row.push(num(leg.spatiotemporal.as_ref().and_then(|m| m.get(*s))));
             }
             row
         })

@@ -1,0 +1,325 @@
+//! What a [`Cohort`](crate::cohort::Cohort) computes, as the native `Report` the
+//! Python objects (`Analysis`, `Curves`, `Summary`, the cohort flow) wrap:
+//!
+//! - the CLI's JSON (`--format json`: the same serde types) as Python dicts and
+//!   lists, converted in Rust (never through JSON text);
+//! - the report's tables (the `gait_study::Table` model every output renders; the
+//!   `--csv-dir` file stems as names) as typed Arrow tables;
+//! - for curves: per variable, every per-sample number as a list of floats and the
+//!   SPM{t} record, and the figure as SVG (gait-pages' curves figure).
+//!
+//! Settings come as keyword arguments read straight into the library's settings types
+//! (`AnalysisOverrides`, `CurvesOptions`, serde with unknown fields denied), so each
+//! is checked once, by the library, as the CLI's flags are.
+
+use std::path::PathBuf;
+use std::sync::atomic::Ordering;
+
+use gait_pages::figures::curves::{CurvesFigure, Signs};
+use gait_study::{tables, AnalysisOverrides, CurvesOptions, Naming, Table};
+use gaitstats::normative::{NormativeTable, DEFAULT_SPEED};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use serde::Serialize;
+use serde_json::Value;
+use triceps_sim::simulate::{self as sim, Override};
+
+use crate::arrow::{table_batch, ArrowTable};
+use crate::cohort::{cancellable, Cohort};
+use crate::errors::{chain, model_fail, settings_fail, Fail};
+
+/// `value` as Python objects, as the CLI's JSON holds it (a NaN is None, as JSON
+/// writes it).
+pub(crate) fn to_python<'py, T: Serialize + ?Sized>(
+    py: Python<'py>,
+    value: &T,
+) -> PyResult<Bound<'py, PyAny>> {
+    let v = serde_json::to_value(value)
+        .map_err(|e| Fail::study(format!("internal: the report as data: {e}")).into_py(py))?;
+    pythonize::pythonize(py, &v).map_err(|e| {
+        Fail::study(format!("internal: the report as Python objects: {e}")).into_py(py)
+    })
+}
+
+/// Per variable of a curves report: its name, unit, per-sample numbers (by the
+/// report's key: `pct`, `mean_a`, `sd_a`, `t`, `p`, …) and the rest of its record.
+struct VariableData {
+    variable: String,
+    arrays: Vec<(String, Vec<Option<f64>>)>,
+    flags: Vec<(String, Vec<bool>)>,
+}
+
+/// A computed report.
+#[pyclass(frozen, module = "pygaitkit._native", name = "Report")]
+pub struct Report {
+    kind: &'static str,
+    json: Value,
+    tables: Vec<Table>,
+    variables: Vec<VariableData>,
+    svg: Option<String>,
+}
+
+impl Report {
+    fn new<R: Serialize>(
+        kind: &'static str,
+        report: &R,
+        tables: Vec<Table>,
+    ) -> Result<Report, Fail> {
+        let json = serde_json::to_value(report)
+            .map_err(|e| Fail::study(format!("internal: the report as data: {e}")))?;
+        Ok(Report {
+            kind,
+            json,
+            tables,
+            variables: Vec::new(),
+            svg: None,
+        })
+    }
+
+    fn table(&self, name: &str) -> Option<&Table> {
+        self.tables.iter().find(|t| t.name == name)
+    }
+}
+
+/// The per-sample numbers of each variable of a curves report's JSON: each key whose
+/// values are numbers (or null) becomes a list of floats, each of booleans a list of
+/// booleans.
+fn curve_variables(json: &Value) -> Vec<VariableData> {
+    let Some(vars) = json.get("variables").and_then(Value::as_array) else {
+        return Vec::new();
+    };
+    vars.iter()
+        .map(|v| {
+            let samples = v
+                .get("samples")
+                .and_then(Value::as_array)
+                .cloned()
+                .unwrap_or_default();
+            let keys: Vec<String> = samples
+                .first()
+                .and_then(Value::as_object)
+                .map(|o| o.keys().cloned().collect())
+                .unwrap_or_default();
+            let mut arrays = Vec::new();
+            let mut flags = Vec::new();
+            for k in keys {
+                let col: Vec<&Value> = samples.iter().map(|s| &s[&k]).collect();
+                if col.iter().all(|x| x.is_boolean()) {
+                    flags.push((k, col.iter().map(|x| x.as_bool() == Some(true)).collect()));
+                } else if col.iter().all(|x| x.is_number() || x.is_null()) {
+                    arrays.push((k, col.iter().map(|x| x.as_f64()).collect()));
+                }
+            }
+            VariableData {
+                variable: v["variable"].as_str().unwrap_or_default().to_owned(),
+                arrays,
+                flags,
+            }
+        })
+        .collect()
+}
+
+#[pymethods]
+impl Report {
+    /// What the report is: `cohort`, `analysis`, `curves` or `summary`.
+    #[getter]
+    fn kind(&self) -> &str {
+        self.kind
+    }
+
+    /// The CLI's `--format json` of the same inputs, as dicts and lists (a fresh copy).
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        pythonize::pythonize(py, &self.json)
+            .map_err(|e| Fail::study(format!("internal: {e}")).into_py(py))
+    }
+
+    /// A part of the JSON (`report[key]`), as Python objects; None when absent.
+    fn get<'py>(&self, py: Python<'py>, key: &str) -> PyResult<Option<Bound<'py, PyAny>>> {
+        self.json
+            .get(key)
+            .map(|v| {
+                pythonize::pythonize(py, v)
+                    .map_err(|e| Fail::study(format!("internal: {e}")).into_py(py))
+            })
+            .transpose()
+    }
+
+    /// The tables' names (the CLI's `--csv-dir` file stems), in the CLI's order.
+    fn table_names(&self) -> Vec<String> {
+        self.tables.iter().map(|t| t.name.clone()).collect()
+    }
+
+    /// A table's title.
+    fn title(&self, name: &str) -> Option<String> {
+        self.table(name).map(|t| t.title.clone())
+    }
+
+    /// A table as Arrow (typed columns; units in the column names), None when the
+    /// report has no table of that name.
+    fn arrow(&self, py: Python<'_>, name: &str) -> PyResult<Option<ArrowTable>> {
+        let Some(t) = self.table(name) else {
+            return Ok(None);
+        };
+        let batch = table_batch(t)
+            .map_err(|e| Fail::study(format!("internal: table {name}: {e}")).into_py(py))?;
+        Ok(Some(ArrowTable::new(batch)))
+    }
+
+    /// Curves: the variables, in the report's order.
+    fn variables(&self) -> Vec<String> {
+        self.variables.iter().map(|v| v.variable.clone()).collect()
+    }
+
+    /// Curves: one variable's per-sample numbers (key → floats, None where missing)
+    /// and flags (key → booleans).
+    #[allow(clippy::type_complexity)]
+    fn samples(
+        &self,
+        variable: &str,
+    ) -> Option<(Vec<(String, Vec<Option<f64>>)>, Vec<(String, Vec<bool>)>)> {
+        self.variables
+            .iter()
+            .find(|v| v.variable == variable)
+            .map(|v| (v.arrays.clone(), v.flags.clone()))
+    }
+
+    /// Curves: the figure as SVG (as `gaitkit plot curves` draws it).
+    fn svg(&self) -> Option<String> {
+        self.svg.clone()
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "<pygaitkit report {}: tables {}>",
+            self.kind,
+            self.table_names().join(", ")
+        )
+    }
+}
+
+/// Keyword arguments into a library settings type; an unknown one is a `TypeError`.
+fn settings<T: serde::de::DeserializeOwned + Default>(
+    call: &str,
+    kwargs: Option<&Bound<'_, PyDict>>,
+) -> Result<T, Fail> {
+    match kwargs {
+        None => Ok(T::default()),
+        Some(d) => pythonize::depythonize(d.as_any()).map_err(|e| settings_fail(call, &e)),
+    }
+}
+
+/// The shipped normative set at free speed (the CLI's default).
+fn default_normative() -> Result<gaitstats::normative::NormativeSet, Fail> {
+    NormativeTable::schwartz2008()
+        .and_then(|t| t.at_speed(DEFAULT_SPEED))
+        .map_err(|e| Fail::study(format!("the shipped normative table: {e}")))
+}
+
+/// `gaitkit cohort`: the flow, groups and removed legs.
+pub(crate) fn cohort_report(c: &Cohort) -> Result<Report, Fail> {
+    let report = c.clinic().cohort.report();
+    Report::new("cohort", report, tables::cohort_tables(report))
+}
+
+/// `gaitkit params`: one row per included leg, with extra windows `NAME=START:END`.
+pub(crate) fn params(py: Python<'_>, c: &Cohort, windows: Vec<String>) -> PyResult<ArrowTable> {
+    let loaded = c.loaded();
+    let table = cancellable(py, move |_| {
+        let all =
+            gait_study::input::with_windows(&gait_study::params::windows(&loaded.study), &windows)
+                .map_err(|e| match e {
+                    gait_study::input::WindowSpecError::Parse { spec, source } => {
+                        Fail::keyword("windows", format!("windows='{spec}': {}", chain(&*source)))
+                    }
+                    e => Fail::keyword("windows", format!("windows: {e}")),
+                })?;
+        let set = default_normative()?;
+        let table = gait_study::params::table(&loaded.clinic, &all, &set)
+            .map_err(|e| Fail::study(chain(&e)))?;
+        let mut t = Table::with_header(
+            "params",
+            "Per-leg parameters",
+            gait_study::params::header(&table),
+        );
+        for row in gait_study::params::cells(&table) {
+            t.push(row);
+        }
+        Ok(t)
+    })?;
+    let batch = table_batch(&table)
+        .map_err(|e| Fail::study(format!("internal: the parameter table: {e}")).into_py(py))?;
+    Ok(ArrowTable::new(batch))
+}
+
+/// `gaitkit analyze`: the analysis settings (the CLI's flags as keywords) over the
+/// study's.
+pub(crate) fn analyze(
+    py: Python<'_>,
+    c: &Cohort,
+    kwargs: Option<&Bound<'_, PyDict>>,
+) -> PyResult<Report> {
+    let overrides: AnalysisOverrides = settings("analyze", kwargs).map_err(|f| f.into_py(py))?;
+    let loaded = c.loaded();
+    cancellable(py, move |_| {
+        let mut study = loaded.study.clone();
+        *study.analysis_config_mut() = overrides.apply(&study, Naming::Keywords)?;
+        let report = loaded.clinic.analyze(&study)?;
+        let mut t = tables::cohort_tables(&report.cohort);
+        t.extend(tables::analysis_tables(&report));
+        Report::new("analysis", &report, t)
+    })
+}
+
+/// `gaitkit curves` (and its figure, as `gaitkit plot curves` draws it).
+pub(crate) fn curves(
+    py: Python<'_>,
+    c: &Cohort,
+    kwargs: Option<&Bound<'_, PyDict>>,
+) -> PyResult<Report> {
+    let options: CurvesOptions = settings("curves", kwargs).map_err(|f| f.into_py(py))?;
+    let loaded = c.loaded();
+    cancellable(py, move |_| {
+        let config = options.config(&loaded.study, Naming::Keywords)?;
+        let report = loaded.clinic.curves(&config)?;
+        let set = default_normative()?;
+        let figure = CurvesFigure::from_report(&report, &set, Signs::default());
+        let svg = gait_pages::figures::to_svg(&figure)
+            .map_err(|e| Fail::study(format!("the curves figure: {}", chain(&e))))?;
+        let mut r = Report::new("curves", &report, tables::curves_tables(&report))?;
+        r.variables = curve_variables(&r.json);
+        r.svg = Some(svg);
+        Ok(r)
+    })
+}
+
+/// `gaitkit summary`: the model swept on every core beside the clinic; Ctrl-C is
+/// looked for between the muscle conditions' sweeps.
+pub(crate) fn summary(
+    py: Python<'_>,
+    c: &Cohort,
+    posture_set: String,
+    set: Vec<(String, String)>,
+    postures: Option<PathBuf>,
+) -> PyResult<Report> {
+    let overrides: Vec<Override> = set.iter().map(|(n, v)| Override::new(n, v)).collect();
+    let (parameters, library) = sim::model_inputs(&overrides, postures.as_deref())
+        .map_err(|e| model_fail(&e).into_py(py))?;
+    let loaded = c.loaded();
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    cancellable(py, move |cancel| {
+        let model = gait_study::summary::ModelInputs {
+            parameters,
+            postures: &library,
+            posture_set: &posture_set,
+            threads,
+        };
+        let report = gait_study::summary::run_until(
+            &loaded.study,
+            &loaded.clinic,
+            loaded.data.clone(),
+            &model,
+            || !cancel.load(Ordering::Relaxed),
+        )?;
+        Report::new("summary", &report, tables::summary_tables(&report))
+    })
+}

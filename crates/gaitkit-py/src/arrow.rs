@@ -351,7 +351,11 @@ pub(crate) fn table_batch(t: &Table) -> Result<RecordBatch, ArrowError> {
     let mut arrays: Vec<ArrayRef> = Vec::with_capacity(t.header.len());
     for (j, name) in t.header.iter().enumerate() {
         let cells: Vec<&Cell> = t.rows.iter().map(|r| &r[j]).collect();
-        let all = |f: fn(&Cell) -> bool| !cells.is_empty() && cells.iter().all(|c| f(c));
+        // An empty text cell (a count column's blank first row) is missing, not text.
+        let blank = |c: &Cell| matches!(c, Cell::Text(t) if t.is_empty());
+        let all = |f: fn(&Cell) -> bool| {
+            cells.iter().any(|c| !blank(c)) && cells.iter().all(|c| blank(c) || f(c))
+        };
         let (dt, array): (DataType, ArrayRef) = if all(|c| matches!(c, Cell::Count(_))) {
             let v: UInt64Array = cells
                 .iter()

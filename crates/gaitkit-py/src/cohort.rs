@@ -223,7 +223,10 @@ fn read_legs(g: &Given) -> Result<LegsTable, Fail> {
 
 fn read_kinematics(given: &[Given], cancel: &Arc<AtomicBool>) -> Result<Kinematics, Fail> {
     if given.is_empty() {
-        return Err(Fail::study("give the kinematics with the legs"));
+        return Err(Fail::keyword(
+            "kinematics",
+            "give the kinematics with the legs",
+        ));
     }
     // Paths (and glob patterns) expanded; DataFrames as the bytes of a file.
     let mut paths: Vec<Vec<PathBuf>> = Vec::new();
@@ -352,13 +355,14 @@ fn with_criteria(mut study: Study, criteria: Option<&Bound<'_, PyDict>>) -> Resu
 
 #[pymethods]
 impl Cohort {
-    /// Reads the legs and kinematics (paths or Arrow tables), applies the study's
-    /// criteria with `criteria` on top, and forms the groups: once.
+    /// Reads the legs and kinematics (paths or Arrow tables; both None: the study's
+    /// `[data]`), applies the study's criteria with `criteria` on top, and forms the
+    /// groups: once.
     #[new]
     #[pyo3(signature = (legs, kinematics, study=None, spatiotemporal=None, criteria=None))]
     fn new(
         py: Python<'_>,
-        legs: &Bound<'_, PyAny>,
+        legs: Option<&Bound<'_, PyAny>>,
         kinematics: Vec<Bound<'_, PyAny>>,
         study: Option<&Bound<'_, PyAny>>,
         spatiotemporal: Option<&Bound<'_, PyAny>>,
@@ -378,6 +382,32 @@ impl Cohort {
             },
         };
         let study = with_criteria(study, criteria).map_err(|f| f.into_py(py))?;
+        let Some(legs) = legs else {
+            if !kinematics.is_empty() {
+                return Err(Fail::keyword("legs", "give the legs with the kinematics").into_py(py));
+            }
+            // Neither given: the study's [data] section names them.
+            let files = input::data_files(&study, None, &[], &input::Fallback::StudyOnly)
+                .map_err(|e| Fail::study(e.to_string()).into_py(py))?;
+            let request = Request {
+                spatiotemporal: spatiotemporal
+                    .map(|s| {
+                        Given::of(
+                            s,
+                            &format!("{FRAME_PREFIX}spatiotemporal DataFrame>"),
+                            "spatiotemporal",
+                        )
+                    })
+                    .transpose()?,
+                study,
+                legs: Given::Path(files.legs.display().to_string()),
+                kinematics: files.kinematics.into_iter().map(Given::Path).collect(),
+            };
+            let loaded = cancellable(py, move |cancel| load(request, cancel))?;
+            return Ok(Cohort {
+                loaded: Arc::new(loaded),
+            });
+        };
         let many = kinematics.len() > 1;
         let request = Request {
             study,
@@ -426,7 +456,7 @@ impl Cohort {
 
     /// The cohort flow, groups and removed legs (`gaitkit cohort`).
     fn flow(&self, py: Python<'_>) -> PyResult<Report> {
-        cohort_results::cohort_report(self).map_err(|f| f.into_py(py))
+        cohort_results::cohort_report(py, self)
     }
 
     /// The per-leg parameters (`gaitkit params`), with extra windows `NAME=START:END`.

@@ -19,7 +19,7 @@ use gait_pages::figures::curves::{CurvesFigure, Signs};
 use gait_study::{tables, AnalysisOverrides, CurvesOptions, Naming, Table};
 use gaitstats::normative::{NormativeTable, DEFAULT_SPEED};
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyDict, PyFloat, PyList};
 use serde::Serialize;
 use serde_json::Value;
 use triceps_sim::simulate::{self as sim, Override};
@@ -28,17 +28,42 @@ use crate::arrow::{table_batch, ArrowTable};
 use crate::cohort::{cancellable, Cohort};
 use crate::errors::{chain, model_fail, settings_fail, Fail};
 
-/// `value` as Python objects, as the CLI's JSON holds it (a NaN is None, as JSON
-/// writes it).
+/// `value` as Python objects, as the CLI's JSON holds it: serde's own structure (the
+/// fields in the struct's order), a non-finite float None as JSON writes it.
 pub(crate) fn to_python<'py, T: Serialize + ?Sized>(
     py: Python<'py>,
     value: &T,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let v = serde_json::to_value(value)
-        .map_err(|e| Fail::study(format!("internal: the report as data: {e}")).into_py(py))?;
-    pythonize::pythonize(py, &v).map_err(|e| {
+    let obj = pythonize::pythonize(py, value).map_err(|e| {
         Fail::study(format!("internal: the report as Python objects: {e}")).into_py(py)
-    })
+    })?;
+    json_floats(&obj)
+}
+
+/// Non-finite floats replaced by None, in place through dicts and lists (serde_json
+/// writes NaN and ±inf as null: the CLI's JSON has null there).
+fn json_floats<'py>(obj: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    let py = obj.py();
+    if let Ok(f) = obj.cast::<PyFloat>() {
+        if !f.value().is_finite() {
+            return Ok(py.None().into_bound(py));
+        }
+    } else if let Ok(d) = obj.cast::<PyDict>() {
+        for (k, v) in d.iter() {
+            let fixed = json_floats(&v)?;
+            if !fixed.is(&v) {
+                d.set_item(k, fixed)?;
+            }
+        }
+    } else if let Ok(l) = obj.cast::<PyList>() {
+        for (i, v) in l.iter().enumerate() {
+            let fixed = json_floats(&v)?;
+            if !fixed.is(&v) {
+                l.set_item(i, fixed)?;
+            }
+        }
+    }
+    Ok(obj.clone())
 }
 
 /// Per variable of a curves report: its name, unit, per-sample numbers (by the
@@ -53,26 +78,40 @@ struct VariableData {
 #[pyclass(frozen, module = "pygaitkit._native", name = "Report")]
 pub struct Report {
     kind: &'static str,
-    json: Value,
+    /// The CLI's JSON as Python objects (copied for each caller).
+    dict: Py<PyAny>,
     tables: Vec<Table>,
     variables: Vec<VariableData>,
     svg: Option<String>,
 }
 
-impl Report {
-    fn new<R: Serialize>(
-        kind: &'static str,
-        report: &R,
-        tables: Vec<Table>,
-    ) -> Result<Report, Fail> {
-        let json = serde_json::to_value(report)
-            .map_err(|e| Fail::study(format!("internal: the report as data: {e}")))?;
-        Ok(Report {
-            kind,
-            json,
+/// A report computed off the GIL, before it becomes a [`Report`].
+struct Built<R> {
+    report: R,
+    tables: Vec<Table>,
+    variables: Vec<VariableData>,
+    svg: Option<String>,
+}
+
+impl<R> Built<R> {
+    fn new(report: R, tables: Vec<Table>) -> Self {
+        Built {
+            report,
             tables,
             variables: Vec::new(),
             svg: None,
+        }
+    }
+}
+
+impl Report {
+    fn new<R: Serialize>(py: Python<'_>, kind: &'static str, b: Built<R>) -> PyResult<Report> {
+        Ok(Report {
+            kind,
+            dict: to_python(py, &b.report)?.unbind(),
+            tables: b.tables,
+            variables: b.variables,
+            svg: b.svg,
         })
     }
 
@@ -129,19 +168,18 @@ impl Report {
 
     /// The CLI's `--format json` of the same inputs, as dicts and lists (a fresh copy).
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        pythonize::pythonize(py, &self.json)
-            .map_err(|e| Fail::study(format!("internal: {e}")).into_py(py))
+        let copy = py.import("copy")?.getattr("deepcopy")?;
+        copy.call1((self.dict.bind(py),))
     }
 
-    /// A part of the JSON (`report[key]`), as Python objects; None when absent.
+    /// A part of the JSON (`report[key]`), as Python objects (a fresh copy); None when
+    /// absent.
     fn get<'py>(&self, py: Python<'py>, key: &str) -> PyResult<Option<Bound<'py, PyAny>>> {
-        self.json
-            .get(key)
-            .map(|v| {
-                pythonize::pythonize(py, v)
-                    .map_err(|e| Fail::study(format!("internal: {e}")).into_py(py))
-            })
-            .transpose()
+        let d = self.dict.bind(py).cast::<PyDict>()?;
+        match d.get_item(key)? {
+            None => Ok(None),
+            Some(v) => Ok(Some(py.import("copy")?.getattr("deepcopy")?.call1((v,))?)),
+        }
     }
 
     /// The tables' names (the CLI's `--csv-dir` file stems), in the CLI's order.
@@ -216,9 +254,13 @@ fn default_normative() -> Result<gaitstats::normative::NormativeSet, Fail> {
 }
 
 /// `gaitkit cohort`: the flow, groups and removed legs.
-pub(crate) fn cohort_report(c: &Cohort) -> Result<Report, Fail> {
+pub(crate) fn cohort_report(py: Python<'_>, c: &Cohort) -> PyResult<Report> {
     let report = c.clinic().cohort.report();
-    Report::new("cohort", report, tables::cohort_tables(report))
+    Report::new(
+        py,
+        "cohort",
+        Built::new(report, tables::cohort_tables(report)),
+    )
 }
 
 /// `gaitkit params`: one row per included leg, with extra windows `NAME=START:END`.
@@ -260,14 +302,15 @@ pub(crate) fn analyze(
 ) -> PyResult<Report> {
     let overrides: AnalysisOverrides = settings("analyze", kwargs).map_err(|f| f.into_py(py))?;
     let loaded = c.loaded();
-    cancellable(py, move |_| {
+    let built = cancellable(py, move |_| {
         let mut study = loaded.study.clone();
         *study.analysis_config_mut() = overrides.apply(&study, Naming::Keywords)?;
         let report = loaded.clinic.analyze(&study)?;
         let mut t = tables::cohort_tables(&report.cohort);
         t.extend(tables::analysis_tables(&report));
-        Report::new("analysis", &report, t)
-    })
+        Ok(Built::new(report, t))
+    })?;
+    Report::new(py, "analysis", built)
 }
 
 /// `gaitkit curves` (and its figure, as `gaitkit plot curves` draws it).
@@ -278,18 +321,22 @@ pub(crate) fn curves(
 ) -> PyResult<Report> {
     let options: CurvesOptions = settings("curves", kwargs).map_err(|f| f.into_py(py))?;
     let loaded = c.loaded();
-    cancellable(py, move |_| {
+    let built = cancellable(py, move |_| {
         let config = options.config(&loaded.study, Naming::Keywords)?;
         let report = loaded.clinic.curves(&config)?;
         let set = default_normative()?;
         let figure = CurvesFigure::from_report(&report, &set, Signs::default());
         let svg = gait_pages::figures::to_svg(&figure)
             .map_err(|e| Fail::study(format!("the curves figure: {}", chain(&e))))?;
-        let mut r = Report::new("curves", &report, tables::curves_tables(&report))?;
-        r.variables = curve_variables(&r.json);
-        r.svg = Some(svg);
-        Ok(r)
-    })
+        let json = serde_json::to_value(&report)
+            .map_err(|e| Fail::study(format!("internal: the report as data: {e}")))?;
+        let tables = tables::curves_tables(&report);
+        let mut b = Built::new(report, tables);
+        b.variables = curve_variables(&json);
+        b.svg = Some(svg);
+        Ok(b)
+    })?;
+    Report::new(py, "curves", built)
 }
 
 /// `gaitkit summary`: the model swept on every core beside the clinic; Ctrl-C is
@@ -306,7 +353,7 @@ pub(crate) fn summary(
         .map_err(|e| model_fail(&e).into_py(py))?;
     let loaded = c.loaded();
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
-    cancellable(py, move |cancel| {
+    let built = cancellable(py, move |cancel| {
         let model = gait_study::summary::ModelInputs {
             parameters,
             postures: &library,
@@ -320,6 +367,8 @@ pub(crate) fn summary(
             &model,
             || !cancel.load(Ordering::Relaxed),
         )?;
-        Report::new("summary", &report, tables::summary_tables(&report))
-    })
+        let tables = tables::summary_tables(&report);
+        Ok(Built::new(report, tables))
+    })?;
+    Report::new(py, "summary", built)
 }

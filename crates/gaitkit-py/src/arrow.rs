@@ -36,6 +36,7 @@ use gait_study::{Cell, Table};
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyCapsule, PyTuple};
+use rayon::prelude::*;
 
 use crate::errors::Fail;
 
@@ -119,6 +120,9 @@ enum Col<'a> {
     ),
     Dict(&'a dyn Array),
 }
+
+/// Rows per chunk written on one core.
+const CHUNK_ROWS: usize = 16_384;
 
 /// A cell that cannot be a cell of a table file.
 struct Bad {
@@ -220,6 +224,53 @@ fn push_text(out: &mut Vec<u8>, s: &str) -> Result<(), String> {
     Ok(())
 }
 
+/// Powers of ten that are exact `f64`s.
+const POW10: [f64; 15] = [
+    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14,
+];
+
+/// Writes `x` as the plain decimal with the fewest decimals (at most 15 digits in
+/// all) whose value, the digits `m` over `10^k`, is `x` exactly — what a measurement
+/// exported with a few decimals is; false (nothing written) when there is none. Both
+/// `m` and `10^k` are exact `f64`s, so `m / 10^k` is correctly rounded and equals
+/// what any correct parser reads back (the readers' fast path computes exactly that
+/// quotient). Several times faster than the general shortest form (ryu), which the
+/// caller falls back to.
+fn push_short_decimal(out: &mut Vec<u8>, x: f64) -> bool {
+    let a = x.abs();
+    if !(a < 1e14) {
+        return false;
+    }
+    for (k, p) in POW10.iter().enumerate() {
+        let m = (a * p).round();
+        if m >= 1e14 {
+            return false;
+        }
+        if m / p != a {
+            continue;
+        }
+        if x.is_sign_negative() {
+            out.push(b'-');
+        }
+        let mut digits = itoa::Buffer::new();
+        let d = digits.format(m as u64).as_bytes();
+        if k == 0 {
+            out.extend_from_slice(d);
+        } else if d.len() <= k {
+            out.extend_from_slice(b"0.");
+            out.resize(out.len() + (k - d.len()), b'0');
+            out.extend_from_slice(d);
+        } else {
+            let (int, frac) = d.split_at(d.len() - k);
+            out.extend_from_slice(int);
+            out.push(b'.');
+            out.extend_from_slice(frac);
+        }
+        return true;
+    }
+    false
+}
+
 fn push_cell(out: &mut Vec<u8>, col: &Col<'_>, i: usize) -> Result<(), String> {
     match col {
         Col::Null => {}
@@ -235,13 +286,21 @@ fn push_cell(out: &mut Vec<u8>, col: &Col<'_>, i: usize) -> Result<(), String> {
         }
         Col::Int(a, get) => {
             if a.is_valid(i) {
-                let _ = write!(out, "{}", get(*a, i));
+                out.extend_from_slice(itoa::Buffer::new().format(get(*a, i)).as_bytes());
             }
         }
         Col::Float(a, get) => {
             if a.is_valid(i) {
-                // Rust's shortest round-trip form: the reader gets the same f64 back.
-                let _ = write!(out, "{}", get(*a, i));
+                let x = get(*a, i);
+                if x.is_finite() {
+                    if !push_short_decimal(out, x) {
+                        // The shortest form that reads back to the same f64 (ryu).
+                        out.extend_from_slice(ryu::Buffer::new().format_finite(x).as_bytes());
+                    }
+                } else {
+                    // NaN and ±inf as Rust writes them: the reader says what it makes of them.
+                    let _ = write!(out, "{x}");
+                }
             }
         }
         Col::Date(a, get) => {
@@ -291,7 +350,7 @@ pub(crate) fn to_table_file(name: &str, table: &Imported) -> Result<Vec<u8>, Fai
     };
     let fields = table.schema.fields();
     let rows: usize = table.batches.iter().map(RecordBatch::num_rows).sum();
-    let mut out = Vec::with_capacity(rows.saturating_mul(fields.len()) * 8 + 256);
+    let mut out = Vec::with_capacity(rows.saturating_mul(fields.len()) * 10 + 256);
     for (j, f) in fields.iter().enumerate() {
         if j > 0 {
             out.push(b',');
@@ -321,23 +380,36 @@ pub(crate) fn to_table_file(name: &str, table: &Imported) -> Result<Vec<u8>, Fai
                 })
             })
             .collect::<Result<Vec<_>, _>>()?;
-        for i in 0..batch.num_rows() {
-            for (j, c) in cols.iter().enumerate() {
-                if j > 0 {
-                    out.push(b',');
+        // Rows written in chunks on every core, joined in order; the first bad cell
+        // (in row order) is the one reported.
+        let n = batch.num_rows();
+        let starts: Vec<usize> = (0..n).step_by(CHUNK_ROWS).collect();
+        let chunks: Vec<Result<Vec<u8>, Bad>> = starts
+            .par_iter()
+            .map(|&start| {
+                let end = (start + CHUNK_ROWS).min(n);
+                let mut buf = Vec::with_capacity((end - start) * cols.len() * 10);
+                for i in start..end {
+                    for (j, c) in cols.iter().enumerate() {
+                        if j > 0 {
+                            buf.push(b',');
+                        }
+                        push_cell(&mut buf, c, i).map_err(|reason| Bad {
+                            column: fields[j].name().clone(),
+                            row: base + i,
+                            value: None,
+                            reason,
+                        })?;
+                    }
+                    buf.push(b'\n');
                 }
-                push_cell(&mut out, c, i).map_err(|reason| {
-                    bad(Bad {
-                        column: fields[j].name().clone(),
-                        row: base + i,
-                        value: None,
-                        reason,
-                    })
-                })?;
-            }
-            out.push(b'\n');
+                Ok(buf)
+            })
+            .collect();
+        for chunk in chunks {
+            out.extend_from_slice(&chunk.map_err(bad)?);
         }
-        base += batch.num_rows();
+        base += n;
     }
     Ok(out)
 }

@@ -19,7 +19,7 @@ use gait_pages::figures::curves::{CurvesFigure, Signs};
 use gait_study::{tables, AnalysisOverrides, CurvesOptions, Naming, Table};
 use gaitstats::normative::{NormativeTable, DEFAULT_SPEED};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyFloat, PyList};
+use pyo3::types::{PyDict, PyFloat, PyList, PyTuple};
 use serde::Serialize;
 use serde_json::Value;
 use triceps_sim::simulate::{self as sim, Override};
@@ -40,8 +40,9 @@ pub(crate) fn to_python<'py, T: Serialize + ?Sized>(
     json_floats(&obj)
 }
 
-/// Non-finite floats replaced by None, in place through dicts and lists (serde_json
-/// writes NaN and ±inf as null: the CLI's JSON has null there).
+/// The Python objects as JSON has them: non-finite floats None (serde_json writes NaN
+/// and ±inf as null), tuples (a fixed-size array, `[lo, hi]`) lists; in place through
+/// dicts and lists.
 fn json_floats<'py>(obj: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
     let py = obj.py();
     if let Ok(f) = obj.cast::<PyFloat>() {
@@ -55,6 +56,12 @@ fn json_floats<'py>(obj: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
                 d.set_item(k, fixed)?;
             }
         }
+    } else if let Ok(t) = obj.cast::<PyTuple>() {
+        let items = t
+            .iter()
+            .map(|v| json_floats(&v))
+            .collect::<PyResult<Vec<_>>>()?;
+        return Ok(PyList::new(py, items)?.into_any());
     } else if let Ok(l) = obj.cast::<PyList>() {
         for (i, v) in l.iter().enumerate() {
             let fixed = json_floats(&v)?;

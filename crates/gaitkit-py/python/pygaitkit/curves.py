@@ -78,8 +78,9 @@ class Curve:
 
 class Curves(Report):
     """The comparison over the cycle (see the module's docs): ``variables`` (name →
-    :class:`Curve`), ``samples`` (the CLI's curves table: one row per variable and
-    % of cycle), ``toe_off``, ``figure`` (SVG text)."""
+    :class:`Curve`; also ``curves["hip_flexion"]``), ``samples`` (one row per
+    variable and % of cycle), ``toe_off``, ``figure`` (SVG text), and the CLI's
+    tables (``curve_<variable>``, ``stretches``, ``spm_clusters``, ``toe_off``)."""
 
     def __init__(self, native: Any):
         super().__init__(native)
@@ -101,11 +102,21 @@ class Curves(Report):
 
     @property
     def samples(self) -> pl.DataFrame:
-        return self._table("curves")
+        """Every variable's per-sample numbers in one long table: ``variable``,
+        ``unit``, then one column per array (one row per variable and % of cycle);
+        the CLI's own per-variable tables are ``tables["curve_<variable>"]``."""
+        frames = [
+            pl.DataFrame({"variable": c.variable, "unit": c.unit, **c.arrays}).with_columns(
+                pl.col("variable").cast(pl.String)
+            )
+            for c in self.variables.values()
+        ]
+        return pl.concat(frames, how="diagonal_relaxed") if frames else pl.DataFrame()
 
     @property
     def toe_off(self) -> pl.DataFrame:
-        return self._table("curves_toe_off")
+        """Each group's mean toe-off (% of cycle)."""
+        return self._table("toe_off")
 
     @property
     def figure(self) -> str:

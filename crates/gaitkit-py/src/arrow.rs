@@ -238,7 +238,7 @@ const POW10: [f64; 15] = [
 /// caller falls back to.
 fn push_short_decimal(out: &mut Vec<u8>, x: f64) -> bool {
     let a = x.abs();
-    if !(a < 1e14) {
+    if a.is_nan() || a >= 1e14 {
         return false;
     }
     for (k, p) in POW10.iter().enumerate() {

@@ -1,18 +1,19 @@
 """Type stubs of the Python package `pygaitkit` (see __init__.py for the docs)."""
 
 import os
-from typing import Any, Dict, Iterable, List, Literal, Mapping, Optional, Sequence, Union, overload
+from typing import Any, Dict, Iterable, List, Literal, Mapping, Optional, Sequence, Union
 
 import numpy as np
-import pandas
 import polars as pl
 
+from ._native import Study as Study
+
 PathLike = Union[str, os.PathLike[str]]
-#: A CSV path, or a polars or pandas DataFrame of the file's columns.
-Table = Union[PathLike, pl.DataFrame, pandas.DataFrame]
-#: Kinematics: one table, or a list of paths, glob patterns or DataFrames.
+#: A path, or a polars/pandas DataFrame or pyarrow table of the file's columns (any
+#: object with ``__arrow_c_stream__`` or ``__arrow_c_array__``).
+Table = Any
+#: Kinematics: one table, or a list of paths, glob patterns or tables.
 Tables = Union[Table, Sequence[Table]]
-Muscle = Literal["soleus", "gastrocnemius", "both", "all"]
 
 class GaitkitError(Exception):
     """Base class of every gaitkit error."""
@@ -21,24 +22,30 @@ class InputError(GaitkitError):
     """A file or DataFrame that cannot be used, and where."""
 
     file: Optional[str]
-    """The file (or ``<legs DataFrame>``, ``<kinematics DataFrame>``)."""
+    """The file (or ``<legs DataFrame>``, ``<kinematics DataFrame>``…)."""
     row: Optional[int]
-    """The row as a spreadsheet numbers it: header = 1, first data row = 2."""
+    """A file's row as a spreadsheet numbers it (header = 1); a DataFrame's row index (from 0)."""
     column: Optional[str]
     value: Optional[str]
 
 class StudyError(GaitkitError):
     """A study, criteria, window or analysis setting that is not valid."""
 
+    keyword: Optional[str]
+    """The keyword argument the error is about (None when none)."""
+
 class ModelError(GaitkitError):
     """A model parameter, posture or simulation that fails."""
 
 class Report:
-    tables: Dict[str, pl.DataFrame]
-    titles: Dict[str, str]
     def to_dict(self) -> Dict[str, Any]: ...
+    @property
+    def tables(self) -> Dict[str, pl.DataFrame]: ...
+    @property
+    def titles(self) -> Dict[str, str]: ...
+    def _repr_html_(self) -> str: ...
 
-class Cohort(Report):
+class CohortFlow(Report):
     @property
     def flow(self) -> pl.DataFrame: ...
     @property
@@ -47,8 +54,6 @@ class Cohort(Report):
     def removed(self) -> pl.DataFrame: ...
 
 class Analysis(Report):
-    @property
-    def cohort(self) -> Cohort: ...
     @property
     def descriptives(self) -> pl.DataFrame: ...
     @property
@@ -60,12 +65,22 @@ class Analysis(Report):
     @property
     def skipped(self) -> pl.DataFrame: ...
 
+class Summary(Report):
+    @property
+    def rows(self) -> pl.DataFrame: ...
+
 class Curve:
     variable: str
     unit: str
     info: Dict[str, Any]
     arrays: Dict[str, np.ndarray]
     spm: Optional[Dict[str, Any]]
+    @property
+    def spm_t(self) -> Optional[np.ndarray]: ...
+    @property
+    def threshold(self) -> Optional[float]: ...
+    @property
+    def clusters(self) -> List[Dict[str, Any]]: ...
     pct: np.ndarray
     n_a: np.ndarray
     mean_a: np.ndarray
@@ -82,122 +97,77 @@ class Curve:
 class Curves(Report):
     @property
     def variables(self) -> Dict[str, Curve]: ...
+    def __getitem__(self, variable: str) -> Curve: ...
     @property
     def samples(self) -> pl.DataFrame: ...
     @property
     def toe_off(self) -> pl.DataFrame: ...
-
-class Simulation(Report):
     @property
-    def runs(self) -> pl.DataFrame: ...
-    @property
-    def claims(self) -> Optional[pl.DataFrame]: ...
-    @property
-    def parameters(self) -> Dict[str, Any]: ...
+    def figure(self) -> str: ...
+    def _repr_svg_(self) -> str: ...
 
-class Summary(Report): ...
-
-class C3D:
-    path: str
-    header: Dict[str, Any]
-    parameters: Dict[str, Dict[str, Any]]
-    point_rate: float
-    first_frame: int
-    point_labels: List[str]
-    points: np.ndarray
-    """frames × points × 3, NaN where missing."""
-    analog_rate: float
-    analog_labels: List[str]
-    analogs: np.ndarray
-    """samples × channels, scaled."""
-    events: List[Dict[str, Any]]
-    warnings: List[str]
+class Cohort:
+    def __init__(
+        self,
+        legs: Optional[Table] = None,
+        kinematics: Optional[Tables] = None,
+        *,
+        study: Union[None, Study, PathLike] = None,
+        spatiotemporal: Optional[Table] = None,
+        **criteria: Any,
+    ) -> None: ...
+    @property
+    def study(self) -> Study: ...
+    @property
+    def cohort(self) -> CohortFlow: ...
+    @property
+    def flow(self) -> pl.DataFrame: ...
+    @property
+    def groups(self) -> pl.DataFrame: ...
+    @property
+    def removed(self) -> pl.DataFrame: ...
     def to_dict(self) -> Dict[str, Any]: ...
-    def point(self, label: str) -> np.ndarray: ...
-    def analog(self, label: str) -> np.ndarray: ...
+    def params(self, windows: Union[str, Iterable[str]] = ()) -> pl.DataFrame: ...
+    def analyze(
+        self,
+        *,
+        x: Union[None, str, Sequence[str]] = None,
+        y: Union[None, str, Sequence[str]] = None,
+        windows: Union[None, str, Sequence[str]] = None,
+        window: Union[None, str, Sequence[str]] = None,
+        groups: Union[None, str, Sequence[str]] = None,
+        compare: Union[None, str, Sequence[str]] = None,
+        welch: bool = False,
+        spearman_p: Optional[Literal["auto", "t", "exact"]] = None,
+        permutations: Optional[int] = None,
+        seed: Optional[int] = None,
+        adjust: Optional[Literal["none", "holm", "bh"]] = None,
+        unit: Optional[Literal["leg", "patient"]] = None,
+    ) -> Analysis: ...
+    def curves(
+        self,
+        method: Literal["spm", "spm-perm", "pointwise"] = "spm",
+        *,
+        variables: Union[None, str, Sequence[str]] = None,
+        groups: Union[None, str, Sequence[str]] = None,
+        condition: Optional[str] = None,
+        alpha: float = 0.05,
+        welch: bool = False,
+        unit: Literal["leg", "patient"] = "leg",
+        one_tailed: bool = False,
+        regress_on: Optional[str] = None,
+        permutations: int = ...,
+        seed: int = ...,
+    ) -> Curves: ...
+    def summary(
+        self,
+        posture_set: str = "equinus",
+        *,
+        set: Optional[Mapping[str, Any]] = None,
+        postures: Optional[PathLike] = None,
+    ) -> Summary: ...
+    def patient(self, patient_id: str, **options: Any) -> Any: ...
+    def report(self, **options: Any) -> str: ...
+    def _repr_html_(self) -> str: ...
 
-def cohort(
-    legs: Optional[Table] = None,
-    kinematics: Optional[Tables] = None,
-    study: Optional[PathLike] = None,
-    **criteria: Any,
-) -> Cohort: ...
-def params(
-    legs: Optional[Table] = None,
-    kinematics: Optional[Tables] = None,
-    study: Optional[PathLike] = None,
-    *,
-    windows: Iterable[str] = (),
-    **criteria: Any,
-) -> pl.DataFrame: ...
-def analyze(
-    legs: Optional[Table] = None,
-    kinematics: Optional[Tables] = None,
-    study: Optional[PathLike] = None,
-    *,
-    x: Union[None, str, Sequence[str]] = None,
-    y: Union[None, str, Sequence[str]] = None,
-    windows: Union[None, str, Sequence[str]] = None,
-    window: Union[None, str, Sequence[str]] = None,
-    groups: Union[None, str, Sequence[str]] = None,
-    compare: Union[None, str, Sequence[str]] = None,
-    welch: bool = False,
-    spearman_p: Optional[Literal["auto", "t", "exact"]] = None,
-    permutations: Optional[int] = None,
-    seed: Optional[int] = None,
-    adjust: Optional[Literal["none", "holm", "bh"]] = None,
-    unit: Optional[Literal["leg", "patient"]] = None,
-    **criteria: Any,
-) -> Analysis: ...
-def curves(
-    legs: Optional[Table] = None,
-    kinematics: Optional[Tables] = None,
-    study: Optional[PathLike] = None,
-    *,
-    variables: Optional[Sequence[str]] = None,
-    groups: Optional[Sequence[str]] = None,
-    condition: Optional[str] = None,
-    alpha: float = 0.05,
-    welch: bool = False,
-    unit: Literal["leg", "patient"] = "leg",
-    **criteria: Any,
-) -> Curves: ...
-@overload
-def simulate(
-    posture_set: str = "equinus",
-    muscle: Muscle = "all",
-    *,
-    posture: str = "all",
-    side: Literal["R", "L"] = "R",
-    set: Optional[Mapping[str, Any]] = None,
-    postures: Optional[PathLike] = None,
-    report: Literal[False] = False,
-) -> pl.DataFrame: ...
-@overload
-def simulate(
-    posture_set: str = "equinus",
-    muscle: Muscle = "all",
-    *,
-    posture: str = "all",
-    side: Literal["R", "L"] = "R",
-    set: Optional[Mapping[str, Any]] = None,
-    postures: Optional[PathLike] = None,
-    report: Literal[True],
-) -> Simulation: ...
-def summary(
-    legs: Optional[Table] = None,
-    kinematics: Optional[Tables] = None,
-    study: Optional[PathLike] = None,
-    *,
-    posture_set: str = "equinus",
-    set: Optional[Mapping[str, Any]] = None,
-    postures: Optional[PathLike] = None,
-    **criteria: Any,
-) -> Summary: ...
-def read_c3d(path: PathLike) -> C3D: ...
-def import_c3d(
-    inputs: Union[PathLike, Sequence[PathLike]],
-    *,
-    patient: Optional[str] = None,
-    visit_date: Optional[str] = None,
-) -> pl.DataFrame: ...
+# Model, C3D and pages (pygaitkit.model, .c3d, .pages): exported below.

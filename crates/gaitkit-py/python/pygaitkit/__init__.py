@@ -583,3 +583,9 @@ def import_c3d(
     items = [inputs] if isinstance(inputs, (str, os.PathLike)) else list(inputs)
     raw = _native.import_c3d([os.fspath(p) for p in items], patient, visit_date)
     return pl.read_csv(io.BytesIO(raw), infer_schema_length=None)
+
+# Model, C3D and pages (pygaitkit.model, .c3d, .pages): exported below.
+from .model import Model  # noqa: E402
+from .c3d import C3d, C3dImport, EmgMerge, import_c3d, merge_emg  # noqa: E402
+
+__all__ += ["Model", "C3d", "C3dImport", "EmgMerge", "import_c3d", "merge_emg"]

@@ -22,9 +22,6 @@ def analyze(
 def curves(
     study: Optional[str], legs: Optional[str], kinematics: List[str], criteria: Optional[str], options: str
 ) -> str: ...
-def simulate(
-    posture_set: str, muscle: str, posture: str, side: str, set: List[Tuple[str, str]], postures: Optional[str]
-) -> str: ...
 def summary(
     study: Optional[str],
     legs: Optional[str],
@@ -34,5 +31,41 @@ def summary(
     set: List[Tuple[str, str]],
     postures: Optional[str],
 ) -> str: ...
-def read_c3d(path: str) -> Tuple[str, str, bytes, int, int, bytes, int, int]: ...
-def import_c3d(inputs: List[str], patient: Optional[str], visit_date: Optional[str]) -> bytes: ...
+# Model, C3D and pages (src/model.rs, c3d.rs, pages.rs).
+
+class Model:
+    def __init__(self, set: List[Tuple[str, str]], postures: Optional[str] = None) -> None: ...
+    @property
+    def overrides_text(self) -> List[str]: ...
+    def parameters(self) -> Dict[str, Any]: ...
+    def simulate(
+        self, posture_set: str, muscle: str, posture: str, side: str
+    ) -> Tuple[Dict[str, List[Any]], Dict[str, Any]]: ...
+    def sensitivity_rows(
+        self, samples: int, design: str, posture_set: Optional[str], ranges: Optional[str]
+    ) -> int: ...
+    def sensitivity(
+        self, samples: int, seed: int, design: str, posture_set: Optional[str],
+        ranges: Optional[str], threads: Optional[int],
+    ) -> str: ...
+    def sensitivity_shard(
+        self, samples: int, seed: int, design: str, posture_set: Optional[str],
+        ranges: Optional[str], threads: Optional[int], shard: str,
+    ) -> str: ...
+
+def sensitivity_merge(slices: List[str]) -> str: ...
+def read_c3d(
+    path: str,
+) -> Tuple[str, Dict[str, Any], bytes, bytes, int, int, bytes, int, int, List[str]]: ...
+def import_c3d(
+    inputs: List[str],
+    manifest: Optional[str],
+    patient: Optional[str],
+    visit_date: Optional[str],
+    condition: Optional[str],
+    emg_gastrocnemius: Optional[str],
+    subject: Optional[str],
+    model: Optional[str],
+    strict: bool,
+) -> Dict[str, Any]: ...
+def merge_emg(legs: str, emg: str) -> Tuple[bytes, List[Dict[str, Any]]]: ...

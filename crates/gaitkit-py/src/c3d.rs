@@ -56,7 +56,7 @@ pub(crate) fn c3d_fail(e: &C3dError) -> Fail {
             column: Some("TRIAL:DATE".into()),
             value: Some(value.clone()),
         },
-        other => file_only(message, other.path()),
+        other => crate::errors::c3d_fail(other, other.path()),
     }
 }
 

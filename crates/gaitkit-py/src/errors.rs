@@ -69,12 +69,14 @@ pub(crate) enum Fail {
         /// The value as written.
         value: Option<String>,
     },
-    /// A setting that is not valid (`StudyError`), with the keyword it is about.
-    Study {
+    /// A study, criteria or setting that is not valid (`StudyError`).
+    Study(String),
+    /// A keyword argument's value that is not valid (`StudyError` with `.keyword`).
+    Setting {
         /// The message.
         message: String,
-        /// The keyword argument, when the error is about one.
-        keyword: Option<String>,
+        /// The keyword argument.
+        keyword: String,
     },
     /// The model (`ModelError`).
     Model(String),
@@ -85,17 +87,14 @@ pub(crate) enum Fail {
 impl Fail {
     /// A study error about no keyword in particular.
     pub(crate) fn study(message: impl Into<String>) -> Fail {
-        Fail::Study {
-            message: message.into(),
-            keyword: None,
-        }
+        Fail::Study(message.into())
     }
 
     /// A study error about the keyword argument `keyword`.
     pub(crate) fn keyword(keyword: &str, message: impl Into<String>) -> Fail {
-        Fail::Study {
+        Fail::Setting {
             message: message.into(),
-            keyword: Some(keyword.to_owned()),
+            keyword: keyword.to_owned(),
         }
     }
 
@@ -118,7 +117,12 @@ impl Fail {
                 let _ = v.setattr("value", value);
                 err
             }
-            Fail::Study { message, keyword } => {
+            Fail::Study(message) => {
+                let err = StudyError::new_err(message);
+                let _ = err.value(py).setattr("keyword", py.None());
+                err
+            }
+            Fail::Setting { message, keyword } => {
                 let err = StudyError::new_err(message);
                 let _ = err.value(py).setattr("keyword", keyword);
                 err
@@ -158,6 +162,11 @@ pub(crate) fn file_only(message: String, file: &Path) -> Fail {
 /// A model error with its causes.
 pub(crate) fn model_fail(e: &dyn std::error::Error) -> Fail {
     Fail::Model(chain(e))
+}
+
+/// A C3D file that cannot be read: an input error naming the file.
+pub(crate) fn c3d_fail(e: &gait_c3d::C3dError, file: &Path) -> Fail {
+    file_only(chain(e), file)
 }
 
 /// An input error at a cell. A DataFrame's (read under a `<…>` name) counts its rows

@@ -16,6 +16,7 @@ mod cohort;
 mod cohort_results;
 mod errors;
 mod model;
+mod pages;
 
 use pyo3::prelude::*;
 
@@ -29,5 +30,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     // Model, C3D and pages (src/model.rs, c3d.rs, pages.rs).
     model::register(m)?;
     c3d::register(m)?;
+    pages::register(m)?;
     Ok(())
 }

@@ -51,3 +51,6 @@ from .model import Model  # noqa: E402
 from .c3d import C3d, C3dImport, EmgMerge, import_c3d, merge_emg  # noqa: E402
 
 __all__ += ["Model", "C3d", "C3dImport", "EmgMerge", "import_c3d", "merge_emg"]
+from .pages import Figure, PatientReport  # noqa: E402
+
+__all__ += ["PatientReport", "Figure"]

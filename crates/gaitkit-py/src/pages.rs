@@ -1,0 +1,148 @@
+//! The single-patient page from Python: `Cohort.patient(...)` →
+//! `pygaitkit.PatientReport`.
+//!
+//! `patient_page` makes the calls `gaitkit patient` makes, in the same order and with
+//! the same values: the normative set (`NormativeTable::schwartz2008` or `::read`,
+//! then `at_speed`), `gait_study::patient::PatientPage::build` on the cohort's legs
+//! table and kinematics files, `gait_pages::patient::html` with the shipped-sample
+//! mark when the legs are the shipped sample's. So the page is the CLI's, byte for
+//! byte, for the same inputs. The page reads its tables from their files (it chooses
+//! the patient's visits and trials from them, not from the cohort the criteria
+//! leave), so a cohort made from DataFrames has no patient page.
+//!
+//! The scores (each GVS, each leg's GPS, the overall GPS) come from the page's
+//! visits, and the Movement Analysis Profile figure is the page's own
+//! (`gait_pages::patient::map_figure`), as SVG.
+
+use std::path::PathBuf;
+
+use gait_study::patient::{PatientError, PatientPage, PatientPageRequest};
+use gaitstats::indices::GPS_VARIABLES;
+use gaitstats::normative::{NormativeTable, DEFAULT_SPEED};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use crate::cohort::Cohort;
+use crate::errors::{chain, detached, Fail, FRAME_PREFIX};
+use crate::model::py_str;
+
+/// A patient page's error as the Python exception: a file's is an input error where
+/// it points, a visit or condition the page does not know names its keyword.
+fn patient_fail(e: PatientError) -> Fail {
+    let message = chain(&e);
+    match e {
+        PatientError::Legs(inner)
+        | PatientError::KinematicsFiles(inner)
+        | PatientError::Kinematics(inner) => Fail::from(*inner),
+        PatientError::VisitDate { ref value, .. } | PatientError::NoSuchVisit { ref value, .. } => {
+            Fail::keyword("visits", format!("visits={}: {message}", py_str(value)))
+        }
+        PatientError::NoSuchCondition { ref condition, .. } => Fail::keyword(
+            "conditions",
+            format!("conditions={}: {message}", py_str(condition)),
+        ),
+        PatientError::NoConditionColumn { .. } => {
+            Fail::keyword("conditions", format!("conditions: {message}"))
+        }
+        _ => Fail::study(message),
+    }
+}
+
+/// One row per score: visit, side (`L`, `R`, or `both` for the overall GPS),
+/// variable (a kinematics column's name, `gps` or `overall_gps`), score (deg).
+fn score_columns<'py>(py: Python<'py>, page: &PatientPage) -> PyResult<Bound<'py, PyDict>> {
+    let (mut visit, mut side, mut variable, mut score) = (vec![], vec![], vec![], vec![]);
+    for v in &page.visits {
+        for (s, code) in [(0, "L"), (1, "R")] {
+            if v.legs[s].is_none() {
+                continue;
+            }
+            for c in GPS_VARIABLES {
+                visit.push(v.name());
+                side.push(code);
+                variable.push(c.name().to_owned());
+                score.push(v.scores(s).and_then(|x| x.gvs(c)));
+            }
+            visit.push(v.name());
+            side.push(code);
+            variable.push("gps".to_owned());
+            score.push(v.gps(s));
+        }
+        visit.push(v.name());
+        side.push("both");
+        variable.push("overall_gps".to_owned());
+        score.push(v.overall());
+    }
+    let d = PyDict::new(py);
+    d.set_item("visit", visit)?;
+    d.set_item("side", side)?;
+    d.set_item("variable", variable)?;
+    d.set_item("score_deg", score)?;
+    Ok(d)
+}
+
+/// The patient page of `patient` from the cohort's files: `(html, scores, map_svg)`
+/// — the page as `gaitkit patient` writes it, the scores as columns, the Movement
+/// Analysis Profile as SVG.
+#[pyfunction]
+#[pyo3(signature = (cohort, patient, visits, conditions, normative, speed))]
+#[allow(clippy::too_many_arguments)]
+fn patient_page<'py>(
+    py: Python<'py>,
+    cohort: Bound<'py, Cohort>,
+    patient: String,
+    visits: Vec<String>,
+    conditions: Vec<String>,
+    normative: Option<PathBuf>,
+    speed: Option<String>,
+) -> PyResult<(String, Bound<'py, PyDict>, String)> {
+    let c = cohort.get();
+    let note = c.data_note();
+    let from_frames = note.legs.starts_with(FRAME_PREFIX)
+        || note.kinematics.iter().any(|k| k.starts_with(FRAME_PREFIX));
+    if from_frames {
+        return Err(Fail::study(
+            "the patient page reads the legs table and the kinematics from their files \
+             (it chooses the patient's visits and trials there): make the Cohort from paths",
+        )
+        .into_py(py));
+    }
+    let request = PatientPageRequest {
+        patient,
+        legs: PathBuf::from(&note.legs),
+        kinematics: note.kinematics.clone(),
+        visits,
+        conditions,
+        ..Default::default()
+    };
+    let inputs = if c.shipped_sample() {
+        gait_pages::patient::Inputs::ShippedSample
+    } else {
+        gait_pages::patient::Inputs::Given
+    };
+    let (page, html, map) = detached(py, move || {
+        let speed = speed.unwrap_or_else(|| DEFAULT_SPEED.to_owned());
+        let table = match &normative {
+            Some(path) => NormativeTable::read(path).map_err(Fail::from)?,
+            None => NormativeTable::schwartz2008()
+                .map_err(|e| Fail::study(format!("the shipped normative table: {}", chain(&e))))?,
+        };
+        let set = table.at_speed(&speed).map_err(|e| {
+            Fail::keyword("speed", format!("speed={}: {}", py_str(&speed), chain(&e)))
+        })?;
+        let page = PatientPage::build(&request, &set).map_err(patient_fail)?;
+        let pages_fail = |e: gait_pages::PagesError| Fail::study(chain(&e));
+        let html = gait_pages::patient::html(&page, env!("CARGO_PKG_VERSION"), inputs)
+            .map_err(pages_fail)?;
+        let map = gait_pages::figures::to_svg(&gait_pages::patient::map_figure(&page))
+            .map_err(pages_fail)?;
+        Ok((page, html, map))
+    })?;
+    Ok((html, score_columns(py, &page)?, map))
+}
+
+/// Registers the pages' functions.
+pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(patient_page, m)?)?;
+    Ok(())
+}

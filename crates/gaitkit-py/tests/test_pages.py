@@ -1,0 +1,79 @@
+"""`Cohort.patient(...)` against `gaitkit patient`: the page byte for byte for the
+same inputs (the same library calls make it), the scores as a typed DataFrame that
+holds the page's numbers, the Movement Analysis Profile as an SVG figure; errors
+name the keyword.
+
+Where each expected value comes from: the `gaitkit` binary of the same workspace
+(conftest.GAITKIT) writing the page for the same files and options."""
+
+import re
+
+import polars as pl
+import pytest
+
+import pygaitkit
+from conftest import KINEMATICS, LEGS, cli
+
+GVS = ["pelvis_tilt", "pelvis_obliquity", "pelvis_rotation", "hip_flexion", "hip_adduction",
+       "hip_rotation", "knee_flexion", "ankle_dorsiflexion", "foot_progression"]
+
+
+@pytest.fixture(scope="module")
+def cohort():
+    return pygaitkit.Cohort(str(LEGS), str(KINEMATICS))
+
+
+def cli_page(tmp_path, patient, *args):
+    out = tmp_path / "patient.html"
+    cli("patient", patient, "--legs", LEGS, "--kinematics", KINEMATICS, *args, "--out", out)
+    return out.read_text(encoding="utf-8")
+
+
+def test_patient_page_equals_cli_byte_for_byte(cohort, tmp_path):
+    r = cohort.patient("S0001")
+    assert isinstance(r, pygaitkit.PatientReport)
+    assert r.to_html() == cli_page(tmp_path, "S0001")
+    assert "SYNTHETIC" in r.to_html()
+    other = cohort.patient("S0002", speed="Fast")
+    assert other.to_html() == cli_page(tmp_path, "S0002", "--speed", "Fast")
+    assert other.to_html() != cohort.patient("S0002").to_html()
+
+
+def test_scores_are_the_pages_numbers(cohort):
+    r = cohort.patient("S0001")
+    s = r.scores
+    assert s.schema == {"visit": pl.Utf8, "side": pl.Utf8, "variable": pl.Utf8,
+                        "score_deg": pl.Float64}
+    legs = s.filter(pl.col("variable") == "gps")["side"].to_list()
+    assert legs and set(legs) <= {"L", "R"}
+    assert set(s["variable"]) == set(GVS) | {"gps", "overall_gps"}
+    # every score is printed in the page's GVS/GPS table, at two decimals
+    html = r.to_html()
+    table = html[html.index('id="map"'):]
+    printed = set(re.findall(r"<td[^>]*>(-?\d+\.\d\d)</td>", table))
+    for x in s["score_deg"].drop_nulls():
+        assert f"{x:.2f}" in printed, x
+    g = r.gps()
+    assert set(g) == set(legs) | {"both"} and g["both"] > 0
+
+
+def test_map_figure_is_svg_for_jupyter(cohort):
+    r = cohort.patient("S0001")
+    svg = r.map._repr_svg_()
+    assert svg.startswith("<svg") and svg.rstrip().endswith("</svg>")
+    assert r.figures["map"] is r.map
+    assert "<table" in r._repr_html_() and "<svg" in r._repr_html_()
+
+
+def test_patient_page_errors(cohort, tmp_path):
+    with pytest.raises(pygaitkit.StudyError) as e:
+        cohort.patient("S0001", visits="1999-01-01")
+    assert e.value.keyword == "visits"
+    with pytest.raises(pygaitkit.StudyError) as e:
+        cohort.patient("S0001", speed="warp")
+    assert e.value.keyword == "speed"
+    with pytest.raises(pygaitkit.StudyError, match="S9999"):
+        cohort.patient("S9999")
+    frames = pygaitkit.Cohort(pl.read_csv(LEGS), pl.read_csv(KINEMATICS))
+    with pytest.raises(pygaitkit.StudyError, match="make the Cohort from paths"):
+        frames.patient("S0001")

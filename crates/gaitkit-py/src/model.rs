@@ -212,6 +212,7 @@ impl Model {
         Override::parse_all(&self.set)
     }
 
+    #[allow(clippy::too_many_arguments)]
     fn study_options(
         &self,
         samples: usize,

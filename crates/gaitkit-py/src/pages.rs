@@ -107,6 +107,9 @@ fn patient_page<'py>(
         )
         .into_py(py));
     }
+    // The request's other fields (when the library adds some) keep their defaults:
+    // the CLI's without those flags.
+    #[allow(clippy::needless_update)]
     let request = PatientPageRequest {
         patient,
         legs: PathBuf::from(&note.legs),

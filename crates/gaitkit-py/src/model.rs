@@ -303,6 +303,47 @@ impl Model {
         ))
     }
 
+    /// The stick figures of the model before and after contraction (the paper's Figs.
+    /// 1 and 2, `gaitkit plot sticks`): every posture of `posture_set` × each muscle
+    /// condition, one figure per condition, as `(name, SVG)`. Ctrl-C between runs.
+    #[pyo3(signature = (posture_set, side))]
+    fn sticks(
+        &self,
+        py: Python<'_>,
+        posture_set: String,
+        side: String,
+    ) -> PyResult<Vec<(String, String)>> {
+        let fail = |e: SimulateError| simulate_fail(e).into_py(py);
+        let setup = SimulationSetup {
+            posture_set,
+            posture: "all".into(),
+            muscles: MuscleChoice::parse("all").map_err(fail)?,
+            side: sim::parse_side(&side).map_err(fail)?,
+            overrides: self.overrides(),
+            postures: self.postures.clone(),
+        };
+        let mut interrupts = Interrupts(None);
+        let result = py.detach(|| sim::simulate(&setup, &mut interrupts));
+        if let Some(e) = interrupts.0 {
+            return Err(e);
+        }
+        py.check_signals()?;
+        let simulation = result.map_err(fail)?;
+        crate::errors::detached(py, move || {
+            let model = triceps_sim::Model::new(simulation.parameters.clone())
+                .map_err(|e| model_fail(&e))?;
+            gait_pages::figures::sticks::SticksFigure::from_runs(&model, &simulation.runs)
+                .iter()
+                .map(|f| {
+                    use gait_pages::figures::Figure;
+                    gait_pages::figures::to_svg(f)
+                        .map(|svg| (f.name().to_owned(), svg))
+                        .map_err(|e| Fail::study(chain(&e)))
+                })
+                .collect()
+        })
+    }
+
     /// The number of design rows (samples to run) of a study.
     #[pyo3(signature = (samples, design, posture_set, ranges))]
     fn sensitivity_rows(

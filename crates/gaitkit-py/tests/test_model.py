@@ -57,6 +57,17 @@ def test_simulate_is_one_typed_row_per_run():
     assert set(left["side"]) == {"L"} and set(left["posture_set"]) == {"perry"}
 
 
+def test_stick_figures_equal_cli_plot_sticks(tmp_path):
+    figs = pygaitkit.Model().sticks()
+    cli("plot", "sticks", "--out", tmp_path)
+    files = sorted(p.name for p in tmp_path.glob("*.svg"))
+    assert files == sorted(f"{name}.svg" for name in figs) and len(files) == 3
+    for name, fig in figs.items():
+        assert fig._repr_svg_() == (tmp_path / f"{name}.svg").read_text(encoding="utf-8")
+    perry = pygaitkit.Model().sticks("perry", side="L")
+    assert perry["sticks-soleus"].svg != figs["sticks-soleus"].svg
+
+
 def test_parameters_in_force_and_pickling():
     m = pygaitkit.Model(muscle_stiffness_n_per_m=12000, knee_stop=False)
     p = m.parameters

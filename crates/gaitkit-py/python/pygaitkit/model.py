@@ -100,6 +100,16 @@ class Model:
         _, report = self._native.simulate(posture_set, muscle, posture, side)
         return report
 
+    def sticks(self, posture_set: str = "equinus", *, side: str = "R") -> Dict[str, Any]:
+        """The stick figures before and after contraction (the paper's Figs. 1 and 2,
+        ``gaitkit plot sticks``): every posture of ``posture_set`` with each muscle
+        condition, one :class:`pygaitkit.Figure` (SVG, shown inline in Jupyter) per
+        condition, by name (``sticks-soleus``, ``sticks-gastrocnemius``,
+        ``sticks-both``)."""
+        from .pages import Figure
+
+        return {name: Figure(name, svg) for name, svg in self._native.sticks(posture_set, side)}
+
     def sensitivity_json(
         self,
         samples: int = 200,

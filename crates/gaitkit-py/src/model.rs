@@ -488,9 +488,28 @@ pub(crate) fn sensitivity_merge(py: Python<'_>, slices: Vec<String>) -> PyResult
     })
 }
 
+/// The figure of a sensitivity report's drivers (`gaitkit report --sensitivity`'s:
+/// partial rank correlations for a Latin hypercube, Sobol total-order indices for
+/// Saltelli's design) as SVG, from the report's JSON text; `None` when the report has
+/// no indices of that kind.
+#[pyfunction]
+pub(crate) fn sensitivity_figure(py: Python<'_>, report: String) -> PyResult<Option<String>> {
+    crate::errors::detached(py, move || {
+        let r: sens::Report = serde_json::from_str(&report).map_err(|e| {
+            Fail::Model(format!(
+                "not a `gaitkit sensitivity --format json` report: {e}"
+            ))
+        })?;
+        gait_pages::figures::indices::IndicesFigure::from_report(&r)
+            .map(|f| gait_pages::figures::to_svg(&f).map_err(|e| Fail::study(chain(&e))))
+            .transpose()
+    })
+}
+
 /// Registers the model's class and functions.
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Model>()?;
     m.add_function(wrap_pyfunction!(sensitivity_merge, m)?)?;
+    m.add_function(wrap_pyfunction!(sensitivity_figure, m)?)?;
     Ok(())
 }

@@ -19,7 +19,7 @@ import polars as pl
 import pytest
 
 import pygaitkit
-from conftest import cli, cli_json
+from conftest import ROOT, cli, cli_json
 
 
 def test_simulation_equals_cli_json():
@@ -115,6 +115,30 @@ def test_sensitivity_equals_cli_json_byte_for_byte():
     d = json.loads(text)
     assert d["samples"] == 3 and d["seed"] == 7
     assert pygaitkit.Model(contact_stiffness_n_per_m=2e5).sensitivity(3, seed=7) == d
+
+
+def test_sensitivity_figure_is_the_reports(tmp_path):
+    # Two factors of the shipped ranges file: six samples give their partial rank
+    # correlations (45 factors would need dozens).
+    blocks = (ROOT / "data" / "sensitivity.toml").read_text().split("[[parameter]]")
+    ranges = tmp_path / "ranges.toml"
+    ranges.write_text("[[parameter]]".join(blocks[:3]))
+    text = pygaitkit.Model().sensitivity_json(6, ranges=ranges, posture_set="equinus")
+    assert text == cli(
+        "sensitivity", "--samples", "6", "--ranges", ranges, "--posture-set", "equinus",
+        "--format", "json",
+    ).stdout
+    path = tmp_path / "sens.json"
+    path.write_text(text)
+    fig = pygaitkit.sensitivity_figure(text)
+    assert fig is not None and fig._repr_svg_().startswith("<svg")
+    assert pygaitkit.sensitivity_figure(json.loads(text)).svg == fig.svg
+    # the report page with this sensitivity file draws the same figure inline
+    out = tmp_path / "report.html"
+    cli("report", "--sensitivity", path, "--out", out)
+    assert fig.svg.strip() in out.read_text(encoding="utf-8")
+    with pytest.raises(pygaitkit.ModelError, match="not a `gaitkit sensitivity"):
+        pygaitkit.sensitivity_figure("{}")
 
 
 def test_sensitivity_in_slices_equals_the_whole_run():

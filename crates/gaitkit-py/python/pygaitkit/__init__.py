@@ -47,10 +47,10 @@ __all__ = [
 ]
 
 # Model, C3D and pages (pygaitkit.model, .c3d, .pages): exported below.
-from .model import Model  # noqa: E402
+from .model import Model, sensitivity_figure  # noqa: E402
 from .c3d import C3d, C3dImport, EmgMerge, import_c3d, merge_emg  # noqa: E402
 
-__all__ += ["Model", "C3d", "C3dImport", "EmgMerge", "import_c3d", "merge_emg"]
+__all__ += ["Model", "sensitivity_figure", "C3d", "C3dImport", "EmgMerge", "import_c3d", "merge_emg"]
 from .pages import Figure, PatientReport  # noqa: E402
 
 __all__ += ["PatientReport", "Figure"]

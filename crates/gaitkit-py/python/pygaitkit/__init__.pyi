@@ -171,7 +171,7 @@ class Cohort:
     def _repr_html_(self) -> str: ...
 
 # Model, C3D and pages (pygaitkit.model, .c3d, .pages): exported below.
-from .model import Model as Model
+from .model import Model as Model, sensitivity_figure as sensitivity_figure
 from .c3d import C3d as C3d, C3dImport as C3dImport, EmgMerge as EmgMerge
 from .c3d import import_c3d as import_c3d, merge_emg as merge_emg
 from .pages import Figure as Figure, PatientReport as PatientReport

@@ -26,7 +26,7 @@ import polars as pl
 
 from . import _native
 
-__all__ = ["Model"]
+__all__ = ["Model", "sensitivity_figure"]
 
 PathLike = Union[str, "os.PathLike[str]"]
 
@@ -175,6 +175,20 @@ class Model:
         if self._postures is not None:
             args.append(f"postures={self._postures!r}")
         return f"Model({', '.join(args)})"
+
+
+def sensitivity_figure(report: Union[str, Dict[str, Any]]) -> Optional[Any]:
+    """The figure of a sensitivity report's drivers, as ``gaitkit report
+    --sensitivity`` draws it (partial rank correlations for ``design="lhs"``, Sobol
+    total-order indices for ``"sobol"``): a :class:`pygaitkit.Figure` (SVG), None
+    when the report has no such indices. ``report``: :meth:`Model.sensitivity`'s dict
+    or :meth:`Model.sensitivity_json`'s text (or a file's, ``gaitkit sensitivity
+    --format json``)."""
+    from .pages import Figure
+
+    text = report if isinstance(report, str) else json.dumps(report)
+    svg = _native.sensitivity_figure(text)
+    return None if svg is None else Figure("sensitivity-indices", svg)
 
 
 def _restore(overrides: Dict[str, Any], postures: Optional[str]) -> Model:

@@ -83,3 +83,52 @@ class Cohort:
     def summary(
         self, posture_set: str = "equinus", set: List[Tuple[str, str]] = ..., postures: Optional[PathLike] = None
     ) -> Report: ...
+
+# Model, C3D and pages (src/model.rs, c3d.rs, pages.rs).
+
+class Model:
+    def __init__(self, set: List[Tuple[str, str]], postures: Optional[str] = None) -> None: ...
+    @property
+    def overrides_text(self) -> List[str]: ...
+    def parameters(self) -> Dict[str, Any]: ...
+    def simulate(
+        self, posture_set: str, muscle: str, posture: str, side: str
+    ) -> Tuple[Dict[str, List[Any]], Dict[str, Any]]: ...
+    def sticks(self, posture_set: str, side: str) -> List[Tuple[str, str]]: ...
+    def sensitivity_rows(
+        self, samples: int, design: str, posture_set: Optional[str], ranges: Optional[str]
+    ) -> int: ...
+    def sensitivity(
+        self, samples: int, seed: int, design: str, posture_set: Optional[str],
+        ranges: Optional[str], threads: Optional[int],
+    ) -> str: ...
+    def sensitivity_shard(
+        self, samples: int, seed: int, design: str, posture_set: Optional[str],
+        ranges: Optional[str], threads: Optional[int], shard: str,
+    ) -> str: ...
+
+def sensitivity_merge(slices: List[str]) -> str: ...
+def sensitivity_figure(report: str) -> Optional[str]: ...
+def read_c3d(
+    path: str,
+) -> Tuple[str, Dict[str, Any], bytes, bytes, int, int, bytes, int, int, List[str]]: ...
+def import_c3d(
+    inputs: List[str],
+    manifest: Optional[str],
+    patient: Optional[str],
+    visit_date: Optional[str],
+    condition: Optional[str],
+    emg_gastrocnemius: Optional[str],
+    subject: Optional[str],
+    model: Optional[str],
+    strict: bool,
+) -> Dict[str, Any]: ...
+def merge_emg(legs: str, emg: str) -> Tuple[bytes, List[Dict[str, Any]]]: ...
+def patient_page(
+    cohort: Cohort,
+    patient: str,
+    visits: List[str],
+    conditions: List[str],
+    normative: Optional[str],
+    speed: Optional[str],
+) -> Tuple[str, Dict[str, List[Any]], str]: ...

@@ -11,6 +11,7 @@ use crate::error::C3dError;
 use crate::kinematics::{side_cycles_with, NormalisedCycle, SideCycles, TrialKey};
 use crate::labels::LabelChoice;
 use crate::spatiotemporal::{side_spatiotemporal_with, CycleSpatiotemporal};
+use crate::subject::{subject_measures, SubjectMeasures};
 
 /// What the caller decides about an import.
 #[derive(Debug, Clone, Default)]
@@ -85,6 +86,8 @@ pub struct FileImport {
     pub emg: Vec<SideEmg>,
     /// Spatiotemporal parameters of every cycle the events give, left then right.
     pub spatiotemporal: Vec<CycleSpatiotemporal>,
+    /// The subject's body mass, height and leg lengths, where the file has them.
+    pub subject: SubjectMeasures,
 }
 
 impl FileImport {
@@ -243,6 +246,7 @@ pub fn import_capture(capture: &Capture, options: &ImportOptions) -> Result<File
         sides,
         emg,
         spatiotemporal,
+        subject: subject_measures(capture),
     })
 }
 

@@ -66,6 +66,7 @@ pub mod labels;
 pub mod merge;
 pub mod reader;
 pub mod spatiotemporal;
+pub mod subject;
 
 pub use capture::{Capture, EventKind, GaitEvent, Side};
 pub use cycles::{Cycle, SkipReason, Skipped};

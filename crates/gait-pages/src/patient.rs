@@ -16,7 +16,7 @@ use plotters::style::RGBColor;
 
 use crate::figures::curves::{normal_label, NormalBand};
 use crate::figures::patient::{
-    LegSeries, MapFigure, MapGroup, PatientPanel, LEFT_COLOUR, RIGHT_COLOUR,
+    LegSeries, MapFigure, MapGroup, PatientPanel, LEFT_COLOUR, PANEL, PANEL_NARROW, RIGHT_COLOUR,
 };
 use crate::figures::{to_svg, NORMAL_COLOUR};
 use crate::html::{escape, table};
@@ -31,41 +31,113 @@ pub enum Inputs {
     Given,
 }
 
-/// The Plug-in Gait layout: rows pelvis, hip, knee, ankle (with the foot progression
-/// in its transverse column, as in the conventional report); columns sagittal,
-/// frontal, transverse; `Err(text)` a cell the kinematics table cannot fill.
-type LayoutCell = Result<Column, &'static str>;
-const LAYOUT: [(&str, [LayoutCell; 3]); 4] = [
+/// A grid of panels: its rows, each a label and its cells (`None`: an empty cell).
+type Layout = [(&'static str, [Option<Column>; 3])];
+
+/// The Plug-in Gait layout of the kinematics: rows pelvis, hip, knee, ankle, foot
+/// progression; columns sagittal, frontal, transverse (as Nexus and Polygon lay out
+/// the conventional report).
+const KINEMATICS: [(&str, [Option<Column>; 3]); 5] = [
     (
         "Pelvis",
         [
-            Ok(Column::PelvisTilt),
-            Ok(Column::PelvisObliquity),
-            Ok(Column::PelvisRotation),
+            Some(Column::PelvisTilt),
+            Some(Column::PelvisObliquity),
+            Some(Column::PelvisRotation),
         ],
     ),
     (
         "Hip",
         [
-            Ok(Column::HipFlexion),
-            Ok(Column::HipAdduction),
-            Ok(Column::HipRotation),
+            Some(Column::HipFlexion),
+            Some(Column::HipAdduction),
+            Some(Column::HipRotation),
         ],
     ),
     (
         "Knee",
         [
-            Ok(Column::KneeFlexion),
-            Err("Knee varus/valgus: not in gaitkit's kinematics table"),
-            Err("Knee rotation: not in gaitkit's kinematics table"),
+            Some(Column::KneeFlexion),
+            Some(Column::KneeAdduction),
+            Some(Column::KneeRotation),
         ],
     ),
     (
-        "Ankle / foot",
+        "Ankle",
         [
-            Ok(Column::AnkleDorsiflexion),
-            Err(""),
-            Ok(Column::FootProgression),
+            Some(Column::AnkleDorsiflexion),
+            Some(Column::AnkleInversion),
+            Some(Column::AnkleRotation),
+        ],
+    ),
+    (
+        "Foot progression",
+        [
+            Some(Column::FootProgressionTilt),
+            Some(Column::FootProgressionObliquity),
+            Some(Column::FootProgression),
+        ],
+    ),
+];
+
+/// The trunk and arms, shown when the data have any of them: thorax, spine, shoulder,
+/// elbow; the same three planes.
+const UPPER_BODY: [(&str, [Option<Column>; 3]); 4] = [
+    (
+        "Thorax",
+        [
+            Some(Column::ThoraxTilt),
+            Some(Column::ThoraxObliquity),
+            Some(Column::ThoraxRotation),
+        ],
+    ),
+    (
+        "Spine",
+        [
+            Some(Column::SpineFlexion),
+            Some(Column::SpineLateralFlexion),
+            Some(Column::SpineRotation),
+        ],
+    ),
+    (
+        "Shoulder",
+        [
+            Some(Column::ShoulderFlexion),
+            Some(Column::ShoulderAbduction),
+            Some(Column::ShoulderRotation),
+        ],
+    ),
+    ("Elbow", [Some(Column::ElbowFlexion), None, None]),
+];
+
+/// The kinetics: rows hip, knee, ankle; columns the moment's three planes, then the
+/// power (the conventional kinetics report).
+const KINETICS: [(&str, [Column; 4]); 3] = [
+    (
+        "Hip",
+        [
+            Column::HipMomentSagittal,
+            Column::HipMomentFrontal,
+            Column::HipMomentTransverse,
+            Column::HipPower,
+        ],
+    ),
+    (
+        "Knee",
+        [
+            Column::KneeMomentSagittal,
+            Column::KneeMomentFrontal,
+            Column::KneeMomentTransverse,
+            Column::KneePower,
+        ],
+    ),
+    (
+        "Ankle",
+        [
+            Column::AnkleMoment,
+            Column::AnkleMomentFrontal,
+            Column::AnkleMomentTransverse,
+            Column::AnklePower,
         ],
     ),
 ];
@@ -73,20 +145,21 @@ const LAYOUT: [(&str, [LayoutCell; 3]); 4] = [
 const STYLE: &str = "body{font-family:sans-serif;margin:1.5em auto;max-width:1200px;padding:0 1em;color:#111}\
 h1{font-size:1.5em;margin:.2em 0}h2{font-size:1.2em;border-bottom:1px solid #ccc;padding-bottom:.15em;margin-top:1.4em}\
 table{border-collapse:collapse;margin:.6em 0;font-size:.85em}caption{text-align:left;font-weight:bold;padding:.3em 0}\
-th,td{border:1px solid #ddd;padding:.15em .45em}th{background:#f3f3f3}td.num{text-align:right;font-variant-numeric:tabular-nums}\
+th,td{border:1px solid #ddd;padding:.15em .45em}th{background:#f3f3f3}td.num{text-align:right;font-variant-numeric:tabular-nums}td:first-child{white-space:nowrap}\
 figure{margin:0}figure svg{width:100%;height:auto;display:block}figcaption{font-size:.85em;color:#444}\
-.grid{display:grid;grid-template-columns:5.5em repeat(3,1fr);gap:.3em .6em;align-items:center}\
+.grid{display:grid;grid-template-columns:6em repeat(3,1fr);gap:.3em .6em;align-items:center}\
+.grid4{grid-template-columns:4em repeat(4,1fr)}\
 .grid .head{font-weight:bold;text-align:center}.grid .row{font-weight:bold}\
 .missing{font-size:.8em;color:#666;border:1px dashed #ccc;padding:.5em;text-align:center}\
-.kinetics{display:grid;grid-template-columns:repeat(3,1fr);gap:.3em .6em}\
 .legend{display:flex;flex-wrap:wrap;gap:.4em 1.4em;font-size:.85em;margin:.4em 0}.legend svg{vertical-align:middle}\
-.note{background:#fff8e0;border:1px solid #e8d890;padding:.4em .8em;font-size:.9em}.refs{font-size:.8em;color:#444}\
+.note,.age-note{background:#fff8e0;border:1px solid #e8d890;padding:.4em .8em;font-size:.9em}.refs{font-size:.8em;color:#444}\
 @page{size:A4 portrait;margin:10mm}\
 @media print{body{margin:0;max-width:none;font-size:10pt}h2{break-after:avoid}figure,table,.grid>*{break-inside:avoid}\
 #map-section{break-before:page}}";
 
-/// Each leg's series in the panel of column `c`, session by session, left then right;
-/// a leg whose curve of `c` has no finite sample is left out.
+/// Each leg's series in the panel of column `c`, session by session, left then right
+/// (with its trials when the page overlays them); a leg whose curve of `c` has no
+/// finite sample is left out.
 fn series(page: &PatientPage, c: Column) -> Vec<LegSeries> {
     let n = page.visits.len();
     let mut out = Vec::new();
@@ -107,7 +180,12 @@ fn series(page: &PatientPage, c: Column) -> Vec<LegSeries> {
                     .column_sd(c)
                     .expect("the patient report reads the kinematics with SDs")
                     .to_vec(),
-                toe_off_pct: curves.foot_off_pct(),
+                trials: curves
+                    .trial_curves()
+                    .filter(|_| page.trials)
+                    .map(|t| t.iter().map(|t| t.column(c).to_vec()).collect())
+                    .unwrap_or_default(),
+                events: leg.events(),
             });
         }
     }
@@ -115,15 +193,21 @@ fn series(page: &PatientPage, c: Column) -> Vec<LegSeries> {
 }
 
 /// The panel of `c` as a `<figure>` with inline SVG, or a note when the data lack it.
-fn panel(page: &PatientPage, c: Column) -> Result<String, PagesError> {
+fn panel(page: &PatientPage, c: Column, size: (u32, u32)) -> Result<String, PagesError> {
     let (title, y_desc) = panel_label(c);
     let series = series(page, c);
     if !page.columns.contains(&c) || series.is_empty() {
+        let why = if page.columns.contains(&c) {
+            "no data for this patient"
+        } else {
+            "not in the kinematics table"
+        };
         return Ok(format!(
-            "<div class=\"missing\" id=\"missing-{}\">{title}: no data for this patient</div>",
+            "<div class=\"missing\" id=\"missing-{}\">{title}: {why}</div>",
             c.name()
         ));
     }
+    let events = events_attribute(page, &series);
     let set = &page.normative;
     let normal = set.column(c).map(|n| NormalBand {
         pct: n.pct().to_vec(),
@@ -137,12 +221,79 @@ fn panel(page: &PatientPage, c: Column) -> Result<String, PagesError> {
         y_desc: y_desc.to_owned(),
         series,
         normal,
+        size,
     };
     let svg = to_svg(&p)?;
     Ok(format!(
-        "<figure class=\"figure panel\" id=\"{}\">{svg}</figure>",
-        p.id
+        "<figure class=\"figure panel\" data-normal=\"{}\" data-events=\"{}\" id=\"{}\">{svg}</figure>",
+        escape(set.column(c).map_or("", |_| gaitstats::normative::normative_variable(c))),
+        escape(&events),
+        p.id,
     ))
+}
+
+/// The events a panel draws, for readers of the page: `L 2024-05-01: foot off 61.1,
+/// opposite foot off 9.4, opposite foot contact 50.5; R …` (% of cycle).
+fn events_attribute(page: &PatientPage, series: &[LegSeries]) -> String {
+    series
+        .iter()
+        .map(|s| {
+            let e = s.events;
+            let mut parts = vec![format!("foot off {:.1}", e.foot_off)];
+            if let Some(t) = e.opposite_foot_off {
+                parts.push(format!("opposite foot off {t:.1}"));
+            }
+            if let Some(t) = e.opposite_foot_contact {
+                parts.push(format!("opposite foot contact {t:.1}"));
+            }
+            format!(
+                "{} {}: {}",
+                if s.left { "L" } else { "R" },
+                page.visits[s.visit_index].name(),
+                parts.join(", ")
+            )
+        })
+        .collect::<Vec<_>>()
+        .join("; ")
+}
+
+/// A grid of panels: a header row, then each row's label and panels; a row whose
+/// columns the data do not have at all is left out when `skip_empty`.
+fn grid(
+    page: &PatientPage,
+    heads: &[&str],
+    rows: &[(&str, Vec<Option<Column>>)],
+    skip_empty: bool,
+) -> Result<String, PagesError> {
+    let size = if heads.len() == 4 {
+        PANEL_NARROW
+    } else {
+        PANEL
+    };
+    let mut s = format!(
+        "<div class=\"grid{}\"><div></div>",
+        if heads.len() == 4 { " grid4" } else { "" }
+    );
+    for h in heads {
+        let _ = write!(s, "<div class=\"head\">{}</div>", escape(h));
+    }
+    s.push('\n');
+    for (row, cells) in rows {
+        let has = |c: &Option<Column>| c.is_some_and(|c| !series(page, c).is_empty());
+        if skip_empty && !cells.iter().any(has) {
+            continue;
+        }
+        let _ = write!(s, "<div class=\"row\">{}</div>", escape(row));
+        for cell in cells {
+            match cell {
+                Some(c) => s.push_str(&panel(page, *c, size)?),
+                None => s.push_str("<div></div>"),
+            }
+        }
+        s.push('\n');
+    }
+    s.push_str("</div>\n");
+    Ok(s)
 }
 
 /// Session `i` as the legend and notes name it: with several sessions, its line style
@@ -161,7 +312,8 @@ fn visit_label(page: &PatientPage, i: usize) -> String {
     }
 }
 
-/// The legend of the curve panels: sides, sessions, SD band, toe-off tick, normal band.
+/// The legend of the curve panels: sides, sessions, SD band, trials, event lines,
+/// Perry's phases, normal band.
 fn legend(page: &PatientPage) -> String {
     let line = |colour: RGBColor, dashed: bool| {
         format!(
@@ -191,12 +343,31 @@ fn legend(page: &PatientPage) -> String {
             );
         }
     }
+    let vline = |dashed: bool| {
+        format!(
+            "<svg width=\"12\" height=\"16\" aria-hidden=\"true\"><line x1=\"6\" y1=\"1\" x2=\"6\" y2=\"15\" \
+             stroke=\"rgb(90,90,90)\" stroke-width=\"2\"{}/></svg>",
+            if dashed { " stroke-dasharray=\"4,3\"" } else { "" }
+        )
+    };
+    if page.trials {
+        s.push_str("<span>thin lines: each trial</span>");
+    }
     let _ = write!(
         s,
         "<span>lighter band: ± 1 SD over the leg's trials</span>\
-         <span>tick at the top: the leg's mean toe-off</span>\
+         <span>{} the leg's mean foot off</span><span>{} {}</span>\
+         <span>grey strip at the top: Perry's phases at their normal timing (LR loading response, MSt mid stance, \
+         TSt terminal stance, PSw pre-swing, ISw/MSw/TSw initial, mid, terminal swing)</span>\
          <span><svg width=\"24\" height=\"12\" aria-hidden=\"true\"><rect width=\"24\" height=\"12\" \
          fill=\"rgb({},{},{})\"/></svg> {}</span></div>",
+        vline(false),
+        vline(true),
+        if page.spatiotemporal.is_some() {
+            "the opposite foot's mean off and contact (spatiotemporal table)"
+        } else {
+            "the opposite foot's off and contact: need --spatiotemporal"
+        },
         NORMAL_COLOUR.0,
         NORMAL_COLOUR.1,
         NORMAL_COLOUR.2,
@@ -262,16 +433,25 @@ pub fn html(page: &PatientPage, version: &str, inputs: Inputs) -> Result<String,
         id = escape(&page.patient),
         diag = escape(page.diagnosis().unwrap_or("—")),
         plural = if page.visits.len() > 1 { "s" } else { "" },
-        visits = page
-            .visits
-            .iter()
-            .map(|v| v.name())
-            .collect::<Vec<_>>()
-            .join(", "),
+        visits = escape(
+            &page
+                .visits
+                .iter()
+                .map(|v| v.name())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
         set = escape(&set.label()),
         legs = escape(&page.legs.display().to_string()),
         kin = escape(&page.kinematics.join(", ")),
     );
+    if let Some(note) = page.age_note() {
+        let _ = writeln!(
+            s,
+            "<p class=\"age-note\" id=\"age-note\"><b>Age:</b> {}</p>",
+            escape(&note)
+        );
+    }
     if inputs == Inputs::ShippedSample {
         s.push_str(
             "<p class=\"note\">These inputs are the shipped sample: SYNTHETIC — NOT PATIENT DATA \
@@ -292,39 +472,60 @@ pub fn html(page: &PatientPage, version: &str, inputs: Inputs) -> Result<String,
 
     s.push_str("<h2 id=\"kinematics\">Kinematics</h2>\n");
     s.push_str(&legend(page));
-    s.push_str("<div class=\"grid\"><div></div><div class=\"head\">Sagittal</div><div class=\"head\">Frontal</div><div class=\"head\">Transverse</div>\n");
-    for (row, cells) in LAYOUT {
-        let _ = write!(s, "<div class=\"row\">{row}</div>");
-        for cell in cells {
-            match cell {
-                Ok(c) => s.push_str(&panel(page, c)?),
-                Err("") => s.push_str("<div></div>"),
-                Err(note) => {
-                    let _ = write!(s, "<div class=\"missing\">{}</div>", escape(note));
-                }
-            }
-        }
-        s.push('\n');
+    let planes = ["Sagittal", "Frontal", "Transverse"];
+    let rows = |layout: &Layout| -> Vec<(&str, Vec<Option<Column>>)> {
+        layout.iter().map(|(r, c)| (*r, c.to_vec())).collect()
+    };
+    s.push_str(&grid(page, &planes, &rows(&KINEMATICS), false)?);
+    if UPPER_BODY
+        .iter()
+        .flat_map(|(_, c)| c.iter().flatten())
+        .any(|c| !series(page, *c).is_empty())
+    {
+        s.push_str("<h2 id=\"upper-body\">Thorax, spine and arms</h2>\n");
+        s.push_str(&grid(page, &planes, &rows(&UPPER_BODY), true)?);
     }
-    s.push_str("</div>\n");
 
-    s.push_str("<h2 id=\"kinetics\">Kinetics</h2>\n<div class=\"kinetics\">");
-    let mut any = false;
-    for c in [Column::AnkleMoment, Column::AnklePower] {
-        if page.columns.contains(&c) && !series(page, c).is_empty() {
-            any = true;
-            s.push_str(&panel(page, c)?);
-        }
+    s.push_str("<h2 id=\"kinetics\">Kinetics</h2>\n");
+    let kinetics: Vec<(&str, Vec<Option<Column>>)> = KINETICS
+        .iter()
+        .map(|(r, c)| (*r, c.iter().copied().map(Some).collect()))
+        .collect();
+    if kinetics
+        .iter()
+        .flat_map(|(_, c)| c.iter().flatten())
+        .any(|c| !series(page, *c).is_empty())
+    {
+        s.push_str(&grid(
+            page,
+            &[
+                "Moment, sagittal",
+                "Moment, frontal",
+                "Moment, transverse",
+                "Power",
+            ],
+            &kinetics,
+            false,
+        )?);
+    } else {
+        s.push_str("<p class=\"note\" id=\"no-kinetics\">No kinetics for this patient (every moment and power column is empty or absent).</p>\n");
     }
-    s.push_str("</div>\n");
-    if !any {
-        s.push_str("<p class=\"note\">No kinetics for this patient (the ankle moment and power columns are empty or absent): the kinetics panels are left out.</p>\n");
-    }
-    s.push_str("<p class=\"missing\">Hip and knee moments and powers are not in gaitkit's kinematics table: their panels are left out.</p>\n");
 
-    s.push_str("<h2 id=\"spatiotemporal\">Spatiotemporal</h2>\n");
+    s.push_str("<h2 id=\"spatiotemporal\">Patient and spatiotemporal parameters</h2>\n");
+    s.push_str(&table(&page.patient_table()));
     s.push_str(&table(&page.spatiotemporal_table()));
-    s.push_str("<p class=\"missing\">Walking speed, cadence and stride length are not in gaitkit's input tables: only the toe-off (stance phase) is shown.</p>\n");
+    match &page.spatiotemporal {
+        Some(p) => {
+            let _ = writeln!(
+                s,
+                "<p class=\"refs\">Spatiotemporal parameters: the means over each leg's cycles in <code>{}</code>. \
+                 The normative set ({}) holds curves only, no spatiotemporal values, so none are shown beside them.</p>",
+                escape(&p.display().to_string()),
+                escape(&set.label())
+            );
+        }
+        None => s.push_str("<p class=\"missing\">Walking speed, cadence, step and stride length, step width and support times: give the spatiotemporal table (<code>--spatiotemporal FILE</code>, written by <code>gaitkit import-c3d --spatiotemporal-out</code>).</p>\n"),
+    }
 
     s.push_str("<section id=\"map-section\"><h2 id=\"map\">Movement Analysis Profile and Gait Profile Score</h2>\n");
     let _ = writeln!(

@@ -86,7 +86,7 @@ pub mod window;
 
 pub use cohort::{Cohort, Criteria, GroupDef, Groups, Preset};
 pub use error::{Error, Result};
-pub use ingest::kinematics::{Kinematics, LegCurves, ReadOptions, GRID_LEN};
+pub use ingest::kinematics::{Kinematics, LegCurves, ReadOptions, TrialCurves, GRID_LEN};
 pub use ingest::legs::{LegRecord, LegsTable};
 pub use ingest::spatiotemporal::SpatiotemporalTable;
 pub use ingest::Source;

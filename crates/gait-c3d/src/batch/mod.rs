@@ -22,6 +22,7 @@ use crate::error::C3dError;
 use crate::import::{import_file, legs_emg, write_emg_fragment, FileImport, ImportOptions};
 use crate::kinematics::{write_table, NormalisedCycle, TrialKey};
 use crate::spatiotemporal::write_spatiotemporal;
+use crate::subject::write_legs_start;
 
 pub use error::{BatchError, ChannelSpecError, ConditionError};
 pub use manifest::{manifest_jobs, MANIFEST_COLUMNS};
@@ -87,6 +88,8 @@ pub struct Outputs {
     pub emg: Option<PathBuf>,
     /// The spatiotemporal parameters of every cycle, if wanted.
     pub spatiotemporal: Option<PathBuf>,
+    /// The starting legs table (one row per leg, the subject's measures), if wanted.
+    pub legs: Option<PathBuf>,
 }
 
 /// The files a batch imported (each with at least one gait cycle among them, every
@@ -331,11 +334,16 @@ impl Batch {
         write_spatiotemporal(out, &self.files, path)
     }
 
-    /// Writes the tables to their files: kinematics, then the EMG fragment, then the
-    /// spatiotemporal table.
+    /// Writes the starting legs table ([`write_legs_start`]) to `out`.
+    pub fn write_legs<W: Write>(&self, out: W, path: &Path) -> Result<(), C3dError> {
+        write_legs_start(out, &self.files, path)
+    }
+
+    /// Writes the tables to their files: kinematics, then the EMG fragment, the
+    /// spatiotemporal table and the starting legs table.
     pub fn write(&self, outputs: &Outputs) -> Result<(), BatchError> {
         type Writer = fn(&Batch, BufWriter<std::fs::File>, &Path) -> Result<(), C3dError>;
-        let tables: [(Option<&PathBuf>, Writer); 3] = [
+        let tables: [(Option<&PathBuf>, Writer); 4] = [
             (Some(&outputs.kinematics), |b, w, p| {
                 b.write_kinematics(w, p)
             }),
@@ -343,6 +351,7 @@ impl Batch {
             (outputs.spatiotemporal.as_ref(), |b, w, p| {
                 b.write_spatiotemporal(w, p)
             }),
+            (outputs.legs.as_ref(), |b, w, p| b.write_legs(w, p)),
         ];
         for (path, write) in tables {
             let Some(path) = path else { continue };

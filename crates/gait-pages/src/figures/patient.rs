@@ -1,13 +1,31 @@
 //! The single-patient figures of `gaitkit patient`: one small panel per variable in the
-//! conventional Plug-in Gait layout (each leg's mean ± SD over its trials with its
-//! toe-off, left red and right green, earlier visits dashed, over the normal band), and
-//! the Movement Analysis Profile (Baker et al. 2009) as a bar chart.
+//! conventional Plug-in Gait layout (each leg's mean ± SD over its trials, optionally
+//! each trial as a thin line, vertical lines across the panel at the leg's foot off
+//! (solid) and the opposite foot's off and contact (dashed), left red and right green,
+//! earlier visits dashed, over the normal band, under a strip of Perry's gait phases),
+//! and the Movement Analysis Profile (Baker et al. 2009) as a bar chart.
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
+use gait_study::patient::LegEvents;
+
 use super::curves::NormalBand;
 use super::{font, DrawResult, Figure, NORMAL_COLOUR};
+
+/// Perry's phases of the gait cycle (Perry J, Burnfield JM. Gait Analysis: Normal and
+/// Pathological Function, 2nd ed., 2010) at their nominal timing in normal gait, % of
+/// cycle: loading response, mid stance, terminal stance, pre-swing, initial, mid and
+/// terminal swing.
+pub const PERRY_PHASES: [(&str, f64, f64); 7] = [
+    ("LR", 0.0, 10.0),
+    ("MSt", 10.0, 30.0),
+    ("TSt", 30.0, 50.0),
+    ("PSw", 50.0, 60.0),
+    ("ISw", 60.0, 73.0),
+    ("MSw", 73.0, 87.0),
+    ("TSw", 87.0, 100.0),
+];
 
 /// The field's colour of the left leg (red).
 pub const LEFT_COLOUR: RGBColor = RGBColor(214, 39, 40);
@@ -36,8 +54,10 @@ pub struct LegSeries {
     pub mean: Vec<f64>,
     /// SD over trials at each sample (NaN where fewer than two trials).
     pub sd: Vec<f64>,
-    /// Mean toe-off, % of cycle.
-    pub toe_off_pct: f64,
+    /// Each trial's curve (drawn as thin lines; empty: not overlaid).
+    pub trials: Vec<Vec<f64>>,
+    /// The leg's mean events, % of cycle.
+    pub events: LegEvents,
 }
 
 impl LegSeries {
@@ -59,9 +79,18 @@ pub struct PatientPanel {
     pub series: Vec<LegSeries>,
     /// The normal band behind the curves (`None`: the set lacks the variable).
     pub normal: Option<NormalBand>,
+    /// Width and height, px ([`PANEL`], or [`PANEL_NARROW`] in a four-column grid).
+    pub size: (u32, u32),
 }
 
-const PANEL: (u32, u32) = (380, 250);
+/// A panel of a three-column grid, px.
+pub const PANEL: (u32, u32) = (380, 260);
+/// A panel of a four-column grid (the kinetics), px: drawn smaller so that its text
+/// keeps its size on the page.
+pub const PANEL_NARROW: (u32, u32) = (300, 240);
+
+/// The share of the panel's height above the data kept for the strip of Perry's phases.
+const PHASE_STRIP: f64 = 0.11;
 
 impl PatientPanel {
     fn y_range(&self) -> (f64, f64) {
@@ -74,6 +103,10 @@ impl PatientPanel {
                     lo = lo.min(m - sd);
                     hi = hi.max(m + sd);
                 }
+            }
+            for v in s.trials.iter().flatten().filter(|v| v.is_finite()) {
+                lo = lo.min(*v);
+                hi = hi.max(*v);
             }
         }
         if let Some(n) = &self.normal {
@@ -117,12 +150,14 @@ impl Figure for PatientPanel {
     }
 
     fn size(&self) -> (u32, u32) {
-        PANEL
+        self.size
     }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
-        let (y0, y1) = self.y_range();
-        let decimals = if y1 - y0 < 4.0 { 1 } else { 0 };
+        let (y0, data_top) = self.y_range();
+        // The strip of Perry's phases above the data.
+        let y1 = data_top + PHASE_STRIP * (data_top - y0);
+        let decimals = if data_top - y0 < 4.0 { 1 } else { 0 };
         let mut chart = ChartBuilder::on(root)
             .caption(&self.title, font(17.0))
             .margin(6)
@@ -140,8 +175,34 @@ impl Figure for PatientPanel {
             .x_labels(6)
             .y_labels(5)
             .x_label_formatter(&|v| format!("{v:.0}"))
-            .y_label_formatter(&|v| format!("{v:.decimals$}"))
+            .y_label_formatter(&|v| {
+                if *v > data_top {
+                    String::new()
+                } else {
+                    format!("{v:.decimals$}")
+                }
+            })
             .draw()?;
+        chart.draw_series(std::iter::once(Rectangle::new(
+            [(0.0, data_top), (100.0, y1)],
+            RGBColor(238, 238, 238).filled(),
+        )))?;
+        for (label, a, b) in PERRY_PHASES {
+            if a > 0.0 {
+                chart.draw_series(std::iter::once(PathElement::new(
+                    vec![(a, data_top), (a, y1)],
+                    BLACK.mix(0.35),
+                )))?;
+            }
+            chart.draw_series(std::iter::once(Text::new(
+                label,
+                (
+                    0.5 * (a + b) - 0.9 * label.len() as f64,
+                    y1 - 0.2 * (y1 - data_top),
+                ),
+                font(9.5),
+            )))?;
+        }
         if let Some(n) = &self.normal {
             let mut pts: Vec<(f64, f64)> = n
                 .pct
@@ -161,7 +222,7 @@ impl Figure for PatientPanel {
                 NORMAL_COLOUR.mix(0.6).filled(),
             )))?;
         }
-        if y0 < 0.0 && y1 > 0.0 {
+        if y0 < 0.0 && data_top > 0.0 {
             chart.draw_series(std::iter::once(PathElement::new(
                 vec![(0.0, 0.0), (100.0, 0.0)],
                 BLACK.mix(0.3),
@@ -170,6 +231,12 @@ impl Figure for PatientPanel {
         for s in &self.series {
             let c = side_colour(s.left);
             let n = s.mean.len();
+            for trial in &s.trials {
+                for r in runs(trial.len(), |k| trial[k].is_finite()) {
+                    let pts: Vec<(f64, f64)> = r.map(|k| (k as f64, trial[k])).collect();
+                    chart.draw_series(LineSeries::new(pts, c.mix(0.55).stroke_width(1)))?;
+                }
+            }
             // ± SD band where mean and SD are both defined.
             for r in runs(n, |k| s.mean[k].is_finite() && s.sd[k].is_finite()) {
                 if r.len() < 2 {
@@ -189,13 +256,27 @@ impl Figure for PatientPanel {
                     chart.draw_series(DashedLineSeries::new(pts, 5, 4, c.stroke_width(2)))?;
                 }
             }
-            if s.toe_off_pct.is_finite() {
-                let t = s.toe_off_pct;
-                let (a, b) = (y1 - 0.12 * (y1 - y0), y1);
+            // The leg's foot off (solid), the opposite foot's off and contact (dashed),
+            // across the data (not the phase strip).
+            let width = if s.solid() { 2 } else { 1 };
+            let e = s.events;
+            if e.foot_off.is_finite() {
                 chart.draw_series(std::iter::once(PathElement::new(
-                    vec![(t, a), (t, b)],
-                    c.stroke_width(if s.solid() { 3 } else { 1 }),
+                    vec![(e.foot_off, y0), (e.foot_off, data_top)],
+                    c.stroke_width(width),
                 )))?;
+            }
+            for t in [e.opposite_foot_off, e.opposite_foot_contact]
+                .into_iter()
+                .flatten()
+                .filter(|t| t.is_finite())
+            {
+                chart.draw_series(DashedLineSeries::new(
+                    vec![(t, y0), (t, data_top)],
+                    4,
+                    4,
+                    c.stroke_width(width),
+                ))?;
             }
         }
         Ok(())

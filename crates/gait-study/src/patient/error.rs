@@ -77,6 +77,18 @@ pub enum PatientError {
     /// The kinematics could not be read.
     #[error("reading the kinematics")]
     Kinematics(#[source] Box<gaitstats::Error>),
+    /// The spatiotemporal table could not be read, or does not match the legs table.
+    #[error("reading the spatiotemporal table")]
+    Spatiotemporal(#[source] Box<gaitstats::Error>),
+    /// The spatiotemporal table has none of the legs shown (another patient's table,
+    /// or a `condition` column in one table and not in the other).
+    #[error("the spatiotemporal table {} has no cycle of the legs shown ({}); it must have the legs table's patient_id, side, visit_date and, when the legs table has one, condition", path.display(), legs.join(", "))]
+    NoSpatiotemporal {
+        /// The spatiotemporal table.
+        path: PathBuf,
+        /// The legs shown.
+        legs: Vec<String>,
+    },
     /// A leg's GVS and GPS could not be computed (the normative set lacks a variable).
     #[error("the gait indices of leg {leg}")]
     Indices {

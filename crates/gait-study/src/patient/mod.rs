@@ -11,7 +11,11 @@
 //! default); the sessions shown are the patient's (visit, condition) pairs among
 //! them, by date, then conditions in the order asked (the first is the baseline of the
 //! GPS change), else alphabetically. A leg without kinematics in a session is left
-//! out of it; a patient without kinematics in any session shown is an error.
+//! out of it; a patient without kinematics in any session shown is an error. With a
+//! spatiotemporal table (`import-c3d --spatiotemporal-out`), each leg also has its
+//! means over its cycles (speed, cadence, lengths, support times) and the opposite
+//! foot's events, drawn as lines on every panel. A patient older (or younger) than the
+//! normative set's stated ages gets a note ([`PatientPage::age_note`]).
 
 mod error;
 mod tables;
@@ -20,8 +24,13 @@ use std::path::PathBuf;
 
 use chrono::NaiveDate;
 use gaitstats::indices::{LegScores, MovementAnalysisProfile};
+use gaitstats::ingest::spatiotemporal::LegSpatiotemporal;
 use gaitstats::normative::NormativeSet;
-use gaitstats::{Column, Kinematics, LegCurves, LegKey, LegRecord, LegsTable, Side};
+use gaitstats::variable::Spatiotemporal;
+use gaitstats::{
+    Column, Kinematics, LegCurves, LegKey, LegRecord, LegsTable, ReadOptions, Side,
+    SpatiotemporalTable,
+};
 
 pub use error::PatientError;
 pub use tables::{panel_label, GpsChange, GpsChangeMeaning};
@@ -45,6 +54,10 @@ pub struct PatientPageRequest {
     /// baseline); empty: every condition of the visits shown. Needs a `condition`
     /// column in the legs table.
     pub conditions: Vec<String>,
+    /// The per-cycle spatiotemporal table (`import-c3d --spatiotemporal-out`), if any.
+    pub spatiotemporal: Option<PathBuf>,
+    /// Keep each trial's curves, to overlay them on the mean.
+    pub trials: bool,
 }
 
 /// One leg of a session, where the kinematics have it: its curves and scores.
@@ -54,6 +67,31 @@ pub struct VisitLeg {
     pub curves: LegCurves,
     /// Its GVS and GPS against the page's normative set.
     pub scores: LegScores,
+    /// Its spatiotemporal means over its cycles, when a table with the leg was given.
+    pub spatiotemporal: Option<LegSpatiotemporal>,
+}
+
+/// A leg's mean gait events, % of its cycle: what the panels draw as vertical lines.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LegEvents {
+    /// The leg's own foot off (the kinematics table's mean `foot_off_pct`).
+    pub foot_off: f64,
+    /// The opposite foot's off (the spatiotemporal table's mean), where known.
+    pub opposite_foot_off: Option<f64>,
+    /// The opposite foot's contact (the spatiotemporal table's mean), where known.
+    pub opposite_foot_contact: Option<f64>,
+}
+
+impl VisitLeg {
+    /// The leg's mean events.
+    pub fn events(&self) -> LegEvents {
+        let st = |p| self.spatiotemporal.as_ref().and_then(|s| s.get(p));
+        LegEvents {
+            foot_off: self.curves.foot_off_pct(),
+            opposite_foot_off: st(Spatiotemporal::OppositeFootOff),
+            opposite_foot_contact: st(Spatiotemporal::OppositeFootContact),
+        }
+    }
 }
 
 /// One session of the patient: a visit, in a condition when the study has them.
@@ -115,6 +153,10 @@ pub struct PatientPage {
     pub columns: Vec<Column>,
     /// The normative set every score and band is against.
     pub normative: NormativeSet,
+    /// The spatiotemporal table read, if any.
+    pub spatiotemporal: Option<PathBuf>,
+    /// Whether each trial is overlaid on the mean (the curves then hold the trials).
+    pub trials: bool,
     /// The sessions shown, in order (at least one; at least one leg with kinematics).
     pub visits: Vec<PatientVisit>,
 }
@@ -130,7 +172,21 @@ impl PatientPage {
         let sessions = sessions(request, &table)?;
         let files = Kinematics::expand(&request.kinematics)
             .map_err(|e| PatientError::KinematicsFiles(Box::new(e)))?;
-        let kin = Kinematics::read(&files).map_err(|e| PatientError::Kinematics(Box::new(e)))?;
+        let options = if request.trials {
+            ReadOptions::default().with_trial_curves()
+        } else {
+            ReadOptions::default()
+        };
+        let kin = Kinematics::read_with(&files, &options)
+            .map_err(|e| PatientError::Kinematics(Box::new(e)))?;
+        let st = match &request.spatiotemporal {
+            Some(path) => {
+                let t = SpatiotemporalTable::read(path)
+                    .map_err(|e| PatientError::Spatiotemporal(Box::new(e)))?;
+                Some(t)
+            }
+            None => None,
+        };
         let mut visits = Vec::new();
         for (date, condition) in sessions {
             let mut legs = [None, None];
@@ -151,6 +207,7 @@ impl PatientPage {
                     *leg = Some(VisitLeg {
                         curves: c.clone(),
                         scores,
+                        spatiotemporal: st.as_ref().and_then(|t| t.get(&key)).cloned(),
                     });
                 }
             }
@@ -176,14 +233,60 @@ impl PatientPage {
                 kinematics: request.kinematics.clone(),
             });
         }
+        if let Some(path) = &request.spatiotemporal {
+            let legs = visits.iter().flat_map(|v| v.legs.iter().flatten());
+            if legs.clone().all(|l| l.spatiotemporal.is_none()) {
+                return Err(PatientError::NoSpatiotemporal {
+                    path: path.clone(),
+                    legs: legs.map(|l| l.curves.key().to_string()).collect(),
+                });
+            }
+        }
         Ok(PatientPage {
             patient: request.patient.clone(),
             legs: request.legs.clone(),
             kinematics: request.kinematics.clone(),
             columns: kin.columns().to_vec(),
             normative: normative.clone(),
+            spatiotemporal: request.spatiotemporal.clone(),
+            trials: request.trials,
             visits,
         })
+    }
+
+    /// A note when a session's age lies outside the normative set's stated ages
+    /// (`Schwartz et al. 2008, Free speed is of children aged 4–17 years; patient P
+    /// was 35 years old at 2024-05-01: …`); `None` when every age is inside, unknown,
+    /// or the set states no ages.
+    pub fn age_note(&self) -> Option<String> {
+        let (lo, hi) = self.normative.age_range_years()?;
+        let outside: Vec<String> = self
+            .visits
+            .iter()
+            .filter_map(|v| {
+                let age = v.records.iter().find_map(|r| r.age_years)?;
+                (age < lo || age > hi).then(|| format!("{age} years at {}", v.name()))
+            })
+            .collect();
+        if outside.is_empty() {
+            return None;
+        }
+        let older = self.visits.iter().any(|v| {
+            v.records
+                .iter()
+                .find_map(|r| r.age_years)
+                .is_some_and(|a| a > hi)
+        });
+        Some(format!(
+            "The normal reference ({}) was measured on people aged {lo}–{hi} years; patient {} was {}. \
+             The bands and the GVS/GPS compare {} gait with {}: read them with care, or give a normative \
+             table of the patient's age (--normative FILE).",
+            self.normative.label(),
+            self.patient,
+            outside.join(", "),
+            if older { "this patient's" } else { "a younger patient's" },
+            if older { "that of younger people" } else { "that of older people" },
+        ))
     }
 
     /// The patient's diagnosis, from the first row of the first session.

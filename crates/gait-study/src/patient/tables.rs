@@ -2,12 +2,13 @@
 //! leg, and the GPS change against its minimal clinically important difference.
 
 use gaitstats::indices::{GPS_MCID_DEG, GPS_VARIABLES};
-use gaitstats::Column;
+use gaitstats::{Column, Spatiotemporal};
 
 use super::{PatientPage, SIDES};
 use crate::table_model::{Cell, Table};
 
-/// A variable's panel title and axis text, in Plug-in Gait signs.
+/// A variable's panel title and axis text (unit, and the positive direction in
+/// Plug-in Gait signs, as the table stores it).
 pub fn panel_label(c: Column) -> (&'static str, &'static str) {
     match c {
         Column::PelvisTilt => ("Pelvic tilt", "deg (anterior +)"),
@@ -17,14 +18,60 @@ pub fn panel_label(c: Column) -> (&'static str, &'static str) {
         Column::HipAdduction => ("Hip adduction", "deg (adduction +)"),
         Column::HipRotation => ("Hip rotation", "deg (internal +)"),
         Column::KneeFlexion => ("Knee flexion", "deg (flexion +)"),
+        Column::KneeAdduction => ("Knee varus/valgus", "deg (varus +)"),
+        Column::KneeRotation => ("Knee rotation", "deg (internal +)"),
         Column::AnkleDorsiflexion => ("Ankle dorsiflexion", "deg (dorsiflexion +)"),
+        Column::AnkleInversion => ("Ankle inversion", "deg (inversion +)"),
+        Column::AnkleRotation => ("Ankle rotation", "deg (internal +)"),
+        Column::FootProgressionTilt => ("Foot tilt", "deg (PiG FootProgress X)"),
+        Column::FootProgressionObliquity => ("Foot obliquity", "deg (PiG FootProgress Y)"),
         Column::FootProgression => ("Foot progression", "deg (internal +)"),
-        Column::AnkleMoment => ("Ankle moment", "N·m/kg (plantarflexor +)"),
+        Column::ThoraxTilt => ("Thorax tilt", "deg (PiG Thorax X)"),
+        Column::ThoraxObliquity => ("Thorax obliquity", "deg (PiG Thorax Y)"),
+        Column::ThoraxRotation => ("Thorax rotation", "deg (PiG Thorax Z)"),
+        Column::SpineFlexion => ("Spine flexion", "deg (PiG Spine X)"),
+        Column::SpineLateralFlexion => ("Spine lateral flexion", "deg (PiG Spine Y)"),
+        Column::SpineRotation => ("Spine rotation", "deg (PiG Spine Z)"),
+        Column::ShoulderFlexion => ("Shoulder flexion", "deg (PiG Shoulder X)"),
+        Column::ShoulderAbduction => ("Shoulder abduction", "deg (PiG Shoulder Y)"),
+        Column::ShoulderRotation => ("Shoulder rotation", "deg (PiG Shoulder Z)"),
+        Column::ElbowFlexion => ("Elbow flexion", "deg (flexion +)"),
+        Column::HipMomentSagittal => ("Hip moment, sagittal", "N·m/kg (extensor +)"),
+        Column::HipMomentFrontal => ("Hip moment, frontal", "N·m/kg (abductor +)"),
+        Column::HipMomentTransverse => ("Hip moment, transverse", "N·m/kg (PiG Z)"),
+        Column::KneeMomentSagittal => ("Knee moment, sagittal", "N·m/kg (extensor +)"),
+        Column::KneeMomentFrontal => ("Knee moment, frontal", "N·m/kg (abductor +)"),
+        Column::KneeMomentTransverse => ("Knee moment, transverse", "N·m/kg (PiG Z)"),
+        Column::AnkleMoment => ("Ankle moment, sagittal", "N·m/kg (plantarflexor +)"),
+        Column::AnkleMomentFrontal => ("Ankle moment, frontal", "N·m/kg (PiG Y)"),
+        Column::AnkleMomentTransverse => ("Ankle moment, transverse", "N·m/kg (PiG Z)"),
+        Column::HipPower => ("Hip power", "W/kg (generation +)"),
+        Column::KneePower => ("Knee power", "W/kg (generation +)"),
         Column::AnklePower => ("Ankle power", "W/kg (generation +)"),
-        // The optional columns: their name and unit (no panel of the layout uses them).
-        c => (c.name(), c.unit()),
     }
 }
+
+/// The spatiotemporal parameters of the page's table, in its column order, each with
+/// its header and decimals.
+const SPATIOTEMPORAL_COLUMNS: [(Spatiotemporal, &str, usize); 9] = [
+    (Spatiotemporal::WalkingSpeed, "walking speed (m/s)", 2),
+    (Spatiotemporal::Cadence, "cadence (steps/min)", 1),
+    (Spatiotemporal::StrideLength, "stride length (m)", 3),
+    (Spatiotemporal::StepLength, "step length (m)", 3),
+    (Spatiotemporal::StepWidth, "step width (m)", 3),
+    (Spatiotemporal::SingleSupport, "single support (s)", 2),
+    (Spatiotemporal::DoubleSupport, "double support (s)", 2),
+    (
+        Spatiotemporal::OppositeFootOff,
+        "opposite foot off (% of cycle)",
+        1,
+    ),
+    (
+        Spatiotemporal::OppositeFootContact,
+        "opposite foot contact (% of cycle)",
+        1,
+    ),
+];
 
 /// What a GPS change means against the MCID.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -84,36 +131,89 @@ fn number(value: Option<f64>, decimals: usize) -> Cell {
 }
 
 impl PatientPage {
-    /// The spatiotemporal parameters of each leg with kinematics: trials, toe-off, age
-    /// and body mass.
-    pub fn spatiotemporal_table(&self) -> Table {
+    /// The patient's measures per session and leg: age, body mass, and the height and
+    /// leg length where the legs table has them (`import-c3d --legs-out` writes
+    /// `height_m` and `leg_length_m`).
+    pub fn patient_table(&self) -> Table {
         let mut t = Table::new(
-            "spatiotemporal",
-            "Spatiotemporal parameters (per leg, mean over its trials)",
+            "patient-details",
+            "The patient (legs table)",
             &[
                 "visit",
                 "side",
-                "trials",
-                "toe-off (% of cycle)",
-                "toe-off SD (% of cycle)",
                 "age (years)",
                 "body mass (kg)",
+                "height (m)",
+                "leg length (m)",
             ],
         );
+        let cell = |r: Option<&gaitstats::LegRecord>, c: &str| {
+            r.and_then(|r| r.cell(c))
+                .and_then(|v| v.parse::<f64>().ok())
+        };
         for v in &self.visits {
             for (leg, (side, code)) in v.legs.iter().zip(SIDES) {
-                let Some(leg) = leg else { continue };
-                let c = &leg.curves;
+                if leg.is_none() {
+                    continue;
+                }
                 let rec = v.records.iter().find(|r| r.key.side == side);
                 t.push(vec![
+                    Cell::text(v.name()),
+                    Cell::text(code),
+                    number(rec.and_then(|r| r.age_years), 1),
+                    number(rec.and_then(|r| r.body_mass_kg), 1),
+                    number(cell(rec, "height_m"), 3),
+                    number(cell(rec, "leg_length_m"), 3),
+                ]);
+            }
+        }
+        t
+    }
+
+    /// The spatiotemporal parameters of each leg with kinematics: trials and toe-off
+    /// from the kinematics; with a spatiotemporal table, each parameter's mean over
+    /// the leg's cycles (cycles: how many rows of the table the leg has).
+    pub fn spatiotemporal_table(&self) -> Table {
+        let mut header: Vec<String> = [
+            "visit",
+            "side",
+            "trials",
+            "foot off (% of cycle)",
+            "foot off SD (% of cycle)",
+        ]
+        .map(str::to_owned)
+        .to_vec();
+        if self.spatiotemporal.is_some() {
+            header.push("cycles".to_owned());
+            header.extend(SPATIOTEMPORAL_COLUMNS.map(|(_, h, _)| h.to_owned()));
+        }
+        let mut t = Table::with_header(
+            "spatiotemporal",
+            "Spatiotemporal parameters (per leg, mean over its trials and cycles)",
+            header,
+        );
+        for v in &self.visits {
+            for (leg, (_, code)) in v.legs.iter().zip(SIDES) {
+                let Some(leg) = leg else { continue };
+                let c = &leg.curves;
+                let mut row = vec![
                     Cell::text(v.name()),
                     Cell::text(code),
                     Cell::Count(c.trials()),
                     number(Some(c.foot_off_pct()), 1),
                     number(Some(c.foot_off_sd()), 1),
-                    number(rec.and_then(|r| r.age_years), 1),
-                    number(rec.and_then(|r| r.body_mass_kg), 1),
-                ]);
+                ];
+                if self.spatiotemporal.is_some() {
+                    let st = leg.spatiotemporal.as_ref();
+                    row.push(match st {
+                        Some(s) => Cell::Count(s.cycles),
+                        None => Cell::num(None, 0),
+                    });
+                    for (p, _, decimals) in SPATIOTEMPORAL_COLUMNS {
+                        row.push(number(st.and_then(|s| s.get(p)), decimals));
+                    }
+                }
+                t.push(row);
             }
         }
         t

@@ -1,5 +1,6 @@
-//! `gaitkit patient --legs L --kinematics K PATIENT_ID [--visit DATE ...]
-//! [--condition C ...] [--normative FILE] [--speed S] [--out patient.html] [--pdf]`:
+//! `gaitkit patient --legs L --kinematics K PATIENT_ID [--spatiotemporal FILE]
+//! [--trials] [--visit DATE ...] [--condition C ...] [--normative FILE] [--speed S]
+//! [--out patient.html] [--pdf]`:
 //! the single-patient clinical report, one self-contained print-ready HTML page.
 //!
 //! The page's content (visits, conditions, curves, GVS, GPS and the GPS change
@@ -40,6 +41,14 @@ pub struct PatientArgs {
     /// needs a `condition` column in the legs table.
     #[arg(long = "condition", value_name = "C")]
     pub conditions: Vec<String>,
+    /// The per-cycle spatiotemporal table (`gaitkit import-c3d --spatiotemporal-out`):
+    /// speed, cadence, step and stride length, step width, support times per leg, and
+    /// the opposite foot's events drawn on every panel.
+    #[arg(long, value_name = "FILE")]
+    pub spatiotemporal: Option<PathBuf>,
+    /// Overlay each trial (thin lines) on each leg's mean.
+    #[arg(long)]
+    pub trials: bool,
     #[command(flatten)]
     pub normative: NormativeArgs,
     /// The HTML file to write.
@@ -59,6 +68,8 @@ pub fn run(args: &PatientArgs) -> anyhow::Result<ExitCode> {
         kinematics: args.kinematics.clone(),
         visits: args.visits.clone(),
         conditions: args.conditions.clone(),
+        spatiotemporal: args.spatiotemporal.clone(),
+        trials: args.trials,
     };
     let page = PatientPage::build(&request, &set).map_err(flagged)?;
     let inputs = if args.legs.ends_with(SAMPLE_LEGS) {

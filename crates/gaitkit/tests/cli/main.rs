@@ -15,6 +15,7 @@ mod import_c3d_built;
 mod ingest;
 mod leg_params;
 mod patient;
+mod patient_c3d;
 mod plot;
 mod readme;
 mod report;

@@ -149,8 +149,8 @@ fn page_is_self_contained_with_every_panel_and_the_numpy_scores() {
     }
     // Toe-off per leg in the spatiotemporal table; missing panels have a note.
     assert_eq!(table_rows(&html, "table-spatiotemporal").len(), 4);
-    assert!(html.contains("Knee varus/valgus: not in gaitkit"));
-    assert!(html.contains("Hip and knee moments and powers are not in"));
+    assert!(html.contains("Knee varus/valgus: not in the kinematics table"));
+    assert!(html.contains("id=\"missing-hip_power\">Hip power: not in the kinematics table"));
 }
 
 #[test]

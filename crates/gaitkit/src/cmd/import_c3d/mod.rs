@@ -68,6 +68,11 @@ pub struct ImportC3dArgs {
     /// foot off %; docs/c3d.md).
     #[arg(long, value_name = "FILE.csv")]
     pub spatiotemporal_out: Option<PathBuf>,
+    /// Where to write a starting legs table: one row per leg imported (patient_id,
+    /// side, visit_date, body_mass_kg, height_m, leg_length_m from the C3D's PROCESSING
+    /// parameters), the clinical columns empty for the lab to fill (docs/c3d.md).
+    #[arg(long, value_name = "FILE.csv")]
+    pub legs_out: Option<PathBuf>,
     /// Stop at the first file that cannot be read instead of listing it and going on.
     #[arg(long)]
     pub strict: bool,
@@ -124,6 +129,7 @@ pub fn run(args: &ImportC3dArgs) -> anyhow::Result<ExitCode> {
         kinematics: args.out.clone(),
         emg: args.emg_out.clone(),
         spatiotemporal: args.spatiotemporal_out.clone(),
+        legs: args.legs_out.clone(),
     };
     let batch = match request.import_to(&outputs) {
         Ok(b) => b,

@@ -26,6 +26,8 @@ pub(super) struct FileCtx<'a> {
     /// Index of the file in the list read.
     pub(super) file: usize,
     pub(super) trial_sd: bool,
+    /// Keep each trial's resampled curves ([`super::ReadOptions::with_trial_curves`]).
+    pub(super) trial_curves: bool,
     pub(super) threads: usize,
     pub(super) block: usize,
     /// The read's worker threads (`None`: one thread).

@@ -71,6 +71,7 @@ pub fn plausible_range(column: Column) -> Option<(f64, f64)> {
 #[derive(Debug, Clone)]
 pub struct ReadOptions {
     trial_sd: bool,
+    trial_curves: bool,
     threads: Option<usize>,
     block_bytes: usize,
     cancel: Option<Arc<AtomicBool>>,
@@ -81,6 +82,7 @@ impl Default for ReadOptions {
     fn default() -> Self {
         ReadOptions {
             trial_sd: true,
+            trial_curves: false,
             threads: None,
             block_bytes: BLOCK_BYTES,
             cancel: None,
@@ -92,6 +94,13 @@ impl ReadOptions {
     /// Do not keep the SD over trials ([`LegCurves::column_sd`] is then `None`).
     pub fn without_trial_sd(mut self) -> Self {
         self.trial_sd = false;
+        self
+    }
+
+    /// Also keep each trial's resampled curves ([`LegCurves::trial_curves`]: the
+    /// patient page's overlay of the trials; memory grows with the number of trials).
+    pub fn with_trial_curves(mut self) -> Self {
+        self.trial_curves = true;
         self
     }
 
@@ -154,6 +163,35 @@ pub struct LegCurves {
     /// SD of the trials' `foot_off_pct` (n − 1); NaN with one trial.
     foot_off_sd: f64,
     source: SourceRow,
+    /// Each trial's curves, in file order, when read with them.
+    trial_curves: Option<Vec<TrialCurves>>,
+}
+
+/// One trial of a leg resampled onto the 0..100 % grid (kept when the kinematics are
+/// read [`ReadOptions::with_trial_curves`]).
+#[derive(Debug, Clone)]
+pub struct TrialCurves {
+    trial: String,
+    foot_off_pct: f64,
+    present: u64,
+    values: Vec<[f64; GRID_LEN]>,
+}
+
+impl TrialCurves {
+    /// The trial's id (the table's `trial`).
+    pub fn trial(&self) -> &str {
+        &self.trial
+    }
+
+    /// The trial's toe-off, % of cycle.
+    pub fn foot_off_pct(&self) -> f64 {
+        self.foot_off_pct
+    }
+
+    /// The trial's curve of an input column, NaN where empty or absent.
+    pub fn column(&self, column: Column) -> &[f64; GRID_LEN] {
+        slot(self.present, column.index()).map_or(&NAN_CURVE, |s| &self.values[s])
+    }
 }
 
 impl LegCurves {
@@ -194,6 +232,12 @@ impl LegCurves {
     /// File and row of the leg's first sample.
     pub fn source(&self) -> &SourceRow {
         &self.source
+    }
+
+    /// Each trial's curves, in file order; `None` unless read
+    /// [`ReadOptions::with_trial_curves`].
+    pub fn trial_curves(&self) -> Option<&[TrialCurves]> {
+        self.trial_curves.as_deref()
     }
 }
 
@@ -273,6 +317,7 @@ impl Kinematics {
                 paths,
                 file: i,
                 trial_sd: options.trial_sd,
+                trial_curves: options.trial_curves,
                 threads,
                 block: options.block_bytes,
                 pool: pool.as_ref(),

@@ -5,7 +5,7 @@ use std::collections::HashMap;
 use std::path::PathBuf;
 
 use super::layout::FileCtx;
-use super::{slot, LegCurves, SourceRow, GRID_LEN};
+use super::{slot, LegCurves, SourceRow, TrialCurves, GRID_LEN};
 use crate::error::{Error, Result};
 use crate::leg::LegKey;
 
@@ -30,10 +30,12 @@ pub(super) struct LegAcc {
     pub(super) source: (usize, usize),
     /// Every trial added: its id, file index and first row.
     pub(super) ids: Vec<(String, usize, usize)>,
+    /// Every trial's curves, when kept.
+    pub(super) trial_curves: Option<Vec<TrialCurves>>,
 }
 
 impl LegAcc {
-    pub(super) fn new(source: (usize, usize), trial_sd: bool) -> Self {
+    pub(super) fn new(source: (usize, usize), trial_sd: bool, trial_curves: bool) -> Self {
         LegAcc {
             mask: 0,
             sum: Vec::new(),
@@ -44,6 +46,7 @@ impl LegAcc {
             foot_off: Vec::new(),
             source,
             ids: Vec::new(),
+            trial_curves: trial_curves.then(Vec::new),
         }
     }
 
@@ -58,6 +61,14 @@ impl LegAcc {
             if let Some(w) = &mut self.welford {
                 w.reserve_exact(n);
             }
+        }
+        if let Some(kept) = &mut self.trial_curves {
+            kept.push(TrialCurves {
+                trial: t.trial.clone(),
+                foot_off_pct: t.foot_off,
+                present: t.mask,
+                values: t.curves.clone(),
+            });
         }
         self.trials += 1;
         self.foot_off_sum += t.foot_off;
@@ -159,6 +170,7 @@ impl LegAcc {
                 path: paths[self.source.0].clone(),
                 row: self.source.1,
             },
+            trial_curves: self.trial_curves,
         }
     }
 }
@@ -168,8 +180,10 @@ impl Shard {
     pub(super) fn add(&mut self, ctx: &FileCtx, t: &TrialOut) -> Result<()> {
         // One lookup for a leg already seen (the key is cloned only for a new leg).
         if !self.legs.contains_key(&t.key) {
-            self.legs
-                .insert(t.key.clone(), LegAcc::new((ctx.file, t.row), ctx.trial_sd));
+            self.legs.insert(
+                t.key.clone(),
+                LegAcc::new((ctx.file, t.row), ctx.trial_sd, ctx.trial_curves),
+            );
         }
         let acc = self.legs.get_mut(&t.key).expect("inserted above");
         if let Some((_, file, row)) = acc.ids.iter().find(|(id, _, _)| *id == t.trial) {

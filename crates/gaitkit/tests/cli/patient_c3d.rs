@@ -92,8 +92,11 @@ fn figure<'a>(html: &'a str, id: &str) -> &'a str {
     &html[start..end]
 }
 
-/// Every 2-point polyline of an SVG: (stroke, (x0, y0), (x1, y1)).
-fn segments(svg: &str) -> Vec<(String, (f64, f64), (f64, f64))> {
+/// A 2-point polyline of an SVG: (stroke, (x0, y0), (x1, y1)).
+type Segment = (String, (f64, f64), (f64, f64));
+
+/// Every 2-point polyline of an SVG.
+fn segments(svg: &str) -> Vec<Segment> {
     svg.split("<polyline")
         .skip(1)
         .filter_map(|p| {

@@ -1,11 +1,14 @@
 //! The single-patient page as one self-contained, print-ready HTML page, from the
 //! content `gait_study::patient` chose: the Plug-in Gait layout of kinematics (pelvis,
-//! hip, knee, ankle, foot progression; sagittal, frontal, transverse columns) and the
-//! kinetics the data have (ankle moment and power), each leg's mean ± SD over its
-//! trials with its toe-off, left red and right green, earlier visits dashed, over the
-//! normal band; the spatiotemporal table; the Movement Analysis Profile with each
-//! leg's GPS and the overall GPS; with two or more sessions the GPS change against its
-//! MCID. The normative set in use is named on every figure and table.
+//! hip, knee, ankle, foot progression; sagittal, frontal, transverse columns), the
+//! trunk and arms when the data have them, and the kinetics (hip, knee, ankle; the
+//! moment's three planes and the power): a panel for every column the kinematics
+//! table holds, each leg's mean ± SD over its trials (and each trial, when asked),
+//! left red and right green, earlier visits dashed, with lines at the leg's foot off
+//! and the opposite foot's off and contact, over the normal band; the patient and
+//! spatiotemporal tables; the age note; the Movement Analysis Profile with each leg's
+//! GPS and the overall GPS; with two or more sessions the GPS change against its MCID.
+//! The normative set in use is named on every figure and table.
 
 use std::fmt::Write as _;
 

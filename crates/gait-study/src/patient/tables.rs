@@ -170,7 +170,7 @@ impl PatientPage {
         t
     }
 
-    /// The spatiotemporal parameters of each leg with kinematics: trials and toe-off
+    /// The spatiotemporal parameters of each leg with kinematics: trials and foot off
     /// from the kinematics; with a spatiotemporal table, each parameter's mean over
     /// the leg's cycles (cycles: how many rows of the table the leg has).
     pub fn spatiotemporal_table(&self) -> Table {

@@ -548,7 +548,7 @@ mod tests {
             .filter(|c| set.column(*c).is_some())
             .map(Column::name)
             .collect();
-        assert_eq!(found.len(), 11 + 7, "{found:?}");
+        assert_eq!(found.len(), 11 + 8, "{found:?}");
         for c in [
             "knee_adduction",
             "knee_rotation",

@@ -59,6 +59,7 @@ pub use error::{ModelError, PostureError, SimError};
 pub use integrate::StopReason;
 pub use model::{
     Activation, BodyPose, Configuration, ContactMode, Frame, Model, RunResult, RunStats, Segment,
+    Start, SwingLift,
 };
 pub use muscle::{Muscle, Side};
 pub use params::{JointStop, Parameters};

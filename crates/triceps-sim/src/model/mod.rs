@@ -1,7 +1,7 @@
 //! The 13-segment body of Brunner et al. (2008), its start configurations, and the
 //! runs: activate a muscle, integrate to recoil, read the angles.
 
-use nalgebra::{DVector, Matrix3, Rotation3, Vector3};
+use nalgebra::{Matrix3, Rotation3, Vector3};
 use serde::Serialize;
 
 use crate::angles::{self, Angles, LegFrames};
@@ -20,9 +20,13 @@ use crate::spring::{JointLimit, LimitSide, SpringDamper, SpringLaw, TwistSpring}
 
 mod result;
 mod run;
+mod start;
 
 pub use result::{BodyPose, Configuration, Frame, RunResult, RunStats, Segment};
 pub use run::Dynamics;
+pub use start::{
+    Start, SwingLift, START_CONTACT_SLACK_M, SWING_LIFT_MAX, SWING_LIFT_SCAN_STEP,
+};
 
 /// One row of the paper's Table 1.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -538,87 +542,6 @@ impl Model {
     pub fn with_contact(mut self, mode: ContactMode) -> Self {
         self.contact = mode;
         self
-    }
-
-    /// The ankle angle (θ, rad, + plantarflexion) that levels the sole of the foot
-    /// below `shank` whose lab orientation is `r_shank`.
-    fn sole_level_angle(&self, foot: usize, r_shank: &Matrix3<f64>) -> f64 {
-        let a = r_shank * self.mb.joints()[foot].rest.matrix();
-        // f = A (cos θ, 0, −sin θ): f_z = A20 cos θ − A22 sin θ = 0.
-        let mut th = a[(2, 0)].atan2(a[(2, 2)]);
-        let fx = a[(0, 0)] * th.cos() - a[(0, 2)] * th.sin();
-        if fx < 0.0 {
-            th += std::f64::consts::PI;
-        }
-        th
-    }
-
-    fn set_leg(&self, q: &mut DVector<f64>, side: Side, leg: &LegAngles) {
-        let (thigh, shank, foot) = leg_bodies(side);
-        let hip = Rotation3::from_axis_angle(&Vector3::y_axis(), -leg.hip_flexion_deg.to_radians());
-        let uq = nalgebra::UnitQuaternion::from_rotation_matrix(&hip);
-        let o = self.mb.q_offset(thigh);
-        q[o] = uq.w;
-        q[o + 1] = uq.i;
-        q[o + 2] = uq.j;
-        q[o + 3] = uq.k;
-        q[self.mb.q_offset(shank)] = leg.knee_flexion_deg.to_radians();
-        q[self.mb.q_offset(foot)] = match leg.ankle {
-            AnkleSetting::DorsiflexionDeg(d) => -d.to_radians(),
-            AnkleSetting::SoleLevel => {
-                // Pelvis level and upright: the shank's lab orientation is the
-                // product of the hip and knee rotations.
-                let r_sh = hip.matrix()
-                    * Rotation3::from_axis_angle(
-                        &Vector3::y_axis(),
-                        leg.knee_flexion_deg.to_radians(),
-                    )
-                    .matrix();
-                self.sole_level_angle(foot, &r_sh)
-            }
-        };
-    }
-
-    /// The start coordinates of `posture` with the simulated leg on `side`: placed so
-    /// the simulated foot's lowest contact point is at Z = 0; errors if any contact
-    /// point starts below the floor.
-    pub fn start_coordinates(
-        &self,
-        posture: &Posture,
-        side: Side,
-    ) -> Result<DVector<f64>, SimError> {
-        /// Numerical slack for "touches the floor" (m).
-        const START_CONTACT_SLACK_M: f64 = 1e-12;
-        let p = &self.params;
-        let mut q = self.mb.neutral_q();
-        q[self.mb.q_offset(index::TRUNK) + 4] = p.pelvis_trunk_gap_m;
-        q[self.mb.q_offset(index::HEAD) + 4] = p.trunk_head_gap_m;
-        self.set_leg(&mut q, side, &posture.simulated);
-        self.set_leg(&mut q, side.opposite(), &posture.other);
-        let v = vec![0.0; self.mb.nv()];
-        let mut k = self.mb.kinematics_buffer();
-        self.mb.kinematics(q.as_slice(), &v, &mut k);
-        let (_, _, foot) = leg_bodies(side);
-        let lowest = self
-            .contacts
-            .iter()
-            .filter(|c| c.body == foot)
-            .map(|c| self.mb.point(&k, c.body, &c.local).z)
-            .fold(f64::INFINITY, f64::min);
-        q[2] = -lowest;
-        self.mb.kinematics(q.as_slice(), &v, &mut k);
-        for (i, c) in self.contacts.iter().enumerate() {
-            let zc = self.mb.point(&k, c.body, &c.local).z;
-            if zc < -START_CONTACT_SLACK_M {
-                return Err(SimError::StartPenetrates {
-                    posture: posture.name.clone(),
-                    body: self.mb.bodies()[c.body].name.clone(),
-                    point: i % 4,
-                    depth_m: -zc,
-                });
-            }
-        }
-        Ok(q)
     }
 
     fn muscle_springs(&self, activation: &Activation, k: &BodyKinematics) -> Vec<SpringDamper> {

@@ -7,6 +7,8 @@ use crate::angles::{Angles, Changes};
 use crate::integrate::StopReason;
 use crate::muscle::{Muscle, Side};
 
+use super::SwingLift;
+
 /// The pose of one body in a configuration.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct BodyPose {
@@ -92,6 +94,10 @@ pub struct RunResult {
     pub end: Configuration,
     /// Integration work and the penetration and knee-flexion extremes of the run.
     pub stats: RunStats,
+    /// How the swing leg was lifted because its foot would have started below the
+    /// floor ([`super::Model::start`]); absent (and not serialised) otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub swing_lift: Option<SwingLift>,
 }
 
 /// One recorded instant of a run, for drawing.

@@ -111,7 +111,8 @@ impl Model {
         record: Option<&mut dyn FnMut(Frame)>,
     ) -> Result<RunResult, SimError> {
         let p = &self.params;
-        let q0 = self.start_coordinates(posture, side)?;
+        let start0 = self.start(posture, side)?;
+        let q0 = start0.coordinates;
         let nq = self.mb.nq();
         let nv = self.mb.nv();
         let v0 = vec![0.0; nv];
@@ -181,6 +182,7 @@ impl Model {
                 min_step_s,
                 max_step_s,
             },
+            swing_lift: start0.swing_lift,
         })
     }
 

@@ -7,7 +7,7 @@ use crate::error::{PostureError, SimError};
 use crate::simulate::SimulateError;
 
 use super::ranges::RangesError;
-use super::shard::SLICE_KIND;
+use super::shard::{SLICE_KIND, SLICE_KIND_V1};
 
 /// Why a study could not be set up, run, merged or read back. The messages name the
 /// command-line flags the inputs come from (`--ranges`, `--shard`, ...).
@@ -98,12 +98,40 @@ pub enum SensitivityError {
         source: serde_json::Error,
     },
     /// A slice file of another kind or version.
-    #[error("{}: kind `{kind}`, expected `{SLICE_KIND}`", path.display())]
+    #[error("{}: kind `{kind}`, expected `{SLICE_KIND}` (or the older `{SLICE_KIND_V1}`)", path.display())]
     SliceKind {
         /// The file.
         path: PathBuf,
         /// Its kind.
         kind: String,
+    },
+    /// Slices written by different versions (one before the swing leg's lift,
+    /// one after): their samples were not run alike.
+    #[error("{} is a `{first_kind}` slice and {} a `{other_kind}` one: slices written before the swing leg's lift (v1, where a start posture with the swing foot below the floor failed) merge only with each other; run the older shards again", first.display(), other.display())]
+    MixedSliceKinds {
+        /// The first file.
+        first: PathBuf,
+        /// Its kind.
+        first_kind: String,
+        /// The file of the other kind.
+        other: PathBuf,
+        /// Its kind.
+        other_kind: String,
+    },
+    /// `--samples-out` asks for a format that is not written.
+    #[error("--samples-out {}: only CSV is written (Parquet is not available yet); name a .csv file", path.display())]
+    SamplesFormat {
+        /// The file asked for.
+        path: PathBuf,
+    },
+    /// The samples' table cannot be written.
+    #[error("writing --samples-out {}", path.display())]
+    WriteSamples {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        #[source]
+        source: csv::Error,
     },
     /// No slice files at all.
     #[error("no slice files to merge")]

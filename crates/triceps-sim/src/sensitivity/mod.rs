@@ -23,12 +23,12 @@
 pub mod beside;
 pub mod design;
 mod error;
+pub mod indices;
 pub mod ranges;
 mod report;
+pub mod samples;
 pub mod shard;
 pub mod stats;
-
-use std::collections::BTreeMap;
 
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -37,7 +37,7 @@ use crate::angles::Angles;
 use crate::claims;
 use crate::error::SimError;
 use crate::integrate::StopReason;
-use crate::model::{Model, RunResult};
+use crate::model::{Model, RunResult, SwingLift};
 use crate::muscle::{Muscle, Side};
 use crate::params::Parameters;
 use crate::posture::PostureLibrary;
@@ -47,11 +47,13 @@ pub use design::Design;
 pub use error::SensitivityError;
 pub use ranges::{Distribution, Factor, Ranges, RangesError, Target, Value};
 pub use report::{
-    Cell, ClaimShare, DirectionShare, FailedRun, IndexKind, IndexRow, ParameterRow, Report, Scalar,
-    SummaryBand,
+    Cell, ClaimShare, DirectionShare, FailedRun, IndexGap, IndexKind, IndexRow, LiftedRun,
+    ParameterRow, Report, Scalar, SummaryBand,
 };
+pub use samples::{SampleRow, SampleTable};
 pub use shard::{
-    merge, merge_files, run, Outcome, Progress, ShardSpec, Slice, StudyInputs, StudyOptions,
+    merge, merge_files, merge_files_with_samples, merge_with_samples, run, run_with_samples,
+    Outcome, Progress, ShardSpec, Slice, StudyInputs, StudyOptions,
 };
 
 pub use crate::summary_vars::{NO_EFFECT_DEG, STANCE_POSTURES, SUMMARY_VARIABLES};
@@ -92,6 +94,31 @@ pub struct RunRecord {
     pub error: Option<String>,
     /// The nine angle changes in [`Angles::NAMES`] order (deg).
     pub changes_deg: Vec<Exact>,
+    /// How the swing leg was lifted off the floor at the start, when it was
+    /// ([`crate::model::Model::start`]); absent in slices written before the lift.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub swing_lift: Option<LiftRecord>,
+}
+
+/// A swing leg's lift ([`SwingLift`]) with its numbers kept exactly.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct LiftRecord {
+    /// Hip flexion added (deg).
+    pub hip_flexion_deg: Exact,
+    /// Knee flexion added (deg).
+    pub knee_flexion_deg: Exact,
+    /// Depth of the swing foot below the floor before the lift (m).
+    pub penetration_m: Exact,
+}
+
+impl From<SwingLift> for LiftRecord {
+    fn from(l: SwingLift) -> Self {
+        Self {
+            hip_flexion_deg: Exact(l.hip_flexion_deg),
+            knee_flexion_deg: Exact(l.knee_flexion_deg),
+            penetration_m: Exact(l.penetration_m),
+        }
+    }
 }
 
 impl RunRecord {
@@ -107,6 +134,7 @@ impl RunRecord {
             stop_reason: Some(r.stop_reason),
             error: None,
             changes_deg: r.changes_deg.values().iter().map(|v| Exact(*v)).collect(),
+            swing_lift: r.swing_lift.map(LiftRecord::from),
         }
     }
 
@@ -177,6 +205,12 @@ impl Study {
         self.design.rows(self.samples, self.ranges.factors.len())
     }
 
+    /// The warning for a study too small for its design's indices, naming the
+    /// minimum ([`indices::too_few_samples`]); `None` when it is large enough.
+    pub fn too_few_samples(&self) -> Option<String> {
+        indices::too_few_samples(self.design, self.samples, &self.ranges.factors)
+    }
+
     /// The design's unit-cube coordinates, every row.
     pub fn unit_rows(&self) -> Vec<Vec<f64>> {
         design::rows(
@@ -245,6 +279,7 @@ impl Study {
                         stop_reason: None,
                         error: Some(e.to_string()),
                         changes_deg: Vec::new(),
+                        swing_lift: None,
                     }),
                 }
             }
@@ -337,6 +372,7 @@ impl SampleResult {
                     stop_reason: None,
                     error: Some(why.to_owned()),
                     changes_deg: Vec::new(),
+                    swing_lift: None,
                 });
             }
         }
@@ -520,79 +556,7 @@ pub fn summarize(
     }
 
     // Indices.
-    let mut indices = Vec::new();
-    let k = factors.len();
-    for (oi, (output, a, m)) in headline_outputs().into_iter().enumerate() {
-        match design {
-            Design::Lhs => {
-                let (x, y): (Vec<Vec<f64>>, Vec<f64>) = samples
-                    .iter()
-                    .filter_map(|s| {
-                        s.stance_mean(a, m)
-                            .map(|y| (s.values.iter().map(|v| v.0).collect(), y))
-                    })
-                    .unzip();
-                if let Some(est) = stats::prcc(&x, &y) {
-                    for (f, e) in factors.iter().zip(est) {
-                        if let Some(e) = e {
-                            indices.push(IndexRow {
-                                output: output.clone(),
-                                parameter: f.name.clone(),
-                                kind: IndexKind::Prcc,
-                                value: e.value,
-                                ci_low: e.ci_low,
-                                ci_high: e.ci_high,
-                            });
-                        }
-                    }
-                }
-            }
-            Design::Sobol => {
-                // Base samples with all k + 2 rows usable.
-                let by_row: BTreeMap<usize, f64> = samples
-                    .iter()
-                    .filter_map(|s| s.stance_mean(a, m).map(|y| (s.sample, y)))
-                    .collect();
-                let mut o = stats::SaltelliOutputs {
-                    a: Vec::new(),
-                    b: Vec::new(),
-                    ab: Vec::new(),
-                };
-                for j in 0..study_samples {
-                    let base = j * (k + 2);
-                    let row: Option<Vec<f64>> = (0..k + 2)
-                        .map(|r| by_row.get(&(base + r)).copied())
-                        .collect();
-                    if let Some(row) = row {
-                        o.a.push(row[0]);
-                        o.b.push(row[1]);
-                        o.ab.push(row[2..].to_vec());
-                    }
-                }
-                if o.a.len() < 2 {
-                    continue;
-                }
-                let seed_o = seed ^ (0x9e37_79b9_7f4a_7c15_u64.wrapping_mul(oi as u64 + 1));
-                if let Some(ix) = stats::sobol(&o, BOOTSTRAP_RESAMPLES, seed_o) {
-                    for (i, f) in factors.iter().enumerate() {
-                        for (kind, e) in [
-                            (IndexKind::FirstOrder, ix.first_order[i]),
-                            (IndexKind::TotalOrder, ix.total_order[i]),
-                        ] {
-                            indices.push(IndexRow {
-                                output: output.clone(),
-                                parameter: f.name.clone(),
-                                kind,
-                                value: e.value,
-                                ci_low: e.ci_low,
-                                ci_high: e.ci_high,
-                            });
-                        }
-                    }
-                }
-            }
-        }
-    }
+    let indices = indices::compute(study_samples, seed, design, factors, &samples);
 
     // Failed runs.
     let mut failed_runs = Vec::new();
@@ -614,6 +578,23 @@ pub fn summarize(
         }
     }
 
+    // Lifted runs.
+    let lifted_runs = samples
+        .iter()
+        .flat_map(|s| {
+            s.runs.iter().filter_map(move |r| {
+                r.swing_lift.map(|l| LiftedRun {
+                    sample: s.sample,
+                    posture: r.posture.clone(),
+                    muscle: r.muscle,
+                    hip_flexion_deg: l.hip_flexion_deg.0,
+                    knee_flexion_deg: l.knee_flexion_deg.0,
+                    penetration_m: l.penetration_m.0,
+                })
+            })
+        })
+        .collect();
+
     Report {
         samples: study_samples,
         seed,
@@ -622,8 +603,11 @@ pub fn summarize(
         cells,
         claims,
         directions,
-        indices,
+        indices: indices.rows,
+        indices_reason: indices.reason,
+        index_gaps: indices.gaps,
         failed_runs,
+        lifted_runs,
         summary_variables,
     }
 }

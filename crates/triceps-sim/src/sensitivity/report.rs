@@ -125,6 +125,35 @@ pub struct IndexRow {
     pub ci_high: f64,
 }
 
+/// A headline output, or one factor of it, without an index, and why.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct IndexGap {
+    /// `<variable>/<muscle>`, as [`IndexRow::output`].
+    pub output: String,
+    /// The factor without an index; `None` when the output has none at all.
+    pub parameter: Option<String>,
+    /// Why the index cannot be computed.
+    pub reason: String,
+}
+
+/// A run whose swing leg was lifted off the floor at the start
+/// ([`crate::model::Model::start`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LiftedRun {
+    /// The design row.
+    pub sample: usize,
+    /// The start posture.
+    pub posture: String,
+    /// The muscle condition.
+    pub muscle: Muscle,
+    /// Hip flexion added to the swing leg (deg).
+    pub hip_flexion_deg: f64,
+    /// Knee flexion added to the swing leg (deg).
+    pub knee_flexion_deg: f64,
+    /// How far the swing foot was below the floor before the lift (m).
+    pub penetration_m: f64,
+}
+
 /// A run left out of the statistics.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FailedRun {
@@ -159,8 +188,19 @@ pub struct Report {
     pub directions: Vec<DirectionShare>,
     /// Every factor's influence on every headline output.
     pub indices: Vec<IndexRow>,
+    /// Why no index could be computed at all (e.g. too few samples for the
+    /// design); `None` when some were.
+    #[serde(default)]
+    pub indices_reason: Option<String>,
+    /// Every output (or output × factor) without an index, with the reason.
+    #[serde(default)]
+    pub index_gaps: Vec<IndexGap>,
     /// The runs left out of the statistics.
     pub failed_runs: Vec<FailedRun>,
+    /// The runs whose swing leg was lifted off the floor at the start (they count
+    /// in the statistics as every other run).
+    #[serde(default)]
+    pub lifted_runs: Vec<LiftedRun>,
     /// The band of each summary variable's stance mean (what `gaitkit summary`
     /// prints as the model's value).
     pub summary_variables: Vec<SummaryBand>,

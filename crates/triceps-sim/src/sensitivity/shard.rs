@@ -17,10 +17,17 @@ use crate::posture::{PostureLibrary, BUILTIN_POSTURES};
 use crate::simulate::{self, Override, SimulateError};
 
 use super::ranges::{Ranges, BUILTIN_RANGES};
+use super::samples::SampleTable;
 use super::{summarize, DefaultRuns, Design, Report, SampleResult, SensitivityError, Study};
 
-/// The kind (format and version) a slice file declares.
-pub const SLICE_KIND: &str = "gaitkit sensitivity slice v1";
+/// The kind (format and version) a slice file declares. Version 2: a start posture
+/// whose swing foot would be below the floor is lifted ([`crate::model::Model::start`])
+/// and the lift kept per run.
+pub const SLICE_KIND: &str = "gaitkit sensitivity slice v2";
+
+/// The kind of slice files written before the swing leg's lift (such a start
+/// failed); they are read, and merge with each other only.
+pub const SLICE_KIND_V1: &str = "gaitkit sensitivity slice v1";
 
 /// The name of the built-in ranges file in reports and slices.
 pub const BUILTIN_RANGES_SOURCE: &str = "builtin:data/sensitivity.toml";
@@ -252,7 +259,7 @@ impl Slice {
                 path: path.to_owned(),
                 source,
             })?;
-        if s.kind != SLICE_KIND {
+        if s.kind != SLICE_KIND && s.kind != SLICE_KIND_V1 {
             return Err(SensitivityError::SliceKind {
                 path: path.to_owned(),
                 kind: s.kind,
@@ -273,6 +280,9 @@ pub enum Outcome {
 
 /// Told about a study's progress; every method has a do-nothing default.
 pub trait Progress: Sync {
+    /// Before anything runs: a warning about the study (e.g. too few samples for
+    /// the design's indices, [`Study::too_few_samples`]).
+    fn warn(&self, _message: &str) {}
     /// Before the samples: how many will run.
     fn begin(&self, _samples: usize) {}
     /// After each sample (from any worker thread).
@@ -287,6 +297,15 @@ impl Progress for () {}
 /// Runs the study of `options`: the runs at the defaults, then the design's rows
 /// (one slice of them with [`StudyOptions::shard`]) on the worker threads.
 pub fn run(options: &StudyOptions, progress: &dyn Progress) -> Result<Outcome, SensitivityError> {
+    run_with_samples(options, progress).map(|(outcome, _)| outcome)
+}
+
+/// [`run`], with the table of the samples that ran (every row, or the slice's) for
+/// `--samples-out`.
+pub fn run_with_samples(
+    options: &StudyOptions,
+    progress: &dyn Progress,
+) -> Result<(Outcome, SampleTable), SensitivityError> {
     let inputs = StudyInputs::read(options)?;
     let study = inputs.study()?;
     let threads = match options.threads {
@@ -295,6 +314,9 @@ pub fn run(options: &StudyOptions, progress: &dyn Progress) -> Result<Outcome, S
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),
     };
     let shard = options.shard.as_deref().map(ShardSpec::parse).transpose()?;
+    if let Some(warning) = study.too_few_samples() {
+        progress.warn(&warning);
+    }
     let rows = study.row_count();
     let range = shard.map_or(0..rows, |s| s.rows(rows));
     let defaults = study
@@ -305,7 +327,8 @@ pub fn run(options: &StudyOptions, progress: &dyn Progress) -> Result<Outcome, S
         .run_rows(range.clone(), threads, &|| progress.sample_done())
         .map_err(|source| SensitivityError::Threads { source })?;
     progress.end();
-    Ok(match shard {
+    let table = study.sample_table(&results);
+    let outcome = match shard {
         Some(s) => Outcome::Slice(Box::new(Slice {
             kind: SLICE_KIND.into(),
             shard: s.k,
@@ -318,26 +341,49 @@ pub fn run(options: &StudyOptions, progress: &dyn Progress) -> Result<Outcome, S
             results,
         })),
         None => Outcome::Report(Box::new(study.summarize(&defaults, &results))),
-    })
+    };
+    Ok((outcome, table))
 }
 
 /// Reads the slice files `paths` (all M slices, any order), checks that they belong
 /// together, and summarises them into the report of the unsliced run.
 pub fn merge_files(paths: &[PathBuf]) -> Result<Report, SensitivityError> {
+    merge_files_with_samples(paths).map(|(report, _)| report)
+}
+
+/// [`merge_files`], with the table of every sample, in row order.
+pub fn merge_files_with_samples(
+    paths: &[PathBuf],
+) -> Result<(Report, SampleTable), SensitivityError> {
     let slices = paths
         .iter()
         .map(|p| Ok((p.clone(), Slice::read(p)?)))
         .collect::<Result<Vec<_>, SensitivityError>>()?;
-    merge(slices)
+    merge_with_samples(slices)
 }
 
 /// Checks that `slices` (each with the file it came from) are all the slices of one
 /// study, then summarises them.
 pub fn merge(slices: Vec<(PathBuf, Slice)>) -> Result<Report, SensitivityError> {
+    merge_with_samples(slices).map(|(report, _)| report)
+}
+
+/// [`merge`], with the table of every sample, in row order.
+pub fn merge_with_samples(
+    slices: Vec<(PathBuf, Slice)>,
+) -> Result<(Report, SampleTable), SensitivityError> {
     let Some((first_path, first)) = slices.first() else {
         return Err(SensitivityError::NoSlices);
     };
     for (p, s) in &slices[1..] {
+        if s.kind != first.kind {
+            return Err(SensitivityError::MixedSliceKinds {
+                first: first_path.clone(),
+                first_kind: first.kind.clone(),
+                other: p.clone(),
+                other_kind: s.kind.clone(),
+            });
+        }
         if s.inputs != first.inputs || s.shards != first.shards || s.rows != first.rows {
             return Err(SensitivityError::DifferentStudies {
                 first: first_path.clone(),
@@ -393,7 +439,10 @@ pub fn merge(slices: Vec<(PathBuf, Slice)>) -> Result<Report, SensitivityError> 
     let study = first.inputs.study()?;
     let defaults = first.defaults.clone();
     let results: Vec<SampleResult> = slices.into_iter().flat_map(|(_, s)| s.results).collect();
-    Ok(study.summarize(&defaults, &results))
+    Ok((
+        study.summarize(&defaults, &results),
+        study.sample_table(&results),
+    ))
 }
 
 impl Study {

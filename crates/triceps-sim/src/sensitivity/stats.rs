@@ -39,6 +39,18 @@ pub fn ranks(x: &[f64]) -> Vec<f64> {
     r
 }
 
+/// The fewest samples partial rank correlation needs with `factors` varying
+/// factors: factors + 3, so that Fisher's z has n − 3 − (factors − 1) ≥ 1 degree of
+/// freedom.
+pub fn prcc_min_samples(factors: usize) -> usize {
+    factors + 3
+}
+
+/// The fewest base samples (each with all its k + 2 runs usable) the Sobol
+/// indices are computed from: with one, every bootstrap resample is that sample and
+/// the interval collapses to the point.
+pub const SOBOL_MIN_BASE_SAMPLES: usize = 2;
+
 /// A coefficient with its 95 % confidence interval.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Estimate {
@@ -55,7 +67,8 @@ pub struct Estimate {
 /// regression on the ranks of every other column, computed from the inverse P of
 /// the rank correlation matrix as −P_jy / √(P_jj·P_yy). 95 % CI by Fisher's z with
 /// standard error 1/√(n − 3 − (k − 1)). Columns that are constant get `None`.
-/// `None` overall when there are too few rows (n ≤ k + 3) or y is constant.
+/// `None` overall when there are too few rows (n below [`prcc_min_samples`] of the
+/// varying columns) or y is constant.
 pub fn prcc(x: &[Vec<f64>], y: &[f64]) -> Option<Vec<Option<Estimate>>> {
     let n = y.len();
     let k = x.first().map_or(0, |r| r.len());
@@ -63,7 +76,7 @@ pub fn prcc(x: &[Vec<f64>], y: &[f64]) -> Option<Vec<Option<Estimate>>> {
         .filter(|&j| x.iter().any(|r| r[j] != x[0][j]))
         .collect();
     let p = cols.len();
-    if n <= p + 3 || y.iter().all(|v| *v == y[0]) {
+    if n < prcc_min_samples(p) || y.iter().all(|v| *v == y[0]) {
         return None;
     }
     // Standardised ranks: columns of the varying factors, then y.
@@ -137,7 +150,9 @@ pub struct SobolIndices {
 
 /// Point estimates over the base samples `rows`: first order by Saltelli et al.
 /// (2010, Table 2 (b)), S_i = mean(f_B·(f_ABi − f_A)) / V; total order by Jansen
-/// (1999), S_Ti = mean((f_A − f_ABi)²) / (2V); V the variance of f_A and f_B pooled.
+/// (1999), S_Ti = mean((f_A − f_ABi)²) / (2V); V the variance of f_A and f_B pooled,
+/// about their mean and divided by their number 2n (as SALib's `sobol.analyze`
+/// normalises, so the two agree on the same outputs).
 fn sobol_point(o: &SaltelliOutputs, rows: &[usize], k: usize) -> Option<(Vec<f64>, Vec<f64>)> {
     let n = rows.len() as f64;
     let mut mean = 0.0;
@@ -149,7 +164,7 @@ fn sobol_point(o: &SaltelliOutputs, rows: &[usize], k: usize) -> Option<(Vec<f64
     for &j in rows {
         var += (o.a[j] - mean).powi(2) + (o.b[j] - mean).powi(2);
     }
-    var /= 2.0 * n - 1.0;
+    var /= 2.0 * n;
     if var.is_nan() || var <= 0.0 {
         return None;
     }

@@ -7,7 +7,8 @@
 //!
 //! `--shard K/M` runs the K-th of M slices of the design and writes a slice file
 //! (JSON); `gaitkit sensitivity merge FILES...` summarises slices into the report,
-//! byte for byte what the unsharded run prints.
+//! byte for byte what the unsharded run prints. `--samples-out FILE` (run, shard or
+//! merge) also writes one CSV row per sample (`triceps_sim::sensitivity::samples`).
 //!
 //! Exit codes: 0 success (failed runs are listed, not errors); 1 bad input (ranges
 //! or posture file, parameter, shard, slice files that do not belong together).
@@ -90,6 +91,10 @@ pub struct RunArgs {
     /// Write to this file instead of stdout.
     #[arg(long, value_name = "FILE")]
     pub out: Option<PathBuf>,
+    /// Also write one row per sample (factors as used, headline outputs, swing-leg
+    /// lifts) to this CSV file; with --shard, the slice's rows.
+    #[arg(long, value_name = "FILE")]
+    pub samples_out: Option<PathBuf>,
 }
 
 #[derive(Args, Debug)]
@@ -103,12 +108,18 @@ pub struct MergeArgs {
     /// Write to this file instead of stdout.
     #[arg(long, value_name = "FILE")]
     pub out: Option<PathBuf>,
+    /// Also write one row per sample of every slice, in row order, to this CSV file.
+    #[arg(long, value_name = "FILE")]
+    pub samples_out: Option<PathBuf>,
 }
 
 /// The samples' progress bar on a terminal's stderr.
 struct Bar(ProgressBar);
 
 impl sens::Progress for Bar {
+    fn warn(&self, message: &str) {
+        self.0.suspend(|| eprintln!("warning: {message}"));
+    }
     fn begin(&self, samples: usize) {
         self.0.set_length(samples as u64);
         self.0.set_message("samples");
@@ -122,9 +133,17 @@ impl sens::Progress for Bar {
 }
 
 pub fn run(args: &SensitivityArgs) -> anyhow::Result<ExitCode> {
-    let (bytes, out) = match &args.command {
+    let samples_out = match &args.command {
+        Some(SensitivityCommand::Merge(m)) => &m.samples_out,
+        None => &args.run.samples_out,
+    };
+    if let Some(path) = samples_out {
+        sens::SampleTable::check_path(path)?;
+    }
+    let (bytes, out, samples) = match &args.command {
         Some(SensitivityCommand::Merge(m)) => {
-            (render(&sens::merge_files(&m.files)?, m.format)?, &m.out)
+            let (report, samples) = sens::merge_files_with_samples(&m.files)?;
+            (render(&report, m.format)?, &m.out, samples)
         }
         None => {
             let a = &args.run;
@@ -142,13 +161,18 @@ pub fn run(args: &SensitivityArgs) -> anyhow::Result<ExitCode> {
                 threads: a.threads,
                 shard: a.shard.clone(),
             };
-            let bytes = match sens::run(&options, &Bar(super::args::progress(0)))? {
+            let (outcome, samples) =
+                sens::run_with_samples(&options, &Bar(super::args::progress(0)))?;
+            let bytes = match outcome {
                 Outcome::Slice(slice) => slice.to_json()?.into_bytes(),
                 Outcome::Report(report) => render(&report, a.format)?,
             };
-            (bytes, &a.out)
+            (bytes, &a.out, samples)
         }
     };
+    if let Some(path) = samples_out {
+        samples.write(path)?;
+    }
     write_out(out.as_deref(), &bytes)?;
     Ok(ExitCode::SUCCESS)
 }

@@ -40,6 +40,7 @@ pub fn tables(r: &Report) -> Vec<Table> {
         r.design.name().to_owned(),
         r.parameters.len().to_string(),
         r.failed_runs.len().to_string(),
+        r.lifted_runs.len().to_string(),
     ];
     let summary = r.summary_variables.iter().map(|b| {
         let mut row = vec![b.variable.clone(), b.muscle.name().to_owned()];
@@ -58,15 +59,41 @@ pub fn tables(r: &Report) -> Vec<Table> {
         Design::Lhs => format!("Drivers of each headline output: partial rank correlation (95 % CI), the {TOP_DRIVERS} strongest"),
         Design::Sobol => format!("Drivers of each headline output: Sobol total-order and first-order indices (95 % bootstrap CI), the {TOP_DRIVERS} largest total-order"),
     };
-    let drivers = r.drivers(TOP_DRIVERS).into_iter().map(|i| {
-        vec![
-            i.output.clone(),
-            i.parameter.clone(),
-            i.kind.name().to_owned(),
-            num(Some(i.value), 3),
-            num(Some(i.ci_low), 3),
-            num(Some(i.ci_high), 3),
-        ]
+    // No index at all: the reason instead of an empty table.
+    let drivers = if r.indices.is_empty() {
+        let why = r.indices_reason.clone().unwrap_or_else(|| "no index was computed".into());
+        table("indices", &format!("{title}: not computed"), &["reason"], std::iter::once(vec![why]))
+    } else {
+        table(
+            "indices",
+            &title,
+            &["output", "parameter", "index", "value", "ci low", "ci high"],
+            r.drivers(TOP_DRIVERS).into_iter().map(|i| {
+                vec![
+                    i.output.clone(),
+                    i.parameter.clone(),
+                    i.kind.name().to_owned(),
+                    num(Some(i.value), 3),
+                    num(Some(i.ci_low), 3),
+                    num(Some(i.ci_high), 3),
+                ]
+            }),
+        )
+    };
+    // Some outputs or factors without an index: which, and why.
+    let gaps = (!r.indices.is_empty() && !r.index_gaps.is_empty()).then(|| {
+        table(
+            "index_gaps",
+            "Indices not computed, and why",
+            &["output", "parameter", "reason"],
+            r.index_gaps.iter().map(|g| {
+                vec![
+                    g.output.clone(),
+                    g.parameter.clone().unwrap_or_else(|| "(every factor)".into()),
+                    g.reason.clone(),
+                ]
+            }),
+        )
     });
     let cells = r.cells.iter().map(|c| {
         let mut row = vec![
@@ -88,6 +115,7 @@ pub fn tables(r: &Report) -> Vec<Table> {
             p.reason.clone(),
         ]
     });
+    let lifted = lift_rows(r);
     let failed = r.failed_runs.iter().map(|f| {
         vec![
             f.sample.to_string(),
@@ -96,8 +124,8 @@ pub fn tables(r: &Report) -> Vec<Table> {
             f.reason.clone(),
         ]
     });
-    vec![
-        table("study", "Sensitivity study", &["samples (N)", "seed", "design", "factors", "failed runs"], std::iter::once(study)),
+    let mut out = vec![
+        table("study", "Sensitivity study", &["samples (N)", "seed", "design", "factors", "failed runs", "lifted runs"], std::iter::once(study)),
         table(
             "summary_variables",
             "Summary variables: mean change over the stance postures (deg), default and 5–95 % band",
@@ -111,7 +139,10 @@ pub fn tables(r: &Report) -> Vec<Table> {
             &["variable", "muscle", "agreeing (%)"],
             directions,
         ),
-        table("indices", &title, &["output", "parameter", "index", "value", "ci low", "ci high"], drivers),
+        drivers,
+    ];
+    out.extend(gaps);
+    out.extend([
         table(
             "cells",
             "Every cell: change at recoil (deg), default and 5–95 % band",
@@ -125,7 +156,50 @@ pub fn tables(r: &Report) -> Vec<Table> {
             &["sample", "posture", "muscle", "reason"],
             failed,
         ),
-    ]
+        table(
+            "lifted_runs",
+            "Start postures whose swing foot was lifted onto the floor, per posture (JSON lists each run)",
+            &["posture", "runs", "samples", "hip flexion added, median (deg)", "max (deg)", "knee flexion added, median (deg)", "max (deg)", "penetration resolved, max (mm)"],
+            lifted,
+        ),
+    ]);
+    out
+}
+
+/// The lifted runs per posture (in the order they first appear): how many, and the
+/// median and largest lift.
+fn lift_rows(r: &Report) -> impl Iterator<Item = Vec<String>> + '_ {
+    let mut postures: Vec<&str> = Vec::new();
+    for l in &r.lifted_runs {
+        if !postures.contains(&l.posture.as_str()) {
+            postures.push(&l.posture);
+        }
+    }
+    postures.into_iter().map(move |p| {
+        let runs: Vec<&sens::LiftedRun> = r.lifted_runs.iter().filter(|l| l.posture == p).collect();
+        let mut samples: Vec<usize> = runs.iter().map(|l| l.sample).collect();
+        samples.dedup();
+        let sorted = |f: fn(&sens::LiftedRun) -> f64| {
+            let mut v: Vec<f64> = runs.iter().map(|l| f(l)).collect();
+            v.sort_by(|a, b| a.total_cmp(b));
+            v
+        };
+        let hip = sorted(|l| l.hip_flexion_deg);
+        let knee = sorted(|l| l.knee_flexion_deg);
+        let depth = sorted(|l| l.penetration_m);
+        let median = |v: &[f64]| num(Some(sens::stats::quantile_sorted(v, 0.5)), 2);
+        let max = |v: &[f64]| num(v.last().copied(), 2);
+        vec![
+            p.to_owned(),
+            runs.len().to_string(),
+            samples.len().to_string(),
+            median(&hip),
+            max(&hip),
+            median(&knee),
+            max(&knee),
+            num(depth.last().map(|d| d * 1000.0), 2),
+        ]
+    })
 }
 
 /// The report in `format`, as bytes.

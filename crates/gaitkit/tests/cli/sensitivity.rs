@@ -263,3 +263,86 @@ fn bad_input_is_an_error_naming_it() {
         .code(1)
         .stderr(predicate::str::contains("not a sensitivity slice file"));
 }
+
+#[test]
+fn samples_out_writes_every_sample_and_shards_join_in_row_order() {
+    let dir = tempfile::tempdir().unwrap();
+    let ranges = small_ranges(dir.path());
+    let path = |name: &str| dir.path().join(name).display().to_string();
+    // 4 samples of 2 factors: fewer than the 2 + 3 partial rank correlation needs.
+    let common = [
+        "--samples", "4", "--seed", "9", "--posture-set", "equinus", "--ranges", &ranges,
+        "--threads", "2",
+    ];
+    let all = gaitkit()
+        .arg("sensitivity")
+        .args(common)
+        .args(["--format", "json", "--samples-out", &path("all.csv")])
+        .output()
+        .unwrap();
+    assert!(all.status.success());
+    let stderr = String::from_utf8_lossy(&all.stderr);
+    assert!(
+        stderr.starts_with("warning: --samples 4 is too small for the lhs design")
+            && stderr.contains("use --samples 5 or more"),
+        "{stderr}"
+    );
+    let v: Value = serde_json::from_slice(&all.stdout).unwrap();
+    assert!(v["indices"].as_array().unwrap().is_empty());
+    assert!(v["indices_reason"].as_str().unwrap().contains("at least 5 usable samples"));
+    let csv = std::fs::read_to_string(path("all.csv")).unwrap();
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines.len(), 1 + 4);
+    let header: Vec<&str> = lines[0].split(',').collect();
+    assert_eq!(
+        &header[..4],
+        ["sample", "spine_twist_stiffness_n_m_per_rad", "muscle_shortening_m", "pelvic_retraction/soleus"]
+    );
+    // The outputs are the indices' output names.
+    assert!(header.contains(&"hip_internal_rotation/both"));
+    for (i, line) in lines[1..].iter().enumerate() {
+        assert!(line.starts_with(&format!("{i},")), "{line}");
+    }
+    // The table says why there are no drivers.
+    gaitkit()
+        .arg("sensitivity")
+        .args(common)
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("not computed").and(predicate::str::contains(
+            "the design is too small (4 samples)",
+        )));
+    // Shards write their own rows; merge joins them in row order.
+    let mut slices = Vec::new();
+    let mut rows = Vec::new();
+    for k in [2, 1] {
+        let (slice, out) = (path(&format!("slice{k}.json")), path(&format!("rows{k}.csv")));
+        gaitkit()
+            .arg("sensitivity")
+            .args(common)
+            .args(["--shard", &format!("{k}/2"), "--out", &slice, "--samples-out", &out])
+            .assert()
+            .success();
+        slices.push(slice);
+        let text = std::fs::read_to_string(&out).unwrap();
+        assert_eq!(text.lines().next(), Some(lines[0]));
+        rows.push(text.lines().skip(1).map(str::to_owned).collect::<Vec<_>>());
+    }
+    assert_eq!(rows[1].len() + rows[0].len(), 4);
+    assert_eq!([rows[1].clone(), rows[0].clone()].concat(), lines[1..]);
+    gaitkit()
+        .args(["sensitivity", "merge"])
+        .args(&slices)
+        .args(["--format", "json", "--samples-out", &path("merged.csv")])
+        .assert()
+        .success();
+    assert_eq!(std::fs::read_to_string(path("merged.csv")).unwrap(), csv);
+    // Parquet is refused before anything runs.
+    gaitkit()
+        .arg("sensitivity")
+        .args(common)
+        .args(["--samples-out", &path("all.parquet")])
+        .assert()
+        .code(1)
+        .stderr(predicate::str::contains("Parquet is not available yet"));
+}

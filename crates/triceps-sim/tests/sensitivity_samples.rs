@@ -49,9 +49,15 @@ fn too_few_samples_give_a_reason_and_a_warning_naming_the_minimum() {
     // Three varying factors: partial rank correlation needs 3 + 3 = 6 samples.
     let s = study(4, Design::Lhs);
     let warning = s.too_few_samples().expect("4 < 6");
-    assert!(warning.contains("--samples 4") && warning.contains("--samples 6"), "{warning}");
+    assert!(
+        warning.contains("--samples 4") && warning.contains("--samples 6"),
+        "{warning}"
+    );
     assert_eq!(study(6, Design::Lhs).too_few_samples(), None);
-    assert!(study(1, Design::Sobol).too_few_samples().unwrap().contains("at least 2"));
+    assert!(study(1, Design::Sobol)
+        .too_few_samples()
+        .unwrap()
+        .contains("at least 2"));
     assert_eq!(study(2, Design::Sobol).too_few_samples(), None);
 
     let samples = s.run_rows(0..4, 2, &|| {}).unwrap();
@@ -65,16 +71,29 @@ fn too_few_samples_give_a_reason_and_a_warning_naming_the_minimum() {
     // In the JSON.
     let json = serde_json::to_value(&rep).unwrap();
     assert_eq!(json["indices_reason"].as_str(), Some(why));
-    assert!(json["index_gaps"][0]["reason"].as_str().unwrap().contains("4 of 4"));
+    assert!(json["index_gaps"][0]["reason"]
+        .as_str()
+        .unwrap()
+        .contains("4 of 4"));
 
     // The samples table: one row per sample, factors as used, the stance means.
     let table = s.sample_table(&samples);
     let header = table.header();
     assert_eq!(header[0], "sample");
-    assert_eq!(&header[1..4], ["muscle_shortening_m", "posture.toe_off.knee_flexion_offset_deg", "ankle_set"]);
+    assert_eq!(
+        &header[1..4],
+        [
+            "muscle_shortening_m",
+            "posture.toe_off.knee_flexion_offset_deg",
+            "ankle_set"
+        ]
+    );
     assert_eq!(header[4], "pelvic_retraction/soleus");
     assert_eq!(header.len(), 1 + 3 + 18 + 2 * 6);
-    assert_eq!(header.last().unwrap(), "swing_lift.toe_off.knee_flexion_deg");
+    assert_eq!(
+        header.last().unwrap(),
+        "swing_lift.toe_off.knee_flexion_deg"
+    );
     assert_eq!(table.rows.len(), 4);
     for (row, sample) in table.rows.iter().zip(&samples) {
         assert_eq!(row.sample, sample.sample);
@@ -82,7 +101,10 @@ fn too_few_samples_give_a_reason_and_a_warning_naming_the_minimum() {
             sens::Scalar::Text(t) => assert_eq!(t, &sample.posture_set),
             other => panic!("ankle_set as its name, got {other:?}"),
         }
-        assert_eq!(row.outputs[0], sample.stance_mean(2, triceps_sim::Muscle::Soleus));
+        assert_eq!(
+            row.outputs[0],
+            sample.stance_mean(2, triceps_sim::Muscle::Soleus)
+        );
     }
     let mut csv = Vec::new();
     table.write_csv(&mut csv).unwrap();
@@ -137,16 +159,18 @@ fn slices_merge_with_their_samples_and_v1_slices_only_among_themselves() {
     }
     let (report, table) = sens::merge_files_with_samples(&files).unwrap();
     assert_eq!(report.samples, 2);
-    assert_eq!(table.rows.iter().map(|r| r.sample).collect::<Vec<_>>(), [0, 1]);
+    assert_eq!(
+        table.rows.iter().map(|r| r.sample).collect::<Vec<_>>(),
+        [0, 1]
+    );
 
     // A slice of the older kind (no lifts) still merges with its own kind …
     let old: Vec<PathBuf> = files
         .iter()
         .map(|f| {
-            let text = std::fs::read_to_string(f).unwrap().replace(
-                sens::shard::SLICE_KIND,
-                sens::shard::SLICE_KIND_V1,
-            );
+            let text = std::fs::read_to_string(f)
+                .unwrap()
+                .replace(sens::shard::SLICE_KIND, sens::shard::SLICE_KIND_V1);
             let path = f.with_extension("v1.json");
             std::fs::write(&path, text).unwrap();
             path

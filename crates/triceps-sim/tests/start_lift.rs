@@ -4,7 +4,7 @@
 
 use triceps_sim::model::leg_bodies;
 use triceps_sim::posture::LegAngles;
-use triceps_sim::{Model, Parameters, Posture, PostureLibrary, SimError, Side};
+use triceps_sim::{Model, Parameters, Posture, PostureLibrary, Side, SimError};
 
 fn model() -> Model {
     Model::new(Parameters::default()).unwrap()
@@ -29,7 +29,12 @@ fn lowest(model: &Model, q: &nalgebra::DVector<f64>, side: Side) -> f64 {
 /// the case the sensitivity study's samples met.
 fn deep_toe_off() -> Posture {
     let lib = PostureLibrary::builtin().unwrap();
-    let mut p = lib.set("equinus").unwrap().posture("toe_off").unwrap().clone();
+    let mut p = lib
+        .set("equinus")
+        .unwrap()
+        .posture("toe_off")
+        .unwrap()
+        .clone();
     p.simulated.knee_flexion_deg += 5.0;
     p.simulated.hip_flexion_deg -= 5.0;
     p
@@ -64,7 +69,9 @@ fn a_swing_foot_below_the_floor_is_lifted_by_the_least_flexion_in_its_own_ratio(
     let p = deep_toe_off();
     let (h0, k0) = (p.other.hip_flexion_deg, p.other.knee_flexion_deg);
     let s = m.start(&p, Side::Right).unwrap();
-    let lift = s.swing_lift.expect("the swing foot penetrates and is lifted");
+    let lift = s
+        .swing_lift
+        .expect("the swing foot penetrates and is lifted");
     assert!(lift.penetration_m > 1e-4, "{lift:?}");
     assert!(lift.hip_flexion_deg > 0.0 && lift.knee_flexion_deg > 0.0);
     // In the ratio of the swing leg's own flexion.
@@ -75,7 +82,11 @@ fn a_swing_foot_below_the_floor_is_lifted_by_the_least_flexion_in_its_own_ratio(
     );
     // The lifted foot's lowest corner is on the floor, the stance foot's too.
     approx::assert_abs_diff_eq!(lowest(&m, &s.coordinates, Side::Left), 0.0, epsilon = 1e-12);
-    approx::assert_abs_diff_eq!(lowest(&m, &s.coordinates, Side::Right), 0.0, epsilon = 1e-12);
+    approx::assert_abs_diff_eq!(
+        lowest(&m, &s.coordinates, Side::Right),
+        0.0,
+        epsilon = 1e-12
+    );
     // The same start as a posture file holding the lifted swing leg: no lift needed.
     let lifted = with_swing(&p, h0 + lift.hip_flexion_deg, k0 + lift.knee_flexion_deg);
     let again = m.start(&lifted, Side::Right).unwrap();
@@ -124,7 +135,10 @@ fn a_lifted_run_reports_its_lift_and_mirrors() {
             Side::Right,
         )
         .unwrap();
-    assert!(serde_json::to_value(&plain).unwrap().get("swing_lift").is_none());
+    assert!(serde_json::to_value(&plain)
+        .unwrap()
+        .get("swing_lift")
+        .is_none());
 }
 
 #[test]

@@ -271,8 +271,16 @@ fn samples_out_writes_every_sample_and_shards_join_in_row_order() {
     let path = |name: &str| dir.path().join(name).display().to_string();
     // 4 samples of 2 factors: fewer than the 2 + 3 partial rank correlation needs.
     let common = [
-        "--samples", "4", "--seed", "9", "--posture-set", "equinus", "--ranges", &ranges,
-        "--threads", "2",
+        "--samples",
+        "4",
+        "--seed",
+        "9",
+        "--posture-set",
+        "equinus",
+        "--ranges",
+        &ranges,
+        "--threads",
+        "2",
     ];
     let all = gaitkit()
         .arg("sensitivity")
@@ -289,14 +297,22 @@ fn samples_out_writes_every_sample_and_shards_join_in_row_order() {
     );
     let v: Value = serde_json::from_slice(&all.stdout).unwrap();
     assert!(v["indices"].as_array().unwrap().is_empty());
-    assert!(v["indices_reason"].as_str().unwrap().contains("at least 5 usable samples"));
+    assert!(v["indices_reason"]
+        .as_str()
+        .unwrap()
+        .contains("at least 5 usable samples"));
     let csv = std::fs::read_to_string(path("all.csv")).unwrap();
     let lines: Vec<&str> = csv.lines().collect();
     assert_eq!(lines.len(), 1 + 4);
     let header: Vec<&str> = lines[0].split(',').collect();
     assert_eq!(
         &header[..4],
-        ["sample", "spine_twist_stiffness_n_m_per_rad", "muscle_shortening_m", "pelvic_retraction/soleus"]
+        [
+            "sample",
+            "spine_twist_stiffness_n_m_per_rad",
+            "muscle_shortening_m",
+            "pelvic_retraction/soleus"
+        ]
     );
     // The outputs are the indices' output names.
     assert!(header.contains(&"hip_internal_rotation/both"));
@@ -309,18 +325,30 @@ fn samples_out_writes_every_sample_and_shards_join_in_row_order() {
         .args(common)
         .assert()
         .success()
-        .stdout(predicate::str::contains("not computed").and(predicate::str::contains(
-            "the design is too small (4 samples)",
-        )));
+        .stdout(
+            predicate::str::contains("not computed").and(predicate::str::contains(
+                "the design is too small (4 samples)",
+            )),
+        );
     // Shards write their own rows; merge joins them in row order.
     let mut slices = Vec::new();
     let mut rows = Vec::new();
     for k in [2, 1] {
-        let (slice, out) = (path(&format!("slice{k}.json")), path(&format!("rows{k}.csv")));
+        let (slice, out) = (
+            path(&format!("slice{k}.json")),
+            path(&format!("rows{k}.csv")),
+        );
         gaitkit()
             .arg("sensitivity")
             .args(common)
-            .args(["--shard", &format!("{k}/2"), "--out", &slice, "--samples-out", &out])
+            .args([
+                "--shard",
+                &format!("{k}/2"),
+                "--out",
+                &slice,
+                "--samples-out",
+                &out,
+            ])
             .assert()
             .success();
         slices.push(slice);

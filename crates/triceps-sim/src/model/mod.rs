@@ -24,9 +24,7 @@ mod start;
 
 pub use result::{BodyPose, Configuration, Frame, RunResult, RunStats, Segment};
 pub use run::Dynamics;
-pub use start::{
-    Start, SwingLift, START_CONTACT_SLACK_M, SWING_LIFT_MAX, SWING_LIFT_SCAN_STEP,
-};
+pub use start::{Start, SwingLift, START_CONTACT_SLACK_M, SWING_LIFT_MAX, SWING_LIFT_SCAN_STEP};
 
 /// One row of the paper's Table 1.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -161,11 +161,7 @@ impl Study {
 /// The lift of `posture`'s swing leg in sample `s` (the same for every muscle: the
 /// start does not depend on it); (0, 0) when a run started without one.
 fn lift_of(s: &SampleResult, posture: &str) -> Option<(f64, f64)> {
-    let runs = || {
-        Muscle::ALL
-            .iter()
-            .filter_map(move |m| s.run(posture, *m))
-    };
+    let runs = || Muscle::ALL.iter().filter_map(move |m| s.run(posture, *m));
     if let Some(l) = runs().find_map(|r| r.swing_lift) {
         return Some((l.hip_flexion_deg.0, l.knee_flexion_deg.0));
     }

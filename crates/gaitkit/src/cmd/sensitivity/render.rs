@@ -61,8 +61,16 @@ pub fn tables(r: &Report) -> Vec<Table> {
     };
     // No index at all: the reason instead of an empty table.
     let drivers = if r.indices.is_empty() {
-        let why = r.indices_reason.clone().unwrap_or_else(|| "no index was computed".into());
-        table("indices", &format!("{title}: not computed"), &["reason"], std::iter::once(vec![why]))
+        let why = r
+            .indices_reason
+            .clone()
+            .unwrap_or_else(|| "no index was computed".into());
+        table(
+            "indices",
+            &format!("{title}: not computed"),
+            &["reason"],
+            std::iter::once(vec![why]),
+        )
     } else {
         table(
             "indices",
@@ -89,7 +97,9 @@ pub fn tables(r: &Report) -> Vec<Table> {
             r.index_gaps.iter().map(|g| {
                 vec![
                     g.output.clone(),
-                    g.parameter.clone().unwrap_or_else(|| "(every factor)".into()),
+                    g.parameter
+                        .clone()
+                        .unwrap_or_else(|| "(every factor)".into()),
                     g.reason.clone(),
                 ]
             }),

@@ -15,7 +15,12 @@ crates/triceps-sim/tests/sensitivity_reference.rs):
    (sensitivity_samples/sobol_ranges.toml: 5 factors, equinus, N = 16, seed 1) with
    SALib's sobol.analyze (calc_second_order=False) on the same outputs, reordered
    from gaitkit's rows A, B, A_B^(1) .. A_B^(k) of each base sample to SALib's
-   A, A_B^(1) .. A_B^(k), B. Only the point estimates are compared: SALib's interval
+   A, A_B^(1) .. A_B^(k), B, and with NumPy by the estimators docs/sensitivity.md
+   states on the outputs as they are. SALib centres the outputs on their mean before
+   estimating (total order is unmoved by that, first order is not: the term
+   mean(f_B (f_ABi - f_A)) gains c * mean(f_ABi - f_A) for an offset c), so the
+   first-order indices are checked against NumPy and the total-order ones against
+   both. Only the point estimates are compared: SALib's interval
    is a normal approximation over its own resamples, gaitkit's a percentile
    bootstrap over ChaCha8 resamples.
 
@@ -153,10 +158,21 @@ def main():
         # gaitkit: A, B, AB_1..AB_k; SALib: A, AB_1..AB_k, B.
         salib_y = np.array([v for g in groups for v in [g[0]] + g[2:] + [g[1]]])
         si = sobol.analyze(problem, salib_y, calc_second_order=False, num_resamples=100, seed=1)
+        # docs/sensitivity.md's estimators on the outputs as they are (SALib centres
+        # them on their mean first, which moves the first-order estimate, not the
+        # total-order one): S_i = mean(f_B (f_ABi - f_A)) / V,
+        # S_Ti = mean((f_A - f_ABi)^2) / (2V), V = var(f_A, f_B pooled, ddof 0).
+        g = np.array(groups)
+        a, b, ab = g[:, 0], g[:, 1], g[:, 2:]
+        v = np.var(np.r_[a, b])
+        s1 = np.mean(b[:, None] * (ab - a[:, None]), axis=0) / v
+        st = 0.5 * np.mean((a[:, None] - ab) ** 2, axis=0) / v
         result["sobol16"][o] = {
             "base_samples": len(groups),
-            "first_order": dict(zip(factors, map(float, si["S1"]))),
-            "total_order": dict(zip(factors, map(float, si["ST"]))),
+            "salib_first_order": dict(zip(factors, map(float, si["S1"]))),
+            "salib_total_order": dict(zip(factors, map(float, si["ST"]))),
+            "numpy_first_order": dict(zip(factors, map(float, s1))),
+            "numpy_total_order": dict(zip(factors, map(float, st))),
         }
 
     out = os.path.join(here, "sensitivity_samples_expected.json")

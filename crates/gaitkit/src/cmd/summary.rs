@@ -41,12 +41,8 @@ pub struct SummaryArgs {
 }
 
 pub fn run(args: &SummaryArgs) -> anyhow::Result<ExitCode> {
-<<<<<<< HEAD
-    let (loaded, mut report) = build(args)?;
-=======
     let workbook = workbook_path(args.format, args.out.as_deref(), "--out")?;
-    let (loaded, report) = build(args)?;
->>>>>>> h-tables
+    let (loaded, mut report) = build(args)?;
     let beside = match &args.sensitivity {
         Some(path) => {
             let study = triceps_sim::sensitivity::Report::read(path)?;

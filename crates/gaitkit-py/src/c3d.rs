@@ -333,6 +333,7 @@ fn import_c3d<'py>(
             kinematics: PathBuf::from("<kinematics>"),
             emg: None,
             spatiotemporal: None,
+            legs: None,
         };
         let files = serde_json::to_value(batch.report(&outputs).files).map_err(internal)?;
         Ok((kinematics, spatiotemporal, emg, rejected, files))

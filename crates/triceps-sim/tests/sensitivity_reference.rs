@@ -42,12 +42,11 @@ fn table(name: &str) -> (Vec<String>, Vec<Vec<String>>) {
     (header, rows)
 }
 
+/// Each output column by name, empty where the run failed.
+type Outputs = Vec<(String, Vec<Option<f64>>)>;
+
 /// The factor matrix (a category by its index in `ranges`) and each output column.
-fn columns(
-    ranges: &Ranges,
-    header: &[String],
-    rows: &[Vec<String>],
-) -> (Vec<Vec<f64>>, Vec<(String, Vec<Option<f64>>)>) {
+fn columns(ranges: &Ranges, header: &[String], rows: &[Vec<String>]) -> (Vec<Vec<f64>>, Outputs) {
     let k = ranges.factors.len();
     for (f, h) in ranges.factors.iter().zip(&header[1..=k]) {
         assert_eq!(&f.name, h);

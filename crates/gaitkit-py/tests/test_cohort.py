@@ -101,8 +101,9 @@ def test_long_calls_release_the_gil():
 
 def test_ctrl_c_stops_a_long_call():
     c = pygaitkit.Cohort(LEGS, KINEMATICS)
+    # a call of several seconds on any machine: 400,000 permutations of the curves' SPM
     full = time.perf_counter()
-    c.summary()
+    c.curves(method="spm-perm", permutations=400_000)
     full = time.perf_counter() - full
     # Python's own Ctrl-C handler, whatever the process was started with (a shell
     # starts a background job with SIGINT ignored, and then Python installs none).
@@ -112,7 +113,7 @@ def test_ctrl_c_stops_a_long_call():
         timer = threading.Timer(0.2, _thread.interrupt_main)
         timer.start()
         with pytest.raises(KeyboardInterrupt):
-            c.summary()
+            c.curves(method="spm-perm", permutations=400_000)
         elapsed = time.perf_counter() - start
         timer.join()
     finally:

@@ -87,7 +87,8 @@ def test_long_calls_release_the_gil():
     t.start()
     time.sleep(0.05)
     start = time.perf_counter()
-    c.summary()
+    # a call of several seconds on any machine: 400,000 permutations of the curves' SPM
+    c.curves(method="spm-perm", permutations=400_000)
     end = time.perf_counter()
     stop.set()
     t.join()

@@ -287,13 +287,7 @@ fn load(r: Request, cancel: &Arc<AtomicBool>) -> Result<Loaded, Fail> {
         table.check_legs(&clinic.legs)?;
         clinic.spatiotemporal = Some(table);
     }
-    let data = DataNote {
-        legs: legs.label(),
-        kinematics: labels,
-        synthetic_sample: false,
-        study: study.name().to_owned(),
-        study_file: study.path().map(|p| p.display().to_string()),
-    };
+    let data = DataNote::of(&study, legs.label(), labels, false);
     Ok(Loaded {
         study,
         clinic,

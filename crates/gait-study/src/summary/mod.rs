@@ -368,6 +368,25 @@ pub struct DataNote {
     pub study_file: Option<String>,
 }
 
+impl DataNote {
+    /// The note of a study run on the given tables: the study's name and file come from
+    /// the study, so every front end words them alike.
+    pub fn of(
+        study: &crate::Study,
+        legs: String,
+        kinematics: Vec<String>,
+        synthetic_sample: bool,
+    ) -> Self {
+        DataNote {
+            legs,
+            kinematics,
+            synthetic_sample,
+            study: study.name().to_owned(),
+            study_file: study.path().map(|p| p.display().to_string()),
+        }
+    }
+}
+
 /// The analysis the summary reads: the study's settings and groups with the six
 /// proximal correlations per group (in the study's first condition, if it has
 /// conditions) and window, and stance hip and knee flexion compared between the

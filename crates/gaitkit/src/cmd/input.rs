@@ -155,13 +155,12 @@ impl StudyInput {
                 .with_spatiotemporal(&path)
                 .with_context(|| format!("the spatiotemporal table {}", path.display()))?;
         }
-        let data = DataNote {
-            legs: legs.display().to_string(),
-            kinematics: kinematics.clone(),
-            synthetic_sample: sample,
-            study: study.name().to_owned(),
-            study_file: study.path().map(|p| p.display().to_string()),
-        };
+        let data = DataNote::of(
+            &study,
+            legs.display().to_string(),
+            kinematics.clone(),
+            sample,
+        );
         Ok(Loaded {
             study,
             clinic,

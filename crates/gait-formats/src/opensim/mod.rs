@@ -1,0 +1,1 @@
+//! OpenSim files: `.trc` markers, `.mot` / `.sto` motions and storages.

@@ -31,4 +31,39 @@ pub enum PagesError {
     /// The criteria in force could not be written as JSON for the report page.
     #[error("serialising the criteria in force")]
     Criteria(#[source] serde_json::Error),
+    /// The curve settings the report was given do not fit the study.
+    #[error(transparent)]
+    Curves(#[from] gait_study::CurvesOptionsError),
+    /// The analysis, curves or summary of the report failed.
+    #[error("building the report")]
+    Report(#[source] gait_study::StudyError),
+    /// The model could not be built from its parameters.
+    #[error("building the model")]
+    Model(#[from] triceps_sim::ModelError),
+    /// One model run of the report failed.
+    #[error("posture `{posture}` × {muscle}")]
+    ModelRun {
+        /// The posture's name.
+        posture: String,
+        /// The muscle condition.
+        muscle: String,
+        /// The simulator's error.
+        #[source]
+        source: triceps_sim::SimError,
+    },
+    /// The sensitivity study could not be read or put beside the summary.
+    #[error(transparent)]
+    Sensitivity(#[from] triceps_sim::sensitivity::SensitivityError),
+    /// A sensitivity study was given for a study that does not ask for the model.
+    #[error(
+        "the study `{study}` does not ask for the model (model = true), so the report has \
+         no summary to put a sensitivity study beside"
+    )]
+    SensitivityWithoutModel {
+        /// The study's name.
+        study: String,
+    },
+    /// The caller asked the report to stop.
+    #[error("stopped")]
+    Cancelled,
 }

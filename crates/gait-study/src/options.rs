@@ -136,6 +136,20 @@ impl CurvesOptions {
         Ok(all.remove(0))
     }
 
+    /// The comparisons a study's report and figures draw: [`CurvesOptions::configs`]
+    /// in the study's own unit of analysis, whatever `unit` says.
+    pub fn study_configs(
+        &self,
+        study: &Study,
+        naming: Naming,
+    ) -> Result<Vec<CurvesConfig>, CurvesOptionsError> {
+        CurvesOptions {
+            unit: study.analysis_config().unit,
+            ..self.clone()
+        }
+        .configs(study, naming)
+    }
+
     /// Every comparison over the cycle these settings ask of `study` (none when it
     /// asks none and `groups` names none): one per pair of groups ([`Study::curve_pairs`], or the pair `groups` names),
     /// the study's paired designs (by condition, by visit, left–right; one SPM{t} of

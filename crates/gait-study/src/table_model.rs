@@ -32,6 +32,8 @@ pub enum Cell {
         decimals: usize,
         /// Whether the sign is always shown (`+1.20`).
         signed: bool,
+        /// Whether it is read in scientific notation (`1.2345e-5`: EMG amplitudes).
+        scientific: bool,
     },
     /// A p-value: three decimals, `<0.001` below that.
     P(Option<f64>),
@@ -51,6 +53,7 @@ impl Cell {
             value,
             decimals,
             signed: false,
+            scientific: false,
         }
     }
 
@@ -60,6 +63,17 @@ impl Cell {
             value,
             decimals,
             signed: true,
+            scientific: false,
+        }
+    }
+
+    /// A number read in scientific notation with `decimals` places (`1.2345e-5`).
+    pub fn scientific(value: Option<f64>, decimals: usize) -> Cell {
+        Cell::Number {
+            value,
+            decimals,
+            signed: false,
+            scientific: true,
         }
     }
 
@@ -76,7 +90,14 @@ impl Cell {
             Cell::Number {
                 value: Some(x),
                 decimals,
+                scientific: true,
+                ..
+            } if x.is_finite() => format!("{x:.decimals$e}"),
+            Cell::Number {
+                value: Some(x),
+                decimals,
                 signed,
+                ..
             } if x.is_finite() => {
                 if *signed {
                     format!("{x:+.decimals$}")

@@ -16,13 +16,20 @@
 
 use std::path::PathBuf;
 
+use gait_pages::figures::curves::Signs;
+use gait_pages::report::ReportRequest;
 use gait_study::patient::{PatientError, PatientPage, PatientPageRequest};
+use gait_study::{CurvesOptions, Naming};
+use gaitstats::analysis::CurveMethod;
 use gaitstats::indices::GPS_VARIABLES;
-use gaitstats::normative::{NormativeTable, DEFAULT_SPEED};
+use gaitstats::normative::{NormativeSet, NormativeTable, DEFAULT_SPEED};
+use gaitstats::stats::Alpha;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use std::sync::atomic::Ordering;
+use triceps_sim::{PostureLibrary, Side};
 
-use crate::cohort::Cohort;
+use crate::cohort::{cancellable, Cohort};
 use crate::errors::{chain, detached, Fail, FRAME_PREFIX};
 use crate::model::py_str;
 
@@ -46,6 +53,24 @@ fn patient_fail(e: PatientError) -> Fail {
         }
         _ => Fail::study(message),
     }
+}
+
+/// The normative set `normative` (a table file; the shipped Schwartz 2008 table when
+/// `None`) at `speed` (the default speed when `None`), as `--normative` and
+/// `--speed` choose it.
+fn normative_set(
+    normative: Option<&std::path::Path>,
+    speed: Option<String>,
+) -> Result<NormativeSet, Fail> {
+    let speed = speed.unwrap_or_else(|| DEFAULT_SPEED.to_owned());
+    let table = match normative {
+        Some(path) => NormativeTable::read(path).map_err(Fail::from)?,
+        None => NormativeTable::schwartz2008()
+            .map_err(|e| Fail::study(format!("the shipped normative table: {}", chain(&e))))?,
+    };
+    table
+        .at_speed(&speed)
+        .map_err(|e| Fail::keyword("speed", format!("speed={}: {}", py_str(&speed), chain(&e))))
 }
 
 /// One row per score: visit, side (`L`, `R`, or `both` for the overall GPS),
@@ -85,7 +110,7 @@ fn score_columns<'py>(py: Python<'py>, page: &PatientPage) -> PyResult<Bound<'py
 /// — the page as `gaitkit patient` writes it, the scores as columns, the Movement
 /// Analysis Profile as SVG.
 #[pyfunction]
-#[pyo3(signature = (cohort, patient, visits, conditions, normative, speed))]
+#[pyo3(signature = (cohort, patient, visits, conditions, normative, speed, spatiotemporal, trials))]
 #[allow(clippy::too_many_arguments)]
 fn patient_page<'py>(
     py: Python<'py>,
@@ -95,6 +120,8 @@ fn patient_page<'py>(
     conditions: Vec<String>,
     normative: Option<PathBuf>,
     speed: Option<String>,
+    spatiotemporal: Option<PathBuf>,
+    trials: bool,
 ) -> PyResult<(String, Bound<'py, PyDict>, String)> {
     let c = cohort.get();
     let note = c.data_note();
@@ -116,6 +143,8 @@ fn patient_page<'py>(
         kinematics: note.kinematics.clone(),
         visits,
         conditions,
+        spatiotemporal,
+        trials,
         ..Default::default()
     };
     let inputs = if c.shipped_sample() {
@@ -124,15 +153,7 @@ fn patient_page<'py>(
         gait_pages::patient::Inputs::Given
     };
     let (page, html, map) = detached(py, move || {
-        let speed = speed.unwrap_or_else(|| DEFAULT_SPEED.to_owned());
-        let table = match &normative {
-            Some(path) => NormativeTable::read(path).map_err(Fail::from)?,
-            None => NormativeTable::schwartz2008()
-                .map_err(|e| Fail::study(format!("the shipped normative table: {}", chain(&e))))?,
-        };
-        let set = table.at_speed(&speed).map_err(|e| {
-            Fail::keyword("speed", format!("speed={}: {}", py_str(&speed), chain(&e)))
-        })?;
+        let set = normative_set(normative.as_deref(), speed)?;
         let page = PatientPage::build(&request, &set).map_err(patient_fail)?;
         let pages_fail = |e: gait_pages::PagesError| Fail::study(chain(&e));
         let html = gait_pages::patient::html(&page, env!("CARGO_PKG_VERSION"), inputs)
@@ -144,8 +165,102 @@ fn patient_page<'py>(
     Ok((html, score_columns(py, &page)?, map))
 }
 
+/// The study's report page (`gaitkit report`), as `gait_pages::report::ReportRequest`
+/// builds it for the CLI: the curves at `alpha` and `method`, the model on
+/// `posture_set` and `side` when the study asks for it, a sensitivity study beside the
+/// summary, the normal band of `normative` at `speed`, the curves drawn in `signs`.
+/// Ctrl-C stops it between steps.
+#[pyfunction]
+#[pyo3(signature = (cohort, alpha, method, posture_set, side, sensitivity, normative, speed, signs))]
+#[allow(clippy::too_many_arguments)]
+fn report_page(
+    py: Python<'_>,
+    cohort: Bound<'_, Cohort>,
+    alpha: f64,
+    method: String,
+    posture_set: String,
+    side: String,
+    sensitivity: Option<PathBuf>,
+    normative: Option<PathBuf>,
+    speed: Option<String>,
+    signs: String,
+) -> PyResult<String> {
+    let fail = |f: Fail| f.into_py(py);
+    Alpha::new(alpha).map_err(|e| fail(Fail::keyword("alpha", format!("alpha={alpha}: {e}"))))?;
+    let method: CurveMethod = method.parse().map_err(|e: String| {
+        fail(Fail::keyword("method", format!("method={}: {e}", py_str(&method))))
+    })?;
+    let side = match side.as_str() {
+        "R" | "r" | "right" => Side::Right,
+        "L" | "l" | "left" => Side::Left,
+        _ => {
+            return Err(fail(Fail::keyword(
+                "side",
+                format!("side={}: give \"R\" or \"L\"", py_str(&side)),
+            )))
+        }
+    };
+    let signs = match signs.as_str() {
+        "pig" => Signs::Pig,
+        "paper" => Signs::Paper,
+        _ => {
+            return Err(fail(Fail::keyword(
+                "signs",
+                format!("signs={}: give \"pig\" or \"paper\"", py_str(&signs)),
+            )))
+        }
+    };
+    let set = PostureLibrary::builtin()
+        .map_err(|e| Fail::study(format!("the built-in postures: {}", chain(&e))))
+        .and_then(|l| {
+            l.set(&posture_set).cloned().map_err(|e| {
+                Fail::keyword(
+                    "posture_set",
+                    format!("posture_set={}: {}", py_str(&posture_set), chain(&e)),
+                )
+            })
+        })
+        .map_err(fail)?;
+    let loaded = cohort.get().loaded();
+    cancellable(py, move |cancel| {
+        let normal = normative_set(normative.as_deref(), speed)?;
+        let curves = CurvesOptions {
+            alpha,
+            method,
+            ..CurvesOptions::default()
+        };
+        let request = ReportRequest {
+            version: env!("CARGO_PKG_VERSION"),
+            study: &loaded.study,
+            clinic: &loaded.clinic,
+            data: &loaded.data,
+            title_suffix: "",
+            normal: &normal,
+            signs,
+            curves: &curves,
+            naming: Naming::Keywords,
+            posture_set: &set,
+            side,
+            sensitivity: sensitivity.as_deref(),
+        };
+        request
+            .html(&mut |_| !cancel.load(Ordering::Relaxed))
+            .map_err(|e| match e {
+                gait_pages::PagesError::Sensitivity(inner) => Fail::keyword(
+                    "sensitivity",
+                    format!("sensitivity: {}", chain(&inner)),
+                ),
+                gait_pages::PagesError::SensitivityWithoutModel { .. } => {
+                    Fail::keyword("sensitivity", format!("sensitivity: {}", chain(&e)))
+                }
+                e => Fail::study(chain(&e)),
+            })
+    })
+}
+
 /// Registers the pages' functions.
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(patient_page, m)?)?;
+    m.add_function(wrap_pyfunction!(report_page, m)?)?;
     Ok(())
 }

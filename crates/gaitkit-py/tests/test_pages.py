@@ -12,7 +12,7 @@ import polars as pl
 import pytest
 
 import pygaitkit
-from conftest import KINEMATICS, LEGS, cli
+from conftest import KINEMATICS, LEGS, PAIRED_STUDY, ROOT, cli
 
 GVS = ["pelvis_tilt", "pelvis_obliquity", "pelvis_rotation", "hip_flexion", "hip_adduction",
        "hip_rotation", "knee_flexion", "ankle_dorsiflexion", "foot_progression"]
@@ -63,6 +63,53 @@ def test_map_figure_is_svg_for_jupyter(cohort):
     assert svg.startswith("<svg") and svg.rstrip().endswith("</svg>")
     assert r.figures["map"] is r.map
     assert "<table" in r._repr_html_() and "<svg" in r._repr_html_()
+
+
+GOLDEN_INPUTS = ROOT / "crates" / "gaitkit" / "tests" / "golden" / "inputs"
+
+
+def test_patient_page_with_trials_and_spatiotemporal_equals_cli(tmp_path):
+    # A real Plug-in Gait capture's import (kinetics, spatiotemporal): the golden case
+    # `patient-c3d-full`'s inputs.
+    legs, kin = GOLDEN_INPUTS / "legs_emg.csv", GOLDEN_INPUTS / "k_c3d.csv"
+    st = GOLDEN_INPUTS / "st_c3d.csv"
+    c = pygaitkit.Cohort(str(legs), str(kin))
+    r = c.patient("flatFoot", spatiotemporal=st, trials=True, speed="slow")
+    out = tmp_path / "p.html"
+    cli("patient", "flatFoot", "--legs", legs, "--kinematics", kin, "--spatiotemporal", st,
+        "--trials", "--speed", "slow", "--out", out)
+    assert r.to_html() == out.read_text(encoding="utf-8")
+    assert r.to_html() != c.patient("flatFoot", speed="slow").to_html()
+
+
+def test_report_equals_cli_byte_for_byte(tmp_path):
+    # The paper's study asks for the model: its runs, claims and summary are in the page.
+    c = pygaitkit.Cohort(str(LEGS), str(KINEMATICS))
+    out = tmp_path / "report.html"
+    cli("report", "--legs", LEGS, "--kinematics", KINEMATICS, "--out", out)
+    html = c.report()
+    assert html == out.read_text(encoding="utf-8")
+    assert "<svg" in html and "Model" in html
+    # A paired study without the model, the curves drawn in the paper's signs.
+    p = pygaitkit.Cohort(study=PAIRED_STUDY)
+    out2 = tmp_path / "paired.html"
+    cli("report", "--study", PAIRED_STUDY, "--signs", "paper", "--out", out2)
+    assert p.report(signs="paper") == out2.read_text(encoding="utf-8")
+
+
+def test_report_errors():
+    c = pygaitkit.Cohort(str(LEGS), str(KINEMATICS))
+    for keyword, value in [("alpha", 2.0), ("method", "bayes"), ("side", "X"),
+                           ("signs", "upside-down"), ("posture_set", "handstand")]:
+        with pytest.raises(pygaitkit.StudyError) as e:
+            c.report(**{keyword: value})
+        assert e.value.keyword == keyword
+    with pytest.raises(TypeError):
+        c.report(colour="red")
+    p = pygaitkit.Cohort(study=PAIRED_STUDY)
+    with pytest.raises(pygaitkit.StudyError) as e:
+        p.report(sensitivity=GOLDEN_INPUTS / "sensitivity.json")
+    assert e.value.keyword == "sensitivity"
 
 
 def test_patient_page_errors(cohort, tmp_path):

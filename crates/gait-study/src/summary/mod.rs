@@ -545,6 +545,37 @@ pub fn assemble(
 }
 
 impl SummaryReport {
+    /// The sensitivity study `report` (read from `path`) put beside this summary: for
+    /// every model value (each variable's stance mean, standing and crouch change per
+    /// muscle) its band over the samples, and for every verdict the share of samples
+    /// whose direction agrees.
+    pub fn beside(
+        &self,
+        path: &std::path::Path,
+        report: &triceps_sim::sensitivity::Report,
+    ) -> std::result::Result<triceps_sim::sensitivity::Beside, triceps_sim::sensitivity::SensitivityError>
+    {
+        let values: Vec<triceps_sim::sensitivity::ModelValue> = self
+            .rows
+            .iter()
+            .flat_map(|row| {
+                row.model.iter().map(|m| triceps_sim::sensitivity::ModelValue {
+                    variable: row.variable,
+                    muscle: m.muscle,
+                    stance_mean_deg: m.stance_mean_deg,
+                    standing_deg: m.standing_deg,
+                    crouch_deg: m.crouch_deg,
+                })
+            })
+            .collect();
+        let verdicts: Vec<(&str, &str)> = self
+            .rows
+            .iter()
+            .map(|r| (r.variable, r.verdict.as_str()))
+            .collect();
+        report.beside(path, &self.posture_set, &values, &verdicts)
+    }
+
     /// Words the model's uncertainty (a sensitivity study read beside this summary)
     /// into every group's conclusion: the conclusions are rebuilt with it.
     pub fn set_uncertainty(&mut self, uncertainty: &ModelUncertainty) {

@@ -131,4 +131,17 @@ def patient_page(
     conditions: List[str],
     normative: Optional[str],
     speed: Optional[str],
+    spatiotemporal: Optional[str],
+    trials: bool,
 ) -> Tuple[str, Dict[str, List[Any]], str]: ...
+def report_page(
+    cohort: Cohort,
+    alpha: float,
+    method: str,
+    posture_set: str,
+    side: str,
+    sensitivity: Optional[str],
+    normative: Optional[str],
+    speed: Optional[str],
+    signs: str,
+) -> str: ...

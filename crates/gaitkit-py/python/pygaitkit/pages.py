@@ -109,10 +109,14 @@ def _patient(
     conditions: Union[None, str, Iterable[str]] = None,
     normative: Optional[PathLike] = None,
     speed: Optional[str] = None,
+    spatiotemporal: Optional[PathLike] = None,
+    trials: bool = False,
 ) -> PatientReport:
     """``gaitkit patient PATIENT_ID --legs … --kinematics …`` on the cohort's files:
     ``visits`` (dates, ``--visit``), ``conditions`` (``--condition``), ``normative``
-    (a normative table file, ``--normative``), ``speed`` (``--speed``)."""
+    (a normative table file, ``--normative``), ``speed`` (``--speed``),
+    ``spatiotemporal`` (the per-cycle spatiotemporal table, ``--spatiotemporal``),
+    ``trials`` (overlay each trial, ``--trials``)."""
     html, scores, map_svg = _native.patient_page(
         native_cohort,
         str(patient_id),
@@ -120,15 +124,39 @@ def _patient(
         _strings(conditions),
         None if normative is None else os.fspath(normative),
         speed,
+        None if spatiotemporal is None else os.fspath(spatiotemporal),
+        bool(trials),
     )
     return PatientReport(str(patient_id), html, scores, map_svg)
 
 
-def _report(native_cohort: Any, **options: Any) -> str:
-    """The study report (``gaitkit report``) is not built from Python yet: its
-    composition (the model runs, the curves' settings) lives in the CLI's command
-    (crates/gaitkit/src/cmd/report.rs and plot.rs), not in one library call."""
-    raise NotImplementedError(
-        "Cohort.report(): not available from Python yet; run `gaitkit report` "
-        "(the report is composed in the CLI's command, not by one library call)"
+def _report(
+    native_cohort: Any,
+    *,
+    alpha: float = 0.05,
+    method: str = "spm",
+    posture_set: str = "equinus",
+    side: str = "R",
+    sensitivity: Optional[PathLike] = None,
+    normative: Optional[PathLike] = None,
+    speed: Optional[str] = None,
+    signs: str = "pig",
+) -> str:
+    """``gaitkit report`` on the cohort: ``alpha`` and ``method`` of the curves
+    (``--alpha``, ``--method``), the model's ``posture_set`` and ``side`` when the
+    study asks for the model (``--posture-set``, ``--side``), a ``sensitivity``
+    report beside the summary (``--sensitivity``), the normal band of
+    ``normative`` at ``speed`` (``--normative``, ``--speed``), the curves drawn in
+    ``signs`` (``"pig"`` or ``"paper"``, ``--signs``). The page is the one the CLI
+    writes for the same inputs."""
+    return _native.report_page(
+        native_cohort,
+        float(alpha),
+        str(method),
+        str(posture_set),
+        str(side),
+        None if sensitivity is None else os.fspath(sensitivity),
+        None if normative is None else os.fspath(normative),
+        speed,
+        str(signs),
     )

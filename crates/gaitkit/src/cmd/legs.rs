@@ -7,7 +7,7 @@ use std::process::ExitCode;
 use clap::{Args, Subcommand};
 use gait_c3d::merge::{merge_emg_to, MergeError, MergeStatus, Merged};
 
-use crate::render::{print_json, print_tables, workbook_path, Dest, Format, Table};
+use crate::render::{print_json, print_tables, workbook_path, Cell, Dest, Format, Table};
 
 #[derive(Args, Debug)]
 pub struct LegsArgs {
@@ -113,16 +113,16 @@ fn account(m: &Merged, out: &std::path::Path) -> Table {
             MergeStatus::NoUsableEmg => "kept: no usable EMG",
             MergeStatus::NotInEmg => "kept: not in the EMG fragment",
         };
-        t.push_text(vec![
-            l.row.to_string(),
-            l.patient_id.clone(),
-            l.side.clone(),
-            l.visit_date.clone(),
-            l.condition.clone().unwrap_or_default(),
-            status.to_owned(),
-            l.before.clone(),
-            l.after.clone(),
-            l.detail.clone(),
+        t.push(vec![
+            Cell::from(l.row as usize),
+            Cell::text(l.patient_id.clone()),
+            Cell::text(l.side.clone()),
+            Cell::text(l.visit_date.clone()),
+            Cell::text(l.condition.clone().unwrap_or_default()),
+            Cell::text(status),
+            Cell::text(l.before.clone()),
+            Cell::text(l.after.clone()),
+            Cell::text(l.detail.clone()),
         ]);
     }
     t

@@ -127,18 +127,16 @@ pub fn write_all<F: Figure>(figs: &[F], out: &OutArgs) -> anyhow::Result<Vec<Pat
     Ok(written)
 }
 
-/// The curve comparisons the study asks (`CurvesOptions::configs`: one per pair of
-/// groups it compares, its paired designs on the first) at the flags' α and method,
-/// in the study's unit and first condition.
-pub fn curves_configs(loaded: &Loaded, stats: &StatsArgs) -> anyhow::Result<Vec<CurvesConfig>> {
+/// The curve comparisons the study asks (`CurvesOptions::study_configs`) at the
+/// flags' α and method.
+fn curves_configs(loaded: &Loaded, stats: &StatsArgs) -> anyhow::Result<Vec<CurvesConfig>> {
     alpha(stats.alpha)?;
     let options = CurvesOptions {
         alpha: stats.alpha,
         method: stats.method,
-        unit: loaded.study.analysis_config().unit,
         ..CurvesOptions::default()
     };
-    Ok(options.configs(&loaded.study, Naming::Flags)?)
+    Ok(options.study_configs(&loaded.study, Naming::Flags)?)
 }
 
 /// Every curve figure of the study (`CurvesFigure::of_reports`).
@@ -160,7 +158,7 @@ fn curves_figures(
 }
 
 /// How many runs [`model_runs`] makes (progress steps).
-pub fn model_run_count(model: &ModelArgs) -> anyhow::Result<u64> {
+fn model_run_count(model: &ModelArgs) -> anyhow::Result<u64> {
     Ok((posture_set(model)?.postures.len() * Muscle::ALL.len()) as u64)
 }
 
@@ -175,7 +173,7 @@ pub fn posture_set(model: &ModelArgs) -> anyhow::Result<PostureSet> {
 
 /// Every posture of the set × the three muscle conditions, on one side; one step of
 /// `bar` per run.
-pub fn model_runs(model: &ModelArgs, bar: &ProgressBar) -> anyhow::Result<(Model, Vec<RunResult>)> {
+fn model_runs(model: &ModelArgs, bar: &ProgressBar) -> anyhow::Result<(Model, Vec<RunResult>)> {
     let set = posture_set(model)?;
     let sim = Model::new(Parameters::default()).context("building the model")?;
     let mut runs = Vec::new();

@@ -4,7 +4,8 @@
 //! correlations with their scatter plots, comparisons (every design of the study),
 //! the curves of each design over the cycle, and — when the study asks for the model
 //! (`model = true`) — the model's table, its claims and the summary (model beside
-//! clinic), written by `gait_pages::report::ReportPage`; `--pdf` prints it.
+//! clinic), built by `gait_pages::report::ReportRequest` (the call Python's `Cohort.report()`
+//! makes); `--pdf` prints it.
 //!
 //! Without inputs it runs on the shipped synthetic sample (`data/sample/`) and the
 //! paper's study, and says so. A progress bar shows on a terminal's stderr, never on
@@ -15,10 +16,11 @@ use std::process::ExitCode;
 
 use anyhow::Context;
 use clap::Args;
-use gait_pages::report::{ReportPage, SensitivitySection};
-use gait_study::StudyReport;
+use gait_pages::report::ReportRequest;
+use gait_pages::PagesError;
+use gait_study::{CurvesOptions, Naming};
 
-use super::args::{progress, ModelArgs, StatsArgs};
+use super::args::{alpha, progress, ModelArgs, StatsArgs};
 use super::input::{NormativeArgs, StudyInput};
 use super::plot;
 
@@ -48,63 +50,42 @@ pub struct ReportArgs {
 pub fn run(args: &ReportArgs) -> anyhow::Result<ExitCode> {
     let normal = args.normative.resolve()?;
     let loaded = args.input.load()?;
-    // The model's sections only when the study asks for them (`model = true`).
-    let with_model = loaded.study.includes_model();
-    if args.sensitivity.is_some() && !with_model {
-        anyhow::bail!(
-            "--sensitivity: the study `{}` does not ask for the model (model = true), so the \
-             report has no summary to put it beside",
-            loaded.study.name()
-        );
-    }
-    let runs_count = if with_model {
-        plot::model_run_count(&args.model)?
-    } else {
-        0
+    alpha(args.stats.alpha)?;
+    let curves = CurvesOptions {
+        alpha: args.stats.alpha,
+        method: args.stats.method,
+        ..CurvesOptions::default()
     };
-    // Analysis and curves, summary, figures, writing; the model runs add theirs.
-    let bar = progress(4 + runs_count);
-    let curves = plot::curves_configs(&loaded, &args.stats)?;
-    let (model, runs) = if with_model {
-        let (m, r) = plot::model_runs(&args.model, &bar)?;
-        (Some(m), r)
-    } else {
-        (None, Vec::new())
-    };
-    bar.set_message("analysis, curves, summary");
-    let (study, clinic, data) = (&loaded.study, &loaded.clinic, loaded.data.clone());
-    let mut report = match &model {
-        Some(m) => {
-            let set = plot::posture_set(&args.model)?;
-            StudyReport::with_model_runs(study, clinic, data, &curves, m, &set, runs.clone())
-        }
-        None => StudyReport::build(study, clinic, data, &curves, None),
-    }
-    .context("building the report")?;
-    bar.inc(2);
-    bar.set_message("figures");
-    let sensitivity = match (&args.sensitivity, report.summary.as_mut()) {
-        (Some(path), Some(sum)) => {
-            let file = triceps_sim::sensitivity::Report::read(path)?;
-            let beside = super::sensitivity::Beside::of(path, &file, sum)?;
-            sum.set_uncertainty(&gait_study::summary::ModelUncertainty::new(&beside, &file));
-            Some(SensitivitySection::new(&file, &beside, beside.tables()))
-        }
-        _ => None,
-    };
-    let page = ReportPage {
+    let posture_set = plot::posture_set(&args.model)?;
+    let request = ReportRequest {
         version: env!("CARGO_PKG_VERSION"),
         study: &loaded.study,
         clinic: &loaded.clinic,
-        report: &report,
+        data: &loaded.data,
         title_suffix: &loaded.title_suffix(),
         normal: &normal,
         signs: args.stats.signs.signs(),
-        model: model.as_ref(),
-        runs: &runs,
-        sensitivity: sensitivity.as_ref(),
+        curves: &curves,
+        naming: Naming::Flags,
+        posture_set: &posture_set,
+        side: args.model.side.side(),
+        sensitivity: args.sensitivity.as_deref(),
     };
-    let html = page.html()?;
+    // The library's steps, then writing.
+    let bar = progress(request.steps() + 1);
+    let mut started = false;
+    let html = request
+        .html(&mut |step| {
+            if std::mem::replace(&mut started, true) {
+                bar.inc(1);
+            }
+            bar.set_message(step.to_owned());
+            true
+        })
+        .map_err(|e| match e {
+            PagesError::SensitivityWithoutModel { .. } => anyhow::Error::new(e).context("--sensitivity"),
+            e => anyhow::Error::new(e),
+        })?;
     bar.inc(1);
     bar.set_message("writing");
     std::fs::write(&args.out, html)

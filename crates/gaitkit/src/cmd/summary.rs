@@ -46,7 +46,7 @@ pub fn run(args: &SummaryArgs) -> anyhow::Result<ExitCode> {
     let beside = match &args.sensitivity {
         Some(path) => {
             let study = triceps_sim::sensitivity::Report::read(path)?;
-            let beside = super::sensitivity::Beside::of(path, &study, &report)?;
+            let beside = report.beside(path, &study)?;
             report.set_uncertainty(&summary::ModelUncertainty::new(&beside, &study));
             Some(beside)
         }
@@ -63,7 +63,7 @@ pub fn run(args: &SummaryArgs) -> anyhow::Result<ExitCode> {
         f => {
             let mut t = summary_tables(&report);
             if let Some(b) = &beside {
-                t.extend(b.tables());
+                t.extend(gait_pages::sensitivity::beside_tables(b));
             }
             loaded.mark(&mut t);
             print_tables(

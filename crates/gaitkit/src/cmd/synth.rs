@@ -9,7 +9,7 @@ use anyhow::Context;
 use clap::{Args, ValueEnum};
 use gait_synth::{self as synth, SynthConfig, TrialLayout};
 
-use crate::render::{print_tables, workbook_path, Dest, Format, Table};
+use crate::render::{print_tables, workbook_path, Cell, Dest, Format, Table};
 
 /// Trial layout on the command line.
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -89,10 +89,10 @@ pub fn run(args: &SynthArgs) -> anyhow::Result<ExitCode> {
         (&written.kinematics, Some(written.kinematics_rows)),
         (&written.readme, None),
     ] {
-        files.push_text(vec![
-            path.display().to_string(),
-            rows.map(|r| r.to_string()).unwrap_or_default(),
-            size(path).to_string(),
+        files.push(vec![
+            Cell::text(path.display().to_string()),
+            rows.map_or(Cell::text(""), |r| Cell::from(r as usize)),
+            Cell::from(size(path) as usize),
         ]);
     }
     let flow = cohort.designed_flow();
@@ -105,11 +105,11 @@ pub fn run(args: &SynthArgs) -> anyhow::Result<ExitCode> {
         &["step", "criterion", "removed (legs)", "left (legs)"],
     );
     for (i, (criterion, removed, left)) in flow.steps.iter().enumerate() {
-        steps.push_text(vec![
-            (i + 1).to_string(),
-            gaitstats::Criteria::default().name(*criterion),
-            removed.to_string(),
-            left.to_string(),
+        steps.push(vec![
+            Cell::Count(i + 1),
+            Cell::text(gaitstats::Criteria::default().name(*criterion)),
+            Cell::from(*removed as usize),
+            Cell::from(*left as usize),
         ]);
     }
     let mut groups = Table::new(
@@ -118,10 +118,10 @@ pub fn run(args: &SynthArgs) -> anyhow::Result<ExitCode> {
         &["group", "patients", "legs"],
     );
     for (name, (patients, legs)) in [("hemiplegia", flow.hemiplegia), ("diplegia", flow.diplegia)] {
-        groups.push_text(vec![
-            name.to_owned(),
-            patients.to_string(),
-            legs.to_string(),
+        groups.push(vec![
+            Cell::text(name),
+            Cell::from(patients as usize),
+            Cell::from(legs as usize),
         ]);
     }
     match args.format {

@@ -30,7 +30,7 @@ pub enum Format {
     Xlsx,
 }
 
-pub use gait_study::Table;
+pub use gait_study::{Cell, Table};
 
 /// How wide text tables may be: [`Width::Fit`] fits them to the terminal (its width
 /// on a terminal, else `COLUMNS`, else 120 columns); [`Width::Full`] (`--wide`) never
@@ -214,12 +214,4 @@ pub fn print_json<T: serde::Serialize>(report: &T) -> anyhow::Result<()> {
     writeln!(out)?;
     out.flush()?;
     Ok(())
-}
-
-/// A number for a table cell with `decimals` places; `—` for a missing value.
-pub fn num(value: Option<f64>, decimals: usize) -> String {
-    match value {
-        Some(v) if v.is_finite() => format!("{v:.decimals$}"),
-        _ => "—".to_owned(),
-    }
 }

@@ -4,7 +4,7 @@
 use gait_c3d::batch::BatchReport;
 use gait_c3d::FileImport;
 
-use crate::render::{num, Table};
+use crate::render::{Cell, Table};
 
 pub fn report_tables(r: &BatchReport) -> Vec<Table> {
     // A condition column only when the import gave conditions.
@@ -44,30 +44,30 @@ pub fn report_tables(r: &BatchReport) -> Vec<Table> {
                 .map(|k| format!("{}–{}: {}", k.start_frame, k.end_frame, k.reason))
                 .collect();
             let mut row = vec![
-                name.clone(),
-                f.patient_id.to_owned(),
-                f.visit_date.to_owned(),
+                Cell::text(name.clone()),
+                Cell::text(f.patient_id),
+                Cell::text(f.visit_date),
             ];
             if with_condition {
-                row.push(f.condition.unwrap_or_default().to_owned());
+                row.push(Cell::text(f.condition.unwrap_or_default()));
             }
             row.extend([
-                num(Some(f.point_rate_hz), 0),
-                s.side.to_owned(),
-                s.cycles.len().to_string(),
-                s.skipped.len().to_string(),
-                reasons.join("; "),
+                Cell::num(Some(f.point_rate_hz), 0),
+                Cell::text(s.side),
+                Cell::Count(s.cycles.len()),
+                Cell::Count(s.skipped.len()),
+                Cell::text(reasons.join("; ")),
             ]);
-            per_side.push_text(row);
+            per_side.push(row);
             for c in &s.cycles {
-                cycles.push_text(vec![
-                    name.clone(),
-                    s.side.to_owned(),
-                    c.trial.clone(),
-                    c.start_frame.to_string(),
-                    c.end_frame.to_string(),
-                    num(Some(c.foot_off_pct), 2),
-                    if c.kinetics { "yes" } else { "empty (gap)" }.to_owned(),
+                cycles.push(vec![
+                    Cell::text(name.clone()),
+                    Cell::text(s.side),
+                    Cell::text(c.trial.clone()),
+                    Cell::from(c.start_frame as usize),
+                    Cell::from(c.end_frame as usize),
+                    Cell::num(Some(c.foot_off_pct), 2),
+                    Cell::text(if c.kinetics { "yes" } else { "empty (gap)" }),
                 ]);
             }
         }
@@ -111,15 +111,15 @@ pub fn emg_table(files: &[FileImport]) -> Table {
                 ]);
             }
             for (i, c) in e.cycles.iter().enumerate() {
-                t.push_text(vec![
-                    name.clone(),
-                    e.side.letter().into(),
-                    e.channel.clone(),
-                    (i + 1).to_string(),
-                    format!("{:.4e}", c.terminal_swing_mean),
-                    format!("{:.4e}", c.threshold),
-                    e.unit.clone(),
-                    format!("{:?}", c.activity).to_lowercase(),
+                t.push(vec![
+                    Cell::text(name.clone()),
+                    Cell::text(e.side.letter()),
+                    Cell::text(e.channel.clone()),
+                    Cell::Count(i + 1),
+                    Cell::scientific(Some(c.terminal_swing_mean), 4),
+                    Cell::scientific(Some(c.threshold), 4),
+                    Cell::text(e.unit.clone()),
+                    Cell::text(format!("{:?}", c.activity).to_lowercase()),
                 ]);
             }
         }

@@ -27,7 +27,7 @@ use triceps_sim::sensitivity::{self as sens, Design, Outcome, StudyOptions};
 
 use crate::render::Format;
 
-pub use beside::{Beside, WithSensitivity};
+pub use beside::WithSensitivity;
 pub use render::render;
 
 /// The sampling design.

@@ -2,16 +2,34 @@
 
 use std::io::Write;
 
-use gait_pages::sensitivity::{claims_table, pct};
+use gait_pages::sensitivity::{claims_table, share};
 use triceps_sim::sensitivity::{self as sens, Design, Report};
 
-use crate::render::{num, to_markdown, to_text, write_csv, Format, Table};
+use crate::render::{to_markdown, to_text, write_csv, Cell, Format, Table};
 
-fn scalar(s: &sens::Scalar) -> String {
+fn scalar(s: &sens::Scalar) -> Cell {
     match s {
-        sens::Scalar::Number(x) => format!("{x}"),
-        sens::Scalar::Text(t) => t.clone(),
+        // As many decimals as the number's shortest exact text has.
+        sens::Scalar::Number(x) => {
+            let shown = format!("{x}");
+            match shown.split_once('.') {
+                _ if shown.contains('e') => Cell::scientific(Some(*x), 3),
+                Some((_, d)) => Cell::num(Some(*x), d.len()),
+                None => Cell::num(Some(*x), 0),
+            }
+        }
+        sens::Scalar::Text(t) => Cell::text(t.clone()),
     }
+}
+
+/// A number with `decimals` places; missing when absent.
+fn num(x: Option<f64>, decimals: usize) -> Cell {
+    Cell::num(x.filter(|v| v.is_finite()), decimals)
+}
+
+/// A text cell.
+fn text(s: &str) -> Cell {
+    Cell::text(s)
 }
 
 /// Strongest drivers shown per output in the text formats.
@@ -22,10 +40,10 @@ fn table(
     name: &str,
     title: &str,
     header: &[&str],
-    rows: impl Iterator<Item = Vec<String>>,
+    rows: impl Iterator<Item = Vec<Cell>>,
 ) -> Table {
     let mut t = Table::new(name, title, header);
-    rows.for_each(|r| t.push_text(r));
+    rows.for_each(|r| t.push(r));
     t
 }
 
@@ -35,24 +53,24 @@ pub fn tables(r: &Report) -> Vec<Table> {
         [num(d, 2), num(m, 2), num(lo, 2), num(hi, 2)]
     };
     let study = vec![
-        r.samples.to_string(),
-        r.seed.to_string(),
-        r.design.name().to_owned(),
-        r.parameters.len().to_string(),
-        r.failed_runs.len().to_string(),
-        r.lifted_runs.len().to_string(),
+        Cell::from(r.samples),
+        Cell::from(r.seed),
+        text(r.design.name()),
+        Cell::from(r.parameters.len()),
+        Cell::from(r.failed_runs.len()),
+        Cell::from(r.lifted_runs.len()),
     ];
     let summary = r.summary_variables.iter().map(|b| {
-        let mut row = vec![b.variable.clone(), b.muscle.name().to_owned()];
+        let mut row = vec![text(&b.variable), text(b.muscle.name())];
         row.extend(band(b.default, b.median, b.p05, b.p95));
-        row.push(pct(r.share_agreeing(&b.variable, b.muscle)));
+        row.push(share(r.share_agreeing(&b.variable, b.muscle)));
         row
     });
     let directions = r.directions.iter().map(|d| {
         vec![
-            d.variable.clone(),
-            d.muscle.name().to_owned(),
-            pct(d.share_agreeing),
+            text(&d.variable),
+            text(d.muscle.name()),
+            share(d.share_agreeing),
         ]
     });
     let title = match r.design {
@@ -69,7 +87,7 @@ pub fn tables(r: &Report) -> Vec<Table> {
             "indices",
             &format!("{title}: not computed"),
             &["reason"],
-            std::iter::once(vec![why]),
+            std::iter::once(vec![Cell::text(why)]),
         )
     } else {
         table(
@@ -78,9 +96,9 @@ pub fn tables(r: &Report) -> Vec<Table> {
             &["output", "parameter", "index", "value", "ci low", "ci high"],
             r.drivers(TOP_DRIVERS).into_iter().map(|i| {
                 vec![
-                    i.output.clone(),
-                    i.parameter.clone(),
-                    i.kind.name().to_owned(),
+                    text(&i.output),
+                    text(&i.parameter),
+                    text(i.kind.name()),
                     num(Some(i.value), 3),
                     num(Some(i.ci_low), 3),
                     num(Some(i.ci_high), 3),
@@ -96,42 +114,40 @@ pub fn tables(r: &Report) -> Vec<Table> {
             &["output", "parameter", "reason"],
             r.index_gaps.iter().map(|g| {
                 vec![
-                    g.output.clone(),
-                    g.parameter
-                        .clone()
-                        .unwrap_or_else(|| "(every factor)".into()),
-                    g.reason.clone(),
+                    text(&g.output),
+                    text(g.parameter.as_deref().unwrap_or("(every factor)")),
+                    text(&g.reason),
                 ]
             }),
         )
     });
     let cells = r.cells.iter().map(|c| {
         let mut row = vec![
-            c.posture_set.clone(),
-            c.posture.clone(),
-            c.muscle.name().to_owned(),
-            c.angle.clone(),
+            text(&c.posture_set),
+            text(&c.posture),
+            text(c.muscle.name()),
+            text(&c.angle),
         ];
         row.extend(band(c.default, c.median, c.p05, c.p95));
         row
     });
     let parameters = r.parameters.iter().map(|p| {
         vec![
-            p.name.clone(),
-            p.distribution.clone(),
+            text(&p.name),
+            text(&p.distribution),
             scalar(&p.low),
             scalar(&p.high),
             scalar(&p.default),
-            p.reason.clone(),
+            text(&p.reason),
         ]
     });
     let lifted = lift_rows(r);
     let failed = r.failed_runs.iter().map(|f| {
         vec![
-            f.sample.to_string(),
-            f.posture.clone(),
-            f.muscle.name().to_owned(),
-            f.reason.clone(),
+            Cell::from(f.sample),
+            text(&f.posture),
+            text(f.muscle.name()),
+            text(&f.reason),
         ]
     });
     let mut out = vec![
@@ -178,7 +194,7 @@ pub fn tables(r: &Report) -> Vec<Table> {
 
 /// The lifted runs per posture (in the order they first appear): how many, and the
 /// median and largest lift.
-fn lift_rows(r: &Report) -> impl Iterator<Item = Vec<String>> + '_ {
+fn lift_rows(r: &Report) -> impl Iterator<Item = Vec<Cell>> + '_ {
     let mut postures: Vec<&str> = Vec::new();
     for l in &r.lifted_runs {
         if !postures.contains(&l.posture.as_str()) {
@@ -200,9 +216,9 @@ fn lift_rows(r: &Report) -> impl Iterator<Item = Vec<String>> + '_ {
         let median = |v: &[f64]| num(Some(sens::stats::quantile_sorted(v, 0.5)), 2);
         let max = |v: &[f64]| num(v.last().copied(), 2);
         vec![
-            p.to_owned(),
-            runs.len().to_string(),
-            samples.len().to_string(),
+            text(p),
+            Cell::from(runs.len()),
+            Cell::from(samples.len()),
             median(&hip),
             max(&hip),
             median(&knee),

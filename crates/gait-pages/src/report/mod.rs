@@ -11,6 +11,9 @@
 
 use std::fmt::Write as _;
 
+mod build;
+pub use build::ReportRequest;
+
 use gait_study::{tables, ClinicalData, Study, StudyReport, Table};
 use gaitstats::normative::NormativeSet;
 use triceps_sim::sensitivity::{Beside, Report};

@@ -8,7 +8,9 @@
 //! mark when the legs are the shipped sample's. So the page is the CLI's, byte for
 //! byte, for the same inputs. The page reads its tables from their files (it chooses
 //! the patient's visits and trials from them, not from the cohort the criteria
-//! leave), so a cohort made from DataFrames has no patient page.
+//! leave); a cohort made from data frames gives the page of its own tables
+//! (`PatientPage::from_tables`: every leg of the legs table, each leg's mean curves;
+//! no trial overlay, since such a cohort keeps no trials).
 //!
 //! The scores (each GVS, each leg's GPS, the overall GPS) come from the page's
 //! visits, and the Movement Analysis Profile figure is the page's own
@@ -127,10 +129,11 @@ fn patient_page<'py>(
     let note = c.data_note();
     let from_frames = note.legs.starts_with(FRAME_PREFIX)
         || note.kinematics.iter().any(|k| k.starts_with(FRAME_PREFIX));
-    if from_frames {
-        return Err(Fail::study(
-            "the patient page reads the legs table and the kinematics from their files \
-             (it chooses the patient's visits and trials there): make the Cohort from paths",
+    if from_frames && trials {
+        return Err(Fail::keyword(
+            "trials",
+            "trials=True: a cohort made from data frames keeps each leg's mean curves, \
+             not its trials; make the Cohort from paths to overlay the trials",
         )
         .into_py(py));
     }
@@ -147,6 +150,7 @@ fn patient_page<'py>(
         trials,
         ..Default::default()
     };
+    let loaded = c.loaded();
     let inputs = if c.shipped_sample() {
         gait_pages::patient::Inputs::ShippedSample
     } else {
@@ -154,7 +158,26 @@ fn patient_page<'py>(
     };
     let (page, html, map) = detached(py, move || {
         let set = normative_set(normative.as_deref(), speed)?;
-        let page = PatientPage::build(&request, &set).map_err(patient_fail)?;
+        let page = if from_frames {
+            // The cohort's own tables (a spatiotemporal file given here is read).
+            let st = match &request.spatiotemporal {
+                Some(path) => Some(
+                    gaitstats::SpatiotemporalTable::read(path)
+                        .map_err(|e| patient_fail(PatientError::Spatiotemporal(Box::new(e))))?,
+                ),
+                None => loaded.clinic.spatiotemporal.clone(),
+            };
+            PatientPage::from_tables(
+                &request,
+                &loaded.clinic.legs,
+                &loaded.clinic.kinematics,
+                st.as_ref(),
+                &set,
+            )
+        } else {
+            PatientPage::build(&request, &set)
+        }
+        .map_err(patient_fail)?;
         let pages_fail = |e: gait_pages::PagesError| Fail::study(chain(&e));
         let html = gait_pages::patient::html(&page, env!("CARGO_PKG_VERSION"), inputs)
             .map_err(pages_fail)?;

@@ -122,5 +122,15 @@ def test_patient_page_errors(cohort, tmp_path):
     with pytest.raises(pygaitkit.StudyError, match="S9999"):
         cohort.patient("S9999")
     frames = pygaitkit.Cohort(pl.read_csv(LEGS), pl.read_csv(KINEMATICS))
-    with pytest.raises(pygaitkit.StudyError, match="make the Cohort from paths"):
-        frames.patient("S0001")
+    with pytest.raises(pygaitkit.StudyError) as e:
+        frames.patient("S0001", trials=True)
+    assert e.value.keyword == "trials"
+
+
+def test_patient_page_from_data_frames(cohort):
+    # The same legs and curves as frames: the same scores (the page's numbers), the
+    # page naming the frames instead of the files.
+    frames = pygaitkit.Cohort(pl.read_csv(LEGS), pl.read_csv(KINEMATICS))
+    a, b = frames.patient("S0001"), cohort.patient("S0001")
+    assert a.scores.equals(b.scores)
+    assert "<svg" in a.to_html() and a.to_html() != b.to_html()

@@ -169,7 +169,8 @@ impl PatientPage {
         normative: &NormativeSet,
     ) -> Result<PatientPage, PatientError> {
         let table = LegsTable::read(&request.legs).map_err(|e| PatientError::Legs(Box::new(e)))?;
-        let sessions = sessions(request, &table)?;
+        // The visits asked for are checked before the kinematics are read.
+        sessions(request, &table)?;
         let files = Kinematics::expand(&request.kinematics)
             .map_err(|e| PatientError::KinematicsFiles(Box::new(e)))?;
         let options = if request.trials {
@@ -187,6 +188,21 @@ impl PatientPage {
             }
             None => None,
         };
+        PatientPage::from_tables(request, &table, &kin, st.as_ref(), normative)
+    }
+
+    /// [`PatientPage::build`] on tables already read (a cohort made from data frames):
+    /// `request`'s paths are only named on the page, the patient's legs, curves and
+    /// spatiotemporal means come from `table`, `kin` and `st`. Each trial's curves
+    /// are overlaid only when `kin` kept them (`request.trials` needs them).
+    pub fn from_tables(
+        request: &PatientPageRequest,
+        table: &LegsTable,
+        kin: &Kinematics,
+        st: Option<&SpatiotemporalTable>,
+        normative: &NormativeSet,
+    ) -> Result<PatientPage, PatientError> {
+        let sessions = sessions(request, table)?;
         let mut visits = Vec::new();
         for (date, condition) in sessions {
             let mut legs = [None, None];
@@ -207,7 +223,7 @@ impl PatientPage {
                     *leg = Some(VisitLeg {
                         curves: c.clone(),
                         scores,
-                        spatiotemporal: st.as_ref().and_then(|t| t.get(&key)).cloned(),
+                        spatiotemporal: st.and_then(|t| t.get(&key)).cloned(),
                     });
                 }
             }

@@ -326,13 +326,45 @@ pub(crate) fn curves(
     c: &Cohort,
     kwargs: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<Report> {
-    let options: CurvesOptions = settings("curves", kwargs).map_err(|f| f.into_py(py))?;
+    // `signs` is the figure's orientation (`--signs`), not a setting of the comparison.
+    let kwargs = match kwargs {
+        Some(d) => Some(d.copy()?),
+        None => None,
+    };
+    let signs = match kwargs
+        .as_ref()
+        .map(|d| d.get_item("signs"))
+        .transpose()?
+        .flatten()
+    {
+        None => Signs::default(),
+        Some(v) => {
+            let text: String = v.extract().unwrap_or_default();
+            match text.as_str() {
+                "pig" => Signs::Pig,
+                "paper" => Signs::Paper,
+                _ => {
+                    return Err(Fail::keyword(
+                        "signs",
+                        format!("signs={}: give \"pig\" or \"paper\"", v.repr()?),
+                    )
+                    .into_py(py))
+                }
+            }
+        }
+    };
+    if let Some(d) = &kwargs {
+        if d.contains("signs")? {
+            d.del_item("signs")?;
+        }
+    }
+    let options: CurvesOptions = settings("curves", kwargs.as_ref()).map_err(|f| f.into_py(py))?;
     let loaded = c.loaded();
     let built = cancellable(py, move |_| {
         let config = options.config(&loaded.study, Naming::Keywords)?;
         let report = loaded.clinic.curves(&config)?;
         let set = default_normative()?;
-        let figure = CurvesFigure::from_report(&report, &set, Signs::default());
+        let figure = CurvesFigure::from_report(&report, &set, signs);
         let svg = gait_pages::figures::to_svg(&figure)
             .map_err(|e| Fail::study(format!("the curves figure: {}", chain(&e))))?;
         let json = serde_json::to_value(&report)

@@ -211,7 +211,10 @@ fn report_page(
     let fail = |f: Fail| f.into_py(py);
     Alpha::new(alpha).map_err(|e| fail(Fail::keyword("alpha", format!("alpha={alpha}: {e}"))))?;
     let method: CurveMethod = method.parse().map_err(|e: String| {
-        fail(Fail::keyword("method", format!("method={}: {e}", py_str(&method))))
+        fail(Fail::keyword(
+            "method",
+            format!("method={}: {e}", py_str(&method)),
+        ))
     })?;
     let side = match side.as_str() {
         "R" | "r" | "right" => Side::Right,
@@ -269,10 +272,9 @@ fn report_page(
         request
             .html(&mut |_| !cancel.load(Ordering::Relaxed))
             .map_err(|e| match e {
-                gait_pages::PagesError::Sensitivity(inner) => Fail::keyword(
-                    "sensitivity",
-                    format!("sensitivity: {}", chain(&inner)),
-                ),
+                gait_pages::PagesError::Sensitivity(inner) => {
+                    Fail::keyword("sensitivity", format!("sensitivity: {}", chain(&inner)))
+                }
                 gait_pages::PagesError::SensitivityWithoutModel { .. } => {
                     Fail::keyword("sensitivity", format!("sensitivity: {}", chain(&e)))
                 }

@@ -71,9 +71,14 @@ GOLDEN_INPUTS = ROOT / "crates" / "gaitkit" / "tests" / "golden" / "inputs"
 def test_patient_page_with_trials_and_spatiotemporal_equals_cli(tmp_path):
     # A real Plug-in Gait capture's import (kinetics, spatiotemporal): the golden case
     # `patient-c3d-full`'s inputs.
-    legs, kin = GOLDEN_INPUTS / "legs_emg.csv", GOLDEN_INPUTS / "k_c3d.csv"
-    st = GOLDEN_INPUTS / "st_c3d.csv"
-    c = pygaitkit.Cohort(str(legs), str(kin))
+    kin, st = GOLDEN_INPUTS / "k_c3d.csv", GOLDEN_INPUTS / "st_c3d.csv"
+    # The legs with kinematics (the golden legs table has one without,
+    # which a cohort refuses).
+    lines = (GOLDEN_INPUTS / "legs_emg.csv").read_text(encoding="utf-8").splitlines()
+    legs = tmp_path / "legs.csv"
+    legs.write_text("\n".join([lines[0]] + [x for x in lines[1:] if not x.startswith("OTHER,")])
+                    + "\n", encoding="utf-8")
+    c = pygaitkit.Cohort(str(legs), str(kin), pf_at_initial_contact={"enabled": False})
     r = c.patient("flatFoot", spatiotemporal=st, trials=True, speed="slow")
     out = tmp_path / "p.html"
     cli("patient", "flatFoot", "--legs", legs, "--kinematics", kin, "--spatiotemporal", st,

@@ -145,6 +145,16 @@ def test_curves_method_and_figure_equal_the_cli(tmp_path, cohort):
     cli("plot", "curves", *SAMPLE, "--out", tmp_path)
     (svg,) = tmp_path.glob("*.svg")
     assert s.figure == svg.read_text()
+    # in the paper's signs, as `--signs paper` draws it
+    paper = tmp_path / "paper"
+    cli("plot", "curves", *SAMPLE, "--signs", "paper", "--out", paper)
+    (svg,) = paper.glob("*.svg")
+    p = cohort.curves(signs="paper")
+    assert p.figure == svg.read_text() and p.figure != s.figure
+    assert p.to_dict() == s.to_dict()
+    with pytest.raises(pygaitkit.StudyError) as e:
+        cohort.curves(signs="sideways")
+    assert e.value.keyword == "signs"
 
 
 def test_summary_equals_cli_json(cohort):

@@ -83,13 +83,14 @@ impl ReportRequest<'_> {
             for m in Muscle::ALL {
                 for p in &self.posture_set.postures {
                     step(&format!("model: {} × {}", p.name, m.name()))?;
-                    runs.push(sim.run(p, m, self.side).map_err(|source| {
-                        PagesError::ModelRun {
-                            posture: p.name.clone(),
-                            muscle: m.name().to_owned(),
-                            source,
-                        }
-                    })?);
+                    runs.push(
+                        sim.run(p, m, self.side)
+                            .map_err(|source| PagesError::ModelRun {
+                                posture: p.name.clone(),
+                                muscle: m.name().to_owned(),
+                                source,
+                            })?,
+                    );
                 }
             }
             (Some(sim), runs)

@@ -553,19 +553,23 @@ impl SummaryReport {
         &self,
         path: &std::path::Path,
         report: &triceps_sim::sensitivity::Report,
-    ) -> std::result::Result<triceps_sim::sensitivity::Beside, triceps_sim::sensitivity::SensitivityError>
-    {
+    ) -> std::result::Result<
+        triceps_sim::sensitivity::Beside,
+        triceps_sim::sensitivity::SensitivityError,
+    > {
         let values: Vec<triceps_sim::sensitivity::ModelValue> = self
             .rows
             .iter()
             .flat_map(|row| {
-                row.model.iter().map(|m| triceps_sim::sensitivity::ModelValue {
-                    variable: row.variable,
-                    muscle: m.muscle,
-                    stance_mean_deg: m.stance_mean_deg,
-                    standing_deg: m.standing_deg,
-                    crouch_deg: m.crouch_deg,
-                })
+                row.model
+                    .iter()
+                    .map(|m| triceps_sim::sensitivity::ModelValue {
+                        variable: row.variable,
+                        muscle: m.muscle,
+                        stance_mean_deg: m.stance_mean_deg,
+                        standing_deg: m.standing_deg,
+                        crouch_deg: m.crouch_deg,
+                    })
             })
             .collect();
         let verdicts: Vec<(&str, &str)> = self

@@ -121,7 +121,8 @@ class Cohort:
         ``method`` ``"spm"`` (random field theory), ``"spm-perm"`` (permutations) or
         ``"pointwise"``; settings ``variables``, ``groups``, ``condition``, ``alpha``,
         ``welch``, ``unit``, ``one_tailed``, ``regress_on``, ``permutations``,
-        ``seed``."""
+        ``seed``; ``signs`` (``"pig"``, the default, or ``"paper"``) orients the
+        figure as ``--signs`` does."""
         s = _frames.listed(settings, _CURVES_LISTS)
         return Curves(self._native.curves(method=method, **s))
 

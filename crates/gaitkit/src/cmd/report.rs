@@ -83,7 +83,9 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<ExitCode> {
             true
         })
         .map_err(|e| match e {
-            PagesError::SensitivityWithoutModel { .. } => anyhow::Error::new(e).context("--sensitivity"),
+            PagesError::SensitivityWithoutModel { .. } => {
+                anyhow::Error::new(e).context("--sensitivity")
+            }
             e => anyhow::Error::new(e),
         })?;
     bar.inc(1);

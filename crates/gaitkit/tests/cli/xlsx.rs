@@ -331,3 +331,82 @@ fn every_table_command_writes_a_workbook() {
         );
     }
 }
+
+#[test]
+fn import_synth_and_sensitivity_workbooks_hold_numbers() {
+    // Expected values: the import's own CSV report (`--format csv`) of the same capture,
+    // and the sensitivity merge's JSON — independent outputs of the same run.
+    let dir = tempfile::tempdir().expect("scratch");
+    let t = dir.path();
+    let golden = "crates/gaitkit/tests/golden/inputs";
+    let book_path = t.join("k.xlsx");
+    stdout_of(
+        gaitkit()
+            .args([
+                "import-c3d",
+                "tests/data/c3d/PiG_Motion3_FF.c3d",
+                "--visit-date",
+                "2020-01-01",
+            ])
+            .args(["--format", "xlsx", "--out"])
+            .arg(t.join("k.csv"))
+            .arg("--tables-out")
+            .arg(&book_path),
+    );
+    let cycles = sheet(&book_path, "import_cycles");
+    assert!(cycles.rows().count() > 1);
+    for row in cycles.rows().skip(1) {
+        let start = &row[column(&cycles, "start frame")];
+        let off = &row[column(&cycles, "foot_off_pct (% of cycle)")];
+        assert!(matches!(start, Data::Float(_) | Data::Int(_)), "{start:?}");
+        assert!(
+            matches!(off, Data::Float(x) if (40.0..80.0).contains(x)),
+            "{off:?}"
+        );
+    }
+    let sides = sheet(&book_path, "import_sides");
+    for row in sides.rows().skip(1) {
+        assert!(matches!(
+            row[column(&sides, "cycles")],
+            Data::Float(_) | Data::Int(_)
+        ));
+    }
+
+    let synth = t.join("synth");
+    let synth_book = t.join("synth.xlsx");
+    stdout_of(
+        gaitkit()
+            .args(["synth", "--scale", "1", "--format", "xlsx", "--out"])
+            .arg(&synth)
+            .arg("--tables-out")
+            .arg(&synth_book),
+    );
+    let flow = sheet(&synth_book, "designed_flow");
+    for row in flow.rows().skip(1) {
+        assert!(matches!(
+            row[column(&flow, "left (legs)")],
+            Data::Float(_) | Data::Int(_)
+        ));
+    }
+
+    let v = t.join("v.xlsx");
+    let slices = [1, 2, 3].map(|i| format!("{golden}/slice{i}.json"));
+    stdout_of(
+        gaitkit()
+            .args(["sensitivity", "merge"])
+            .args(&slices)
+            .args(["--format", "xlsx", "--out"])
+            .arg(&v),
+    );
+    let json = json_of(
+        gaitkit()
+            .args(["sensitivity", "merge"])
+            .args(&slices)
+            .args(["--format", "json"]),
+    );
+    let summary = sheet(&v, "summary_variables");
+    let first = &json["summary_variables"][0];
+    let row = summary.rows().nth(1).expect("a row");
+    let median = first["median"].as_f64().expect("median");
+    assert!(matches!(row[column(&summary, "median (deg)")], Data::Float(x) if x == median));
+}

@@ -36,12 +36,7 @@ fn text(s: &str) -> Cell {
 const TOP_DRIVERS: usize = 5;
 
 /// A table of `rows` under `name`, `title` and `header`.
-fn table(
-    name: &str,
-    title: &str,
-    header: &[&str],
-    rows: impl Iterator<Item = Vec<Cell>>,
-) -> Table {
+fn table(name: &str, title: &str, header: &[&str], rows: impl Iterator<Item = Vec<Cell>>) -> Table {
     let mut t = Table::new(name, title, header);
     rows.for_each(|r| t.push(r));
     t

@@ -398,12 +398,13 @@ fn import_synth_and_sensitivity_workbooks_hold_numbers() {
             .args(["--format", "xlsx", "--out"])
             .arg(&v),
     );
-    let json = json_of(
+    let json: serde_json::Value = serde_json::from_slice(&stdout_of(
         gaitkit()
             .args(["sensitivity", "merge"])
             .args(&slices)
             .args(["--format", "json"]),
-    );
+    ))
+    .expect("JSON");
     let summary = sheet(&v, "summary_variables");
     let first = &json["summary_variables"][0];
     let row = summary.rows().nth(1).expect("a row");

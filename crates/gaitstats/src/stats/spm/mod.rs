@@ -11,6 +11,8 @@
 //! | regression of a curve on a scalar | [`SpmT::regression`] | `regress(y, x)` |
 //! | random field theory | [`SpmT::rft`] | `.inference(alpha, two_tailed, interp=True)` |
 //! | permutations | [`SpmT::permutation`] | `spm1d.stats.nonparam.*(..).inference(alpha, two_tailed, iterations)` |
+//! | several variables together (Hotelling's T²) | [`SpmT2`] | `hotellings`, `hotellings_paired`, `hotellings2` |
+//! | simultaneous confidence bands | [`ci_onesample`], [`ci_pairedsample`], [`ci_twosample`] | `spm1d.stats.ci_*` |
 //!
 //! **What SPM tests.** The null hypothesis is about the whole curve: the two groups
 //! have the same mean curve (or the slope is zero) at *every* sample. t* is the
@@ -58,10 +60,14 @@
 //! # Ok::<(), gaitstats::stats::StatsError>(())
 //! ```
 
+mod ci;
 mod clusters;
+mod hotelling;
+mod hotelling_perm;
 mod model;
 mod permutation;
 mod rft;
+mod rft_t2;
 mod warning;
 
 use serde::Serialize;
@@ -71,6 +77,8 @@ use super::pointwise::{Alpha, Curves};
 use super::ttest::Variance;
 use model::Data;
 
+pub use ci::{ci_onesample, ci_pairedsample, ci_twosample, Band, CiDatum, CiKind, SpmCi};
+pub use hotelling::{SpmT2, SpmT2Inference, SpmT2Record, T2Design};
 pub use permutation::{SpmPermutations, EXHAUSTIVE_LIMIT};
 pub use warning::{SpmWarning, SpmWarningKind, DEGENERATE_FWHM_FACTOR};
 

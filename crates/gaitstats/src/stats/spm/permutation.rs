@@ -117,7 +117,7 @@ pub(crate) fn distinct(data: &Data) -> u64 {
     }
 }
 
-fn binomial(n: usize, k: usize) -> u64 {
+pub(crate) fn binomial(n: usize, k: usize) -> u64 {
     let mut r: u128 = 1;
     for i in 0..k {
         r = r * (n - i) as u128 / (i + 1) as u128;
@@ -390,7 +390,7 @@ fn permuted_fields(data: &Data, q: usize, tails: Tails, plan: SpmPermutations) -
 }
 
 /// Next k-combination of 0..n in lexicographic order (no-op after the last).
-fn next_combination(c: &mut [usize], n: usize) {
+pub(crate) fn next_combination(c: &mut [usize], n: usize) {
     let k = c.len();
     let mut i = k;
     while i > 0 {
@@ -446,7 +446,7 @@ fn percentile(values: &mut [f64], alpha: f64) -> f64 {
 }
 
 /// Largest cluster integral of `t` above `u` (runs of `t > u`, unit spacing).
-fn max_cluster_integral(t: &[f64], u: f64) -> f64 {
+pub(crate) fn max_cluster_integral(t: &[f64], u: f64) -> f64 {
     let mut best = 0.0_f64;
     let mut i = 0;
     let q = t.len();
@@ -470,7 +470,7 @@ fn max_cluster_integral(t: &[f64], u: f64) -> f64 {
     best
 }
 
-fn trapezoid(values: impl Iterator<Item = f64>) -> f64 {
+pub(crate) fn trapezoid(values: impl Iterator<Item = f64>) -> f64 {
     let mut sum = 0.0;
     let mut prev: Option<f64> = None;
     for v in values {

@@ -165,7 +165,14 @@ def add(name, design, source, data, alpha=0.05, perm=True):
             y = data["y"] - (0 if data.get("mu") is None else data["mu"]) if design == "hotelling1" else data["a"] - data["b"]
             total = 2 ** y.shape[0]
             permuter = LegFlips(y)
-        iterations = -1 if total <= 10_000 else 10_000
+        if total > 10_000:
+            # Monte-Carlo only: spm1d draws from numpy's global generator, so only the
+            # distribution compares; not stored (gaitkit's seeded sample is checked
+            # for stability in the Rust tests instead).
+            cases.append(case)
+            print(f"{name}: RFT only ({total} permutations)", file=sys.stderr, flush=True)
+            return
+        iterations = -1
         res = np_result(npstats._get_snpm("T2", permuter), alpha, iterations)
         res["scheme"] = "exchangeable"
         if design == "hotelling2" and data["a"].shape[0] == data["b"].shape[0] and iterations == -1:
@@ -173,12 +180,9 @@ def add(name, design, source, data, alpha=0.05, perm=True):
             assert plain["threshold"] == res["threshold"], (plain, res)
             assert [c["p"] for c in plain["clusters"]] == [c["p"] for c in res["clusters"]]
             res["spm1d_unmodified_equal"] = True
-        if iterations != -1:
-            # spm1d draws from numpy's global generator: only the distribution compares.
-            res["monte_carlo_tolerance"] = "statistical"
         case["permutation"] = res
     cases.append(case)
-    print(f"{name}: T2* = {ti.zstar:.4f}, {len(ti.clusters)} clusters", file=sys.stderr)
+    print(f"{name}: T2* = {ti.zstar:.4f}, {len(ti.clusters)} clusters", file=sys.stderr, flush=True)
 
 
 # ------------------------------------------------------------------ spm1d's own data sets

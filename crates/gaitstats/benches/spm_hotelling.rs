@@ -37,7 +37,9 @@ fn legs(rng: &mut ChaCha8Rng, legs: usize, shift: f64) -> [Curves; 2] {
         let p: Vec<f64> = h
             .iter()
             .enumerate()
-            .map(|(i, v)| 0.5 * v + 3.0 * (c - 0.5) * (i as f64 / 16.0).sin() + 0.3 * rng.gen::<f64>())
+            .map(|(i, v)| {
+                0.5 * v + 3.0 * (c - 0.5) * (i as f64 / 16.0).sin() + 0.3 * rng.gen::<f64>()
+            })
             .collect();
         hip.push(h);
         pelvis.push(p);
@@ -58,25 +60,55 @@ fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("hotelling_10000x101x2");
     g.sample_size(10).measurement_time(Duration::from_secs(10));
     g.bench_function("two_sample_rft", |bch| {
-        bch.iter(|| SpmT2::two_sample(&a, &b).expect("t2").rft(alpha).expect("rft").threshold())
+        bch.iter(|| {
+            SpmT2::two_sample(&a, &b)
+                .expect("t2")
+                .rft(alpha)
+                .expect("rft")
+                .threshold()
+        })
     });
     g.bench_function("paired_rft", |bch| {
-        bch.iter(|| SpmT2::paired(&pa, &pb).expect("t2").rft(alpha).expect("rft").threshold())
+        bch.iter(|| {
+            SpmT2::paired(&pa, &pb)
+                .expect("t2")
+                .rft(alpha)
+                .expect("rft")
+                .threshold()
+        })
     });
     g.bench_function("one_sample_rft", |bch| {
-        bch.iter(|| SpmT2::one_sample(&pa, None).expect("t2").rft(alpha).expect("rft").threshold())
+        bch.iter(|| {
+            SpmT2::one_sample(&pa, None)
+                .expect("t2")
+                .rft(alpha)
+                .expect("rft")
+                .threshold()
+        })
     });
     g.bench_function("ci_twosample", |bch| {
-        bch.iter(|| ci_twosample(&a[0], &b[0], alpha, CiDatum::Difference).expect("ci").threshold)
+        bch.iter(|| {
+            ci_twosample(&a[0], &b[0], alpha, CiDatum::Difference)
+                .expect("ci")
+                .threshold
+        })
     });
     g.bench_function("ci_pairedsample", |bch| {
-        bch.iter(|| ci_pairedsample(&pa[0], &pb[0], alpha, CiDatum::Difference).expect("ci").threshold)
+        bch.iter(|| {
+            ci_pairedsample(&pa[0], &pb[0], alpha, CiDatum::Difference)
+                .expect("ci")
+                .threshold
+        })
     });
     let two = SpmT2::two_sample(&a, &b).expect("t2");
     let paired = SpmT2::paired(&pa, &pb).expect("t2");
     let one = SpmT2::one_sample(&pa, None).expect("t2");
     g.measurement_time(Duration::from_secs(30));
-    for (name, spm) in [("two_sample", &two), ("paired", &paired), ("one_sample", &one)] {
+    for (name, spm) in [
+        ("two_sample", &two),
+        ("paired", &paired),
+        ("one_sample", &one),
+    ] {
         g.bench_function(format!("{name}_permutation_10000"), |bch| {
             bch.iter(|| {
                 spm.permutation(alpha, SpmPermutations::default())

@@ -14,15 +14,13 @@
 use std::path::PathBuf;
 
 use gaitstats::stats::prec::{SPM_FWHM_RELATIVE, SPM_THRESHOLD_RELATIVE};
-use gaitstats::stats::spm::{
-    ci_onesample, ci_pairedsample, ci_twosample, Band, CiDatum, SpmCi,
-};
+use gaitstats::stats::spm::{ci_onesample, ci_pairedsample, ci_twosample, Band, CiDatum, SpmCi};
 use gaitstats::stats::{Alpha, Curves};
 use serde_json::Value;
 
 fn expected() -> Value {
-    let path =
-        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/reference/spm_ci_expected.json");
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../tests/reference/spm_ci_expected.json");
     let text = std::fs::read_to_string(&path)
         .unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
     serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
@@ -105,7 +103,10 @@ fn confidence_bands_equal_spm1d() {
         );
         let hstar = floats(&case["hstar"]);
         for (a, b) in ci.hstar.iter().zip(&hstar) {
-            assert!(rel(*a, *b) < SPM_THRESHOLD_RELATIVE, "{name}: h* {a} vs {b}");
+            assert!(
+                rel(*a, *b) < SPM_THRESHOLD_RELATIVE,
+                "{name}: h* {a} vs {b}"
+            );
         }
         // spm1d reports h0reject also for a one-sample band without a reference (0).
         if let Some(r) = ci.h0reject {

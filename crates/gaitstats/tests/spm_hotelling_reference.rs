@@ -8,14 +8,15 @@
 //! `spm.inference(alpha, interp=True)` `zstar` and each cluster's `endpoints`, `P`;
 //! for permutations spm1d's non-parametric Hotelling inference with the exchangeable
 //! permutations (whole-vector sign flips, size-weighted splits: see the script), every
-//! permutation (`iterations=-1`) where there are at most 10,000.
+//! permutation (`iterations=-1`), for designs with at most 10,000.
 //!
 //! Tolerances (`gaitstats::stats::prec`): T² 1e-10 relative (of the field's largest
 //! value where T² is near 0), FWHM 1e-8 relative, T²* and cluster p 1e-6 relative (p
 //! below 1e-10: 1e-12 absolute), cluster ends 1e-6 % of the cycle; exhaustive
 //! permutations: T²* 1e-10 relative and cluster p to 1e-12 (counts over the same
-//! permutations); Monte-Carlo permutations (spm1d draws from numpy's global generator,
-//! gaitkit from a seeded ChaCha8): T²* within 5 %. The largest relative difference per
+//! permutations). Designs with more than 10,000 permutations are compared for RFT only
+//! (spm1d draws its Monte-Carlo sample from numpy's global generator). The largest
+//! relative difference per
 //! design is printed (`cargo test -- --nocapture`).
 
 use std::collections::BTreeMap;
@@ -169,6 +170,10 @@ fn hotelling_t2_fields_and_rft_equal_spm1d() {
         worst.see(design, "RFT threshold", rt);
         let wc = want["clusters"].as_array().unwrap();
         check_ends(name, &inf, wc);
+        let record = serde_json::to_value(inf.record()).unwrap();
+        assert_eq!(record["stat"], "T2");
+        assert_eq!(record["df"], case["df"], "{name}: record df");
+        assert_eq!(record["clusters"].as_array().unwrap().len(), wc.len());
         for (c, w) in inf.clusters().iter().zip(wc) {
             let r = check_p(name, c.p(), w["p"].as_f64().unwrap());
             worst.see(design, "RFT cluster p", r);
@@ -195,37 +200,34 @@ fn hotelling_permutations_equal_spm1d_inference() {
             .unwrap_or_else(|e| panic!("{name}: {e}"));
         let t = want["threshold"].as_f64().unwrap();
         let rt = rel(inf.threshold(), t);
-        if want["exhaustive"].as_bool().unwrap() {
-            exhaustive += 1;
-            assert_eq!(inf.exhaustive(), Some(true), "{name}");
-            assert_eq!(
-                inf.permutations(),
-                want["permutations"].as_u64(),
-                "{name}: permutations"
-            );
+        // The script stores only designs with at most 10,000 permutations, every one
+        // enumerated on both sides.
+        assert!(want["exhaustive"].as_bool().unwrap(), "{name}");
+        exhaustive += 1;
+        assert_eq!(inf.exhaustive(), Some(true), "{name}");
+        assert_eq!(
+            inf.permutations(),
+            want["permutations"].as_u64(),
+            "{name}: permutations"
+        );
+        assert!(
+            rt < SPM_T_RELATIVE,
+            "{name}: T2* {} vs {t} ({rt:.2e})",
+            inf.threshold()
+        );
+        worst.see(design, "permutation threshold", rt);
+        let wc = want["clusters"].as_array().unwrap();
+        check_ends(name, &inf, wc);
+        for (c, w) in inf.clusters().iter().zip(wc) {
+            let wp = w["p"].as_f64().unwrap();
             assert!(
-                rt < SPM_T_RELATIVE,
-                "{name}: T2* {} vs {t} ({rt:.2e})",
-                inf.threshold()
+                (c.p() - wp).abs() < P_ABSOLUTE,
+                "{name}: p {} vs {wp}",
+                c.p()
             );
-            worst.see(design, "permutation threshold", rt);
-            let wc = want["clusters"].as_array().unwrap();
-            check_ends(name, &inf, wc);
-            for (c, w) in inf.clusters().iter().zip(wc) {
-                let wp = w["p"].as_f64().unwrap();
-                assert!((c.p() - wp).abs() < P_ABSOLUTE, "{name}: p {} vs {wp}", c.p());
-                let rm = rel(c.metric().unwrap(), w["metric"].as_f64().unwrap());
-                assert!(rm < 1e-8, "{name}: metric {rm:.2e}");
-                worst.see(design, "permutation cluster p", rel(c.p(), wp));
-            }
-        } else {
-            assert_eq!(inf.exhaustive(), Some(false), "{name}");
-            assert!(
-                rt < 0.05,
-                "{name}: Monte-Carlo T2* {} vs {t} ({rt:.2e})",
-                inf.threshold()
-            );
-            worst.see(design, "Monte-Carlo threshold (statistical)", rt);
+            let rm = rel(c.metric().unwrap(), w["metric"].as_f64().unwrap());
+            assert!(rm < 1e-8, "{name}: metric {rm:.2e}");
+            worst.see(design, "permutation cluster p", rel(c.p(), wp));
         }
     }
     assert!(exhaustive >= 4, "only {exhaustive} exhaustive cases");
@@ -236,7 +238,11 @@ fn hotelling_permutations_equal_spm1d_inference() {
 fn too_few_legs_and_mismatched_variables_are_typed_errors() {
     let c = |n: usize| {
         Curves::new(
-            (0..n).map(|j| (0..11).map(|i| ((i * (j + 2)) as f64).sin()).collect::<Vec<_>>()),
+            (0..n).map(|j| {
+                (0..11)
+                    .map(|i| ((i * (j + 2)) as f64).sin())
+                    .collect::<Vec<_>>()
+            }),
             11,
         )
         .unwrap()
@@ -248,4 +254,34 @@ fn too_few_legs_and_mismatched_variables_are_typed_errors() {
     assert!(e.to_string().contains("variables"), "{e}");
     let e = SpmT2::paired(&[c(4), c(5)], &[c(4), c(4)]).unwrap_err();
     assert!(e.to_string().contains("variables tested together"), "{e}");
+}
+
+#[test]
+fn monte_carlo_permutations_are_seeded_and_stable() {
+    // The shipped two-sample case (C(n, n_a) far above 10,000): a seeded sample of
+    // 10,000 relabellings, the same T²* for the same seed, within 5 % for another seed.
+    let all = expected();
+    let case = all["cases"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["name"] == "sample_hemiplegia_vs_diplegia")
+        .expect("shipped case");
+    let spm = spm_of(case);
+    let alpha = Alpha::default();
+    let a = spm.permutation(alpha, SpmPermutations::default()).unwrap();
+    let b = spm.permutation(alpha, SpmPermutations::default()).unwrap();
+    assert_eq!(a.exhaustive(), Some(false));
+    assert_eq!(a.permutations(), Some(10_000));
+    assert_eq!(a.seed(), Some(SpmPermutations::default().seed()));
+    assert_eq!(a.threshold(), b.threshold());
+    let c = spm
+        .permutation(alpha, SpmPermutations::new(10_000, 7).unwrap())
+        .unwrap();
+    assert!(
+        rel(c.threshold(), a.threshold()) < 0.05,
+        "{} vs {}",
+        c.threshold(),
+        a.threshold()
+    );
 }

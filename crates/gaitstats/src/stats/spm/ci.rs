@@ -136,11 +136,7 @@ fn ss_rows(y: &[f64], q: usize, m: &[f64]) -> Vec<f64> {
 
 /// The one-sample band: the mean curve of `y` ± h*; criterion `mu` when given
 /// (`ci_onesample(y, alpha, mu)`).
-pub fn ci_onesample(
-    y: &Curves,
-    alpha: Alpha,
-    mu: Option<&[f64]>,
-) -> Result<SpmCi, NotComputable> {
+pub fn ci_onesample(y: &Curves, alpha: Alpha, mu: Option<&[f64]>) -> Result<SpmCi, NotComputable> {
     let spm = SpmT::one_sample(y, mu)?;
     let inf = spm.rft(alpha, Tails::Two)?;
     let m = mean(y);

@@ -101,11 +101,7 @@ pub struct SpmT2 {
 /// variable, at least `min` legs.
 fn check(vars: &[Curves], what: Input, min: usize) -> Result<(usize, usize), NotComputable> {
     let Some(first) = vars.first() else {
-        return Err(NotComputable::TooFew {
-            what,
-            n: 0,
-            min: 1,
-        });
+        return Err(NotComputable::TooFew { what, n: 0, min: 1 });
     };
     let (n, q) = (first.legs(), first.samples());
     for v in vars {
@@ -148,7 +144,7 @@ pub(crate) fn quad_form(w: &mut [f64], v: &[f64], p: usize, z: &mut [f64]) -> Op
         for k in 0..j {
             d -= w[j * p + k] * w[j * p + k];
         }
-        if !(d > 0.0) {
+        if d.is_nan() || d <= 0.0 {
             return None;
         }
         let d = d.sqrt();
@@ -357,7 +353,7 @@ impl SpmT2 {
             fwhm += model::fwhm(&comp, rows, q);
         }
         let fwhm = fwhm / p as f64;
-        if !(fwhm > 0.0 && !fwhm.is_nan()) {
+        if fwhm.is_nan() || fwhm <= 0.0 {
             return Err(NotComputable::Numerical {
                 detail: "smoothness of the T² field",
             });
@@ -564,7 +560,8 @@ impl SpmT2Inference {
             permutations: self.permutations,
             exhaustive: self.exhaustive,
             seed: self.seed,
-            clusters: self.clusters.iter().map(ClusterRecord::from).collect(),
+            clusters: self.clusters.iter().map(T2ClusterRecord::from).collect(),
+            reason: None,
             warning: self.warning(),
         }
     }
@@ -595,10 +592,39 @@ pub struct SpmT2Record {
     pub exhaustive: Option<bool>,
     /// Seed of the Monte-Carlo sample.
     pub seed: Option<u64>,
-    /// The suprathreshold clusters (sign always +1).
-    pub clusters: Vec<ClusterRecord>,
+    /// The suprathreshold clusters, in order along the cycle.
+    pub clusters: Vec<T2ClusterRecord>,
+    /// Why the statistics are null (always `None` for a computed field; the field
+    /// is there so a record of a design that could not be computed has the same shape).
+    pub reason: Option<String>,
     /// A degenerate smoothness under random field theory.
     pub warning: Option<SpmWarning>,
+}
+
+/// One cluster of an [`SpmT2Record`] (the curves JSON's `{start_pct, end_pct, p,
+/// extent_pct}`; T² has no sign).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct T2ClusterRecord {
+    /// % of cycle (interpolated).
+    pub start_pct: f64,
+    /// % of cycle (interpolated).
+    pub end_pct: f64,
+    /// Cluster-level p.
+    pub p: f64,
+    /// Width, % of cycle.
+    pub extent_pct: f64,
+}
+
+impl From<&Cluster> for T2ClusterRecord {
+    fn from(c: &Cluster) -> Self {
+        let r = ClusterRecord::from(c);
+        Self {
+            start_pct: r.start_pct,
+            end_pct: r.end_pct,
+            p: r.p,
+            extent_pct: r.extent_pct,
+        }
+    }
 }
 
 #[cfg(test)]

@@ -18,8 +18,8 @@ use super::super::pointwise::Alpha;
 use super::clusters::clusters;
 use super::hotelling::{quad_form, T2Data};
 use super::permutation::{
-    binomial, max_cluster_integral, next_combination, trapezoid, PermCluster, Ran,
-    SpmPermutations, EXHAUSTIVE_LIMIT,
+    binomial, max_cluster_integral, next_combination, trapezoid, PermCluster, Ran, SpmPermutations,
+    EXHAUSTIVE_LIMIT,
 };
 
 const EPS: f64 = f64::EPSILON;
@@ -52,7 +52,11 @@ impl Weights {
         match self {
             Weights::Signs(i) => {
                 for (j, w) in row.iter_mut().enumerate() {
-                    *w = if (*i >> (n - 1 - j)) & 1 == 1 { -1.0 } else { 1.0 };
+                    *w = if (*i >> (n - 1 - j)) & 1 == 1 {
+                        -1.0
+                    } else {
+                        1.0
+                    };
                 }
                 *i += 1;
             }

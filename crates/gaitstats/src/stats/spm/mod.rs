@@ -78,7 +78,7 @@ use super::ttest::Variance;
 use model::Data;
 
 pub use ci::{ci_onesample, ci_pairedsample, ci_twosample, Band, CiDatum, CiKind, SpmCi};
-pub use hotelling::{SpmT2, SpmT2Inference, SpmT2Record, T2Design};
+pub use hotelling::{SpmT2, SpmT2Inference, SpmT2Record, T2ClusterRecord, T2Design};
 pub use permutation::{SpmPermutations, EXHAUSTIVE_LIMIT};
 pub use warning::{SpmWarning, SpmWarningKind, DEGENERATE_FWHM_FACTOR};
 

@@ -4,6 +4,10 @@
 //! field theory inference and with 10,000 Monte-Carlo permutations; and the confidence
 //! bands (two-sample and paired) on the same curves. One core.
 //!
+//! Measured (2 shared cores at a load of about 20, so upper bounds): T² + RFT 593 ms
+//! (two-sample), 526 ms (paired), 517 ms (one-sample); bands 44 ms (two-sample),
+//! 60 ms (paired); two-sample 10,000 permutations [7.7 s, 33 s, 69 s] (at nice 19).
+//!
 //! `cargo bench -p gaitstats --bench spm_hotelling`
 
 // criterion's macros define undocumented public functions.

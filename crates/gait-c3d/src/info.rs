@@ -236,19 +236,9 @@ pub fn file_info<'a>(path: &Path, file: &'a C3dFile) -> FileInfo<'a> {
         point_rate_hz: file.points.rate,
         first_frame: file.header.first_frame,
         frames: file.points.frames,
-        points: file
-            .points
-            .labels
-            .iter()
-            .map(|l| l.trim().to_owned())
-            .collect(),
+        points: names(&file.points.labels, "point"),
         analog_rate_hz: file.analogs.rate,
-        analogs: file
-            .analogs
-            .labels
-            .iter()
-            .map(|l| l.trim().to_owned())
-            .collect(),
+        analogs: names(&file.analogs.labels, "analog"),
         events,
         parameters: Parameters(&file.parameters),
         warnings: file
@@ -260,20 +250,38 @@ pub fn file_info<'a>(path: &Path, file: &'a C3dFile) -> FileInfo<'a> {
     }
 }
 
-/// Column names: the trimmed label, or `#n` (1-based position) for an unnamed one.
-fn names(labels: &[String], prefix: &str) -> Vec<String> {
-    labels
-        .iter()
-        .enumerate()
-        .map(|(i, l)| {
-            let l = l.trim();
-            if l.is_empty() {
-                format!("{prefix}{}", i + 1)
-            } else {
-                l.to_owned()
-            }
-        })
-        .collect()
+/// The names `c3d-info` shows and `c3d-export` writes for labels: the trimmed label,
+/// `<prefix><n>` (1-based position: `point7`, `analog3`) for an unnamed one, and a
+/// label met again `<label>#2`, `#3`, … in file order (Gait.c3d has `RKNE` twice:
+/// `RKNE`, then `RKNE#2`), so every export column is distinct.
+pub fn names(labels: &[String], prefix: &str) -> Vec<String> {
+    use std::collections::{HashMap, HashSet};
+    let mut out: Vec<String> = Vec::with_capacity(labels.len());
+    let mut taken: HashSet<String> = HashSet::with_capacity(labels.len());
+    let mut count: HashMap<String, usize> = HashMap::new();
+    for (i, l) in labels.iter().enumerate() {
+        let l = l.trim();
+        let base = if l.is_empty() {
+            format!("{prefix}{}", i + 1)
+        } else {
+            l.to_owned()
+        };
+        let n = count.entry(base.clone()).or_insert(0);
+        *n += 1;
+        let mut name = if *n == 1 {
+            base.clone()
+        } else {
+            format!("{base}#{n}")
+        };
+        // A label the file itself writes `RKNE#2`: count on.
+        while taken.contains(&name) {
+            *n += 1;
+            name = format!("{base}#{n}");
+        }
+        taken.insert(name.clone());
+        out.push(name);
+    }
+    out
 }
 
 /// The first stored frame's number as the file counts it (the header's first frame; a
@@ -378,4 +386,20 @@ pub fn write_analogs_csv<W: Write>(file: &C3dFile, w: W, out: &Path) -> Result<(
         source: e.into(),
     })?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::names;
+
+    #[test]
+    fn duplicate_and_unnamed_labels_get_distinct_names() {
+        let l = |v: &[&str]| v.iter().map(|s| (*s).to_owned()).collect::<Vec<_>>();
+        assert_eq!(
+            names(&l(&["RKNE", " LKNE ", "RKNE", "", "RKNE"]), "point"),
+            ["RKNE", "LKNE", "RKNE#2", "point4", "RKNE#3"]
+        );
+        // A label written with the suffix already is not taken twice.
+        assert_eq!(names(&l(&["A", "A#2", "A"]), "point"), ["A", "A#2", "A#3"]);
+    }
 }

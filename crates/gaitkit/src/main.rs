@@ -68,6 +68,8 @@ enum Command {
     Summary(cmd::summary::SummaryArgs),
     /// How sure is the model? Bands, claims' shares and drivers under the undocumented choices.
     Sensitivity(cmd::sensitivity::SensitivityArgs),
+    /// A legs, kinematics or spatiotemporal CSV as Parquet or Arrow IPC.
+    Convert(cmd::convert::ConvertArgs),
 }
 
 fn main() -> ExitCode {
@@ -93,6 +95,7 @@ fn main() -> ExitCode {
         Command::Summary(args) => cmd::summary::run(args),
         Command::Patient(args) => cmd::patient::run(args),
         Command::Sensitivity(args) => cmd::sensitivity::run(args),
+        Command::Convert(args) => cmd::convert::run(args),
     };
     match result {
         Ok(code) => code,

@@ -204,7 +204,27 @@ pub(super) fn read_data(
                 }
                 n
             }
-            _ => usize::from(header.analog_samples_per_frame),
+            Some(ar) => {
+                warn(
+                    None,
+                    format!(
+                        "ANALOG:RATE = {ar} is not a rate; the header's {} samples per frame used",
+                        header.analog_samples_per_frame
+                    ),
+                );
+                usize::from(header.analog_samples_per_frame)
+            }
+            None => {
+                warn(
+                    None,
+                    format!(
+                        "ANALOG:RATE is missing; the header's {} samples per frame used ({} Hz)",
+                        header.analog_samples_per_frame,
+                        rate * f64::from(header.analog_samples_per_frame)
+                    ),
+                );
+                usize::from(header.analog_samples_per_frame)
+            }
         }
     };
     // The rate of the samples as stored (ezc3d's too): point rate × samples per frame.
@@ -244,6 +264,20 @@ pub(super) fn read_data(
         );
         available as usize
     } else {
+        // Bytes past the declared frames: a writer pads the last block (under 512
+        // bytes, not reported); a block or more is data the frame count leaves out.
+        let used = (frames_declared as u64).saturating_mul(frame_bytes);
+        let after = (bytes.len().saturating_sub(data_start) as u64).saturating_sub(used);
+        if frame_bytes > 0 && after >= BLOCK as u64 {
+            let end = data_start as u64 + used;
+            warn(
+                Some(end as usize),
+                format!(
+                    "{after} bytes after the {frames_declared} frames declared ({frame_bytes} bytes per frame from byte {data_start}) are not read ({} more whole frames' worth)",
+                    after / frame_bytes
+                ),
+            );
+        }
         frames_declared
     };
     let r = Bytes {

@@ -5,6 +5,7 @@ pub mod args;
 pub mod c3d_export;
 pub mod c3d_info;
 pub mod cohort;
+pub mod convert;
 pub mod curves;
 pub mod import_c3d;
 pub mod input;

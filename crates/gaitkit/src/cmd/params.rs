@@ -26,7 +26,7 @@ pub struct ParamsArgs {
     /// workbook.
     #[arg(long, value_name = "FILE.csv")]
     pub out: PathBuf,
-    /// csv, or xlsx (a workbook: the about sheet, then the table).
+    /// csv, xlsx (a workbook: the about sheet, then the table) or parquet.
     #[arg(long, value_enum, default_value_t = ParamsFormat::Csv)]
     pub format: ParamsFormat,
 }
@@ -39,6 +39,8 @@ pub enum ParamsFormat {
     Csv,
     /// An Excel workbook (not to standard output).
     Xlsx,
+    /// Parquet (not to standard output): text, `Float64` and `Int64` columns.
+    Parquet,
 }
 
 pub fn run(args: &ParamsArgs) -> anyhow::Result<ExitCode> {
@@ -62,6 +64,13 @@ pub fn run(args: &ParamsArgs) -> anyhow::Result<ExitCode> {
             Format::Xlsx,
             &dest,
         )?;
+    } else if args.format == ParamsFormat::Parquet {
+        if args.out.as_os_str() == "-" {
+            anyhow::bail!("--format parquet writes a file: give --out FILE.parquet");
+        }
+        let rows =
+            crate::render::parquet::write(&gait_study::params::table_model(&table), &args.out)?;
+        eprintln!("wrote {rows} legs to {} (Parquet)", args.out.display());
     } else if args.out.as_os_str() == "-" {
         write_params(&table, std::io::stdout().lock())?;
     } else {

@@ -9,6 +9,7 @@ use std::path::Path;
 use anyhow::Context;
 use clap::ValueEnum;
 
+pub mod parquet;
 mod text;
 pub mod xlsx;
 

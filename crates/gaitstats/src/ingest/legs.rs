@@ -88,6 +88,10 @@ impl LegsTable {
 
     /// [`read`](Self::read) from a file or from bytes ([`Source`]).
     pub fn read_source(source: Source<'_>) -> Result<LegsTable> {
+        if let Some(csv) = super::columnar::csv_of(source)? {
+            let name = source.name().to_string_lossy();
+            return LegsTable::read_source(Source::bytes(&name, &csv));
+        }
         let path = source.name();
         let bytes = source.content()?;
         let mut lines = Lines::new(&bytes);

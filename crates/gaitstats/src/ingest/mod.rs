@@ -1,7 +1,9 @@
 //! Reading the inputs: the legs table ([`legs`]), the kinematics ([`kinematics`]) and
 //! the per-cycle spatiotemporal table ([`spatiotemporal`]), all through the one CSV
-//! dialect of `text` (docs/formats.md).
+//! dialect of `text` (docs/formats.md), or from Parquet / Arrow IPC ([`columnar`],
+//! detected from the file's first bytes).
 
+pub mod columnar;
 pub mod kinematics;
 pub mod legs;
 pub mod spatiotemporal;

@@ -112,6 +112,10 @@ impl SpatiotemporalTable {
 
     /// [`read`](Self::read) from a file or from bytes ([`Source`]).
     pub fn read_source(source: Source<'_>) -> Result<SpatiotemporalTable> {
+        if let Some(csv) = super::columnar::csv_of(source)? {
+            let name = source.name().to_string_lossy();
+            return SpatiotemporalTable::read_source(Source::bytes(&name, &csv));
+        }
         let path = source.name();
         let table = TextTable::read(source)?;
         let header = &table.header;

@@ -211,6 +211,9 @@ impl<'a> Blocks<'a> {
 /// Reads one file into the shards; returns the value columns present and whether the
 /// file has a `condition` column.
 pub(super) fn read_file(ctx: &FileCtx, shards: &mut [Shard]) -> Result<(Vec<Column>, bool)> {
+    if let Some(format) = crate::ingest::columnar::Columnar::of(ctx.source) {
+        return super::columnar::read_file(ctx, format, shards);
+    }
     let path = ctx.path;
     let mut blocks = Blocks::open(ctx)?;
     while !blocks.eof() && complete_prefix(blocks.buf()) == 0 {
@@ -389,6 +392,16 @@ pub(super) fn parse_block(
         }
     }
     let n: usize = outs.iter().map(Vec::len).sum();
+    add_trials(ctx, outs, shards)?;
+    match first_parse_error {
+        Some(e) => Err(e),
+        None => Ok((n, row - row0)),
+    }
+}
+
+/// Adds trials (pieces of them, in file order) to their shards, each shard on the
+/// pool; the earliest error in file order wins.
+pub(super) fn add_trials(ctx: &FileCtx, outs: Vec<Vec<TrialOut>>, shards: &mut [Shard]) -> Result<()> {
     // Each shard takes its legs' trials in file order (with their place in the file
     // order); the earliest error wins. The trials are freed on the shards' threads as
     // they are added, not on this one after them.
@@ -411,12 +424,9 @@ pub(super) fn parse_block(
     };
     let work: Vec<_> = shards.iter_mut().zip(per_shard).collect();
     let errors = shared(ctx.pool, work, |(shard, trials)| add_all(shard, trials));
-    if let Some((_, e)) = errors.into_iter().flatten().min_by_key(|(pos, _)| *pos) {
-        return Err(e);
-    }
-    match first_parse_error {
-        Some(e) => Err(e),
-        None => Ok((n, row - row0)),
+    match errors.into_iter().flatten().min_by_key(|(pos, _)| *pos) {
+        Some((_, e)) => Err(e),
+        None => Ok(()),
     }
 }
 

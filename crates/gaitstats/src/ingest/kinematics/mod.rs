@@ -10,6 +10,7 @@
 //! the running sums of the legs, whatever the size of the file.
 
 mod blocks;
+mod columnar;
 mod layout;
 mod plain_row;
 mod row;

@@ -224,7 +224,7 @@ pub(super) fn parse_piece_into(
                 let shard = shard_of(&key, shards);
                 let next = match cur.take() {
                     Some(mut done) => {
-                        out.push(finish_trial(ctx, layout, piece, &done)?);
+                        out.push(finish_trial(ctx, layout, &|i, f| written(piece, done.offsets[i], f), &done)?);
                         // Reuse the buffers.
                         done.rows.clear();
                         done.offsets.clear();
@@ -300,7 +300,7 @@ pub(super) fn parse_piece_into(
         }
     }
     if let Some(done) = cur.take() {
-        out.push(finish_trial(ctx, layout, piece, &done)?);
+        out.push(finish_trial(ctx, layout, &|i, f| written(piece, done.offsets[i], f), &done)?);
     }
     Ok(row - row0)
 }
@@ -369,16 +369,18 @@ pub(super) fn written(piece: &[u8], offset: usize, field: usize) -> String {
 }
 
 /// Validates one trial's samples and resamples every value column onto 0..100 %.
+/// `written(i, field)` is the cell `field` of sample `i` as the file holds it (for
+/// the messages).
 pub(super) fn finish_trial(
     ctx: &FileCtx,
     layout: &Layout,
-    piece: &[u8],
+    written: &dyn Fn(usize, usize) -> String,
     s: &Samples,
 ) -> Result<TrialOut> {
     let path = ctx.path;
     let key = &s.key;
     let at = |i: usize| s.cycle(i);
-    let cycle_text = |i: usize| written(piece, s.offsets[i], layout.cycle);
+    let cycle_text = |i: usize| written(i, layout.cycle);
     let mut order: Vec<usize> = (0..s.len()).collect();
     if !order.windows(2).all(|w| at(w[0]) <= at(w[1])) {
         order.sort_by(|&a, &b| at(a).total_cmp(&at(b)));
@@ -421,10 +423,10 @@ pub(super) fn finish_trial(
             path,
             s.rows[r],
             "foot_off_pct",
-            &written(piece, s.offsets[r], layout.foot_off),
+            &written(r, layout.foot_off),
             format!(
                 "foot_off_pct differs within one trial (it is {} on row {} of the trial)",
-                written(piece, s.offsets[order[0]], layout.foot_off),
+                written(order[0], layout.foot_off),
                 s.rows[order[0]]
             ),
         ));

@@ -1,0 +1,481 @@
+//! Tables in Parquet or Arrow IPC (file or stream) instead of CSV: the same columns,
+//! read by the same rules (docs/formats.md, "Parquet and Arrow IPC"). Which format a
+//! file is comes from its first bytes (`PAR1`; `ARROW1`; an IPC stream's `0xFFFFFFFF`),
+//! never from its name, so `legs.parquet`, `legs.arrow` and `legs.csv` all go to the
+//! same reader entry.
+//!
+//! Row numbers in errors are those of the same table as CSV: the header is row 1, the
+//! table's first row (of its first row group or batch) row 2. A null is an empty cell.
+//! The legs and spatiotemporal tables (a row per leg, a row per cycle: small) are read
+//! by rendering their cells as the CSV text they stand for and handing that to the CSV
+//! reader, so that every check and message is the CSV reader's; the kinematics (tens of
+//! millions of rows) have their own column-wise reader (`kinematics::columnar`).
+
+pub mod write;
+
+use std::borrow::Cow;
+use std::fs::File;
+use std::io::Read;
+use std::path::Path;
+use std::sync::Arc;
+
+use arrow_array::cast::AsArray;
+use arrow_array::types::{
+    Float32Type, Float64Type, Int16Type, Int32Type, Int64Type, Int8Type, UInt16Type, UInt32Type,
+    UInt64Type, UInt8Type,
+};
+use arrow_array::{Array, ArrayRef, RecordBatch};
+use arrow_schema::{DataType, SchemaRef};
+use chrono::NaiveDate;
+use parquet::arrow::arrow_reader::{ArrowReaderMetadata, ParquetRecordBatchReaderBuilder};
+use rayon::prelude::*;
+
+use super::Source;
+use crate::error::{Error, Result};
+
+/// Rows per decoded batch.
+const BATCH_ROWS: usize = 64 * 1024;
+
+/// A columnar file format, as its first bytes say.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Columnar {
+    /// Apache Parquet (`PAR1`).
+    Parquet,
+    /// The Arrow IPC file format (`ARROW1`, also called Feather v2).
+    ArrowFile,
+    /// The Arrow IPC stream format (a continuation marker `0xFFFFFFFF` first).
+    ArrowStream,
+}
+
+impl Columnar {
+    /// The format of a file starting with `head`; `None`: not a columnar file (text).
+    pub fn sniff(head: &[u8]) -> Option<Columnar> {
+        if head.starts_with(b"PAR1") {
+            Some(Columnar::Parquet)
+        } else if head.starts_with(b"ARROW1") {
+            Some(Columnar::ArrowFile)
+        } else if head.starts_with(&[0xff, 0xff, 0xff, 0xff]) {
+            Some(Columnar::ArrowStream)
+        } else {
+            None
+        }
+    }
+
+    /// The format's name in messages.
+    pub fn name(self) -> &'static str {
+        match self {
+            Columnar::Parquet => "Parquet",
+            Columnar::ArrowFile => "Arrow IPC file",
+            Columnar::ArrowStream => "Arrow IPC stream",
+        }
+    }
+
+    /// The format of a source: its first eight bytes (a file that cannot be opened is
+    /// left to the text reader, which reports it).
+    pub fn of(source: Source<'_>) -> Option<Columnar> {
+        match source {
+            Source::Bytes { bytes, .. } => Columnar::sniff(bytes),
+            Source::Path(p) => {
+                let mut head = [0u8; 8];
+                let mut f = File::open(p).ok()?;
+                let mut n = 0;
+                while n < head.len() {
+                    match f.read(&mut head[n..]) {
+                        Ok(0) => break,
+                        Ok(k) => n += k,
+                        Err(_) => return None,
+                    }
+                }
+                Columnar::sniff(&head[..n])
+            }
+        }
+    }
+}
+
+/// A columnar read error, naming the file.
+pub(crate) fn unreadable(path: &Path, format: Columnar, e: impl std::fmt::Display) -> Error {
+    Error::file(path, format!("not a readable {} file: {e}", format.name()))
+}
+
+/// The input of a Parquet reader: a file, or bytes given in memory.
+enum Input {
+    File(File),
+    Bytes(bytes::Bytes),
+}
+
+/// A columnar table opened: its schema, and its batches a window at a time.
+pub(crate) struct Batches {
+    path: std::path::PathBuf,
+    format: Columnar,
+    schema: SchemaRef,
+    kind: Kind,
+}
+
+enum Kind {
+    Parquet {
+        input: Input,
+        meta: ArrowReaderMetadata,
+        next_group: usize,
+    },
+    Ipc(Box<dyn Iterator<Item = std::result::Result<RecordBatch, arrow_schema::ArrowError>> + Send>),
+}
+
+impl Batches {
+    /// Opens `source` as `format`.
+    pub(crate) fn open(source: Source<'_>, format: Columnar) -> Result<Batches> {
+        let path = source.name();
+        let bad = |e: &dyn std::fmt::Display| unreadable(path, format, e);
+        let input = match source {
+            Source::Path(p) => Input::File(File::open(p).map_err(|e| Error::Io {
+                path: p.to_path_buf(),
+                source: e,
+            })?),
+            Source::Bytes { bytes, .. } => Input::Bytes(bytes::Bytes::copy_from_slice(bytes)),
+        };
+        let (schema, kind) = match format {
+            Columnar::Parquet => {
+                let meta = match &input {
+                    Input::File(f) => ArrowReaderMetadata::load(f, Default::default()),
+                    Input::Bytes(b) => ArrowReaderMetadata::load(b, Default::default()),
+                }
+                .map_err(|e| bad(&e))?;
+                (
+                    meta.schema().clone(),
+                    Kind::Parquet {
+                        input,
+                        meta,
+                        next_group: 0,
+                    },
+                )
+            }
+            Columnar::ArrowFile | Columnar::ArrowStream => {
+                let reader: Box<dyn SeekRead> = match input {
+                    Input::File(f) => Box::new(std::io::BufReader::with_capacity(1 << 20, f)),
+                    Input::Bytes(b) => Box::new(std::io::Cursor::new(b)),
+                };
+                if format == Columnar::ArrowFile {
+                    let r = arrow_ipc::reader::FileReader::try_new(reader, None)
+                        .map_err(|e| bad(&e))?;
+                    (r.schema(), Kind::Ipc(Box::new(r)))
+                } else {
+                    let r = arrow_ipc::reader::StreamReader::try_new(reader, None)
+                        .map_err(|e| bad(&e))?;
+                    (r.schema(), Kind::Ipc(Box::new(r)))
+                }
+            }
+        };
+        Ok(Batches {
+            path: path.to_path_buf(),
+            format,
+            schema,
+            kind,
+        })
+    }
+
+    /// The table's schema.
+    pub(crate) fn schema(&self) -> &SchemaRef {
+        &self.schema
+    }
+
+    /// The next batches in table order, about `units` row groups (decoded in parallel on
+    /// `pool`) or IPC batches; empty at the end.
+    pub(crate) fn next_window(
+        &mut self,
+        units: usize,
+        pool: Option<&rayon::ThreadPool>,
+    ) -> Result<Vec<RecordBatch>> {
+        let path = self.path.clone();
+        let file_path = self.path.clone();
+        let format = self.format;
+        let bad = move |e: &dyn std::fmt::Display| unreadable(&path, format, e);
+        match &mut self.kind {
+            Kind::Parquet {
+                input,
+                meta,
+                next_group,
+            } => {
+                let total = meta.metadata().num_row_groups();
+                let groups: Vec<usize> = (*next_group..total.min(*next_group + units.max(1))).collect();
+                *next_group += groups.len();
+                let input = &*input;
+                let meta = &*meta;
+                let decode = |g: usize| -> Result<Vec<RecordBatch>> {
+                    let builder = match input {
+                        // A file of its own per row group: handles cloned from one
+                        // share its position, which the threads' seeks would race on.
+                        Input::File(_) => ParquetRecordBatchReaderBuilder::new_with_metadata(
+                            File::open(&file_path).map_err(|e| bad(&e))?,
+                            meta.clone(),
+                        )
+                        .with_row_groups(vec![g])
+                        .with_batch_size(BATCH_ROWS)
+                        .build(),
+                        Input::Bytes(b) => ParquetRecordBatchReaderBuilder::new_with_metadata(
+                            b.clone(),
+                            meta.clone(),
+                        )
+                        .with_row_groups(vec![g])
+                        .with_batch_size(BATCH_ROWS)
+                        .build(),
+                    }
+                    .map_err(|e| bad(&e))?;
+                    builder
+                        .map(|b| b.map_err(|e| bad(&e)))
+                        .collect::<Result<Vec<_>>>()
+                };
+                let decoded: Vec<Result<Vec<RecordBatch>>> = match pool {
+                    Some(pool) if groups.len() > 1 => pool.install(|| {
+                        groups.par_iter().with_max_len(1).map(|&g| decode(g)).collect()
+                    }),
+                    _ => groups.iter().map(|&g| decode(g)).collect(),
+                };
+                let mut out = Vec::new();
+                for d in decoded {
+                    out.extend(d?);
+                }
+                Ok(out)
+            }
+            Kind::Ipc(reader) => {
+                let mut out = Vec::new();
+                for b in reader.by_ref().take(units.max(1)) {
+                    out.push(b.map_err(|e| bad(&e))?);
+                }
+                Ok(out)
+            }
+        }
+    }
+}
+
+/// `Read + Seek` for the IPC file reader.
+trait SeekRead: Read + std::io::Seek + Send {}
+impl<T: Read + std::io::Seek + Send> SeekRead for T {}
+
+/// The header of a columnar table: its field names trimmed; an empty or duplicated
+/// name is the CSV reader's error.
+pub(crate) fn header(path: &Path, schema: &SchemaRef) -> Result<Vec<String>> {
+    let mut names: Vec<String> = Vec::with_capacity(schema.fields().len());
+    for (i, f) in schema.fields().iter().enumerate() {
+        let name = f.name().trim().to_owned();
+        if name.is_empty() {
+            return Err(Error::Input {
+                path: path.to_path_buf(),
+                row: Some(1),
+                column: Some(format!("#{}", i + 1)),
+                value: Some(String::new()),
+                reason: "empty column name in the header".into(),
+            });
+        }
+        if names.contains(&name) {
+            return Err(Error::Input {
+                path: path.to_path_buf(),
+                row: Some(1),
+                column: Some(name.clone()),
+                value: Some(name),
+                reason: "the column appears twice in the header".into(),
+            });
+        }
+        names.push(name);
+    }
+    if names.is_empty() {
+        return Err(Error::file(path, "the file is empty (no header row)"));
+    }
+    Ok(names)
+}
+
+/// A column whose type cannot stand for a CSV cell.
+pub(crate) fn unsupported(path: &Path, column: &str, t: &DataType, expected: &str) -> Error {
+    Error::Input {
+        path: path.to_path_buf(),
+        row: Some(1),
+        column: Some(column.to_owned()),
+        value: Some(t.to_string()),
+        reason: format!("unsupported column type: expected {expected}"),
+    }
+}
+
+/// The date of Arrow's `Date32` (days since 1970-01-01).
+pub(crate) fn date32(days: i32) -> Option<NaiveDate> {
+    NaiveDate::from_num_days_from_ce_opt(days.checked_add(719_163)?)
+}
+
+/// The text a cell stands for, as the CSV holds it: strings as they are, numbers in
+/// Rust's shortest round-trip form (read back to the same bits), booleans `true` /
+/// `false`, dates ISO `YYYY-MM-DD`; `None` for a null. Any other type is an error
+/// (checked once per column by [`check_cell_type`]).
+pub(crate) fn cell_text(array: &dyn Array, row: usize) -> Option<Cow<'_, str>> {
+    if array.is_null(row) {
+        return None;
+    }
+    macro_rules! prim {
+        ($t:ty) => {
+            array.as_primitive_opt::<$t>().map(|a| Cow::Owned(a.value(row).to_string()))
+        };
+    }
+    let text = match array.data_type() {
+        DataType::Utf8 => Some(Cow::Borrowed(array.as_string::<i32>().value(row))),
+        DataType::LargeUtf8 => Some(Cow::Borrowed(array.as_string::<i64>().value(row))),
+        DataType::Utf8View => Some(Cow::Borrowed(array.as_string_view().value(row))),
+        DataType::Boolean => Some(Cow::Borrowed(if array.as_boolean().value(row) {
+            "true"
+        } else {
+            "false"
+        })),
+        DataType::Float64 => prim!(Float64Type),
+        DataType::Float32 => array
+            .as_primitive_opt::<Float32Type>()
+            .map(|a| Cow::Owned(f64::from(a.value(row)).to_string())),
+        DataType::Int8 => prim!(Int8Type),
+        DataType::Int16 => prim!(Int16Type),
+        DataType::Int32 => prim!(Int32Type),
+        DataType::Int64 => prim!(Int64Type),
+        DataType::UInt8 => prim!(UInt8Type),
+        DataType::UInt16 => prim!(UInt16Type),
+        DataType::UInt32 => prim!(UInt32Type),
+        DataType::UInt64 => prim!(UInt64Type),
+        DataType::Date32 => array
+            .as_primitive_opt::<arrow_array::types::Date32Type>()
+            .map(|a| {
+                Cow::Owned(date32(a.value(row)).map_or_else(|| a.value(row).to_string(), |d| d.to_string()))
+            }),
+        DataType::Date64 => array
+            .as_primitive_opt::<arrow_array::types::Date64Type>()
+            .map(|a| {
+                let days = a.value(row).div_euclid(86_400_000);
+                Cow::Owned(
+                    i32::try_from(days)
+                        .ok()
+                        .and_then(date32)
+                        .map_or_else(|| a.value(row).to_string(), |d| d.to_string()),
+                )
+            }),
+        // Dictionaries are made plain first ([`plain`]).
+        _ => None,
+    };
+    text
+}
+
+/// Error unless a column's type is one [`cell_text`] renders: text, a number, a
+/// boolean, a date, or a dictionary of one of them.
+pub(crate) fn check_cell_type(path: &Path, column: &str, t: &DataType) -> Result<()> {
+    let ok = |t: &DataType| {
+        matches!(
+            t,
+            DataType::Utf8
+                | DataType::LargeUtf8
+                | DataType::Utf8View
+                | DataType::Boolean
+                | DataType::Float64
+                | DataType::Float32
+                | DataType::Int8
+                | DataType::Int16
+                | DataType::Int32
+                | DataType::Int64
+                | DataType::UInt8
+                | DataType::UInt16
+                | DataType::UInt32
+                | DataType::UInt64
+                | DataType::Date32
+                | DataType::Date64
+        )
+    };
+    let fine = match t {
+        DataType::Dictionary(_, v) => ok(v),
+        t => ok(t),
+    };
+    if fine {
+        Ok(())
+    } else {
+        Err(unsupported(
+            path,
+            column,
+            t,
+            "text, a number, a boolean or a date (or a dictionary of one)",
+        ))
+    }
+}
+
+/// A whole small table (legs, spatiotemporal) as the CSV text it stands for: the
+/// header, then one line per row, each cell [`cell_text`] (quoted when it holds `,` or
+/// `"`). A text cell with a line break cannot be a CSV cell: an error naming it.
+pub(crate) fn as_csv(source: Source<'_>, format: Columnar) -> Result<Vec<u8>> {
+    let path = source.name();
+    let mut batches = Batches::open(source, format)?;
+    let schema = batches.schema().clone();
+    let header = header(path, &schema)?;
+    for (name, f) in header.iter().zip(schema.fields()) {
+        check_cell_type(path, name, f.data_type())?;
+    }
+    let mut out = Vec::new();
+    push_line(&mut out, header.iter().map(|h| Some(Cow::Borrowed(h.as_str()))));
+    let mut row = 2usize;
+    loop {
+        let window = batches.next_window(1, None)?;
+        if window.is_empty() {
+            break;
+        }
+        for batch in window {
+            let columns: Vec<ArrayRef> = batch
+                .columns()
+                .iter()
+                .map(|c| plain(path, format, c))
+                .collect::<Result<_>>()?;
+            for r in 0..batch.num_rows() {
+                let cells: Vec<Option<Cow<str>>> =
+                    columns.iter().map(|c| cell_text(c.as_ref(), r)).collect();
+                for (name, cell) in header.iter().zip(&cells) {
+                    if let Some(c) = cell {
+                        if c.contains(['\n', '\r']) {
+                            return Err(Error::cell(
+                                path,
+                                row,
+                                name,
+                                &crate::ingest::text::shown(c.as_bytes()),
+                                "a line break inside a text cell (a table cell holds one line)",
+                            ));
+                        }
+                    }
+                }
+                push_line(&mut out, cells.into_iter());
+                row += 1;
+            }
+        }
+    }
+    Ok(out)
+}
+
+fn push_line<'a>(out: &mut Vec<u8>, cells: impl Iterator<Item = Option<Cow<'a, str>>>) {
+    for (i, c) in cells.enumerate() {
+        if i > 0 {
+            out.push(b',');
+        }
+        if let Some(c) = c {
+            if c.contains([',', '"']) {
+                out.push(b'"');
+                out.extend_from_slice(c.replace('"', "\"\"").as_bytes());
+                out.push(b'"');
+            } else {
+                out.extend_from_slice(c.as_bytes());
+            }
+        }
+    }
+    out.push(b'\n');
+}
+
+/// The CSV text of a columnar source for the small tables' readers: `None` when the
+/// source is text (then the CSV reader reads it as it is).
+pub(crate) fn csv_of(source: Source<'_>) -> Result<Option<Vec<u8>>> {
+    match Columnar::of(source) {
+        Some(format) => as_csv(source, format).map(Some),
+        None => Ok(None),
+    }
+}
+
+/// A dictionary-encoded column as the plain column it stands for (others as they
+/// are).
+pub(crate) fn plain(path: &Path, format: Columnar, column: &ArrayRef) -> Result<ArrayRef> {
+    match column.as_any_dictionary_opt() {
+        Some(d) => arrow_select::take::take(d.values().as_ref(), d.keys(), None)
+            .map_err(|e| unreadable(path, format, e)),
+        None => Ok(Arc::clone(column)),
+    }
+}

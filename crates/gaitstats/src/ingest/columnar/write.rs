@@ -1,0 +1,469 @@
+//! Writing tables as Parquet or Arrow IPC: `gaitkit convert` (a legs, kinematics or
+//! spatiotemporal CSV, checked by its reader first, then written with typed columns)
+//! and any typed table (`gaitkit params --format parquet`).
+//!
+//! Types (docs/formats.md): dates `Date32`, booleans `Boolean`, numbers `Float64` (the
+//! value the CSV reader parses, so a table read back gives the same bits), frame
+//! numbers `Int64`, the rest text (`Utf8`) as written (trimmed); an empty cell is a
+//! null. In Parquet the kinematics' key columns are dictionary-encoded (a few distinct
+//! values in millions of rows), the numbers plain; pages are compressed with Snappy.
+
+use std::fs::File;
+use std::path::Path;
+use std::sync::Arc;
+
+use arrow_array::builder::{
+    BooleanBuilder, Date32Builder, Float64Builder, Int64Builder, StringBuilder,
+    StringDictionaryBuilder,
+};
+use arrow_array::types::Int32Type;
+use arrow_array::{ArrayRef, RecordBatch};
+use arrow_schema::{DataType, Field, Schema, SchemaRef};
+use parquet::arrow::ArrowWriter;
+use parquet::basic::Compression;
+use parquet::file::properties::WriterProperties;
+use parquet::schema::types::ColumnPath;
+
+use super::Columnar;
+use crate::error::{Error, Result};
+use crate::ingest::text::{parse_f64, Lines};
+use crate::ingest::{parse_header, read_all, Source};
+use crate::leg::{parse_bool, parse_date};
+use crate::variable::Column;
+use crate::{Kinematics, LegsTable, ReadOptions, SpatiotemporalTable};
+
+/// Rows per Parquet row group (and per written batch).
+pub const ROW_GROUP_ROWS: usize = 128 * 1024;
+
+/// Which table a CSV is, from its header.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TableKind {
+    /// The legs table (`diagnosis` but no `cycle_pct`).
+    Legs,
+    /// The kinematics (`cycle_pct`).
+    Kinematics,
+    /// The per-cycle spatiotemporal table (`start_frame`).
+    Spatiotemporal,
+}
+
+impl TableKind {
+    /// The table of a header: `cycle_pct` → kinematics, `start_frame` →
+    /// spatiotemporal, `diagnosis` → legs.
+    pub fn of(header: &[String]) -> Option<TableKind> {
+        let has = |c: &str| header.iter().any(|h| h == c);
+        if has("cycle_pct") {
+            Some(TableKind::Kinematics)
+        } else if has("start_frame") {
+            Some(TableKind::Spatiotemporal)
+        } else if has("diagnosis") {
+            Some(TableKind::Legs)
+        } else {
+            None
+        }
+    }
+
+    /// Its name in messages.
+    pub fn name(self) -> &'static str {
+        match self {
+            TableKind::Legs => "legs",
+            TableKind::Kinematics => "kinematics",
+            TableKind::Spatiotemporal => "spatiotemporal",
+        }
+    }
+}
+
+/// What [`convert`] wrote.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Converted {
+    /// The table.
+    pub kind: TableKind,
+    /// Data rows written.
+    pub rows: usize,
+    /// The columns, with the type each was written as.
+    pub columns: Vec<(String, String)>,
+}
+
+/// The type a column of a table is written as.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ColumnType {
+    /// Text (`Utf8`).
+    Text,
+    /// Text, dictionary-encoded (Parquet only; Arrow IPC files take it as text).
+    Key,
+    /// `Float64`.
+    Number,
+    /// `Int64`.
+    Integer,
+    /// `Boolean` (`true/false`, `1/0`, `yes/no`).
+    Boolean,
+    /// `Date32` (ISO dates).
+    Date,
+}
+
+impl ColumnType {
+    fn arrow(self, format: Columnar) -> DataType {
+        match self {
+            ColumnType::Text => DataType::Utf8,
+            ColumnType::Key if format == Columnar::Parquet => {
+                DataType::Dictionary(Box::new(DataType::Int32), Box::new(DataType::Utf8))
+            }
+            ColumnType::Key => DataType::Utf8,
+            ColumnType::Number => DataType::Float64,
+            ColumnType::Integer => DataType::Int64,
+            ColumnType::Boolean => DataType::Boolean,
+            ColumnType::Date => DataType::Date32,
+        }
+    }
+
+    /// Whether a (trimmed, non-empty) cell converts.
+    fn takes(self, cell: &str) -> bool {
+        match self {
+            ColumnType::Text | ColumnType::Key => true,
+            ColumnType::Number => parse_f64(cell.as_bytes()).is_some(),
+            ColumnType::Integer => cell.parse::<i64>().is_ok(),
+            ColumnType::Boolean => parse_bool(cell).is_some(),
+            ColumnType::Date => parse_date(cell).is_some(),
+        }
+    }
+}
+
+/// The type a column of `kind` is written as (a column the table does not define:
+/// text).
+pub fn column_type(kind: TableKind, name: &str) -> ColumnType {
+    use ColumnType::*;
+    match (kind, name) {
+        (_, "visit_date" | "last_botox_date" | "last_casting_date") => Date,
+        (TableKind::Kinematics, "patient_id" | "side" | "trial" | "condition") => Key,
+        (TableKind::Kinematics, "cycle_pct" | "foot_off_pct") => Number,
+        (TableKind::Kinematics, n) if Column::EVERY.iter().any(|c| c.name() == n) => Number,
+        (
+            TableKind::Legs,
+            "involved" | "full_gait_analysis" | "independent_walker" | "mg_terminal_swing"
+            | "previous_surgery",
+        ) => Boolean,
+        (TableKind::Legs, "age_years" | "body_mass_kg") => Number,
+        (TableKind::Spatiotemporal, "start_frame" | "end_frame") => Integer,
+        (TableKind::Spatiotemporal, n)
+            if gait_core::spatiotemporal::PARAMETER_COLUMNS.contains(&n) =>
+        {
+            Number
+        }
+        _ => Text,
+    }
+}
+
+/// One column's builder.
+enum Builder {
+    Text(StringBuilder),
+    Key(StringDictionaryBuilder<Int32Type>),
+    Number(Float64Builder),
+    Integer(Int64Builder),
+    Boolean(BooleanBuilder),
+    Date(Date32Builder),
+}
+
+impl Builder {
+    fn new(t: ColumnType, format: Columnar) -> Builder {
+        match t {
+            ColumnType::Key if format == Columnar::Parquet => {
+                Builder::Key(StringDictionaryBuilder::new())
+            }
+            ColumnType::Text | ColumnType::Key => Builder::Text(StringBuilder::new()),
+            ColumnType::Number => Builder::Number(Float64Builder::new()),
+            ColumnType::Integer => Builder::Integer(Int64Builder::new()),
+            ColumnType::Boolean => Builder::Boolean(BooleanBuilder::new()),
+            ColumnType::Date => Builder::Date(Date32Builder::new()),
+        }
+    }
+
+    /// Appends a cell (trimmed; `None` = empty); `false` if it does not convert.
+    fn push(&mut self, cell: Option<&str>) -> bool {
+        let Some(c) = cell else {
+            match self {
+                Builder::Text(b) => b.append_null(),
+                Builder::Key(b) => b.append_null(),
+                Builder::Number(b) => b.append_null(),
+                Builder::Integer(b) => b.append_null(),
+                Builder::Boolean(b) => b.append_null(),
+                Builder::Date(b) => b.append_null(),
+            }
+            return true;
+        };
+        match self {
+            Builder::Text(b) => b.append_value(c),
+            Builder::Key(b) => {
+                b.append_value(c);
+            }
+            Builder::Number(b) => match parse_f64(c.as_bytes()) {
+                Some(x) => b.append_value(x),
+                None => return false,
+            },
+            Builder::Integer(b) => match c.parse::<i64>() {
+                Ok(x) => b.append_value(x),
+                Err(_) => return false,
+            },
+            Builder::Boolean(b) => match parse_bool(c) {
+                Some(x) => b.append_value(x),
+                None => return false,
+            },
+            Builder::Date(b) => match parse_date(c) {
+                Some(d) => b.append_value(days(d)),
+                None => return false,
+            },
+        }
+        true
+    }
+
+    fn finish(&mut self) -> ArrayRef {
+        match self {
+            Builder::Text(b) => Arc::new(b.finish()),
+            Builder::Key(b) => Arc::new(b.finish()),
+            Builder::Number(b) => Arc::new(b.finish()),
+            Builder::Integer(b) => Arc::new(b.finish()),
+            Builder::Boolean(b) => Arc::new(b.finish()),
+            Builder::Date(b) => Arc::new(b.finish()),
+        }
+    }
+}
+
+/// Days since 1970-01-01 (Arrow's `Date32`).
+fn days(d: chrono::NaiveDate) -> i32 {
+    d.signed_duration_since(chrono::NaiveDate::from_ymd_opt(1970, 1, 1).expect("epoch"))
+        .num_days() as i32
+}
+
+/// A Parquet or Arrow IPC file being written.
+enum Sink {
+    Parquet(ArrowWriter<File>),
+    Ipc(arrow_ipc::writer::FileWriter<File>),
+}
+
+impl Sink {
+    fn create(path: &Path, schema: &SchemaRef, format: Columnar) -> Result<Sink> {
+        let file = File::create(path).map_err(|source| Error::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        let bad = |e: &dyn std::fmt::Display| Error::file(path, format!("cannot write: {e}"));
+        match format {
+            Columnar::Parquet => {
+                let mut props = WriterProperties::builder()
+                    .set_compression(Compression::SNAPPY)
+                    .set_max_row_group_row_count(Some(ROW_GROUP_ROWS));
+                // Numbers plain (a dictionary of millions of distinct doubles only
+                // costs time); the keys and texts dictionary-encoded.
+                for f in schema.fields() {
+                    if matches!(f.data_type(), DataType::Float64 | DataType::Int64) {
+                        props = props
+                            .set_column_dictionary_enabled(ColumnPath::from(f.name().as_str()), false);
+                    }
+                }
+                ArrowWriter::try_new(file, Arc::clone(schema), Some(props.build()))
+                    .map(Sink::Parquet)
+                    .map_err(|e| bad(&e))
+            }
+            Columnar::ArrowFile | Columnar::ArrowStream => {
+                arrow_ipc::writer::FileWriter::try_new(file, schema)
+                    .map(Sink::Ipc)
+                    .map_err(|e| bad(&e))
+            }
+        }
+    }
+
+    fn write(&mut self, path: &Path, batch: &RecordBatch) -> Result<()> {
+        let bad = |e: &dyn std::fmt::Display| Error::file(path, format!("cannot write: {e}"));
+        match self {
+            Sink::Parquet(w) => w.write(batch).map_err(|e| bad(&e)),
+            Sink::Ipc(w) => w.write(batch).map_err(|e| bad(&e)),
+        }
+    }
+
+    fn close(self, path: &Path) -> Result<()> {
+        let bad = |e: &dyn std::fmt::Display| Error::file(path, format!("cannot write: {e}"));
+        match self {
+            Sink::Parquet(w) => w.close().map(|_| ()).map_err(|e| bad(&e)),
+            Sink::Ipc(mut w) => w.finish().map_err(|e| bad(&e)),
+        }
+    }
+}
+
+/// Rows written a batch at a time.
+struct TableWriter {
+    path: std::path::PathBuf,
+    header: Vec<String>,
+    schema: SchemaRef,
+    builders: Vec<Builder>,
+    pending: usize,
+    rows: usize,
+    sink: Sink,
+}
+
+impl TableWriter {
+    fn create(path: &Path, header: &[String], types: &[ColumnType], format: Columnar) -> Result<Self> {
+        let schema: SchemaRef = Arc::new(Schema::new(
+            header
+                .iter()
+                .zip(types)
+                .map(|(h, t)| Field::new(h, t.arrow(format), true))
+                .collect::<Vec<_>>(),
+        ));
+        Ok(TableWriter {
+            path: path.to_path_buf(),
+            header: header.to_vec(),
+            sink: Sink::create(path, &schema, format)?,
+            schema,
+            builders: types.iter().map(|t| Builder::new(*t, format)).collect(),
+            pending: 0,
+            rows: 0,
+        })
+    }
+
+    /// Appends a row (`row`: its spreadsheet row in the input, for an error).
+    fn push(&mut self, input: &Path, row: usize, cells: &[Option<&str>]) -> Result<()> {
+        for ((b, cell), name) in self.builders.iter_mut().zip(cells).zip(&self.header) {
+            if !b.push(*cell) {
+                return Err(Error::cell(
+                    input,
+                    row,
+                    name,
+                    cell.unwrap_or(""),
+                    "does not convert to the column's type",
+                ));
+            }
+        }
+        self.pending += 1;
+        self.rows += 1;
+        if self.pending == ROW_GROUP_ROWS {
+            self.flush()?;
+        }
+        Ok(())
+    }
+
+    fn flush(&mut self) -> Result<()> {
+        if self.pending == 0 {
+            return Ok(());
+        }
+        let columns: Vec<ArrayRef> = self.builders.iter_mut().map(Builder::finish).collect();
+        let batch = RecordBatch::try_new(Arc::clone(&self.schema), columns)
+            .map_err(|e| Error::file(&self.path, format!("cannot write: {e}")))?;
+        self.pending = 0;
+        self.sink.write(&self.path, &batch)
+    }
+
+    fn close(mut self) -> Result<usize> {
+        self.flush()?;
+        let rows = self.rows;
+        self.sink.close(&self.path)?;
+        Ok(rows)
+    }
+}
+
+/// Converts a legs, kinematics or spatiotemporal CSV (which, from its header) into a
+/// Parquet or Arrow IPC file: the table is first read by its reader (so a table that
+/// would not be read is not converted, with the same error), then its rows written
+/// with typed columns ([`column_type`]; a column of the legs or spatiotemporal table
+/// whose cells do not all convert is written as text).
+pub fn convert(input: &Path, out: &Path, format: Columnar) -> Result<Converted> {
+    if let Some(f) = Columnar::of(Source::Path(input)) {
+        return Err(Error::file(
+            input,
+            format!("already a {} file: convert reads CSV tables", f.name()),
+        ));
+    }
+    let bytes = read_all(input)?;
+    let mut lines = Lines::new(&bytes);
+    let header = parse_header(input, lines.next())?;
+    let kind = TableKind::of(&header).ok_or_else(|| Error::Input {
+        path: input.to_path_buf(),
+        row: Some(1),
+        column: None,
+        value: None,
+        reason: format!(
+            "not a legs, kinematics or spatiotemporal table (no `diagnosis`, `cycle_pct` or `start_frame` column; the header has: {})",
+            header.join(", ")
+        ),
+    })?;
+    match kind {
+        TableKind::Legs => drop(LegsTable::read(input)?),
+        TableKind::Spatiotemporal => drop(SpatiotemporalTable::read(input)?),
+        TableKind::Kinematics => drop(Kinematics::read_with(
+            &[input.to_path_buf()],
+            &ReadOptions::default().without_trial_sd(),
+        )?),
+    }
+    let mut types: Vec<ColumnType> = header.iter().map(|h| column_type(kind, h)).collect();
+    if kind != TableKind::Kinematics {
+        // Small tables: a column whose every cell converts keeps its type, else text.
+        crate::ingest::for_each_record(input, &header, Lines::new(&bytes).skip(1), |_, cells| {
+            for (t, c) in types.iter_mut().zip(cells) {
+                if let Some(c) = c {
+                    if !t.takes(c) {
+                        *t = ColumnType::Text;
+                    }
+                }
+            }
+            Ok(())
+        })?;
+    }
+    let mut writer = TableWriter::create(out, &header, &types, format)?;
+    crate::ingest::for_each_record(input, &header, lines, |row, cells| {
+        writer.push(input, row, cells)
+    })?;
+    let rows = writer.close()?;
+    Ok(Converted {
+        kind,
+        rows,
+        columns: header
+            .iter()
+            .zip(&types)
+            .map(|(h, t)| (h.clone(), t.arrow(format).to_string()))
+            .collect(),
+    })
+}
+
+/// A column of a typed table ([`write_table`]).
+#[derive(Debug, Clone, PartialEq)]
+pub enum ColumnData {
+    /// Text (`None`: empty).
+    Text(Vec<Option<String>>),
+    /// Numbers (`None`: missing).
+    Number(Vec<Option<f64>>),
+    /// Counts.
+    Integer(Vec<Option<i64>>),
+}
+
+/// Writes a typed table (named columns of equal length) as Parquet or Arrow IPC.
+pub fn write_table(out: &Path, format: Columnar, columns: &[(String, ColumnData)]) -> Result<usize> {
+    let header: Vec<String> = columns.iter().map(|(n, _)| n.clone()).collect();
+    let types: Vec<ColumnType> = columns
+        .iter()
+        .map(|(_, c)| match c {
+            ColumnData::Text(_) => ColumnType::Text,
+            ColumnData::Number(_) => ColumnType::Number,
+            ColumnData::Integer(_) => ColumnType::Integer,
+        })
+        .collect();
+    let schema: SchemaRef = Arc::new(Schema::new(
+        header
+            .iter()
+            .zip(&types)
+            .map(|(h, t)| Field::new(h, t.arrow(format), true))
+            .collect::<Vec<_>>(),
+    ));
+    let arrays: Vec<ArrayRef> = columns
+        .iter()
+        .map(|(_, c)| -> ArrayRef {
+            match c {
+                ColumnData::Text(v) => Arc::new(arrow_array::StringArray::from(v.clone())),
+                ColumnData::Number(v) => Arc::new(arrow_array::Float64Array::from(v.clone())),
+                ColumnData::Integer(v) => Arc::new(arrow_array::Int64Array::from(v.clone())),
+            }
+        })
+        .collect();
+    let batch = RecordBatch::try_new(Arc::clone(&schema), arrays)
+        .map_err(|e| Error::file(out, format!("cannot write: {e}")))?;
+    let mut sink = Sink::create(out, &schema, format)?;
+    sink.write(out, &batch)?;
+    sink.close(out)?;
+    Ok(batch.num_rows())
+}

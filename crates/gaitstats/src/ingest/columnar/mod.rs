@@ -33,8 +33,10 @@ use rayon::prelude::*;
 use super::Source;
 use crate::error::{Error, Result};
 
-/// Rows per decoded batch.
-const BATCH_ROWS: usize = 64 * 1024;
+/// Rows per decoded batch: a column's buffer (64 KiB of doubles) stays among the
+/// allocator's reused pages, where 64 Ki rows (512 KiB) had every batch's buffers
+/// faulted in afresh (two thirds of the time, `perf`).
+const BATCH_ROWS: usize = 8 * 1024;
 
 /// A columnar file format, as its first bytes say.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -6,7 +6,8 @@
 //! value the CSV reader parses, so a table read back gives the same bits), frame
 //! numbers `Int64`, the rest text (`Utf8`) as written (trimmed); an empty cell is a
 //! null. In Parquet the kinematics' key columns are dictionary-encoded (a few distinct
-//! values in millions of rows), the numbers plain; pages are compressed with Snappy.
+//! values in millions of rows), the numbers plain; the keys' and texts' pages are
+//! compressed with Snappy, the numbers' stored plain and uncompressed (read fastest).
 
 use std::fs::File;
 use std::path::Path;
@@ -33,7 +34,7 @@ use crate::variable::Column;
 use crate::{Kinematics, LegsTable, ReadOptions, SpatiotemporalTable};
 
 /// Rows per Parquet row group (and per written batch).
-pub const ROW_GROUP_ROWS: usize = 128 * 1024;
+pub const ROW_GROUP_ROWS: usize = 64 * 1024;
 
 /// Which table a CSV is, from its header.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -254,8 +255,12 @@ impl Sink {
                 // costs time); the keys and texts dictionary-encoded.
                 for f in schema.fields() {
                     if matches!(f.data_type(), DataType::Float64 | DataType::Int64) {
+                        let column = ColumnPath::from(f.name().as_str());
+                        // Uncompressed: Snappy saves 45 % of the kinematics' doubles
+                        // but its decompression was most of the read.
                         props = props
-                            .set_column_dictionary_enabled(ColumnPath::from(f.name().as_str()), false);
+                            .set_column_dictionary_enabled(column.clone(), false)
+                            .set_column_compression(column, Compression::UNCOMPRESSED);
                     }
                 }
                 ArrowWriter::try_new(file, Arc::clone(schema), Some(props.build()))

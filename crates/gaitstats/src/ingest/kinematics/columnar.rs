@@ -38,6 +38,11 @@ enum KeyCol {
         array: ArrayRef,
         values: ArrayRef,
     },
+    /// Dictionary-encoded with 32-bit keys (what `convert` writes): the keys as stored.
+    Dict32 {
+        array: ArrayRef,
+        values: ArrayRef,
+    },
     /// Integers (or dates) by value.
     Ints { ints: Vec<i64>, array: ArrayRef },
     /// Anything else (text) by its text.
@@ -46,6 +51,12 @@ enum KeyCol {
 
 impl KeyCol {
     fn new(array: &ArrayRef) -> KeyCol {
+        if let Some(d) = array.as_dictionary_opt::<Int32Type>() {
+            return KeyCol::Dict32 {
+                array: Arc::clone(array),
+                values: Arc::clone(d.values()),
+            };
+        }
         if let Some(d) = array.as_any_dictionary_opt() {
             return KeyCol::Dict {
                 codes: d.normalized_keys(),
@@ -82,9 +93,10 @@ impl KeyCol {
 
     fn array(&self) -> &ArrayRef {
         match self {
-            KeyCol::Dict { array, .. } | KeyCol::Ints { array, .. } | KeyCol::Other(array) => {
-                array
-            }
+            KeyCol::Dict { array, .. }
+            | KeyCol::Dict32 { array, .. }
+            | KeyCol::Ints { array, .. }
+            | KeyCol::Other(array) => array,
         }
     }
 
@@ -92,11 +104,15 @@ impl KeyCol {
     #[inline]
     fn same(&self, i: usize, j: usize) -> bool {
         let a = self.array();
-        if a.is_null(i) || a.is_null(j) {
+        if a.null_count() > 0 && (a.is_null(i) || a.is_null(j)) {
             return a.is_null(i) == a.is_null(j);
         }
         match self {
             KeyCol::Dict { codes, .. } => codes[i] == codes[j],
+            KeyCol::Dict32 { array, .. } => {
+                let k = array.as_dictionary::<Int32Type>().keys().values();
+                k[i] == k[j]
+            }
             KeyCol::Ints { ints, .. } => ints[i] == ints[j],
             KeyCol::Other(a) => match a.data_type() {
                 DataType::Utf8 => {
@@ -120,6 +136,14 @@ impl KeyCol {
                     None
                 } else {
                     cell_text(values.as_ref(), codes[i])
+                }
+            }
+            KeyCol::Dict32 { array, values } => {
+                if array.is_null(i) {
+                    None
+                } else {
+                    let k = array.as_dictionary::<Int32Type>().keys().value(i);
+                    cell_text(values.as_ref(), usize::try_from(k).ok()?)
                 }
             }
             KeyCol::Ints { array, .. } | KeyCol::Other(array) => cell_text(array.as_ref(), i),

@@ -14,6 +14,7 @@
 //! assert!(Column::AnklePower.may_be_empty());
 //! ```
 
+pub mod cancel;
 pub mod legs;
 pub mod spatiotemporal;
 

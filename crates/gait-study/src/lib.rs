@@ -53,6 +53,7 @@
 pub mod clinical;
 pub mod error;
 pub mod input;
+pub mod limits;
 pub mod options;
 pub mod overrides;
 pub mod p_value;

@@ -16,6 +16,7 @@ use gaitstats::{Criteria, Parameter, Window};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Result, StudyError};
+use crate::limits::{groups_once, Expansion};
 
 /// Where the study's data are (paths as given, relative ones resolved against the
 /// study file's folder).
@@ -401,6 +402,18 @@ fn comparison_conditions(
     }
 }
 
+/// ` in condition afo`, or nothing.
+fn in_condition(c: &Option<String>) -> String {
+    c.as_deref()
+        .map(|c| format!(" in condition {c}"))
+        .unwrap_or_default()
+}
+
+/// `@stance`, or nothing.
+fn at_window(w: &Option<String>) -> String {
+    w.as_deref().map(|w| format!("@{w}")).unwrap_or_default()
+}
+
 fn build(file: StudyFile, path: Option<&Path>) -> Result<Study> {
     let base = path.and_then(Path::parent).unwrap_or(Path::new(""));
     let data = file.data.map(|d| StudyData {
@@ -509,6 +522,7 @@ fn build(file: StudyFile, path: Option<&Path>) -> Result<Study> {
         }
     };
 
+    let mut expansion = Expansion::default();
     let mut correlations = Vec::new();
     for (i, c) in file.correlations.iter().enumerate() {
         let key = format!("correlations[{}]", i + 1);
@@ -556,6 +570,30 @@ fn build(file: StudyFile, path: Option<&Path>) -> Result<Study> {
         } else {
             wins.iter().cloned().map(Some).collect()
         };
+        groups_once(&key, &groups)?;
+        let per_group: usize = xs
+            .iter()
+            .flat_map(|x| ys.iter().map(move |y| (x, y)))
+            .map(|(x, y)| {
+                if x.is_leg_level() && y.is_leg_level() {
+                    1
+                } else {
+                    passes.len()
+                }
+            })
+            .sum();
+        expansion.reserve(
+            &key,
+            per_group.saturating_mul(groups.len() * conds.len()),
+            &format!(
+                "{} x × {} y × {} windows × {} groups × {} conditions",
+                xs.len(),
+                ys.len(),
+                passes.len(),
+                groups.len(),
+                conds.len()
+            ),
+        )?;
         for g in &groups {
             for cond in &conds {
                 for (k, w) in passes.iter().enumerate() {
@@ -566,14 +604,24 @@ fn build(file: StudyFile, path: Option<&Path>) -> Result<Study> {
                             if leg_level && k > 0 {
                                 continue;
                             }
-                            correlations.push(CorrelationSpec {
+                            let spec = CorrelationSpec {
                                 group: g.clone(),
                                 window: if leg_level { None } else { w.clone() },
                                 x: *x,
                                 y: *y,
                                 condition: cond.clone(),
                                 method: c.method.unwrap_or_default(),
-                            });
+                            };
+                            let label = format!(
+                                "the correlation of {x} with {y}{} in {g}{}",
+                                spec.window
+                                    .as_deref()
+                                    .map(|w| format!(" over {w}"))
+                                    .unwrap_or_default(),
+                                in_condition(&spec.condition)
+                            );
+                            expansion.add(&key, &spec, &label)?;
+                            correlations.push(spec);
                         }
                     }
                 }
@@ -597,6 +645,7 @@ fn build(file: StudyFile, path: Option<&Path>) -> Result<Study> {
                 .collect::<Result<Vec<_>>>()?,
             None => group_names.clone(),
         };
+        groups_once(&key, &groups)?;
         match c.design {
             Design::Unpaired => {
                 if c.by.is_some() || c.a.is_some() || c.b.is_some() {
@@ -626,17 +675,35 @@ fn build(file: StudyFile, path: Option<&Path>) -> Result<Study> {
                     }
                 };
                 let conds = comparison_conditions(c, &conditions, &known_condition, &key)?;
+                expansion.reserve(
+                    &key,
+                    conds.len() * params.len() * tests.len(),
+                    &format!(
+                        "{} parameters × {} tests × {} conditions",
+                        params.len(),
+                        tests.len(),
+                        conds.len()
+                    ),
+                )?;
                 for cond in &conds {
                     for (p, w) in &params {
                         for t in &tests {
-                            comparisons.push(ComparisonSpec {
+                            let spec = ComparisonSpec {
                                 parameter: *p,
                                 window: w.clone(),
                                 group_a: ga.clone(),
                                 group_b: gb.clone(),
                                 condition: cond.clone(),
                                 test: *t,
-                            });
+                            };
+                            let label = format!(
+                                "{p}{} {ga} against {gb}{}{}",
+                                at_window(w),
+                                t.map(|t| format!(" by {t}")).unwrap_or_default(),
+                                in_condition(cond)
+                            );
+                            expansion.add(&key, &spec, &label)?;
+                            comparisons.push(spec);
                         }
                     }
                 }
@@ -694,18 +761,36 @@ fn build(file: StudyFile, path: Option<&Path>) -> Result<Study> {
                         bad.name()
                     )));
                 }
+                expansion.reserve(
+                    &key,
+                    conds.len() * groups.len() * params.len() * tests.len(),
+                    &format!(
+                        "{} parameters × {} tests × {} groups × {} conditions",
+                        params.len(),
+                        tests.len(),
+                        groups.len(),
+                        conds.len()
+                    ),
+                )?;
                 for cond in &conds {
                     for g in &groups {
                         for (p, w) in &params {
                             for t in &tests {
-                                paired.push(PairedSpec {
+                                let spec = PairedSpec {
                                     parameter: *p,
                                     window: w.clone(),
                                     group: g.clone(),
                                     pairing: pairing.clone(),
                                     test: *t,
                                     condition: cond.clone(),
-                                });
+                                };
+                                let label = format!(
+                                    "the paired {p}{} in {g} by {t}{}",
+                                    at_window(w),
+                                    in_condition(cond)
+                                );
+                                expansion.add(&key, &spec, &label)?;
+                                paired.push(spec);
                             }
                         }
                     }

@@ -364,6 +364,23 @@ pub(crate) fn to_table_file(name: &str, table: &Imported) -> Result<Vec<u8>, Fai
         })?;
     }
     out.push(b'\n');
+    // A name twice: the readers would take one of the columns and drop the other.
+    for (j, f) in fields.iter().enumerate() {
+        if fields[..j].iter().any(|g| g.name() == f.name()) {
+            return Err(Fail::Input {
+                message: format!(
+                    "{name}, column `{}`: the column name is given twice (columns {} and {}); each column once",
+                    f.name(),
+                    fields[..j].iter().position(|g| g.name() == f.name()).unwrap_or(0) + 1,
+                    j + 1
+                ),
+                file: Some(name.to_owned()),
+                row: None,
+                column: Some(f.name().clone()),
+                value: None,
+            });
+        }
+    }
     let mut base = 0;
     for batch in &table.batches {
         let cols = batch

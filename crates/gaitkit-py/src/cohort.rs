@@ -311,6 +311,9 @@ pub(crate) fn cancellable<T: Send + 'static>(
     std::thread::Builder::new()
         .name("pygaitkit".into())
         .spawn(move || {
+            // The libraries' long loops (permutations, the model) poll the process's
+            // stop request while this call runs.
+            let _watch = gait_core::cancel::Watch::start();
             let _ = tx.send(work(&flag));
         })
         .map_err(|e| PyTypeError::new_err(format!("internal: starting a thread: {e}")))?;
@@ -324,6 +327,7 @@ pub(crate) fn cancellable<T: Send + 'static>(
             Err(mpsc::RecvTimeoutError::Timeout) => {
                 if let Err(e) = py.check_signals() {
                     cancel.store(true, Ordering::Relaxed);
+                    gait_core::cancel::request();
                     return Err(e);
                 }
             }

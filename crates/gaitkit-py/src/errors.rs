@@ -306,13 +306,53 @@ pub(crate) fn unknown_keyword(call: &str, name: &str, known: &str) -> Fail {
     Fail::Keyword(m)
 }
 
-/// Runs `work` with the GIL released, then raises a pending Ctrl-C (work that checks
-/// for it as it goes runs through [`crate::cohort::cancellable`] instead).
+/// Runs `work` with the GIL released on a thread of its own, checking for Ctrl-C
+/// every 20 ms meanwhile: on Ctrl-C it requests a stop ([`gait_core::cancel`]; the
+/// model's integrator, the permutations and the C3D import poll it), waits for `work`
+/// to end (within milliseconds of the request) and raises `KeyboardInterrupt`. Work
+/// that must be left running runs through [`crate::cohort::cancellable`] instead.
 pub(crate) fn detached<T: Send>(
     py: Python<'_>,
     work: impl Send + FnOnce() -> Result<T, Fail>,
 ) -> PyResult<T> {
-    let out = py.detach(work);
+    use std::sync::atomic::{AtomicBool, Ordering};
+    use std::time::{Duration, Instant};
+
+    let _watch = gait_core::cancel::Watch::start();
+    let done = AtomicBool::new(false);
+    let mut interrupted: Option<PyErr> = None;
+    let out = std::thread::scope(|s| {
+        let handle = s.spawn(|| {
+            let out = work();
+            done.store(true, Ordering::Release);
+            out
+        });
+        loop {
+            let finished = py.detach(|| {
+                let start = Instant::now();
+                while !done.load(Ordering::Acquire) && start.elapsed() < Duration::from_millis(20) {
+                    std::thread::sleep(Duration::from_millis(1));
+                }
+                done.load(Ordering::Acquire)
+            });
+            if finished {
+                break;
+            }
+            if interrupted.is_none() {
+                if let Err(e) = py.check_signals() {
+                    interrupted = Some(e);
+                    gait_core::cancel::request();
+                }
+            }
+        }
+        match handle.join() {
+            Ok(out) => out,
+            Err(panic) => std::panic::resume_unwind(panic),
+        }
+    });
+    if let Some(e) = interrupted {
+        return Err(e);
+    }
     py.check_signals()?;
     out.map_err(|f| f.into_py(py))
 }

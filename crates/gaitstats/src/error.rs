@@ -39,6 +39,12 @@ pub enum Error {
         /// What is wrong.
         reason: String,
     },
+    /// A study's group definitions that are invalid (a name twice, overlapping values).
+    #[error("groups: {reason}")]
+    Groups {
+        /// What is wrong.
+        reason: String,
+    },
     /// A window definition that is invalid.
     #[error("window `{name}`: {reason}")]
     Window {

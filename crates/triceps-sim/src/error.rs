@@ -137,6 +137,12 @@ pub enum SimError {
         /// Simulation time when it happened (s).
         time_s: f64,
     },
+    /// The run was stopped on request ([`gait_core::cancel`]: Ctrl-C in Python).
+    #[error("stopped on request at t = {time_s} s")]
+    Cancelled {
+        /// Simulation time when it stopped (s).
+        time_s: f64,
+    },
     /// The model could not be built or a parameter could not be used.
     #[error(transparent)]
     Model(#[from] ModelError),

@@ -281,6 +281,10 @@ pub fn integrate<S: OdeSystem + ?Sized>(
         if stats.steps >= control.max_steps {
             return finish(StopReason::StepLimit, t, y, &stepper, stats);
         }
+        // A few thousand steps a second: polled every 64 steps, a stop is seen in ms.
+        if stats.steps % 64 == 0 && gait_core::cancel::requested() {
+            return Err(SimError::Cancelled { time_s: t });
+        }
         let last = t + h >= control.t_max;
         if last {
             h = control.t_max - t;

@@ -55,6 +55,12 @@ pub enum ChannelSpecError {
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum BatchError {
+    /// The import was stopped on request ([`gait_core::cancel`]: Ctrl-C in Python).
+    #[error("import stopped on request before {}", before.display())]
+    Cancelled {
+        /// The file that would have been read next.
+        before: PathBuf,
+    },
     /// A folder that could not be listed.
     #[error("reading directory {}", path.display())]
     Dir {

@@ -260,6 +260,12 @@ impl ImportPlan {
         let mut files: Vec<FileImport> = Vec::new();
         let mut rejected = Vec::new();
         for job in &self.jobs {
+            // A stop request ([`gait_core::cancel`], Ctrl-C in Python) between files.
+            if gait_core::cancel::requested() {
+                return Err(BatchError::Cancelled {
+                    before: job.path.clone(),
+                });
+            }
             match import_file(&job.path, &job.options) {
                 Ok(f) => files.push(f),
                 Err(e) if self.unreadable == Unreadable::Stop => {

@@ -133,10 +133,17 @@ fn groups(r: &CurvesReport) -> (&str, &str) {
 }
 
 /// An SPM record's warning as a table's note: `WARNING: <reason>. What to do: …`.
+/// The small-sample note follows it (or stands alone).
 pub fn warning_text(rec: &SpmRecord) -> Option<String> {
-    rec.warning
+    let warning = rec
+        .warning
         .as_ref()
-        .map(|w| format!("WARNING: {}. What to do: {}.", w.reason, w.what_to_do))
+        .map(|w| format!("WARNING: {}. What to do: {}.", w.reason, w.what_to_do));
+    match (warning, &rec.note) {
+        (Some(w), Some(n)) => Some(format!("{w} {n}.")),
+        (None, Some(n)) => Some(format!("{n}.")),
+        (w, None) => w,
+    }
 }
 
 /// `random field theory` and the like.

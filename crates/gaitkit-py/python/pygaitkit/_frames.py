@@ -24,12 +24,41 @@ def is_pandas(x: Any) -> bool:
     return t.__name__ == "DataFrame" and t.__module__.split(".")[0] == "pandas"
 
 
-def table_input(x: Any) -> Any:
+def _check_pandas(x: Any, what: str) -> None:
+    """A pandas frame gaitkit cannot read, as gaitkit's InputError naming the column:
+    a column name given twice (pyarrow would refuse it with its own error), or a
+    column name that is not text."""
+    from ._native import InputError
+
+    seen = set()
+    for i, c in enumerate(x.columns):
+        if not isinstance(c, str):
+            raise _input_error(
+                InputError, what, c, f"{what}, column {i + 1} `{c!r}`: column names must be text"
+            )
+        if c in seen:
+            raise _input_error(
+                InputError,
+                what,
+                c,
+                f"{what}, column `{c}`: the column name is given twice; each column once",
+            )
+        seen.add(c)
+
+
+def _input_error(cls: Any, what: str, column: Any, message: str) -> Exception:
+    e = cls(message)
+    e.file, e.row, e.column, e.value = what, None, str(column), None
+    return e
+
+
+def table_input(x: Any, what: str = "<DataFrame>") -> Any:
     """A legs/kinematics/spatiotemporal table as the native half takes it: a path
     (``str`` or ``os.PathLike``), or an object exporting Arrow."""
     if x is None or isinstance(x, (str, os.PathLike)):
         return x
     if is_pandas(x):
+        _check_pandas(x, what)
         try:
             import pyarrow as pa
         except ImportError as e:  # pragma: no cover - pandas without pyarrow
@@ -47,8 +76,8 @@ def tables_input(x: Any) -> List[Any]:
     if isinstance(x, (str, os.PathLike)) or is_pandas(x) or hasattr(x, "__arrow_c_stream__") or hasattr(
         x, "__arrow_c_array__"
     ):
-        return [table_input(x)]
-    return [table_input(k) for k in x]
+        return [table_input(x, "<kinematics DataFrame>")]
+    return [table_input(k, f"<kinematics DataFrame {i + 1}>") for i, k in enumerate(x)]
 
 
 def frame(arrow: Any) -> pl.DataFrame:

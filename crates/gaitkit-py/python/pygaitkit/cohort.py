@@ -55,10 +55,10 @@ class Cohort:
         if study is not None and not isinstance(study, _native.Study):
             study = os.fspath(study)
         self._native = _native.Cohort(
-            _frames.table_input(legs),
+            _frames.table_input(legs, "<legs DataFrame>"),
             _frames.tables_input(kinematics),
             study=study,
-            spatiotemporal=_frames.table_input(spatiotemporal),
+            spatiotemporal=_frames.table_input(spatiotemporal, "<spatiotemporal DataFrame>"),
             criteria=criteria or None,
         )
         self._flow: Optional[CohortFlow] = None

@@ -85,9 +85,11 @@ pub enum Groups {
 }
 
 impl Groups {
-    /// Checks names are unique and non-empty and every group lists a value.
+    /// Checks names are unique and non-empty, every group lists a value, and no value
+    /// of a column puts a leg in two groups (a leg goes to the first group it matches,
+    /// so the second would silently lose those legs).
     pub fn validated(self) -> Result<Groups> {
-        let bad = |reason: String| Error::Criteria { path: None, reason };
+        let bad = |reason: String| Error::Groups { reason };
         if let Groups::Defined(defs) = &self {
             if defs.is_empty() {
                 return Err(bad("a study needs at least one group".into()));
@@ -104,6 +106,19 @@ impl Groups {
                         "group `{}` lists no value of `{}`",
                         g.name, g.column
                     )));
+                }
+                let same = |v: &String, w: &String| v.trim().eq_ignore_ascii_case(w.trim());
+                for h in defs[..i].iter().filter(|h| h.column == g.column) {
+                    if let Some(v) = g
+                        .values
+                        .iter()
+                        .find(|v| h.values.iter().any(|w| same(v, w)))
+                    {
+                        return Err(bad(format!(
+                            "groups `{}` and `{}` both take {} `{}`: a leg goes to the first group it matches, so `{}` would lose those legs; give each value to one group",
+                            h.name, g.name, g.column, v.trim(), g.name
+                        )));
+                    }
                 }
             }
         }

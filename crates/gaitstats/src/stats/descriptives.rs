@@ -149,11 +149,38 @@ impl Descriptives {
         self.largest
     }
 
-    /// All values equal (variance exactly 0).
-    pub(crate) fn is_constant(&self) -> bool {
-        self.constant
+    /// Whether the spread is no more than float rounding: all values equal, or the
+    /// SD at most `f64::EPSILON · scale · √n` (a variance below (ε · scale)² · n),
+    /// where `scale` is the largest magnitude of the values the sample comes from
+    /// (the values themselves, or for differences a − b the largest |a| and |b|).
+    ///
+    /// Each value read from a decimal or computed from one carries a rounding error
+    /// of about ε times its size; n such errors have an SD of at most ε · scale, and
+    /// the factor √n leaves room for errors that accumulate in sums (window means).
+    /// A spread this small is no signal: a t-test on it divides by rounding noise.
+    /// Returns the reason when so, `None` otherwise.
+    pub fn constant_to_rounding(&self, scale: f64, what: Input) -> Option<NotComputable> {
+        if self.n < 2 {
+            return None;
+        }
+        if self.constant {
+            return Some(NotComputable::ZeroVariance { what });
+        }
+        let sd = self.sd?;
+        let limit = ROUNDING_EPSILON * scale.max(self.largest) * (self.n as f64).sqrt();
+        (sd <= limit).then_some(NotComputable::ConstantToRounding {
+            what,
+            sd,
+            scale: scale.max(self.largest),
+            limit,
+        })
     }
 }
+
+/// The relative rounding of one value: the spread of n values of magnitude up to
+/// M counts as zero below `ROUNDING_EPSILON · M · √n`
+/// ([`Descriptives::constant_to_rounding`]).
+pub const ROUNDING_EPSILON: f64 = f64::EPSILON;
 
 /// Magnitude above which [`Descriptives`] scales the values before summing and
 /// squaring (2^500 ≈ 3.3e150: below it no square or sum of squares can overflow).

@@ -71,7 +71,7 @@ pub mod wilcoxon;
 
 pub use adjust::{adjust, adjust_available, Adjust, ParseAdjustError};
 pub use compare::{compare, ComparisonRecord, ComparisonTest, ParseTestError};
-pub use descriptives::{Descriptives, DescriptivesRecord};
+pub use descriptives::{Descriptives, DescriptivesRecord, ROUNDING_EPSILON};
 pub use mannwhitney::{mann_whitney_u, MannWhitney, MannWhitneyRecord};
 pub use outcome::{
     small_sample_note, ConfidenceInterval, Input, NotComputable, NoteWording, StatsError, SMALL_N,

@@ -51,6 +51,23 @@ impl Input {
         }
     }
 
+    /// The input as the subject of a sentence, with its verb: `the differences are`.
+    fn subject(self) -> &'static str {
+        match self {
+            Input::Values => "the values are",
+            Input::X => "x is",
+            Input::Y => "y is",
+            Input::XAndY => "x and y are",
+            Input::Pairs => "the pairs are",
+            Input::GroupA => "group a is",
+            Input::GroupB => "group b is",
+            Input::BothGroups => "both groups are",
+            Input::A => "a is",
+            Input::B => "b is",
+            Input::Differences => "the differences are",
+        }
+    }
+
     /// What is counted, as a plural noun phrase: `pairs`, `observations in group a`.
     fn counted(self) -> &'static str {
         match self {
@@ -101,6 +118,23 @@ pub enum NotComputable {
     ZeroVariance {
         /// The constant input.
         what: Input,
+    },
+    /// The values are not exactly equal but their spread is no more than the float
+    /// rounding of values of their size (see
+    /// [`Descriptives::constant_to_rounding`](super::Descriptives::constant_to_rounding)):
+    /// a test on them would divide by rounding noise (t ≈ 1e16). Typical of a
+    /// condition entered as the other minus a constant, or of decimal values that are
+    /// equal but were computed along different paths.
+    #[error("zero variance in {what}: {} constant to rounding (SD {sd:.1e}, within the float rounding of values up to {scale:.4}: at most ε·max|value|·√n = {limit:.1e})", what.subject())]
+    ConstantToRounding {
+        /// The input whose spread is rounding.
+        what: Input,
+        /// Its SD (n − 1), unit of the data.
+        sd: f64,
+        /// The largest magnitude among the values the input comes from.
+        scale: f64,
+        /// The limit the SD is below: `f64::EPSILON · scale · √n`.
+        limit: f64,
     },
     /// Every curve of an input has the same value at one sample of the cycle, so its
     /// SPM{t} is undefined there (spm1d refuses such data too).
@@ -180,6 +214,10 @@ pub enum NotComputable {
         /// The largest magnitude in the input.
         largest: f64,
     },
+    /// The computation was stopped on request ([`gait_core::cancel`]: Ctrl-C in
+    /// Python); never in the CLI.
+    #[error("stopped on request")]
+    Cancelled,
     /// A numerical routine failed on valid input (defensive; not expected).
     #[error("numerical failure: {detail}")]
     Numerical {

@@ -7,7 +7,9 @@
 //! `scipy.stats.ttest_rel(a, b)` and its `confidence_interval()`.
 //!
 //! Not computable: a and b of different lengths, fewer than 2 pairs, all differences
-//! equal (SD = 0: scipy returns t = ±inf, p = 0, or NaN when they are all zero),
+//! equal (SD = 0: scipy returns t = ±inf, p = 0, or NaN when they are all zero) or
+//! equal to rounding (SD at most ε · max(|a|, |b|) · √n: b entered as a − 5 gives
+//! differences 5 ± 1e-15, where scipy reports t = 1e16),
 //! a NaN or infinite value.
 //!
 //! ```
@@ -111,10 +113,10 @@ pub fn ttest_rel(a: &[f64], b: &[f64]) -> Result<PairedTTest, NotComputable> {
         });
     }
     let desc = Descriptives::of(&d, Input::Differences)?;
-    if desc.is_constant() {
-        return Err(NotComputable::ZeroVariance {
-            what: Input::Differences,
-        });
+    // The differences' rounding comes from the size of a and b, not of a − b.
+    let scale = a.iter().chain(b).fold(0.0f64, |m, v| m.max(v.abs()));
+    if let Some(reason) = desc.constant_to_rounding(scale, Input::Differences) {
+        return Err(reason);
     }
     let sd = desc.sd()?;
     let se = sd / (n as f64).sqrt();

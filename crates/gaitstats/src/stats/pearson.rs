@@ -27,6 +27,7 @@
 
 use serde::Serialize;
 
+use super::descriptives::Descriptives;
 use super::dist::t_two_sided_p_xy;
 use super::outcome::{
     check_finite, small_sample_note, ConfidenceInterval, Input, NotComputable, NoteWording,
@@ -107,6 +108,13 @@ pub fn pearson(x: &[f64], y: &[f64]) -> Result<Pearson, NotComputable> {
         (true, false) => return Err(NotComputable::ZeroVariance { what: Input::X }),
         (false, true) => return Err(NotComputable::ZeroVariance { what: Input::Y }),
         (false, false) => {}
+    }
+    // Not equal, but spread no more than rounding: r would correlate noise.
+    for (v, what) in [(x, Input::X), (y, Input::Y)] {
+        let d = Descriptives::of(v, what)?;
+        if let Some(reason) = d.constant_to_rounding(0.0, what) {
+            return Err(reason);
+        }
     }
     let (cx, mx) = centred(x);
     let (cy, my) = centred(y);

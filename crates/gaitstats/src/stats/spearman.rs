@@ -94,7 +94,11 @@ impl Permutation {
     /// Default seed: 20080301 (so a report is reproducible unless a seed is chosen).
     pub const DEFAULT_SEED: u64 = 20_080_301;
 
-    /// `permutations` random permutations (≥ 1000) for samples above
+    /// The most Monte-Carlo permutations accepted: 10⁷ (a p of 0.05 then has a
+    /// Monte-Carlo standard error of 0.00007; a run takes seconds per correlation).
+    pub const MAX_PERMUTATIONS: u64 = 10_000_000;
+
+    /// `permutations` random permutations (1000 to [`MAX_PERMUTATIONS`](Self::MAX_PERMUTATIONS)) for samples above
     /// [`MAX_ENUMERATION_N`](Self::MAX_ENUMERATION_N), drawn from a generator seeded with `seed`.
     pub fn new(permutations: u64, seed: u64) -> Result<Self, StatsError> {
         if permutations < 1000 {
@@ -102,6 +106,13 @@ impl Permutation {
                 name: "permutations",
                 value: permutations as f64,
                 reason: "at least 1000 Monte-Carlo permutations",
+            });
+        }
+        if permutations > Self::MAX_PERMUTATIONS {
+            return Err(StatsError::InvalidOption {
+                name: "permutations",
+                value: permutations as f64,
+                reason: "at most 10000000 Monte-Carlo permutations (the p's Monte-Carlo error is then below 0.0002; more only costs time)",
             });
         }
         Ok(Self { permutations, seed })
@@ -449,17 +460,24 @@ fn permutation_p(
         let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
         let mut perm = cy.to_vec();
         let mut count = 0u64;
-        for _ in 0..settings.permutations {
+        let mut done = 0u64;
+        while done < settings.permutations {
+            // A stop request ([`gait_core::cancel`], Ctrl-C in Python) ends the draws:
+            // the p is then over the permutations drawn, and says so.
+            if done % 4096 == 0 && gait_core::cancel::requested() {
+                break;
+            }
             perm.shuffle(&mut rng);
             if dot(cx, &perm).abs() >= observed {
                 count += 1;
             }
+            done += 1;
         }
         ExactP {
-            p: (count + 1) as f64 / (settings.permutations + 1) as f64,
+            p: (count + 1) as f64 / (done + 1) as f64,
             method: PMethod::MonteCarlo,
             as_extreme: count,
-            permutations: settings.permutations,
+            permutations: done,
             seed: Some(settings.seed),
             conditional_on_ties,
         }

@@ -13,8 +13,9 @@
 //!   `g = d·(1 − 3/(4(n_a + n_b) − 9))`.
 //!
 //! Not computable: fewer than 2 observations in a group (scipy's pooled test accepts
-//! n = 1; we do not), both groups constant (no standard error), non-finite values.
-//! One constant group is fine.
+//! n = 1; we do not), both groups constant (no standard error) or constant to
+//! rounding (each group's SD at most ε · max|value| · √n, where scipy reports
+//! t = 5e15), non-finite values. One constant group is fine.
 //!
 //! ```
 //! use gaitstats::stats::{ttest_ind, Variance};
@@ -100,10 +101,34 @@ impl TTest {
                 });
             }
         }
-        if a.is_constant() && b.is_constant() {
-            return Err(NotComputable::ZeroVariance {
-                what: Input::BothGroups,
-            });
+        let ra = a.constant_to_rounding(a.largest(), Input::GroupA);
+        let rb = b.constant_to_rounding(b.largest(), Input::GroupB);
+        match (ra, rb) {
+            (
+                Some(NotComputable::ZeroVariance { .. }),
+                Some(NotComputable::ZeroVariance { .. }),
+            ) => {
+                return Err(NotComputable::ZeroVariance {
+                    what: Input::BothGroups,
+                })
+            }
+            (Some(x), Some(y)) => {
+                // Both spreads are rounding (one may be exactly 0): the larger names it.
+                let parts = |r: &NotComputable| match r {
+                    NotComputable::ConstantToRounding {
+                        sd, scale, limit, ..
+                    } => (*sd, *scale, *limit),
+                    _ => (0.0, 0.0, 0.0),
+                };
+                let ((sa, ma, la), (sb, mb, lb)) = (parts(&x), parts(&y));
+                return Err(NotComputable::ConstantToRounding {
+                    what: Input::BothGroups,
+                    sd: sa.max(sb),
+                    scale: ma.max(mb).max(a.largest()).max(b.largest()),
+                    limit: la.max(lb),
+                });
+            }
+            _ => {}
         }
         let (na, nb) = (a.n() as f64, b.n() as f64);
         let relabel = |e: NotComputable, what: Input| match e {

@@ -72,7 +72,7 @@ use super::ttest::Variance;
 use model::Data;
 
 pub use permutation::{SpmPermutations, EXHAUSTIVE_LIMIT};
-pub use warning::{SpmWarning, SpmWarningKind, DEGENERATE_FWHM_FACTOR};
+pub use warning::{fwhm_reason, small_n_note, SpmWarning, SpmWarningKind, DEGENERATE_FWHM_FACTOR};
 
 /// The design of an SPM{t}'s linear model: which curves are tested against what.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -394,6 +394,15 @@ impl SpmT {
         ))
     }
 
+    /// Curves per group (two-sample: a, b), or pairs / curves (the other designs).
+    pub fn counts(&self) -> Vec<usize> {
+        match &self.data {
+            Data::TwoSample { n_a, n_b, .. } => vec![*n_a, *n_b],
+            Data::OneSample { n, .. } => vec![*n],
+            Data::Regression { x, .. } => vec![x.len()],
+        }
+    }
+
     fn inference(
         &self,
         alpha: Alpha,
@@ -417,6 +426,7 @@ impl SpmT {
             seed: ran.and_then(|r| r.seed),
             threshold,
             clusters,
+            note: warning::small_n_note(self.design, &self.counts()),
         }
     }
 }
@@ -513,6 +523,7 @@ pub struct SpmInference {
     seed: Option<u64>,
     threshold: f64,
     clusters: Vec<Cluster>,
+    note: Option<String>,
 }
 
 impl SpmInference {
@@ -570,6 +581,10 @@ impl SpmInference {
     pub fn clusters(&self) -> &[Cluster] {
         &self.clusters
     }
+    /// The small-sample note ([`small_n_note`]): fewer than 5 curves in a group or pairs.
+    pub fn note(&self) -> Option<&str> {
+        self.note.as_deref()
+    }
     /// Why this inference cannot be trusted, if it cannot: random field theory on a
     /// degenerate smoothness estimate ([`SpmWarning::smoothness`]). The numbers are
     /// unchanged (spm1d's); the warning says what they rest on.
@@ -594,6 +609,8 @@ impl SpmInference {
             threshold: Some(self.threshold),
             clusters: self.clusters.iter().map(ClusterRecord::from).collect(),
             reason: None,
+            fwhm_reason: None,
+            note: self.note.clone(),
             warning: self.warning(),
         }
     }
@@ -658,6 +675,13 @@ pub struct SpmRecord {
     pub clusters: Vec<ClusterRecord>,
     /// Why the statistics are null.
     pub reason: Option<String>,
+    /// Why `fwhm` is null (present only then).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fwhm_reason: Option<String>,
+    /// `n < 5: 2 pairs; ...` when a group (or the pairs) holds fewer than
+    /// [`SMALL_N`](super::SMALL_N) curves (present only then).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub note: Option<String>,
     /// Why the result cannot be trusted, in words, with what to do (null when nothing
     /// is wrong): a degenerate smoothness estimate under random field theory, or a
     /// sample with zero variance ([`SpmWarning`]).
@@ -690,6 +714,8 @@ impl SpmRecord {
                 threshold: None,
                 clusters: Vec::new(),
                 reason: Some(e.to_string()),
+                fwhm_reason: Some(warning::fwhm_reason(e)),
+                note: None,
                 warning: SpmWarning::not_computable(e, design),
             },
         }

@@ -52,14 +52,25 @@ impl SpmPermutations {
     /// Default Monte-Carlo permutations: 10,000 (spm1d's ceiling without forcing).
     pub const DEFAULT_ITERATIONS: u64 = 10_000;
 
-    /// `iterations` random permutations (at least 100) from a generator seeded with
-    /// `seed`.
+    /// The most Monte-Carlo permutations of curves accepted: 10⁵ (each keeps its
+    /// t field: 10⁵ × 101 samples are 80 MB).
+    pub const MAX_ITERATIONS: u64 = 100_000;
+
+    /// `iterations` random permutations (100 to [`MAX_ITERATIONS`](Self::MAX_ITERATIONS))
+    /// from a generator seeded with `seed`.
     pub fn new(iterations: u64, seed: u64) -> Result<Self, StatsError> {
         if iterations < 100 {
             return Err(StatsError::InvalidOption {
                 name: "permutations",
                 value: iterations as f64,
                 reason: "at least 100 Monte-Carlo permutations",
+            });
+        }
+        if iterations > Self::MAX_ITERATIONS {
+            return Err(StatsError::InvalidOption {
+                name: "permutations",
+                value: iterations as f64,
+                reason: "at most 100000 Monte-Carlo permutations of curves (each keeps its whole t field; a cluster p of 0.05 then has a Monte-Carlo error of 0.0007)",
             });
         }
         Ok(Self { iterations, seed })
@@ -345,7 +356,12 @@ fn regression_weights(order: &[usize], xc: &[f64], row: &mut [f64]) {
 
 /// Every permuted t field (row-major, `count × q`) in spm1d's order, or a seeded
 /// Monte-Carlo sample.
-fn permuted_fields(data: &Data, q: usize, tails: Tails, plan: SpmPermutations) -> (Vec<f64>, Ran) {
+fn permuted_fields(
+    data: &Data,
+    q: usize,
+    tails: Tails,
+    plan: SpmPermutations,
+) -> Result<(Vec<f64>, Ran), NotComputable> {
     let total = distinct(data);
     let engine = Engine::new(data, q);
     let n = engine.n;
@@ -375,6 +391,11 @@ fn permuted_fields(data: &Data, q: usize, tails: Tails, plan: SpmPermutations) -
     let mut fields = vec![0.0; count * q];
     let mut w = vec![0.0; BATCH * n];
     for batch in fields.chunks_mut(BATCH * q) {
+        // A stop request ([`gait_core::cancel`]) ends the fields here; the caller
+        // sees it and reports the call as cancelled, never these fields.
+        if gait_core::cancel::requested() {
+            return Err(NotComputable::Cancelled);
+        }
         let rows = batch.len() / q;
         for row in w.chunks_exact_mut(n).take(rows) {
             weights.fill(row, xc);
@@ -386,7 +407,7 @@ fn permuted_fields(data: &Data, q: usize, tails: Tails, plan: SpmPermutations) -
         exhaustive,
         seed: (!exhaustive).then_some(plan.seed),
     };
-    (fields, ran)
+    Ok((fields, ran))
 }
 
 /// Next k-combination of 0..n in lexicographic order (no-op after the last).
@@ -504,7 +525,7 @@ pub(crate) fn infer(
             alpha: a,
         });
     }
-    let (fields, ran) = permuted_fields(data, q, tails, plan);
+    let (fields, ran) = permuted_fields(data, q, tails, plan)?;
     let mut maxima: Vec<f64> = fields
         .chunks_exact(q)
         .map(|f| match tails {

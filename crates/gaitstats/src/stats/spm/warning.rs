@@ -19,8 +19,45 @@
 
 use serde::Serialize;
 
-use super::super::outcome::{Input, NotComputable};
+use super::super::outcome::{small_sample_note, Input, NotComputable, NoteWording};
 use super::{Method, SpmDesign};
+
+/// The small-sample note of an SPM{t} on `counts` curves (legs or patients per group,
+/// or pairs): `None` from [`SMALL_N`](super::super::SMALL_N) curves per group on, else
+/// e.g. `n < 5: 2 pairs; an SPM{t} on so few curves rests on ...`. Both inferences get
+/// it: random field theory's smoothness estimate and a permutation distribution are
+/// as fragile as a scalar test on so few curves.
+pub fn small_n_note(design: SpmDesign, counts: &[usize]) -> Option<String> {
+    let labelled: Vec<(Input, usize)> = match (design, counts) {
+        (SpmDesign::TwoSample, [a, b]) => vec![(Input::GroupA, *a), (Input::GroupB, *b)],
+        (SpmDesign::Paired | SpmDesign::Regression, [n]) => vec![(Input::Pairs, *n)],
+        (_, [n, ..]) => vec![(Input::Values, *n)],
+        _ => return None,
+    };
+    small_sample_note(
+        &labelled,
+        NoteWording::Counts(Some(
+            "the smoothness, t* and cluster p rest on so few curves that a cluster may be one \
+             curve's shape; read with caution",
+        )),
+    )
+}
+
+/// Why an [`SpmRecord`](super::SpmRecord)'s `fwhm` is null, given why its statistics are:
+/// the FWHM is estimated from the residuals of the fitted design, so without a fit
+/// (zero variance at a sample, too few curves, a missing group) there is none.
+pub fn fwhm_reason(error: &NotComputable) -> String {
+    match error {
+        NotComputable::ZeroVarianceAt { .. } => format!(
+            "no FWHM: the smoothness is estimated from the residual curves, and with {error} \
+             the design is not fitted (constant curves have no residuals to be smooth)"
+        ),
+        _ => format!(
+            "no FWHM: the smoothness is estimated from the residual curves of the fitted \
+             design, which was not fitted ({error})"
+        ),
+    }
+}
 
 /// The FWHM, in multiples of the field's length (Q − 1 samples), above which the
 /// smoothness estimate is degenerate (the field holds fewer than 1/10 resel).

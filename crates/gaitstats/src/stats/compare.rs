@@ -27,6 +27,7 @@ use std::str::FromStr;
 use serde::Serialize;
 
 use super::descriptives::Descriptives;
+use super::lmm::{self, MixedRecord, Observation};
 use super::mannwhitney::{self, mann_whitney_u};
 use super::outcome::{small_sample_note, Input, NotComputable, NoteWording};
 use super::paired::{differences, ttest_rel};
@@ -48,16 +49,21 @@ pub enum ComparisonTest {
     PairedT,
     /// Wilcoxon signed-rank ([`wilcoxon`](super::wilcoxon())).
     Wilcoxon,
+    /// A linear mixed model with a random intercept per patient (and per leg within
+    /// patient when a leg is measured repeatedly), REML, Satterthwaite df
+    /// ([`lmm::fit`](super::lmm::fit)); in unpaired and paired designs alike.
+    Lmm,
 }
 
 impl ComparisonTest {
     /// Every test, unpaired first.
-    pub const ALL: [ComparisonTest; 5] = [
+    pub const ALL: [ComparisonTest; 6] = [
         ComparisonTest::Student,
         ComparisonTest::Welch,
         ComparisonTest::MannWhitney,
         ComparisonTest::PairedT,
         ComparisonTest::Wilcoxon,
+        ComparisonTest::Lmm,
     ];
 
     /// The name in reports and JSON: `student`, `welch`, `mann_whitney`, `paired_t`,
@@ -69,6 +75,7 @@ impl ComparisonTest {
             ComparisonTest::MannWhitney => "mann_whitney",
             ComparisonTest::PairedT => "paired_t",
             ComparisonTest::Wilcoxon => "wilcoxon",
+            ComparisonTest::Lmm => "lmm",
         }
     }
 
@@ -80,6 +87,7 @@ impl ComparisonTest {
             ComparisonTest::MannWhitney => "Mann–Whitney U",
             ComparisonTest::PairedT => "paired t-test",
             ComparisonTest::Wilcoxon => "Wilcoxon signed-rank",
+            ComparisonTest::Lmm => "linear mixed model",
         }
     }
 
@@ -88,18 +96,31 @@ impl ComparisonTest {
         matches!(self, ComparisonTest::PairedT | ComparisonTest::Wilcoxon)
     }
 
-    /// True for Student, Welch and the paired t-test (their statistic is t).
+    /// True for Student, Welch, the paired t-test and the mixed model (their
+    /// statistic is t).
     pub fn is_t_test(self) -> bool {
         matches!(
             self,
-            ComparisonTest::Student | ComparisonTest::Welch | ComparisonTest::PairedT
+            ComparisonTest::Student
+                | ComparisonTest::Welch
+                | ComparisonTest::PairedT
+                | ComparisonTest::Lmm
         )
+    }
+
+    /// True for the mixed model, which needs each observation's patient and leg
+    /// ([`lmm::fit`](super::lmm::fit)), and fits unpaired and paired designs alike.
+    pub fn is_mixed(self) -> bool {
+        self == ComparisonTest::Lmm
     }
 
     /// What [`ComparisonRecord::statistic`] holds for this test.
     pub fn statistic_name(self) -> &'static str {
         match self {
-            ComparisonTest::Student | ComparisonTest::Welch | ComparisonTest::PairedT => "t",
+            ComparisonTest::Student
+            | ComparisonTest::Welch
+            | ComparisonTest::PairedT
+            | ComparisonTest::Lmm => "t",
             ComparisonTest::MannWhitney => "U of group a",
             ComparisonTest::Wilcoxon => "W = min(W+, W-)",
         }
@@ -114,7 +135,7 @@ impl fmt::Display for ComparisonTest {
 
 /// A test name that is not one of [`ComparisonTest::ALL`].
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("unknown test `{0}`: expected student, welch, mann_whitney, paired_t or wilcoxon")]
+#[error("unknown test `{0}`: expected student, welch, mann_whitney, paired_t, wilcoxon or lmm")]
 pub struct ParseTestError(pub String);
 
 impl FromStr for ComparisonTest {
@@ -177,6 +198,10 @@ pub struct ComparisonRecord {
     pub reason: Option<String>,
     /// `n < 5: ...` when a group or the pairs number fewer than [`SMALL_N`](super::SMALL_N).
     pub note: Option<String>,
+    /// The mixed model's own keys (`model`, `estimate`, `se`, the variances, `icc`,
+    /// `n`, `n_patients`, `converged`, `convergence`), written after `note`; `None`
+    /// for the other tests.
+    pub mixed: Option<MixedRecord>,
 }
 
 impl ComparisonRecord {
@@ -209,6 +234,21 @@ impl Serialize for ComparisonRecord {
         s.serialize_field("n_pairs", &self.n_pairs)?;
         s.serialize_field("p_method", &self.p_method)?;
         s.serialize_field("note", &self.note)?;
+        if let Some(m) = &self.mixed {
+            s.serialize_field("model", m.model)?;
+            s.serialize_field("estimate", &m.estimate)?;
+            s.serialize_field("se", &m.se)?;
+            s.serialize_field("variance_patient", &m.variance_patient)?;
+            if m.variance_leg.is_some() {
+                s.serialize_field("variance_leg", &m.variance_leg)?;
+            }
+            s.serialize_field("variance_residual", &m.variance_residual)?;
+            s.serialize_field("icc", &m.icc)?;
+            s.serialize_field("n", &m.n)?;
+            s.serialize_field("n_patients", &m.n_patients)?;
+            s.serialize_field("converged", &m.converged)?;
+            s.serialize_field("convergence", &m.convergence)?;
+        }
         s.end()
     }
 }
@@ -247,6 +287,7 @@ pub fn compare(test: ComparisonTest, a: &[f64], b: &[f64]) -> ComparisonRecord {
         hedges_g: None,
         reason: None,
         note: None,
+        mixed: None,
     };
     let mut n_ranked = None;
     let outcome: Result<(), NotComputable> = match test {
@@ -289,6 +330,14 @@ pub fn compare(test: ComparisonTest, a: &[f64], b: &[f64]) -> ComparisonRecord {
             r.p = Some(w.p());
             r.p_method = Some(w.method().name().into());
         }),
+        // The observations alone do not say which patient and leg they belong to.
+        ComparisonTest::Lmm => {
+            r.reason = Some(
+                "the mixed model needs each observation's patient and leg: fit it with lmm::fit (mixed_record)".to_owned(),
+            );
+            r.note = None;
+            return r;
+        }
     };
     r.reason = outcome.err().map(|e| e.to_string());
     let counts = NoteWording::Counts(None);
@@ -299,5 +348,51 @@ pub fn compare(test: ComparisonTest, a: &[f64], b: &[f64]) -> ComparisonRecord {
         _ if test.is_paired() => small_sample_note(&[(Input::Pairs, n_a)], counts),
         _ => small_sample_note(&[(Input::GroupA, n_a), (Input::GroupB, n_b)], counts),
     };
+    r
+}
+
+/// The comparison record of a mixed model fitted to `obs` (level a: `in_a`): the
+/// shared keys from the fit (`mean_diff` = `estimate`, the model's a − b; `t`, `df`,
+/// `p`, the CI on Satterthwaite's df) and the model's own keys in
+/// [`ComparisonRecord::mixed`]; `mean_a`, `mean_b` are the raw means.
+pub fn mixed_record(obs: &[Observation]) -> ComparisonRecord {
+    let a: Vec<f64> = obs.iter().filter(|o| o.in_a).map(|o| o.value).collect();
+    let b: Vec<f64> = obs.iter().filter(|o| !o.in_a).map(|o| o.value).collect();
+    let mean = |v: &[f64]| Descriptives::new(v).ok().map(|d| d.mean());
+    let fit = lmm::fit(obs);
+    let mut r = ComparisonRecord {
+        test: ComparisonTest::Lmm,
+        n_a: a.len(),
+        n_b: b.len(),
+        n_pairs: None,
+        mean_a: mean(&a),
+        mean_b: mean(&b),
+        mean_diff: None,
+        ci_low: None,
+        ci_high: None,
+        statistic: None,
+        df: None,
+        p: None,
+        p_method: None,
+        hedges_g: None,
+        reason: None,
+        note: small_sample_note(
+            &[(Input::GroupA, a.len()), (Input::GroupB, b.len())],
+            NoteWording::Counts(None),
+        ),
+        mixed: Some(MixedRecord::of(obs, &fit)),
+    };
+    match &fit {
+        Ok(m) => {
+            r.mean_diff = Some(m.estimate);
+            r.statistic = Some(m.t);
+            r.df = m.df;
+            r.p = m.p;
+            r.p_method = m.p.map(|_| "satterthwaite".to_owned());
+            r.ci_low = m.ci_low;
+            r.ci_high = m.ci_high;
+        }
+        Err(e) => r.reason = Some(e.to_string()),
+    }
     r
 }

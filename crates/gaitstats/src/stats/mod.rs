@@ -57,12 +57,15 @@ pub mod adjust;
 pub mod compare;
 pub mod descriptives;
 mod dist;
+pub mod cluster_bootstrap;
+pub mod lmm;
 pub mod mannwhitney;
 mod outcome;
 pub mod paired;
 pub mod pearson;
 pub mod pointwise;
 pub mod prec;
+pub mod rmcorr;
 mod ranks;
 pub mod spearman;
 pub mod spm;
@@ -70,7 +73,7 @@ pub mod ttest;
 pub mod wilcoxon;
 
 pub use adjust::{adjust, adjust_available, Adjust, ParseAdjustError};
-pub use compare::{compare, ComparisonRecord, ComparisonTest, ParseTestError};
+pub use compare::{compare, mixed_record, ComparisonRecord, ComparisonTest, ParseTestError};
 pub use descriptives::{Descriptives, DescriptivesRecord};
 pub use mannwhitney::{mann_whitney_u, MannWhitney, MannWhitneyRecord};
 pub use outcome::{

@@ -2,8 +2,10 @@
 //! and the Python package's keyword arguments, applied by one function so both give
 //! the same analysis.
 
-use gaitstats::analysis::{self, AnalysisConfig, ComparisonSpec, CorrelationSpec, Unit};
-use gaitstats::stats::{Adjust, PValue, Permutation, Variance};
+use gaitstats::analysis::{
+    self, AnalysisConfig, ComparisonSpec, CorrCi, CorrMethod, CorrelationSpec, Test, Unit,
+};
+use gaitstats::stats::{Adjust, PValue, ParseTestError, Permutation, Variance};
 use gaitstats::{Parameter, Window};
 use serde::Deserialize;
 
@@ -59,6 +61,11 @@ pub struct AnalysisOverrides {
     pub adjust: Option<String>,
     /// Unit of analysis: leg or patient.
     pub unit: Option<String>,
+    /// The test of every comparison (`student`, `welch`, `mann_whitney`, `lmm`; a
+    /// paired design takes `paired_t`, `wilcoxon` or `lmm`).
+    pub compare_test: Option<String>,
+    /// The method of every correlation: `spearman`, `pearson` or `rmcorr`.
+    pub correlation: Option<String>,
 }
 
 impl AnalysisOverrides {
@@ -109,7 +116,7 @@ impl AnalysisOverrides {
                 .map_err(|e| bad("unit", u, e.to_string()))?;
         }
         if !self.replaces_specs() {
-            return Ok(config);
+            return self.retest(config, naming);
         }
         let windows = &mut config.windows;
         let mut user_windows = Vec::new();
@@ -209,6 +216,53 @@ impl AnalysisOverrides {
         };
         config.correlations = correlations;
         config.comparisons = comparisons;
+        self.retest(config, naming)
+    }
+
+    /// `compare_test` on every comparison (unpaired ones take an unpaired test or
+    /// lmm, paired ones a paired test or lmm) and `correlation` on every correlation.
+    fn retest(&self, mut config: AnalysisConfig, naming: Naming) -> Result<AnalysisConfig> {
+        let bad = |setting: &str, value: &str, reason: String| StudyError::Setting {
+            setting: naming.name(setting, value),
+            reason,
+        };
+        if let Some(t) = &self.compare_test {
+            let test: Test = t
+                .trim()
+                .parse()
+                .map_err(|e: ParseTestError| bad("compare_test", t, e.to_string()))?;
+            if test.is_paired() && !config.comparisons.is_empty() {
+                return Err(bad(
+                    "compare_test",
+                    t,
+                    "a paired test; the unpaired comparisons take student, welch, mann_whitney or lmm".into(),
+                ));
+            }
+            for c in &mut config.comparisons {
+                c.test = Some(test);
+            }
+            if !(test.is_paired() || test.is_mixed()) && !config.paired.is_empty() {
+                return Err(bad(
+                    "compare_test",
+                    t,
+                    "an unpaired test; the study's paired designs take paired_t, wilcoxon or lmm".into(),
+                ));
+            }
+            for c in &mut config.paired {
+                c.test = test;
+            }
+        }
+        if let Some(m) = &self.correlation {
+            let method: CorrMethod = m
+                .parse()
+                .map_err(|e: analysis::AnalysisError| bad("correlation", m, e.to_string()))?;
+            for c in &mut config.correlations {
+                c.method = method;
+                if method != CorrMethod::Spearman {
+                    c.ci = CorrCi::FisherZ;
+                }
+            }
+        }
         Ok(config)
     }
 }

@@ -7,7 +7,7 @@
 use std::path::{Path, PathBuf};
 
 use gaitstats::analysis::{
-    self, AnalysisConfig, ComparisonDesign as Design, ComparisonSpec, CorrMethod, CorrelationSpec,
+    self, AnalysisConfig, ComparisonDesign as Design, ComparisonSpec, CorrCi, CorrMethod, CorrelationSpec,
     PairedSpec, Pairing, Test, Unit, CYCLE_0_25,
 };
 use gaitstats::cohort::{GroupDef, Groups, Preset};
@@ -146,6 +146,12 @@ struct CorrelationFile {
     groups: Option<Vec<String>>,
     conditions: Option<Vec<String>>,
     method: Option<CorrMethod>,
+    /// `fisher_z` (default) or, for Spearman, `cluster_bootstrap`.
+    ci: Option<String>,
+    /// Samples of the cluster bootstrap (default 2000).
+    bootstrap_samples: Option<u64>,
+    /// Seed of the cluster bootstrap (default 20080301).
+    bootstrap_seed: Option<u64>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -161,6 +167,37 @@ struct ComparisonFile {
     parameters: Vec<String>,
     /// Unpaired comparisons within each of these conditions.
     conditions: Option<Vec<String>>,
+}
+
+/// The interval a `[[correlations]]` entry asks: `ci`, `bootstrap_samples`,
+/// `bootstrap_seed`.
+fn correlation_ci(c: &CorrelationFile, method: CorrMethod, key: &str) -> Result<CorrCi> {
+    use gaitstats::stats::cluster_bootstrap::ClusterBootstrap;
+    match c.ci.as_deref().map(str::trim) {
+        None | Some("fisher_z") => {
+            if c.bootstrap_samples.is_some() || c.bootstrap_seed.is_some() {
+                return Err(StudyError::study(format!(
+                    "{key}: bootstrap_samples and bootstrap_seed belong to ci = \"cluster_bootstrap\""
+                )));
+            }
+            Ok(CorrCi::FisherZ)
+        }
+        Some("cluster_bootstrap") if method == CorrMethod::Spearman => {
+            let b = ClusterBootstrap::new(
+                c.bootstrap_samples.unwrap_or(ClusterBootstrap::DEFAULT_SAMPLES),
+                c.bootstrap_seed.unwrap_or(ClusterBootstrap::DEFAULT_SEED),
+            )
+            .map_err(|e| StudyError::study(format!("{key}: {e}")))?;
+            Ok(CorrCi::ClusterBootstrap(b))
+        }
+        Some("cluster_bootstrap") => Err(StudyError::study(format!(
+            "{key}: ci = \"cluster_bootstrap\" is for Spearman's rho (method = \"{}\" has its own interval)",
+            method.name()
+        ))),
+        Some(other) => Err(StudyError::study(format!(
+            "{key}: unknown ci `{other}`: expected fisher_z or cluster_bootstrap"
+        ))),
+    }
 }
 
 impl Study {
@@ -545,6 +582,8 @@ fn build(file: StudyFile, path: Option<&Path>) -> Result<Study> {
             .iter()
             .map(|w| window_name(w.trim(), &windows, &key))
             .collect::<Result<_>>()?;
+        let method = c.method.unwrap_or_default();
+        let ci = correlation_ci(c, method, &key)?;
         let windowed = xs.iter().chain(&ys).any(|p| !p.is_leg_level());
         if wins.is_empty() && windowed {
             return Err(StudyError::study(format!(
@@ -572,7 +611,8 @@ fn build(file: StudyFile, path: Option<&Path>) -> Result<Study> {
                                 x: *x,
                                 y: *y,
                                 condition: cond.clone(),
-                                method: c.method.unwrap_or_default(),
+                                method,
+                                ci,
                             });
                         }
                     }
@@ -618,7 +658,7 @@ fn build(file: StudyFile, path: Option<&Path>) -> Result<Study> {
                     Some(t) => {
                         if let Some(bad) = t.iter().find(|t| t.is_paired()) {
                             return Err(StudyError::study(format!(
-                                "{key}: {} is a paired test; unpaired comparisons use student, welch or mann_whitney",
+                                "{key}: {} is a paired test; unpaired comparisons use student, welch, mann_whitney or lmm",
                                 bad.name()
                             )));
                         }
@@ -688,9 +728,9 @@ fn build(file: StudyFile, path: Option<&Path>) -> Result<Study> {
                 if tests.is_empty() {
                     return Err(StudyError::study(format!("{key}: tests is empty")));
                 }
-                if let Some(bad) = tests.iter().find(|t| !t.is_paired()) {
+                if let Some(bad) = tests.iter().find(|t| !t.is_paired() && !t.is_mixed()) {
                     return Err(StudyError::study(format!(
-                        "{key}: {} is an unpaired test; paired designs use paired_t or wilcoxon",
+                        "{key}: {} is an unpaired test; paired designs use paired_t, wilcoxon or lmm",
                         bad.name()
                     )));
                 }

@@ -53,6 +53,16 @@ pub struct AnalyzeArgs {
     /// gvs_knee_flexion, cadence).
     #[arg(long, value_name = "PARAM@WINDOW", value_delimiter = ',')]
     pub compare: Vec<String>,
+    /// The test of every comparison: student, welch, mann_whitney or lmm (the linear
+    /// mixed model value ~ factor + (1 | patient), with (1 | patient/side) when a leg
+    /// is measured repeatedly; REML, Satterthwaite df); the study's paired designs take
+    /// paired_t, wilcoxon or lmm. Default: the study's.
+    #[arg(long, value_name = "TEST")]
+    pub compare_test: Option<String>,
+    /// The method of every correlation: spearman, pearson or rmcorr (the
+    /// repeated-measures correlation over each patient's legs). Default: the study's.
+    #[arg(long, value_name = "METHOD")]
+    pub correlation: Option<String>,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Table)]
     pub format: Format,
@@ -154,6 +164,8 @@ impl AnalyzeArgs {
             window: self.windows.windows.clone(),
             groups: self.groups.clone(),
             compare: self.compare.clone(),
+            compare_test: self.compare_test.clone(),
+            correlation: self.correlation.clone(),
             ..self.stats.overrides()
         };
         Ok(o.apply(study, Naming::Flags)?)

@@ -7,6 +7,7 @@ use std::str::FromStr;
 
 use serde::Serialize;
 
+use crate::stats::cluster_bootstrap::ClusterBootstrap;
 use crate::stats::{Adjust, PValue, StatsError, Variance};
 use crate::variable::Parameter;
 use crate::window::Window;
@@ -68,15 +69,62 @@ pub enum CorrMethod {
     Spearman,
     /// Pearson's product-moment correlation.
     Pearson,
+    /// The repeated-measures correlation (Bakdash & Marusich 2017) over the legs
+    /// (and visits) of each patient ([`rmcorr`](crate::stats::rmcorr::rmcorr)):
+    /// always on the legs, whatever the unit of analysis.
+    Rmcorr,
 }
 
 impl CorrMethod {
-    /// `spearman` or `pearson`.
+    /// `spearman`, `pearson` or `rmcorr`.
     pub fn name(self) -> &'static str {
         match self {
             CorrMethod::Spearman => "spearman",
             CorrMethod::Pearson => "pearson",
+            CorrMethod::Rmcorr => "rmcorr",
         }
+    }
+}
+
+impl FromStr for CorrMethod {
+    type Err = AnalysisError;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s.trim().to_ascii_lowercase().as_str() {
+            "spearman" => Ok(CorrMethod::Spearman),
+            "pearson" => Ok(CorrMethod::Pearson),
+            "rmcorr" => Ok(CorrMethod::Rmcorr),
+            _ => Err(AnalysisError::Design(format!(
+                "unknown correlation method `{s}`: expected spearman, pearson or rmcorr"
+            ))),
+        }
+    }
+}
+
+/// The confidence interval of a correlation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[non_exhaustive]
+pub enum CorrCi {
+    /// Fisher's z (the default; rmcorr's own interval for rmcorr).
+    #[default]
+    FisherZ,
+    /// Spearman only: the percentile interval of a seeded bootstrap that resamples
+    /// patients ([`cluster_bootstrap`](crate::stats::cluster_bootstrap)).
+    ClusterBootstrap(ClusterBootstrap),
+}
+
+impl CorrCi {
+    /// `fisher_z` or `cluster_bootstrap`.
+    pub fn name(self) -> &'static str {
+        match self {
+            CorrCi::FisherZ => "fisher_z",
+            CorrCi::ClusterBootstrap(_) => "cluster_bootstrap",
+        }
+    }
+}
+
+impl Serialize for CorrCi {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(self.name())
     }
 }
 
@@ -95,8 +143,11 @@ pub struct CorrelationSpec {
     pub y: Parameter,
     /// Only legs in this condition (`None`: every leg of the group).
     pub condition: Option<String>,
-    /// Spearman (default) or Pearson.
+    /// Spearman (default), Pearson or rmcorr.
     pub method: CorrMethod,
+    /// The confidence interval (Fisher's z unless a Spearman asks for the cluster
+    /// bootstrap).
+    pub ci: CorrCi,
 }
 
 /// The design of a comparison: who is compared with whom (two independent groups,
@@ -166,7 +217,8 @@ pub struct PairedSpec {
     pub group: String,
     /// How the two observations of a pair are found.
     pub pairing: Pairing,
-    /// The paired test: [`Test::PairedT`] or [`Test::Wilcoxon`].
+    /// The paired test: [`Test::PairedT`] or [`Test::Wilcoxon`], or the mixed model
+    /// [`Test::Lmm`] on the pairs' observations.
     pub test: Test,
     /// Pairs by visit or left–right: only legs in this condition (`None`: every leg;
     /// a study with conditions asks one condition at a time, so that the pairs of
@@ -251,6 +303,7 @@ impl AnalysisConfig {
                             y: *y,
                             condition: None,
                             method: CorrMethod::Spearman,
+                            ci: CorrCi::FisherZ,
                         });
                     }
                 }

@@ -152,8 +152,31 @@ impl<'a> Context<'a> {
         condition: Option<&str>,
         fields: &[Field],
     ) -> Gathered {
+        let (legs, left_out) = self.leg_rows(group, condition, fields);
+        let rows: Vec<(&str, &[f64])> = legs
+            .iter()
+            .map(|(l, v)| (l.key.patient_id.as_str(), v.as_slice()))
+            .collect();
+        let (values, patients, two) = by_unit(&rows, fields.len(), self.unit);
+        Gathered {
+            values,
+            legs: rows.len(),
+            patients,
+            patients_with_two_legs: two,
+            left_out,
+        }
+    }
+
+    /// The group's legs with every field present (whatever the unit of analysis),
+    /// with their values, and the legs left out.
+    pub(super) fn leg_rows(
+        &self,
+        group: &str,
+        condition: Option<&str>,
+        fields: &[Field],
+    ) -> (Vec<(&LegView<'a>, Vec<f64>)>, Vec<LeftOut>) {
         let mut left_out = Vec::new();
-        let mut rows: Vec<(&str, Vec<f64>)> = Vec::new();
+        let mut rows = Vec::new();
         let in_condition =
             |l: &LegView<'_>| condition.is_none() || l.key.condition.as_deref() == condition;
         let at: Vec<(Field, Located)> = fields.iter().map(|f| (*f, self.locate(*f))).collect();
@@ -175,17 +198,10 @@ impl<'a> Context<'a> {
             }
             match missing {
                 Some(f) => left_out.push(LeftOut::of(leg.key, self.missing_reason(f))),
-                None => rows.push((leg.key.patient_id.as_str(), vals)),
+                None => rows.push((leg, vals)),
             }
         }
-        let (values, patients, two) = by_unit(&rows, fields.len(), self.unit);
-        Gathered {
-            values,
-            legs: rows.len(),
-            patients,
-            patients_with_two_legs: two,
-            left_out,
-        }
+        (rows, left_out)
     }
 
     pub(super) fn missing_group(&self, group: &str) -> Option<String> {
@@ -257,6 +273,25 @@ pub(super) fn patients_of<V>(rows: &[(&str, V)]) -> Vec<Vec<usize>> {
         patients[k].push(i);
     }
     patients
+}
+
+/// Numbers for the patients and legs (patient and side) of a mixed model or a
+/// repeated-measures correlation, in order of first appearance.
+#[derive(Default)]
+pub(super) struct Ids<'k> {
+    patients: HashMap<&'k str, usize>,
+    legs: HashMap<(&'k str, crate::leg::Side), usize>,
+}
+
+impl<'k> Ids<'k> {
+    /// The patient's and the leg's numbers of `key`.
+    pub(super) fn of(&mut self, key: &'k LegKey) -> (usize, usize) {
+        let n = self.patients.len();
+        let p = *self.patients.entry(key.patient_id.as_str()).or_insert(n);
+        let n = self.legs.len();
+        let l = *self.legs.entry((key.patient_id.as_str(), key.side)).or_insert(n);
+        (p, l)
+    }
 }
 
 /// Why a leg has no value of a leg-level parameter.

@@ -50,6 +50,7 @@ mod design_curves;
 mod paired;
 
 pub use design_curves::{design_curves, CurveDesignSpec, DesignCurves};
+mod clustered;
 mod config;
 mod curves;
 mod gather;
@@ -59,7 +60,7 @@ mod run;
 
 pub use config::{
     curve_parameter, parameter, parameter_at, AnalysisConfig, AnalysisError, ComparisonDesign,
-    ComparisonSpec, CorrMethod, CorrelationSpec, PairedSpec, Pairing, Test, Unit, CYCLE_0_25,
+    ComparisonSpec, CorrCi, CorrMethod, CorrelationSpec, PairedSpec, Pairing, Test, Unit, CYCLE_0_25,
     GROUP_A, GROUP_B,
 };
 pub use curves::{
@@ -69,14 +70,14 @@ pub use curves::{
 pub use gather::LegInputs;
 pub use regression::regression_curves;
 pub use rows::{
-    AnalysisReport, ComparisonRow, CorrelationRow, DescriptiveRow, LeftOut, Settings, Skipped,
+    AnalysisReport, ClusteredKeys, ComparisonRow, CorrelationRow, DescriptiveRow, LeftOut, Settings, Skipped,
     Unmatched, SMALL_N,
 };
 pub use run::{run, run_with};
 
 // What the paired designs (paired, design_curves) share with the rest of the module.
 use curves::spm_record;
-use gather::{by_unit, missing_group, present, Context, Field, LegView};
+use gather::{by_unit, missing_group, present, Context, Field, Ids, LegView};
 
 #[cfg(test)]
 mod tests {

@@ -5,10 +5,11 @@
 use std::collections::BTreeMap;
 
 use super::{
-    by_unit, ComparisonDesign, ComparisonRow, Context, Field, LeftOut, LegView, PairedSpec,
+    by_unit, ComparisonDesign, ComparisonRow, Context, Field, Ids, LeftOut, LegView, PairedSpec,
     Pairing, Unmatched,
 };
 use crate::leg::{LegKey, Side};
+use crate::stats::lmm::Observation;
 use crate::stats::{self, SpearmanRecord};
 
 /// A leg as the pairing reads it: its key, group and whether it is involved.
@@ -194,7 +195,11 @@ pub(super) fn compare(
     }
     let (values, patients, two) = by_unit(&rows, 2, ctx.unit);
     let (a, b) = (&values[0], &values[1]);
-    let mut stats = stats::compare(spec.test, a, b);
+    let mut stats = if spec.test.is_mixed() {
+        mixed_of_pairs(ctx, &pairs, field)
+    } else {
+        stats::compare(spec.test, a, b)
+    };
     if let Some(r) = ctx.missing_group(&spec.group) {
         stats.reason = Some(r);
     }
@@ -241,6 +246,32 @@ pub(super) fn compare(
         left_out,
         unmatched,
     }
+}
+
+/// The mixed model on the observations of the pairs (a: the pair's first member):
+/// every pair's two legs with their patient and leg, the pairs with a missing value
+/// left out as for the paired tests.
+fn mixed_of_pairs(
+    ctx: &Context<'_>,
+    pairs: &[Pair<'_, LegView<'_>>],
+    field: Field,
+) -> stats::ComparisonRecord {
+    let mut ids = Ids::default();
+    let mut obs = Vec::with_capacity(2 * pairs.len());
+    for p in pairs {
+        if let (Some(x), Some(y)) = (ctx.value(p.a, field), ctx.value(p.b, field)) {
+            for (leg, value, in_a) in [(p.a, x, true), (p.b, y, false)] {
+                let (patient, leg) = ids.of(leg.key);
+                obs.push(Observation {
+                    value,
+                    in_a,
+                    patient,
+                    leg,
+                });
+            }
+        }
+    }
+    stats::mixed_record(&obs)
 }
 
 /// Pearson's r of `x` and `y`, in the shape of a correlation row's record.

@@ -132,6 +132,36 @@ pub struct CorrelationRow {
     pub patients_with_two_legs: usize,
     /// Legs left out of this correlation, with the reason.
     pub left_out: Vec<LeftOut>,
+    /// rmcorr's and the cluster bootstrap's own keys (flattened; absent for a
+    /// Spearman or Pearson correlation with Fisher's z interval).
+    #[serde(flatten)]
+    pub clustered: Option<ClusteredKeys>,
+}
+
+/// The keys a correlation over clustered legs adds: rmcorr's `r`, `df`, `n_patients`;
+/// the cluster bootstrap's `ci_method`, `bootstrap_samples`, `bootstrap_seed`,
+/// `bootstrap_valid`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ClusteredKeys {
+    /// rmcorr's r (the same as `rho`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub r: Option<f64>,
+    /// rmcorr's degrees of freedom N − k − 1.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub df: Option<f64>,
+    /// Patients behind the observations.
+    pub n_patients: usize,
+    /// `fisher_z` (rmcorr: z with SE 1/√(df − 1)) or `cluster_bootstrap`.
+    pub ci_method: &'static str,
+    /// Bootstrap samples drawn (cluster bootstrap only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub bootstrap_samples: Option<u64>,
+    /// Seed of the bootstrap (cluster bootstrap only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub bootstrap_seed: Option<u64>,
+    /// Bootstrap samples with a defined rho (cluster bootstrap only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub bootstrap_valid: Option<u64>,
 }
 
 /// A pair that could not be formed, and why (a paired design never drops a leg

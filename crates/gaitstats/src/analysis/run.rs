@@ -14,7 +14,7 @@ use crate::variable::Parameter;
 
 use super::config::{AnalysisConfig, AnalysisError, ComparisonDesign, CorrMethod, Test};
 use super::gather::{absent_reason, present, Context, Field, LegInputs};
-use super::paired;
+use super::{clustered, paired};
 use super::rows::{
     AnalysisReport, ComparisonRow, CorrelationRow, DescriptiveRow, Settings, Skipped,
 };
@@ -110,9 +110,9 @@ pub fn run_with(
     let mut paired_specs = Vec::new();
     for c in &config.paired {
         let w = config.spec_window(c.window.as_deref(), &[c.parameter])?;
-        if !c.test.is_paired() {
+        if !c.test.is_paired() && !c.test.is_mixed() {
             return Err(AnalysisError::Design(format!(
-                "{} is not a paired test (paired designs use paired_t or wilcoxon)",
+                "{} is not a paired test (paired designs use paired_t, wilcoxon or lmm)",
                 c.test.name()
             )));
         }
@@ -230,6 +230,9 @@ pub fn run_with(
     let mut correlations: Vec<CorrelationRow> = corr_specs
         .iter()
         .map(|(c, w)| {
+            if let Some(row) = clustered::correlation(&ctx, c, *w, config.p_value) {
+                return row;
+            }
             let g = ctx.gather(
                 &c.group,
                 c.condition.as_deref(),
@@ -239,7 +242,7 @@ pub fn run_with(
                 CorrMethod::Spearman => {
                     SpearmanRecord::compute(&g.values[0], &g.values[1], config.p_value)
                 }
-                CorrMethod::Pearson => paired::pearson_record(&g.values[0], &g.values[1]),
+                _ => paired::pearson_record(&g.values[0], &g.values[1]),
             };
             if let Some(r) = ctx.missing_group(&c.group) {
                 stats.reason = Some(r);
@@ -257,6 +260,7 @@ pub fn run_with(
                 patients: g.patients,
                 patients_with_two_legs: g.patients_with_two_legs,
                 left_out: g.left_out,
+                clustered: None,
             }
         })
         .collect();
@@ -264,6 +268,29 @@ pub fn run_with(
     let mut comparisons: Vec<ComparisonRow> = comp_specs
         .iter()
         .map(|(c, w)| {
+            if c.test.is_some_and(Test::is_mixed) {
+                let (stats, n, left_out) = clustered::unpaired_mixed(&ctx, c, *w);
+                return ComparisonRow {
+                    parameter: c.parameter,
+                    window: c.window.clone(),
+                    unit: c.parameter.unit(),
+                    design: ComparisonDesign::Unpaired,
+                    group_a: c.group_a.clone(),
+                    group_b: c.group_b.clone(),
+                    group: None,
+                    condition_a: c.condition.clone(),
+                    condition_b: c.condition.clone(),
+                    stats,
+                    p_adjusted: None,
+                    legs_a: n.legs_a,
+                    legs_b: n.legs_b,
+                    patients_a: n.patients_a,
+                    patients_b: n.patients_b,
+                    patients_with_two_legs: n.patients_with_two_legs,
+                    left_out,
+                    unmatched: Vec::new(),
+                };
+            }
             let f = [Field::of(c.parameter, *w)];
             let a = ctx.gather(&c.group_a, c.condition.as_deref(), &f);
             let b = ctx.gather(&c.group_b, c.condition.as_deref(), &f);

@@ -251,6 +251,9 @@ impl AnalysisOverrides {
             for c in &mut config.paired {
                 c.test = test;
             }
+            // A design that asked two tests now asks the same one twice.
+            config.comparisons.dedup();
+            config.paired.dedup();
         }
         if let Some(m) = &self.correlation {
             let method: CorrMethod = m

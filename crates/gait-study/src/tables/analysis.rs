@@ -336,6 +336,123 @@ pub fn comparisons_tables(r: &AnalysisReport) -> Vec<Table> {
     out
 }
 
+/// The mixed models' own numbers (one row per `lmm` comparison): the estimate a − b,
+/// its SE, Satterthwaite df, the variances, the ICC and the convergence; `None` when
+/// the report has no mixed model.
+pub fn mixed_models_table(r: &AnalysisReport) -> Option<Table> {
+    let rows: Vec<&ComparisonRow> = r
+        .comparisons
+        .iter()
+        .filter(|c| c.stats.mixed.is_some())
+        .collect();
+    if rows.is_empty() {
+        return None;
+    }
+    let mut t = Table::new(
+        "mixed_models",
+        "Linear mixed models (REML, Satterthwaite df; a − b; variances in the unit squared)",
+        &[
+            "parameter",
+            "window",
+            "unit",
+            "a",
+            "b",
+            "model",
+            "n (observations)",
+            "patients",
+            "estimate a − b",
+            "SE",
+            "df",
+            "t",
+            "p",
+            "95 % CI low",
+            "95 % CI high",
+            "variance patient",
+            "variance leg",
+            "variance residual",
+            "ICC",
+            "converged",
+            "note",
+        ],
+    );
+    for c in rows {
+        let (s, m) = (&c.stats, c.stats.mixed.as_ref().expect("filtered"));
+        let dec = decimals(c.unit);
+        let a = c.condition_a.clone().filter(|_| c.design != Design::Unpaired).unwrap_or_else(|| c.group_a.clone());
+        let b = c.condition_b.clone().filter(|_| c.design != Design::Unpaired).unwrap_or_else(|| c.group_b.clone());
+        let n = [s.reason.clone(), m.convergence.clone()]
+            .into_iter()
+            .flatten()
+            .collect::<Vec<_>>()
+            .join("; ");
+        t.push(vec![
+            c.parameter.to_string().into(),
+            c.window.clone().unwrap_or_default().into(),
+            c.unit.into(),
+            a.into(),
+            b.into(),
+            m.model.into(),
+            m.n.into(),
+            m.n_patients.into(),
+            Cell::num(m.estimate, dec),
+            Cell::num(m.se, dec),
+            Cell::num(s.df, 1),
+            Cell::num(s.t(), 3),
+            Cell::p(s.p),
+            Cell::num(s.ci_low, dec),
+            Cell::num(s.ci_high, dec),
+            Cell::num(m.variance_patient, dec),
+            Cell::num(m.variance_leg, dec),
+            Cell::num(m.variance_residual, dec),
+            Cell::num(m.icc, 3),
+            m.converged.map_or(String::new(), |c| c.to_string()).into(),
+            n.into(),
+        ]);
+    }
+    Some(t)
+}
+
+/// The correlations over clustered legs (rmcorr, the cluster bootstrap): their df,
+/// patients and interval; `None` when the report has none.
+pub fn clustered_correlations_table(r: &AnalysisReport) -> Option<Table> {
+    let rows: Vec<_> = r
+        .correlations
+        .iter()
+        .filter_map(|c| c.clustered.as_ref().map(|k| (c, k)))
+        .collect();
+    if rows.is_empty() {
+        return None;
+    }
+    let mut t = Table::new(
+        "correlations_clustered",
+        "Correlations over each patient's legs (rmcorr; Spearman with the cluster-bootstrap CI)",
+        &[
+            "group", "window", "x (deg)", "y (deg)", "method", "n", "patients", "r or rho", "df",
+            "95 % CI low", "95 % CI high", "CI method", "bootstrap samples", "p", "note",
+        ],
+    );
+    for (c, k) in rows {
+        t.push(vec![
+            c.group.clone().into(),
+            c.window.clone().unwrap_or_default().into(),
+            c.x.to_string().into(),
+            c.y.to_string().into(),
+            c.method.name().into(),
+            c.stats.n.into(),
+            k.n_patients.into(),
+            Cell::num(c.stats.rho, 3),
+            Cell::num(k.df, 0),
+            Cell::num(c.stats.ci_low, 3),
+            Cell::num(c.stats.ci_high, 3),
+            k.ci_method.into(),
+            k.bootstrap_samples.map_or(String::new(), |b| b.to_string()).into(),
+            Cell::p(c.stats.p),
+            note(c.stats.reason.as_deref().or(c.stats.ci_reason.as_deref()), &c.left_out).into(),
+        ]);
+    }
+    Some(t)
+}
+
 /// The statistics not run for lack of an input column.
 pub fn skipped_table(skipped: &[Skipped]) -> Option<Table> {
     if skipped.is_empty() {
@@ -363,7 +480,9 @@ pub fn analysis_tables(r: &AnalysisReport) -> Vec<Table> {
     let mut out = settings_tables(r);
     out.extend(descriptives_tables(r));
     out.push(correlations_table(r));
+    out.extend(clustered_correlations_table(r));
     out.extend(comparisons_tables(r));
+    out.extend(mixed_models_table(r));
     out.extend(skipped_table(&r.skipped));
     out
 }

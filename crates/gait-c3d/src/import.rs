@@ -428,7 +428,8 @@ pub fn write_emg_fragment<W: Write>(out: W, legs: &[LegEmg], path: &Path) -> Res
     if with_condition {
         header.insert(3, "condition");
     }
-    w.write_record(&header).map_err(err)?;
+    w.write_record(gait_core::spreadsheet::safe_cells(&header))
+        .map_err(err)?;
     let opt = |v: Option<f64>| v.map(|x| x.to_string()).unwrap_or_default();
     for l in legs {
         let mut rec = vec![
@@ -451,7 +452,8 @@ pub fn write_emg_fragment<W: Write>(out: W, legs: &[LegEmg], path: &Path) -> Res
             opt(l.mean_of(|c| c.threshold)),
             l.problems.join("; "),
         ]);
-        w.write_record(&rec).map_err(err)?;
+        w.write_record(gait_core::spreadsheet::safe_cells(&rec))
+            .map_err(err)?;
     }
     w.flush().map_err(|e| err(e.into()))?;
     Ok(())

@@ -303,7 +303,8 @@ pub fn write_points_csv<W: Write>(file: &C3dFile, w: W, out: &Path) -> Result<()
             header.push(format!("{n}_{c}"));
         }
     }
-    csv.write_record(&header).map_err(&err)?;
+    csv.write_record(gait_core::spreadsheet::safe_cells(&header))
+        .map_err(&err)?;
     let float = pts.scale < 0.0;
     let first = first_frame(file);
     let mut row: Vec<String> = Vec::with_capacity(header.len());
@@ -326,7 +327,8 @@ pub fn write_points_csv<W: Write>(file: &C3dFile, w: W, out: &Path) -> Result<()
                 None => row.extend(std::iter::repeat_n(String::new(), 3)),
             }
         }
-        csv.write_record(&row).map_err(&err)?;
+        csv.write_record(gait_core::spreadsheet::safe_cells(&row))
+            .map_err(&err)?;
     }
     csv.flush().map_err(|e| C3dError::Write {
         path: out.to_owned(),
@@ -352,7 +354,8 @@ pub fn write_analogs_csv<W: Write>(file: &C3dFile, w: W, out: &Path) -> Result<(
     let a = &file.analogs;
     let mut header = vec!["frame".to_owned(), "time_s".to_owned()];
     header.extend(names(&a.labels, "analog"));
-    csv.write_record(&header).map_err(&err)?;
+    csv.write_record(gait_core::spreadsheet::safe_cells(&header))
+        .map_err(&err)?;
     let first = first_frame(file);
     let per = a.per_frame.max(1);
     let mut row: Vec<String> = Vec::with_capacity(header.len());
@@ -371,7 +374,8 @@ pub fn write_analogs_csv<W: Write>(file: &C3dFile, w: W, out: &Path) -> Result<(
         for c in 0..a.count {
             row.push(a.get(s, c).map(|v| v.to_string()).unwrap_or_default());
         }
-        csv.write_record(&row).map_err(&err)?;
+        csv.write_record(gait_core::spreadsheet::safe_cells(&row))
+            .map_err(&err)?;
     }
     csv.flush().map_err(|e| C3dError::Write {
         path: out.to_owned(),

@@ -406,7 +406,8 @@ pub fn write_table<W: Write>(
         // After the leg key's visit date, as in the legs table (docs/formats.md).
         header.insert(3, "condition");
     }
-    w.write_record(&header).map_err(err)?;
+    w.write_record(gait_core::spreadsheet::safe_cells(&header))
+        .map_err(err)?;
     let mut rec: Vec<String> = Vec::with_capacity(header.len());
     for (key, c) in rows {
         for p in 0..CYCLE_SAMPLES {
@@ -435,7 +436,8 @@ pub fn write_table<W: Write>(
                         .unwrap_or_default(),
                 );
             }
-            w.write_record(&rec).map_err(err)?;
+            w.write_record(gait_core::spreadsheet::safe_cells(&rec))
+                .map_err(err)?;
         }
     }
     w.flush().map_err(|e| err(e.into()))?;

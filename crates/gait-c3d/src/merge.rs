@@ -316,9 +316,11 @@ pub fn write_merged<W: std::io::Write>(
         source,
     };
     let mut w = csv::Writer::from_writer(out);
-    w.write_record(&merged.header).map_err(err)?;
+    w.write_record(gait_core::spreadsheet::safe_cells(&merged.header))
+        .map_err(err)?;
     for r in &merged.rows {
-        w.write_record(r).map_err(err)?;
+        w.write_record(gait_core::spreadsheet::safe_cells(r))
+            .map_err(err)?;
     }
     w.flush().map_err(|e| err(e.into()))?;
     Ok(())
@@ -335,12 +337,10 @@ impl Merged {
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum MergeError {
-    /// The output is one of the inputs: merging would overwrite what it reads.
-    #[error("{}: is an input; write the merged table to a new file", out.display())]
-    OutIsInput {
-        /// The output as given.
-        out: PathBuf,
-    },
+    /// The output is one of the inputs (the same file by device and inode, through
+    /// any link), or could not be put in place (`gait_core::output`).
+    #[error(transparent)]
+    Output(#[from] gait_core::output::OutputError),
     /// The tables cannot be merged ([`merge_emg`]'s errors).
     #[error(transparent)]
     Merge(Box<C3dError>),
@@ -364,35 +364,21 @@ pub enum MergeError {
     },
 }
 
-/// Whether `out` (which need not exist yet) names the file `input`: both resolved
-/// (symlinks, `..`), `out` through its folder.
-fn is_same_file(input: &Path, out: &Path) -> bool {
-    let resolved_out = out
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."))
-        .canonicalize()
-        .map(|d| d.join(out.file_name().unwrap_or_default()));
-    matches!((input.canonicalize(), resolved_out), (Ok(a), Ok(b)) if a == b)
-}
-
 /// `gaitkit legs merge` in one call: merges the EMG fragment at `emg` into the legs
 /// table at `legs` ([`merge_emg`]) and writes the merged table to `out`, which may not
 /// be one of the inputs. Nothing is written when the merge fails.
 pub fn merge_emg_to(legs: &Path, emg: &Path, out: &Path) -> Result<Merged, MergeError> {
-    if [legs, emg].iter().any(|input| is_same_file(input, out)) {
-        return Err(MergeError::OutIsInput {
-            out: out.to_owned(),
-        });
-    }
+    gait_core::output::Plan::new()
+        .input("--legs", legs)
+        .input("--emg", emg)
+        .output("--out", out)
+        .check()?;
     let merged = merge_emg(legs, emg).map_err(|e| MergeError::Merge(Box::new(e)))?;
-    let f = std::fs::File::create(out).map_err(|source| MergeError::Create {
-        path: out.to_owned(),
-        source,
-    })?;
-    write_merged(std::io::BufWriter::new(f), &merged, out).map_err(|source| MergeError::Write {
+    let mut f = gait_core::output::AtomicFile::create(out)?;
+    write_merged(&mut f, &merged, out).map_err(|source| MergeError::Write {
         path: out.to_owned(),
         source: Box::new(source),
     })?;
+    f.commit()?;
     Ok(merged)
 }

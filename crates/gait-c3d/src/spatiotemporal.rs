@@ -289,7 +289,8 @@ pub fn write_spatiotemporal<W: std::io::Write>(
     if with_condition {
         header.insert(3, "condition");
     }
-    w.write_record(&header).map_err(err)?;
+    w.write_record(gait_core::spreadsheet::safe_cells(&header))
+        .map_err(err)?;
     let opt = |v: Option<f64>| v.map(|x| x.to_string()).unwrap_or_default();
     for f in files {
         let trials = f.trials();
@@ -325,7 +326,8 @@ pub fn write_spatiotemporal<W: std::io::Write>(
                 opt(c.walking_speed_m_s),
                 opt(c.step_width_m),
             ]);
-            w.write_record(&rec).map_err(err)?;
+            w.write_record(gait_core::spreadsheet::safe_cells(&rec))
+                .map_err(err)?;
         }
     }
     w.flush().map_err(|e| err(e.into()))?;

@@ -88,7 +88,8 @@ pub fn write_legs_start<W: Write>(
     }
     header.extend(LEGS_EXTRA_COLUMNS);
     let mut w = csv::Writer::from_writer(out);
-    w.write_record(&header).map_err(err)?;
+    w.write_record(gait_core::spreadsheet::safe_cells(&header))
+        .map_err(err)?;
     let num = |v: Option<f64>| v.map(|x| x.to_string()).unwrap_or_default();
     let mut seen: Vec<(&str, Side, &str, Option<&str>)> = Vec::new();
     for f in files {
@@ -116,7 +117,8 @@ pub fn write_legs_start<W: Write>(
                     _ => String::new(),
                 })
                 .collect();
-            w.write_record(&rec).map_err(err)?;
+            w.write_record(gait_core::spreadsheet::safe_cells(&rec))
+                .map_err(err)?;
         }
     }
     w.flush().map_err(|e| err(e.into()))?;

@@ -14,8 +14,11 @@
 //! assert!(Column::AnklePower.may_be_empty());
 //! ```
 
+pub mod input;
 pub mod legs;
+pub mod output;
 pub mod spatiotemporal;
+pub mod spreadsheet;
 
 use std::fmt;
 

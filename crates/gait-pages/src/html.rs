@@ -5,11 +5,23 @@ use std::fmt::Write as _;
 
 use gait_study::Table;
 
-/// Escapes text for HTML (element content and double-quoted attribute values): `&`,
-/// `<`, `>` and `"`.
+/// The pages' Content-Security-Policy, as the first element of every page's `<head>`:
+/// no script, no frame, no fetch of any kind (`default-src 'none'`); only the page's
+/// own inline styles and `data:` images. A text from the data that escaped
+/// [`escape`] would still be inert.
+pub const CSP_META: &str =
+    "<meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; \
+     style-src 'unsafe-inline'; img-src data:\">";
+
+/// Escapes text for HTML (element content and quoted attribute values): `&`, `<`,
+/// `>`, `"` and `'`. Every text from data (ids, diagnoses, conditions, trials, labels,
+/// study names, file names) goes through this one function.
 ///
 /// ```
-/// assert_eq!(gait_pages::html::escape("a < b & \"c\""), "a &lt; b &amp; &quot;c&quot;");
+/// assert_eq!(
+///     gait_pages::html::escape("a < b & \"c\" 'd'"),
+///     "a &lt; b &amp; &quot;c&quot; &#39;d&#39;"
+/// );
 /// ```
 pub fn escape(s: &str) -> String {
     let mut out = String::with_capacity(s.len());
@@ -19,6 +31,7 @@ pub fn escape(s: &str) -> String {
             '<' => out.push_str("&lt;"),
             '>' => out.push_str("&gt;"),
             '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&#39;"),
             _ => out.push(c),
         }
     }

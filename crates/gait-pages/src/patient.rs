@@ -22,7 +22,7 @@ use crate::figures::patient::{
     LegSeries, MapFigure, MapGroup, PatientPanel, LEFT_COLOUR, PANEL, PANEL_NARROW, RIGHT_COLOUR,
 };
 use crate::figures::{to_svg, NORMAL_COLOUR};
-use crate::html::{escape, table};
+use crate::html::{escape, table, CSP_META};
 use crate::PagesError;
 
 /// Where the page's inputs came from: the shipped synthetic sample is marked as such.
@@ -428,7 +428,7 @@ pub fn html(page: &PatientPage, version: &str, inputs: Inputs) -> Result<String,
     let mut s = String::new();
     let _ = write!(
         s,
-        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">{CSP_META}\
          <title>gaitkit patient {id}</title><style>{STYLE}</style></head><body>\n\
          <h1>Gait analysis: patient {id}</h1>\n\
          <p>Diagnosis: {diag}. Visit{plural} shown: {visits}. Normal reference: <b>{set}</b>. \

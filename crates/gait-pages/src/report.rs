@@ -22,7 +22,7 @@ use crate::figures::indices::IndicesFigure;
 use crate::figures::scatter::ScatterFigure;
 use crate::figures::sticks::SticksFigure;
 use crate::figures::{to_svg, Figure};
-use crate::html::{escape, figure, table};
+use crate::html::{escape, figure, table, CSP_META};
 use crate::sensitivity::claims_table;
 use crate::PagesError;
 
@@ -191,7 +191,7 @@ impl ReportPage<'_> {
         let suffix = self.title_suffix;
         let _ = write!(
             s,
-            "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\
+            "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">{CSP_META}\
              <title>gaitkit report — study {}{}</title><style>{STYLE}</style></head><body>\n\
              <h1>gaitkit report — study {}</h1>\n<p>gaitkit {}. Study <code>{}</code>{}; groups {}{}. \
              Legs table <code>{}</code>; kinematics <code>{}</code>. \

@@ -154,9 +154,9 @@ pub fn table_model(table: &ParamTable) -> Table {
 /// Writes the table as CSV.
 pub fn write_csv<W: std::io::Write>(table: &ParamTable, out: W) -> csv::Result<()> {
     let mut w = csv::Writer::from_writer(out);
-    w.write_record(header(table))?;
+    w.write_record(gait_core::spreadsheet::safe_cells(&header(table)))?;
     for row in rows(table) {
-        w.write_record(&row)?;
+        w.write_record(gait_core::spreadsheet::safe_cells(&row))?;
     }
     w.flush()?;
     Ok(())

@@ -17,7 +17,7 @@
 //! plus, per trial and variable, a constant offset of SD 0.5° so that no two trials
 //! are equal. The same seed gives the same bytes.
 
-use std::io::{BufWriter, Write};
+use std::io::Write;
 use std::path::Path;
 
 use rand::SeedableRng;
@@ -86,8 +86,7 @@ impl SynthCohort {
         let legs_path = dir.join("legs.csv");
         let mut legs_rows = 0u64;
         {
-            let f = std::fs::File::create(&legs_path).map_err(io_err(&legs_path))?;
-            let mut w = BufWriter::new(f);
+            let mut w = gait_core::output::AtomicFile::create(&legs_path)?;
             let mut header: Vec<&str> = LEGS_COLUMNS.to_vec();
             let at = header
                 .iter()
@@ -108,14 +107,13 @@ impl SynthCohort {
                 }
                 cells.clear();
             }
-            w.flush().map_err(io_err(&legs_path))?;
+            w.commit()?;
         }
 
         let kin_path = dir.join("kinematics.csv");
         let mut kinematics_rows = 0u64;
         {
-            let f = std::fs::File::create(&kin_path).map_err(io_err(&kin_path))?;
-            let mut w = BufWriter::new(f);
+            let mut w = gait_core::output::AtomicFile::create(&kin_path)?;
             let mut header =
                 String::from("patient_id,side,visit_date,condition,trial,cycle_pct,foot_off_pct");
             for var in Var::ALL {
@@ -181,10 +179,10 @@ impl SynthCohort {
                     }
                 }
             }
-            w.flush().map_err(io_err(&kin_path))?;
+            w.commit()?;
         }
         let readme = dir.join("README.txt");
-        std::fs::write(
+        gait_core::output::write(
             &readme,
             format!(
                 "SYNTHETIC — NOT PATIENT DATA.\n\nA small paired cohort written by `gaitkit synth --seed {} --conditions {} --every {every}`:\n\
@@ -197,8 +195,7 @@ impl SynthCohort {
                 kept.len(),
                 conditions.join(", ")
             ),
-        )
-        .map_err(io_err(&readme))?;
+        )?;
         Ok(WrittenFiles {
             legs: legs_path,
             kinematics: kin_path,

@@ -84,6 +84,23 @@ pub enum SynthError {
     /// The normative table could not be used.
     #[error("the normative table: {0}")]
     Normative(#[source] gaitstats::Error),
+    /// The output folder holds a table synth did not write (no README.txt of synth's
+    /// beside it): writing would replace a lab's data with synthetic data.
+    #[error(
+        "{}: holds {} and no README.txt of `gaitkit synth` ({README_MARK}); synth would \
+         overwrite it with synthetic data — choose an empty folder, or pass --force",
+        dir.display(),
+        file
+    )]
+    NotSynthetic {
+        /// The folder.
+        dir: PathBuf,
+        /// The table found (`legs.csv`).
+        file: &'static str,
+    },
+    /// A table could not be put in place (`gait_core::output`).
+    #[error(transparent)]
+    Output(#[from] gait_core::output::OutputError),
     /// A file or directory could not be written.
     #[error("{}: {source}", path.display())]
     Io {
@@ -93,6 +110,30 @@ pub enum SynthError {
         #[source]
         source: io::Error,
     },
+}
+
+/// The first line of every `README.txt` synth writes: how a folder of synth's is known.
+pub const README_MARK: &str = "SYNTHETIC — NOT PATIENT DATA";
+
+/// Refuses an output folder that holds `legs.csv` or `kinematics.csv` without a
+/// `README.txt` beginning with [`README_MARK`] (tables synth did not write); a
+/// missing or empty folder, or one synth wrote, is fine. The CLI skips it with
+/// `--force`.
+pub fn check_folder(dir: &Path) -> Result<(), SynthError> {
+    let ours =
+        std::fs::read_to_string(dir.join("README.txt")).is_ok_and(|s| s.starts_with(README_MARK));
+    if ours {
+        return Ok(());
+    }
+    for file in ["legs.csv", "kinematics.csv"] {
+        if std::fs::symlink_metadata(dir.join(file)).is_ok() {
+            return Err(SynthError::NotSynthetic {
+                dir: dir.to_path_buf(),
+                file,
+            });
+        }
+    }
+    Ok(())
 }
 
 /// How many trials each leg has and on which `cycle_pct` grid.
@@ -392,13 +433,13 @@ impl SynthCohort {
         let legs = dir.join("legs.csv");
         let kinematics = dir.join("kinematics.csv");
         let readme = dir.join("README.txt");
-        let legs_rows = std::fs::File::create(&legs)
-            .and_then(|f| self.write_legs(f))
-            .map_err(io_err(&legs))?;
-        let kinematics_rows = std::fs::File::create(&kinematics)
-            .and_then(|f| self.write_kinematics(f))
-            .map_err(io_err(&kinematics))?;
-        std::fs::write(&readme, self.readme()).map_err(io_err(&readme))?;
+        let mut f = gait_core::output::AtomicFile::create(&legs)?;
+        let legs_rows = self.write_legs(&mut f).map_err(io_err(&legs))?;
+        f.commit()?;
+        let mut f = gait_core::output::AtomicFile::create(&kinematics)?;
+        let kinematics_rows = self.write_kinematics(&mut f).map_err(io_err(&kinematics))?;
+        f.commit()?;
+        gait_core::output::write(&readme, self.readme())?;
         Ok(WrittenFiles {
             legs,
             kinematics,

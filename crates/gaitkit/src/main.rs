@@ -31,6 +31,10 @@ struct Cli {
     /// or to $COLUMNS / 120 columns on a pipe).
     #[arg(long, global = true)]
     wide: bool,
+    /// The most bytes read from an input that is not a regular file (a device, FIFO or
+    /// pipe); default 1 GiB (docs/safety.md).
+    #[arg(long, global = true, value_name = "BYTES", default_value_t = gait_core::input::DEFAULT_LIMIT)]
+    max_input_bytes: u64,
 }
 
 #[derive(Subcommand, Debug)]
@@ -72,6 +76,7 @@ enum Command {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    gait_core::input::set_limit(cli.max_input_bytes);
     render::set_width(if cli.wide {
         render::Width::Full
     } else {

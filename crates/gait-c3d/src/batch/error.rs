@@ -196,6 +196,23 @@ pub enum BatchError {
         /// The second.
         second: PathBuf,
     },
+    /// A folder of the walk leads back into a folder above it (a symlink loop).
+    #[error(
+        "{}: a symlink loop: it leads back to {}, a folder above it; the walk follows \
+         each folder once — remove the link or name the folders separately",
+        link.display(),
+        target.display()
+    )]
+    Loop {
+        /// The entry that leads back (as the walk met it).
+        link: PathBuf,
+        /// The folder it leads back to (resolved).
+        target: PathBuf,
+    },
+    /// An output is an input (a C3D file, the manifest) or another output of the
+    /// import, or could not be put in place (`gait_core::output`).
+    #[error(transparent)]
+    Output(#[from] gait_core::output::OutputError),
     /// An output file could not be created.
     #[error("creating {}", path.display())]
     Create {

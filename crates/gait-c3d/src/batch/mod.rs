@@ -14,7 +14,7 @@ mod manifest;
 mod report;
 
 use std::collections::HashMap;
-use std::io::{BufWriter, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use crate::capture::Side;
@@ -148,7 +148,46 @@ pub fn parse_emg_channels(spec: &str) -> Result<Vec<(Side, String)>, ChannelSpec
 }
 
 /// Appends every `*.c3d` (any case) under `dir` to `out`, recursively, in name order.
+///
+/// Symlinks are followed, each folder once: a folder reached again through another
+/// link is skipped (its files are already listed), and a link back into a folder
+/// above it is [`BatchError::Loop`], naming the link and the folder.
 pub fn collect_c3d(dir: &Path, out: &mut Vec<PathBuf>) -> Result<(), BatchError> {
+    let mut seen = std::collections::HashSet::new();
+    let mut above = Vec::new();
+    walk_c3d(dir, out, &mut seen, &mut above)
+}
+
+/// One folder of [`collect_c3d`]: `above` holds the resolved folders from the root
+/// down to this one, `seen` every folder walked so far.
+fn walk_c3d(
+    dir: &Path,
+    out: &mut Vec<PathBuf>,
+    seen: &mut std::collections::HashSet<PathBuf>,
+    above: &mut Vec<PathBuf>,
+) -> Result<(), BatchError> {
+    let resolved = identity(dir);
+    if above.contains(&resolved) {
+        return Err(BatchError::Loop {
+            link: dir.to_owned(),
+            target: resolved,
+        });
+    }
+    if !seen.insert(resolved.clone()) {
+        return Ok(());
+    }
+    above.push(resolved);
+    let r = walk_entries(dir, out, seen, above);
+    above.pop();
+    r
+}
+
+fn walk_entries(
+    dir: &Path,
+    out: &mut Vec<PathBuf>,
+    seen: &mut std::collections::HashSet<PathBuf>,
+    above: &mut Vec<PathBuf>,
+) -> Result<(), BatchError> {
     let dir_err = |source| BatchError::Dir {
         path: dir.to_owned(),
         source,
@@ -161,7 +200,7 @@ pub fn collect_c3d(dir: &Path, out: &mut Vec<PathBuf>) -> Result<(), BatchError>
     entries.sort();
     for p in entries {
         if p.is_dir() {
-            collect_c3d(&p, out)?;
+            walk_c3d(&p, out, seen, above)?;
         } else if p.extension().is_some_and(|e| e.eq_ignore_ascii_case("c3d")) {
             out.push(p);
         }
@@ -236,8 +275,20 @@ impl BatchImport {
 
     /// Plans, imports and writes the tables to `outputs`: the CLI's `import-c3d`.
     /// Nothing is written when the import fails.
+    ///
+    /// An output that is one of the files read (a C3D file, the manifest) or another
+    /// output is refused before anything is read ([`BatchError::Output`]).
     pub fn import_to(&self, outputs: &Outputs) -> Result<Batch, BatchError> {
-        let batch = self.import().map_err(|e| match e {
+        let plan = self.plan()?;
+        gait_core::output::Plan::new()
+            .inputs("C3D file", plan.jobs.iter().map(|j| &j.path))
+            .inputs("--manifest", self.manifest.iter())
+            .output("--out", &outputs.kinematics)
+            .maybe_output("--emg-out", outputs.emg.as_ref())
+            .maybe_output("--spatiotemporal-out", outputs.spatiotemporal.as_ref())
+            .maybe_output("--legs-out", outputs.legs.as_ref())
+            .check()?;
+        let batch = plan.import().map_err(|e| match e {
             BatchError::NoCycle { files, reasons, .. } => BatchError::NoCycle {
                 files,
                 destination: Some(outputs.kinematics.clone()),
@@ -342,7 +393,7 @@ impl Batch {
     /// Writes the tables to their files: kinematics, then the EMG fragment, the
     /// spatiotemporal table and the starting legs table.
     pub fn write(&self, outputs: &Outputs) -> Result<(), BatchError> {
-        type Writer = fn(&Batch, BufWriter<std::fs::File>, &Path) -> Result<(), C3dError>;
+        type Writer = fn(&Batch, &mut gait_core::output::AtomicFile, &Path) -> Result<(), C3dError>;
         let tables: [(Option<&PathBuf>, Writer); 4] = [
             (Some(&outputs.kinematics), |b, w, p| {
                 b.write_kinematics(w, p)
@@ -355,14 +406,12 @@ impl Batch {
         ];
         for (path, write) in tables {
             let Some(path) = path else { continue };
-            let f = std::fs::File::create(path).map_err(|source| BatchError::Create {
-                path: path.clone(),
-                source,
-            })?;
-            write(self, BufWriter::new(f), path).map_err(|source| BatchError::Write {
+            let mut f = gait_core::output::AtomicFile::create(path)?;
+            write(self, &mut f, path).map_err(|source| BatchError::Write {
                 path: path.clone(),
                 source: Box::new(source),
             })?;
+            f.commit()?;
         }
         Ok(())
     }

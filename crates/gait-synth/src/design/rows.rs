@@ -54,7 +54,7 @@ pub(crate) fn readme(cohort: &SynthCohort) -> String {
     let cfg = cohort.config();
     let f = cohort.designed_flow();
     let mut s = String::new();
-    let _ = writeln!(s, "SYNTHETIC — NOT PATIENT DATA");
+    let _ = writeln!(s, "{}", crate::README_MARK);
     let _ = writeln!(s);
     let _ = writeln!(
         s,

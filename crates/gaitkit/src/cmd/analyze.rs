@@ -194,6 +194,7 @@ pub fn run(args: &AnalyzeArgs) -> anyhow::Result<ExitCode> {
                     csv_dir: args.csv_dir.as_deref(),
                     workbook,
                     about: loaded.about(),
+                    inputs: loaded.inputs.clone(),
                 },
             )?;
         }

@@ -4,7 +4,6 @@
 //! frame, frame numbers as the file counts them, an empty cell for a missing point;
 //! `--analogs A.csv`: `frame,time_s,<label>,…` at the analog rate.
 
-use std::io::BufWriter;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -27,15 +26,17 @@ pub struct C3dExportArgs {
 }
 
 pub fn run(args: &C3dExportArgs) -> anyhow::Result<ExitCode> {
+    gait_core::output::Plan::new()
+        .input("FILE", &args.file)
+        .output("--points", &args.points)
+        .maybe_output("--analogs", args.analogs.as_ref())
+        .check()?;
     let bytes =
         std::fs::read(&args.file).with_context(|| format!("reading {}", args.file.display()))?;
     let file = reader::read(&args.file, &bytes)?;
-    let create = |p: &PathBuf| {
-        std::fs::File::create(p)
-            .map(BufWriter::new)
-            .with_context(|| format!("creating {}", p.display()))
-    };
-    write_points_csv(&file, create(&args.points)?, &args.points)?;
+    let mut points = gait_core::output::AtomicFile::create(&args.points)?;
+    write_points_csv(&file, &mut points, &args.points)?;
+    points.commit()?;
     println!(
         "{}: {} frames × {} points at {} Hz",
         args.points.display(),
@@ -44,7 +45,9 @@ pub fn run(args: &C3dExportArgs) -> anyhow::Result<ExitCode> {
         file.points.rate
     );
     if let Some(a) = &args.analogs {
-        write_analogs_csv(&file, create(a)?, a)?;
+        let mut analogs = gait_core::output::AtomicFile::create(a)?;
+        write_analogs_csv(&file, &mut analogs, a)?;
+        analogs.commit()?;
         println!(
             "{}: {} samples × {} channels at {} Hz",
             a.display(),

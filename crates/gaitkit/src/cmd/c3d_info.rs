@@ -140,6 +140,7 @@ pub fn run(args: &C3dInfoArgs) -> anyhow::Result<ExitCode> {
             let dest = Dest {
                 workbook,
                 about,
+                inputs: gait_core::output::Plan::new().inputs("FILE", args.files.iter()),
                 ..Dest::default()
             };
             print_tables(&tables, format, &dest)?;

@@ -41,6 +41,7 @@ pub fn run(args: &CohortArgs) -> anyhow::Result<ExitCode> {
                     csv_dir: args.csv_dir.as_deref(),
                     workbook,
                     about: loaded.about(),
+                    inputs: loaded.inputs.clone(),
                 },
             )?
         }

@@ -130,6 +130,7 @@ pub fn run(args: &CurvesArgs) -> anyhow::Result<ExitCode> {
                     csv_dir: args.csv_dir.as_deref(),
                     workbook,
                     about: loaded.about(),
+                    inputs: loaded.inputs.clone(),
                 },
             )?
         }

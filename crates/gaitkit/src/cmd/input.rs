@@ -10,6 +10,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 use clap::Args;
+use gait_core::output::Plan;
 use gait_study::{input, ClinicalData, DataNote, Study};
 
 pub use super::options::{CriteriaArgs, NormativeArgs, WindowArgs};
@@ -47,6 +48,9 @@ pub struct Loaded {
     /// Set when the shipped sample (or the built-in study) stands in for inputs not
     /// given: what every title says.
     pub default_note: Option<String>,
+    /// Every file read (study, criteria, legs, kinematics, spatiotemporal), for the
+    /// outputs' check (`gait_core::output`).
+    pub inputs: Plan,
 }
 
 impl Loaded {
@@ -150,7 +154,13 @@ impl StudyInput {
                 kinematics.join(", ")
             )
         })?;
+        let mut inputs = Plan::new()
+            .inputs("--study", self.study.iter())
+            .inputs("--criteria", self.criteria.criteria.iter())
+            .input("--legs", &legs)
+            .inputs("--kinematics", kinematics_files(&kinematics));
         if let Some(path) = input::spatiotemporal(&study, self.spatiotemporal.as_deref()) {
+            inputs = inputs.input("--spatiotemporal", &path);
             clinic = clinic
                 .with_spatiotemporal(&path)
                 .with_context(|| format!("the spatiotemporal table {}", path.display()))?;
@@ -166,6 +176,14 @@ impl StudyInput {
             clinic,
             data,
             default_note,
+            inputs,
         })
     }
+}
+
+/// The files of kinematics patterns (globs expanded; a pattern that matches nothing
+/// stands for itself, its reader reports it).
+pub fn kinematics_files(patterns: &[String]) -> Vec<PathBuf> {
+    gaitstats::Kinematics::expand(patterns)
+        .unwrap_or_else(|_| patterns.iter().map(PathBuf::from).collect())
 }

@@ -51,7 +51,6 @@ fn merge(args: &MergeArgs) -> anyhow::Result<ExitCode> {
     let workbook = workbook_path(args.format, args.tables_out.as_deref(), "--tables-out")?;
     let merged = match merge_emg_to(&args.legs, &args.emg, &args.out) {
         Ok(m) => m,
-        Err(e @ MergeError::OutIsInput { .. }) => anyhow::bail!("--out {e}"),
         Err(MergeError::Merge(e)) => {
             return Err(anyhow::Error::new(*e).context("merging the EMG into the legs table"))
         }
@@ -68,9 +67,13 @@ fn merge(args: &MergeArgs) -> anyhow::Result<ExitCode> {
             .map(|(k, p)| (k.to_owned(), p.display().to_string()))
             .to_vec();
             let dest = Dest {
+                csv_dir: None,
                 workbook,
                 about,
-                ..Dest::default()
+                inputs: gait_core::output::Plan::new()
+                    .input("--legs", &args.legs)
+                    .input("--emg", &args.emg)
+                    .output("--out", &args.out),
             };
             print_tables(&[account(&merged, &args.out)], f, &dest)?
         }

@@ -24,6 +24,11 @@ pub struct NormativeArgs {
 }
 
 impl NormativeArgs {
+    /// `plan` with the normative table as an input, when one is given.
+    pub fn inputs(&self, plan: gait_core::output::Plan) -> gait_core::output::Plan {
+        plan.inputs("--normative", self.normative.iter())
+    }
+
     /// The set in use.
     pub fn resolve(&self) -> anyhow::Result<NormativeSet> {
         let table = match &self.normative {

@@ -50,12 +50,14 @@ pub fn run(args: &ParamsArgs) -> anyhow::Result<ExitCode> {
     let set = args.normative.resolve()?;
     let clinic = &loaded.clinic;
     let table = gait_study::params::table(clinic, &windows, &set)?;
+    let inputs = args.normative.inputs(loaded.inputs.clone());
     if args.format == ParamsFormat::Xlsx {
         let out = (args.out.as_os_str() != "-").then_some(args.out.as_path());
         let dest = Dest {
+            csv_dir: None,
             workbook: workbook_path(Format::Xlsx, out, "--out")?,
             about: loaded.about(),
-            ..Dest::default()
+            inputs,
         };
         print_tables(
             &[gait_study::params::table_model(&table)],
@@ -65,10 +67,10 @@ pub fn run(args: &ParamsArgs) -> anyhow::Result<ExitCode> {
     } else if args.out.as_os_str() == "-" {
         write_params(&table, std::io::stdout().lock())?;
     } else {
-        let file = std::fs::File::create(&args.out)
-            .with_context(|| format!("creating {}", args.out.display()))?;
-        write_params(&table, std::io::BufWriter::new(file))
-            .with_context(|| format!("writing {}", args.out.display()))?;
+        inputs.output("--out", &args.out).check()?;
+        gait_core::output::write_with(&args.out, |f| {
+            write_params(&table, f).with_context(|| format!("writing {}", args.out.display()))
+        })?;
         let r = clinic.cohort.report();
         eprintln!(
             "wrote {} legs × {} parameters to {} ({} of {} legs included)",

@@ -20,7 +20,9 @@ use clap::Args;
 use gait_pages::patient::Inputs;
 use gait_study::patient::{PatientError, PatientPage, PatientPageRequest};
 
-use super::input::{NormativeArgs, SAMPLE_LEGS};
+use gait_core::output::Plan;
+
+use super::input::{kinematics_files, NormativeArgs, SAMPLE_LEGS};
 
 #[derive(Args, Debug)]
 pub struct PatientArgs {
@@ -62,6 +64,19 @@ pub struct PatientArgs {
 
 pub fn run(args: &PatientArgs) -> anyhow::Result<ExitCode> {
     let set = args.normative.resolve()?;
+    let pdf = args.out.with_extension("pdf");
+    let plan = args
+        .normative
+        .inputs(Plan::new())
+        .input("--legs", &args.legs)
+        .inputs("--kinematics", kinematics_files(&args.kinematics))
+        .inputs("--spatiotemporal", args.spatiotemporal.iter())
+        .output("--out", &args.out);
+    if args.pdf {
+        plan.output("--pdf", &pdf).check()?;
+    } else {
+        plan.check()?;
+    }
     let request = PatientPageRequest {
         patient: args.patient.clone(),
         legs: args.legs.clone(),
@@ -78,11 +93,9 @@ pub fn run(args: &PatientArgs) -> anyhow::Result<ExitCode> {
         Inputs::Given
     };
     let html = gait_pages::patient::html(&page, env!("CARGO_PKG_VERSION"), inputs)?;
-    std::fs::write(&args.out, html)
-        .with_context(|| format!("--out: writing {}", args.out.display()))?;
+    gait_core::output::write(&args.out, html).context("--out")?;
     println!("{}", args.out.display());
     if args.pdf {
-        let pdf = args.out.with_extension("pdf");
         super::pdf::print_pdf(&args.out, &pdf)?;
         println!("{}", pdf.display());
     }

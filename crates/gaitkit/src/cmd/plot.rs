@@ -120,7 +120,7 @@ pub fn write_all<F: Figure>(figs: &[F], out: &OutArgs) -> anyhow::Result<Vec<Pat
         for format in formats {
             let path = out.out.join(format.file_name(f));
             let bytes = figures::render(f, *format)?;
-            std::fs::write(&path, bytes).with_context(|| format!("writing {}", path.display()))?;
+            gait_core::output::write(&path, bytes)?;
             written.push(path);
         }
     }

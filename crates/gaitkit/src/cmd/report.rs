@@ -104,16 +104,25 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<ExitCode> {
         runs: &runs,
         sensitivity: sensitivity.as_ref(),
     };
+    let pdf = args.out.with_extension("pdf");
+    let plan = loaded
+        .inputs
+        .clone()
+        .inputs("--sensitivity", args.sensitivity.iter())
+        .output("--out", &args.out);
+    if args.pdf {
+        plan.output("--pdf", &pdf).check()?;
+    } else {
+        plan.check()?;
+    }
     let html = page.html()?;
     bar.inc(1);
     bar.set_message("writing");
-    std::fs::write(&args.out, html)
-        .with_context(|| format!("--out: writing {}", args.out.display()))?;
+    gait_core::output::write(&args.out, html).context("--out")?;
     bar.inc(1);
     bar.finish_and_clear();
     println!("{}", args.out.display());
     if args.pdf {
-        let pdf = args.out.with_extension("pdf");
         super::pdf::print_pdf(&args.out, &pdf)?;
         println!("{}", pdf.display());
     }

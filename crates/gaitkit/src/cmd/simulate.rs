@@ -174,13 +174,12 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<ExitCode> {
 /// Writes the trajectory CSV (`triceps_sim::simulate::trajectory_rows`).
 struct TrajectoryWriter {
     path: PathBuf,
-    w: csv::Writer<std::fs::File>,
+    w: csv::Writer<gait_core::output::AtomicFile>,
 }
 
 impl TrajectoryWriter {
     fn create(path: &Path, model: &Model) -> anyhow::Result<Self> {
-        let f = std::fs::File::create(path)
-            .with_context(|| format!("--trajectory: creating {}", path.display()))?;
+        let f = gait_core::output::AtomicFile::create(path).context("--trajectory")?;
         let mut w = Self {
             path: path.to_owned(),
             w: csv::Writer::from_writer(f),
@@ -199,9 +198,13 @@ impl TrajectoryWriter {
         simulate::trajectory_rows(r, frames).try_for_each(|rec| self.record(&rec))
     }
 
-    fn finish(mut self) -> anyhow::Result<()> {
-        self.w
-            .flush()
-            .with_context(|| format!("writing {}", self.path.display()))
+    fn finish(self) -> anyhow::Result<()> {
+        let file = self
+            .w
+            .into_inner()
+            .map_err(|e| e.into_error())
+            .with_context(|| format!("writing {}", self.path.display()))?;
+        file.commit()?;
+        Ok(())
     }
 }

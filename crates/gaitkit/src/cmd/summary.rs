@@ -73,6 +73,7 @@ pub fn run(args: &SummaryArgs) -> anyhow::Result<ExitCode> {
                     csv_dir: args.csv_dir.as_deref(),
                     workbook,
                     about: loaded.about(),
+                    inputs: loaded.inputs.clone(),
                 },
             )?
         }

@@ -48,6 +48,10 @@ pub struct SynthArgs {
     /// With --format xlsx: the workbook of the summary (one sheet per table).
     #[arg(long, value_name = "FILE.xlsx")]
     pub tables_out: Option<PathBuf>,
+    /// Write into a folder that holds legs.csv or kinematics.csv synth did not write
+    /// (they are replaced by synthetic data).
+    #[arg(long)]
+    pub force: bool,
 }
 
 pub fn run(args: &SynthArgs) -> anyhow::Result<ExitCode> {
@@ -58,6 +62,9 @@ pub fn run(args: &SynthArgs) -> anyhow::Result<ExitCode> {
             LayoutArg::Varied => TrialLayout::Varied,
             LayoutArg::Uniform => TrialLayout::Uniform,
         });
+    }
+    if !args.force {
+        synth::check_folder(&args.out)?;
     }
     let start = Instant::now();
     let cohort = synth::generate(&config).context("generating the synthetic cohort")?;

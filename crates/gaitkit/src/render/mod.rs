@@ -87,9 +87,9 @@ pub fn to_markdown(t: &Table) -> String {
 /// CSV: full precision, empty cells for missing numbers.
 pub fn write_csv<W: Write>(t: &Table, out: W) -> anyhow::Result<()> {
     let mut w = csv::Writer::from_writer(out);
-    w.write_record(&t.header)?;
+    w.write_record(gait_core::spreadsheet::safe_cells(&t.header))?;
     for row in t.csv_rows() {
-        w.write_record(&row)?;
+        w.write_record(gait_core::spreadsheet::safe_cells(&row))?;
     }
     w.flush()?;
     Ok(())
@@ -106,6 +106,8 @@ pub struct Dest<'a> {
     /// The workbook's first sheet, beside the program's version and command line:
     /// the study, the input files.
     pub about: Vec<(String, String)>,
+    /// The command's inputs: no table file may be one of them (`gait_core::output`).
+    pub inputs: gait_core::output::Plan,
 }
 
 /// The workbook file of `--format xlsx` (given as `flag`), refused without one (a
@@ -175,11 +177,16 @@ pub fn print_tables(tables: &[Table], format: Format, dest: &Dest) -> anyhow::Re
             Some(dir) => {
                 std::fs::create_dir_all(dir)
                     .with_context(|| format!("creating CSV directory {}", dir.display()))?;
+                let mut plan = dest.inputs.clone();
+                for t in tables {
+                    plan = plan.output("--csv-dir", dir.join(format!("{}.csv", t.name)));
+                }
+                plan.check()?;
                 for t in tables {
                     let path = dir.join(format!("{}.csv", t.name));
-                    let f = std::fs::File::create(&path)
-                        .with_context(|| format!("creating {}", path.display()))?;
-                    write_csv(t, f).with_context(|| format!("writing {}", path.display()))?;
+                    gait_core::output::write_with(&path, |f| {
+                        write_csv(t, f).with_context(|| format!("writing {}", path.display()))
+                    })?;
                 }
             }
             None => {
@@ -196,8 +203,9 @@ pub fn print_tables(tables: &[Table], format: Format, dest: &Dest) -> anyhow::Re
             let path = dest
                 .workbook
                 .context("--format xlsx writes a binary workbook: name the file (FILE.xlsx)")?;
+            dest.inputs.clone().output("--out", path).check()?;
             let bytes = workbook_bytes(tables, &dest.about)?;
-            std::fs::write(path, bytes).with_context(|| format!("writing {}", path.display()))?;
+            gait_core::output::write(path, bytes)?;
             eprintln!("wrote {} ({} tables)", path.display(), tables.len());
         }
         Format::Json => anyhow::bail!("internal: JSON is serialised by the caller"),

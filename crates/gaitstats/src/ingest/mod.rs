@@ -136,15 +136,18 @@ pub(crate) fn text_cell<'a>(
     if t.is_empty() {
         return Ok(None);
     }
-    std::str::from_utf8(t).map(Some).map_err(|_| {
-        Error::cell(
-            path,
-            row,
-            column,
-            &text::shown(raw),
-            "not UTF-8 text (save the file as UTF-8)",
-        )
-    })
+    // A cell a CSV writer quoted against formula injection reads back as it was.
+    std::str::from_utf8(t)
+        .map(|s| Some(gait_core::spreadsheet::unprotect(s)))
+        .map_err(|_| {
+            Error::cell(
+                path,
+                row,
+                column,
+                &text::shown(raw),
+                "not UTF-8 text (save the file as UTF-8)",
+            )
+        })
 }
 
 /// Every record of a text table after its header: blank lines skipped (but counted in
@@ -305,7 +308,7 @@ pub(crate) fn read_to_end(mut reader: impl std::io::Read, name: &str) -> Result<
 
 /// Reads a whole (small) file.
 pub(crate) fn read_all(path: &Path) -> Result<Vec<u8>> {
-    std::fs::read(path).map_err(|source| Error::Io {
+    gait_core::input::read_bounded(path).map_err(|source| Error::Io {
         path: path.to_path_buf(),
         source,
     })

@@ -109,9 +109,11 @@ impl SampleTable {
             path: path.to_owned(),
             source,
         };
-        let file = std::fs::File::create(path).map_err(|e| write_err(e.into()))?;
-        self.write_csv(std::io::BufWriter::new(file))
-            .map_err(write_err)
+        let mut file = gait_core::output::AtomicFile::create(path)
+            .map_err(|e| write_err(std::io::Error::other(e).into()))?;
+        self.write_csv(&mut file).map_err(write_err)?;
+        file.commit()
+            .map_err(|e| write_err(std::io::Error::other(e).into()))
     }
 }
 

@@ -156,6 +156,13 @@ pub fn run(args: &ImportC3dArgs) -> anyhow::Result<ExitCode> {
                     "kinematics table".to_owned(),
                     args.out.display().to_string(),
                 )],
+                inputs: gait_core::output::Plan::new()
+                    .inputs("C3D", args.inputs.iter())
+                    .inputs("--manifest", args.manifest.iter())
+                    .output("--out", &args.out)
+                    .maybe_output("--emg-out", args.emg_out.as_ref())
+                    .maybe_output("--spatiotemporal-out", args.spatiotemporal_out.as_ref())
+                    .maybe_output("--legs-out", args.legs_out.as_ref()),
             };
             print_tables(&tables, f, &dest)?
         }

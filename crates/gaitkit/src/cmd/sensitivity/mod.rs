@@ -20,8 +20,8 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use anyhow::Context;
 use clap::{Args, Subcommand, ValueEnum};
+use gait_core::output::Plan;
 use indicatif::ProgressBar;
 use triceps_sim::sensitivity::{self as sens, Design, Outcome, StudyOptions};
 
@@ -148,6 +148,16 @@ pub fn run(args: &SensitivityArgs) -> anyhow::Result<ExitCode> {
     if let Some(path) = samples_out {
         sens::SampleTable::check_path(path)?;
     }
+    let inputs = match &args.command {
+        Some(SensitivityCommand::Merge(m)) => Plan::new().inputs("slice", m.files.iter()),
+        None => Plan::new()
+            .inputs("--ranges", args.run.ranges.iter())
+            .inputs("--postures", args.run.postures.iter()),
+    };
+    inputs
+        .maybe_output("--out", out.as_ref())
+        .maybe_output("--samples-out", samples_out.as_ref())
+        .check()?;
     let (bytes, out, samples) = match &args.command {
         Some(SensitivityCommand::Merge(m)) => {
             let (report, samples) = sens::merge_files_with_samples(&m.files)?;
@@ -187,7 +197,7 @@ pub fn run(args: &SensitivityArgs) -> anyhow::Result<ExitCode> {
 
 fn write_out(out: Option<&Path>, bytes: &[u8]) -> anyhow::Result<()> {
     match out {
-        Some(p) => std::fs::write(p, bytes).with_context(|| format!("writing {}", p.display())),
+        Some(p) => Ok(gait_core::output::write(p, bytes)?),
         None => {
             let stdout = std::io::stdout();
             let mut o = stdout.lock();

@@ -26,6 +26,23 @@ pub(super) fn fill(
     len: usize,
 ) -> Result<bool> {
     let want = len as u64;
+    if buf.len() as u64 > gait_core::input::limit() {
+        return Err(Error::Io {
+            path: ctx.path.to_path_buf(),
+            source: std::io::Error::other(format!(
+                "not a regular file and longer than the limit of {} bytes held at once; \
+                 raise it with --max-input-bytes if the input is real",
+                gait_core::input::limit()
+            )),
+        });
+    }
+    buf.try_reserve(len).map_err(|_| Error::Io {
+        path: ctx.path.to_path_buf(),
+        source: std::io::Error::new(
+            std::io::ErrorKind::OutOfMemory,
+            format!("{len} more bytes do not fit in the memory"),
+        ),
+    })?;
     let got = file
         .by_ref()
         .take(want)
@@ -214,6 +231,7 @@ pub(super) fn read_file(ctx: &FileCtx, shards: &mut [Shard]) -> Result<(Vec<Colu
     let path = ctx.path;
     let mut blocks = Blocks::open(ctx)?;
     while !blocks.eof() && complete_prefix(blocks.buf()) == 0 {
+        long_line(path, 1, blocks.buf().len())?;
         blocks.more(ctx)?;
     }
     let mut lines = Lines::new(blocks.buf());
@@ -242,7 +260,10 @@ pub(super) fn read_file(ctx: &FileCtx, shards: &mut [Shard]) -> Result<(Vec<Colu
             }
         };
         if cut == start && !eof {
-            // One trial fills the block: read more.
+            // One trial fills the block: read more (a line without end is an error).
+            if complete_prefix(&buf[start..]) == 0 {
+                long_line(path, row0, buf.len() - start)?;
+            }
             blocks.more(ctx)?;
             continue;
         }
@@ -260,6 +281,25 @@ pub(super) fn read_file(ctx: &FileCtx, shards: &mut [Shard]) -> Result<(Vec<Colu
         return Err(Error::file(path, "the file has a header but no data rows"));
     }
     Ok((present, has_condition))
+}
+
+/// A line of `len` bytes so far at spreadsheet row `row`: an error past
+/// `gait_core::input::MAX_LINE`.
+fn long_line(path: &std::path::Path, row: usize, len: usize) -> Result<()> {
+    if len > gait_core::input::MAX_LINE {
+        return Err(Error::Input {
+            path: path.to_path_buf(),
+            row: Some(row),
+            column: None,
+            value: None,
+            reason: format!(
+                "a line longer than {} bytes (no line end in the first {len}): not a table \
+                 (a device or a binary file?)",
+                gait_core::input::MAX_LINE
+            ),
+        });
+    }
+    Ok(())
 }
 
 /// The start of the line at or after `pos` (`pos` itself when a line starts there).

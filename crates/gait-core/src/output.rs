@@ -246,11 +246,14 @@ static SERIAL: AtomicU64 = AtomicU64::new(0);
 /// renamed over the target by [`AtomicFile::commit`]. Dropped without a commit (an
 /// error on the way), the temporary file is removed and the target is untouched.
 ///
-/// A target that is a symlink is written where the link points (the link stays).
+/// A target that is a symlink is written where the link points (the link stays). A
+/// target that exists and is not a regular file (`/dev/stdout`, a FIFO) is written
+/// directly: it cannot be replaced, only fed.
 #[derive(Debug)]
 pub struct AtomicFile {
     target: PathBuf,
-    temp: PathBuf,
+    /// The temporary file, or `None` when the target is written directly.
+    temp: Option<PathBuf>,
     file: Option<io::BufWriter<File>>,
 }
 
@@ -263,6 +266,21 @@ impl AtomicFile {
             Ok(m) if m.file_type().is_symlink() => resolve(given),
             _ => given.to_path_buf(),
         };
+        if fs::metadata(given).is_ok_and(|m| !m.is_file() && !m.is_dir()) {
+            let file = fs::OpenOptions::new()
+                .write(true)
+                .open(given)
+                .map_err(|source| OutputError::Io {
+                    path: given.to_path_buf(),
+                    action: "opening",
+                    source,
+                })?;
+            return Ok(AtomicFile {
+                target: given.to_path_buf(),
+                temp: None,
+                file: Some(io::BufWriter::with_capacity(1 << 16, file)),
+            });
+        }
         let dir = match target.parent() {
             Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
             _ => PathBuf::from("."),
@@ -291,7 +309,7 @@ impl AtomicFile {
         }
         Ok(AtomicFile {
             target,
-            temp,
+            temp: Some(temp),
             file: Some(io::BufWriter::with_capacity(1 << 16, file)),
         })
     }
@@ -303,20 +321,30 @@ impl AtomicFile {
 
     /// Flushes the file and renames it over the target.
     pub fn commit(mut self) -> Result<(), OutputError> {
+        let target = self.target.clone();
         let io_err = |action, source| OutputError::Io {
-            path: self.target.clone(),
+            path: target.clone(),
             action,
             source,
         };
         let file = self.file.take().expect("an AtomicFile is committed once");
-        let file = file
-            .into_inner()
-            .map_err(|e| io_err("writing", e.into_error()))?;
-        file.sync_all().map_err(|e| io_err("writing", e))?;
-        drop(file);
-        fs::rename(&self.temp, &self.target)
-            .map_err(|e| io_err("renaming the temporary file into place", e))?;
-        Ok(())
+        let temp = self.temp.take();
+        let done = (|| {
+            let file = file
+                .into_inner()
+                .map_err(|e| io_err("writing", e.into_error()))?;
+            let Some(temp) = &temp else { return Ok(()) };
+            file.sync_all().map_err(|e| io_err("writing", e))?;
+            drop(file);
+            fs::rename(temp, &target)
+                .map_err(|e| io_err("renaming the temporary file into place", e))
+        })();
+        if done.is_err() {
+            if let Some(temp) = &temp {
+                let _ = fs::remove_file(temp);
+            }
+        }
+        done
     }
 }
 
@@ -339,7 +367,9 @@ impl Write for AtomicFile {
 impl Drop for AtomicFile {
     fn drop(&mut self) {
         if self.file.take().is_some() {
-            let _ = fs::remove_file(&self.temp);
+            if let Some(temp) = &self.temp {
+                let _ = fs::remove_file(temp);
+            }
         }
     }
 }
@@ -369,102 +399,4 @@ where
     fill(&mut f)?;
     f.commit()?;
     Ok(())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn dir(name: &str) -> PathBuf {
-        let d =
-            std::env::temp_dir().join(format!("gait-core-output-{name}-{}", std::process::id()));
-        let _ = fs::remove_dir_all(&d);
-        fs::create_dir_all(&d).unwrap();
-        d
-    }
-
-    #[test]
-    fn same_path_spelled_differently_is_refused() {
-        let d = dir("spelled");
-        let legs = d.join("legs.csv");
-        fs::write(&legs, "x").unwrap();
-        let dotted = d.join(".").join("legs.csv");
-        let e = Plan::new()
-            .input("--legs", &legs)
-            .output("--out", &dotted)
-            .check()
-            .unwrap_err();
-        assert!(matches!(e, OutputError::OverInput { .. }), "{e}");
-        assert!(e.to_string().contains("--legs"), "{e}");
-    }
-
-    #[cfg(unix)]
-    #[test]
-    fn symlink_and_hardlink_count_as_the_input() {
-        let d = dir("links");
-        let legs = d.join("legs.csv");
-        fs::write(&legs, "x").unwrap();
-        std::os::unix::fs::symlink(&legs, d.join("sym.csv")).unwrap();
-        fs::hard_link(&legs, d.join("hard.csv")).unwrap();
-        for out in ["sym.csv", "hard.csv"] {
-            let e = Plan::new()
-                .input("--legs", &legs)
-                .output("--out", d.join(out))
-                .check()
-                .unwrap_err();
-            assert!(e.to_string().contains("through a link"), "{out}: {e}");
-        }
-    }
-
-    #[test]
-    fn two_outputs_on_one_new_path_are_refused() {
-        let d = dir("two");
-        let e = Plan::new()
-            .output("--out", d.join("k.csv"))
-            .output("--spatiotemporal-out", d.join("./k.csv"))
-            .check()
-            .unwrap_err();
-        assert!(matches!(e, OutputError::TwoOutputs { .. }), "{e}");
-    }
-
-    #[test]
-    fn failing_write_keeps_the_old_file_and_leaves_no_temporary() {
-        let d = dir("atomic");
-        let p = d.join("t.csv");
-        fs::write(&p, "old").unwrap();
-        let r: Result<(), OutputError> = write_with(&p, |f| {
-            f.write_all(b"half").unwrap();
-            Err(OutputError::Io {
-                path: p.clone(),
-                action: "writing",
-                source: io::Error::other("disk full"),
-            })
-        });
-        assert!(r.is_err());
-        assert_eq!(fs::read_to_string(&p).unwrap(), "old");
-        assert_eq!(
-            fs::read_dir(&d).unwrap().count(),
-            1,
-            "no temporary file left"
-        );
-        write(&p, "new").unwrap();
-        assert_eq!(fs::read_to_string(&p).unwrap(), "new");
-        assert_eq!(fs::read_dir(&d).unwrap().count(), 1);
-    }
-
-    #[cfg(unix)]
-    #[test]
-    fn writing_through_a_symlink_keeps_the_link() {
-        let d = dir("keeplink");
-        let real = d.join("real.csv");
-        fs::write(&real, "old").unwrap();
-        let link = d.join("link.csv");
-        std::os::unix::fs::symlink(&real, &link).unwrap();
-        write(&link, "new").unwrap();
-        assert!(fs::symlink_metadata(&link)
-            .unwrap()
-            .file_type()
-            .is_symlink());
-        assert_eq!(fs::read_to_string(&real).unwrap(), "new");
-    }
 }

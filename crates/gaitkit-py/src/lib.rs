@@ -15,6 +15,7 @@ mod c3d;
 mod cohort;
 mod cohort_results;
 mod errors;
+mod files;
 mod model;
 mod pages;
 
@@ -31,5 +32,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     model::register(m)?;
     c3d::register(m)?;
     pages::register(m)?;
+    files::register(m)?;
     Ok(())
 }

@@ -34,8 +34,7 @@ class Figure:
 
     def save(self, path: PathLike) -> None:
         """Writes the SVG file."""
-        with open(path, "w", encoding="utf-8") as f:
-            f.write(self.svg)
+        _native.write_text(os.fspath(path), self.svg)
 
     def __str__(self) -> str:
         return self.svg
@@ -67,8 +66,7 @@ class PatientReport:
 
     def save(self, path: PathLike) -> None:
         """Writes the page (``gaitkit patient --out``)."""
-        with open(path, "w", encoding="utf-8") as f:
-            f.write(self._html)
+        _native.write_text(os.fspath(path), self._html)
 
     def gps(self, visit: Optional[str] = None) -> Dict[str, Optional[float]]:
         """The GPS of each leg and the overall GPS (deg) of ``visit`` (default: the

@@ -10,6 +10,7 @@ mod cohort;
 mod common;
 mod curves;
 mod fuzz_corpus;
+mod hostile;
 mod import_c3d;
 mod import_c3d_built;
 mod ingest;

@@ -15,8 +15,11 @@
 //! ```
 
 pub mod cancel;
+pub mod input;
 pub mod legs;
+pub mod output;
 pub mod spatiotemporal;
+pub mod spreadsheet;
 
 use std::fmt;
 

@@ -57,6 +57,17 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<ExitCode> {
         ..CurvesOptions::default()
     };
     let posture_set = plot::posture_set(&args.model)?;
+    let pdf = args.out.with_extension("pdf");
+    let plan = loaded
+        .inputs
+        .clone()
+        .inputs("--sensitivity", args.sensitivity.iter())
+        .output("--out", &args.out);
+    if args.pdf {
+        plan.output("--pdf", &pdf).check()?;
+    } else {
+        plan.check()?;
+    }
     let request = ReportRequest {
         version: env!("CARGO_PKG_VERSION"),
         study: &loaded.study,
@@ -90,13 +101,11 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<ExitCode> {
         })?;
     bar.inc(1);
     bar.set_message("writing");
-    std::fs::write(&args.out, html)
-        .with_context(|| format!("--out: writing {}", args.out.display()))?;
+    gait_core::output::write(&args.out, html).context("--out")?;
     bar.inc(1);
     bar.finish_and_clear();
     println!("{}", args.out.display());
     if args.pdf {
-        let pdf = args.out.with_extension("pdf");
         super::pdf::print_pdf(&args.out, &pdf)?;
         println!("{}", pdf.display());
     }

@@ -377,12 +377,46 @@ pub struct TrialKey {
     pub trial: String,
 }
 
+/// What the kinematics table holds of one normalised cycle, whatever it was read from
+/// (a C3D file's events, another program's export): the one writer, [`write_table`],
+/// takes any of them.
+pub trait CycleColumns {
+    /// `foot_off_pct`: the foot off's position in the cycle (%).
+    fn foot_off_pct(&self) -> f64;
+    /// The nine angle curves in [`ANGLE_COLUMNS`] order, [`CYCLE_SAMPLES`] each (deg).
+    fn angles(&self) -> &[Vec<f64>];
+    /// Ankle moment (N·m/kg) at 0..100 %, if the cycle has it.
+    fn ankle_moment(&self) -> Option<&[f64]>;
+    /// Ankle power (W/kg) at 0..100 %, if the cycle has it.
+    fn ankle_power(&self) -> Option<&[f64]>;
+    /// Optional column `k` of [`OPTIONAL_COLUMNS`] at 0..100 %, if the cycle has it.
+    fn optional(&self, k: usize) -> Option<&[f64]>;
+}
+
+impl CycleColumns for NormalisedCycle {
+    fn foot_off_pct(&self) -> f64 {
+        self.foot_off_pct
+    }
+    fn angles(&self) -> &[Vec<f64>] {
+        &self.angles
+    }
+    fn ankle_moment(&self) -> Option<&[f64]> {
+        self.ankle_moment.as_deref()
+    }
+    fn ankle_power(&self) -> Option<&[f64]> {
+        self.ankle_power.as_deref()
+    }
+    fn optional(&self, k: usize) -> Option<&[f64]> {
+        self.optional.get(k).and_then(Option::as_deref)
+    }
+}
+
 /// Writes the kinematics table (header of [`HEADER`], then the [`OPTIONAL_COLUMNS`] that
 /// at least one cycle holds, one row per sample) to `out`. Numbers are written in Rust's
 /// shortest round-trip form; empty kinetics and optional values stay empty.
-pub fn write_table<W: Write>(
+pub fn write_table<W: Write, C: CycleColumns>(
     out: W,
-    rows: &[(TrialKey, &NormalisedCycle)],
+    rows: &[(TrialKey, &C)],
     path: &Path,
 ) -> Result<(), C3dError> {
     let err = |source| C3dError::Write {
@@ -391,10 +425,7 @@ pub fn write_table<W: Write>(
     };
     let mut w = csv::Writer::from_writer(out);
     let present: Vec<usize> = (0..OPTIONAL_COLUMNS.len())
-        .filter(|&k| {
-            rows.iter()
-                .any(|(_, c)| c.optional.get(k).is_some_and(Option::is_some))
-        })
+        .filter(|&k| rows.iter().any(|(_, c)| c.optional(k).is_some()))
         .collect();
     let with_condition = rows.iter().any(|(k, _)| k.condition.is_some());
     let mut header: Vec<&str> = HEADER
@@ -419,21 +450,15 @@ pub fn write_table<W: Write>(
             }
             rec.push(key.trial.clone());
             rec.push(p.to_string());
-            rec.push(c.foot_off_pct.to_string());
-            for a in &c.angles {
+            rec.push(c.foot_off_pct().to_string());
+            for a in c.angles() {
                 rec.push(a[p].to_string());
             }
-            for k in [&c.ankle_moment, &c.ankle_power] {
-                rec.push(k.as_ref().map(|v| v[p].to_string()).unwrap_or_default());
+            for k in [c.ankle_moment(), c.ankle_power()] {
+                rec.push(k.map(|v| v[p].to_string()).unwrap_or_default());
             }
             for &k in &present {
-                rec.push(
-                    c.optional
-                        .get(k)
-                        .and_then(Option::as_ref)
-                        .map(|v| v[p].to_string())
-                        .unwrap_or_default(),
-                );
+                rec.push(c.optional(k).map(|v| v[p].to_string()).unwrap_or_default());
             }
             w.write_record(&rec).map_err(err)?;
         }

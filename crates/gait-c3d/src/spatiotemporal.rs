@@ -269,6 +269,31 @@ pub fn analysis_values(capture: &Capture) -> Vec<AnalysisValue> {
 /// The header of the per-cycle spatiotemporal table (`import-c3d --spatiotemporal-out`).
 pub const SPATIOTEMPORAL_HEADER: [&str; 19] = gait_core::spatiotemporal::HEADER;
 
+/// One row of the per-cycle spatiotemporal table, whatever it was computed from (a C3D
+/// file's events and markers, another program's per-side summary).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpatiotemporalRow {
+    /// The patient id.
+    pub patient_id: String,
+    /// The side.
+    pub side: Side,
+    /// The visit date (ISO).
+    pub visit_date: String,
+    /// The condition; a `condition` column is written when any row has one.
+    pub condition: Option<String>,
+    /// The kinematics trial of the cycle (empty when none).
+    pub trial: String,
+    /// The file the row comes from.
+    pub file: String,
+    /// Capture frame of the opening foot strike (empty when the source has none).
+    pub start_frame: Option<i64>,
+    /// Capture frame of the closing foot strike (empty when the source has none).
+    pub end_frame: Option<i64>,
+    /// One value per [`gait_core::spatiotemporal::PARAMETER_COLUMNS`], in order; empty
+    /// where missing.
+    pub values: [Option<f64>; 12],
+}
+
 /// Writes one row per cycle of every file: the leg, the kinematics trial id of the cycle
 /// (empty when the cycle was skipped for the kinematics table, e.g. for a gap in an
 /// angle), the file, the cycle's capture frames and its parameters (empty where an event
@@ -278,19 +303,7 @@ pub fn write_spatiotemporal<W: std::io::Write>(
     files: &[crate::import::FileImport],
     path: &std::path::Path,
 ) -> Result<(), C3dError> {
-    let err = |source| C3dError::Write {
-        path: path.to_owned(),
-        source,
-    };
-    let mut w = csv::Writer::from_writer(out);
-    // A `condition` column after `visit_date` when the import gave conditions.
-    let with_condition = files.iter().any(|f| f.condition.is_some());
-    let mut header: Vec<&str> = SPATIOTEMPORAL_HEADER.to_vec();
-    if with_condition {
-        header.insert(3, "condition");
-    }
-    w.write_record(&header).map_err(err)?;
-    let opt = |v: Option<f64>| v.map(|x| x.to_string()).unwrap_or_default();
+    let mut rows = Vec::new();
     for f in files {
         let trials = f.trials();
         for c in &f.spatiotemporal {
@@ -299,34 +312,73 @@ pub fn write_spatiotemporal<W: std::io::Write>(
                 .find(|(k, n)| k.side == c.side && n.cycle.start_frame == c.start_frame)
                 .map(|(k, _)| k.trial.clone())
                 .unwrap_or_default();
-            let mut rec = vec![
-                f.patient_id.clone(),
-                c.side.letter().to_owned(),
-                f.visit_date.clone(),
-            ];
-            if with_condition {
-                rec.push(f.condition.clone().unwrap_or_default());
-            }
-            rec.extend([
+            rows.push(SpatiotemporalRow {
+                patient_id: f.patient_id.clone(),
+                side: c.side,
+                visit_date: f.visit_date.clone(),
+                condition: f.condition.clone(),
                 trial,
-                f.path.display().to_string(),
-                c.start_frame.to_string(),
-                c.end_frame.to_string(),
-                c.stride_time_s.to_string(),
-                c.cadence_steps_per_min.to_string(),
-                c.foot_off_pct.to_string(),
-                opt(c.opposite_foot_off_pct),
-                opt(c.opposite_foot_contact_pct),
-                opt(c.step_time_s),
-                opt(c.single_support_s),
-                opt(c.double_support_s),
-                opt(c.stride_length_m),
-                opt(c.step_length_m),
-                opt(c.walking_speed_m_s),
-                opt(c.step_width_m),
-            ]);
-            w.write_record(&rec).map_err(err)?;
+                file: f.path.display().to_string(),
+                start_frame: Some(c.start_frame),
+                end_frame: Some(c.end_frame),
+                values: [
+                    Some(c.stride_time_s),
+                    Some(c.cadence_steps_per_min),
+                    Some(c.foot_off_pct),
+                    c.opposite_foot_off_pct,
+                    c.opposite_foot_contact_pct,
+                    c.step_time_s,
+                    c.single_support_s,
+                    c.double_support_s,
+                    c.stride_length_m,
+                    c.step_length_m,
+                    c.walking_speed_m_s,
+                    c.step_width_m,
+                ],
+            });
         }
+    }
+    write_spatiotemporal_rows(out, &rows, path)
+}
+
+/// Writes the per-cycle spatiotemporal table ([`SPATIOTEMPORAL_HEADER`], with a
+/// `condition` column after `visit_date` when a row has one): the one writer of the
+/// format. Numbers in Rust's shortest round-trip form; missing values empty.
+pub fn write_spatiotemporal_rows<W: std::io::Write>(
+    out: W,
+    rows: &[SpatiotemporalRow],
+    path: &std::path::Path,
+) -> Result<(), C3dError> {
+    let err = |source| C3dError::Write {
+        path: path.to_owned(),
+        source,
+    };
+    let mut w = csv::Writer::from_writer(out);
+    let with_condition = rows.iter().any(|r| r.condition.is_some());
+    let mut header: Vec<&str> = SPATIOTEMPORAL_HEADER.to_vec();
+    if with_condition {
+        header.insert(3, "condition");
+    }
+    w.write_record(&header).map_err(err)?;
+    let opt = |v: Option<f64>| v.map(|x| x.to_string()).unwrap_or_default();
+    let frame = |v: Option<i64>| v.map(|x| x.to_string()).unwrap_or_default();
+    for r in rows {
+        let mut rec = vec![
+            r.patient_id.clone(),
+            r.side.letter().to_owned(),
+            r.visit_date.clone(),
+        ];
+        if with_condition {
+            rec.push(r.condition.clone().unwrap_or_default());
+        }
+        rec.extend([
+            r.trial.clone(),
+            r.file.clone(),
+            frame(r.start_frame),
+            frame(r.end_frame),
+        ]);
+        rec.extend(r.values.iter().map(|v| opt(*v)));
+        w.write_record(&rec).map_err(err)?;
     }
     w.flush().map_err(|e| err(e.into()))?;
     Ok(())

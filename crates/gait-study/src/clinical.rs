@@ -40,6 +40,18 @@ impl ClinicalData {
     /// the study's criteria and groups. The SD over each leg's trials is not kept (no
     /// cohort output uses it; it would double the memory of a large cohort).
     pub fn load(study: &Study, legs: &Path, kinematics: &[String]) -> Result<ClinicalData> {
+        ClinicalData::load_scored(study, legs, kinematics, None)
+    }
+
+    /// [`ClinicalData::load`] with each gait cycle scored against `normative` as the
+    /// kinematics are read (the per-cycle GVS and GPS of `params`, the analysis and the
+    /// figures; `None`: against the shipped set at its default speed).
+    pub fn load_scored(
+        study: &Study,
+        legs: &Path,
+        kinematics: &[String],
+        normative: Option<&NormativeSet>,
+    ) -> Result<ClinicalData> {
         // The legs table is read on a thread of its own while the kinematics are
         // (it is small; this takes its time off the start of a run). Its error, if
         // any, is reported first, as when the two were read one after the other, and
@@ -56,6 +68,10 @@ impl ClinicalData {
             let options = ReadOptions::default()
                 .without_trial_sd()
                 .cancelled_by(Arc::clone(&failed));
+            let options = match normative {
+                Some(set) => options.with_trial_scores(set),
+                None => options,
+            };
             let kin = Kinematics::expand(kinematics)
                 .and_then(|files| Kinematics::read_with(&files, &options));
             (table.join().expect("the legs-table thread panicked"), kin)

@@ -55,7 +55,9 @@ pub fn windows(study: &Study) -> Vec<Window> {
 
 /// The header: `patient_id, side, visit_date, [condition,] group, trials,
 /// foot_off_pct`, then one column `<parameter>_<window>_<unit>` per parameter and
-/// window, then with gait indices `normative, gps_deg, gvs_<variable>_deg`, then with a
+/// window, then with gait indices `normative, gps_deg, gps_ln_deg, gps_mean_curve_deg,
+/// gvs_<variable>_deg, gvs_<variable>_mean_curve_deg` (per-cycle scores, then those of
+/// the trial-averaged curve; docs/patient.md), then with a
 /// spatiotemporal table one column `<parameter>_<unit>` per spatiotemporal parameter
 /// (`cadence_steps_per_min`, `walking_speed_m_s`, …).
 pub fn header(table: &ParamTable) -> Vec<String> {
@@ -79,8 +81,13 @@ pub fn header(table: &ParamTable) -> Vec<String> {
     if table.normative().is_some() {
         header.push("normative".to_owned());
         header.push("gps_deg".to_owned());
+        header.push("gps_ln_deg".to_owned());
+        header.push("gps_mean_curve_deg".to_owned());
         for c in GPS_VARIABLES {
             header.push(format!("gvs_{}_deg", c.name()));
+        }
+        for c in GPS_VARIABLES {
+            header.push(format!("gvs_{}_mean_curve_deg", c.name()));
         }
     }
     for s in table.spatiotemporal() {
@@ -121,8 +128,13 @@ pub fn cells(table: &ParamTable) -> Vec<Vec<Cell>> {
                 row.push(Cell::text(n));
                 let scores = leg.scores.as_ref();
                 row.push(num(scores.and_then(|s| s.gps())));
+                row.push(num(scores.and_then(|s| s.gps_ln())));
+                row.push(num(scores.and_then(|s| s.gps_mean_curve())));
                 for c in GPS_VARIABLES {
                     row.push(num(scores.and_then(|s| s.gvs(c))));
+                }
+                for c in GPS_VARIABLES {
+                    row.push(num(scores.and_then(|s| s.gvs_mean_curve(c))));
                 }
             }
             for s in table.spatiotemporal() {

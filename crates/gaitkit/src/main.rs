@@ -44,6 +44,9 @@ enum Command {
     /// Import Plug-in Gait C3D files into gaitkit's kinematics table.
     #[command(name = "import-c3d")]
     ImportC3d(cmd::import_c3d::ImportC3dArgs),
+    /// Import a Visual3D ASCII export into gaitkit's kinematics table (and its norm).
+    #[command(name = "import-v3d")]
+    ImportV3d(cmd::import_v3d::ImportV3dArgs),
     /// What a C3D file holds: processor, rates, frames, labels, events, every parameter.
     #[command(name = "c3d-info")]
     C3dInfo(cmd::c3d_info::C3dInfoArgs),
@@ -82,6 +85,7 @@ fn main() -> ExitCode {
         Command::Params(args) => cmd::params::run(args),
         Command::Simulate(args) => cmd::simulate::run(args),
         Command::ImportC3d(args) => cmd::import_c3d::run(args),
+        Command::ImportV3d(args) => cmd::import_v3d::run(args),
         Command::C3dInfo(args) => cmd::c3d_info::run(args),
         Command::C3dExport(args) => cmd::c3d_export::run(args),
         Command::Legs(args) => cmd::legs::run(args),

@@ -100,6 +100,34 @@ pub struct NormalCurve {
 }
 
 impl NormalCurve {
+    /// A curve from its samples: `pct` strictly increasing within 0–100, at least two
+    /// samples, `mean` and `sd` finite and as many, `sd` ≥ 0 (units and signs as the
+    /// kinematics table's). The reason when they are not.
+    pub fn new(
+        pct: Vec<f64>,
+        mean: Vec<f64>,
+        sd: Vec<f64>,
+    ) -> std::result::Result<NormalCurve, String> {
+        if pct.len() < 2 || mean.len() != pct.len() || sd.len() != pct.len() {
+            return Err(format!(
+                "a normal curve needs at least two samples and a mean and an SD at each ({} samples, {} means, {} SDs)",
+                pct.len(),
+                mean.len(),
+                sd.len()
+            ));
+        }
+        if pct.iter().any(|p| !(0.0..=100.0).contains(p)) || pct.windows(2).any(|w| w[0] >= w[1]) {
+            return Err("the samples must increase strictly within 0–100 % of the cycle".into());
+        }
+        if let Some(m) = mean.iter().find(|m| !m.is_finite()) {
+            return Err(format!("the mean {m} is not a finite number"));
+        }
+        if let Some(s) = sd.iter().find(|s| !(s.is_finite() && **s >= 0.0)) {
+            return Err(format!("the SD {s} is not a finite number ≥ 0"));
+        }
+        Ok(NormalCurve { pct, mean, sd })
+    }
+
     /// The samples, % of the cycle, strictly increasing.
     pub fn pct(&self) -> &[f64] {
         &self.pct
@@ -465,6 +493,57 @@ impl NormativeSet {
     }
 }
 
+/// The unit the normative table's `unit` column gives a variable: the unit of the
+/// kinematics column it belongs to ([`normative_variable`]), empty for another name.
+fn unit_of_variable(variable: &str) -> &'static str {
+    crate::variable::Column::EVERY
+        .into_iter()
+        .find(|c| normative_variable(*c) == variable)
+        .map_or("", Column::unit)
+}
+
+/// Writes a normative table in the format [`NormativeTable::read`] reads (see the
+/// module's documentation): header `speed,variable,cycle_pct,mean,sd,unit`, one row per
+/// sample of each curve, every curve at the one speed `speed`; moments in N·m/kg (said
+/// in the `unit` column, so that the reader keeps them), numbers in Rust's shortest
+/// round-trip form. The one writer of the format; `path` names the file in errors. A
+/// speed or variable name with a `,` or a line break cannot be written (the format has
+/// no quoting) and is an error.
+pub fn write_table<W: std::io::Write>(
+    mut out: W,
+    path: &Path,
+    speed: &str,
+    curves: &[(String, NormalCurve)],
+) -> Result<()> {
+    let bad = |s: &str| s.trim().is_empty() || s.contains([',', '\n', '\r']) || s.trim() != s;
+    for (name, value) in std::iter::once(("speed", speed))
+        .chain(curves.iter().map(|(v, _)| ("variable", v.as_str())))
+    {
+        if bad(value) {
+            return Err(Error::Input {
+                path: path.to_path_buf(),
+                row: None,
+                column: Some(name.to_owned()),
+                value: Some(value.to_owned()),
+                reason: "a normative table's names must be non-empty, without `,`, line breaks or surrounding blanks".into(),
+            });
+        }
+    }
+    let io = |source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    let mut text = String::from("speed,variable,cycle_pct,mean,sd,unit\n");
+    for (variable, c) in curves {
+        let unit = unit_of_variable(variable);
+        for ((p, m), s) in c.pct.iter().zip(&c.mean).zip(&c.sd) {
+            text.push_str(&format!("{speed},{variable},{p},{m},{s},{unit}\n"));
+        }
+    }
+    out.write_all(text.as_bytes()).map_err(io)?;
+    out.flush().map_err(io)
+}
+
 enum MomentUnit {
     NmmPerKg,
     NmPerKg,
@@ -500,6 +579,40 @@ mod tests {
             .unwrap()
             .at_speed("Free")
             .unwrap()
+    }
+
+    /// What the writer writes, the reader reads back to the bit (moments kept in
+    /// N·m/kg through the `unit` column).
+    #[test]
+    fn written_table_reads_back_the_same_curves() {
+        let knee = NormalCurve::new(
+            vec![0.0, 50.0, 100.0],
+            vec![3.5, 60.25, 4.0],
+            vec![1.0, 2.0, 1.5],
+        )
+        .unwrap();
+        let moment = NormalCurve::new(vec![0.0, 100.0], vec![0.1, -1.25], vec![0.05, 0.2]).unwrap();
+        let curves = vec![
+            ("knee_flexion".to_owned(), knee.clone()),
+            ("ankle_moment".to_owned(), moment.clone()),
+        ];
+        let mut out = Vec::new();
+        write_table(&mut out, Path::new("n.csv"), "Free", &curves).unwrap();
+        let text = String::from_utf8(out).unwrap();
+        assert!(
+            text.contains("Free,ankle_moment,100,-1.25,0.2,N·m/kg\n"),
+            "{text}"
+        );
+        let set = NormativeTable::parse(&text, Path::new("n.csv"), "n")
+            .unwrap()
+            .at_speed("Free")
+            .unwrap();
+        assert_eq!(set.column(Column::KneeFlexion), Some(&knee));
+        assert_eq!(set.column(Column::AnkleMoment), Some(&moment));
+        let err = write_table(Vec::new(), Path::new("n.csv"), "a,b", &curves).unwrap_err();
+        assert!(err.to_string().contains("speed"), "{err}");
+        assert!(NormalCurve::new(vec![0.0, 0.0], vec![1.0, 1.0], vec![1.0, 1.0]).is_err());
+        assert!(NormalCurve::new(vec![0.0, 1.0], vec![1.0, 1.0], vec![-1.0, 1.0]).is_err());
     }
 
     #[test]

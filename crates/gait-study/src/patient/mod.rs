@@ -176,7 +176,8 @@ impl PatientPage {
             ReadOptions::default().with_trial_curves()
         } else {
             ReadOptions::default()
-        };
+        }
+        .with_trial_scores(normative);
         let kin = Kinematics::read_with(&files, &options)
             .map_err(|e| PatientError::Kinematics(Box::new(e)))?;
         let st = match &request.spatiotemporal {

@@ -165,8 +165,9 @@ pub fn run(args: &AnalyzeArgs) -> anyhow::Result<ExitCode> {
     let mut study = args.input.study()?;
     let config = args.config(&study)?;
     *study.analysis_config_mut() = config;
-    let mut loaded = args.input.load_with(study)?;
-    loaded.clinic.normative = Some(args.normative.resolve()?);
+    let set = args.normative.resolve()?;
+    let mut loaded = args.input.load_scored(study, Some(&set))?;
+    loaded.clinic.normative = Some(set);
     // A group named on the command line must have legs: an analysis of an empty group
     // is only nulls, never a silent empty result.
     if !args.groups.is_empty() {

@@ -126,6 +126,16 @@ impl StudyInput {
 
     /// [`StudyInput::load`] with a study already resolved (and adjusted by the caller).
     pub fn load_with(&self, study: Study) -> anyhow::Result<Loaded> {
+        self.load_scored(study, None)
+    }
+
+    /// [`StudyInput::load_with`] with each gait cycle scored against `normative` (the
+    /// per-cycle GVS and GPS; `None`: the shipped set at its default speed).
+    pub fn load_scored(
+        &self,
+        study: Study,
+        normative: Option<&gaitstats::normative::NormativeSet>,
+    ) -> anyhow::Result<Loaded> {
         let files = input::data_files(
             &study,
             self.legs.as_deref(),
@@ -142,14 +152,15 @@ impl StudyInput {
         } else {
             None
         };
-        let mut clinic = ClinicalData::load(&study, &legs, &kinematics).with_context(|| {
-            format!(
-                "loading the study `{}` on {} and {}",
-                study.name(),
-                legs.display(),
-                kinematics.join(", ")
-            )
-        })?;
+        let mut clinic = ClinicalData::load_scored(&study, &legs, &kinematics, normative)
+            .with_context(|| {
+                format!(
+                    "loading the study `{}` on {} and {}",
+                    study.name(),
+                    legs.display(),
+                    kinematics.join(", ")
+                )
+            })?;
         if let Some(path) = input::spatiotemporal(&study, self.spatiotemporal.as_deref()) {
             clinic = clinic
                 .with_spatiotemporal(&path)

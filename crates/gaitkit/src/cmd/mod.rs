@@ -7,6 +7,7 @@ pub mod c3d_info;
 pub mod cohort;
 pub mod curves;
 pub mod import_c3d;
+pub mod import_v3d;
 pub mod input;
 pub mod legs;
 pub mod options;

@@ -42,12 +42,12 @@ pub enum ParamsFormat {
 }
 
 pub fn run(args: &ParamsArgs) -> anyhow::Result<ExitCode> {
-    let loaded = args.input.load()?;
+    let set = args.normative.resolve()?;
+    let loaded = args.input.load_scored(args.input.study()?, Some(&set))?;
     // The standard windows, the study's own, then the flags'.
     let windows = args
         .windows
         .resolve_over(&gait_study::params::windows(&loaded.study))?;
-    let set = args.normative.resolve()?;
     let clinic = &loaded.clinic;
     let table = gait_study::params::table(clinic, &windows, &set)?;
     if args.format == ParamsFormat::Xlsx {

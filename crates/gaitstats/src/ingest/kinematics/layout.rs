@@ -28,6 +28,8 @@ pub(super) struct FileCtx<'a> {
     pub(super) trial_sd: bool,
     /// Keep each trial's resampled curves ([`super::ReadOptions::with_trial_curves`]).
     pub(super) trial_curves: bool,
+    /// Score each trial against this ([`super::ReadOptions::with_trial_scores`]).
+    pub(super) trial_scores: Option<&'a std::sync::Arc<crate::indices::TrialScoring>>,
     pub(super) threads: usize,
     pub(super) block: usize,
     /// The read's worker threads (`None`: one thread).

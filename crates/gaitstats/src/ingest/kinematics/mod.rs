@@ -23,7 +23,9 @@ use std::sync::Arc;
 
 use super::Source;
 use crate::error::{Error, Result};
+use crate::indices::{CycleGvs, TrialScoring};
 use crate::leg::{LegKey, CONDITION_COLUMN};
+use crate::normative::NormativeSet;
 use crate::variable::Column;
 
 use blocks::{read_file, shared};
@@ -72,17 +74,20 @@ pub fn plausible_range(column: Column) -> Option<(f64, f64)> {
 pub struct ReadOptions {
     trial_sd: bool,
     trial_curves: bool,
+    trial_scores: Option<Arc<TrialScoring>>,
     threads: Option<usize>,
     block_bytes: usize,
     cancel: Option<Arc<AtomicBool>>,
 }
 
 impl Default for ReadOptions {
-    /// The SD over trials kept, one thread per core.
+    /// The SD over trials kept, each cycle scored against the shipped normative set at
+    /// its default speed ([`TrialScoring::shipped`]), one thread per core.
     fn default() -> Self {
         ReadOptions {
             trial_sd: true,
             trial_curves: false,
+            trial_scores: TrialScoring::shipped(),
             threads: None,
             block_bytes: BLOCK_BYTES,
             cancel: None,
@@ -101,6 +106,15 @@ impl ReadOptions {
     /// patient page's overlay of the trials; memory grows with the number of trials).
     pub fn with_trial_curves(mut self) -> Self {
         self.trial_curves = true;
+        self
+    }
+
+    /// Score each cycle (trial) against `set` as it is read: its nine GVS, kept per
+    /// leg ([`LegCurves::trial_scores`]; 9 numbers a trial), from which
+    /// [`crate::indices::LegScores::compute`] gives the leg's per-cycle GVS and GPS
+    /// against that set. Default: the shipped set at its default speed.
+    pub fn with_trial_scores(mut self, set: &NormativeSet) -> Self {
+        self.trial_scores = Some(Arc::new(TrialScoring::new(set)));
         self
     }
 
@@ -165,6 +179,8 @@ pub struct LegCurves {
     source: SourceRow,
     /// Each trial's curves, in file order, when read with them.
     trial_curves: Option<Vec<TrialCurves>>,
+    /// Each trial's nine GVS and the set they are against, when read scored.
+    trial_scores: Option<(Arc<TrialScoring>, Vec<CycleGvs>)>,
 }
 
 /// One trial of a leg resampled onto the 0..100 % grid (kept when the kinematics are
@@ -238,6 +254,14 @@ impl LegCurves {
     /// [`ReadOptions::with_trial_curves`].
     pub fn trial_curves(&self) -> Option<&[TrialCurves]> {
         self.trial_curves.as_deref()
+    }
+
+    /// Each trial's nine GVS (file order) and the scoring they are against; `None`
+    /// when read without ([`ReadOptions::with_trial_scores`]).
+    pub fn trial_scores(&self) -> Option<(&TrialScoring, &[CycleGvs])> {
+        self.trial_scores
+            .as_ref()
+            .map(|(s, g)| (s.as_ref(), g.as_slice()))
     }
 }
 
@@ -318,6 +342,7 @@ impl Kinematics {
                 file: i,
                 trial_sd: options.trial_sd,
                 trial_curves: options.trial_curves,
+                trial_scores: options.trial_scores.as_ref(),
                 threads,
                 block: options.block_bytes,
                 pool: pool.as_ref(),

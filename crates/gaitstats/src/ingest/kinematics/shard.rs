@@ -5,8 +5,11 @@ use std::collections::HashMap;
 use std::path::PathBuf;
 
 use super::layout::FileCtx;
-use super::{slot, LegCurves, SourceRow, TrialCurves, GRID_LEN};
+use std::sync::Arc;
+
+use super::{slot, LegCurves, SourceRow, TrialCurves, GRID_LEN, NAN_CURVE};
 use crate::error::{Error, Result};
+use crate::indices::{CycleGvs, TrialScoring};
 use crate::leg::LegKey;
 
 /// The legs whose key hashes to one shard, with their running sums.
@@ -32,10 +35,17 @@ pub(super) struct LegAcc {
     pub(super) ids: Vec<(String, usize, usize)>,
     /// Every trial's curves, when kept.
     pub(super) trial_curves: Option<Vec<TrialCurves>>,
+    /// Every trial's nine GVS, when scored, and the scoring.
+    pub(super) trial_scores: Option<(Arc<TrialScoring>, Vec<CycleGvs>)>,
 }
 
 impl LegAcc {
-    pub(super) fn new(source: (usize, usize), trial_sd: bool, trial_curves: bool) -> Self {
+    pub(super) fn new(
+        source: (usize, usize),
+        trial_sd: bool,
+        trial_curves: bool,
+        trial_scores: Option<&Arc<TrialScoring>>,
+    ) -> Self {
         LegAcc {
             mask: 0,
             sum: Vec::new(),
@@ -47,6 +57,7 @@ impl LegAcc {
             source,
             ids: Vec::new(),
             trial_curves: trial_curves.then(Vec::new),
+            trial_scores: trial_scores.map(|s| (Arc::clone(s), Vec::new())),
         }
     }
 
@@ -61,6 +72,11 @@ impl LegAcc {
             if let Some(w) = &mut self.welford {
                 w.reserve_exact(n);
             }
+        }
+        if let Some((scoring, scores)) = &mut self.trial_scores {
+            scores.push(
+                scoring.score(|c| slot(t.mask, c.index()).map_or(&NAN_CURVE, |s| &t.curves[s])),
+            );
         }
         if let Some(kept) = &mut self.trial_curves {
             kept.push(TrialCurves {
@@ -171,6 +187,7 @@ impl LegAcc {
                 row: self.source.1,
             },
             trial_curves: self.trial_curves,
+            trial_scores: self.trial_scores,
         }
     }
 }
@@ -182,7 +199,12 @@ impl Shard {
         if !self.legs.contains_key(&t.key) {
             self.legs.insert(
                 t.key.clone(),
-                LegAcc::new((ctx.file, t.row), ctx.trial_sd, ctx.trial_curves),
+                LegAcc::new(
+                    (ctx.file, t.row),
+                    ctx.trial_sd,
+                    ctx.trial_curves,
+                    ctx.trial_scores,
+                ),
             );
         }
         let acc = self.legs.get_mut(&t.key).expect("inserted above");

@@ -6,10 +6,17 @@ with numpy only (the csv module of the standard library reads the files).
 Baker R, McGinley JL, Schwartz MH, Beynon S, Rozumalski A, Graham HK, Tirosh O.
 The Gait Profile Score and Movement Analysis Profile. Gait Posture 30 (2009) 265-269:
 
-  GVS_i = sqrt( mean_t (x_i,t - xref_i,t)^2 )    over the normative samples t
-  GPS   = sqrt( mean_i GVS_i^2 )                  over the nine variables of a leg
-  overall GPS = sqrt( mean of the 15 GVS^2 )      left pelvis (3) + both legs' hip,
-                                                  knee, ankle and foot progression (6+6)
+  GVS_i = sqrt( mean_t (x_i,t - xref_i,t)^2 )    over the normative samples t, per
+                                                  gait cycle (trial) x
+  GPS   = sqrt( mean_i GVS_i^2 )                  over the nine variables of a cycle
+  a leg's GVS_i and GPS: the means over its cycles (Baker et al.: "the RMS difference
+  between a specific gait trial and the averaged data"; Visual3D reports the same mean),
+  and gps_ln the mean of ln GPS (as Visual3D prints beside it)
+  overall GPS = the mean of every cycle's GPS of both legs (Visual3D's Overall_GPS)
+
+  and, for continuity, the same scores of the leg's trial-averaged curve ("mean curve"):
+  overall GPS of the mean curves = sqrt( mean of the 15 GVS^2 ), left pelvis (3) + both
+  legs' hip, knee, ankle and foot progression (6+6)
 
 Here: every trial of data/sample/kinematics.csv resampled linearly onto 0, 1, ..., 100 %
 of the cycle (numpy.interp), a leg's curve the sample-by-sample mean of its trials, the
@@ -89,29 +96,43 @@ def leg_curves():
         v = np.array(v)
         sd = np.std(v, axis=0, ddof=1) if len(v) > 1 else None
         toe_sd = float(np.std(toe[k], ddof=1)) if len(v) > 1 else None
-        out[k] = (np.mean(v, axis=0), sd, toe_sd)
+        out[k] = (np.mean(v, axis=0), sd, toe_sd, v)
     return out
+
+
+def scores(normal, curves):
+    """The nine GVS of one set of curves (9 x 101) against the normal means."""
+    gvs = []
+    for i, v in enumerate(VARIABLES):
+        pct, mean = normal[v]
+        x = np.interp(pct, np.arange(101, dtype=float), curves[i])
+        gvs.append(float(np.sqrt(np.mean((x - mean) ** 2))))
+    return gvs
 
 
 def main():
     normal = normal_means()
     legs = []
     gvs_by_leg = {}
-    for (p, s, d), (curves, sd, toe_sd) in sorted(leg_curves().items()):
-        gvs = []
-        for i, v in enumerate(VARIABLES):
-            pct, mean = normal[v]
-            x = np.interp(pct, np.arange(101, dtype=float), curves[i])
-            gvs.append(float(np.sqrt(np.mean((x - mean) ** 2))))
+    cycle_gps_by_leg = {}
+    for (p, s, d), (curves, sd, toe_sd, trials) in sorted(leg_curves().items()):
+        gvs = scores(normal, curves)
         gps = float(np.sqrt(np.mean(np.array(gvs) ** 2)))
+        per_cycle = np.array([scores(normal, t) for t in trials])
+        cycle_gps = np.sqrt(np.mean(per_cycle**2, axis=1))
         gvs_by_leg[(p, s, d)] = gvs
+        cycle_gps_by_leg[(p, s, d)] = cycle_gps
         legs.append(
             {
                 "patient_id": p,
                 "side": s,
                 "visit_date": d,
-                "gvs_deg": dict(zip(VARIABLES, gvs)),
-                "gps_deg": gps,
+                "cycles": int(len(trials)),
+                "gvs_deg": dict(zip(VARIABLES, map(float, per_cycle.mean(axis=0)))),
+                "gps_deg": float(cycle_gps.mean()),
+                "gps_ln_deg": float(np.log(cycle_gps).mean()),
+                "gvs_mean_curve_deg": dict(zip(VARIABLES, gvs)),
+                "gps_mean_curve_deg": gps,
                 # SD over trials (ddof 1) at 50 % of the cycle, and of the toe-off:
                 # what the patient page draws as the ± SD band.
                 "sd_at_50pct_deg": None if sd is None else dict(zip(VARIABLES, map(float, sd[:, 50]))),
@@ -124,11 +145,13 @@ def main():
             continue
         right = gvs_by_leg[(p, "R", d)]
         fifteen = np.array(left + right[len(PELVIC):])
+        both = np.concatenate([cycle_gps_by_leg[(p, "L", d)], cycle_gps_by_leg[(p, "R", d)]])
         visits.append(
             {
                 "patient_id": p,
                 "visit_date": d,
-                "overall_gps_deg": float(np.sqrt(np.mean(fifteen**2))),
+                "overall_gps_deg": float(both.mean()),
+                "overall_gps_mean_curve_deg": float(np.sqrt(np.mean(fifteen**2))),
                 "n_gvs": int(fifteen.size),
             }
         )

@@ -1,6 +1,7 @@
 //! The gait indices of Baker et al. (2009) — GVS per variable, GPS per leg, overall GPS
-//! (the MAP's numbers) — on the shipped sample `data/sample/` against an independent
-//! numpy implementation.
+//! (the MAP's numbers), each the mean over the leg's cycles of the cycles' scores, the
+//! mean of ln GPS, and the scores of the trial-averaged curve — on the shipped sample
+//! `data/sample/` against an independent numpy implementation.
 //!
 //! Expected values: `tests/reference/gait_indices_expected.json`, written once by
 //! `tests/reference/gait_indices_reference.py` (numpy only; its version is recorded in
@@ -79,14 +80,31 @@ fn gvs_gps_and_overall_gps_equal_the_numpy_reference_on_the_shipped_sample() {
         }
         let want = leg["foot_off_sd_pct"].as_f64().unwrap();
         check(format!("{k} toe-off SD"), Some(curves.foot_off_sd()), want);
+        assert_eq!(s.cycles().len() as u64, leg["cycles"].as_u64().unwrap());
         for c in GPS_VARIABLES {
             let want = leg["gvs_deg"][c.name()].as_f64().unwrap();
             check(format!("{k} GVS {}", c.name()), s.gvs(c), want);
+            let want = leg["gvs_mean_curve_deg"][c.name()].as_f64().unwrap();
+            check(
+                format!("{k} GVS {} of the mean curve", c.name()),
+                s.gvs_mean_curve(c),
+                want,
+            );
         }
         check(
             format!("{k} GPS"),
             s.gps(),
             leg["gps_deg"].as_f64().unwrap(),
+        );
+        check(
+            format!("{k} mean ln GPS"),
+            s.gps_ln(),
+            leg["gps_ln_deg"].as_f64().unwrap(),
+        );
+        check(
+            format!("{k} GPS of the mean curve"),
+            s.gps_mean_curve(),
+            leg["gps_mean_curve_deg"].as_f64().unwrap(),
         );
         scores.insert(k, s);
     }
@@ -106,6 +124,11 @@ fn gvs_gps_and_overall_gps_equal_the_numpy_reference_on_the_shipped_sample() {
             format!("{p} {d} overall GPS"),
             map.overall_gps(),
             v["overall_gps_deg"].as_f64().unwrap(),
+        );
+        check(
+            format!("{p} {d} overall GPS of the mean curves"),
+            map.overall_gps_mean_curve(),
+            v["overall_gps_mean_curve_deg"].as_f64().unwrap(),
         );
     }
     println!("largest |Δ| against numpy: {worst:e} deg");

@@ -98,7 +98,8 @@ def leg_curves(kin):
             foot_offs.append(float(tr["foot_off_pct"].iloc[0]))
         stacked = pd.concat(trials, keys=range(len(trials)))
         mean = stacked.groupby(level=1).mean()  # skips NaN; all-NaN stays NaN
-        out[key] = {"curves": mean, "foot_off": float(np.mean(foot_offs)), "trials": len(trials)}
+        out[key] = {"curves": mean, "foot_off": float(np.mean(foot_offs)), "trials": len(trials),
+                    "trial_curves": trials}
     return out
 
 

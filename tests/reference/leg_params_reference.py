@@ -5,7 +5,7 @@ computed independently of gaitkit with numpy, pandas and scipy.
    (analyze_reference.apply_criteria): each included leg's Gait Profile Score against the
    Free-speed rows of the shipped Schwartz et al. (2008) table, as in
    gait_indices_reference.py (Baker et al. 2009: GVS = RMS over the 51 normative samples,
-   GPS = RMS of the nine GVS); then per group the Spearman correlation of gps with
+   GPS = RMS of the nine GVS, per cycle, the leg's GPS the mean over its cycles); then per group the Spearman correlation of gps with
    ankle_plantarflexion over stance (scipy.stats.spearmanr, t-approximation p) and the
    Student t-test of gps hemiplegia vs diplegia (scipy.stats.ttest_ind); and, with the
    criteria off, the left_right paired t-test (scipy.stats.ttest_rel) of gps, the
@@ -53,12 +53,17 @@ def normal_means():
 
 
 def gps(leg, normal):
-    gvs = []
-    for v in GPS_VARIABLES:
-        pct, mean = normal[v]
-        x = np.interp(pct, ar.GRID, leg["curves"][v].to_numpy(float))
-        gvs.append(math.sqrt(np.mean((x - mean) ** 2)))
-    return math.sqrt(np.mean(np.square(gvs)))
+    """The leg's GPS: the mean over its cycles (trials) of each cycle's GPS (Baker et al.
+    2009, as Visual3D reports it; docs/patient.md)."""
+    out = []
+    for trial in leg["trial_curves"]:
+        gvs = []
+        for v in GPS_VARIABLES:
+            pct, mean = normal[v]
+            x = np.interp(pct, ar.GRID, trial[v].to_numpy(float))
+            gvs.append(math.sqrt(np.mean((x - mean) ** 2)))
+        out.append(math.sqrt(np.mean(np.square(gvs))))
+    return float(np.mean(out))
 
 
 def spearman(x, y):

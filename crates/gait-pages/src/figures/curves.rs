@@ -549,7 +549,7 @@ impl CurvesFigure {
         label: impl Fn(&DesignCurves) -> String,
     ) -> Vec<CurvesFigure> {
         let mut out: Vec<CurvesFigure> = Vec::new();
-        for d in report.designs.iter().flatten() {
+        for d in report.designs.iter().flatten().filter_map(|e| e.paired()) {
             let title = label(d);
             let panel = CurvePanel::from_design(d, NormalBand::of(set, d.variable), signs);
             match out.iter_mut().find(|f| f.title == title) {

@@ -233,9 +233,15 @@ pub fn design_label(d: &gaitstats::analysis::DesignCurves) -> String {
 /// The study's paired designs over the cycle (empty without them): the SPM{t} of
 /// a − b per design, group and variable, then the legs without their pair.
 pub fn curve_designs_tables(r: &CurvesReport) -> Vec<Table> {
-    let Some(designs) = &r.designs else {
+    let designs: Vec<&gaitstats::analysis::DesignCurves> = r
+        .designs
+        .iter()
+        .flatten()
+        .filter_map(|e| e.paired())
+        .collect();
+    if designs.is_empty() {
         return Vec::new();
-    };
+    }
     let method = designs
         .first()
         .map(|d| match d.spm.inference {

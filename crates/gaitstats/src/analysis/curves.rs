@@ -19,7 +19,7 @@ use crate::variable::Parameter;
 use crate::window::Window;
 
 use super::config::{AnalysisError, Unit, GROUP_A, GROUP_B};
-use super::design_curves::{design_curves, CurveDesignSpec, DesignCurves};
+use super::design_curves::{design_curves, CurveDesignSpec, DesignEntry};
 use super::gather::{absent_reason, by_unit, missing_group, present};
 use super::regression::regression;
 use super::rows::{LeftOut, Skipped};
@@ -243,7 +243,7 @@ pub struct CurvesReport {
     /// With the study's paired designs ([`curves_with_legs`]): per design and
     /// variable, the SPM{t} of the pairs' differences.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub designs: Option<Vec<DesignCurves>>,
+    pub designs: Option<Vec<DesignEntry>>,
     /// Variables not compared because their column is absent.
     pub skipped: Vec<Skipped>,
 }
@@ -473,13 +473,12 @@ pub fn curves_with_legs(
     };
     let mut report = curves(cohort, kinematics, &plain)?;
     if !config.designs.is_empty() {
-        report.designs = Some(design_curves(
-            cohort,
-            kinematics,
-            legs,
-            config,
-            &config.designs,
-        )?);
+        report.designs = Some(
+            design_curves(cohort, kinematics, legs, config, &config.designs)?
+                .into_iter()
+                .map(DesignEntry::Paired)
+                .collect(),
+        );
     }
     Ok(report)
 }

@@ -19,7 +19,7 @@ use crate::ingest::kinematics::{Kinematics, LegCurves, GRID_LEN};
 use crate::ingest::legs::LegsTable;
 use crate::leg::LegKey;
 use crate::params;
-use crate::stats::spm::{Method, SpmDesign, SpmRecord, SpmT};
+use crate::stats::spm::{FieldRecord, Method, SpmDesign, SpmRecord, SpmT};
 use crate::stats::{Curves, DescriptivesRecord, NotComputable};
 use crate::variable::Parameter;
 
@@ -271,4 +271,130 @@ pub fn design_curves(
         }
     }
     Ok(out)
+}
+
+/// The design of a `designs` entry tested by an F or T² field (spm1d's names).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+#[non_exhaustive]
+pub enum FieldDesign {
+    /// One-way ANOVA between groups (`spm1d.stats.anova1`, equal variances).
+    Anova1,
+    /// One-way repeated-measures ANOVA: conditions within each leg (`anova1rm`).
+    Anova1rm,
+    /// Two-way ANOVA, both factors between legs (`anova2`).
+    Anova2,
+    /// Two-way ANOVA, group × condition with condition repeated (`anova2onerm`).
+    Anova2onerm,
+    /// Two-way ANOVA, both factors repeated within each leg (`anova2rm`).
+    Anova2rm,
+    /// Hotelling's T², one group against zero (`hotellings`).
+    Hotelling1,
+    /// Hotelling's T², paired conditions (`hotellings_paired`).
+    HotellingPaired,
+    /// Hotelling's T², two groups (`hotellings2`).
+    Hotelling2,
+}
+
+impl FieldDesign {
+    /// `anova1`, `anova1rm`, `anova2`, `anova2onerm`, `anova2rm`, `hotelling1`,
+    /// `hotelling_paired`, `hotelling2`.
+    pub fn name(self) -> &'static str {
+        match self {
+            FieldDesign::Anova1 => "anova1",
+            FieldDesign::Anova1rm => "anova1rm",
+            FieldDesign::Anova2 => "anova2",
+            FieldDesign::Anova2onerm => "anova2onerm",
+            FieldDesign::Anova2rm => "anova2rm",
+            FieldDesign::Hotelling1 => "hotelling1",
+            FieldDesign::HotellingPaired => "hotelling_paired",
+            FieldDesign::Hotelling2 => "hotelling2",
+        }
+    }
+}
+
+/// One post-hoc comparison after an ANOVA: the SPM{t} of level a against level b
+/// (two-sample between groups, paired within legs) at the Šidák-corrected level
+/// `1 − (1 − α)^(1/m)` for the m pairwise comparisons (spm1d's recommended practice).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PostHoc {
+    /// The factor whose levels are compared.
+    pub factor: String,
+    /// Level a (t = a − b).
+    pub a: String,
+    /// Level b.
+    pub b: String,
+    /// The Šidák-corrected level each comparison is inferred at.
+    pub alpha: f64,
+    /// Comparisons the correction is for.
+    pub comparisons: usize,
+    /// The SPM{t} of a − b (two-tailed) at `alpha`.
+    pub spm: SpmRecord,
+}
+
+/// One entry of the curves JSON's `designs` list tested by an F field (ANOVA,
+/// ANCOVA) or a T² field (Hotelling): the design, what it tests and the field's
+/// inference.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FieldDesignCurves {
+    /// `anova1`, `anova1rm`, `anova2`, `anova2onerm`, `anova2rm`, `hotelling1`,
+    /// `hotelling_paired`, `hotelling2`.
+    pub design: FieldDesign,
+    /// A two-way design's effect: the factor's name for a main effect,
+    /// `group×condition` for the interaction; absent for one-way designs.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub effect: Option<String>,
+    /// The factors: `group`, `condition` (empty for Hotelling's designs).
+    pub factors: Vec<String>,
+    /// The groups entering (in order).
+    pub groups: Vec<String>,
+    /// The conditions entering (in order; empty when the study has none).
+    pub conditions: Vec<String>,
+    /// The variables tested (one for an ANOVA; several together for Hotelling's T²).
+    pub variables: Vec<Parameter>,
+    /// The per-leg covariates in the model (ANCOVA); empty without.
+    pub covariates: Vec<String>,
+    /// Observations entering: legs (or patients with unit patient); with repeated
+    /// conditions, the legs measured in every condition.
+    pub n: usize,
+    /// The F (or T²) field and its inference.
+    pub spm: FieldRecord,
+    /// After an ANOVA: the pairwise SPM{t} of the factor's levels at the Šidák α.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub post_hoc: Vec<PostHoc>,
+    /// The normality of the residuals over the cycle (spm1d's `normality.k2`:
+    /// D'Agostino–Pearson K² at every sample, RFT-inferred as a χ² field), when asked.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub normality: Option<FieldRecord>,
+    /// Legs left out, with the reason (an empty sample, a missing condition).
+    pub left_out: Vec<LeftOut>,
+}
+
+/// One entry of the curves JSON's `designs` list: a paired SPM{t} design or a
+/// design tested by an F or T² field (serialised as the record itself; the
+/// `design` key tells them apart).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum DesignEntry {
+    /// Paired by condition or visit, or left–right: the SPM{t} of a − b.
+    Paired(DesignCurves),
+    /// An ANOVA, ANCOVA or Hotelling design.
+    Field(FieldDesignCurves),
+}
+
+impl DesignEntry {
+    /// The paired design, if this is one.
+    pub fn paired(&self) -> Option<&DesignCurves> {
+        match self {
+            DesignEntry::Paired(d) => Some(d),
+            DesignEntry::Field(_) => None,
+        }
+    }
+    /// The F or T² design, if this is one.
+    pub fn field(&self) -> Option<&FieldDesignCurves> {
+        match self {
+            DesignEntry::Field(d) => Some(d),
+            DesignEntry::Paired(_) => None,
+        }
+    }
 }

@@ -49,7 +49,10 @@
 mod design_curves;
 mod paired;
 
-pub use design_curves::{design_curves, CurveDesignSpec, DesignCurves};
+pub use design_curves::{
+    design_curves, CurveDesignSpec, DesignCurves, DesignEntry, FieldDesign, FieldDesignCurves,
+    PostHoc,
+};
 mod config;
 mod curves;
 mod gather;

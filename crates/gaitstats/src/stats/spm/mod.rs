@@ -62,6 +62,7 @@ mod clusters;
 mod model;
 mod permutation;
 mod rft;
+mod rft_field;
 mod warning;
 
 use serde::Serialize;
@@ -72,6 +73,7 @@ use super::ttest::Variance;
 use model::Data;
 
 pub use permutation::{SpmPermutations, EXHAUSTIVE_LIMIT};
+pub use rft_field::{FieldCluster, FieldInference, FieldRecord, FieldStat};
 pub use warning::{SpmWarning, SpmWarningKind, DEGENERATE_FWHM_FACTOR};
 
 /// The design of an SPM{t}'s linear model: which curves are tested against what.

@@ -162,8 +162,9 @@ impl CurvesOptions {
         };
         let base = self.base(study, naming)?;
         let designs = CurveDesignSpec::from_paired(&study.analysis_config().paired);
+        let anovas = study.curve_anovas().to_vec();
         if pairs.is_empty() {
-            if designs.is_empty() {
+            if designs.is_empty() && anovas.is_empty() {
                 return Ok(Vec::new());
             }
             if self.regress_on.is_some() {
@@ -178,6 +179,7 @@ impl CurvesOptions {
             return Ok(vec![CurvesConfig {
                 between_groups: false,
                 designs,
+                anovas,
                 ..base
             }]);
         }
@@ -188,6 +190,7 @@ impl CurvesOptions {
                 group_a: a,
                 group_b: b,
                 designs: if i == 0 { designs.clone() } else { Vec::new() },
+                anovas: if i == 0 { anovas.clone() } else { Vec::new() },
                 ..base.clone()
             })
             .collect())

@@ -7,8 +7,8 @@
 use std::path::{Path, PathBuf};
 
 use gaitstats::analysis::{
-    self, AnalysisConfig, ComparisonDesign as Design, ComparisonSpec, CorrMethod, CorrelationSpec,
-    PairedSpec, Pairing, Test, Unit, CYCLE_0_25,
+    self, AnalysisConfig, AnovaFactors, AnovaSpec, ComparisonDesign as Design, ComparisonSpec,
+    CorrMethod, CorrelationSpec, PairedSpec, Pairing, Test, Unit, CYCLE_0_25,
 };
 use gaitstats::cohort::{GroupDef, Groups, Preset};
 use gaitstats::stats::{Adjust, PValue, Permutation, Variance};
@@ -63,6 +63,8 @@ pub struct Study {
     config: AnalysisConfig,
     spearman_p: SpearmanP,
     model: bool,
+    /// The ANOVA designs over the gait cycle (`design = "anova"`).
+    anovas: Vec<AnovaSpec>,
 }
 
 // ---------------------------------------------------------------------------------
@@ -148,16 +150,31 @@ struct CorrelationFile {
     method: Option<CorrMethod>,
 }
 
+/// A comparison's `design` key: the scalar designs, or an ANOVA over the cycle.
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(rename_all = "snake_case")]
+enum FileDesign {
+    Unpaired,
+    Paired,
+    LeftRight,
+    Anova,
+}
+
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct ComparisonFile {
-    design: Design,
+    design: FileDesign,
+    /// ANOVA: `["group"]` or `["condition"]`.
+    factors: Option<Vec<String>>,
+    /// ANOVA: the curves tested.
+    variables: Option<Vec<String>>,
     /// `condition` or `visit` (paired designs).
     by: Option<String>,
     a: Option<String>,
     b: Option<String>,
     groups: Option<Vec<String>>,
     tests: Option<Vec<Test>>,
+    #[serde(default)]
     parameters: Vec<String>,
     /// Unpaired comparisons within each of these conditions.
     conditions: Option<Vec<String>>,
@@ -305,8 +322,8 @@ impl Study {
 
     /// The pairs of groups the study compares over the gait cycle: the distinct
     /// (a, b) of its unpaired comparisons, in their order. A study that asks no
-    /// comparison at all (neither unpaired nor paired) compares its first two groups,
-    /// when it has two; a study with only paired designs compares none.
+    /// comparison at all (neither unpaired nor paired nor ANOVA) compares its first two
+    /// groups, when it has two; a study with only paired or ANOVA designs compares none.
     pub fn curve_pairs(&self) -> Vec<(String, String)> {
         let mut out: Vec<(String, String)> = Vec::new();
         for c in &self.config.comparisons {
@@ -315,10 +332,15 @@ impl Study {
                 out.push(pair);
             }
         }
-        if out.is_empty() && self.config.paired.is_empty() {
+        if out.is_empty() && self.config.paired.is_empty() && self.anovas.is_empty() {
             out.extend(self.curve_groups());
         }
         out
+    }
+
+    /// The ANOVA designs over the gait cycle (`design = "anova"`), in file order.
+    pub fn curve_anovas(&self) -> &[AnovaSpec] {
+        &self.anovas
     }
 
     /// Whether the study asks for the triceps model's sections (`model = true`): its
@@ -583,8 +605,35 @@ fn build(file: StudyFile, path: Option<&Path>) -> Result<Study> {
 
     let mut comparisons = Vec::new();
     let mut paired = Vec::new();
+    let mut anovas = Vec::new();
     for (i, c) in file.comparisons.iter().enumerate() {
         let key = format!("comparisons[{}]", i + 1);
+        let design = match c.design {
+            FileDesign::Anova => {
+                anovas.extend(anova_specs(
+                    c,
+                    &group_names,
+                    &conditions,
+                    &known_group,
+                    &known_condition,
+                    &key,
+                )?);
+                continue;
+            }
+            FileDesign::Unpaired => Design::Unpaired,
+            FileDesign::Paired => Design::Paired,
+            FileDesign::LeftRight => Design::LeftRight,
+        };
+        if c.factors.is_some() || c.variables.is_some() {
+            return Err(StudyError::study(format!(
+                "{key}: `factors` and `variables` belong to design = \"anova\" (the curves over the cycle); a scalar comparison names `parameters`"
+            )));
+        }
+        if c.parameters.is_empty() {
+            return Err(StudyError::study(format!(
+                "{key}: `parameters` is missing or empty (PARAMETER@WINDOW, e.g. knee_flexion@stance)"
+            )));
+        }
         let params: Vec<(Parameter, Option<String>)> = c
             .parameters
             .iter()
@@ -597,7 +646,7 @@ fn build(file: StudyFile, path: Option<&Path>) -> Result<Study> {
                 .collect::<Result<Vec<_>>>()?,
             None => group_names.clone(),
         };
-        match c.design {
+        match design {
             Design::Unpaired => {
                 if c.by.is_some() || c.a.is_some() || c.b.is_some() {
                     return Err(StudyError::study(format!(
@@ -642,7 +691,7 @@ fn build(file: StudyFile, path: Option<&Path>) -> Result<Study> {
                 }
             }
             Design::Paired | Design::LeftRight => {
-                let pairing = match (c.design, c.by.as_deref()) {
+                let pairing = match (design, c.by.as_deref()) {
                     (Design::LeftRight, None) => Pairing::LeftRight,
                     (Design::LeftRight, Some(_)) => {
                         return Err(StudyError::study(format!(
@@ -737,7 +786,110 @@ fn build(file: StudyFile, path: Option<&Path>) -> Result<Study> {
         config,
         spearman_p,
         model: file.model,
+        anovas,
     })
+}
+
+/// The ANOVA designs of one `design = "anova"` comparison: `factors = ["group"]`
+/// (two or more of the study's groups; one design per condition, as unpaired
+/// comparisons) or `["condition"]` (two or more conditions repeated within each
+/// leg of the named groups, pooled).
+fn anova_specs(
+    c: &ComparisonFile,
+    group_names: &[String],
+    conditions: &[String],
+    known_group: &dyn Fn(&str, &str) -> Result<String>,
+    known_condition: &dyn Fn(&str, &str) -> Result<String>,
+    key: &str,
+) -> Result<Vec<AnovaSpec>> {
+    if !c.parameters.is_empty()
+        || c.tests.is_some()
+        || c.by.is_some()
+        || c.a.is_some()
+        || c.b.is_some()
+    {
+        return Err(StudyError::study(format!(
+            "{key}: an ANOVA over the cycle takes `factors`, `groups`, `conditions` and `variables` (not parameters, tests, by, a or b)"
+        )));
+    }
+    let factors = c.factors.as_deref().unwrap_or_default();
+    let factors = match factors {
+        [f] if f == "group" => AnovaFactors::Group,
+        [f] if f == "condition" => AnovaFactors::Condition,
+        [a, b] if (a == "group" && b == "condition") || (a == "condition" && b == "group") => {
+            return Err(StudyError::study(format!(
+                "{key}: the two-way ANOVA group × condition over the cycle is not available in this version: run factors = [\"group\"] per condition and factors = [\"condition\"] per group"
+            )))
+        }
+        other => {
+            return Err(StudyError::study(format!(
+                "{key}: factors = {other:?}: expected [\"group\"] (groups compared) or [\"condition\"] (conditions repeated within each leg)"
+            )))
+        }
+    };
+    let groups = match &c.groups {
+        Some(g) => g
+            .iter()
+            .map(|g| known_group(g, key))
+            .collect::<Result<Vec<_>>>()?,
+        None => group_names.to_vec(),
+    };
+    let variables = match &c.variables {
+        None => Vec::new(),
+        Some(v) if v.is_empty() => {
+            return Err(StudyError::study(format!("{key}: variables is empty")))
+        }
+        Some(v) => v
+            .iter()
+            .map(|x| {
+                analysis::curve_parameter(x.trim())
+                    .map_err(|e| StudyError::study(format!("{key}: variables: {e}")))
+            })
+            .collect::<Result<Vec<_>>>()?,
+    };
+    match factors {
+        AnovaFactors::Group => {
+            if groups.len() < 2 {
+                return Err(StudyError::study(format!(
+                    "{key}: an ANOVA between groups needs two or more groups, got {}",
+                    groups.len()
+                )));
+            }
+            let conds = comparison_conditions(c, conditions, known_condition, key)?;
+            Ok(conds
+                .into_iter()
+                .map(|condition| AnovaSpec {
+                    factors,
+                    groups: groups.clone(),
+                    conditions: Vec::new(),
+                    condition,
+                    variables: variables.clone(),
+                })
+                .collect())
+        }
+        _ => {
+            let conds: Vec<String> = match &c.conditions {
+                Some(list) => list
+                    .iter()
+                    .map(|x| known_condition(x, key))
+                    .collect::<Result<_>>()?,
+                None => conditions.to_vec(),
+            };
+            if conds.len() < 2 {
+                return Err(StudyError::study(format!(
+                    "{key}: a repeated-measures ANOVA needs two or more conditions (the study's `conditions`, or this comparison's), got {}",
+                    conds.len()
+                )));
+            }
+            Ok(vec![AnovaSpec {
+                factors,
+                groups,
+                conditions: conds,
+                condition: None,
+                variables,
+            }])
+        }
+    }
 }
 
 #[cfg(test)]

@@ -149,7 +149,7 @@ fn spm_method_label(method: CurveMethod, test: Variance) -> String {
     }
 }
 
-fn spm_table(name: &str, title: &str, first: &str) -> Table {
+pub(super) fn spm_table(name: &str, title: &str, first: &str) -> Table {
     Table::new(
         name,
         title,
@@ -170,7 +170,7 @@ fn spm_table(name: &str, title: &str, first: &str) -> Table {
 }
 
 /// One row per cluster of an SPM record, or one row saying there is none.
-fn push_spm_rows(t: &mut Table, label: &str, rec: &SpmRecord) {
+pub(super) fn push_spm_rows(t: &mut Table, label: &str, rec: &SpmRecord) {
     let inference = match (rec.permutations, rec.exhaustive) {
         (Some(n), Some(true)) => format!("all {n} permutations"),
         (Some(n), _) => format!(
@@ -315,6 +315,7 @@ pub fn curves_tables(r: &CurvesReport) -> Vec<Table> {
     let (a, b) = groups(r);
     if r.group_a.is_none() {
         let mut out = curve_designs_tables(r);
+        out.extend(super::curves_anova::field_designs_tables(r));
         out.extend(skipped_table(&r.skipped));
         return out;
     }
@@ -359,6 +360,7 @@ pub fn curves_tables(r: &CurvesReport) -> Vec<Table> {
         }
     }
     spm_tables.extend(curve_designs_tables(r));
+    spm_tables.extend(super::curves_anova::field_designs_tables(r));
     let mut stretches = Table::new(
         "stretches",
         &format!(

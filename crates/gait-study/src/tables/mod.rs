@@ -74,6 +74,7 @@ fn unmatched_note(unmatched: &[Unmatched]) -> String {
 mod analysis;
 mod cohort;
 mod curves;
+mod curves_anova;
 mod model;
 mod summary;
 
@@ -85,5 +86,6 @@ pub use cohort::cohort_tables;
 pub use curves::{
     curve_designs_tables, curves_table, curves_tables, design_label, toe_off_table, warning_text,
 };
+pub use curves_anova::{field_design_label, field_designs_tables};
 pub use model::{claims_table, model_table, runs_table, ANGLE_LABELS};
 pub use summary::summary_tables;

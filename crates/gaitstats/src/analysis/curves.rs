@@ -18,6 +18,7 @@ use crate::stats::{
 use crate::variable::Parameter;
 use crate::window::Window;
 
+use super::anova_curves::{anova_curves, AnovaSpec};
 use super::config::{AnalysisError, Unit, GROUP_A, GROUP_B};
 use super::design_curves::{design_curves, CurveDesignSpec, DesignEntry};
 use super::gather::{absent_reason, by_unit, missing_group, present};
@@ -72,6 +73,9 @@ pub struct CurvesConfig {
     /// The study's paired designs compared over the cycle ([`curves_with_legs`]; they
     /// need the legs table's `involved`): one SPM{t} of a − b per design and variable.
     pub designs: Vec<CurveDesignSpec>,
+    /// The study's ANOVA designs over the cycle ([`anova_curves`]): one SPM{F} per
+    /// design and variable, entries of the report's `designs` list.
+    pub anovas: Vec<AnovaSpec>,
 }
 
 /// How [`curves`] compares the groups' curves.
@@ -145,6 +149,7 @@ impl Default for CurvesConfig {
             permutations: SpmPermutations::default(),
             regress_on: None,
             designs: Vec::new(),
+            anovas: Vec::new(),
         }
     }
 }
@@ -289,7 +294,9 @@ pub fn curves(
         ));
     }
     if !config.between_groups {
-        return Ok(paired_only(cohort, config));
+        let mut report = paired_only(cohort, config);
+        add_anovas(&mut report, cohort, kinematics, config);
+        return Ok(report);
     }
     let present_groups: BTreeSet<&str> =
         cohort.included().iter().map(|i| i.group.as_str()).collect();
@@ -418,7 +425,7 @@ pub fn curves(
         }
         out
     });
-    Ok(CurvesReport {
+    let mut report = CurvesReport {
         cohort: cohort.report().clone(),
         group_a: Some(config.group_a.clone()),
         group_b: Some(config.group_b.clone()),
@@ -434,7 +441,26 @@ pub fn curves(
         regressions,
         designs: None,
         skipped,
-    })
+    };
+    add_anovas(&mut report, cohort, kinematics, config);
+    Ok(report)
+}
+
+/// Appends the ANOVA designs of `config` to the report's `designs` list.
+fn add_anovas(
+    report: &mut CurvesReport,
+    cohort: &Cohort,
+    kinematics: &Kinematics,
+    config: &CurvesConfig,
+) {
+    if config.anovas.is_empty() {
+        return;
+    }
+    let entries = anova_curves(cohort, kinematics, config, &config.anovas);
+    report
+        .designs
+        .get_or_insert_with(Vec::new)
+        .extend(entries.into_iter().map(DesignEntry::Field));
 }
 
 /// The report of a comparison without groups compared: no variables, no toe-off;
@@ -469,6 +495,7 @@ pub fn curves_with_legs(
 ) -> Result<CurvesReport, AnalysisError> {
     let plain = CurvesConfig {
         designs: Vec::new(),
+        anovas: Vec::new(),
         ..config.clone()
     };
     let mut report = curves(cohort, kinematics, &plain)?;
@@ -480,6 +507,7 @@ pub fn curves_with_legs(
                 .collect(),
         );
     }
+    add_anovas(&mut report, cohort, kinematics, config);
     Ok(report)
 }
 

@@ -46,9 +46,11 @@
 //! # Ok::<(), gaitstats::Error>(())
 //! ```
 
+mod anova_curves;
 mod design_curves;
 mod paired;
 
+pub use anova_curves::{anova_curves, sidak, AnovaFactors, AnovaSpec};
 pub use design_curves::{
     design_curves, CurveDesignSpec, DesignCurves, DesignEntry, FieldDesign, FieldDesignCurves,
     PostHoc,

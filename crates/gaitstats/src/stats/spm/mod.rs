@@ -58,10 +58,13 @@
 //! # Ok::<(), gaitstats::stats::StatsError>(())
 //! ```
 
+mod anova;
+mod anova_perm;
 mod clusters;
 mod model;
 mod permutation;
 mod rft;
+mod rft_f;
 mod rft_field;
 mod warning;
 
@@ -72,6 +75,7 @@ use super::pointwise::{Alpha, Curves};
 use super::ttest::Variance;
 use model::Data;
 
+pub use anova::{AnovaDesign, SpmF};
 pub use permutation::{SpmPermutations, EXHAUSTIVE_LIMIT};
 pub use rft_field::{FieldCluster, FieldInference, FieldRecord, FieldStat};
 pub use warning::{SpmWarning, SpmWarningKind, DEGENERATE_FWHM_FACTOR};

@@ -406,7 +406,7 @@ fn next_combination(c: &mut [usize], n: usize) {
 }
 
 /// Next permutation in lexicographic order (no-op after the last).
-fn next_permutation(p: &mut [usize]) {
+pub(crate) fn next_permutation(p: &mut [usize]) {
     let n = p.len();
     if n < 2 {
         return;
@@ -427,7 +427,7 @@ fn next_permutation(p: &mut [usize]) {
 }
 
 /// numpy's `percentile(x, 100·(1 − α), method='linear')`.
-fn percentile(values: &mut [f64], alpha: f64) -> f64 {
+pub(crate) fn percentile(values: &mut [f64], alpha: f64) -> f64 {
     values.sort_by(f64::total_cmp);
     let n = values.len();
     let q = (100.0 * (1.0 - alpha)) / 100.0;
@@ -446,7 +446,7 @@ fn percentile(values: &mut [f64], alpha: f64) -> f64 {
 }
 
 /// Largest cluster integral of `t` above `u` (runs of `t > u`, unit spacing).
-fn max_cluster_integral(t: &[f64], u: f64) -> f64 {
+pub(crate) fn max_cluster_integral(t: &[f64], u: f64) -> f64 {
     let mut best = 0.0_f64;
     let mut i = 0;
     let q = t.len();
@@ -470,7 +470,7 @@ fn max_cluster_integral(t: &[f64], u: f64) -> f64 {
     best
 }
 
-fn trapezoid(values: impl Iterator<Item = f64>) -> f64 {
+pub(crate) fn trapezoid(values: impl Iterator<Item = f64>) -> f64 {
     let mut sum = 0.0;
     let mut prev: Option<f64> = None;
     for v in values {

@@ -80,7 +80,7 @@ pub(crate) fn rft_p(
 }
 
 /// Poisson CDF `P(N ≤ a)` with mean `b`; 0 for `b ≤ 0` (spm8's convention).
-fn poisson_cdf(a: u32, b: f64) -> f64 {
+pub(crate) fn poisson_cdf(a: u32, b: f64) -> f64 {
     if b <= 0.0 {
         return 0.0;
     }

@@ -1,0 +1,367 @@
+//! The study's ANOVA designs over the gait cycle: per design and variable, the
+//! SPM{F} of a one-way ANOVA between groups (spm1d's `anova1`, equal variances) or
+//! of a one-way repeated-measures ANOVA over conditions within each leg
+//! (`anova1rm`), inferred as [`CurvesConfig`] says (random field theory, or
+//! permutations with `spm-perm`), with the post-hoc pairwise SPM{t} at the Šidák
+//! level — one entry of the curves JSON's `designs` list each.
+//!
+//! **Legs.** Between groups: the included legs of the design's groups (in its
+//! condition, when given); with unit patient a patient's legs averaged. Repeated
+//! conditions: a leg (patient, side, visit) enters when it has a curve in every
+//! condition of the design; a leg missing one is left out with the reason (the
+//! repeated-measures model needs each leg once in every condition, as spm1d's
+//! balanced design does). A leg whose curve has an empty sample is left out of
+//! that variable.
+
+use std::collections::BTreeMap;
+
+use serde::Serialize;
+
+use super::curves::{curve_legs, CurveLegRef};
+use super::design_curves::{FieldDesign, FieldDesignCurves, PostHoc};
+use super::gather::{by_unit, present};
+use super::rows::LeftOut;
+use super::CurvesConfig;
+use crate::cohort::Cohort;
+use crate::ingest::kinematics::{Kinematics, GRID_LEN};
+use crate::params;
+use crate::stats::spm::{FieldRecord, FieldStat, Method, SpmDesign, SpmF, SpmRecord, SpmT, Tails};
+use crate::stats::{Alpha, Curves, NotComputable, Variance};
+use crate::variable::Parameter;
+
+/// The factors of an ANOVA design.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+#[non_exhaustive]
+pub enum AnovaFactors {
+    /// Between groups (`factors = ["group"]`): one-way ANOVA.
+    Group,
+    /// Conditions repeated within each leg (`factors = ["condition"]`): one-way
+    /// repeated-measures ANOVA.
+    Condition,
+}
+
+impl AnovaFactors {
+    /// The factor names as the study file and the JSON write them.
+    pub fn names(self) -> Vec<String> {
+        match self {
+            AnovaFactors::Group => vec!["group".into()],
+            AnovaFactors::Condition => vec!["condition".into()],
+        }
+    }
+}
+
+/// One ANOVA design of a study, run over the cycle per variable.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+pub struct AnovaSpec {
+    /// The factors.
+    pub factors: AnovaFactors,
+    /// Between groups: the groups compared (two or more). Repeated conditions: the
+    /// groups whose legs enter (pooled).
+    pub groups: Vec<String>,
+    /// Repeated conditions: the conditions (two or more). Between groups: empty.
+    pub conditions: Vec<String>,
+    /// Between groups: only legs in this condition (`None`: every leg).
+    pub condition: Option<String>,
+    /// The curves tested (empty: the comparison's variables).
+    pub variables: Vec<Parameter>,
+}
+
+/// The Šidák-corrected level of each of `m` comparisons at family level `alpha`:
+/// `1 − (1 − α)^(1/m)`.
+pub fn sidak(alpha: f64, m: usize) -> f64 {
+    1.0 - (1.0 - alpha).powf(1.0 / m.max(1) as f64)
+}
+
+/// Curves of rows (one per observation) on the 101-sample grid.
+fn curves_of(rows: Vec<Vec<f64>>) -> Result<Curves, NotComputable> {
+    Curves::new(rows, GRID_LEN).map_err(|_| NotComputable::Numerical {
+        detail: "curves of the design",
+    })
+}
+
+/// Observations of one level: rows of `fields` values (per unit) from
+/// `(patient_id, values)`.
+fn level_rows(rows: &[(&str, Vec<f64>)], fields: usize, config: &CurvesConfig) -> Vec<Vec<f64>> {
+    let (columns, _, _) = by_unit(rows, fields, config.unit);
+    let n = columns.first().map_or(0, Vec::len);
+    (0..n)
+        .map(|i| columns.iter().map(|c| c[i]).collect())
+        .collect()
+}
+
+fn infer(spm: Result<SpmF, NotComputable>, config: &CurvesConfig, method: Method) -> FieldRecord {
+    let result = spm.and_then(|s| match method {
+        Method::Rft => s.rft(config.alpha),
+        Method::Permutation => s.permutation(config.alpha, config.permutations),
+    });
+    FieldRecord::of(FieldStat::F, config.alpha, method, &result)
+}
+
+/// The pairwise SPM{t} of the levels (two-sample between groups, paired within
+/// legs), two-tailed at the Šidák level for their number.
+fn post_hoc(
+    factor: &str,
+    names: &[String],
+    levels: &[Curves],
+    paired: bool,
+    config: &CurvesConfig,
+    method: Method,
+) -> Vec<PostHoc> {
+    let m = names.len() * (names.len() - 1) / 2;
+    let level = sidak(config.alpha.value(), m);
+    let mut out = Vec::new();
+    for i in 0..names.len() {
+        for j in i + 1..names.len() {
+            let design = if paired {
+                SpmDesign::Paired
+            } else {
+                SpmDesign::TwoSample
+            };
+            let result = Alpha::new(level)
+                .map_err(|_| NotComputable::Numerical {
+                    detail: "Šidák level",
+                })
+                .and_then(|alpha| {
+                    let spm = if paired {
+                        SpmT::paired(&levels[i], &levels[j])
+                    } else {
+                        SpmT::two_sample(&levels[i], &levels[j], Variance::Pooled)
+                    }?;
+                    match method {
+                        Method::Rft => spm.rft(alpha, Tails::Two),
+                        Method::Permutation => {
+                            spm.permutation(alpha, Tails::Two, config.permutations)
+                        }
+                    }
+                });
+            let alpha = Alpha::new(level).unwrap_or(config.alpha);
+            out.push(PostHoc {
+                factor: factor.to_owned(),
+                a: names[i].clone(),
+                b: names[j].clone(),
+                alpha: level,
+                comparisons: m,
+                spm: SpmRecord::of(design, alpha, Tails::Two, method, &result),
+            });
+        }
+    }
+    out
+}
+
+/// Per design of `specs` and variable (those the kinematics have), the SPM{F} and
+/// its post-hoc tests, as `designs` entries.
+pub fn anova_curves(
+    cohort: &Cohort,
+    kinematics: &Kinematics,
+    config: &CurvesConfig,
+    specs: &[AnovaSpec],
+) -> Vec<FieldDesignCurves> {
+    let method = config.method.spm_inference().unwrap_or(Method::Rft);
+    let mut out = Vec::new();
+    for spec in specs {
+        let variables = if spec.variables.is_empty() {
+            &config.variables
+        } else {
+            &spec.variables
+        };
+        match spec.factors {
+            AnovaFactors::Group => {
+                let legs = curve_legs(cohort, kinematics, spec.condition.as_deref());
+                for &var in variables.iter().filter(|v| present(kinematics, **v)) {
+                    out.push(between_groups(spec, &legs, var, config, method));
+                }
+            }
+            AnovaFactors::Condition => {
+                let legs = curve_legs(cohort, kinematics, None);
+                for &var in variables.iter().filter(|v| present(kinematics, **v)) {
+                    out.push(within_legs(spec, &legs, var, config, method));
+                }
+            }
+        }
+    }
+    out
+}
+
+fn empty_sample(var: Parameter, y: &[f64]) -> Option<String> {
+    y.iter().position(|v| !v.is_finite()).map(|k| {
+        format!(
+            "no {} value at {k} % of the cycle (empty sample)",
+            var.name()
+        )
+    })
+}
+
+fn between_groups(
+    spec: &AnovaSpec,
+    legs: &[CurveLegRef<'_>],
+    var: Parameter,
+    config: &CurvesConfig,
+    method: Method,
+) -> FieldDesignCurves {
+    let mut left_out = Vec::new();
+    let mut levels = Vec::new();
+    for g in &spec.groups {
+        let mut rows: Vec<(&str, Vec<f64>)> = Vec::new();
+        for (inc, c) in legs.iter().filter(|(inc, _)| &inc.group == g) {
+            let y = params::curve(c, var);
+            match empty_sample(var, &y) {
+                Some(r) => left_out.push(LeftOut::of(&inc.key, r)),
+                None => rows.push((inc.key.patient_id.as_str(), y.to_vec())),
+            }
+        }
+        levels.push(level_rows(&rows, GRID_LEN, config));
+    }
+    let n = levels.iter().map(Vec::len).sum();
+    let missing: Vec<&String> = spec
+        .groups
+        .iter()
+        .zip(&levels)
+        .filter(|(_, l)| l.is_empty())
+        .map(|(g, _)| g)
+        .collect();
+    let (spm, post) = if let Some(g) = missing.first() {
+        let reason = NotComputable::MissingGroup {
+            group: (*g).clone(),
+        };
+        (
+            FieldRecord::not_computable(FieldStat::F, config.alpha, method, reason.to_string()),
+            Vec::new(),
+        )
+    } else {
+        let curves: Result<Vec<Curves>, NotComputable> =
+            levels.into_iter().map(curves_of).collect();
+        match curves {
+            Ok(c) => (
+                infer(SpmF::anova1(&c), config, method),
+                post_hoc("group", &spec.groups, &c, false, config, method),
+            ),
+            Err(e) => (infer(Err(e), config, method), Vec::new()),
+        }
+    };
+    FieldDesignCurves {
+        design: FieldDesign::Anova1,
+        effect: None,
+        factors: spec.factors.names(),
+        groups: spec.groups.clone(),
+        conditions: spec.condition.iter().cloned().collect(),
+        variables: vec![var],
+        covariates: Vec::new(),
+        n,
+        spm,
+        post_hoc: post,
+        normality: None,
+        left_out,
+    }
+}
+
+fn within_legs(
+    spec: &AnovaSpec,
+    legs: &[CurveLegRef<'_>],
+    var: Parameter,
+    config: &CurvesConfig,
+    method: Method,
+) -> FieldDesignCurves {
+    let k = spec.conditions.len();
+    // Each leg identity (patient, side, visit): its curve per condition.
+    type Identity<'a> = (&'a str, gait_core::Side, chrono::NaiveDate);
+    let mut by_leg: BTreeMap<Identity<'_>, Vec<Option<&CurveLegRef<'_>>>> = BTreeMap::new();
+    let mut order: Vec<Identity<'_>> = Vec::new();
+    for leg in legs
+        .iter()
+        .filter(|(inc, _)| spec.groups.contains(&inc.group))
+    {
+        let key = &leg.0.key;
+        let Some(c) = key
+            .condition
+            .as_deref()
+            .and_then(|c| spec.conditions.iter().position(|x| x == c))
+        else {
+            continue;
+        };
+        let id = (key.patient_id.as_str(), key.side, key.visit_date);
+        let slot = by_leg.entry(id).or_insert_with(|| {
+            order.push(id);
+            vec![None; k]
+        });
+        slot[c] = Some(leg);
+    }
+    let mut left_out = Vec::new();
+    let mut rows: Vec<(&str, Vec<f64>)> = Vec::new();
+    for id in &order {
+        let slots = &by_leg[id];
+        if let Some(missing) = slots.iter().position(Option::is_none) {
+            for leg in slots.iter().flatten() {
+                left_out.push(LeftOut::of(
+                    &leg.0.key,
+                    format!(
+                        "no curve in condition `{}`: the repeated-measures ANOVA needs each leg in every condition",
+                        spec.conditions[missing]
+                    ),
+                ));
+            }
+            continue;
+        }
+        let mut row = Vec::with_capacity(k * GRID_LEN);
+        let mut empty = None;
+        for leg in slots.iter().flatten() {
+            let y = params::curve(leg.1, var);
+            if let Some(r) = empty_sample(var, &y) {
+                empty = Some((leg, r));
+                break;
+            }
+            row.extend_from_slice(&y);
+        }
+        match empty {
+            Some((leg, r)) => left_out.push(LeftOut::of(
+                &leg.0.key,
+                format!("{r}: the leg is left out of every condition"),
+            )),
+            None => rows.push((id.0, row)),
+        }
+    }
+    let obs = level_rows(&rows, k * GRID_LEN, config);
+    let n = obs.len();
+    let conditions: Result<Vec<Curves>, NotComputable> = (0..k)
+        .map(|c| {
+            curves_of(
+                obs.iter()
+                    .map(|r| r[c * GRID_LEN..(c + 1) * GRID_LEN].to_vec())
+                    .collect(),
+            )
+        })
+        .collect();
+    let (spm, post) = match conditions {
+        Ok(c) if n > 0 => (
+            infer(SpmF::anova1rm(&c), config, method),
+            post_hoc("condition", &spec.conditions, &c, true, config, method),
+        ),
+        Ok(_) => (
+            infer(
+                Err(NotComputable::TooFew {
+                    what: crate::stats::Input::Values,
+                    n: 0,
+                    min: 2,
+                }),
+                config,
+                method,
+            ),
+            Vec::new(),
+        ),
+        Err(e) => (infer(Err(e), config, method), Vec::new()),
+    };
+    FieldDesignCurves {
+        design: FieldDesign::Anova1rm,
+        effect: None,
+        factors: spec.factors.names(),
+        groups: spec.groups.clone(),
+        conditions: spec.conditions.clone(),
+        variables: vec![var],
+        covariates: Vec::new(),
+        n,
+        spm,
+        post_hoc: post,
+        normality: None,
+        left_out,
+    }
+}

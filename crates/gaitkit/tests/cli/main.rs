@@ -21,6 +21,7 @@ mod readme;
 mod report;
 mod sensitivity;
 mod simulate;
+mod spm_anova;
 mod study;
 mod summary;
 mod synth;

@@ -1,0 +1,100 @@
+//! SPM{F} on 10,000 legs × 101 samples: the one-way ANOVA of four groups of 2,500
+//! legs (`anova1`) and the repeated-measures ANOVA of 5,000 legs in two conditions
+//! (`anova1rm`, 10,000 curves), each with random field theory inference and with
+//! 10,000 Monte-Carlo permutations (smooth random curves around a gait-like mean).
+//!
+//! `cargo bench -p gaitstats --bench spm_anova`
+
+// criterion's macros define undocumented public functions.
+#![allow(missing_docs)]
+
+use std::time::Duration;
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use gaitstats::stats::spm::{SpmF, SpmPermutations};
+use gaitstats::stats::{Alpha, Curves};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+const SAMPLES: usize = 101;
+
+/// `legs` smooth curves: a knee-like mean plus random cosine modes per leg.
+fn group(rng: &mut ChaCha8Rng, legs: usize, shift: f64) -> Curves {
+    let rows: Vec<Vec<f64>> = (0..legs)
+        .map(|_| {
+            let (a, b, c): (f64, f64, f64) = (rng.gen(), rng.gen(), rng.gen());
+            (0..SAMPLES)
+                .map(|i| {
+                    let x = i as f64 / (SAMPLES - 1) as f64;
+                    let mean = 5.0 + 55.0 * (-0.5 * ((x - 0.72) / 0.09f64).powi(2)).exp();
+                    mean + shift * (-0.5 * ((x - 0.3) / 0.05f64).powi(2)).exp()
+                        + 4.0 * (a - 0.5) * (std::f64::consts::TAU * x + b).cos()
+                        + 3.0 * (c - 0.5) * (2.0 * std::f64::consts::TAU * x + a).sin()
+                        + 0.5 * (rng.gen::<f64>() - 0.5)
+                })
+                .collect()
+        })
+        .collect();
+    Curves::new(rows, SAMPLES).expect("finite curves")
+}
+
+fn bench(c: &mut Criterion) {
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    let groups: Vec<Curves> = (0..4)
+        .map(|g| group(&mut rng, 2_500, 0.1 * g as f64))
+        .collect();
+    let base = group(&mut rng, 5_000, 0.0);
+    // The second condition: the same legs shifted in mid-stance plus noise.
+    let shifted: Vec<Vec<f64>> = base
+        .data()
+        .chunks_exact(SAMPLES)
+        .map(|r| {
+            r.iter()
+                .enumerate()
+                .map(|(i, v)| {
+                    let x = i as f64 / (SAMPLES - 1) as f64;
+                    v + 0.2 * (-0.5 * ((x - 0.3) / 0.05f64).powi(2)).exp()
+                        + 0.5 * (rng.gen::<f64>() - 0.5)
+                })
+                .collect()
+        })
+        .collect();
+    let conditions = [base, Curves::new(shifted, SAMPLES).expect("finite")];
+    let alpha = Alpha::default();
+    let plan = SpmPermutations::default();
+    let mut g = c.benchmark_group("spm_anova_10000x101");
+    g.sample_size(10).measurement_time(Duration::from_secs(5));
+    g.bench_function("anova1_rft", |b| {
+        b.iter(|| {
+            SpmF::anova1(&groups)
+                .expect("F")
+                .rft(alpha)
+                .expect("rft")
+                .clusters()
+                .len()
+        })
+    });
+    g.bench_function("anova1rm_rft", |b| {
+        b.iter(|| {
+            SpmF::anova1rm(&conditions)
+                .expect("F")
+                .rft(alpha)
+                .expect("rft")
+                .clusters()
+                .len()
+        })
+    });
+    let f1 = SpmF::anova1(&groups).expect("F");
+    let frm = SpmF::anova1rm(&conditions).expect("F");
+    g.sample_size(10).measurement_time(Duration::from_secs(20));
+    g.bench_function("anova1_permutation_10000", |b| {
+        b.iter(|| f1.permutation(alpha, plan).expect("perm").threshold())
+    });
+    g.bench_function("anova1rm_permutation_10000", |b| {
+        b.iter(|| frm.permutation(alpha, plan).expect("perm").threshold())
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

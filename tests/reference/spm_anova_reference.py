@@ -180,8 +180,16 @@ for var, (col, sign) in SIGNS.items():
     Y = np.array([sign * d[c]["curves"][col].to_numpy(float) for c in ("barefoot", "afo") for d in both])
     A = np.repeat([0, 1], len(both))
     S = np.tile(np.arange(len(both)), 2)
-    sample.append(dict(study="tests/data/spm_anova/sample-paired-anova1rm.toml", design="anova1rm",
-                       variable=var, n=len(both), expected=rft(spm1d.stats.anova1rm(Y, A, S))))
+    row = dict(study="tests/data/spm_anova/sample-paired-anova1rm.toml", design="anova1rm",
+               variable=var, n=len(both))
+    diff = Y[A == 0] - Y[A == 1]
+    if np.any(np.all(diff == 0.0, axis=0)):
+        # The synthetic AFO leaves this curve unchanged: every leg's two curves are
+        # equal at some sample, where F is 0/0 (spm1d returns rounding noise there).
+        row["error"] = "zero variance"
+    else:
+        row["expected"] = rft(spm1d.stats.anova1rm(Y, A, S))
+    sample.append(row)
 out["sample"] = sample
 
 out["versions"] = dict(spm1d=spm1d.__version__, numpy=np.__version__, scipy=scipy.__version__,
@@ -197,6 +205,9 @@ if __name__ == "__main__":
                   f"clusters={[(round(x['start'], 2), round(x['end'], 2), round(x['p'], 5)) for x in e['clusters']]}",
                   file=sys.stderr)
     for c in out["sample"]:
+        if "error" in c:
+            print(f"sample {c['design']:9s} {c['variable']:22s} n={c['n']:3d} {c['error']}", file=sys.stderr)
+            continue
         e = c["expected"]
         print(f"sample {c['design']:9s} {c['variable']:22s} n={c['n']:3d} F*={e['zstar']:.4f} df={e['df']} "
               f"clusters={[(round(x['start'], 2), round(x['end'], 2), round(x['p'], 5)) for x in e['clusters']]}",

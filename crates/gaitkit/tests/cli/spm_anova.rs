@@ -48,6 +48,14 @@ fn check(study: &str, design: &str) {
             .find(|d| d["design"] == design && d["variables"][0] == var)
             .unwrap_or_else(|| panic!("{what}: missing"));
         assert_eq!(d["n"], w["n"], "{what}: legs");
+        if w.get("error").is_some() {
+            // Every leg's curves equal in both conditions at a sample: F is 0/0 there
+            // (spm1d returns rounding noise); gaitkit says why it has no F.
+            assert!(d["spm"]["z"].is_null(), "{what}");
+            let reason = d["spm"]["reason"].as_str().unwrap();
+            assert!(reason.contains("zero variance"), "{what}: {reason}");
+            continue;
+        }
         let (spm, e) = (&d["spm"], &w["expected"]);
         assert_eq!(spm["stat"], "F");
         assert_eq!(spm["inference"], "rft");

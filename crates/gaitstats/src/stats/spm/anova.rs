@@ -355,6 +355,14 @@ impl SpmF {
                 sample,
             });
         }
+        // 0/0: neither the effect nor the error varies at that sample (e.g. every
+        // leg's curves identical in every condition there).
+        if let Some(sample) = fit.f.iter().position(|f| f.is_nan()) {
+            return Err(NotComputable::ZeroVarianceAt {
+                what: Input::Values,
+                sample,
+            });
+        }
         if let Some(i) = fit.f.iter().position(|f| !f.is_finite()) {
             return Err(NotComputable::NonFinite {
                 what: Input::Values,

@@ -46,10 +46,15 @@
 //! # Ok::<(), gaitstats::Error>(())
 //! ```
 
+mod anova_curves;
 mod design_curves;
 mod paired;
 
-pub use design_curves::{design_curves, CurveDesignSpec, DesignCurves};
+pub use anova_curves::{anova_curves, sidak, AnovaFactors, AnovaSpec};
+pub use design_curves::{
+    design_curves, CurveDesignSpec, DesignCurves, DesignEntry, FieldDesign, FieldDesignCurves,
+    PostHoc,
+};
 mod clustered;
 mod config;
 mod curves;

@@ -60,6 +60,8 @@
 //! # Ok::<(), gaitstats::stats::StatsError>(())
 //! ```
 
+mod anova;
+mod anova_perm;
 mod ci;
 mod clusters;
 mod hotelling;
@@ -67,6 +69,8 @@ mod hotelling_perm;
 mod model;
 mod permutation;
 mod rft;
+mod rft_f;
+mod rft_field;
 mod rft_t2;
 mod warning;
 
@@ -77,9 +81,11 @@ use super::pointwise::{Alpha, Curves};
 use super::ttest::Variance;
 use model::Data;
 
+pub use anova::{AnovaDesign, SpmF};
 pub use ci::{ci_onesample, ci_pairedsample, ci_twosample, Band, CiDatum, CiKind, SpmCi};
 pub use hotelling::{SpmT2, SpmT2Inference, SpmT2Record, T2ClusterRecord, T2Design};
 pub use permutation::{SpmPermutations, EXHAUSTIVE_LIMIT};
+pub use rft_field::{FieldCluster, FieldInference, FieldRecord, FieldStat};
 pub use warning::{fwhm_reason, small_n_note, SpmWarning, SpmWarningKind, DEGENERATE_FWHM_FACTOR};
 
 /// The design of an SPM{t}'s linear model: which curves are tested against what.

@@ -427,7 +427,7 @@ pub(crate) fn next_combination(c: &mut [usize], n: usize) {
 }
 
 /// Next permutation in lexicographic order (no-op after the last).
-fn next_permutation(p: &mut [usize]) {
+pub(crate) fn next_permutation(p: &mut [usize]) {
     let n = p.len();
     if n < 2 {
         return;
@@ -448,7 +448,7 @@ fn next_permutation(p: &mut [usize]) {
 }
 
 /// numpy's `percentile(x, 100·(1 − α), method='linear')`.
-fn percentile(values: &mut [f64], alpha: f64) -> f64 {
+pub(crate) fn percentile(values: &mut [f64], alpha: f64) -> f64 {
     values.sort_by(f64::total_cmp);
     let n = values.len();
     let q = (100.0 * (1.0 - alpha)) / 100.0;

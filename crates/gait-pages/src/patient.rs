@@ -561,6 +561,43 @@ pub fn html(page: &PatientPage, version: &str, inputs: Inputs) -> Result<String,
          Normal reference: {} (shipped: Schwartz MH, Rozumalski A, Trost JP. J Biomech 41 (2008) 1639–1650).</p>",
         escape(&set.label())
     );
+    if let Some(g) = &page.gdi {
+        s.push_str(&gdi_line(page, g));
+    }
     s.push_str("</body></html>\n");
     Ok(s)
+}
+
+/// The Gait Deviation Index of each leg shown, visit by visit, with what it was
+/// computed from.
+fn gdi_line(page: &PatientPage, g: &gaitstats::gdi::GdiSummary) -> String {
+    let visits: Vec<String> = page
+        .visits
+        .iter()
+        .map(|v| {
+            let legs: Vec<String> = ["left", "right"]
+                .iter()
+                .zip(&v.legs)
+                .filter_map(|(side, l)| {
+                    let l = l.as_ref()?;
+                    Some(match l.gdi {
+                        Some(x) => format!("{side} {x:.1}"),
+                        None => format!("{side} — (no trial with all nine angles)"),
+                    })
+                })
+                .collect();
+            format!("{}: {}", escape(&v.name()), legs.join(", "))
+        })
+        .collect();
+    format!(
+        "<p class=\"gdi\" id=\"gdi\"><b>Gait Deviation Index</b> {}. \
+         100 is the controls' mean; each 10 points below it is one SD (of the controls' ln distance) further from them. \
+         Controls: <code>{}</code> ({} trials); feature basis: the first {} right singular vectors of the controls' and the {} trials read \
+         (Schwartz MH, Rozumalski A. The gait deviation index: a new comprehensive index of gait pathology. Gait Posture 28 (2008) 351–357).</p>\n",
+        visits.join("; "),
+        escape(&g.controls),
+        g.control_trials,
+        g.features,
+        g.cohort_trials
+    )
 }

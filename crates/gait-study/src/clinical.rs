@@ -7,6 +7,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
 use gaitstats::analysis::{self, AnalysisReport, CurvesConfig, CurvesReport, LegInputs};
+use gaitstats::gdi::GdiControls;
 use gaitstats::normative::NormativeSet;
 use gaitstats::{Cohort, Criteria, Kinematics, LegsTable, ReadOptions, SpatiotemporalTable};
 
@@ -31,6 +32,9 @@ pub struct ClinicalData {
     /// The normative set of the analysis' `gps` and `gvs_*` (`None`: the shipped
     /// Schwartz et al. 2008 set at the free speed).
     pub normative: Option<NormativeSet>,
+    /// The GDI's typically developing controls, when the study names them
+    /// (`[indices] gdi_controls`, `--gdi-controls`).
+    pub gdi_controls: Option<GdiControls>,
     legs_path: PathBuf,
     kinematics_files: Vec<String>,
 }
@@ -53,14 +57,25 @@ impl ClinicalData {
                 }
                 table
             });
-            let options = ReadOptions::default()
+            let mut options = ReadOptions::default()
                 .without_trial_sd()
                 .cancelled_by(Arc::clone(&failed));
+            // Each trial's curves only when the study measures per trial or scores
+            // the GDI (they grow the memory with the number of trials).
+            if study.needs_trial_curves() {
+                options = options.with_trial_curves();
+            }
             let kin = Kinematics::expand(kinematics)
                 .and_then(|files| Kinematics::read_with(&files, &options));
             (table.join().expect("the legs-table thread panicked"), kin)
         });
-        ClinicalData::from_tables(study, table?, kin?, kinematics.to_vec())
+        let mut clinic = ClinicalData::from_tables(study, table?, kin?, kinematics.to_vec())?;
+        if let Some(path) = study.gdi_controls() {
+            clinic.gdi_controls = Some(GdiControls::read(path).map_err(|e| {
+                StudyError::study(format!("the GDI controls {}: {e}", path.display()))
+            })?);
+        }
+        Ok(clinic)
     }
 
     /// The cohort of tables already read.
@@ -104,6 +119,7 @@ impl ClinicalData {
             criteria: study.criteria().clone(),
             spatiotemporal: None,
             normative: None,
+            gdi_controls: None,
             kinematics_files,
         })
     }
@@ -123,6 +139,7 @@ impl ClinicalData {
         LegInputs {
             normative: self.normative.as_ref(),
             spatiotemporal: self.spatiotemporal.as_ref(),
+            gdi_controls: self.gdi_controls.as_ref(),
         }
     }
 

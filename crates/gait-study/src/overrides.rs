@@ -4,7 +4,7 @@
 
 use gaitstats::analysis::{self, AnalysisConfig, ComparisonSpec, CorrelationSpec, Unit};
 use gaitstats::stats::{Adjust, PValue, Permutation, Variance};
-use gaitstats::{Parameter, Window};
+use gaitstats::{measure, Parameter, Window};
 use serde::Deserialize;
 
 use crate::error::{Result, StudyError};
@@ -134,37 +134,58 @@ impl AnalysisOverrides {
         } else {
             self.windows.iter().map(|w| w.trim().to_owned()).collect()
         };
+        let mut over_keys = Vec::with_capacity(over.len());
         for w in &over {
-            if !windows.iter().any(|x| x.name() == w) {
-                return Err(bad(
-                    "windows",
-                    w,
-                    format!(
-                        "no such window (defined: {}; add one with {})",
-                        windows
-                            .iter()
-                            .map(|x| x.name())
-                            .collect::<Vec<_>>()
-                            .join(", "),
-                        naming.name("window", "NAME=START:END")
-                    ),
-                ));
+            let known = windows.iter().any(|x| x.name() == measure::key_name(w));
+            match measure::resolve_window(w, windows) {
+                Ok(key) => over_keys.push(key),
+                Err(e) if known || !e.contains("no window named") => {
+                    return Err(bad("windows", w, e))
+                }
+                Err(_) => {
+                    return Err(bad(
+                        "windows",
+                        w,
+                        format!(
+                            "no such window (defined: {}; add one with {})",
+                            windows
+                                .iter()
+                                .map(|x| x.name())
+                                .collect::<Vec<_>>()
+                                .join(", "),
+                            naming.name("window", "NAME=START:END")
+                        ),
+                    ))
+                }
             }
         }
-        let over_ref: Vec<&str> = over.iter().map(String::as_str).collect();
-        let parameters = |names: &[String], setting: &str| -> Result<Vec<Parameter>> {
-            names
-                .iter()
-                .map(|n| analysis::parameter(n).map_err(|e| bad(setting, n, e.to_string())))
-                .collect()
-        };
+        let over_ref: Vec<&str> = over_keys.iter().map(String::as_str).collect();
+        // A name with `@WINDOW[:MEASURE]` keeps its own window (`knee_flexion@swing:max`).
+        let mut parameters =
+            |names: &[String], setting: &str| -> Result<Vec<(Parameter, Option<String>)>> {
+                names
+                    .iter()
+                    .map(|n| {
+                        if n.contains('@') {
+                            measure::resolve_spec(n, windows).map_err(|e| bad(setting, n, e))
+                        } else {
+                            analysis::parameter(n)
+                                .map(|p| (p, None))
+                                .map_err(|e| bad(setting, n, e.to_string()))
+                        }
+                    })
+                    .collect()
+            };
         let xs = if self.x.is_empty() {
-            vec![Parameter::AnklePlantarflexion]
+            vec![(Parameter::AnklePlantarflexion, None)]
         } else {
             parameters(&self.x, "x")?
         };
         let ys = if self.y.is_empty() {
-            vec![Parameter::PelvicRetraction, Parameter::HipInternalRotation]
+            vec![
+                (Parameter::PelvicRetraction, None),
+                (Parameter::HipInternalRotation, None),
+            ]
         } else {
             parameters(&self.y, "y")?
         };
@@ -176,8 +197,41 @@ impl AnalysisOverrides {
         } else {
             study.conditions().iter().cloned().map(Some).collect()
         };
+        let free = |list: &[(Parameter, Option<String>)]| -> Vec<Parameter> {
+            list.iter()
+                .filter(|(_, w)| w.is_none())
+                .map(|(p, _)| *p)
+                .collect()
+        };
+        let (free_x, free_y) = (free(&xs), free(&ys));
+        // The pairs without a window of their own over the windows; those with one
+        // over it (x and y of one pair share one window and measure).
+        let mut set = AnalysisConfig::correlation_set(&group_ref, &over_ref, &free_x, &free_y);
+        for (x, wx) in &xs {
+            for (y, wy) in &ys {
+                let key = match (wx, wy) {
+                    (None, None) => continue,
+                    (Some(a), Some(b)) if a != b => {
+                        return Err(bad(
+                            "x",
+                            &format!("{x}@{a}"),
+                            format!(
+                                "x and y of one correlation share one window and measure (y is {y}@{b})"
+                            ),
+                        ))
+                    }
+                    (Some(k), _) | (None, Some(k)) => k,
+                };
+                set.extend(AnalysisConfig::correlation_set(
+                    &group_ref,
+                    &[key.as_str()],
+                    &[*x],
+                    &[*y],
+                ));
+            }
+        }
         let mut correlations = Vec::new();
-        for c in AnalysisConfig::correlation_set(&group_ref, &over_ref, &xs, &ys) {
+        for c in set {
             for cond in &conditions {
                 correlations.push(CorrelationSpec {
                     condition: cond.clone(),
@@ -187,24 +241,22 @@ impl AnalysisOverrides {
         }
         let comparisons = match (groups.as_slice(), self.compare.is_empty()) {
             ([a, b], true) => AnalysisConfig::study_comparisons(a, b, &over_ref),
-            ([a, b], false) => {
-                let defined: Vec<&str> = windows.iter().map(|x| x.name()).collect();
-                self.compare
-                    .iter()
-                    .map(|spec| {
-                        let (parameter, window) = analysis::parameter_at(spec, &defined)
-                            .map_err(|e| bad("compare", spec, e))?;
-                        Ok(ComparisonSpec {
-                            parameter,
-                            window,
-                            group_a: a.clone(),
-                            group_b: b.clone(),
-                            condition: None,
-                            test: None,
-                        })
+            ([a, b], false) => self
+                .compare
+                .iter()
+                .map(|spec| {
+                    let (parameter, window) = measure::resolve_spec(spec, windows)
+                        .map_err(|e| bad("compare", spec, e))?;
+                    Ok(ComparisonSpec {
+                        parameter,
+                        window,
+                        group_a: a.clone(),
+                        group_b: b.clone(),
+                        condition: None,
+                        test: None,
                     })
-                    .collect::<Result<Vec<_>>>()?
-            }
+                })
+                .collect::<Result<Vec<_>>>()?,
             _ => Vec::new(),
         };
         config.correlations = correlations;

@@ -35,7 +35,24 @@ pub fn table(
     if let Some(st) = &clinic.spatiotemporal {
         table = table.with_spatiotemporal(st);
     }
+    if let Some(controls) = &clinic.gdi_controls {
+        table = table
+            .with_gdi(&clinic.kinematics, controls)
+            .map_err(|source| GaitIndicesError { source })?;
+    }
     Ok(table)
+}
+
+/// Adds the measured windows `keys` (`swing:max`, `foot_off`; [`gaitstats::measure`])
+/// to the study's windows, so that the parameter table has every parameter measured
+/// over them (and the data are read with each trial's curves). An unknown window or
+/// measure is an error naming it.
+pub fn add_measures(study: &mut Study, keys: &[String]) -> Result<(), String> {
+    let windows = &mut study.analysis_config_mut().windows;
+    for k in keys {
+        gaitstats::measure::resolve_window(k, windows).map_err(|e| format!("`{k}`: {e}"))?;
+    }
+    Ok(())
 }
 
 /// The windows of the parameter table: the standard ones, then the study's own.
@@ -47,7 +64,7 @@ pub fn windows(study: &Study) -> Vec<Window> {
             .analysis_config()
             .windows
             .iter()
-            .filter(|w| !builtin.iter().any(|b| b.name() == w.name()))
+            .filter(|w| !builtin.iter().any(|b| b.key() == w.key()))
             .cloned(),
     );
     base
@@ -57,7 +74,9 @@ pub fn windows(study: &Study) -> Vec<Window> {
 /// foot_off_pct`, then one column `<parameter>_<window>_<unit>` per parameter and
 /// window, then with gait indices `normative, gps_deg, gvs_<variable>_deg`, then with a
 /// spatiotemporal table one column `<parameter>_<unit>` per spatiotemporal parameter
-/// (`cadence_steps_per_min`, `walking_speed_m_s`, …).
+/// (`cadence_steps_per_min`, `walking_speed_m_s`, …), then with GDI controls `gdi`.
+/// A window with a measure other than its default names it before the unit
+/// (`knee_flexion_swing_max_deg`, `knee_flexion_swing_argmax_pct`).
 pub fn header(table: &ParamTable) -> Vec<String> {
     let mut header: Vec<String> = [
         "patient_id",
@@ -74,7 +93,7 @@ pub fn header(table: &ParamTable) -> Vec<String> {
         header.insert(3, "condition".to_owned());
     }
     for (p, win) in table.value_columns() {
-        header.push(format!("{}_{}_{}", p.name(), win.name(), p.unit_tag()));
+        header.push(ParamTable::column_name(p, win));
     }
     if table.normative().is_some() {
         header.push("normative".to_owned());
@@ -86,6 +105,9 @@ pub fn header(table: &ParamTable) -> Vec<String> {
     for s in table.spatiotemporal() {
         let p = Parameter::Spatiotemporal(*s);
         header.push(format!("{}_{}", p.name(), p.unit_tag()));
+    }
+    if table.gdi().is_some() {
+        header.push("gdi".to_owned());
     }
     header
 }
@@ -128,6 +150,9 @@ pub fn cells(table: &ParamTable) -> Vec<Vec<Cell>> {
             for s in table.spatiotemporal() {
                 let v = leg.spatiotemporal.as_ref().and_then(|m| m.get(*s));
                 row.push(num(v));
+            }
+            if table.gdi().is_some() {
+                row.push(num(leg.gdi));
             }
             row
         })

@@ -11,7 +11,9 @@ use gaitstats::analysis::{
     PairedSpec, Pairing, Test, Unit, CYCLE_0_25,
 };
 use gaitstats::cohort::{GroupDef, Groups, Preset};
+use gaitstats::measure;
 use gaitstats::stats::{Adjust, PValue, Permutation, Variance};
+use gaitstats::window::Bound;
 use gaitstats::{Criteria, Parameter, Window};
 use serde::{Deserialize, Serialize};
 
@@ -63,6 +65,8 @@ pub struct Study {
     config: AnalysisConfig,
     spearman_p: SpearmanP,
     model: bool,
+    /// The GDI's typically developing controls (`[indices] gdi_controls`).
+    gdi_controls: Option<PathBuf>,
 }
 
 // ---------------------------------------------------------------------------------
@@ -90,6 +94,15 @@ struct StudyFile {
     /// The triceps model's sections in the report (runs, claims, summary).
     #[serde(default)]
     model: bool,
+    /// Inputs of the gait indices (the GDI's controls).
+    indices: Option<IndicesFile>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct IndicesFile {
+    /// A kinematics table of typically developing controls (the GDI's).
+    gdi_controls: Option<PathBuf>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -116,8 +129,25 @@ struct AnalysisFile {
 #[serde(deny_unknown_fields)]
 struct WindowFile {
     name: String,
-    start: f64,
-    end: f64,
+    start: BoundFile,
+    end: BoundFile,
+}
+
+/// A window's bound: a % of the cycle, or `"foot_off"`, `"stance:F"`, `"swing:F"`.
+#[derive(Debug, Deserialize)]
+#[serde(untagged)]
+enum BoundFile {
+    Pct(f64),
+    Event(String),
+}
+
+impl BoundFile {
+    fn bound(&self) -> std::result::Result<Bound, String> {
+        match self {
+            BoundFile::Pct(p) => Ok(Bound::Pct { pct: *p }),
+            BoundFile::Event(t) => Bound::parse(t),
+        }
+    }
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -321,6 +351,25 @@ impl Study {
         out
     }
 
+    /// The GDI's controls (`[indices] gdi_controls`, resolved against the study file's
+    /// folder), if any.
+    pub fn gdi_controls(&self) -> Option<&Path> {
+        self.gdi_controls.as_deref()
+    }
+
+    /// Sets the GDI's controls (the CLI's `--gdi-controls` overrides the file's).
+    pub fn set_gdi_controls(&mut self, path: Option<PathBuf>) {
+        if path.is_some() {
+            self.gdi_controls = path;
+        }
+    }
+
+    /// Whether the data must be read with each trial's curves: the study measures a
+    /// parameter per trial (`knee_flexion@swing:max`) or has GDI controls.
+    pub fn needs_trial_curves(&self) -> bool {
+        self.gdi_controls.is_some() || self.config.windows.iter().any(measure::needs_trials)
+    }
+
     /// Whether the study asks for the triceps model's sections (`model = true`): its
     /// runs, the paper's claims and the summary beside the clinic.
     pub fn includes_model(&self) -> bool {
@@ -350,9 +399,12 @@ fn p_value(kind: SpearmanP, permutations: Option<u64>, seed: Option<u64>) -> Res
 
 /// `PARAM@WINDOW` with both known, or the bare name of a leg-level parameter (`gps`,
 /// `gvs_knee_flexion`, `cadence`; no window).
-fn param_at(spec: &str, windows: &[Window], key: &str) -> Result<(Parameter, Option<String>)> {
-    let defined: Vec<&str> = windows.iter().map(|x| x.name()).collect();
-    analysis::parameter_at(spec, &defined).map_err(|e| {
+fn param_at(
+    spec: &str,
+    windows: &mut Vec<Window>,
+    key: &str,
+) -> Result<(Parameter, Option<String>)> {
+    measure::resolve_spec(spec, windows).map_err(|e| {
         StudyError::study(format!(
             "{key}: `{spec}`: {e}{}",
             if e.contains("no window named") {
@@ -364,19 +416,17 @@ fn param_at(spec: &str, windows: &[Window], key: &str) -> Result<(Parameter, Opt
     })
 }
 
-fn window_name(w: &str, windows: &[Window], key: &str) -> Result<String> {
-    if windows.iter().any(|x| x.name() == w) {
-        Ok(w.to_owned())
-    } else {
-        Err(StudyError::study(format!(
-            "{key}: no window named `{w}` (defined: {}; add one under [[windows]])",
-            windows
-                .iter()
-                .map(|x| x.name())
-                .collect::<Vec<_>>()
-                .join(", ")
-        )))
-    }
+fn window_name(w: &str, windows: &mut Vec<Window>, key: &str) -> Result<String> {
+    measure::resolve_window(w, windows).map_err(|e| {
+        StudyError::study(format!(
+            "{key}: {e}{}",
+            if e.contains("no window named") {
+                "; add one under [[windows]]"
+            } else {
+                ""
+            }
+        ))
+    })
 }
 
 /// The conditions a comparison is asked in: its `conditions`, else every condition of
@@ -473,7 +523,11 @@ fn build(file: StudyFile, path: Option<&Path>) -> Result<Study> {
 
     let mut windows = AnalysisConfig::study_windows();
     for w in &file.windows {
-        let win = Window::fixed(&w.name, w.start, w.end)
+        let bound = |b: &BoundFile| {
+            b.bound()
+                .map_err(|e| StudyError::study(format!("[[windows]] `{}`: {e}", w.name)))
+        };
+        let win = Window::bounded(&w.name, bound(&w.start)?, bound(&w.end)?)
             .map_err(|e| StudyError::study(format!("[[windows]] {e}")))?;
         if windows.iter().any(|x| x.name() == win.name()) {
             return Err(StudyError::study(format!(
@@ -527,12 +581,19 @@ fn build(file: StudyFile, path: Option<&Path>) -> Result<Study> {
             None if conditions.is_empty() => vec![None],
             None => conditions.iter().cloned().map(Some).collect(),
         };
-        let params = |list: &OneOrMany| -> Result<Vec<Parameter>> {
+        // A name with `@WINDOW[:MEASURE]` keeps its own window (`knee_flexion@swing:max`).
+        let mut params = |list: &OneOrMany| -> Result<Vec<(Parameter, Option<String>)>> {
             list.list()
                 .iter()
                 .map(|p| {
-                    analysis::parameter(p.trim())
-                        .map_err(|e| StudyError::study(format!("{key}: {e}")))
+                    if p.contains('@') {
+                        let (p, w) = param_at(p.trim(), &mut windows, &key)?;
+                        Ok((p, w))
+                    } else {
+                        analysis::parameter(p.trim())
+                            .map(|p| (p, None))
+                            .map_err(|e| StudyError::study(format!("{key}: {e}")))
+                    }
                 })
                 .collect()
         };
@@ -543,9 +604,12 @@ fn build(file: StudyFile, path: Option<&Path>) -> Result<Study> {
             .map(|w| w.list())
             .unwrap_or_default()
             .iter()
-            .map(|w| window_name(w.trim(), &windows, &key))
+            .map(|w| window_name(w.trim(), &mut windows, &key))
             .collect::<Result<_>>()?;
-        let windowed = xs.iter().chain(&ys).any(|p| !p.is_leg_level());
+        let windowed = xs
+            .iter()
+            .chain(&ys)
+            .any(|(p, pin)| !p.is_leg_level() && pin.is_none());
         if wins.is_empty() && windowed {
             return Err(StudyError::study(format!(
                 "{key}: `windows` is needed (a windowed parameter is the mean over a window; only leg-level pairs such as gps with cadence take none)"
@@ -559,16 +623,29 @@ fn build(file: StudyFile, path: Option<&Path>) -> Result<Study> {
         for g in &groups {
             for cond in &conds {
                 for (k, w) in passes.iter().enumerate() {
-                    for x in &xs {
-                        for y in &ys {
-                            // Two leg-level parameters: one correlation, no window.
+                    for (x, px) in &xs {
+                        for (y, py) in &ys {
+                            // Two leg-level parameters: one correlation, no window;
+                            // a parameter with its own window: one, over that window.
                             let leg_level = x.is_leg_level() && y.is_leg_level();
-                            if leg_level && k > 0 {
+                            let pin = px.as_ref().or(py.as_ref());
+                            if (leg_level || pin.is_some()) && k > 0 {
                                 continue;
+                            }
+                            if let (Some(a), Some(b)) = (px, py) {
+                                if a != b {
+                                    return Err(StudyError::study(format!(
+                                        "{key}: x and y of one correlation share one window and measure (got {x}@{a} and {y}@{b})"
+                                    )));
+                                }
                             }
                             correlations.push(CorrelationSpec {
                                 group: g.clone(),
-                                window: if leg_level { None } else { w.clone() },
+                                window: if leg_level {
+                                    None
+                                } else {
+                                    pin.cloned().or_else(|| w.clone())
+                                },
                                 x: *x,
                                 y: *y,
                                 condition: cond.clone(),
@@ -588,7 +665,7 @@ fn build(file: StudyFile, path: Option<&Path>) -> Result<Study> {
         let params: Vec<(Parameter, Option<String>)> = c
             .parameters
             .iter()
-            .map(|s| param_at(s, &windows, &key))
+            .map(|s| param_at(s, &mut windows, &key))
             .collect::<Result<_>>()?;
         let groups = match &c.groups {
             Some(g) => g
@@ -737,6 +814,10 @@ fn build(file: StudyFile, path: Option<&Path>) -> Result<Study> {
         config,
         spearman_p,
         model: file.model,
+        gdi_controls: file
+            .indices
+            .and_then(|i| i.gdi_controls)
+            .map(|p| base.join(p)),
     })
 }
 
@@ -825,8 +906,8 @@ mod tests {
         assert!(err("name = \"x\"\n[[groups]]\nname = \"hemiplegia\"\nvalues = [\"hemiplegia\"]\n[[groups]]\nname = \"diplegia\"\nvalues = [\"diplegia\"]\nfoo = 1\n").contains("foo"));
         let e = err("name = \"x\"\n[[groups]]\nname = \"hemiplegia\"\nvalues = [\"hemiplegia\"]\n[[groups]]\nname = \"diplegia\"\nvalues = [\"diplegia\"]\n[[comparisons]]\ndesign = \"unpaired\"\ngroups = [\"hemiplegia\", \"quadriplegia\"]\nparameters = [\"knee_flexion@stance\"]\n");
         assert!(e.contains("no group named `quadriplegia`"), "{e}");
-        let e = err("name = \"x\"\n[[groups]]\nname = \"hemiplegia\"\nvalues = [\"hemiplegia\"]\n[[groups]]\nname = \"diplegia\"\nvalues = [\"diplegia\"]\n[[comparisons]]\ndesign = \"unpaired\"\nparameters = [\"knee_flexion@swing\"]\n");
-        assert!(e.contains("no window named `swing`"), "{e}");
+        let e = err("name = \"x\"\n[[groups]]\nname = \"hemiplegia\"\nvalues = [\"hemiplegia\"]\n[[groups]]\nname = \"diplegia\"\nvalues = [\"diplegia\"]\n[[comparisons]]\ndesign = \"unpaired\"\nparameters = [\"knee_flexion@terminal_swing\"]\n");
+        assert!(e.contains("no window named `terminal_swing`"), "{e}");
         let e = err("name = \"x\"\n[[groups]]\nname = \"hemiplegia\"\nvalues = [\"hemiplegia\"]\n[[groups]]\nname = \"diplegia\"\nvalues = [\"diplegia\"]\n[[comparisons]]\ndesign = \"paired\"\nby = \"condition\"\na = \"barefoot\"\nb = \"afo\"\nparameters = [\"knee_flexion@stance\"]\n");
         assert!(e.contains("declares no conditions"), "{e}");
         let e = err("name = \"x\"\n[[groups]]\nname = \"hemiplegia\"\nvalues = [\"hemiplegia\"]\n[[groups]]\nname = \"diplegia\"\nvalues = [\"diplegia\"]\n[[comparisons]]\ndesign = \"unpaired\"\ntests = [\"wilcoxon\"]\nparameters = [\"knee_flexion@stance\"]\n");

@@ -42,6 +42,7 @@
 //! ```
 
 mod conditions;
+mod controls;
 mod design;
 mod format;
 mod model;
@@ -52,6 +53,7 @@ use std::path::{Path, PathBuf};
 
 use chrono::NaiveDate;
 
+pub use controls::{write_controls, CONTROL_TRIALS};
 pub use design::{Criterion, Expected, Group};
 
 /// The seed the shipped sample (`data/sample/`) is generated with — the study's year.

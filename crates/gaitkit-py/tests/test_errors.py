@@ -73,8 +73,8 @@ def test_a_missing_file_is_an_input_error():
 
 def test_a_bad_setting_names_the_keyword():
     c = pygaitkit.Cohort(LEGS, KINEMATICS)
-    with pytest.raises(pygaitkit.StudyError, match=r"windows='swing': no such window") as e:
-        c.analyze(windows="swing")
+    with pytest.raises(pygaitkit.StudyError, match=r"windows='terminal_swing': no such window") as e:
+        c.analyze(windows="terminal_swing")
     assert e.value.keyword == "windows"
     with pytest.raises(pygaitkit.StudyError, match=r"compare='knee_flexion': `knee_flexion` is the mean over a window: write PARAMETER@WINDOW") as e:
         c.analyze(compare="knee_flexion")

@@ -75,9 +75,11 @@
 pub mod analysis;
 pub mod cohort;
 pub mod error;
+pub mod gdi;
 pub mod indices;
 pub mod ingest;
 pub mod leg;
+pub mod measure;
 pub mod normative;
 pub mod params;
 pub mod stats;

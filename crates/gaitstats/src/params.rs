@@ -1,10 +1,12 @@
-//! Per-leg parameters: the mean of each variable (paper signs) over each window, on the
-//! leg's trial-averaged curve.
+//! Per-leg parameters: each variable (paper signs) measured over each window: the mean
+//! on the leg's trial-averaged curve, or another measure ([`crate::measure`]) on each
+//! trial, averaged over the leg's trials.
 
 use serde::Serialize;
 
 use crate::cohort::Cohort;
 use crate::error::Result;
+use crate::gdi::{GdiControls, GdiModel, GdiSummary};
 use crate::indices::LegScores;
 use crate::ingest::kinematics::{Kinematics, LegCurves, GRID_LEN};
 use crate::ingest::spatiotemporal::{LegSpatiotemporal, SpatiotemporalTable};
@@ -43,6 +45,10 @@ pub struct LegParams {
     /// GVS and GPS against the normative set, once [`ParamTable::with_gait_indices`]
     /// has computed them.
     pub scores: Option<LegScores>,
+    /// The leg's Gait Deviation Index (the mean over its trials), once
+    /// [`ParamTable::with_gdi`] has computed it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub gdi: Option<f64>,
     /// The leg's spatiotemporal means, once [`ParamTable::with_spatiotemporal`] has
     /// joined a table (`None` also for a leg the table lacks).
     #[serde(skip)]
@@ -71,6 +77,12 @@ pub struct ParamTable {
     /// The spatiotemporal parameters joined ([`ParamTable::with_spatiotemporal`]).
     #[serde(skip)]
     spatiotemporal: Vec<crate::variable::Spatiotemporal>,
+    /// Whether every leg's trial curves were kept.
+    #[serde(skip)]
+    trial_curves: bool,
+    /// The GDI's controls, once [`ParamTable::with_gdi`] has scored the legs.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    gdi: Option<GdiSummary>,
 }
 
 impl ParamTable {
@@ -88,7 +100,12 @@ impl ParamTable {
             for p in &parameters {
                 let y = curve(c, *p);
                 for w in windows {
-                    values.push(w.mean(&y, c.foot_off_pct()));
+                    values.push(if w.measure().per_trial() {
+                        c.trial_curves()
+                            .and_then(|t| w.measure().over_trials(*p, w, t))
+                    } else {
+                        w.mean(&y, c.foot_off_pct())
+                    });
                 }
             }
             Some(LegParams {
@@ -98,6 +115,7 @@ impl ParamTable {
                 foot_off_pct: c.foot_off_pct(),
                 values,
                 scores: None,
+                gdi: None,
                 spatiotemporal: None,
             })
         };
@@ -120,6 +138,37 @@ impl ParamTable {
             legs,
             normative: None,
             spatiotemporal: Vec::new(),
+            trial_curves: kinematics.legs().all(|l| l.trial_curves().is_some()),
+            gdi: None,
+        }
+    }
+
+    /// Whether every leg's trials were kept (the per-trial measures need them).
+    pub fn has_trial_curves(&self) -> bool {
+        self.trial_curves
+    }
+
+    /// The column name of `parameter` over `window`: `<parameter>_<window>_<unit>`,
+    /// with the measure before the unit when it is not the window's default
+    /// (`knee_flexion_swing_max_deg`, `knee_flexion_swing_argmax_pct`,
+    /// `knee_flexion_foot_off_deg`).
+    pub fn column_name(parameter: Parameter, window: &Window) -> String {
+        let m = window.measure();
+        if m == window.default_measure() {
+            format!(
+                "{}_{}_{}",
+                parameter.name(),
+                window.name(),
+                m.unit_tag(parameter)
+            )
+        } else {
+            format!(
+                "{}_{}_{}_{}",
+                parameter.name(),
+                window.name(),
+                m.name(),
+                m.unit_tag(parameter)
+            )
         }
     }
 
@@ -153,6 +202,48 @@ impl ParamTable {
         }
         self.normative = Some(set.label());
         Ok(self)
+    }
+
+    /// Adds each leg's Gait Deviation Index against `controls` ([`crate::gdi`]): the
+    /// feature basis from the controls' trials and every trial of the table's legs.
+    /// The kinematics must have been read with each trial's curves.
+    pub fn with_gdi(
+        mut self,
+        kinematics: &Kinematics,
+        controls: &GdiControls,
+    ) -> Result<ParamTable> {
+        let trials = |leg: &LegParams| kinematics.get(&leg.key).map(|c| c.trial_curves());
+        if self.legs.iter().any(|l| matches!(trials(l), Some(None))) {
+            return Err(crate::Error::file(
+                controls.path(),
+                "the cohort's kinematics were read without each trial's curves (the GDI is computed per trial)",
+            ));
+        }
+        let cohort: Vec<Vec<f64>> = self
+            .legs
+            .iter()
+            .filter_map(|l| trials(l).flatten())
+            .flat_map(|ts| ts.iter().filter_map(crate::gdi::gait_vector))
+            .collect();
+        let model = GdiModel::fit(controls, &cohort).ok_or_else(|| {
+            crate::Error::file(
+                controls.path(),
+                "the controls have no spread (every control trial the same)",
+            )
+        })?;
+        for leg in &mut self.legs {
+            leg.gdi = kinematics
+                .get(&leg.key)
+                .and_then(|c| c.trial_curves())
+                .and_then(|ts| model.leg(ts));
+        }
+        self.gdi = Some(model.summary().clone());
+        Ok(self)
+    }
+
+    /// What the GDI was computed from, when it was ([`ParamTable::with_gdi`]).
+    pub fn gdi(&self) -> Option<&GdiSummary> {
+        self.gdi.as_ref()
     }
 
     /// The normative set of the scores, when they were computed.
@@ -189,7 +280,8 @@ impl ParamTable {
         &leg.values
     }
 
-    /// A leg's value of `parameter` over the window named `window` (a leg-level
+    /// A leg's value of `parameter` over the window whose key ([`Window::key`]:
+    /// `stance`, `swing:max`) is `window` (a leg-level
     /// parameter ignores the window: its GPS or GVS once computed, its spatiotemporal
     /// mean once joined).
     pub fn value(&self, leg: &LegParams, parameter: Parameter, window: &str) -> Option<f64> {
@@ -203,7 +295,7 @@ impl ParamTable {
             return ValueAt::LegLevel(parameter);
         }
         let p = self.parameters.iter().position(|x| *x == parameter);
-        let w = self.windows.iter().position(|x| x.name() == window);
+        let w = self.windows.iter().position(|x| x.key() == window);
         match (p, w) {
             (Some(p), Some(w)) => ValueAt::Column(p * self.windows.len() + w),
             _ => ValueAt::Absent,
@@ -216,6 +308,7 @@ impl ParamTable {
         match at {
             ValueAt::Column(i) => leg.values[i],
             ValueAt::LegLevel(Parameter::Gps) => leg.scores.as_ref()?.gps(),
+            ValueAt::LegLevel(Parameter::Gdi) => leg.gdi,
             ValueAt::LegLevel(Parameter::Gvs(c)) => leg.scores.as_ref()?.gvs(c),
             ValueAt::LegLevel(Parameter::Spatiotemporal(s)) => leg.spatiotemporal.as_ref()?.get(s),
             ValueAt::LegLevel(_) | ValueAt::Absent => None,

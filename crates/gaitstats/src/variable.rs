@@ -153,6 +153,9 @@ pub enum Parameter {
     Gps,
     /// The leg's Gait Variable Score of one of the nine GPS variables, deg (leg-level).
     Gvs(Column),
+    /// The leg's Gait Deviation Index (Schwartz & Rozumalski 2008) against a lab's
+    /// controls, the mean over its trials; no unit (controls: 100 ± 10), unit `points` (leg-level).
+    Gdi,
     /// A spatiotemporal parameter (leg-level).
     Spatiotemporal(Spatiotemporal),
 }
@@ -187,7 +190,7 @@ impl Parameter {
     }
 
     /// Every leg-level parameter: `gps`, the nine `gvs_<variable>`, the spatiotemporal
-    /// parameters.
+    /// parameters, `gdi`.
     pub fn leg_level() -> impl Iterator<Item = Parameter> {
         std::iter::once(Parameter::Gps)
             .chain(
@@ -200,6 +203,7 @@ impl Parameter {
                     .into_iter()
                     .map(Parameter::Spatiotemporal),
             )
+            .chain(std::iter::once(Parameter::Gdi))
     }
 
     /// Every parameter: windowed, then leg-level.
@@ -211,7 +215,7 @@ impl Parameter {
     pub fn is_leg_level(self) -> bool {
         matches!(
             self,
-            Parameter::Gps | Parameter::Gvs(_) | Parameter::Spatiotemporal(_)
+            Parameter::Gps | Parameter::Gvs(_) | Parameter::Spatiotemporal(_) | Parameter::Gdi
         )
     }
 
@@ -236,6 +240,7 @@ impl Parameter {
                 .position(|x| *x == c)
                 .map_or("gvs", |i| GVS_NAMES[i]),
             Parameter::Spatiotemporal(s) => s.name(),
+            Parameter::Gdi => "gdi",
         }
     }
 
@@ -251,12 +256,13 @@ impl Parameter {
             Parameter::AnklePower => "W/kg",
             Parameter::Optional(c) => c.unit(),
             Parameter::Spatiotemporal(s) => s.unit(),
+            Parameter::Gdi => "points",
             _ => "deg",
         }
     }
 
     /// The unit as a column name writes it: `Nm_per_kg`, `W_per_kg`, `steps_per_min`,
-    /// `pct`, `m_s`, else the unit itself (`deg`, `s`, `m`).
+    /// `pct`, `m_s`, else the unit itself (`deg`, `s`, `m`, `points`).
     pub fn unit_tag(self) -> &'static str {
         match self.unit() {
             "N·m/kg" => "Nm_per_kg",
@@ -284,7 +290,9 @@ impl Parameter {
             Parameter::AnkleMoment => (Column::AnkleMoment, 1.0),
             Parameter::AnklePower => (Column::AnklePower, 1.0),
             Parameter::Optional(c) => (c, 1.0),
-            Parameter::Gps | Parameter::Gvs(_) | Parameter::Spatiotemporal(_) => return None,
+            Parameter::Gps | Parameter::Gvs(_) | Parameter::Spatiotemporal(_) | Parameter::Gdi => {
+                return None
+            }
         })
     }
 }

@@ -23,6 +23,7 @@ mod tables;
 use std::path::PathBuf;
 
 use chrono::NaiveDate;
+use gaitstats::gdi::{gait_vector, GdiControls, GdiModel, GdiSummary};
 use gaitstats::indices::{LegScores, MovementAnalysisProfile};
 use gaitstats::ingest::spatiotemporal::LegSpatiotemporal;
 use gaitstats::normative::NormativeSet;
@@ -58,6 +59,10 @@ pub struct PatientPageRequest {
     pub spatiotemporal: Option<PathBuf>,
     /// Keep each trial's curves, to overlay them on the mean.
     pub trials: bool,
+    /// A kinematics table of typically developing controls: each leg's Gait
+    /// Deviation Index against them (the basis from the controls and every trial of
+    /// the kinematics read).
+    pub gdi_controls: Option<PathBuf>,
 }
 
 /// One leg of a session, where the kinematics have it: its curves and scores.
@@ -67,6 +72,8 @@ pub struct VisitLeg {
     pub curves: LegCurves,
     /// Its GVS and GPS against the page's normative set.
     pub scores: LegScores,
+    /// The leg's Gait Deviation Index (mean over its trials), with GDI controls.
+    pub gdi: Option<f64>,
     /// Its spatiotemporal means over its cycles, when a table with the leg was given.
     pub spatiotemporal: Option<LegSpatiotemporal>,
 }
@@ -157,6 +164,8 @@ pub struct PatientPage {
     pub spatiotemporal: Option<PathBuf>,
     /// Whether each trial is overlaid on the mean (the curves then hold the trials).
     pub trials: bool,
+    /// What the legs' GDI was computed from, with GDI controls.
+    pub gdi: Option<GdiSummary>,
     /// The sessions shown, in order (at least one; at least one leg with kinematics).
     pub visits: Vec<PatientVisit>,
 }
@@ -172,13 +181,35 @@ impl PatientPage {
         let sessions = sessions(request, &table)?;
         let files = Kinematics::expand(&request.kinematics)
             .map_err(|e| PatientError::KinematicsFiles(Box::new(e)))?;
-        let options = if request.trials {
+        let options = if request.trials || request.gdi_controls.is_some() {
             ReadOptions::default().with_trial_curves()
         } else {
             ReadOptions::default()
         };
         let kin = Kinematics::read_with(&files, &options)
             .map_err(|e| PatientError::Kinematics(Box::new(e)))?;
+        let gdi = match &request.gdi_controls {
+            Some(path) => {
+                let controls =
+                    GdiControls::read(path).map_err(|e| PatientError::Kinematics(Box::new(e)))?;
+                let cohort: Vec<Vec<f64>> = kin
+                    .legs()
+                    .filter_map(|l| l.trial_curves())
+                    .flat_map(|ts| ts.iter().filter_map(gait_vector))
+                    .collect();
+                let model = GdiModel::fit(&controls, &cohort).ok_or_else(|| {
+                    PatientError::Kinematics(Box::new(gaitstats::Error::Input {
+                        path: path.clone(),
+                        row: None,
+                        column: None,
+                        value: None,
+                        reason: "the controls have no spread (every control trial the same)".into(),
+                    }))
+                })?;
+                Some(model)
+            }
+            None => None,
+        };
         let st = match &request.spatiotemporal {
             Some(path) => {
                 let t = SpatiotemporalTable::read(path)
@@ -207,6 +238,9 @@ impl PatientPage {
                     *leg = Some(VisitLeg {
                         curves: c.clone(),
                         scores,
+                        gdi: gdi
+                            .as_ref()
+                            .and_then(|m| c.trial_curves().and_then(|ts| m.leg(ts))),
                         spatiotemporal: st.as_ref().and_then(|t| t.get(&key)).cloned(),
                     });
                 }
@@ -250,6 +284,7 @@ impl PatientPage {
             normative: normative.clone(),
             spatiotemporal: request.spatiotemporal.clone(),
             trials: request.trials,
+            gdi: gdi.map(|m| m.summary().clone()),
             visits,
         })
     }

@@ -122,8 +122,11 @@ pub(super) fn cell_spm(p: &Proximal, group: &str, window: &str, regs: &Regressio
     };
     cell.n = r.n;
     cell.window_pct = match def.span() {
-        Span::Stance => r.toe_off_pct.map(|t| [0.0, t]),
         Span::Fixed { start_pct, end_pct } => Some([start_pct, end_pct]),
+        _ => r.toe_off_pct.map(|t| {
+            let (a, b) = def.bounds(t);
+            [a, b]
+        }),
     };
     cell.stance_pct = r.toe_off_pct.map(|t| [0.0, t]);
     cell.threshold = r.spm.threshold;

@@ -31,7 +31,10 @@ pub fn settings_tables(r: &AnalysisReport) -> Vec<Table> {
         &["window", "span (% of cycle)"],
     );
     for w in &r.windows {
-        windows.push(vec![w.name().into(), w.describe().into()]);
+        windows.push(vec![
+            gaitstats::measure::window_label(Some(w.name()), w.measure()).into(),
+            w.describe().into(),
+        ]);
     }
     vec![settings, windows]
 }
@@ -84,7 +87,7 @@ pub fn descriptives_tables(r: &AnalysisReport) -> Vec<Table> {
             t.push(vec![
                 group_in_condition(d).into(),
                 d.parameter.clone().into(),
-                d.window.clone().unwrap_or_default().into(),
+                gaitstats::measure::window_label(d.window.as_deref(), d.measure).into(),
                 d.stats.n.into(),
                 Cell::num(d.stats.mean, dec),
                 Cell::num(d.stats.sd, dec),
@@ -180,7 +183,7 @@ pub fn correlations_table(r: &AnalysisReport) -> Table {
             };
         }
         row.extend([
-            c.window.clone().unwrap_or_default().into(),
+            gaitstats::measure::window_label(c.window.as_deref(), c.measure).into(),
             c.x.to_string().into(),
             c.y.to_string().into(),
             c.method.name().into(),
@@ -280,7 +283,7 @@ pub fn comparisons_tables(r: &AnalysisReport) -> Vec<Table> {
             let s = &c.stats;
             let mut row: Vec<Cell> = vec![
                 c.parameter.to_string().into(),
-                c.window.clone().unwrap_or_default().into(),
+                gaitstats::measure::window_label(c.window.as_deref(), c.measure).into(),
             ];
             if paired {
                 let a = c.condition_a.clone().unwrap_or_else(|| c.group_a.clone());

@@ -33,6 +33,11 @@ pub struct StudyInput {
     /// (docs/formats.md). Default: the study's [data] spatiotemporal, if any.
     #[arg(long, value_name = "FILE")]
     pub spatiotemporal: Option<PathBuf>,
+    /// A kinematics table (the format of kinematics.csv) of typically developing
+    /// controls: each leg's Gait Deviation Index `gdi` is scored against them
+    /// (docs/parameters.md). Default: the study's [indices] gdi_controls, if any.
+    #[arg(long, value_name = "FILE")]
+    pub gdi_controls: Option<PathBuf>,
     #[command(flatten)]
     pub criteria: CriteriaArgs,
 }
@@ -114,6 +119,7 @@ impl StudyInput {
         };
         let criteria = self.criteria.resolve_over(study.criteria())?;
         study.set_criteria(criteria);
+        study.set_gdi_controls(self.gdi_controls.clone());
         Ok(study)
     }
 

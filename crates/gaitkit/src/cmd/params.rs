@@ -22,6 +22,13 @@ pub struct ParamsArgs {
     pub windows: WindowArgs,
     #[command(flatten)]
     pub normative: NormativeArgs,
+    /// Measures over windows to add, WINDOW:MEASURE, comma-separated (e.g.
+    /// swing:max,swing:argmax,stance:range,foot_off): every parameter's maximum,
+    /// minimum, range, argmax or argmin (% of cycle) on each trial over its own window,
+    /// averaged over the leg's trials; `foot_off` the value at each trial's foot off
+    /// (docs/parameters.md).
+    #[arg(long, value_name = "WINDOW:MEASURE", value_delimiter = ',')]
+    pub measure: Vec<String>,
     /// The file to write: CSV ('-' for standard output), or with --format xlsx the
     /// workbook.
     #[arg(long, value_name = "FILE.csv")]
@@ -42,7 +49,10 @@ pub enum ParamsFormat {
 }
 
 pub fn run(args: &ParamsArgs) -> anyhow::Result<ExitCode> {
-    let loaded = args.input.load()?;
+    let mut study = args.input.study()?;
+    gait_study::params::add_measures(&mut study, &args.measure)
+        .map_err(|e| anyhow::anyhow!("--measure: {e}"))?;
+    let loaded = args.input.load_with(study)?;
     // The standard windows, the study's own, then the flags'.
     let windows = args
         .windows

@@ -51,6 +51,10 @@ pub struct PatientArgs {
     pub trials: bool,
     #[command(flatten)]
     pub normative: NormativeArgs,
+    /// A kinematics table of typically developing controls: the page gives each leg's
+    /// Gait Deviation Index against them (docs/parameters.md).
+    #[arg(long, value_name = "FILE")]
+    pub gdi_controls: Option<PathBuf>,
     /// The HTML file to write.
     #[arg(long, value_name = "FILE.html", default_value = "patient.html")]
     pub out: PathBuf,
@@ -70,6 +74,7 @@ pub fn run(args: &PatientArgs) -> anyhow::Result<ExitCode> {
         conditions: args.conditions.clone(),
         spatiotemporal: args.spatiotemporal.clone(),
         trials: args.trials,
+        gdi_controls: args.gdi_controls.clone(),
     };
     let page = PatientPage::build(&request, &set).map_err(flagged)?;
     let inputs = if args.legs.ends_with(SAMPLE_LEGS) {

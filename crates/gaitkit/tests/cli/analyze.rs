@@ -506,12 +506,14 @@ fn bad_options_are_clear_errors() {
             "--kinematics",
             KIN,
             "--windows",
-            "swing",
+            "terminal_swing",
         ])
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(1));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("--windows swing: no such window"));
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("--windows terminal_swing: no such window")
+    );
     let out = gaitkit()
         .args([
             "analyze",

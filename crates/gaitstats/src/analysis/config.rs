@@ -365,10 +365,10 @@ impl AnalysisConfig {
     pub(super) fn window_index(&self, name: &str) -> Result<usize, AnalysisError> {
         self.windows
             .iter()
-            .position(|w| w.name() == name)
+            .position(|w| w.key() == name)
             .ok_or_else(|| AnalysisError::UnknownWindow {
                 window: name.to_owned(),
-                known: self.windows.iter().map(|w| w.name().to_owned()).collect(),
+                known: self.windows.iter().map(|w| w.key()).collect(),
             })
     }
 }

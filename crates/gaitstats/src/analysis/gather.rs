@@ -4,6 +4,7 @@
 use std::collections::{BTreeSet, HashMap};
 
 use crate::cohort::Cohort;
+use crate::gdi::GdiControls;
 use crate::ingest::kinematics::Kinematics;
 use crate::ingest::legs::LegsTable;
 use crate::ingest::spatiotemporal::SpatiotemporalTable;
@@ -116,7 +117,7 @@ impl<'a> Context<'a> {
         match field {
             Field::Param(p, w) => Located::Table(
                 self.table
-                    .locate(p, w.map_or("", |w| self.windows[w].name())),
+                    .locate(p, &w.map_or(String::new(), |w| self.windows[w].key())),
             ),
             Field::Age => Located::Age,
             Field::Mass => Located::Mass,
@@ -135,6 +136,24 @@ impl<'a> Context<'a> {
     pub(super) fn missing_reason(&self, field: Field) -> String {
         match field {
             Field::Param(p, None) => leg_level_missing(p),
+            Field::Param(p, Some(w)) if self.windows[w].measure().per_trial() => {
+                let w = &self.windows[w];
+                if self.table.has_trial_curves() {
+                    format!(
+                        "no {} {} over {} (no trial has its window without an empty sample)",
+                        p.name(),
+                        w.measure().name(),
+                        w.name()
+                    )
+                } else {
+                    format!(
+                        "no {} {} over {} (the kinematics were read without each trial's curves)",
+                        p.name(),
+                        w.measure().name(),
+                        w.name()
+                    )
+                }
+            }
             Field::Param(p, Some(w)) => format!(
                 "no {} value over {} (an empty sample in the window)",
                 p.name(),
@@ -263,6 +282,10 @@ pub(super) fn patients_of<V>(rows: &[(&str, V)]) -> Vec<Vec<usize>> {
 pub(super) fn leg_level_missing(p: Parameter) -> String {
     match p {
         Parameter::Gps => "no gps value (a GVS variable is missing for this leg)".to_owned(),
+        Parameter::Gdi => {
+            "no gdi value (no trial of this leg has all nine GPS angles at 0, 2, …, 100 %)"
+                .to_owned()
+        }
         Parameter::Gvs(_) => format!(
             "no {} value (the variable is missing for this leg)",
             p.name()
@@ -298,6 +321,8 @@ pub struct LegInputs<'a> {
     pub normative: Option<&'a NormativeSet>,
     /// The spatiotemporal table of the spatiotemporal parameters.
     pub spatiotemporal: Option<&'a SpatiotemporalTable>,
+    /// The typically developing controls of `gdi`.
+    pub gdi_controls: Option<&'a GdiControls>,
 }
 
 impl LegInputs<'_> {
@@ -334,6 +359,9 @@ impl LegInputs<'_> {
                 ))),
                 Some(_) => Ok(()),
             },
+            Parameter::Gdi if self.gdi_controls.is_none() => Err(missing(
+                "no GDI controls were given (--gdi-controls FILE, or gdi_controls under [indices] in the study file: a kinematics table of typically developing controls)".to_owned(),
+            )),
             _ => Ok(()),
         }
     }

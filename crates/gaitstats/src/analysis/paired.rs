@@ -9,6 +9,7 @@ use super::{
     Pairing, Unmatched,
 };
 use crate::leg::{LegKey, Side};
+use crate::measure::Measure;
 use crate::stats::{self, SpearmanRecord};
 
 /// A leg as the pairing reads it: its key, group and whether it is involved.
@@ -224,7 +225,10 @@ pub(super) fn compare(
     ComparisonRow {
         parameter: spec.parameter,
         window: window.map(|w| ctx.windows[w].name().to_owned()),
-        unit: spec.parameter.unit(),
+        measure: window.map_or(Measure::Mean, |w| ctx.windows[w].measure()),
+        unit: window
+            .map_or(Measure::Mean, |w| ctx.windows[w].measure())
+            .unit(spec.parameter),
         design,
         group_a,
         group_b,

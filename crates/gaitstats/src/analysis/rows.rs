@@ -6,6 +6,7 @@ use serde::Serialize;
 
 use crate::cohort::CohortReport;
 use crate::leg::{LegKey, Side};
+use crate::measure::Measure;
 use crate::stats::{Adjust, ComparisonRecord, DescriptivesRecord, SpearmanRecord, Variance};
 use crate::variable::Parameter;
 use crate::window::Window;
@@ -88,6 +89,9 @@ pub struct DescriptiveRow {
     pub parameter: String,
     /// The window (null for age, body mass and the leg-level parameters).
     pub window: Option<String>,
+    /// What is taken over the window (`max`, `argmax`, …; absent: the mean).
+    #[serde(skip_serializing_if = "Measure::is_mean")]
+    pub measure: Measure,
     /// `deg`, `N·m/kg`, `W/kg`, `s`, `m`, …, `years`, `kg`.
     pub unit: &'static str,
     /// n, mean, sd, sem, reason (flattened).
@@ -110,6 +114,9 @@ pub struct CorrelationRow {
     pub group: String,
     /// The window of the windowed parameters (null when both are leg-level).
     pub window: Option<String>,
+    /// What is taken over the window (`max`, `argmax`, …; absent: the mean).
+    #[serde(skip_serializing_if = "Measure::is_mean")]
+    pub measure: Measure,
     /// The first variable.
     pub x: Parameter,
     /// The second variable.
@@ -173,7 +180,10 @@ pub struct ComparisonRow {
     pub parameter: Parameter,
     /// The window (null for a leg-level parameter).
     pub window: Option<String>,
-    /// `deg`, `N·m/kg` or `W/kg`.
+    /// What is taken over the window (`max`, `argmax`, …; absent: the mean).
+    #[serde(skip_serializing_if = "Measure::is_mean")]
+    pub measure: Measure,
+    /// `deg`, `N·m/kg` or `W/kg` (`% of cycle` for argmax, argmin).
     pub unit: &'static str,
     /// `unpaired`, `paired` or `left_right`.
     pub design: ComparisonDesign,

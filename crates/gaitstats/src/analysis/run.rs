@@ -4,6 +4,7 @@
 use crate::cohort::Cohort;
 use crate::ingest::kinematics::Kinematics;
 use crate::ingest::legs::LegsTable;
+use crate::measure::{key_name, Measure};
 use crate::normative::{NormativeTable, DEFAULT_SPEED};
 use crate::params::ParamTable;
 use crate::stats::{
@@ -32,6 +33,11 @@ fn unpaired_stats(test: Test, a: &[f64], b: &[f64]) -> ComparisonRecord {
         NoteWording::GroupSizes,
     );
     stats
+}
+
+/// The measure over window `w` of a spec (the mean for a leg-level parameter).
+fn measure_of(config: &AnalysisConfig, w: Option<usize>) -> Measure {
+    w.map_or(Measure::Mean, |w| config.windows[w].measure())
 }
 
 fn p_value_settings(p: PValue) -> (&'static str, Option<u64>, Option<u64>) {
@@ -158,6 +164,17 @@ pub fn run_with(
     if let Some(st) = inputs.spatiotemporal {
         table = table.with_spatiotemporal(st);
     }
+    if let Some(controls) = inputs
+        .gdi_controls
+        .filter(|_| asked.contains(&Parameter::Gdi))
+    {
+        table = table
+            .with_gdi(kinematics, controls)
+            .map_err(|e| AnalysisError::MissingData {
+                parameter: Parameter::Gdi.name().to_owned(),
+                reason: e.to_string(),
+            })?;
+    }
     let ctx = Context::new(cohort, legs, &table, &config.windows, config.unit);
 
     // Descriptives: every parameter × window used, then age and body mass.
@@ -203,20 +220,25 @@ pub fn run_with(
             if let Some(r) = ctx.missing_group(&group) {
                 stats.reason = Some(r);
             }
-            let (parameter, window, unit) = match f {
-                Field::Param(p, w) => (
-                    p.name().to_owned(),
-                    w.map(|w| config.windows[w].name().to_owned()),
-                    p.unit(),
-                ),
-                Field::Age => ("age_years".to_owned(), None, "years"),
-                Field::Mass => ("body_mass_kg".to_owned(), None, "kg"),
+            let (parameter, window, unit, measure) = match f {
+                Field::Param(p, w) => {
+                    let m = measure_of(config, *w);
+                    (
+                        p.name().to_owned(),
+                        w.map(|w| config.windows[w].name().to_owned()),
+                        m.unit(*p),
+                        m,
+                    )
+                }
+                Field::Age => ("age_years".to_owned(), None, "years", Measure::Mean),
+                Field::Mass => ("body_mass_kg".to_owned(), None, "kg", Measure::Mean),
             };
             descriptives.push(DescriptiveRow {
                 group: group.clone(),
                 condition: condition.clone(),
                 parameter,
                 window,
+                measure,
                 unit,
                 stats,
                 legs: g.legs,
@@ -246,7 +268,8 @@ pub fn run_with(
             }
             CorrelationRow {
                 group: c.group.clone(),
-                window: c.window.clone(),
+                window: c.window.as_deref().map(key_name),
+                measure: measure_of(config, *w),
                 x: c.x,
                 y: c.y,
                 condition: c.condition.clone(),
@@ -282,8 +305,9 @@ pub fn run_with(
             left_out.extend(b.left_out);
             ComparisonRow {
                 parameter: c.parameter,
-                window: c.window.clone(),
-                unit: c.parameter.unit(),
+                window: c.window.as_deref().map(key_name),
+                measure: measure_of(config, *w),
+                unit: measure_of(config, *w).unit(c.parameter),
                 design: ComparisonDesign::Unpaired,
                 group_a: c.group_a.clone(),
                 group_b: c.group_b.clone(),

@@ -49,7 +49,7 @@ pub fn write_controls<W: Write>(seed: u64, children: usize, out: W) -> Result<u6
     }
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let unit = Normal::new(0.0, 1.0).expect("a unit normal");
-    let mut wave = |scale: f64, rng: &mut ChaCha8Rng| -> [f64; 5] {
+    let wave = |scale: f64, rng: &mut ChaCha8Rng| -> [f64; 5] {
         std::array::from_fn(|_| scale * unit.sample(rng))
     };
     let at = |w: &[f64; 5], t: usize| {

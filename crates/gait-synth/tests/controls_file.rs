@@ -14,9 +14,6 @@ fn the_committed_controls_table_is_the_generators_output() {
     let mut bytes = Vec::new();
     let rows = gait_synth::write_controls(CONTROLS_SEED, 10, &mut bytes).unwrap();
     assert_eq!(rows, 10 * 2 * gait_synth::CONTROL_TRIALS as u64 * 101);
-    if !path.exists() {
-        std::fs::write(&path, &bytes).unwrap();
-    }
     let committed = std::fs::read(&path).unwrap();
     assert!(
         committed == bytes,

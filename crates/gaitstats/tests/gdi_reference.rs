@@ -7,7 +7,8 @@
 //! every leg of the shipped sample `data/sample/` that has a legs-table row (criteria
 //! off). Tolerances: 1e-8 GDI points absolute on each leg (two SVD implementations
 //! agree on the 15-dimensional subspace to about 1e-12 relative here: the 15th and 16th
-//! singular values, recorded in the JSON, are well apart), 1e-10 on μ and σ.
+//! singular values, recorded in the JSON, 317.4 and 310.1, are 2 % apart), 1e-10 on μ
+//! and σ.
 
 use std::path::PathBuf;
 

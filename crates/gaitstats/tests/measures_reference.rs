@@ -16,7 +16,7 @@ use std::path::PathBuf;
 
 use gaitstats::measure::resolve_spec;
 use gaitstats::window::{Bound, Window};
-use gaitstats::{Cohort, Criteria, Kinematics, LegKey, LegsTable, ParamTable, ReadOptions, Side};
+use gaitstats::{Cohort, Kinematics, LegKey, LegsTable, ParamTable, ReadOptions, Side};
 use serde_json::Value;
 
 /// Absolute tolerance on every value.

@@ -135,7 +135,9 @@ pub(super) fn correlation(
     }
     Some(CorrelationRow {
         group: spec.group.clone(),
-        window: spec.window.clone(),
+        window: spec.window.as_deref().map(crate::measure::key_name),
+        // The caller sets the window's measure.
+        measure: crate::measure::Measure::Mean,
         x: spec.x,
         y: spec.y,
         condition: spec.condition.clone(),

@@ -7,8 +7,7 @@ use std::path::PathBuf;
 
 use gait_core::output::{write, write_with, OutputError, Plan};
 fn dir(name: &str) -> PathBuf {
-    let d =
-        std::env::temp_dir().join(format!("gait-core-output-{name}-{}", std::process::id()));
+    let d = std::env::temp_dir().join(format!("gait-core-output-{name}-{}", std::process::id()));
     let _ = fs::remove_dir_all(&d);
     fs::create_dir_all(&d).unwrap();
     d

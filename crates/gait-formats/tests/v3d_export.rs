@@ -20,7 +20,7 @@ use gait_core::{Column, Side};
 use gait_formats::v3d::{import, FileKind, Mapping, V3dError, V3dOptions};
 use gaitstats::indices::{LegScores, MovementAnalysisProfile, GPS_VARIABLES};
 use gaitstats::normative::NormativeTable;
-use gaitstats::{Kinematics, LegKey, ReadOptions, SpatiotemporalTable, Spatiotemporal};
+use gaitstats::{Kinematics, LegKey, ReadOptions, Spatiotemporal, SpatiotemporalTable};
 
 /// Half of the MAP's rounding unit (0.1).
 const MAP_TOL: f64 = 0.05 + 1e-9;
@@ -77,7 +77,10 @@ fn the_export_imports_one_cycle_per_trial_and_side_static_left_out() {
     assert_eq!(i.cycles.len(), 10);
     assert_eq!(i.cycles.iter().filter(|c| c.side == Side::Left).count(), 5);
     assert!(i.cycles.iter().all(|c| !c.source.contains("Static")));
-    assert!(i.notes.iter().any(|n| n.note.contains("Static.c3d: a static trial")));
+    assert!(i
+        .notes
+        .iter()
+        .any(|n| n.note.contains("Static.c3d: a static trial")));
     assert!(i.files.iter().any(|f| f.kind == FileKind::Map));
     assert_eq!(i.normative.len(), 22);
     // Left Hip Angles.txt, row 6 (sample 1), column 2 (Gait FB - IOR 1.c3d): 22.81;
@@ -125,7 +128,11 @@ fn gvs_and_gps_per_cycle_agree_with_visual3d_s_own_map_of_the_export() {
                 "{what}: gaitkit {got} vs Visual3D {want}"
             );
         };
-        check(format!("{word} GPS"), s.gps().unwrap(), map[&format!("{word}_GPS_mean_MEAN")]);
+        check(
+            format!("{word} GPS"),
+            s.gps().unwrap(),
+            map[&format!("{word}_GPS_mean_MEAN")],
+        );
         check(
             format!("{word} mean ln GPS"),
             s.gps_ln().unwrap(),
@@ -133,8 +140,7 @@ fn gvs_and_gps_per_cycle_agree_with_visual3d_s_own_map_of_the_export() {
         );
         for (k, c) in GPS_VARIABLES.iter().enumerate() {
             let (signal, comp) = map_name(*c);
-            let ln_mean =
-                s.cycles().iter().map(|g| g[k].unwrap().ln()).sum::<f64>() / 5.0;
+            let ln_mean = s.cycles().iter().map(|g| g[k].unwrap().ln()).sum::<f64>() / 5.0;
             check(
                 format!("{word} mean ln GVS {}", c.name()),
                 ln_mean,
@@ -148,7 +154,10 @@ fn gvs_and_gps_per_cycle_agree_with_visual3d_s_own_map_of_the_export() {
         right: legs[&Side::Right].clone(),
     };
     let overall = both.overall_gps().unwrap();
-    assert!((overall - map["Overall_GPS_mean_MEAN"]).abs() <= MAP_TOL, "{overall}");
+    assert!(
+        (overall - map["Overall_GPS_mean_MEAN"]).abs() <= MAP_TOL,
+        "{overall}"
+    );
     // The old score of the trial-averaged curve does not round to Visual3D's left GPS:
     // the per-cycle mean is what Visual3D reports.
     let old = legs[&Side::Left].gps_mean_curve().unwrap();
@@ -157,7 +166,10 @@ fn gvs_and_gps_per_cycle_agree_with_visual3d_s_own_map_of_the_export() {
     // The spatiotemporal table reads back: the left stride time is the export's.
     let st = SpatiotemporalTable::read(&st_path).unwrap();
     let key = LegKey::new("P01", Side::Left, "2025-03-14".parse().unwrap());
-    assert_eq!(st.get(&key).unwrap().get(Spatiotemporal::StrideTime), Some(1.042));
+    assert_eq!(
+        st.get(&key).unwrap().get(Spatiotemporal::StrideTime),
+        Some(1.042)
+    );
 }
 
 /// A copy of the export with one file changed.
@@ -179,19 +191,42 @@ fn errors_name_the_file_row_and_column() {
     let dir = edited("Left Hip Angles.txt", |t| t.replacen("22.87", "22,87", 1));
     let e = import(&[dir], &options()).unwrap_err();
     let msg = e.to_string();
-    assert!(matches!(e, V3dError::Format { row: Some(7), column: Some(2), .. }), "{msg}");
-    assert!(msg.contains("Left Hip Angles.txt, row 7, column 2 (`22,87`)"), "{msg}");
+    assert!(
+        matches!(
+            e,
+            V3dError::Format {
+                row: Some(7),
+                column: Some(2),
+                ..
+            }
+        ),
+        "{msg}"
+    );
+    assert!(
+        msg.contains("Left Hip Angles.txt, row 7, column 2 (`22,87`)"),
+        "{msg}"
+    );
 
     let dir = edited("Left Hip Angles.txt", |t| t.replacen("22.87", "", 1));
     let msg = import(&[dir], &options()).unwrap_err().to_string();
-    assert!(msg.contains("row 7, column 2") && msg.contains("hip_flexion"), "{msg}");
+    assert!(
+        msg.contains("row 7, column 2") && msg.contains("hip_flexion"),
+        "{msg}"
+    );
 
     // Without the hip rotation of the left side, no left trial has its nine angles.
-    let dir = edited("Left Hip Rotation.txt", |t| t.replace("Left Hip Angles", "Left Hip Thing"));
+    let dir = edited("Left Hip Rotation.txt", |t| {
+        t.replace("Left Hip Angles", "Left Hip Thing")
+    });
     let msg = import(&[dir], &options()).unwrap_err().to_string();
-    assert!(msg.contains("Gait FB - IOR 1.c3d (L): no signal gives hip_rotation"), "{msg}");
+    assert!(
+        msg.contains("Gait FB - IOR 1.c3d (L): no signal gives hip_rotation"),
+        "{msg}"
+    );
 
-    let dir = edited("Temporal Distance.txt", |t| t.replace("Left_Stance_Time_Mean", "X"));
+    let dir = edited("Temporal Distance.txt", |t| {
+        t.replace("Left_Stance_Time_Mean", "X")
+    });
     let msg = import(&[dir], &options()).unwrap_err().to_string();
     assert!(msg.contains("Left_Stance_Time_Mean"), "{msg}");
     let _ = Path::new("");
@@ -204,7 +239,14 @@ fn a_lab_mapping_flips_a_sign() {
         Path::new("lab.csv"),
     )
     .unwrap();
-    let i = import(&[export()], &V3dOptions { mapping, ..options() }).unwrap();
+    let i = import(
+        &[export()],
+        &V3dOptions {
+            mapping,
+            ..options()
+        },
+    )
+    .unwrap();
     // Left Hip Rotation.txt, sample 1 of trial 1: -5.22, flipped.
     assert_eq!(i.cycles[0].angles[5][0], 5.22);
 }

@@ -293,11 +293,12 @@ impl AnalysisOverrides {
             for c in &mut config.comparisons {
                 c.test = Some(test);
             }
-            if !(test.is_paired() || test.is_mixed()) && !config.paired.is_empty() {
+            if !(test.is_paired() || test.is_mixed() || config.paired.is_empty()) {
                 return Err(bad(
                     "compare_test",
                     t,
-                    "an unpaired test; the study's paired designs take paired_t, wilcoxon or lmm".into(),
+                    "an unpaired test; the study's paired designs take paired_t, wilcoxon or lmm"
+                        .into(),
                 ));
             }
             for c in &mut config.paired {

@@ -14,7 +14,8 @@ use std::path::PathBuf;
 use gaitstats::stats::lmm::{fit, needs_leg_term, Observation, MODEL_PATIENT_LEG};
 
 fn cases() -> BTreeMap<String, Vec<Observation>> {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/reference/lmm_cases.csv");
+    let path =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/reference/lmm_cases.csv");
     let text = std::fs::read_to_string(&path).unwrap();
     let mut ids: BTreeMap<String, usize> = BTreeMap::new();
     let mut id = |s: &str| {
@@ -62,7 +63,11 @@ fn mixed_models_equal_lme4_and_lmertest() {
             ("t", m.t, num("t")),
             ("ci_low", m.ci_low.unwrap(), num("ci_low")),
             ("ci_high", m.ci_high.unwrap(), num("ci_high")),
-            ("variance_residual", m.variance_residual, num("variance_residual")),
+            (
+                "variance_residual",
+                m.variance_residual,
+                num("variance_residual"),
+            ),
             ("reml_criterion", m.reml_criterion, num("reml_criterion")),
         ];
         for (k, a, e) in checks {
@@ -72,12 +77,9 @@ fn mixed_models_equal_lme4_and_lmertest() {
             *w = w.max(err);
         }
         // Variances and the ICC: relative, or absolute where R's is 0 (singular).
-        for (k, a) in [
-            ("variance_patient", m.variance_patient),
-            ("icc", m.icc),
-        ]
-        .into_iter()
-        .chain(m.variance_leg.map(|v| ("variance_leg", v)))
+        for (k, a) in [("variance_patient", m.variance_patient), ("icc", m.icc)]
+            .into_iter()
+            .chain(m.variance_leg.map(|v| ("variance_leg", v)))
         {
             let e = num(k);
             let err = if e == 0.0 { a.abs() } else { rel(a, e) };
@@ -89,12 +91,22 @@ fn mixed_models_equal_lme4_and_lmertest() {
         assert!(p_err < 1e-6, "{name} p: {:?} vs R {}", m.p, num("p"));
         let w = worst.entry("p (absolute)").or_insert(0.0);
         *w = w.max(p_err);
-        assert_eq!((m.n, m.n_patients), (r["n"].as_u64().unwrap() as usize, r["n_patients"].as_u64().unwrap() as usize));
+        assert_eq!(
+            (m.n, m.n_patients),
+            (
+                r["n"].as_u64().unwrap() as usize,
+                r["n_patients"].as_u64().unwrap() as usize
+            )
+        );
         let singular = r["singular"].as_bool().unwrap();
         assert_eq!(!m.converged, singular, "{name}: {:?}", m.reason);
         if singular {
             assert_eq!(m.variance_patient, 0.0);
-            assert!(m.reason.as_deref().unwrap().contains("singular fit"), "{:?}", m.reason);
+            assert!(
+                m.reason.as_deref().unwrap().contains("singular fit"),
+                "{:?}",
+                m.reason
+            );
         }
     }
     eprintln!("largest error against lme4 + lmerTest: {worst:?}");
@@ -102,11 +114,26 @@ fn mixed_models_equal_lme4_and_lmertest() {
 
 #[test]
 fn not_fitted_says_why() {
-    let o = |value, in_a, patient, leg| Observation { value, in_a, patient, leg };
+    let o = |value, in_a, patient, leg| Observation {
+        value,
+        in_a,
+        patient,
+        leg,
+    };
     let one_level = [o(1.0, true, 0, 0), o(2.0, true, 1, 1), o(3.0, true, 2, 2)];
-    assert_eq!(fit(&one_level).unwrap_err().to_string(), "no observation in b");
+    assert_eq!(
+        fit(&one_level).unwrap_err().to_string(),
+        "no observation in b"
+    );
     let one_patient = [o(1.0, true, 0, 0), o(2.0, false, 0, 1), o(3.0, true, 0, 0)];
-    assert!(fit(&one_patient).unwrap_err().to_string().contains("1 patients"));
-    let nan = [o(f64::NAN, true, 0, 0), o(2.0, false, 1, 1), o(3.0, true, 2, 2)];
+    assert!(fit(&one_patient)
+        .unwrap_err()
+        .to_string()
+        .contains("1 patients"));
+    let nan = [
+        o(f64::NAN, true, 0, 0),
+        o(2.0, false, 1, 1),
+        o(3.0, true, 2, 2),
+    ];
     assert!(fit(&nan).unwrap_err().to_string().contains("non-finite"));
 }

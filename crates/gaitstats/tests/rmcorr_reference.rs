@@ -15,7 +15,10 @@ use gaitstats::stats::cluster_bootstrap::{spearman_ci, spearman_ci_of_draws, Clu
 use gaitstats::stats::rmcorr::rmcorr;
 
 /// Per case: x, y and the patient numbers (patients numbered by sorted id).
-fn cases() -> BTreeMap<String, (Vec<f64>, Vec<f64>, Vec<usize>)> {
+/// One case: x, y and each observation's patient.
+type Case = (Vec<f64>, Vec<f64>, Vec<usize>);
+
+fn cases() -> BTreeMap<String, Case> {
     let path =
         PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/reference/rmcorr_cases.csv");
     let text = std::fs::read_to_string(path).unwrap();
@@ -62,7 +65,12 @@ fn rmcorr_equals_pingouin() {
             worst = worst.max(err);
             assert!(err < 1e-9, "{name} {k}: {a} vs pingouin {b}");
         }
-        assert!((r.p - num("p")).abs() < 1e-9, "{name} p: {} vs {}", r.p, num("p"));
+        assert!(
+            (r.p - num("p")).abs() < 1e-9,
+            "{name} p: {} vs {}",
+            r.p,
+            num("p")
+        );
         // pingouin's own CI95 is rounded to two decimals.
         let rounded = e["ci95_rounded"].as_array().unwrap();
         assert!((r.ci_low - rounded[0].as_f64().unwrap()).abs() <= 0.005 + 1e-12);
@@ -76,7 +84,10 @@ fn rmcorr_equals_pingouin() {
 #[test]
 fn rmcorr_not_computable_says_why() {
     let e = rmcorr(&[1.0, 2.0, 3.0, 4.0], &[1.0, 2.0, 3.0, 5.0], &[0, 0, 1, 1]).unwrap_err();
-    assert_eq!(e.to_string(), "too few patients for rmcorr: 2, at least 3 needed");
+    assert_eq!(
+        e.to_string(),
+        "too few patients for rmcorr: 2, at least 3 needed"
+    );
     let e = rmcorr(&[1.0, 2.0, 3.0], &[1.0, 2.0, 3.0], &[0, 1, 2]).unwrap_err();
     assert!(e.to_string().contains("df = N − k − 1 = -1"), "{e}");
 }
@@ -89,17 +100,32 @@ fn cluster_bootstrap_equals_numpy_on_the_same_draws() {
         .as_array()
         .unwrap()
         .iter()
-        .map(|d| d.as_array().unwrap().iter().map(|v| v.as_u64().unwrap() as usize).collect())
+        .map(|d| {
+            d.as_array()
+                .unwrap()
+                .iter()
+                .map(|v| v.as_u64().unwrap() as usize)
+                .collect()
+        })
         .collect();
     let ci = spearman_ci_of_draws(&x, &y, &patient, draws).unwrap();
     let num = |k: &str| reference[k].as_f64().unwrap();
-    assert!(((ci.low - num("ci_low")) / num("ci_low")).abs() < 1e-9, "{ci:?}");
-    assert!(((ci.high - num("ci_high")) / num("ci_high")).abs() < 1e-9, "{ci:?}");
+    assert!(
+        ((ci.low - num("ci_low")) / num("ci_low")).abs() < 1e-9,
+        "{ci:?}"
+    );
+    assert!(
+        ((ci.high - num("ci_high")) / num("ci_high")).abs() < 1e-9,
+        "{ci:?}"
+    );
     assert_eq!(ci.valid, reference["valid"].as_u64().unwrap());
     // The seeded draws: reproducible, and a different seed gives another interval.
     let b = ClusterBootstrap::new(1000, 5).unwrap();
     let one = spearman_ci(&x, &y, &patient, b).unwrap();
     assert_eq!(one, spearman_ci(&x, &y, &patient, b).unwrap());
-    assert_ne!(one, spearman_ci(&x, &y, &patient, ClusterBootstrap::new(1000, 6).unwrap()).unwrap());
+    assert_ne!(
+        one,
+        spearman_ci(&x, &y, &patient, ClusterBootstrap::new(1000, 6).unwrap()).unwrap()
+    );
     assert!(ClusterBootstrap::new(100, 1).is_err());
 }

@@ -40,7 +40,7 @@ pub enum V3dError {
     Export(String),
     /// Writing the kinematics or spatiotemporal table failed.
     #[error(transparent)]
-    Table(#[from] gait_c3d::C3dError),
+    Table(Box<gait_c3d::C3dError>),
     /// Writing the normative table failed.
     #[error(transparent)]
     Normative(#[from] gaitstats::Error),
@@ -73,5 +73,11 @@ impl V3dError {
             value: None,
             reason: reason.into(),
         }
+    }
+}
+
+impl From<gait_c3d::C3dError> for V3dError {
+    fn from(e: gait_c3d::C3dError) -> Self {
+        V3dError::Table(Box::new(e))
     }
 }

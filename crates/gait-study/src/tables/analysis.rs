@@ -381,8 +381,16 @@ pub fn mixed_models_table(r: &AnalysisReport) -> Option<Table> {
     for c in rows {
         let (s, m) = (&c.stats, c.stats.mixed.as_ref().expect("filtered"));
         let dec = decimals(c.unit);
-        let a = c.condition_a.clone().filter(|_| c.design != Design::Unpaired).unwrap_or_else(|| c.group_a.clone());
-        let b = c.condition_b.clone().filter(|_| c.design != Design::Unpaired).unwrap_or_else(|| c.group_b.clone());
+        let a = c
+            .condition_a
+            .clone()
+            .filter(|_| c.design != Design::Unpaired)
+            .unwrap_or_else(|| c.group_a.clone());
+        let b = c
+            .condition_b
+            .clone()
+            .filter(|_| c.design != Design::Unpaired)
+            .unwrap_or_else(|| c.group_b.clone());
         let n = [s.reason.clone(), m.convergence.clone()]
             .into_iter()
             .flatten()
@@ -430,8 +438,21 @@ pub fn clustered_correlations_table(r: &AnalysisReport) -> Option<Table> {
         "correlations_clustered",
         "Correlations over each patient's legs (rmcorr; Spearman with the cluster-bootstrap CI)",
         &[
-            "group", "window", "x (deg)", "y (deg)", "method", "n", "patients", "r or rho", "df",
-            "95 % CI low", "95 % CI high", "CI method", "bootstrap samples", "p", "note",
+            "group",
+            "window",
+            "x (deg)",
+            "y (deg)",
+            "method",
+            "n",
+            "patients",
+            "r or rho",
+            "df",
+            "95 % CI low",
+            "95 % CI high",
+            "CI method",
+            "bootstrap samples",
+            "p",
+            "note",
         ],
     );
     for (c, k) in rows {
@@ -448,9 +469,15 @@ pub fn clustered_correlations_table(r: &AnalysisReport) -> Option<Table> {
             Cell::num(c.stats.ci_low, 3),
             Cell::num(c.stats.ci_high, 3),
             k.ci_method.into(),
-            k.bootstrap_samples.map_or(String::new(), |b| b.to_string()).into(),
+            k.bootstrap_samples
+                .map_or(String::new(), |b| b.to_string())
+                .into(),
             Cell::p(c.stats.p),
-            note(c.stats.reason.as_deref().or(c.stats.ci_reason.as_deref()), &c.left_out).into(),
+            note(
+                c.stats.reason.as_deref().or(c.stats.ci_reason.as_deref()),
+                &c.left_out,
+            )
+            .into(),
         ]);
     }
     Some(t)

@@ -117,7 +117,7 @@ fn account(m: &Merged, out: &std::path::Path) -> Table {
             MergeStatus::NotInEmg => "kept: not in the EMG fragment",
         };
         t.push(vec![
-            Cell::from(l.row as usize),
+            Cell::from(l.row),
             Cell::text(l.patient_id.clone()),
             Cell::text(l.side.clone()),
             Cell::text(l.visit_date.clone()),

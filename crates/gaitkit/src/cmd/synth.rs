@@ -115,8 +115,8 @@ pub fn run(args: &SynthArgs) -> anyhow::Result<ExitCode> {
         steps.push(vec![
             Cell::Count(i + 1),
             Cell::text(gaitstats::Criteria::default().name(*criterion)),
-            Cell::from(*removed as usize),
-            Cell::from(*left as usize),
+            Cell::from(*removed),
+            Cell::from(*left),
         ]);
     }
     let mut groups = Table::new(
@@ -127,8 +127,8 @@ pub fn run(args: &SynthArgs) -> anyhow::Result<ExitCode> {
     for (name, (patients, legs)) in [("hemiplegia", flow.hemiplegia), ("diplegia", flow.diplegia)] {
         groups.push(vec![
             Cell::text(name),
-            Cell::from(patients as usize),
-            Cell::from(legs as usize),
+            Cell::from(patients),
+            Cell::from(legs),
         ]);
     }
     match args.format {

@@ -132,7 +132,10 @@ fn patient_page_shows_hostile_text_as_text() {
         );
         let body = &html[html.find("<body>").unwrap()..];
         assert_inert(body, &format!("source, case {i}"));
-        assert!(body.contains(&escaped(&id)), "case {i}: the id shown as text");
+        assert!(
+            body.contains(&escaped(&id)),
+            "case {i}: the id shown as text"
+        );
         if let Some(chromium) = &browser {
             let out = std::process::Command::new(chromium)
                 .args([

@@ -308,7 +308,10 @@ impl<'k> Ids<'k> {
         let n = self.patients.len();
         let p = *self.patients.entry(key.patient_id.as_str()).or_insert(n);
         let n = self.legs.len();
-        let l = *self.legs.entry((key.patient_id.as_str(), key.side)).or_insert(n);
+        let l = *self
+            .legs
+            .entry((key.patient_id.as_str(), key.side))
+            .or_insert(n);
         (p, l)
     }
 }

@@ -65,8 +65,8 @@ mod run;
 
 pub use config::{
     curve_parameter, parameter, parameter_at, AnalysisConfig, AnalysisError, ComparisonDesign,
-    ComparisonSpec, CorrCi, CorrMethod, CorrelationSpec, PairedSpec, Pairing, Test, Unit, CYCLE_0_25,
-    GROUP_A, GROUP_B,
+    ComparisonSpec, CorrCi, CorrMethod, CorrelationSpec, PairedSpec, Pairing, Test, Unit,
+    CYCLE_0_25, GROUP_A, GROUP_B,
 };
 pub use curves::{
     curves, curves_with_legs, CurveMethod, CurvesConfig, CurvesReport, RegressionCurves, ToeOff,
@@ -75,8 +75,8 @@ pub use curves::{
 pub use gather::LegInputs;
 pub use regression::regression_curves;
 pub use rows::{
-    AnalysisReport, ClusteredKeys, ComparisonRow, CorrelationRow, DescriptiveRow, LeftOut, Settings, Skipped,
-    Unmatched, SMALL_N,
+    AnalysisReport, ClusteredKeys, ComparisonRow, CorrelationRow, DescriptiveRow, LeftOut,
+    Settings, Skipped, Unmatched, SMALL_N,
 };
 pub use run::{run, run_with};
 

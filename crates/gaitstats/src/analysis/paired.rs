@@ -9,8 +9,8 @@ use super::{
     Pairing, Unmatched,
 };
 use crate::leg::{LegKey, Side};
-use crate::stats::lmm::Observation;
 use crate::measure::Measure;
+use crate::stats::lmm::Observation;
 use crate::stats::{self, SpearmanRecord};
 
 /// A leg as the pairing reads it: its key, group and whether it is involved.

@@ -15,10 +15,10 @@ use crate::variable::Parameter;
 
 use super::config::{AnalysisConfig, AnalysisError, ComparisonDesign, CorrMethod, Test};
 use super::gather::{absent_reason, present, Context, Field, LegInputs};
-use super::{clustered, paired};
 use super::rows::{
     AnalysisReport, ComparisonRow, CorrelationRow, DescriptiveRow, Settings, Skipped,
 };
+use super::{clustered, paired};
 
 /// The unpaired test `test` of `a` against `b` (Student unless Welch or Mann–Whitney
 /// is asked), with the report's wording of the small-sample note.

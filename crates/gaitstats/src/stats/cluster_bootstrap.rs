@@ -99,7 +99,9 @@ pub enum BootstrapError {
     #[error("x, y and patient have different lengths")]
     Lengths,
     /// Too many samples without a defined rho.
-    #[error("only {valid} of {samples} bootstrap samples have a defined rho (at least half needed)")]
+    #[error(
+        "only {valid} of {samples} bootstrap samples have a defined rho (at least half needed)"
+    )]
     TooFewValid {
         /// Samples with a rho.
         valid: u64,

@@ -54,10 +54,10 @@
 //! ```
 
 pub mod adjust;
+pub mod cluster_bootstrap;
 pub mod compare;
 pub mod descriptives;
 mod dist;
-pub mod cluster_bootstrap;
 pub mod lmm;
 pub mod mannwhitney;
 mod outcome;
@@ -65,8 +65,8 @@ pub mod paired;
 pub mod pearson;
 pub mod pointwise;
 pub mod prec;
-pub mod rmcorr;
 mod ranks;
+pub mod rmcorr;
 pub mod spearman;
 pub mod spm;
 pub mod ttest;

@@ -119,7 +119,9 @@ enum Kind {
         meta: ArrowReaderMetadata,
         next_group: usize,
     },
-    Ipc(Box<dyn Iterator<Item = std::result::Result<RecordBatch, arrow_schema::ArrowError>> + Send>),
+    Ipc(
+        Box<dyn Iterator<Item = std::result::Result<RecordBatch, arrow_schema::ArrowError>> + Send>,
+    ),
 }
 
 impl Batches {
@@ -197,7 +199,8 @@ impl Batches {
                 next_group,
             } => {
                 let total = meta.metadata().num_row_groups();
-                let groups: Vec<usize> = (*next_group..total.min(*next_group + units.max(1))).collect();
+                let groups: Vec<usize> =
+                    (*next_group..total.min(*next_group + units.max(1))).collect();
                 *next_group += groups.len();
                 let input = &*input;
                 let meta = &*meta;
@@ -227,7 +230,11 @@ impl Batches {
                 };
                 let decoded: Vec<Result<Vec<RecordBatch>>> = match pool {
                     Some(pool) if groups.len() > 1 => pool.install(|| {
-                        groups.par_iter().with_max_len(1).map(|&g| decode(g)).collect()
+                        groups
+                            .par_iter()
+                            .with_max_len(1)
+                            .map(|&g| decode(g))
+                            .collect()
                     }),
                     _ => groups.iter().map(|&g| decode(g)).collect(),
                 };
@@ -310,7 +317,9 @@ pub(crate) fn cell_text(array: &dyn Array, row: usize) -> Option<Cow<'_, str>> {
     }
     macro_rules! prim {
         ($t:ty) => {
-            array.as_primitive_opt::<$t>().map(|a| Cow::Owned(a.value(row).to_string()))
+            array
+                .as_primitive_opt::<$t>()
+                .map(|a| Cow::Owned(a.value(row).to_string()))
         };
     }
     let text = match array.data_type() {
@@ -337,7 +346,10 @@ pub(crate) fn cell_text(array: &dyn Array, row: usize) -> Option<Cow<'_, str>> {
         DataType::Date32 => array
             .as_primitive_opt::<arrow_array::types::Date32Type>()
             .map(|a| {
-                Cow::Owned(date32(a.value(row)).map_or_else(|| a.value(row).to_string(), |d| d.to_string()))
+                Cow::Owned(
+                    date32(a.value(row))
+                        .map_or_else(|| a.value(row).to_string(), |d| d.to_string()),
+                )
             }),
         DataType::Date64 => array
             .as_primitive_opt::<arrow_array::types::Date64Type>()
@@ -408,7 +420,10 @@ pub(crate) fn as_csv(source: Source<'_>, format: Columnar) -> Result<Vec<u8>> {
         check_cell_type(path, name, f.data_type())?;
     }
     let mut out = Vec::new();
-    push_line(&mut out, header.iter().map(|h| Some(Cow::Borrowed(h.as_str()))));
+    push_line(
+        &mut out,
+        header.iter().map(|h| Some(Cow::Borrowed(h.as_str()))),
+    );
     let mut row = 2usize;
     loop {
         let window = batches.next_window(1, None)?;

@@ -304,7 +304,12 @@ struct TableWriter {
 }
 
 impl TableWriter {
-    fn create(path: &Path, header: &[String], types: &[ColumnType], format: Columnar) -> Result<Self> {
+    fn create(
+        path: &Path,
+        header: &[String],
+        types: &[ColumnType],
+        format: Columnar,
+    ) -> Result<Self> {
         let schema: SchemaRef = Arc::new(Schema::new(
             header
                 .iter()
@@ -438,7 +443,11 @@ pub enum ColumnData {
 }
 
 /// Writes a typed table (named columns of equal length) as Parquet or Arrow IPC.
-pub fn write_table(out: &Path, format: Columnar, columns: &[(String, ColumnData)]) -> Result<usize> {
+pub fn write_table(
+    out: &Path,
+    format: Columnar,
+    columns: &[(String, ColumnData)],
+) -> Result<usize> {
     let header: Vec<String> = columns.iter().map(|(n, _)| n.clone()).collect();
     let types: Vec<ColumnType> = columns
         .iter()

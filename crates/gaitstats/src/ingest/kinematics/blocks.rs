@@ -441,7 +441,11 @@ pub(super) fn parse_block(
 
 /// Adds trials (pieces of them, in file order) to their shards, each shard on the
 /// pool; the earliest error in file order wins.
-pub(super) fn add_trials(ctx: &FileCtx, outs: Vec<Vec<TrialOut>>, shards: &mut [Shard]) -> Result<()> {
+pub(super) fn add_trials(
+    ctx: &FileCtx,
+    outs: Vec<Vec<TrialOut>>,
+    shards: &mut [Shard],
+) -> Result<()> {
     // Each shard takes its legs' trials in file order (with their place in the file
     // order); the earliest error wins. The trials are freed on the shards' threads as
     // they are added, not on this one after them.

@@ -39,10 +39,7 @@ enum KeyCol {
         values: ArrayRef,
     },
     /// Dictionary-encoded with 32-bit keys (what `convert` writes): the keys as stored.
-    Dict32 {
-        array: ArrayRef,
-        values: ArrayRef,
-    },
+    Dict32 { array: ArrayRef, values: ArrayRef },
     /// Integers (or dates) by value.
     Ints { ints: Vec<i64>, array: ArrayRef },
     /// Anything else (text) by its text.
@@ -268,7 +265,11 @@ impl Checks {
                     })
                 })
                 .collect(),
-            may_be_empty: layout.values.iter().map(|(c, _)| c.may_be_empty()).collect(),
+            may_be_empty: layout
+                .values
+                .iter()
+                .map(|(c, _)| c.may_be_empty())
+                .collect(),
         }
     }
 
@@ -310,7 +311,14 @@ impl Checks {
 
     /// The first failing cell of rows `a..b`, in the CSV reader's order (the row's
     /// cycle_pct, foot_off_pct, then its value columns).
-    fn first_error(&self, ctx: &FileCtx, layout: &Layout, c: &Cols, a: usize, b: usize) -> Result<()> {
+    fn first_error(
+        &self,
+        ctx: &FileCtx,
+        layout: &Layout,
+        c: &Cols,
+        a: usize,
+        b: usize,
+    ) -> Result<()> {
         let num = |row: usize,
                    name: &str,
                    col: &Float64Array,

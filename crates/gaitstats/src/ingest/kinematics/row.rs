@@ -224,7 +224,12 @@ pub(super) fn parse_piece_into(
                 let shard = shard_of(&key, shards);
                 let next = match cur.take() {
                     Some(mut done) => {
-                        out.push(finish_trial(ctx, layout, &|i, f| written(piece, done.offsets[i], f), &done)?);
+                        out.push(finish_trial(
+                            ctx,
+                            layout,
+                            &|i, f| written(piece, done.offsets[i], f),
+                            &done,
+                        )?);
                         // Reuse the buffers.
                         done.rows.clear();
                         done.offsets.clear();
@@ -300,7 +305,12 @@ pub(super) fn parse_piece_into(
         }
     }
     if let Some(done) = cur.take() {
-        out.push(finish_trial(ctx, layout, &|i, f| written(piece, done.offsets[i], f), &done)?);
+        out.push(finish_trial(
+            ctx,
+            layout,
+            &|i, f| written(piece, done.offsets[i], f),
+            &done,
+        )?);
     }
     Ok(row - row0)
 }

@@ -288,7 +288,7 @@ pub fn fit(obs: &[Observation]) -> Result<MixedModel, NotFitted> {
         .ok_or(NotFitted::Numerical("covariance not positive definite"))?;
     let dof = (n - P) as f64;
     let r2 = sums.r2();
-    if !(r2 > 1e-300 * sums.ytvy.abs().max(1.0)) || !r2.is_finite() {
+    if !r2.is_finite() || r2 <= 1e-300 * sums.ytvy.abs().max(1.0) {
         return Err(NotFitted::ZeroResidual);
     }
     let sigma2 = r2 / dof;

@@ -167,7 +167,8 @@ fn newton_polish(f: &dyn Fn(&[f64]) -> f64, theta: &mut [f64]) -> bool {
             g[a] = (fp - fm) / (2.0 * h[a]);
             hess[a][a] = (fp - 2.0 * f0 + fm) / (h[a] * h[a]);
             for b in 0..a {
-                let v = (at(&[(a, h[a]), (b, h[b])]) - at(&[(a, h[a]), (b, -h[b])])
+                let v = (at(&[(a, h[a]), (b, h[b])])
+                    - at(&[(a, h[a]), (b, -h[b])])
                     - at(&[(a, -h[a]), (b, h[b])])
                     + at(&[(a, -h[a]), (b, -h[b])]))
                     / (4.0 * h[a] * h[b]);
@@ -199,7 +200,8 @@ fn newton_polish(f: &dyn Fn(&[f64]) -> f64, theta: &mut [f64]) -> bool {
             .map(|(a, b)| (a - b).abs() / b.abs().max(1e-3))
             .fold(0.0, f64::max);
         // Near the minimum the criterion changes by less than its rounding.
-        if !(f(&t) <= f0 + 1e-12 * f0.abs().max(1.0)) {
+        let ft = f(&t);
+        if ft.is_nan() || ft > f0 + 1e-12 * f0.abs().max(1.0) {
             return false;
         }
         if moved < 1e-9 {
@@ -230,7 +232,8 @@ pub(super) fn hessian(f: &dyn Fn(&[f64]) -> f64, x: &[f64]) -> Vec<Vec<f64>> {
         for a in 0..m {
             out[a][a] = (at(&[(a, h[a])]) - 2.0 * f0 + at(&[(a, -h[a])])) / (h[a] * h[a]);
             for b in 0..a {
-                let v = (at(&[(a, h[a]), (b, h[b])]) - at(&[(a, h[a]), (b, -h[b])])
+                let v = (at(&[(a, h[a]), (b, h[b])])
+                    - at(&[(a, h[a]), (b, -h[b])])
                     - at(&[(a, -h[a]), (b, h[b])])
                     + at(&[(a, -h[a]), (b, -h[b])]))
                     / (4.0 * h[a] * h[b]);

@@ -73,7 +73,13 @@ impl Model {
                 e
             });
             let chol = v.cholesky()?;
-            s.log_det_v += 2.0 * chol.l_dirty().diagonal().iter().map(|d| d.ln()).sum::<f64>();
+            s.log_det_v += 2.0
+                * chol
+                    .l_dirty()
+                    .diagonal()
+                    .iter()
+                    .map(|d| d.ln())
+                    .sum::<f64>();
             let rhs = DMatrix::from_fn(m, 3, |i, c| match c {
                 0 => 1.0,
                 1 => b.x[i],

@@ -270,7 +270,7 @@ impl SpmF {
                 });
             }
             y.extend_from_slice(c.data());
-            labels.extend(std::iter::repeat(g).take(c.legs()));
+            labels.extend(std::iter::repeat_n(g, c.legs()));
         }
         if labels.len() <= groups.len() {
             return Err(NotComputable::TooFew {
@@ -323,7 +323,7 @@ impl SpmF {
         let mut labels = Vec::new();
         for (g, c) in conditions.iter().enumerate() {
             y.extend_from_slice(c.data());
-            labels.extend(std::iter::repeat(g).take(n));
+            labels.extend(std::iter::repeat_n(g, n));
         }
         let data = AnovaData {
             design: AnovaDesign::RepeatedMeasures,
@@ -371,7 +371,7 @@ impl SpmF {
             });
         }
         let fwhm = model::fwhm(&fit.residuals, rows, q);
-        if !(fwhm > 0.0) || fit.df[1] <= 0.0 {
+        if fwhm.is_nan() || fwhm <= 0.0 || fit.df[1] <= 0.0 {
             return Err(NotComputable::Numerical {
                 detail: "degrees of freedom or smoothness",
             });

@@ -31,8 +31,12 @@ pub fn find_chromium() -> Option<PathBuf> {
     })
 }
 
-/// The flags that keep the browser offline and script-free.
-pub const LOCKED_DOWN: [&str; 14] = [
+/// The flags that keep the browser offline. Script is off through the page itself:
+/// every page gaitkit prints carries its Content-Security-Policy (`default-src
+/// 'none'`, so no script runs). Chromium's own switch
+/// (`--blink-settings=scriptEnabled=false`) cannot be used: with it headless Chromium
+/// writes no PDF at all (Chromium 156 on Debian 12, tried).
+pub const LOCKED_DOWN: [&str; 13] = [
     "--headless",
     "--disable-gpu",
     "--no-first-run",
@@ -42,7 +46,6 @@ pub const LOCKED_DOWN: [&str; 14] = [
     "--disable-sync",
     "--disable-extensions",
     "--disable-default-apps",
-    "--blink-settings=scriptEnabled=false",
     "--host-resolver-rules=MAP * ~NOTFOUND",
     "--proxy-server=http://127.0.0.1:9",
     "--proxy-bypass-list=<-loopback>",

@@ -104,7 +104,6 @@ fn assert_inert(dom: &str, what: &str) {
 /// hostile too: the page's source and (with Chromium) its DOM hold none of them as
 /// markup, and the page carries the Content-Security-Policy.
 #[test]
-#[ignore = "fails at the session's end, not yet diagnosed (see the commit message)"]
 fn patient_page_shows_hostile_text_as_text() {
     let browser = chromium();
     for i in 0..HOSTILE.len() {
@@ -138,13 +137,7 @@ fn patient_page_shows_hostile_text_as_text() {
         );
         if let Some(chromium) = &browser {
             let out = std::process::Command::new(chromium)
-                .args([
-                    "--headless",
-                    "--no-sandbox",
-                    "--disable-gpu",
-                    "--blink-settings=scriptEnabled=false",
-                    "--dump-dom",
-                ])
+                .args(["--headless", "--no-sandbox", "--disable-gpu", "--dump-dom"])
                 .arg(format!(
                     "--user-data-dir={}",
                     dir.path().join("profile").display()
@@ -166,7 +159,6 @@ fn patient_page_shows_hostile_text_as_text() {
 
 /// `--out 'rep#1.html' --pdf` prints this page (not the file `rep`), `q?x.html` too.
 #[test]
-#[ignore = "fails at the session's end, not yet diagnosed (see the commit message)"]
 fn pdf_of_a_page_whose_name_is_not_a_plain_url() {
     if chromium().is_none() {
         return;
@@ -537,4 +529,59 @@ fn escaped(s: &str) -> String {
         .replace('>', "&gt;")
         .replace('"', "&quot;")
         .replace('\'', "&#39;")
+}
+
+/// The page's Content-Security-Policy stops a script that got into it: a script put
+/// into a real patient page (as a missed escape would) does not run in Chromium.
+#[test]
+fn a_script_in_a_page_does_not_run_under_its_policy() {
+    let Some(chromium) = chromium() else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let page = dir.path().join("p.html");
+    stdout_of(
+        gaitkit()
+            .args(["patient", "--legs", "data/sample/legs.csv"])
+            .args([
+                "--kinematics",
+                "data/sample/kinematics.csv",
+                "S0052",
+                "--out",
+            ])
+            .arg(&page),
+    );
+    let html = std::fs::read_to_string(&page).unwrap();
+    let script = "<script>document.body.setAttribute('data-ran','yes')</script>";
+    let injected = html.replacen("</body>", &format!("{script}</body>"), 1);
+    assert_ne!(html, injected, "the page has a body");
+    let page = dir.path().join("injected.html");
+    std::fs::write(&page, injected).unwrap();
+    let dom = |page: &Path| {
+        let out = std::process::Command::new(&chromium)
+            .args(["--headless", "--no-sandbox", "--disable-gpu", "--dump-dom"])
+            .arg(format!(
+                "--user-data-dir={}",
+                dir.path().join("profile").display()
+            ))
+            .arg(format!("file://{}", page.display()))
+            .output()
+            .unwrap();
+        String::from_utf8_lossy(&out.stdout).into_owned()
+    };
+    let d = dom(&page);
+    assert!(d.contains("<body"), "Chromium gave a DOM");
+    assert!(!d.contains("data-ran"), "the script ran");
+    // The same script without the policy runs: the check can fail.
+    let open = std::fs::read_to_string(&page).unwrap().replacen(
+        "Content-Security-Policy",
+        "X-No-Policy",
+        1,
+    );
+    let bare = dir.path().join("bare.html");
+    std::fs::write(&bare, open).unwrap();
+    assert!(
+        dom(&bare).contains("data-ran=\"yes\""),
+        "without the policy it runs"
+    );
 }

@@ -22,7 +22,7 @@
 //! let patient = [0, 0, 1, 1, 2, 2];
 //! let r = rmcorr(&x, &y, &patient).unwrap();
 //! assert_eq!((r.n, r.n_patients, r.df), (6, 3, 2.0));
-//! assert!(r.r > 0.99);
+//! assert!((r.r - 0.986).abs() < 1e-3); // 3.05 / √(2.625 · 3.645), by hand
 //! ```
 
 use std::collections::BTreeMap;

@@ -22,7 +22,8 @@
 //! mean curve) give one FWHM per variable (`rft1d.geom.estimate_fwhm`); the field's
 //! FWHM is their mean, the resel counts `(1, (Q − 1)/FWHM)` (spm1d's `_mvbase`).
 //!
-//! **Inference.** T² is one-tailed. Random field theory: see [`super::rft_t2`].
+//! **Inference.** T² is one-tailed. Random field theory: the T² field read as an F
+//! field, see [`super::rft_f`].
 //! Permutations: the max-T² distribution over relabellings (two-sample) or sign
 //! flips (one-sample, paired); T²* its `100(1 − α)` percentile with numpy's
 //! `midpoint` rule (as spm1d's Hotelling permuter); cluster p from the largest
@@ -43,7 +44,8 @@ use super::super::pointwise::{Alpha, Curves};
 use super::clusters::clusters;
 use super::hotelling_perm;
 use super::permutation::SpmPermutations;
-use super::{model, rft_t2, Cluster, ClusterRecord, Method, SpmWarning};
+use super::rft_field::FieldStat;
+use super::{model, rft_f, Cluster, ClusterRecord, Method, SpmWarning};
 
 const EPS: f64 = f64::EPSILON;
 
@@ -402,11 +404,20 @@ impl SpmT2 {
     /// Random field theory inference at level `alpha` (one-tailed): T²* where the
     /// field maximum's probability is α, the clusters above it and their p.
     pub fn rft(&self, alpha: Alpha) -> Result<SpmT2Inference, NotComputable> {
-        let threshold = rft_t2::threshold(alpha.value(), self.df, self.resels, self.q)?;
+        let threshold =
+            rft_f::threshold(FieldStat::T2, alpha.value(), self.df, self.resels, self.q)?;
         let mut out = Vec::new();
         for raw in clusters(&self.z, threshold, false) {
             let k = raw.extent() / self.fwhm;
-            let p = rft_t2::rft_p(1, k, raw.height(), self.df, self.resels, self.q)?;
+            let p = rft_f::rft_p(
+                FieldStat::T2,
+                1,
+                k,
+                raw.height(),
+                self.df,
+                self.resels,
+                self.q,
+            )?;
             out.push(Cluster::new(&raw, self.q, p, None));
         }
         Ok(self.inference(alpha, Method::Rft, threshold, out, None))

@@ -71,7 +71,6 @@ mod permutation;
 mod rft;
 mod rft_f;
 mod rft_field;
-mod rft_t2;
 mod warning;
 
 use serde::Serialize;

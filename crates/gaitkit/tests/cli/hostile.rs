@@ -79,8 +79,28 @@ fn hostile_patient(dir: &Path, i: usize) -> (PathBuf, PathBuf, String) {
     (legs, kin, id)
 }
 
-/// What must not be in a page's serialised DOM (or its source): an element or an
-/// attribute made from the data.
+/// `dom` (Chromium's serialised DOM) has no element or attribute made from the data:
+/// a serialised DOM writes a text's `<` as `&lt;` (but its quotes as they are), and an
+/// attribute value's `"` as `&quot;`, so every raw `<` opens a tag, and no tag's name
+/// or attribute names may come from the data.
+fn assert_inert_dom(dom: &str, what: &str) {
+    for tag in dom.split('<').skip(1) {
+        // The tag's name and attribute names: its quoted values (where a serialised
+        // DOM writes `"` as `&quot;`) left out, since text may stand in them.
+        let tag: String = tag.split('"').step_by(2).collect::<Vec<_>>().join("\"\"");
+        let tag = tag.split('>').next().unwrap_or("");
+        for bad in ["pwn", "onload", "onerror", "script", "iframe", "img "] {
+            assert!(!tag.contains(bad), "{what}: `{bad}` in the tag <{tag}>");
+        }
+    }
+    assert!(
+        dom.contains("&lt;"),
+        "{what}: the hostile text is shown as text"
+    );
+}
+
+/// What must not be in a page's source: an element or an attribute made from the
+/// data (the source escapes quotes too, so a quoted attribute cannot appear in text).
 fn assert_inert(dom: &str, what: &str) {
     for bad in [
         "<pwn-el",
@@ -152,7 +172,7 @@ fn patient_page_shows_hostile_text_as_text() {
                 String::from_utf8_lossy(&out.stderr)
             );
             let body = &dom[dom.find("<body>").unwrap()..];
-            assert_inert(body, &format!("DOM, case {i}"));
+            assert_inert_dom(body, &format!("DOM, case {i}"));
         }
     }
 }
@@ -571,7 +591,7 @@ fn a_script_in_a_page_does_not_run_under_its_policy() {
     };
     let d = dom(&page);
     assert!(d.contains("<body"), "Chromium gave a DOM");
-    assert!(!d.contains("data-ran"), "the script ran");
+    assert!(!d.contains("data-ran=\"yes\""), "the script ran");
     // The same script without the policy runs: the check can fail.
     let open = std::fs::read_to_string(&page).unwrap().replacen(
         "Content-Security-Policy",

@@ -6,7 +6,7 @@
 //! (symlinks followed) and refuses an output that is the same file as an input or as
 //! another output — the same file by device and inode, so hardlinks count, and by the
 //! resolved path for files that do not exist yet. The outputs are then written with
-//! [`AtomicFile`] (or [`write`]): a temporary file beside the target, renamed into
+//! [`AtomicFile`] (or [`write()`]): a temporary file beside the target, renamed into
 //! place when complete, so a failing run leaves the old file as it was and no half
 //! file behind.
 //!

@@ -51,7 +51,7 @@ pub enum ComparisonTest {
     Wilcoxon,
     /// A linear mixed model with a random intercept per patient (and per leg within
     /// patient when a leg is measured repeatedly), REML, Satterthwaite df
-    /// ([`lmm::fit`](super::lmm::fit)); in unpaired and paired designs alike.
+    /// ([`lmm::fit`]); in unpaired and paired designs alike.
     Lmm,
 }
 
@@ -109,7 +109,7 @@ impl ComparisonTest {
     }
 
     /// True for the mixed model, which needs each observation's patient and leg
-    /// ([`lmm::fit`](super::lmm::fit)), and fits unpaired and paired designs alike.
+    /// ([`lmm::fit`]), and fits unpaired and paired designs alike.
     pub fn is_mixed(self) -> bool {
         self == ComparisonTest::Lmm
     }

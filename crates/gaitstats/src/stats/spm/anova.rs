@@ -430,7 +430,7 @@ impl SpmF {
         )
     }
 
-    /// Permutation inference at `alpha` ([`super::anova_perm`]): every permutation
+    /// Permutation inference at `alpha` (`anova_perm.rs`): every permutation
     /// when there are at most [`super::EXHAUSTIVE_LIMIT`], else `plan`'s seeded
     /// Monte-Carlo.
     pub fn permutation(

@@ -298,7 +298,8 @@ fn load(r: Request, cancel: &Arc<AtomicBool>) -> Result<Loaded, Fail> {
 /// Runs `work` on a thread of its own with the GIL released, and looks for Ctrl-C
 /// every 50 ms meanwhile: on Ctrl-C it sets the flag `work` is given (the readers and
 /// the summary's model sweep stop at their next check) and raises
-/// `KeyboardInterrupt` at once, leaving what has not stopped to finish unseen.
+/// `KeyboardInterrupt` once the work has ended (at most 2 s later; the loops poll the
+/// stop request within milliseconds), so the next call starts with no request standing.
 pub(crate) fn cancellable<T: Send + 'static>(
     py: Python<'_>,
     work: impl FnOnce(&Arc<AtomicBool>) -> Result<T, Fail> + Send + 'static,
@@ -328,6 +329,14 @@ pub(crate) fn cancellable<T: Send + 'static>(
                 if let Err(e) = py.check_signals() {
                     cancel.store(true, Ordering::Relaxed);
                     gait_core::cancel::request();
+                    // The loops poll the request within milliseconds: wait (at most
+                    // 2 s) for the work to end, so that its watch ends and the
+                    // request is cleared before the next call starts.
+                    let _ = py.detach(|| {
+                        rx.lock()
+                            .map_err(|_| mpsc::RecvTimeoutError::Disconnected)?
+                            .recv_timeout(Duration::from_secs(2))
+                    });
                     return Err(e);
                 }
             }

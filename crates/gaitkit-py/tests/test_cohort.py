@@ -87,8 +87,9 @@ def test_long_calls_release_the_gil():
     t.start()
     time.sleep(0.05)
     start = time.perf_counter()
-    # a call of several seconds on any machine: 400,000 permutations of the curves' SPM
-    c.curves(method="spm-perm", permutations=400_000)
+    # a call of about a second: 100,000 permutations of the curves' SPM (the most a
+    # study may ask, docs/safety.md)
+    c.curves(method="spm-perm", permutations=100_000)
     end = time.perf_counter()
     stop.set()
     t.join()
@@ -102,24 +103,25 @@ def test_long_calls_release_the_gil():
 
 def test_ctrl_c_stops_a_long_call():
     c = pygaitkit.Cohort(LEGS, KINEMATICS)
-    # a call of several seconds on any machine: 400,000 permutations of the curves' SPM
+    # a call of about a second: 100,000 permutations of the curves' SPM (the most a
+    # study may ask, docs/safety.md)
     full = time.perf_counter()
-    c.curves(method="spm-perm", permutations=400_000)
+    c.curves(method="spm-perm", permutations=100_000)
     full = time.perf_counter() - full
     # Python's own Ctrl-C handler, whatever the process was started with (a shell
     # starts a background job with SIGINT ignored, and then Python installs none).
     previous = signal.signal(signal.SIGINT, signal.default_int_handler)
     try:
         start = time.perf_counter()
-        timer = threading.Timer(0.2, _thread.interrupt_main)
+        timer = threading.Timer(0.1, _thread.interrupt_main)
         timer.start()
         with pytest.raises(KeyboardInterrupt):
-            c.curves(method="spm-perm", permutations=400_000)
+            c.curves(method="spm-perm", permutations=100_000)
         elapsed = time.perf_counter() - start
         timer.join()
     finally:
         signal.signal(signal.SIGINT, previous)
     # stopped within the 50 ms the call looks for Ctrl-C, not at the end of the sweep
-    assert elapsed < 0.2 + 0.5 < full, (elapsed, full)
+    assert elapsed < 0.1 + 0.5 < full, (elapsed, full)
     # and the cohort is still whole
     assert c.summary().to_dict() == cli_json("summary", *SAMPLE)

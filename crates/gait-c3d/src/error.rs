@@ -72,7 +72,10 @@ pub enum C3dError {
         name: String,
     },
     /// A parameter has an unexpected type or value.
-    #[error("{path}: parameter {group}:{name} = {value}: {reason}")]
+    #[error(
+        "{path}: parameter {group}:{name} = {}: {reason}",
+        gait_core::echo::clip(value)
+    )]
     BadParameter {
         /// The file (or table) it is about.
         path: PathBuf,
@@ -110,7 +113,11 @@ pub enum C3dError {
         models: Vec<String>,
     },
     /// A named analog channel is not in `ANALOG:LABELS`.
-    #[error("{path}: no analog channel {channel} (channels: {available})")]
+    #[error(
+        "{path}: no analog channel {} (channels: {})",
+        gait_core::echo::clip(channel),
+        gait_core::echo::clip(available)
+    )]
     MissingChannel {
         /// The file (or table) it is about.
         path: PathBuf,
@@ -143,6 +150,20 @@ pub enum C3dError {
         /// The file (or table) it is about.
         path: PathBuf,
     },
+    /// A patient id or trial name (from `--patient`, the file's `SUBJECTS:NAMES`, or the
+    /// file's name) holds a control character (a line break, a tab…), which no table
+    /// cell may hold.
+    #[error("{path}: {what} {value:?} (from {source_of}) holds a control character (a line break, a tab…), which a table cell cannot hold; give the patient id with --patient ID, or rename the file")]
+    BadKey {
+        /// The file it is about.
+        path: PathBuf,
+        /// `patient id` or `trial name`.
+        what: &'static str,
+        /// Where the text came from (`SUBJECTS:NAMES`, `the file name`, `--patient`).
+        source_of: &'static str,
+        /// The text as found.
+        value: String,
+    },
     /// The visit date is not an ISO calendar date.
     #[error("{path}: visit date {value:?} is not a date YYYY-MM-DD")]
     BadVisitDate {
@@ -161,7 +182,7 @@ pub enum C3dError {
         source: csv::Error,
     },
     /// A CSV table (the legs table, an EMG fragment) that cannot be used: where and why.
-    #[error("{path}: row {row}{}: {reason}", column.as_ref().map(|c| format!(", column {c}")).unwrap_or_default())]
+    #[error("{path}: row {row}{}: {reason}", column.as_ref().map(|c| format!(", column {}", gait_core::echo::clip(c))).unwrap_or_default())]
     Table {
         /// The file (or table) it is about.
         path: PathBuf,
@@ -202,6 +223,7 @@ impl C3dError {
             | C3dError::Filter { path, .. }
             | C3dError::NoVisitDate { path }
             | C3dError::BadVisitDate { path, .. }
+            | C3dError::BadKey { path, .. }
             | C3dError::Write { path, .. }
             | C3dError::Table { path, .. }
             | C3dError::Csv { path, .. } => path,

@@ -150,6 +150,24 @@ pub fn is_iso_date(s: &str) -> bool {
     (1..=days).contains(&d)
 }
 
+/// A patient id or trial name must not hold a control character: a line break would
+/// end the table's row inside a quoted cell, which the table readers refuse.
+fn check_key(path: &Path, what: &'static str, source: Source, value: &str) -> Result<(), C3dError> {
+    if !value.chars().any(char::is_control) {
+        return Ok(());
+    }
+    Err(C3dError::BadKey {
+        path: path.to_owned(),
+        what,
+        source_of: match source {
+            Source::Option => "--patient",
+            Source::File => "the file's SUBJECTS:NAMES",
+            Source::FileName => "the file name",
+        },
+        value: gait_core::echo::clip(value).into_owned(),
+    })
+}
+
 /// Imports one file.
 pub fn import_file(path: &Path, options: &ImportOptions) -> Result<FileImport, C3dError> {
     let capture = Capture::open(path)?;
@@ -190,6 +208,15 @@ pub fn import_capture(capture: &Capture, options: &ImportOptions) -> Result<File
             }
         }
     };
+    check_key(path, "patient id", patient_source, &patient_id)?;
+    if let Some(stem) = path.file_stem() {
+        check_key(
+            path,
+            "trial name",
+            Source::FileName,
+            &stem.to_string_lossy(),
+        )?;
+    }
     let visit_date = match (&options.visit_date, capture.capture_date()) {
         (Some(d), _) => d.clone(),
         (None, Some(d)) => d,

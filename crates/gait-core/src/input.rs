@@ -69,6 +69,20 @@ pub fn read_bounded(path: &Path) -> io::Result<Vec<u8>> {
     read_limited(file, path, limit())
 }
 
+/// [`read_bounded`] for a text file: its bytes as UTF-8 text, [`io::ErrorKind::InvalidData`]
+/// when they are not.
+pub fn read_text_bounded(path: &Path) -> io::Result<String> {
+    String::from_utf8(read_bounded(path)?).map_err(|e| {
+        io::Error::new(
+            io::ErrorKind::InvalidData,
+            format!(
+                "not UTF-8 text (an invalid byte at byte {})",
+                e.utf8_error().valid_up_to()
+            ),
+        )
+    })
+}
+
 /// Reads `reader` (named `path`) up to `limit` bytes; more is an error naming the limit.
 pub fn read_limited(reader: impl Read, path: &Path, limit: u64) -> io::Result<Vec<u8>> {
     let mut buf = Vec::new();

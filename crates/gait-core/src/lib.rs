@@ -15,6 +15,7 @@
 //! ```
 
 pub mod cancel;
+pub mod echo;
 pub mod input;
 pub mod legs;
 pub mod output;

@@ -22,6 +22,26 @@ use crate::error::{Result, StudyError};
 /// stays below 5,000. 10,000 statistics are about 10 MB of JSON.
 pub const MAX_STATISTICS: usize = 10_000;
 
+/// The most characters of a name a study file gives (the study, a group, a window, a
+/// condition): 100. Names are repeated in every title, table and message.
+pub const MAX_NAME_CHARS: usize = 100;
+
+/// The most characters of a study's one-line `description`: 1,000.
+pub const MAX_DESCRIPTION_CHARS: usize = 1_000;
+
+/// An error naming `what` when `text` is longer than `max` characters (the text shown
+/// by its first 40).
+pub(crate) fn check_length(what: &str, text: &str, max: usize) -> Result<()> {
+    let n = text.chars().count();
+    if n <= max {
+        return Ok(());
+    }
+    Err(StudyError::study(format!(
+        "{what} `{}…` has {n} characters; at most {max}",
+        text.chars().take(40).collect::<String>()
+    )))
+}
+
 /// Counts a study's statistics as they are expanded and remembers each one, so that
 /// a repeat is named with the entry that asked for it first.
 #[derive(Debug, Default)]

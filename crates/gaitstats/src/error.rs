@@ -91,12 +91,14 @@ fn fmt_row(row: Option<usize>) -> String {
 
 fn fmt_column(column: Option<&str>) -> String {
     column
-        .map(|c| format!(", column `{c}`"))
+        .map(|c| format!(", column `{}`", gait_core::echo::clip(c)))
         .unwrap_or_default()
 }
 
 fn fmt_value(value: Option<&str>) -> String {
-    value.map(|v| format!(", value {v:?}")).unwrap_or_default()
+    value
+        .map(|v| format!(", value {:?}", gait_core::echo::clip(v)))
+        .unwrap_or_default()
 }
 
 /// `Result` with [`Error`].

@@ -236,12 +236,12 @@ impl NormativeTable {
 
     /// Parses a table's text; `path` names it in errors, `name` on figures and tables.
     pub fn parse(text: &str, path: &Path, name: &str) -> Result<NormativeTable> {
-        let mut rdr = csv_lines(text);
-        let header: Vec<&str> = match rdr.next() {
+        let mut rdr = csv_rows(text, path)?.into_iter();
+        let header: Vec<String> = match rdr.next() {
             Some((_, h)) => h,
             None => return Err(Error::file(path, "the normative table is empty")),
         };
-        let find = |names: &[&str]| header.iter().position(|h| names.contains(h));
+        let find = |names: &[&str]| header.iter().position(|h| names.contains(&h.as_str()));
         let col = |names: &[&str]| {
             find(names).ok_or_else(|| Error::Input {
                 path: path.to_path_buf(),
@@ -250,7 +250,7 @@ impl NormativeTable {
                 value: None,
                 reason: format!(
                     "required column is missing (the header has: {})",
-                    header.join(", ")
+                    gait_core::echo::clip(&header.join(", "))
                 ),
             })
         };
@@ -260,7 +260,7 @@ impl NormativeTable {
         let i_mean = col(&["mean", "mean_deg_or_unit"])?;
         let i_sd = col(&["sd"])?;
         let i_unit = find(&["unit"]);
-        let mean_name = header[i_mean];
+        let mean_name = header[i_mean].as_str();
 
         // (speed, variable) → (pct, mean, sd, row)
         type Raw = Vec<(f64, f64, f64, usize)>;
@@ -273,7 +273,7 @@ impl NormativeTable {
             let get = |i: usize, column: &str| -> Result<&str> {
                 fields
                     .get(i)
-                    .copied()
+                    .map(String::as_str)
                     .ok_or_else(|| Error::cell(path, row, column, "", "the row has too few fields"))
             };
             let number = |i: usize, column: &str| -> Result<f64> {
@@ -562,12 +562,26 @@ fn unit_of_moment(unit: &str) -> Option<MomentUnit> {
     }
 }
 
-/// The rows of a simple CSV (no quoted fields: normative tables hold names and
-/// numbers), each with its spreadsheet row number (header = 1), fields trimmed.
-fn csv_lines(text: &str) -> impl Iterator<Item = (usize, Vec<&str>)> {
-    text.lines()
-        .enumerate()
-        .map(|(i, l)| (i + 1, l.split(',').map(str::trim).collect()))
+/// The rows of a CSV table, each with its spreadsheet row number (header = 1), fields
+/// split by the table readers' splitter (quotes honoured, `""` one quote) and trimmed.
+fn csv_rows(text: &str, path: &Path) -> Result<Vec<(usize, Vec<String>)>> {
+    let mut fields = Vec::new();
+    let mut header: Vec<String> = Vec::new();
+    let mut rows = Vec::new();
+    for (i, line) in text.lines().enumerate() {
+        let row = i + 1;
+        crate::ingest::text::split(line.as_bytes(), &mut fields)
+            .map_err(|e| crate::ingest::split_error(path, row, &header, e))?;
+        let cells: Vec<String> = fields
+            .iter()
+            .map(|f| String::from_utf8_lossy(f).trim().to_owned())
+            .collect();
+        if row == 1 {
+            header = cells.clone();
+        }
+        rows.push((row, cells));
+    }
+    Ok(rows)
 }
 
 #[cfg(test)]
@@ -579,6 +593,40 @@ mod tests {
             .unwrap()
             .at_speed("Free")
             .unwrap()
+    }
+
+    /// Quoted fields are read as the table readers read them: a speed `"Free, ""self"""`
+    /// is the speed `Free, "self"`, with the same curves as the shipped `Free`.
+    #[test]
+    fn quoted_fields_are_honoured() {
+        let text = SCHWARTZ_2008_CSV
+            .lines()
+            .enumerate()
+            .map(|(i, l)| match l.strip_prefix("Free,") {
+                Some(rest) if i > 0 => format!("\"Free, \"\"self\"\"\",{rest}"),
+                _ => l.to_owned(),
+            })
+            .collect::<Vec<_>>()
+            .join("\n");
+        let read = NormativeTable::parse(&text, Path::new("q.csv"), "q").unwrap();
+        let (a, b) = (free(), read.at_speed("Free, \"self\"").unwrap());
+        let names: Vec<&str> = a.variables().collect();
+        assert!(!names.is_empty());
+        assert_eq!(names, b.variables().collect::<Vec<_>>());
+        for v in names {
+            assert_eq!(a.curve(v), b.curve(v), "{v}");
+        }
+        let bad = NormativeTable::parse(
+            "speed,variable,cycle_pct,mean,sd\n\"Free,knee_flexion,0,1,1\n",
+            Path::new("q.csv"),
+            "q",
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            bad.contains("q.csv, row 2, column `speed`") && bad.contains("not closed"),
+            "{bad}"
+        );
     }
 
     /// What the writer writes, the reader reads back to the bit (moments kept in

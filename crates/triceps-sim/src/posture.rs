@@ -167,10 +167,11 @@ impl PostureLibrary {
 
     /// Read a posture file.
     pub fn from_file(path: &Path) -> Result<Self, PostureError> {
-        let text = std::fs::read_to_string(path).map_err(|source| PostureError::Io {
-            path: path.to_owned(),
-            source,
-        })?;
+        let text =
+            gait_core::input::read_text_bounded(path).map_err(|source| PostureError::Io {
+                path: path.to_owned(),
+                source,
+            })?;
         Self::parse(&text, path)
     }
 
@@ -182,7 +183,7 @@ impl PostureLibrary {
                 path: path.to_owned(),
                 line,
                 column,
-                reason: e.message().to_owned(),
+                reason: gait_core::echo::clip_lines(e.message()),
             }
         })?;
         let value_err = |set: &str, posture: &str, field: &str, value: String, reason: &str| {

@@ -168,9 +168,11 @@ fn slices_merge_with_their_samples_and_v1_slices_only_among_themselves() {
     let old: Vec<PathBuf> = files
         .iter()
         .map(|f| {
-            let text = std::fs::read_to_string(f)
-                .unwrap()
-                .replace(sens::shard::SLICE_KIND, sens::shard::SLICE_KIND_V1);
+            // An older slice has no digest: the current file without its first key.
+            let text = std::fs::read_to_string(f).unwrap();
+            let (_, body) = text.split_once("\",").unwrap();
+            let text =
+                format!("{{{body}").replace(sens::shard::SLICE_KIND, sens::shard::SLICE_KIND_V1);
             let path = f.with_extension("v1.json");
             std::fs::write(&path, text).unwrap();
             path
@@ -184,5 +186,34 @@ fn slices_merge_with_their_samples_and_v1_slices_only_among_themselves() {
             assert!(e.to_string().contains("run the older shards again"), "{e}")
         }
         other => panic!("expected MixedSliceKinds, got {other:?}"),
+    }
+
+    // A slice edited by hand is refused, naming the file: a changed value, an extra
+    // key, the digest removed. (The digest is XXH64 of the file's text without it.)
+    let text = std::fs::read_to_string(&files[0]).unwrap();
+    assert!(text.starts_with("{\"digest\":\"xxh64:"), "{text:.80}");
+    let key = "\"sample\":";
+    let at = text.find(key).unwrap() + key.len();
+    let changed = format!("{}{}", &text[..at], text[at..].replacen('0', "7", 1));
+    let extra = text.replacen("\"shard\":", "\"note\":1,\"shard\":", 1);
+    let (_, body) = text.split_once("\",").unwrap();
+    let undigested = format!("{{{body}");
+    for (name, edited, expect) in [
+        ("changed", changed, "does not match its digest"),
+        ("extra", extra, "does not match its digest"),
+        ("undigested", undigested, "has no digest"),
+    ] {
+        let path = temp(&format!("edited-{name}.json"));
+        std::fs::write(&path, edited).unwrap();
+        match sens::merge_files(&[path.clone(), files[1].clone()]) {
+            Err(e @ SensitivityError::SliceDigest { .. }) => {
+                let m = e.to_string();
+                assert!(
+                    m.contains(expect) && m.contains(&path.display().to_string()),
+                    "{m}"
+                );
+            }
+            other => panic!("{name}: expected SliceDigest, got {other:?}"),
+        }
     }
 }

@@ -146,6 +146,15 @@ pub enum BatchError {
         /// The file, the first time.
         first: PathBuf,
     },
+    /// A file or folder name that is not UTF-8 text (a Latin-1 name from an old Windows
+    /// share): the tables name trials after their files, and a table is UTF-8 text.
+    #[error("folder {}: the name {:?} is not valid UTF-8 text (shown with its invalid bytes replaced by U+FFFD); rename it: trials are named after their files and the tables are UTF-8", folder.display(), name.to_string_lossy())]
+    NotUtf8 {
+        /// The folder holding the name (`.` for a name given alone).
+        folder: PathBuf,
+        /// The name, as the file system gives it.
+        name: std::ffi::OsString,
+    },
     /// A file that could not be imported, with [`Unreadable::Stop`](super::Unreadable::Stop).
     #[error(transparent)]
     Read(Box<C3dError>),

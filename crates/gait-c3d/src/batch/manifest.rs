@@ -48,7 +48,7 @@ pub fn manifest_jobs(manifest: &Path, base: &ImportOptions) -> Result<Vec<Job>, 
             None,
             format!(
                 "no `file` column (the header is {:?}; expected file, and optionally patient_id, visit_date, condition)",
-                header.iter().collect::<Vec<_>>()
+                gait_core::echo::clip(&format!("{:?}", header.iter().collect::<Vec<_>>()))
             ),
         ));
     };

@@ -208,6 +208,30 @@ fn walk_entries(
     Ok(())
 }
 
+/// [`BatchError::NotUtf8`] for the first part of `path` that is not UTF-8, naming the
+/// folder that holds it.
+fn not_utf8(path: &Path) -> Result<(), BatchError> {
+    if path.to_str().is_some() {
+        return Ok(());
+    }
+    let mut folder = PathBuf::new();
+    for part in path.components() {
+        let name = part.as_os_str();
+        if name.to_str().is_none() {
+            return Err(BatchError::NotUtf8 {
+                folder: if folder.as_os_str().is_empty() {
+                    PathBuf::from(".")
+                } else {
+                    folder
+                },
+                name: name.to_owned(),
+            });
+        }
+        folder.push(name);
+    }
+    Ok(())
+}
+
 /// What makes two paths the same file: the canonical path (symlinks, `..`), else the
 /// path as given when it cannot be resolved.
 fn identity(p: &Path) -> PathBuf {
@@ -252,6 +276,9 @@ impl BatchImport {
             return Err(BatchError::NoFiles {
                 inputs: self.inputs.clone(),
             });
+        }
+        for j in &jobs {
+            not_utf8(&j.path)?;
         }
         let mut given: HashMap<PathBuf, &Path> = HashMap::new();
         for j in &jobs {

@@ -140,7 +140,7 @@ pub fn read(path: &Path, bytes: &[u8]) -> Result<C3dFile, C3dError> {
 /// Reads a whole C3D file from disk; an I/O error is [`C3dError::Io`] naming `path`.
 pub fn read_path(path: impl AsRef<Path>) -> Result<C3dFile, C3dError> {
     let path = path.as_ref();
-    let bytes = std::fs::read(path).map_err(|source| C3dError::Io {
+    let bytes = gait_core::input::read_bounded(path).map_err(|source| C3dError::Io {
         path: path.to_owned(),
         source,
     })?;

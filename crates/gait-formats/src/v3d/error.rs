@@ -21,7 +21,7 @@ pub enum V3dError {
     #[error("{}{}{}{}: {reason}", path.display(),
         row.map(|r| format!(", row {r}")).unwrap_or_default(),
         column.map(|c| format!(", column {c}")).unwrap_or_default(),
-        value.as_ref().map(|v| format!(" (`{v}`)")).unwrap_or_default())]
+        value.as_ref().map(|v| format!(" (`{}`)", gait_core::echo::clip(v))).unwrap_or_default())]
     Format {
         /// The file.
         path: PathBuf,

@@ -57,7 +57,7 @@ pub const HEADER_ROWS: usize = 5;
 impl ExportFile {
     /// Reads and parses one file.
     pub fn read(path: &Path) -> Result<ExportFile, V3dError> {
-        let bytes = std::fs::read(path).map_err(|source| V3dError::Io {
+        let bytes = gait_core::input::read_bounded(path).map_err(|source| V3dError::Io {
             path: path.to_path_buf(),
             source,
         })?;

@@ -183,7 +183,7 @@ impl Mapping {
     /// `L`/`R` (empty: from the variable's side word), `column` a kinematics column
     /// (`hip_flexion`, …; empty: leave the signal out), `sign` `1` or `-1` (empty: 1).
     pub fn read(path: &Path) -> Result<Mapping, V3dError> {
-        let text = std::fs::read_to_string(path).map_err(|source| V3dError::Io {
+        let text = gait_core::input::read_text_bounded(path).map_err(|source| V3dError::Io {
             path: path.to_path_buf(),
             source,
         })?;

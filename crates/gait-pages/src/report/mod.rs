@@ -223,6 +223,9 @@ impl ReportPage<'_> {
             a.settings.spearman_p,
             a.settings.adjust,
         );
+        if let Some(d) = &r.study.description {
+            let _ = writeln!(s, "<p class=\"description\">{}</p>", escape(d));
+        }
         if r.data.synthetic_sample {
             s.push_str(
                 "<p class=\"note\">These inputs are the shipped sample: SYNTHETIC — NOT PATIENT DATA \

@@ -9,6 +9,20 @@ fn at_window(w: &Option<String>) -> String {
 }
 
 pub(super) fn build(file: StudyFile, path: Option<&Path>) -> Result<Study> {
+    use crate::limits::{check_length, MAX_DESCRIPTION_CHARS, MAX_NAME_CHARS};
+    check_length("the study's name", &file.name, MAX_NAME_CHARS)?;
+    if let Some(d) = &file.description {
+        check_length("the description", d, MAX_DESCRIPTION_CHARS)?;
+    }
+    for g in &file.groups {
+        check_length("the group name", &g.name, MAX_NAME_CHARS)?;
+    }
+    for w in &file.windows {
+        check_length("the window name", &w.name, MAX_NAME_CHARS)?;
+    }
+    for c in &file.conditions {
+        check_length("the condition name", c, MAX_NAME_CHARS)?;
+    }
     let base = path.and_then(Path::parent).unwrap_or(Path::new(""));
     let data = file.data.map(|d| StudyData {
         legs: base.join(&d.legs),

@@ -267,7 +267,7 @@ impl Study {
 
     /// Reads and validates a study file.
     pub fn from_toml(path: &Path) -> Result<Study> {
-        let text = std::fs::read_to_string(path).map_err(|source| StudyError::Io {
+        let text = gait_core::input::read_text_bounded(path).map_err(|source| StudyError::Io {
             path: path.to_path_buf(),
             source,
         })?;
@@ -283,8 +283,8 @@ impl Study {
     /// Parses a study from TOML text; `path` (the file it came from) resolves the
     /// `[data]` paths.
     pub fn from_toml_str(text: &str, path: Option<&Path>) -> Result<Study> {
-        let file: StudyFile =
-            toml::from_str(text).map_err(|e| StudyError::study(e.to_string().trim().to_owned()))?;
+        let file: StudyFile = toml::from_str(text)
+            .map_err(|e| StudyError::study(gait_core::echo::clip_lines(e.to_string().trim())))?;
         build(file, path)
     }
 

@@ -7,7 +7,6 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use anyhow::Context;
 use clap::Args;
 use gait_c3d::info::{write_analogs_csv, write_points_csv};
 use gait_c3d::reader;
@@ -31,9 +30,7 @@ pub fn run(args: &C3dExportArgs) -> anyhow::Result<ExitCode> {
         .output("--points", &args.points)
         .maybe_output("--analogs", args.analogs.as_ref())
         .check()?;
-    let bytes =
-        std::fs::read(&args.file).with_context(|| format!("reading {}", args.file.display()))?;
-    let file = reader::read(&args.file, &bytes)?;
+    let file = reader::read_path(&args.file)?;
     let mut points = gait_core::output::AtomicFile::create(&args.points)?;
     write_points_csv(&file, &mut points, &args.points)?;
     points.commit()?;

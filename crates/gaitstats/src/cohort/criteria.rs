@@ -220,13 +220,13 @@ impl Criteria {
     /// (default brunner2008), then sections that override it — a section may list only
     /// what changes (`[botox] enabled = false`).
     pub fn from_toml(path: &Path) -> Result<Criteria> {
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+        let text = gait_core::input::read_text_bounded(path).map_err(|source| Error::Io {
             path: path.to_path_buf(),
             source,
         })?;
         let table: toml::Table = toml::from_str(&text).map_err(|e| Error::Criteria {
             path: Some(path.to_path_buf()),
-            reason: e.to_string(),
+            reason: gait_core::echo::clip_lines(&e.to_string()),
         })?;
         Criteria::from_table(table).map_err(|e| match e {
             Error::Criteria { reason, .. } => Error::Criteria {
@@ -275,7 +275,7 @@ impl Criteria {
         }
         let criteria: Criteria = base
             .try_into()
-            .map_err(|e: toml::de::Error| bad(e.to_string()))?;
+            .map_err(|e: toml::de::Error| bad(gait_core::echo::clip_lines(&e.to_string())))?;
         criteria.validated()
     }
 

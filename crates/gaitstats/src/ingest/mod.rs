@@ -79,7 +79,7 @@ pub(crate) fn require_column(path: &Path, header: &[String], column: &str) -> Re
             value: None,
             reason: format!(
                 "required column is missing (the header has: {})",
-                header.join(", ")
+                gait_core::echo::clip(&header.join(", "))
             ),
         })
     }

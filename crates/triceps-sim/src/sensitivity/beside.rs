@@ -33,10 +33,11 @@ struct Keys {
 impl Report {
     /// Reads a report written by `gaitkit sensitivity --format json`.
     pub fn read(path: &Path) -> Result<Self, SensitivityError> {
-        let text = std::fs::read_to_string(path).map_err(|source| SensitivityError::Read {
-            path: path.to_owned(),
-            source,
-        })?;
+        let text =
+            gait_core::input::read_text_bounded(path).map_err(|source| SensitivityError::Read {
+                path: path.to_owned(),
+                source,
+            })?;
         let keys: Keys =
             serde_json::from_str(&text).map_err(|source| SensitivityError::NotJson {
                 path: path.to_owned(),

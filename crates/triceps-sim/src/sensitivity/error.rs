@@ -7,7 +7,7 @@ use crate::error::{PostureError, SimError};
 use crate::simulate::SimulateError;
 
 use super::ranges::RangesError;
-use super::shard::{SLICE_KIND, SLICE_KIND_V1};
+use super::shard::{SLICE_KIND, SLICE_KIND_V1, SLICE_KIND_V2};
 
 /// Why a study could not be set up, run, merged or read back. The messages name the
 /// command-line flags the inputs come from (`--ranges`, `--shard`, ...).
@@ -98,16 +98,25 @@ pub enum SensitivityError {
         source: serde_json::Error,
     },
     /// A slice file of another kind or version.
-    #[error("{}: kind `{kind}`, expected `{SLICE_KIND}` (or the older `{SLICE_KIND_V1}`)", path.display())]
+    #[error("{}: kind `{kind}`, expected `{SLICE_KIND}` (or the older `{SLICE_KIND_V2}` or `{SLICE_KIND_V1}`)", path.display(), kind = gait_core::echo::clip(kind))]
     SliceKind {
         /// The file.
         path: PathBuf,
         /// Its kind.
         kind: String,
     },
-    /// Slices written by different versions (one before the swing leg's lift,
-    /// one after): their samples were not run alike.
-    #[error("{} is a `{first_kind}` slice and {} a `{other_kind}` one: slices written before the swing leg's lift (v1, where a start posture with the swing foot below the floor failed) merge only with each other; run the older shards again", first.display(), other.display())]
+    /// A slice file whose digest does not match its content, or a current slice
+    /// without one.
+    #[error("{}: refused: {reason}; run its shard again", path.display())]
+    SliceDigest {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong.
+        reason: &'static str,
+    },
+    /// Slices written by different versions: v1 before the swing leg's lift (their
+    /// samples were not run alike), v2 before the digest.
+    #[error("{} is a `{first_kind}` slice and {} a `{other_kind}` one: slices merge only with slices of their own version (v1 slices were written before the swing leg's lift, where a start posture with the swing foot below the floor failed; v2 before slices carried a digest); run the older shards again", first.display(), other.display())]
     MixedSliceKinds {
         /// The first file.
         first: PathBuf,

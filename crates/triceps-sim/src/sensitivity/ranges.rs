@@ -264,7 +264,7 @@ impl Ranges {
         library: &PostureLibrary,
         set: &str,
     ) -> Result<Self, RangesError> {
-        let text = std::fs::read_to_string(path).map_err(|source| RangesError::Io {
+        let text = gait_core::input::read_text_bounded(path).map_err(|source| RangesError::Io {
             path: path.to_owned(),
             source,
         })?;
@@ -286,7 +286,7 @@ impl Ranges {
                 path: path.to_owned(),
                 line,
                 column,
-                reason: e.message().to_owned(),
+                reason: gait_core::echo::clip_lines(e.message()),
             }
         })?;
         let defaults = Parameters::default();

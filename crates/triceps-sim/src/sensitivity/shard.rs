@@ -20,10 +20,15 @@ use super::ranges::{Ranges, BUILTIN_RANGES};
 use super::samples::SampleTable;
 use super::{summarize, DefaultRuns, Design, Report, SampleResult, SensitivityError, Study};
 
-/// The kind (format and version) a slice file declares. Version 2: a start posture
-/// whose swing foot would be below the floor is lifted ([`crate::model::Model::start`])
-/// and the lift kept per run.
-pub const SLICE_KIND: &str = "gaitkit sensitivity slice v2";
+/// The kind (format and version) a slice file declares. Version 3: the file opens
+/// with the digest of its content ([`Slice::to_json`]), which the merge checks.
+/// Version 2: a start posture whose swing foot would be below the floor is lifted
+/// ([`crate::model::Model::start`]) and the lift kept per run.
+pub const SLICE_KIND: &str = "gaitkit sensitivity slice v3";
+
+/// The kind of slice files written before slices carried a digest; read and merged
+/// with each other only, unchecked.
+pub const SLICE_KIND_V2: &str = "gaitkit sensitivity slice v2";
 
 /// The kind of slice files written before the swing leg's lift (such a start
 /// failed); they are read, and merge with each other only.
@@ -140,7 +145,7 @@ fn read_text(
     match path {
         Some(p) => Ok((
             p.display().to_string(),
-            std::fs::read_to_string(p).map_err(|e| error(p.clone(), e))?,
+            gait_core::input::read_text_bounded(p).map_err(|e| error(p.clone(), e))?,
         )),
         None => Ok((builtin.0.to_owned(), builtin.1.to_owned())),
     }
@@ -219,8 +224,18 @@ impl StudyInputs {
     }
 }
 
+/// How a slice file's digest begins: the hash's name (XXH64 of the file's text without
+/// its digest; it detects a changed file, it is not a signature).
+const DIGEST_PREFIX: &str = "{\"digest\":\"xxh64:";
+
+/// The digest of a slice's text (the file without its digest), as 16 hex digits.
+fn digest_of(body: &str) -> String {
+    format!("{:016x}", twox_hash::XxHash64::oneshot(0, body.as_bytes()))
+}
+
 /// A slice file: one slice's samples with everything the merge needs.
 #[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Slice {
     /// [`SLICE_KIND`].
     pub kind: String,
@@ -243,29 +258,63 @@ pub struct Slice {
 }
 
 impl Slice {
-    /// The slice file's text: one line of JSON.
+    /// The slice file's text: one line of JSON whose first key, `digest`, is
+    /// `xxh64:` and the XXH64 of the same line without that key (the slice's own
+    /// JSON, `{"kind":…}`), so that [`read`](Self::read) refuses a changed file.
     pub fn to_json(&self) -> Result<String, serde_json::Error> {
-        Ok(serde_json::to_string(self)? + "\n")
+        let body = serde_json::to_string(self)?;
+        Ok(format!(
+            "{DIGEST_PREFIX}{}\",{}\n",
+            digest_of(&body),
+            &body[1..]
+        ))
     }
 
-    /// Reads a slice file and checks its kind.
+    /// Reads a slice file, checks its kind and, for the current kind, its digest.
     pub fn read(path: &Path) -> Result<Self, SensitivityError> {
-        let text = std::fs::read_to_string(path).map_err(|source| SensitivityError::Read {
+        let read_error = |source| SensitivityError::Read {
             path: path.to_owned(),
             source,
+        };
+        let bytes = gait_core::input::read_bounded(path).map_err(read_error)?;
+        let text = String::from_utf8(bytes).map_err(|_| {
+            read_error(std::io::Error::new(
+                std::io::ErrorKind::InvalidData,
+                "the file is not UTF-8 text",
+            ))
         })?;
+        let text = text.trim_end();
+        let (digest, body) = match text.strip_prefix(DIGEST_PREFIX) {
+            Some(rest) => match rest.split_once("\",") {
+                Some((digest, after)) => (Some(digest), format!("{{{after}")),
+                None => (Some(rest), String::new()),
+            },
+            None => (None, text.to_owned()),
+        };
+        if digest.is_some_and(|d| d != digest_of(&body)) {
+            return Err(SensitivityError::SliceDigest {
+                path: path.to_owned(),
+                reason: "its content does not match its digest: the file was changed after gaitkit wrote it",
+            });
+        }
         let s: Slice =
-            serde_json::from_str(&text).map_err(|source| SensitivityError::NotSlice {
+            serde_json::from_str(&body).map_err(|source| SensitivityError::NotSlice {
                 path: path.to_owned(),
                 source,
             })?;
-        if s.kind != SLICE_KIND && s.kind != SLICE_KIND_V1 {
+        if s.kind != SLICE_KIND && s.kind != SLICE_KIND_V2 && s.kind != SLICE_KIND_V1 {
             return Err(SensitivityError::SliceKind {
                 path: path.to_owned(),
                 kind: s.kind,
             });
         }
-        Ok(s)
+        match digest {
+            None if s.kind == SLICE_KIND => Err(SensitivityError::SliceDigest {
+                path: path.to_owned(),
+                reason: "it has no digest (a slice of this version opens with one)",
+            }),
+            _ => Ok(s),
+        }
     }
 }
 

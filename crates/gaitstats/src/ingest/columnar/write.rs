@@ -390,7 +390,7 @@ pub fn convert(input: &Path, out: &Path, format: Columnar) -> Result<Converted> 
         value: None,
         reason: format!(
             "not a legs, kinematics or spatiotemporal table (no `diagnosis`, `cycle_pct` or `start_frame` column; the header has: {})",
-            header.join(", ")
+            gait_core::echo::clip(&header.join(", "))
         ),
     })?;
     match kind {

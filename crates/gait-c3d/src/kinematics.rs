@@ -411,8 +411,9 @@ impl CycleColumns for NormalisedCycle {
     }
 }
 
-/// Writes the kinematics table (header of [`HEADER`], then the [`OPTIONAL_COLUMNS`] that
-/// at least one cycle holds, one row per sample) to `out`. Numbers are written in Rust's
+/// Writes the kinematics table (header of [`HEADER`] — without an angle column some
+/// cycle lacks —, then the [`OPTIONAL_COLUMNS`] that at least one cycle holds, one row
+/// per sample) to `out`. Numbers are written in Rust's
 /// shortest round-trip form; empty kinetics and optional values stay empty.
 pub fn write_table<W: Write, C: CycleColumns>(
     out: W,
@@ -427,10 +428,22 @@ pub fn write_table<W: Write, C: CycleColumns>(
     let present: Vec<usize> = (0..OPTIONAL_COLUMNS.len())
         .filter(|&k| rows.iter().any(|(_, c)| c.optional(k).is_some()))
         .collect();
+    // An angle column is written when every cycle has it (an empty curve is none: an
+    // OpenSim motion has no foot progression angle); the reader takes a file without
+    // an optional angle column.
+    let angles: Vec<usize> = (0..ANGLE_COLUMNS.len())
+        .filter(|&a| {
+            rows.iter()
+                .all(|(_, c)| c.angles().get(a).is_some_and(|v| !v.is_empty()))
+        })
+        .collect();
     let with_condition = rows.iter().any(|(k, _)| k.condition.is_some());
-    let mut header: Vec<&str> = HEADER
+    let keys = Column::KEY_COLUMNS.len();
+    let mut header: Vec<&str> = HEADER[..keys]
         .iter()
         .copied()
+        .chain(angles.iter().map(|&a| ANGLE_COLUMNS[a]))
+        .chain(HEADER[keys + ANGLE_COLUMNS.len()..].iter().copied())
         .chain(present.iter().map(|&k| OPTIONAL_COLUMNS[k].0))
         .collect();
     if with_condition {
@@ -452,8 +465,8 @@ pub fn write_table<W: Write, C: CycleColumns>(
             rec.push(key.trial.clone());
             rec.push(p.to_string());
             rec.push(c.foot_off_pct().to_string());
-            for a in c.angles() {
-                rec.push(a[p].to_string());
+            for &a in &angles {
+                rec.push(c.angles()[a][p].to_string());
             }
             for k in [c.ankle_moment(), c.ankle_power()] {
                 rec.push(k.map(|v| v[p].to_string()).unwrap_or_default());

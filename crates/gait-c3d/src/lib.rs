@@ -59,6 +59,7 @@ pub mod cycles;
 pub mod emg;
 mod error;
 pub mod filter;
+pub mod forceplate;
 pub mod import;
 pub mod info;
 pub mod kinematics;

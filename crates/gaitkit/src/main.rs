@@ -51,12 +51,16 @@ enum Command {
     /// Import a Visual3D ASCII export into gaitkit's kinematics table (and its norm).
     #[command(name = "import-v3d")]
     ImportV3d(cmd::import_v3d::ImportV3dArgs),
+    /// Import an OpenSim inverse-kinematics result into gaitkit's kinematics table.
+    #[command(name = "import-opensim")]
+    ImportOpenSim(cmd::import_opensim::ImportOpenSimArgs),
     /// What a C3D file holds: processor, rates, frames, labels, events, every parameter.
     #[command(name = "c3d-info")]
     C3dInfo(cmd::c3d_info::C3dInfoArgs),
     /// Legs-table tools: `legs merge` sets mg_terminal_swing from an EMG fragment.
     Legs(cmd::legs::LegsArgs),
-    /// A C3D file's points (and analog channels) as wide CSV tables.
+    /// A C3D file's points (and analog channels) as wide CSV tables; its markers and
+    /// force plates as OpenSim's .trc and ground-reaction .mot.
     #[command(name = "c3d-export")]
     C3dExport(cmd::c3d_export::C3dExportArgs),
     /// Write a synthetic cohort (SYNTHETIC — NOT PATIENT DATA) in the input formats.
@@ -93,6 +97,7 @@ fn main() -> ExitCode {
         Command::Simulate(args) => cmd::simulate::run(args),
         Command::ImportC3d(args) => cmd::import_c3d::run(args),
         Command::ImportV3d(args) => cmd::import_v3d::run(args),
+        Command::ImportOpenSim(args) => cmd::import_opensim::run(args),
         Command::C3dInfo(args) => cmd::c3d_info::run(args),
         Command::C3dExport(args) => cmd::c3d_export::run(args),
         Command::Legs(args) => cmd::legs::run(args),

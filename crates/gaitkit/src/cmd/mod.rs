@@ -8,6 +8,7 @@ pub mod cohort;
 pub mod convert;
 pub mod curves;
 pub mod import_c3d;
+pub mod import_opensim;
 pub mod import_v3d;
 pub mod input;
 pub mod legs;

@@ -67,7 +67,7 @@ pub const COORDINATES: [(Column, &str, bool, f64, f64); 8] = [
 
 /// A coordinate of the motion that is no column of the kinematics table: left out,
 /// with a note.
-const LEFT_OUT: [(&str, &str); 4] = [
+const LEFT_OUT: [(&str, &str); 6] = [
     (
         "subtalar_angle",
         "the subtalar joint's oblique axis is not Plug-in Gait's ankle inversion",
@@ -77,7 +77,9 @@ const LEFT_OUT: [(&str, &str); 4] = [
         "lumbar_",
         "the lumbar joint (pelvis to torso) is not Plug-in Gait's spine angle",
     ),
-    ("pelvis_t", "a translation of the pelvis, no angle"),
+    ("pelvis_tx", "a translation of the pelvis, no angle"),
+    ("pelvis_ty", "a translation of the pelvis, no angle"),
+    ("pelvis_tz", "a translation of the pelvis, no angle"),
 ];
 
 fn suffix(side: Side) -> &'static str {

@@ -2,7 +2,8 @@
 """What OpenSim's own reader reads of the .trc and .mot files `gaitkit c3d-export`
 writes, and the force plates' loads computed independently by ezc3d.
 
-For each C3D trial with force plates in tests/data/c3d/ this script
+For each C3D trial with force plates in FILES (tests/data/c3d, tests/data/c3d-corpus)
+this script
 
 1. runs `gaitkit c3d-export FILE --trc M.trc --mot G.mot` (the release binary,
    target/release/gaitkit, or $GAITKIT);
@@ -40,10 +41,15 @@ import numpy as np
 import opensim as osim
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
-DATA = ROOT / "tests" / "data" / "c3d"
+DATA = ROOT / "tests" / "data"
 OUT = ROOT / "tests" / "reference" / "opensim_reference.json"
 GAITKIT = os.environ.get("GAITKIT", str(ROOT / "target" / "release" / "gaitkit"))
-FILES = ["PiG_Motion-FlatFoot-Full", "PiG_Motion3_FF", "PlugInC3D"]
+# Paths under tests/data: the three Plug-in Gait trials with plates, and the corpus
+# files with type-2 and type-4 plates (Gait.c3d and type-2a/4a store ORIGIN with z < 0,
+# the other direction; TYPE-4 and type-4a go through CAL_MATRIX).
+FILES = ["c3d/PiG_Motion-FlatFoot-Full.c3d", "c3d/PiG_Motion3_FF.c3d", "c3d/PlugInC3D.c3d",
+         "c3d-corpus/Gait.c3d", "c3d-corpus/type-2a.c3d", "c3d-corpus/TYPE-4.C3D",
+         "c3d-corpus/type-4a.c3d"]
 THRESHOLD_N = 20.0
 
 
@@ -186,9 +192,9 @@ def main():
     }
     with tempfile.TemporaryDirectory() as tmp:
         for stem in FILES:
-            c3d = DATA / f"{stem}.c3d"
-            trc = pathlib.Path(tmp) / f"{stem}.trc"
-            mot = pathlib.Path(tmp) / f"{stem}.mot"
+            c3d = DATA / stem
+            trc = pathlib.Path(tmp) / (c3d.stem + ".trc")
+            mot = pathlib.Path(tmp) / (c3d.stem + ".mot")
             subprocess.run([GAITKIT, "c3d-export", str(c3d), "--trc", str(trc), "--mot", str(mot)],
                            check=True, capture_output=True)
             out["files"][stem] = {"trc": trc_part(trc), "mot": mot_part(mot, c3d)}

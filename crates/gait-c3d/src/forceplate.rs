@@ -8,7 +8,8 @@
 //! corner 1 − corner 4, z = x × y (pointing down, into the plate, for a plate lying
 //! face up), y made orthogonal. `ORIGIN` is the transducer origin relative to the centre
 //! of the plate's surface, in the plate's axes (its z, the depth of the transducer under
-//! the surface, is positive with the z axis pointing down).
+//! the surface, is positive with the z axis pointing down); a file storing the opposite
+//! vector (z negative, the surface from the transducer) is read negated, as ezc3d does.
 //!
 //! With the surface at `z = −c` from the transducer (`ORIGIN = (a, b, c)`), a force `F`
 //! applied at the surface point `(x, y, −c)` with a moment `Tz` about the plate's z axis
@@ -111,17 +112,23 @@ fn unit(a: [f64; 3]) -> Option<[f64; 3]> {
     (n > 0.0 && n.is_finite()).then(|| [a[0] / n, a[1] / n, a[2] / n])
 }
 
-/// Metres per `POINT:UNITS` unit (`mm`, `cm`, `m`; absent: mm, the C3D default).
+/// Metres per `POINT:UNITS` unit (`mm`, `cm`, `m`, or spelt out: `millimeters`,
+/// `meters`, `mete`; absent: mm, the C3D default).
 pub fn length_factor(file: &C3dFile, path: &std::path::Path) -> Result<f64, C3dError> {
     let units = file
         .parameters
         .get("POINT", "UNITS")
         .and_then(|p| p.strings().and_then(|s| s.first().cloned()))
         .unwrap_or_else(|| "mm".into());
-    match units.trim().to_ascii_lowercase().as_str() {
+    // Some writers spell the unit out, or cut it to four characters (`mete`).
+    let u = units.trim().to_ascii_lowercase();
+    match u.as_str() {
         "mm" | "" => Ok(0.001),
         "cm" => Ok(0.01),
         "m" => Ok(1.0),
+        _ if u.starts_with("milli") => Ok(0.001),
+        _ if u.starts_with("centi") => Ok(0.01),
+        _ if u.starts_with("met") => Ok(1.0),
         _ => Err(C3dError::BadParameter {
             path: path.to_owned(),
             group: "POINT".into(),
@@ -225,7 +232,12 @@ pub fn force_plates(file: &C3dFile, path: &std::path::Path) -> Result<Vec<ForceP
             )
         })?;
         let centre = [0, 1, 2].map(|d| c.iter().map(|k| k[d]).sum::<f64>() / 4.0);
-        let origin = [0, 1, 2].map(|d| origins[3 * i + d] * length);
+        // Writers disagree on the vector's direction: Vicon stores the transducer from
+        // the surface (z > 0, the transducer below it), the C3D manual's AMTI example
+        // the surface from the transducer (z < 0). The transducer is below the
+        // surface either way, so a negative z is the other direction (as ezc3d reads it).
+        let flip = if origins[3 * i + 2] < 0.0 { -1.0 } else { 1.0 };
+        let origin = [0, 1, 2].map(|d| flip * origins[3 * i + d] * length);
         let mut ch = [0usize; 6];
         let mut unit_factors = [1.0; 6];
         for k in 0..6 {

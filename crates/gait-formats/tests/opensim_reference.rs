@@ -1,6 +1,8 @@
 //! The `.trc` and `.mot` files `gaitkit c3d-export` writes, against what **OpenSim's own
 //! reader** read of them and what **ezc3d** computes of the force plates
-//! (tests/reference/opensim_reference.py, values in opensim_reference.json: OpenSim 4.6
+//! (tests/reference/opensim_reference.py, values in opensim_reference.json, for the
+//! Plug-in Gait trials of tests/data/c3d and four corpus files with type-2 and type-4
+//! plates and both directions of `ORIGIN`: OpenSim 4.6
 //! TimeSeriesTableVec3, MarkerData, Storage, TimeSeriesTable and ExternalForce; ezc3d
 //! 1.7.2's force-plate extraction).
 //!
@@ -8,7 +10,7 @@
 //! rates and metadata exactly; the values at the script's rows to 1e-12 (relative: both
 //! parse the same text); each plate's force (N), centre of pressure (m) and free moment
 //! (N·m) to ezc3d's within 1e-9 (the script measured at most 1.2e-13 N, 2.3e-16 m and
-//! 1.5e-14 N·m over every sample in contact); the loads OpenSim's ExternalForce found
+//! 2.9e-14 N·m over every sample in contact); the loads OpenSim's ExternalForce found
 //! by the identifiers `ground_force_<i>_v`, `_p`, `ground_torque_<i>_` to 1e-6 (it
 //! interpolates the columns with splines, exact at a row's time up to its arithmetic).
 
@@ -34,9 +36,9 @@ fn f(v: &Value) -> f64 {
     v.as_f64().unwrap()
 }
 
-/// Writes the .trc and .mot of a test C3D file.
+/// Writes the .trc and .mot of a test C3D file (`stem`: its path under tests/data).
 fn written(stem: &str) -> (String, String) {
-    let c3d = root().join(format!("tests/data/c3d/{stem}.c3d"));
+    let c3d = root().join("tests/data").join(stem);
     let file = gait_c3d::reader::read_path(&c3d).unwrap();
     let mut trc = Vec::new();
     write_trc(&file, &c3d, &mut trc, Path::new(&format!("{stem}.trc"))).unwrap();
@@ -207,7 +209,7 @@ fn mot_reads_in_opensim_and_agrees_with_ezc3d() {
         // The script's whole-file comparison: gaitkit's file as OpenSim read it, against ezc3d.
         for d in want["largest_difference_to_ezc3d"].as_array().unwrap() {
             assert!(
-                d["samples_in_contact"].as_u64().unwrap() > 500,
+                d["samples_in_contact"].as_u64().unwrap() > 400,
                 "{stem}: {d}"
             );
             for k in ["force_N", "cop_m", "free_moment_Nm"] {

@@ -160,7 +160,7 @@ impl Storage {
                 row.push(x);
             }
             if let Some(prev) = rows.last().map(|r: &Vec<f64>| r[0]) {
-                if !(row[0] > prev) {
+                if row[0] <= prev {
                     return Err(OpenSimError::cell(
                         path,
                         i + 1,

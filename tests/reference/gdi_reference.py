@@ -16,6 +16,13 @@ Controls: tests/data/gdi/controls.csv (SYNTHETIC - NOT PATIENT DATA, written by
 gait_synth::write_controls). Cohort: every leg of data/sample/kinematics.csv that has a
 row in data/sample/legs.csv (the criteria off; SYNTHETIC - NOT PATIENT DATA).
 
+A lab-supplied basis (--gdi-basis): the script also writes
+tests/data/gdi/basis_controls.csv, a basis gaitkit does not compute (the first 15 right
+singular vectors of the controls' matrix alone, in the basis file format: header
+`variable,pct,feature_1..feature_15`, 459 rows, values with 17 significant digits),
+and the GDI of every sample leg with the features taken as projections on it (the rest
+of the definition unchanged): "basis_file" in the JSON.
+
 Run from the workspace root with numpy installed:
     python3 tests/reference/gdi_reference.py
 Writes tests/reference/gdi_expected.json (full precision; numpy version recorded).
@@ -33,6 +40,7 @@ CONTROLS = ROOT / "tests/data/gdi/controls.csv"
 KINEMATICS = ROOT / "data/sample/kinematics.csv"
 LEGS = ROOT / "data/sample/legs.csv"
 OUT = HERE / "gdi_expected.json"
+BASIS_FILE = ROOT / "tests/data/gdi/basis_controls.csv"
 GPS = ["pelvis_tilt", "pelvis_obliquity", "pelvis_rotation", "hip_flexion", "hip_adduction",
        "hip_rotation", "knee_flexion", "ankle_dorsiflexion", "foot_progression"]
 GRID = np.arange(101, dtype=float)
@@ -79,11 +87,37 @@ def main():
     ln_d = np.log(np.linalg.norm(fc - mean, axis=1))
     mu, sigma = ln_d.mean(), ln_d.std(ddof=1)
 
-    def gdi(vectors):
-        if not vectors:
-            return None
-        d = np.linalg.norm(np.array(vectors) @ basis - mean, axis=1)
-        return float(np.mean(100 - 10 * (np.log(d) - mu) / sigma))
+    def scorer(b):
+        f = c @ b
+        m_ = f.mean(axis=0)
+        l_ = np.log(np.linalg.norm(f - m_, axis=1))
+        mu_, sg_ = l_.mean(), l_.std(ddof=1)
+
+        def score(vectors):
+            if not vectors:
+                return None
+            d = np.linalg.norm(np.array(vectors) @ b - m_, axis=1)
+            return float(np.mean(100 - 10 * (np.log(d) - mu_) / sg_))
+        return score, float(mu_), float(sg_)
+
+    gdi, _, _ = scorer(basis)
+
+    # A lab's basis: the controls' own first 15 right singular vectors.
+    _, _, vt_c = np.linalg.svd(c, full_matrices=False)
+    lab = vt_c[:FEATURES].T
+    with open(BASIS_FILE, "w", newline="") as fh:
+        fh.write("variable,pct," + ",".join(f"feature_{j + 1}" for j in range(FEATURES)) + "\n")
+        for i in range(lab.shape[0]):
+            fh.write(f"{GPS[i // 51]},{2 * (i % 51)}," + ",".join(f"{x:.17g}" for x in lab[i]) + "\n")
+    lab_gdi, lab_mu, lab_sigma = scorer(lab)
+    basis_file = {
+        "file": "tests/data/gdi/basis_controls.csv",
+        "orthonormality_max_deviation": float(np.abs(lab.T @ lab - np.eye(FEATURES)).max()),
+        "ln_distance_mean": lab_mu,
+        "ln_distance_sd": lab_sigma,
+        "legs": [{"patient_id": p, "side": sd, "visit_date": vd, "gdi": lab_gdi(vs)}
+                 for (p, sd, vd), vs in cohort.items()],
+    }
 
     legs = [{"patient_id": p, "side": sd, "visit_date": vd, "trials": len(vs), "gdi": gdi(vs)}
             for (p, sd, vd), vs in cohort.items()]
@@ -103,6 +137,7 @@ def main():
         "control_trial_gdi_sd": float(control_trial_gdi.std(ddof=1)),
         "control_legs": control_legs,
         "legs": legs,
+        "basis_file": basis_file,
     }, indent=1) + "\n")
     print(f"wrote {OUT}: {len(c)} control trials, {len(k)} cohort trials, {len(legs)} legs")
 

@@ -7,13 +7,55 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
 use gaitstats::analysis::{self, AnalysisReport, CurvesConfig, CurvesReport, LegInputs};
-use gaitstats::gdi::GdiControls;
+use gaitstats::gdi::{GdiBasis, GdiControls};
 use gaitstats::normative::NormativeSet;
-use gaitstats::{Cohort, Criteria, Kinematics, LegsTable, ReadOptions, SpatiotemporalTable};
+use gaitstats::{
+    Cohort, Criteria, Kinematics, LegsTable, ReadOptions, Source, SpatiotemporalTable,
+};
 
 use crate::error::{Result, StudyError};
 use crate::study::Study;
 use crate::summary::{ClinicInput, DataNote};
+
+/// The GDI's controls (and a lab's basis file, used instead of the fitted basis),
+/// when `controls` names them: a basis without controls is an error (the controls'
+/// features give the mean and spread every score is measured against).
+pub fn read_gdi(controls: Option<&Path>, basis: Option<&Path>) -> Result<Option<GdiControls>> {
+    match (controls, basis) {
+        (Some(path), basis) => {
+            let controls = GdiControls::read(path).map_err(|e| {
+                StudyError::study(format!("the GDI controls {}: {e}", path.display()))
+            })?;
+            Ok(Some(match basis {
+                Some(b) => controls.with_basis(GdiBasis::read(b)?),
+                None => controls,
+            }))
+        }
+        (None, Some(b)) => Err(StudyError::study(format!(
+            "the GDI basis {} needs the controls it scores against: give the controls too (--gdi-controls FILE, or gdi_controls under [indices])",
+            b.display()
+        ))),
+        (None, None) => Ok(None),
+    }
+}
+
+/// What [`ClinicalData::read`] keeps beyond what the study needs.
+#[derive(Debug, Clone, Default)]
+pub struct ReadChoices {
+    /// Keep the SD over each leg's trials (the patient page draws it; it doubles the
+    /// kinematics' memory).
+    pub trial_sd: bool,
+    /// Keep each trial's curves whatever the study measures: a caller that analyses
+    /// the loaded cohort again with other parameters (the Python `Cohort`) needs
+    /// them for a per-trial measure (`knee_flexion@swing:max`) or the GDI asked later.
+    pub trial_curves: bool,
+    /// Score each cycle against this set as it is read (`None`: the shipped set at
+    /// its default speed).
+    pub normative: Option<NormativeSet>,
+    /// A stop request: the kinematics' read stops at its next block once it is set
+    /// (a legs-table error sets it too, to stop the read).
+    pub cancel: Option<Arc<AtomicBool>>,
+}
 
 /// A study's clinical inputs: the legs table, the kinematics and the cohort the
 /// study's criteria and groups leave.
@@ -56,41 +98,75 @@ impl ClinicalData {
         kinematics: &[String],
         normative: Option<&NormativeSet>,
     ) -> Result<ClinicalData> {
+        let files = match Kinematics::expand(kinematics) {
+            Ok(files) => files,
+            Err(e) => {
+                // The legs table's error, if any, is reported first.
+                LegsTable::read(legs)?;
+                return Err(e.into());
+            }
+        };
+        let sources: Vec<Source<'_>> = files.iter().map(|p| Source::Path(p)).collect();
+        let choices = ReadChoices {
+            normative: normative.cloned(),
+            ..ReadChoices::default()
+        };
+        ClinicalData::read(
+            study,
+            Source::Path(legs),
+            &sources,
+            kinematics.to_vec(),
+            &choices,
+        )
+    }
+
+    /// Reads the legs table and the kinematics from files or bytes ([`Source`]: a
+    /// DataFrame written as its file) and applies the study's criteria and groups;
+    /// the kinematics with each trial's curves when the study measures per trial or
+    /// scores the GDI (or `choices` asks for them), each cycle scored against
+    /// `choices.normative`; the study's GDI controls (and the lab's basis) read.
+    /// `kinematics_files` names the kinematics in reports.
+    pub fn read(
+        study: &Study,
+        legs: Source<'_>,
+        kinematics: &[Source<'_>],
+        kinematics_files: Vec<String>,
+        choices: &ReadChoices,
+    ) -> Result<ClinicalData> {
         // The legs table is read on a thread of its own while the kinematics are
         // (it is small; this takes its time off the start of a run). Its error, if
         // any, is reported first, as when the two were read one after the other, and
         // stops the kinematics' read at its next block.
-        let failed = Arc::new(AtomicBool::new(false));
+        let failed = choices
+            .cancel
+            .clone()
+            .unwrap_or_else(|| Arc::new(AtomicBool::new(false)));
         let (table, kin) = std::thread::scope(|scope| {
             let table = scope.spawn(|| {
-                let table = LegsTable::read(legs);
+                let table = LegsTable::read_source(legs);
                 if table.is_err() {
                     failed.store(true, Ordering::Relaxed);
                 }
                 table
             });
-            let mut options = ReadOptions::default()
-                .without_trial_sd()
-                .cancelled_by(Arc::clone(&failed));
+            let mut options = ReadOptions::default().cancelled_by(Arc::clone(&failed));
+            if !choices.trial_sd {
+                options = options.without_trial_sd();
+            }
             // Each trial's curves only when the study measures per trial or scores
             // the GDI (they grow the memory with the number of trials).
-            if study.needs_trial_curves() {
+            if choices.trial_curves || study.needs_trial_curves() {
                 options = options.with_trial_curves();
             }
-            let options = match normative {
+            let options = match &choices.normative {
                 Some(set) => options.with_trial_scores(set),
                 None => options,
             };
-            let kin = Kinematics::expand(kinematics)
-                .and_then(|files| Kinematics::read_with(&files, &options));
+            let kin = Kinematics::read_sources(kinematics, &options);
             (table.join().expect("the legs-table thread panicked"), kin)
         });
-        let mut clinic = ClinicalData::from_tables(study, table?, kin?, kinematics.to_vec())?;
-        if let Some(path) = study.gdi_controls() {
-            clinic.gdi_controls = Some(GdiControls::read(path).map_err(|e| {
-                StudyError::study(format!("the GDI controls {}: {e}", path.display()))
-            })?);
-        }
+        let mut clinic = ClinicalData::from_tables(study, table?, kin?, kinematics_files)?;
+        clinic.gdi_controls = read_gdi(study.gdi_controls(), study.gdi_basis())?;
         Ok(clinic)
     }
 
@@ -195,12 +271,27 @@ impl ClinicalData {
 
     /// The study's analysis of this cohort.
     pub fn analyze(&self, study: &Study) -> Result<AnalysisReport> {
+        self.analyze_with_gdi(study, None)
+    }
+
+    /// [`ClinicalData::analyze`] with the GDI scored against `gdi` instead of the
+    /// cohort's controls (`None`: the cohort's), for a caller that keeps one cohort
+    /// and varies the controls (the Python `Cohort.analyze(gdi_controls=…)`).
+    pub fn analyze_with_gdi(
+        &self,
+        study: &Study,
+        gdi: Option<&GdiControls>,
+    ) -> Result<AnalysisReport> {
+        let mut inputs = self.leg_inputs();
+        if gdi.is_some() {
+            inputs.gdi_controls = gdi;
+        }
         Ok(analysis::run_with(
             &self.cohort,
             &self.kinematics,
             &self.legs,
             study.analysis_config(),
-            self.leg_inputs(),
+            inputs,
         )?)
     }
 

@@ -65,7 +65,7 @@ pub mod summary;
 pub mod table_model;
 pub mod tables;
 
-pub use clinical::ClinicalData;
+pub use clinical::{read_gdi, ClinicalData, ReadChoices};
 pub use error::{Result, StudyError};
 pub use options::{CurvesOptions, CurvesOptionsError};
 pub use overrides::{AnalysisOverrides, Naming};

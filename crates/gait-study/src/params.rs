@@ -29,13 +29,24 @@ pub fn table(
     windows: &[Window],
     normative: &NormativeSet,
 ) -> Result<ParamTable, GaitIndicesError> {
+    table_with_gdi(clinic, windows, normative, None)
+}
+
+/// [`table`] with the GDI scored against `gdi` instead of the clinic's controls
+/// (`None`: the clinic's, if any).
+pub fn table_with_gdi(
+    clinic: &ClinicalData,
+    windows: &[Window],
+    normative: &NormativeSet,
+    gdi: Option<&gaitstats::gdi::GdiControls>,
+) -> Result<ParamTable, GaitIndicesError> {
     let mut table = ParamTable::compute(&clinic.cohort, &clinic.kinematics, windows)
         .with_gait_indices(&clinic.kinematics, normative)
         .map_err(|source| GaitIndicesError { source })?;
     if let Some(st) = &clinic.spatiotemporal {
         table = table.with_spatiotemporal(st);
     }
-    if let Some(controls) = &clinic.gdi_controls {
+    if let Some(controls) = gdi.or(clinic.gdi_controls.as_ref()) {
         table = table
             .with_gdi(&clinic.kinematics, controls)
             .map_err(|source| GaitIndicesError { source })?;

@@ -18,6 +18,14 @@
 //!
 //! A trial with a missing sample in one of the 459 values has no gait vector: it
 //! enters neither the basis nor the scores (the counts say how many were used).
+//!
+//! Instead of the fitted basis, a lab may supply its own ([`GdiBasis`], the file
+//! format in [`basis`]): the features are then the projections on it, and the rest
+//! (the controls' mean features, μ, σ) is computed as above from the controls.
+
+pub mod basis;
+
+pub use basis::{GdiBasis, ORTHONORMAL_TOLERANCE};
 
 use std::path::{Path, PathBuf};
 
@@ -61,6 +69,8 @@ pub struct GdiControls {
     path: PathBuf,
     vectors: Vec<Vec<f64>>,
     trials: usize,
+    /// A lab's basis, used instead of the fitted one.
+    basis: Option<GdiBasis>,
 }
 
 impl GdiControls {
@@ -74,6 +84,28 @@ impl GdiControls {
                 .with_trial_curves(),
         )?;
         GdiControls::from_kinematics(path, &kin)
+    }
+
+    /// [`GdiControls::read`], with the lab's basis file `basis` (if any) read and
+    /// checked ([`GdiBasis::read`]) and used instead of the fitted basis.
+    pub fn read_with_basis(path: &Path, basis: Option<&Path>) -> Result<GdiControls> {
+        let controls = GdiControls::read(path)?;
+        Ok(match basis {
+            Some(b) => controls.with_basis(GdiBasis::read(b)?),
+            None => controls,
+        })
+    }
+
+    /// The controls with the lab's basis `basis`: the features are the projections
+    /// on it (no basis is fitted).
+    pub fn with_basis(mut self, basis: GdiBasis) -> GdiControls {
+        self.basis = Some(basis);
+        self
+    }
+
+    /// The lab's basis, when one was given.
+    pub fn basis(&self) -> Option<&GdiBasis> {
+        self.basis.as_ref()
     }
 
     /// The controls of kinematics already read with each trial's curves; `path` names
@@ -117,6 +149,7 @@ impl GdiControls {
             path: path.to_path_buf(),
             vectors,
             trials,
+            basis: None,
         })
     }
 
@@ -155,8 +188,11 @@ pub struct GdiSummary {
     pub controls: String,
     /// Control trials with a full gait vector (those used).
     pub control_trials: usize,
-    /// Cohort trials with a full gait vector (in the basis).
+    /// Cohort trials with a full gait vector (in the basis, when it is fitted).
     pub cohort_trials: usize,
+    /// The lab's basis file, when the basis was read rather than fitted.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub basis: Option<String>,
     /// Features kept (15).
     pub features: usize,
     /// Mean of the control trials' ln distances.
@@ -166,22 +202,16 @@ pub struct GdiSummary {
 }
 
 impl GdiModel {
-    /// Fits the index on the controls' and the cohort's gait vectors. `None` when the
-    /// controls' ln distances have no spread (all control trials identical).
+    /// Fits the index on the controls' and the cohort's gait vectors (the basis from
+    /// both; with the lab's basis of [`GdiControls::with_basis`], that one and the
+    /// cohort's vectors unused). `None` when the controls' ln distances have no
+    /// spread (all control trials identical).
     pub fn fit(controls: &GdiControls, cohort: &[Vec<f64>]) -> Option<GdiModel> {
-        let rows = controls.vectors.len() + cohort.len();
-        let all = controls.vectors.iter().chain(cohort);
-        let m = DMatrix::from_row_iterator(rows, GAIT_VECTOR_LEN, all.flatten().copied());
-        let svd = m.svd(false, true);
-        let v_t = svd.v_t?;
-        // The right singular vectors of the largest singular values, largest first.
-        let mut order: Vec<usize> = (0..svd.singular_values.len()).collect();
-        order.sort_by(|&a, &b| svd.singular_values[b].total_cmp(&svd.singular_values[a]));
-        let k = GDI_FEATURES.min(order.len());
-        let mut basis = DMatrix::zeros(GAIT_VECTOR_LEN, k);
-        for (j, &i) in order.iter().take(k).enumerate() {
-            basis.set_column(j, &v_t.row(i).transpose());
-        }
+        let basis = match &controls.basis {
+            Some(b) => b.matrix().clone(),
+            None => fitted_basis(controls, cohort)?,
+        };
+        let k = basis.ncols();
         let features = |v: &[f64]| -> Vec<f64> {
             (0..k)
                 .map(|j| basis.column(j).iter().zip(v).map(|(b, x)| b * x).sum())
@@ -211,6 +241,7 @@ impl GdiModel {
                 controls: controls.path.display().to_string(),
                 control_trials: controls.vectors.len(),
                 cohort_trials: cohort.len(),
+                basis: controls.basis.as_ref().map(|b| b.path().display().to_string()),
                 features: k,
                 ln_distance_mean: mu,
                 ln_distance_sd: sigma,
@@ -248,6 +279,39 @@ impl GdiModel {
     pub fn summary(&self) -> &GdiSummary {
         &self.summary
     }
+
+    /// The basis the features are projections on (459 × k, orthonormal columns).
+    pub fn basis(&self) -> &DMatrix<f64> {
+        &self.basis
+    }
+
+    /// The basis in the basis file format ([`basis`]): a lab can keep the basis of
+    /// one run and give it to later ones (`--gdi-basis`), which then score the same
+    /// trials identically.
+    pub fn basis_csv(&self) -> String {
+        let names: Vec<String> = (1..=self.basis.ncols())
+            .map(|j| format!("feature_{j}"))
+            .collect();
+        basis::to_csv(&self.basis, &names)
+    }
+}
+
+/// The first [`GDI_FEATURES`] right singular vectors of the uncentred matrix of the
+/// controls' and the cohort's gait vectors, largest singular value first.
+fn fitted_basis(controls: &GdiControls, cohort: &[Vec<f64>]) -> Option<DMatrix<f64>> {
+    let rows = controls.vectors.len() + cohort.len();
+    let all = controls.vectors.iter().chain(cohort);
+    let m = DMatrix::from_row_iterator(rows, GAIT_VECTOR_LEN, all.flatten().copied());
+    let svd = m.svd(false, true);
+    let v_t = svd.v_t?;
+    let mut order: Vec<usize> = (0..svd.singular_values.len()).collect();
+    order.sort_by(|&a, &b| svd.singular_values[b].total_cmp(&svd.singular_values[a]));
+    let k = GDI_FEATURES.min(order.len());
+    let mut basis = DMatrix::zeros(GAIT_VECTOR_LEN, k);
+    for (j, &i) in order.iter().take(k).enumerate() {
+        basis.set_column(j, &v_t.row(i).transpose());
+    }
+    Some(basis)
 }
 
 fn distance(a: &[f64], b: &[f64]) -> f64 {

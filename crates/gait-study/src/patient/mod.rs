@@ -63,6 +63,9 @@ pub struct PatientPageRequest {
     /// Deviation Index against them (the basis from the controls and every trial of
     /// the kinematics read).
     pub gdi_controls: Option<PathBuf>,
+    /// A lab's GDI feature basis file (with `gdi_controls`), used instead of the
+    /// fitted basis (gaitstats::gdi::basis).
+    pub gdi_basis: Option<PathBuf>,
 }
 
 /// One leg of a session, where the kinematics have it: its curves and scores.
@@ -215,8 +218,8 @@ impl PatientPage {
         let sessions = sessions(request, table)?;
         let gdi = match &request.gdi_controls {
             Some(path) => {
-                let controls =
-                    GdiControls::read(path).map_err(|e| PatientError::Kinematics(Box::new(e)))?;
+                let controls = GdiControls::read_with_basis(path, request.gdi_basis.as_deref())
+                    .map_err(|e| PatientError::Kinematics(Box::new(e)))?;
                 let cohort: Vec<Vec<f64>> = kin
                     .legs()
                     .filter_map(|l| l.trial_curves())

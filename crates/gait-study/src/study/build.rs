@@ -476,7 +476,13 @@ pub(super) fn build(file: StudyFile, path: Option<&Path>) -> Result<Study> {
         anovas,
         gdi_controls: file
             .indices
-            .and_then(|i| i.gdi_controls)
+            .as_ref()
+            .and_then(|i| i.gdi_controls.as_ref())
+            .map(|p| base.join(p)),
+        gdi_basis: file
+            .indices
+            .as_ref()
+            .and_then(|i| i.gdi_basis.as_ref())
             .map(|p| base.join(p)),
     })
 }

@@ -73,6 +73,8 @@ pub struct Study {
     anovas: Vec<AnovaSpec>,
     /// The GDI's typically developing controls (`[indices] gdi_controls`).
     gdi_controls: Option<PathBuf>,
+    /// A lab's GDI feature basis (`[indices] gdi_basis`).
+    gdi_basis: Option<PathBuf>,
 }
 
 // ---------------------------------------------------------------------------------
@@ -109,6 +111,8 @@ struct StudyFile {
 struct IndicesFile {
     /// A kinematics table of typically developing controls (the GDI's).
     gdi_controls: Option<PathBuf>,
+    /// A lab's GDI feature basis (459 rows × k features; gaitstats::gdi::basis).
+    gdi_basis: Option<PathBuf>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -424,6 +428,19 @@ impl Study {
     pub fn set_gdi_controls(&mut self, path: Option<PathBuf>) {
         if path.is_some() {
             self.gdi_controls = path;
+        }
+    }
+
+    /// A lab's GDI feature basis (`[indices] gdi_basis`, resolved against the study
+    /// file's folder), if any: used instead of the basis fitted on each run.
+    pub fn gdi_basis(&self) -> Option<&Path> {
+        self.gdi_basis.as_deref()
+    }
+
+    /// Sets the GDI's basis file (the CLI's `--gdi-basis` overrides the file's).
+    pub fn set_gdi_basis(&mut self, path: Option<PathBuf>) {
+        if path.is_some() {
+            self.gdi_basis = path;
         }
     }
 

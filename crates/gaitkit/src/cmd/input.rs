@@ -39,6 +39,11 @@ pub struct StudyInput {
     /// (docs/parameters.md). Default: the study's [indices] gdi_controls, if any.
     #[arg(long, value_name = "FILE")]
     pub gdi_controls: Option<PathBuf>,
+    /// A lab's GDI feature basis (CSV: variable,pct, then one column per feature; 459
+    /// rows; docs/parameters.md): the features are the projections on it instead of
+    /// the basis fitted on each run. Default: the study's [indices] gdi_basis, if any.
+    #[arg(long, value_name = "FILE")]
+    pub gdi_basis: Option<PathBuf>,
     #[command(flatten)]
     pub criteria: CriteriaArgs,
 }
@@ -124,6 +129,7 @@ impl StudyInput {
         let criteria = self.criteria.resolve_over(study.criteria())?;
         study.set_criteria(criteria);
         study.set_gdi_controls(self.gdi_controls.clone());
+        study.set_gdi_basis(self.gdi_basis.clone());
         Ok(study)
     }
 
@@ -175,7 +181,9 @@ impl StudyInput {
             .inputs("--study", self.study.iter())
             .inputs("--criteria", self.criteria.criteria.iter())
             .input("--legs", &legs)
-            .inputs("--kinematics", kinematics_files(&kinematics));
+            .inputs("--kinematics", kinematics_files(&kinematics))
+            .inputs("--gdi-controls", study.gdi_controls().iter())
+            .inputs("--gdi-basis", study.gdi_basis().iter());
         if let Some(path) = input::spatiotemporal(&study, self.spatiotemporal.as_deref()) {
             inputs = inputs.input("--spatiotemporal", &path);
             clinic = clinic

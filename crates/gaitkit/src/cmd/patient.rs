@@ -57,6 +57,10 @@ pub struct PatientArgs {
     /// Gait Deviation Index against them (docs/parameters.md).
     #[arg(long, value_name = "FILE")]
     pub gdi_controls: Option<PathBuf>,
+    /// A lab's GDI feature basis (CSV: variable,pct, then one column per feature; 459
+    /// rows; docs/parameters.md), used with --gdi-controls instead of the fitted basis.
+    #[arg(long, value_name = "FILE", requires = "gdi_controls")]
+    pub gdi_basis: Option<PathBuf>,
     /// The HTML file to write.
     #[arg(long, value_name = "FILE.html", default_value = "patient.html")]
     pub out: PathBuf,
@@ -90,6 +94,7 @@ pub fn run(args: &PatientArgs) -> anyhow::Result<ExitCode> {
         spatiotemporal: args.spatiotemporal.clone(),
         trials: args.trials,
         gdi_controls: args.gdi_controls.clone(),
+        gdi_basis: args.gdi_basis.clone(),
     };
     let page = PatientPage::build(&request, &set).map_err(flagged)?;
     let inputs = if args.legs.ends_with(SAMPLE_LEGS) {

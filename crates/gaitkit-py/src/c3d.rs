@@ -19,6 +19,8 @@ use gait_c3d::{C3dError, ImportOptions};
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict};
 
+use crate::arrow::ArrowTable;
+use crate::c3d_tables;
 use crate::errors::{chain, detached, file_only, Fail};
 use crate::model::{json_to_py, py_str};
 
@@ -303,7 +305,7 @@ fn import_c3d<'py>(
         model,
         strict,
     };
-    let (kinematics, spatiotemporal, emg, rejected, files) = detached(py, move || {
+    let (kinematics, spatiotemporal, emg, rejected, files, tables) = detached(py, move || {
         let batch = request.batch()?.import().map_err(batch_fail)?;
         let table_fail =
             |e: C3dError| Fail::study(format!("internal: writing a table: {}", chain(&e)));
@@ -336,12 +338,24 @@ fn import_c3d<'py>(
             legs: None,
         };
         let files = serde_json::to_value(batch.report(&outputs).files).map_err(internal)?;
-        Ok((kinematics, spatiotemporal, emg, rejected, files))
+        // Typed by column name, text kept as text (`crate::c3d_tables`).
+        let tables = (
+            c3d_tables::typed("kinematics", &kinematics, false)?,
+            c3d_tables::typed("spatiotemporal", &spatiotemporal, false)?,
+            emg.as_deref()
+                .map(|b| c3d_tables::typed("emg", b, false))
+                .transpose()?,
+        );
+        Ok((kinematics, spatiotemporal, emg, rejected, files, tables))
     })?;
+    let (k_table, st_table, emg_table) = tables;
     let d = PyDict::new(py);
     d.set_item("kinematics", PyBytes::new(py, &kinematics))?;
     d.set_item("spatiotemporal", PyBytes::new(py, &spatiotemporal))?;
     d.set_item("emg", emg.map(|b| PyBytes::new(py, &b)))?;
+    d.set_item("kinematics_table", ArrowTable::new(k_table))?;
+    d.set_item("spatiotemporal_table", ArrowTable::new(st_table))?;
+    d.set_item("emg_table", emg_table.map(ArrowTable::new))?;
     d.set_item("rejected", rejected)?;
     d.set_item("files", json_to_py(py, &files)?)?;
     Ok(d)
@@ -356,16 +370,21 @@ fn merge_emg<'py>(
     py: Python<'py>,
     legs: PathBuf,
     emg: PathBuf,
-) -> PyResult<(Bound<'py, PyBytes>, Bound<'py, PyAny>)> {
-    let (csv, account) = detached(py, move || {
+) -> PyResult<(Bound<'py, PyBytes>, Bound<'py, PyAny>, ArrowTable)> {
+    let (csv, account, table) = detached(py, move || {
         let merged = gait_c3d::merge::merge_emg(&legs, &emg).map_err(|e| c3d_fail(&e))?;
         let mut csv = Vec::new();
         gait_c3d::merge::write_merged(&mut csv, &merged, Path::new("<merged legs>"))
             .map_err(|e| Fail::study(format!("internal: writing the table: {}", chain(&e))))?;
         let account = serde_json::to_value(&merged.legs).map_err(internal)?;
-        Ok((csv, account))
+        let table = c3d_tables::typed("merged legs", &csv, true)?;
+        Ok((csv, account, table))
     })?;
-    Ok((PyBytes::new(py, &csv), json_to_py(py, &account)?))
+    Ok((
+        PyBytes::new(py, &csv),
+        json_to_py(py, &account)?,
+        ArrowTable::new(table),
+    ))
 }
 
 /// Registers the C3D functions.

@@ -17,14 +17,14 @@
 //! Tables come as paths (kinematics also glob patterns) or as Arrow tables
 //! ([`crate::arrow`]): polars and pyarrow DataFrames, pandas through pyarrow.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{mpsc, Arc};
 use std::time::Duration;
 
-use gait_study::{input, ClinicalData, DataNote, Study};
+use gait_study::{input, ClinicalData, DataNote, ReadChoices, Study};
 use gaitstats::ingest::Source;
-use gaitstats::{Kinematics, LegsTable, ReadOptions, SpatiotemporalTable};
+use gaitstats::{Kinematics, SpatiotemporalTable};
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
@@ -213,25 +213,29 @@ struct Request {
     spatiotemporal: Option<Given>,
 }
 
-fn read_legs(g: &Given) -> Result<LegsTable, Fail> {
-    Ok(match (g, g.bytes()?) {
-        (_, Some((name, bytes))) => LegsTable::read_source(Source::bytes(name, &bytes))?,
-        (Given::Path(p), None) => LegsTable::read(std::path::Path::new(p))?,
-        _ => unreachable!("a frame always has bytes"),
-    })
-}
-
-fn read_kinematics(given: &[Given], cancel: &Arc<AtomicBool>) -> Result<Kinematics, Fail> {
-    if given.is_empty() {
+fn load(r: Request, cancel: &Arc<AtomicBool>) -> Result<Loaded, Fail> {
+    let Request {
+        study,
+        legs,
+        kinematics,
+        spatiotemporal,
+    } = r;
+    if kinematics.is_empty() {
         return Err(Fail::keyword(
             "kinematics",
             "give the kinematics with the legs",
         ));
     }
-    // Paths (and glob patterns) expanded; DataFrames as the bytes of a file.
+    // DataFrames as the bytes of their file; paths (and glob patterns) expanded.
+    let legs_bytes = legs.bytes()?;
+    let legs_source = match (&legs, &legs_bytes) {
+        (_, Some((name, bytes))) => Source::bytes(name, bytes),
+        (Given::Path(p), None) => Source::Path(Path::new(p)),
+        _ => unreachable!("a frame always has bytes"),
+    };
     let mut paths: Vec<Vec<PathBuf>> = Vec::new();
     let mut frames: Vec<(String, Vec<u8>)> = Vec::new();
-    for g in given {
+    for g in &kinematics {
         match g {
             Given::Path(p) => paths.push(Kinematics::expand(std::slice::from_ref(p))?),
             Given::Frame { .. } => {
@@ -242,7 +246,7 @@ fn read_kinematics(given: &[Given], cancel: &Arc<AtomicBool>) -> Result<Kinemati
     }
     let (mut p, mut f) = (paths.iter(), frames.iter());
     let mut sources: Vec<Source<'_>> = Vec::new();
-    for g in given {
+    for g in &kinematics {
         match g {
             Given::Path(_) => {
                 sources.extend(p.next().into_iter().flatten().map(|x| Source::Path(x)))
@@ -253,29 +257,25 @@ fn read_kinematics(given: &[Given], cancel: &Arc<AtomicBool>) -> Result<Kinemati
             }
         }
     }
-    // The SD over each leg's trials is kept: the patient page draws it.
-    let options = ReadOptions::default().cancelled_by(Arc::clone(cancel));
-    Ok(Kinematics::read_sources(&sources, &options)?)
-}
-
-fn load(r: Request, cancel: &Arc<AtomicBool>) -> Result<Loaded, Fail> {
-    let Request {
-        study,
-        legs,
-        kinematics,
-        spatiotemporal,
-    } = r;
-    let legs_table = read_legs(&legs)?;
-    let kin = read_kinematics(&kinematics, cancel)?;
     let labels: Vec<String> = kinematics.iter().map(Given::label).collect();
-    let mut clinic = ClinicalData::from_tables(&study, legs_table, kin, labels.clone())?;
+    // The one library read the CLI makes, keeping what later calls may ask of the
+    // loaded cohort: the SD over each leg's trials (the patient page draws it) and
+    // each trial's curves (per-trial measures such as `knee_flexion@swing:max` and
+    // the GDI, whichever a later call names).
+    let choices = ReadChoices {
+        trial_sd: true,
+        trial_curves: true,
+        normative: None,
+        cancel: Some(Arc::clone(cancel)),
+    };
+    let mut clinic = ClinicalData::read(&study, legs_source, &sources, labels.clone(), &choices)?;
     // The spatiotemporal table given, else the study's [data] one.
     let st = match &spatiotemporal {
         Some(g) => Some(match (g, g.bytes()?) {
             (_, Some((name, bytes))) => {
                 SpatiotemporalTable::read_source(Source::bytes(name, &bytes))?
             }
-            (Given::Path(p), None) => SpatiotemporalTable::read(std::path::Path::new(p))?,
+            (Given::Path(p), None) => SpatiotemporalTable::read(Path::new(p))?,
             _ => unreachable!("a frame always has bytes"),
         }),
         None => match input::spatiotemporal(&study, None) {
@@ -366,7 +366,8 @@ impl Cohort {
     /// `[data]`), applies the study's criteria with `criteria` on top, and forms the
     /// groups: once.
     #[new]
-    #[pyo3(signature = (legs, kinematics, study=None, spatiotemporal=None, criteria=None))]
+    #[pyo3(signature = (legs, kinematics, study=None, spatiotemporal=None, criteria=None, gdi_controls=None, gdi_basis=None))]
+    #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
         legs: Option<&Bound<'_, PyAny>>,
@@ -374,6 +375,8 @@ impl Cohort {
         study: Option<&Bound<'_, PyAny>>,
         spatiotemporal: Option<&Bound<'_, PyAny>>,
         criteria: Option<&Bound<'_, PyDict>>,
+        gdi_controls: Option<PathBuf>,
+        gdi_basis: Option<PathBuf>,
     ) -> PyResult<Cohort> {
         let study = match study {
             None => Study::brunner2008(),
@@ -388,7 +391,10 @@ impl Cohort {
                 }
             },
         };
-        let study = with_criteria(study, criteria).map_err(|f| f.into_py(py))?;
+        let mut study = with_criteria(study, criteria).map_err(|f| f.into_py(py))?;
+        // As --gdi-controls and --gdi-basis: over the study's [indices].
+        study.set_gdi_controls(gdi_controls);
+        study.set_gdi_basis(gdi_basis);
         let Some(legs) = legs else {
             if !kinematics.is_empty() {
                 return Err(Fail::keyword("legs", "give the legs with the kinematics").into_py(py));
@@ -466,17 +472,41 @@ impl Cohort {
         cohort_results::cohort_report(py, self)
     }
 
-    /// The per-leg parameters (`gaitkit params`), with extra windows `NAME=START:END`.
-    #[pyo3(signature = (windows=Vec::new()))]
-    fn params(&self, py: Python<'_>, windows: Vec<String>) -> PyResult<ArrowTable> {
-        cohort_results::params(py, self, windows)
+    /// The per-leg parameters (`gaitkit params`), with extra windows `NAME=START:END`,
+    /// measures `WINDOW:MEASURE` (`--measure`) and other GDI controls (and basis)
+    /// than the cohort's.
+    #[pyo3(signature = (windows=Vec::new(), measure=Vec::new(), gdi_controls=None, gdi_basis=None))]
+    fn params(
+        &self,
+        py: Python<'_>,
+        windows: Vec<String>,
+        measure: Vec<String>,
+        gdi_controls: Option<PathBuf>,
+        gdi_basis: Option<PathBuf>,
+    ) -> PyResult<ArrowTable> {
+        let gdi = cohort_results::GdiArgs {
+            controls: gdi_controls,
+            basis: gdi_basis,
+        };
+        cohort_results::params(py, self, windows, measure, gdi)
     }
 
     /// Descriptives, correlations and comparisons (`gaitkit analyze`); keyword
-    /// arguments are its flags.
-    #[pyo3(signature = (**settings))]
-    fn analyze(&self, py: Python<'_>, settings: Option<&Bound<'_, PyDict>>) -> PyResult<Report> {
-        cohort_results::analyze(py, self, settings)
+    /// arguments are its flags, `gdi_controls` and `gdi_basis` other GDI inputs than
+    /// the cohort's.
+    #[pyo3(signature = (gdi_controls=None, gdi_basis=None, **settings))]
+    fn analyze(
+        &self,
+        py: Python<'_>,
+        gdi_controls: Option<PathBuf>,
+        gdi_basis: Option<PathBuf>,
+        settings: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<Report> {
+        let gdi = cohort_results::GdiArgs {
+            controls: gdi_controls,
+            basis: gdi_basis,
+        };
+        cohort_results::analyze(py, self, settings, gdi)
     }
 
     /// The comparison over the gait cycle (`gaitkit curves`); keyword arguments are

@@ -25,7 +25,8 @@ use serde_json::Value;
 use triceps_sim::simulate::{self as sim, Override};
 
 use crate::arrow::{table_batch, ArrowTable};
-use crate::cohort::{cancellable, Cohort};
+use crate::cohort::{cancellable, Cohort, Loaded};
+use gaitstats::gdi::GdiControls;
 use crate::errors::{chain, model_fail, settings_fail, Fail};
 
 /// `value` as Python objects, as the CLI's JSON holds it: serde's own structure (the
@@ -270,21 +271,60 @@ pub(crate) fn cohort_report(py: Python<'_>, c: &Cohort) -> PyResult<Report> {
     )
 }
 
-/// `gaitkit params`: one row per included leg, with extra windows `NAME=START:END`.
-pub(crate) fn params(py: Python<'_>, c: &Cohort, windows: Vec<String>) -> PyResult<ArrowTable> {
+/// GDI inputs given to one call (`gdi_controls=`, `gdi_basis=`), over the cohort's.
+pub(crate) struct GdiArgs {
+    /// A kinematics table of typically developing controls.
+    pub controls: Option<PathBuf>,
+    /// A lab's basis file.
+    pub basis: Option<PathBuf>,
+}
+
+impl GdiArgs {
+    /// The controls to score against instead of the cohort's, when the call names
+    /// some: the call's controls, or the cohort's controls file with the call's basis.
+    fn read(&self, loaded: &Loaded) -> Result<Option<GdiControls>, Fail> {
+        if self.controls.is_none() && self.basis.is_none() {
+            return Ok(None);
+        }
+        let controls = self
+            .controls
+            .as_deref()
+            .or(loaded.study.gdi_controls());
+        let basis = self.basis.as_deref().or(if self.controls.is_some() {
+            None
+        } else {
+            loaded.study.gdi_basis()
+        });
+        Ok(gait_study::read_gdi(controls, basis)?)
+    }
+}
+
+/// `gaitkit params`: one row per included leg, with extra windows `NAME=START:END`,
+/// the measures `WINDOW:MEASURE` of `--measure`, the GDI against `gdi` if given.
+pub(crate) fn params(
+    py: Python<'_>,
+    c: &Cohort,
+    windows: Vec<String>,
+    measure: Vec<String>,
+    gdi: GdiArgs,
+) -> PyResult<ArrowTable> {
     let loaded = c.loaded();
     let table = cancellable(py, move |_| {
-        let all =
-            gait_study::input::with_windows(&gait_study::params::windows(&loaded.study), &windows)
-                .map_err(|e| match e {
-                    gait_study::input::WindowSpecError::Parse { spec, source } => {
-                        Fail::keyword("windows", format!("windows='{spec}': {}", chain(&*source)))
-                    }
-                    e => Fail::keyword("windows", format!("windows: {e}")),
-                })?;
+        let mut study = loaded.study.clone();
+        gait_study::params::add_measures(&mut study, &measure)
+            .map_err(|e| Fail::keyword("measure", format!("measure: {e}")))?;
+        let all = gait_study::input::with_windows(&gait_study::params::windows(&study), &windows)
+            .map_err(|e| match e {
+                gait_study::input::WindowSpecError::Parse { spec, source } => {
+                    Fail::keyword("windows", format!("windows='{spec}': {}", chain(&*source)))
+                }
+                e => Fail::keyword("windows", format!("windows: {e}")),
+            })?;
         let set = default_normative()?;
-        let table = gait_study::params::table(&loaded.clinic, &all, &set)
-            .map_err(|e| Fail::study(chain(&e)))?;
+        let controls = gdi.read(&loaded)?;
+        let table =
+            gait_study::params::table_with_gdi(&loaded.clinic, &all, &set, controls.as_ref())
+                .map_err(|e| Fail::study(chain(&e)))?;
         let mut t = Table::with_header(
             "params",
             "Per-leg parameters",
@@ -301,18 +341,20 @@ pub(crate) fn params(py: Python<'_>, c: &Cohort, windows: Vec<String>) -> PyResu
 }
 
 /// `gaitkit analyze`: the analysis settings (the CLI's flags as keywords) over the
-/// study's.
+/// study's, the GDI against `gdi` if given.
 pub(crate) fn analyze(
     py: Python<'_>,
     c: &Cohort,
     kwargs: Option<&Bound<'_, PyDict>>,
+    gdi: GdiArgs,
 ) -> PyResult<Report> {
     let overrides: AnalysisOverrides = settings("analyze", kwargs).map_err(|f| f.into_py(py))?;
     let loaded = c.loaded();
     let built = cancellable(py, move |_| {
         let mut study = loaded.study.clone();
         *study.analysis_config_mut() = overrides.apply(&study, Naming::Keywords)?;
-        let report = loaded.clinic.analyze(&study)?;
+        let controls = gdi.read(&loaded)?;
+        let report = loaded.clinic.analyze_with_gdi(&study, controls.as_ref())?;
         let mut t = tables::cohort_tables(&report.cohort);
         t.extend(tables::analysis_tables(&report));
         Ok(Built::new(report, t))

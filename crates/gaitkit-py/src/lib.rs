@@ -12,6 +12,7 @@
 
 mod arrow;
 mod c3d;
+mod c3d_tables;
 mod cohort;
 mod cohort_results;
 mod errors;

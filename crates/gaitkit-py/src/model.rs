@@ -17,7 +17,6 @@
 //! of about [`SAMPLES_PER_SLICE`] samples per thread, merged by the library's merge,
 //! which gives the unsliced report number for number.
 
-use std::ops::ControlFlow;
 use std::path::PathBuf;
 
 use pyo3::prelude::*;
@@ -25,9 +24,9 @@ use pyo3::types::PyDict;
 use triceps_sim::angles::Angles;
 use triceps_sim::sensitivity::{self as sens, Design, Outcome, SensitivityError, StudyOptions};
 use triceps_sim::simulate::{
-    self as sim, MuscleChoice, Override, SimulateError, SimulationObserver, SimulationSetup,
+    self as sim, MuscleChoice, Override, SimulateError, SimulationSetup,
 };
-use triceps_sim::{Frame, RunResult};
+use triceps_sim::RunResult;
 
 use crate::errors::{chain, file_only, model_fail, Fail};
 
@@ -107,21 +106,6 @@ fn sensitivity_fail(e: SensitivityError) -> Fail {
         SensitivityError::NoSamples => Fail::Model("samples=0: need at least one sample".into()),
         SensitivityError::NoThreads => Fail::Model("threads=0: need at least one thread".into()),
         other => model_fail(&other),
-    }
-}
-
-/// Checks for Ctrl-C after each run, taking the GIL back for the check.
-struct Interrupts(Option<PyErr>);
-
-impl SimulationObserver for Interrupts {
-    fn run_finished(&mut self, _run: &RunResult, _frames: &[Frame]) -> ControlFlow<()> {
-        match Python::attach(|py| py.check_signals()) {
-            Ok(()) => ControlFlow::Continue(()),
-            Err(e) => {
-                self.0 = Some(e);
-                ControlFlow::Break(())
-            }
-        }
     }
 }
 
@@ -290,13 +274,11 @@ impl Model {
             overrides: self.overrides(),
             postures: self.postures.clone(),
         };
-        let mut interrupts = Interrupts(None);
-        let result = py.detach(|| sim::simulate(&setup, &mut interrupts));
-        if let Some(e) = interrupts.0 {
-            return Err(e);
-        }
-        py.check_signals()?;
-        let simulation = result.map_err(fail)?;
+        // Ctrl-C requests a stop the integrator polls every 64 steps, so even one long
+        // run (a stiff setting) ends within milliseconds ([`crate::errors::detached`]).
+        let simulation = crate::errors::detached(py, move || {
+            sim::simulate(&setup, &mut ()).map_err(simulate_fail)
+        })?;
         Ok((
             runs_columns(py, &simulation.runs)?,
             json_to_py(py, &simulation)?,
@@ -322,13 +304,11 @@ impl Model {
             overrides: self.overrides(),
             postures: self.postures.clone(),
         };
-        let mut interrupts = Interrupts(None);
-        let result = py.detach(|| sim::simulate(&setup, &mut interrupts));
-        if let Some(e) = interrupts.0 {
-            return Err(e);
-        }
-        py.check_signals()?;
-        let simulation = result.map_err(fail)?;
+        // Ctrl-C requests a stop the integrator polls every 64 steps, so even one long
+        // run (a stiff setting) ends within milliseconds ([`crate::errors::detached`]).
+        let simulation = crate::errors::detached(py, move || {
+            sim::simulate(&setup, &mut ()).map_err(simulate_fail)
+        })?;
         crate::errors::detached(py, move || {
             let model = triceps_sim::Model::new(simulation.parameters.clone())
                 .map_err(|e| model_fail(&e))?;

@@ -112,7 +112,7 @@ fn score_columns<'py>(py: Python<'py>, page: &PatientPage) -> PyResult<Bound<'py
 /// — the page as `gaitkit patient` writes it, the scores as columns, the Movement
 /// Analysis Profile as SVG.
 #[pyfunction]
-#[pyo3(signature = (cohort, patient, visits, conditions, normative, speed, spatiotemporal, trials))]
+#[pyo3(signature = (cohort, patient, visits, conditions, normative, speed, spatiotemporal, trials, gdi_controls=None, gdi_basis=None))]
 #[allow(clippy::too_many_arguments)]
 fn patient_page<'py>(
     py: Python<'py>,
@@ -124,19 +124,13 @@ fn patient_page<'py>(
     speed: Option<String>,
     spatiotemporal: Option<PathBuf>,
     trials: bool,
+    gdi_controls: Option<PathBuf>,
+    gdi_basis: Option<PathBuf>,
 ) -> PyResult<(String, Bound<'py, PyDict>, String)> {
     let c = cohort.get();
     let note = c.data_note();
     let from_frames = note.legs.starts_with(FRAME_PREFIX)
         || note.kinematics.iter().any(|k| k.starts_with(FRAME_PREFIX));
-    if from_frames && trials {
-        return Err(Fail::keyword(
-            "trials",
-            "trials=True: a cohort made from data frames keeps each leg's mean curves, \
-             not its trials; make the Cohort from paths to overlay the trials",
-        )
-        .into_py(py));
-    }
     // The request's other fields (when the library adds some) keep their defaults:
     // the CLI's without those flags.
     #[allow(clippy::needless_update)]
@@ -148,6 +142,8 @@ fn patient_page<'py>(
         conditions,
         spatiotemporal,
         trials,
+        gdi_controls,
+        gdi_basis,
         ..Default::default()
     };
     let loaded = c.loaded();

@@ -58,6 +58,8 @@ def assert_frame_is_csv(frame, path):
                 assert b == "", where
             elif isinstance(a, str):
                 assert a == b, where
+            elif isinstance(a, bool):
+                assert ("true" if a else "false") == b, where
             elif isinstance(a, float) and math.isnan(a):
                 assert b.lower() == "nan", where
             else:

@@ -130,3 +130,28 @@ def test_full_precision_numbers_cross_exactly(tmp_path):
     path = tmp_path / "kin.csv"
     kin.write_csv(path)
     assert pygaitkit.Cohort(LEGS, kin).analyze().to_dict() == pygaitkit.Cohort(LEGS, path).analyze().to_dict()
+
+
+def test_a_column_of_an_unsupported_type_is_an_input_error_naming_it():
+    # Expected: gaitkit's InputError naming the frame and the column (never an error
+    # from inside polars/pyarrow), for each way a frame comes in.
+    legs = pl.read_csv(LEGS, infer_schema_length=0)
+    cases = [
+        ("visits", legs.with_columns(pl.lit([1, 2]).alias("visits"))),            # list
+        ("extra", legs.with_columns(pl.struct(a=pl.lit(1)).alias("extra"))),        # struct
+        ("wait", legs.with_columns(pl.duration(days=1).alias("wait"))),             # duration
+        ("blob", legs.with_columns(pl.lit(b"\x00").alias("blob"))),                 # binary
+        ("obj", legs.with_columns(pl.Series("obj", [object()] * legs.height,
+                                            dtype=pl.Object))),                   # Object
+        ("visits", legs.with_columns(pl.lit([1, 2]).alias("visits")).to_arrow()),   # pyarrow
+    ]
+    mixed = pd.read_csv(LEGS, dtype=str)
+    mixed["age_years"] = mixed["age_years"].astype(object)
+    mixed.loc[0, "age_years"] = 5                                                # int among str
+    cases.append(("age_years", mixed))
+    for column, frame in cases:
+        with pytest.raises(pygaitkit.InputError) as e:
+            pygaitkit.Cohort(frame, str(KINEMATICS))
+        assert e.value.file == "<legs DataFrame>", (column, e.value.file)
+        assert e.value.column == column, (column, str(e.value))
+        assert f"`{column}`" in str(e.value), str(e.value)

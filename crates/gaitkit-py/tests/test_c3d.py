@@ -14,23 +14,14 @@ import json
 import numpy as np
 import polars as pl
 import pytest
-from polars.testing import assert_frame_equal
 
 import pygaitkit
-from conftest import C3D_DIR, ROOT, cli, cli_json
+from conftest import C3D_DIR, ROOT, assert_frame_is_csv, cli, cli_json
 
 FLATFOOT = C3D_DIR / "PiG_Motion-FlatFoot-Full.c3d"
 FF3 = C3D_DIR / "PiG_Motion3_FF.c3d"
 MANIFEST = ROOT / "tests" / "data" / "leg_params" / "manifest.csv"
 GOLDEN_INPUTS = ROOT / "crates" / "gaitkit" / "tests" / "golden" / "inputs"
-KEYS = {"patient_id": pl.Utf8, "side": pl.Utf8, "visit_date": pl.Utf8, "trial": pl.Utf8,
-        "condition": pl.Utf8}
-
-
-def read_cli_csv(path):
-    header = path.read_text().split("\n", 1)[0].split(",")
-    return pl.read_csv(path, infer_schema_length=None,
-                       schema_overrides={c: t for c, t in KEYS.items() if c in header})
 
 
 def test_c3d_equals_cli_info_and_export(tmp_path):
@@ -90,9 +81,9 @@ def test_import_c3d_equals_cli_files(tmp_path):
     got = pygaitkit.import_c3d(
         [FLATFOOT, FF3], visit_date="2020-01-01", emg_gastrocnemius="R=R_GL,L=L_GL"
     )
-    assert_frame_equal(got.kinematics, read_cli_csv(k))
-    assert_frame_equal(got.spatiotemporal, read_cli_csv(st))
-    assert_frame_equal(got.emg, read_cli_csv(emg))
+    assert_frame_is_csv(got.kinematics, k)
+    assert_frame_is_csv(got.spatiotemporal, st)
+    assert_frame_is_csv(got.emg, emg)
     assert got.kinematics.height > 0 and got.spatiotemporal.height > 0
     assert got.kinematics.schema["patient_id"] == pl.Utf8
     assert got.rejected.height == 0
@@ -104,8 +95,8 @@ def test_import_c3d_from_a_manifest_equals_cli(tmp_path):
     k, st = tmp_path / "k.csv", tmp_path / "st.csv"
     cli("import-c3d", "--manifest", MANIFEST, "--out", k, "--spatiotemporal-out", st)
     for got in (pygaitkit.import_c3d(MANIFEST), pygaitkit.import_c3d(manifest=MANIFEST)):
-        assert_frame_equal(got.kinematics, read_cli_csv(k))
-        assert_frame_equal(got.spatiotemporal, read_cli_csv(st))
+        assert_frame_is_csv(got.kinematics, k)
+        assert_frame_is_csv(got.spatiotemporal, st)
         assert set(got.kinematics["patient_id"]) == {"C1", "C2", "C3"}
 
 
@@ -126,7 +117,7 @@ def test_merge_emg_equals_cli_legs_merge(tmp_path):
     got = pygaitkit.merge_emg(legs, emg)
     assert got.to_csv() == out.read_bytes()
     assert got.to_dict() == account
-    assert_frame_equal(got.legs, read_cli_csv(out))
+    assert_frame_is_csv(got.legs, out)
     assert got.account.height == len(account)
     assert got.account["status"].to_list() == [a["status"] for a in account]
     # the merge set something (the test could fail)
@@ -161,3 +152,42 @@ def test_c3d_errors_are_input_errors(tmp_path):
     with pytest.raises(pygaitkit.InputError) as e:
         pygaitkit.merge_emg(legs, GOLDEN_INPUTS / "emg.csv")
     assert (e.value.file, e.value.row, e.value.column) == (str(legs), 1, "side")
+
+
+def test_import_c3d_keeps_text_as_text(tmp_path):
+    # Text cells that look like numbers (`00123`, `NaN`, `1e5`) or formulas stay the
+    # text they are in every table, typed by column name (numbers Float64, frames
+    # Int64, mg_terminal_swing Boolean), equal cell for cell to the CLI's files (whose
+    # spreadsheet protection, a leading `'`, is undone).
+    trial = tmp_path / "1e5.c3d"
+    trial.symlink_to(FLATFOOT)
+    for patient, condition in [("00123", "NaN"), ("=HYPERLINK(1)", "-1x"), ("007", "1.50")]:
+        got = pygaitkit.import_c3d(trial, patient=patient, visit_date="2020-01-01",
+                                   condition=condition, emg_gastrocnemius="R=R_GL,L=L_GL")
+        for name, frame in [("kinematics", got.kinematics), ("spatiotemporal", got.spatiotemporal),
+                            ("emg", got.emg)]:
+            assert frame.schema["patient_id"] == pl.Utf8, name
+            assert frame.schema["condition"] == pl.Utf8, name
+            assert set(frame["patient_id"]) == {patient}, (name, set(frame["patient_id"]))
+            assert set(frame["condition"]) == {condition}, name
+        assert got.kinematics["trial"][0] == "1e5_L1"
+        assert got.kinematics.schema["cycle_pct"] == pl.Float64
+        assert got.spatiotemporal.schema["start_frame"] == pl.Int64
+        assert got.spatiotemporal["file"][0] == str(trial)
+        assert got.emg.schema["mg_terminal_swing"] == pl.Boolean
+        k, st, emg = tmp_path / "k.csv", tmp_path / "st.csv", tmp_path / "emg.csv"
+        cli("import-c3d", trial, f"--patient={patient}", "--visit-date", "2020-01-01",
+            f"--condition={condition}", "--emg-gastrocnemius", "R=R_GL,L=L_GL", "--emg-out", emg,
+            "--spatiotemporal-out", st, "--out", k)
+        if patient.startswith("="):
+            assert k.read_text().splitlines()[1].startswith("'=HYPERLINK(1),")
+            # the CLI's cells read back as written
+            import csv as _csv
+
+            for path, frame in [(k, got.kinematics), (st, got.spatiotemporal), (emg, got.emg)]:
+                rows = list(_csv.reader(open(path, newline="")))
+                assert [r[0].lstrip("'") for r in rows[1:]] == frame["patient_id"].to_list()
+        else:
+            assert_frame_is_csv(got.kinematics, k)
+            assert_frame_is_csv(got.spatiotemporal, st)
+            assert_frame_is_csv(got.emg, emg)

@@ -126,10 +126,12 @@ def test_patient_page_errors(cohort, tmp_path):
     assert e.value.keyword == "speed"
     with pytest.raises(pygaitkit.StudyError, match="S9999"):
         cohort.patient("S9999")
+    # A cohort made from data frames keeps each trial's curves too: its page overlays
+    # them as the files' page does (the same number of trial lines, the same scores).
     frames = pygaitkit.Cohort(pl.read_csv(LEGS), pl.read_csv(KINEMATICS))
-    with pytest.raises(pygaitkit.StudyError) as e:
-        frames.patient("S0001", trials=True)
-    assert e.value.keyword == "trials"
+    a, b = frames.patient("S0001", trials=True), cohort.patient("S0001", trials=True)
+    assert a.scores.equals(b.scores)
+    assert a.to_html().count("<polyline") == b.to_html().count("<polyline") > 0
 
 
 def test_patient_page_from_data_frames(cohort):

@@ -199,6 +199,11 @@ fn walk_entries(
         .map_err(dir_err)?;
     entries.sort();
     for p in entries {
+        // A stop request ([`gait_core::cancel`], Ctrl-C in Python) between entries:
+        // a walk of a large tree ends within one entry's look-up.
+        if gait_core::cancel::requested() {
+            return Err(BatchError::Cancelled { before: p });
+        }
         if p.is_dir() {
             walk_c3d(&p, out, seen, above)?;
         } else if p.extension().is_some_and(|e| e.eq_ignore_ascii_case("c3d")) {

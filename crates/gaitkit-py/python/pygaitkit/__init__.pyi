@@ -114,6 +114,8 @@ class Cohort:
         *,
         study: Union[None, Study, PathLike] = None,
         spatiotemporal: Optional[Table] = None,
+        gdi_controls: Optional[PathLike] = None,
+        gdi_basis: Optional[PathLike] = None,
         **criteria: Any,
     ) -> None: ...
     @property
@@ -127,10 +129,19 @@ class Cohort:
     @property
     def removed(self) -> pl.DataFrame: ...
     def to_dict(self) -> Dict[str, Any]: ...
-    def params(self, windows: Union[str, Iterable[str]] = ()) -> pl.DataFrame: ...
+    def params(
+        self,
+        windows: Union[str, Iterable[str]] = (),
+        *,
+        measure: Union[str, Iterable[str]] = (),
+        gdi_controls: Optional[PathLike] = None,
+        gdi_basis: Optional[PathLike] = None,
+    ) -> pl.DataFrame: ...
     def analyze(
         self,
         *,
+        gdi_controls: Optional[PathLike] = None,
+        gdi_basis: Optional[PathLike] = None,
         x: Union[None, str, Sequence[str]] = None,
         y: Union[None, str, Sequence[str]] = None,
         windows: Union[None, str, Sequence[str]] = None,

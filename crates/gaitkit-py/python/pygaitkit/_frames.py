@@ -48,7 +48,8 @@ def _check_pandas(x: Any, what: str) -> None:
 
 def _input_error(cls: Any, what: str, column: Any, message: str) -> Exception:
     e = cls(message)
-    e.file, e.row, e.column, e.value = what, None, str(column), None
+    e.file, e.row, e.value = what, None, None
+    e.column = None if column is None else str(column)
     return e
 
 
@@ -65,8 +66,46 @@ def table_input(x: Any, what: str = "<DataFrame>") -> Any:
             raise ImportError(
                 "a pandas DataFrame is read through pyarrow: pip install 'pygaitkit[pandas]'"
             ) from e
-        return pa.Table.from_pandas(x, preserve_index=False)
+        try:
+            return pa.Table.from_pandas(x, preserve_index=False)
+        except (pa.ArrowInvalid, pa.ArrowTypeError, pa.ArrowNotImplementedError) as e:
+            raise _pandas_column_error(x, what, pa, e) from None
+    if _is_polars(x):
+        from ._native import InputError
+
+        for name, dtype in x.schema.items():
+            if dtype == pl.Object:
+                raise _input_error(
+                    InputError,
+                    what,
+                    name,
+                    f"{what}, column `{name}`: a column of Python objects (dtype Object) "
+                    "cannot be read; give text, numbers, booleans or dates",
+                )
     return x
+
+
+def _is_polars(x: Any) -> bool:
+    return isinstance(x, pl.DataFrame)
+
+
+def _pandas_column_error(x: Any, what: str, pa: Any, error: Exception) -> Exception:
+    """pyarrow's refusal of a pandas frame as gaitkit's InputError naming the first
+    column it cannot convert (mixed Python objects, say) and its dtype."""
+    from ._native import InputError
+
+    for name in x.columns:
+        try:
+            pa.array(x[name], from_pandas=True)
+        except (pa.ArrowInvalid, pa.ArrowTypeError, pa.ArrowNotImplementedError) as e:
+            return _input_error(
+                InputError,
+                what,
+                name,
+                f"{what}, column `{name}` (dtype {x[name].dtype}): the column cannot be read "
+                f"as one type ({e}); give text, numbers, booleans or dates",
+            )
+    return _input_error(InputError, what, None, f"{what}: {error}")
 
 
 def tables_input(x: Any) -> List[Any]:

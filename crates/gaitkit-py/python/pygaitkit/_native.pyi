@@ -67,6 +67,8 @@ class Cohort:
         study: Union[None, Study, PathLike] = None,
         spatiotemporal: Any = None,
         criteria: Optional[Dict[str, Any]] = None,
+        gdi_controls: Optional[str] = None,
+        gdi_basis: Optional[str] = None,
     ) -> None: ...
     @property
     def study(self) -> Study: ...
@@ -77,8 +79,19 @@ class Cohort:
     @property
     def shipped_sample(self) -> bool: ...
     def flow(self) -> Report: ...
-    def params(self, windows: List[str] = ...) -> ArrowTable: ...
-    def analyze(self, **settings: Any) -> Report: ...
+    def params(
+        self,
+        windows: List[str] = ...,
+        measure: List[str] = ...,
+        gdi_controls: Optional[str] = None,
+        gdi_basis: Optional[str] = None,
+    ) -> ArrowTable: ...
+    def analyze(
+        self,
+        gdi_controls: Optional[str] = None,
+        gdi_basis: Optional[str] = None,
+        **settings: Any,
+    ) -> Report: ...
     def curves(self, **settings: Any) -> Report: ...
     def summary(
         self, posture_set: str = "equinus", set: List[Tuple[str, str]] = ..., postures: Optional[PathLike] = None
@@ -123,7 +136,7 @@ def import_c3d(
     model: Optional[str],
     strict: bool,
 ) -> Dict[str, Any]: ...
-def merge_emg(legs: str, emg: str) -> Tuple[bytes, List[Dict[str, Any]]]: ...
+def merge_emg(legs: str, emg: str) -> Tuple[bytes, List[Dict[str, Any]], ArrowTable]: ...
 def patient_page(
     cohort: Cohort,
     patient: str,
@@ -133,6 +146,8 @@ def patient_page(
     speed: Optional[str],
     spatiotemporal: Optional[str],
     trials: bool,
+    gdi_controls: Optional[str] = None,
+    gdi_basis: Optional[str] = None,
 ) -> Tuple[str, Dict[str, List[Any]], str]: ...
 def report_page(
     cohort: Cohort,

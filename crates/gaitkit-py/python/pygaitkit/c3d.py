@@ -12,7 +12,6 @@ samples × channels, scaled (ANALOG:SCALE, GEN_SCALE, OFFSET applied).
 from __future__ import annotations
 
 import html
-import io
 import json
 import os
 from typing import Any, Dict, List, Optional, Sequence, Union
@@ -28,7 +27,6 @@ PathLike = Union[str, "os.PathLike[str]"]
 
 # The tables' key columns: identifiers, read as text whatever they look like
 # (a patient id "0012" stays "0012").
-_KEYS = ("patient_id", "side", "visit_date", "condition", "trial", "file", "channel")
 
 
 def _array(raw: bytes, *shape: int) -> np.ndarray:
@@ -116,16 +114,6 @@ class C3d:
         return f"<table>{body}</table>"
 
 
-def _csv(raw: Optional[bytes]) -> Optional[pl.DataFrame]:
-    """A table the library wrote (CSV bytes in memory): its key columns as text, the
-    rest as polars reads the file the CLI writes."""
-    if raw is None:
-        return None
-    header = raw.split(b"\n", 1)[0].decode("utf-8").strip().split(",")
-    keys = {c: pl.Utf8 for c in header if c in _KEYS}
-    return pl.read_csv(io.BytesIO(raw), infer_schema_length=None, schema_overrides=keys)
-
-
 class C3dImport:
     """What :func:`import_c3d` read: ``kinematics`` (gaitkit's kinematics table, one
     row per cycle and % of cycle), ``spatiotemporal`` (one row per cycle),
@@ -134,9 +122,12 @@ class C3dImport:
     (what ``import-c3d --format json`` reports of each file read)."""
 
     def __init__(self, raw: Dict[str, Any]):
-        self.kinematics: pl.DataFrame = _csv(raw["kinematics"])  # type: ignore[assignment]
-        self.spatiotemporal: pl.DataFrame = _csv(raw["spatiotemporal"])  # type: ignore[assignment]
-        self.emg: Optional[pl.DataFrame] = _csv(raw["emg"])
+        # Typed by the library from the columns' names: text stays text.
+        self.kinematics: pl.DataFrame = pl.DataFrame(raw["kinematics_table"])
+        self.spatiotemporal: pl.DataFrame = pl.DataFrame(raw["spatiotemporal_table"])
+        self.emg: Optional[pl.DataFrame] = (
+            None if raw["emg_table"] is None else pl.DataFrame(raw["emg_table"])
+        )
         self._emg_raw: Optional[bytes] = raw["emg"]
         self.rejected: pl.DataFrame = pl.DataFrame(
             raw["rejected"], schema={"file": pl.Utf8, "error": pl.Utf8}, orient="row"
@@ -199,10 +190,12 @@ class EmgMerge:
     what the merge did to each leg (``account``: row, patient_id, side, visit_date,
     [condition,] status, before, after, detail; ``to_dict()`` is the CLI's JSON)."""
 
-    def __init__(self, legs: bytes, account: List[Dict[str, Any]]):
+    def __init__(self, legs: bytes, account: List[Dict[str, Any]], table: Any):
         self._csv = legs
         self._account = account
-        self.legs: pl.DataFrame = _csv(legs)  # type: ignore[assignment]
+        # Typed by the library from the columns' names (a lab's own column, or a
+        # yes/no column holding other words, stays text as written).
+        self.legs: pl.DataFrame = pl.DataFrame(table)
         schema: Dict[str, Any] = {"row": pl.Int64, "patient_id": pl.Utf8, "side": pl.Utf8,
                                   "visit_date": pl.Utf8}
         if any("condition" in a for a in account):
@@ -229,5 +222,5 @@ def merge_emg(legs: PathLike, emg: PathLike) -> EmgMerge:
     """Sets each leg's ``mg_terminal_swing`` from the EMG fragment ``emg`` (``gaitkit
     import-c3d --emg-out``'s file), every other column of the legs table kept as
     written: ``gaitkit legs merge``, without writing a file."""
-    raw, account = _native.merge_emg(os.fspath(legs), os.fspath(emg))
-    return EmgMerge(raw, account)
+    raw, account, table = _native.merge_emg(os.fspath(legs), os.fspath(emg))
+    return EmgMerge(raw, account, table)

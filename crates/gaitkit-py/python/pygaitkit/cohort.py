@@ -4,7 +4,9 @@
 the legs table and the kinematics — paths (kinematics also glob patterns or a list),
 polars or pandas DataFrames, or pyarrow tables, taken through the Arrow C data
 interface without a temporary file — applies the study's criteria (default: the
-paper's study) with ``criteria`` on top, each a section of a criteria file::
+paper's study) with ``criteria`` on top (``gdi_controls`` and ``gdi_basis``: the
+GDI's typically developing controls and a lab's basis file, as ``--gdi-controls``
+and ``--gdi-basis``), each a section of a criteria file::
 
     Cohort("legs.csv", "kinematics.csv", botox={"months": 3},
            pf_at_initial_contact={"enabled": False})
@@ -33,6 +35,10 @@ _ANALYZE_LISTS = ("x", "y", "windows", "window", "groups", "compare")
 _CURVES_LISTS = ("variables", "groups")
 
 
+def _path(p: Any) -> Optional[str]:
+    return None if p is None else os.fspath(p)
+
+
 def _sets(set: Optional[Mapping[str, Any]]) -> list:
     def text(v: Any) -> str:
         return ("true" if v else "false") if isinstance(v, bool) else str(v)
@@ -50,6 +56,8 @@ class Cohort:
         *,
         study: Any = None,
         spatiotemporal: Any = None,
+        gdi_controls: Any = None,
+        gdi_basis: Any = None,
         **criteria: Any,
     ):
         if study is not None and not isinstance(study, _native.Study):
@@ -60,6 +68,8 @@ class Cohort:
             study=study,
             spatiotemporal=_frames.table_input(spatiotemporal, "<spatiotemporal DataFrame>"),
             criteria=criteria or None,
+            gdi_controls=_path(gdi_controls),
+            gdi_basis=_path(gdi_basis),
         )
         self._flow: Optional[CohortFlow] = None
 
@@ -98,12 +108,27 @@ class Cohort:
 
     # -------------------------------------------------------------- the analyses
 
-    def params(self, windows: Union[str, Iterable[str]] = ()) -> pl.DataFrame:
+    def params(
+        self,
+        windows: Union[str, Iterable[str]] = (),
+        *,
+        measure: Union[str, Iterable[str]] = (),
+        gdi_controls: Any = None,
+        gdi_basis: Any = None,
+    ) -> pl.DataFrame:
         """The per-leg parameters of the included legs, one row per leg, as
         ``gaitkit params`` writes them (typed: keys text, ``trials`` a count, values
-        Float64); ``windows`` adds windows ``"NAME=START:END"`` (% of cycle)."""
+        Float64); ``windows`` adds windows ``"NAME=START:END"`` (% of cycle),
+        ``measure`` measures ``"WINDOW:MEASURE"`` (``--measure``: ``"swing:max"``,
+        ``"swing:argmax"``, ``"foot_off"``, …; comma-separated or a list);
+        ``gdi_controls`` / ``gdi_basis`` score the ``gdi`` column against other
+        controls (and a lab's basis file) than the cohort's."""
         w = [windows] if isinstance(windows, str) else [str(x) for x in windows]
-        return _frames.frame(self._native.params(w))
+        m = _frames.listed({"measure": measure}, ("measure",))["measure"]
+        m = [m] if isinstance(m, str) else [str(x) for x in m]
+        return _frames.frame(
+            self._native.params(w, m, _path(gdi_controls), _path(gdi_basis))
+        )
 
     def analyze(self, **settings: Any) -> Analysis:
         """Descriptives, the study's correlations and comparisons (``gaitkit
@@ -113,7 +138,8 @@ class Cohort:
         (``"PARAM@WINDOW"``), ``welch``, ``spearman_p`` (``"auto"``, ``"t"``,
         ``"exact"``), ``permutations``, ``seed``, ``adjust`` (``"none"``, ``"holm"``,
         ``"bh"``), ``unit`` (``"leg"``, ``"patient"``); lists as sequences or
-        comma-separated strings."""
+        comma-separated strings; ``gdi_controls`` / ``gdi_basis`` score ``gdi``
+        against other controls (and a lab's basis file) than the cohort's."""
         return Analysis(self._native.analyze(**_frames.listed(settings, _ANALYZE_LISTS)))
 
     def curves(self, method: str = "spm", **settings: Any) -> Curves:

@@ -109,12 +109,16 @@ def _patient(
     speed: Optional[str] = None,
     spatiotemporal: Optional[PathLike] = None,
     trials: bool = False,
+    gdi_controls: Optional[PathLike] = None,
+    gdi_basis: Optional[PathLike] = None,
 ) -> PatientReport:
     """``gaitkit patient PATIENT_ID --legs … --kinematics …`` on the cohort's files:
     ``visits`` (dates, ``--visit``), ``conditions`` (``--condition``), ``normative``
     (a normative table file, ``--normative``), ``speed`` (``--speed``),
     ``spatiotemporal`` (the per-cycle spatiotemporal table, ``--spatiotemporal``),
-    ``trials`` (overlay each trial, ``--trials``)."""
+    ``trials`` (overlay each trial, ``--trials``), ``gdi_controls`` (typically
+    developing controls: each leg's GDI, ``--gdi-controls``) and ``gdi_basis`` (a
+    lab's basis file, ``--gdi-basis``)."""
     html, scores, map_svg = _native.patient_page(
         native_cohort,
         str(patient_id),
@@ -124,6 +128,8 @@ def _patient(
         speed,
         None if spatiotemporal is None else os.fspath(spatiotemporal),
         bool(trials),
+        None if gdi_controls is None else os.fspath(gdi_controls),
+        None if gdi_basis is None else os.fspath(gdi_basis),
     )
     return PatientReport(str(patient_id), html, scores, map_svg)
 

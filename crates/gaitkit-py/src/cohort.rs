@@ -313,9 +313,14 @@ pub(crate) fn cancellable<T: Send + 'static>(
         .name("pygaitkit".into())
         .spawn(move || {
             // The libraries' long loops (permutations, the model) poll the process's
-            // stop request while this call runs.
-            let _watch = gait_core::cancel::Watch::start();
-            let _ = tx.send(work(&flag));
+            // stop request while this call runs. The watch ends before the result is
+            // sent, so a stop request is cleared by the time the caller has it (the
+            // caller's next call starts with none standing).
+            let out = {
+                let _watch = gait_core::cancel::Watch::start();
+                work(&flag)
+            };
+            let _ = tx.send(out);
         })
         .map_err(|e| PyTypeError::new_err(format!("internal: starting a thread: {e}")))?;
     loop {
@@ -337,6 +342,10 @@ pub(crate) fn cancellable<T: Send + 'static>(
                             .map_err(|_| mpsc::RecvTimeoutError::Disconnected)?
                             .recv_timeout(Duration::from_secs(2))
                     });
+                    // The work may have ended just before the request: a watch
+                    // started and ended here clears a request no call is left to see
+                    // (one that other calls still run under stands for them).
+                    drop(gait_core::cancel::Watch::start());
                     return Err(e);
                 }
             }

@@ -26,8 +26,8 @@ use triceps_sim::simulate::{self as sim, Override};
 
 use crate::arrow::{table_batch, ArrowTable};
 use crate::cohort::{cancellable, Cohort, Loaded};
-use gaitstats::gdi::GdiControls;
 use crate::errors::{chain, model_fail, settings_fail, Fail};
+use gaitstats::gdi::GdiControls;
 
 /// `value` as Python objects, as the CLI's JSON holds it: serde's own structure (the
 /// fields in the struct's order), a non-finite float None as JSON writes it.
@@ -286,10 +286,7 @@ impl GdiArgs {
         if self.controls.is_none() && self.basis.is_none() {
             return Ok(None);
         }
-        let controls = self
-            .controls
-            .as_deref()
-            .or(loaded.study.gdi_controls());
+        let controls = self.controls.as_deref().or(loaded.study.gdi_controls());
         let basis = self.basis.as_deref().or(if self.controls.is_some() {
             None
         } else {
@@ -315,11 +312,11 @@ pub(crate) fn params(
             .map_err(|e| Fail::keyword("measure", format!("measure: {e}")))?;
         let all = gait_study::input::with_windows(&gait_study::params::windows(&study), &windows)
             .map_err(|e| match e {
-                gait_study::input::WindowSpecError::Parse { spec, source } => {
-                    Fail::keyword("windows", format!("windows='{spec}': {}", chain(&*source)))
-                }
-                e => Fail::keyword("windows", format!("windows: {e}")),
-            })?;
+            gait_study::input::WindowSpecError::Parse { spec, source } => {
+                Fail::keyword("windows", format!("windows='{spec}': {}", chain(&*source)))
+            }
+            e => Fail::keyword("windows", format!("windows: {e}")),
+        })?;
         let set = default_normative()?;
         let controls = gdi.read(&loaded)?;
         let table =

@@ -23,9 +23,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use triceps_sim::angles::Angles;
 use triceps_sim::sensitivity::{self as sens, Design, Outcome, SensitivityError, StudyOptions};
-use triceps_sim::simulate::{
-    self as sim, MuscleChoice, Override, SimulateError, SimulationSetup,
-};
+use triceps_sim::simulate::{self as sim, MuscleChoice, Override, SimulateError, SimulationSetup};
 use triceps_sim::RunResult;
 
 use crate::errors::{chain, file_only, model_fail, Fail};

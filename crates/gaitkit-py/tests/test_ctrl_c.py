@@ -8,6 +8,7 @@ printed (``pytest -s``) and collected in ``$PYGAITKIT_CTRL_C_JSON`` when set.
 
 import json
 import os
+import shutil
 import signal
 import threading
 import time
@@ -65,11 +66,13 @@ def cohort():
     return pygaitkit.Cohort(str(LEGS), str(KINEMATICS))
 
 
-def test_simulate_with_a_slow_setting():
-    # A stiff contact makes each run take many more integrator steps: one run lasts
-    # seconds, so the stop must come from inside a run (the integrator's poll).
-    model = pygaitkit.Model(contact_stiffness_n_per_m=2e8)
-    _record("simulate (contact_stiffness_n_per_m=2e8)", _stop_after(model.simulate))
+def test_simulate_one_long_run():
+    # One run with steps of at most 1 µs (the bound of max_step_s): ~2 million steps,
+    # many seconds, so the stop must come from inside the run (the integrator's poll
+    # every 64 steps), not between runs.
+    model = pygaitkit.Model(max_step_s=1e-6)
+    _record("simulate, one run (max_step_s=1e-6)",
+            _stop_after(lambda: model.simulate("equinus", "soleus", posture="mid_stance")))
 
 
 def test_simulate_default():
@@ -92,20 +95,26 @@ def test_analyze_with_permutations(cohort):
 
 
 def test_curves_permutations(cohort):
-    variables = ["hip_flexion", "knee_flexion", "ankle_dorsiflexion", "hip_rotation",
-                 "pelvis_rotation", "foot_progression"]
+    variables = ["hip_flexion", "knee_flexion", "ankle_plantarflexion", "hip_internal_rotation",
+                 "pelvic_retraction", "foot_progression"]
     _record("curves(spm-perm, 100,000 permutations, 6 variables)",
             _stop_after(lambda: [cohort.curves(method="spm-perm", permutations=100_000,
                                                variables=variables) for _ in range(20)]))
 
 
 def test_import_c3d_batch(tmp_path):
-    # 400 links to the Vicon captures: the import reads them one after the other.
-    files = sorted(C3D_DIR.glob("*.c3d"))
+    # 400 hard links (other files to the batch: each is imported once) to copies of
+    # two Vicon captures: the import reads them one after the other.
+    copies = []
+    for f in ("PiG_Motion-FlatFoot-Full.c3d", "PiG_Motion3_FF.c3d"):
+        copies.append(tmp_path / f"src-{f}")
+        shutil.copy(C3D_DIR / f, copies[-1])
+    batch = tmp_path / "batch"
+    batch.mkdir()
     for i in range(400):
-        (tmp_path / f"t{i:03d}.c3d").symlink_to(files[i % len(files)])
+        os.link(copies[i % 2], batch / f"t{i:03d}.c3d")
     _record("import_c3d (400 files)",
-            _stop_after(lambda: pygaitkit.import_c3d(tmp_path, visit_date="2020-01-01",
+            _stop_after(lambda: pygaitkit.import_c3d(batch, visit_date="2020-01-01",
                                                      strict=False)))
 
 

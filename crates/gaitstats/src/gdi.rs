@@ -241,7 +241,10 @@ impl GdiModel {
                 controls: controls.path.display().to_string(),
                 control_trials: controls.vectors.len(),
                 cohort_trials: cohort.len(),
-                basis: controls.basis.as_ref().map(|b| b.path().display().to_string()),
+                basis: controls
+                    .basis
+                    .as_ref()
+                    .map(|b| b.path().display().to_string()),
                 features: k,
                 ln_distance_mean: mu,
                 ln_distance_sd: sigma,

@@ -180,7 +180,10 @@ fn a_lab_basis_file_gives_the_numpy_reference() {
         .unwrap();
     let g = table.gdi().unwrap();
     assert_eq!(g.features, 15);
-    assert_eq!(g.basis.as_deref(), Some(basis.display().to_string().as_str()));
+    assert_eq!(
+        g.basis.as_deref(),
+        Some(basis.display().to_string().as_str())
+    );
     assert!((g.ln_distance_mean - want["ln_distance_mean"].as_f64().unwrap()).abs() < 1e-10);
     assert!((g.ln_distance_sd - want["ln_distance_sd"].as_f64().unwrap()).abs() < 1e-10);
     let mut compared = 0;
@@ -285,12 +288,7 @@ fn a_bad_basis_file_is_an_error_naming_row_and_column() {
         "1 to 459 feature columns",
     );
     // A missing row, one too many.
-    check(
-        lines[..459].join("\n") + "\n",
-        None,
-        None,
-        "ends after 458",
-    );
+    check(lines[..459].join("\n") + "\n", None, None, "ends after 458");
     check(
         good.clone() + lines[459] + "\n",
         Some(461),
@@ -314,7 +312,12 @@ fn a_bad_basis_file_is_an_error_naming_row_and_column() {
     check(with(10, short[..5].join(",")), Some(11), None, "5 fields");
     let mut cells: Vec<String> = lines[7].split(',').map(str::to_owned).collect();
     cells[4] = "NaN".into();
-    check(with(7, cells.join(",")), Some(8), Some("feature_3"), "finite");
+    check(
+        with(7, cells.join(",")),
+        Some(8),
+        Some("feature_3"),
+        "finite",
+    );
     // Not orthonormal: a column scaled, two columns the same.
     let scaled: String = lines
         .iter()
@@ -341,5 +344,10 @@ fn a_bad_basis_file_is_an_error_naming_row_and_column() {
             format!("{}\n", c.join(","))
         })
         .collect();
-    check(twin, None, Some("feature_2"), "inner product with `feature_1`");
+    check(
+        twin,
+        None,
+        Some("feature_2"),
+        "inner product with `feature_1`",
+    );
 }

@@ -124,11 +124,7 @@ impl GdiBasis {
                     row: Some(row),
                     column: None,
                     value: None,
-                    reason: format!(
-                        "the row has {} fields, the header {}",
-                        fields.len(),
-                        k + 2
-                    ),
+                    reason: format!("the row has {} fields, the header {}", fields.len(), k + 2),
                 });
             }
             let (variable, pct) = element(rows);
@@ -150,7 +146,10 @@ impl GdiBasis {
                     row,
                     "pct",
                     fields[1],
-                    format!("data row {} of a GDI basis is `{variable}` at {pct} %", rows + 1),
+                    format!(
+                        "data row {} of a GDI basis is `{variable}` at {pct} %",
+                        rows + 1
+                    ),
                 ));
             }
             for (j, v) in fields[2..].iter().enumerate() {
@@ -234,7 +233,9 @@ impl GdiBasis {
         }
         let basis = GdiBasis {
             path: path.to_path_buf(),
-            names: (1..=matrix.ncols()).map(|j| format!("feature_{j}")).collect(),
+            names: (1..=matrix.ncols())
+                .map(|j| format!("feature_{j}"))
+                .collect(),
             matrix,
         };
         basis.check_orthonormal()?;

@@ -99,10 +99,70 @@ pub(crate) fn unreadable(path: &Path, format: Columnar, e: impl std::fmt::Displa
     Error::file(path, format!("not a readable {} file: {e}", format.name()))
 }
 
-/// The input of a Parquet reader: a file, or bytes given in memory.
+/// The input of a Parquet reader: a regular file mapped into memory (the decoder reads
+/// its pages where they are: no copy into a buffer of its own), a file that cannot be
+/// mapped, or bytes given in memory.
 enum Input {
     File(File),
+    Mapped(Mapped),
     Bytes(bytes::Bytes),
+}
+
+/// A file's memory map, as bytes the decoders slice, and the map itself to hand back
+/// the pages of the row groups decoded (so the memory held is a window of row groups,
+/// whatever the file's size: the pages stay in the page cache).
+struct Mapped {
+    bytes: bytes::Bytes,
+    map: Arc<memmap2::Mmap>,
+}
+
+/// The owner of a map that `bytes::Bytes` needs (`Arc<Mmap>` is no `AsRef<[u8]>`).
+struct MapOwner(Arc<memmap2::Mmap>);
+
+impl AsRef<[u8]> for MapOwner {
+    fn as_ref(&self) -> &[u8] {
+        &self.0
+    }
+}
+
+impl Mapped {
+    /// A regular file mapped; `None` when it is not one or cannot be mapped.
+    fn of(file: &File) -> Option<Mapped> {
+        if !file.metadata().ok()?.is_file() {
+            return None;
+        }
+        // SAFETY: the map is only read, through `&[u8]`. A file changed by another
+        // program while it is read may give torn pages (reported as an unreadable
+        // file) and one truncated meanwhile ends the process with SIGBUS, as for any
+        // memory-mapped reader (the CSV reader maps its files the same way).
+        #[allow(unsafe_code)]
+        let map = Arc::new(unsafe { memmap2::Mmap::map(file) }.ok()?);
+        Some(Mapped {
+            bytes: bytes::Bytes::from_owner(MapOwner(Arc::clone(&map))),
+            map,
+        })
+    }
+
+    /// Hands back the pages wholly inside `start..end` (a decoded row group's bytes).
+    fn release(&self, start: usize, end: usize) {
+        const PAGE: usize = 4096;
+        let (a, b) = (
+            start.div_ceil(PAGE) * PAGE,
+            end.min(self.map.len()) / PAGE * PAGE,
+        );
+        if b > a {
+            // SAFETY: these bytes were one row group's column chunks, decoded into
+            // buffers of their own (the Snappy pages are decompressed, the plain ones
+            // copied), and no slice into them is read again: a page that is read
+            // anyway after the advice is read back from the file. Should the advice
+            // fail, the memory is only held longer.
+            #[allow(unsafe_code)]
+            let _ = unsafe {
+                self.map
+                    .unchecked_advise_range(memmap2::UncheckedAdvice::DontNeed, a, b - a)
+            };
+        }
+    }
 }
 
 /// A columnar table opened: its schema, and its batches a window at a time.
@@ -130,16 +190,23 @@ impl Batches {
         let path = source.name();
         let bad = |e: &dyn std::fmt::Display| unreadable(path, format, e);
         let input = match source {
-            Source::Path(p) => Input::File(File::open(p).map_err(|e| Error::Io {
-                path: p.to_path_buf(),
-                source: e,
-            })?),
+            Source::Path(p) => {
+                let file = File::open(p).map_err(|e| Error::Io {
+                    path: p.to_path_buf(),
+                    source: e,
+                })?;
+                match (format, Mapped::of(&file)) {
+                    (Columnar::Parquet, Some(m)) => Input::Mapped(m),
+                    _ => Input::File(file),
+                }
+            }
             Source::Bytes { bytes, .. } => Input::Bytes(bytes::Bytes::copy_from_slice(bytes)),
         };
         let (schema, kind) = match format {
             Columnar::Parquet => {
                 let meta = match &input {
                     Input::File(f) => ArrowReaderMetadata::load(f, Default::default()),
+                    Input::Mapped(m) => ArrowReaderMetadata::load(&m.bytes, Default::default()),
                     Input::Bytes(b) => ArrowReaderMetadata::load(b, Default::default()),
                 }
                 .map_err(|e| bad(&e))?;
@@ -155,6 +222,7 @@ impl Batches {
             Columnar::ArrowFile | Columnar::ArrowStream => {
                 let reader: Box<dyn SeekRead> = match input {
                     Input::File(f) => Box::new(std::io::BufReader::with_capacity(1 << 20, f)),
+                    Input::Mapped(m) => Box::new(std::io::Cursor::new(m.bytes)),
                     Input::Bytes(b) => Box::new(std::io::Cursor::new(b)),
                 };
                 if format == Columnar::ArrowFile {
@@ -215,6 +283,13 @@ impl Batches {
                         .with_row_groups(vec![g])
                         .with_batch_size(BATCH_ROWS)
                         .build(),
+                        Input::Mapped(m) => ParquetRecordBatchReaderBuilder::new_with_metadata(
+                            m.bytes.clone(),
+                            meta.clone(),
+                        )
+                        .with_row_groups(vec![g])
+                        .with_batch_size(BATCH_ROWS)
+                        .build(),
                         Input::Bytes(b) => ParquetRecordBatchReaderBuilder::new_with_metadata(
                             b.clone(),
                             meta.clone(),
@@ -224,9 +299,23 @@ impl Batches {
                         .build(),
                     }
                     .map_err(|e| bad(&e))?;
-                    builder
+                    let decoded = builder
                         .map(|b| b.map_err(|e| bad(&e)))
-                        .collect::<Result<Vec<_>>>()
+                        .collect::<Result<Vec<_>>>();
+                    if let Input::Mapped(m) = input {
+                        let columns = meta.metadata().row_group(g).columns();
+                        let range = columns
+                            .iter()
+                            .map(|c| c.byte_range())
+                            .fold((u64::MAX, 0u64), |(lo, hi), (start, len)| {
+                                (lo.min(start), hi.max(start + len))
+                            });
+                        if let (Ok(a), Ok(b)) = (usize::try_from(range.0), usize::try_from(range.1))
+                        {
+                            m.release(a, b);
+                        }
+                    }
+                    decoded
                 };
                 let decoded: Vec<Result<Vec<RecordBatch>>> = match pool {
                     Some(pool) if groups.len() > 1 => pool.install(|| {

@@ -20,10 +20,10 @@ use arrow_array::types::{
 use arrow_array::{Array, ArrayRef, Float64Array, RecordBatch};
 use arrow_schema::DataType;
 
-use super::blocks::add_trials;
+use super::blocks::{add_trials, shared};
 use super::layout::{FileCtx, Layout};
 use super::row::{finish_trial, not_a_number, parse_key, shard_of, Samples};
-use super::shard::{Shard, TrialOut};
+use super::shard::{Curves, Shard, TrialOut};
 use super::{plausible_range, GRID_LEN, PCT_EPS};
 use crate::error::{Error, Result};
 use crate::ingest::columnar::{self, cell_text, check_cell_type, unsupported, Batches, Columnar};
@@ -121,6 +121,30 @@ impl KeyCol {
         }
     }
 
+    /// Sets `change[r]` where row `r` differs from row `r - 1` (r ≥ 1).
+    fn changes(&self, change: &mut [bool]) {
+        let n = change.len();
+        fn mark<T: PartialEq>(v: &[T], change: &mut [bool]) {
+            for (c, w) in change[1..].iter_mut().zip(v.windows(2)) {
+                *c |= w[0] != w[1];
+            }
+        }
+        if self.array().null_count() == 0 {
+            match self {
+                KeyCol::Dict { codes, .. } => return mark(&codes[..n], change),
+                KeyCol::Dict32 { array, .. } => {
+                    let k = array.as_dictionary::<Int32Type>().keys().values();
+                    return mark(&k[..n], change);
+                }
+                KeyCol::Ints { ints, .. } => return mark(&ints[..n], change),
+                KeyCol::Other(_) => {}
+            }
+        }
+        for r in 1..n {
+            change[r] |= !self.same(r - 1, r);
+        }
+    }
+
     /// The cell's text (`None`: null).
     fn text(&self, i: usize) -> Option<Cow<'_, str>> {
         match self {
@@ -182,8 +206,10 @@ fn numbers(path: &std::path::Path, name: &str, array: &ArrayRef) -> Result<Float
     })
 }
 
-/// One batch's columns, as the walk reads them.
-struct Cols {
+/// One batch's columns, as the walk reads them, with what can be found out about
+/// them column by column before the walk (on the read's threads): where the key
+/// changes, and whether every cell passes its check.
+pub(super) struct Cols {
     /// Spreadsheet row of the batch's first row.
     first_row: usize,
     len: usize,
@@ -193,28 +219,61 @@ struct Cols {
     foot_off: Float64Array,
     /// [`Layout::values`], in its order.
     values: Vec<Float64Array>,
+    /// Whether a value column has an empty cell.
+    value_nulls: bool,
+    /// The rows (ascending, from 1) whose key cells differ from the row before.
+    starts: Vec<usize>,
+    /// Whether every cell of the batch passes [`Checks::pass`].
+    valid: bool,
 }
 
 impl Cols {
-    fn new(ctx: &FileCtx, layout: &Layout, batch: &RecordBatch, first_row: usize) -> Result<Cols> {
+    fn new(
+        ctx: &FileCtx,
+        layout: &Layout,
+        checks: &Checks,
+        batch: &RecordBatch,
+        first_row: usize,
+    ) -> Result<Cols> {
         let col = |i: usize| batch.column(i);
         let num = |i: usize| numbers(ctx.path, &layout.header[i], col(i));
-        Ok(Cols {
+        let values: Vec<Float64Array> = layout
+            .values
+            .iter()
+            .map(|(_, i)| num(*i))
+            .collect::<Result<_>>()?;
+        let mut c = Cols {
             first_row,
             len: batch.num_rows(),
             keys: layout.key_fields().map(|i| KeyCol::new(col(i))).collect(),
             cycle: num(layout.cycle)?,
             foot_off: num(layout.foot_off)?,
-            values: layout
-                .values
-                .iter()
-                .map(|(_, i)| num(*i))
-                .collect::<Result<_>>()?,
-        })
+            value_nulls: values.iter().any(|v| v.null_count() > 0),
+            values,
+            starts: Vec::new(),
+            valid: false,
+        };
+        let mut change = vec![false; c.len];
+        for k in &c.keys {
+            k.changes(&mut change);
+        }
+        c.starts = (1..c.len).filter(|&r| change[r]).collect();
+        c.valid = checks.pass(&c, 0, c.len);
+        Ok(c)
     }
 
-    fn same_key(&self, i: usize, j: usize) -> bool {
-        self.keys.iter().all(|k| k.same(i, j))
+    /// The curve of value column `j` over rows `start..start + GRID_LEN` (within the
+    /// batch).
+    #[inline]
+    pub(super) fn curve(&self, j: usize, start: usize) -> &[f64; GRID_LEN] {
+        self.values[j].values()[start..start + GRID_LEN]
+            .try_into()
+            .expect("a span of the grid's length")
+    }
+
+    /// The number of value columns.
+    pub(super) fn value_columns(&self) -> usize {
+        self.values.len()
     }
 
     fn key_texts(&self, i: usize) -> Vec<Option<String>> {
@@ -371,7 +430,7 @@ impl Checks {
 struct Walker<'a> {
     ctx: &'a FileCtx<'a>,
     layout: &'a Layout,
-    checks: Checks,
+    checks: &'a Checks,
     shards: usize,
     open: Option<Open>,
     /// The key cells of the last row walked (for the first row of the next batch).
@@ -386,7 +445,7 @@ impl Walker<'_> {
             return Ok(());
         };
         for (c, a, b) in &o.spans[o.checked..] {
-            if !self.checks.pass(c, *a, *b) {
+            if !c.valid && !self.checks.pass(c, *a, *b) {
                 self.checks.first_error(self.ctx, self.layout, c, *a, *b)?;
             }
         }
@@ -451,18 +510,14 @@ impl Walker<'_> {
         Ok(())
     }
 
-    /// Walks one batch, closing the trials that end in it.
+    /// Walks one batch, closing the trials that end in it: only its first row and the
+    /// rows where the key changes ([`Cols::starts`]) are looked at one by one.
     fn batch(&mut self, c: Arc<Cols>, out: &mut Vec<TrialOut>) -> Result<()> {
         let mut start = 0;
-        for r in 0..c.len {
-            let same = if r == 0 {
-                self.open.is_some() && self.last.as_ref() == Some(&c.key_texts(0))
-            } else {
-                c.same_key(r - 1, r)
-            };
-            if same {
-                continue;
-            }
+        let first_same =
+            c.len > 0 && self.open.is_some() && self.last.as_ref() == Some(&c.key_texts(0));
+        let first = (c.len > 0 && !first_same).then_some(0);
+        for r in first.into_iter().chain(c.starts.iter().copied()) {
             if let Some(o) = &mut self.open {
                 if r > start {
                     o.spans.push((Arc::clone(&c), start, r));
@@ -503,7 +558,7 @@ impl Walker<'_> {
 /// column. `None` when it is not (then [`finish_trial`] does the general work). The
 /// span's cells have been checked; on the grid, the order, duplicate, span and toe-off
 /// checks of [`finish_trial`] pass by construction but for toe-off, checked here.
-fn on_grid(layout: &Layout, o: &Open, c: &Cols, a: usize, b: usize) -> Option<TrialOut> {
+fn on_grid(layout: &Layout, o: &Open, c: &Arc<Cols>, a: usize, b: usize) -> Option<TrialOut> {
     if b - a != GRID_LEN {
         return None;
     }
@@ -519,22 +574,28 @@ fn on_grid(layout: &Layout, o: &Open, c: &Cols, a: usize, b: usize) -> Option<Tr
     if !fo.iter().all(|&x| (x - fo[0]).abs() <= PCT_EPS) {
         return None;
     }
-    let curves = c
-        .values
-        .iter()
-        .map(|col| {
-            let mut curve = [f64::NAN; GRID_LEN];
-            curve.copy_from_slice(&col.values()[a..b]);
-            if col.null_count() > 0 {
-                for (k, v) in curve.iter_mut().enumerate() {
-                    if col.is_null(a + k) {
-                        *v = f64::NAN;
+    let curves = if c.value_nulls {
+        Curves::Owned(
+            c.values
+                .iter()
+                .map(|col| {
+                    let mut curve = [f64::NAN; GRID_LEN];
+                    curve.copy_from_slice(&col.values()[a..b]);
+                    for (k, v) in curve.iter_mut().enumerate() {
+                        if col.is_null(a + k) {
+                            *v = f64::NAN;
+                        }
                     }
-                }
-            }
-            curve
-        })
-        .collect();
+                    curve
+                })
+                .collect(),
+        )
+    } else {
+        Curves::Columns {
+            batch: Arc::clone(c),
+            start: a,
+        }
+    };
     Some(TrialOut {
         shard: o.shard,
         key: o.key.clone(),
@@ -563,9 +624,10 @@ pub(super) fn read_file(
         check_cell_type(path, &layout.header[i], schema.field(i).data_type())?;
     }
     let present: Vec<Column> = layout.values.iter().map(|(c, _)| *c).collect();
+    let checks = Checks::new(&layout);
     let mut walker = Walker {
         ctx,
-        checks: Checks::new(&layout),
+        checks: &checks,
         layout: &layout,
         shards: shards.len(),
         open: None,
@@ -579,18 +641,22 @@ pub(super) fn read_file(
         }
         let window = batches.next_window(ctx.threads * 2, ctx.pool)?;
         let last = window.is_empty();
+        // Each batch's columns prepared on the threads (key changes, cell checks).
+        let mut firsts = Vec::with_capacity(window.len());
+        for batch in &window {
+            firsts.push(row);
+            row += batch.num_rows();
+        }
+        let prepared = shared(
+            ctx.pool,
+            window.iter().zip(firsts).collect(),
+            |(b, first)| Cols::new(ctx, &layout, &checks, b, first),
+        );
+        drop(window);
         let mut out = Vec::new();
         let mut walked = Ok(());
-        for batch in &window {
-            let cols = match Cols::new(ctx, &layout, batch, row) {
-                Ok(c) => Arc::new(c),
-                Err(e) => {
-                    walked = Err(e);
-                    break;
-                }
-            };
-            row += batch.num_rows();
-            walked = walker.batch(cols, &mut out);
+        for cols in prepared {
+            walked = cols.and_then(|c| walker.batch(Arc::new(c), &mut out));
             if walked.is_err() {
                 break;
             }

@@ -7,7 +7,7 @@ use std::hash::{Hash, Hasher};
 
 use super::layout::{FileCtx, Layout};
 use super::plain_row::PlainRow;
-use super::shard::TrialOut;
+use super::shard::{Curves, TrialOut};
 use super::{plausible_range, GRID_LEN, PCT_EPS};
 use crate::error::{Error, Result};
 use crate::ingest::text::{self, is_blank, parse_f64, split, Lines};
@@ -496,7 +496,7 @@ pub(super) fn finish_trial(
         row: s.rows[0],
         foot_off: fo,
         mask: layout.mask,
-        curves,
+        curves: Curves::Owned(curves),
     })
 }
 

@@ -75,7 +75,7 @@ impl LegAcc {
         }
         if let Some((scoring, scores)) = &mut self.trial_scores {
             scores.push(
-                scoring.score(|c| slot(t.mask, c.index()).map_or(&NAN_CURVE, |s| &t.curves[s])),
+                scoring.score(|c| slot(t.mask, c.index()).map_or(&NAN_CURVE, |s| t.curves.get(s))),
             );
         }
         if let Some(kept) = &mut self.trial_curves {
@@ -83,7 +83,7 @@ impl LegAcc {
                 trial: t.trial.clone(),
                 foot_off_pct: t.foot_off,
                 present: t.mask,
-                values: t.curves.clone(),
+                values: t.curves.to_vec(),
             });
         }
         self.trials += 1;
@@ -107,7 +107,7 @@ impl LegAcc {
                     s
                 }
             };
-            let curve = &t.curves[j];
+            let curve = t.curves.get(j);
             j += 1;
             let (sum, count) = (&mut self.sum[s], &mut self.count[s]);
             match &mut self.welford {
@@ -249,5 +249,40 @@ pub(super) struct TrialOut {
     pub(super) foot_off: f64,
     /// Its file's value columns; `curves` has one per bit, ascending.
     pub(super) mask: u64,
-    pub(super) curves: Vec<[f64; GRID_LEN]>,
+    pub(super) curves: Curves,
+}
+
+/// A trial's resampled curves, one per value column of its file (ascending column
+/// index): built by the resampling, or — a columnar trial already on the grid without
+/// an empty cell — the decoded columns themselves, read where they are (no copy and no
+/// allocation per trial; the batch is freed once its trials are added).
+pub(super) enum Curves {
+    /// Curves of their own.
+    Owned(Vec<[f64; GRID_LEN]>),
+    /// Rows `start..start + GRID_LEN` of every value column of a decoded batch.
+    Columns {
+        batch: Arc<super::columnar::Cols>,
+        start: usize,
+    },
+}
+
+impl Curves {
+    /// The curve of value column `j`.
+    #[inline]
+    pub(super) fn get(&self, j: usize) -> &[f64; GRID_LEN] {
+        match self {
+            Curves::Owned(v) => &v[j],
+            Curves::Columns { batch, start } => batch.curve(j, *start),
+        }
+    }
+
+    /// Every curve, as curves of their own.
+    pub(super) fn to_vec(&self) -> Vec<[f64; GRID_LEN]> {
+        match self {
+            Curves::Owned(v) => v.clone(),
+            Curves::Columns { batch, start } => (0..batch.value_columns())
+                .map(|j| *batch.curve(j, *start))
+                .collect(),
+        }
+    }
 }

@@ -2,7 +2,8 @@
 //! (`gaitstats::ingest::columnar::write::convert`, what `gaitkit convert` runs): the
 //! 10,080-leg synthetic cohort of the `analyze` bench (`SynthConfig::new(11, 45)`, 5
 //! trials × 101 samples, 5.05 M kinematics rows). The whole-process timing at 100,800
-//! legs is in docs/formats.md ("Parquet and Arrow IPC", speed).
+//! legs is in docs/formats.md ("Parquet and Arrow IPC", sizes and speed, with this
+//! bench's figures).
 //!
 //! `cargo bench -p gaitstats --bench columnar`
 

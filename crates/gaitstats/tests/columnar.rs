@@ -50,7 +50,7 @@ fn samples_converted_read_to_the_same_bits() {
         let legs_csv = root().join(sample).join("legs.csv");
         let kin_csv = root().join(sample).join("kinematics.csv");
         let want_legs = LegsTable::read(&legs_csv).unwrap();
-        let want_kin = kin(&[kin_csv.clone()]);
+        let want_kin = kin(std::slice::from_ref(&kin_csv));
         for (format, ext) in [
             (Columnar::Parquet, "parquet"),
             (Columnar::ArrowFile, "arrow"),
@@ -74,7 +74,7 @@ fn samples_converted_read_to_the_same_bits() {
                 assert_eq!(a.mg_terminal_swing, b.mg_terminal_swing);
                 assert_eq!(a.last_botox_date, b.last_botox_date);
             }
-            let k = kin(&[kin_out.clone()]);
+            let k = kin(std::slice::from_ref(&kin_out));
             assert_eq!(k.columns(), want_kin.columns(), "{sample} {ext}");
             assert_eq!(kin_bits(&k), kin_bits(&want_kin), "{sample} {ext}");
             // One thread and large blocks: the same again.
@@ -231,7 +231,7 @@ fn bad_kinematics_give_the_csv_error() {
     for (i, csv) in cases.iter().enumerate() {
         let csv_path = dir.path().join(format!("k{i}.csv"));
         std::fs::write(&csv_path, csv).unwrap();
-        let want = Kinematics::read(&[csv_path.clone()])
+        let want = Kinematics::read(std::slice::from_ref(&csv_path))
             .unwrap_err()
             .to_string();
         for (format, ext) in [
@@ -240,7 +240,9 @@ fn bad_kinematics_give_the_csv_error() {
         ] {
             let path = dir.path().join(format!("k{i}.{ext}"));
             write_table(&path, format, &typed(csv, &KIN_NUMBERS)).unwrap();
-            let got = Kinematics::read(&[path.clone()]).unwrap_err().to_string();
+            let got = Kinematics::read(std::slice::from_ref(&path))
+                .unwrap_err()
+                .to_string();
             assert_eq!(
                 got.replace(&path.display().to_string(), "F"),
                 want.replace(&csv_path.display().to_string(), "F"),

@@ -140,8 +140,8 @@ impl KeyCol {
                 KeyCol::Other(_) => {}
             }
         }
-        for r in 1..n {
-            change[r] |= !self.same(r - 1, r);
+        for (r, c) in change.iter_mut().enumerate().skip(1) {
+            *c |= !self.same(r - 1, r);
         }
     }
 

@@ -239,7 +239,7 @@ fn parse_side(s: &str) -> Option<Side> {
 /// (also as C3D writes them, `Foot Strike`, `Foot Off`), `time` in s on the motion's
 /// clock.
 pub fn read_events(path: &Path) -> Result<Vec<Event>, OpenSimError> {
-    let text = std::fs::read_to_string(path).map_err(OpenSimError::io(path))?;
+    let text = gait_core::input::read_text_bounded(path).map_err(OpenSimError::io(path))?;
     let mut lines = text
         .lines()
         .enumerate()

@@ -38,7 +38,7 @@ fn cells(line: &str) -> Vec<&str> {
 impl Storage {
     /// Reads a `.mot` or `.sto` file.
     pub fn read(path: &Path) -> Result<Storage, OpenSimError> {
-        let text = std::fs::read_to_string(path).map_err(OpenSimError::io(path))?;
+        let text = gait_core::input::read_text_bounded(path).map_err(OpenSimError::io(path))?;
         Storage::parse(path, &text)
     }
 

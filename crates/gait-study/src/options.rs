@@ -175,10 +175,18 @@ impl CurvesOptions {
             }
         };
         let base = self.base(study, naming)?;
-        let designs = CurveDesignSpec::from_paired(&study.analysis_config().paired);
+        let designs: Vec<CurveDesignSpec> =
+            CurveDesignSpec::from_paired(&study.analysis_config().paired)
+                .into_iter()
+                .map(|d| CurveDesignSpec {
+                    ci: study.curve_design_ci(&d),
+                    ..d
+                })
+                .collect();
         let anovas = study.curve_anovas().to_vec();
+        let hotellings = study.curve_hotellings().to_vec();
         if pairs.is_empty() {
-            if designs.is_empty() && anovas.is_empty() {
+            if designs.is_empty() && anovas.is_empty() && hotellings.is_empty() {
                 return Ok(Vec::new());
             }
             if self.regress_on.is_some() {
@@ -194,6 +202,7 @@ impl CurvesOptions {
                 between_groups: false,
                 designs,
                 anovas,
+                hotellings,
                 ..base
             }]);
         }
@@ -201,10 +210,16 @@ impl CurvesOptions {
             .into_iter()
             .enumerate()
             .map(|(i, (a, b))| CurvesConfig {
+                ci: study.curve_ci(&a, &b),
                 group_a: a,
                 group_b: b,
                 designs: if i == 0 { designs.clone() } else { Vec::new() },
                 anovas: if i == 0 { anovas.clone() } else { Vec::new() },
+                hotellings: if i == 0 {
+                    hotellings.clone()
+                } else {
+                    Vec::new()
+                },
                 ..base.clone()
             })
             .collect())

@@ -256,10 +256,29 @@ pub(super) fn build(file: StudyFile, path: Option<&Path>) -> Result<Study> {
     let mut comparisons = Vec::new();
     let mut paired = Vec::new();
     let mut anovas = Vec::new();
+    let mut hotellings = Vec::new();
+    let mut ci_pairs: Vec<(String, String)> = Vec::new();
+    let mut ci_designs: Vec<CurveDesignSpec> = Vec::new();
     for (i, c) in file.comparisons.iter().enumerate() {
         let key = format!("comparisons[{}]", i + 1);
         let design = match c.design {
+            FileDesign::Hotelling => {
+                hotellings.extend(super::hotelling::hotelling_specs(
+                    c,
+                    &group_names,
+                    &conditions,
+                    &known_group,
+                    &known_condition,
+                    &key,
+                )?);
+                continue;
+            }
             FileDesign::Anova => {
+                if c.ci.is_some() {
+                    return Err(StudyError::study(format!(
+                        "{key}: `ci` is the band of a t comparison's mean difference (unpaired, paired, left_right), not of an ANOVA"
+                    )));
+                }
                 anovas.extend(anova_specs(
                     c,
                     &group_names,
@@ -355,6 +374,10 @@ pub(super) fn build(file: StudyFile, path: Option<&Path>) -> Result<Study> {
                             );
                             expansion.add(&key, &spec, &label)?;
                             comparisons.push(spec);
+                            let pair = (ga.clone(), gb.clone());
+                            if c.ci == Some(true) && !ci_pairs.contains(&pair) {
+                                ci_pairs.push(pair);
+                            }
                         }
                     }
                 }
@@ -441,6 +464,11 @@ pub(super) fn build(file: StudyFile, path: Option<&Path>) -> Result<Study> {
                                     in_condition(cond)
                                 );
                                 expansion.add(&key, &spec, &label)?;
+                                if c.ci == Some(true) {
+                                    ci_designs.extend(CurveDesignSpec::from_paired(
+                                        std::slice::from_ref(&spec),
+                                    ));
+                                }
                                 paired.push(spec);
                             }
                         }
@@ -474,6 +502,9 @@ pub(super) fn build(file: StudyFile, path: Option<&Path>) -> Result<Study> {
         spearman_p,
         model: file.model,
         anovas,
+        hotellings,
+        ci_pairs,
+        ci_designs,
         gdi_controls: file
             .indices
             .and_then(|i| i.gdi_controls)

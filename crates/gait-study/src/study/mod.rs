@@ -8,7 +8,8 @@ use std::path::{Path, PathBuf};
 
 use gaitstats::analysis::{
     self, AnalysisConfig, AnovaFactors, AnovaSpec, ComparisonDesign as Design, ComparisonSpec,
-    CorrCi, CorrMethod, CorrelationSpec, PairedSpec, Pairing, Test, Unit, CYCLE_0_25,
+    CorrCi, CorrMethod, CorrelationSpec, CurveDesignSpec, HotellingSpec, PairedSpec, Pairing, Test,
+    Unit, CYCLE_0_25,
 };
 use gaitstats::cohort::{GroupDef, Groups, Preset};
 use gaitstats::measure;
@@ -21,6 +22,7 @@ use crate::error::{Result, StudyError};
 use crate::limits::{groups_once, Expansion};
 
 mod build;
+mod hotelling;
 use build::build;
 
 /// Where the study's data are (paths as given, relative ones resolved against the
@@ -71,6 +73,14 @@ pub struct Study {
     model: bool,
     /// The ANOVA designs over the gait cycle (`design = "anova"`).
     anovas: Vec<AnovaSpec>,
+    /// The Hotelling designs over the gait cycle (`design = "hotelling"`).
+    hotellings: Vec<HotellingSpec>,
+    /// The group pairs whose curve comparison carries the mean difference's
+    /// confidence band (`ci = true` on an unpaired comparison).
+    ci_pairs: Vec<(String, String)>,
+    /// The paired curve designs carrying the band (`ci = true` on a paired or
+    /// left–right comparison).
+    ci_designs: Vec<CurveDesignSpec>,
     /// The GDI's typically developing controls (`[indices] gdi_controls`).
     gdi_controls: Option<PathBuf>,
 }
@@ -198,6 +208,7 @@ enum FileDesign {
     Paired,
     LeftRight,
     Anova,
+    Hotelling,
 }
 
 #[derive(Debug, Deserialize)]
@@ -206,8 +217,11 @@ struct ComparisonFile {
     design: FileDesign,
     /// ANOVA: `["group"]` or `["condition"]`.
     factors: Option<Vec<String>>,
-    /// ANOVA: the curves tested.
+    /// ANOVA, Hotelling: the curves tested (Hotelling: together).
     variables: Option<Vec<String>>,
+    /// Unpaired, paired, left–right: the curve comparison carries the simultaneous
+    /// confidence band of the mean difference a − b.
+    ci: Option<bool>,
     /// `condition` or `visit` (paired designs).
     by: Option<String>,
     a: Option<String>,
@@ -403,7 +417,11 @@ impl Study {
                 out.push(pair);
             }
         }
-        if out.is_empty() && self.config.paired.is_empty() && self.anovas.is_empty() {
+        if out.is_empty()
+            && self.config.paired.is_empty()
+            && self.anovas.is_empty()
+            && self.hotellings.is_empty()
+        {
             out.extend(self.curve_groups());
         }
         out
@@ -412,6 +430,25 @@ impl Study {
     /// The ANOVA designs over the gait cycle (`design = "anova"`), in file order.
     pub fn curve_anovas(&self) -> &[AnovaSpec] {
         &self.anovas
+    }
+
+    /// The Hotelling designs over the gait cycle (`design = "hotelling"`), in file order.
+    pub fn curve_hotellings(&self) -> &[HotellingSpec] {
+        &self.hotellings
+    }
+
+    /// Whether the curve comparison of groups a and b carries the confidence band of
+    /// the mean difference (`ci = true` on an unpaired comparison of a and b).
+    pub fn curve_ci(&self, a: &str, b: &str) -> bool {
+        self.ci_pairs.iter().any(|(x, y)| x == a && y == b)
+    }
+
+    /// Whether a paired curve design carries the band (`ci = true` on a paired or
+    /// left–right comparison that forms it).
+    pub fn curve_design_ci(&self, d: &CurveDesignSpec) -> bool {
+        self.ci_designs
+            .iter()
+            .any(|c| c.group == d.group && c.pairing == d.pairing && c.condition == d.condition)
     }
 
     /// The GDI's controls (`[indices] gdi_controls`, resolved against the study file's

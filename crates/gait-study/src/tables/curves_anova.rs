@@ -2,14 +2,22 @@
 //! the field's degrees of freedom, smoothness, threshold and clusters, then the
 //! post-hoc pairwise SPM{t} at the Šidák level, then the legs left out.
 
-use gaitstats::analysis::{CurvesReport, FieldDesignCurves};
-use gaitstats::stats::spm::{FieldRecord, Method};
+use gaitstats::analysis::{CurvesReport, FieldDesign, FieldDesignCurves};
+use gaitstats::stats::spm::{FieldRecord, FieldStat, Method};
 
 use super::curves::push_spm_rows;
 use crate::table_model::{Cell, Table};
 
 /// `anova1, group: a, b, c (barefoot)`: what an F design compares.
 pub fn field_design_label(d: &FieldDesignCurves) -> String {
+    if d.design == FieldDesign::HotellingPaired {
+        let what = match d.conditions.as_slice() {
+            [a, b] => format!("{a} − {b}"),
+            [c] => format!("last − first visit ({c})"),
+            _ => "last − first visit".to_owned(),
+        };
+        return format!("{}, {}: {what}", d.design.name(), d.groups.join(", "));
+    }
     let what = match d.factors.as_slice() {
         [f] if f == "condition" => format!(
             "condition: {} ({})",
@@ -43,23 +51,50 @@ fn inference_text(rec: &FieldRecord) -> String {
     }
 }
 
-/// The F (T²) designs' tables: empty without such designs.
+/// The F designs' tables (`spm_anova`, its post-hoc tests and legs left out), then
+/// the T² designs' (`spm_hotelling`, `spm_hotelling_left_out`): empty without such
+/// designs.
 pub fn field_designs_tables(r: &CurvesReport) -> Vec<Table> {
+    let mut out = stat_tables(r, FieldStat::F);
+    out.extend(stat_tables(r, FieldStat::T2));
+    out
+}
+
+/// The tables of the designs whose field is `stat`.
+fn stat_tables(r: &CurvesReport, stat: FieldStat) -> Vec<Table> {
     let designs: Vec<&FieldDesignCurves> = r
         .designs
         .iter()
         .flatten()
         .filter_map(|e| e.field())
+        .filter(|d| d.spm.stat == stat)
         .collect();
     if designs.is_empty() {
         return Vec::new();
     }
-    let mut t = Table::new(
-        "spm_anova",
-        &format!(
-            "SPM{{F}} of the study's ANOVA designs over the gait cycle (one-tailed, alpha {}, unit: {})",
-            r.alpha, r.unit
+    let (name, title, left_name, left_title) = match stat {
+        FieldStat::T2 => (
+            "spm_hotelling",
+            format!(
+                "SPM{{T²}} of the study's Hotelling designs over the gait cycle (the variables tested together; one-tailed, alpha {}, unit: {})",
+                r.alpha, r.unit
+            ),
+            "spm_hotelling_left_out",
+            "Legs left out of the Hotelling designs over the cycle (never dropped silently)",
         ),
+        _ => (
+            "spm_anova",
+            format!(
+                "SPM{{F}} of the study's ANOVA designs over the gait cycle (one-tailed, alpha {}, unit: {})",
+                r.alpha, r.unit
+            ),
+            "spm_anova_left_out",
+            "Legs left out of the ANOVA designs over the cycle (never dropped silently)",
+        ),
+    };
+    let mut t = Table::new(
+        name,
+        &title,
         &[
             "design / variable (n)",
             "statistic",
@@ -81,8 +116,8 @@ pub fn field_designs_tables(r: &CurvesReport) -> Vec<Table> {
         "design / variable: a − b (alpha)",
     );
     let mut left = Table::new(
-        "spm_anova_left_out",
-        "Legs left out of the ANOVA designs over the cycle (never dropped silently)",
+        left_name,
+        left_title,
         &[
             "design / variable",
             "patient_id",

@@ -20,10 +20,13 @@ use crate::window::Window;
 
 use super::anova_curves::{anova_curves, AnovaSpec};
 use super::config::{AnalysisError, Unit, GROUP_A, GROUP_B};
+use super::curve_ci::CurveCi;
 use super::design_curves::{design_curves, CurveDesignSpec, DesignEntry};
 use super::gather::{absent_reason, by_unit, missing_group, present};
+use super::hotelling_curves::{hotelling_curves, HotellingSpec};
 use super::regression::regression;
 use super::rows::{LeftOut, Skipped};
+use crate::stats::spm::{ci_twosample, CiDatum, CiKind};
 
 /// The variables of [`curves`] by default (the paper's Fig. 3 and the study's
 /// variables): hip flexion, knee flexion, ankle plantarflexion, hip internal
@@ -76,6 +79,12 @@ pub struct CurvesConfig {
     /// The study's ANOVA designs over the cycle ([`anova_curves`]): one SPM{F} per
     /// design and variable, entries of the report's `designs` list.
     pub anovas: Vec<AnovaSpec>,
+    /// The study's Hotelling designs over the cycle ([`hotelling_curves`]): one
+    /// SPM{T²} of several variables per design, entries of the report's `designs` list.
+    pub hotellings: Vec<HotellingSpec>,
+    /// The confidence band of the mean difference a − b between the groups
+    /// ([`CurveCi`], spm1d's `ci_twosample`) for every variable.
+    pub ci: bool,
 }
 
 /// How [`curves`] compares the groups' curves.
@@ -150,6 +159,8 @@ impl Default for CurvesConfig {
             regress_on: None,
             designs: Vec::new(),
             anovas: Vec::new(),
+            hotellings: Vec::new(),
+            ci: false,
         }
     }
 }
@@ -190,6 +201,10 @@ pub struct VariableCurves {
     pub spm: Option<SpmRecord>,
     /// Legs left out of this variable, with the reason.
     pub left_out: Vec<LeftOut>,
+    /// The simultaneous confidence band of the mean difference a − b (when the
+    /// study asks it: `ci = true`); absent otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ci: Option<CurveCi>,
 }
 
 /// One group's regression of a variable's curve on the per-leg scalar.
@@ -397,6 +412,22 @@ pub fn curves(
             stretches: pw.stretches().to_vec(),
             spm,
             left_out,
+            ci: config.ci.then(|| {
+                let kind = CiKind::TwoSample;
+                match &group_reason {
+                    Some(r) => CurveCi::not_computable(kind, config.alpha, r.clone()),
+                    None => CurveCi::of(
+                        kind,
+                        config.alpha,
+                        ci_twosample(
+                            &group_curves[0],
+                            &group_curves[1],
+                            config.alpha,
+                            CiDatum::Difference,
+                        ),
+                    ),
+                }
+            }),
         });
     }
     let regressions = config.regress_on.as_ref().map(|(xp, window)| {
@@ -446,17 +477,23 @@ pub fn curves(
     Ok(report)
 }
 
-/// Appends the ANOVA designs of `config` to the report's `designs` list.
+/// Appends the ANOVA and Hotelling designs of `config` to the report's `designs` list.
 fn add_anovas(
     report: &mut CurvesReport,
     cohort: &Cohort,
     kinematics: &Kinematics,
     config: &CurvesConfig,
 ) {
-    if config.anovas.is_empty() {
+    if config.anovas.is_empty() && config.hotellings.is_empty() {
         return;
     }
-    let entries = anova_curves(cohort, kinematics, config, &config.anovas);
+    let mut entries = anova_curves(cohort, kinematics, config, &config.anovas);
+    entries.extend(hotelling_curves(
+        cohort,
+        kinematics,
+        config,
+        &config.hotellings,
+    ));
     report
         .designs
         .get_or_insert_with(Vec::new)
@@ -496,6 +533,7 @@ pub fn curves_with_legs(
     let plain = CurvesConfig {
         designs: Vec::new(),
         anovas: Vec::new(),
+        hotellings: Vec::new(),
         ..config.clone()
     };
     let mut report = curves(cohort, kinematics, &plain)?;

@@ -9,6 +9,7 @@
 
 use serde::Serialize;
 
+use super::curve_ci::CurveCi;
 use super::paired::{pairs_of, PairLeg};
 use super::{
     by_unit, missing_group, present, spm_record, AnalysisError, ComparisonDesign, CurvesConfig,
@@ -19,7 +20,9 @@ use crate::ingest::kinematics::{Kinematics, LegCurves, GRID_LEN};
 use crate::ingest::legs::LegsTable;
 use crate::leg::LegKey;
 use crate::params;
-use crate::stats::spm::{FieldRecord, Method, SpmDesign, SpmRecord, SpmT};
+use crate::stats::spm::{
+    ci_pairedsample, CiDatum, CiKind, FieldRecord, Method, SpmDesign, SpmRecord, SpmT,
+};
 use crate::stats::{Curves, DescriptivesRecord, NotComputable};
 use crate::variable::Parameter;
 
@@ -33,6 +36,9 @@ pub struct CurveDesignSpec {
     pub pairing: Pairing,
     /// Only legs in this condition (`None`: every leg; ignored when pairing by condition).
     pub condition: Option<String>,
+    /// The confidence band of the mean difference a − b ([`CurveCi`], spm1d's
+    /// `ci_pairedsample`) for every variable.
+    pub ci: bool,
 }
 
 impl CurveDesignSpec {
@@ -49,6 +55,7 @@ impl CurveDesignSpec {
                     Pairing::Conditions { .. } => None,
                     _ => s.condition.clone(),
                 },
+                ci: false,
             };
             if !out.contains(&d) {
                 out.push(d);
@@ -122,6 +129,10 @@ pub struct DesignCurves {
     pub unmatched: Vec<Unmatched>,
     /// Legs of a pair whose curve has an empty sample (the pair is left out).
     pub left_out: Vec<LeftOut>,
+    /// The simultaneous confidence band of the mean difference a − b (when the
+    /// study asks it: `ci = true`); absent otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ci: Option<CurveCi>,
 }
 
 /// An included leg with its curves.
@@ -234,13 +245,26 @@ pub fn design_curves(
             };
             let ((mean_a, sem_a), (mean_b, sem_b)) = (described(0), described(GRID_LEN));
             let toe_off = |k: usize| DescriptivesRecord::compute(&columns[2 * GRID_LEN + k]).mean;
+            let build = |rows: &[Vec<f64>]| {
+                Curves::new(rows.to_vec(), GRID_LEN).map_err(|_| NotComputable::Numerical {
+                    detail: "paired curves",
+                })
+            };
             let spm = spm_record(config, method, SpmDesign::Paired, reason.as_deref(), || {
-                let build = |rows: Vec<Vec<f64>>| {
-                    Curves::new(rows, GRID_LEN).map_err(|_| NotComputable::Numerical {
-                        detail: "paired curves",
-                    })
-                };
-                SpmT::paired(&build(ca)?, &build(cb)?)
+                SpmT::paired(&build(&ca)?, &build(&cb)?)
+            });
+            let ci = d.ci.then(|| {
+                let kind = CiKind::PairedSample;
+                match &reason {
+                    Some(r) => CurveCi::not_computable(kind, config.alpha, r.clone()),
+                    None => CurveCi::of(
+                        kind,
+                        config.alpha,
+                        build(&ca).and_then(|a| {
+                            ci_pairedsample(&a, &build(&cb)?, config.alpha, CiDatum::Difference)
+                        }),
+                    ),
+                }
             });
             out.push(DesignCurves {
                 design: d.design(),
@@ -267,6 +291,7 @@ pub fn design_curves(
                 spm,
                 unmatched: unmatched.clone(),
                 left_out,
+                ci,
             });
         }
     }

@@ -47,14 +47,18 @@
 //! ```
 
 mod anova_curves;
+mod curve_ci;
 mod design_curves;
+mod hotelling_curves;
 mod paired;
 
 pub use anova_curves::{anova_curves, sidak, AnovaFactors, AnovaSpec};
+pub use curve_ci::CurveCi;
 pub use design_curves::{
     design_curves, CurveDesignSpec, DesignCurves, DesignEntry, FieldDesign, FieldDesignCurves,
     PostHoc,
 };
+pub use hotelling_curves::{hotelling_curves, HotellingGroups, HotellingSpec};
 mod clustered;
 mod config;
 mod curves;

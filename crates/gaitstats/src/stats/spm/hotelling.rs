@@ -44,7 +44,7 @@ use super::super::pointwise::{Alpha, Curves};
 use super::clusters::clusters;
 use super::hotelling_perm;
 use super::permutation::SpmPermutations;
-use super::rft_field::FieldStat;
+use super::rft_field::{FieldCluster, FieldRecord, FieldStat};
 use super::{model, rft_f, Cluster, ClusterRecord, Method, SpmWarning};
 
 const EPS: f64 = f64::EPSILON;
@@ -556,6 +556,36 @@ impl SpmT2Inference {
     /// A degenerate smoothness under random field theory ([`SpmWarning::smoothness`]).
     pub fn warning(&self) -> Option<SpmWarning> {
         SpmWarning::smoothness(self.fwhm, self.z.len(), self.method)
+    }
+    /// Flattened as every F or T² field of the curves JSON's `designs` list is
+    /// ([`FieldRecord`], stat `T2`): one shape for the ANOVA and Hotelling entries.
+    pub fn field_record(&self) -> FieldRecord {
+        let r = self.record();
+        FieldRecord {
+            stat: FieldStat::T2,
+            z: Some(r.z),
+            df: Some(r.df),
+            fwhm: Some(r.fwhm),
+            resels: Some(r.resels),
+            alpha: r.alpha,
+            threshold: Some(r.threshold),
+            inference: r.inference,
+            permutations: r.permutations,
+            exhaustive: r.exhaustive,
+            seed: r.seed,
+            clusters: r
+                .clusters
+                .iter()
+                .map(|c| FieldCluster {
+                    start_pct: c.start_pct,
+                    end_pct: c.end_pct,
+                    p: c.p,
+                    extent_pct: c.extent_pct,
+                })
+                .collect(),
+            reason: None,
+            warning: r.warning,
+        }
     }
     /// Flattened for output (the curves JSON's `spm` object of a T² design).
     pub fn record(&self) -> SpmT2Record {

@@ -20,6 +20,7 @@ use gaitstats::Parameter;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
+use super::ci_band::CiStrip;
 use super::spm_strip::{draw_spm, not_computable_lines};
 pub use super::spm_strip::{warning_lines, SpmStrip, SPM_COLOUR, WARNING_COLOUR};
 use super::{font, group_colour, DrawResult, Figure, NORMAL_COLOUR, SIGNIFICANCE_COLOUR};
@@ -169,6 +170,9 @@ pub struct CurvePanel {
     pub spm_note: Vec<String>,
     /// The orientation drawn (the means, the band and t are already in it).
     pub signs: Signs,
+    /// The confidence band of the mean difference a − b (when the study asks it),
+    /// drawn between the curves and the SPM{t} strip.
+    pub ci: Option<CiStrip>,
 }
 
 impl CurvePanel {
@@ -239,6 +243,10 @@ impl CurvePanel {
                 .map(not_computable_lines)
                 .unwrap_or_default(),
             signs,
+            ci: variable
+                .ci
+                .as_ref()
+                .map(|c| CiStrip::of(c, f, variable.unit)),
         }
     }
 
@@ -285,12 +293,13 @@ impl CurvePanel {
                 Vec::new()
             },
             signs,
+            ci: d.ci.as_ref().map(|c| CiStrip::of(c, f, d.unit)),
         }
     }
 
     /// Whether a strip is drawn beneath the curves (an SPM{t}, or why there is none).
     pub fn has_strip(&self) -> bool {
-        self.spm.is_some() || !self.spm_note.is_empty()
+        self.spm.is_some() || !self.spm_note.is_empty() || self.ci.is_some()
     }
 
     /// The text printed under the panel's bar: where the groups differ.
@@ -350,8 +359,20 @@ impl CurvePanel {
             return self.draw_curves(area);
         }
         let h = area.dim_in_pixel().1;
-        let (top, bottom) = area.split_vertically(h * 64 / 100);
-        self.draw_curves(&top)?;
+        let bottom = match &self.ci {
+            Some(ci) => {
+                let (curves, rest) = area.split_vertically(h * 50 / 100);
+                let (band, strip) = rest.split_vertically(h * 22 / 100);
+                self.draw_curves(&curves)?;
+                ci.draw(&band)?;
+                strip
+            }
+            None => {
+                let (curves, strip) = area.split_vertically(h * 64 / 100);
+                self.draw_curves(&curves)?;
+                strip
+            }
+        };
         match &self.spm {
             Some(spm) => draw_spm(spm, &bottom),
             None => {
@@ -510,6 +531,8 @@ pub struct CurvesFigure {
 const PANEL: (u32, u32) = (560, 360);
 /// Panel height with the SPM{t} strip beneath, px.
 const PANEL_WITH_SPM: u32 = 560;
+/// Panel height with the confidence band and the SPM{t} strip beneath, px.
+const PANEL_WITH_CI: u32 = 760;
 const COLUMNS: usize = 2;
 /// Title and legend height, px.
 const HEAD: u32 = 64;
@@ -602,7 +625,9 @@ impl Figure for CurvesFigure {
 
     fn size(&self) -> (u32, u32) {
         let rows = self.panels.len().div_ceil(COLUMNS).max(1);
-        let h = if self.panels.iter().any(CurvePanel::has_strip) {
+        let h = if self.panels.iter().any(|p| p.ci.is_some()) {
+            PANEL_WITH_CI
+        } else if self.panels.iter().any(CurvePanel::has_strip) {
             PANEL_WITH_SPM
         } else {
             PANEL.1

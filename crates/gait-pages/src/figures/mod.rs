@@ -13,7 +13,9 @@
 //! PNG has its labels on a machine without system fonts, and text widths in the SVG
 //! are measured with the same font. The SVG names the family `sans-serif`.
 
+pub mod ci_band;
 pub mod curves;
+pub mod field;
 pub mod flow;
 pub mod indices;
 pub mod patient;

@@ -3,7 +3,8 @@
 //! cohort flow, descriptives, correlations (when asked) with their scatter plots,
 //! comparisons (every design of the study), the curves of each design over the cycle
 //! (per pair of groups; per paired design both members' curves and the paired
-//! SPM{t}), and, when the study asks for the model, the model's table, its claims and
+//! SPM{t}; per F or T² design its field with the threshold and the F/T² tables),
+//! and, when the study asks for the model, the model's table, its claims and
 //! stick figures, the summary (model beside clinic) and, when given, the sensitivity
 //! study beside the summary. Every table is built by
 //! `gait_study::tables` (the same builders the text, Markdown and CSV outputs use):
@@ -20,6 +21,7 @@ use triceps_sim::sensitivity::{Beside, Report};
 use triceps_sim::{Model, RunResult};
 
 use crate::figures::curves::{CurvesFigure, Signs};
+use crate::figures::field::FieldFigure;
 use crate::figures::flow::FlowFigure;
 use crate::figures::indices::IndicesFigure;
 use crate::figures::scatter::ScatterFigure;
@@ -102,6 +104,16 @@ figure{margin:1em 0}figure svg{max-width:100%;height:auto;display:block}figcapti
 .note{background:#fff8e0;border:1px solid #e8d890;padding:.5em 1em}.sticks{display:flex;flex-wrap:wrap;gap:1em}\
 .sticks figure{flex:0 1 auto}";
 
+/// What a curve figure's caption adds when its panels carry the confidence band of
+/// the mean difference (`ci = true`); empty otherwise.
+fn ci_caption(fig: &CurvesFigure) -> &'static str {
+    if fig.panels.iter().any(|p| p.ci.is_some()) {
+        "Between the curves and the SPM{t}: the mean difference a − b with its simultaneous 100(1 − α) % confidence band (spm1d's ci_twosample / ci_pairedsample; where the band leaves 0 the SPM{t} has a cluster). "
+    } else {
+        ""
+    }
+}
+
 /// A figure of the page: its id, caption and SVG.
 type PageFigure = (String, String, String);
 
@@ -140,7 +152,7 @@ impl ReportPage<'_> {
                         fig.title,
                         c.condition.as_deref().map(|x| format!(" ({x})")).unwrap_or_default(),
                         self.normal.label(),
-                        self.orientation()),
+                        format!("{}{}", ci_caption(&fig), self.orientation())),
                     to_svg(&fig)?,
                 ));
             }
@@ -152,7 +164,17 @@ impl ReportPage<'_> {
                 out.push((
                     format!("fig-design-{}-{}", i + 1, k + 1),
                     format!("Gait-cycle curves of the pairs, {}: both members' means ± SEM over the pairs, their mean toe-off (dashed), the normal band behind ({}); beneath each panel the SPM{{t}} of the pairs' differences a − b (paired) with ±t* (dashed) and its clusters shaded, with cluster p; a warning in red where the SPM{{t}} cannot be trusted or is not computable. {}",
-                        fig.title, self.normal.label(), self.orientation()),
+                        fig.title, self.normal.label(), format!("{}{}", ci_caption(&fig), self.orientation())),
+                    to_svg(&fig)?,
+                ));
+            }
+            for (k, fig) in FieldFigure::of_reports(std::slice::from_ref(c))
+                .into_iter()
+                .enumerate()
+            {
+                out.push((
+                    format!("fig-field-{}-{}", i + 1, k + 1),
+                    fig.caption(),
                     to_svg(&fig)?,
                 ));
             }
@@ -301,6 +323,15 @@ impl ReportPage<'_> {
                 s.push_str(&figure(&f.0, &f.1, &f.2));
             }
             for t in tables::curve_designs_tables(c) {
+                s.push_str(&mark(t));
+            }
+            for f in figs
+                .iter()
+                .filter(|f| f.0.starts_with(&format!("fig-field-{}-", i + 1)))
+            {
+                s.push_str(&figure(&f.0, &f.1, &f.2));
+            }
+            for t in tables::field_designs_tables(c) {
                 s.push_str(&mark(t));
             }
         }

@@ -27,7 +27,7 @@ from __future__ import annotations
 
 from .analysis import Analysis, CohortFlow, Report, Summary
 from .cohort import Cohort
-from .curves import Curve, Curves
+from .curves import Curve, Curves, Design
 from .errors import GaitkitError, InputError, ModelError, StudyError
 from .study import Study
 
@@ -43,6 +43,7 @@ __all__ = [
     "Analysis",
     "Curves",
     "Curve",
+    "Design",
     "Summary",
 ]
 

@@ -75,6 +75,7 @@ class Curve:
     info: Dict[str, Any]
     arrays: Dict[str, np.ndarray]
     spm: Optional[Dict[str, Any]]
+    ci: Optional[Dict[str, Any]]
     @property
     def spm_t(self) -> Optional[np.ndarray]: ...
     @property
@@ -94,9 +95,41 @@ class Curve:
     significant: np.ndarray
     def __getattr__(self, name: str) -> np.ndarray: ...
 
+class Design:
+    info: Dict[str, Any]
+    design: str
+    stat: str
+    variables: List[str]
+    groups: List[str]
+    conditions: List[str]
+    effect: Optional[str]
+    n: int
+    z: Optional[np.ndarray]
+    threshold: Optional[float]
+    df: Optional[List[float]]
+    fwhm: Optional[float]
+    resels: Optional[List[float]]
+    alpha: float
+    inference: str
+    permutations: Optional[int]
+    clusters: List[Dict[str, Any]]
+    reason: Optional[str]
+    warning: Optional[Dict[str, Any]]
+    spm: Dict[str, Any]
+    ci: Optional[Dict[str, Any]]
+    def __init__(self, info: Dict[str, Any]) -> None: ...
+
 class Curves(Report):
     @property
     def variables(self) -> Dict[str, Curve]: ...
+    @property
+    def designs(self) -> List[Design]: ...
+    @property
+    def design_table(self) -> pl.DataFrame: ...
+    @property
+    def design_clusters(self) -> pl.DataFrame: ...
+    @property
+    def design_samples(self) -> pl.DataFrame: ...
     def __getitem__(self, variable: str) -> Curve: ...
     @property
     def samples(self) -> pl.DataFrame: ...

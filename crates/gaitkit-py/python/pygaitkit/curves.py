@@ -6,6 +6,17 @@ the report as a NumPy array over the cycle (``pct`` 0–100, each group's ``mean
 — whatever the report has), and the SPM{t}: ``t`` over the cycle, its critical
 ``threshold`` and the supra-threshold ``clusters``. ``figure`` is the SVG of
 ``gaitkit plot curves`` (shown inline in Jupyter).
+
+A study's designs over the cycle (the curves JSON's ``designs`` list) are
+:class:`Design` objects in ``curves.designs``: the paired SPM{t} designs and every
+design tested by an F or T² field (``anova1``, ``anova1rm``, the two-way ANOVAs,
+ANCOVA, ``hotelling1``, ``hotelling_paired``, ``hotelling2``), each with its
+statistic over the cycle as a NumPy array (``z``; ``t`` for a paired design), its
+``threshold``, ``df``, ``fwhm`` and ``clusters``. ``curves.design_table`` has one
+row per design, ``curves.design_clusters`` one row per cluster, and
+``curves.design_samples`` the statistic at every % of the cycle, as DataFrames.
+The confidence band of a t comparison's mean difference (``ci = true`` in the
+study) is ``curve.ci`` / ``design.ci`` (its limits as arrays).
 """
 
 from __future__ import annotations
@@ -17,8 +28,73 @@ import polars as pl
 
 from .analysis import Report
 
-__all__ = ["Curves", "Curve"]
+__all__ = ["Curves", "Curve", "Design"]
 
+
+
+def _arrays(record: Optional[Dict[str, Any]]) -> Optional[Dict[str, Any]]:
+    """A record with its lists of numbers (None where missing) as float arrays."""
+    if not isinstance(record, dict):
+        return None
+    return {
+        k: np.array([np.nan if y is None else y for y in v], dtype=np.float64)
+        if isinstance(v, list) and v and all(y is None or isinstance(y, (int, float)) for y in v)
+        and not isinstance(v[0], bool)
+        else v
+        for k, v in record.items()
+    }
+
+
+class Design:
+    """One entry of the curves JSON's ``designs`` list: ``design`` (``paired``,
+    ``left_right``, ``anova1``, ``anova1rm``, ``anova2``, ``anova2onerm``,
+    ``anova2rm``, ``hotelling1``, ``hotelling_paired``, ``hotelling2``), ``stat``
+    (``t``, ``F`` or ``T2``), ``variables`` (the curves tested: one, or several
+    together for T²), ``groups``, ``conditions``, ``effect``, ``n``; ``z`` the
+    statistic at every % of the cycle (NumPy, None when not computable),
+    ``threshold``, ``df`` (``[df1, df2]``), ``fwhm``, ``resels``, ``alpha``,
+    ``inference``, ``permutations``, ``clusters`` (list of dicts), ``reason`` and
+    ``warning``; ``spm`` the whole field record (number lists as arrays); ``ci``
+    the band of a paired design's mean difference (None unless asked); ``info``
+    the whole entry as the JSON has it."""
+
+    def __init__(self, info: Dict[str, Any]):
+        self.info: Dict[str, Any] = info
+        self.design: str = info["design"]
+        spm = info.get("spm") or {}
+        self.spm: Dict[str, Any] = _arrays(spm) or {}
+        field = "z" in spm
+        self.stat: str = spm.get("stat", "F") if field else "t"
+        self.variables: List[str] = list(info["variables"]) if "variables" in info else [info["variable"]]
+        if "groups" in info:
+            self.groups: List[str] = list(info["groups"])
+        else:
+            self.groups = [info["group"]]
+        if "conditions" in info:
+            self.conditions: List[str] = list(info["conditions"])
+        else:
+            self.conditions = [c for c in (info.get("condition_a"), info.get("condition_b")) if c is not None]
+        self.effect: Optional[str] = info.get("effect")
+        self.n: int = info["n"] if "n" in info else info["n_pairs"]
+        self.z: Optional[np.ndarray] = self.spm.get("z" if field else "t")
+        if self.z is not None and not isinstance(self.z, np.ndarray):
+            self.z = None
+        self.threshold: Optional[float] = spm.get("threshold")
+        df = spm.get("df")
+        self.df: Optional[List[float]] = None if df is None else (list(df) if isinstance(df, list) else [1.0, df])
+        self.fwhm: Optional[float] = spm.get("fwhm")
+        self.resels: Optional[List[float]] = spm.get("resels")
+        self.alpha: float = spm.get("alpha")
+        self.inference: str = spm.get("inference")
+        self.permutations: Optional[int] = spm.get("permutations")
+        self.clusters: List[Dict[str, Any]] = list(spm.get("clusters") or [])
+        self.reason: Optional[str] = spm.get("reason")
+        self.warning: Optional[Dict[str, Any]] = spm.get("warning")
+        self.ci: Optional[Dict[str, Any]] = _arrays(info.get("ci"))
+
+    def __repr__(self) -> str:
+        what = " + ".join(self.variables)
+        return f"<pygaitkit.Design {self.design} SPM{{{self.stat}}} {what} ({', '.join(self.groups)}; n = {self.n})>"
 
 class Curve:
     """One variable over the cycle: ``variable``, ``unit``, ``arrays`` (key →
@@ -47,6 +123,10 @@ class Curve:
                 else v
                 for k, v in spm.items()
             }
+        self.ci: Optional[Dict[str, Any]] = _arrays(info.get("ci"))
+        """The band of the mean difference a − b (``ci = true`` in the study):
+        ``mean_difference``, ``lower``, ``upper`` as arrays, ``threshold``,
+        ``h0reject``; None when not asked."""
 
     @property
     def spm_t(self) -> Optional[np.ndarray]:
@@ -85,6 +165,7 @@ class Curves(Report):
     def __init__(self, native: Any):
         super().__init__(native)
         self._variables: Optional[Dict[str, Curve]] = None
+        self._designs: Optional[List[Design]] = None
 
     @property
     def variables(self) -> Dict[str, Curve]:
@@ -114,6 +195,92 @@ class Curves(Report):
         return pl.concat(frames, how="diagonal_relaxed") if frames else pl.DataFrame()
 
     @property
+    def designs(self) -> List[Design]:
+        """The study's designs over the cycle, in the JSON's order (empty without)."""
+        if self._designs is None:
+            self._designs = [Design(d) for d in (self._native.get("designs") or [])]
+        return list(self._designs)
+
+    @property
+    def design_table(self) -> pl.DataFrame:
+        """One row per design: ``design``, ``stat``, ``effect``, ``variables``,
+        ``groups``, ``conditions`` (joined with ``+`` / ``,``), ``n``, ``df1``, ``df2``,
+        ``fwhm``, ``threshold``, ``alpha``, ``inference``, ``permutations``,
+        ``clusters`` (how many), ``reason``, ``warning`` (its reason)."""
+        rows = [
+            {
+                "design": d.design,
+                "stat": d.stat,
+                "effect": d.effect,
+                "variables": " + ".join(d.variables),
+                "groups": ", ".join(d.groups),
+                "conditions": ", ".join(d.conditions),
+                "n": d.n,
+                "df1": None if d.df is None else float(d.df[0]),
+                "df2": None if d.df is None else float(d.df[1]),
+                "fwhm": d.fwhm,
+                "threshold": d.threshold,
+                "alpha": d.alpha,
+                "inference": d.inference,
+                "permutations": d.permutations,
+                "clusters": len(d.clusters),
+                "reason": d.reason,
+                "warning": None if d.warning is None else d.warning.get("reason"),
+            }
+            for d in self.designs
+        ]
+        return pl.DataFrame(rows, schema=_DESIGN_SCHEMA)
+
+    @property
+    def design_clusters(self) -> pl.DataFrame:
+        """One row per supra-threshold cluster of every design: ``index`` (the design's
+        position in ``designs``), ``design``, ``stat``, ``variables``, ``groups``,
+        ``start_pct``, ``end_pct``, ``extent_pct``, ``p``."""
+        rows = [
+            {
+                "index": i,
+                "design": d.design,
+                "stat": d.stat,
+                "variables": " + ".join(d.variables),
+                "groups": ", ".join(d.groups),
+                "start_pct": float(c["start_pct"]),
+                "end_pct": float(c["end_pct"]),
+                "extent_pct": float(c["extent_pct"]),
+                "p": float(c["p"]),
+            }
+            for i, d in enumerate(self.designs)
+            for c in d.clusters
+        ]
+        return pl.DataFrame(rows, schema=_CLUSTER_SCHEMA)
+
+    @property
+    def design_samples(self) -> pl.DataFrame:
+        """The statistic of every design at every % of the cycle (long): ``index``,
+        ``design``, ``stat``, ``variables``, ``groups``, ``pct``, ``z``, ``threshold``
+        (designs without a field are left out; see ``design_table``'s reason)."""
+        frames = []
+        for i, d in enumerate(self.designs):
+            if d.z is None:
+                continue
+            q = len(d.z)
+            frames.append(
+                pl.DataFrame(
+                    {
+                        "index": [i] * q,
+                        "design": [d.design] * q,
+                        "stat": [d.stat] * q,
+                        "variables": [" + ".join(d.variables)] * q,
+                        "groups": [", ".join(d.groups)] * q,
+                        "pct": np.linspace(0.0, 100.0, q),
+                        "z": d.z,
+                        "threshold": [d.threshold] * q,
+                    },
+                    schema=_SAMPLE_SCHEMA,
+                )
+            )
+        return pl.concat(frames) if frames else pl.DataFrame(schema=_SAMPLE_SCHEMA)
+
+    @property
     def toe_off(self) -> pl.DataFrame:
         """Each group's mean toe-off (% of cycle)."""
         return self._table("toe_off")
@@ -128,3 +295,45 @@ class Curves(Report):
 
     def _repr_html_(self) -> str:
         return self.figure
+
+
+_DESIGN_SCHEMA = {
+    "design": pl.String,
+    "stat": pl.String,
+    "effect": pl.String,
+    "variables": pl.String,
+    "groups": pl.String,
+    "conditions": pl.String,
+    "n": pl.Int64,
+    "df1": pl.Float64,
+    "df2": pl.Float64,
+    "fwhm": pl.Float64,
+    "threshold": pl.Float64,
+    "alpha": pl.Float64,
+    "inference": pl.String,
+    "permutations": pl.Int64,
+    "clusters": pl.Int64,
+    "reason": pl.String,
+    "warning": pl.String,
+}
+_CLUSTER_SCHEMA = {
+    "index": pl.Int64,
+    "design": pl.String,
+    "stat": pl.String,
+    "variables": pl.String,
+    "groups": pl.String,
+    "start_pct": pl.Float64,
+    "end_pct": pl.Float64,
+    "extent_pct": pl.Float64,
+    "p": pl.Float64,
+}
+_SAMPLE_SCHEMA = {
+    "index": pl.Int64,
+    "design": pl.String,
+    "stat": pl.String,
+    "variables": pl.String,
+    "groups": pl.String,
+    "pct": pl.Float64,
+    "z": pl.Float64,
+    "threshold": pl.Float64,
+}

@@ -11,6 +11,7 @@ use std::process::ExitCode;
 use anyhow::Context;
 use clap::{Args, Subcommand};
 use gait_pages::figures::curves::CurvesFigure;
+use gait_pages::figures::field::FieldFigure;
 use gait_pages::figures::flow::FlowFigure;
 use gait_pages::figures::scatter::ScatterFigure;
 use gait_pages::figures::sticks::SticksFigure;
@@ -76,7 +77,10 @@ pub fn run(args: &PlotArgs) -> anyhow::Result<ExitCode> {
         } => {
             let set = normative.resolve()?;
             let loaded = input.load()?;
-            write_all(&curves_figures(&loaded, stats, &set)?, out)?
+            let (curves, fields) = curves_figures(&loaded, stats, &set)?;
+            let mut written = write_all(&curves, out)?;
+            written.extend(write_all(&fields, out)?);
+            written
         }
         PlotFigure::Scatter { input, out } => {
             let loaded = input.load()?;
@@ -139,12 +143,13 @@ fn curves_configs(loaded: &Loaded, stats: &StatsArgs) -> anyhow::Result<Vec<Curv
     Ok(options.study_configs(&loaded.study, Naming::Flags)?)
 }
 
-/// Every curve figure of the study (`CurvesFigure::of_reports`).
+/// Every curve figure of the study (`CurvesFigure::of_reports`) and every F or T²
+/// field of its designs (`FieldFigure::of_reports`).
 fn curves_figures(
     loaded: &Loaded,
     stats: &StatsArgs,
     set: &NormativeSet,
-) -> anyhow::Result<Vec<CurvesFigure>> {
+) -> anyhow::Result<(Vec<CurvesFigure>, Vec<FieldFigure>)> {
     let configs = curves_configs(loaded, stats)?;
     let reports = gait_study::report::study_curves(&loaded.clinic, &configs)
         .context("comparing the curves")?;
@@ -154,7 +159,10 @@ fn curves_figures(
             loaded.study.name()
         );
     }
-    Ok(CurvesFigure::of_reports(&reports, set, stats.signs.signs()))
+    Ok((
+        CurvesFigure::of_reports(&reports, set, stats.signs.signs()),
+        FieldFigure::of_reports(&reports),
+    ))
 }
 
 /// How many runs [`model_runs`] makes (progress steps).

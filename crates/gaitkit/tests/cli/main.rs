@@ -11,6 +11,7 @@ mod common;
 mod curves;
 mod fuzz_corpus;
 mod hostile;
+mod hotelling_designs;
 mod import_c3d;
 mod import_c3d_built;
 mod ingest;

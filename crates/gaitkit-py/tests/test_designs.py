@@ -8,7 +8,7 @@ import numpy as np
 import pygaitkit
 import pytest
 
-from conftest import ROOT, cli_json
+from conftest import KINEMATICS, LEGS, ROOT, cli_json
 
 HOTELLING = ROOT / "tests" / "data" / "spm_hotelling" / "sample-hotelling.toml"
 PAIRED_HOTELLING = ROOT / "tests" / "data" / "spm_hotelling" / "sample-paired-hotelling.toml"
@@ -80,6 +80,6 @@ def test_confidence_bands_equal_the_cli_json():
 
 
 def test_a_curves_result_without_designs_has_none():
-    c = pygaitkit.Cohort(study=ROOT / "data" / "studies" / "brunner2008.toml").curves()
+    c = pygaitkit.Cohort(LEGS, KINEMATICS).curves()
     assert c.designs == []
     assert c.design_table.height == 0 and c.design_samples.height == 0

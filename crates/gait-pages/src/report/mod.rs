@@ -152,7 +152,7 @@ impl ReportPage<'_> {
                         fig.title,
                         c.condition.as_deref().map(|x| format!(" ({x})")).unwrap_or_default(),
                         self.normal.label(),
-                        format!("{}{}", ci_caption(&fig), self.orientation())),
+                        [ci_caption(&fig), self.orientation().as_str()].concat()),
                     to_svg(&fig)?,
                 ));
             }
@@ -164,7 +164,7 @@ impl ReportPage<'_> {
                 out.push((
                     format!("fig-design-{}-{}", i + 1, k + 1),
                     format!("Gait-cycle curves of the pairs, {}: both members' means ± SEM over the pairs, their mean toe-off (dashed), the normal band behind ({}); beneath each panel the SPM{{t}} of the pairs' differences a − b (paired) with ±t* (dashed) and its clusters shaded, with cluster p; a warning in red where the SPM{{t}} cannot be trusted or is not computable. {}",
-                        fig.title, self.normal.label(), format!("{}{}", ci_caption(&fig), self.orientation())),
+                        fig.title, self.normal.label(), [ci_caption(&fig), self.orientation().as_str()].concat()),
                     to_svg(&fig)?,
                 ));
             }

@@ -12,6 +12,7 @@ mod curves;
 mod fuzz_corpus;
 mod hostile;
 mod hostile_errors;
+mod hotelling_designs;
 mod import_c3d;
 mod import_c3d_built;
 mod ingest;

@@ -156,7 +156,7 @@ impl<'a> Engine<'a> {
 /// numpy's `percentile(x, 100·(1 − α), interpolation='midpoint')` (spm1d's
 /// former permutation code): the mean of the two order statistics around the
 /// virtual index `(n − 1)(1 − α)`, or the one it falls on.
-fn percentile_midpoint(values: &mut [f64], alpha: f64) -> f64 {
+pub(crate) fn percentile_midpoint(values: &mut [f64], alpha: f64) -> f64 {
     values.sort_by(f64::total_cmp);
     let n = values.len();
     let vi = (n - 1) as f64 * (1.0 - alpha);

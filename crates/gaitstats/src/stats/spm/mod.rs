@@ -61,6 +61,8 @@
 //! ```
 
 mod anova;
+mod anova2;
+mod anova2_perm;
 mod anova_perm;
 mod ci;
 mod clusters;
@@ -81,6 +83,7 @@ use super::ttest::Variance;
 use model::Data;
 
 pub use anova::{AnovaDesign, SpmF};
+pub use anova2::{Effect, SpmF2, TwoWayDesign};
 pub use ci::{ci_onesample, ci_pairedsample, ci_twosample, Band, CiDatum, CiKind, SpmCi};
 pub use hotelling::{SpmT2, SpmT2Inference, SpmT2Record, T2ClusterRecord, T2Design};
 pub use permutation::{SpmPermutations, EXHAUSTIVE_LIMIT};

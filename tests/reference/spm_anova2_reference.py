@@ -1,0 +1,181 @@
+#!/usr/bin/env python3
+"""Reference values for gaitkit's two-way SPM{F} (anova2, anova2onerm, anova2rm over
+the gait cycle), computed with spm1d 0.4.55 on spm1d's own example datasets.
+
+Writes tests/reference/spm_anova2_expected.json: per case the input curves (rounded
+to 6 decimals before spm1d sees them, so both sides read the same numbers) laid out in
+the row order gaitkit's constructors use, the integer labels, and what spm1d says.
+
+Run:   python3 -m venv /tmp/venv && /tmp/venv/bin/pip install spm1d==0.4.55 "numpy<2" "scipy<1.14"
+       /tmp/venv/bin/python tests/reference/spm_anova2_reference.py
+Check: cargo test --release --workspace --test spm_anova2_reference
+CI never runs this script; it runs the Rust test against the committed JSON.
+
+Calls (spm1d 0.4.55, defaults unless stated):
+  RFT           spm1d.stats.anova2(Y, A, B) / anova2onerm(Y, A, B, SUBJ) /
+                anova2rm(Y, A, B, SUBJ), .inference(0.05)
+                -> per effect (Main A, Main B, Interaction AB): z, df, fwhm, resels,
+                   zstar, clusters (endpoints in node units, extent, P)
+  permutations  spm1d.stats.nonparam.anova2*(...).inference(0.05, iterations=M)
+                after np.random.seed(SEED); the M orderings spm1d draws
+                (np.random.permutation(J), M times, from the same seed) are stored,
+                so gaitkit replays exactly spm1d's permutations
+                -> per effect: zstar, clusters (endpoints, metric_value, P)
+
+Data (spm1d.data.uv1d): anova2.SPM1D_ANOVA2_{2x2,2x3,3x3,3x4,4x5}, Besier2009kneeflexion
+and Dorn2012 (both unbalanced, which spm1d's anova2 refuses: their first 7 and 2
+curves per cell), anova2onerm.SPM1D_ANOVA2ONERM_{2x2,2x3,3x3,3x4,4x5},
+anova2rm.SPM1D_ANOVA2RM_{2x2,2x3,3x3,3x4,4x5}; the larger ones as subsets (the first
+curves per cell or the first legs per group, stated per case) to keep the JSON small;
+one anova2onerm case with unequal group sizes (spm1d allows them for this design).
+
+Row layout (gaitkit's): anova2 by A level, B level, then curve; anova2rm by A level,
+B level, then leg (legs by label); anova2onerm by group, leg (by label within the
+group), then B level. Labels are renumbered 0, 1, ... in sorted order, as spm1d's
+factors sort them, so "the first level" and "the first leg" (spm1d's approximate
+residuals of the repeated designs) are the same on both sides.
+"""
+import json
+import pathlib
+import platform
+import sys
+import warnings
+
+import numpy as np
+import scipy
+import spm1d
+
+warnings.simplefilter("ignore")
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+OUT = ROOT / "tests/reference/spm_anova2_expected.json"
+ALPHA = 0.05
+SEED = 20080301
+PERMS = 1000
+U = spm1d.data.uv1d
+
+
+def vec(a):
+    return [float(v) for v in np.asarray(a, dtype=float).ravel()]
+
+
+def renumber(x):
+    _, inv = np.unique(x, return_inverse=True)
+    return inv.astype(int)
+
+
+def layout(design, Y, A, B, S=None, per_cell=None, legs=None):
+    """Rows in gaitkit's order; `per_cell` keeps the first curves of each cell
+    (anova2), `legs` the first legs (anova2rm) or first legs per group (onerm)."""
+    A, B = renumber(A), renumber(B)
+    idx = []
+    if design == "anova2":
+        for a in np.unique(A):
+            for b in np.unique(B):
+                rows = np.flatnonzero((A == a) & (B == b))
+                idx.extend(rows[:per_cell] if per_cell else rows)
+        S_out = None
+    else:
+        S = renumber(S)
+        if design == "anova2rm":
+            keep = np.unique(S)[:legs] if legs else np.unique(S)
+            for a in np.unique(A):
+                for b in np.unique(B):
+                    for s in keep:
+                        idx.extend(np.flatnonzero((A == a) & (B == b) & (S == s)))
+        else:
+            for g in np.unique(A):
+                keep = np.unique(S[A == g])
+                keep = keep[:legs[g]] if legs else keep
+                for s in keep:
+                    for b in np.unique(B):
+                        idx.extend(np.flatnonzero((A == g) & (B == b) & (S == s)))
+    idx = np.asarray(idx)
+    Y = np.round(np.asarray(Y, dtype=float)[idx], 6)
+    A, B = A[idx], B[idx]
+    if design != "anova2":
+        S_out = renumber(S[idx])
+    return Y, A, B, S_out
+
+
+def call(design, Y, A, B, S, nonparam=False):
+    mod = spm1d.stats.nonparam if nonparam else spm1d.stats
+    f = getattr(mod, design)
+    return f(Y, A, B) if design == "anova2" else f(Y, A, B, S)
+
+
+def rft(FF):
+    out = []
+    for F in FF.inference(ALPHA):
+        out.append(dict(
+            z=vec(F.z), df=vec(F.df), fwhm=float(F.fwhm), resels=vec(F.resels),
+            zstar=float(F.zstar),
+            clusters=[dict(start=float(c.endpoints[0]), end=float(c.endpoints[1]),
+                           extent=float(c.extent), p=float(c.P)) for c in F.clusters]))
+    return out
+
+
+def perm(design, Y, A, B, S):
+    FF = call(design, Y, A, B, S, nonparam=True)
+    np.random.seed(SEED)
+    FFi = FF.inference(ALPHA, iterations=PERMS)
+    np.random.seed(SEED)
+    orderings = [[int(i) for i in np.random.permutation(Y.shape[0])] for _ in range(PERMS)]
+    eff = [dict(zstar=float(F.zstar),
+                clusters=[dict(start=float(c.endpoints[0]), end=float(c.endpoints[1]),
+                               metric=float(c.metric_value), p=float(c.P)) for c in F.clusters])
+           for F in FFi]
+    return dict(seed=SEED, orderings=orderings, effects=eff)
+
+
+CASES = [
+    ("anova2", U.anova2.SPM1D_ANOVA2_2x2, dict()),
+    ("anova2", U.anova2.SPM1D_ANOVA2_2x3, dict()),
+    ("anova2", U.anova2.SPM1D_ANOVA2_3x3, dict()),
+    ("anova2", U.anova2.SPM1D_ANOVA2_3x4, dict(per_cell=4)),
+    ("anova2", U.anova2.SPM1D_ANOVA2_4x5, dict(per_cell=3)),
+    ("anova2", U.anova2.Besier2009kneeflexion, dict(per_cell=7)),
+    ("anova2", U.anova2.Dorn2012, dict(per_cell=2)),
+    ("anova2onerm", U.anova2onerm.SPM1D_ANOVA2ONERM_2x2, dict()),
+    ("anova2onerm", U.anova2onerm.SPM1D_ANOVA2ONERM_2x3, dict()),
+    ("anova2onerm", U.anova2onerm.SPM1D_ANOVA2ONERM_3x3, dict()),
+    ("anova2onerm", U.anova2onerm.SPM1D_ANOVA2ONERM_3x4, dict()),
+    ("anova2onerm", U.anova2onerm.SPM1D_ANOVA2ONERM_4x5, dict(legs=[4, 4, 4, 4])),
+    ("anova2onerm", U.anova2onerm.SPM1D_ANOVA2ONERM_2x3, dict(legs=[9, 5])),
+    ("anova2rm", U.anova2rm.SPM1D_ANOVA2RM_2x2, dict()),
+    ("anova2rm", U.anova2rm.SPM1D_ANOVA2RM_2x3, dict()),
+    ("anova2rm", U.anova2rm.SPM1D_ANOVA2RM_3x3, dict()),
+    ("anova2rm", U.anova2rm.SPM1D_ANOVA2RM_3x4, dict(legs=5)),
+    ("anova2rm", U.anova2rm.SPM1D_ANOVA2RM_4x5, dict(legs=4)),
+]
+# Permutations replayed on these (small) cases.
+PERM_CASES = {"SPM1D_ANOVA2_2x3", "SPM1D_ANOVA2ONERM_2x3", "SPM1D_ANOVA2RM_2x3"}
+
+out = dict(cases=[])
+for design, cls, kw in CASES:
+    d = cls()
+    Y, A, B, S = layout(design, d.Y, d.A, d.B, getattr(d, "SUBJ", None), **kw)
+    name = cls.__name__ + "".join(f"_{k}{v}" for k, v in kw.items()).replace(" ", "")
+    case = dict(name=name, design=design, Y=[vec(r) for r in Y], A=[int(a) for a in A],
+                B=[int(b) for b in B], rft=rft(call(design, Y, A, B, S)))
+    if S is not None:
+        case["S"] = [int(s) for s in S]
+    if cls.__name__ in PERM_CASES and not kw:
+        case["perm"] = perm(design, Y, A, B, S)
+    out["cases"].append(case)
+
+out["versions"] = dict(spm1d=spm1d.__version__, numpy=np.__version__, scipy=scipy.__version__,
+                       python=platform.python_version())
+
+if __name__ == "__main__":
+    OUT.write_text(json.dumps(out, indent=None, separators=(",", ":")) + "\n")
+    print(f"wrote {OUT} ({OUT.stat().st_size} bytes)", file=sys.stderr)
+    for c in out["cases"]:
+        for e, r in zip(("A", "B", "AB"), c["rft"]):
+            print(f"{c['design']:12s} {c['name']:44s} {e:2s} df={r['df']} fwhm={r['fwhm']:.3f} "
+                  f"F*={r['zstar']:.4f} clusters={[(round(x['start'], 2), round(x['end'], 2), round(x['p'], 5)) for x in r['clusters']]}",
+                  file=sys.stderr)
+        if "perm" in c:
+            for e, r in zip(("A", "B", "AB"), c["perm"]["effects"]):
+                print(f"   perm {e:2s} F*={r['zstar']:.4f} clusters={[(round(x['start'], 2), round(x['end'], 2), round(x['p'], 5)) for x in r['clusters']]}",
+                      file=sys.stderr)

@@ -164,18 +164,67 @@ for design, cls, kw in CASES:
         case["perm"] = perm(design, Y, A, B, S)
     out["cases"].append(case)
 
+# --- the shipped paired sample (as `gaitkit curves --study` reads it) ------------
+# tests/data/spm_anova/sample-paired-anova2onerm.toml: data/sample-paired's involved
+# legs of hemiplegia and diplegia (diagnosis matched case-insensitively), barefoot and
+# with AFO. A leg is (patient_id, side, visit_date); each trial is resampled linearly
+# onto 0, 1, ..., 100 % (numpy.interp), a leg's curve is the mean of its trials (as
+# tests/reference/spm_anova_reference.py). Legs are numbered in the order of the legs
+# table, so the first leg of each group is the same on both sides.
+import pandas as pd  # noqa: E402
+
+GRID = np.arange(101, dtype=float)
+SIGNS = {"knee_flexion": ("knee_flexion", 1.0), "ankle_plantarflexion": ("ankle_dorsiflexion", -1.0)}
+folder = ROOT / "data/sample-paired"
+legs = pd.read_csv(folder / "legs.csv", dtype=str, keep_default_na=False)
+kin = pd.read_csv(folder / "kinematics.csv", dtype={"patient_id": str, "side": str,
+                                                    "visit_date": str, "condition": str})
+curves = {}
+for key, leg in kin.groupby(["patient_id", "side", "visit_date", "condition"], sort=False):
+    trials = []
+    for _, tr in leg.groupby("trial", sort=False):
+        tr = tr.sort_values("cycle_pct")
+        x = tr["cycle_pct"].to_numpy(float)
+        trials.append({v: sign * np.interp(GRID, x, tr[c].to_numpy(float)) for v, (c, sign) in SIGNS.items()})
+    curves[key] = {v: np.mean([t[v] for t in trials], axis=0) for v in SIGNS}
+GROUPS, CONDS = ["hemiplegia", "diplegia"], ["barefoot", "afo"]
+ids = []
+for _, r in legs.iterrows():
+    ident = (r["patient_id"], r["side"], r["visit_date"])
+    g = r["diagnosis"].strip().lower()
+    if r["involved"].strip().lower() == "true" and g in GROUPS and ident not in [i for i, _ in ids]:
+        ids.append((ident, GROUPS.index(g)))
+sample = []
+for var in SIGNS:
+    Y, A, B, S = [], [], [], []
+    for g in range(len(GROUPS)):
+        for s, (ident, gg) in enumerate(ids):
+            if gg != g or not all(ident + (c,) in curves for c in CONDS):
+                continue
+            for b, c in enumerate(CONDS):
+                Y.append(curves[ident + (c,)][var])
+                A.append(g)
+                B.append(b)
+                S.append(s)
+    Y, A, B, S = np.array(Y), np.array(A), np.array(B), np.array(S)
+    sample.append(dict(study="tests/data/spm_anova/sample-paired-anova2onerm.toml", design="anova2onerm",
+                       variable=var, n=int(len(np.unique(S))),
+                       rft=rft(spm1d.stats.anova2onerm(Y, A, B, S))))
+out["sample"] = sample
+
 out["versions"] = dict(spm1d=spm1d.__version__, numpy=np.__version__, scipy=scipy.__version__,
-                       python=platform.python_version())
+                       pandas=pd.__version__, python=platform.python_version())
 
 if __name__ == "__main__":
     OUT.write_text(json.dumps(out, indent=None, separators=(",", ":")) + "\n")
     print(f"wrote {OUT} ({OUT.stat().st_size} bytes)", file=sys.stderr)
-    for c in out["cases"]:
+    for c in out["cases"] + out["sample"]:
+        c.setdefault("name", c.get("variable"))
         for e, r in zip(("A", "B", "AB"), c["rft"]):
             print(f"{c['design']:12s} {c['name']:44s} {e:2s} df={r['df']} fwhm={r['fwhm']:.3f} "
                   f"F*={r['zstar']:.4f} clusters={[(round(x['start'], 2), round(x['end'], 2), round(x['p'], 5)) for x in r['clusters']]}",
                   file=sys.stderr)
-        if "perm" in c:
+        if "perm" in c:  # noqa
             for e, r in zip(("A", "B", "AB"), c["perm"]["effects"]):
                 print(f"   perm {e:2s} F*={r['zstar']:.4f} clusters={[(round(x['start'], 2), round(x['end'], 2), round(x['p'], 5)) for x in r['clusters']]}",
                       file=sys.stderr)

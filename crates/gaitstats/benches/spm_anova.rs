@@ -1,9 +1,12 @@
 //! SPM{F} on 10,000 legs × 101 samples: the one-way ANOVA of four groups of 2,500
 //! legs (`anova1`) and the repeated-measures ANOVA of 5,000 legs in two conditions
 //! (`anova1rm`, 10,000 curves), each with random field theory inference and with
-//! 10,000 Monte-Carlo permutations (smooth random curves around a gait-like mean).
+//! 10,000 Monte-Carlo permutations (smooth random curves around a gait-like mean);
+//! and the two-way designs on 10,000 curves: `anova2` (2 × 2 cells of 2,500 legs),
+//! `anova2onerm` (2 groups of 2,500 legs × 2 conditions), `anova2rm` (2,500 legs ×
+//! 2 × 2 cells), the three effects each, by RFT and by 10,000 permutations.
 //!
-//! `cargo bench -p gaitstats --bench spm_anova`
+//! `cargo bench -p gaitstats --bench spm_anova` (`-- two_way` for the two-way ones)
 
 // criterion's macros define undocumented public functions.
 #![allow(missing_docs)]
@@ -11,7 +14,7 @@
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use gaitstats::stats::spm::{SpmF, SpmPermutations};
+use gaitstats::stats::spm::{Effect, SpmF, SpmF2, SpmPermutations};
 use gaitstats::stats::{Alpha, Curves};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -100,5 +103,80 @@ fn bench(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench);
+/// The three two-way designs on 10,000 curves.
+fn two_way(c: &mut Criterion) {
+    let mut rng = ChaCha8Rng::seed_from_u64(12);
+    let cells = |rng: &mut ChaCha8Rng| -> Vec<Vec<Curves>> {
+        (0..2)
+            .map(|a| {
+                (0..2)
+                    .map(|b| group(rng, 2_500, 0.1 * (a + 2 * b) as f64))
+                    .collect()
+            })
+            .collect()
+    };
+    let between = cells(&mut rng);
+    // Repeated cells: the same legs in each cell, shifted per cell plus noise.
+    let repeated = |rng: &mut ChaCha8Rng, legs: usize, cells: usize| -> Vec<Curves> {
+        let base = group_rows(rng, legs, 0.0);
+        (0..cells)
+            .map(|k| {
+                let rows: Vec<Vec<f64>> = base
+                    .iter()
+                    .map(|r| {
+                        r.iter()
+                            .enumerate()
+                            .map(|(i, v)| {
+                                let x = i as f64 / (SAMPLES - 1) as f64;
+                                v + 0.1 * k as f64 * (-0.5 * ((x - 0.3) / 0.05f64).powi(2)).exp()
+                                    + 0.5 * (rng.gen::<f64>() - 0.5)
+                            })
+                            .collect()
+                    })
+                    .collect();
+                Curves::new(rows, SAMPLES).expect("finite")
+            })
+            .collect()
+    };
+    let onerm: Vec<Vec<Curves>> = (0..2).map(|_| repeated(&mut rng, 2_500, 2)).collect();
+    let mut rm4 = repeated(&mut rng, 2_500, 4).into_iter();
+    let rm: Vec<Vec<Curves>> = (0..2).map(|_| rm4.by_ref().take(2).collect()).collect();
+    let alpha = Alpha::default();
+    let plan = SpmPermutations::default();
+    let designs: [(&str, fn(&[Vec<Curves>]) -> _, &Vec<Vec<Curves>>); 3] = [
+        ("anova2", SpmF2::anova2 as fn(&[Vec<Curves>]) -> _, &between),
+        ("anova2onerm", SpmF2::anova2onerm, &onerm),
+        ("anova2rm", SpmF2::anova2rm, &rm),
+    ];
+    let mut g = c.benchmark_group("spm_anova_two_way_10000x101");
+    g.sample_size(10).measurement_time(Duration::from_secs(5));
+    for (name, build, data) in designs {
+        g.bench_function(format!("{name}_rft"), |b| {
+            b.iter(|| {
+                let f = build(data).expect("F");
+                Effect::ALL
+                    .map(|e| f.rft(e, alpha).expect("rft").clusters().len())
+                    .iter()
+                    .sum::<usize>()
+            })
+        });
+    }
+    g.sampling_mode(criterion::SamplingMode::Flat)
+        .measurement_time(Duration::from_secs(60));
+    for (name, build, data) in designs {
+        let f = build(data).expect("F");
+        g.bench_function(format!("{name}_permutation_10000"), |b| {
+            b.iter(|| {
+                f.permutation(alpha, plan)
+                    .expect("perm")
+                    .iter()
+                    .filter(|r| r.is_ok())
+                    .count()
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench, two_way);
 criterion_main!(benches);

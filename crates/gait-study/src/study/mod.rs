@@ -204,7 +204,7 @@ enum FileDesign {
 #[serde(deny_unknown_fields)]
 struct ComparisonFile {
     design: FileDesign,
-    /// ANOVA: `["group"]` or `["condition"]`.
+    /// ANOVA: `["group"]`, `["condition"]` or `["group", "condition"]`.
     factors: Option<Vec<String>>,
     /// ANOVA: the curves tested.
     variables: Option<Vec<String>>,
@@ -523,8 +523,9 @@ fn in_condition(c: &Option<String>) -> String {
 
 /// The ANOVA designs of one `design = "anova"` comparison: `factors = ["group"]`
 /// (two or more of the study's groups; one design per condition, as unpaired
-/// comparisons) or `["condition"]` (two or more conditions repeated within each
-/// leg of the named groups, pooled).
+/// comparisons), `["condition"]` (two or more conditions repeated within each
+/// leg of the named groups, pooled) or `["group", "condition"]` (two or more
+/// groups × two or more conditions repeated within each leg: `anova2onerm`).
 fn anova_specs(
     c: &ComparisonFile,
     group_names: &[String],
@@ -547,14 +548,15 @@ fn anova_specs(
     let factors = match factors {
         [f] if f == "group" => AnovaFactors::Group,
         [f] if f == "condition" => AnovaFactors::Condition,
-        [a, b] if (a == "group" && b == "condition") || (a == "condition" && b == "group") => {
+        [a, b] if a == "group" && b == "condition" => AnovaFactors::GroupCondition,
+        [a, b] if a == "condition" && b == "group" => {
             return Err(StudyError::study(format!(
-                "{key}: the two-way ANOVA group × condition over the cycle is not available in this version: run factors = [\"group\"] per condition and factors = [\"condition\"] per group"
+                "{key}: factors = [\"condition\", \"group\"]: write [\"group\", \"condition\"] (the group is factor A, between legs; the condition factor B, repeated within each leg)"
             )))
         }
         other => {
             return Err(StudyError::study(format!(
-                "{key}: factors = {other:?}: expected [\"group\"] (groups compared) or [\"condition\"] (conditions repeated within each leg)"
+                "{key}: factors = {other:?}: expected [\"group\"] (groups compared), [\"condition\"] (conditions repeated within each leg) or [\"group\", \"condition\"] (both: conditions repeated)"
             )))
         }
     };
@@ -599,6 +601,12 @@ fn anova_specs(
                 .collect())
         }
         _ => {
+            if factors == AnovaFactors::GroupCondition && groups.len() < 2 {
+                return Err(StudyError::study(format!(
+                    "{key}: a two-way ANOVA group × condition needs two or more groups, got {}",
+                    groups.len()
+                )));
+            }
             let conds: Vec<String> = match &c.conditions {
                 Some(list) => list
                     .iter()
@@ -608,7 +616,7 @@ fn anova_specs(
             };
             if conds.len() < 2 {
                 return Err(StudyError::study(format!(
-                    "{key}: a repeated-measures ANOVA needs two or more conditions (the study's `conditions`, or this comparison's), got {}",
+                    "{key}: a repeated-measures ANOVA (factor condition) needs two or more conditions (the study's `conditions`, or this comparison's), got {}",
                     conds.len()
                 )));
             }

@@ -11,6 +11,11 @@ use crate::table_model::{Cell, Table};
 /// `anova1, group: a, b, c (barefoot)`: what an F design compares.
 pub fn field_design_label(d: &FieldDesignCurves) -> String {
     let what = match d.factors.as_slice() {
+        [a, b] => format!(
+            "{a} × {b}: {} × {}",
+            d.groups.join(", "),
+            d.conditions.join(", ")
+        ),
         [f] if f == "condition" => format!(
             "condition: {} ({})",
             d.conditions.join(", "),

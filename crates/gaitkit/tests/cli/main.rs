@@ -23,6 +23,7 @@ mod report;
 mod sensitivity;
 mod simulate;
 mod spm_anova;
+mod spm_anova2;
 mod study;
 mod summary;
 mod synth;

@@ -39,6 +39,10 @@ pub enum AnovaFactors {
     /// Conditions repeated within each leg (`factors = ["condition"]`): one-way
     /// repeated-measures ANOVA.
     Condition,
+    /// Groups between legs × conditions repeated within each leg
+    /// (`factors = ["group", "condition"]`): two-way ANOVA with one repeated
+    /// factor (`anova2onerm`), three entries (group, condition, group×condition).
+    GroupCondition,
 }
 
 impl AnovaFactors {
@@ -47,6 +51,7 @@ impl AnovaFactors {
         match self {
             AnovaFactors::Group => vec!["group".into()],
             AnovaFactors::Condition => vec!["condition".into()],
+            AnovaFactors::GroupCondition => vec!["group".into(), "condition".into()],
         }
     }
 }
@@ -56,10 +61,11 @@ impl AnovaFactors {
 pub struct AnovaSpec {
     /// The factors.
     pub factors: AnovaFactors,
-    /// Between groups: the groups compared (two or more). Repeated conditions: the
-    /// groups whose legs enter (pooled).
+    /// Between groups (and group × condition): the groups compared (two or more).
+    /// Repeated conditions: the groups whose legs enter (pooled).
     pub groups: Vec<String>,
-    /// Repeated conditions: the conditions (two or more). Between groups: empty.
+    /// Repeated conditions (and group × condition): the conditions (two or more).
+    /// Between groups: empty.
     pub conditions: Vec<String>,
     /// Between groups: only legs in this condition (`None`: every leg).
     pub condition: Option<String>,
@@ -74,7 +80,7 @@ pub fn sidak(alpha: f64, m: usize) -> f64 {
 }
 
 /// Curves of rows (one per observation) on the 101-sample grid.
-fn curves_of(rows: Vec<Vec<f64>>) -> Result<Curves, NotComputable> {
+pub(crate) fn curves_of(rows: Vec<Vec<f64>>) -> Result<Curves, NotComputable> {
     Curves::new(rows, GRID_LEN).map_err(|_| NotComputable::Numerical {
         detail: "curves of the design",
     })
@@ -90,12 +96,25 @@ fn level_rows(rows: &[(&str, Vec<f64>)], fields: usize, config: &CurvesConfig) -
         .collect()
 }
 
-fn infer(spm: Result<SpmF, NotComputable>, config: &CurvesConfig, method: Method) -> FieldRecord {
+pub(crate) fn infer(
+    spm: Result<SpmF, NotComputable>,
+    config: &CurvesConfig,
+    method: Method,
+) -> FieldRecord {
     let result = spm.and_then(|s| match method {
         Method::Rft => s.rft(config.alpha),
         Method::Permutation => s.permutation(config.alpha, config.permutations),
     });
-    FieldRecord::of(FieldStat::F, config.alpha, method, &result)
+    infer_field(&result, config, method)
+}
+
+/// The record of an F field's inference (or why it could not be computed).
+pub(crate) fn infer_field(
+    result: &Result<crate::stats::spm::FieldInference, NotComputable>,
+    config: &CurvesConfig,
+    method: Method,
+) -> FieldRecord {
+    FieldRecord::of(FieldStat::F, config.alpha, method, result)
 }
 
 /// The pairwise SPM{t} of the levels (two-sample between groups, paired within
@@ -178,6 +197,14 @@ pub fn anova_curves(
                     out.push(within_legs(spec, &legs, var, config, method));
                 }
             }
+            AnovaFactors::GroupCondition => {
+                let legs = curve_legs(cohort, kinematics, None);
+                for &var in variables.iter().filter(|v| present(kinematics, **v)) {
+                    out.extend(super::anova2_curves::group_by_condition(
+                        spec, &legs, var, config, method,
+                    ));
+                }
+            }
         }
     }
     out
@@ -255,27 +282,28 @@ fn between_groups(
     }
 }
 
-fn within_legs(
-    spec: &AnovaSpec,
+/// The observations of a repeated-conditions design: per leg (patient, side,
+/// visit) of `groups` with a curve of `var` in every condition, its k curves side
+/// by side (with unit patient, a patient's legs averaged), in the cohort's order;
+/// and the legs left out with the reason (a missing condition, an empty sample).
+pub(crate) fn repeated_rows(
+    groups: &[String],
+    conditions: &[String],
     legs: &[CurveLegRef<'_>],
     var: Parameter,
     config: &CurvesConfig,
-    method: Method,
-) -> FieldDesignCurves {
-    let k = spec.conditions.len();
+) -> (Vec<Vec<f64>>, Vec<LeftOut>) {
+    let k = conditions.len();
     // Each leg identity (patient, side, visit): its curve per condition.
     type Identity<'a> = (&'a str, gait_core::Side, chrono::NaiveDate);
     let mut by_leg: BTreeMap<Identity<'_>, Vec<Option<&CurveLegRef<'_>>>> = BTreeMap::new();
     let mut order: Vec<Identity<'_>> = Vec::new();
-    for leg in legs
-        .iter()
-        .filter(|(inc, _)| spec.groups.contains(&inc.group))
-    {
+    for leg in legs.iter().filter(|(inc, _)| groups.contains(&inc.group)) {
         let key = &leg.0.key;
         let Some(c) = key
             .condition
             .as_deref()
-            .and_then(|c| spec.conditions.iter().position(|x| x == c))
+            .and_then(|c| conditions.iter().position(|x| x == c))
         else {
             continue;
         };
@@ -296,7 +324,7 @@ fn within_legs(
                     &leg.0.key,
                     format!(
                         "no curve in condition `{}`: the repeated-measures ANOVA needs each leg in every condition",
-                        spec.conditions[missing]
+                        conditions[missing]
                     ),
                 ));
             }
@@ -320,7 +348,18 @@ fn within_legs(
             None => rows.push((id.0, row)),
         }
     }
-    let obs = level_rows(&rows, k * GRID_LEN, config);
+    (level_rows(&rows, k * GRID_LEN, config), left_out)
+}
+
+fn within_legs(
+    spec: &AnovaSpec,
+    legs: &[CurveLegRef<'_>],
+    var: Parameter,
+    config: &CurvesConfig,
+    method: Method,
+) -> FieldDesignCurves {
+    let k = spec.conditions.len();
+    let (obs, left_out) = repeated_rows(&spec.groups, &spec.conditions, legs, var, config);
     let n = obs.len();
     let conditions: Result<Vec<Curves>, NotComputable> = (0..k)
         .map(|c| {

@@ -46,10 +46,12 @@
 //! # Ok::<(), gaitstats::Error>(())
 //! ```
 
+mod anova2_curves;
 mod anova_curves;
 mod design_curves;
 mod paired;
 
+pub use anova2_curves::EFFECTS as TWO_WAY_EFFECTS;
 pub use anova_curves::{anova_curves, sidak, AnovaFactors, AnovaSpec};
 pub use design_curves::{
     design_curves, CurveDesignSpec, DesignCurves, DesignEntry, FieldDesign, FieldDesignCurves,

@@ -103,6 +103,9 @@ fn bench(c: &mut Criterion) {
     g.finish();
 }
 
+/// A two-way design's constructor.
+type Build = fn(&[Vec<Curves>]) -> Result<SpmF2, gaitstats::stats::NotComputable>;
+
 /// The three two-way designs on 10,000 curves.
 fn two_way(c: &mut Criterion) {
     let mut rng = ChaCha8Rng::seed_from_u64(12);
@@ -143,8 +146,8 @@ fn two_way(c: &mut Criterion) {
     let rm: Vec<Vec<Curves>> = (0..2).map(|_| rm4.by_ref().take(2).collect()).collect();
     let alpha = Alpha::default();
     let plan = SpmPermutations::default();
-    let designs: [(&str, fn(&[Vec<Curves>]) -> _, &Vec<Vec<Curves>>); 3] = [
-        ("anova2", SpmF2::anova2 as fn(&[Vec<Curves>]) -> _, &between),
+    let designs: [(&str, Build, &Vec<Vec<Curves>>); 3] = [
+        ("anova2", SpmF2::anova2, &between),
         ("anova2onerm", SpmF2::anova2onerm, &onerm),
         ("anova2rm", SpmF2::anova2rm, &rm),
     ];
@@ -162,7 +165,7 @@ fn two_way(c: &mut Criterion) {
         });
     }
     g.sampling_mode(criterion::SamplingMode::Flat)
-        .measurement_time(Duration::from_secs(60));
+        .measurement_time(Duration::from_secs(10));
     for (name, build, data) in designs {
         let f = build(data).expect("F");
         g.bench_function(format!("{name}_permutation_10000"), |b| {

@@ -649,7 +649,7 @@ impl SpmF2 {
     }
 
     /// Permutation inference of the three effects at `alpha`, as spm1d's
-    /// `nonparam.anova2*` ([`super::anova2_perm`]): every ordering of the rows when
+    /// `nonparam.anova2*` (`stats/spm/anova2_perm.rs`): every ordering of the rows when
     /// there are at most [`super::EXHAUSTIVE_LIMIT`] (never for a two-way design:
     /// it has at least 8 rows, 8! = 40,320 orderings), else `plan`'s seeded
     /// Monte-Carlo orderings. In the order of [`Effect::ALL`]; an effect whose field

@@ -19,6 +19,11 @@ pub fn field_design_label(d: &FieldDesignCurves) -> String {
         return format!("{}, {}: {what}", d.design.name(), d.groups.join(", "));
     }
     let what = match d.factors.as_slice() {
+        [a, b] => format!(
+            "{a} × {b}: {} × {}",
+            d.groups.join(", "),
+            d.conditions.join(", ")
+        ),
         [f] if f == "condition" => format!(
             "condition: {} ({})",
             d.conditions.join(", "),

@@ -46,12 +46,14 @@
 //! # Ok::<(), gaitstats::Error>(())
 //! ```
 
+mod anova2_curves;
 mod anova_curves;
 mod curve_ci;
 mod design_curves;
 mod hotelling_curves;
 mod paired;
 
+pub use anova2_curves::EFFECTS as TWO_WAY_EFFECTS;
 pub use anova_curves::{anova_curves, sidak, AnovaFactors, AnovaSpec};
 pub use curve_ci::CurveCi;
 pub use design_curves::{

@@ -218,6 +218,13 @@ pub enum NotComputable {
     /// Python); never in the CLI.
     #[error("stopped on request")]
     Cancelled,
+    /// A design whose columns are linearly dependent (a covariate that is a
+    /// combination of the others, or confounded with the factor tested).
+    #[error("rank-deficient design: {detail}")]
+    Collinear {
+        /// Which columns, in words.
+        detail: String,
+    },
     /// A numerical routine failed on valid input (defensive; not expected).
     #[error("numerical failure: {detail}")]
     Numerical {

@@ -12,6 +12,8 @@
 //! | random field theory | [`SpmT::rft`] | `.inference(alpha, two_tailed, interp=True)` |
 //! | permutations | [`SpmT::permutation`] | `spm1d.stats.nonparam.*(..).inference(alpha, two_tailed, iterations)` |
 //! | several variables together (Hotelling's T²) | [`SpmT2`] | `hotellings`, `hotellings_paired`, `hotellings2` |
+//! | one-way ANOVA with covariates (ANCOVA) | [`SpmAncova`] | none (spm1d's `glm` has t-contrasts only) |
+//! | normality of the residuals over the cycle | [`SpmK2`], `normality()` of each design | `spm1d.stats.normality.k2.*` |
 //! | simultaneous confidence bands | [`ci_onesample`], [`ci_pairedsample`], [`ci_twosample`] | `spm1d.stats.ci_*` |
 //!
 //! **What SPM tests.** The null hypothesis is about the whole curve: the two groups
@@ -60,6 +62,7 @@
 //! # Ok::<(), gaitstats::stats::StatsError>(())
 //! ```
 
+mod ancova;
 mod anova;
 mod anova_perm;
 mod ci;
@@ -67,6 +70,7 @@ mod clusters;
 mod hotelling;
 mod hotelling_perm;
 mod model;
+mod normality;
 mod permutation;
 mod rft;
 mod rft_f;
@@ -80,9 +84,11 @@ use super::pointwise::{Alpha, Curves};
 use super::ttest::Variance;
 use model::Data;
 
+pub use ancova::{Covariate, DroppedCovariate, SpmAncova};
 pub use anova::{AnovaDesign, SpmF};
 pub use ci::{ci_onesample, ci_pairedsample, ci_twosample, Band, CiDatum, CiKind, SpmCi};
 pub use hotelling::{SpmT2, SpmT2Inference, SpmT2Record, T2ClusterRecord, T2Design};
+pub use normality::{k2, SpmK2, NORMALITY_MIN_CURVES};
 pub use permutation::{SpmPermutations, EXHAUSTIVE_LIMIT};
 pub use rft_field::{FieldCluster, FieldInference, FieldRecord, FieldStat};
 pub use warning::{fwhm_reason, small_n_note, SpmWarning, SpmWarningKind, DEGENERATE_FWHM_FACTOR};

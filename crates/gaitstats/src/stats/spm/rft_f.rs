@@ -11,11 +11,16 @@
 //! field of `(p, m − p + 1)` at `z (m − p + 1)/(p m)`. The expected number of
 //! upcrossings, the resels per upcrossing, the Poisson clumping heuristic and the
 //! Bonferroni and 0D floors are those of the t field ([`super::rft`]).
+//!
+//! A χ² field of `(·, v)` degrees of freedom (spm1d's `SPM_X2`, the normality test's
+//! K²) has `ρ0 = 1 − χ²_v(z)` and `ρ1 = sqrt(4 ln 2 / 2π) · z^((v − 1)/2) e^(−z/2) /
+//! (Γ(v/2) 2^((v − 2)/2))` (`rft1d.prob.ec_density_X2`), its pointwise tail that of
+//! χ²_v.
 
 use std::f64::consts::{LN_2, PI};
 
 use statrs::function::beta::checked_beta_reg;
-use statrs::function::gamma::ln_gamma;
+use statrs::function::gamma::{checked_gamma_lr, checked_gamma_ur, ln_gamma};
 
 use super::rft::poisson_cdf;
 use super::rft_field::FieldStat;
@@ -42,10 +47,39 @@ pub(crate) fn f_cdf_sf(z: f64, k: f64, v: f64) -> Result<(f64, f64), NotComputab
     Ok((cdf, sf))
 }
 
-/// The field's statistic as an F height and F degrees of freedom.
+/// The χ² distribution's CDF and upper tail at `z` with `v` degrees of freedom.
+fn chi2_cdf_sf(z: f64, v: f64) -> Result<(f64, f64), NotComputable> {
+    if z <= 0.0 {
+        return Ok((0.0, 1.0));
+    }
+    if z.is_infinite() {
+        return Ok((1.0, 0.0));
+    }
+    let err = |_| NotComputable::Numerical {
+        detail: "incomplete gamma function (chi-squared distribution)",
+    };
+    Ok((
+        checked_gamma_lr(v / 2.0, z / 2.0).map_err(err)?,
+        checked_gamma_ur(v / 2.0, z / 2.0).map_err(err)?,
+    ))
+}
+
+/// The χ² field's EC densities (`rft1d.prob.ec_density_X2`, each at least ε).
+fn chi2_ec_density(z: f64, v: f64) -> Result<Option<[f64; 2]>, NotComputable> {
+    if z < 0.0 {
+        return Ok(None);
+    }
+    let a = 4.0 * LN_2 / (2.0 * PI);
+    let b =
+        z.powf(0.5 * (v - 1.0)) * (-0.5 * z - ln_gamma(0.5 * v)).exp() / 2f64.powf(0.5 * (v - 2.0));
+    let (cdf, _) = chi2_cdf_sf(z, v)?;
+    Ok(Some([(1.0 - cdf).max(EPS), (a.sqrt() * b).max(EPS)]))
+}
+
+/// The field's statistic as an F height and F degrees of freedom (χ²: unchanged).
 fn as_f(stat: FieldStat, z: f64, df: [f64; 2]) -> (f64, [f64; 2]) {
     match stat {
-        FieldStat::F => (z, df),
+        FieldStat::F | FieldStat::X2 => (z, df),
         FieldStat::T2 => {
             let (p, m) = (df[0], df[1]);
             (z * (m - p + 1.0) / (p * m), [p, m - p + 1.0])
@@ -55,12 +89,18 @@ fn as_f(stat: FieldStat, z: f64, df: [f64; 2]) -> (f64, [f64; 2]) {
 
 /// Upper tail `P(Z > z)` of the field's pointwise distribution.
 pub(crate) fn sf(stat: FieldStat, z: f64, df: [f64; 2]) -> Result<f64, NotComputable> {
+    if stat == FieldStat::X2 {
+        return Ok(chi2_cdf_sf(z, df[1])?.1);
+    }
     let (zf, d) = as_f(stat, z, df);
     Ok(f_cdf_sf(zf, d[0].max(1.0), d[1])?.1)
 }
 
 /// The EC densities `[ρ0, ρ1]`; `None` below 0 (rft1d's `(1, ∞)`).
 fn ec_density(stat: FieldStat, z: f64, df: [f64; 2]) -> Result<Option<[f64; 2]>, NotComputable> {
+    if stat == FieldStat::X2 {
+        return chi2_ec_density(z, df[1]);
+    }
     let (z, [k, v]) = as_f(stat, z, df);
     if z < 0.0 {
         return Ok(None);

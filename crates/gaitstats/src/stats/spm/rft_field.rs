@@ -21,14 +21,18 @@ pub enum FieldStat {
     F,
     /// Hotelling's T² (several variables' curves together): df = (variables, error).
     T2,
+    /// χ² (the D'Agostino–Pearson K² of a design's residuals, spm1d's
+    /// `normality.k2`): df = (1, χ² degrees of freedom).
+    X2,
 }
 
 impl FieldStat {
-    /// `F` or `T2`.
+    /// `F`, `T2` or `X2`.
     pub fn name(self) -> &'static str {
         match self {
             FieldStat::F => "F",
             FieldStat::T2 => "T2",
+            FieldStat::X2 => "X2",
         }
     }
 }

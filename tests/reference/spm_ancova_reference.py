@@ -41,6 +41,7 @@ import sys
 import warnings
 
 import numpy as np
+import pandas as pd
 import scipy
 import spm1d
 import statsmodels
@@ -112,13 +113,89 @@ def ancova_within(Y, A, S, covs):
     return ols_f(Y, X_full, X_red)
 
 
+SIGNS = {
+    "hip_flexion": ("hip_flexion", 1.0),
+    "knee_flexion": ("knee_flexion", 1.0),
+    "ankle_plantarflexion": ("ankle_dorsiflexion", -1.0),
+    "pelvic_retraction": ("pelvis_rotation", -1.0),
+}
+GRID = np.arange(101, dtype=float)
+
+
+def leg_curves(kin, key_cols):
+    """Each leg's curve: every trial resampled onto 0-100 %, the mean of its trials
+    (as tests/reference/spm_anova_reference.py builds them)."""
+    cols = sorted({c for c, _ in SIGNS.values()})
+    out = {}
+    trial_keys = [c for c in ("condition", "trial") if c in kin.columns]
+    for key, leg in kin.groupby(key_cols, sort=False):
+        trials = []
+        for _, tr in leg.groupby(trial_keys, sort=False):
+            tr = tr.sort_values("cycle_pct")
+            x = tr["cycle_pct"].to_numpy(float)
+            trials.append(pd.DataFrame({c: np.interp(GRID, x, tr[c].to_numpy(float)) for c in cols}))
+        out[key] = pd.concat(trials, keys=range(len(trials))).groupby(level=1).mean()
+    return out
+
+
+def cli_cases():
+    """`curves --study` on the shipped sample (age) and on the C3D-derived legs of
+    tests/data/leg_params (walking speed from its spatiotemporal table)."""
+    key_cols = ["patient_id", "side", "visit_date"]
+    cases = []
+    # data/sample: three diagnosis groups, covariate age_years.
+    folder = ROOT / "data/sample"
+    legs = pd.read_csv(folder / "legs.csv", dtype=str, keep_default_na=False)
+    kin = pd.read_csv(folder / "kinematics.csv", dtype={"patient_id": str, "side": str, "visit_date": str})
+    curves = leg_curves(kin, key_cols)
+    groups = {"hemiplegia": ["hemiplegia"], "diplegia": ["diplegia"],
+              "other": ["hereditary spastic paraplegia", "idiopathic toe walking"]}
+    for var, (col, sign) in SIGNS.items():
+        Y, A, age = [], [], []
+        for g, values in enumerate(groups.values()):
+            for _, r in legs.iterrows():
+                key = tuple(r[c] for c in key_cols)
+                if r["diagnosis"].strip().lower() in values and key in curves:
+                    Y.append(sign * curves[key][col].to_numpy(float))
+                    A.append(g)
+                    age.append(float(r["age_years"]))
+        Y, A, age = np.array(Y), np.array(A), np.array(age)
+        e = ancova_between(Y, A, [age])
+        n = len(A)
+        X = np.column_stack([np.ones(n), age, indicators(A)])
+        resid = Y - X @ np.linalg.lstsq(X, Y, rcond=None)[0]
+        cases.append(dict(study="tests/data/spm_ancova/sample-ancova-age.toml", variable=var, n=n,
+                          expected=e, normality=inference(normality.residuals(resid))))
+    # tests/data/leg_params: left against right legs, covariate walking_speed.
+    folder = ROOT / "tests/data/leg_params"
+    legs = pd.read_csv(folder / "legs.csv", dtype=str, keep_default_na=False)
+    kin = pd.read_csv(folder / "kinematics.csv", dtype={"patient_id": str, "side": str, "visit_date": str})
+    st = pd.read_csv(folder / "spatiotemporal.csv", dtype={"patient_id": str, "side": str, "visit_date": str})
+    speed = st.groupby(key_cols)["walking_speed_m_s"].mean()
+    curves = leg_curves(kin, key_cols)
+    for var in ("knee_flexion", "hip_flexion"):
+        col, sign = SIGNS[var]
+        Y, A, x = [], [], []
+        for g, side in enumerate(["L", "R"]):
+            for _, r in legs.iterrows():
+                key = tuple(r[c] for c in key_cols)
+                if r["side"] == side and key in curves:
+                    Y.append(sign * curves[key][col].to_numpy(float))
+                    A.append(g)
+                    x.append(float(speed[key]))
+        Y, A, x = np.array(Y), np.array(A), np.array(x)
+        cases.append(dict(study="tests/data/leg_params/ancova.toml", variable=var, n=len(A),
+                          expected=ancova_between(Y, A, [x])))
+    return cases
+
+
 def main():
     rng = np.random.default_rng(2016)
     out = dict(
         generator="tests/reference/spm_ancova_reference.py",
         versions=dict(python=platform.python_version(), numpy=np.__version__,
                       scipy=scipy.__version__, spm1d=spm1d.__version__,
-                      statsmodels=statsmodels.__version__),
+                      statsmodels=statsmodels.__version__, pandas=pd.__version__),
         alpha=ALPHA, ancova=[], normality=[],
     )
 
@@ -209,10 +286,11 @@ def main():
     for name, data, spm in cases:
         out["normality"].append(dict(name=name, data=data, expected=inference(spm)))
 
+    out["cli"] = cli_cases()
     OUT.write_text(json.dumps(out, indent=1) + "\n")
-    for c in out["ancova"] + out["normality"]:
+    for c in out["ancova"] + out["normality"] + out["cli"]:
         e = c["expected"]
-        print(f"{c['name']}: df={e['df']} fwhm={e['fwhm']:.4f} zstar={e['zstar']:.4f} "
+        print(f"{c.get('name', c.get('study'))} {c.get('variable', '')}: df={e['df']} fwhm={e['fwhm']:.4f} zstar={e['zstar']:.4f} "
               f"max z={max(e['z']):.3f} clusters={[(round(x['start'], 2), round(x['end'], 2), round(x['p'], 5)) for x in e['clusters']]}",
               file=sys.stderr)
 

@@ -211,11 +211,12 @@ impl ClinicalData {
             self.require_group(&config.group_a)?;
             self.require_group(&config.group_b)?;
         }
-        Ok(analysis::curves_with_legs(
+        Ok(analysis::curves_with_inputs(
             &self.cohort,
             &self.kinematics,
             &self.legs,
             config,
+            self.leg_inputs(),
         )?)
     }
 

@@ -66,6 +66,9 @@ pub struct CurvesOptions {
     /// Unit of analysis: leg or patient.
     #[serde(deserialize_with = "from_str")]
     pub unit: Unit,
+    /// Report the normality of every design's residuals over the cycle (also on when
+    /// the study's `[analysis] normality` is true).
+    pub normality: bool,
 }
 
 impl Default for CurvesOptions {
@@ -82,6 +85,7 @@ impl Default for CurvesOptions {
             condition: None,
             welch: false,
             unit: Unit::default(),
+            normality: false,
         }
     }
 }
@@ -248,6 +252,7 @@ impl CurvesOptions {
             None => study.conditions().first().cloned(),
         };
         c.method = self.method;
+        c.normality = self.normality || study.curve_normality();
         c.tails = if self.one_tailed {
             Tails::One
         } else {

@@ -99,17 +99,16 @@ fn compare(name: &str, got: &FieldInference, e: &Value, z_tol: f64) -> f64 {
     assert_eq!(got.z().len(), z.len(), "{name}: samples");
     assert_eq!(got.df().to_vec(), floats(&e["df"]), "{name}: df");
     let fwhm = e["fwhm"].as_f64().unwrap();
-    assert!(
-        rel(got.fwhm(), fwhm) <= 1e-8,
-        "{name}: fwhm {} vs {fwhm}",
-        got.fwhm()
-    );
+    let fwhm_rel = rel(got.fwhm(), fwhm);
+    assert!(fwhm_rel <= 1e-8, "{name}: fwhm {} vs {fwhm}", got.fwhm());
     for (g, x) in got.resels().iter().zip(floats(&e["resels"])) {
         assert!(rel(*g, x) <= 1e-8, "{name}: resels {g} vs {x}");
     }
     let zstar = e["zstar"].as_f64().unwrap();
+    let zstar_rel = rel(got.threshold(), zstar);
+    let mut p_rel = 0.0_f64;
     assert!(
-        rel(got.threshold(), zstar) <= 1e-6,
+        zstar_rel <= 1e-6,
         "{name}: threshold {} vs {zstar}",
         got.threshold()
     );
@@ -133,11 +132,15 @@ fn compare(name: &str, got: &FieldInference, e: &Value, z_tol: f64) -> f64 {
         let ok = if p < 1e-10 {
             (c.p - p).abs() <= 1e-12
         } else {
+            p_rel = p_rel.max(rel(c.p, p));
             rel(c.p, p) <= 1e-6
         };
         assert!(ok, "{name}: cluster p {} vs {p}", c.p);
     }
-    println!("{name}: largest relative difference of the statistic {worst:.2e}");
+    println!(
+        "{name}: largest relative difference: statistic {worst:.2e}, FWHM {fwhm_rel:.2e}, \
+         threshold {zstar_rel:.2e}, cluster p {p_rel:.2e}"
+    );
     worst
 }
 

@@ -279,6 +279,11 @@ pub(super) fn build(file: StudyFile, path: Option<&Path>) -> Result<Study> {
                 "{key}: `factors` and `variables` belong to design = \"anova\" (the curves over the cycle); a scalar comparison names `parameters`"
             )));
         }
+        if c.covariates.is_some() {
+            return Err(StudyError::study(format!(
+                "{key}: `covariates` belong to design = \"anova\" (an ANCOVA of the curves over the cycle; two groups or two conditions are the two-sample and paired designs)"
+            )));
+        }
         if c.parameters.is_empty() {
             return Err(StudyError::study(format!(
                 "{key}: `parameters` is missing or empty (PARAMETER@WINDOW, e.g. knee_flexion@stance)"
@@ -474,6 +479,7 @@ pub(super) fn build(file: StudyFile, path: Option<&Path>) -> Result<Study> {
         spearman_p,
         model: file.model,
         anovas,
+        normality: file.analysis.normality.unwrap_or(false),
         gdi_controls: file
             .indices
             .and_then(|i| i.gdi_controls)

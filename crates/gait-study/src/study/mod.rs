@@ -71,6 +71,8 @@ pub struct Study {
     model: bool,
     /// The ANOVA designs over the gait cycle (`design = "anova"`).
     anovas: Vec<AnovaSpec>,
+    /// `[analysis] normality`: every curve design reports its residuals' normality.
+    normality: bool,
     /// The GDI's typically developing controls (`[indices] gdi_controls`).
     gdi_controls: Option<PathBuf>,
 }
@@ -129,6 +131,8 @@ struct AnalysisFile {
     permutations: Option<u64>,
     seed: Option<u64>,
     adjust: Option<String>,
+    /// Report the normality of every curve design's residuals (spm1d's `normality.k2`).
+    normality: Option<bool>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -208,6 +212,8 @@ struct ComparisonFile {
     factors: Option<Vec<String>>,
     /// ANOVA: the curves tested.
     variables: Option<Vec<String>>,
+    /// ANOVA: per-leg covariates (ANCOVA), e.g. `["walking_speed"]`.
+    covariates: Option<Vec<String>>,
     /// `condition` or `visit` (paired designs).
     by: Option<String>,
     a: Option<String>,
@@ -414,6 +420,12 @@ impl Study {
         &self.anovas
     }
 
+    /// Whether every curve design reports the normality of its residuals over the
+    /// cycle (`[analysis] normality = true`).
+    pub fn curve_normality(&self) -> bool {
+        self.normality
+    }
+
     /// The GDI's controls (`[indices] gdi_controls`, resolved against the study file's
     /// folder), if any.
     pub fn gdi_controls(&self) -> Option<&Path> {
@@ -540,9 +552,35 @@ fn anova_specs(
         || c.b.is_some()
     {
         return Err(StudyError::study(format!(
-            "{key}: an ANOVA over the cycle takes `factors`, `groups`, `conditions` and `variables` (not parameters, tests, by, a or b)"
+            "{key}: an ANOVA over the cycle takes `factors`, `groups`, `conditions`, `variables` and `covariates` (not parameters, tests, by, a or b)"
         )));
     }
+    let covariates: Vec<analysis::CovariateName> = match &c.covariates {
+        None => Vec::new(),
+        Some(v) if v.is_empty() => {
+            return Err(StudyError::study(format!("{key}: covariates is empty")))
+        }
+        Some(v) => {
+            let list = v
+                .iter()
+                .map(|x| {
+                    x.parse()
+                        .map_err(|e: String| StudyError::study(format!("{key}: covariates: {e}")))
+                })
+                .collect::<Result<Vec<analysis::CovariateName>>>()?;
+            if let Some(d) = list
+                .iter()
+                .enumerate()
+                .find(|(i, x)| list[..*i].contains(x))
+            {
+                return Err(StudyError::study(format!(
+                    "{key}: covariates: `{}` is listed twice",
+                    d.1
+                )));
+            }
+            list
+        }
+    };
     let factors = c.factors.as_deref().unwrap_or_default();
     let factors = match factors {
         [f] if f == "group" => AnovaFactors::Group,
@@ -595,6 +633,7 @@ fn anova_specs(
                     conditions: Vec::new(),
                     condition,
                     variables: variables.clone(),
+                    covariates: covariates.clone(),
                 })
                 .collect())
         }
@@ -618,6 +657,7 @@ fn anova_specs(
                 conditions: conds,
                 condition: None,
                 variables,
+                covariates,
             }])
         }
     }

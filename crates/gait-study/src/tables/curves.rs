@@ -323,6 +323,7 @@ pub fn curves_tables(r: &CurvesReport) -> Vec<Table> {
     if r.group_a.is_none() {
         let mut out = curve_designs_tables(r);
         out.extend(super::curves_anova::field_designs_tables(r));
+        out.extend(super::normality::normality_tables(r));
         out.extend(skipped_table(&r.skipped));
         return out;
     }
@@ -368,6 +369,7 @@ pub fn curves_tables(r: &CurvesReport) -> Vec<Table> {
     }
     spm_tables.extend(curve_designs_tables(r));
     spm_tables.extend(super::curves_anova::field_designs_tables(r));
+    spm_tables.extend(super::normality::normality_tables(r));
     let mut stretches = Table::new(
         "stretches",
         &format!(

@@ -28,7 +28,12 @@ pub fn field_design_label(d: &FieldDesignCurves) -> String {
         .effect
         .as_ref()
         .map_or_else(String::new, |e| format!(" [{e}]"));
-    format!("{}{effect}, {what}", d.design.name())
+    let adjusted = if d.covariates.is_empty() {
+        String::new()
+    } else {
+        format!(", adjusted for {}", d.covariates.join(", "))
+    };
+    format!("{}{effect}, {what}{adjusted}", d.design.name())
 }
 
 fn inference_text(rec: &FieldRecord) -> String {
@@ -118,7 +123,8 @@ pub fn field_designs_tables(r: &CurvesReport) -> Vec<Table> {
         let warning = rec
             .warning
             .as_ref()
-            .map(|w| format!("WARNING: {}. What to do: {}.", w.reason, w.what_to_do));
+            .map(|w| format!("WARNING: {}. What to do: {}.", w.reason, w.what_to_do))
+            .or_else(|| rec.note.clone());
         if rec.clusters.is_empty() {
             let mut row = head();
             row.extend([

@@ -76,6 +76,7 @@ mod cohort;
 mod curves;
 mod curves_anova;
 mod model;
+mod normality;
 mod summary;
 
 pub use analysis::{
@@ -88,4 +89,5 @@ pub use curves::{
 };
 pub use curves_anova::{field_design_label, field_designs_tables};
 pub use model::{claims_table, model_table, runs_table, ANGLE_LABELS};
+pub use normality::normality_tables;
 pub use summary::summary_tables;

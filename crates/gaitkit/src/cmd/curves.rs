@@ -68,6 +68,11 @@ pub struct CurvesArgs {
     /// `equal_var=False` SPM{t} (ReML degrees of freedom).
     #[arg(long)]
     pub welch: bool,
+    /// Report beside every design the normality of its residuals over the cycle
+    /// (spm1d's normality.k2: D'Agostino–Pearson K² at each sample, random field
+    /// theory on the χ² field; also on with the study's `[analysis] normality`).
+    #[arg(long)]
+    pub normality: bool,
     /// Unit of analysis: leg (default) or patient (a patient's curves averaged).
     #[arg(long, value_name = "UNIT", default_value = "leg", value_parser = parse_unit)]
     pub unit: Unit,
@@ -105,6 +110,7 @@ impl CurvesArgs {
             condition: self.condition.clone(),
             welch: self.welch,
             unit: self.unit,
+            normality: self.normality,
         };
         Ok(options.config(study, Naming::Flags)?)
     }

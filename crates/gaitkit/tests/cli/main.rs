@@ -22,6 +22,7 @@ mod readme;
 mod report;
 mod sensitivity;
 mod simulate;
+mod spm_ancova;
 mod spm_anova;
 mod study;
 mod summary;

@@ -17,6 +17,9 @@ use std::collections::BTreeMap;
 
 use serde::Serialize;
 
+use super::ancova_curves::{
+    covariates, infer_ancova, normality_record, split_covariates, CovariateData, CovariateName,
+};
 use super::curves::{curve_legs, CurveLegRef};
 use super::design_curves::{FieldDesign, FieldDesignCurves, PostHoc};
 use super::gather::{by_unit, present};
@@ -25,7 +28,9 @@ use super::CurvesConfig;
 use crate::cohort::Cohort;
 use crate::ingest::kinematics::{Kinematics, GRID_LEN};
 use crate::params;
-use crate::stats::spm::{FieldRecord, FieldStat, Method, SpmDesign, SpmF, SpmRecord, SpmT, Tails};
+use crate::stats::spm::{
+    FieldRecord, FieldStat, Method, SpmAncova, SpmDesign, SpmF, SpmRecord, SpmT, Tails,
+};
 use crate::stats::{Alpha, Curves, NotComputable, Variance};
 use crate::variable::Parameter;
 
@@ -65,6 +70,8 @@ pub struct AnovaSpec {
     pub condition: Option<String>,
     /// The curves tested (empty: the comparison's variables).
     pub variables: Vec<Parameter>,
+    /// Per-leg covariates of an ANCOVA (`ancova_curves.rs`); empty: the ANOVA.
+    pub covariates: Vec<CovariateName>,
 }
 
 /// The Šidák-corrected level of each of `m` comparisons at family level `alpha`:
@@ -90,12 +97,26 @@ fn level_rows(rows: &[(&str, Vec<f64>)], fields: usize, config: &CurvesConfig) -
         .collect()
 }
 
-fn infer(spm: Result<SpmF, NotComputable>, config: &CurvesConfig, method: Method) -> FieldRecord {
+/// The F record and, when asked, the normality of the residuals.
+fn infer(
+    spm: Result<SpmF, NotComputable>,
+    config: &CurvesConfig,
+    method: Method,
+) -> (FieldRecord, Option<FieldRecord>) {
+    let normality = config.normality.then(|| {
+        normality_record(
+            spm.as_ref().map_err(Clone::clone).and_then(SpmF::normality),
+            config.alpha,
+        )
+    });
     let result = spm.and_then(|s| match method {
         Method::Rft => s.rft(config.alpha),
         Method::Permutation => s.permutation(config.alpha, config.permutations),
     });
-    FieldRecord::of(FieldStat::F, config.alpha, method, &result)
+    (
+        FieldRecord::of(FieldStat::F, config.alpha, method, &result),
+        normality,
+    )
 }
 
 /// The pairwise SPM{t} of the levels (two-sample between groups, paired within
@@ -156,6 +177,7 @@ pub fn anova_curves(
     kinematics: &Kinematics,
     config: &CurvesConfig,
     specs: &[AnovaSpec],
+    data: CovariateData<'_>,
 ) -> Vec<FieldDesignCurves> {
     let method = config.method.spm_inference().unwrap_or(Method::Rft);
     let mut out = Vec::new();
@@ -169,13 +191,13 @@ pub fn anova_curves(
             AnovaFactors::Group => {
                 let legs = curve_legs(cohort, kinematics, spec.condition.as_deref());
                 for &var in variables.iter().filter(|v| present(kinematics, **v)) {
-                    out.push(between_groups(spec, &legs, var, config, method));
+                    out.push(between_groups(spec, &legs, var, config, method, data));
                 }
             }
             AnovaFactors::Condition => {
                 let legs = curve_legs(cohort, kinematics, None);
                 for &var in variables.iter().filter(|v| present(kinematics, **v)) {
-                    out.push(within_legs(spec, &legs, var, config, method));
+                    out.push(within_legs(spec, &legs, var, config, method, data));
                 }
             }
         }
@@ -198,20 +220,50 @@ fn between_groups(
     var: Parameter,
     config: &CurvesConfig,
     method: Method,
+    data: CovariateData<'_>,
 ) -> FieldDesignCurves {
     let mut left_out = Vec::new();
     let mut levels = Vec::new();
+    let names = &spec.covariates;
+    let unreadable = data.missing(names);
     for g in &spec.groups {
         let mut rows: Vec<(&str, Vec<f64>)> = Vec::new();
         for (inc, c) in legs.iter().filter(|(inc, _)| &inc.group == g) {
             let y = params::curve(c, var);
-            match empty_sample(var, &y) {
-                Some(r) => left_out.push(LeftOut::of(&inc.key, r)),
-                None => rows.push((inc.key.patient_id.as_str(), y.to_vec())),
+            let x = match unreadable {
+                Some(_) => Ok(Vec::new()),
+                None => data.values(inc, names),
+            };
+            match (empty_sample(var, &y), x) {
+                (Some(r), _) | (None, Err(r)) => left_out.push(LeftOut::of(&inc.key, r)),
+                (None, Ok(x)) => {
+                    let mut row = y.to_vec();
+                    row.extend(x);
+                    rows.push((inc.key.patient_id.as_str(), row));
+                }
             }
         }
-        levels.push(level_rows(&rows, GRID_LEN, config));
+        let width = if unreadable.is_some() {
+            GRID_LEN
+        } else {
+            GRID_LEN + names.len()
+        };
+        levels.push(level_rows(&rows, width, config));
     }
+    // Each row: the curve, then its covariates.
+    let mut cov_values = vec![Vec::new(); names.len()];
+    if unreadable.is_none() {
+        for l in &mut levels {
+            for (all, v) in cov_values
+                .iter_mut()
+                .zip(split_covariates(l, GRID_LEN, names))
+            {
+                all.extend(v);
+            }
+        }
+    }
+    let mut kept = names.iter().map(|c| c.name().to_owned()).collect();
+    let mut normality = None;
     let n = levels.iter().map(Vec::len).sum();
     let missing: Vec<&String> = spec
         .groups
@@ -228,15 +280,40 @@ fn between_groups(
             FieldRecord::not_computable(FieldStat::F, config.alpha, method, reason.to_string()),
             Vec::new(),
         )
+    } else if let Some(reason) = unreadable {
+        (
+            FieldRecord::not_computable(FieldStat::F, config.alpha, method, reason),
+            Vec::new(),
+        )
     } else {
         let curves: Result<Vec<Curves>, NotComputable> =
             levels.into_iter().map(curves_of).collect();
         match curves {
-            Ok(c) => (
-                infer(SpmF::anova1(&c), config, method),
-                post_hoc("group", &spec.groups, &c, false, config, method),
-            ),
-            Err(e) => (infer(Err(e), config, method), Vec::new()),
+            Ok(c) if !names.is_empty() => {
+                let spm = SpmAncova::anova1(&c, &covariates(names, cov_values));
+                let (record, norm, k) = infer_ancova(spm, config, method);
+                normality = norm;
+                // Every covariate left out: the ANOVA, with its post-hoc tests.
+                let post = match &k {
+                    Some(k) if k.is_empty() => {
+                        post_hoc("group", &spec.groups, &c, false, config, method)
+                    }
+                    _ => Vec::new(),
+                };
+                if let Some(k) = k {
+                    kept = k;
+                }
+                (record, post)
+            }
+            Ok(c) => {
+                let (record, norm) = infer(SpmF::anova1(&c), config, method);
+                normality = norm;
+                (
+                    record,
+                    post_hoc("group", &spec.groups, &c, false, config, method),
+                )
+            }
+            Err(e) => (infer(Err(e), config, method).0, Vec::new()),
         }
     };
     FieldDesignCurves {
@@ -246,11 +323,11 @@ fn between_groups(
         groups: spec.groups.clone(),
         conditions: spec.condition.iter().cloned().collect(),
         variables: vec![var],
-        covariates: Vec::new(),
+        covariates: kept,
         n,
         spm,
         post_hoc: post,
-        normality: None,
+        normality,
         left_out,
     }
 }
@@ -261,8 +338,12 @@ fn within_legs(
     var: Parameter,
     config: &CurvesConfig,
     method: Method,
+    data: CovariateData<'_>,
 ) -> FieldDesignCurves {
     let k = spec.conditions.len();
+    let names = &spec.covariates;
+    let unreadable = data.missing(names);
+    let c_n = if unreadable.is_some() { 0 } else { names.len() };
     // Each leg identity (patient, side, visit): its curve per condition.
     type Identity<'a> = (&'a str, gait_core::Side, chrono::NaiveDate);
     let mut by_leg: BTreeMap<Identity<'_>, Vec<Option<&CurveLegRef<'_>>>> = BTreeMap::new();
@@ -302,7 +383,8 @@ fn within_legs(
             }
             continue;
         }
-        let mut row = Vec::with_capacity(k * GRID_LEN);
+        let mut row = Vec::with_capacity(k * (GRID_LEN + c_n));
+        let mut xs = Vec::with_capacity(k * c_n);
         let mut empty = None;
         for leg in slots.iter().flatten() {
             let y = params::curve(leg.1, var);
@@ -310,8 +392,19 @@ fn within_legs(
                 empty = Some((leg, r));
                 break;
             }
+            if c_n > 0 {
+                match data.values(leg.0, names) {
+                    Ok(x) => xs.extend(x),
+                    Err(r) => {
+                        empty = Some((leg, r));
+                        break;
+                    }
+                }
+            }
             row.extend_from_slice(&y);
         }
+        // The curves of every condition, then the covariates of every condition.
+        row.extend(xs);
         match empty {
             Some((leg, r)) => left_out.push(LeftOut::of(
                 &leg.0.key,
@@ -320,8 +413,21 @@ fn within_legs(
             None => rows.push((id.0, row)),
         }
     }
-    let obs = level_rows(&rows, k * GRID_LEN, config);
+    let mut obs = level_rows(&rows, k * (GRID_LEN + c_n), config);
     let n = obs.len();
+    // Per covariate: its values condition after condition (leg s of condition c at
+    // c·n + s), as the repeated-measures ANCOVA takes them.
+    let mut cov_values = vec![vec![0.0; n * k]; c_n];
+    for (s, r) in obs.iter_mut().enumerate() {
+        for c in 0..k {
+            for (j, v) in cov_values.iter_mut().enumerate() {
+                v[c * n + s] = r[k * GRID_LEN + c * c_n + j];
+            }
+        }
+        r.truncate(k * GRID_LEN);
+    }
+    let mut kept: Vec<String> = names.iter().map(|c| c.name().to_owned()).collect();
+    let mut normality = None;
     let conditions: Result<Vec<Curves>, NotComputable> = (0..k)
         .map(|c| {
             curves_of(
@@ -332,10 +438,38 @@ fn within_legs(
         })
         .collect();
     let (spm, post) = match conditions {
-        Ok(c) if n > 0 => (
-            infer(SpmF::anova1rm(&c), config, method),
-            post_hoc("condition", &spec.conditions, &c, true, config, method),
+        _ if unreadable.is_some() => (
+            FieldRecord::not_computable(
+                FieldStat::F,
+                config.alpha,
+                method,
+                unreadable.clone().unwrap_or_default(),
+            ),
+            Vec::new(),
         ),
+        Ok(c) if n > 0 && c_n > 0 => {
+            let spm = SpmAncova::anova1rm(&c, &covariates(names, cov_values));
+            let (record, norm, k) = infer_ancova(spm, config, method);
+            normality = norm;
+            let post = match &k {
+                Some(k) if k.is_empty() => {
+                    post_hoc("condition", &spec.conditions, &c, true, config, method)
+                }
+                _ => Vec::new(),
+            };
+            if let Some(k) = k {
+                kept = k;
+            }
+            (record, post)
+        }
+        Ok(c) if n > 0 => {
+            let (record, norm) = infer(SpmF::anova1rm(&c), config, method);
+            normality = norm;
+            (
+                record,
+                post_hoc("condition", &spec.conditions, &c, true, config, method),
+            )
+        }
         Ok(_) => (
             infer(
                 Err(NotComputable::TooFew {
@@ -345,10 +479,11 @@ fn within_legs(
                 }),
                 config,
                 method,
-            ),
+            )
+            .0,
             Vec::new(),
         ),
-        Err(e) => (infer(Err(e), config, method), Vec::new()),
+        Err(e) => (infer(Err(e), config, method).0, Vec::new()),
     };
     FieldDesignCurves {
         design: FieldDesign::Anova1rm,
@@ -357,11 +492,11 @@ fn within_legs(
         groups: spec.groups.clone(),
         conditions: spec.conditions.clone(),
         variables: vec![var],
-        covariates: Vec::new(),
+        covariates: kept,
         n,
         spm,
         post_hoc: post,
-        normality: None,
+        normality,
         left_out,
     }
 }

@@ -18,9 +18,11 @@ use crate::stats::{
 use crate::variable::Parameter;
 use crate::window::Window;
 
+use super::ancova_curves::{normality_record, CovariateData};
 use super::anova_curves::{anova_curves, AnovaSpec};
 use super::config::{AnalysisError, Unit, GROUP_A, GROUP_B};
 use super::design_curves::{design_curves, CurveDesignSpec, DesignEntry};
+use super::gather::LegInputs;
 use super::gather::{absent_reason, by_unit, missing_group, present};
 use super::regression::regression;
 use super::rows::{LeftOut, Skipped};
@@ -76,6 +78,9 @@ pub struct CurvesConfig {
     /// The study's ANOVA designs over the cycle ([`anova_curves`]): one SPM{F} per
     /// design and variable, entries of the report's `designs` list.
     pub anovas: Vec<AnovaSpec>,
+    /// Report the normality of every design's residuals over the cycle beside it
+    /// (spm1d's `normality.k2`; `ancova_curves.rs`). Default false.
+    pub normality: bool,
 }
 
 /// How [`curves`] compares the groups' curves.
@@ -150,6 +155,7 @@ impl Default for CurvesConfig {
             regress_on: None,
             designs: Vec::new(),
             anovas: Vec::new(),
+            normality: false,
         }
     }
 }
@@ -262,16 +268,26 @@ pub(super) fn spm_record(
     reason: Option<&str>,
     spm: impl FnOnce() -> Result<SpmT, NotComputable>,
 ) -> SpmRecord {
-    let result = match reason {
+    let built = match reason {
         Some(_) => Err(NotComputable::Numerical {
             detail: "a group is missing",
         }),
-        None => spm().and_then(|s| match method {
+        None => spm(),
+    };
+    let result = built
+        .as_ref()
+        .map_err(Clone::clone)
+        .and_then(|s| match method {
             Method::Rft => s.rft(config.alpha, config.tails),
             Method::Permutation => s.permutation(config.alpha, config.tails, config.permutations),
-        }),
-    };
+        });
     let mut record = SpmRecord::of(design, config.alpha, config.tails, method, &result);
+    if config.normality {
+        record.normality = Some(normality_record(
+            built.and_then(|s| s.normality()),
+            config.alpha,
+        ));
+    }
     if let Some(r) = reason {
         record.reason = Some(r.to_owned());
     }
@@ -295,7 +311,13 @@ pub fn curves(
     }
     if !config.between_groups {
         let mut report = paired_only(cohort, config);
-        add_anovas(&mut report, cohort, kinematics, config);
+        add_anovas(
+            &mut report,
+            cohort,
+            kinematics,
+            config,
+            CovariateData::default(),
+        );
         return Ok(report);
     }
     let present_groups: BTreeSet<&str> =
@@ -442,7 +464,13 @@ pub fn curves(
         designs: None,
         skipped,
     };
-    add_anovas(&mut report, cohort, kinematics, config);
+    add_anovas(
+        &mut report,
+        cohort,
+        kinematics,
+        config,
+        CovariateData::default(),
+    );
     Ok(report)
 }
 
@@ -452,11 +480,12 @@ fn add_anovas(
     cohort: &Cohort,
     kinematics: &Kinematics,
     config: &CurvesConfig,
+    data: CovariateData<'_>,
 ) {
     if config.anovas.is_empty() {
         return;
     }
-    let entries = anova_curves(cohort, kinematics, config, &config.anovas);
+    let entries = anova_curves(cohort, kinematics, config, &config.anovas, data);
     report
         .designs
         .get_or_insert_with(Vec::new)
@@ -493,6 +522,18 @@ pub fn curves_with_legs(
     legs: &LegsTable,
     config: &CurvesConfig,
 ) -> Result<CurvesReport, AnalysisError> {
+    curves_with_inputs(cohort, kinematics, legs, config, LegInputs::default())
+}
+
+/// [`curves_with_legs`], with the spatiotemporal table of `inputs` for the
+/// covariates of the ANCOVA designs (`walking_speed`; `ancova_curves.rs`).
+pub fn curves_with_inputs(
+    cohort: &Cohort,
+    kinematics: &Kinematics,
+    legs: &LegsTable,
+    config: &CurvesConfig,
+    inputs: LegInputs<'_>,
+) -> Result<CurvesReport, AnalysisError> {
     let plain = CurvesConfig {
         designs: Vec::new(),
         anovas: Vec::new(),
@@ -507,7 +548,11 @@ pub fn curves_with_legs(
                 .collect(),
         );
     }
-    add_anovas(&mut report, cohort, kinematics, config);
+    let data = CovariateData {
+        legs: Some(legs),
+        spatiotemporal: inputs.spatiotemporal,
+    };
+    add_anovas(&mut report, cohort, kinematics, config, data);
     Ok(report)
 }
 

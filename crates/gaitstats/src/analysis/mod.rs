@@ -46,10 +46,12 @@
 //! # Ok::<(), gaitstats::Error>(())
 //! ```
 
+mod ancova_curves;
 mod anova_curves;
 mod design_curves;
 mod paired;
 
+pub use ancova_curves::{CovariateData, CovariateName};
 pub use anova_curves::{anova_curves, sidak, AnovaFactors, AnovaSpec};
 pub use design_curves::{
     design_curves, CurveDesignSpec, DesignCurves, DesignEntry, FieldDesign, FieldDesignCurves,
@@ -69,8 +71,8 @@ pub use config::{
     CYCLE_0_25, GROUP_A, GROUP_B,
 };
 pub use curves::{
-    curves, curves_with_legs, CurveMethod, CurvesConfig, CurvesReport, RegressionCurves, ToeOff,
-    VariableCurves, DEFAULT_CURVE_VARIABLES,
+    curves, curves_with_inputs, curves_with_legs, CurveMethod, CurvesConfig, CurvesReport,
+    RegressionCurves, ToeOff, VariableCurves, DEFAULT_CURVE_VARIABLES,
 };
 pub use gather::LegInputs;
 pub use regression::regression_curves;

@@ -631,6 +631,7 @@ impl SpmInference {
             fwhm_reason: None,
             note: self.note.clone(),
             warning: self.warning(),
+            normality: None,
         }
     }
 }
@@ -705,6 +706,10 @@ pub struct SpmRecord {
     /// is wrong): a degenerate smoothness estimate under random field theory, or a
     /// sample with zero variance ([`SpmWarning`]).
     pub warning: Option<SpmWarning>,
+    /// When asked: the normality of the design's residuals over the cycle (spm1d's
+    /// `normality.k2`, a χ² field inferred by random field theory; [`SpmK2`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub normality: Option<FieldRecord>,
 }
 
 impl SpmRecord {
@@ -736,6 +741,7 @@ impl SpmRecord {
                 fwhm_reason: Some(warning::fwhm_reason(e)),
                 note: None,
                 warning: SpmWarning::not_computable(e, design),
+                normality: None,
             },
         }
     }

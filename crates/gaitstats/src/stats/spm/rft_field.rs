@@ -142,6 +142,7 @@ impl FieldInference {
             clusters: self.clusters.clone(),
             reason: None,
             warning: self.warning(),
+            note: None,
         }
     }
 }
@@ -180,6 +181,10 @@ pub struct FieldRecord {
     /// Why the result cannot be trusted (degenerate smoothness under RFT), with what
     /// to do; null when nothing is wrong.
     pub warning: Option<SpmWarning>,
+    /// What the reader should know about the model (an ANCOVA's covariate left out
+    /// because it carries no information); present only then.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub note: Option<String>,
 }
 
 impl FieldRecord {
@@ -213,6 +218,7 @@ impl FieldRecord {
             clusters: Vec::new(),
             reason: Some(reason),
             warning: None,
+            note: None,
         }
     }
 }

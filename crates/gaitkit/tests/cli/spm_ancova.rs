@@ -1,0 +1,244 @@
+//! `curves --study` with `covariates` (ANCOVA over the cycle) and the residuals'
+//! normality, end to end on the shipped sample and on the C3D-derived legs of
+//! tests/data/leg_params (walking speed from their spatiotemporal table).
+//!
+//! Expected values: the `cli` section of `tests/reference/spm_ancova_expected.json`,
+//! written by `tests/reference/spm_ancova_reference.py`: the legs' curves rebuilt from
+//! the CSVs in Python (each trial resampled onto 0–100 %, a leg's curve the mean of
+//! its trials; paper signs), statsmodels' OLS F of the groups adjusted for the
+//! covariate at every sample, spm1d 0.4.55's rft1d for the FWHM and `SPM_F.inference`,
+//! and `spm1d.stats.normality.k2.residuals` of the OLS residuals. Tolerances: F and K²
+//! 1e-9 relative; FWHM 1e-8; thresholds and cluster p 1e-6 relative (p below 1e-10:
+//! 1e-12 absolute); cluster ends 1e-6 % of the cycle.
+
+use serde_json::Value;
+
+fn expected() -> Value {
+    let path = crate::common::root().join("tests/reference/spm_ancova_expected.json");
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+fn rel(what: &str, got: f64, want: f64, tol: f64) -> f64 {
+    let r = if want == 0.0 {
+        got.abs()
+    } else {
+        ((got - want) / want).abs()
+    };
+    assert!(r <= tol, "{what}: {got} vs {want} (relative {r:e})");
+    r
+}
+
+fn floats(v: &Value) -> Vec<f64> {
+    v.as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect()
+}
+
+/// A field record (`spm` or `normality`) against the expected inference.
+fn compare(what: &str, rec: &Value, e: &Value) -> f64 {
+    let mut worst = 0.0_f64;
+    for (i, (g, w)) in floats(&rec["z"]).iter().zip(floats(&e["z"])).enumerate() {
+        worst = worst.max(rel(&format!("{what} z[{i}]"), *g, w, 1e-9));
+    }
+    assert_eq!(floats(&rec["df"]), floats(&e["df"]), "{what}: df");
+    rel(
+        &format!("{what} fwhm"),
+        rec["fwhm"].as_f64().unwrap(),
+        e["fwhm"].as_f64().unwrap(),
+        1e-8,
+    );
+    rel(
+        &format!("{what} threshold"),
+        rec["threshold"].as_f64().unwrap(),
+        e["zstar"].as_f64().unwrap(),
+        1e-6,
+    );
+    let (got, want) = (
+        rec["clusters"].as_array().unwrap(),
+        e["clusters"].as_array().unwrap(),
+    );
+    assert_eq!(got.len(), want.len(), "{what}: clusters");
+    for (c, w) in got.iter().zip(want) {
+        for (k, kw) in [("start_pct", "start"), ("end_pct", "end")] {
+            let (g, x) = (c[k].as_f64().unwrap(), w[kw].as_f64().unwrap());
+            assert!((g - x).abs() <= 1e-6, "{what} {k}: {g} vs {x}");
+        }
+        let (p, pw) = (c["p"].as_f64().unwrap(), w["p"].as_f64().unwrap());
+        if pw < 1e-10 {
+            assert!((p - pw).abs() <= 1e-12, "{what} p: {p} vs {pw}");
+        } else {
+            rel(&format!("{what} p"), p, pw, 1e-6);
+        }
+    }
+    worst
+}
+
+fn check(study: &str) {
+    let all = expected();
+    let want: Vec<&Value> = all["cli"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|c| c["study"] == study)
+        .collect();
+    assert!(!want.is_empty());
+    let j = crate::common::json_of(&[
+        "curves",
+        "--study",
+        study,
+        "--normality",
+        "--format",
+        "json",
+    ]);
+    let designs = j["designs"].as_array().expect("a `designs` array");
+    for w in want {
+        let var = w["variable"].as_str().unwrap();
+        let d = designs
+            .iter()
+            .find(|d| {
+                d["design"] == "anova1"
+                    && d["variables"][0] == var
+                    && !d["covariates"].as_array().unwrap().is_empty()
+            })
+            .unwrap_or_else(|| panic!("{study} {var}: no ANCOVA entry"));
+        assert_eq!(d["n"], w["n"], "{var}: legs");
+        assert_eq!(d["spm"]["stat"], "F");
+        let worst = compare(&format!("{study} {var}"), &d["spm"], &w["expected"]);
+        println!("{study} {var}: F within {worst:.1e} of statsmodels");
+        let n = &d["normality"];
+        assert_eq!(n["stat"], "X2");
+        match w.get("normality") {
+            Some(e) => {
+                let worst = compare(&format!("{study} {var} normality"), n, e);
+                println!("{study} {var}: K² within {worst:.1e} of spm1d");
+            }
+            // Fewer than 8 legs: spm1d refuses, and so does gaitkit, saying why.
+            None => assert!(n["reason"].as_str().unwrap().contains("at least 8"), "{n}"),
+        }
+    }
+}
+
+#[test]
+fn ancova_on_the_sample_adjusted_for_age() {
+    check("tests/data/spm_ancova/sample-ancova-age.toml");
+}
+
+#[test]
+fn ancova_on_c3d_legs_adjusted_for_walking_speed() {
+    check("tests/data/leg_params/ancova.toml");
+}
+
+#[test]
+fn a_covariate_fixed_per_leg_is_left_out_and_the_result_is_anova1rm() {
+    // data/studies/ancova-conditions.toml asks age as a covariate of barefoot against
+    // AFO within legs; the same study without it must give the same entries but for
+    // the covariate's note.
+    let root = crate::common::root();
+    let text = std::fs::read_to_string(root.join("data/studies/ancova-conditions.toml")).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let plain = dir.path().join("plain.toml");
+    let data = root.join("data/sample-paired");
+    std::fs::write(
+        &plain,
+        text.replace("covariates = [\"age_years\"]\n", "")
+            .replace("../sample-paired", &data.to_string_lossy()),
+    )
+    .unwrap();
+    let with = crate::common::json_of(&[
+        "curves",
+        "--study",
+        "data/studies/ancova-conditions.toml",
+        "--format",
+        "json",
+    ]);
+    let without = crate::common::json_of(&[
+        "curves",
+        "--study",
+        plain.to_str().unwrap(),
+        "--format",
+        "json",
+    ]);
+    let (a, b) = (
+        with["designs"].as_array().unwrap(),
+        without["designs"].as_array().unwrap(),
+    );
+    assert_eq!(a.len(), 2);
+    assert_eq!(a.len(), b.len());
+    for (x, y) in a.iter().zip(b) {
+        let mut x = x.clone();
+        let note = x["spm"]
+            .as_object_mut()
+            .unwrap()
+            .remove("note")
+            .expect("the note");
+        assert!(
+            note.as_str().unwrap().contains("age_years left out"),
+            "{note}"
+        );
+        assert_eq!(x["design"], "anova1rm");
+        assert_eq!(&x, y, "bit-identical to the plain anova1rm entry");
+    }
+}
+
+#[test]
+fn covariates_and_normality_errors_are_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let study = dir.path().join("s.toml");
+    let legs = crate::common::root().join("data/sample/legs.csv");
+    let kin = crate::common::root().join("data/sample/kinematics.csv");
+    let write = |extra: &str| {
+        std::fs::write(
+            &study,
+            format!(
+                "name = \"s\"\n[data]\nlegs = {legs:?}\nkinematics = {kin:?}\n[[groups]]\nname = \"hemiplegia\"\nvalues = [\"hemiplegia\"]\n[[groups]]\nname = \"diplegia\"\nvalues = [\"diplegia\"]\n{extra}"
+            ),
+        )
+        .unwrap();
+    };
+    write("[[comparisons]]\ndesign = \"anova\"\nfactors = [\"group\"]\ncovariates = [\"speed\"]\n");
+    let e = crate::common::failure(crate::common::gaitkit().args([
+        "curves",
+        "--study",
+        study.to_str().unwrap(),
+    ]));
+    assert!(
+        e.contains("unknown covariate `speed`") && e.contains("walking_speed"),
+        "{e}"
+    );
+    write("[[comparisons]]\ndesign = \"unpaired\"\ncovariates = [\"age_years\"]\nparameters = [\"knee_flexion@stance\"]\n");
+    let e = crate::common::failure(crate::common::gaitkit().args([
+        "curves",
+        "--study",
+        study.to_str().unwrap(),
+    ]));
+    assert!(
+        e.contains("`covariates` belong to design = \"anova\""),
+        "{e}"
+    );
+    // Walking speed without a spatiotemporal table: the entry says what is missing.
+    write("[[comparisons]]\ndesign = \"anova\"\nfactors = [\"group\"]\ncovariates = [\"walking_speed\"]\nvariables = [\"knee_flexion\"]\n");
+    let j = crate::common::json_of(&[
+        "curves",
+        "--study",
+        study.to_str().unwrap(),
+        "--format",
+        "json",
+    ]);
+    let reason = j["designs"][0]["spm"]["reason"].as_str().unwrap();
+    assert!(reason.contains("needs a spatiotemporal table"), "{reason}");
+    // Permutations with a covariate: refused with the reason, not run silently by RFT.
+    write("[[comparisons]]\ndesign = \"anova\"\nfactors = [\"group\"]\ncovariates = [\"age_years\"]\nvariables = [\"knee_flexion\"]\n");
+    let j = crate::common::json_of(&[
+        "curves",
+        "--study",
+        study.to_str().unwrap(),
+        "--method",
+        "spm-perm",
+        "--format",
+        "json",
+    ]);
+    let reason = j["designs"][0]["spm"]["reason"].as_str().unwrap();
+    assert!(reason.contains("random field theory only"), "{reason}");
+}

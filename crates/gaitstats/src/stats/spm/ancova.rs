@@ -533,7 +533,6 @@ mod tests {
     #[test]
     fn a_leg_constant_covariate_is_dropped_within_legs() {
         let g = groups();
-        let conds = vec![g[0].clone(), g[0].clone()];
         // Different curves per condition: shift the second.
         let second: Vec<Vec<f64>> = g[0]
             .data()
@@ -546,7 +545,7 @@ mod tests {
                     .collect()
             })
             .collect();
-        let conds = vec![conds[0].clone(), curves(second)];
+        let conds = vec![g[0].clone(), curves(second)];
         let speed = Covariate {
             name: "age_years".into(),
             values: [1.0, 2.0, 3.0, 4.0, 5.0, 1.0, 2.0, 3.0, 4.0, 5.0].to_vec(),

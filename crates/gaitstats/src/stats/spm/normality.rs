@@ -92,7 +92,7 @@ impl SpmK2 {
     /// K² at every sample of `residuals` (row-major, `q` per row; at least
     /// [`NORMALITY_MIN_CURVES`] rows): spm1d's `normality.residuals`.
     pub fn of_residuals(residuals: &[f64], q: usize) -> Result<Self, NotComputable> {
-        let rows = if q == 0 { 0 } else { residuals.len() / q };
+        let rows = residuals.len().checked_div(q).unwrap_or(0);
         if rows < NORMALITY_MIN_CURVES {
             return Err(NotComputable::TooFew {
                 what: Input::Values,

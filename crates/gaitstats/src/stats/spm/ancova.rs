@@ -501,9 +501,9 @@ mod tests {
     }
 
     #[test]
-    fn the_glm_without_covariate_information_matches_the_closed_form() {
-        // A covariate orthogonal to nothing in particular changes F; with a covariate
-        // of zero correlation to the data the df still drop by one.
+    fn an_informative_covariate_costs_one_error_df() {
+        // A covariate that varies between curves stays in the model: the error df
+        // are N − k − 1 = 15 − 3 − 1 (values against statsmodels: the reference test).
         let g = groups();
         let c = Covariate {
             name: "x".into(),

@@ -24,6 +24,7 @@ mod readme;
 mod report;
 mod sensitivity;
 mod simulate;
+mod spm_ancova;
 mod spm_anova;
 mod spm_anova2;
 mod study;

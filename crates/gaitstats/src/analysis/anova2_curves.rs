@@ -41,8 +41,15 @@ pub(crate) fn group_by_condition(
     let mut n = 0;
     let mut failed: Option<NotComputable> = None;
     for g in &spec.groups {
-        let (obs, out) =
-            repeated_rows(std::slice::from_ref(g), &spec.conditions, legs, var, config);
+        let (obs, out) = repeated_rows(
+            std::slice::from_ref(g),
+            &spec.conditions,
+            legs,
+            var,
+            config,
+            &[],
+            Default::default(),
+        );
         left_out.extend(out);
         n += obs.len();
         if obs.is_empty() && failed.is_none() {

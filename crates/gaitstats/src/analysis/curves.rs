@@ -18,10 +18,12 @@ use crate::stats::{
 use crate::variable::Parameter;
 use crate::window::Window;
 
+use super::ancova_curves::{normality_record, CovariateData};
 use super::anova_curves::{anova_curves, AnovaSpec};
 use super::config::{AnalysisError, Unit, GROUP_A, GROUP_B};
 use super::curve_ci::CurveCi;
 use super::design_curves::{design_curves, CurveDesignSpec, DesignEntry};
+use super::gather::LegInputs;
 use super::gather::{absent_reason, by_unit, missing_group, present};
 use super::hotelling_curves::{hotelling_curves, HotellingSpec};
 use super::regression::regression;
@@ -85,6 +87,9 @@ pub struct CurvesConfig {
     /// The confidence band of the mean difference a − b between the groups
     /// ([`CurveCi`], spm1d's `ci_twosample`) for every variable.
     pub ci: bool,
+    /// Report the normality of every design's residuals over the cycle beside it
+    /// (spm1d's `normality.k2`; `ancova_curves.rs`). Default false.
+    pub normality: bool,
 }
 
 /// How [`curves`] compares the groups' curves.
@@ -161,6 +166,7 @@ impl Default for CurvesConfig {
             anovas: Vec::new(),
             hotellings: Vec::new(),
             ci: false,
+            normality: false,
         }
     }
 }
@@ -277,16 +283,26 @@ pub(super) fn spm_record(
     reason: Option<&str>,
     spm: impl FnOnce() -> Result<SpmT, NotComputable>,
 ) -> SpmRecord {
-    let result = match reason {
+    let built = match reason {
         Some(_) => Err(NotComputable::Numerical {
             detail: "a group is missing",
         }),
-        None => spm().and_then(|s| match method {
+        None => spm(),
+    };
+    let result = built
+        .as_ref()
+        .map_err(Clone::clone)
+        .and_then(|s| match method {
             Method::Rft => s.rft(config.alpha, config.tails),
             Method::Permutation => s.permutation(config.alpha, config.tails, config.permutations),
-        }),
-    };
+        });
     let mut record = SpmRecord::of(design, config.alpha, config.tails, method, &result);
+    if config.normality {
+        record.normality = Some(normality_record(
+            built.and_then(|s| s.normality()),
+            config.alpha,
+        ));
+    }
     if let Some(r) = reason {
         record.reason = Some(r.to_owned());
     }
@@ -310,7 +326,13 @@ pub fn curves(
     }
     if !config.between_groups {
         let mut report = paired_only(cohort, config);
-        add_anovas(&mut report, cohort, kinematics, config);
+        add_anovas(
+            &mut report,
+            cohort,
+            kinematics,
+            config,
+            CovariateData::default(),
+        );
         return Ok(report);
     }
     let present_groups: BTreeSet<&str> =
@@ -473,7 +495,13 @@ pub fn curves(
         designs: None,
         skipped,
     };
-    add_anovas(&mut report, cohort, kinematics, config);
+    add_anovas(
+        &mut report,
+        cohort,
+        kinematics,
+        config,
+        CovariateData::default(),
+    );
     Ok(report)
 }
 
@@ -483,11 +511,12 @@ fn add_anovas(
     cohort: &Cohort,
     kinematics: &Kinematics,
     config: &CurvesConfig,
+    data: CovariateData<'_>,
 ) {
     if config.anovas.is_empty() && config.hotellings.is_empty() {
         return;
     }
-    let mut entries = anova_curves(cohort, kinematics, config, &config.anovas);
+    let mut entries = anova_curves(cohort, kinematics, config, &config.anovas, data);
     entries.extend(hotelling_curves(
         cohort,
         kinematics,
@@ -530,6 +559,18 @@ pub fn curves_with_legs(
     legs: &LegsTable,
     config: &CurvesConfig,
 ) -> Result<CurvesReport, AnalysisError> {
+    curves_with_inputs(cohort, kinematics, legs, config, LegInputs::default())
+}
+
+/// [`curves_with_legs`], with the spatiotemporal table of `inputs` for the
+/// covariates of the ANCOVA designs (`walking_speed`; `ancova_curves.rs`).
+pub fn curves_with_inputs(
+    cohort: &Cohort,
+    kinematics: &Kinematics,
+    legs: &LegsTable,
+    config: &CurvesConfig,
+    inputs: LegInputs<'_>,
+) -> Result<CurvesReport, AnalysisError> {
     let plain = CurvesConfig {
         designs: Vec::new(),
         anovas: Vec::new(),
@@ -545,7 +586,11 @@ pub fn curves_with_legs(
                 .collect(),
         );
     }
-    add_anovas(&mut report, cohort, kinematics, config);
+    let data = CovariateData {
+        legs: Some(legs),
+        spatiotemporal: inputs.spatiotemporal,
+    };
+    add_anovas(&mut report, cohort, kinematics, config, data);
     Ok(report)
 }
 

@@ -46,6 +46,7 @@
 //! # Ok::<(), gaitstats::Error>(())
 //! ```
 
+mod ancova_curves;
 mod anova2_curves;
 mod anova_curves;
 mod curve_ci;
@@ -53,6 +54,7 @@ mod design_curves;
 mod hotelling_curves;
 mod paired;
 
+pub use ancova_curves::{CovariateData, CovariateName};
 pub use anova2_curves::EFFECTS as TWO_WAY_EFFECTS;
 pub use anova_curves::{anova_curves, sidak, AnovaFactors, AnovaSpec};
 pub use curve_ci::CurveCi;
@@ -75,8 +77,8 @@ pub use config::{
     CYCLE_0_25, GROUP_A, GROUP_B,
 };
 pub use curves::{
-    curves, curves_with_legs, CurveMethod, CurvesConfig, CurvesReport, RegressionCurves, ToeOff,
-    VariableCurves, DEFAULT_CURVE_VARIABLES,
+    curves, curves_with_inputs, curves_with_legs, CurveMethod, CurvesConfig, CurvesReport,
+    RegressionCurves, ToeOff, VariableCurves, DEFAULT_CURVE_VARIABLES,
 };
 pub use gather::LegInputs;
 pub use regression::regression_curves;

@@ -585,6 +585,7 @@ impl SpmT2Inference {
                 .collect(),
             reason: None,
             warning: r.warning,
+            note: None,
         }
     }
     /// Flattened for output (the curves JSON's `spm` object of a T² design).

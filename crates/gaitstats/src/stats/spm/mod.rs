@@ -12,6 +12,8 @@
 //! | random field theory | [`SpmT::rft`] | `.inference(alpha, two_tailed, interp=True)` |
 //! | permutations | [`SpmT::permutation`] | `spm1d.stats.nonparam.*(..).inference(alpha, two_tailed, iterations)` |
 //! | several variables together (Hotelling's T²) | [`SpmT2`] | `hotellings`, `hotellings_paired`, `hotellings2` |
+//! | one-way ANOVA with covariates (ANCOVA) | [`SpmAncova`] | none (spm1d's `glm` has t-contrasts only) |
+//! | normality of the residuals over the cycle | [`SpmK2`], `normality()` of each design | `spm1d.stats.normality.k2.*` |
 //! | simultaneous confidence bands | [`ci_onesample`], [`ci_pairedsample`], [`ci_twosample`] | `spm1d.stats.ci_*` |
 //!
 //! **What SPM tests.** The null hypothesis is about the whole curve: the two groups
@@ -60,6 +62,7 @@
 //! # Ok::<(), gaitstats::stats::StatsError>(())
 //! ```
 
+mod ancova;
 mod anova;
 mod anova2;
 mod anova2_perm;
@@ -69,6 +72,7 @@ mod clusters;
 mod hotelling;
 mod hotelling_perm;
 mod model;
+mod normality;
 mod permutation;
 mod rft;
 mod rft_f;
@@ -82,10 +86,12 @@ use super::pointwise::{Alpha, Curves};
 use super::ttest::Variance;
 use model::Data;
 
+pub use ancova::{Covariate, DroppedCovariate, SpmAncova};
 pub use anova::{AnovaDesign, SpmF};
 pub use anova2::{Effect, SpmF2, TwoWayDesign};
 pub use ci::{ci_onesample, ci_pairedsample, ci_twosample, Band, CiDatum, CiKind, SpmCi};
 pub use hotelling::{SpmT2, SpmT2Inference, SpmT2Record, T2ClusterRecord, T2Design};
+pub use normality::{k2, SpmK2, NORMALITY_MIN_CURVES};
 pub use permutation::{SpmPermutations, EXHAUSTIVE_LIMIT};
 pub use rft_field::{FieldCluster, FieldInference, FieldRecord, FieldStat};
 pub use warning::{fwhm_reason, small_n_note, SpmWarning, SpmWarningKind, DEGENERATE_FWHM_FACTOR};
@@ -628,6 +634,7 @@ impl SpmInference {
             fwhm_reason: None,
             note: self.note.clone(),
             warning: self.warning(),
+            normality: None,
         }
     }
 }
@@ -702,6 +709,10 @@ pub struct SpmRecord {
     /// is wrong): a degenerate smoothness estimate under random field theory, or a
     /// sample with zero variance ([`SpmWarning`]).
     pub warning: Option<SpmWarning>,
+    /// When asked: the normality of the design's residuals over the cycle (spm1d's
+    /// `normality.k2`, a χ² field inferred by random field theory; [`SpmK2`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub normality: Option<FieldRecord>,
 }
 
 impl SpmRecord {
@@ -733,6 +744,7 @@ impl SpmRecord {
                 fwhm_reason: Some(warning::fwhm_reason(e)),
                 note: None,
                 warning: SpmWarning::not_computable(e, design),
+                normality: None,
             },
         }
     }

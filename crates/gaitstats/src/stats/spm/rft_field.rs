@@ -21,14 +21,18 @@ pub enum FieldStat {
     F,
     /// Hotelling's T² (several variables' curves together): df = (variables, error).
     T2,
+    /// χ² (the D'Agostino–Pearson K² of a design's residuals, spm1d's
+    /// `normality.k2`): df = (1, χ² degrees of freedom).
+    X2,
 }
 
 impl FieldStat {
-    /// `F` or `T2`.
+    /// `F`, `T2` or `X2`.
     pub fn name(self) -> &'static str {
         match self {
             FieldStat::F => "F",
             FieldStat::T2 => "T2",
+            FieldStat::X2 => "X2",
         }
     }
 }
@@ -138,6 +142,7 @@ impl FieldInference {
             clusters: self.clusters.clone(),
             reason: None,
             warning: self.warning(),
+            note: None,
         }
     }
 }
@@ -176,6 +181,10 @@ pub struct FieldRecord {
     /// Why the result cannot be trusted (degenerate smoothness under RFT), with what
     /// to do; null when nothing is wrong.
     pub warning: Option<SpmWarning>,
+    /// What the reader should know about the model (an ANCOVA's covariate left out
+    /// because it carries no information); present only then.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub note: Option<String>,
 }
 
 impl FieldRecord {
@@ -209,6 +218,7 @@ impl FieldRecord {
             clusters: Vec::new(),
             reason: Some(reason),
             warning: None,
+            note: None,
         }
     }
 }

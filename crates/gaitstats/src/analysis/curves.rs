@@ -526,7 +526,7 @@ fn add_anovas(
     report
         .designs
         .get_or_insert_with(Vec::new)
-        .extend(entries.into_iter().map(DesignEntry::Field));
+        .extend(entries.into_iter().map(|e| DesignEntry::Field(Box::new(e))));
 }
 
 /// The report of a comparison without groups compared: no variables, no toe-off;
@@ -582,7 +582,7 @@ pub fn curves_with_inputs(
         report.designs = Some(
             design_curves(cohort, kinematics, legs, config, &config.designs)?
                 .into_iter()
-                .map(DesignEntry::Paired)
+                .map(|d| DesignEntry::Paired(Box::new(d)))
                 .collect(),
         );
     }

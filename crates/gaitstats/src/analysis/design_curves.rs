@@ -402,23 +402,23 @@ pub struct FieldDesignCurves {
 #[serde(untagged)]
 pub enum DesignEntry {
     /// Paired by condition or visit, or left–right: the SPM{t} of a − b.
-    Paired(DesignCurves),
+    Paired(Box<DesignCurves>),
     /// An ANOVA, ANCOVA or Hotelling design.
-    Field(FieldDesignCurves),
+    Field(Box<FieldDesignCurves>),
 }
 
 impl DesignEntry {
     /// The paired design, if this is one.
     pub fn paired(&self) -> Option<&DesignCurves> {
         match self {
-            DesignEntry::Paired(d) => Some(d),
+            DesignEntry::Paired(d) => Some(d.as_ref()),
             DesignEntry::Field(_) => None,
         }
     }
     /// The F or T² design, if this is one.
     pub fn field(&self) -> Option<&FieldDesignCurves> {
         match self {
-            DesignEntry::Field(d) => Some(d),
+            DesignEntry::Field(d) => Some(d.as_ref()),
             DesignEntry::Paired(_) => None,
         }
     }

@@ -447,17 +447,7 @@ pub(crate) fn sensitivity_merge(py: Python<'_>, slices: Vec<String>) -> PyResult
             .enumerate()
             .map(|(i, text)| {
                 let name = PathBuf::from(format!("<slice {}>", i + 1));
-                let slice: sens::Slice = serde_json::from_str(text).map_err(|e| {
-                    Fail::Model(format!("{}: not a sensitivity slice: {e}", name.display()))
-                })?;
-                if slice.kind != sens::shard::SLICE_KIND {
-                    return Err(Fail::Model(format!(
-                        "{}: kind `{}`, expected `{}`",
-                        name.display(),
-                        slice.kind,
-                        sens::shard::SLICE_KIND
-                    )));
-                }
+                let slice = sens::Slice::parse(text, &name).map_err(sensitivity_fail)?;
                 Ok((name, slice))
             })
             .collect::<Result<Vec<_>, Fail>>()?;

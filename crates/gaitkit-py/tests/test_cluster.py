@@ -83,6 +83,11 @@ def test_slices_that_do_not_belong_together_are_refused():
         _native.sensitivity_merge([first, other, third])
     with pytest.raises(pygaitkit.ModelError, match=r"<slice 1>: not a sensitivity slice"):
         _native.sensitivity_merge(["{}"])
+    # A slice changed after it was written no longer matches its digest.
+    edited = first.replace('"shards":3', '"shards":3,"note":1', 1)
+    assert edited != first
+    with pytest.raises(pygaitkit.ModelError, match=r"<slice 1>: refused: its content does not match its digest"):
+        _native.sensitivity_merge([edited, run_slice(*args, "2/3"), third])
 
 
 def test_importing_the_package_does_not_import_dask():

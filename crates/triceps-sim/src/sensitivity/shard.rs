@@ -270,19 +270,19 @@ impl Slice {
         ))
     }
 
-    /// Reads a slice file, checks its kind and, for the current kind, its digest.
+    /// Reads a slice file ([`parse`](Self::parse)).
     pub fn read(path: &Path) -> Result<Self, SensitivityError> {
-        let read_error = |source| SensitivityError::Read {
-            path: path.to_owned(),
-            source,
-        };
-        let bytes = gait_core::input::read_bounded(path).map_err(read_error)?;
-        let text = String::from_utf8(bytes).map_err(|_| {
-            read_error(std::io::Error::new(
-                std::io::ErrorKind::InvalidData,
-                "the file is not UTF-8 text",
-            ))
-        })?;
+        let text =
+            gait_core::input::read_text_bounded(path).map_err(|source| SensitivityError::Read {
+                path: path.to_owned(),
+                source,
+            })?;
+        Self::parse(&text, path)
+    }
+
+    /// A slice file's text (named `path` in errors): checks its kind and, for the
+    /// current kind, its digest.
+    pub fn parse(text: &str, path: &Path) -> Result<Self, SensitivityError> {
         let text = text.trim_end();
         let (digest, body) = match text.strip_prefix(DIGEST_PREFIX) {
             Some(rest) => match rest.split_once("\",") {

@@ -454,6 +454,14 @@ pub fn write_table<W: Write, C: CycleColumns>(
         .map_err(err)?;
     let mut rec: Vec<String> = Vec::with_capacity(header.len());
     for (key, c) in rows {
+        // A stop request ([`gait_core::cancel`], Ctrl-C in Python) between trials: a
+        // batch of hundreds of files writes a table of a hundred megabytes.
+        if gait_core::cancel::requested() {
+            return Err(err(csv::Error::from(std::io::Error::new(
+                std::io::ErrorKind::Interrupted,
+                "stopped on request",
+            ))));
+        }
         for p in 0..CYCLE_SAMPLES {
             rec.clear();
             rec.push(key.patient_id.clone());

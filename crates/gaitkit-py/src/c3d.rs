@@ -307,6 +307,7 @@ fn import_c3d<'py>(
     };
     let (kinematics, spatiotemporal, emg, rejected, files, tables) = detached(py, move || {
         let batch = request.batch()?.import().map_err(batch_fail)?;
+        crate::errors::stop_requested()?;
         let table_fail =
             |e: C3dError| Fail::study(format!("internal: writing a table: {}", chain(&e)));
         let mut kinematics = Vec::new();
@@ -337,6 +338,7 @@ fn import_c3d<'py>(
             spatiotemporal: None,
             legs: None,
         };
+        crate::errors::stop_requested()?;
         let files = serde_json::to_value(batch.report(&outputs).files).map_err(internal)?;
         // Typed by column name, text kept as text (`crate::c3d_tables`).
         let tables = (

@@ -78,6 +78,11 @@ pub(crate) fn typed(name: &str, bytes: &[u8], lenient: bool) -> Result<RecordBat
         .collect();
     let mut cells: Vec<Vec<Option<String>>> = vec![Vec::new(); header.len()];
     for (i, record) in reader.records().enumerate() {
+        // A stop request (Ctrl-C, `errors::detached`) every 1,024 rows: a batch of
+        // hundreds of files gives millions of cells.
+        if i % 1024 == 0 {
+            crate::errors::stop_requested()?;
+        }
         let record = record.map_err(|e| internal(i + 2, "", "", &e.to_string()))?;
         for (j, col) in cells.iter_mut().enumerate() {
             let v = record.get(j).unwrap_or("");

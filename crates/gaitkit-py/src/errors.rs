@@ -306,6 +306,15 @@ pub(crate) fn unknown_keyword(call: &str, name: &str, known: &str) -> Fail {
     Fail::Keyword(m)
 }
 
+/// An error when a stop was requested ([`gait_core::cancel`], set by [`detached`] on
+/// Ctrl-C): for work between library calls, which the libraries do not poll.
+pub(crate) fn stop_requested() -> Result<(), Fail> {
+    if gait_core::cancel::requested() {
+        return Err(Fail::study("stopped on request"));
+    }
+    Ok(())
+}
+
 /// Runs `work` with the GIL released on a thread of its own, checking for Ctrl-C
 /// every 20 ms meanwhile: on Ctrl-C it requests a stop ([`gait_core::cancel`]; the
 /// model's integrator, the permutations and the C3D import poll it), waits for `work`

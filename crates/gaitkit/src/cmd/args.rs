@@ -114,3 +114,23 @@ pub fn progress(len: u64) -> ProgressBar {
     }
     bar
 }
+
+/// The trial identity a format's importer (`import-v3d`, `import-opensim`) takes from
+/// the command line, checked by the libraries' rules: `--visit-date` a calendar date,
+/// `--patient` not empty, `--condition` a condition name.
+pub fn check_identity(
+    patient: &str,
+    visit_date: &str,
+    condition: Option<&str>,
+) -> anyhow::Result<()> {
+    if !gait_c3d::import::is_iso_date(visit_date) {
+        anyhow::bail!("--visit-date {visit_date:?}: expected a date YYYY-MM-DD");
+    }
+    if patient.trim().is_empty() {
+        anyhow::bail!("--patient: empty id");
+    }
+    if let Some(c) = condition {
+        gait_c3d::batch::check_condition(c).context("--condition")?;
+    }
+    Ok(())
+}

@@ -12,8 +12,6 @@ use std::process::ExitCode;
 
 use anyhow::{bail, Context};
 use clap::{Args, ValueEnum};
-use gait_c3d::batch::check_condition;
-use gait_c3d::import::is_iso_date;
 use gait_formats::opensim::{import_to, Cycles, Model, OpenSimImport, OpenSimOptions};
 
 use crate::render::{print_json, print_tables, Dest, Format, Table};
@@ -64,18 +62,7 @@ pub struct ImportOpenSimArgs {
 }
 
 pub fn run(args: &ImportOpenSimArgs) -> anyhow::Result<ExitCode> {
-    if !is_iso_date(&args.visit_date) {
-        bail!(
-            "--visit-date {:?}: expected a date YYYY-MM-DD",
-            args.visit_date
-        );
-    }
-    if args.patient.trim().is_empty() {
-        bail!("--patient: empty id");
-    }
-    if let Some(c) = &args.condition {
-        check_condition(c).context("--condition")?;
-    }
+    super::args::check_identity(&args.patient, &args.visit_date, args.condition.as_deref())?;
     let cycles = match (&args.events, &args.from_grf) {
         (Some(e), _) => Cycles::Events(e.clone()),
         (None, Some(g)) => Cycles::Grf(g.clone()),

@@ -10,10 +10,8 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use anyhow::{bail, Context};
+use anyhow::Context;
 use clap::Args;
-use gait_c3d::batch::check_condition;
-use gait_c3d::import::is_iso_date;
 use gait_formats::v3d::{import_to, Mapping, V3dImport, V3dOptions, V3dOutputs};
 
 use crate::render::{print_json, print_tables, Dest, Format, Table};
@@ -54,18 +52,7 @@ pub struct ImportV3dArgs {
 }
 
 pub fn run(args: &ImportV3dArgs) -> anyhow::Result<ExitCode> {
-    if !is_iso_date(&args.visit_date) {
-        bail!(
-            "--visit-date {:?}: expected a date YYYY-MM-DD",
-            args.visit_date
-        );
-    }
-    if args.patient.trim().is_empty() {
-        bail!("--patient: empty id");
-    }
-    if let Some(c) = &args.condition {
-        check_condition(c).context("--condition")?;
-    }
+    super::args::check_identity(&args.patient, &args.visit_date, args.condition.as_deref())?;
     let mapping = match &args.mapping {
         Some(p) => Mapping::read(p).context("--mapping")?,
         None => Mapping::builtin(),

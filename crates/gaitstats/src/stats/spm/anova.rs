@@ -226,12 +226,18 @@ pub struct SpmF {
     data: AnovaData,
 }
 
-fn check_grid(levels: &[Curves]) -> Result<usize, NotComputable> {
-    let q = levels.first().map_or(0, Curves::samples);
-    for c in levels {
+/// Checks that `curves` (a design's levels or cells, `what` naming them in the error)
+/// share one grid of at least two samples; returns Q.
+pub(super) fn check_grid<'a>(
+    curves: impl IntoIterator<Item = &'a Curves>,
+    what: &'static str,
+) -> Result<usize, NotComputable> {
+    let mut curves = curves.into_iter().peekable();
+    let q = curves.peek().map_or(0, |c| c.samples());
+    for c in curves {
         if c.samples() != q {
             return Err(NotComputable::SizeMismatch {
-                what: "samples per curve of the levels",
+                what,
                 a: q,
                 b: c.samples(),
             });
@@ -258,7 +264,7 @@ impl SpmF {
                 min: 2,
             });
         }
-        let q = check_grid(groups)?;
+        let q = check_grid(groups, "samples per curve of the levels")?;
         let mut y = Vec::new();
         let mut labels = Vec::new();
         for (g, c) in groups.iter().enumerate() {
@@ -301,7 +307,7 @@ impl SpmF {
                 min: 2,
             });
         }
-        let q = check_grid(conditions)?;
+        let q = check_grid(conditions, "samples per curve of the levels")?;
         let n = conditions[0].legs();
         for c in conditions {
             if c.legs() != n {

@@ -34,7 +34,7 @@
 //! level" (the contrast rows of the first five terms applied to the design),
 //! reproduced here. One FWHM and one pair of resel counts serve the three fields.
 
-use super::anova::rft_inference;
+use super::anova::{check_grid, rft_inference};
 use super::rft_field::{FieldInference, FieldStat};
 use super::{anova2_perm, model, SpmPermutations};
 use crate::stats::outcome::{Input, NotComputable};
@@ -403,33 +403,14 @@ fn check_cells(cells: &[Vec<Curves>]) -> Result<usize, NotComputable> {
             min: 2,
         });
     }
-    let q = cells[0][0].samples();
-    for row in cells {
-        if row.len() != nb {
-            return Err(NotComputable::SizeMismatch {
-                what: "levels of factor B per level of factor A",
-                a: nb,
-                b: row.len(),
-            });
-        }
-        for c in row {
-            if c.samples() != q {
-                return Err(NotComputable::SizeMismatch {
-                    what: "samples per curve of the cells",
-                    a: q,
-                    b: c.samples(),
-                });
-            }
-        }
-    }
-    if q < 2 {
-        return Err(NotComputable::TooFew {
-            what: Input::Values,
-            n: q,
-            min: 2,
+    if let Some(row) = cells.iter().find(|row| row.len() != nb) {
+        return Err(NotComputable::SizeMismatch {
+            what: "levels of factor B per level of factor A",
+            a: nb,
+            b: row.len(),
         });
     }
-    Ok(q)
+    check_grid(cells.iter().flatten(), "samples per curve of the cells")
 }
 
 impl SpmF2 {

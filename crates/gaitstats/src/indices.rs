@@ -122,6 +122,59 @@ pub struct TrialScoring {
     label: String,
     path: PathBuf,
     normals: [Option<NormalCurve>; 9],
+    /// Each normal curve's samples as [`curve_at`] takes them, found once: a cycle is
+    /// then scored without a `floor` per sample (the same arithmetic, so the same bits).
+    samples: [Option<Vec<Sample>>; 9],
+}
+
+/// Where [`curve_at`] reads a curve for one normal sample: index, fraction (0: the
+/// sample itself) and the normal mean there.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Sample {
+    i: usize,
+    f: f64,
+    mean: f64,
+}
+
+impl Sample {
+    fn of(normal: &NormalCurve) -> Vec<Sample> {
+        normal
+            .pct()
+            .iter()
+            .zip(normal.mean())
+            .map(|(p, m)| {
+                let pct = p.clamp(0.0, 100.0);
+                let i = (pct.floor() as usize).min(GRID_LEN - 1);
+                Sample {
+                    i,
+                    f: pct - i as f64,
+                    mean: *m,
+                }
+            })
+            .collect()
+    }
+
+    /// [`curve_at`] at this sample.
+    #[inline]
+    fn at(&self, curve: &[f64; GRID_LEN]) -> f64 {
+        if self.f == 0.0 {
+            curve[self.i]
+        } else {
+            curve[self.i] + self.f * (curve[self.i + 1] - curve[self.i])
+        }
+    }
+}
+
+/// [`gait_variable_score`] from the samples of [`Sample::of`].
+fn score_samples(curve: &[f64; GRID_LEN], samples: &[Sample]) -> Option<f64> {
+    let (mut sum, mut finite) = (0.0, true);
+    for s in samples {
+        let d = s.at(curve) - s.mean;
+        // No branch per sample: a missing sample leaves the score missing.
+        finite &= d.is_finite();
+        sum += d * d;
+    }
+    finite.then(|| (sum / samples.len() as f64).sqrt())
 }
 
 impl TrialScoring {
@@ -132,6 +185,7 @@ impl TrialScoring {
             label: set.label(),
             path: set.path().to_path_buf(),
             normals: GPS_VARIABLES.map(|c| set.column(c).cloned()),
+            samples: GPS_VARIABLES.map(|c| set.column(c).map(Sample::of)),
         }
     }
 
@@ -167,8 +221,8 @@ impl TrialScoring {
     /// where missing).
     pub fn score<'a>(&self, curve: impl Fn(Column) -> &'a [f64; GRID_LEN]) -> CycleGvs {
         let mut out = [None; 9];
-        for ((o, c), n) in out.iter_mut().zip(GPS_VARIABLES).zip(&self.normals) {
-            *o = n.as_ref().and_then(|n| gait_variable_score(curve(c), n));
+        for ((o, c), n) in out.iter_mut().zip(GPS_VARIABLES).zip(&self.samples) {
+            *o = n.as_ref().and_then(|n| score_samples(curve(c), n));
         }
         out
     }

@@ -141,6 +141,36 @@ fn analysis_params_and_curves_are_the_same_from_every_format() {
 }
 
 #[test]
+fn kinematics_numbers_are_stored_as_exact_decimals_or_doubles() {
+    // `convert` writes a kinematics number column as the smallest decimal that holds
+    // every value exactly, else as doubles: here knee_flexion has a -0 (a decimal
+    // has no negative zero) and hip_rotation a 17-digit value. Both read back to the
+    // CSV's bits either way.
+    let dir = tempfile::tempdir().unwrap();
+    let mut csv = format!("{KIN_HEAD}{}{}", trial("P1", 1, "60.25"), trial("P1", 2, "61"));
+    csv = csv.replacen(",30,1,0,20,-5,-10\n", ",30,1,0.30000000000000004,-0,-5,-10\n", 1);
+    csv = csv.replacen(",-5,-10\n", ",-5.125,-10\n", 7);
+    let csv_path = dir.path().join("k.csv");
+    std::fs::write(&csv_path, &csv).unwrap();
+    let out = dir.path().join("k.parquet");
+    let converted = convert(&csv_path, &out, Columnar::Parquet).unwrap();
+    let types: std::collections::BTreeMap<&str, &str> = converted
+        .columns
+        .iter()
+        .map(|(n, t)| (n.as_str(), t.as_str()))
+        .collect();
+    assert_eq!(types["cycle_pct"], "Decimal32(9, 0)");
+    assert_eq!(types["foot_off_pct"], "Decimal32(9, 2)");
+    assert_eq!(types["ankle_dorsiflexion"], "Decimal32(9, 3)");
+    assert_eq!(types["knee_flexion"], "Float64");
+    assert_eq!(types["hip_rotation"], "Float64");
+    assert_eq!(types["patient_id"], "Dictionary(Int32, Utf8)");
+    let want = kin(std::slice::from_ref(&csv_path));
+    let got = kin(std::slice::from_ref(&out));
+    assert_eq!(kin_bits(&got), kin_bits(&want));
+}
+
+#[test]
 fn spatiotemporal_converted_reads_the_same() {
     let dir = tempfile::tempdir().unwrap();
     let csv = root().join("tests/data/leg_params/spatiotemporal.csv");

@@ -21,8 +21,8 @@ use std::sync::Arc;
 
 use arrow_array::cast::AsArray;
 use arrow_array::types::{
-    Float32Type, Float64Type, Int16Type, Int32Type, Int64Type, Int8Type, UInt16Type, UInt32Type,
-    UInt64Type, UInt8Type,
+    Decimal128Type, Decimal32Type, Decimal64Type, Float32Type, Float64Type, Int16Type, Int32Type,
+    Int64Type, Int8Type, UInt16Type, UInt32Type, UInt64Type, UInt8Type,
 };
 use arrow_array::{Array, ArrayRef, RecordBatch};
 use arrow_schema::{DataType, SchemaRef};
@@ -432,6 +432,9 @@ pub(crate) fn cell_text(array: &dyn Array, row: usize) -> Option<Cow<'_, str>> {
         DataType::UInt16 => prim!(UInt16Type),
         DataType::UInt32 => prim!(UInt32Type),
         DataType::UInt64 => prim!(UInt64Type),
+        DataType::Decimal32(_, _) | DataType::Decimal64(_, _) | DataType::Decimal128(_, _) => {
+            Some(Cow::Owned(decimal_text(array, row)?))
+        }
         DataType::Date32 => array
             .as_primitive_opt::<arrow_array::types::Date32Type>()
             .map(|a| {
@@ -457,6 +460,60 @@ pub(crate) fn cell_text(array: &dyn Array, row: usize) -> Option<Cow<'_, str>> {
     text
 }
 
+/// A decimal cell's text (`12.4769` for 124769 at scale 4), as the CSV would hold it.
+fn decimal_text(array: &dyn Array, row: usize) -> Option<String> {
+    let (unscaled, scale) = match array.data_type() {
+        DataType::Decimal32(_, s) => (
+            i128::from(array.as_primitive_opt::<Decimal32Type>()?.value(row)),
+            *s,
+        ),
+        DataType::Decimal64(_, s) => (
+            i128::from(array.as_primitive_opt::<Decimal64Type>()?.value(row)),
+            *s,
+        ),
+        DataType::Decimal128(_, s) => (array.as_primitive_opt::<Decimal128Type>()?.value(row), *s),
+        _ => return None,
+    };
+    Some(format_decimal(unscaled, scale))
+}
+
+/// The text of `unscaled` × 10^-`scale`.
+pub(crate) fn format_decimal(unscaled: i128, scale: i8) -> String {
+    if scale <= 0 {
+        return format!("{unscaled}{}", "0".repeat(usize::from(scale.unsigned_abs())));
+    }
+    let digits = unscaled.unsigned_abs().to_string();
+    let scale = usize::from(scale.unsigned_abs());
+    let padded = format!("{digits:0>width$}", width = scale + 1);
+    let (int, frac) = padded.split_at(padded.len() - scale);
+    let sign = if unscaled < 0 { "-" } else { "" };
+    format!("{sign}{int}.{frac}")
+}
+
+/// A decimal column (`unscaled` × 10^-`scale`) as doubles: each the double nearest the
+/// decimal, as its text would parse. `unscaled / 10^scale` is that double whenever
+/// both are exact doubles (|unscaled| ≤ 2^53, 10^|scale| ≤ 10^22): one correctly
+/// rounded division of exact operands. Any other cell goes through its text.
+pub(crate) fn decimal_values(unscaled: impl Iterator<Item = i128>, scale: i8) -> Vec<f64> {
+    const EXACT: u128 = 1 << 53;
+    let exact_scale = scale.unsigned_abs() <= 22;
+    let power = 10f64.powi(i32::from(scale.unsigned_abs()));
+    unscaled
+        .map(|u| {
+            if exact_scale && u.unsigned_abs() <= EXACT {
+                if scale >= 0 {
+                    u as f64 / power
+                } else {
+                    u as f64 * power
+                }
+            } else {
+                crate::ingest::text::parse_f64(format_decimal(u, scale).as_bytes())
+                    .unwrap_or(f64::NAN)
+            }
+        })
+        .collect()
+}
+
 /// Error unless a column's type is one [`cell_text`] renders: text, a number, a
 /// boolean, a date, or a dictionary of one of them.
 pub(crate) fn check_cell_type(path: &Path, column: &str, t: &DataType) -> Result<()> {
@@ -477,6 +534,9 @@ pub(crate) fn check_cell_type(path: &Path, column: &str, t: &DataType) -> Result
                 | DataType::UInt16
                 | DataType::UInt32
                 | DataType::UInt64
+                | DataType::Decimal32(_, _)
+                | DataType::Decimal64(_, _)
+                | DataType::Decimal128(_, _)
                 | DataType::Date32
                 | DataType::Date64
         )

@@ -14,14 +14,14 @@ use std::path::Path;
 use std::sync::Arc;
 
 use arrow_array::builder::{
-    BooleanBuilder, Date32Builder, Float64Builder, Int64Builder, StringBuilder,
+    BooleanBuilder, Date32Builder, Decimal32Builder, Decimal64Builder, Float64Builder, Int64Builder, StringBuilder,
     StringDictionaryBuilder,
 };
 use arrow_array::types::Int32Type;
 use arrow_array::{ArrayRef, RecordBatch};
 use arrow_schema::{DataType, Field, Schema, SchemaRef};
 use parquet::arrow::ArrowWriter;
-use parquet::basic::Compression;
+use parquet::basic::{Compression, Encoding};
 use parquet::file::properties::WriterProperties;
 use parquet::schema::types::ColumnPath;
 
@@ -93,6 +93,14 @@ pub enum ColumnType {
     Key,
     /// `Float64`.
     Number,
+    /// A number stored as a decimal: `Decimal32(9, scale)`, or `Decimal64(18, scale)`
+    /// when `wide` (the kinematics' columns whose every value is such a decimal).
+    Decimal {
+        /// Digits after the point.
+        scale: i8,
+        /// Whether 9 digits are too few.
+        wide: bool,
+    },
     /// `Int64`.
     Integer,
     /// `Boolean` (`true/false`, `1/0`, `yes/no`).
@@ -110,6 +118,8 @@ impl ColumnType {
             }
             ColumnType::Key => DataType::Utf8,
             ColumnType::Number => DataType::Float64,
+            ColumnType::Decimal { scale, wide: false } => DataType::Decimal32(9, scale),
+            ColumnType::Decimal { scale, wide: true } => DataType::Decimal64(18, scale),
             ColumnType::Integer => DataType::Int64,
             ColumnType::Boolean => DataType::Boolean,
             ColumnType::Date => DataType::Date32,
@@ -120,7 +130,9 @@ impl ColumnType {
     fn takes(self, cell: &str) -> bool {
         match self {
             ColumnType::Text | ColumnType::Key => true,
-            ColumnType::Number => parse_f64(cell.as_bytes()).is_some(),
+            ColumnType::Number | ColumnType::Decimal { .. } => {
+                parse_f64(cell.as_bytes()).is_some()
+            }
             ColumnType::Integer => cell.parse::<i64>().is_ok(),
             ColumnType::Boolean => parse_bool(cell).is_some(),
             ColumnType::Date => parse_date(cell).is_some(),
@@ -158,6 +170,8 @@ enum Builder {
     Text(StringBuilder),
     Key(StringDictionaryBuilder<Int32Type>),
     Number(Float64Builder),
+    Decimal32(Decimal32Builder, f64),
+    Decimal64(Decimal64Builder, f64),
     Integer(Int64Builder),
     Boolean(BooleanBuilder),
     Date(Date32Builder),
@@ -171,6 +185,20 @@ impl Builder {
             }
             ColumnType::Text | ColumnType::Key => Builder::Text(StringBuilder::new()),
             ColumnType::Number => Builder::Number(Float64Builder::new()),
+            ColumnType::Decimal { scale, wide } => {
+                let power = 10f64.powi(i32::from(scale));
+                if wide {
+                    Builder::Decimal64(
+                        Decimal64Builder::new().with_data_type(t.arrow(format)),
+                        power,
+                    )
+                } else {
+                    Builder::Decimal32(
+                        Decimal32Builder::new().with_data_type(t.arrow(format)),
+                        power,
+                    )
+                }
+            }
             ColumnType::Integer => Builder::Integer(Int64Builder::new()),
             ColumnType::Boolean => Builder::Boolean(BooleanBuilder::new()),
             ColumnType::Date => Builder::Date(Date32Builder::new()),
@@ -184,6 +212,8 @@ impl Builder {
                 Builder::Text(b) => b.append_null(),
                 Builder::Key(b) => b.append_null(),
                 Builder::Number(b) => b.append_null(),
+                Builder::Decimal32(b, _) => b.append_null(),
+                Builder::Decimal64(b, _) => b.append_null(),
                 Builder::Integer(b) => b.append_null(),
                 Builder::Boolean(b) => b.append_null(),
                 Builder::Date(b) => b.append_null(),
@@ -199,6 +229,21 @@ impl Builder {
                 Some(x) => b.append_value(x),
                 None => return false,
             },
+            Builder::Decimal32(b, power) => {
+                match parse_f64(c.as_bytes()).and_then(|x| unscaled(x, *power)) {
+                    Some(u) => match i32::try_from(u) {
+                        Ok(u) => b.append_value(u),
+                        Err(_) => return false,
+                    },
+                    None => return false,
+                }
+            }
+            Builder::Decimal64(b, power) => {
+                match parse_f64(c.as_bytes()).and_then(|x| unscaled(x, *power)) {
+                    Some(u) => b.append_value(u),
+                    None => return false,
+                }
+            }
             Builder::Integer(b) => match c.parse::<i64>() {
                 Ok(x) => b.append_value(x),
                 Err(_) => return false,
@@ -220,9 +265,74 @@ impl Builder {
             Builder::Text(b) => Arc::new(b.finish()),
             Builder::Key(b) => Arc::new(b.finish()),
             Builder::Number(b) => Arc::new(b.finish()),
+            Builder::Decimal32(b, _) => Arc::new(b.finish()),
+            Builder::Decimal64(b, _) => Arc::new(b.finish()),
             Builder::Integer(b) => Arc::new(b.finish()),
             Builder::Boolean(b) => Arc::new(b.finish()),
             Builder::Date(b) => Arc::new(b.finish()),
+        }
+    }
+}
+
+/// The most digits after the point a decimal column is given.
+const MAX_SCALE: i8 = 9;
+
+/// Largest unscaled value written (2^53: the reader's division is then exact, and it
+/// fits a `Decimal64(18, _)`).
+const MAX_UNSCALED: i64 = 1 << 53;
+
+/// Largest unscaled value of a `Decimal32(9, _)`.
+const MAX_UNSCALED_32: i64 = 999_999_999;
+
+/// `x` × `power` as the integer a decimal column stores, when `x` is read back from it
+/// to the same bits (the reader's `unscaled / power`, one correctly rounded division:
+/// so `-0` and any value with more digits than the scale are not).
+fn unscaled(x: f64, power: f64) -> Option<i64> {
+    let n = (x * power).round();
+    if !(n.abs() <= MAX_UNSCALED as f64) {
+        return None;
+    }
+    let u = n as i64;
+    ((u as f64 / power).to_bits() == x.to_bits()).then_some(u)
+}
+
+/// What a kinematics number column is written as: the smallest decimal scale at which
+/// every value reads back to the same bits, else `Float64`. A decimal of the CSV's
+/// digits is a quarter to a half of a double's bytes, and delta-encoded smaller still.
+struct ScaleFinder {
+    scale: Option<i8>,
+    largest: i64,
+}
+
+impl ScaleFinder {
+    fn new() -> ScaleFinder {
+        ScaleFinder {
+            scale: Some(0),
+            largest: 0,
+        }
+    }
+
+    fn add(&mut self, x: f64) {
+        // A value exact at scale s is exact at every larger scale (the same decimal
+        // with more zeros), so the scale only grows.
+        while let Some(s) = self.scale {
+            if let Some(u) = unscaled(x, 10f64.powi(i32::from(s))) {
+                self.largest = self.largest.max(u.abs());
+                return;
+            }
+            self.scale = (s < MAX_SCALE).then_some(s + 1);
+            // The largest value so far, at the new scale.
+            self.largest = self.largest.saturating_mul(10);
+        }
+    }
+
+    fn column_type(&self) -> ColumnType {
+        match self.scale {
+            Some(scale) if self.largest <= MAX_UNSCALED => ColumnType::Decimal {
+                scale,
+                wide: self.largest > MAX_UNSCALED_32,
+            },
+            _ => ColumnType::Number,
         }
     }
 }
@@ -254,7 +364,15 @@ impl Sink {
                 // Numbers plain (a dictionary of millions of distinct doubles only
                 // costs time); the keys and texts dictionary-encoded.
                 for f in schema.fields() {
-                    if matches!(f.data_type(), DataType::Float64 | DataType::Int64) {
+                    if matches!(f.data_type(), DataType::Decimal32(..) | DataType::Decimal64(..)) {
+                        // Decimals delta-encoded: neighbouring samples of a curve differ
+                        // little, so a value takes a few bits; no further compression.
+                        let column = ColumnPath::from(f.name().as_str());
+                        props = props
+                            .set_column_dictionary_enabled(column.clone(), false)
+                            .set_column_encoding(column.clone(), Encoding::DELTA_BINARY_PACKED)
+                            .set_column_compression(column, Compression::UNCOMPRESSED);
+                    } else if matches!(f.data_type(), DataType::Float64 | DataType::Int64) {
                         let column = ColumnPath::from(f.name().as_str());
                         // Uncompressed: Snappy saves 45 % of the kinematics' doubles
                         // but its decompression was most of the read.
@@ -402,6 +520,29 @@ pub fn convert(input: &Path, out: &Path, format: Columnar) -> Result<Converted> 
         )?),
     }
     let mut types: Vec<ColumnType> = header.iter().map(|h| column_type(kind, h)).collect();
+    if kind == TableKind::Kinematics && format == Columnar::Parquet {
+        // Each number column as the smallest decimal that holds all its values exactly.
+        let mut finders: Vec<Option<ScaleFinder>> = types
+            .iter()
+            .map(|t| (*t == ColumnType::Number).then(ScaleFinder::new))
+            .collect();
+        crate::ingest::for_each_record(input, &header, Lines::new(&bytes).skip(1), |_, cells| {
+            for (f, c) in finders.iter_mut().zip(cells) {
+                if let (Some(f), Some(c)) = (f, c) {
+                    match parse_f64(c.as_bytes()) {
+                        Some(x) => f.add(x),
+                        None => f.scale = None,
+                    }
+                }
+            }
+            Ok(())
+        })?;
+        for (t, f) in types.iter_mut().zip(&finders) {
+            if let Some(f) = f {
+                *t = f.column_type();
+            }
+        }
+    }
     if kind != TableKind::Kinematics {
         // Small tables: a column whose every cell converts keeps its type, else text.
         crate::ingest::for_each_record(input, &header, Lines::new(&bytes).skip(1), |_, cells| {
@@ -480,4 +621,97 @@ pub fn write_table(
     sink.write(out, &batch)?;
     sink.close(out)?;
     Ok(batch.num_rows())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ingest::columnar::{decimal_values, format_decimal};
+    use proptest::prelude::*;
+
+    fn chosen(values: &[f64]) -> ColumnType {
+        let mut f = ScaleFinder::new();
+        for &x in values {
+            f.add(x);
+        }
+        f.column_type()
+    }
+
+    #[test]
+    fn the_smallest_exact_scale_is_chosen() {
+        // The CSV's values as parse_f64 gives them; the scale is the most digits after
+        // the point any of them has.
+        let parse = |t: &str| parse_f64(t.as_bytes()).unwrap();
+        let four = ["12.4769", "-0.0341", "100", "0.5"].map(parse);
+        assert_eq!(
+            chosen(&four),
+            ColumnType::Decimal {
+                scale: 4,
+                wide: false
+            }
+        );
+        assert_eq!(
+            chosen(&[0.0, 1.0, 100.0]),
+            ColumnType::Decimal {
+                scale: 0,
+                wide: false
+            }
+        );
+        // 12 significant digits: more than a Decimal32 holds.
+        assert_eq!(
+            chosen(&[parse("123456.789012")]),
+            ColumnType::Decimal {
+                scale: 6,
+                wide: true
+            }
+        );
+    }
+
+    #[test]
+    fn values_a_decimal_cannot_hold_exactly_stay_doubles() {
+        // -0 would read back as +0; 0.1 + 0.2 has 17 significant digits; 1e-12 needs
+        // 12 digits after the point (more than the largest scale); 1e300 is too large.
+        for odd in [-0.0, 0.1 + 0.2, 1e-12, 1e300, f64::NAN] {
+            assert_eq!(chosen(&[1.5, odd]), ColumnType::Number, "{odd:e}");
+        }
+    }
+
+    #[test]
+    fn decimal_text_is_the_csv_text() {
+        assert_eq!(format_decimal(124_769, 4), "12.4769");
+        assert_eq!(format_decimal(-341, 4), "-0.0341");
+        assert_eq!(format_decimal(5, 0), "5");
+        assert_eq!(format_decimal(-5, 1), "-0.5");
+        assert_eq!(format_decimal(12, -2), "1200");
+    }
+
+    proptest! {
+        /// A decimal read back is the double its text parses to (the CSV reader's
+        /// `parse_f64`), to the bit, at every scale and magnitude a column may have,
+        /// and beyond 2^53 through the text.
+        #[test]
+        fn a_decimal_reads_as_its_text_parses(
+            unscaled in prop_oneof![-999_999_999i128..=999_999_999, -(1i128 << 60)..=(1i128 << 60)],
+            scale in -3i8..=12,
+        ) {
+            let text = format_decimal(unscaled, scale);
+            let want = parse_f64(text.as_bytes()).unwrap();
+            let got = decimal_values(std::iter::once(unscaled), scale)[0];
+            prop_assert_eq!(got.to_bits(), want.to_bits(), "{}", text);
+        }
+
+        /// What the writer stores reads back to the value it was given, and a value
+        /// of at most `scale` digits after the point is stored at that scale.
+        #[test]
+        fn a_stored_value_reads_back_to_its_bits(
+            n in -999_999_999i64..=999_999_999,
+            scale in 0i8..=MAX_SCALE,
+        ) {
+            let x = parse_f64(format_decimal(i128::from(n), scale).as_bytes()).unwrap();
+            let u = unscaled(x, 10f64.powi(i32::from(scale)));
+            prop_assert_eq!(u, Some(n));
+            let back = decimal_values(std::iter::once(i128::from(n)), scale)[0];
+            prop_assert_eq!(back.to_bits(), x.to_bits());
+        }
+    }
 }

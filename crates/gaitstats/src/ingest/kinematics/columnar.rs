@@ -14,7 +14,7 @@ use std::sync::Arc;
 
 use arrow_array::cast::AsArray;
 use arrow_array::types::{
-    Date32Type, Float32Type, Float64Type, Int16Type, Int32Type, Int64Type, Int8Type, UInt16Type,
+    Date32Type, Decimal128Type, Decimal32Type, Decimal64Type, Float32Type, Float64Type, Int16Type, Int32Type, Int64Type, Int8Type, UInt16Type,
     UInt32Type, UInt64Type, UInt8Type,
 };
 use arrow_array::{Array, ArrayRef, Float64Array, RecordBatch};
@@ -195,6 +195,19 @@ fn numbers(path: &std::path::Path, name: &str, array: &ArrayRef) -> Result<Float
         DataType::UInt16 => widen!(UInt16Type),
         DataType::UInt32 => widen!(UInt32Type),
         DataType::UInt64 => widen!(UInt64Type),
+        // A decimal (what `convert` writes): the double nearest it, as its text parses.
+        DataType::Decimal32(_, s) => {
+            let a = array.as_primitive::<Decimal32Type>();
+            decimals(a, a.values().iter().map(|&v| i128::from(v)), *s)
+        }
+        DataType::Decimal64(_, s) => {
+            let a = array.as_primitive::<Decimal64Type>();
+            decimals(a, a.values().iter().map(|&v| i128::from(v)), *s)
+        }
+        DataType::Decimal128(_, s) => {
+            let a = array.as_primitive::<Decimal128Type>();
+            decimals(a, a.values().iter().copied(), *s)
+        }
         t => {
             return Err(unsupported(
                 path,
@@ -204,6 +217,14 @@ fn numbers(path: &std::path::Path, name: &str, array: &ArrayRef) -> Result<Float
             ))
         }
     })
+}
+
+/// A decimal column's values as doubles, with its nulls.
+fn decimals(array: &dyn Array, unscaled: impl Iterator<Item = i128>, scale: i8) -> Float64Array {
+    Float64Array::new(
+        columnar::decimal_values(unscaled, scale).into(),
+        array.nulls().cloned(),
+    )
 }
 
 /// One batch's columns, as the walk reads them, with what can be found out about

@@ -196,6 +196,13 @@ fn numbers(path: &std::path::Path, name: &str, array: &ArrayRef) -> Result<Float
         DataType::UInt32 => widen!(UInt32Type),
         DataType::UInt64 => widen!(UInt64Type),
         // A decimal (what `convert` writes): the double nearest it, as its text parses.
+        DataType::Decimal32(_, s) if (0..=9).contains(s) => {
+            // Every i32 and 10^s is an exact double: one division each, vectorised.
+            let a = array.as_primitive::<Decimal32Type>();
+            let power = 10f64.powi(i32::from(*s));
+            let values: Vec<f64> = a.values().iter().map(|&v| f64::from(v) / power).collect();
+            Float64Array::new(values.into(), a.nulls().cloned())
+        }
         DataType::Decimal32(_, s) => {
             let a = array.as_primitive::<Decimal32Type>();
             decimals(a, a.values().iter().map(|&v| i128::from(v)), *s)
@@ -660,7 +667,10 @@ pub(super) fn read_file(
         if ctx.cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
             return Err(Error::file(path, "the read was cancelled"));
         }
-        let window = batches.next_window(ctx.threads * 2, ctx.pool)?;
+        // One row group per thread: a window is decoded in parallel, and no more of
+        // the table is held decoded than the threads work on (the peak memory stays
+        // that of the legs' sums, as from CSV).
+        let window = batches.next_window(ctx.threads, ctx.pool)?;
         let last = window.is_empty();
         // Each batch's columns prepared on the threads (key changes, cell checks).
         let mut firsts = Vec::with_capacity(window.len());

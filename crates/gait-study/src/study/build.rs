@@ -312,6 +312,11 @@ pub(super) fn build(file: StudyFile, path: Option<&Path>) -> Result<Study> {
                 "{key}: `factors` and `variables` belong to design = \"anova\" (the curves over the cycle); a scalar comparison names `parameters`"
             )));
         }
+        if c.balance.is_some() {
+            return Err(StudyError::study(format!(
+                "{key}: `balance` belongs to design = \"anova\" with factors = [\"group\", \"side\"] (equal cells of the two-way ANOVA between legs)"
+            )));
+        }
         if c.covariates.is_some() {
             return Err(StudyError::study(format!(
                 "{key}: `covariates` belong to design = \"anova\" (an ANCOVA of the curves over the cycle; two groups or two conditions are the two-sample and paired designs)"

@@ -92,8 +92,12 @@ pub(super) fn in_condition(c: &Option<String>) -> String {
 /// The ANOVA designs of one `design = "anova"` comparison: `factors = ["group"]`
 /// (two or more of the study's groups; one design per condition, as unpaired
 /// comparisons), `["condition"]` (two or more conditions repeated within each
-/// leg of the named groups, pooled) or `["group", "condition"]` (two or more
-/// groups × two or more conditions repeated within each leg: `anova2onerm`).
+/// leg of the named groups, pooled), `["group", "condition"]` (two or more
+/// groups × two or more conditions repeated within each leg: `anova2onerm`),
+/// `["group", "side"]` (two or more groups × the left and right legs, both
+/// between legs: `anova2`, one design per condition; `balance` says what unequal
+/// cells do) or `["condition", "side"]` (two or more conditions × both legs,
+/// repeated within each patient: `anova2rm`, the named groups' legs pooled).
 pub(super) fn anova_specs(
     c: &ComparisonFile,
     group_names: &[String],
@@ -139,21 +143,49 @@ pub(super) fn anova_specs(
         }
     };
     let factors = c.factors.as_deref().unwrap_or_default();
-    let factors = match factors {
-        [f] if f == "group" => AnovaFactors::Group,
-        [f] if f == "condition" => AnovaFactors::Condition,
-        [a, b] if a == "group" && b == "condition" => AnovaFactors::GroupCondition,
-        [a, b] if a == "condition" && b == "group" => {
+    let names: Vec<&str> = factors.iter().map(|f| f.trim()).collect();
+    let factors = match names.as_slice() {
+        ["group"] => AnovaFactors::Group,
+        ["condition"] => AnovaFactors::Condition,
+        ["group", "condition"] => AnovaFactors::GroupCondition,
+        ["group", "side"] => AnovaFactors::GroupSide,
+        ["condition", "side"] => AnovaFactors::ConditionSide,
+        ["condition", "group"] => {
             return Err(StudyError::study(format!(
                 "{key}: factors = [\"condition\", \"group\"]: write [\"group\", \"condition\"] (the group is factor A, between legs; the condition factor B, repeated within each leg)"
             )))
         }
-        other => {
+        ["side", a @ ("group" | "condition")] => {
             return Err(StudyError::study(format!(
-                "{key}: factors = {other:?}: expected [\"group\"] (groups compared), [\"condition\"] (conditions repeated within each leg) or [\"group\", \"condition\"] (both: conditions repeated)"
+                "{key}: factors = [\"side\", \"{a}\"]: write [\"{a}\", \"side\"] (the side, L or R, is factor B)"
+            )))
+        }
+        _ => {
+            return Err(StudyError::study(format!(
+                "{key}: factors = {factors:?}: expected [\"group\"] (groups compared), [\"condition\"] (conditions repeated within each leg), [\"group\", \"condition\"] (both: conditions repeated), [\"group\", \"side\"] (groups × left and right legs, between legs) or [\"condition\", \"side\"] (conditions × both legs, repeated within each patient)"
             )))
         }
     };
+    let balance = match c.balance.as_deref().map(str::trim) {
+        None => Balance::Required,
+        Some(_) if factors != AnovaFactors::GroupSide => {
+            return Err(StudyError::study(format!(
+                "{key}: `balance` belongs to factors = [\"group\", \"side\"] (the two-way ANOVA between legs, which needs equal cells); the repeated designs pair each leg or patient with itself"
+            )))
+        }
+        Some("first") => Balance::First,
+        Some(other) => {
+            return Err(StudyError::study(format!(
+                "{key}: balance = `{}`: expected \"first\" (keep the first n legs of each cell, n the smallest cell; the others listed as left out)",
+                gait_core::echo::clip(other)
+            )))
+        }
+    };
+    if factors.effects().is_some() && !covariates.is_empty() {
+        return Err(StudyError::study(format!(
+            "{key}: covariates: an ANCOVA is built for the one-way designs (factors = [\"group\"] or [\"condition\"]), not a two-way design"
+        )));
+    }
     let groups = match &c.groups {
         Some(g) => g
             .iter()
@@ -175,7 +207,7 @@ pub(super) fn anova_specs(
             .collect::<Result<Vec<_>>>()?,
     };
     match factors {
-        AnovaFactors::Group => {
+        AnovaFactors::Group | AnovaFactors::GroupSide => {
             if groups.len() < 2 {
                 return Err(StudyError::study(format!(
                     "{key}: an ANOVA between groups needs two or more groups, got {}",
@@ -192,6 +224,7 @@ pub(super) fn anova_specs(
                     condition,
                     variables: variables.clone(),
                     covariates: covariates.clone(),
+                    balance,
                 })
                 .collect())
         }
@@ -222,6 +255,7 @@ pub(super) fn anova_specs(
                 condition: None,
                 variables,
                 covariates,
+                balance,
             }])
         }
     }

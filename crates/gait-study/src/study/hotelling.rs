@@ -23,9 +23,14 @@ pub(super) fn hotelling_specs(
     known_condition: &dyn Fn(&str, &str) -> Result<String>,
     key: &str,
 ) -> Result<Vec<HotellingSpec>> {
-    if !c.parameters.is_empty() || c.tests.is_some() || c.factors.is_some() || c.ci.is_some() {
+    if !c.parameters.is_empty()
+        || c.tests.is_some()
+        || c.factors.is_some()
+        || c.ci.is_some()
+        || c.balance.is_some()
+    {
         return Err(StudyError::study(format!(
-            "{key}: a Hotelling design over the cycle takes `variables`, `groups`, `conditions`, and `by` with `a`/`b` when paired (not parameters, tests, factors or ci)"
+            "{key}: a Hotelling design over the cycle takes `variables`, `groups`, `conditions`, and `by` with `a`/`b` when paired (not parameters, tests, factors, ci or balance)"
         )));
     }
     let variables = match &c.variables {

@@ -7,9 +7,9 @@
 use std::path::{Path, PathBuf};
 
 use gaitstats::analysis::{
-    self, AnalysisConfig, AnovaFactors, AnovaSpec, ComparisonDesign as Design, ComparisonSpec,
-    CorrCi, CorrMethod, CorrelationSpec, CurveDesignSpec, HotellingSpec, PairedSpec, Pairing, Test,
-    Unit, CYCLE_0_25,
+    self, AnalysisConfig, AnovaFactors, AnovaSpec, Balance, ComparisonDesign as Design,
+    ComparisonSpec, CorrCi, CorrMethod, CorrelationSpec, CurveDesignSpec, HotellingSpec,
+    PairedSpec, Pairing, Test, Unit, CYCLE_0_25,
 };
 use gaitstats::cohort::{GroupDef, Groups, Preset};
 use gaitstats::measure;
@@ -225,7 +225,8 @@ enum FileDesign {
 #[serde(deny_unknown_fields)]
 struct ComparisonFile {
     design: FileDesign,
-    /// ANOVA: `["group"]`, `["condition"]` or `["group", "condition"]`.
+    /// ANOVA: `["group"]`, `["condition"]`, `["group", "condition"]`,
+    /// `["group", "side"]` or `["condition", "side"]`.
     factors: Option<Vec<String>>,
     /// ANOVA, Hotelling: the curves tested (Hotelling: together).
     variables: Option<Vec<String>>,
@@ -234,6 +235,9 @@ struct ComparisonFile {
     ci: Option<bool>,
     /// ANOVA: per-leg covariates (ANCOVA), e.g. `["walking_speed"]`.
     covariates: Option<Vec<String>>,
+    /// ANOVA `factors = ["group", "side"]`: `"first"` keeps the first n legs of each
+    /// cell when the cells differ in size (spm1d's `anova2` needs equal cells).
+    balance: Option<String>,
     /// `condition` or `visit` (paired designs).
     by: Option<String>,
     a: Option<String>,

@@ -19,11 +19,21 @@ pub fn field_design_label(d: &FieldDesignCurves) -> String {
         return format!("{}, {}: {what}", d.design.name(), d.groups.join(", "));
     }
     let what = match d.factors.as_slice() {
-        [a, b] => format!(
-            "{a} × {b}: {} × {}",
-            d.groups.join(", "),
-            d.conditions.join(", ")
-        ),
+        [a, b] => {
+            let levels = |f: &str| match f {
+                "group" => d.groups.join(", "),
+                "condition" => d.conditions.join(", "),
+                _ => "L, R".to_owned(),
+            };
+            // What the legs are drawn from besides the two factors: the condition
+            // of a design between legs, the groups pooled in a repeated one.
+            let within = match (a.as_str(), d.conditions.as_slice()) {
+                ("group", [c]) if b != "condition" => format!(" ({c})"),
+                ("condition", _) => format!(" ({})", d.groups.join(", ")),
+                _ => String::new(),
+            };
+            format!("{a} × {b}: {} × {}{within}", levels(a), levels(b))
+        }
         [f] if f == "condition" => format!(
             "condition: {} ({})",
             d.conditions.join(", "),

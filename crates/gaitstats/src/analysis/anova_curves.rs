@@ -48,6 +48,15 @@ pub enum AnovaFactors {
     /// (`factors = ["group", "condition"]`): two-way ANOVA with one repeated
     /// factor (`anova2onerm`), three entries (group, condition, group×condition).
     GroupCondition,
+    /// Groups × side (left, right), both between legs (`factors = ["group",
+    /// "side"]`): two-way ANOVA (`anova2`), three entries (group, side,
+    /// group×side).
+    GroupSide,
+    /// Conditions × side, both repeated within each patient (`factors =
+    /// ["condition", "side"]`: every patient walked each condition, both legs
+    /// measured): two-way repeated-measures ANOVA (`anova2rm`), three entries
+    /// (condition, side, condition×side).
+    ConditionSide,
 }
 
 impl AnovaFactors {
@@ -57,8 +66,36 @@ impl AnovaFactors {
             AnovaFactors::Group => vec!["group".into()],
             AnovaFactors::Condition => vec!["condition".into()],
             AnovaFactors::GroupCondition => vec!["group".into(), "condition".into()],
+            AnovaFactors::GroupSide => vec!["group".into(), "side".into()],
+            AnovaFactors::ConditionSide => vec!["condition".into(), "side".into()],
         }
     }
+
+    /// A two-way design's three effects as the curves JSON's `effect` writes them
+    /// (factor A, factor B, `A×B`); `None` for a one-way design.
+    pub fn effects(self) -> Option<[&'static str; 3]> {
+        match self {
+            AnovaFactors::Group | AnovaFactors::Condition => None,
+            AnovaFactors::GroupCondition => Some(["group", "condition", "group×condition"]),
+            AnovaFactors::GroupSide => Some(["group", "side", "group×side"]),
+            AnovaFactors::ConditionSide => Some(["condition", "side", "condition×side"]),
+        }
+    }
+}
+
+/// What a two-way design between legs (`anova2`) does when its cells differ in
+/// size: spm1d's `anova2` needs equal cells.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+#[non_exhaustive]
+pub enum Balance {
+    /// Unequal cells make the design not computable, naming each cell's size.
+    #[default]
+    Required,
+    /// Every cell keeps its first n legs in the cohort's order (n: the smallest
+    /// cell); the others are listed under `left_out` with the reason
+    /// (`balance = "first"`).
+    First,
 }
 
 /// One ANOVA design of a study, run over the cycle per variable.
@@ -78,6 +115,8 @@ pub struct AnovaSpec {
     pub variables: Vec<Parameter>,
     /// Per-leg covariates of an ANCOVA (`ancova_curves.rs`); empty: the ANOVA.
     pub covariates: Vec<CovariateName>,
+    /// Group × side (`anova2`): what unequal cells do.
+    pub balance: Balance,
 }
 
 /// The Šidák-corrected level of each of `m` comparisons at family level `alpha`:
@@ -212,10 +251,16 @@ pub fn anova_curves(
                     out.push(within_legs(spec, &legs, var, config, method, data));
                 }
             }
-            AnovaFactors::GroupCondition => {
-                let legs = curve_legs(cohort, kinematics, None);
+            AnovaFactors::GroupCondition
+            | AnovaFactors::GroupSide
+            | AnovaFactors::ConditionSide => {
+                let condition = match spec.factors {
+                    AnovaFactors::GroupSide => spec.condition.as_deref(),
+                    _ => None,
+                };
+                let legs = curve_legs(cohort, kinematics, condition);
                 for &var in variables.iter().filter(|v| present(kinematics, **v)) {
-                    out.extend(super::anova2_curves::group_by_condition(
+                    out.extend(super::anova2_curves::two_way(
                         spec, &legs, var, config, method,
                     ));
                 }
@@ -225,7 +270,7 @@ pub fn anova_curves(
     out
 }
 
-fn empty_sample(var: Parameter, y: &[f64]) -> Option<String> {
+pub(crate) fn empty_sample(var: Parameter, y: &[f64]) -> Option<String> {
     y.iter().position(|v| !v.is_finite()).map(|k| {
         format!(
             "no {} value at {k} % of the cycle (empty sample)",

@@ -55,8 +55,7 @@ mod hotelling_curves;
 mod paired;
 
 pub use ancova_curves::{CovariateData, CovariateName};
-pub use anova2_curves::EFFECTS as TWO_WAY_EFFECTS;
-pub use anova_curves::{anova_curves, sidak, AnovaFactors, AnovaSpec};
+pub use anova_curves::{anova_curves, sidak, AnovaFactors, AnovaSpec, Balance};
 pub use curve_ci::CurveCi;
 pub use design_curves::{
     design_curves, CurveDesignSpec, DesignCurves, DesignEntry, FieldDesign, FieldDesignCurves,

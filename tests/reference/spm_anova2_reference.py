@@ -52,6 +52,7 @@ OUT = ROOT / "tests/reference/spm_anova2_expected.json"
 ALPHA = 0.05
 SEED = 20080301
 PERMS = 1000
+SAMPLE_PERMS = 400  # the shipped samples' replayed orderings (116 and 44 rows each)
 U = spm1d.data.uv1d
 
 
@@ -115,17 +116,21 @@ def rft(FF):
     return out
 
 
-def perm(design, Y, A, B, S):
+def perm(design, Y, A, B, S, iterations=PERMS, store=True):
+    """spm1d's permutation inference after np.random.seed(SEED); with `store` the
+    orderings it drew (to replay), else only its thresholds and clusters."""
     FF = call(design, Y, A, B, S, nonparam=True)
     np.random.seed(SEED)
-    FFi = FF.inference(ALPHA, iterations=PERMS)
-    np.random.seed(SEED)
-    orderings = [[int(i) for i in np.random.permutation(Y.shape[0])] for _ in range(PERMS)]
+    FFi = FF.inference(ALPHA, iterations=iterations)
     eff = [dict(zstar=float(F.zstar),
                 clusters=[dict(start=float(c.endpoints[0]), end=float(c.endpoints[1]),
                                metric=float(c.metric_value), p=float(c.P)) for c in F.clusters])
            for F in FFi]
-    return dict(seed=SEED, orderings=orderings, effects=eff)
+    out = dict(seed=SEED, iterations=iterations, effects=eff)
+    if store:
+        np.random.seed(SEED)
+        out["orderings"] = [[int(i) for i in np.random.permutation(Y.shape[0])] for _ in range(iterations)]
+    return out
 
 
 CASES = [
@@ -210,7 +215,94 @@ for var in SIGNS:
     sample.append(dict(study="tests/data/spm_anova/sample-paired-anova2onerm.toml", design="anova2onerm",
                        variable=var, n=int(len(np.unique(S))),
                        rft=rft(spm1d.stats.anova2onerm(Y, A, B, S))))
+
+# data/sample (no conditions): tests/data/spm_anova/sample-anova2.toml, the involved
+# legs of hemiplegia and diplegia × side (L, R), both between legs (spm1d's anova2).
+# spm1d's anova2 needs equal cells: as the study's balance = "first", each cell keeps
+# its first n legs in the legs table's order (n the smallest cell).
+def leg_curves(folder, keys):
+    kin = pd.read_csv(folder / "kinematics.csv", dtype={k: str for k in keys})
+    out = {}
+    for key, leg in kin.groupby(keys, sort=False):
+        trials = []
+        for _, tr in leg.groupby("trial", sort=False):
+            tr = tr.sort_values("cycle_pct")
+            x = tr["cycle_pct"].to_numpy(float)
+            trials.append({v: sign * np.interp(GRID, x, tr[c].to_numpy(float)) for v, (c, sign) in SIGNS.items()})
+        out[key] = {v: np.mean([t[v] for t in trials], axis=0) for v in SIGNS}
+    return out
+
+
+SIDES = ["L", "R"]
+folder1 = ROOT / "data/sample"
+legs1 = pd.read_csv(folder1 / "legs.csv", dtype=str, keep_default_na=False)
+curves1 = leg_curves(folder1, ["patient_id", "side", "visit_date"])
+cells1 = [[[] for _ in SIDES] for _ in GROUPS]
+for _, r in legs1.iterrows():
+    ident = (r["patient_id"], r["side"], r["visit_date"])
+    g = r["diagnosis"].strip().lower()
+    if r["involved"].strip().lower() == "true" and g in GROUPS and ident in curves1:
+        cells1[GROUPS.index(g)][SIDES.index(r["side"])].append(ident)
+n_cell = min(len(c) for row in cells1 for c in row)
+replay = {}
+for var in SIGNS:
+    Y, A, B = [], [], []
+    for g in range(len(GROUPS)):
+        for b in range(len(SIDES)):
+            for ident in cells1[g][b][:n_cell]:
+                Y.append(curves1[ident][var])
+                A.append(g)
+                B.append(b)
+    Y, A, B = np.array(Y), np.array(A), np.array(B)
+    sample.append(dict(study="tests/data/spm_anova/sample-anova2.toml", design="anova2",
+                       variable=var, n=int(len(Y)), rft=rft(spm1d.stats.anova2(Y, A, B)),
+                       perm=perm("anova2", Y, A, B, None, store=False)))
+    replay[("anova2", var)] = (Y, A, B, None)
+
+# data/sample-paired: tests/data/spm_anova/sample-paired-anova2rm.toml, condition
+# (barefoot, AFO) × side (L, R), both repeated within each diplegic child (spm1d's
+# anova2rm; the subject a patient at one visit with both legs involved and a curve of
+# each in every condition), subjects numbered in the legs table's order.
+subjects, legs_of = [], {}
+for _, r in legs.iterrows():
+    g = r["diagnosis"].strip().lower()
+    if r["involved"].strip().lower() != "true" or g != "diplegia":
+        continue
+    subj = (r["patient_id"], r["visit_date"])
+    if subj not in legs_of:
+        subjects.append(subj)
+        legs_of[subj] = set()
+    legs_of[subj].add((r["side"], r["condition"]))
+complete = [s for s in subjects if all((sd, c) in legs_of[s] for sd in SIDES for c in CONDS)]
+for var in SIGNS:
+    Y, A, B, S = [], [], [], []
+    for a, c in enumerate(CONDS):
+        for b, sd in enumerate(SIDES):
+            for s, (pid, visit) in enumerate(complete):
+                Y.append(curves[(pid, sd, visit, c)][var])
+                A.append(a)
+                B.append(b)
+                S.append(s)
+    Y, A, B, S = np.array(Y), np.array(A), np.array(B), np.array(S)
+    sample.append(dict(study="tests/data/spm_anova/sample-paired-anova2rm.toml", design="anova2rm",
+                       variable=var, n=len(complete), rft=rft(spm1d.stats.anova2rm(Y, A, B, S)),
+                       perm=perm("anova2rm", Y, A, B, S, store=False)))
+    replay[("anova2rm", var)] = (Y, A, B, S)
 out["sample"] = sample
+
+# The shipped samples' knee flexion as cases too (rows, labels, RFT and spm1d's own
+# orderings), so the library tests replay spm1d's permutations on the study's data.
+for (design, var), (Y, A, B, S) in replay.items():
+    if var != "knee_flexion":
+        continue
+    case = dict(name=f"sample_{design}_{var}", design=design, Y=[vec(np.round(r, 6)) for r in Y],
+                A=[int(a) for a in A], B=[int(b) for b in B])
+    Yr = np.round(Y, 6)
+    case["rft"] = rft(call(design, Yr, A, B, S))
+    if S is not None:
+        case["S"] = [int(s) for s in S]
+    case["perm"] = perm(design, Yr, A, B, S, iterations=SAMPLE_PERMS)
+    out["cases"].append(case)
 
 out["versions"] = dict(spm1d=spm1d.__version__, numpy=np.__version__, scipy=scipy.__version__,
                        pandas=pd.__version__, python=platform.python_version())

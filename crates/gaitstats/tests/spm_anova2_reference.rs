@@ -1,5 +1,9 @@
 //! gaitstats::stats::spm::SpmF2 (two-way ANOVAs: anova2, anova2onerm, anova2rm)
-//! against spm1d 0.4.55 on spm1d's own example datasets.
+//! against spm1d 0.4.55 on spm1d's own example datasets, and on the knee flexion
+//! curves of the shipped samples' `anova2` (data/sample, group × side) and
+//! `anova2rm` (data/sample-paired, condition × side) study designs (cases
+//! `sample_anova2_knee_flexion`, `sample_anova2rm_knee_flexion`; their
+//! permutations replay 400 of spm1d's orderings).
 //!
 //! Inputs and expected values: `tests/reference/spm_anova2_expected.json`, written
 //! by `tests/reference/spm_anova2_reference.py` (versions recorded in its
@@ -234,7 +238,10 @@ fn two_way_permutations_over_spm1ds_own_orderings_equal_spm1d_nonparam() {
             case["design"], w.rel, w.what
         );
     }
-    assert_eq!(seen, 3, "one permutation case per design");
+    assert_eq!(
+        seen, 5,
+        "one permutation case per design, and the shipped samples' anova2 and anova2rm"
+    );
 }
 
 #[test]

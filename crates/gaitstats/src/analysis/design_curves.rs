@@ -365,11 +365,12 @@ pub struct FieldDesignCurves {
     /// `anova1`, `anova1rm`, `anova2`, `anova2onerm`, `anova2rm`, `hotelling1`,
     /// `hotelling_paired`, `hotelling2`.
     pub design: FieldDesign,
-    /// A two-way design's effect: the factor's name for a main effect,
-    /// `group×condition` for the interaction; absent for one-way designs.
+    /// A two-way design's effect: the factor's name for a main effect (`group`,
+    /// `condition`, `side`), `A×B` for the interaction (`group×condition`,
+    /// `group×side`, `condition×side`); absent for one-way designs.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub effect: Option<String>,
-    /// The factors: `group`, `condition` (empty for Hotelling's designs).
+    /// The factors: `group`, `condition`, `side` (empty for Hotelling's designs).
     pub factors: Vec<String>,
     /// The groups entering (in order).
     pub groups: Vec<String>,

@@ -73,7 +73,7 @@ pub(crate) fn two_way(
         Outcome::Reason(r) => [0, 1, 2]
             .map(|_| FieldRecord::not_computable(FieldStat::F, config.alpha, method, r.clone())),
         Outcome::Spm(spm) => {
-            let results: Results = match spm {
+            let results: Results = match spm.as_ref() {
                 Err(e) => [Err(e.clone()), Err(e.clone()), Err(e.clone())],
                 Ok(spm) => match method {
                     Method::Permutation => match spm.permutation(config.alpha, config.permutations)
@@ -114,7 +114,7 @@ pub(crate) fn two_way(
 /// What a two-way design's rows gave: the SPM{F} (or why not), or a reason the
 /// design is not computable that no library error names (unequal cells, the unit).
 enum Outcome {
-    Spm(Result<SpmF2, NotComputable>),
+    Spm(Box<Result<SpmF2, NotComputable>>),
     Reason(String),
 }
 
@@ -175,11 +175,15 @@ fn group_by_condition(
         None => SpmF2::anova2onerm(&groups),
     };
     Cells {
-        outcome: Outcome::Spm(spm),
+        outcome: Outcome::Spm(Box::new(spm)),
         n,
         left_out,
     }
 }
+
+/// One cell of a design between legs: its legs and their curves, in the cohort's
+/// order.
+type SideCell<'l, 'a> = Vec<(&'l CurveLegRef<'a>, Vec<f64>)>;
 
 /// Groups × side, both between legs (`anova2`), in the legs given (the spec's
 /// condition already chosen).
@@ -198,7 +202,7 @@ fn group_by_side(
         };
     }
     // cells[g][side]: the legs' curves, in the cohort's order.
-    let mut cells: Vec<[Vec<(&CurveLegRef<'_>, Vec<f64>)>; 2]> = spec
+    let mut cells: Vec<[SideCell<'_, '_>; 2]> = spec
         .groups
         .iter()
         .map(|_| [Vec::new(), Vec::new()])
@@ -273,7 +277,7 @@ fn group_by_side(
         })
         .collect();
     Cells {
-        outcome: Outcome::Spm(curves.and_then(|c| SpmF2::anova2(&c))),
+        outcome: Outcome::Spm(Box::new(curves.and_then(|c| SpmF2::anova2(&c)))),
         n: smallest * 2 * spec.groups.len(),
         left_out,
     }
@@ -381,7 +385,7 @@ fn condition_by_side(
         None => SpmF2::anova2rm(&cells),
     };
     Cells {
-        outcome: Outcome::Spm(spm),
+        outcome: Outcome::Spm(Box::new(spm)),
         n,
         left_out,
     }

@@ -29,6 +29,15 @@ anova2rm.SPM1D_ANOVA2RM_{2x2,2x3,3x3,3x4,4x5}; the larger ones as subsets (the f
 curves per cell or the first legs per group, stated per case) to keep the JSON small;
 one anova2onerm case with unequal group sizes (spm1d allows them for this design).
 
+The shipped samples (section `sample`, and two replay cases `sample_anova2_*`,
+`sample_anova2rm_*` with 400 stored orderings): the study files
+tests/data/spm_anova/sample-paired-anova2onerm.toml (group × condition),
+sample-anova2.toml (data/sample, group × side between legs, the first 29 legs of each
+cell as its balance = "first") and sample-paired-anova2rm.toml (data/sample-paired,
+condition × side within the diplegic children), the legs chosen and the curves
+rebuilt from the CSVs here, independently of gaitkit; per entry spm1d's RFT result
+and its nonparam twin's F* and clusters (1,000 draws).
+
 Row layout (gaitkit's): anova2 by A level, B level, then curve; anova2rm by A level,
 B level, then leg (legs by label); anova2onerm by group, leg (by label within the
 group), then B level. Labels are renumbered 0, 1, ... in sorted order, as spm1d's

@@ -219,8 +219,14 @@ impl ClinicalData {
     /// Reads the per-cycle spatiotemporal table at `path` and joins it to the legs:
     /// a row whose leg is not in the legs table, or a `condition` column in one table
     /// and not the other, is an error naming the file and row.
-    pub fn with_spatiotemporal(mut self, path: &Path) -> Result<ClinicalData> {
-        let table = SpatiotemporalTable::read(path)?;
+    pub fn with_spatiotemporal(self, path: &Path) -> Result<ClinicalData> {
+        self.with_spatiotemporal_source(Source::Path(path))
+    }
+
+    /// [`with_spatiotemporal`](Self::with_spatiotemporal) from a file or from bytes
+    /// ([`Source`]: a DataFrame given from Python as the bytes of its table file).
+    pub fn with_spatiotemporal_source(mut self, source: Source<'_>) -> Result<ClinicalData> {
+        let table = SpatiotemporalTable::read_source(source)?;
         table.check_legs(&self.legs)?;
         self.spatiotemporal = Some(table);
         Ok(self)

@@ -24,7 +24,7 @@ use std::time::Duration;
 
 use gait_study::{input, ClinicalData, DataNote, ReadChoices, Study};
 use gaitstats::ingest::Source;
-use gaitstats::{Kinematics, SpatiotemporalTable};
+use gaitstats::Kinematics;
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
@@ -268,25 +268,24 @@ fn load(r: Request, cancel: &Arc<AtomicBool>) -> Result<Loaded, Fail> {
         normative: None,
         cancel: Some(Arc::clone(cancel)),
     };
-    let mut clinic = ClinicalData::read(&study, legs_source, &sources, labels.clone(), &choices)?;
-    // The spatiotemporal table given, else the study's [data] one.
-    let st = match &spatiotemporal {
-        Some(g) => Some(match (g, g.bytes()?) {
-            (_, Some((name, bytes))) => {
-                SpatiotemporalTable::read_source(Source::bytes(name, &bytes))?
-            }
-            (Given::Path(p), None) => SpatiotemporalTable::read(Path::new(p))?,
-            _ => unreachable!("a frame always has bytes"),
-        }),
-        None => match input::spatiotemporal(&study, None) {
-            Some(p) => Some(SpatiotemporalTable::read(&p)?),
-            None => None,
-        },
+    let clinic = ClinicalData::read(&study, legs_source, &sources, labels.clone(), &choices)?;
+    // The spatiotemporal table given (a path or a DataFrame's bytes), else the
+    // study's [data] one: read and joined to the legs by the call the CLI makes.
+    let frame = match &spatiotemporal {
+        Some(g) => g.bytes()?,
+        None => None,
     };
-    if let Some(table) = st {
-        table.check_legs(&clinic.legs)?;
-        clinic.spatiotemporal = Some(table);
-    }
+    let given = match &spatiotemporal {
+        Some(Given::Path(p)) => Some(Path::new(p)),
+        _ => None,
+    };
+    let clinic = match (&frame, input::spatiotemporal(&study, given)) {
+        (Some((name, bytes)), _) => {
+            clinic.with_spatiotemporal_source(Source::bytes(name, bytes))?
+        }
+        (None, Some(path)) => clinic.with_spatiotemporal(&path)?,
+        (None, None) => clinic,
+    };
     let data = DataNote::of(&study, legs.label(), labels, false);
     Ok(Loaded {
         study,

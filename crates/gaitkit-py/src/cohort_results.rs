@@ -6,7 +6,10 @@
 //! - the report's tables (the `gait_study::Table` model every output renders; the
 //!   `--csv-dir` file stems as names) as typed Arrow tables;
 //! - for curves: per variable, every per-sample number as a list of floats and the
-//!   SPM{t} record, and the figure as SVG (gait-pages' curves figure).
+//!   SPM{t} record, and the figure as SVG (gait-pages' curves figure); every figure
+//!   `gaitkit plot curves` writes for the comparison (the groups' curves, each paired
+//!   design's curves, each F or T² design's field), and which one draws each entry
+//!   of the designs list.
 //!
 //! Settings come as keyword arguments read straight into the library's settings types
 //! (`AnalysisOverrides`, `CurvesOptions`, serde with unknown fields denied), so each
@@ -16,6 +19,8 @@ use std::path::PathBuf;
 use std::sync::atomic::Ordering;
 
 use gait_pages::figures::curves::{CurvesFigure, Signs};
+use gait_pages::figures::field::FieldFigure;
+use gait_pages::figures::Figure;
 use gait_study::{tables, AnalysisOverrides, CurvesOptions, Naming, Table};
 use gaitstats::normative::{NormativeTable, DEFAULT_SPEED};
 use pyo3::prelude::*;
@@ -91,6 +96,15 @@ pub struct Report {
     tables: Vec<Table>,
     variables: Vec<VariableData>,
     svg: Option<String>,
+    figures: Figures,
+}
+
+/// The figures of a curves report as `gaitkit plot curves` writes them: (file stem,
+/// SVG) in its order, and per entry of the JSON's `designs` the one drawing it.
+#[derive(Default)]
+struct Figures {
+    svgs: Vec<(String, String)>,
+    of_designs: Vec<Option<usize>>,
 }
 
 /// A report computed off the GIL, before it becomes a [`Report`].
@@ -99,6 +113,7 @@ struct Built<R> {
     tables: Vec<Table>,
     variables: Vec<VariableData>,
     svg: Option<String>,
+    figures: Figures,
 }
 
 impl<R> Built<R> {
@@ -108,6 +123,7 @@ impl<R> Built<R> {
             tables,
             variables: Vec::new(),
             svg: None,
+            figures: Figures::default(),
         }
     }
 }
@@ -120,6 +136,7 @@ impl Report {
             tables: b.tables,
             variables: b.variables,
             svg: b.svg,
+            figures: b.figures,
         })
     }
 
@@ -232,6 +249,28 @@ impl Report {
     /// Curves: the figure as SVG (as `gaitkit plot curves` draws it).
     fn svg(&self) -> Option<String> {
         self.svg.clone()
+    }
+
+    /// Curves: the stems of every figure `gaitkit plot curves` writes for the
+    /// comparison (`curves`, `curves-design-K`, `spm-field-K`), in its order.
+    fn figure_names(&self) -> Vec<String> {
+        self.figures.svgs.iter().map(|(n, _)| n.clone()).collect()
+    }
+
+    /// Curves: one of those figures as SVG (the file's bytes), None for another name.
+    fn figure(&self, name: &str) -> Option<String> {
+        self.figures
+            .svgs
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, svg)| svg.clone())
+    }
+
+    /// Curves: the stem of the figure drawing the `index`-th entry of the designs
+    /// list, None when none does (or no such entry).
+    fn design_figure(&self, index: usize) -> Option<String> {
+        let k = (*self.figures.of_designs.get(index)?)?;
+        Some(self.figures.svgs[k].0.clone())
     }
 
     fn __repr__(&self) -> String {
@@ -406,15 +445,55 @@ pub(crate) fn curves(
         let figure = CurvesFigure::from_report(&report, &set, signs);
         let svg = gait_pages::figures::to_svg(&figure)
             .map_err(|e| Fail::study(format!("the curves figure: {}", chain(&e))))?;
+        let figures = curves_figures(&report, &set, signs)?;
         let json = serde_json::to_value(&report)
             .map_err(|e| Fail::study(format!("internal: the report as data: {e}")))?;
         let tables = tables::curves_tables(&report);
         let mut b = Built::new(report, tables);
         b.variables = curve_variables(&json);
         b.svg = Some(svg);
+        b.figures = figures;
         Ok(b)
     })?;
     Report::new(py, "curves", built)
+}
+
+/// Every figure `gaitkit plot curves` draws of `report` (`CurvesFigure::of_reports`,
+/// `FieldFigure::of_reports`), as SVG, and the figure of each designs entry.
+fn curves_figures(
+    report: &gaitstats::analysis::CurvesReport,
+    set: &gaitstats::normative::NormativeSet,
+    signs: Signs,
+) -> Result<Figures, Fail> {
+    let reports = std::slice::from_ref(report);
+    let curves = CurvesFigure::of_reports(reports, set, signs);
+    let fields = FieldFigure::of_reports(reports);
+    let mut svgs = Vec::new();
+    for f in &curves {
+        svgs.push(svg_of(f)?);
+    }
+    for f in &fields {
+        svgs.push(svg_of(f)?);
+    }
+    let label = gait_study::tables::design_label;
+    let of_designs = report
+        .designs
+        .iter()
+        .flatten()
+        .map(|e| match (e.field(), e.paired()) {
+            (Some(d), _) => FieldFigure::index_of(&fields, d).map(|k| curves.len() + k),
+            (None, Some(d)) => CurvesFigure::design_index(&curves, d, label),
+            (None, None) => None,
+        })
+        .collect();
+    Ok(Figures { svgs, of_designs })
+}
+
+/// A figure's file stem and SVG.
+fn svg_of<F: Figure>(f: &F) -> Result<(String, String), Fail> {
+    let svg = gait_pages::figures::to_svg(f)
+        .map_err(|e| Fail::study(format!("the figure {}: {}", f.name(), chain(&e))))?;
+    Ok((f.name().to_owned(), svg))
 }
 
 /// `gaitkit summary`: the model swept on every core beside the clinic; Ctrl-C is

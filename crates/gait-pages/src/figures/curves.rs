@@ -594,6 +594,20 @@ impl CurvesFigure {
 }
 
 impl CurvesFigure {
+    /// The figure (its index in `figures`, as [`CurvesFigure::from_designs`] or
+    /// [`CurvesFigure::of_reports`] made them with `label`) that draws the paired
+    /// design `d`.
+    pub fn design_index(
+        figures: &[CurvesFigure],
+        d: &DesignCurves,
+        label: impl Fn(&DesignCurves) -> String,
+    ) -> Option<usize> {
+        let title = label(d);
+        figures
+            .iter()
+            .position(|f| f.name.starts_with("curves-design-") && f.title == title)
+    }
+
     /// Every curve figure of the study's comparisons, in order: per comparison the
     /// groups' curves (`curves`, then `curves-2`, …; none when it compares no groups)
     /// and its paired designs' figures (`curves-design-K`).

@@ -4,7 +4,10 @@
 //! with their cluster p, and the record's warning (or why there is no field) in
 //! red. One figure per design (a design's entries, one per variable of an ANOVA,
 //! are its panels); any `designs` entry with an F or T² field is drawn, whatever
-//! the design, so a new design needs no figure code.
+//! the design, so a new design needs no figure code. When the residuals' normality
+//! was asked (`--normality`), each panel has its K² field (spm1d's `normality.k2`,
+//! a χ² field) to its right, drawn the same way: where K² crosses K²*, the
+//! residuals are not normal there, and the permutation inference is the one to read.
 
 use gait_study::p_value::{format_p, PStyle};
 use gaitstats::analysis::{CurvesReport, FieldDesignCurves};
@@ -39,10 +42,12 @@ pub struct FieldPanel {
     pub note: Vec<String>,
 }
 
-/// `T²` for T2 (the figure's text), `F` for F.
+/// `T²` for T2, `K²` for the normality test's χ² field (the figure's text), `F`
+/// for F.
 fn stat_text(stat: FieldStat) -> &'static str {
     match stat {
         FieldStat::T2 => "T²",
+        FieldStat::X2 => "K²",
         _ => "F",
     }
 }
@@ -70,13 +75,40 @@ fn note_lines(rec: &FieldRecord) -> Vec<String> {
 }
 
 impl FieldPanel {
-    /// The panel of one `designs` entry with an F or T² field.
+    /// The panel of one `designs` entry with an F or T² field (a two-way design's
+    /// effect after the variable).
     pub fn of(d: &FieldDesignCurves) -> FieldPanel {
-        let rec = &d.spm;
         let vars: Vec<&str> = d.variables.iter().map(|v| v.name()).collect();
-        let joined = vars.join(" + ");
+        let effect = d
+            .effect
+            .as_deref()
+            .map(|e| format!(", {e}"))
+            .unwrap_or_default();
+        let title = format!("{}{effect} (n = {})", vars.join(" + "), d.n);
+        FieldPanel::of_record(title, &d.spm)
+    }
+
+    /// The K² panel of the entry's residuals' normality, when it was asked.
+    pub fn normality_of(d: &FieldDesignCurves) -> Option<FieldPanel> {
+        let vars: Vec<&str> = d.variables.iter().map(|v| v.name()).collect();
+        let effect = d
+            .effect
+            .as_deref()
+            .map(|e| format!(", {e}"))
+            .unwrap_or_default();
+        let title = format!(
+            "{}{effect}: normality of the residuals (n = {})",
+            vars.join(" + "),
+            d.n
+        );
+        d.normality
+            .as_ref()
+            .map(|rec| FieldPanel::of_record(title, rec))
+    }
+
+    fn of_record(title: String, rec: &FieldRecord) -> FieldPanel {
         FieldPanel {
-            title: format!("{joined} (n = {})", d.n),
+            title,
             stat: stat_text(rec.stat),
             z: rec.z.clone().unwrap_or_default(),
             threshold: rec.threshold,
@@ -101,10 +133,12 @@ impl FieldPanel {
         let Some(u) = self.threshold else {
             return String::new();
         };
-        let df = self
-            .df
-            .map(|[a, b]| format!(", df ({a:.0}, {b:.2})"))
-            .unwrap_or_default();
+        // K² is χ² with df[1] degrees of freedom (spm1d's SPM_X2 keeps df (1, ν)).
+        let df = match (self.stat, self.df) {
+            ("K²", Some([_, b])) => format!(", χ² {b:.0} df"),
+            (_, Some([a, b])) => format!(", df ({a:.0}, {b:.2})"),
+            (_, None) => String::new(),
+        };
         let head = format!(
             "SPM{{{s}}} {s}* = {u:.2} ({}{df})",
             self.inference,
@@ -217,6 +251,9 @@ pub struct FieldFigure {
     pub stat: &'static str,
     /// One panel per entry.
     pub panels: Vec<FieldPanel>,
+    /// Per panel, its residuals' K² field, drawn to its right; empty when no entry
+    /// has its normality (not asked, or a design without it).
+    pub normality: Vec<Option<FieldPanel>>,
 }
 
 /// Panel size, px.
@@ -237,26 +274,59 @@ impl FieldFigure {
         {
             let title = gait_study::tables::field_design_label(d);
             let panel = FieldPanel::of(d);
-            match out.iter_mut().find(|f| f.title == title) {
-                Some(f) => f.panels.push(panel),
+            let normality = FieldPanel::normality_of(d);
+            let f = match out.iter().position(|f| f.title == title) {
+                Some(i) => &mut out[i],
                 None => {
                     let k = out.len() + 1;
                     out.push(FieldFigure {
                         name: format!("spm-field-{k}"),
                         title,
                         stat: stat_text(d.spm.stat),
-                        panels: vec![panel],
+                        panels: Vec::new(),
+                        normality: Vec::new(),
                     });
+                    out.last_mut().expect("just pushed")
                 }
+            };
+            f.panels.push(panel);
+            f.normality.push(normality);
+        }
+        for f in &mut out {
+            if f.normality.iter().all(Option::is_none) {
+                f.normality.clear();
             }
         }
         out
     }
 
+    /// The figure (its index in `figures`, as [`FieldFigure::of_reports`] made them)
+    /// that draws the entry `d`.
+    pub fn index_of(figures: &[FieldFigure], d: &FieldDesignCurves) -> Option<usize> {
+        let title = gait_study::tables::field_design_label(d);
+        figures.iter().position(|f| f.title == title)
+    }
+
+    /// Columns and rows of panels: two panels a row, or with the normality one entry
+    /// a row, its K² field beside it.
+    fn grid(&self) -> (usize, usize) {
+        if self.normality.is_empty() {
+            let columns = self.panels.len().clamp(1, COLUMNS);
+            (columns, self.panels.len().div_ceil(COLUMNS).max(1))
+        } else {
+            (2, self.panels.len().max(1))
+        }
+    }
+
     /// The report's caption of the figure.
     pub fn caption(&self) -> String {
+        let normality = if self.normality.is_empty() {
+            ""
+        } else {
+            " To the right of each, the normality of its residuals over the cycle: D'Agostino–Pearson K² at every sample (spm1d's normality.k2) with its RFT threshold K²* (dashed); where K² crosses K²* (shaded) the residuals are not normal there, and the permutation inference (--method spm-perm) is the one to read."
+        };
         format!(
-            "SPM{{{s}}} over the gait cycle, {}: the statistic (one-tailed) with its critical threshold {s}* (dashed) and the supra-threshold clusters shaded, each with its cluster p; a warning in red where the field cannot be trusted or is not computable.",
+            "SPM{{{s}}} over the gait cycle, {}: the statistic (one-tailed) with its critical threshold {s}* (dashed) and the supra-threshold clusters shaded, each with its cluster p; a warning in red where the field cannot be trusted or is not computable.{normality}",
             self.title,
             s = self.stat
         )
@@ -269,8 +339,7 @@ impl Figure for FieldFigure {
     }
 
     fn size(&self) -> (u32, u32) {
-        let columns = self.panels.len().clamp(1, COLUMNS);
-        let rows = self.panels.len().div_ceil(COLUMNS).max(1);
+        let (columns, rows) = self.grid();
         (PANEL.0 * columns as u32, PANEL.1 * rows as u32 + HEAD)
     }
 
@@ -306,11 +375,22 @@ impl Figure for FieldFigure {
             SPM_COLOUR.mix(0.45).filled(),
         ))?;
         text("cluster (p in each panel)".to_owned(), &mut x)?;
-        let columns = self.panels.len().clamp(1, COLUMNS);
-        let rows = self.panels.len().div_ceil(COLUMNS).max(1);
+        if !self.normality.is_empty() {
+            text("right: K² of the residuals".to_owned(), &mut x)?;
+        }
+        let (columns, rows) = self.grid();
         let cells = body.split_evenly((rows, columns));
-        for (p, cell) in self.panels.iter().zip(cells.iter()) {
-            p.draw(cell)?;
+        if self.normality.is_empty() {
+            for (p, cell) in self.panels.iter().zip(cells.iter()) {
+                p.draw(cell)?;
+            }
+        } else {
+            for (i, (p, k)) in self.panels.iter().zip(&self.normality).enumerate() {
+                p.draw(&cells[2 * i])?;
+                if let Some(k) = k {
+                    k.draw(&cells[2 * i + 1])?;
+                }
+            }
         }
         Ok(())
     }

@@ -17,6 +17,12 @@ row per design, ``curves.design_clusters`` one row per cluster, and
 ``curves.design_samples`` the statistic at every % of the cycle, as DataFrames.
 The confidence band of a t comparison's mean difference (``ci = true`` in the
 study) is ``curve.ci`` / ``design.ci`` (its limits as arrays).
+
+Each design's figure is ``design.svg()`` (shown inline in Jupyter): the SVG file
+``gaitkit plot curves`` writes for it, ``design.figure_name`` its stem —
+``spm-field-K`` for an F or T² design (one panel per variable or effect, each with
+its residuals' K² field beside it when the normality was asked), ``curves-design-K``
+for a paired design. ``curves.figures`` has every figure of the comparison by stem.
 """
 
 from __future__ import annotations
@@ -55,11 +61,17 @@ class Design:
     ``threshold``, ``df`` (``[df1, df2]``), ``fwhm``, ``resels``, ``alpha``,
     ``inference``, ``permutations``, ``clusters`` (list of dicts), ``reason`` and
     ``warning``; ``spm`` the whole field record (number lists as arrays); ``ci``
-    the band of a paired design's mean difference (None unless asked); ``info``
-    the whole entry as the JSON has it."""
+    the band of a paired design's mean difference (None unless asked);
+    ``normality`` the residuals' K² record (number lists as arrays; None unless
+    asked); ``figure_name`` and ``svg()`` its figure; ``info`` the whole entry as
+    the JSON has it."""
 
-    def __init__(self, info: Dict[str, Any]):
+    def __init__(self, info: Dict[str, Any], figure_name: Optional[str] = None, figure: Optional[str] = None):
         self.info: Dict[str, Any] = info
+        self.figure_name: Optional[str] = figure_name
+        """The stem of the file ``gaitkit plot curves`` draws this design in
+        (``spm-field-K``, ``curves-design-K``); None when it draws none."""
+        self._figure = figure
         self.design: str = info["design"]
         spm = info.get("spm") or {}
         self.spm: Dict[str, Any] = _arrays(spm) or {}
@@ -91,6 +103,17 @@ class Design:
         self.reason: Optional[str] = spm.get("reason")
         self.warning: Optional[Dict[str, Any]] = spm.get("warning")
         self.ci: Optional[Dict[str, Any]] = _arrays(info.get("ci"))
+        normality = info.get("normality", spm.get("normality"))
+        self.normality: Optional[Dict[str, Any]] = _arrays(normality)
+
+    def svg(self) -> Optional[str]:
+        """The design's figure as SVG text: the file ``gaitkit plot curves`` writes
+        as ``<figure_name>.svg`` (an F or T² design's panels share it with the
+        design's other variables or effects); None when it has none."""
+        return self._figure
+
+    def _repr_svg_(self) -> Optional[str]:
+        return self._figure
 
     def __repr__(self) -> str:
         what = " + ".join(self.variables)
@@ -198,8 +221,19 @@ class Curves(Report):
     def designs(self) -> List[Design]:
         """The study's designs over the cycle, in the JSON's order (empty without)."""
         if self._designs is None:
-            self._designs = [Design(d) for d in (self._native.get("designs") or [])]
+            out = []
+            for i, d in enumerate(self._native.get("designs") or []):
+                name = self._native.design_figure(i)
+                out.append(Design(d, name, None if name is None else self._native.figure(name)))
+            self._designs = out
         return list(self._designs)
+
+    @property
+    def figures(self) -> Dict[str, str]:
+        """Every figure ``gaitkit plot curves`` writes for this comparison, stem →
+        SVG text, in its order: ``curves`` (the groups' curves), ``curves-design-K``
+        (each paired design), ``spm-field-K`` (each F or T² design)."""
+        return {name: self._native.figure(name) for name in self._native.figure_names()}
 
     @property
     def design_table(self) -> pl.DataFrame:

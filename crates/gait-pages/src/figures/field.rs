@@ -74,33 +74,22 @@ fn note_lines(rec: &FieldRecord) -> Vec<String> {
     }
 }
 
+/// The entry's variables, joined with ` + ` (T²'s several).
+fn variables(d: &FieldDesignCurves) -> String {
+    let vars: Vec<&str> = d.variables.iter().map(|v| v.name()).collect();
+    vars.join(" + ")
+}
+
 impl FieldPanel {
     /// The panel of one `designs` entry with an F or T² field (a two-way design's
-    /// effect after the variable).
+    /// effect is in its figure's title: one figure per effect).
     pub fn of(d: &FieldDesignCurves) -> FieldPanel {
-        let vars: Vec<&str> = d.variables.iter().map(|v| v.name()).collect();
-        let effect = d
-            .effect
-            .as_deref()
-            .map(|e| format!(", {e}"))
-            .unwrap_or_default();
-        let title = format!("{}{effect} (n = {})", vars.join(" + "), d.n);
-        FieldPanel::of_record(title, &d.spm)
+        FieldPanel::of_record(format!("{} (n = {})", variables(d), d.n), &d.spm)
     }
 
     /// The K² panel of the entry's residuals' normality, when it was asked.
     pub fn normality_of(d: &FieldDesignCurves) -> Option<FieldPanel> {
-        let vars: Vec<&str> = d.variables.iter().map(|v| v.name()).collect();
-        let effect = d
-            .effect
-            .as_deref()
-            .map(|e| format!(", {e}"))
-            .unwrap_or_default();
-        let title = format!(
-            "{}{effect}: normality of the residuals (n = {})",
-            vars.join(" + "),
-            d.n
-        );
+        let title = format!("{}: normality of the residuals (n = {})", variables(d), d.n);
         d.normality
             .as_ref()
             .map(|rec| FieldPanel::of_record(title, rec))

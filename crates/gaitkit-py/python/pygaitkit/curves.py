@@ -20,7 +20,7 @@ study) is ``curve.ci`` / ``design.ci`` (its limits as arrays).
 
 Each design's figure is ``design.svg()`` (shown inline in Jupyter): the SVG file
 ``gaitkit plot curves`` writes for it, ``design.figure_name`` its stem —
-``spm-field-K`` for an F or T² design (one panel per variable or effect, each with
+``spm-field-K`` for an F or T² design (one panel per variable, each with
 its residuals' K² field beside it when the normality was asked), ``curves-design-K``
 for a paired design. ``curves.figures`` has every figure of the comparison by stem.
 """
@@ -108,8 +108,8 @@ class Design:
 
     def svg(self) -> Optional[str]:
         """The design's figure as SVG text: the file ``gaitkit plot curves`` writes
-        as ``<figure_name>.svg`` (an F or T² design's panels share it with the
-        design's other variables or effects); None when it has none."""
+        as ``<figure_name>.svg`` (an F or T² design's entries, one per variable,
+        are its panels and share it); None when it has none."""
         return self._figure
 
     def _repr_svg_(self) -> Optional[str]:

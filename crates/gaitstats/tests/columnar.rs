@@ -147,8 +147,16 @@ fn kinematics_numbers_are_stored_as_exact_decimals_or_doubles() {
     // has no negative zero) and hip_rotation a 17-digit value. Both read back to the
     // CSV's bits either way.
     let dir = tempfile::tempdir().unwrap();
-    let mut csv = format!("{KIN_HEAD}{}{}", trial("P1", 1, "60.25"), trial("P1", 2, "61"));
-    csv = csv.replacen(",30,1,0,20,-5,-10\n", ",30,1,0.30000000000000004,-0,-5,-10\n", 1);
+    let mut csv = format!(
+        "{KIN_HEAD}{}{}",
+        trial("P1", 1, "60.25"),
+        trial("P1", 2, "61")
+    );
+    csv = csv.replacen(
+        ",30,1,0,20,-5,-10\n",
+        ",30,1,0.30000000000000004,-0,-5,-10\n",
+        1,
+    );
     csv = csv.replacen(",-5,-10\n", ",-5.125,-10\n", 7);
     let csv_path = dir.path().join("k.csv");
     std::fs::write(&csv_path, &csv).unwrap();

@@ -480,7 +480,10 @@ fn decimal_text(array: &dyn Array, row: usize) -> Option<String> {
 /// The text of `unscaled` × 10^-`scale`.
 pub(crate) fn format_decimal(unscaled: i128, scale: i8) -> String {
     if scale <= 0 {
-        return format!("{unscaled}{}", "0".repeat(usize::from(scale.unsigned_abs())));
+        return format!(
+            "{unscaled}{}",
+            "0".repeat(usize::from(scale.unsigned_abs()))
+        );
     }
     let digits = unscaled.unsigned_abs().to_string();
     let scale = usize::from(scale.unsigned_abs());

@@ -14,8 +14,8 @@ use std::path::Path;
 use std::sync::Arc;
 
 use arrow_array::builder::{
-    BooleanBuilder, Date32Builder, Decimal32Builder, Decimal64Builder, Float64Builder, Int64Builder, StringBuilder,
-    StringDictionaryBuilder,
+    BooleanBuilder, Date32Builder, Decimal32Builder, Decimal64Builder, Float64Builder,
+    Int64Builder, StringBuilder, StringDictionaryBuilder,
 };
 use arrow_array::types::Int32Type;
 use arrow_array::{ArrayRef, RecordBatch};
@@ -130,9 +130,7 @@ impl ColumnType {
     fn takes(self, cell: &str) -> bool {
         match self {
             ColumnType::Text | ColumnType::Key => true,
-            ColumnType::Number | ColumnType::Decimal { .. } => {
-                parse_f64(cell.as_bytes()).is_some()
-            }
+            ColumnType::Number | ColumnType::Decimal { .. } => parse_f64(cell.as_bytes()).is_some(),
             ColumnType::Integer => cell.parse::<i64>().is_ok(),
             ColumnType::Boolean => parse_bool(cell).is_some(),
             ColumnType::Date => parse_date(cell).is_some(),
@@ -289,7 +287,8 @@ const MAX_UNSCALED_32: i64 = 999_999_999;
 /// so `-0` and any value with more digits than the scale are not).
 fn unscaled(x: f64, power: f64) -> Option<i64> {
     let n = (x * power).round();
-    if !(n.abs() <= MAX_UNSCALED as f64) {
+    // NaN and anything beyond 2^53 units stay doubles.
+    if n.is_nan() || n.abs() > MAX_UNSCALED as f64 {
         return None;
     }
     let u = n as i64;
@@ -364,7 +363,10 @@ impl Sink {
                 // Numbers plain (a dictionary of millions of distinct doubles only
                 // costs time); the keys and texts dictionary-encoded.
                 for f in schema.fields() {
-                    if matches!(f.data_type(), DataType::Decimal32(..) | DataType::Decimal64(..)) {
+                    if matches!(
+                        f.data_type(),
+                        DataType::Decimal32(..) | DataType::Decimal64(..)
+                    ) {
                         // Decimals delta-encoded: neighbouring samples of a curve differ
                         // little, so a value takes a few bits; no further compression.
                         let column = ColumnPath::from(f.name().as_str());

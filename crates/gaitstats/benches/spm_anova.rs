@@ -19,31 +19,9 @@ use gaitstats::stats::{Alpha, Curves};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-const SAMPLES: usize = 101;
-
-/// `legs` smooth curves: a knee-like mean plus random cosine modes per leg.
-fn group(rng: &mut ChaCha8Rng, legs: usize, shift: f64) -> Curves {
-    Curves::new(group_rows(rng, legs, shift), SAMPLES).expect("finite curves")
-}
-
-/// The rows of [`group`].
-fn group_rows(rng: &mut ChaCha8Rng, legs: usize, shift: f64) -> Vec<Vec<f64>> {
-    (0..legs)
-        .map(|_| {
-            let (a, b, c): (f64, f64, f64) = (rng.gen(), rng.gen(), rng.gen());
-            (0..SAMPLES)
-                .map(|i| {
-                    let x = i as f64 / (SAMPLES - 1) as f64;
-                    let mean = 5.0 + 55.0 * (-0.5 * ((x - 0.72) / 0.09f64).powi(2)).exp();
-                    mean + shift * (-0.5 * ((x - 0.3) / 0.05f64).powi(2)).exp()
-                        + 4.0 * (a - 0.5) * (std::f64::consts::TAU * x + b).cos()
-                        + 3.0 * (c - 0.5) * (2.0 * std::f64::consts::TAU * x + a).sin()
-                        + 0.5 * (rng.gen::<f64>() - 0.5)
-                })
-                .collect()
-        })
-        .collect()
-}
+#[path = "common/two_way.rs"]
+mod common;
+use common::{group, group_rows, two_way_cohorts, SAMPLES};
 
 fn bench(c: &mut Criterion) {
     let mut rng = ChaCha8Rng::seed_from_u64(11);
@@ -108,42 +86,7 @@ type Build = fn(&[Vec<Curves>]) -> Result<SpmF2, gaitstats::stats::NotComputable
 
 /// The three two-way designs on 10,000 curves.
 fn two_way(c: &mut Criterion) {
-    let mut rng = ChaCha8Rng::seed_from_u64(12);
-    let cells = |rng: &mut ChaCha8Rng| -> Vec<Vec<Curves>> {
-        (0..2)
-            .map(|a| {
-                (0..2)
-                    .map(|b| group(rng, 2_500, 0.1 * (a + 2 * b) as f64))
-                    .collect()
-            })
-            .collect()
-    };
-    let between = cells(&mut rng);
-    // Repeated cells: the same legs in each cell, shifted per cell plus noise.
-    let repeated = |rng: &mut ChaCha8Rng, legs: usize, cells: usize| -> Vec<Curves> {
-        let base = group_rows(rng, legs, 0.0);
-        (0..cells)
-            .map(|k| {
-                let rows: Vec<Vec<f64>> = base
-                    .iter()
-                    .map(|r| {
-                        r.iter()
-                            .enumerate()
-                            .map(|(i, v)| {
-                                let x = i as f64 / (SAMPLES - 1) as f64;
-                                v + 0.1 * k as f64 * (-0.5 * ((x - 0.3) / 0.05f64).powi(2)).exp()
-                                    + 0.5 * (rng.gen::<f64>() - 0.5)
-                            })
-                            .collect()
-                    })
-                    .collect();
-                Curves::new(rows, SAMPLES).expect("finite")
-            })
-            .collect()
-    };
-    let onerm: Vec<Vec<Curves>> = (0..2).map(|_| repeated(&mut rng, 2_500, 2)).collect();
-    let mut rm4 = repeated(&mut rng, 2_500, 4).into_iter();
-    let rm: Vec<Vec<Curves>> = (0..2).map(|_| rm4.by_ref().take(2).collect()).collect();
+    let common::TwoWayCohorts { between, onerm, rm } = two_way_cohorts();
     let alpha = Alpha::default();
     let plan = SpmPermutations::default();
     let designs: [(&str, Build, &Vec<Vec<Curves>>); 3] = [

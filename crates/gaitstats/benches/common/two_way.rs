@@ -1,0 +1,87 @@
+//! The cohorts of the ANOVA benches: smooth random curves around a gait-like mean
+//! (10,000 curves × 101 samples per design), shared by `spm_anova` (criterion) and
+//! `spm_anova2_perm` (one-shot timings), so both time the same data.
+
+use gaitstats::stats::Curves;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+/// Samples per curve.
+pub const SAMPLES: usize = 101;
+
+/// `legs` smooth curves: a knee-like mean plus random cosine modes per leg.
+pub fn group(rng: &mut ChaCha8Rng, legs: usize, shift: f64) -> Curves {
+    Curves::new(group_rows(rng, legs, shift), SAMPLES).expect("finite curves")
+}
+
+/// The rows of [`group`].
+pub fn group_rows(rng: &mut ChaCha8Rng, legs: usize, shift: f64) -> Vec<Vec<f64>> {
+    (0..legs)
+        .map(|_| {
+            let (a, b, c): (f64, f64, f64) = (rng.gen(), rng.gen(), rng.gen());
+            (0..SAMPLES)
+                .map(|i| {
+                    let x = i as f64 / (SAMPLES - 1) as f64;
+                    let mean = 5.0 + 55.0 * (-0.5 * ((x - 0.72) / 0.09f64).powi(2)).exp();
+                    mean + shift * (-0.5 * ((x - 0.3) / 0.05f64).powi(2)).exp()
+                        + 4.0 * (a - 0.5) * (std::f64::consts::TAU * x + b).cos()
+                        + 3.0 * (c - 0.5) * (2.0 * std::f64::consts::TAU * x + a).sin()
+                        + 0.5 * (rng.gen::<f64>() - 0.5)
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// The cells of the three two-way designs on 10,000 curves each: `anova2` (2 × 2
+/// cells of 2,500 legs), `anova2onerm` (2 groups of 2,500 legs × 2 conditions),
+/// `anova2rm` (2,500 legs × 2 × 2 cells).
+pub struct TwoWayCohorts {
+    /// `cells[a][b]`, A and B between legs.
+    pub between: Vec<Vec<Curves>>,
+    /// `groups[g][b]`, B repeated within each leg.
+    pub onerm: Vec<Vec<Curves>>,
+    /// `cells[a][b]`, the same legs in every cell.
+    pub rm: Vec<Vec<Curves>>,
+}
+
+/// The two-way cohorts (seed 12).
+pub fn two_way_cohorts() -> TwoWayCohorts {
+    let mut rng = ChaCha8Rng::seed_from_u64(12);
+    let cells = |rng: &mut ChaCha8Rng| -> Vec<Vec<Curves>> {
+        (0..2)
+            .map(|a| {
+                (0..2)
+                    .map(|b| group(rng, 2_500, 0.1 * (a + 2 * b) as f64))
+                    .collect()
+            })
+            .collect()
+    };
+    let between = cells(&mut rng);
+    // Repeated cells: the same legs in each cell, shifted per cell plus noise.
+    let repeated = |rng: &mut ChaCha8Rng, legs: usize, cells: usize| -> Vec<Curves> {
+        let base = group_rows(rng, legs, 0.0);
+        (0..cells)
+            .map(|k| {
+                let rows: Vec<Vec<f64>> = base
+                    .iter()
+                    .map(|r| {
+                        r.iter()
+                            .enumerate()
+                            .map(|(i, v)| {
+                                let x = i as f64 / (SAMPLES - 1) as f64;
+                                v + 0.1 * k as f64 * (-0.5 * ((x - 0.3) / 0.05f64).powi(2)).exp()
+                                    + 0.5 * (rng.gen::<f64>() - 0.5)
+                            })
+                            .collect()
+                    })
+                    .collect();
+                Curves::new(rows, SAMPLES).expect("finite")
+            })
+            .collect()
+    };
+    let onerm: Vec<Vec<Curves>> = (0..2).map(|_| repeated(&mut rng, 2_500, 2)).collect();
+    let mut rm4 = repeated(&mut rng, 2_500, 4).into_iter();
+    let rm: Vec<Vec<Curves>> = (0..2).map(|_| rm4.by_ref().take(2).collect()).collect();
+    TwoWayCohorts { between, onerm, rm }
+}

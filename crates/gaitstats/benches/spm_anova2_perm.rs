@@ -58,9 +58,7 @@ fn main() {
     let alpha = Alpha::default();
     let plan = SpmPermutations::new(permutations, SpmPermutations::default().seed())
         .expect("a permutation count within the limits");
-    println!(
-        "design       permutations  threads  wall_s   cpu_s    thresholds (A, B, A×B)"
-    );
+    println!("design       permutations  threads  wall_s   cpu_s    thresholds (A, B, A×B)");
     for (name, spm) in designs {
         if !chosen.is_empty() && !chosen.iter().any(|c| c == name) {
             continue;

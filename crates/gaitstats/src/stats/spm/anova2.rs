@@ -677,6 +677,12 @@ impl SpmF2 {
     pub(crate) fn field_checked(&self, effect: Effect) -> Result<&[f64], NotComputable> {
         self.checked(effect)
     }
+
+    /// The design's rows.
+    #[cfg(test)]
+    pub(crate) fn data(&self) -> &TwoWayData {
+        &self.data
+    }
 }
 
 fn empty(design: TwoWayDesign, na: usize, nb: usize, q: usize) -> TwoWayData {

@@ -29,7 +29,8 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 
-use super::anova2::{f_fields, Effect, SpmF2, TwoWayData};
+use super::anova2::{Effect, SpmF2, TwoWayData};
+use super::anova2_pass::OnePass;
 use super::anova_perm::percentile_midpoint;
 use super::clusters::clusters;
 use super::permutation::{max_cluster_integral, trapezoid, EXHAUSTIVE_LIMIT};
@@ -77,11 +78,13 @@ pub(crate) fn infer(
     let n = count as usize;
     // Per ordering, the three fields (effect-major within the ordering).
     let mut fields = vec![0.0; n * 3 * q];
+    let pass = OnePass::new(d);
     let mut rng = seed.map(ChaCha8Rng::seed_from_u64);
-    let mut done = 0usize;
-    while done < n {
+    // The orderings from `done` on, one batch: drawn in sequence from the one
+    // generator (the same orderings whatever the threads).
+    let batch_from = |done: usize, rng: &mut Option<ChaCha8Rng>| -> Vec<Vec<usize>> {
         let rows = BATCH.min(n - done);
-        let batch: Vec<Vec<usize>> = match &orderings {
+        match &orderings {
             Orderings::Plan(_) => (0..rows)
                 .map(|_| {
                     let mut p: Vec<usize> = (0..j).collect();
@@ -92,17 +95,33 @@ pub(crate) fn infer(
                 })
                 .collect(),
             Orderings::Given(o) => o[done..done + rows].to_vec(),
-        };
-        fields[done * 3 * q..(done + rows) * 3 * q]
-            .par_chunks_mut(3 * q)
-            .zip(batch.par_iter())
-            .for_each(|(out, p)| {
-                let f = f_fields(d, Some(p));
-                for (e, fe) in f.iter().enumerate() {
-                    out[e * q..(e + 1) * q].copy_from_slice(fe);
+        }
+    };
+    let mut batch = batch_from(0, &mut rng);
+    let mut done = 0usize;
+    while done < n {
+        let next = done + batch.len();
+        let out = &mut fields[done * 3 * q..next * 3 * q];
+        // The next batch is drawn while this one is computed.
+        let (following, ()) = rayon::join(
+            || {
+                if next < n {
+                    batch_from(next, &mut rng)
+                } else {
+                    Vec::new()
                 }
-            });
-        done += rows;
+            },
+            || {
+                out.par_chunks_mut(3 * q)
+                    .zip(batch.par_iter())
+                    .for_each_init(
+                        || pass.scratch(),
+                        |scratch, (o, p)| pass.fields(p, scratch, o),
+                    )
+            },
+        );
+        batch = following;
+        done = next;
     }
     let observed: Vec<Result<&[f64], NotComputable>> =
         Effect::ALL.iter().map(|e| spm.field_checked(*e)).collect();

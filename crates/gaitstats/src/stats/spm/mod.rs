@@ -65,6 +65,7 @@
 mod ancova;
 mod anova;
 mod anova2;
+mod anova2_pass;
 mod anova2_perm;
 mod anova_perm;
 mod ci;

@@ -425,4 +425,60 @@ mod tests {
             assert!(identity <= 1e-11, "{name}: {identity:e} (identity)");
         }
     }
+
+    /// On 4,000 curves (40–60 deg from zero, as a knee in swing) the
+    /// definitions' means of the raw curves carry rounding of about 1e-13 deg,
+    /// which the differences of nearly equal permuted means (≈ 0.05 deg) turn into
+    /// relative errors near 1e-11 in F; on the curves centred at the grand mean the
+    /// definitions and the one pass agree to rounding. This is why the engine's
+    /// thresholds at 10,000 curves differ from the former (definitions') ones by
+    /// up to about 1e-11 relative.
+    #[test]
+    fn one_pass_fields_on_4000_curves_equal_the_definitions_on_centred_curves() {
+        let mut rng = ChaCha8Rng::seed_from_u64(8);
+        let between = cells(&mut rng, &[1_000, 1_000], 2, false);
+        let onerm = cells(&mut rng, &[1_200, 800], 2, true);
+        let rm = cells(&mut rng, &[1_000, 1_000], 2, true);
+        for (name, spm) in [
+            ("anova2", SpmF2::anova2(&between).unwrap()),
+            ("anova2onerm", SpmF2::anova2onerm(&onerm).unwrap()),
+            ("anova2rm", SpmF2::anova2rm(&rm).unwrap()),
+        ] {
+            let d = spm.data();
+            let q = d.q;
+            let mut centred = d.clone();
+            let j = d.rows() as f64;
+            for i in 0..q {
+                let mean = d.y.iter().skip(i).step_by(q).sum::<f64>() / j;
+                centred
+                    .y
+                    .iter_mut()
+                    .skip(i)
+                    .step_by(q)
+                    .for_each(|v| *v -= mean);
+            }
+            let pass = OnePass::new(d);
+            let mut scratch = pass.scratch();
+            let mut out = vec![0.0; 3 * q];
+            let mut order: Vec<usize> = (0..d.rows()).collect();
+            let (mut worst, mut raw) = (0.0f64, 0.0f64);
+            for _ in 0..20 {
+                order.shuffle(&mut rng);
+                pass.fields(&order, &mut scratch, &mut out);
+                let want = f_fields(&centred, Some(&order));
+                let todays = f_fields(d, Some(&order));
+                for e in 0..3 {
+                    for i in 0..q {
+                        let w = want[e][i];
+                        worst = worst.max((out[e * q + i] - w).abs() / w.abs().max(1.0));
+                        raw = raw.max((todays[e][i] - w).abs() / w.abs().max(1.0));
+                    }
+                }
+            }
+            eprintln!(
+                "{name}: one pass {worst:e}, definitions on the raw curves {raw:e} (to the definitions on centred curves)"
+            );
+            assert!(worst <= 1e-12, "{name}: {worst:e}");
+        }
+    }
 }

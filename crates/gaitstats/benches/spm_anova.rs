@@ -16,35 +16,13 @@ use std::time::Duration;
 use criterion::{criterion_group, criterion_main, Criterion};
 use gaitstats::stats::spm::{Effect, SpmF, SpmF2, SpmPermutations};
 use gaitstats::stats::{Alpha, Curves};
-use rand::{Rng, SeedableRng};
-use rand_chacha::ChaCha8Rng;
 
-#[path = "common/two_way.rs"]
+#[path = "common/anova.rs"]
 mod common;
-use common::{group, group_rows, two_way_cohorts, SAMPLES};
+use common::{one_way_cohorts, two_way_cohorts};
 
 fn bench(c: &mut Criterion) {
-    let mut rng = ChaCha8Rng::seed_from_u64(11);
-    let groups: Vec<Curves> = (0..4)
-        .map(|g| group(&mut rng, 2_500, 0.1 * g as f64))
-        .collect();
-    let base_rows = group_rows(&mut rng, 5_000, 0.0);
-    // The second condition: the same legs shifted in mid-stance plus noise.
-    let shifted: Vec<Vec<f64>> = base_rows
-        .iter()
-        .map(|r| {
-            r.iter()
-                .enumerate()
-                .map(|(i, v)| {
-                    let x = i as f64 / (SAMPLES - 1) as f64;
-                    v + 0.2 * (-0.5 * ((x - 0.3) / 0.05f64).powi(2)).exp()
-                        + 0.5 * (rng.gen::<f64>() - 0.5)
-                })
-                .collect()
-        })
-        .collect();
-    let base = Curves::new(base_rows, SAMPLES).expect("finite");
-    let conditions = [base, Curves::new(shifted, SAMPLES).expect("finite")];
+    let (groups, conditions) = one_way_cohorts();
     let alpha = Alpha::default();
     let plan = SpmPermutations::default();
     let mut g = c.benchmark_group("spm_anova_10000x101");

@@ -23,6 +23,11 @@
 //!   1e-9 relative, as for the one-way designs), within `[1/N, α]`.
 //! * An effect whose observed field cannot be inferred (F = 0/0 at a sample) has
 //!   no threshold and contributes nothing to the pooled values.
+//!
+//! Each ordering's three fields come from one pass over its rows
+//! ([`super::anova2_pass`]); the observed fields from the definitions
+//! ([`super::anova2::f_fields`]). The orderings are drawn in batches from the one
+//! generator, the next batch while the current one is computed in parallel.
 
 use rand::seq::SliceRandom;
 use rand::SeedableRng;

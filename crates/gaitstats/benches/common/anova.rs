@@ -1,6 +1,6 @@
 //! The cohorts of the ANOVA benches: smooth random curves around a gait-like mean
 //! (10,000 curves × 101 samples per design), shared by `spm_anova` (criterion) and
-//! `spm_anova2_perm` (one-shot timings), so both time the same data.
+//! `spm_once` (one-shot timings), so both time the same data.
 
 use gaitstats::stats::Curves;
 use rand::{Rng, SeedableRng};
@@ -31,6 +31,35 @@ pub fn group_rows(rng: &mut ChaCha8Rng, legs: usize, shift: f64) -> Vec<Vec<f64>
                 .collect()
         })
         .collect()
+}
+
+/// The one-way cohorts (seed 11): four groups of 2,500 legs (`anova1`) and 5,000
+/// legs in two conditions (`anova1rm`; the second the same legs shifted in
+/// mid-stance plus noise).
+pub fn one_way_cohorts() -> (Vec<Curves>, [Curves; 2]) {
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    let groups: Vec<Curves> = (0..4)
+        .map(|g| group(&mut rng, 2_500, 0.1 * g as f64))
+        .collect();
+    let base_rows = group_rows(&mut rng, 5_000, 0.0);
+    let shifted: Vec<Vec<f64>> = base_rows
+        .iter()
+        .map(|r| {
+            r.iter()
+                .enumerate()
+                .map(|(i, v)| {
+                    let x = i as f64 / (SAMPLES - 1) as f64;
+                    v + 0.2 * (-0.5 * ((x - 0.3) / 0.05f64).powi(2)).exp()
+                        + 0.5 * (rng.gen::<f64>() - 0.5)
+                })
+                .collect()
+        })
+        .collect();
+    let base = Curves::new(base_rows, SAMPLES).expect("finite");
+    (
+        groups,
+        [base, Curves::new(shifted, SAMPLES).expect("finite")],
+    )
 }
 
 /// The cells of the three two-way designs on 10,000 curves each: `anova2` (2 × 2

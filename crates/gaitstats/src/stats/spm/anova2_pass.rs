@@ -280,9 +280,11 @@ impl<'a> OnePass<'a> {
                 let (a, b) = (c / nb, c % nb);
                 let la = &leg_a[a * q..(a + 1) * q];
                 let lb = &leg_b[b * q..(b + 1) * q];
-                for i in 0..q {
-                    let e = y[i] - la[i] - lb[i] + leg[i];
-                    acc[2][i] += e * e;
+                for ((((ac, v), x), z), m) in
+                    acc[2].iter_mut().zip(y).zip(la).zip(lb).zip(leg.iter())
+                {
+                    let e = v - x - z + m;
+                    *ac += e * e;
                 }
             }
         }

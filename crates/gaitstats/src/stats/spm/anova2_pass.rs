@@ -179,7 +179,7 @@ impl<'a> OnePass<'a> {
                     [e, e, e]
                 }
                 TwoWayDesign::Anova2onerm => {
-                    // n_g = rows of group g / nb.
+                    // SS_S = b (Σ_s ȳ_s² − Σ_g n_g ȳ_g²), n_a[g] = b · n_g.
                     let groups: f64 = (0..na).map(|g| self.n_a[g] * ma(g).powi(2)).sum();
                     let within: f64 = (0..na * nb)
                         .map(|c| self.n_cell[c] * (mab(c) - ma(c / nb)).powi(2))

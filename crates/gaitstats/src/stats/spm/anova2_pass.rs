@@ -13,9 +13,10 @@
 //!
 //! * `anova2`: `SS_E = Σ (y − ȳ_ab)² = Σ y² − Σ n_ab ȳ_ab²`, Σ y² being the same
 //!   for every ordering (computed once).
-//! * `anova2onerm`: with the leg-centred rows `r = y − ȳ_s` (summed leg by leg),
+//! * `anova2onerm`: with the leg-centred rows `r = y − ȳ_s`,
 //!   `SS_S = b (Σ_s ȳ_s² − Σ_g n_g ȳ_g²)` and
-//!   `SS_SB = Σ r² − Σ_g n_g Σ_b (ȳ_gb − ȳ_g)²` (since `Σ_{s∈g} r_sb = n_g (ȳ_gb − ȳ_g)`).
+//!   `SS_SB = Σ r² − Σ_g n_g Σ_b (ȳ_gb − ȳ_g)²` (since `Σ_{s∈g} r_sb = n_g (ȳ_gb − ȳ_g)`),
+//!   `Σ r² = Σ y² − b Σ_s ȳ_s²`: per leg only its mean.
 //! * `anova2rm`: with `d_sa = ȳ_sa − ȳ_s`, `d_sb = ȳ_sb − ȳ_s` and
 //!   `r = y − ȳ_sa − ȳ_sb + ȳ_s` per leg, `SS_SA = b Σ d_sa² − SS_A`,
 //!   `SS_SB = a Σ d_sb² − SS_B`, `SS_SAB = Σ r² − SS_AB` (since the legs' sums of
@@ -36,7 +37,7 @@ pub(crate) struct OnePass<'a> {
     d: &'a TwoWayData,
     /// The curves centred on the grand mean at each sample (J × Q).
     yc: Vec<f64>,
-    /// Σ of the centred curves squared, per sample (`anova2`).
+    /// Σ of the centred curves squared, per sample (`anova2`, `anova2onerm`).
     total: Vec<f64>,
     /// Cell of each row (`a · nb + b`).
     cell: Vec<usize>,
@@ -184,7 +185,9 @@ impl<'a> OnePass<'a> {
                     let within: f64 = (0..na * nb)
                         .map(|c| self.n_cell[c] * (mab(c) - ma(c / nb)).powi(2))
                         .sum();
-                    let sb = s.acc[1][i] - within;
+                    // Σ r² = Σ y² − b Σ_s ȳ_s², the legs of a permuted design
+                    // being rows drawn at random (no leg offsets to cancel).
+                    let sb = self.total[i] - nb as f64 * s.acc[0][i] - within;
                     [nb as f64 * s.acc[0][i] - groups, sb, sb]
                 }
                 TwoWayDesign::Anova2rm => [
@@ -202,8 +205,8 @@ impl<'a> OnePass<'a> {
         }
     }
 
-    /// `anova2onerm`: per leg, its mean ȳ_s; accumulates Σ_s ȳ_s² (acc 0), the
-    /// leg-centred Σ r² (acc 1) and the cell sums.
+    /// `anova2onerm`: per leg, its mean ȳ_s; accumulates Σ_s ȳ_s² (acc 0) and the
+    /// cell sums.
     fn legs_onerm(&self, order: &[usize], s: &mut Scratch) {
         let (q, nb) = (self.d.q, self.d.nb);
         let inv = 1.0 / nb as f64;
@@ -219,13 +222,6 @@ impl<'a> OnePass<'a> {
             s.leg.iter_mut().for_each(|v| *v *= inv);
             for (a, v) in s.acc[0].iter_mut().zip(&s.leg) {
                 *a += v * v;
-            }
-            for &r in rows {
-                let y = self.row(order, r);
-                for ((a, v), m) in s.acc[1].iter_mut().zip(y).zip(&s.leg) {
-                    let e = v - m;
-                    *a += e * e;
-                }
             }
         }
     }

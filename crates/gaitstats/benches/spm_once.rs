@@ -11,14 +11,17 @@
 //! * `anova2` (2 × 2 cells of 2,500 legs), `anova2onerm` (2 groups of 2,500 legs
 //!   × 2 conditions), `anova2rm` (2,500 legs × 2 × 2 cells): the three effects;
 //! * `hotelling2` (5,000 + 5,000 legs), `hotelling_paired` (10,000 pairs),
-//!   `hotelling1` (10,000 legs), 2 variables.
+//!   `hotelling1` (10,000 legs), 2 variables;
+//! * `ancova1` (the `anova1` groups with one covariate, a speed drawn per leg) and
+//!   `ancova1rm` (the `anova1rm` legs with a speed per leg and condition): RFT only,
+//!   an ANCOVA has no permutation twin (docs/statistics.md).
 //!
 //! `cargo bench --workspace --bench spm_once [-- [--permutations N] [DESIGN...]]`
 //! (all designs by default).
 
 use std::time::Instant;
 
-use gaitstats::stats::spm::{Effect, SpmF, SpmF2, SpmPermutations, SpmT2};
+use gaitstats::stats::spm::{Covariate, Effect, SpmAncova, SpmF, SpmF2, SpmPermutations, SpmT2};
 use gaitstats::stats::Alpha;
 
 #[path = "common/anova.rs"]
@@ -111,6 +114,36 @@ fn main() {
         report(name, rft, permutations, || {
             vec![spm.permutation(alpha, plan).expect("perm").threshold()]
         });
+    }
+    // A walking speed per curve (m/s), 0.6–1.4, from a fixed sequence (the data
+    // are the one-way designs'; the timing does not depend on the values).
+    let speed = |n: usize| Covariate {
+        name: "walking_speed".into(),
+        values: (0..n)
+            .map(|i| 0.6 + 0.8 * ((i * 7919) % 1000) as f64 / 1000.0)
+            .collect(),
+    };
+    let rows: usize = groups.iter().map(|g| g.legs()).sum();
+    let cond_rows: usize = conditions.iter().map(|c| c.legs()).sum();
+    type Ancova<'a> = (&'a str, Box<dyn Fn() -> SpmAncova + 'a>);
+    let ancova: [Ancova<'_>; 2] = [
+        (
+            "ancova1",
+            Box::new(|| SpmAncova::anova1(&groups, &[speed(rows)]).expect("F")),
+        ),
+        (
+            "ancova1rm",
+            Box::new(|| SpmAncova::anova1rm(&conditions, &[speed(cond_rows)]).expect("F")),
+        ),
+    ];
+    for (name, build) in &ancova {
+        if !wanted(name) {
+            continue;
+        }
+        let rft = best_of_3(|| {
+            build().rft(alpha).expect("rft");
+        });
+        report(name, rft, 0, Vec::new);
     }
     let cohorts = anova::two_way_cohorts();
     type TwoWay<'a> = (&'a str, Box<dyn Fn() -> SpmF2 + 'a>);

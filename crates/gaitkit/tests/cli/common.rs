@@ -50,3 +50,79 @@ pub fn failure(cmd: &mut assert_cmd::Command) -> String {
     );
     String::from_utf8_lossy(&out.stderr).into_owned()
 }
+
+/// The relative difference of `got` from a reference value `want` (the absolute one
+/// where `want` is 0), asserted to be within `tol`, and returned so that a test can
+/// print the largest.
+pub fn rel(what: &str, got: f64, want: f64, tol: f64) -> f64 {
+    let r = if want == 0.0 {
+        got.abs()
+    } else {
+        ((got - want) / want).abs()
+    };
+    assert!(
+        r <= tol,
+        "{what}: {got} vs reference {want} (relative {r:e})"
+    );
+    r
+}
+
+/// A JSON number.
+pub fn num(v: &serde_json::Value) -> f64 {
+    v.as_f64().unwrap_or_else(|| panic!("a number, got {v}"))
+}
+
+/// A JSON array of numbers.
+pub fn floats(v: &serde_json::Value) -> Vec<f64> {
+    v.as_array()
+        .unwrap_or_else(|| panic!("an array, got {v}"))
+        .iter()
+        .map(num)
+        .collect()
+}
+
+/// An F or χ² field of the curves JSON (`z`, `df`, `fwhm`, `threshold`, `clusters`
+/// with `start_pct`, `end_pct`, `p`) against a reference's RFT inference (`z`, `df`,
+/// `fwhm`, `zstar`, `clusters` with `start`, `end`, `p`), at the reference tests'
+/// tolerances: the field 1e-9 relative; FWHM 1e-8; the threshold and cluster p 1e-6
+/// relative (a p below 1e-10: 1e-12 absolute); cluster ends 1e-6 % of the cycle.
+/// Returns the largest relative difference.
+pub fn field_matches(what: &str, rec: &serde_json::Value, e: &serde_json::Value) -> f64 {
+    let mut worst = 0.0_f64;
+    let (z, ze) = (floats(&rec["z"]), floats(&e["z"]));
+    assert_eq!(z.len(), ze.len(), "{what}: samples");
+    for (i, (g, w)) in z.iter().zip(ze).enumerate() {
+        worst = worst.max(rel(&format!("{what} z[{i}]"), *g, w, 1e-9));
+    }
+    assert_eq!(floats(&rec["df"]), floats(&e["df"]), "{what}: df");
+    worst = worst.max(rel(
+        &format!("{what} fwhm"),
+        num(&rec["fwhm"]),
+        num(&e["fwhm"]),
+        1e-8,
+    ));
+    worst = worst.max(rel(
+        &format!("{what} threshold"),
+        num(&rec["threshold"]),
+        num(&e["zstar"]),
+        1e-6,
+    ));
+    let (got, want) = (
+        rec["clusters"].as_array().unwrap(),
+        e["clusters"].as_array().unwrap(),
+    );
+    assert_eq!(got.len(), want.len(), "{what}: clusters");
+    for (c, w) in got.iter().zip(want) {
+        for (k, kw) in [("start_pct", "start"), ("end_pct", "end")] {
+            let (g, x) = (num(&c[k]), num(&w[kw]));
+            assert!((g - x).abs() <= 1e-6, "{what} {k}: {g} vs {x}");
+        }
+        let (p, pw) = (num(&c["p"]), num(&w["p"]));
+        if pw < 1e-10 {
+            assert!((p - pw).abs() <= 1e-12, "{what} p: {p} vs {pw}");
+        } else {
+            worst = worst.max(rel(&format!("{what} p"), p, pw, 1e-6));
+        }
+    }
+    worst
+}

@@ -16,24 +16,12 @@
 //! residuals are constant along the cycle (the synthetic AFO's paired differences)
 //! the FWHM is rounding noise on both sides: only its degeneracy is compared.
 
+use crate::common::{num as f, rel};
 use serde_json::Value;
 
 fn expected() -> Value {
     let path = crate::common::root().join("tests/reference/spm_hotelling_designs_expected.json");
     serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
-}
-
-fn rel(what: &str, got: f64, want: f64, tol: f64) {
-    let r = if want == 0.0 {
-        got.abs()
-    } else {
-        ((got - want) / want).abs()
-    };
-    assert!(r <= tol, "{what}: {got} vs spm1d {want} (relative {r:e})");
-}
-
-fn f(v: &Value) -> f64 {
-    v.as_f64().unwrap_or_else(|| panic!("a number, got {v}"))
 }
 
 /// A `designs` entry's T² field against spm1d's.

@@ -11,68 +11,12 @@
 //! 1e-9 relative; FWHM 1e-8; thresholds and cluster p 1e-6 relative (p below 1e-10:
 //! 1e-12 absolute); cluster ends 1e-6 % of the cycle.
 
+use crate::common::field_matches;
 use serde_json::Value;
 
 fn expected() -> Value {
     let path = crate::common::root().join("tests/reference/spm_ancova_expected.json");
     serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
-}
-
-fn rel(what: &str, got: f64, want: f64, tol: f64) -> f64 {
-    let r = if want == 0.0 {
-        got.abs()
-    } else {
-        ((got - want) / want).abs()
-    };
-    assert!(r <= tol, "{what}: {got} vs {want} (relative {r:e})");
-    r
-}
-
-fn floats(v: &Value) -> Vec<f64> {
-    v.as_array()
-        .unwrap()
-        .iter()
-        .map(|x| x.as_f64().unwrap())
-        .collect()
-}
-
-/// A field record (`spm` or `normality`) against the expected inference.
-fn compare(what: &str, rec: &Value, e: &Value) -> f64 {
-    let mut worst = 0.0_f64;
-    for (i, (g, w)) in floats(&rec["z"]).iter().zip(floats(&e["z"])).enumerate() {
-        worst = worst.max(rel(&format!("{what} z[{i}]"), *g, w, 1e-9));
-    }
-    assert_eq!(floats(&rec["df"]), floats(&e["df"]), "{what}: df");
-    rel(
-        &format!("{what} fwhm"),
-        rec["fwhm"].as_f64().unwrap(),
-        e["fwhm"].as_f64().unwrap(),
-        1e-8,
-    );
-    rel(
-        &format!("{what} threshold"),
-        rec["threshold"].as_f64().unwrap(),
-        e["zstar"].as_f64().unwrap(),
-        1e-6,
-    );
-    let (got, want) = (
-        rec["clusters"].as_array().unwrap(),
-        e["clusters"].as_array().unwrap(),
-    );
-    assert_eq!(got.len(), want.len(), "{what}: clusters");
-    for (c, w) in got.iter().zip(want) {
-        for (k, kw) in [("start_pct", "start"), ("end_pct", "end")] {
-            let (g, x) = (c[k].as_f64().unwrap(), w[kw].as_f64().unwrap());
-            assert!((g - x).abs() <= 1e-6, "{what} {k}: {g} vs {x}");
-        }
-        let (p, pw) = (c["p"].as_f64().unwrap(), w["p"].as_f64().unwrap());
-        if pw < 1e-10 {
-            assert!((p - pw).abs() <= 1e-12, "{what} p: {p} vs {pw}");
-        } else {
-            rel(&format!("{what} p"), p, pw, 1e-6);
-        }
-    }
-    worst
 }
 
 fn check(study: &str) {
@@ -105,13 +49,15 @@ fn check(study: &str) {
             .unwrap_or_else(|| panic!("{study} {var}: no ANCOVA entry"));
         assert_eq!(d["n"], w["n"], "{var}: legs");
         assert_eq!(d["spm"]["stat"], "F");
-        let worst = compare(&format!("{study} {var}"), &d["spm"], &w["expected"]);
-        println!("{study} {var}: F within {worst:.1e} of statsmodels");
+        let worst = field_matches(&format!("{study} {var}"), &d["spm"], &w["expected"]);
+        println!(
+            "{study} {var}: within {worst:.1e} of statsmodels (F) and rft1d (FWHM, threshold, p)"
+        );
         let n = &d["normality"];
         assert_eq!(n["stat"], "X2");
         match w.get("normality") {
             Some(e) => {
-                let worst = compare(&format!("{study} {var} normality"), n, e);
+                let worst = field_matches(&format!("{study} {var} normality"), n, e);
                 println!("{study} {var}: K² within {worst:.1e} of spm1d");
             }
             // Fewer than 8 legs: spm1d refuses, and so does gaitkit, saying why.

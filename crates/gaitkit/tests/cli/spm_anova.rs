@@ -11,21 +11,12 @@
 //! 1e-10: 1e-12 absolute); cluster ends 1e-6 % of the cycle (the CSVs hold 4
 //! decimals, read the same by both sides).
 
+use crate::common::field_matches;
 use serde_json::Value;
 
 fn expected() -> Value {
     let path = crate::common::root().join("tests/reference/spm_anova_expected.json");
     serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
-}
-
-fn rel(what: &str, got: f64, want: f64, tol: f64) -> f64 {
-    let r = if want == 0.0 {
-        got.abs()
-    } else {
-        ((got - want) / want).abs()
-    };
-    assert!(r <= tol, "{what}: {got} vs spm1d {want} (relative {r:e})");
-    r
 }
 
 fn check(study: &str, design: &str) {
@@ -59,48 +50,7 @@ fn check(study: &str, design: &str) {
         let (spm, e) = (&d["spm"], &w["expected"]);
         assert_eq!(spm["stat"], "F");
         assert_eq!(spm["inference"], "rft");
-        assert_eq!(spm["df"], e["df"], "{what}: df");
-        let z: Vec<f64> = spm["z"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|v| v.as_f64().unwrap())
-            .collect();
-        for (i, (g, x)) in z.iter().zip(e["z"].as_array().unwrap()).enumerate() {
-            worst = worst.max(rel(
-                &format!("{what} F[{i}]"),
-                *g,
-                x.as_f64().unwrap(),
-                1e-9,
-            ));
-        }
-        worst = worst.max(rel(
-            &what,
-            spm["fwhm"].as_f64().unwrap(),
-            e["fwhm"].as_f64().unwrap(),
-            1e-8,
-        ));
-        worst = worst.max(rel(
-            &format!("{what} F*"),
-            spm["threshold"].as_f64().unwrap(),
-            e["zstar"].as_f64().unwrap(),
-            1e-6,
-        ));
-        let got = spm["clusters"].as_array().unwrap();
-        let exp = e["clusters"].as_array().unwrap();
-        assert_eq!(got.len(), exp.len(), "{what}: clusters");
-        for (c, x) in got.iter().zip(exp) {
-            for (k, kk) in [("start_pct", "start"), ("end_pct", "end")] {
-                let d = (c[k].as_f64().unwrap() - x[kk].as_f64().unwrap()).abs();
-                assert!(d < 1e-6, "{what}: {k} {c} vs {x}");
-            }
-            let (p, pe) = (c["p"].as_f64().unwrap(), x["p"].as_f64().unwrap());
-            if pe < 1e-10 {
-                assert!((p - pe).abs() < 1e-12, "{what}: p {p} vs {pe}");
-            } else {
-                worst = worst.max(rel(&format!("{what} cluster p"), p, pe, 1e-6));
-            }
-        }
+        worst = worst.max(field_matches(&what, spm, e));
         // Post-hoc: every pair of levels once, at the Šidák level.
         let levels = if design == "anova1" { 3 } else { 2 };
         let m = levels * (levels - 1) / 2;

@@ -19,6 +19,7 @@
 //! crates/gaitstats/tests/spm_anova2_reference.rs for the exact replay of spm1d's
 //! orderings on the same data).
 
+use crate::common::field_matches;
 use serde_json::Value;
 
 /// Study, design, factors, effects.
@@ -42,24 +43,6 @@ const STUDIES: [(&str, &str, [&str; 2], [&str; 3]); 3] = [
         ["condition", "side", "condition×side"],
     ),
 ];
-
-fn rel(what: &str, got: f64, want: f64, tol: f64) -> f64 {
-    let r = if want == 0.0 {
-        got.abs()
-    } else {
-        ((got - want) / want).abs()
-    };
-    assert!(r <= tol, "{what}: {got} vs spm1d {want} (relative {r:e})");
-    r
-}
-
-fn floats(v: &Value) -> Vec<f64> {
-    v.as_array()
-        .unwrap()
-        .iter()
-        .map(|x| x.as_f64().unwrap())
-        .collect()
-}
 
 fn expected() -> Value {
     let path = crate::common::root().join("tests/reference/spm_anova2_expected.json");
@@ -99,37 +82,7 @@ fn two_way_designs_on_the_shipped_samples_equal_spm1d() {
                 let (spm, e) = (&d["spm"], &w["rft"][k]);
                 assert_eq!(spm["stat"], "F");
                 assert_eq!(spm["inference"], "rft");
-                assert_eq!(spm["df"], e["df"], "{what}: df");
-                for (i, (g, x)) in floats(&spm["z"]).iter().zip(floats(&e["z"])).enumerate() {
-                    worst = worst.max(rel(&format!("{what} F[{i}]"), *g, x, 1e-9));
-                }
-                worst = worst.max(rel(
-                    &what,
-                    spm["fwhm"].as_f64().unwrap(),
-                    e["fwhm"].as_f64().unwrap(),
-                    1e-8,
-                ));
-                worst = worst.max(rel(
-                    &format!("{what} F*"),
-                    spm["threshold"].as_f64().unwrap(),
-                    e["zstar"].as_f64().unwrap(),
-                    1e-6,
-                ));
-                let got = spm["clusters"].as_array().unwrap();
-                let exp = e["clusters"].as_array().unwrap();
-                assert_eq!(got.len(), exp.len(), "{what}: clusters");
-                for (c, x) in got.iter().zip(exp) {
-                    for (k, kk) in [("start_pct", "start"), ("end_pct", "end")] {
-                        let d = (c[k].as_f64().unwrap() - x[kk].as_f64().unwrap()).abs();
-                        assert!(d < 1e-6, "{what}: {k} {c} vs {x}");
-                    }
-                    let (p, pe) = (c["p"].as_f64().unwrap(), x["p"].as_f64().unwrap());
-                    if pe < 1e-10 {
-                        assert!((p - pe).abs() < 1e-12, "{what}: p {p} vs {pe}");
-                    } else {
-                        worst = worst.max(rel(&format!("{what} cluster p"), p, pe, 1e-6));
-                    }
-                }
+                worst = worst.max(field_matches(&what, spm, e));
             }
         }
         println!("{study}: largest relative difference to spm1d {worst:e}");

@@ -316,3 +316,52 @@ fn the_side_designs_keys_are_checked() {
         "{err}"
     );
 }
+
+#[test]
+fn the_side_designs_refuse_unit_patient_with_the_reason() {
+    // --unit patient averages a patient's legs, which the side factor compares: both
+    // side designs give their three entries without a statistic, with the reason.
+    let dir = tempfile::tempdir().unwrap();
+    for (study, design) in [
+        ("sample-anova2.toml", "anova2"),
+        ("sample-paired-anova2rm.toml", "anova2rm"),
+    ] {
+        let text = std::fs::read_to_string(
+            crate::common::root()
+                .join("tests/data/spm_anova")
+                .join(study),
+        )
+        .unwrap()
+        .replace(
+            "../../../data",
+            &crate::common::root().join("data").display().to_string(),
+        );
+        let path = dir.path().join(study);
+        std::fs::write(&path, text).unwrap();
+        let j = crate::common::json_of(&[
+            "curves",
+            "--study",
+            path.to_str().unwrap(),
+            "--unit",
+            "patient",
+            "--format",
+            "json",
+        ]);
+        let entries: Vec<&Value> = j["designs"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|d| d["design"] == design)
+            .collect();
+        assert_eq!(entries.len(), 6, "{design}: 3 effects × 2 variables");
+        for d in entries {
+            assert!(d["spm"]["z"].is_null(), "{design}: {d}");
+            let reason = d["spm"]["reason"].as_str().unwrap();
+            assert!(
+                reason.contains("unit patient averages a patient's legs"),
+                "{design}: {reason}"
+            );
+            assert_eq!(d["n"], 0, "{design}");
+        }
+    }
+}

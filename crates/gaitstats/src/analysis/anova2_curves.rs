@@ -58,12 +58,21 @@ pub(crate) fn two_way(
     let Some(effects) = spec.factors.effects() else {
         return Vec::new();
     };
+    // The side designs compare a patient's two legs: unit patient would average them.
+    let side_unit = || Cells {
+        outcome: Outcome::Reason(SIDE_UNIT.to_owned()),
+        n: 0,
+        left_out: Vec::new(),
+    };
     let (design, cells) = match spec.factors {
-        AnovaFactors::GroupSide => (FieldDesign::Anova2, group_by_side(spec, legs, var, config)),
-        AnovaFactors::ConditionSide => (
-            FieldDesign::Anova2rm,
-            condition_by_side(spec, legs, var, config),
-        ),
+        AnovaFactors::GroupSide if config.unit == Unit::Patient => {
+            (FieldDesign::Anova2, side_unit())
+        }
+        AnovaFactors::GroupSide => (FieldDesign::Anova2, group_by_side(spec, legs, var)),
+        AnovaFactors::ConditionSide if config.unit == Unit::Patient => {
+            (FieldDesign::Anova2rm, side_unit())
+        }
+        AnovaFactors::ConditionSide => (FieldDesign::Anova2rm, condition_by_side(spec, legs, var)),
         _ => (
             FieldDesign::Anova2onerm,
             group_by_condition(spec, legs, var, config),
@@ -187,20 +196,8 @@ type SideCell<'l, 'a> = Vec<(&'l CurveLegRef<'a>, Vec<f64>)>;
 
 /// Groups × side, both between legs (`anova2`), in the legs given (the spec's
 /// condition already chosen).
-fn group_by_side(
-    spec: &AnovaSpec,
-    legs: &[CurveLegRef<'_>],
-    var: Parameter,
-    config: &CurvesConfig,
-) -> Cells {
+fn group_by_side(spec: &AnovaSpec, legs: &[CurveLegRef<'_>], var: Parameter) -> Cells {
     let mut left_out = Vec::new();
-    if config.unit == Unit::Patient {
-        return Cells {
-            outcome: Outcome::Reason(SIDE_UNIT.to_owned()),
-            n: 0,
-            left_out,
-        };
-    }
     // cells[g][side]: the legs' curves, in the cohort's order.
     let mut cells: Vec<[SideCell<'_, '_>; 2]> = spec
         .groups
@@ -292,20 +289,8 @@ fn side_index(s: Side) -> usize {
 
 /// Conditions × side, both repeated within the patient at one visit (`anova2rm`):
 /// the legs of the spec's groups, pooled.
-fn condition_by_side(
-    spec: &AnovaSpec,
-    legs: &[CurveLegRef<'_>],
-    var: Parameter,
-    config: &CurvesConfig,
-) -> Cells {
+fn condition_by_side(spec: &AnovaSpec, legs: &[CurveLegRef<'_>], var: Parameter) -> Cells {
     let mut left_out = Vec::new();
-    if config.unit == Unit::Patient {
-        return Cells {
-            outcome: Outcome::Reason(SIDE_UNIT.to_owned()),
-            n: 0,
-            left_out,
-        };
-    }
     let k = spec.conditions.len();
     // Each subject (patient, visit): its leg per condition and side.
     type Subject<'a> = (&'a str, chrono::NaiveDate);

@@ -15,37 +15,23 @@ use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use gaitstats::stats::spm::{SpmPermutations, SpmT, Tails};
-use gaitstats::stats::{Alpha, Curves, Variance};
-use rand::{Rng, SeedableRng};
+use gaitstats::stats::{Alpha, Variance};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
+/// Legs per group.
 const LEGS_PER_GROUP: usize = 5_000;
-const SAMPLES: usize = 101;
 
-/// Smooth curves: a knee-like mean plus three random cosine modes per leg.
-fn group(rng: &mut ChaCha8Rng, shift: f64) -> Curves {
-    let rows: Vec<Vec<f64>> = (0..LEGS_PER_GROUP)
-        .map(|_| {
-            let (a, b, c): (f64, f64, f64) = (rng.gen(), rng.gen(), rng.gen());
-            (0..SAMPLES)
-                .map(|i| {
-                    let x = i as f64 / (SAMPLES - 1) as f64;
-                    let mean = 5.0 + 55.0 * (-0.5 * ((x - 0.72) / 0.09f64).powi(2)).exp();
-                    mean + shift * (-0.5 * ((x - 0.3) / 0.05f64).powi(2)).exp()
-                        + 4.0 * (a - 0.5) * (std::f64::consts::TAU * x + b).cos()
-                        + 3.0 * (c - 0.5) * (2.0 * std::f64::consts::TAU * x + a).sin()
-                        + 0.5 * (rng.gen::<f64>() - 0.5)
-                })
-                .collect()
-        })
-        .collect();
-    Curves::new(rows, SAMPLES).expect("finite curves")
-}
+/// The same smooth curves as the ANOVA benches (a knee-like mean plus random cosine
+/// modes per leg).
+#[path = "common/anova.rs"]
+#[allow(dead_code)]
+mod anova;
 
 fn bench(c: &mut Criterion) {
     let mut rng = ChaCha8Rng::seed_from_u64(11);
-    let a = group(&mut rng, 0.3);
-    let b = group(&mut rng, 0.0);
+    let a = anova::group(&mut rng, LEGS_PER_GROUP, 0.3);
+    let b = anova::group(&mut rng, LEGS_PER_GROUP, 0.0);
     let alpha = Alpha::default();
     let mut g = c.benchmark_group("spm_two_sample_10000x101");
     g.bench_function("spm_t_and_rft", |bch| {

@@ -337,3 +337,89 @@ fn a_damaged_or_mistyped_file_is_a_clear_error() {
         "{e}"
     );
 }
+
+/// `table` (a Parquet file) written again with its rows in three row groups, the
+/// middle one empty (pyarrow writes such groups: an empty table, or a batch size that
+/// divides the row-group length).
+fn with_an_empty_row_group(table: &Path, out: &Path) {
+    use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+    use parquet::arrow::arrow_writer::compute_leaves;
+    use parquet::arrow::ArrowWriter;
+
+    let reader = ParquetRecordBatchReaderBuilder::try_new(std::fs::File::open(table).unwrap())
+        .unwrap()
+        .with_batch_size(usize::MAX)
+        .build()
+        .unwrap();
+    let schema = arrow_array::RecordBatchReader::schema(&reader);
+    let batches: Vec<_> = reader.map(Result::unwrap).collect();
+    let all = arrow_select::concat::concat_batches(&schema, &batches).unwrap();
+    let half = all.num_rows() / 2;
+    let parts = [
+        all.slice(0, half),
+        all.slice(half, 0),
+        all.slice(half, all.num_rows() - half),
+    ];
+    // The writer's own file writer and column factory: a row group written column
+    // by column, which may hold no rows (ArrowWriter::write skips an empty batch).
+    let (mut writer, factory) =
+        ArrowWriter::try_new(std::fs::File::create(out).unwrap(), schema.clone(), None)
+            .unwrap()
+            .into_serialized_writer()
+            .unwrap();
+    for (i, part) in parts.iter().enumerate() {
+        let mut columns = factory.create_column_writers(i).unwrap();
+        let mut next = columns.iter_mut();
+        for (field, array) in schema.fields().iter().zip(part.columns()) {
+            for leaf in compute_leaves(field, array).unwrap() {
+                next.next().unwrap().write(&leaf).unwrap();
+            }
+        }
+        let mut group = writer.next_row_group().unwrap();
+        for c in columns {
+            c.close().unwrap().append_to_row_group(&mut group).unwrap();
+        }
+        group.close().unwrap();
+    }
+    let meta = writer.close().unwrap();
+    let rows: Vec<i64> = meta.row_groups().iter().map(|g| g.num_rows()).collect();
+    assert_eq!(rows.len(), 3);
+    assert_eq!(rows[1], 0, "{rows:?}");
+}
+
+#[test]
+fn an_empty_row_group_is_not_the_end_of_the_table() {
+    // Every row after an empty row group is read, with one thread (one row group a
+    // window) and with two.
+    let dir = tempfile::tempdir().unwrap();
+    let sample = root().join("data/sample");
+    let (kin_csv, legs_csv) = (sample.join("kinematics.csv"), sample.join("legs.csv"));
+    let (kin_pq, legs_pq) = (
+        dir.path().join("kinematics.parquet"),
+        dir.path().join("legs.parquet"),
+    );
+    convert(&kin_csv, &kin_pq, Columnar::Parquet).unwrap();
+    convert(&legs_csv, &legs_pq, Columnar::Parquet).unwrap();
+    let (kin_gap, legs_gap) = (
+        dir.path().join("kinematics-gap.parquet"),
+        dir.path().join("legs-gap.parquet"),
+    );
+    with_an_empty_row_group(&kin_pq, &kin_gap);
+    with_an_empty_row_group(&legs_pq, &legs_gap);
+    let want = kin(std::slice::from_ref(&kin_csv));
+    for threads in [1, 2] {
+        let k = Kinematics::read_with(
+            std::slice::from_ref(&kin_gap),
+            &ReadOptions::default().threads(threads),
+        )
+        .unwrap();
+        assert_eq!(k.len(), want.len(), "{threads} threads");
+        assert_eq!(kin_bits(&k), kin_bits(&want), "{threads} threads");
+    }
+    let legs = LegsTable::read(&legs_gap).unwrap();
+    let want = LegsTable::read(&legs_csv).unwrap();
+    assert_eq!(legs.legs().len(), want.legs().len());
+    for (a, b) in legs.legs().iter().zip(want.legs()) {
+        assert_eq!((&a.key, a.row), (&b.key, b.row));
+    }
+}

@@ -250,12 +250,30 @@ impl Batches {
     }
 
     /// The next batches in table order, about `units` row groups (decoded in parallel on
-    /// `pool`) or IPC batches; empty at the end.
+    /// `pool`) or IPC batches, and whether the table ends with them (a window may be
+    /// empty before the end: a Parquet row group may have no rows).
     pub(crate) fn next_window(
         &mut self,
         units: usize,
         pool: Option<&rayon::ThreadPool>,
-    ) -> Result<Vec<RecordBatch>> {
+    ) -> Result<(Vec<RecordBatch>, bool)> {
+        let w = self.next_window_with(units, pool, 0, |b, _| b.clone())?;
+        Ok((w.items, w.last))
+    }
+
+    /// [`Batches::next_window`] with `f` applied to each batch on the thread that
+    /// decoded it, the batch dropped there as soon as `f` returns (a row group's
+    /// decoded columns are allocated and freed on one thread, so the allocator reuses
+    /// them for the next: no more memory is held than from a CSV). `f` takes the batch
+    /// and the number of its first row counting from `first_row`; returns `f`'s results
+    /// in table order, with the window's row count and whether the table ends with it.
+    pub(crate) fn next_window_with<T: Send>(
+        &mut self,
+        units: usize,
+        pool: Option<&rayon::ThreadPool>,
+        first_row: usize,
+        f: impl Fn(&RecordBatch, usize) -> T + Sync,
+    ) -> Result<Window<T>> {
         let path = self.path.clone();
         let file_path = self.path.clone();
         let format = self.format;
@@ -272,7 +290,18 @@ impl Batches {
                 *next_group += groups.len();
                 let input = &*input;
                 let meta = &*meta;
-                let decode = |g: usize| -> Result<Vec<RecordBatch>> {
+                // Each row group's first row, from the metadata.
+                let mut firsts = Vec::with_capacity(groups.len());
+                let mut rows = first_row;
+                for &g in &groups {
+                    firsts.push(rows);
+                    let n = meta.metadata().row_group(g).num_rows();
+                    rows += usize::try_from(n)
+                        .map_err(|_| bad(&format!("row group {g} has {n} rows")))?;
+                }
+                let work: Vec<(usize, usize)> = groups.iter().copied().zip(firsts).collect();
+                let f = &f;
+                let decode = |(g, first): (usize, usize)| -> Result<Vec<T>> {
                     let builder = match input {
                         // A file of its own per row group: handles cloned from one
                         // share its position, which the threads' seeks would race on.
@@ -299,8 +328,14 @@ impl Batches {
                         .build(),
                     }
                     .map_err(|e| bad(&e))?;
+                    let mut row = first;
                     let decoded = builder
-                        .map(|b| b.map_err(|e| bad(&e)))
+                        .map(|b| {
+                            let b = b.map_err(|e| bad(&e))?;
+                            let out = f(&b, row);
+                            row += b.num_rows();
+                            Ok(out)
+                        })
                         .collect::<Result<Vec<_>>>();
                     if let Input::Mapped(m) = input {
                         let columns = meta.metadata().row_group(g).columns();
@@ -317,28 +352,35 @@ impl Batches {
                     }
                     decoded
                 };
-                let decoded: Vec<Result<Vec<RecordBatch>>> = match pool {
-                    Some(pool) if groups.len() > 1 => pool.install(|| {
-                        groups
-                            .par_iter()
-                            .with_max_len(1)
-                            .map(|&g| decode(g))
-                            .collect()
-                    }),
-                    _ => groups.iter().map(|&g| decode(g)).collect(),
+                let decoded: Vec<Result<Vec<T>>> = match pool {
+                    Some(pool) if work.len() > 1 => {
+                        pool.install(|| work.into_par_iter().with_max_len(1).map(decode).collect())
+                    }
+                    _ => work.into_iter().map(decode).collect(),
                 };
                 let mut out = Vec::new();
                 for d in decoded {
                     out.extend(d?);
                 }
-                Ok(out)
+                Ok(Window {
+                    items: out,
+                    rows: rows - first_row,
+                    last: *next_group >= total,
+                })
             }
             Kind::Ipc(reader) => {
                 let mut out = Vec::new();
+                let mut row = first_row;
                 for b in reader.by_ref().take(units.max(1)) {
-                    out.push(b.map_err(|e| bad(&e))?);
+                    let b = b.map_err(|e| bad(&e))?;
+                    out.push(f(&b, row));
+                    row += b.num_rows();
                 }
-                Ok(out)
+                Ok(Window {
+                    last: out.len() < units.max(1),
+                    items: out,
+                    rows: row - first_row,
+                })
             }
         }
     }
@@ -560,6 +602,14 @@ pub(crate) fn check_cell_type(path: &Path, column: &str, t: &DataType) -> Result
     }
 }
 
+/// What [`Batches::next_window_with`] gives: its function's results for the
+/// window's batches, in table order; the window's rows; whether the table ends here.
+pub(crate) struct Window<T> {
+    pub(crate) items: Vec<T>,
+    pub(crate) rows: usize,
+    pub(crate) last: bool,
+}
+
 /// A whole small table (legs, spatiotemporal) as the CSV text it stands for: the
 /// header, then one line per row, each cell [`cell_text`] (quoted when it holds `,` or
 /// `"`). A text cell with a line break cannot be a CSV cell: an error naming it.
@@ -578,10 +628,7 @@ pub(crate) fn as_csv(source: Source<'_>, format: Columnar) -> Result<Vec<u8>> {
     );
     let mut row = 2usize;
     loop {
-        let window = batches.next_window(1, None)?;
-        if window.is_empty() {
-            break;
-        }
+        let (window, last) = batches.next_window(1, None)?;
         for batch in window {
             let columns: Vec<ArrayRef> = batch
                 .columns()
@@ -607,6 +654,9 @@ pub(crate) fn as_csv(source: Source<'_>, format: Columnar) -> Result<Vec<u8>> {
                 push_line(&mut out, cells.into_iter());
                 row += 1;
             }
+        }
+        if last {
+            break;
         }
     }
     Ok(out)

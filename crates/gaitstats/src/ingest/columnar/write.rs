@@ -288,11 +288,16 @@ const MAX_UNSCALED_32: i64 = 999_999_999;
 fn unscaled(x: f64, power: f64) -> Option<i64> {
     let n = (x * power).round();
     // NaN and anything beyond 2^53 units stay doubles.
-    if n.is_nan() || n.abs() > MAX_UNSCALED as f64 {
+    if n.is_nan() || n.abs() > MAX_UNSCALED as f64 + 2.0 {
         return None;
     }
-    let u = n as i64;
-    ((u as f64 / power).to_bits() == x.to_bits()).then_some(u)
+    let n = n as i64;
+    // `x * power` is rounded before `round`: from about 2^51 units on, it can land on
+    // a half and round away from the integer whose quotient is `x` (4194304.4 × 10^9
+    // gives 4194304400000000.5). That integer is then a neighbour of `n`.
+    [n, n - 1, n + 1, n - 2, n + 2]
+        .into_iter()
+        .find(|u| u.abs() <= MAX_UNSCALED && (*u as f64 / power).to_bits() == x.to_bits())
 }
 
 /// What a kinematics number column is written as: the smallest decimal scale at which
@@ -687,7 +692,52 @@ mod tests {
         assert_eq!(format_decimal(12, -2), "1200");
     }
 
+    #[test]
+    fn a_value_near_2_to_53_units_keeps_its_decimal_at_a_larger_scale() {
+        // Each is exact at its own scale; at a larger one (another value of the column
+        // needs more digits) its product with the power of ten lands on a half and
+        // rounds away from the integer that reads back to it.
+        let parse = |t: &str| parse_f64(t.as_bytes()).unwrap();
+        for (text, later, scale) in [
+            ("4194304.4", "0.000000001", 9),
+            ("4311325.510239", "0.000000001", 9),
+            ("436268025.1539", "0.0000001", 7),
+        ] {
+            let x = parse(text);
+            let power = 10f64.powi(scale);
+            let u = unscaled(x, power).unwrap_or_else(|| panic!("{text} at scale {scale}"));
+            assert_eq!((u as f64 / power).to_bits(), x.to_bits(), "{text}");
+            assert_eq!(
+                chosen(&[x, parse(later)]),
+                ColumnType::Decimal {
+                    scale: scale as i8,
+                    wide: true
+                },
+                "{text} then {later}"
+            );
+        }
+    }
+
     proptest! {
+        /// A value exact at one scale is written at every larger one (up to 2^53
+        /// units): a column's scale grows with its values without re-checking the
+        /// earlier ones.
+        #[test]
+        fn a_value_exact_at_a_scale_is_exact_at_every_larger_one(
+            raw in any::<i64>(),
+            scale in 0i8..=MAX_SCALE,
+            more in 0i8..=MAX_SCALE,
+        ) {
+            let t = (scale + more).min(MAX_SCALE);
+            let k = 10i64.pow(u32::try_from(t - scale).unwrap());
+            let n = raw % (MAX_UNSCALED / k + 1);
+            let x = n as f64 / 10f64.powi(i32::from(scale));
+            let power = 10f64.powi(i32::from(t));
+            let u = unscaled(x, power);
+            prop_assert!(u.is_some(), "{} at scale {} then {}", n, scale, t);
+            prop_assert_eq!((u.unwrap() as f64 / power).to_bits(), x.to_bits());
+        }
+
         /// A decimal read back is the double its text parses to (the CSV reader's
         /// `parse_f64`), to the bit, at every scale and magnitude a column may have,
         /// and beyond 2^53 through the text.

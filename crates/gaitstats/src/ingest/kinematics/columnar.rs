@@ -20,7 +20,7 @@ use arrow_array::types::{
 use arrow_array::{Array, ArrayRef, Float64Array, RecordBatch};
 use arrow_schema::DataType;
 
-use super::blocks::{add_trials, shared};
+use super::blocks::add_trials;
 use super::layout::{FileCtx, Layout};
 use super::row::{finish_trial, not_a_number, parse_key, shard_of, Samples};
 use super::shard::{Curves, Shard, TrialOut};
@@ -669,21 +669,14 @@ pub(super) fn read_file(
         }
         // One row group per thread: a window is decoded in parallel, and no more of
         // the table is held decoded than the threads work on (the peak memory stays
-        // that of the legs' sums, as from CSV).
-        let window = batches.next_window(ctx.threads, ctx.pool)?;
-        let last = window.is_empty();
-        // Each batch's columns prepared on the threads (key changes, cell checks).
-        let mut firsts = Vec::with_capacity(window.len());
-        for batch in &window {
-            firsts.push(row);
-            row += batch.num_rows();
-        }
-        let prepared = shared(
-            ctx.pool,
-            window.iter().zip(firsts).collect(),
-            |(b, first)| Cols::new(ctx, &layout, &checks, b, first),
-        );
-        drop(window);
+        // that of the legs' sums, as from CSV). Each batch's columns are prepared (key
+        // changes, cell checks) on the thread that decoded it. A window may be empty
+        // before the end (a row group of no rows).
+        let window = batches.next_window_with(ctx.threads, ctx.pool, row, |b, first| {
+            Cols::new(ctx, &layout, &checks, b, first)
+        })?;
+        row += window.rows;
+        let (prepared, last) = (window.items, window.last);
         let mut out = Vec::new();
         let mut walked = Ok(());
         for cols in prepared {

@@ -532,6 +532,9 @@ impl SpmF2 {
 
     fn build(data: TwoWayData) -> Result<Self, NotComputable> {
         let q = data.q;
+        // Every observation equal at a sample: no F there (its residuals are rounding
+        // noise, not zero, so the check below would miss it).
+        model::check_variance(&data.y, data.rows(), q, Input::Values)?;
         let residuals = match data.design {
             TwoWayDesign::Anova2 => cell_residuals(&data),
             _ => approx_residuals(&data),

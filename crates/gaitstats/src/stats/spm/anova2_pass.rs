@@ -479,4 +479,52 @@ mod tests {
             assert!(worst <= 1e-12, "{name}: {worst:e}");
         }
     }
+
+    #[test]
+    fn a_sample_where_every_curve_is_equal_is_refused_not_permuted() {
+        // Every curve 0.1 at the first sample: the residuals there are rounding noise
+        // (~1e-17, not 0), the centred curves exactly 0, so a permuted F would be 0/0.
+        // The design names the sample instead (and a permutation test never starts).
+        use crate::stats::NotComputable;
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        for repeated in [false, true] {
+            let mut c = cells(&mut rng, &[5, 5], 2, repeated);
+            for row in c.iter_mut() {
+                for cell in row.iter_mut() {
+                    let rows: Vec<Vec<f64>> = cell
+                        .data()
+                        .chunks_exact(Q)
+                        .map(|r| {
+                            let mut r = r.to_vec();
+                            r[0] = 0.1;
+                            r
+                        })
+                        .collect();
+                    *cell = Curves::new(rows, Q).unwrap();
+                }
+            }
+            let built = [
+                SpmF2::anova2(&c),
+                SpmF2::anova2onerm(&c),
+                SpmF2::anova2rm(&c),
+            ];
+            for (k, b) in built.into_iter().enumerate() {
+                if repeated || k == 0 {
+                    assert!(
+                        matches!(b, Err(NotComputable::ZeroVarianceAt { sample: 0, .. })),
+                        "design {k}: {b:?}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_cluster_walk_passes_over_nan() {
+        let t = [f64::NAN, 3.0, f64::NAN, 1.5, 2.5];
+        assert_eq!(
+            super::super::permutation::max_cluster_integral(&t, 1.0),
+            2.0
+        );
+    }
 }

@@ -472,7 +472,8 @@ pub(crate) fn max_cluster_integral(t: &[f64], u: f64) -> f64 {
     let mut i = 0;
     let q = t.len();
     while i < q {
-        if t[i] <= u {
+        // Not above the threshold (a NaN is not either: it must not stop the walk).
+        if t[i] <= u || t[i].is_nan() {
             i += 1;
             continue;
         }

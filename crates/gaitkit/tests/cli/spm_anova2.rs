@@ -365,3 +365,83 @@ fn the_side_designs_refuse_unit_patient_with_the_reason() {
         }
     }
 }
+
+#[test]
+fn an_empty_sample_lists_every_curve_it_takes_out_of_a_repeated_design() {
+    // data/sample-paired with S0005's left ankle moment blanked barefoot (column 17,
+    // every row of that leg and condition): the condition × side design leaves out
+    // all four of the child's curves, the one-way repeated design the leg's two, each
+    // listed with the reason.
+    let dir = tempfile::tempdir().unwrap();
+    let root = crate::common::root();
+    let text = std::fs::read_to_string(root.join("data/sample-paired/kinematics.csv")).unwrap();
+    let mut out = String::new();
+    for line in text.lines() {
+        let mut cells: Vec<&str> = line.split(',').collect();
+        if cells[0] == "S0005" && cells[1] == "L" && cells[3] == "barefoot" {
+            cells[16] = "";
+        }
+        out.push_str(&cells.join(","));
+        out.push('\n');
+    }
+    let kin = dir.path().join("kinematics.csv");
+    std::fs::write(&kin, out).unwrap();
+    let study = dir.path().join("s.toml");
+    std::fs::write(
+        &study,
+        format!(
+            "name = \"x\"\nconditions = [\"barefoot\", \"afo\"]\n[data]\nlegs = \"{}\"\nkinematics = \"{}\"\n\
+             [[groups]]\nname = \"diplegia\"\nvalues = [\"diplegia\"]\ninvolved_only = true\n\
+             [criteria]\npreset = \"none\"\n\
+             [[comparisons]]\ndesign = \"anova\"\nfactors = [\"condition\", \"side\"]\nvariables = [\"ankle_moment\"]\n\
+             [[comparisons]]\ndesign = \"anova\"\nfactors = [\"condition\"]\nvariables = [\"ankle_moment\"]\n",
+            root.join("data/sample-paired/legs.csv").display(),
+            kin.display()
+        ),
+    )
+    .unwrap();
+    let j = crate::common::json_of(&[
+        "curves",
+        "--study",
+        study.to_str().unwrap(),
+        "--format",
+        "json",
+    ]);
+    for (design, want) in [
+        (
+            "anova2rm",
+            vec![
+                ("L", "barefoot"),
+                ("R", "barefoot"),
+                ("L", "afo"),
+                ("R", "afo"),
+            ],
+        ),
+        ("anova1rm", vec![("L", "barefoot"), ("L", "afo")]),
+    ] {
+        let d = j["designs"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|d| d["design"] == design)
+            .unwrap();
+        let got: Vec<(&str, &str)> = d["left_out"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|l| l["patient_id"] == "S0005")
+            .map(|l| {
+                let reason = l["reason"].as_str().unwrap();
+                assert!(
+                    reason.contains("no ankle_moment value at 0 % of the cycle"),
+                    "{design}: {reason}"
+                );
+                (
+                    l["side"].as_str().unwrap(),
+                    l["condition"].as_str().unwrap(),
+                )
+            })
+            .collect();
+        assert_eq!(got, want, "{design}");
+    }
+}

@@ -336,16 +336,30 @@ fn condition_by_side(spec: &AnovaSpec, legs: &[CurveLegRef<'_>], var: Parameter)
             .flatten()
             .map(|leg| params::curve(leg.1, var).to_vec())
             .collect();
-        if let Some((leg, r)) = slots
+        if let Some((bad, r)) = slots
             .iter()
             .flatten()
             .zip(&curves)
             .find_map(|(leg, y)| empty_sample(var, y).map(|r| (leg, r)))
         {
-            left_out.push(LeftOut::of(
-                &leg.0.key,
-                format!("{r}: the patient's legs are left out of every condition"),
-            ));
+            // Every curve of the patient leaves the design: each is listed.
+            let bad = &bad.0.key;
+            for leg in slots.iter().flatten() {
+                let key = &leg.0.key;
+                let why = if key == bad {
+                    r.clone()
+                } else {
+                    format!(
+                        "{r} in the {} leg's curve in condition `{}`",
+                        bad.side,
+                        bad.condition.as_deref().unwrap_or_default()
+                    )
+                };
+                left_out.push(LeftOut::of(
+                    key,
+                    format!("{why}: the patient's legs are left out of every condition"),
+                ));
+            }
             continue;
         }
         for (cell, y) in rows.iter_mut().zip(curves) {

@@ -478,10 +478,25 @@ pub(crate) fn repeated_rows(
         // The curves of every condition, then the covariates of every condition.
         row.extend(xs);
         match empty {
-            Some((leg, r)) => left_out.push(LeftOut::of(
-                &leg.0.key,
-                format!("{r}: the leg is left out of every condition"),
-            )),
+            // The leg leaves the design in every condition: each curve is listed.
+            Some((bad, r)) => {
+                let bad = &bad.0.key;
+                for leg in slots.iter().flatten() {
+                    let key = &leg.0.key;
+                    let why = if key == bad {
+                        r.clone()
+                    } else {
+                        format!(
+                            "{r} in condition `{}`",
+                            bad.condition.as_deref().unwrap_or_default()
+                        )
+                    };
+                    left_out.push(LeftOut::of(
+                        key,
+                        format!("{why}: the leg is left out of every condition"),
+                    ));
+                }
+            }
             None => rows.push((id.0, row)),
         }
     }

@@ -31,7 +31,8 @@ use std::collections::BTreeMap;
 
 use gait_core::Side;
 
-use super::anova_curves::{curves_of, empty_sample, infer_field, repeated_rows, AnovaSpec};
+use super::anova_curves::{curves_of, empty_sample, every_curve_left_out, infer_field};
+use super::anova_curves::{repeated_rows, AnovaSpec};
 use super::anova_curves::{AnovaFactors, Balance};
 use super::curves::CurveLegRef;
 use super::design_curves::{FieldDesign, FieldDesignCurves};
@@ -344,22 +345,17 @@ fn condition_by_side(spec: &AnovaSpec, legs: &[CurveLegRef<'_>], var: Parameter)
         {
             // Every curve of the patient leaves the design: each is listed.
             let bad = &bad.0.key;
-            for leg in slots.iter().flatten() {
-                let key = &leg.0.key;
-                let why = if key == bad {
-                    r.clone()
-                } else {
-                    format!(
-                        "{r} in the {} leg's curve in condition `{}`",
-                        bad.side,
-                        bad.condition.as_deref().unwrap_or_default()
-                    )
-                };
-                left_out.push(LeftOut::of(
-                    key,
-                    format!("{why}: the patient's legs are left out of every condition"),
-                ));
-            }
+            let other = format!(
+                "{r} in the {} leg's curve in condition `{}`",
+                bad.side,
+                bad.condition.as_deref().unwrap_or_default()
+            );
+            left_out.extend(every_curve_left_out(
+                slots.iter().flatten().map(|leg| &leg.0.key),
+                bad,
+                (&r, &other),
+                "the patient's legs are left out of every condition",
+            ));
             continue;
         }
         for (cell, y) in rows.iter_mut().zip(curves) {

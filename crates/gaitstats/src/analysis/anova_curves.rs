@@ -33,6 +33,7 @@ use crate::stats::spm::{
 };
 use crate::stats::{Alpha, Curves, NotComputable, Variance};
 use crate::variable::Parameter;
+use crate::LegKey;
 
 /// The factors of an ANOVA design.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -270,6 +271,22 @@ pub fn anova_curves(
     out
 }
 
+/// The curves `keys` of one unit of a repeated design (a leg in every condition, a
+/// patient's legs in every condition), all left out because `bad`'s cannot enter:
+/// `bad` with `reasons.0`, the others with `reasons.1` (which says whose curve), each
+/// followed by `: {outcome}`.
+pub(crate) fn every_curve_left_out<'k>(
+    keys: impl Iterator<Item = &'k LegKey> + 'k,
+    bad: &'k LegKey,
+    reasons: (&'k str, &'k str),
+    outcome: &'k str,
+) -> impl Iterator<Item = LeftOut> + 'k {
+    keys.map(move |key| {
+        let why = if key == bad { reasons.0 } else { reasons.1 };
+        LeftOut::of(key, format!("{why}: {outcome}"))
+    })
+}
+
 pub(crate) fn empty_sample(var: Parameter, y: &[f64]) -> Option<String> {
     y.iter().position(|v| !v.is_finite()).map(|k| {
         format!(
@@ -481,21 +498,16 @@ pub(crate) fn repeated_rows(
             // The leg leaves the design in every condition: each curve is listed.
             Some((bad, r)) => {
                 let bad = &bad.0.key;
-                for leg in slots.iter().flatten() {
-                    let key = &leg.0.key;
-                    let why = if key == bad {
-                        r.clone()
-                    } else {
-                        format!(
-                            "{r} in condition `{}`",
-                            bad.condition.as_deref().unwrap_or_default()
-                        )
-                    };
-                    left_out.push(LeftOut::of(
-                        key,
-                        format!("{why}: the leg is left out of every condition"),
-                    ));
-                }
+                let other = format!(
+                    "{r} in condition `{}`",
+                    bad.condition.as_deref().unwrap_or_default()
+                );
+                left_out.extend(every_curve_left_out(
+                    slots.iter().flatten().map(|leg| &leg.0.key),
+                    bad,
+                    (&r, &other),
+                    "the leg is left out of every condition",
+                ));
             }
             None => rows.push((id.0, row)),
         }

@@ -50,6 +50,14 @@ impl Side {
         }
     }
 
+    /// The side's place in [`Side::BOTH`]: 0 left, 1 right.
+    pub fn index(self) -> usize {
+        match self {
+            Side::Left => 0,
+            Side::Right => 1,
+        }
+    }
+
     /// The other side.
     pub fn opposite(self) -> Side {
         match self {

@@ -442,10 +442,14 @@ pub(crate) fn curves(
         let config = options.config(&loaded.study, Naming::Keywords)?;
         let report = loaded.clinic.curves(&config)?;
         let set = default_normative()?;
-        let figure = CurvesFigure::from_report(&report, &set, signs);
-        let svg = gait_pages::figures::to_svg(&figure)
-            .map_err(|e| Fail::study(format!("the curves figure: {}", chain(&e))))?;
         let figures = curves_figures(&report, &set, signs)?;
+        // The groups' figure as `plot curves` draws it (`curves`); a report that
+        // compares no groups has none there, and its own is drawn.
+        let svg = match figures.svgs.iter().find(|(n, _)| n == "curves") {
+            Some((_, svg)) => svg.clone(),
+            None => gait_pages::figures::to_svg(&CurvesFigure::from_report(&report, &set, signs))
+                .map_err(|e| Fail::study(format!("the curves figure: {}", chain(&e))))?,
+        };
         let json = serde_json::to_value(&report)
             .map_err(|e| Fail::study(format!("internal: the report as data: {e}")))?;
         let tables = tables::curves_tables(&report);
@@ -475,14 +479,13 @@ fn curves_figures(
     for f in &fields {
         svgs.push(svg_of(f)?);
     }
-    let label = gait_study::tables::design_label;
     let of_designs = report
         .designs
         .iter()
         .flatten()
         .map(|e| match (e.field(), e.paired()) {
             (Some(d), _) => FieldFigure::index_of(&fields, d).map(|k| curves.len() + k),
-            (None, Some(d)) => CurvesFigure::design_index(&curves, d, label),
+            (None, Some(d)) => CurvesFigure::design_index(&curves, d),
             (None, None) => None,
         })
         .collect();

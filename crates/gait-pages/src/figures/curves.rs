@@ -594,15 +594,10 @@ impl CurvesFigure {
 }
 
 impl CurvesFigure {
-    /// The figure (its index in `figures`, as [`CurvesFigure::from_designs`] or
-    /// [`CurvesFigure::of_reports`] made them with `label`) that draws the paired
-    /// design `d`.
-    pub fn design_index(
-        figures: &[CurvesFigure],
-        d: &DesignCurves,
-        label: impl Fn(&DesignCurves) -> String,
-    ) -> Option<usize> {
-        let title = label(d);
+    /// The figure (its index in `figures`, as [`CurvesFigure::of_reports`] made them)
+    /// that draws the paired design `d`.
+    pub fn design_index(figures: &[CurvesFigure], d: &DesignCurves) -> Option<usize> {
+        let title = gait_study::tables::design_label(d);
         figures
             .iter()
             .position(|f| f.name.starts_with("curves-design-") && f.title == title)

@@ -26,8 +26,8 @@ const THRESHOLD_COLOUR: RGBColor = RGBColor(200, 30, 30);
 pub struct FieldPanel {
     /// What is tested: the variable (ANOVA) or the variables together (T²), with n.
     pub title: String,
-    /// `F` or `T²`.
-    pub stat: &'static str,
+    /// F, T² or the normality test's χ² (drawn as `F`, `T²`, `K²`).
+    pub stat: FieldStat,
     /// The statistic at every sample (empty when not computable).
     pub z: Vec<f64>,
     /// The critical threshold (`None` when not computable).
@@ -98,7 +98,7 @@ impl FieldPanel {
     fn of_record(title: String, rec: &FieldRecord) -> FieldPanel {
         FieldPanel {
             title,
-            stat: stat_text(rec.stat),
+            stat: rec.stat,
             z: rec.z.clone().unwrap_or_default(),
             threshold: rec.threshold,
             df: rec.df,
@@ -124,14 +124,14 @@ impl FieldPanel {
         };
         // K² is χ² with df[1] degrees of freedom (spm1d's SPM_X2 keeps df (1, ν)).
         let df = match (self.stat, self.df) {
-            ("K²", Some([_, b])) => format!(", χ² {b:.0} df"),
+            (FieldStat::X2, Some([_, b])) => format!(", χ² {b:.0} df"),
             (_, Some([a, b])) => format!(", df ({a:.0}, {b:.2})"),
             (_, None) => String::new(),
         };
         let head = format!(
             "SPM{{{s}}} {s}* = {u:.2} ({}{df})",
             self.inference,
-            s = self.stat
+            s = stat_text(self.stat)
         );
         if self.clusters.is_empty() {
             return format!("{head}: no cluster");
@@ -182,7 +182,7 @@ impl FieldPanel {
             .configure_mesh()
             .disable_mesh()
             .x_desc("% of gait cycle")
-            .y_desc(format!("SPM{{{}}}", self.stat))
+            .y_desc(format!("SPM{{{}}}", stat_text(self.stat)))
             .label_style(font(12.0))
             .axis_desc_style(font(13.0))
             .x_labels(6)
@@ -240,8 +240,8 @@ pub struct FieldFigure {
     pub stat: &'static str,
     /// One panel per entry.
     pub panels: Vec<FieldPanel>,
-    /// Per panel, its residuals' K² field, drawn to its right; empty when no entry
-    /// has its normality (not asked, or a design without it).
+    /// Per panel, its residuals' K² field, drawn to its right; `None` for a panel
+    /// without it (not asked, or a design without normality).
     pub normality: Vec<Option<FieldPanel>>,
 }
 
@@ -281,12 +281,12 @@ impl FieldFigure {
             f.panels.push(panel);
             f.normality.push(normality);
         }
-        for f in &mut out {
-            if f.normality.iter().all(Option::is_none) {
-                f.normality.clear();
-            }
-        }
         out
+    }
+
+    /// Whether any panel has its K² field beside it.
+    fn has_normality(&self) -> bool {
+        self.normality.iter().any(Option::is_some)
     }
 
     /// The figure (its index in `figures`, as [`FieldFigure::of_reports`] made them)
@@ -299,7 +299,7 @@ impl FieldFigure {
     /// Columns and rows of panels: two panels a row, or with the normality one entry
     /// a row, its K² field beside it.
     fn grid(&self) -> (usize, usize) {
-        if self.normality.is_empty() {
+        if !self.has_normality() {
             let columns = self.panels.len().clamp(1, COLUMNS);
             (columns, self.panels.len().div_ceil(COLUMNS).max(1))
         } else {
@@ -309,7 +309,7 @@ impl FieldFigure {
 
     /// The report's caption of the figure.
     pub fn caption(&self) -> String {
-        let normality = if self.normality.is_empty() {
+        let normality = if !self.has_normality() {
             ""
         } else {
             " To the right of each, the normality of its residuals over the cycle: D'Agostino–Pearson K² at every sample (spm1d's normality.k2) with its RFT threshold K²* (dashed); where K² crosses K²* (shaded) the residuals are not normal there, and the permutation inference (--method spm-perm) is the one to read."
@@ -364,12 +364,12 @@ impl Figure for FieldFigure {
             SPM_COLOUR.mix(0.45).filled(),
         ))?;
         text("cluster (p in each panel)".to_owned(), &mut x)?;
-        if !self.normality.is_empty() {
+        if self.has_normality() {
             text("right: K² of the residuals".to_owned(), &mut x)?;
         }
         let (columns, rows) = self.grid();
         let cells = body.split_evenly((rows, columns));
-        if self.normality.is_empty() {
+        if !self.has_normality() {
             for (p, cell) in self.panels.iter().zip(cells.iter()) {
                 p.draw(cell)?;
             }

@@ -2,6 +2,7 @@
 //! the field's degrees of freedom, smoothness, threshold and clusters, then the
 //! post-hoc pairwise SPM{t} at the Šidák level, then the legs left out.
 
+use gait_core::Side;
 use gaitstats::analysis::{CurvesReport, FieldDesign, FieldDesignCurves};
 use gaitstats::stats::spm::{FieldRecord, FieldStat, Method};
 
@@ -23,7 +24,7 @@ pub fn field_design_label(d: &FieldDesignCurves) -> String {
             let levels = |f: &str| match f {
                 "group" => d.groups.join(", "),
                 "condition" => d.conditions.join(", "),
-                _ => "L, R".to_owned(),
+                _ => Side::BOTH.map(Side::letter).join(", "),
             };
             // What the legs are drawn from besides the two factors: the condition
             // of a design between legs, the groups pooled in a repeated one.

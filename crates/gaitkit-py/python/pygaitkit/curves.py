@@ -221,10 +221,12 @@ class Curves(Report):
     def designs(self) -> List[Design]:
         """The study's designs over the cycle, in the JSON's order (empty without)."""
         if self._designs is None:
+            # The figures copied once: an ANOVA's entries share one.
+            figures = self.figures
             out = []
             for i, d in enumerate(self._native.get("designs") or []):
                 name = self._native.design_figure(i)
-                out.append(Design(d, name, None if name is None else self._native.figure(name)))
+                out.append(Design(d, name, figures.get(name)))
             self._designs = out
         return list(self._designs)
 

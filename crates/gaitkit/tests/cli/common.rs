@@ -126,3 +126,11 @@ pub fn field_matches(what: &str, rec: &serde_json::Value, e: &serde_json::Value)
     }
     worst
 }
+
+/// `gaitkit curves --study STUDY [EXTRA…] --format json`, parsed.
+pub fn curves_json(study: &str, extra: &[&str]) -> serde_json::Value {
+    let mut args = vec!["curves", "--study", study];
+    args.extend_from_slice(extra);
+    args.extend(["--format", "json"]);
+    json_of(&args)
+}

@@ -102,7 +102,7 @@ fn check_band(ci: &Value, w: &Value, kind: &str, what: &str) {
 fn hotelling_designs_two_and_one_sample_equal_spm1d() {
     let study = "tests/data/spm_hotelling/sample-hotelling.toml";
     let want = &expected()["sample"];
-    let j = crate::common::json_of(&["curves", "--study", study, "--format", "json"]);
+    let j = crate::common::curves_json(study, &[]);
     let designs = j["designs"].as_array().expect("a `designs` array");
     assert_eq!(designs.len(), 2, "hotelling2 and hotelling1");
     for (name, groups) in [
@@ -133,7 +133,7 @@ fn hotelling_designs_two_and_one_sample_equal_spm1d() {
 fn hotelling_designs_paired_equal_spm1d() {
     let study = "tests/data/spm_hotelling/sample-paired-hotelling.toml";
     let want = &expected()["paired"];
-    let j = crate::common::json_of(&["curves", "--study", study, "--format", "json"]);
+    let j = crate::common::curves_json(study, &[]);
     let designs = j["designs"].as_array().expect("a `designs` array");
     for g in ["hemiplegia", "diplegia"] {
         let d = designs

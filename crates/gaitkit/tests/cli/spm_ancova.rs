@@ -28,14 +28,7 @@ fn check(study: &str) {
         .filter(|c| c["study"] == study)
         .collect();
     assert!(!want.is_empty());
-    let j = crate::common::json_of(&[
-        "curves",
-        "--study",
-        study,
-        "--normality",
-        "--format",
-        "json",
-    ]);
+    let j = crate::common::curves_json(study, &["--normality"]);
     let designs = j["designs"].as_array().expect("a `designs` array");
     for w in want {
         let var = w["variable"].as_str().unwrap();
@@ -92,20 +85,8 @@ fn a_covariate_fixed_per_leg_is_left_out_and_the_result_is_anova1rm() {
             .replace("../sample-paired", &data.to_string_lossy()),
     )
     .unwrap();
-    let with = crate::common::json_of(&[
-        "curves",
-        "--study",
-        "data/studies/ancova-conditions.toml",
-        "--format",
-        "json",
-    ]);
-    let without = crate::common::json_of(&[
-        "curves",
-        "--study",
-        plain.to_str().unwrap(),
-        "--format",
-        "json",
-    ]);
+    let with = crate::common::curves_json("data/studies/ancova-conditions.toml", &[]);
+    let without = crate::common::curves_json(plain.to_str().unwrap(), &[]);
     let (a, b) = (
         with["designs"].as_array().unwrap(),
         without["designs"].as_array().unwrap(),
@@ -165,26 +146,12 @@ fn covariates_and_normality_errors_are_named() {
     );
     // Walking speed without a spatiotemporal table: the entry says what is missing.
     write("[[comparisons]]\ndesign = \"anova\"\nfactors = [\"group\"]\ncovariates = [\"walking_speed\"]\nvariables = [\"knee_flexion\"]\n");
-    let j = crate::common::json_of(&[
-        "curves",
-        "--study",
-        study.to_str().unwrap(),
-        "--format",
-        "json",
-    ]);
+    let j = crate::common::curves_json(study.to_str().unwrap(), &[]);
     let reason = j["designs"][0]["spm"]["reason"].as_str().unwrap();
     assert!(reason.contains("needs a spatiotemporal table"), "{reason}");
     // Permutations with a covariate: refused with the reason, not run silently by RFT.
     write("[[comparisons]]\ndesign = \"anova\"\nfactors = [\"group\"]\ncovariates = [\"age_years\"]\nvariables = [\"knee_flexion\"]\n");
-    let j = crate::common::json_of(&[
-        "curves",
-        "--study",
-        study.to_str().unwrap(),
-        "--method",
-        "spm-perm",
-        "--format",
-        "json",
-    ]);
+    let j = crate::common::curves_json(study.to_str().unwrap(), &["--method", "spm-perm"]);
     let reason = j["designs"][0]["spm"]["reason"].as_str().unwrap();
     assert!(reason.contains("random field theory only"), "{reason}");
 }

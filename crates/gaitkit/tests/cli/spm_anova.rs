@@ -28,7 +28,7 @@ fn check(study: &str, design: &str) {
         .filter(|c| c["study"] == study)
         .collect();
     assert!(!want.is_empty());
-    let j = crate::common::json_of(&["curves", "--study", study, "--format", "json"]);
+    let j = crate::common::curves_json(study, &[]);
     let designs = j["designs"].as_array().expect("a `designs` array");
     let mut worst = 0.0_f64;
     for w in want {

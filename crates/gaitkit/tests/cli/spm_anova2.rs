@@ -61,7 +61,7 @@ fn entry<'a>(designs: &'a [Value], design: &str, effect: &str, var: &str) -> &'a
 fn two_way_designs_on_the_shipped_samples_equal_spm1d() {
     let all = expected();
     for (study, design, factors, effects) in STUDIES {
-        let j = crate::common::json_of(&["curves", "--study", study, "--format", "json"]);
+        let j = crate::common::curves_json(study, &[]);
         let designs = j["designs"].as_array().expect("a `designs` array");
         let want: Vec<&Value> = all["sample"]
             .as_array()
@@ -94,13 +94,7 @@ fn the_side_designs_list_the_legs_they_leave_out() {
     // data/sample's involved legs: hemiplegia 30 L, 29 R; diplegia 50 L, 48 R
     // (counted from data/sample/legs.csv): balance = "first" keeps 29 per cell and
     // lists the other 1 + 0 + 21 + 19 = 41 legs.
-    let j = crate::common::json_of(&[
-        "curves",
-        "--study",
-        "tests/data/spm_anova/sample-anova2.toml",
-        "--format",
-        "json",
-    ]);
+    let j = crate::common::curves_json("tests/data/spm_anova/sample-anova2.toml", &[]);
     let d = entry(
         j["designs"].as_array().unwrap(),
         "anova2",
@@ -116,13 +110,7 @@ fn the_side_designs_list_the_legs_they_leave_out() {
         .contains("beyond the first 29 legs of its cell")));
     // data/sample-paired: one diplegic child has only the left leg involved; its two
     // curves (barefoot, AFO) are listed, the 11 complete children enter.
-    let j = crate::common::json_of(&[
-        "curves",
-        "--study",
-        "tests/data/spm_anova/sample-paired-anova2rm.toml",
-        "--format",
-        "json",
-    ]);
+    let j = crate::common::curves_json("tests/data/spm_anova/sample-paired-anova2rm.toml", &[]);
     let d = entry(
         j["designs"].as_array().unwrap(),
         "anova2rm",
@@ -159,13 +147,7 @@ fn unequal_cells_without_balance_name_each_cell() {
     let dir = tempfile::tempdir().unwrap();
     let study = dir.path().join("unbalanced.toml");
     std::fs::write(&study, text).unwrap();
-    let j = crate::common::json_of(&[
-        "curves",
-        "--study",
-        study.to_str().unwrap(),
-        "--format",
-        "json",
-    ]);
+    let j = crate::common::curves_json(study.to_str().unwrap(), &[]);
     let two_way: Vec<&Value> = j["designs"]
         .as_array()
         .unwrap()
@@ -188,17 +170,8 @@ fn unequal_cells_without_balance_name_each_cell() {
 fn two_way_permutations_from_the_study_agree_with_spm1d_nonparam() {
     let all = expected();
     for (study, design, _, effects) in STUDIES {
-        let j = crate::common::json_of(&[
-            "curves",
-            "--study",
-            study,
-            "--method",
-            "spm-perm",
-            "--permutations",
-            "10000",
-            "--format",
-            "json",
-        ]);
+        let j =
+            crate::common::curves_json(study, &["--method", "spm-perm", "--permutations", "10000"]);
         let designs = j["designs"].as_array().unwrap();
         let two_way: Vec<&Value> = designs.iter().filter(|d| d["design"] == design).collect();
         assert_eq!(two_way.len(), 6, "{study}: three effects × two variables");
@@ -321,32 +294,14 @@ fn the_side_designs_keys_are_checked() {
 fn the_side_designs_refuse_unit_patient_with_the_reason() {
     // --unit patient averages a patient's legs, which the side factor compares: both
     // side designs give their three entries without a statistic, with the reason.
-    let dir = tempfile::tempdir().unwrap();
     for (study, design) in [
-        ("sample-anova2.toml", "anova2"),
-        ("sample-paired-anova2rm.toml", "anova2rm"),
+        ("tests/data/spm_anova/sample-anova2.toml", "anova2"),
+        (
+            "tests/data/spm_anova/sample-paired-anova2rm.toml",
+            "anova2rm",
+        ),
     ] {
-        let text = std::fs::read_to_string(
-            crate::common::root()
-                .join("tests/data/spm_anova")
-                .join(study),
-        )
-        .unwrap()
-        .replace(
-            "../../../data",
-            &crate::common::root().join("data").display().to_string(),
-        );
-        let path = dir.path().join(study);
-        std::fs::write(&path, text).unwrap();
-        let j = crate::common::json_of(&[
-            "curves",
-            "--study",
-            path.to_str().unwrap(),
-            "--unit",
-            "patient",
-            "--format",
-            "json",
-        ]);
+        let j = crate::common::curves_json(study, &["--unit", "patient"]);
         let entries: Vec<&Value> = j["designs"]
             .as_array()
             .unwrap()
@@ -400,13 +355,7 @@ fn an_empty_sample_lists_every_curve_it_takes_out_of_a_repeated_design() {
         ),
     )
     .unwrap();
-    let j = crate::common::json_of(&[
-        "curves",
-        "--study",
-        study.to_str().unwrap(),
-        "--format",
-        "json",
-    ]);
+    let j = crate::common::curves_json(study.to_str().unwrap(), &[]);
     for (design, want) in [
         (
             "anova2rm",

@@ -14,6 +14,28 @@ pub fn group(rng: &mut ChaCha8Rng, legs: usize, shift: f64) -> Curves {
     Curves::new(group_rows(rng, legs, shift), SAMPLES).expect("finite curves")
 }
 
+/// A mid-stance bump of height 1 at `x` (0–1 of the cycle), the effect the cohorts'
+/// groups and conditions differ by.
+fn bump(x: f64) -> f64 {
+    (-0.5 * ((x - 0.3) / 0.05f64).powi(2)).exp()
+}
+
+/// `rows` with `shift` × [`bump`] added, plus fresh noise (the same legs in another
+/// condition or cell).
+fn shifted(rng: &mut ChaCha8Rng, rows: &[Vec<f64>], shift: f64) -> Vec<Vec<f64>> {
+    rows.iter()
+        .map(|r| {
+            r.iter()
+                .enumerate()
+                .map(|(i, v)| {
+                    v + shift * bump(i as f64 / (SAMPLES - 1) as f64)
+                        + 0.5 * (rng.gen::<f64>() - 0.5)
+                })
+                .collect()
+        })
+        .collect()
+}
+
 /// The rows of [`group`].
 pub fn group_rows(rng: &mut ChaCha8Rng, legs: usize, shift: f64) -> Vec<Vec<f64>> {
     (0..legs)
@@ -23,7 +45,7 @@ pub fn group_rows(rng: &mut ChaCha8Rng, legs: usize, shift: f64) -> Vec<Vec<f64>
                 .map(|i| {
                     let x = i as f64 / (SAMPLES - 1) as f64;
                     let mean = 5.0 + 55.0 * (-0.5 * ((x - 0.72) / 0.09f64).powi(2)).exp();
-                    mean + shift * (-0.5 * ((x - 0.3) / 0.05f64).powi(2)).exp()
+                    mean + shift * bump(x)
                         + 4.0 * (a - 0.5) * (std::f64::consts::TAU * x + b).cos()
                         + 3.0 * (c - 0.5) * (2.0 * std::f64::consts::TAU * x + a).sin()
                         + 0.5 * (rng.gen::<f64>() - 0.5)
@@ -42,24 +64,9 @@ pub fn one_way_cohorts() -> (Vec<Curves>, [Curves; 2]) {
         .map(|g| group(&mut rng, 2_500, 0.1 * g as f64))
         .collect();
     let base_rows = group_rows(&mut rng, 5_000, 0.0);
-    let shifted: Vec<Vec<f64>> = base_rows
-        .iter()
-        .map(|r| {
-            r.iter()
-                .enumerate()
-                .map(|(i, v)| {
-                    let x = i as f64 / (SAMPLES - 1) as f64;
-                    v + 0.2 * (-0.5 * ((x - 0.3) / 0.05f64).powi(2)).exp()
-                        + 0.5 * (rng.gen::<f64>() - 0.5)
-                })
-                .collect()
-        })
-        .collect();
+    let afo = shifted(&mut rng, &base_rows, 0.2);
     let base = Curves::new(base_rows, SAMPLES).expect("finite");
-    (
-        groups,
-        [base, Curves::new(shifted, SAMPLES).expect("finite")],
-    )
+    (groups, [base, Curves::new(afo, SAMPLES).expect("finite")])
 }
 
 /// The cells of the three two-way designs on 10,000 curves each: `anova2` (2 × 2
@@ -91,22 +98,7 @@ pub fn two_way_cohorts() -> TwoWayCohorts {
     let repeated = |rng: &mut ChaCha8Rng, legs: usize, cells: usize| -> Vec<Curves> {
         let base = group_rows(rng, legs, 0.0);
         (0..cells)
-            .map(|k| {
-                let rows: Vec<Vec<f64>> = base
-                    .iter()
-                    .map(|r| {
-                        r.iter()
-                            .enumerate()
-                            .map(|(i, v)| {
-                                let x = i as f64 / (SAMPLES - 1) as f64;
-                                v + 0.1 * k as f64 * (-0.5 * ((x - 0.3) / 0.05f64).powi(2)).exp()
-                                    + 0.5 * (rng.gen::<f64>() - 0.5)
-                            })
-                            .collect()
-                    })
-                    .collect();
-                Curves::new(rows, SAMPLES).expect("finite")
-            })
+            .map(|k| Curves::new(shifted(rng, &base, 0.1 * k as f64), SAMPLES).expect("finite"))
             .collect()
     };
     let onerm: Vec<Vec<Curves>> = (0..2).map(|_| repeated(&mut rng, 2_500, 2)).collect();

@@ -212,7 +212,7 @@ fn group_by_side(spec: &AnovaSpec, legs: &[CurveLegRef<'_>], var: Parameter) -> 
         let y = params::curve(leg.1, var);
         match empty_sample(var, &y) {
             Some(r) => left_out.push(LeftOut::of(&leg.0.key, r)),
-            None => cells[g][side_index(leg.0.key.side)].push((leg, y.to_vec())),
+            None => cells[g][leg.0.key.side.index()].push((leg, y.to_vec())),
         }
     }
     let sizes: Vec<usize> = cells.iter().flat_map(|c| c.iter().map(Vec::len)).collect();
@@ -281,13 +281,6 @@ fn group_by_side(spec: &AnovaSpec, legs: &[CurveLegRef<'_>], var: Parameter) -> 
     }
 }
 
-fn side_index(s: Side) -> usize {
-    match s {
-        Side::Left => 0,
-        Side::Right => 1,
-    }
-}
-
 /// Conditions × side, both repeated within the patient at one visit (`anova2rm`):
 /// the legs of the spec's groups, pooled.
 fn condition_by_side(spec: &AnovaSpec, legs: &[CurveLegRef<'_>], var: Parameter) -> Cells {
@@ -314,7 +307,7 @@ fn condition_by_side(spec: &AnovaSpec, legs: &[CurveLegRef<'_>], var: Parameter)
             order.push(id);
             vec![None; 2 * k]
         });
-        slot[c * 2 + side_index(key.side)] = Some(leg);
+        slot[c * 2 + key.side.index()] = Some(leg);
     }
     // cells[condition][side]: one curve per subject, subject i in row i.
     let mut rows: Vec<Vec<Vec<f64>>> = vec![Vec::new(); 2 * k];
@@ -363,24 +356,18 @@ fn condition_by_side(spec: &AnovaSpec, legs: &[CurveLegRef<'_>], var: Parameter)
         }
     }
     let n = rows[0].len();
-    let mut cells: Vec<Vec<Curves>> = Vec::with_capacity(k);
-    let mut failed = None;
-    for c in 0..k {
-        let mut sides = Vec::with_capacity(2);
-        for s in 0..2 {
-            match curves_of(std::mem::take(&mut rows[c * 2 + s])) {
-                Ok(x) => sides.push(x),
-                Err(e) => failed = failed.or(Some(e)),
-            }
-        }
-        cells.push(sides);
-    }
-    let spm = match failed {
-        Some(e) => Err(e),
-        None => SpmF2::anova2rm(&cells),
-    };
+    // cells[condition][side], the first error in that order if any.
+    let cells: Result<Vec<Vec<Curves>>, NotComputable> = rows
+        .chunks_mut(2)
+        .map(|sides| {
+            sides
+                .iter_mut()
+                .map(|y| curves_of(std::mem::take(y)))
+                .collect()
+        })
+        .collect();
     Cells {
-        outcome: Outcome::Spm(Box::new(spm)),
+        outcome: Outcome::Spm(Box::new(cells.and_then(|c| SpmF2::anova2rm(&c)))),
         n,
         left_out,
     }

@@ -13,6 +13,7 @@ use std::borrow::Cow;
 use std::path::Path;
 
 use chrono::NaiveDate;
+use rayon::prelude::*;
 
 use crate::error::{Error, Result};
 
@@ -314,4 +315,19 @@ pub(crate) fn read_all(path: &Path) -> Result<Vec<u8>> {
         path: path.to_path_buf(),
         source,
     })
+}
+
+/// `f` over `items`, results in the items' order: on the read's pool one item per task
+/// (work stealing: a slower thread takes fewer), or in turn on this thread without one.
+pub(crate) fn shared<T: Send, R: Send>(
+    pool: Option<&rayon::ThreadPool>,
+    items: Vec<T>,
+    f: impl Fn(T) -> R + Sync + Send,
+) -> Vec<R> {
+    match pool {
+        Some(pool) if items.len() > 1 => {
+            pool.install(|| items.into_par_iter().with_max_len(1).map(f).collect())
+        }
+        _ => items.into_iter().map(f).collect(),
+    }
 }

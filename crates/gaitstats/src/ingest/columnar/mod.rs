@@ -28,7 +28,6 @@ use arrow_array::{Array, ArrayRef, RecordBatch};
 use arrow_schema::{DataType, SchemaRef};
 use chrono::NaiveDate;
 use parquet::arrow::arrow_reader::{ArrowReaderMetadata, ParquetRecordBatchReaderBuilder};
-use rayon::prelude::*;
 
 use super::Source;
 use crate::error::{Error, Result};
@@ -249,25 +248,15 @@ impl Batches {
         &self.schema
     }
 
-    /// The next batches in table order, about `units` row groups (decoded in parallel on
-    /// `pool`) or IPC batches, and whether the table ends with them (a window may be
-    /// empty before the end: a Parquet row group may have no rows).
-    pub(crate) fn next_window(
-        &mut self,
-        units: usize,
-        pool: Option<&rayon::ThreadPool>,
-    ) -> Result<(Vec<RecordBatch>, bool)> {
-        let w = self.next_window_with(units, pool, 0, |b, _| b.clone())?;
-        Ok((w.items, w.last))
-    }
-
-    /// [`Batches::next_window`] with `f` applied to each batch on the thread that
-    /// decoded it, the batch dropped there as soon as `f` returns (a row group's
-    /// decoded columns are allocated and freed on one thread, so the allocator reuses
-    /// them for the next: no more memory is held than from a CSV). `f` takes the batch
+    /// The next batches in table order, about `units` row groups (decoded in parallel
+    /// on `pool`) or IPC batches, with `f` applied to each batch on the thread that
+    /// decoded it (a window may be empty before the end: a Parquet row group may have
+    /// no rows), the batch dropped there as soon as `f` returns (a row group's
+    /// decoded columns are allocated and freed on one thread, where the allocator can
+    /// reuse them for the next). `f` takes the batch
     /// and the number of its first row counting from `first_row`; returns `f`'s results
     /// in table order, with the window's row count and whether the table ends with it.
-    pub(crate) fn next_window_with<T: Send>(
+    pub(crate) fn next_window<T: Send>(
         &mut self,
         units: usize,
         pool: Option<&rayon::ThreadPool>,
@@ -352,12 +341,7 @@ impl Batches {
                     }
                     decoded
                 };
-                let decoded: Vec<Result<Vec<T>>> = match pool {
-                    Some(pool) if work.len() > 1 => {
-                        pool.install(|| work.into_par_iter().with_max_len(1).map(decode).collect())
-                    }
-                    _ => work.into_iter().map(decode).collect(),
-                };
+                let decoded = crate::ingest::shared(pool, work, decode);
                 let mut out = Vec::new();
                 for d in decoded {
                     out.extend(d?);
@@ -541,20 +525,19 @@ pub(crate) fn format_decimal(unscaled: i128, scale: i8) -> String {
 /// rounded division of exact operands. Any other cell goes through its text.
 pub(crate) fn decimal_values(unscaled: impl Iterator<Item = i128>, scale: i8) -> Vec<f64> {
     const EXACT: u128 = 1 << 53;
-    let exact_scale = scale.unsigned_abs() <= 22;
-    let power = 10f64.powi(i32::from(scale.unsigned_abs()));
+    // 10^|scale| when it is an exact double.
+    let power = crate::ingest::text::POW10.get(usize::from(scale.unsigned_abs()));
     unscaled
-        .map(|u| {
-            if exact_scale && u.unsigned_abs() <= EXACT {
+        .map(|u| match power {
+            Some(&power) if u.unsigned_abs() <= EXACT => {
                 if scale >= 0 {
                     u as f64 / power
                 } else {
                     u as f64 * power
                 }
-            } else {
-                crate::ingest::text::parse_f64(format_decimal(u, scale).as_bytes())
-                    .unwrap_or(f64::NAN)
             }
+            _ => crate::ingest::text::parse_f64(format_decimal(u, scale).as_bytes())
+                .unwrap_or(f64::NAN),
         })
         .collect()
 }
@@ -602,7 +585,7 @@ pub(crate) fn check_cell_type(path: &Path, column: &str, t: &DataType) -> Result
     }
 }
 
-/// What [`Batches::next_window_with`] gives: its function's results for the
+/// What [`Batches::next_window`] gives: its function's results for the
 /// window's batches, in table order; the window's rows; whether the table ends here.
 pub(crate) struct Window<T> {
     pub(crate) items: Vec<T>,
@@ -628,8 +611,8 @@ pub(crate) fn as_csv(source: Source<'_>, format: Columnar) -> Result<Vec<u8>> {
     );
     let mut row = 2usize;
     loop {
-        let (window, last) = batches.next_window(1, None)?;
-        for batch in window {
+        let window = batches.next_window(1, None, 0, |b, _| b.clone())?;
+        for batch in window.items {
             let columns: Vec<ArrayRef> = batch
                 .columns()
                 .iter()
@@ -655,7 +638,7 @@ pub(crate) fn as_csv(source: Source<'_>, format: Columnar) -> Result<Vec<u8>> {
                 row += 1;
             }
         }
-        if last {
+        if window.last {
             break;
         }
     }

@@ -27,7 +27,7 @@ use parquet::schema::types::ColumnPath;
 
 use super::Columnar;
 use crate::error::{Error, Result};
-use crate::ingest::text::{parse_f64, Lines};
+use crate::ingest::text::{parse_f64, Lines, POW10};
 use crate::ingest::{parse_header, read_all, Source};
 use crate::leg::{parse_bool, parse_date};
 use crate::variable::Column;
@@ -184,7 +184,7 @@ impl Builder {
             ColumnType::Text | ColumnType::Key => Builder::Text(StringBuilder::new()),
             ColumnType::Number => Builder::Number(Float64Builder::new()),
             ColumnType::Decimal { scale, wide } => {
-                let power = 10f64.powi(i32::from(scale));
+                let power = POW10[scale as usize];
                 if wide {
                     Builder::Decimal64(
                         Decimal64Builder::new().with_data_type(t.arrow(format)),
@@ -320,7 +320,7 @@ impl ScaleFinder {
         // A value exact at scale s is exact at every larger scale (the same decimal
         // with more zeros), so the scale only grows.
         while let Some(s) = self.scale {
-            if let Some(u) = unscaled(x, 10f64.powi(i32::from(s))) {
+            if let Some(u) = unscaled(x, POW10[s as usize]) {
                 self.largest = self.largest.max(u.abs());
                 return;
             }
@@ -535,7 +535,8 @@ pub fn convert(input: &Path, out: &Path, format: Columnar) -> Result<Converted> 
             .collect();
         crate::ingest::for_each_record(input, &header, Lines::new(&bytes).skip(1), |_, cells| {
             for (f, c) in finders.iter_mut().zip(cells) {
-                if let (Some(f), Some(c)) = (f, c) {
+                // A column already found to need doubles is not parsed again.
+                if let (Some(f), Some(c)) = (f.as_mut().filter(|f| f.scale.is_some()), c) {
                     match parse_f64(c.as_bytes()) {
                         Some(x) => f.add(x),
                         None => f.scale = None,

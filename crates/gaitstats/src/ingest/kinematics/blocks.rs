@@ -4,7 +4,6 @@
 use std::borrow::Cow;
 use std::io::Read;
 
-use rayon::prelude::*;
 use std::sync::atomic::Ordering;
 
 use super::layout::{FileCtx, Layout};
@@ -12,9 +11,9 @@ use super::row::parse_piece;
 use super::shard::{Shard, TrialOut};
 use super::{PARALLEL_MIN_BYTES, PIECES_PER_THREAD};
 use crate::error::{Error, Result};
-use crate::ingest::parse_header;
 use crate::ingest::text::{complete_prefix, is_blank, line_before, split, Lines};
 use crate::ingest::Source;
+use crate::ingest::{parse_header, shared};
 use crate::variable::Column;
 
 /// Reads `len` more bytes (or to the end of the file) onto `buf`; whether the file
@@ -471,20 +470,5 @@ pub(super) fn add_trials(
     match errors.into_iter().flatten().min_by_key(|(pos, _)| *pos) {
         Some((_, e)) => Err(e),
         None => Ok(()),
-    }
-}
-
-/// `f` over `items`, results in the items' order: on the read's pool one item per task
-/// (work stealing: a slower thread takes fewer), or in turn on this thread without one.
-pub(super) fn shared<T: Send, R: Send>(
-    pool: Option<&rayon::ThreadPool>,
-    items: Vec<T>,
-    f: impl Fn(T) -> R + Sync + Send,
-) -> Vec<R> {
-    match pool {
-        Some(pool) if items.len() > 1 => {
-            pool.install(|| items.into_par_iter().with_max_len(1).map(f).collect())
-        }
-        _ => items.into_iter().map(f).collect(),
     }
 }

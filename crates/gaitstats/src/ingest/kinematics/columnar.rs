@@ -199,7 +199,7 @@ fn numbers(path: &std::path::Path, name: &str, array: &ArrayRef) -> Result<Float
         DataType::Decimal32(_, s) if (0..=9).contains(s) => {
             // Every i32 and 10^s is an exact double: one division each, vectorised.
             let a = array.as_primitive::<Decimal32Type>();
-            let power = 10f64.powi(i32::from(*s));
+            let power = crate::ingest::text::POW10[*s as usize];
             let values: Vec<f64> = a.values().iter().map(|&v| f64::from(v) / power).collect();
             Float64Array::new(values.into(), a.nulls().cloned())
         }
@@ -672,7 +672,7 @@ pub(super) fn read_file(
         // that of the legs' sums, as from CSV). Each batch's columns are prepared (key
         // changes, cell checks) on the thread that decoded it. A window may be empty
         // before the end (a row group of no rows).
-        let window = batches.next_window_with(ctx.threads, ctx.pool, row, |b, first| {
+        let window = batches.next_window(ctx.threads, ctx.pool, row, |b, first| {
             Cols::new(ctx, &layout, &checks, b, first)
         })?;
         row += window.rows;

@@ -29,7 +29,8 @@ use crate::leg::{LegKey, CONDITION_COLUMN};
 use crate::normative::NormativeSet;
 use crate::variable::Column;
 
-use blocks::{read_file, shared};
+use crate::ingest::shared;
+use blocks::read_file;
 use layout::FileCtx;
 use shard::Shard;
 

@@ -477,6 +477,12 @@ mod tests {
                 "{name}: one pass {worst:e}, definitions on the raw curves {raw:e} (to the definitions on centred curves)"
             );
             assert!(worst <= 1e-12, "{name}: {worst:e}");
+            // The observed fields are still the definitions on the raw curves: their
+            // rounding stays near the 1e-11 said above (measured 2.8e-12).
+            assert!(
+                raw <= 1e-10,
+                "{name}: {raw:e} (definitions on the raw curves)"
+            );
         }
     }
 
@@ -517,14 +523,5 @@ mod tests {
                 }
             }
         }
-    }
-
-    #[test]
-    fn a_cluster_walk_passes_over_nan() {
-        let t = [f64::NAN, 3.0, f64::NAN, 1.5, 2.5];
-        assert_eq!(
-            super::super::permutation::max_cluster_integral(&t, 1.0),
-            2.0
-        );
     }
 }

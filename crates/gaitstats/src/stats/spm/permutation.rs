@@ -612,4 +612,11 @@ mod tests {
         assert_eq!(max_cluster_integral(&[3.0, 4.0, 0.0], 2.0), 1.5);
         assert_eq!(max_cluster_integral(&[0.0, 1.0], 2.0), 0.0);
     }
+
+    #[test]
+    fn a_cluster_walk_passes_over_nan() {
+        // A NaN is no part of a cluster (and must not stop the walk): runs [3], [1.5, 2.5].
+        let t = [f64::NAN, 3.0, f64::NAN, 1.5, 2.5];
+        assert_eq!(max_cluster_integral(&t, 1.0), 2.0);
+    }
 }
